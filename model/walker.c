@@ -240,6 +240,35 @@ static void snapshots(hw_walker *w, double t, const double *y)
     }
 }
 
+/* Generalised forces of the joint limits / ligaments and the engaged clutches added to Q (after
+ * the muscles', in this order: the RHS and the record sum them alike). */
+static int passive_torques(const hw_walker *w, const hw_kin *k, double *Q)
+{
+    const hw_walker_model *m = w->m;
+    int bad = 0;
+    for (int i = 0; i < m->secs.ns; i++) {
+        const hw_spring_def *sd = &m->secs.spring[i];
+        int b = sd->body;
+        double th = hw_kin_clinical_angle(&m->skel, k, b);
+        double thd = m->skel.body[b].joint_sign * k->qd[b + 2];
+        hw_spring_out so;
+        bad |= hw_spring_eval(sd, th, thd, &so);
+        hw_spring_add_torque(sd, &m->skel, so.tau, Q);
+    }
+    /* engaged clutches (Eq. 2.1-2.3: pull-only spring from the angles at engagement) */
+    for (int i = 0; i < m->secs.n; i++) {
+        if (!w->sec[i].engaged)
+            continue;
+        const hw_sec_def *d = &m->secs.sec[i];
+        double th[HW_SEC_MAX_JOINTS], thd[HW_SEC_MAX_JOINTS];
+        hw_sec_out so;
+        hw_sec_angles(d, &m->skel, k->q, k->qd, th, thd);
+        bad |= hw_sec_eval(d, &w->sec[i], th, thd, &so);
+        hw_sec_add_torques(d, &m->skel, &so, Q);
+    }
+    return bad;
+}
+
 /* Generalised forces of muscles and joint limits into Q (and Qm: the same, for moments). */
 static int passive_and_muscle(hw_walker *w, const double *y, double *Q, double *ydot)
 {
@@ -275,26 +304,7 @@ static int passive_and_muscle(hw_walker *w, const double *y, double *Q, double *
             pwork += p > 0.0 ? p : 0.0;
         }
     }
-    for (int i = 0; i < m->secs.ns; i++) {
-        const hw_spring_def *sd = &m->secs.spring[i];
-        int b = sd->body;
-        double th = hw_kin_clinical_angle(&m->skel, k, b);
-        double thd = m->skel.body[b].joint_sign * k->qd[b + 2];
-        hw_spring_out so;
-        bad |= hw_spring_eval(sd, th, thd, &so);
-        hw_spring_add_torque(sd, &m->skel, so.tau, Q);
-    }
-    /* engaged clutches (Eq. 2.1-2.3: pull-only spring from the angles at engagement) */
-    for (int i = 0; i < m->secs.n; i++) {
-        if (!w->sec[i].engaged)
-            continue;
-        const hw_sec_def *d = &m->secs.sec[i];
-        double th[HW_SEC_MAX_JOINTS], thd[HW_SEC_MAX_JOINTS];
-        hw_sec_out so;
-        hw_sec_angles(d, &m->skel, k->q, k->qd, th, thd);
-        bad |= hw_sec_eval(d, &w->sec[i], th, thd, &so);
-        hw_sec_add_torques(d, &m->skel, &so, Q);
-    }
+    bad |= passive_torques(w, k, Q);
     if (ydot) {
         ydot[w->off_e] = pmet;
         ydot[w->off_e + 1] = pwork;
@@ -558,14 +568,19 @@ static int record(double t, const double *y, void *user)
     kin_at(w, ws, y);
     memcpy(s->q, ws->kin.q, sizeof s->q);
     memcpy(s->qd, ws->kin.qd, sizeof s->qd);
-    for (int k = 0; k < HW_CTRL_MAX_DELAYS; k++)
-        ws->sn[k].valid = 0;
-    ws->stim_valid = 0;
-    snapshots(w, t, y);
-    hw_ctrl_stimulation(&m->ctrl, &w->cd, ws->io, ws->S);
+    /* Joint moments: muscles (MTU force F_SE from l_MTU and l_CE alone: the stimulation, the
+     * delayed snapshots and the force-velocity balance do not enter it), then limits and clutches,
+     * summed in the RHS's order.  The snapshot and stimulation caches are left as the RHS left
+     * them. */
     for (int i = 0; i < w->nq; i++)
         ws->Qm[i] = 0.0;
-    passive_and_muscle(w, y, ws->Qm, NULL);
+    geometry_at(w, ws, ws->kin.q);
+    for (int i = 0; i < w->nm; i++) {
+        const hw_muscle_def *md = &m->mus.m[i];
+        s->force[i] = hw_hill_mtu_force(&md->p, ws->lm[i], y[w->off_a + i], y[w->off_l + i]);
+        hw_geom_add_torques_arms(&md->g, ws->arm[i], s->force[i], ws->Qm);
+    }
+    passive_torques(w, &ws->kin, ws->Qm);
     for (int i = 0; i < m->secs.n; i++) {
         if (!w->sec[i].engaged)
             continue;
@@ -576,11 +591,8 @@ static int record(double t, const double *y, void *user)
             so.energy > w->sec_e_max[i])
             w->sec_e_max[i] = so.energy;
     }
-    for (int i = 0; i < w->nm; i++) {
+    for (int i = 0; i < w->nm; i++)
         s->act[i] = y[w->off_a + i];
-        s->stim[i] = ws->S[i];
-        s->force[i] = ws->hout[i].F_se;
-    }
     hw_contact_eval(&m->contact, &w->cst, &m->skel, &ws->kin, &ws->cout, NULL);
     double copn[2] = {0, 0};
     for (int i = 0; i < m->contact.n; i++) {

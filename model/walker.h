@@ -94,8 +94,8 @@ typedef struct hw_walk_sample {
     double q[HW_MAX_Q], qd[HW_MAX_Q];
     double grf[2][2];           /* per leg (0 = first leg, l) ground force, N (x fwd, y up) */
     double cop[2];              /* per leg centre of pressure x, m */
-    double act[HW_MAX_MUSCLES]; /* activations */
-    double stim[HW_MAX_MUSCLES];
+    double act[HW_MAX_MUSCLES]; /* activations (the stimulations are not recorded: no output
+                                   reads them, and they would need the delayed snapshots) */
     double force[HW_MAX_MUSCLES]; /* MTU forces, N */
     double moment[2][3];        /* internal joint moments per leg (hip ext +, knee ext +, ankle
                                    plantarflexor +; Winter's convention), N·m: muscles + limits */

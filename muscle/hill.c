@@ -144,6 +144,12 @@ double hw_hill_force(const hw_hill_params *p, double l_mtu, double l_ce)
     return hw_hill_se_force(p, l_mtu - l_ce);
 }
 
+double hw_hill_mtu_force(const hw_hill_params *p, double l_mtu, double a, double l_ce)
+{
+    if (!(isfinite(l_mtu) && isfinite(a) && isfinite(l_ce)) || !(l_ce > 0)) return 0.0;
+    return hw_hill_se_force(p, l_mtu - l_ce); /* hw_hill_derivs: o->l_se = l_mtu − l_ce, same law */
+}
+
 int hw_hill_derivs(const hw_hill_params *p, double l_mtu, double stim, double a, double l_ce,
                    hw_hill_out *o)
 {

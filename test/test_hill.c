@@ -186,6 +186,46 @@ static void test_degenerate_inputs(void **state)
     assert_true(isfinite(o.dl_ce) && isfinite(o.F_se));
 }
 
+/* hw_hill_mtu_force is hw_hill_derivs' F_SE bit for bit (the walker's record and force sensors rely
+ * on it): over a grid of MTU lengths (slack to 2x eps_ref stretch), CE lengths on both flanks,
+ * activations including 0 and < 0, several stimulations, and the rejected inputs (F = 0).  Linear
+ * SE law too.  A version that subtracted in another order or forgot the rejection would differ. */
+static void test_mtu_force_matches_derivs(void **state)
+{
+    (void)state;
+    for (int kind = 0; kind < 2; kind++) {
+        hw_hill_params p = sol();
+        if (kind) {
+            p.se_kind = HW_SE_LINEAR;
+            p.k_se = 2e5;
+        }
+        const double stims[3] = {0.0, 0.3, 1.0};
+        long nonzero = 0;
+        for (int il = 0; il <= 40; il++)
+            for (int ic = 0; ic <= 30; ic++)
+                for (int ia = 0; ia < 4; ia++)
+                    for (int is = 0; is < 3; is++) {
+                        const double lm = p.l_slack * (0.98 + 0.1 * il / 40.0) + p.l_opt;
+                        const double lce = p.l_opt * (0.3 + 1.4 * ic / 30.0);
+                        const double a = ia == 0 ? 0.0 : ia == 1 ? -0.01 : 0.3 * ia;
+                        hw_hill_out o;
+                        hw_hill_derivs(&p, lm, stims[is], a, lce, &o);
+                        const double F = hw_hill_mtu_force(&p, lm, a, lce);
+                        assert_memory_equal(&F, &o.F_se, sizeof F);
+                        nonzero += F > 0;
+                    }
+        assert_true(nonzero > 1000); /* the grid reaches taut tendons, not only slack ones */
+        const double bad[4][3] = {{NAN, 0.2, 0.04}, {0.3, INFINITY, 0.04}, {0.3, 0.2, -0.01},
+                                  {0.3, 0.2, 0.0}};
+        for (int b = 0; b < 4; b++) {
+            hw_hill_out o;
+            assert_int_equal(hw_hill_derivs(&p, bad[b][0], 0.5, bad[b][1], bad[b][2], &o), 1);
+            assert_true(hw_hill_mtu_force(&p, bad[b][0], bad[b][1], bad[b][2]) == o.F_se);
+            assert_true(o.F_se == 0.0);
+        }
+    }
+}
+
 /* (a, l_CE) of one MTU at fixed l_MTU and stimulation, integrated by the CVODE driver. */
 typedef struct iso_ctx {
     hw_hill_params p;
@@ -620,6 +660,7 @@ int main(void)
         cmocka_unit_test(test_fv_inverse_round_trip),
         cmocka_unit_test(test_inversion_round_trip_grid),
         cmocka_unit_test(test_degenerate_inputs),
+        cmocka_unit_test(test_mtu_force_matches_derivs),
         cmocka_unit_test(test_isometric_settles),
         cmocka_unit_test(test_quick_release_hill_hyperbola),
         cmocka_unit_test(test_energy_audit_pendulum),
