@@ -16,6 +16,9 @@
 /* First record chunk, samples (~40 MB; 32.8 s at the default 1 ms): longer runs double it. */
 #define HW_WALK_REC_CHUNK 32768
 
+/* Muscle sensors of a snapshot (walker_ws.mus_at bits): normalised force, CE length, CE velocity. */
+enum { MUS_F = 1, MUS_L = 2, MUS_V = 4 };
+
 /* One sensor snapshot (current or delayed). */
 typedef struct snap {
     double t;
@@ -37,7 +40,8 @@ typedef struct walker_ws {
     double ones[HW_MAX_POINTS];
     double py[HW_MAX_POINTS];      /* point heights above the ground (controller roots) */
     int need_mus[HW_CTRL_MAX_DELAYS], need_load[HW_CTRL_MAX_DELAYS];
-    unsigned char mus_at[HW_CTRL_MAX_DELAYS][HW_MAX_MUSCLES]; /* muscle i sensed at delay k */
+    unsigned char mus_at[HW_CTRL_MAX_DELAYS][HW_MAX_MUSCLES]; /* what of muscle i is sensed at
+                                                                 delay k: MUS_F | MUS_L | MUS_V */
     int need_kin[HW_CTRL_MAX_DELAYS]; /* body angles or loads sensed: full kinematics needed */
     int point_leg[HW_CONTACT_MAX]; /* leg of each contact point, -1 */
     int ctrl_root0;                /* first root of the controller group */
@@ -53,6 +57,7 @@ typedef struct walker_ws {
     double geo_q[HW_MAX_Q];
     double lm[HW_MAX_MUSCLES];                      /* MTU lengths, m */
     double arm[HW_MAX_MUSCLES][HW_MTU_MAX_JOINTS];  /* hw_geom_moment_arm per spanned joint */
+    hw_mtu_geom_pre gpre[HW_MAX_MUSCLES];           /* hw_geom_prepare of each muscle's geometry */
     int rec_q[2][3];               /* q index of hip/knee/ankle per leg for the record, -1 */
     /* Stimulation cache: with every delay > 0 the stimulations depend on t (delayed snapshots) and
      * the controller's discrete state only, so the RHS calls at one t (Newton iterations, FD
@@ -95,7 +100,7 @@ static void geometry_at(const hw_walker *w, walker_ws *ws, const double *q)
     for (int i = 0; i < w->nm; i++) {
         const hw_mtu_geom *g = &w->m->mus.m[i].g;
         double dl[HW_MTU_MAX_JOINTS];
-        ws->lm[i] = hw_geom_length(g, q, NULL, NULL, dl);
+        ws->lm[i] = hw_geom_length_pre(g, &ws->gpre[i], q, dl);
         hw_geom_arms_from_dl(g, dl, ws->arm[i]);
     }
     memcpy(ws->geo_q, q, nb);
@@ -174,19 +179,28 @@ static void fill_snap(const hw_walker *w, const double *y, snap *s, int need_mus
         memcpy(s->kin.qd, y + w->off_qd, sizeof(double) * (size_t)w->nq);
     }
     if (need_mus) {
+        /* only what the terms at this delay read (MUS_F, MUS_L, MUS_V bits): the length needs no
+         * geometry, the force only F_SE(l_MTU − l_CE), the velocity the whole force balance */
         const walker_ws *wsc = w->ws;
         const unsigned char *use = wsc->mus_at[need_mus - 1];
         for (int i = 0; i < w->nm; i++) {
             if (!use[i])
                 continue;
             const hw_muscle_def *md = &m->mus.m[i];
-            double lm = hw_geom_length(&md->g, s->kin.q, NULL, NULL, NULL);
             double a = y[w->off_a + i], lce = y[w->off_l + i];
-            hw_hill_out o;
-            hw_hill_derivs(&md->p, lm, a, a, lce, &o);
-            s->f[i] = o.F_se / md->p.Fmax;
-            s->l[i] = lce / md->p.l_opt;
-            s->v[i] = o.v_ce / md->p.v_max;
+            if (use[i] & MUS_L)
+                s->l[i] = lce / md->p.l_opt;
+            if (!(use[i] & (MUS_F | MUS_V)))
+                continue;
+            double lm = hw_geom_length_pre(&md->g, &wsc->gpre[i], s->kin.q, NULL);
+            if (use[i] & MUS_V) {
+                hw_hill_out o;
+                hw_hill_derivs(&md->p, lm, a, a, lce, &o);
+                s->f[i] = o.F_se / md->p.Fmax;
+                s->v[i] = o.v_ce / md->p.v_max;
+            } else {
+                s->f[i] = hw_hill_mtu_force(&md->p, lm, a, lce) / md->p.Fmax;
+            }
         }
     }
     if (need_load) {
@@ -757,7 +771,9 @@ int hw_walker_init(hw_walker *w, const hw_walker_model *m, char *err, size_t n)
         if (t->sensor == HW_SENS_FORCE || t->sensor == HW_SENS_LENGTH ||
             t->sensor == HW_SENS_VELOCITY) {
             ws->need_mus[t->delay] = 1;
-            ws->mus_at[t->delay][t->source] = 1;
+            ws->mus_at[t->delay][t->source] |= (unsigned char)(t->sensor == HW_SENS_FORCE    ? MUS_F
+                                                               : t->sensor == HW_SENS_LENGTH ? MUS_L
+                                                                                             : MUS_V);
         }
         if (t->sensor == HW_SENS_LOAD || t->scale_load)
             ws->need_load[t->delay] = 1;
@@ -870,6 +886,8 @@ int hw_walker_run(hw_walker *w)
     w->restart_time = w->t_restart = 0.0;
     ws->kin_valid = 0;
     ws->geo_valid = 0;
+    for (int i = 0; i < w->nm; i++) /* geometry constants of this run's parameters */
+        hw_geom_prepare(&m->mus.m[i].g, &ws->gpre[i]);
     ws->stim_valid = 0;
     memset(ws->mus_valid, 0, sizeof ws->mus_valid);
     memset(ws->met_valid, 0, sizeof ws->met_valid);

@@ -54,6 +54,35 @@ double hw_geom_length(const hw_mtu_geom *g, const double *q, const double *qd, d
     return l;
 }
 
+void hw_geom_prepare(const hw_mtu_geom *g, hw_mtu_geom_pre *pre)
+{
+    for (int i = 0; i < HW_MTU_MAX_JOINTS; i++) pre->c[i] = pre->s_ref[i] = 0.0;
+    for (int i = 0; i < g->nj; i++) {
+        const hw_mtu_joint *j = &g->j[i];
+        pre->c[i] = -j->d * j->rho * j->r; /* ((−d)·ρ)·r: the left-to-right product of hw_geom_length */
+        if (j->kind == HW_ARM_COS) pre->s_ref[i] = sin(j->phi_ref - j->phi_max);
+    }
+}
+
+double hw_geom_length_pre(const hw_mtu_geom *g, const hw_mtu_geom_pre *pre, const double *q,
+                          double *dl_dq)
+{
+    double l = g->l_ref;
+    for (int i = 0; i < g->nj; i++) {
+        const hw_mtu_joint *j = &g->j[i];
+        double phi = hw_geom_phi(g, i, q);
+        if (j->kind == HW_ARM_COS) {
+            double a = phi - j->phi_max;
+            l += pre->c[i] * (sin(a) - pre->s_ref[i]);
+            if (dl_dq) dl_dq[i] = pre->c[i] * cos(a) * j->dphi_dq;
+        } else {
+            l += pre->c[i] * (phi - j->phi_ref);
+            if (dl_dq) dl_dq[i] = pre->c[i] * j->dphi_dq;
+        }
+    }
+    return l;
+}
+
 /* Moment arm of joint i from its ∂l/∂q (the one place of the torque-arm rule): −∂l/∂q, or for
  * GH2010 without ρ (τ = r·cos(φ − φ_max)·F). */
 static double arm_of(const hw_mtu_geom *g, int i, double dl_dq)

@@ -178,6 +178,18 @@ double hw_geom_phi(const hw_mtu_geom *g, int i, const double *q);
  * dl_dq[i] = ∂l/∂q_{j[i].q} (m/rad) per spanned joint (may be NULL).  v_mtu may be NULL. */
 double hw_geom_length(const hw_mtu_geom *g, const double *q, const double *qd, double *v_mtu,
                       double *dl_dq);
+/* The per-joint constants of hw_geom_length, computed once (hw_geom_prepare) for callers that
+ * evaluate one geometry many times (the walker's right-hand side). */
+typedef struct hw_mtu_geom_pre {
+    double c[HW_MTU_MAX_JOINTS];     /* −d·ρ·r, m (evaluated in hw_geom_length's order) */
+    double s_ref[HW_MTU_MAX_JOINTS]; /* sin(φ_ref − φ_max) for HW_ARM_COS joints, else 0 */
+} hw_mtu_geom_pre;
+/* Fill *pre from g (g unchanged afterwards: recompute after any change to g). */
+void hw_geom_prepare(const hw_mtu_geom *g, hw_mtu_geom_pre *pre);
+/* hw_geom_length(g, q, NULL, NULL, dl_dq) bit for bit (dl_dq may be NULL), with the constants of
+ * pre = hw_geom_prepare(g): one sin (and, for dl_dq, one cos) per GH2010 joint instead of two sins. */
+double hw_geom_length_pre(const hw_mtu_geom *g, const hw_mtu_geom_pre *pre, const double *q,
+                          double *dl_dq);
 /* Generalised forces of MTU force F (N, ≥ 0 pulls): adds τ_i to Q[j[i].q] (N·m, acting on the
  * coordinate q, i.e. as hw_dyn_add_joint_torque would), using the torque-arm mode.  With
  * HW_TORQUE_CONSISTENT, Σ τ_i·q̇_i = −F·v_mtu exactly. */

@@ -551,6 +551,34 @@ static void test_virtual_work(void **state)
     }
 }
 
+/* hw_geom_length_pre (precomputed joint constants) is hw_geom_length bit for bit, length and
+ * dl_dq, for every GH2010 muscle over a grid of joint angles (-90..90 deg at every spanned joint,
+ * both legs), and a prepared constant set that is stale (another muscle's) gives other lengths, so
+ * the comparison can fail. */
+static void test_length_pre_bitwise(void **state)
+{
+    (void)state;
+    long differ = 0;
+    for (int i = 0; i < g_set.n; i++) {
+        const hw_mtu_geom *g = &g_set.m[i].g;
+        hw_mtu_geom_pre pre, other;
+        hw_geom_prepare(g, &pre);
+        hw_geom_prepare(&g_set.m[(i + 1) % g_set.n].g, &other);
+        for (int k = 0; k < 400; k++) {
+            double q[HW_MAX_Q] = {0};
+            for (int c = 3; c < g_skel.nq; c++) q[c] = HW_PI / 2 * sin(0.37 * k * c + 0.1 * c);
+            double dl0[HW_MTU_MAX_JOINTS], dl1[HW_MTU_MAX_JOINTS];
+            double l0 = hw_geom_length(g, q, NULL, NULL, dl0);
+            double l1 = hw_geom_length_pre(g, &pre, q, dl1);
+            assert_memory_equal(&l0, &l1, sizeof l0);
+            assert_memory_equal(dl0, dl1, sizeof(double) * (size_t)g->nj);
+            assert_true(hw_geom_length_pre(g, &pre, q, NULL) == l0);
+            differ += hw_geom_length_pre(g, &other, q, NULL) != l0;
+        }
+    }
+    assert_true(differ > 0);
+}
+
 static void test_pattern(void **state)
 {
     (void)state;
@@ -668,7 +696,7 @@ int main(void)
     const struct CMUnitTest geom[] = {
         cmocka_unit_test(test_gh2010_fragment_loaded), cmocka_unit_test(test_length_at_reference),
         cmocka_unit_test(test_signs_clinical),         cmocka_unit_test(test_virtual_work),
-        cmocka_unit_test(test_pattern),                cmocka_unit_test(test_yaml_good_and_errors),
+        cmocka_unit_test(test_pattern), cmocka_unit_test(test_length_pre_bitwise),                cmocka_unit_test(test_yaml_good_and_errors),
     };
     int fails = cmocka_run_group_tests_name("hill", laws, NULL, NULL);
     fails += cmocka_run_group_tests_name("muscle_geometry", geom, load_gh2010, NULL);
