@@ -149,6 +149,14 @@ typedef enum hw_sim_failure {
 } hw_sim_failure;
 hw_sim_failure hw_sim_failure_kind(const hw_sim *sim);
 
+/* Self-check (added for issue 6): the driver replaces SUNDIALS' serial vector kernels with its own
+ * (compiled with the project's flags; the packaged library is built without optimisation) that
+ * must give bit-identical results.  This compares every replaced kernel with the library's on
+ * vectors of length n (1..4096) drawn from `seed`, over all special cases of N_VLinearSum and
+ * N_VScale (a, b in {±1, 0, ±2, ...}, z aliased to x or y).  Allocates; not for callbacks.
+ * Returns 0, HW_ERR_NUMERIC with the first difference in err, or another negative status. */
+int hw_sim_check_vector_ops(int n, unsigned seed, char *err, size_t nerr);
+
 /* Diagnostic for declared patterns (after hw_sim_start): a full finite-difference Jacobian at (t, y)
  * (n + 1 RHS calls; allocates, not for use inside callbacks); counts the entries outside the declared
  * pattern whose magnitude exceeds `thresh`.  Returns that count (≥ 0; the first such entry in

@@ -125,6 +125,8 @@ struct hw_sim {
     long nnz;
     int ncolors, *color_ptr, *color_cols; /* columns of colour c: color_cols[color_ptr[c]..[c+1]) */
     double *inc;
+    double *jval; /* KLU: J's values in the pattern's CSC order (cv_linsys) */
+    long *diagpos; /* position of (j, j) in the CSC arrays */
     int *rootdir, *rootsfound, *mask;
     double mask_t, mask_win;
 
@@ -219,6 +221,219 @@ static int fail(hw_sim *sim, long flag, const char *fmt, ...)
     return HW_SIM_FAILED;
 }
 
+/* ---- N_Vector operations built with the project's flags ----------------------------------------- */
+/* The Debian build of SUNDIALS 6.4.1 is compiled without optimisation (objdump shows every local
+ * spilled to the stack), and CVODE spends a third of its time in the serial vector kernels on
+ * n = 50.  These replacements are installed in the ops table of the template vector (N_VClone copies
+ * the table, so every vector CVODE creates uses them).  Each computes, element by element, the same
+ * IEEE expression as nvector_serial.c in the same order (including N_VLinearSum's special cases:
+ * a·(x + y) is not a·x + a·y), and the reductions accumulate in the same sequential order, so the
+ * results are bit-identical (hw_sim_check_vector_ops compares them with the library's). */
+
+static void nv_linearsum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z)
+{
+    const sunindextype n = NV_LENGTH_S(x);
+    const double *xd = NV_DATA_S(x), *yd = NV_DATA_S(y);
+    double *zd = NV_DATA_S(z);
+    if (a == 1.0 && b == 1.0) {
+        for (sunindextype i = 0; i < n; i++)
+            zd[i] = xd[i] + yd[i];
+    } else if (a == 1.0 && b == -1.0) {
+        for (sunindextype i = 0; i < n; i++)
+            zd[i] = xd[i] - yd[i];
+    } else if (a == -1.0 && b == 1.0) {
+        for (sunindextype i = 0; i < n; i++)
+            zd[i] = yd[i] - xd[i];
+    } else if (a == 1.0) {
+        for (sunindextype i = 0; i < n; i++)
+            zd[i] = b * yd[i] + xd[i];
+    } else if (b == 1.0) {
+        for (sunindextype i = 0; i < n; i++)
+            zd[i] = a * xd[i] + yd[i];
+    } else if (a == -1.0) {
+        for (sunindextype i = 0; i < n; i++)
+            zd[i] = b * yd[i] - xd[i];
+    } else if (b == -1.0) {
+        for (sunindextype i = 0; i < n; i++)
+            zd[i] = a * xd[i] - yd[i];
+    } else if (a == b) {
+        for (sunindextype i = 0; i < n; i++)
+            zd[i] = a * (xd[i] + yd[i]);
+    } else if (a == -b) {
+        for (sunindextype i = 0; i < n; i++)
+            zd[i] = a * (xd[i] - yd[i]);
+    } else {
+        for (sunindextype i = 0; i < n; i++)
+            zd[i] = a * xd[i] + b * yd[i];
+    }
+}
+
+static void nv_const(realtype c, N_Vector z)
+{
+    const sunindextype n = NV_LENGTH_S(z);
+    double *zd = NV_DATA_S(z);
+    for (sunindextype i = 0; i < n; i++)
+        zd[i] = c;
+}
+
+static void nv_prod(N_Vector x, N_Vector y, N_Vector z)
+{
+    const sunindextype n = NV_LENGTH_S(x);
+    const double *xd = NV_DATA_S(x), *yd = NV_DATA_S(y);
+    double *zd = NV_DATA_S(z);
+    for (sunindextype i = 0; i < n; i++)
+        zd[i] = xd[i] * yd[i];
+}
+
+static void nv_div(N_Vector x, N_Vector y, N_Vector z)
+{
+    const sunindextype n = NV_LENGTH_S(x);
+    const double *xd = NV_DATA_S(x), *yd = NV_DATA_S(y);
+    double *zd = NV_DATA_S(z);
+    for (sunindextype i = 0; i < n; i++)
+        zd[i] = xd[i] / yd[i];
+}
+
+/* z = c·x; c = ±1 are a copy and a negation (as in the library; c·x would give the same numbers). */
+static void nv_scale(realtype c, N_Vector x, N_Vector z)
+{
+    const sunindextype n = NV_LENGTH_S(x);
+    const double *xd = NV_DATA_S(x);
+    double *zd = NV_DATA_S(z);
+    if (z != x && c == 1.0) {
+        for (sunindextype i = 0; i < n; i++)
+            zd[i] = xd[i];
+    } else if (z != x && c == -1.0) {
+        for (sunindextype i = 0; i < n; i++)
+            zd[i] = -xd[i];
+    } else {
+        for (sunindextype i = 0; i < n; i++)
+            zd[i] = c * xd[i];
+    }
+}
+
+static void nv_abs(N_Vector x, N_Vector z)
+{
+    const sunindextype n = NV_LENGTH_S(x);
+    const double *xd = NV_DATA_S(x);
+    double *zd = NV_DATA_S(z);
+    for (sunindextype i = 0; i < n; i++)
+        zd[i] = fabs(xd[i]);
+}
+
+static void nv_inv(N_Vector x, N_Vector z)
+{
+    const sunindextype n = NV_LENGTH_S(x);
+    const double *xd = NV_DATA_S(x);
+    double *zd = NV_DATA_S(z);
+    for (sunindextype i = 0; i < n; i++)
+        zd[i] = 1.0 / xd[i];
+}
+
+static void nv_addconst(N_Vector x, realtype b, N_Vector z)
+{
+    const sunindextype n = NV_LENGTH_S(x);
+    const double *xd = NV_DATA_S(x);
+    double *zd = NV_DATA_S(z);
+    for (sunindextype i = 0; i < n; i++)
+        zd[i] = xd[i] + b;
+}
+
+static realtype nv_dotprod(N_Vector x, N_Vector y)
+{
+    const sunindextype n = NV_LENGTH_S(x);
+    const double *xd = NV_DATA_S(x), *yd = NV_DATA_S(y);
+    double s = 0.0;
+    for (sunindextype i = 0; i < n; i++)
+        s += xd[i] * yd[i];
+    return s;
+}
+
+static realtype nv_maxnorm(N_Vector x)
+{
+    const sunindextype n = NV_LENGTH_S(x);
+    const double *xd = NV_DATA_S(x);
+    double m = 0.0;
+    for (sunindextype i = 0; i < n; i++)
+        if (fabs(xd[i]) > m)
+            m = fabs(xd[i]);
+    return m;
+}
+
+static realtype nv_min(N_Vector x)
+{
+    const sunindextype n = NV_LENGTH_S(x);
+    const double *xd = NV_DATA_S(x);
+    double m = xd[0];
+    for (sunindextype i = 1; i < n; i++)
+        if (xd[i] < m)
+            m = xd[i];
+    return m;
+}
+
+/* Σ (x_i·w_i)², summed in index order from 0. */
+static realtype nv_wsqrsum(N_Vector x, N_Vector w)
+{
+    const sunindextype n = NV_LENGTH_S(x);
+    const double *xd = NV_DATA_S(x), *wd = NV_DATA_S(w);
+    double s = 0.0;
+    for (sunindextype i = 0; i < n; i++) {
+        double p = xd[i] * wd[i];
+        s += p * p;
+    }
+    return s;
+}
+
+static realtype nv_wsqrsummask(N_Vector x, N_Vector w, N_Vector id)
+{
+    const sunindextype n = NV_LENGTH_S(x);
+    const double *xd = NV_DATA_S(x), *wd = NV_DATA_S(w), *md = NV_DATA_S(id);
+    double s = 0.0;
+    for (sunindextype i = 0; i < n; i++)
+        if (md[i] > 0.0) {
+            double p = xd[i] * wd[i];
+            s += p * p;
+        }
+    return s;
+}
+
+/* sqrt(Σ/N), 0 for Σ/N <= 0 (SUNRsqrt). */
+static realtype nv_wrmsnorm(N_Vector x, N_Vector w)
+{
+    double m = nv_wsqrsum(x, w) / (double)NV_LENGTH_S(x);
+    return m <= 0.0 ? 0.0 : sqrt(m);
+}
+
+static realtype nv_wrmsnormmask(N_Vector x, N_Vector w, N_Vector id)
+{
+    double m = nv_wsqrsummask(x, w, id) / (double)NV_LENGTH_S(x);
+    return m <= 0.0 ? 0.0 : sqrt(m);
+}
+
+/* Install the kernels above in v's ops table (before any clone is made). */
+static void nv_install(N_Vector v)
+{
+    N_Vector_Ops o = v->ops;
+    o->nvlinearsum = nv_linearsum;
+    o->nvconst = nv_const;
+    o->nvprod = nv_prod;
+    o->nvdiv = nv_div;
+    o->nvscale = nv_scale;
+    o->nvabs = nv_abs;
+    o->nvinv = nv_inv;
+    o->nvaddconst = nv_addconst;
+    o->nvdotprod = nv_dotprod;
+    o->nvmaxnorm = nv_maxnorm;
+    o->nvwrmsnorm = nv_wrmsnorm;
+    o->nvwrmsnormmask = nv_wrmsnormmask;
+    o->nvmin = nv_min;
+    o->nvwsqrsumlocal = nv_wsqrsum;
+    o->nvwsqrsummasklocal = nv_wsqrsummask;
+    o->nvdotprodlocal = nv_dotprod;
+    o->nvmaxnormlocal = nv_maxnorm;
+    o->nvminlocal = nv_min;
+}
+
 /* ---- CVODE callbacks ----------------------------------------------------------------------------- */
 
 static void cv_err(int code, const char *module, const char *function, char *msg, void *ud)
@@ -286,11 +501,11 @@ static int cv_roots(realtype t, N_Vector yv, realtype *g, void *ud)
     return ret;
 }
 
-/* Coloured finite-difference Jacobian into the CSC matrix J (see the file comment). */
-static int cv_jac(realtype t, N_Vector yv, N_Vector fy, SUNMatrix J, void *ud, N_Vector t1, N_Vector t2,
+/* Coloured finite-difference Jacobian: the values of the declared pattern (CSC order of
+ * sim->colptr / sim->rowval) into a[nnz] (see the file comment). */
+static int fd_jac(hw_sim *sim, realtype t, N_Vector yv, N_Vector fy, double *a, N_Vector t1, N_Vector t2,
                   N_Vector t3)
 {
-    hw_sim *sim = ud;
     const int n = sim->n;
     double tj = sim->cfg.profile ? wall_now() : 0.0;
     double h = 0.0;
@@ -302,12 +517,7 @@ static int cv_jac(realtype t, N_Vector yv, N_Vector fy, SUNMatrix J, void *ud, N
     const double uround = SUN_UNIT_ROUNDOFF, srur = sqrt(uround);
     double fnorm = N_VWrmsNorm(fy, t1);
     double min_inc = fnorm != 0.0 ? 1000.0 * fabs(h) * uround * (double)n * fnorm : 1.0;
-
-    /* SUNMatZero (called by CVODE before us) clears the structure too: write it every time. */
-    sunindextype *cp = SUNSparseMatrix_IndexPointers(J), *rv = SUNSparseMatrix_IndexValues(J);
-    double *a = SUNSparseMatrix_Data(J);
-    memcpy(cp, sim->colptr, (size_t)(n + 1) * sizeof *cp);
-    memcpy(rv, sim->rowval, (size_t)sim->nnz * sizeof *rv);
+    const sunindextype *cp = sim->colptr, *rv = sim->rowval;
     memcpy(yp, y, (size_t)n * sizeof *yp);
     int ret = 0;
     for (int c = 0; c < sim->ncolors && ret == 0; c++) {
@@ -331,6 +541,36 @@ static int cv_jac(realtype t, N_Vector yv, N_Vector fy, SUNMatrix J, void *ud, N
     if (sim->cfg.profile)
         sim->time_jac += wall_now() - tj;
     return ret;
+}
+
+/* The Newton matrix A = I − γJ for KLU (CVodeSetLinSysFn).  It replaces CVODE's own cvLsLinSys,
+ * which keeps J in a second SUNMatrix and, per set-up, zeroes A, copies J into it (or A into the
+ * saved J after a new evaluation) and scales it with SUNMatScaleAddI: four passes through the
+ * unoptimised library.  Here J's values live in sim->jval (the pattern is fixed; A's structure is
+ * written once at build) and A is written in one pass.  Same decisions (jok comes from CVODE's
+ * heuristics; *jcur is set before the evaluation, as cvLsLinSys does, so a recoverable failure
+ * counts the same) and the same numbers: SUNMatScaleAddI_Sparse on a pattern that holds the
+ * diagonal computes c·a_ij off the diagonal and 1 + c·a_jj on it, with c = −γ. */
+static int cv_linsys(realtype t, N_Vector y, N_Vector fy, SUNMatrix A, booleantype jok, booleantype *jcur,
+                     realtype gamma, void *ud, N_Vector t1, N_Vector t2, N_Vector t3)
+{
+    hw_sim *sim = ud;
+    if (!jok) {
+        *jcur = SUNTRUE;
+        int r = fd_jac(sim, t, y, fy, sim->jval, t1, t2, t3);
+        if (r != 0)
+            return r;
+    } else {
+        *jcur = SUNFALSE;
+    }
+    double *a = SUNSparseMatrix_Data(A);
+    const double *J = sim->jval, c = -gamma;
+    const long nnz = sim->nnz;
+    for (long p = 0; p < nnz; p++)
+        a[p] = c * J[p];
+    for (int j = 0; j < sim->n; j++)
+        a[sim->diagpos[j]] = 1.0 + c * J[sim->diagpos[j]];
+    return 0;
 }
 
 /* ---- profiling linear-solver wrapper ------------------------------------------------------------- */
@@ -489,6 +729,8 @@ static void unbuild(hw_sim *sim)
     free(sim->color_ptr);
     free(sim->color_cols);
     free(sim->inc);
+    free(sim->jval);
+    free(sim->diagpos);
     free(sim->rootdir);
     free(sim->rootsfound);
     free(sim->mask);
@@ -499,6 +741,8 @@ static void unbuild(hw_sim *sim)
     sim->colptr = sim->rowval = NULL;
     sim->color_ptr = sim->color_cols = NULL;
     sim->inc = NULL;
+    sim->jval = NULL;
+    sim->diagpos = NULL;
     sim->rootdir = sim->rootsfound = sim->mask = NULL;
     sim->h_t = sim->h_y = sim->h_f = sim->y0 = NULL;
     sim->built = 0;
@@ -667,9 +911,11 @@ static int build_pattern(hw_sim *sim)
     sim->color_ptr = calloc((size_t)n + 1, sizeof *sim->color_ptr);
     sim->color_cols = malloc((size_t)n * sizeof *sim->color_cols);
     sim->inc = calloc((size_t)n, sizeof *sim->inc);
+    sim->jval = calloc((size_t)nnz, sizeof *sim->jval);
+    sim->diagpos = malloc((size_t)n * sizeof *sim->diagpos);
     int st = 0;
     if (!sim->colptr || !sim->rowval || !rowptr || !rowcol || !color || !stamp || !sim->color_ptr ||
-        !sim->color_cols || !sim->inc) {
+        !sim->color_cols || !sim->inc || !sim->jval || !sim->diagpos) {
         st = HW_ERR_NOMEM;
         goto out;
     }
@@ -678,6 +924,8 @@ static int build_pattern(hw_sim *sim)
         sim->colptr[j] = p;
         for (int i = 0; i < n; i++)
             if (P[(size_t)j * n + i]) {
+                if (i == j)
+                    sim->diagpos[j] = p;
                 sim->rowval[p++] = i;
                 rowptr[i + 1]++;
             }
@@ -749,6 +997,9 @@ static int build(hw_sim *sim, double t0, const double *y0, char *why, size_t nwh
     sim->tmp2 = N_VNew_Serial(n, sim->ctx);
     BUILD_CHECK(sim->y && sim->tmp && sim->tmp2, "cannot allocate vectors of length %d", n);
     memcpy(N_VGetArrayPointer(sim->y), y0, (size_t)n * sizeof(double));
+    nv_install(sim->y);
+    nv_install(sim->tmp);
+    nv_install(sim->tmp2);
     sim->mem = CVodeCreate(CV_BDF, sim->ctx);
     BUILD_CHECK(sim->mem != NULL, "CVodeCreate failed");
     CVodeSetErrHandlerFn(sim->mem, cv_err, sim);
@@ -758,6 +1009,7 @@ static int build(hw_sim *sim, double t0, const double *y0, char *why, size_t nwh
     if (sim->natols > 0) {
         sim->atolv = N_VNew_Serial(n, sim->ctx);
         BUILD_CHECK(sim->atolv != NULL, "cannot allocate the tolerance vector");
+        nv_install(sim->atolv);
         double *a = N_VGetArrayPointer(sim->atolv);
         for (int i = 0; i < n; i++)
             a[i] = sim->cfg.atol;
@@ -782,6 +1034,9 @@ static int build(hw_sim *sim, double t0, const double *y0, char *why, size_t nwh
         BUILD_CHECK(build_pattern(sim) == 0, "out of memory building the Jacobian pattern");
         sim->A = SUNSparseMatrix(n, n, sim->nnz, CSC_MAT, sim->ctx);
         BUILD_CHECK(sim->A != NULL, "SUNSparseMatrix(%d, %ld) failed", n, sim->nnz);
+        /* the structure is fixed: written once (cv_linsys writes only the values) */
+        memcpy(SUNSparseMatrix_IndexPointers(sim->A), sim->colptr, (size_t)(n + 1) * sizeof *sim->colptr);
+        memcpy(SUNSparseMatrix_IndexValues(sim->A), sim->rowval, (size_t)sim->nnz * sizeof *sim->rowval);
         sim->LS = SUNLinSol_KLU(sim->y, sim->A, sim->ctx);
         BUILD_CHECK(sim->LS != NULL, "SUNLinSol_KLU failed");
     } else {
@@ -797,7 +1052,7 @@ static int build(hw_sim *sim, double t0, const double *y0, char *why, size_t nwh
     fl = CVodeSetLinearSolver(sim->mem, sim->LSwrap ? sim->LSwrap : sim->LS, sim->A);
     BUILD_CHECK(fl == CV_SUCCESS, "CVodeSetLinearSolver failed: %s", sim->cvmsg);
     if (sim->cfg.solver == HW_SOLVER_KLU)
-        BUILD_CHECK(CVodeSetJacFn(sim->mem, cv_jac) == CV_SUCCESS, "CVodeSetJacFn failed");
+        BUILD_CHECK(CVodeSetLinSysFn(sim->mem, cv_linsys) == CV_SUCCESS, "CVodeSetLinSysFn failed");
 
     if (sim->nroots > 0) {
         sim->rootdir = calloc((size_t)sim->nroots, sizeof *sim->rootdir);
@@ -839,9 +1094,12 @@ static int build(hw_sim *sim, double t0, const double *y0, char *why, size_t nwh
 
 /* ---- history ---------------------------------------------------------------------------------------- */
 
+/* 0 <= i <= h_cap and h_head < h_cap, so one conditional subtraction wraps (no division: the
+ * history search calls this ~7 times per delayed read). */
 static long hidx(const hw_sim *sim, long i)
 {
-    return (sim->h_head + i) % sim->h_cap;
+    long k = sim->h_head + i;
+    return k >= sim->h_cap ? k - sim->h_cap : k;
 }
 
 static void hist_drop_oldest(hw_sim *sim)
@@ -1420,4 +1678,145 @@ out:
     free(f1);
     free(in);
     return count;
+}
+
+/* ---- self-check of the vector kernels (hw_sim_check_vector_ops) ------------------------------------ */
+
+/* Bitwise comparison of two arrays. */
+static int same_bits(const double *a, const double *b, sunindextype n)
+{
+    return memcmp(a, b, (size_t)n * sizeof *a) == 0;
+}
+
+int hw_sim_check_vector_ops(int n, unsigned seed, char *err, size_t nerr)
+{
+    if (n < 1 || n > 4096)
+        return hw_errorf(err, nerr, HW_ERR_INVALID, "hw_sim_check_vector_ops: n = %d, expected 1..4096", n);
+    SUNContext ctx = NULL;
+    if (SUNContext_Create(NULL, &ctx) != 0)
+        return hw_errorf(err, nerr, HW_ERR_SOLVER, "hw_sim_check_vector_ops: SUNContext_Create failed");
+    /* L*: the library's kernels (reference); M*: ours.  Inputs x, y, w; outputs z. */
+    N_Vector L[4] = {NULL}, M[4] = {NULL};
+    int bad = 0, st = 0;
+    char what[160] = "";
+    for (int k = 0; k < 4; k++) {
+        L[k] = N_VNew_Serial(n, ctx);
+        M[k] = N_VNew_Serial(n, ctx);
+        if (L[k] == NULL || M[k] == NULL) {
+            st = hw_errorf(err, nerr, HW_ERR_NOMEM, "hw_sim_check_vector_ops: out of memory");
+            goto out;
+        }
+        nv_install(M[k]);
+    }
+    /* scalars that select every special case of N_VLinearSum and N_VScale, and plain ones */
+    static const double sc[] = {1.0, -1.0, 0.0, 2.0, -2.0, 0.3, -0.3, 1e-300, 7.5e10};
+    const int nsc = (int)(sizeof sc / sizeof sc[0]);
+    unsigned s = seed ? seed : 1u;
+    for (int trial = 0; trial < 8; trial++) {
+        /* inputs: mixed magnitudes and signs, some exact zeros, ±0 */
+        for (int k = 0; k < 3; k++) {
+            double *l = N_VGetArrayPointer(L[k]), *m = N_VGetArrayPointer(M[k]);
+            for (int i = 0; i < n; i++) {
+                s = s * 1103515245u + 12345u;
+                double u = (double)((s >> 8) & 0xffffff) / 16777216.0;
+                s = s * 1103515245u + 12345u;
+                int e = (int)((s >> 8) % 41) - 20;
+                double v = (u - 0.5) * pow(10.0, e);
+                if (k == 2)
+                    v = fabs(v) + 1e-3; /* weights: positive */
+                if ((s >> 4) % 17 == 0)
+                    v = (s >> 5) % 2 ? 0.0 : -0.0;
+                l[i] = m[i] = v;
+            }
+        }
+#define CHECK_VEC(name, kz)                                                                            \
+    do {                                                                                               \
+        if (!same_bits(N_VGetArrayPointer(L[kz]), N_VGetArrayPointer(M[kz]), n) && bad++ == 0)         \
+            snprintf(what, sizeof what, "%s (trial %d, a = %g, b = %g)", name, trial, a, b);           \
+    } while (0)
+#define CHECK_VAL(name, lv, mv)                                                                        \
+    do {                                                                                               \
+        double lv_ = (lv), mv_ = (mv);                                                                 \
+        if (memcmp(&lv_, &mv_, sizeof lv_) != 0 && bad++ == 0)                                         \
+            snprintf(what, sizeof what, "%s (trial %d)", name, trial);                                 \
+    } while (0)
+        double a = 0.0, b = 0.0;
+        /* copy of the inputs so that aliased calls start from the same data */
+        double *x0 = malloc((size_t)n * 2 * sizeof *x0);
+        if (x0 == NULL) {
+            st = hw_errorf(err, nerr, HW_ERR_NOMEM, "hw_sim_check_vector_ops: out of memory");
+            goto out;
+        }
+        memcpy(x0, N_VGetArrayPointer(L[0]), (size_t)n * sizeof *x0);
+        memcpy(x0 + n, N_VGetArrayPointer(L[1]), (size_t)n * sizeof *x0);
+        for (int ia = 0; ia < nsc; ia++)
+            for (int ib = 0; ib < nsc; ib++)
+                for (int alias = 0; alias < 3; alias++) { /* z separate, z = x, z = y */
+                    a = sc[ia];
+                    b = sc[ib];
+                    for (int k = 0; k < 2; k++) {
+                        memcpy(N_VGetArrayPointer(L[k]), x0 + (size_t)k * n, (size_t)n * sizeof *x0);
+                        memcpy(N_VGetArrayPointer(M[k]), x0 + (size_t)k * n, (size_t)n * sizeof *x0);
+                    }
+                    int kz = alias == 0 ? 3 : alias - 1;
+                    N_VLinearSum_Serial(a, L[0], b, L[1], L[kz]);
+                    M[0]->ops->nvlinearsum(a, M[0], b, M[1], M[kz]);
+                    CHECK_VEC("N_VLinearSum", kz);
+                    if (ib == 0 && alias < 2) {
+                        N_VScale_Serial(a, L[0], L[alias == 0 ? 3 : 0]);
+                        M[0]->ops->nvscale(a, M[0], M[alias == 0 ? 3 : 0]);
+                        CHECK_VEC("N_VScale", alias == 0 ? 3 : 0);
+                    }
+                }
+        memcpy(N_VGetArrayPointer(L[0]), x0, (size_t)n * sizeof *x0);
+        memcpy(N_VGetArrayPointer(M[0]), x0, (size_t)n * sizeof *x0);
+        free(x0);
+        a = b = 0.0;
+        N_VConst_Serial(0.37, L[3]);
+        M[0]->ops->nvconst(0.37, M[3]);
+        CHECK_VEC("N_VConst", 3);
+        N_VProd_Serial(L[0], L[1], L[3]);
+        M[0]->ops->nvprod(M[0], M[1], M[3]);
+        CHECK_VEC("N_VProd", 3);
+        N_VDiv_Serial(L[0], L[2], L[3]);
+        M[0]->ops->nvdiv(M[0], M[2], M[3]);
+        CHECK_VEC("N_VDiv", 3);
+        N_VAbs_Serial(L[0], L[3]);
+        M[0]->ops->nvabs(M[0], M[3]);
+        CHECK_VEC("N_VAbs", 3);
+        N_VInv_Serial(L[2], L[3]);
+        M[0]->ops->nvinv(M[2], M[3]);
+        CHECK_VEC("N_VInv", 3);
+        N_VAddConst_Serial(L[0], -0.25, L[3]);
+        M[0]->ops->nvaddconst(M[0], -0.25, M[3]);
+        CHECK_VEC("N_VAddConst", 3);
+        CHECK_VAL("N_VDotProd", N_VDotProd_Serial(L[0], L[1]), M[0]->ops->nvdotprod(M[0], M[1]));
+        CHECK_VAL("N_VMaxNorm", N_VMaxNorm_Serial(L[0]), M[0]->ops->nvmaxnorm(M[0]));
+        CHECK_VAL("N_VMin", N_VMin_Serial(L[0]), M[0]->ops->nvmin(M[0]));
+        CHECK_VAL("N_VWrmsNorm", N_VWrmsNorm_Serial(L[0], L[2]), M[0]->ops->nvwrmsnorm(M[0], M[2]));
+        CHECK_VAL("N_VWSqrSumLocal", N_VWSqrSumLocal_Serial(L[0], L[2]), M[0]->ops->nvwsqrsumlocal(M[0], M[2]));
+        /* the mask: the sign of y */
+        CHECK_VAL("N_VWrmsNormMask", N_VWrmsNormMask_Serial(L[0], L[2], L[1]),
+                  M[0]->ops->nvwrmsnormmask(M[0], M[2], M[1]));
+        CHECK_VAL("N_VWSqrSumMaskLocal", N_VWSqrSumMaskLocal_Serial(L[0], L[2], L[1]),
+                  M[0]->ops->nvwsqrsummasklocal(M[0], M[2], M[1]));
+        /* the zero vector: WrmsNorm's sqrt guard */
+        N_VConst_Serial(0.0, L[3]);
+        M[0]->ops->nvconst(0.0, M[3]);
+        CHECK_VAL("N_VWrmsNorm(0)", N_VWrmsNorm_Serial(L[3], L[2]), M[0]->ops->nvwrmsnorm(M[3], M[2]));
+#undef CHECK_VEC
+#undef CHECK_VAL
+    }
+    if (bad)
+        st = hw_errorf(err, nerr, HW_ERR_NUMERIC, "hw_sim_check_vector_ops: %d results differ from the library's; "
+                       "first: %s", bad, what);
+out:
+    for (int k = 0; k < 4; k++) {
+        if (L[k])
+            N_VDestroy(L[k]);
+        if (M[k])
+            N_VDestroy(M[k]);
+    }
+    SUNContext_Free(&ctx);
+    return st;
 }

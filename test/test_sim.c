@@ -506,6 +506,27 @@ static void test_klu_and_dense_agree(void **state)
     hw_sim_destroy(&sd);
 }
 
+/* The driver's own serial vector kernels (core/sim_cvode.c, installed in every vector CVODE uses)
+ * against SUNDIALS' library kernels, bit for bit: every case of N_VLinearSum / N_VScale, with z
+ * aliased, on lengths that are and are not multiples of a SIMD width.  Any kernel that rounds
+ * differently (e.g. a·x + a·y for a·(x + y), or a reassociated sum) makes it return
+ * HW_ERR_NUMERIC, so the test fails; exactness of the walk rests on this. */
+static void test_vector_ops_match_library(void **state)
+{
+    (void)state;
+    char err[256] = "";
+    const int lengths[] = {1, 2, 3, 7, 50, 257};
+    for (size_t k = 0; k < sizeof lengths / sizeof lengths[0]; k++) {
+        int st = hw_sim_check_vector_ops(lengths[k], 12345u + (unsigned)k, err, sizeof err);
+        if (st != 0)
+            fail_msg("n = %d: %s", lengths[k], err);
+    }
+    /* bad input: a clear message, a nonzero status */
+    err[0] = '\0';
+    assert_int_equal(hw_sim_check_vector_ops(0, 1u, err, sizeof err), HW_ERR_INVALID);
+    assert_non_null(strstr(err, "n = 0"));
+}
+
 static void test_wrong_pattern_is_detectable(void **state)
 {
     (void)state;
@@ -993,6 +1014,7 @@ int main(void)
         cmocka_unit_test(test_simultaneous_roots),
         cmocka_unit_test(test_root_at_initial_time),
         cmocka_unit_test(test_klu_and_dense_agree),
+        cmocka_unit_test(test_vector_ops_match_library),
         cmocka_unit_test(test_wrong_pattern_is_detectable),
         cmocka_unit_test(test_history_delay_equation),
         cmocka_unit_test(test_history_across_event),

@@ -1,0 +1,105 @@
+/* bench_driver — the integrator driver's share of a GH2010 walk, and a bit-identity check.
+ *   build/bench/bench_driver [model] [rounds]          (default data/models/gh2010.yaml, 5 rounds)
+ * Runs the walk `rounds` times unprofiled (KLU) and once profiled, and prints the minimum wall
+ * time, the solver counts, and two FNV-1a hashes: of the whole 1 ms record (every byte of every
+ * hw_walk_sample) and of the final state (every bit).  Two builds that print the same hashes
+ * computed the same walk bit for bit; the test suite's pinned hash only covers 9-digit summary
+ * figures.  BENCH_DRIVER_DENSE=1 adds the dense solver (same figures).  Prints figures; no
+ * pass/fail. */
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model/walker.h"
+
+static uint64_t fnv1a(uint64_t h, const void *p, size_t n)
+{
+    const unsigned char *b = p;
+    for (size_t i = 0; i < n; i++) {
+        h ^= b[i];
+        h *= 1099511628211ull;
+    }
+    return h;
+}
+
+/* One walk; returns 0 and fills wall, stats and hashes, or 1 on failure (message on stderr). */
+static int walk(const hw_walker_model *m0, hw_solver solver, int profile, double *wall, hw_sim_stats *st,
+                uint64_t *h_rec, uint64_t *h_end)
+{
+    static hw_walker_model m;
+    m = *m0;
+    m.cfg.solver = solver;
+    m.cfg.profile = profile;
+    hw_walker w;
+    char err[512];
+    if (hw_walker_init(&w, &m, err, sizeof err) != 0) {
+        fprintf(stderr, "bench_driver: %s\n", err);
+        return 1;
+    }
+    if (hw_walker_run(&w) != 0 || w.outcome != HW_WALK_COMPLETED) {
+        fprintf(stderr, "bench_driver: run did not complete: %s\n", w.message);
+        hw_walker_deinit(&w);
+        return 1;
+    }
+    *wall = w.wall;
+    *st = w.stats;
+    const uint64_t basis = 14695981039346656037ull;
+    *h_rec = fnv1a(basis, w.rec, (size_t)w.nrec * sizeof *w.rec);
+    *h_end = fnv1a(basis, hw_sim_state(w.sim), (size_t)w.ny * sizeof(double));
+    hw_walker_deinit(&w);
+    return 0;
+}
+
+static int bench(const hw_walker_model *m, hw_solver solver, int rounds)
+{
+    double best = 1e300, wall = 0.0;
+    hw_sim_stats st, sp;
+    uint64_t hr = 0, he = 0, hr1 = 0, he1 = 0;
+    for (int r = 0; r < rounds; r++) {
+        if (walk(m, solver, 0, &wall, &st, &hr1, &he1))
+            return 1;
+        if (r > 0 && (hr1 != hr || he1 != he)) {
+            fprintf(stderr, "bench_driver: round %d gave a different walk (not deterministic)\n", r);
+            return 1;
+        }
+        hr = hr1;
+        he = he1;
+        if (wall < best)
+            best = wall;
+    }
+    if (walk(m, solver, 1, &wall, &sp, &hr1, &he1))
+        return 1;
+    const char *name = solver == HW_SOLVER_KLU ? "klu" : "dense";
+    printf("%-5s wall min %.3f s of %d (%.0fx real time) | profiled %.3f s: rhs %.3f jac %.3f lin %.3f "
+           "ev %.3f\n",
+           name, best, rounds, m->duration / best, wall, sp.time_rhs, sp.time_jac, sp.time_lin,
+           sp.time_events);
+    printf("      steps %ld rhs %ld+%ld jac %ld (colours %d) setups %ld newton %ld etf %ld ncf %ld "
+           "events %ld reinits %ld outputs %ld\n",
+           st.steps, st.rhs_evals, st.rhs_evals_jac, st.jac_evals, st.jac_colors, st.lin_setups,
+           st.lin_solves, st.err_test_fails, st.conv_fails, st.events, st.reinits, st.outputs);
+    printf("      record hash %016llx final-state hash %016llx%s\n", (unsigned long long)hr,
+           (unsigned long long)he, (hr1 == hr && he1 == he) ? "" : " (profiled run differs!)");
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    const char *model = argc > 1 ? argv[1] : "data/models/gh2010.yaml";
+    int rounds = argc > 2 ? atoi(argv[2]) : 5;
+    if (rounds < 1)
+        rounds = 1;
+    static hw_walker_model m;
+    char err[1024];
+    if (hw_walker_model_load(&m, model, NULL, err, sizeof err) != 0) {
+        fprintf(stderr, "bench_driver: %s\n", err);
+        return 1;
+    }
+    printf("bench_driver: %s, %.1f s walk, %d rounds\n", model, m.duration, rounds);
+    if (bench(&m, HW_SOLVER_KLU, rounds))
+        return 1;
+    if (getenv("BENCH_DRIVER_DENSE") && bench(&m, HW_SOLVER_DENSE, rounds))
+        return 1;
+    return 0;
+}
