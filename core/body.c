@@ -498,15 +498,15 @@ static int coord_parent(const hw_skeleton *s, int i)
     return p == 0 ? 2 : p + 2;
 }
 
-int hw_dyn_forward(const hw_skeleton *s, const hw_kin *k, const double *Q, double *qdd, double *work)
+int hw_dyn_factor(const hw_skeleton *s, const hw_kin *k, double *H, double *h)
 {
     const int nq = s->nq;
-    double *H = work, *h = work + nq * nq, *x = h + nq;
     int lam[HW_MAX_Q];
     dyn_geom g;
     dyn_geom_fill(s, k, &g);
     crba(s, &g, H);
-    rnea(s, k, &g, NULL, s->gravity, h);
+    if (h != NULL)
+        rnea(s, k, &g, NULL, s->gravity, h);
     for (int i = 0; i < nq; i++)
         lam[i] = coord_parent(s, i);
     /* M = Lᵀ D L exploiting branch-induced sparsity (Featherstone, RBDA §6.5, "LTDL"): M_ij = 0
@@ -523,6 +523,16 @@ int hw_dyn_forward(const hw_skeleton *s, const hw_kin *k, const double *Q, doubl
             H[kk * nq + i] = a;
         }
     }
+    return HW_OK;
+}
+
+int hw_dyn_solve(const hw_skeleton *s, const double *H, const double *h, const double *Q, double *qdd,
+                 double *x)
+{
+    const int nq = s->nq;
+    int lam[HW_MAX_Q];
+    for (int i = 0; i < nq; i++)
+        lam[i] = coord_parent(s, i);
     /* Lᵀ D L q̈ = Q − h */
     for (int i = 0; i < nq; i++)
         x[i] = Q[i] - h[i];
@@ -538,6 +548,16 @@ int hw_dyn_forward(const hw_skeleton *s, const hw_kin *k, const double *Q, doubl
         qdd[i] = v;
     }
     return hw_all_finite(qdd, nq) ? HW_OK : HW_ERR_NUMERIC;
+}
+
+int hw_dyn_forward(const hw_skeleton *s, const hw_kin *k, const double *Q, double *qdd, double *work)
+{
+    const int nq = s->nq;
+    double *H = work, *h = work + nq * nq, *x = h + nq;
+    int st = hw_dyn_factor(s, k, H, h);
+    if (st != HW_OK)
+        return st;
+    return hw_dyn_solve(s, H, h, Q, qdd, x);
 }
 
 void hw_dyn_add_point_force(const hw_skeleton *s, const hw_kin *k, int b, const double r[2],

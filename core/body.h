@@ -155,6 +155,15 @@ void hw_dyn_inverse(const hw_skeleton *s, const hw_kin *k, const double *qdd, do
  * RBDA §6.5).  work: ≥ nq·nq + 2·nq doubles of scratch.
  * Returns HW_ERR_NUMERIC if M is not positive definite. */
 int hw_dyn_forward(const hw_skeleton *s, const hw_kin *k, const double *Q, double *qdd, double *work);
+/* hw_dyn_forward in two parts, bit for bit the same q̈ (hw_dyn_forward calls them), for callers that
+ * solve again at the same q (the factor) or the same (q, q̇) (factor and bias):
+ * hw_dyn_factor writes the LᵀDL factor of M(q) into H (nq × nq, layout private to hw_dyn_solve) and,
+ * if h != NULL, the bias h(q, q̇) (nq; the same as hw_dyn_bias); returns HW_ERR_NUMERIC if M is not
+ * positive definite.  hw_dyn_solve: q̈ = M⁻¹ (Q − h) from that factor; x: nq doubles of scratch;
+ * returns HW_ERR_NUMERIC if q̈ is not finite. */
+int hw_dyn_factor(const hw_skeleton *s, const hw_kin *k, double *H, double *h);
+int hw_dyn_solve(const hw_skeleton *s, const double *H, const double *h, const double *Q, double *qdd,
+                 double *x);
 /* Add to Q the generalised force of a world-frame force f (N) applied at a point (body b, local r),
  * i.e. Q += Jᵀ f. */
 void hw_dyn_add_point_force(const hw_skeleton *s, const hw_kin *k, int b, const double r[2],

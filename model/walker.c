@@ -53,6 +53,9 @@ typedef struct walker_ws {
      * not again).  FD Jacobian columns of q̇, a and l_CE leave q unchanged, and CVODE evaluates the
      * RHS, the contact roots and the controller roots at the same y. */
     int kin_valid;                 /* ws->kin holds hw_kin_update(y) for kin.q, kin.qd */
+    int fact_valid, bias_valid;    /* dH (factor of M, status fact_st) / dh (bias) are at ws->kin */
+    int fact_st;
+    double dH[HW_MAX_Q * HW_MAX_Q], dh[HW_MAX_Q];
     int geo_valid;                 /* lm/arm below hold the muscle geometry at geo_q */
     double geo_q[HW_MAX_Q];
     double lm[HW_MAX_MUSCLES];                      /* MTU lengths, m */
@@ -84,11 +87,32 @@ static void kin_at(const hw_walker *w, walker_ws *ws, const double *y)
     if (!ws->kin_valid || memcmp(k->q, q, nb) != 0) {
         hw_kin_update(s, q, qd, k);
         ws->kin_valid = 1;
+        ws->fact_valid = ws->bias_valid = 0;
         return;
     }
     if (memcmp(k->qd, qd, nb) == 0)
         return;
     hw_kin_update_velocities(s, qd, k);
+    ws->bias_valid = 0;
+}
+
+/* q̈ = M⁻¹ (Q − h) at ws->kin (hw_dyn_forward bit for bit): the mass-matrix factor is kept while q
+ * is unchanged and the bias while q and q̇ are (kin_at invalidates them), so FD Jacobian columns of
+ * q̇ skip the CRBA and the factorisation, and those of a and l_CE the RNEA too. */
+static int dyn_forward_at(const hw_walker *w, walker_ws *ws, const double *Q)
+{
+    const hw_skeleton *s = &w->m->skel;
+    if (!ws->fact_valid) {
+        ws->fact_st = hw_dyn_factor(s, &ws->kin, ws->dH, ws->dh);
+        ws->fact_valid = 1;
+        ws->bias_valid = 1;
+    } else if (!ws->bias_valid) {
+        hw_dyn_bias(s, &ws->kin, ws->dh);
+        ws->bias_valid = 1;
+    }
+    if (ws->fact_st != 0)
+        return ws->fact_st;
+    return hw_dyn_solve(s, ws->dH, ws->dh, Q, ws->qdd, ws->work);
 }
 
 /* Muscle lengths and moment arms at q (cached on q bit for bit). */
@@ -344,7 +368,7 @@ static int walker_rhs(double t, const double *y, double *ydot, void *user)
         Q[i] = 0.0;
     int bad = passive_and_muscle(w, y, Q, ydot);
     bad |= hw_contact_eval(&m->contact, &w->cst, &m->skel, &ws->kin, NULL, Q);
-    int st = hw_dyn_forward(&m->skel, &ws->kin, Q, ws->qdd, ws->work);
+    int st = dyn_forward_at(w, ws, Q);
     for (int i = 0; i < w->nq; i++) {
         ydot[w->off_q + i] = y[w->off_qd + i];
         ydot[w->off_qd + i] = ws->qdd[i];

@@ -276,6 +276,48 @@ static void test_forward_inverse_round_trip(void **state)
     }
 }
 
+/* hw_dyn_factor / hw_dyn_solve as the walker reuses them: one factor at q serves solves for several
+ * Q and, with the bias recomputed by hw_dyn_bias, a new q̇ at the same q; each q̈ is hw_dyn_forward's
+ * at that state bit for bit (so the solve does not clobber the factor, and the factor's bias is
+ * hw_dyn_bias's).  A factor kept across a change of q gives a different q̈ (the check can fail). */
+static void test_factor_reuse_bitwise(void **state)
+{
+    hw_skeleton s;
+    get_model(state, &s);
+    uint64_t rng = 5;
+    double work[NQ_MAX * NQ_MAX + 2 * NQ_MAX], H[NQ_MAX * NQ_MAX], h[NQ_MAX], hb[NQ_MAX], x[NQ_MAX];
+    int stale_differs = 0;
+    for (int trial = 0; trial < 50; trial++) {
+        double q[NQ_MAX], qd[NQ_MAX], qd2[NQ_MAX], Q[NQ_MAX], a[NQ_MAX], b[NQ_MAX];
+        random_state(&s, &rng, q, qd);
+        random_state(&s, &rng, Q, qd2); /* Q: any values; qd2: a second rate vector */
+        hw_kin k;
+        hw_kin_update(&s, q, qd, &k);
+        assert_int_equal(hw_dyn_factor(&s, &k, H, h), 0);
+        hw_dyn_bias(&s, &k, hb);
+        assert_memory_equal(h, hb, sizeof(double) * (size_t)s.nq);
+        for (int rep = 0; rep < 3; rep++) {
+            for (int i = 0; i < s.nq; i++)
+                Q[i] = 100.0 * urand(&rng);
+            assert_int_equal(hw_dyn_solve(&s, H, h, Q, a, x), 0);
+            assert_int_equal(hw_dyn_forward(&s, &k, Q, b, work), 0);
+            assert_memory_equal(a, b, sizeof(double) * (size_t)s.nq);
+        }
+        hw_kin_update_velocities(&s, qd2, &k);
+        hw_dyn_bias(&s, &k, h);
+        assert_int_equal(hw_dyn_solve(&s, H, h, Q, a, x), 0);
+        assert_int_equal(hw_dyn_forward(&s, &k, Q, b, work), 0);
+        assert_memory_equal(a, b, sizeof(double) * (size_t)s.nq);
+        q[s.nq - 1] += 0.3; /* new q, stale factor */
+        hw_kin_update(&s, q, qd2, &k);
+        hw_dyn_bias(&s, &k, h);
+        assert_int_equal(hw_dyn_solve(&s, H, h, Q, a, x), 0);
+        assert_int_equal(hw_dyn_forward(&s, &k, Q, b, work), 0);
+        stale_differs += memcmp(a, b, sizeof(double) * (size_t)s.nq) != 0;
+    }
+    assert_true(stale_differs > 0);
+}
+
 static void test_mass_matrix_spd(void **state)
 {
     hw_skeleton s;
@@ -816,6 +858,7 @@ static void test_builder_errors(void **state)
     hw_kin k;
     hw_kin_update(&s, q, qd, &k);
     assert_int_equal(hw_dyn_forward(&s, &k, Q, qdd, work), HW_ERR_NUMERIC);
+    assert_int_equal(hw_dyn_factor(&s, &k, work, NULL), HW_ERR_NUMERIC);
 }
 
 static const int MODEL7 = 0, TREE = 1;
@@ -828,6 +871,8 @@ int main(void)
         cmocka_unit_test(test_single_pendulum_equation),
         cmocka_unit_test_prestate(test_forward_inverse_round_trip, (void *)&MODEL7),
         cmocka_unit_test_prestate(test_forward_inverse_round_trip, (void *)&TREE),
+        cmocka_unit_test_prestate(test_factor_reuse_bitwise, (void *)&MODEL7),
+        cmocka_unit_test_prestate(test_factor_reuse_bitwise, (void *)&TREE),
         cmocka_unit_test_prestate(test_mass_matrix_spd, (void *)&MODEL7),
         cmocka_unit_test_prestate(test_mass_matrix_spd, (void *)&TREE),
         cmocka_unit_test_prestate(test_crba_equals_rnea_columns, (void *)&MODEL7),
