@@ -43,6 +43,8 @@ typedef struct walker_ws {
     unsigned char mus_at[HW_CTRL_MAX_DELAYS][HW_MAX_MUSCLES]; /* what of muscle i is sensed at
                                                                  delay k: MUS_F | MUS_L | MUS_V */
     int need_kin[HW_CTRL_MAX_DELAYS]; /* body angles or loads sensed: full kinematics needed */
+    /* coordinates whose cos/sin the geometry of the force/velocity-sensed muscles at delay k reads */
+    unsigned char cs_at[HW_CTRL_MAX_DELAYS][HW_MAX_Q];
     int point_leg[HW_CONTACT_MAX]; /* leg of each contact point, -1 */
     int ctrl_root0;                /* first root of the controller group */
     int fired[HW_CTRL_MAX_ROOTS];
@@ -115,16 +117,34 @@ static int dyn_forward_at(const hw_walker *w, walker_ws *ws, const double *Q)
     return hw_dyn_solve(s, ws->dH, ws->dh, Q, ws->qdd, ws->work);
 }
 
-/* Muscle lengths and moment arms at q (cached on q bit for bit). */
+/* csq[k] = (cos q_k, sin q_k) of every rotational coordinate k (θ and the joints) from the segment
+ * angles of k (hw_kin_update at q): q_b = angle_b − angle_parent(b) by angle subtraction. */
+static void joint_cs(const hw_skeleton *s, const hw_kin *k, double (*csq)[2])
+{
+    csq[2][0] = k->cs[0][0];
+    csq[2][1] = k->cs[0][1];
+    for (int b = 1; b < s->nb; b++) {
+        const int p = s->body[b].parent;
+        const double cb = k->cs[b][0], sb = k->cs[b][1], cp = k->cs[p][0], sp = k->cs[p][1];
+        csq[b + 2][0] = cb * cp + sb * sp;
+        csq[b + 2][1] = sb * cp - cb * sp;
+    }
+}
+
+/* Muscle lengths and moment arms at q = ws->kin.q (cached on q bit for bit). */
 static void geometry_at(const hw_walker *w, walker_ws *ws, const double *q)
 {
     const size_t nb = sizeof(double) * (size_t)w->nq;
     if (ws->geo_valid && memcmp(ws->geo_q, q, nb) == 0)
         return;
+    /* cos, sin of every joint coordinate from the segment angles (q_b = angle_b − angle_parent):
+     * no trigonometric call beyond the kinematics' */
+    double csq[HW_MAX_Q][2];
+    joint_cs(&w->m->skel, &ws->kin, csq);
     for (int i = 0; i < w->nm; i++) {
         const hw_mtu_geom *g = &w->m->mus.m[i].g;
         double dl[HW_MTU_MAX_JOINTS];
-        ws->lm[i] = hw_geom_length_pre(g, &ws->gpre[i], q, dl);
+        ws->lm[i] = hw_geom_length_cs(g, &ws->gpre[i], q, (const double (*)[2])csq, dl);
         hw_geom_arms_from_dl(g, dl, ws->arm[i]);
     }
     memcpy(ws->geo_q, q, nb);
@@ -207,6 +227,17 @@ static void fill_snap(const hw_walker *w, const double *y, snap *s, int need_mus
          * geometry, the force only F_SE(l_MTU − l_CE), the velocity the whole force balance */
         const walker_ws *wsc = w->ws;
         const unsigned char *use = wsc->mus_at[need_mus - 1];
+        double csq[HW_MAX_Q][2];
+        if (need_kin || need_load) {
+            joint_cs(&m->skel, &s->kin, csq);
+        } else {
+            const unsigned char *cq = wsc->cs_at[need_mus - 1];
+            for (int k = 0; k < w->nq; k++)
+                if (cq[k]) {
+                    csq[k][0] = cos(s->kin.q[k]);
+                    csq[k][1] = sin(s->kin.q[k]);
+                }
+        }
         for (int i = 0; i < w->nm; i++) {
             if (!use[i])
                 continue;
@@ -216,7 +247,8 @@ static void fill_snap(const hw_walker *w, const double *y, snap *s, int need_mus
                 s->l[i] = lce / md->p.l_opt;
             if (!(use[i] & (MUS_F | MUS_V)))
                 continue;
-            double lm = hw_geom_length_pre(&md->g, &wsc->gpre[i], s->kin.q, NULL);
+            double lm = hw_geom_length_cs(&md->g, &wsc->gpre[i], s->kin.q, (const double (*)[2])csq,
+                                          NULL);
             if (use[i] & MUS_V) {
                 hw_hill_out o;
                 hw_hill_derivs(&md->p, lm, a, a, lce, &o);
@@ -798,6 +830,12 @@ int hw_walker_init(hw_walker *w, const hw_walker_model *m, char *err, size_t n)
             ws->mus_at[t->delay][t->source] |= (unsigned char)(t->sensor == HW_SENS_FORCE    ? MUS_F
                                                                : t->sensor == HW_SENS_LENGTH ? MUS_L
                                                                                              : MUS_V);
+        }
+        if (t->sensor == HW_SENS_FORCE || t->sensor == HW_SENS_VELOCITY) {
+            const hw_mtu_geom *g = &m->mus.m[t->source].g;
+            for (int j = 0; j < g->nj; j++)
+                if (g->j[j].kind == HW_ARM_COS)
+                    ws->cs_at[t->delay][g->j[j].q] = 1;
         }
         if (t->sensor == HW_SENS_LOAD || t->scale_load)
             ws->need_load[t->delay] = 1;

@@ -56,11 +56,16 @@ double hw_geom_length(const hw_mtu_geom *g, const double *q, const double *qd, d
 
 void hw_geom_prepare(const hw_mtu_geom *g, hw_mtu_geom_pre *pre)
 {
-    for (int i = 0; i < HW_MTU_MAX_JOINTS; i++) pre->c[i] = pre->s_ref[i] = 0.0;
+    for (int i = 0; i < HW_MTU_MAX_JOINTS; i++)
+        pre->c[i] = pre->s_ref[i] = pre->c0[i] = pre->s0[i] = 0.0;
     for (int i = 0; i < g->nj; i++) {
         const hw_mtu_joint *j = &g->j[i];
         pre->c[i] = -j->d * j->rho * j->r; /* ((−d)·ρ)·r: the left-to-right product of hw_geom_length */
-        if (j->kind == HW_ARM_COS) pre->s_ref[i] = sin(j->phi_ref - j->phi_max);
+        if (j->kind == HW_ARM_COS) {
+            pre->s_ref[i] = sin(j->phi_ref - j->phi_max);
+            pre->c0[i] = cos(j->phi_q0 - j->phi_max);
+            pre->s0[i] = sin(j->phi_q0 - j->phi_max);
+        }
     }
 }
 
@@ -77,6 +82,34 @@ double hw_geom_length_pre(const hw_mtu_geom *g, const hw_mtu_geom_pre *pre, cons
             if (dl_dq) dl_dq[i] = pre->c[i] * cos(a) * j->dphi_dq;
         } else {
             l += pre->c[i] * (phi - j->phi_ref);
+            if (dl_dq) dl_dq[i] = pre->c[i] * j->dphi_dq;
+        }
+    }
+    return l;
+}
+
+double hw_geom_length_cs(const hw_mtu_geom *g, const hw_mtu_geom_pre *pre, const double *q,
+                         const double (*csq)[2], double *dl_dq)
+{
+    double l = g->l_ref;
+    for (int i = 0; i < g->nj; i++) {
+        const hw_mtu_joint *j = &g->j[i];
+        if (j->kind == HW_ARM_COS) {
+            /* a = φ − φ_max = u + (φ_q0 − φ_max), u = dphi_dq·q (dphi_dq = ±1: sin u = ±sin q) */
+            double sa, ca;
+            if (j->dphi_dq == 1.0 || j->dphi_dq == -1.0) {
+                const double cu = csq[j->q][0], su = j->dphi_dq * csq[j->q][1];
+                sa = su * pre->c0[i] + cu * pre->s0[i];
+                ca = cu * pre->c0[i] - su * pre->s0[i];
+            } else { /* not a ±1 frame (never from the loader): no identity */
+                const double a = hw_geom_phi(g, i, q) - j->phi_max;
+                sa = sin(a);
+                ca = cos(a);
+            }
+            l += pre->c[i] * (sa - pre->s_ref[i]);
+            if (dl_dq) dl_dq[i] = pre->c[i] * ca * j->dphi_dq;
+        } else {
+            l += pre->c[i] * (hw_geom_phi(g, i, q) - j->phi_ref);
             if (dl_dq) dl_dq[i] = pre->c[i] * j->dphi_dq;
         }
     }

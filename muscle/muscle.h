@@ -183,6 +183,7 @@ double hw_geom_length(const hw_mtu_geom *g, const double *q, const double *qd, d
 typedef struct hw_mtu_geom_pre {
     double c[HW_MTU_MAX_JOINTS];     /* −d·ρ·r, m (evaluated in hw_geom_length's order) */
     double s_ref[HW_MTU_MAX_JOINTS]; /* sin(φ_ref − φ_max) for HW_ARM_COS joints, else 0 */
+    double c0[HW_MTU_MAX_JOINTS], s0[HW_MTU_MAX_JOINTS]; /* cos, sin(φ_q0 − φ_max) (HW_ARM_COS) */
 } hw_mtu_geom_pre;
 /* Fill *pre from g (g unchanged afterwards: recompute after any change to g). */
 void hw_geom_prepare(const hw_mtu_geom *g, hw_mtu_geom_pre *pre);
@@ -190,6 +191,15 @@ void hw_geom_prepare(const hw_mtu_geom *g, hw_mtu_geom_pre *pre);
  * pre = hw_geom_prepare(g): one sin (and, for dl_dq, one cos) per GH2010 joint instead of two sins. */
 double hw_geom_length_pre(const hw_mtu_geom *g, const hw_mtu_geom_pre *pre, const double *q,
                           double *dl_dq);
+/* hw_geom_length_pre with the sine and cosine of each GH2010 joint coordinate given instead of
+ * computed: csq[k][0] = cos q_k, csq[k][1] = sin q_k for every coordinate k a HW_ARM_COS joint of g
+ * spans (others not read).  sin/cos(φ − φ_max) then follow by angle addition,
+ * φ − φ_max = dphi_dq·q + (φ_q0 − φ_max), so a caller that has the coordinates' sines and cosines
+ * (the walker: from the segment angles of its kinematics) evaluates no trigonometric function.  Not
+ * bit-identical to hw_geom_length: the identity rounds differently (a few 1e-16 relative in
+ * sin/cos, i.e. ~1e-17 m in length and ~1e-17 m in dl_dq for GH2010's r <= 0.06 m). */
+double hw_geom_length_cs(const hw_mtu_geom *g, const hw_mtu_geom_pre *pre, const double *q,
+                         const double (*csq)[2], double *dl_dq);
 /* Generalised forces of MTU force F (N, ≥ 0 pulls): adds τ_i to Q[j[i].q] (N·m, acting on the
  * coordinate q, i.e. as hw_dyn_add_joint_torque would), using the torque-arm mode.  With
  * HW_TORQUE_CONSISTENT, Σ τ_i·q̇_i = −F·v_mtu exactly. */

@@ -579,6 +579,46 @@ static void test_length_pre_bitwise(void **state)
     assert_true(differ > 0);
 }
 
+/* hw_geom_length_cs (sin/cos of the coordinates given, angle addition) against hw_geom_length for
+ * every GH2010 muscle over the grid of test_length_pre_bitwise.  Tolerance 1e-15 m on l and on each
+ * dl_dq: the identity's sin/cos carry a few 1e-16 absolute error, times |d rho r| <= 0.06 m, plus the
+ * rounding of the length sum (ulp(0.3 m) = 5.6e-17 m), so 1e-15 m is ~10x the expected worst case
+ * and 1e-9 of a 1 um change.  Swapped sin and cos must fail it (the check can fail). */
+static void test_length_cs_identity(void **state)
+{
+    (void)state;
+    double worst = 0.0;
+    long swapped_fail = 0;
+    for (int i = 0; i < g_set.n; i++) {
+        const hw_mtu_geom *g = &g_set.m[i].g;
+        hw_mtu_geom_pre pre;
+        hw_geom_prepare(g, &pre);
+        int has_cos = 0;
+        for (int j = 0; j < g->nj; j++) has_cos |= g->j[j].kind == HW_ARM_COS;
+        for (int k = 0; k < 400; k++) {
+            double q[HW_MAX_Q] = {0}, cs[HW_MAX_Q][2], sw[HW_MAX_Q][2];
+            for (int c = 3; c < g_skel.nq; c++) {
+                q[c] = HW_PI / 2 * sin(0.37 * k * c + 0.1 * c);
+                cs[c][0] = sw[c][1] = cos(q[c]);
+                cs[c][1] = sw[c][0] = sin(q[c]);
+            }
+            double dl0[HW_MTU_MAX_JOINTS], dl1[HW_MTU_MAX_JOINTS];
+            double l0 = hw_geom_length(g, q, NULL, NULL, dl0);
+            double l1 = hw_geom_length_cs(g, &pre, q, (const double (*)[2])cs, dl1);
+            worst = fmax(worst, fabs(l1 - l0));
+            assert_true(fabs(l1 - l0) < 1e-15);
+            for (int j = 0; j < g->nj; j++) {
+                worst = fmax(worst, fabs(dl1[j] - dl0[j]));
+                assert_true(fabs(dl1[j] - dl0[j]) < 1e-15);
+            }
+            if (has_cos)
+                swapped_fail += fabs(hw_geom_length_cs(g, &pre, q, (const double (*)[2])sw, NULL) - l0) >= 1e-15;
+        }
+    }
+    fprintf(stderr, "largest |difference| %.3g m\n", worst);
+    assert_true(swapped_fail > 0);
+}
+
 static void test_pattern(void **state)
 {
     (void)state;
@@ -696,7 +736,8 @@ int main(void)
     const struct CMUnitTest geom[] = {
         cmocka_unit_test(test_gh2010_fragment_loaded), cmocka_unit_test(test_length_at_reference),
         cmocka_unit_test(test_signs_clinical),         cmocka_unit_test(test_virtual_work),
-        cmocka_unit_test(test_pattern), cmocka_unit_test(test_length_pre_bitwise),                cmocka_unit_test(test_yaml_good_and_errors),
+        cmocka_unit_test(test_pattern), cmocka_unit_test(test_length_pre_bitwise),
+        cmocka_unit_test(test_length_cs_identity),                cmocka_unit_test(test_yaml_good_and_errors),
     };
     int fails = cmocka_run_group_tests_name("hill", laws, NULL, NULL);
     fails += cmocka_run_group_tests_name("muscle_geometry", geom, load_gh2010, NULL);
