@@ -137,6 +137,113 @@ void hw_ctrl_stimulation(const hw_ctrl *c, const hw_ctrl_data *d, const hw_ctrl_
     }
 }
 
+int hw_ctrl_plan_init(const hw_ctrl *c, hw_ctrl_plan *p)
+{
+    memset(p, 0, sizeof *p);
+    if (c->nterms < 0 || c->nterms > HW_CTRL_MAX_TERMS)
+        return HW_ERR_LIMIT;
+    p->nterms = c->nterms;
+    p->nmuscles = c->nmuscles;
+    p->s_min = c->s_min;
+    p->s_max = c->s_max;
+    for (int i = 0; i < c->nterms; i++) {
+        const hw_ctrl_term *t = &c->term[i];
+        hw_ctrl_plan_term *o = &p->t[i];
+        if (t->muscle < 0 || t->muscle > 32767 || t->source < -32768 || t->source > 32767 ||
+            t->machine < -1 || t->machine > 127 || t->delay < 0 || t->delay > 127 || t->leg < -128 ||
+            t->leg > 127 || (int)t->sensor < 0 || (int)t->sensor > 127 || t->vgate < -1 ||
+            t->vgate > 1)
+            return HW_ERR_LIMIT;
+        o->kp = t->kp;
+        o->x0 = t->x0;
+        o->kd = t->kd;
+        o->gain = t->gain;
+        o->states = t->states;
+        o->term = (short)i;
+        o->muscle = (short)t->muscle;
+        o->source = (short)t->source;
+        o->machine = (signed char)t->machine;
+        o->copy = (signed char)(t->machine >= 0 ? copy_of(c, t->machine, t->leg) : 0);
+        o->sensor = (signed char)t->sensor;
+        o->delay = (signed char)t->delay;
+        o->gate = (signed char)t->gate;
+        o->vgate = (signed char)t->vgate;
+        o->leg = (signed char)t->leg;
+        o->scale_load = (signed char)(t->scale_load != 0);
+        o->latch = (signed char)(t->latch != 0);
+    }
+    return HW_OK;
+}
+
+/* raw_value of a plan term: the same operations in the same order (bit for bit). */
+static double plan_raw_value(const hw_ctrl_plan_term *t, const hw_ctrl_io *io)
+{
+    const hw_ctrl_io *s = &io[t->delay];
+    double x = 0.0, xd = 0.0;
+    switch ((hw_ctrl_sensor)t->sensor) {
+    case HW_SENS_CONST:
+        x = 1.0;
+        break;
+    case HW_SENS_FORCE:
+        x = s->mus_f[t->source];
+        break;
+    case HW_SENS_LENGTH:
+        x = s->mus_l[t->source];
+        break;
+    case HW_SENS_VELOCITY:
+        x = s->mus_v[t->source];
+        break;
+    case HW_SENS_COORD:
+        x = s->q[t->source];
+        xd = s->qd[t->source];
+        break;
+    case HW_SENS_BODY:
+        x = s->angle[t->source];
+        xd = s->omega[t->source];
+        break;
+    case HW_SENS_LOAD:
+        x = (t->leg >= 0 && s->load) ? s->load[t->leg] : 0.0;
+        break;
+    }
+    if (t->vgate != 0 && !((int)t->vgate * xd > 0.0))
+        return 0.0;
+    double v = t->kp * (x - t->x0) + t->kd * xd;
+    if (t->gate == HW_GATE_POS && v < 0.0)
+        v = 0.0;
+    else if (t->gate == HW_GATE_NEG && v > 0.0)
+        v = 0.0;
+    v *= t->gain;
+    if (t->scale_load) {
+        double load = (t->leg >= 0 && s->load) ? s->load[t->leg] : 0.0;
+        v *= load > 0.0 ? load : 0.0;
+    }
+    return v;
+}
+
+void hw_ctrl_stimulation_plan(const hw_ctrl_plan *p, const hw_ctrl_data *d, const hw_ctrl_io *io,
+                              double *S)
+{
+    for (int m = 0; m < p->nmuscles; m++)
+        S[m] = 0.0;
+    /* term order as in hw_ctrl_stimulation; an inactive term's +0.0 is not added: a sum that
+     * starts at +0.0 never becomes −0.0 (x + y is −0.0 only if both are), and adding +0.0 to any
+     * other value (NaN included) leaves it as it is, so S is the same bit for bit */
+    for (int i = 0; i < p->nterms; i++) {
+        const hw_ctrl_plan_term *t = &p->t[i];
+        if (t->machine >= 0 && !((t->states >> d->state[t->machine][t->copy]) & 1u))
+            continue;
+        S[t->muscle] += t->latch ? d->latched[t->term] : plan_raw_value(t, io);
+    }
+    for (int m = 0; m < p->nmuscles; m++) {
+        double s = S[m];
+        if (!(s >= p->s_min)) /* also maps NaN to the floor */
+            s = p->s_min;
+        if (s > p->s_max)
+            s = p->s_max;
+        S[m] = s;
+    }
+}
+
 void hw_ctrl_roots(const hw_ctrl *c, const hw_ctrl_io *io, double *g)
 {
     for (int i = 0; i < c->nroots; i++) {

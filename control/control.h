@@ -199,6 +199,29 @@ void hw_ctrl_data_init(const hw_ctrl *c, hw_ctrl_data *d, const hw_ctrl_io *io_n
                        const hw_ctrl_io *io, hw_ctrl_record *log, int cap);
 /* Stimulations S[nmuscles] from the delayed snapshots io[ndelays]. */
 void hw_ctrl_stimulation(const hw_ctrl *c, const hw_ctrl_data *d, const hw_ctrl_io *io, double *S);
+/* A compact copy of the terms for hw_ctrl_stimulation_plan (the model's right-hand side calls it
+ * once per new time): the fields the evaluation reads, ~56 bytes a term instead of hw_ctrl_term's
+ * ~130 with its name first, and the leg copy of each term's machine resolved.  Caller storage;
+ * build it again after any change to c. */
+typedef struct hw_ctrl_plan_term {
+    double kp, x0, kd, gain;
+    unsigned states;         /* active-state mask of `machine` */
+    short term, muscle, source;
+    signed char machine;     /* -1: always active */
+    signed char copy;        /* leg copy of `machine` that gates the term */
+    signed char sensor, delay, gate, vgate, leg, scale_load, latch;
+} hw_ctrl_plan_term;
+typedef struct hw_ctrl_plan {
+    int nterms, nmuscles;
+    double s_min, s_max;
+    hw_ctrl_plan_term t[HW_CTRL_MAX_TERMS];
+} hw_ctrl_plan;
+/* Fill *p from c.  Returns 0, or HW_ERR_LIMIT if an index does not fit the compact fields (then
+ * use hw_ctrl_stimulation). */
+int hw_ctrl_plan_init(const hw_ctrl *c, hw_ctrl_plan *p);
+/* hw_ctrl_stimulation(c, d, io, S) bit for bit, from the plan p of c. */
+void hw_ctrl_stimulation_plan(const hw_ctrl_plan *p, const hw_ctrl_data *d, const hw_ctrl_io *io,
+                              double *S);
 /* Value of one term (before clamping), for tests and plots. */
 double hw_ctrl_term_value(const hw_ctrl *c, const hw_ctrl_data *d, int i, const hw_ctrl_io *io);
 /* Root functions g[nroots] on the current snapshot; directions dir[nroots] (0 = both). */

@@ -68,6 +68,8 @@ typedef struct walker_ws {
      * the controller's discrete state only, so the RHS calls at one t (Newton iterations, FD
      * columns) share them.  Invalidated with the snapshots. */
     int stim_cacheable, stim_valid;
+    hw_ctrl_plan plan;             /* compact controller terms (hw_ctrl_plan_init per run) */
+    int plan_ok;
     double stim_t;
     /* Muscle cache: hout[i] (and its metabolic rate) are reused while the inputs (l_MTU, S, a, l_CE)
      * are bitwise those of the call that produced them — in an FD column only the muscles whose
@@ -391,7 +393,10 @@ static int walker_rhs(double t, const double *y, double *ydot, void *user)
     kin_at(w, ws, y);
     if (!ws->stim_cacheable || !ws->stim_valid || ws->stim_t != t) {
         snapshots(w, t, y);
-        hw_ctrl_stimulation(&m->ctrl, &w->cd, ws->io, ws->S);
+        if (ws->plan_ok)
+            hw_ctrl_stimulation_plan(&ws->plan, &w->cd, ws->io, ws->S);
+        else
+            hw_ctrl_stimulation(&m->ctrl, &w->cd, ws->io, ws->S);
         ws->stim_t = t;
         ws->stim_valid = 1;
     }
@@ -950,6 +955,7 @@ int hw_walker_run(hw_walker *w)
     ws->geo_valid = 0;
     for (int i = 0; i < w->nm; i++) /* geometry constants of this run's parameters */
         hw_geom_prepare(&m->mus.m[i].g, &ws->gpre[i]);
+    ws->plan_ok = hw_ctrl_plan_init(&m->ctrl, &ws->plan) == 0; /* this run's gains */
     ws->stim_valid = 0;
     memset(ws->mus_valid, 0, sizeof ws->mus_valid);
     memset(ws->met_valid, 0, sizeof ws->met_valid);

@@ -163,6 +163,77 @@ static void test_load_scaling_and_latch(void **state)
     assert_true(fabs(S[1] - 0.25 * (0.2 - 0.1)) < 1e-15);
 }
 
+/* hw_ctrl_stimulation_plan is hw_ctrl_stimulation bit for bit: the test controller plus terms with
+ * every remaining sensor and gate kind (velocity, load, negative gate, negative velocity gate), in
+ * every combination of machine states, over 2000 random sensor values (including exact zeros,
+ * signs that open and close each gate, and a NaN).  A plan of another controller gives other
+ * stimulations, so the comparison can fail. */
+static const char PLAN_TERMS[] =
+    "    - {muscle: SOL_$leg, machine: leg, states: [late], velocity: TA_$leg, kp: -3, gate: neg, "
+    "delay: 0.01}\n"
+    "    - {muscle: TA_$leg, load: 1, kp: 0.7, x0: 0.1, delay: 0.005}\n"
+    "    - {muscle: SOL_$leg, machine: leg, states: [swing, late], coord: ankle_$leg, kp: 0.5, kd: "
+    "0.3, vgate: neg, delay: 0.02}\n";
+
+static double urand_pm(uint64_t *r)
+{
+    *r ^= *r << 13;
+    *r ^= *r >> 7;
+    *r ^= *r << 17;
+    return (double)(*r >> 11) / 9007199254740992.0 * 2.0 - 1.0;
+}
+
+static void test_plan_bitwise(void **state)
+{
+    (void)state;
+    static fixture F;
+    char yaml[sizeof CTRL_YAML + sizeof PLAN_TERMS];
+    snprintf(yaml, sizeof yaml, "%s%s", CTRL_YAML, PLAN_TERMS);
+    load(&F, yaml);
+    static hw_ctrl_plan P, other;
+    assert_int_equal(hw_ctrl_plan_init(&F.c, &P), 0);
+    {
+        static fixture G;
+        load(&G, CTRL_YAML);
+        assert_int_equal(hw_ctrl_plan_init(&G.c, &other), 0);
+    }
+    hw_ctrl_data d;
+    hw_ctrl_data_init(&F.c, &d, &F.io[0], F.io, NULL, 0);
+    uint64_t rng = 12345;
+    long differ = 0, nonfloor = 0;
+    for (int it = 0; it < 2000; it++) {
+        for (int l = 0; l < 2; l++)
+            d.state[0][l] = (it / 7 + 3 * l) % 4;
+        for (int i = 0; i < HW_MAX_Q; i++) {
+            F.q[i] = it % 5 == 0 ? 0.0 : urand_pm(&rng);
+            F.qd[i] = it % 3 == 0 ? 0.0 : urand_pm(&rng);
+        }
+        for (int i = 0; i < HW_MAX_BODIES; i++) {
+            F.ang[i] = urand_pm(&rng);
+            F.om[i] = urand_pm(&rng);
+        }
+        for (int i = 0; i < 4; i++) {
+            F.f[i] = 1.0 + urand_pm(&rng);
+            F.l[i] = 1.0 + 0.5 * urand_pm(&rng);
+            F.v[i] = urand_pm(&rng);
+        }
+        F.load[0] = urand_pm(&rng);
+        F.load[1] = it % 11 == 0 ? (double)NAN : 0.5 + 0.5 * urand_pm(&rng);
+        for (int i = 0; i < F.c.nterms; i++)
+            d.latched[i] = urand_pm(&rng);
+        double S0[4], S1[4], S2[4];
+        hw_ctrl_stimulation(&F.c, &d, F.io, S0);
+        hw_ctrl_stimulation_plan(&P, &d, F.io, S1);
+        assert_memory_equal(S0, S1, sizeof S0);
+        hw_ctrl_stimulation_plan(&other, &d, F.io, S2);
+        differ += memcmp(S0, S2, sizeof S0) != 0;
+        for (int m = 0; m < 4; m++)
+            nonfloor += S0[m] > F.c.s_min && S0[m] < F.c.s_max;
+    }
+    assert_true(differ > 0);
+    assert_true(nonfloor > 1000); /* the sums are not all clamped */
+}
+
 /* Scripted gait: every transition fires on its event and is logged with the event time. */
 static void test_state_machine_script(void **state)
 {
@@ -345,6 +416,7 @@ int main(void)
         cmocka_unit_test(test_load_and_delays),
         cmocka_unit_test(test_gain_offset_gate),
         cmocka_unit_test(test_load_scaling_and_latch),
+        cmocka_unit_test(test_plan_bitwise),
         cmocka_unit_test(test_state_machine_script),
         cmocka_unit_test(test_delay_exact),
         cmocka_unit_test(test_loader_errors),
