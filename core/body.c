@@ -168,8 +168,10 @@ void hw_kin_update(const hw_skeleton *s, const double *q, const double *qd, hw_k
     k->angle[0] = q[2];
     k->origin[0][0] = q[0];
     k->origin[0][1] = q[1];
-    k->cs[0][0] = cos(q[2]);
-    k->cs[0][1] = sin(q[2]);
+    const double th = q[2]; /* one load: the stores below may alias q, which kept GCC from
+                                 pairing cos and sin into one sincos (same values, glibc) */
+    k->cs[0][0] = cos(th);
+    k->cs[0][1] = sin(th);
     for (int i = 1; i < nb; i++) {
         const int p = s->body[i].parent;
         const double c = k->cs[p][0], sn = k->cs[p][1];
