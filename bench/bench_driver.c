@@ -79,6 +79,9 @@ static int bench(const hw_walker_model *m, hw_solver solver, int rounds)
            "events %ld reinits %ld outputs %ld\n",
            st.steps, st.rhs_evals, st.rhs_evals_jac, st.jac_evals, st.jac_colors, st.lin_setups,
            st.lin_solves, st.err_test_fails, st.conv_fails, st.events, st.reinits, st.outputs);
+    if (st.lin_core > 0)
+        printf("      static elimination: %d variables, dense core %d, %ld set-ups handed to KLU\n", st.lin_peeled,
+               st.lin_core, st.lin_fallbacks);
     printf("      record hash %016llx final-state hash %016llx%s\n", (unsigned long long)hr,
            (unsigned long long)he, (hr1 == hr && he1 == he) ? "" : " (profiled run differs!)");
     return 0;

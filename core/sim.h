@@ -32,6 +32,13 @@ typedef struct hw_sim_config {
     int max_order;       /* BDF order limit, 1..5 (default 5) */
     long max_steps;      /* maximum internal steps per hw_sim_run call, 0 = unlimited */
     int profile;         /* nonzero: time RHS / Jacobian / linear solve / events (wall clock) */
+    /* (Added for issue 6) KLU solver only.  1 = where the declared pattern lets variables be
+     * eliminated without fill (diagonal pivots, in an order fixed at start: e.g. a part whose
+     * derivative is another part, activations, CE lengths), do that and factor the remaining core
+     * densely with partial pivoting, handing any set-up whose eliminations grow the entries by
+     * more than 1e6 to KLU; 0 = KLU on the whole matrix.  Both solve the same Newton systems; the
+     * results differ by rounding only. */
+    int static_elim;
 } hw_sim_config;
 
 hw_sim_config hw_sim_default_config(void);
@@ -77,6 +84,10 @@ typedef struct hw_sim_stats {
     long history_points;   /* points currently held by the history (0 if disabled) */
     long history_dropped;  /* points dropped while still inside `keep` (history hard cap reached) */
     long warnings;         /* CVODE warnings (e.g. t + h = t), text of the last in hw_sim_message if failed */
+    /* Added for issue 6 (KLU with static elimination, cfg.static_elim = 1; all 0 otherwise): */
+    int lin_peeled;        /* variables eliminated with static pivots */
+    int lin_core;          /* size of the dense core */
+    long lin_fallbacks;    /* set-ups handed to KLU because a static pivot failed */
 } hw_sim_stats;
 
 /* Direction of an event: +1 only rising, −1 only falling, 0 both. */
@@ -156,6 +167,14 @@ hw_sim_failure hw_sim_failure_kind(const hw_sim *sim);
  * N_VScale (a, b in {±1, 0, ±2, ...}, z aliased to x or y).  Allocates; not for callbacks.
  * Returns 0, HW_ERR_NUMERIC with the first difference in err, or another negative status. */
 int hw_sim_check_vector_ops(int n, unsigned seed, char *err, size_t nerr);
+
+/* Self-check (added for issue 6) of the KLU path's static elimination (cfg.static_elim = 1): on 24
+ * random n×n patterns (2..128) from `seed` with a dense core and sparse couplings, and random
+ * values without diagonal dominance, every factorisation it accepts must solve with a normwise
+ * backward error below 1e-8, a tiny static pivot with unit entries through it must be refused,
+ * and at least one trial must use it.  Allocates; not for callbacks.  Returns 0, HW_ERR_NUMERIC
+ * with the first failure in err, or another negative status. */
+int hw_sim_check_elimination(int n, unsigned seed, char *err, size_t nerr);
 
 /* Diagnostic for declared patterns (after hw_sim_start): a full finite-difference Jacobian at (t, y)
  * (n + 1 RHS calls; allocates, not for use inside callbacks); counts the entries outside the declared

@@ -121,6 +121,7 @@ struct hw_sim {
     N_Vector y, atolv, tmp, tmp2;
     SUNMatrix A;
     SUNLinearSolver LS, LSwrap;
+    struct hw_sim_els *els; /* KLU with static elimination (content of LS), NULL for plain KLU and dense */
     sunindextype *colptr, *rowval; /* pattern (CSC) */
     long nnz;
     int ncolors, *color_ptr, *color_cols; /* columns of colour c: color_cols[color_ptr[c]..[c+1]) */
@@ -573,6 +574,442 @@ static int cv_linsys(realtype t, N_Vector y, N_Vector fy, SUNMatrix A, booleanty
     return 0;
 }
 
+/* ---- static-pivot elimination with a dense core (KLU path) -------------------------------------- */
+/* The Newton matrix M = I − γJ of a state assembled from parts typically has many variables whose
+ * elimination creates no fill: a variable whose row (or column) holds only its diagonal, a muscle
+ * CE length coupled to a few joint coordinates, a coordinate q with q' = q̇.  Eliminating those
+ * with their diagonal pivots in a fixed order leaves a small dense core (the walker: the 9 joint
+ * velocities), which is factored densely with partial pivoting.  Everything is found at build
+ * time from the declared pattern: the order (greedy, cheapest no-fill candidate first, the way a
+ * minimum-degree ordering picks), the positions each update writes, the core.  Static pivots are
+ * safe when the elimination does not grow the entries (LU's backward error is bounded by
+ * uround·|L|·|U|): a set-up is accepted if every pivot is finite and nonzero and every update
+ * |l_ij·u_jk| stays below HW_ELIM_GROWTH·max|m| (backward error ≲ 1e-10 relative, far below
+ * the Newton iteration's own tolerance); otherwise that set-up and its solves go to KLU on the
+ * whole matrix.  (KLU's diagonal-preference test |m_jj| >= 0.001·max_i |m_ij| rejects a third of
+ * the walker's set-ups: eliminating q with q' = q̇ has pivot 1 and multipliers −γ·∂q̈/∂q up to
+ * ~1e4, but their updates γ²·∂q̈/∂q are small.)  This computes the same solution as KLU up to
+ * rounding (a different pivot order), not bit for bit. */
+#define HW_ELIM_GROWTH 1e6
+#define HW_ELIM_MAX_N 128 /* larger systems: plain KLU (the build-time greedy search is O(n^4) at worst) */
+#define HW_ELIM_MAX_CORE 64
+
+typedef struct hw_elim {
+    int n, m, k;        /* size, peeled variables, core size */
+    long nnz;
+    int *peel;          /* [m] peeled variables in elimination order */
+    long *dpos;         /* [m] position of (j, j) */
+    int *lptr;          /* [m+1] L entries of peeled jj: lpos/lrow[lptr[jj]..lptr[jj+1]) */
+    long *lpos;
+    int *lrow;
+    int *uptr;          /* [m+1] U entries: upos/ucol */
+    long *upos;
+    int *ucol;
+    long *tptr;         /* [m+1] update targets, for a in L, for b in U (row-major) */
+    long *tgt;
+    int *core;          /* [k] core variables */
+    long *cpos;         /* [k*k] position of (core[r], core[s]) at cpos[s*k + r], −1 = structural 0 */
+    double *F;          /* [nnz] factor values (multipliers in L positions, U rows, pivots) */
+    double *C;          /* [k*k] dense core LU, column-major */
+    int *perm;          /* [k] row interchanges of the core LU */
+    double *z;          /* [k] scratch */
+} hw_elim;
+
+static void elim_free(hw_elim *e)
+{
+    if (e == NULL)
+        return;
+    free(e->peel);
+    free(e->dpos);
+    free(e->lptr);
+    free(e->lpos);
+    free(e->lrow);
+    free(e->uptr);
+    free(e->upos);
+    free(e->ucol);
+    free(e->tptr);
+    free(e->tgt);
+    free(e->core);
+    free(e->cpos);
+    free(e->F);
+    free(e->C);
+    free(e->perm);
+    free(e->z);
+    memset(e, 0, sizeof *e);
+}
+
+/* Build the elimination program for the CSC pattern (colptr, rowval) of an n×n matrix whose
+ * diagonal is in the pattern.  Returns 1 if it applies (m >= 1 and a core of at most
+ * HW_ELIM_MAX_CORE), 0 if not (plain KLU), HW_ERR_NOMEM. */
+static int elim_build(hw_elim *e, int n, const sunindextype *colptr, const sunindextype *rowval)
+{
+    memset(e, 0, sizeof *e);
+    if (n < 2 || n > HW_ELIM_MAX_N)
+        return 0;
+    const long nnz = (long)colptr[n];
+    long *pos = malloc((size_t)n * (size_t)n * sizeof *pos); /* pos[i*n + j]: CSC position of (i, j), −1 */
+    unsigned char *in = calloc((size_t)n, 1);                 /* 1: still in the remaining set */
+    int *order = malloc((size_t)n * sizeof *order);
+    if (!pos || !in || !order) {
+        free(pos);
+        free(in);
+        free(order);
+        return HW_ERR_NOMEM;
+    }
+    for (size_t q = 0; q < (size_t)n * (size_t)n; q++)
+        pos[q] = -1;
+    for (int j = 0; j < n; j++)
+        for (sunindextype p = colptr[j]; p < colptr[j + 1]; p++)
+            pos[(size_t)rowval[p] * n + j] = (long)p;
+    for (int i = 0; i < n; i++)
+        in[i] = 1;
+    /* greedy: the remaining variable with the fewest updates |L|·|U| whose elimination fills
+     * nothing; stop when the remaining submatrix is dense or no candidate is left */
+    int m = 0, left = n;
+    long ntgt = 0, nl = 0, nu = 0;
+    for (;;) {
+        long dense_cnt = 0;
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < n && in[i]; j++)
+                dense_cnt += in[j] && pos[(size_t)i * n + j] >= 0;
+        if (dense_cnt == (long)left * left)
+            break;
+        int best = -1;
+        long best_cost = 0, best_l = 0, best_u = 0;
+        for (int j = 0; j < n; j++) {
+            if (!in[j])
+                continue;
+            long cl = 0, cu = 0;
+            int fill = 0;
+            for (int i = 0; i < n; i++)
+                cl += in[i] && i != j && pos[(size_t)i * n + j] >= 0;
+            for (int c = 0; c < n; c++)
+                cu += in[c] && c != j && pos[(size_t)j * n + c] >= 0;
+            for (int i = 0; i < n && !fill; i++) {
+                if (!in[i] || i == j || pos[(size_t)i * n + j] < 0)
+                    continue;
+                for (int c = 0; c < n && !fill; c++)
+                    if (in[c] && c != j && pos[(size_t)j * n + c] >= 0 && pos[(size_t)i * n + c] < 0)
+                        fill = 1;
+            }
+            if (fill)
+                continue;
+            if (best < 0 || cl * cu < best_cost) {
+                best = j;
+                best_cost = cl * cu;
+                best_l = cl;
+                best_u = cu;
+            }
+        }
+        if (best < 0)
+            break;
+        order[m++] = best;
+        in[best] = 0;
+        left--;
+        ntgt += best_cost;
+        nl += best_l;
+        nu += best_u;
+    }
+    int ok = m >= 1 && left <= HW_ELIM_MAX_CORE;
+    if (!ok) {
+        free(pos);
+        free(in);
+        free(order);
+        return 0;
+    }
+    e->n = n;
+    e->m = m;
+    e->k = left;
+    e->nnz = nnz;
+    e->peel = malloc((size_t)m * sizeof *e->peel);
+    e->dpos = malloc((size_t)m * sizeof *e->dpos);
+    e->lptr = malloc((size_t)(m + 1) * sizeof *e->lptr);
+    e->uptr = malloc((size_t)(m + 1) * sizeof *e->uptr);
+    e->tptr = malloc((size_t)(m + 1) * sizeof *e->tptr);
+    e->lpos = malloc((size_t)(nl + 1) * sizeof *e->lpos);
+    e->lrow = malloc((size_t)(nl + 1) * sizeof *e->lrow);
+    e->upos = malloc((size_t)(nu + 1) * sizeof *e->upos);
+    e->ucol = malloc((size_t)(nu + 1) * sizeof *e->ucol);
+    e->tgt = malloc((size_t)(ntgt + 1) * sizeof *e->tgt);
+    e->core = malloc((size_t)(left + 1) * sizeof *e->core);
+    e->cpos = malloc((size_t)left * (size_t)left * sizeof *e->cpos + sizeof *e->cpos);
+    e->F = malloc((size_t)nnz * sizeof *e->F);
+    e->C = malloc((size_t)left * (size_t)left * sizeof *e->C + sizeof *e->C);
+    e->perm = malloc((size_t)(left + 1) * sizeof *e->perm);
+    e->z = malloc((size_t)(left + 1) * sizeof *e->z);
+    if (!e->peel || !e->dpos || !e->lptr || !e->uptr || !e->tptr || !e->lpos || !e->lrow || !e->upos ||
+        !e->ucol || !e->tgt || !e->core || !e->cpos || !e->F || !e->C || !e->perm || !e->z) {
+        free(pos);
+        free(in);
+        free(order);
+        elim_free(e);
+        return HW_ERR_NOMEM;
+    }
+    /* replay the order to record the program */
+    for (int i = 0; i < n; i++)
+        in[i] = 1;
+    int il = 0, iu = 0;
+    long it = 0;
+    for (int jj = 0; jj < m; jj++) {
+        int j = order[jj];
+        e->peel[jj] = j;
+        e->dpos[jj] = pos[(size_t)j * n + j];
+        e->lptr[jj] = il;
+        e->uptr[jj] = iu;
+        e->tptr[jj] = it;
+        int l0 = il, u0 = iu;
+        for (int i = 0; i < n; i++)
+            if (in[i] && i != j && pos[(size_t)i * n + j] >= 0) {
+                e->lpos[il] = pos[(size_t)i * n + j];
+                e->lrow[il++] = i;
+            }
+        for (int c = 0; c < n; c++)
+            if (in[c] && c != j && pos[(size_t)j * n + c] >= 0) {
+                e->upos[iu] = pos[(size_t)j * n + c];
+                e->ucol[iu++] = c;
+            }
+        for (int a = l0; a < il; a++)
+            for (int b = u0; b < iu; b++)
+                e->tgt[it++] = pos[(size_t)e->lrow[a] * n + e->ucol[b]];
+        in[j] = 0;
+    }
+    e->lptr[m] = il;
+    e->uptr[m] = iu;
+    e->tptr[m] = it;
+    int kk = 0;
+    for (int i = 0; i < n; i++)
+        if (in[i])
+            e->core[kk++] = i;
+    for (int s = 0; s < kk; s++)
+        for (int r = 0; r < kk; r++)
+            e->cpos[(size_t)s * kk + r] = pos[(size_t)e->core[r] * n + e->core[s]];
+    free(pos);
+    free(in);
+    free(order);
+    return 1;
+}
+
+/* Factor the matrix with CSC values a[nnz] (same pattern as at build).  Returns 0, or 1 if a
+ * static pivot fails the tolerance test or the core is singular (then use KLU). */
+static int elim_factor(hw_elim *e, const double *a)
+{
+    double *F = e->F, amax = 0.0, gmax = 0.0;
+    for (long p = 0; p < e->nnz; p++) {
+        F[p] = a[p];
+        amax = fmax(amax, fabs(a[p]));
+    }
+    for (int jj = 0; jj < e->m; jj++) {
+        double piv = F[e->dpos[jj]];
+        if (!(fabs(piv) > 0.0) || !isfinite(piv))
+            return 1;
+        const int l0 = e->lptr[jj], l1 = e->lptr[jj + 1], u0 = e->uptr[jj], nu = e->uptr[jj + 1] - u0;
+        for (int p = l0; p < l1; p++) {
+            double l = F[e->lpos[p]] / piv;
+            if (!isfinite(l))
+                return 1;
+            F[e->lpos[p]] = l;
+        }
+        /* each target (i, k) gets one update per pivot, so the order is free: by U entry, skipping
+         * the entries that are 0 (a declared block of which only a diagonal is nonzero) */
+        const long *tg = e->tgt + e->tptr[jj];
+        for (int b = 0; b < nu; b++) {
+            double u = F[e->upos[u0 + b]];
+            if (u == 0.0)
+                continue;
+            for (int p = l0; p < l1; p++) {
+                double lu = F[e->lpos[p]] * u;
+                gmax = fmax(gmax, fabs(lu));
+                F[tg[(long)(p - l0) * nu + b]] -= lu;
+            }
+        }
+    }
+    if (!(gmax <= HW_ELIM_GROWTH * amax))
+        return 1; /* too much growth (or a NaN): let KLU pivot */
+    /* dense core: gather, LU with partial pivoting (column-major, right-looking) */
+    const int k = e->k;
+    double *C = e->C;
+    for (long q = 0; q < (long)k * k; q++)
+        C[q] = e->cpos[q] >= 0 ? F[e->cpos[q]] : 0.0;
+    for (int c = 0; c < k; c++) {
+        int p = c;
+        double best = fabs(C[(size_t)c * k + c]);
+        for (int r = c + 1; r < k; r++)
+            if (fabs(C[(size_t)c * k + r]) > best) {
+                best = fabs(C[(size_t)c * k + r]);
+                p = r;
+            }
+        if (!(best > 0.0) || !isfinite(best))
+            return 1;
+        e->perm[c] = p;
+        if (p != c)
+            for (int s = 0; s < k; s++) {
+                double tmp = C[(size_t)s * k + c];
+                C[(size_t)s * k + c] = C[(size_t)s * k + p];
+                C[(size_t)s * k + p] = tmp;
+            }
+        double d = C[(size_t)c * k + c];
+        for (int r = c + 1; r < k; r++)
+            C[(size_t)c * k + r] /= d;
+        for (int s = c + 1; s < k; s++) {
+            double u = C[(size_t)s * k + c];
+            if (u != 0.0)
+                for (int r = c + 1; r < k; r++)
+                    C[(size_t)s * k + r] -= C[(size_t)c * k + r] * u;
+        }
+    }
+    return 0;
+}
+
+/* Solve in place: x = M⁻¹ x with the factors of the last elim_factor that returned 0. */
+static void elim_solve(const hw_elim *e, double *x)
+{
+    const double *F = e->F;
+    for (int jj = 0; jj < e->m; jj++) {
+        double xj = x[e->peel[jj]];
+        if (xj != 0.0)
+            for (int p = e->lptr[jj]; p < e->lptr[jj + 1]; p++)
+                x[e->lrow[p]] -= F[e->lpos[p]] * xj;
+    }
+    const int k = e->k;
+    const double *C = e->C;
+    double *z = e->z;
+    for (int r = 0; r < k; r++)
+        z[r] = x[e->core[r]];
+    /* the interchanges swapped whole rows (L included), so apply them all first */
+    for (int c = 0; c < k; c++) {
+        int p = e->perm[c];
+        if (p != c) {
+            double tmp = z[c];
+            z[c] = z[p];
+            z[p] = tmp;
+        }
+    }
+    for (int c = 0; c < k; c++)
+        for (int r = c + 1; r < k; r++)
+            z[r] -= C[(size_t)c * k + r] * z[c];
+    for (int c = k - 1; c >= 0; c--) {
+        z[c] /= C[(size_t)c * k + c];
+        for (int r = 0; r < c; r++)
+            z[r] -= C[(size_t)c * k + r] * z[c];
+    }
+    for (int r = 0; r < k; r++)
+        x[e->core[r]] = z[r];
+    for (int jj = e->m - 1; jj >= 0; jj--) {
+        int j = e->peel[jj];
+        double s = x[j];
+        for (int p = e->uptr[jj]; p < e->uptr[jj + 1]; p++)
+            s -= F[e->upos[p]] * x[e->ucol[p]];
+        x[j] = s / F[e->dpos[jj]];
+    }
+}
+
+/* The SUNLinearSolver around hw_elim, with KLU for the set-ups a static pivot refuses. */
+typedef struct hw_sim_els {
+    hw_elim e;
+    SUNLinearSolver klu;
+    int use_klu;  /* the last set-up went to KLU */
+    long fallbacks;
+    sunindextype last_flag;
+} hw_sim_els;
+
+static SUNLinearSolver_Type els_gettype(SUNLinearSolver S)
+{
+    (void)S;
+    return SUNLINEARSOLVER_DIRECT;
+}
+static SUNLinearSolver_ID els_getid(SUNLinearSolver S)
+{
+    (void)S;
+    return SUNLINEARSOLVER_CUSTOM;
+}
+static int els_initialize(SUNLinearSolver S)
+{
+    hw_sim_els *c = S->content;
+    c->use_klu = 0;
+    return SUNLinSolInitialize(c->klu);
+}
+static int els_setup(SUNLinearSolver S, SUNMatrix A)
+{
+    hw_sim_els *c = S->content;
+    if (elim_factor(&c->e, SUNSparseMatrix_Data(A)) == 0) {
+        c->use_klu = 0;
+        c->last_flag = SUNLS_SUCCESS;
+        return SUNLS_SUCCESS;
+    }
+    c->fallbacks++;
+    c->use_klu = 1;
+    int r = SUNLinSolSetup(c->klu, A);
+    c->last_flag = SUNLinSolLastFlag(c->klu);
+    return r;
+}
+static int els_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype tol)
+{
+    hw_sim_els *c = S->content;
+    if (c->use_klu)
+        return SUNLinSolSolve(c->klu, A, x, b, tol);
+    double *xd = N_VGetArrayPointer(x);
+    memcpy(xd, N_VGetArrayPointer(b), (size_t)c->e.n * sizeof *xd);
+    elim_solve(&c->e, xd);
+    c->last_flag = SUNLS_SUCCESS;
+    return SUNLS_SUCCESS;
+}
+static sunindextype els_lastflag(SUNLinearSolver S)
+{
+    return ((hw_sim_els *)S->content)->last_flag;
+}
+static int els_free(SUNLinearSolver S)
+{
+    if (S == NULL)
+        return 0;
+    hw_sim_els *c = S->content;
+    if (c) {
+        elim_free(&c->e);
+        if (c->klu)
+            SUNLinSolFree(c->klu);
+        free(c);
+    }
+    S->content = NULL;
+    SUNLinSolFreeEmpty(S);
+    return 0;
+}
+
+/* Wrap klu (owned from here on) if the pattern allows static elimination; returns klu itself if it
+ * does not, NULL on out-of-memory (klu freed). */
+static SUNLinearSolver els_create(hw_sim *sim, SUNLinearSolver klu)
+{
+    hw_sim_els *c = calloc(1, sizeof *c);
+    if (c == NULL) {
+        SUNLinSolFree(klu);
+        return NULL;
+    }
+    int r = elim_build(&c->e, sim->n, sim->colptr, sim->rowval);
+    if (r <= 0) {
+        free(c);
+        if (r < 0) {
+            SUNLinSolFree(klu);
+            return NULL;
+        }
+        return klu;
+    }
+    SUNLinearSolver S = SUNLinSolNewEmpty(sim->ctx);
+    if (S == NULL) {
+        elim_free(&c->e);
+        free(c);
+        SUNLinSolFree(klu);
+        return NULL;
+    }
+    c->klu = klu;
+    S->content = c;
+    S->ops->gettype = els_gettype;
+    S->ops->getid = els_getid;
+    S->ops->initialize = els_initialize;
+    S->ops->setup = els_setup;
+    S->ops->solve = els_solve;
+    S->ops->lastflag = els_lastflag;
+    S->ops->free = els_free;
+    return S;
+}
+
 /* ---- profiling linear-solver wrapper ------------------------------------------------------------- */
 
 static SUNLinearSolver_Type lsw_gettype(SUNLinearSolver S)
@@ -654,6 +1091,7 @@ hw_sim_config hw_sim_default_config(void)
     c.max_order = 5;
     c.max_steps = 0;
     c.profile = 0;
+    c.static_elim = 0; /* 1 after the walk's convergence check (docs/dev-notes/walker-speed-driver.md) */
     return c;
 }
 
@@ -721,6 +1159,7 @@ static void unbuild(hw_sim *sim)
         SUNContext_Free(&sim->ctx);
     sim->mem = NULL;
     sim->LSwrap = sim->LS = NULL;
+    sim->els = NULL;
     sim->A = NULL;
     sim->y = sim->atolv = sim->tmp = sim->tmp2 = NULL;
     sim->ctx = NULL;
@@ -1039,6 +1478,13 @@ static int build(hw_sim *sim, double t0, const double *y0, char *why, size_t nwh
         memcpy(SUNSparseMatrix_IndexValues(sim->A), sim->rowval, (size_t)sim->nnz * sizeof *sim->rowval);
         sim->LS = SUNLinSol_KLU(sim->y, sim->A, sim->ctx);
         BUILD_CHECK(sim->LS != NULL, "SUNLinSol_KLU failed");
+        if (sim->cfg.static_elim) {
+            SUNLinearSolver klu = sim->LS;
+            sim->LS = els_create(sim, klu);
+            BUILD_CHECK(sim->LS != NULL, "out of memory building the static elimination");
+            if (sim->LS != klu)
+                sim->els = sim->LS->content;
+        }
     } else {
         sim->A = SUNDenseMatrix(n, n, sim->ctx);
         BUILD_CHECK(sim->A != NULL, "SUNDenseMatrix(%d) failed", n);
@@ -1602,6 +2048,11 @@ void hw_sim_get_stats(const hw_sim *sim, hw_sim_stats *st)
     st->history_points = sim->hist_on ? sim->h_count : 0;
     st->history_dropped = sim->h_dropped;
     st->warnings = sim->warnings;
+    if (sim->els) {
+        st->lin_peeled = sim->els->e.m;
+        st->lin_core = sim->els->e.k;
+        st->lin_fallbacks = sim->els->fallbacks;
+    }
 }
 
 const char *hw_sim_message(const hw_sim *sim)
@@ -1818,5 +2269,122 @@ out:
             N_VDestroy(M[k]);
     }
     SUNContext_Free(&ctx);
+    return st;
+}
+
+/* ---- self-check of the static elimination (hw_sim_check_elimination) ------------------------------ */
+
+static unsigned lcg(unsigned *s)
+{
+    *s = *s * 1103515245u + 12345u;
+    return (*s >> 8) & 0xffffffu;
+}
+
+int hw_sim_check_elimination(int n, unsigned seed, char *err, size_t nerr)
+{
+    if (n < 2 || n > HW_ELIM_MAX_N)
+        return hw_errorf(err, nerr, HW_ERR_INVALID, "hw_sim_check_elimination: n = %d, expected 2..%d", n,
+                         HW_ELIM_MAX_N);
+    const size_t nn = (size_t)n * (size_t)n;
+    unsigned char *P = malloc(nn);
+    sunindextype *cp = malloc((size_t)(n + 1) * sizeof *cp), *rv = malloc(nn * sizeof *rv);
+    double *a = malloc(nn * sizeof *a), *x = malloc((size_t)n * sizeof *x), *b = malloc((size_t)n * sizeof *b),
+           *r = malloc((size_t)n * sizeof *r);
+    int st = 0, used = 0, refused = 0;
+    hw_elim e;
+    memset(&e, 0, sizeof e);
+    if (!P || !cp || !rv || !a || !x || !b || !r) {
+        st = hw_errorf(err, nerr, HW_ERR_NOMEM, "hw_sim_check_elimination: out of memory");
+        goto out;
+    }
+    unsigned s = seed ? seed : 1u;
+    for (int trial = 0; trial < 24 && st == 0; trial++) {
+        /* a pattern like a model's: a dense core of c variables (c = 1..8), every entry else with
+         * probability 1/4 (n < 8) or 2/n (about two couplings per row), plus the diagonal */
+        int c = 1 + (int)(lcg(&s) % 8u);
+        if (c > n)
+            c = n;
+        unsigned odds = n < 8 ? 4u : (unsigned)n / 2u;
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < n; j++)
+                P[(size_t)j * n + i] = (unsigned char)(i == j || (i < c && j < c) || lcg(&s) % odds == 0);
+        long nnz = 0;
+        for (int j = 0; j < n; j++) {
+            cp[j] = nnz;
+            for (int i = 0; i < n; i++)
+                if (P[(size_t)j * n + i]) {
+                    rv[nnz] = i;
+                    /* values in [-1, 1], no diagonal dominance (the core needs its pivoting), the
+                     * diagonal kept away from 0 so that most static pivots pass */
+                    double v = (double)lcg(&s) / 8388608.0 - 1.0;
+                    a[nnz++] = i == j ? (v < 0 ? v - 0.5 : v + 0.5) : v;
+                }
+        }
+        cp[n] = nnz;
+        int bl = elim_build(&e, n, cp, rv);
+        if (bl < 0) {
+            st = hw_errorf(err, nerr, HW_ERR_NOMEM, "hw_sim_check_elimination: out of memory");
+            break;
+        }
+        if (bl == 0)
+            continue;
+        if (elim_factor(&e, a) != 0) {
+            refused++;
+        } else {
+            used++;
+            for (int i = 0; i < n; i++)
+                b[i] = x[i] = (double)lcg(&s) / 8388608.0 - 1.0;
+            elim_solve(&e, x);
+            /* normwise backward error |b − A·x| / (|A|·|x| + |b|) (max norms); LU with growth
+             * bounded by HW_ELIM_GROWTH keeps it near n·uround·growth; 1e-8 is ~4·that bound at
+             * n = 128 and growth 1e6, and 10^7 times what a wrong factor gives (order 1) */
+            double an = 0.0, xn = 0.0, bn = 0.0, rn = 0.0;
+            for (int i = 0; i < n; i++)
+                r[i] = b[i];
+            for (int j = 0; j < n; j++) {
+                double cs = 0.0;
+                for (sunindextype p = cp[j]; p < cp[j + 1]; p++) {
+                    r[rv[p]] -= a[p] * x[j];
+                    cs += fabs(a[p]);
+                }
+                an = fmax(an, cs); /* the 1-norm bounds the max norm within a factor n: fine here */
+                xn = fmax(xn, fabs(x[j]));
+                bn = fmax(bn, fabs(b[j]));
+            }
+            for (int i = 0; i < n; i++)
+                rn = fmax(rn, fabs(r[i]));
+            if (!(rn <= 1e-8 * (an * xn + bn)))
+                st = hw_errorf(err, nerr, HW_ERR_NUMERIC,
+                               "hw_sim_check_elimination: trial %d (n %d, %d eliminated, core %d): backward "
+                               "error %.3g", trial, n, e.m, e.k, rn / (an * xn + bn));
+        }
+        /* a tiny static pivot with updates through it must be refused (KLU takes that set-up) */
+        for (int jj = 0; jj < e.m && st == 0; jj++)
+            if (e.lptr[jj + 1] > e.lptr[jj] && e.uptr[jj + 1] > e.uptr[jj]) {
+                double keep = a[e.dpos[jj]];
+                a[e.dpos[jj]] = 1e-13;
+                a[e.lpos[e.lptr[jj]]] = 1.0;
+                a[e.upos[e.uptr[jj]]] = 1.0;
+                if (elim_factor(&e, a) == 0)
+                    st = hw_errorf(err, nerr, HW_ERR_NUMERIC,
+                                   "hw_sim_check_elimination: trial %d: a pivot of 1e-13 with unit entries "
+                                   "through it was accepted", trial);
+                a[e.dpos[jj]] = keep;
+                break;
+            }
+        elim_free(&e);
+    }
+    if (st == 0 && used == 0)
+        st = hw_errorf(err, nerr, HW_ERR_NUMERIC,
+                       "hw_sim_check_elimination: no trial used the static elimination (%d refused)", refused);
+out:
+    elim_free(&e);
+    free(P);
+    free(cp);
+    free(rv);
+    free(a);
+    free(x);
+    free(b);
+    free(r);
     return st;
 }

@@ -446,11 +446,13 @@ static int chain_rhs(double t, const double *y, double *yd, void *u)
     return 0;
 }
 
-/* correct = 1: the true pattern; 0: couplings to the neighbours left out. */
-static hw_sim *chain_sim(hw_solver solver, int correct)
+/* correct = 1: the true pattern; 0: couplings to the neighbours left out.  plain: KLU on the
+ * whole matrix instead of the static elimination (cfg.static_elim). */
+static hw_sim *chain_sim_plain(hw_solver solver, int correct, int plain)
 {
     hw_sim_config c = tight(1e-8);
     c.solver = solver;
+    c.static_elim = !plain;
     char err[256];
     hw_sim *sim = hw_sim_create(&c, chain_rhs, NULL, err, sizeof err);
     assert_non_null(sim);
@@ -470,6 +472,11 @@ static hw_sim *chain_sim(hw_solver solver, int correct)
     }
     assert_int_equal(hw_sim_start(sim, 0.0, y0), 0);
     return sim;
+}
+
+static hw_sim *chain_sim(hw_solver solver, int correct)
+{
+    return chain_sim_plain(solver, correct, 0);
 }
 
 static void test_klu_and_dense_agree(void **state)
@@ -525,6 +532,58 @@ static void test_vector_ops_match_library(void **state)
     err[0] = '\0';
     assert_int_equal(hw_sim_check_vector_ops(0, 1u, err, sizeof err), HW_ERR_INVALID);
     assert_non_null(strstr(err, "n = 0"));
+}
+
+/* The KLU path's static elimination (core/sim_cvode.c) against dense LU residuals on random
+ * patterns (hw_sim_check_elimination: backward error < 1e-8, a tiny pivot refused), and on the
+ * chain against plain KLU and the dense solver: the same Newton systems solved in another pivot
+ * order, so the runs agree to their integration error, not bit for bit. */
+static void test_static_elimination(void **state)
+{
+    (void)state;
+    char err[256] = "";
+    const int sizes[] = {2, 3, 9, 48, 128};
+    for (size_t k = 0; k < sizeof sizes / sizeof sizes[0]; k++) {
+        int st = hw_sim_check_elimination(sizes[k], 777u + (unsigned)k, err, sizeof err);
+        if (st != 0)
+            fail_msg("n = %d: %s", sizes[k], err);
+    }
+    err[0] = '\0';
+    assert_int_equal(hw_sim_check_elimination(1, 1u, err, sizeof err), HW_ERR_INVALID);
+    assert_non_null(strstr(err, "n = 1"));
+
+    hw_sim *se = chain_sim_plain(HW_SOLVER_KLU, 1, 0), *sp = chain_sim_plain(HW_SOLVER_KLU, 1, 1),
+           *sd = chain_sim_plain(HW_SOLVER_DENSE, 1, 0);
+    assert_int_equal(hw_sim_run(se, 5.0), HW_SIM_REACHED_END);
+    assert_int_equal(hw_sim_run(sp, 5.0), HW_SIM_REACHED_END);
+    assert_int_equal(hw_sim_run(sd, 5.0), HW_SIM_REACHED_END);
+    hw_sim_stats a, b;
+    hw_sim_get_stats(se, &a);
+    hw_sim_get_stats(sp, &b);
+    print_message("chain: static elimination %d + core %d, %ld fallbacks, %ld steps, %ld Newton; plain KLU "
+                  "%ld steps, %ld Newton\n", a.lin_peeled, a.lin_core, a.lin_fallbacks, a.steps, a.lin_solves,
+                  b.steps, b.lin_solves);
+    /* x_i' = v_i and a tridiagonal v block: everything but a 1-variable core eliminates without
+     * fill, and with pivots 1 + O(γ) no set-up needs KLU */
+    assert_int_equal(a.lin_peeled + a.lin_core, 2 * CHAIN);
+    assert_true(a.lin_core >= 1 && a.lin_core <= 2);
+    assert_int_equal(a.lin_fallbacks, 0);
+    assert_int_equal(b.lin_peeled, 0);
+    assert_int_equal(b.lin_core, 0);
+    /* same accuracy: as in test_klu_and_dense_agree, both keep local errors ~1e-9 */
+    const double *ye = hw_sim_state(se), *yp = hw_sim_state(sp), *yd = hw_sim_state(sd);
+    double dp = 0.0, dd = 0.0;
+    for (int i = 0; i < 2 * CHAIN; i++) {
+        dp = fmax(dp, fabs(ye[i] - yp[i]));
+        dd = fmax(dd, fabs(ye[i] - yd[i]));
+    }
+    assert_true(dp < 1e-6 && dd < 1e-6);
+    /* the same Newton matrices: the same Newton work within rounding-level path differences */
+    assert_true(labs(a.steps - b.steps) <= b.steps / 20);
+    assert_true(labs(a.lin_solves - b.lin_solves) <= b.lin_solves / 10);
+    hw_sim_destroy(&se);
+    hw_sim_destroy(&sp);
+    hw_sim_destroy(&sd);
 }
 
 static void test_wrong_pattern_is_detectable(void **state)
@@ -1015,6 +1074,7 @@ int main(void)
         cmocka_unit_test(test_root_at_initial_time),
         cmocka_unit_test(test_klu_and_dense_agree),
         cmocka_unit_test(test_vector_ops_match_library),
+        cmocka_unit_test(test_static_elimination),
         cmocka_unit_test(test_wrong_pattern_is_detectable),
         cmocka_unit_test(test_history_delay_equation),
         cmocka_unit_test(test_history_across_event),
