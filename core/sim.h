@@ -32,10 +32,10 @@ typedef struct hw_sim_config {
     int max_order;       /* BDF order limit, 1..5 (default 5) */
     long max_steps;      /* maximum internal steps per hw_sim_run call, 0 = unlimited */
     int profile;         /* nonzero: time RHS / Jacobian / linear solve / events (wall clock) */
-    /* (Added for issue 6) KLU solver only.  1 = where the declared pattern lets variables be
-     * eliminated without fill (diagonal pivots, in an order fixed at start: e.g. a part whose
-     * derivative is another part, activations, CE lengths), do that and factor the remaining core
-     * densely with partial pivoting, handing any set-up whose eliminations grow the entries by
+    /* (Added for issue 6) KLU solver only; default 1.  1 = where the declared pattern lets
+     * variables be eliminated without fill (diagonal pivots, in an order fixed at start: e.g. a
+     * part whose derivative is another part, activations, CE lengths), do that and factor the core
+     * left densely with partial pivoting, handing any set-up whose eliminations grow the entries by
      * more than 1e6 to KLU; 0 = KLU on the whole matrix.  Both solve the same Newton systems; the
      * results differ by rounding only. */
     int static_elim;

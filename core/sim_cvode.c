@@ -1091,7 +1091,7 @@ hw_sim_config hw_sim_default_config(void)
     c.max_order = 5;
     c.max_steps = 0;
     c.profile = 0;
-    c.static_elim = 0; /* 1 after the walk's convergence check (docs/dev-notes/walker-speed-driver.md) */
+    c.static_elim = 1; /* the walk's convergence check: docs/dev-notes/walker-speed-driver.md */
     return c;
 }
 

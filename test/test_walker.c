@@ -154,7 +154,12 @@ static void test_gh2010_walks_20s(void **state)
     /* HILLWALK_GH2010_HASH (hex) may replace the pin (e.g. checking a re-pin elsewhere) but cannot
      * switch the check off: 0 or a value that is not a whole hex number fails the test */
     const char *pin = getenv("HILLWALK_GH2010_HASH");
-    /* 5f1cfc34c7352352: GH2010 muscle geometry by angle addition (hw_geom_length_cs; rounding-level,
+    /* 7dffd3f40dc4d70f: KLU Newton systems by static elimination + dense core (cfg.static_elim,
+     * walker-speed-driver.md; rounding-level: another pivot order): 36091 steps, still 20 s, 34
+     * steps, 16/16 strides with the expected sequence; speed 1.335418 -> 1.334715 m/s (5.3e-4
+     * relative, inside the 4.7e-4..5.8e-4 convergence error); vs 100x tighter speed 5.5e-5, step
+     * length 8.7e-6, COT 1.4e-5 relative.
+     * Before that 5f1cfc34c7352352: GH2010 muscle geometry by angle addition (hw_geom_length_cs; rounding-level,
      * walker-speed-rhs.md): 36214 steps, still 20 s, 34 steps, 16/16 strides with the expected
      * sequence; speed 1.335554 -> 1.335418 m/s (1.0e-4 relative); vs 100x tighter speed 4.7e-4,
      * step length 6.5e-5, COT 2.7e-5 relative.
@@ -163,7 +168,7 @@ static void test_gh2010_walks_20s(void **state)
      * sequence; vs 100x tighter speed 5.8e-4, step length 9.2e-5, COT 1.6e-5 relative.
      * Before that b0ac4006750102d1: gait events that change nothing the RHS reads no longer restart
      * CVODE (HW_SIM_UNCHANGED). */
-    unsigned long long expect = 0x5f1cfc34c7352352ull;
+    unsigned long long expect = 0x7dffd3f40dc4d70full;
     if (pin) {
         char *end = NULL;
         expect = strtoull(pin, &end, 16);
