@@ -341,7 +341,8 @@ static int passive_torques(const hw_walker *w, const hw_kin *k, double *Q)
     return bad;
 }
 
-/* Generalised forces of muscles and joint limits into Q (and Qm: the same, for moments). */
+/* The RHS's muscle part: Hill derivatives (cached per muscle on its inputs), their torques, then
+ * passive_torques, all into Q; ȧ, l̇_CE and the two energy rates into ydot. */
 static int passive_and_muscle(hw_walker *w, const double *y, double *Q, double *ydot)
 {
     walker_ws *ws = w->ws;
