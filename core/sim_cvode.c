@@ -605,6 +605,9 @@ typedef struct hw_elim {
     int *uptr;          /* [m+1] U entries: upos/ucol */
     long *upos;
     int *ucol;
+    int *uzptr;         /* [m+1] the U entries that are nonzero at the last factorisation (solve) */
+    long *uzpos;
+    int *uzcol;
     long *tptr;         /* [m+1] update targets, for a in L, for b in U (row-major) */
     long *tgt;
     int *core;          /* [k] core variables */
@@ -627,6 +630,9 @@ static void elim_free(hw_elim *e)
     free(e->uptr);
     free(e->upos);
     free(e->ucol);
+    free(e->uzptr);
+    free(e->uzpos);
+    free(e->uzcol);
     free(e->tptr);
     free(e->tgt);
     free(e->core);
@@ -730,6 +736,9 @@ static int elim_build(hw_elim *e, int n, const sunindextype *colptr, const sunin
     e->lrow = malloc((size_t)(nl + 1) * sizeof *e->lrow);
     e->upos = malloc((size_t)(nu + 1) * sizeof *e->upos);
     e->ucol = malloc((size_t)(nu + 1) * sizeof *e->ucol);
+    e->uzptr = malloc((size_t)(m + 1) * sizeof *e->uzptr);
+    e->uzpos = malloc((size_t)(nu + 1) * sizeof *e->uzpos);
+    e->uzcol = malloc((size_t)(nu + 1) * sizeof *e->uzcol);
     e->tgt = malloc((size_t)(ntgt + 1) * sizeof *e->tgt);
     e->core = malloc((size_t)(left + 1) * sizeof *e->core);
     e->cpos = malloc((size_t)left * (size_t)left * sizeof *e->cpos + sizeof *e->cpos);
@@ -738,7 +747,7 @@ static int elim_build(hw_elim *e, int n, const sunindextype *colptr, const sunin
     e->perm = malloc((size_t)(left + 1) * sizeof *e->perm);
     e->z = malloc((size_t)(left + 1) * sizeof *e->z);
     if (!e->peel || !e->dpos || !e->lptr || !e->uptr || !e->tptr || !e->lpos || !e->lrow || !e->upos ||
-        !e->ucol || !e->tgt || !e->core || !e->cpos || !e->F || !e->C || !e->perm || !e->z) {
+        !e->ucol || !e->uzptr || !e->uzpos || !e->uzcol || !e->tgt || !e->core || !e->cpos || !e->F || !e->C || !e->perm || !e->z) {
         free(pos);
         free(in);
         free(order);
@@ -793,10 +802,12 @@ static int elim_build(hw_elim *e, int n, const sunindextype *colptr, const sunin
  * static pivot fails the tolerance test or the core is singular (then use KLU). */
 static int elim_factor(hw_elim *e, const double *a)
 {
+    /* (comparisons, not fmax: GCC calls libm's fmax, 1.5 % of the walk) */
     double *F = e->F, amax = 0.0, gmax = 0.0;
     for (long p = 0; p < e->nnz; p++) {
         F[p] = a[p];
-        amax = fmax(amax, fabs(a[p]));
+        if (fabs(a[p]) > amax)
+            amax = fabs(a[p]);
     }
     for (int jj = 0; jj < e->m; jj++) {
         double piv = F[e->dpos[jj]];
@@ -818,13 +829,25 @@ static int elim_factor(hw_elim *e, const double *a)
                 continue;
             for (int p = l0; p < l1; p++) {
                 double lu = F[e->lpos[p]] * u;
-                gmax = fmax(gmax, fabs(lu));
+                if (fabs(lu) > gmax)
+                    gmax = fabs(lu); /* an inf sets it to inf; a NaN needs an inf before it */
                 F[tg[(long)(p - l0) * nu + b]] -= lu;
             }
         }
     }
     if (!(gmax <= HW_ELIM_GROWTH * amax))
         return 1; /* too much growth (or a NaN): let KLU pivot */
+    /* the solve's back substitution skips U entries that are exactly 0 (s − 0·x = s) */
+    int nz = 0;
+    for (int jj = 0; jj < e->m; jj++) {
+        e->uzptr[jj] = nz;
+        for (int b = e->uptr[jj]; b < e->uptr[jj + 1]; b++)
+            if (F[e->upos[b]] != 0.0) {
+                e->uzpos[nz] = e->upos[b];
+                e->uzcol[nz++] = e->ucol[b];
+            }
+    }
+    e->uzptr[e->m] = nz;
     /* dense core: gather, LU with partial pivoting (column-major, right-looking) */
     const int k = e->k;
     double *C = e->C;
@@ -897,8 +920,8 @@ static void elim_solve(const hw_elim *e, double *x)
     for (int jj = e->m - 1; jj >= 0; jj--) {
         int j = e->peel[jj];
         double s = x[j];
-        for (int p = e->uptr[jj]; p < e->uptr[jj + 1]; p++)
-            s -= F[e->upos[p]] * x[e->ucol[p]];
+        for (int p = e->uzptr[jj]; p < e->uzptr[jj + 1]; p++)
+            s -= F[e->uzpos[p]] * x[e->uzcol[p]];
         x[j] = s / F[e->dpos[jj]];
     }
 }
