@@ -670,15 +670,32 @@ static int elim_build(hw_elim *e, int n, const sunindextype *colptr, const sunin
     for (int i = 0; i < n; i++)
         in[i] = 1;
     /* greedy: the remaining variable with the fewest updates |L|·|U| whose elimination fills
-     * nothing; stop when the remaining submatrix is dense or no candidate is left */
+     * nothing (ties: the lowest index); stop when the remaining submatrix is dense or no
+     * candidate is left.  Rows of column j from the CSC arrays, columns of row i from a CSR copy;
+     * the count of remaining entries is kept up to date, so a step costs O(Σ_j |L_j|·|U_j|). */
+    int *rp = calloc((size_t)n + 1, sizeof *rp), *ci = malloc((size_t)(nnz + 1) * sizeof *ci);
+    if (!rp || !ci) {
+        free(rp);
+        free(ci);
+        free(pos);
+        free(in);
+        free(order);
+        return HW_ERR_NOMEM;
+    }
+    for (long p = 0; p < nnz; p++)
+        rp[rowval[p] + 1]++;
+    for (int i = 0; i < n; i++)
+        rp[i + 1] += rp[i];
+    for (int j = 0; j < n; j++) /* columns ascending within each row */
+        for (sunindextype p = colptr[j]; p < colptr[j + 1]; p++)
+            ci[rp[rowval[p]]++] = j;
+    for (int i = n; i > 0; i--)
+        rp[i] = rp[i - 1];
+    rp[0] = 0;
     int m = 0, left = n;
-    long ntgt = 0, nl = 0, nu = 0;
+    long ntgt = 0, nl = 0, nu = 0, rem = nnz; /* entries of the remaining submatrix */
     for (;;) {
-        long dense_cnt = 0;
-        for (int i = 0; i < n; i++)
-            for (int j = 0; j < n && in[i]; j++)
-                dense_cnt += in[j] && pos[(size_t)i * n + j] >= 0;
-        if (dense_cnt == (long)left * left)
+        if (rem == (long)left * left)
             break;
         int best = -1;
         long best_cost = 0, best_l = 0, best_u = 0;
@@ -687,35 +704,39 @@ static int elim_build(hw_elim *e, int n, const sunindextype *colptr, const sunin
                 continue;
             long cl = 0, cu = 0;
             int fill = 0;
-            for (int i = 0; i < n; i++)
-                cl += in[i] && i != j && pos[(size_t)i * n + j] >= 0;
-            for (int c = 0; c < n; c++)
-                cu += in[c] && c != j && pos[(size_t)j * n + c] >= 0;
-            for (int i = 0; i < n && !fill; i++) {
-                if (!in[i] || i == j || pos[(size_t)i * n + j] < 0)
+            for (sunindextype p = colptr[j]; p < colptr[j + 1]; p++)
+                cl += in[rowval[p]] && rowval[p] != j;
+            for (int p = rp[j]; p < rp[j + 1]; p++)
+                cu += in[ci[p]] && ci[p] != j;
+            if (best >= 0 && cl * cu >= best_cost)
+                continue; /* cannot win: skip the fill test */
+            for (sunindextype p = colptr[j]; p < colptr[j + 1] && !fill; p++) {
+                int i = (int)rowval[p];
+                if (!in[i] || i == j)
                     continue;
-                for (int c = 0; c < n && !fill; c++)
-                    if (in[c] && c != j && pos[(size_t)j * n + c] >= 0 && pos[(size_t)i * n + c] < 0)
+                for (int q = rp[j]; q < rp[j + 1] && !fill; q++)
+                    if (in[ci[q]] && ci[q] != j && pos[(size_t)i * n + ci[q]] < 0)
                         fill = 1;
             }
             if (fill)
                 continue;
-            if (best < 0 || cl * cu < best_cost) {
-                best = j;
-                best_cost = cl * cu;
-                best_l = cl;
-                best_u = cu;
-            }
+            best = j;
+            best_cost = cl * cu;
+            best_l = cl;
+            best_u = cu;
         }
         if (best < 0)
             break;
         order[m++] = best;
         in[best] = 0;
         left--;
+        rem -= best_l + best_u + 1;
         ntgt += best_cost;
         nl += best_l;
         nu += best_u;
     }
+    free(rp);
+    free(ci);
     int ok = m >= 1 && left <= HW_ELIM_MAX_CORE;
     if (!ok) {
         free(pos);
