@@ -122,6 +122,20 @@ int main(int argc, char **argv)
         sink += qdd[6];
     }
     t_fd = now() - t0;
+    /* its two parts as the walker's cache uses them: factor (CRBA + RNEA + LTDL) and solve alone */
+    double Hf[HW_MAX_Q * HW_MAX_Q], hf[HW_MAX_Q], xs[HW_MAX_Q];
+    t0 = now();
+    for (long it = 0; it < iters; it++) {
+        bad |= hw_dyn_factor(&s, &kk[it % NSTATES], Hf, hf);
+        sink += Hf[n + 1];
+    }
+    double t_factor = now() - t0;
+    t0 = now();
+    for (long it = 0; it < iters; it++) {
+        bad |= hw_dyn_solve(&s, Hf, hf, Q[it % NSTATES], qdd, xs);
+        sink += qdd[6];
+    }
+    double t_solve = now() - t0;
     /* what the RHS does: kinematics + forward dynamics */
     t0 = now();
     for (long it = 0; it < iters; it++) {
@@ -160,6 +174,8 @@ int main(int argc, char **argv)
     printf("  hw_dyn_mass_matrix (CRBA)            %8.1f ns/call\n", t_mass * ns);
     printf("  hw_dyn_bias (RNEA)                   %8.1f ns/call\n", t_bias * ns);
     printf("  hw_dyn_forward (CRBA+RNEA+Cholesky)  %8.1f ns/call\n", t_fd * ns);
+    printf("  hw_dyn_factor (CRBA+RNEA+LTDL)       %8.1f ns/call\n", t_factor * ns);
+    printf("  hw_dyn_solve (factor reused)         %8.1f ns/call\n", t_solve * ns);
     printf("  kin_update + forward (RHS mechanics) %8.1f ns/call\n", t_fd_full * ns);
     printf("  baseline: kin + M by %d RNEA columns + bias + Cholesky %8.1f ns/call\n", n, t_naive * ns);
     printf("  speed-up of CRBA path over baseline  %8.2f x   (max rel. difference of q̈ %.1e)\n",
