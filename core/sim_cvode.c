@@ -59,6 +59,8 @@
 #define HW_SIM_HISTORY_MAX_BYTES (64L * 1024L * 1024L)
 #define HW_SIM_MSG 1536
 
+typedef unsigned long long hw_ticks; /* profiling clock ticks (prof_ticks) */
+
 typedef struct hw_sim_part {
     char name[HW_NAME_MAX];
     int off, n;
@@ -143,6 +145,7 @@ struct hw_sim {
     hw_sim_bank bank;
     long fd_rhs, extra_rhs, events, reinits, outputs, roots_ignored, warnings;
     double time_rhs, time_jac, time_lin, time_events, time_total;
+    hw_ticks tk_rhs, tk_jac, tk_lin, tk_events; /* not yet converted (prof_ticks) */
     char msg[HW_SIM_MSG], cvmsg[384], cbmsg[384];
     long fail_flag; /* CVODE flag of the recorded failure (0: none, or not a CVODE flag) */
 };
@@ -154,6 +157,22 @@ static double wall_now(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Profiling clock for the per-call timers (RHS, Jacobian, linear solver, roots, events): the
+ * x86 time-stamp counter where the compiler offers it (~11 ns per read here against ~30 ns for
+ * clock_gettime, and a profiled walk reads it ~400 k times), converted to seconds at the end of
+ * each hw_sim_run by the ratio of wall clock to ticks over that run (modern x86 TSCs run at a
+ * constant rate); elsewhere nanoseconds of CLOCK_MONOTONIC. */
+static hw_ticks prof_ticks(void)
+{
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+    return (hw_ticks)__builtin_ia32_rdtsc();
+#else
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (hw_ticks)ts.tv_sec * 1000000000ull + (hw_ticks)ts.tv_nsec;
+#endif
 }
 
 static void set_msg(char *buf, size_t n, const char *fmt, ...)
@@ -459,10 +478,10 @@ static int cv_rhs(realtype t, N_Vector yv, N_Vector ydv, void *ud)
                     part_of(sim, i), y[i], t);
             return 1;
         }
-    double t0 = sim->cfg.profile ? wall_now() : 0.0;
+    hw_ticks t0 = sim->cfg.profile ? prof_ticks() : 0;
     int r = sim->rhs(t, y, yd, sim->user);
     if (sim->cfg.profile)
-        sim->time_rhs += wall_now() - t0;
+        sim->tk_rhs += prof_ticks() - t0;
     if (r != 0) {
         set_msg(sim->cbmsg, sizeof sim->cbmsg, "right-hand side returned %d (%s) at t = %.17g", r,
                 r > 0 ? "recoverable" : "fatal", t);
@@ -481,7 +500,7 @@ static int cv_roots(realtype t, N_Vector yv, realtype *g, void *ud)
 {
     hw_sim *sim = ud;
     const double *y = N_VGetArrayPointer(yv);
-    double t0 = sim->cfg.profile ? wall_now() : 0.0;
+    hw_ticks t0 = sim->cfg.profile ? prof_ticks() : 0;
     int ret = 0;
     for (int k = 0; k < sim->ngroups && ret == 0; k++) {
         const hw_sim_group *gr = &sim->groups[k];
@@ -498,7 +517,7 @@ static int cv_roots(realtype t, N_Vector yv, realtype *g, void *ud)
             }
     }
     if (sim->cfg.profile)
-        sim->time_events += wall_now() - t0;
+        sim->tk_events += prof_ticks() - t0;
     return ret;
 }
 
@@ -508,7 +527,7 @@ static int fd_jac(hw_sim *sim, realtype t, N_Vector yv, N_Vector fy, double *a, 
                   N_Vector t3)
 {
     const int n = sim->n;
-    double tj = sim->cfg.profile ? wall_now() : 0.0;
+    hw_ticks tj = sim->cfg.profile ? prof_ticks() : 0;
     double h = 0.0;
     if (CVodeGetErrWeights(sim->mem, t1) != CV_SUCCESS || CVodeGetCurrentStep(sim->mem, &h) != CV_SUCCESS)
         return -1;
@@ -540,7 +559,7 @@ static int fd_jac(hw_sim *sim, realtype t, N_Vector yv, N_Vector fy, double *a, 
         }
     }
     if (sim->cfg.profile)
-        sim->time_jac += wall_now() - tj;
+        sim->tk_jac += prof_ticks() - tj;
     return ret;
 }
 
@@ -1071,17 +1090,17 @@ static int lsw_initialize(SUNLinearSolver S)
 static int lsw_setup(SUNLinearSolver S, SUNMatrix A)
 {
     hw_sim_lswrap *w = S->content;
-    double t0 = wall_now();
+    hw_ticks t0 = prof_ticks();
     int r = SUNLinSolSetup(w->inner, A);
-    w->sim->time_lin += wall_now() - t0;
+    w->sim->tk_lin += prof_ticks() - t0;
     return r;
 }
 static int lsw_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype tol)
 {
     hw_sim_lswrap *w = S->content;
-    double t0 = wall_now();
+    hw_ticks t0 = prof_ticks();
     int r = SUNLinSolSolve(w->inner, A, x, b, tol);
-    w->sim->time_lin += wall_now() - t0;
+    w->sim->tk_lin += prof_ticks() - t0;
     return r;
 }
 static sunindextype lsw_lastflag(SUNLinearSolver S)
@@ -1764,6 +1783,7 @@ int hw_sim_start(hw_sim *sim, double t0, const double *y0)
     sim->fd_rhs = sim->extra_rhs = sim->events = sim->reinits = sim->outputs = 0;
     sim->roots_ignored = sim->warnings = 0;
     sim->time_rhs = sim->time_jac = sim->time_lin = sim->time_events = sim->time_total = 0.0;
+    sim->tk_rhs = sim->tk_jac = sim->tk_lin = sim->tk_events = 0;
     sim->h_head = sim->h_count = sim->h_dropped = 0;
     sim->mask_t = -INFINITY;
     sim->mask_win = 0.0;
@@ -1847,7 +1867,7 @@ static int handle_root(hw_sim *sim, double t)
     int stop = st == HW_SIM_STOP;
     if (record_step(sim, t) != 0)
         return HW_SIM_FAILED;
-    double te = sim->cfg.profile ? wall_now() : 0.0;
+    hw_ticks te = sim->cfg.profile ? prof_ticks() : 0;
     double *y = N_VGetArrayPointer(sim->y);
     int unchanged = 1; /* every fired handler returned HW_SIM_UNCHANGED */
     for (int k = 0; k < sim->ngroups; k++) {
@@ -1860,7 +1880,7 @@ static int handle_root(hw_sim *sim, double t)
         int r = g->handler(t, y, sim->rootsfound + g->g0, g->user);
         if (r < 0) {
             if (sim->cfg.profile)
-                sim->time_events += wall_now() - te;
+                sim->tk_events += prof_ticks() - te;
             return fail(sim, 0, "event handler of group %d returned %d (%s) at t = %.17g", k, r,
                         hw_status_string(r), t);
         }
@@ -1870,7 +1890,7 @@ static int handle_root(hw_sim *sim, double t)
             unchanged = 0;
     }
     if (sim->cfg.profile)
-        sim->time_events += wall_now() - te;
+        sim->tk_events += prof_ticks() - te;
     sim->events++;
     if (unchanged) {
         /* Nothing the RHS reads changed: CVODE continues from its own state (its next one-step
@@ -1920,6 +1940,7 @@ int hw_sim_run(hw_sim *sim, double t_end)
     if (!isfinite(t_end))
         return fail(sim, 0, "hw_sim_run: t_end = %g is not finite", t_end);
     double wt = wall_now();
+    hw_ticks kt = prof_ticks();
     int outcome = HW_SIM_REACHED_END;
     sim->cbmsg[0] = sim->cvmsg[0] = '\0';
     if (sim->out_k == 0 && sim->outputs == 0) {
@@ -2004,8 +2025,19 @@ int hw_sim_run(hw_sim *sim, double t_end)
         if (fl == CV_TSTOP_RETURN || tret >= t_end)
             break;
     }
-done:
-    sim->time_total += wall_now() - wt;
+done:;
+    double dw = wall_now() - wt;
+    hw_ticks dk = prof_ticks() - kt;
+    sim->time_total += dw;
+    if (sim->cfg.profile) {
+        /* ticks → s over this run (ticks from hw_sim_start's RHS call are converted here too) */
+        double spt = dk > 0 ? dw / (double)dk : 0.0;
+        sim->time_rhs += (double)sim->tk_rhs * spt;
+        sim->time_jac += (double)sim->tk_jac * spt;
+        sim->time_lin += (double)sim->tk_lin * spt;
+        sim->time_events += (double)sim->tk_events * spt;
+        sim->tk_rhs = sim->tk_jac = sim->tk_lin = sim->tk_events = 0;
+    }
     return outcome;
 }
 
