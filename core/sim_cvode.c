@@ -250,6 +250,13 @@ static int fail(hw_sim *sim, long flag, const char *fmt, ...)
  * a·(x + y) is not a·x + a·y), and the reductions accumulate in the same sequential order, so the
  * results are bit-identical (hw_sim_check_vector_ops compares them with the library's). */
 
+/* GCC's -O2 cost model ("very cheap") vectorises no loop that needs an alias check or an
+ * epilogue, so these element-wise loops stay scalar; vectorising them is exact (every element is
+ * the same expression; no sum is reassociated), so allow it here and in the history Hermite loop. */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC push_options
+#pragma GCC optimize("tree-loop-vectorize", "vect-cost-model=dynamic")
+#endif
 static void nv_linearsum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z)
 {
     const sunindextype n = NV_LENGTH_S(x);
@@ -429,6 +436,10 @@ static realtype nv_wrmsnormmask(N_Vector x, N_Vector w, N_Vector id)
     double m = nv_wsqrsummask(x, w, id) / (double)NV_LENGTH_S(x);
     return m <= 0.0 ? 0.0 : sqrt(m);
 }
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC pop_options
+#endif
 
 /* Install the kernels above in v's ops table (before any clone is made). */
 static void nv_install(N_Vector v)
@@ -1670,6 +1681,10 @@ static void hist_push(hw_sim *sim, double t, const double *y, const double *f)
     sim->h_count++;
 }
 
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC push_options
+#pragma GCC optimize("tree-loop-vectorize", "vect-cost-model=dynamic")
+#endif
 int hw_sim_history_eval(const hw_sim *sim, double t, double *y)
 {
     if (sim == NULL || y == NULL)
@@ -1716,6 +1731,9 @@ int hw_sim_history_eval(const hw_sim *sim, double t, double *y)
         y[i] = h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i];
     return 0;
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC pop_options
+#endif
 
 /* ---- running ----------------------------------------------------------------------------------------- */
 
