@@ -176,6 +176,14 @@ int hw_sim_check_vector_ops(int n, unsigned seed, char *err, size_t nerr);
  * with the first failure in err, or another negative status. */
 int hw_sim_check_elimination(int n, unsigned seed, char *err, size_t nerr);
 
+/* Self-check (added for issue 6): the dense solver keeps SUNDIALS' algorithm, but its LU
+ * (denseGETRF/GETRS) and the dense matrix's zero / copy / scale-add-identity / clone run as the
+ * driver's own copies (the packaged library is unoptimised).  This compares them, bit for bit,
+ * with the library's on 12 random n×n matrices (1..512) from `seed` (exact zeros, pivoting, one
+ * singular matrix that both must refuse alike).  Allocates; not for callbacks.  Returns 0,
+ * HW_ERR_NUMERIC with the first difference in err, or another negative status. */
+int hw_sim_check_dense_ops(int n, unsigned seed, char *err, size_t nerr);
+
 /* Diagnostic for declared patterns (after hw_sim_start): a full finite-difference Jacobian at (t, y)
  * (n + 1 RHS calls; allocates, not for use inside callbacks); counts the entries outside the declared
  * pattern whose magnitude exceeds `thresh`.  Returns that count (≥ 0; the first such entry in

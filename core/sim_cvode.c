@@ -1084,6 +1084,150 @@ static SUNLinearSolver els_create(hw_sim *sim, SUNLinearSolver klu)
     return S;
 }
 
+/* ---- the dense path's LU and matrix operations, built with the project's flags ---------------------- */
+/* The dense solver stays SUNDIALS' algorithm on CVODE's own DQ Jacobian (the independent check of
+ * the coloured Jacobian and the KLU path), but the packaged denseGETRF/GETRS and the dense
+ * SUNMatrix operations are -O0 code (a 48×48 LU: ~64 µs there, ~13 µs at -O2).  The set-up and
+ * solve of the SUNLinSol_Dense object and the zero / copy / scale-add-identity / clone operations
+ * of the matrix are replaced by the same algorithms in the same operation order (column-oriented
+ * LU with partial pivoting: first largest |a_ik| as pivot, row interchange over all columns,
+ * multipliers by one reciprocal, column updates skipped where a_kj = 0; the solve permutes b
+ * first), so the results are bit-identical (hw_sim_check_dense_ops compares them with the
+ * library's). */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC push_options
+#pragma GCC optimize("tree-loop-vectorize", "vect-cost-model=dynamic")
+#endif
+static sunindextype dn_getrf(double **a, sunindextype m, sunindextype n, sunindextype *p)
+{
+    for (sunindextype k = 0; k < n; k++) {
+        double *ck = a[k];
+        sunindextype l = k;
+        for (sunindextype i = k + 1; i < m; i++)
+            if (fabs(ck[i]) > fabs(ck[l]))
+                l = i;
+        p[k] = l;
+        if (ck[l] == 0.0)
+            return k + 1;
+        if (l != k)
+            for (sunindextype j = 0; j < n; j++) {
+                double tmp = a[j][l];
+                a[j][l] = a[j][k];
+                a[j][k] = tmp;
+            }
+        double mult = 1.0 / ck[k];
+        for (sunindextype i = k + 1; i < m; i++)
+            ck[i] *= mult;
+        for (sunindextype j = k + 1; j < n; j++) {
+            double *cj = a[j], akj = cj[k];
+            if (akj != 0.0)
+                for (sunindextype i = k + 1; i < m; i++)
+                    cj[i] -= akj * ck[i];
+        }
+    }
+    return 0;
+}
+
+static void dn_getrs(double **a, sunindextype n, const sunindextype *p, double *b)
+{
+    for (sunindextype k = 0; k < n; k++)
+        if (p[k] != k) {
+            double tmp = b[k];
+            b[k] = b[p[k]];
+            b[p[k]] = tmp;
+        }
+    for (sunindextype k = 0; k < n - 1; k++) {
+        const double *ck = a[k];
+        for (sunindextype i = k + 1; i < n; i++)
+            b[i] -= ck[i] * b[k];
+    }
+    for (sunindextype k = n - 1; k > 0; k--) {
+        const double *ck = a[k];
+        b[k] /= ck[k];
+        for (sunindextype i = 0; i < k; i++)
+            b[i] -= ck[i] * b[k];
+    }
+    b[0] /= a[0][0];
+}
+
+static int dm_zero(SUNMatrix A)
+{
+    double *d = SM_DATA_D(A);
+    const sunindextype nd = SM_LDATA_D(A);
+    for (sunindextype i = 0; i < nd; i++)
+        d[i] = 0.0;
+    return SUNMAT_SUCCESS;
+}
+
+static int dm_copy(SUNMatrix A, SUNMatrix B)
+{
+    if (SUNMatGetID(B) != SUNMATRIX_DENSE || SM_ROWS_D(A) != SM_ROWS_D(B) || SM_COLUMNS_D(A) != SM_COLUMNS_D(B))
+        return SUNMAT_ILL_INPUT;
+    const sunindextype m = SM_ROWS_D(A), n = SM_COLUMNS_D(A);
+    for (sunindextype j = 0; j < n; j++) {
+        const double *s = SM_COLUMN_D(A, j);
+        double *d = SM_COLUMN_D(B, j);
+        for (sunindextype i = 0; i < m; i++)
+            d[i] = s[i];
+    }
+    return SUNMAT_SUCCESS;
+}
+
+static int dm_scaleaddi(realtype c, SUNMatrix A)
+{
+    const sunindextype m = SM_ROWS_D(A), n = SM_COLUMNS_D(A);
+    for (sunindextype j = 0; j < n; j++) {
+        double *cj = SM_COLUMN_D(A, j);
+        for (sunindextype i = 0; i < m; i++)
+            cj[i] *= c;
+        if (j < m)
+            cj[j] += 1.0;
+    }
+    return SUNMAT_SUCCESS;
+}
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC pop_options
+#endif
+
+static void dm_install(SUNMatrix A);
+
+static SUNMatrix dm_clone(SUNMatrix A)
+{
+    SUNMatrix B = SUNMatClone_Dense(A);
+    if (B)
+        dm_install(B);
+    return B;
+}
+
+static void dm_install(SUNMatrix A)
+{
+    A->ops->zero = dm_zero;
+    A->ops->copy = dm_copy;
+    A->ops->scaleaddi = dm_scaleaddi;
+    A->ops->clone = dm_clone;
+}
+
+static int dn_setup(SUNLinearSolver S, SUNMatrix A)
+{
+    SUNLinearSolverContent_Dense c = S->content;
+    if (A == NULL || c == NULL || c->pivots == NULL)
+        return SUNLS_MEM_NULL;
+    c->last_flag = dn_getrf(SM_COLS_D(A), SM_ROWS_D(A), SM_COLUMNS_D(A), c->pivots);
+    return c->last_flag > 0 ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
+}
+
+static int dn_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype tol)
+{
+    (void)tol;
+    SUNLinearSolverContent_Dense c = S->content;
+    if (A == NULL || c == NULL || x == NULL || b == NULL)
+        return SUNLS_MEM_NULL;
+    N_VScale(1.0, b, x);
+    dn_getrs(SM_COLS_D(A), SM_ROWS_D(A), c->pivots, N_VGetArrayPointer(x));
+    c->last_flag = SUNLS_SUCCESS;
+    return SUNLS_SUCCESS;
+}
+
 /* ---- profiling linear-solver wrapper ------------------------------------------------------------- */
 
 static SUNLinearSolver_Type lsw_gettype(SUNLinearSolver S)
@@ -1564,6 +1708,9 @@ static int build(hw_sim *sim, double t0, const double *y0, char *why, size_t nwh
         BUILD_CHECK(sim->A != NULL, "SUNDenseMatrix(%d) failed", n);
         sim->LS = SUNLinSol_Dense(sim->y, sim->A, sim->ctx);
         BUILD_CHECK(sim->LS != NULL, "SUNLinSol_Dense failed");
+        dm_install(sim->A);
+        sim->LS->ops->setup = dn_setup;
+        sim->LS->ops->solve = dn_solve;
     }
     if (sim->cfg.profile) {
         sim->LSwrap = lsw_create(sim, sim->LS);
@@ -2480,5 +2627,108 @@ out:
     free(x);
     free(b);
     free(r);
+    return st;
+}
+
+/* ---- self-check of the dense-path replacements (hw_sim_check_dense_ops) ---------------------------- */
+
+int hw_sim_check_dense_ops(int n, unsigned seed, char *err, size_t nerr)
+{
+    if (n < 1 || n > 512)
+        return hw_errorf(err, nerr, HW_ERR_INVALID, "hw_sim_check_dense_ops: n = %d, expected 1..512", n);
+    SUNContext ctx = NULL;
+    if (SUNContext_Create(NULL, &ctx) != 0)
+        return hw_errorf(err, nerr, HW_ERR_SOLVER, "hw_sim_check_dense_ops: SUNContext_Create failed");
+    /* L*: library objects (reference), M*: with our operations */
+    SUNMatrix LA = SUNDenseMatrix(n, n, ctx), MA = SUNDenseMatrix(n, n, ctx), LB = NULL, MB = NULL;
+    N_Vector Lx = N_VNew_Serial(n, ctx), Mx = N_VNew_Serial(n, ctx), bv = N_VNew_Serial(n, ctx);
+    SUNLinearSolver LS = NULL, MS = NULL;
+    int st = 0;
+    if (LA && MA && Lx && Mx && bv) {
+        LS = SUNLinSol_Dense(Lx, LA, ctx);
+        MS = SUNLinSol_Dense(Mx, MA, ctx);
+    }
+    if (!LS || !MS) {
+        st = hw_errorf(err, nerr, HW_ERR_NOMEM, "hw_sim_check_dense_ops: out of memory");
+        goto out;
+    }
+    dm_install(MA);
+    nv_install(Mx);
+    MS->ops->setup = dn_setup;
+    MS->ops->solve = dn_solve;
+    LB = SUNMatClone(LA);
+    MB = SUNMatClone(MA); /* dm_clone: our operations on the clone too */
+    if (!LB || !MB || MB->ops->copy != dm_copy) {
+        st = hw_errorf(err, nerr, HW_ERR_NOMEM, "hw_sim_check_dense_ops: clone failed or lost the operations");
+        goto out;
+    }
+    const size_t nn = (size_t)n * (size_t)n;
+    unsigned s = seed ? seed : 1u;
+    for (int trial = 0; trial < 12 && st == 0; trial++) {
+        double *la = SM_DATA_D(LA), *ma = SM_DATA_D(MA), *b = N_VGetArrayPointer(bv);
+        for (size_t q = 0; q < nn; q++) {
+            double v = (double)lcg(&s) / 8388608.0 - 1.0;
+            if (lcg(&s) % 7u == 0)
+                v = 0.0; /* exact zeros: the a_kj = 0 skips */
+            la[q] = ma[q] = v;
+        }
+        for (int i = 0; i < n; i++)
+            b[i] = (double)lcg(&s) / 8388608.0 - 1.0;
+        const char *what = NULL;
+        /* matrix operations: copy out, scale-add-identity, copy back, zero */
+        SUNMatCopy(LA, LB);
+        SUNMatCopy(MA, MB);
+        SUNMatScaleAddI(-0.37 * (trial + 1), LB);
+        SUNMatScaleAddI(-0.37 * (trial + 1), MB);
+        if (memcmp(SM_DATA_D(LB), SM_DATA_D(MB), nn * sizeof(double)) != 0)
+            what = "SUNMatCopy + SUNMatScaleAddI";
+        SUNMatCopy(LB, LA);
+        SUNMatCopy(MB, MA);
+        if (!what && memcmp(la, ma, nn * sizeof(double)) != 0)
+            what = "SUNMatCopy";
+        if (trial == 11 && n > 1) /* a singular matrix: a zero column */
+            for (int i = 0; i < n; i++)
+                la[(size_t)(n / 2) * n + i] = ma[(size_t)(n / 2) * n + i] = 0.0;
+        int rl = SUNLinSolSetup(LS, LA), rm = SUNLinSolSetup(MS, MA);
+        if (!what && (rl != rm || SUNLinSolLastFlag(LS) != SUNLinSolLastFlag(MS)))
+            what = "the set-up's return value";
+        if (!what && memcmp(la, ma, nn * sizeof(double)) != 0)
+            what = "the LU factors";
+        if (!what && rl == 0) {
+            SUNLinSolSolve(LS, LA, Lx, bv, 0.0);
+            SUNLinSolSolve(MS, MA, Mx, bv, 0.0);
+            if (memcmp(N_VGetArrayPointer(Lx), N_VGetArrayPointer(Mx), (size_t)n * sizeof(double)) != 0)
+                what = "the solve";
+        }
+        if (!what && trial == 11 && n > 1 && rl == 0)
+            what = "the singular matrix (not refused)";
+        SUNMatZero(LB);
+        SUNMatZero(MB);
+        if (!what && memcmp(SM_DATA_D(LB), SM_DATA_D(MB), nn * sizeof(double)) != 0)
+            what = "SUNMatZero";
+        if (what)
+            st = hw_errorf(err, nerr, HW_ERR_NUMERIC, "hw_sim_check_dense_ops: n = %d, trial %d: %s differs from "
+                           "the library's", n, trial, what);
+    }
+out:
+    if (LS)
+        SUNLinSolFree(LS);
+    if (MS)
+        SUNLinSolFree(MS);
+    if (LA)
+        SUNMatDestroy(LA);
+    if (MA)
+        SUNMatDestroy(MA);
+    if (LB)
+        SUNMatDestroy(LB);
+    if (MB)
+        SUNMatDestroy(MB);
+    if (Lx)
+        N_VDestroy(Lx);
+    if (Mx)
+        N_VDestroy(Mx);
+    if (bv)
+        N_VDestroy(bv);
+    SUNContext_Free(&ctx);
     return st;
 }

@@ -586,6 +586,24 @@ static void test_static_elimination(void **state)
     hw_sim_destroy(&sd);
 }
 
+/* The dense path's LU and matrix operations (core/sim_cvode.c's copies of SUNDIALS' algorithms)
+ * against the library's, bit for bit (hw_sim_check_dense_ops); a different operation order (e.g.
+ * a·(1/p) for a/p in the solve, or a row-wise update) would fail it. */
+static void test_dense_ops_match_library(void **state)
+{
+    (void)state;
+    char err[256] = "";
+    const int sizes[] = {1, 2, 5, 48, 130};
+    for (size_t k = 0; k < sizeof sizes / sizeof sizes[0]; k++) {
+        int st = hw_sim_check_dense_ops(sizes[k], 4242u + (unsigned)k, err, sizeof err);
+        if (st != 0)
+            fail_msg("%s", err);
+    }
+    err[0] = '\0';
+    assert_int_equal(hw_sim_check_dense_ops(0, 1u, err, sizeof err), HW_ERR_INVALID);
+    assert_non_null(strstr(err, "n = 0"));
+}
+
 static void test_wrong_pattern_is_detectable(void **state)
 {
     (void)state;
@@ -1075,6 +1093,7 @@ int main(void)
         cmocka_unit_test(test_klu_and_dense_agree),
         cmocka_unit_test(test_vector_ops_match_library),
         cmocka_unit_test(test_static_elimination),
+        cmocka_unit_test(test_dense_ops_match_library),
         cmocka_unit_test(test_wrong_pattern_is_detectable),
         cmocka_unit_test(test_history_delay_equation),
         cmocka_unit_test(test_history_across_event),
