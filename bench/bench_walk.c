@@ -3,7 +3,8 @@
  * Runs the walker with KLU and with the dense solver (profiled), prints the real-time factor and
  * where the time goes (RHS, Jacobian, linear solve, events), the accepted-step histogram, and a
  * tolerance convergence study (speed, step length, COT at the default tolerances vs 10x and 100x
- * tighter).  BENCH_WALK_STEPS=1 adds a run with the step diagnosis (hw_walker.diag_steps). */
+ * tighter).  BENCH_WALK_STEPS=1 adds a run with the step diagnosis (hw_walker.diag_steps);
+ * BENCH_WALK_ENSEMBLE=N the convergence study over N perturbed starts (see ensemble()). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -123,6 +124,85 @@ static int run(const hw_walker_model *m0, hw_solver solver, double tol_scale, in
     return 0;
 }
 
+/* One unprofiled quiet run at tolerance scale tol_scale with the HAT angle shifted by dtheta;
+ * returns 0 and fills *g and *steps, or 1. */
+static int quiet_run(const hw_walker_model *m0, double tol_scale, double dtheta, hw_gait_summary *g,
+                     long *steps, int *completed)
+{
+    static hw_walker_model m;
+    m = *m0;
+    m.cfg.rtol *= tol_scale;
+    m.cfg.atol *= tol_scale;
+    for (int k = 0; k < 5; k++)
+        m.atol_part[k] *= tol_scale;
+    m.skel.q0[2] += dtheta;
+    hw_walker w;
+    char err[512];
+    if (hw_walker_init(&w, &m, err, sizeof err) != 0) {
+        fprintf(stderr, "bench_walk: %s\n", err);
+        return 1;
+    }
+    if (hw_walker_run(&w) != 0) {
+        fprintf(stderr, "bench_walk: %s\n", w.message);
+        hw_walker_deinit(&w);
+        return 1;
+    }
+    int st = hw_walker_summarise(&w, NULL, g, err, sizeof err);
+    *steps = w.stats.steps;
+    *completed = w.outcome == HW_WALK_COMPLETED;
+    hw_walker_deinit(&w);
+    if (st != 0)
+        fprintf(stderr, "bench_walk: %s\n", err);
+    return st != 0;
+}
+
+#define ENS_MAX 101
+static int ensemble(const hw_walker_model *m, int n)
+{
+    if (n < 2 || n > ENS_MAX) {
+        fprintf(stderr, "bench_walk: BENCH_WALK_ENSEMBLE=%d: expected 2..%d runs\n", n, ENS_MAX);
+        return 1;
+    }
+    static const double scale[2] = {1.0, 0.1};
+    double v[2][3][ENS_MAX];
+    long steps[2] = {0, 0};
+    int done[2] = {0, 0};
+    for (int s = 0; s < 2; s++)
+        for (int i = 0; i < n; i++) {
+            hw_gait_summary g;
+            long ns;
+            int c;
+            if (quiet_run(m, scale[s], (double)(i - n / 2) * 3e-9, &g, &ns, &c))
+                return 1;
+            v[s][0][i] = g.speed;
+            v[s][1][i] = g.step_length;
+            v[s][2][i] = g.cot_metab;
+            steps[s] += ns;
+            done[s] += c;
+        }
+    static const char *name[3] = {"speed", "step length", "COT"};
+    printf("ensemble of %d starts (HAT angle + k*3e-9 rad): default %d completed, %.0f steps mean; "
+           "10x tighter %d completed, %.0f steps mean\n", n, done[0], (double)steps[0] / n, done[1],
+           (double)steps[1] / n);
+    for (int q = 0; q < 3; q++) {
+        double ref = 0.0, lo = INFINITY, hi = -INFINITY;
+        for (int i = 0; i < n; i++)
+            ref += v[1][q][i] / n;
+        double tmax = 0.0, dmax = 0.0, drms = 0.0;
+        for (int i = 0; i < n; i++) {
+            tmax = fmax(tmax, fabs(v[1][q][i] - ref) / ref);
+            double e = fabs(v[0][q][i] - ref) / ref;
+            dmax = fmax(dmax, e);
+            drms += e * e / n;
+            lo = fmin(lo, v[0][q][i]);
+            hi = fmax(hi, v[0][q][i]);
+        }
+        printf("  %-11s reference %.6g (tight spread %.1e): default %.6g..%.6g, relative error max "
+               "%.1e rms %.1e\n", name[q], ref, tmax, lo, hi, dmax, sqrt(drms));
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     const char *model = argc > 1 ? argv[1] : "data/models/gh2010.yaml";
@@ -156,5 +236,14 @@ int main(int argc, char **argv)
                fabs(g0.step_length - g2.step_length) / g2.step_length,
                fabs(g0.cot_metab - g2.cot_metab) / g2.cot_metab);
     }
+    /* BENCH_WALK_ENSEMBLE=N: the convergence statement over N perturbed starts.  A single
+     * default-vs-tight pair is one sample of the integration error: at the default tolerances the
+     * discrete events (contact re-touches, gait transitions) turn an error of ~1e-6 into a path
+     * that differs by a few 1e-3 in the 20 s speed, and which runs do so depends on the last bits of
+     * the start.  So N starts with the HAT angle perturbed by k*3e-9 rad (k = -N/2 .. N/2, far
+     * below any physical meaning) are run at the default and at 10x tighter tolerances; the
+     * reference is the tight ensemble's mean (its own spread is printed: it must be far smaller). */
+    if (getenv("BENCH_WALK_ENSEMBLE"))
+        return ensemble(&m, atoi(getenv("BENCH_WALK_ENSEMBLE")));
     return 0;
 }
