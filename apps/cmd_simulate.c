@@ -19,11 +19,14 @@
 static const char USAGE[] =
     "hillwalk simulate [--model FILE] [--params FILE] [--duration S] [--out DIR]\n"
     "                         [--solver klu|dense] [--rtol R] [--atol A] [--ref FILE] [--quiet]\n"
+    "                         [--profile]\n"
     "  --model FILE     walker model file (default data/models/gh2010.yaml)\n"
     "  --params FILE    parameter overrides (set: {name: value})\n"
     "  --duration S     simulated time, s, 0 < S <= 3600 (default: the model's run.duration, 20)\n"
     "  --out DIR        write summary.json, gait_cycle.csv, timeseries.csv, events.csv there\n"
     "  --ref FILE       reference gait cycle (default data/reference/winter1991_normal.csv)\n"
+    "  --profile        time the right-hand side, Jacobian, linear solver and events (summary.json\n"
+    "                   \"profile_s\"; the timers cost a few per cent of the run)\n"
     "exit status: 0 when the run was simulated and its outputs written, whatever its outcome\n"
     "  (completed, fell, non-finite state, integrator failure: see summary.json \"outcome\");\n"
     "  1 runtime failure (unreadable or invalid model, parameter or reference file, --out not\n"
@@ -35,7 +38,7 @@ int hw_cmd_simulate(int argc, char **argv)
     const char *ref = "data/reference/winter1991_normal.csv";
     const char *solver = NULL;
     double duration = 0.0, rtol = 0.0, atol = 0.0;
-    int quiet = 0;
+    int quiet = 0, profile = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         int has = i + 1 < argc;
@@ -55,6 +58,8 @@ int hw_cmd_simulate(int argc, char **argv)
             solver = argv[++i];
         else if (strcmp(a, "--quiet") == 0)
             quiet = 1;
+        else if (strcmp(a, "--profile") == 0)
+            profile = 1;
         else if ((strcmp(a, "--duration") == 0 || strcmp(a, "--rtol") == 0 ||
                   strcmp(a, "--atol") == 0) &&
                  has) {
@@ -93,7 +98,7 @@ int hw_cmd_simulate(int argc, char **argv)
         m.cfg.atol = atol;
     if (solver)
         m.cfg.solver = strcmp(solver, "dense") == 0 ? HW_SOLVER_DENSE : HW_SOLVER_KLU;
-    m.cfg.profile = 1;
+    m.cfg.profile = profile;
     /* the reference and the output folder are checked before the run, not after it; the
      * reference is read once, here, for the summary and the figures */
     static hw_refdata rd;

@@ -310,13 +310,15 @@ int hw_walker_write_summary_json(FILE *f, const char *model_path, const char *pa
     hw_json_int(&j, "history_snapshots", w->snapshot_evals);
     hw_json_int(&j, "numeric_retries", w->numeric_issues);
     hw_json_end(&j);
-    hw_json_object(&j, "profile_s", 0);
-    hw_json_sig(&j, "rhs", st->time_rhs, 4);
-    hw_json_sig(&j, "jacobian", st->time_jac, 4);
-    hw_json_sig(&j, "linear", st->time_lin, 4);
-    hw_json_sig(&j, "events", st->time_events, 4);
-    hw_json_sig(&j, "total", st->time_total, 4);
-    hw_json_end(&j);
+    if (w->m->cfg.profile) { /* only a profiled run has the breakdown (hillwalk simulate --profile) */
+        hw_json_object(&j, "profile_s", 0);
+        hw_json_sig(&j, "rhs", st->time_rhs, 4);
+        hw_json_sig(&j, "jacobian", st->time_jac, 4);
+        hw_json_sig(&j, "linear", st->time_lin, 4);
+        hw_json_sig(&j, "events", st->time_events, 4);
+        hw_json_sig(&j, "total", st->time_total, 4);
+        hw_json_end(&j);
+    }
     hw_json_sig(&j, "wall_time_s", w->wall, 10);
     hw_json_sig(&j, "real_time_factor", w->wall > 0 ? g->time / w->wall : (double)NAN, 10);
     hw_json_end(&j);
