@@ -56,6 +56,9 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
+/* Every vector here is serial (N_VNew_Serial and CVODE's clones of it), so the data pointer is read
+ * with NV_DATA_S instead of N_VGetArrayPointer, whose generic and serial layers are two unoptimised
+ * calls (~0.5 % of the walk: cv_rhs alone makes two per call). */
 #define HW_SIM_HISTORY_MAX_BYTES (64L * 1024L * 1024L)
 #define HW_SIM_MSG 1536
 
@@ -480,8 +483,8 @@ static void cv_err(int code, const char *module, const char *function, char *msg
 static int cv_rhs(realtype t, N_Vector yv, N_Vector ydv, void *ud)
 {
     hw_sim *sim = ud;
-    const double *y = N_VGetArrayPointer(yv);
-    double *yd = N_VGetArrayPointer(ydv);
+    const double *y = NV_DATA_S(yv);
+    double *yd = NV_DATA_S(ydv);
     const int n = sim->n;
     for (int i = 0; i < n; i++)
         if (!isfinite(y[i])) {
@@ -510,7 +513,7 @@ static int cv_rhs(realtype t, N_Vector yv, N_Vector ydv, void *ud)
 static int cv_roots(realtype t, N_Vector yv, realtype *g, void *ud)
 {
     hw_sim *sim = ud;
-    const double *y = N_VGetArrayPointer(yv);
+    const double *y = NV_DATA_S(yv);
     hw_ticks t0 = sim->cfg.profile ? prof_ticks() : 0;
     int ret = 0;
     for (int k = 0; k < sim->ngroups && ret == 0; k++) {
@@ -542,9 +545,9 @@ static int fd_jac(hw_sim *sim, realtype t, N_Vector yv, N_Vector fy, double *a, 
     double h = 0.0;
     if (CVodeGetErrWeights(sim->mem, t1) != CV_SUCCESS || CVodeGetCurrentStep(sim->mem, &h) != CV_SUCCESS)
         return -1;
-    const double *ewt = N_VGetArrayPointer(t1);
-    const double *y = N_VGetArrayPointer(yv), *f0 = N_VGetArrayPointer(fy);
-    double *yp = N_VGetArrayPointer(t2), *fp = N_VGetArrayPointer(t3);
+    const double *ewt = NV_DATA_S(t1);
+    const double *y = NV_DATA_S(yv), *f0 = NV_DATA_S(fy);
+    double *yp = NV_DATA_S(t2), *fp = NV_DATA_S(t3);
     const double uround = SUN_UNIT_ROUNDOFF, srur = sqrt(uround);
     double fnorm = N_VWrmsNorm(fy, t1);
     double min_inc = fnorm != 0.0 ? 1000.0 * fabs(h) * uround * (double)n * fnorm : 1.0;
@@ -1021,8 +1024,8 @@ static int els_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, rea
     hw_sim_els *c = S->content;
     if (c->use_klu)
         return SUNLinSolSolve(c->klu, A, x, b, tol);
-    double *xd = N_VGetArrayPointer(x);
-    memcpy(xd, N_VGetArrayPointer(b), (size_t)c->e.n * sizeof *xd);
+    double *xd = NV_DATA_S(x);
+    memcpy(xd, NV_DATA_S(b), (size_t)c->e.n * sizeof *xd);
     elim_solve(&c->e, xd);
     c->last_flag = SUNLS_SUCCESS;
     return SUNLS_SUCCESS;
@@ -1223,7 +1226,7 @@ static int dn_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, real
     if (A == NULL || c == NULL || x == NULL || b == NULL)
         return SUNLS_MEM_NULL;
     N_VScale(1.0, b, x);
-    dn_getrs(SM_COLS_D(A), SM_ROWS_D(A), c->pivots, N_VGetArrayPointer(x));
+    dn_getrs(SM_COLS_D(A), SM_ROWS_D(A), c->pivots, NV_DATA_S(x));
     c->last_flag = SUNLS_SUCCESS;
     return SUNLS_SUCCESS;
 }
@@ -1653,7 +1656,7 @@ static int build(hw_sim *sim, double t0, const double *y0, char *why, size_t nwh
     sim->tmp = N_VNew_Serial(n, sim->ctx);
     sim->tmp2 = N_VNew_Serial(n, sim->ctx);
     BUILD_CHECK(sim->y && sim->tmp && sim->tmp2, "cannot allocate vectors of length %d", n);
-    memcpy(N_VGetArrayPointer(sim->y), y0, (size_t)n * sizeof(double));
+    memcpy(NV_DATA_S(sim->y), y0, (size_t)n * sizeof(double));
     nv_install(sim->y);
     nv_install(sim->tmp);
     nv_install(sim->tmp2);
@@ -1667,7 +1670,7 @@ static int build(hw_sim *sim, double t0, const double *y0, char *why, size_t nwh
         sim->atolv = N_VNew_Serial(n, sim->ctx);
         BUILD_CHECK(sim->atolv != NULL, "cannot allocate the tolerance vector");
         nv_install(sim->atolv);
-        double *a = N_VGetArrayPointer(sim->atolv);
+        double *a = NV_DATA_S(sim->atolv);
         for (int i = 0; i < n; i++)
             a[i] = sim->cfg.atol;
         for (int k = 0; k < sim->natols; k++)
@@ -1844,7 +1847,7 @@ int hw_sim_history_eval(const hw_sim *sim, double t, double *y)
         return 0;
     }
     if (!sim->hist_on || sim->h_count == 0) {
-        memcpy(y, N_VGetArrayPointer(sim->y), (size_t)n * sizeof *y);
+        memcpy(y, NV_DATA_S(sim->y), (size_t)n * sizeof *y);
         return HW_ERR_INVALID;
     }
     long first = hidx(sim, 0), last = hidx(sim, sim->h_count - 1);
@@ -1934,7 +1937,7 @@ int hw_sim_start(hw_sim *sim, double t0, const double *y0)
         if (st)
             return st;
     } else {
-        memcpy(N_VGetArrayPointer(sim->y), y0, (size_t)sim->n * sizeof *y0);
+        memcpy(NV_DATA_S(sim->y), y0, (size_t)sim->n * sizeof *y0);
         if (CVodeReInit(sim->mem, t0, sim->y) != CV_SUCCESS) {
             set_msg(sim->msg, sizeof sim->msg, "hw_sim_start: CVodeReInit failed: %s", sim->cvmsg);
             return HW_ERR_SOLVER;
@@ -1957,7 +1960,7 @@ int hw_sim_start(hw_sim *sim, double t0, const double *y0)
     sim->failed = 0;
     sim->started = 1;
     if (sim->hist_on) {
-        double *f = N_VGetArrayPointer(sim->tmp);
+        double *f = NV_DATA_S(sim->tmp);
         int r = cv_rhs(t0, sim->y, sim->tmp, sim);
         sim->extra_rhs++;
         if (r != 0) {
@@ -1987,7 +1990,7 @@ static int emit_outputs(hw_sim *sim, double t)
         } else {
             if (CVodeGetDky(sim->mem, fmin(tk, t), 0, sim->tmp2) != CV_SUCCESS)
                 return fail(sim, 0, "cannot interpolate the output at t = %.17g: %s", tk, sim->cvmsg);
-            yk = N_VGetArrayPointer(sim->tmp2);
+            yk = NV_DATA_S(sim->tmp2);
         }
         sim->out_k++;
         sim->outputs++;
@@ -2005,7 +2008,7 @@ static int record_step(hw_sim *sim, double t)
         fail(sim, 0, "cannot interpolate the derivative at t = %.17g: %s", t, sim->cvmsg);
         return -1;
     }
-    hist_push(sim, t, N_VGetArrayPointer(sim->y), N_VGetArrayPointer(sim->tmp));
+    hist_push(sim, t, NV_DATA_S(sim->y), NV_DATA_S(sim->tmp));
     return 0;
 }
 
@@ -2033,7 +2036,7 @@ static int handle_root(hw_sim *sim, double t)
     if (record_step(sim, t) != 0)
         return HW_SIM_FAILED;
     hw_ticks te = sim->cfg.profile ? prof_ticks() : 0;
-    double *y = N_VGetArrayPointer(sim->y);
+    double *y = NV_DATA_S(sim->y);
     int unchanged = 1; /* every fired handler returned HW_SIM_UNCHANGED */
     for (int k = 0; k < sim->ngroups; k++) {
         const hw_sim_group *g = &sim->groups[k];
@@ -2075,7 +2078,7 @@ static int handle_root(hw_sim *sim, double t)
         sim->extra_rhs++;
         if (r != 0)
             return fail(sim, 0, "right-hand side failed after the event at t = %.17g", t);
-        hist_push(sim, t, y, N_VGetArrayPointer(sim->tmp));
+        hist_push(sim, t, y, NV_DATA_S(sim->tmp));
     }
     double hlast = 0.0;
     CVodeGetLastStep(sim->mem, &hlast);
@@ -2183,7 +2186,7 @@ int hw_sim_run(hw_sim *sim, double t_end)
             outcome = HW_SIM_STOPPED;
             goto done;
         }
-        if (sim->step_fn && sim->step_fn(tret, N_VGetArrayPointer(sim->y), sim->step_user) != 0) {
+        if (sim->step_fn && sim->step_fn(tret, NV_DATA_S(sim->y), sim->step_user) != 0) {
             outcome = HW_SIM_STOPPED;
             goto done;
         }
@@ -2219,7 +2222,7 @@ int hw_sim_weighted_errors(hw_sim *sim, double *e)
     if (CVodeGetEstLocalErrors(sim->mem, sim->tmp) != CV_SUCCESS ||
         CVodeGetErrWeights(sim->mem, sim->tmp2) != CV_SUCCESS)
         return HW_ERR_INVALID;
-    const double *le = N_VGetArrayPointer(sim->tmp), *w = N_VGetArrayPointer(sim->tmp2);
+    const double *le = NV_DATA_S(sim->tmp), *w = NV_DATA_S(sim->tmp2);
     for (int i = 0; i < sim->n; i++)
         e[i] = fabs(le[i] * w[i]);
     return HW_OK;
@@ -2234,7 +2237,7 @@ const double *hw_sim_state(const hw_sim *sim)
 {
     if (sim == NULL || !sim->built)
         return NULL;
-    return N_VGetArrayPointer(sim->y);
+    return NV_DATA_S(sim->y);
 }
 
 void hw_sim_get_stats(const hw_sim *sim, hw_sim_stats *st)
@@ -2407,7 +2410,7 @@ int hw_sim_check_vector_ops(int n, unsigned seed, char *err, size_t nerr)
     for (int trial = 0; trial < 8; trial++) {
         /* inputs: mixed magnitudes and signs, some exact zeros, ±0 */
         for (int k = 0; k < 3; k++) {
-            double *l = N_VGetArrayPointer(L[k]), *m = N_VGetArrayPointer(M[k]);
+            double *l = NV_DATA_S(L[k]), *m = NV_DATA_S(M[k]);
             for (int i = 0; i < n; i++) {
                 s = s * 1103515245u + 12345u;
                 double u = (double)((s >> 8) & 0xffffff) / 16777216.0;
@@ -2423,7 +2426,7 @@ int hw_sim_check_vector_ops(int n, unsigned seed, char *err, size_t nerr)
         }
 #define CHECK_VEC(name, kz)                                                                            \
     do {                                                                                               \
-        if (!same_bits(N_VGetArrayPointer(L[kz]), N_VGetArrayPointer(M[kz]), n) && bad++ == 0)         \
+        if (!same_bits(NV_DATA_S(L[kz]), NV_DATA_S(M[kz]), n) && bad++ == 0)         \
             snprintf(what, sizeof what, "%s (trial %d, a = %g, b = %g)", name, trial, a, b);           \
     } while (0)
 #define CHECK_VAL(name, lv, mv)                                                                        \
@@ -2439,16 +2442,16 @@ int hw_sim_check_vector_ops(int n, unsigned seed, char *err, size_t nerr)
             st = hw_errorf(err, nerr, HW_ERR_NOMEM, "hw_sim_check_vector_ops: out of memory");
             goto out;
         }
-        memcpy(x0, N_VGetArrayPointer(L[0]), (size_t)n * sizeof *x0);
-        memcpy(x0 + n, N_VGetArrayPointer(L[1]), (size_t)n * sizeof *x0);
+        memcpy(x0, NV_DATA_S(L[0]), (size_t)n * sizeof *x0);
+        memcpy(x0 + n, NV_DATA_S(L[1]), (size_t)n * sizeof *x0);
         for (int ia = 0; ia < nsc; ia++)
             for (int ib = 0; ib < nsc; ib++)
                 for (int alias = 0; alias < 3; alias++) { /* z separate, z = x, z = y */
                     a = sc[ia];
                     b = sc[ib];
                     for (int k = 0; k < 2; k++) {
-                        memcpy(N_VGetArrayPointer(L[k]), x0 + (size_t)k * n, (size_t)n * sizeof *x0);
-                        memcpy(N_VGetArrayPointer(M[k]), x0 + (size_t)k * n, (size_t)n * sizeof *x0);
+                        memcpy(NV_DATA_S(L[k]), x0 + (size_t)k * n, (size_t)n * sizeof *x0);
+                        memcpy(NV_DATA_S(M[k]), x0 + (size_t)k * n, (size_t)n * sizeof *x0);
                     }
                     int kz = alias == 0 ? 3 : alias - 1;
                     N_VLinearSum_Serial(a, L[0], b, L[1], L[kz]);
@@ -2460,8 +2463,8 @@ int hw_sim_check_vector_ops(int n, unsigned seed, char *err, size_t nerr)
                         CHECK_VEC("N_VScale", alias == 0 ? 3 : 0);
                     }
                 }
-        memcpy(N_VGetArrayPointer(L[0]), x0, (size_t)n * sizeof *x0);
-        memcpy(N_VGetArrayPointer(M[0]), x0, (size_t)n * sizeof *x0);
+        memcpy(NV_DATA_S(L[0]), x0, (size_t)n * sizeof *x0);
+        memcpy(NV_DATA_S(M[0]), x0, (size_t)n * sizeof *x0);
         free(x0);
         a = b = 0.0;
         N_VConst_Serial(0.37, L[3]);
@@ -2665,7 +2668,7 @@ int hw_sim_check_dense_ops(int n, unsigned seed, char *err, size_t nerr)
     const size_t nn = (size_t)n * (size_t)n;
     unsigned s = seed ? seed : 1u;
     for (int trial = 0; trial < 12 && st == 0; trial++) {
-        double *la = SM_DATA_D(LA), *ma = SM_DATA_D(MA), *b = N_VGetArrayPointer(bv);
+        double *la = SM_DATA_D(LA), *ma = SM_DATA_D(MA), *b = NV_DATA_S(bv);
         for (size_t q = 0; q < nn; q++) {
             double v = (double)lcg(&s) / 8388608.0 - 1.0;
             if (lcg(&s) % 7u == 0)
@@ -2697,7 +2700,7 @@ int hw_sim_check_dense_ops(int n, unsigned seed, char *err, size_t nerr)
         if (!what && rl == 0) {
             SUNLinSolSolve(LS, LA, Lx, bv, 0.0);
             SUNLinSolSolve(MS, MA, Mx, bv, 0.0);
-            if (memcmp(N_VGetArrayPointer(Lx), N_VGetArrayPointer(Mx), (size_t)n * sizeof(double)) != 0)
+            if (memcmp(NV_DATA_S(Lx), NV_DATA_S(Mx), (size_t)n * sizeof(double)) != 0)
                 what = "the solve";
         }
         if (!what && trial == 11 && n > 1 && rl == 0)
