@@ -2,6 +2,8 @@
 #include "core/hw.h"
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -38,8 +40,15 @@ int hw_errorf(char *err, size_t n, int status, const char *fmt, ...)
 
 int hw_all_finite(const double *x, int n)
 {
-    for (int i = 0; i < n; i++)
-        if (!isfinite(x[i]))
-            return 0;
-    return 1;
+    /* isfinite(v) <=> the exponent bits are not all ones (IEEE 754 binary64).  Testing the bits
+     * with an integer OR over the whole array, without an early exit, lets the compiler vectorise
+     * the loop: the integrator calls this on every state and derivative (2 x 48 values per RHS). */
+    const uint64_t EXP = UINT64_C(0x7ff0000000000000);
+    uint64_t bad = 0;
+    for (int i = 0; i < n; i++) {
+        uint64_t b;
+        memcpy(&b, &x[i], sizeof b);
+        bad |= (uint64_t)((b & EXP) == EXP);
+    }
+    return bad == 0;
 }

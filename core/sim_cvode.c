@@ -486,12 +486,13 @@ static int cv_rhs(realtype t, N_Vector yv, N_Vector ydv, void *ud)
     const double *y = NV_DATA_S(yv);
     double *yd = NV_DATA_S(ydv);
     const int n = sim->n;
-    for (int i = 0; i < n; i++)
-        if (!isfinite(y[i])) {
-            set_msg(sim->cbmsg, sizeof sim->cbmsg, "non-finite state y[%d] (part %s) = %g at t = %.17g", i,
-                    part_of(sim, i), y[i], t);
-            return 1;
-        }
+    if (!hw_all_finite(y, n)) /* the vectorised test first; the scan only names the component */
+        for (int i = 0; i < n; i++)
+            if (!isfinite(y[i])) {
+                set_msg(sim->cbmsg, sizeof sim->cbmsg, "non-finite state y[%d] (part %s) = %g at t = %.17g",
+                        i, part_of(sim, i), y[i], t);
+                return 1;
+            }
     hw_ticks t0 = sim->cfg.profile ? prof_ticks() : 0;
     int r = sim->rhs(t, y, yd, sim->user);
     if (sim->cfg.profile)
@@ -501,12 +502,13 @@ static int cv_rhs(realtype t, N_Vector yv, N_Vector ydv, void *ud)
                 r > 0 ? "recoverable" : "fatal", t);
         return r > 0 ? 1 : -1;
     }
-    for (int i = 0; i < n; i++)
-        if (!isfinite(yd[i])) {
-            set_msg(sim->cbmsg, sizeof sim->cbmsg, "non-finite derivative ydot[%d] (part %s) = %g at t = %.17g",
-                    i, part_of(sim, i), yd[i], t);
-            return 1;
-        }
+    if (!hw_all_finite(yd, n))
+        for (int i = 0; i < n; i++)
+            if (!isfinite(yd[i])) {
+                set_msg(sim->cbmsg, sizeof sim->cbmsg,
+                        "non-finite derivative ydot[%d] (part %s) = %g at t = %.17g", i, part_of(sim, i), yd[i], t);
+                return 1;
+            }
     return 0;
 }
 

@@ -7,6 +7,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -1078,6 +1079,28 @@ static void test_config_options_honoured(void **state)
     free(s);
 }
 
+/* hw_all_finite tests the exponent bits without an early exit (so that it vectorises): it must
+ * agree with an isfinite() scan for every special value at every position and length, including
+ * the lengths around the vector widths (tails). */
+static void test_all_finite_bits(void **state)
+{
+    (void)state;
+    const double special[] = {NAN, -NAN, INFINITY, -INFINITY, DBL_MAX, -DBL_MAX, DBL_MIN / 4.0, -0.0, 0.0, 1.0};
+    double x[67];
+    for (int n = 0; n <= 67; n++)
+        for (int pos = 0; pos < (n > 0 ? n : 1); pos++)
+            for (size_t k = 0; k < sizeof special / sizeof special[0]; k++) {
+                for (int i = 0; i < n; i++)
+                    x[i] = 0.5 + i;
+                if (n > 0)
+                    x[pos] = special[k];
+                int want = 1;
+                for (int i = 0; i < n; i++)
+                    want &= isfinite(x[i]) != 0;
+                assert_int_equal(hw_all_finite(x, n), want);
+            }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1104,6 +1127,7 @@ int main(void)
         cmocka_unit_test(test_bad_inputs),
         cmocka_unit_test(test_profile_and_restart),
         cmocka_unit_test(test_config_options_honoured),
+        cmocka_unit_test(test_all_finite_bits),
     };
     return cmocka_run_group_tests_name("sim", tests, NULL, NULL);
 }
