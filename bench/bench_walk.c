@@ -4,7 +4,8 @@
  * where the time goes (RHS, Jacobian, linear solve, events), the accepted-step histogram, and a
  * tolerance convergence study (speed, step length, COT at the default tolerances vs 10x and 100x
  * tighter).  BENCH_WALK_STEPS=1 adds a run with the step diagnosis (hw_walker.diag_steps);
- * BENCH_WALK_ENSEMBLE=N the convergence study over N perturbed starts (see ensemble()). */
+ * BENCH_WALK_ENSEMBLE=N the convergence study over N perturbed starts (see ensemble());
+ * BENCH_WALK_ENSEMBLE_LIST=1 also lists each start's figures. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -181,6 +182,10 @@ static int ensemble(const hw_walker_model *m, int n)
             done[s] += c;
         }
     static const char *name[3] = {"speed", "step length", "COT"};
+    if (getenv("BENCH_WALK_ENSEMBLE_LIST")) /* per start: default and 10x tighter figures */
+        for (int i = 0; i < n; i++)
+            printf("  start %+3d: speed %.7f / %.7f  step %.7f / %.7f  COT %.7f / %.7f\n", i - n / 2,
+                   v[0][0][i], v[1][0][i], v[0][1][i], v[1][1][i], v[0][2][i], v[1][2][i]);
     printf("ensemble of %d starts (HAT angle + k*3e-9 rad): default %d completed, %.0f steps mean; "
            "10x tighter %d completed, %.0f steps mean\n", n, done[0], (double)steps[0] / n, done[1],
            (double)steps[1] / n);

@@ -63,6 +63,7 @@ typedef struct walker_ws {
     double lm[HW_MAX_MUSCLES];                      /* MTU lengths, m */
     double arm[HW_MAX_MUSCLES][HW_MTU_MAX_JOINTS];  /* hw_geom_moment_arm per spanned joint */
     hw_mtu_geom_pre gpre[HW_MAX_MUSCLES];           /* hw_geom_prepare of each muscle's geometry */
+    hw_hill_pre hpre[HW_MAX_MUSCLES];               /* hw_hill_prepare of each muscle's laws */
     int rec_q[2][3];               /* q index of hip/knee/ankle per leg for the record, -1 */
     /* Stimulation cache: with every delay > 0 the stimulations depend on t (delayed snapshots) and
      * the controller's discrete state only, so the RHS calls at one t (Newton iterations, FD
@@ -147,7 +148,7 @@ static void geometry_at(const hw_walker *w, walker_ws *ws, const double *q)
         const hw_mtu_geom *g = &w->m->mus.m[i].g;
         double dl[HW_MTU_MAX_JOINTS];
         ws->lm[i] = hw_geom_length_cs(g, &ws->gpre[i], q, (const double (*)[2])csq, dl);
-        hw_geom_arms_from_dl(g, dl, ws->arm[i]);
+        hw_geom_arms_from_dl_pre(g, &ws->gpre[i], dl, ws->arm[i]);
     }
     memcpy(ws->geo_q, q, nb);
     ws->geo_valid = 1;
@@ -356,8 +357,8 @@ static int passive_and_muscle(hw_walker *w, const double *y, double *Q, double *
         hw_hill_out *o = &ws->hout[i];
         const double key[4] = {ws->lm[i], ws->S[i], y[w->off_a + i], y[w->off_l + i]};
         if (!ws->mus_valid[i] || memcmp(ws->mus_key[i], key, sizeof key) != 0) {
-            ws->mus_bad[i] = (unsigned char)(hw_hill_derivs(&md->p, key[0], key[1], key[2], key[3], o)
-                                             != 0);
+            ws->mus_bad[i] = (unsigned char)(hw_hill_derivs_pre(&md->p, &ws->hpre[i], key[0], key[1],
+                                                                key[2], key[3], o) != 0);
             memcpy(ws->mus_key[i], key, sizeof key);
             ws->mus_valid[i] = 1;
             ws->met_valid[i] = 0;
@@ -369,7 +370,7 @@ static int passive_and_muscle(hw_walker *w, const double *y, double *Q, double *
             ydot[w->off_l + i] = o->dl_ce;
             if (!ws->met_valid[i]) {
                 hw_metab_in in = hw_metab_in_from(o, key[2], key[3]);
-                ws->met[i] = hw_metab_rate(m->mus.metab, &md->p, &in);
+                ws->met[i] = hw_metab_rate_pre(m->mus.metab, &md->p, &ws->hpre[i], &in, o->v_n);
                 ws->met_valid[i] = 1;
             }
             pmet += ws->met[i];
@@ -954,8 +955,10 @@ int hw_walker_run(hw_walker *w)
     w->restart_time = w->t_restart = 0.0;
     ws->kin_valid = 0;
     ws->geo_valid = 0;
-    for (int i = 0; i < w->nm; i++) /* geometry constants of this run's parameters */
+    for (int i = 0; i < w->nm; i++) { /* geometry and Hill constants of this run's parameters */
         hw_geom_prepare(&m->mus.m[i].g, &ws->gpre[i]);
+        hw_hill_prepare(&m->mus.m[i].p, &ws->hpre[i]);
+    }
     ws->plan_ok = hw_ctrl_plan_init(&m->ctrl, &ws->plan) == 0; /* this run's gains */
     ws->stim_valid = 0;
     memset(ws->mus_valid, 0, sizeof ws->mus_valid);

@@ -57,10 +57,11 @@ double hw_geom_length(const hw_mtu_geom *g, const double *q, const double *qd, d
 void hw_geom_prepare(const hw_mtu_geom *g, hw_mtu_geom_pre *pre)
 {
     for (int i = 0; i < HW_MTU_MAX_JOINTS; i++)
-        pre->c[i] = pre->s_ref[i] = pre->c0[i] = pre->s0[i] = 0.0;
+        pre->c[i] = pre->s_ref[i] = pre->c0[i] = pre->s0[i] = pre->arm_k[i] = 0.0;
     for (int i = 0; i < g->nj; i++) {
         const hw_mtu_joint *j = &g->j[i];
         pre->c[i] = -j->d * j->rho * j->r; /* ((−d)·ρ)·r: the left-to-right product of hw_geom_length */
+        pre->arm_k[i] = g->torque_arm == HW_TORQUE_GH2010 ? -1.0 / j->rho : -1.0;
         if (j->kind == HW_ARM_COS) {
             pre->s_ref[i] = sin(j->phi_ref - j->phi_max);
             pre->c0[i] = cos(j->phi_q0 - j->phi_max);
@@ -134,6 +135,12 @@ double hw_geom_moment_arm(const hw_mtu_geom *g, int i, const double *q)
 void hw_geom_arms_from_dl(const hw_mtu_geom *g, const double *dl_dq, double *arm)
 {
     for (int i = 0; i < g->nj; i++) arm[i] = arm_of(g, i, dl_dq[i]);
+}
+
+void hw_geom_arms_from_dl_pre(const hw_mtu_geom *g, const hw_mtu_geom_pre *pre, const double *dl_dq,
+                              double *arm)
+{
+    for (int i = 0; i < g->nj; i++) arm[i] = dl_dq[i] * pre->arm_k[i];
 }
 
 void hw_geom_add_torques_arms(const hw_mtu_geom *g, const double *arm, double F, double *Q)

@@ -168,6 +168,7 @@ int hw_hill_derivs(const hw_hill_params *p, double l_mtu, double stim, double a,
         o->f_l = 0.0;
         o->f_v = 1.0;
         o->regularised = 0;
+        o->v_n = 0.0;
         return 1;
     }
     o->da = (S - a) / p->tau;
@@ -191,6 +192,106 @@ int hw_hill_derivs(const hw_hill_params *p, double l_mtu, double stim, double a,
     double v = hw_hill_fv_inverse(p, f);
     if (f > p->N) reg |= 2;
     if (f <= 0) reg |= 4;
+    o->v_ce = v;
+    o->dl_ce = v;
+    o->v_n = v / p->v_max;
+    o->f_v = (reg & 2) ? hw_hill_fv(p, v) : (f > 0 ? f : 0.0);
+    o->F_ce = ae * p->Fmax * o->f_l * o->f_v; /* Eq. 3.1 */
+    o->regularised = reg;
+    return 0;
+}
+
+void hw_hill_prepare(const hw_hill_params *p, hw_hill_pre *pre)
+{
+    const double V = p->v_max, K = p->K, N = p->N;
+    pre->inv_lw = 1.0 / (p->l_opt * p->w);
+    pre->inv_lw_half = 1.0 / (p->l_opt * p->w * 0.5);
+    pre->l_min = p->l_opt * (1.0 - p->w);
+    pre->inv_se = p->se_kind == HW_SE_QUADRATIC ? 1.0 / (p->l_slack * p->eps_ref) : 0.0;
+    pre->inv_tau = 1.0 / p->tau;
+    pre->den_min = HW_HILL_DEN_MIN * p->Fmax;
+    pre->inv_n1 = 1.0 / (N - 1.0);
+    pre->k756 = 7.56 * K;
+    const double s = (N - 1.0) / (V * (1.0 + 7.56 * K)); /* hw_hill_fv_inverse's continuation */
+    pre->inv_sd = 1.0 / (s * (HW_HILL_VSAT * V));
+    pre->vcap_n = 1.0 + HW_HILL_VSAT;
+    pre->fmax_vmax = p->Fmax * V;
+}
+
+/* hw_hill_fv_inverse(p, f)/v_max, formed without the factor v_max: the same three branches
+ * (the branch tests read f only, so they agree with hw_hill_fv_inverse's exactly). */
+static double fv_inverse_n(const hw_hill_params *p, const hw_hill_pre *pre, double f)
+{
+    if (!(f > 0)) return -1.0;
+    if (f < 1.0) return (f - 1.0) / (1.0 + p->K * f);
+    if (f <= p->N) {
+        double g = (f - p->N) * pre->inv_n1; /* ∈ [−1, 0] up to rounding: denominator ≥ 1 */
+        return (1.0 + g) / (1.0 - pre->k756 * g);
+    }
+    double v = 1.0 + HW_HILL_VSAT * tanh((f - p->N) * pre->inv_sd);
+    return v < pre->vcap_n ? v : pre->vcap_n;
+}
+
+int hw_hill_derivs_pre(const hw_hill_params *p, const hw_hill_pre *pre, double l_mtu, double stim,
+                       double a, double l_ce, hw_hill_out *o)
+{
+    /* Eq. 3.4: τ ȧ = S − a, S clamped (as hw_hill_derivs) */
+    double S = stim;
+    int bad = !(isfinite(l_mtu) && isfinite(stim) && isfinite(a) && isfinite(l_ce)) || !(l_ce > 0);
+    if (!(S >= p->s_min)) S = p->s_min;
+    if (S > p->s_max) S = p->s_max;
+    o->stim = S;
+    if (bad) {
+        o->da = isfinite(a) ? (S - a) * pre->inv_tau : 0.0;
+        o->dl_ce = 0.0;
+        o->l_se = p->l_slack;
+        o->F_se = o->F_ce = o->F_pe = o->F_be = 0.0;
+        o->v_ce = 0.0;
+        o->f_l = 0.0;
+        o->f_v = 1.0;
+        o->regularised = 0;
+        o->v_n = 0.0;
+        return 1;
+    }
+    o->da = (S - a) * pre->inv_tau;
+
+    const double ae = a > 0 ? a : 0.0;
+    o->l_se = l_mtu - l_ce;
+    /* F_SE: Fmax·(ε/ε_ref)², ε/ε_ref = (l_SE − l_slack)/(l_slack·ε_ref) */
+    double dl = o->l_se - p->l_slack, F_se = 0.0;
+    if (dl > 0) {
+        if (p->se_kind == HW_SE_LINEAR) {
+            F_se = p->k_se * dl;
+        } else {
+            double e = dl * pre->inv_se;
+            F_se = p->Fmax * e * e;
+        }
+    }
+    o->F_se = F_se;
+    /* x = (l_CE − l_opt)/(l_opt·w): shared by F_PE and f_l (Eq. 3.2: |x|³) */
+    const double x = (l_ce - p->l_opt) * pre->inv_lw;
+    o->F_pe = (p->use_pe && l_ce > p->l_opt) ? p->Fmax * x * x : 0.0;
+    double F_be = 0.0;
+    if (p->use_be && l_ce < pre->l_min) {
+        double xb = (l_ce - pre->l_min) * pre->inv_lw_half;
+        F_be = p->Fmax * xb * xb;
+    }
+    o->F_be = F_be;
+    const double ax = fabs(x);
+    o->f_l = exp(p->c * ax * ax * ax);
+
+    int reg = 0;
+    double den = ae * o->f_l * p->Fmax + o->F_pe;
+    if (den < pre->den_min) {
+        den = pre->den_min;
+        reg |= 1;
+    }
+    double f = (F_se + F_be) / den;
+    double vn = fv_inverse_n(p, pre, f);
+    if (f > p->N) reg |= 2;
+    if (f <= 0) reg |= 4;
+    const double v = p->v_max * vn;
+    o->v_n = vn;
     o->v_ce = v;
     o->dl_ce = v;
     o->f_v = (reg & 2) ? hw_hill_fv(p, v) : (f > 0 ? f : 0.0);

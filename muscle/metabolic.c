@@ -130,6 +130,14 @@ double hw_metab_rate(hw_metab_kind kind, const hw_hill_params *p, const hw_metab
     }
 }
 
+double hw_metab_rate_pre(hw_metab_kind kind, const hw_hill_params *p, const hw_hill_pre *pre,
+                         const hw_metab_in *in, double v_n)
+{
+    if (kind != HW_METAB_MINETTI) return hw_metab_rate(kind, p, in);
+    double a = in->a > 0 ? in->a : 0.0;
+    return hw_metab_minetti_P(-v_n) * a * pre->fmax_vmax;
+}
+
 hw_metab_in hw_metab_in_from(const hw_hill_out *o, double a, double l_ce)
 {
     hw_metab_in in;

@@ -78,6 +78,8 @@ typedef struct hw_hill_out {
     double stim;        /* clamped stimulation used, 0..1 */
     int regularised;    /* bit 0: force-balance denominator floored; bit 1: f_v beyond N (v > v_max)
                            bit 2: f_v below 0 clipped (slack tendon); 0 = exact thesis law */
+    double v_n;         /* v_CE/v_max as the inversion formed it (hw_hill_derivs_pre: before the
+                           product with v_max; hw_hill_derivs: v_ce/v_max), dimensionless */
 } hw_hill_out;
 
 /* Defaults: GH2010 shared constants (w 0.56, c ln 0.05, N 1.5, K 5, quadratic SE ε_ref 0.04, PE/BE on,
@@ -123,6 +125,32 @@ double hw_hill_force(const hw_hill_params *p, double l_mtu, double l_ce);
  * where hw_hill_derivs rejects its inputs (non-finite l_mtu, a or l_ce; l_ce <= 0).  For callers that
  * need the force only (sensors, records). */
 double hw_hill_mtu_force(const hw_hill_params *p, double l_mtu, double a, double l_ce);
+
+/* Per-muscle constants of the Hill laws, computed once from the parameters (hw_hill_prepare) so
+ * that the right-hand side multiplies where the straightforward laws divide.  Recompute after any
+ * change to the parameters. */
+typedef struct hw_hill_pre {
+    double inv_lw;      /* 1/(l_opt·w), 1/m */
+    double inv_lw_half; /* 1/(l_opt·w·0.5), 1/m (buffer element) */
+    double l_min;       /* l_opt·(1 − w), m (buffer element engages below it) */
+    double inv_se;      /* 1/(l_slack·eps_ref), 1/m (HW_SE_QUADRATIC; 0 otherwise) */
+    double inv_tau;     /* 1/tau, 1/s */
+    double den_min;     /* HW_HILL_DEN_MIN·Fmax, N */
+    double inv_n1;      /* 1/(N − 1) */
+    double k756;        /* 7.56·K (the product hw_hill_fv_inverse forms) */
+    double inv_sd;      /* 1/(s·Δ) of the continuation above v_max (see hw_hill_fv) */
+    double vcap_n;      /* 1 + HW_HILL_VSAT: v_CE/v_max bound */
+    double fmax_vmax;   /* Fmax·v_max, W (Minetti metabolic scale) */
+} hw_hill_pre;
+/* Fill *pre from p (p valid per hw_hill_check). */
+void hw_hill_prepare(const hw_hill_params *p, hw_hill_pre *pre);
+/* hw_hill_derivs with the constants of pre = hw_hill_prepare(p): every division by a parameter
+ * replaced by a product with its precomputed reciprocal, the f_l and F_PE offsets shared, and the
+ * force-velocity inverse formed in units of v_max (out->v_n; out->v_ce = v_max·v_n).  Same branches,
+ * same regularisation, same return value; the outputs agree with hw_hill_derivs to rounding (a few
+ * ulps at the natural scales Fmax, v_max; test_hill checks it), not bit for bit. */
+int hw_hill_derivs_pre(const hw_hill_params *p, const hw_hill_pre *pre, double l_mtu, double stim,
+                       double a, double l_ce, hw_hill_out *out);
 
 /* CE length (m) in static equilibrium (v_CE = 0) at activation a and MTU length l_mtu: solves
  * F_SE(l_mtu − l) + F_BE(l) = a·Fmax·f_l(l) + F_PE(l) by bisection on l ∈ (0, l_mtu).  Useful for
@@ -184,6 +212,7 @@ typedef struct hw_mtu_geom_pre {
     double c[HW_MTU_MAX_JOINTS];     /* −d·ρ·r, m (evaluated in hw_geom_length's order) */
     double s_ref[HW_MTU_MAX_JOINTS]; /* sin(φ_ref − φ_max) for HW_ARM_COS joints, else 0 */
     double c0[HW_MTU_MAX_JOINTS], s0[HW_MTU_MAX_JOINTS]; /* cos, sin(φ_q0 − φ_max) (HW_ARM_COS) */
+    double arm_k[HW_MTU_MAX_JOINTS]; /* moment arm per unit ∂l/∂q: −1/ρ (HW_TORQUE_GH2010) or −1 */
 } hw_mtu_geom_pre;
 /* Fill *pre from g (g unchanged afterwards: recompute after any change to g). */
 void hw_geom_prepare(const hw_mtu_geom *g, hw_mtu_geom_pre *pre);
@@ -210,6 +239,11 @@ double hw_geom_moment_arm(const hw_mtu_geom *g, int i, const double *q);
  * hw_geom_length wrote at the same q: bit-identical to hw_geom_moment_arm(g, i, q) for each i,
  * without a second cos per joint. */
 void hw_geom_arms_from_dl(const hw_mtu_geom *g, const double *dl_dq, double *arm);
+/* hw_geom_arms_from_dl with the constants of pre = hw_geom_prepare(g): arm[i] = dl_dq[i]·arm_k[i],
+ * a product instead of the division by ρ (HW_TORQUE_GH2010): agrees with it to 1 ulp, not bit for
+ * bit (exact for HW_TORQUE_CONSISTENT). */
+void hw_geom_arms_from_dl_pre(const hw_mtu_geom *g, const hw_mtu_geom_pre *pre, const double *dl_dq,
+                              double *arm);
 /* hw_geom_add_torques with arms from hw_geom_moment_arm / hw_geom_arms_from_dl: adds arm[i]·F to
  * Q[j[i].q] (N·m). */
 void hw_geom_add_torques_arms(const hw_mtu_geom *g, const double *arm, double F, double *Q);
@@ -247,6 +281,12 @@ double hw_metab_muscle_mass(const hw_hill_params *p);
 #define HW_METAB_DENSITY 1059.7 /* muscle density, kg/m³ (Umberger 2003, after Mendez & Keys 1960) */
 /* Metabolic power (W, ≥ 0 for Minetti) of one muscle.  Pure; integrate it as a quadrature state. */
 double hw_metab_rate(hw_metab_kind kind, const hw_hill_params *p, const hw_metab_in *in);
+/* hw_metab_rate(kind, p, in) with the constants of pre = hw_hill_prepare(p) and the normalised CE
+ * velocity v_n = v_CE/v_max of hw_hill_derivs_pre (out->v_n): Minetti as P(−v_n)·a·(Fmax·v_max),
+ * without hw_metab_rate's division −v_CE/v_max (agrees with it to rounding, not bit for bit); the
+ * other kinds call hw_metab_rate. */
+double hw_metab_rate_pre(hw_metab_kind kind, const hw_hill_params *p, const hw_hill_pre *pre,
+                         const hw_metab_in *in, double v_n);
 /* Convenience: build hw_metab_in from a hw_hill_derivs output. */
 hw_metab_in hw_metab_in_from(const hw_hill_out *o, double a, double l_ce);
 /* "minetti", "umberger", "bhargava" → kind; returns 0 or HW_ERR_NOTFOUND. */

@@ -619,6 +619,206 @@ static void test_length_cs_identity(void **state)
     assert_true(swapped_fail > 0);
 }
 
+/* Uniform double in [lo, hi) from a 64-bit LCG (deterministic, seeded by the caller). */
+static double urand(uint64_t *st, double lo, double hi)
+{
+    *st = *st * 6364136223846793005ull + 1442695040888963407ull;
+    return lo + (hi - lo) * (double)(*st >> 11) * 0x1.0p-53;
+}
+
+/* The parameter sets of the optimised-law tests: every GH2010 muscle, plus SOL with a linear SE and
+ * with PE/BE off (their branches). */
+static int pre_param_sets(hw_hill_params *ps, int max)
+{
+    int n = 0;
+    for (int i = 0; i < g_set.n && n < max; i++) ps[n++] = g_set.m[i].p;
+    hw_hill_params p = sol();
+    if (n < max) ps[n++] = p;
+    p.se_kind = HW_SE_LINEAR;
+    p.k_se = 2e5;
+    if (n < max) ps[n++] = p;
+    p = sol();
+    p.use_pe = p.use_be = 0;
+    if (n < max) ps[n++] = p;
+    return n;
+}
+
+/* hw_hill_derivs_pre against the straightforward hw_hill_derivs at 20 000 random inputs per
+ * parameter set (l_CE in 0.2..1.8 l_opt: BE, PE and both f_l flanks; l_MTU from slack to 7 % tendon
+ * strain: f up to ~3 and more at low a, the continuation above v_max; a from -0.05 to 1, a = 0 for the denominator
+ * floor; stimulations beyond the clamp).  Tolerances, with eps = DBL_EPSILON:
+ *  - each replaced division x/y -> x·(1/y) changes a result by at most ~1.5 ulp, and the product
+ *    chains add ~1 ulp per factor; so da, F_SE, F_PE, F_BE (squares: twice the relative error of
+ *    their argument) agree to 8 eps relative;
+ *  - f_l = exp(c|x|³): x agrees to ~2 ulp, |x|³ to ~6, and exp maps a relative error δ of its
+ *    argument to an absolute δ·|c x³| = δ·|ln f_l| in ln f_l: tolerance 8 eps·(1 + |ln f_l|) relative;
+ *  - f = (F_SE + F_BE)/den then agrees to 32 eps relative (the sum of the above with margin, for
+ *    f_l not far below 1e-3; the test checks that bound on f_v where f_v = f);
+ *  - v_CE: the straightforward inverse evaluated at f·(1 ± 32 eps) brackets the reference's
+ *    sensitivity to that change of f, plus 8 eps·(v_max + |v_CE|) for the inverse's own rounding
+ *    (v_max·v_n instead of V·(f − 1)/(1 + K f), v_max·(1 + 9 tanh) instead of V + 9V tanh, ...);
+ *  - the regularisation flags and the return value are equal (no input lands within 1e-9 of a
+ *    branch boundary; such inputs are skipped, and the count checked).
+ * A stale constant set (another muscle's) must fail the comparison (the test can fail). */
+static void test_hill_pre_matches_derivs(void **state)
+{
+    (void)state;
+    hw_hill_params ps[HW_MAX_MUSCLES + 3];
+    const int np = pre_param_sets(ps, HW_MAX_MUSCLES + 3);
+    assert_true(np >= 10);
+    const double eps = 2.220446049250313e-16;
+    uint64_t rs = 12345;
+    long checked = 0, skipped = 0, stale_fail = 0, reg_seen[3] = {0, 0, 0};
+    double worst_v = 0.0; /* |Δv_CE| / v_max, reported */
+    for (int k = 0; k < np; k++) {
+        const hw_hill_params *p = &ps[k];
+        hw_hill_pre pre, stale;
+        hw_hill_prepare(p, &pre);
+        hw_hill_prepare(&ps[(k + 1) % np], &stale);
+        for (int it = 0; it < 20000; it++) {
+            const double lce = p->l_opt * urand(&rs, 0.2, 1.8);
+            const double lm = lce + p->l_slack * urand(&rs, 0.97, 1.07);
+            const double a = it % 50 == 0 ? 0.0 : urand(&rs, -0.05, 1.0);
+            const double stim = urand(&rs, -0.1, 1.2);
+            hw_hill_out r, o;
+            const int sr = hw_hill_derivs(p, lm, stim, a, lce, &r);
+            const int so = hw_hill_derivs_pre(p, &pre, lm, stim, a, lce, &o);
+            /* the reference's f, from its own outputs, to find inputs at a branch boundary */
+            const double den = (a > 0 ? a : 0.0) * r.f_l * p->Fmax + r.F_pe;
+            const double f = (r.F_se + r.F_be) / fmax(den, HW_HILL_DEN_MIN * p->Fmax);
+            if (fabs(f - p->N) < 1e-9 || fabs(f - 1.0) < 1e-9 ||
+                fabs(den - HW_HILL_DEN_MIN * p->Fmax) < 1e-9 * p->Fmax) {
+                skipped++;
+                continue;
+            }
+            checked++;
+            assert_int_equal(sr, so);
+            assert_int_equal(r.regularised, o.regularised);
+            for (int b = 0; b < 3; b++) reg_seen[b] += (r.regularised >> b) & 1;
+            assert_memory_equal(&r.stim, &o.stim, sizeof r.stim);
+            assert_memory_equal(&r.l_se, &o.l_se, sizeof r.l_se);
+            assert_true(fabs(o.da - r.da) <= 8 * eps * fabs(r.da));
+            assert_true(fabs(o.F_se - r.F_se) <= 8 * eps * r.F_se);
+            assert_true(fabs(o.F_pe - r.F_pe) <= 8 * eps * r.F_pe);
+            assert_true(fabs(o.F_be - r.F_be) <= 8 * eps * r.F_be);
+            assert_true(fabs(o.f_l - r.f_l) <= 8 * eps * (1.0 + fabs(log(r.f_l))) * r.f_l);
+            if (!(r.regularised & 2)) assert_true(fabs(o.f_v - r.f_v) <= 32 * eps * r.f_v);
+            const double v1 = hw_hill_fv_inverse(p, f * (1 - 32 * eps));
+            const double v2 = hw_hill_fv_inverse(p, f * (1 + 32 * eps));
+            const double tol_v = fabs(v2 - v1) + 8 * eps * (p->v_max + fabs(r.v_ce));
+            assert_true(fabs(o.v_ce - r.v_ce) <= tol_v);
+            assert_true(o.dl_ce == o.v_ce);
+            assert_true(fabs(o.v_n * p->v_max - o.v_ce) <= 2 * eps * fabs(o.v_ce));
+            worst_v = fmax(worst_v, fabs(o.v_ce - r.v_ce) / p->v_max);
+            /* F_CE = a·Fmax·f_l·f_v: the f_l and f_v bounds plus 3 roundings */
+            const double tol_fl = 8 * eps * (1.0 + fabs(log(r.f_l)));
+            const double tol_fv = (r.regularised & 2) ? fabs(hw_hill_fv(p, r.v_ce + tol_v) - hw_hill_fv(p, r.v_ce - tol_v)) / r.f_v + 8 * eps : 32 * eps;
+            assert_true(fabs(o.F_ce - r.F_ce) <= (tol_fl + tol_fv + 4 * eps) * fabs(r.F_ce));
+            hw_hill_out x;
+            hw_hill_derivs_pre(p, &stale, lm, stim, a, lce, &x);
+            stale_fail += fabs(x.v_ce - r.v_ce) > tol_v || fabs(x.F_se - r.F_se) > 8 * eps * r.F_se;
+        }
+        /* rejected inputs: the same zero forces and return value */
+        const double bad[4][3] = {{NAN, 0.2, 0.04}, {0.3, INFINITY, 0.04}, {0.3, 0.2, -0.01},
+                                  {0.3, 0.2, 0.0}};
+        for (int b = 0; b < 4; b++) {
+            hw_hill_out r, o;
+            assert_int_equal(hw_hill_derivs(p, bad[b][0], 0.5, bad[b][1], bad[b][2], &r), 1);
+            assert_int_equal(hw_hill_derivs_pre(p, &pre, bad[b][0], 0.5, bad[b][1], bad[b][2], &o), 1);
+            assert_true(o.F_se == 0.0 && o.F_ce == 0.0 && o.v_ce == 0.0 && o.dl_ce == 0.0);
+            assert_true(fabs(o.da - r.da) <= 8 * eps * fabs(r.da));
+        }
+    }
+    fprintf(stderr, "hill_pre: %ld inputs checked, %ld at a branch boundary skipped; floor/continuation/"
+                    "slack seen %ld/%ld/%ld; largest |dv_CE|/v_max %.3g\n",
+            checked, skipped, reg_seen[0], reg_seen[1], reg_seen[2], worst_v);
+    assert_true(skipped < checked / 1000);
+    assert_true(reg_seen[0] > 0 && reg_seen[1] > 0 && reg_seen[2] > 0); /* every branch reached */
+    assert_true(stale_fail > checked / 2);
+}
+
+/* hw_metab_rate_pre (Minetti: P(−v_n)·a·(Fmax·v_max)) against hw_metab_rate at random inputs for
+ * every parameter set of test_hill_pre_matches_derivs; v_n = v_CE/v_max (so u differs from
+ * hw_metab_rate's −v_CE/v_max by at most 1 ulp).  Tolerance: P evaluated at u·(1 ± 2 eps) brackets
+ * the effect of that ulp, plus 4 eps relative for (Fmax·v_max) instead of ·Fmax·v_max.  The other
+ * kinds must be bit-identical (they call hw_metab_rate).  A stale Fmax·v_max must fail. */
+static void test_metab_pre_matches(void **state)
+{
+    (void)state;
+    hw_hill_params ps[HW_MAX_MUSCLES + 3];
+    const int np = pre_param_sets(ps, HW_MAX_MUSCLES + 3);
+    const double eps = 2.220446049250313e-16;
+    uint64_t rs = 777;
+    long stale_fail = 0, n = 0;
+    for (int k = 0; k < np; k++) {
+        const hw_hill_params *p = &ps[k];
+        hw_hill_pre pre, stale;
+        hw_hill_prepare(p, &pre);
+        stale = pre;
+        stale.fmax_vmax *= 1.0 + 1e-12;
+        for (int it = 0; it < 5000; it++) {
+            hw_metab_in in;
+            in.stim = urand(&rs, 0.0, 1.0);
+            in.a = it % 20 == 0 ? -0.01 : urand(&rs, 0.0, 1.0);
+            in.l_ce = p->l_opt * urand(&rs, 0.4, 1.6);
+            in.v_ce = p->v_max * urand(&rs, -1.2, 1.2);
+            in.f_l = hw_hill_fl(p, in.l_ce);
+            in.F_ce = (in.a > 0 ? in.a : 0.0) * p->Fmax * in.f_l * hw_hill_fv(p, in.v_ce);
+            const double vn = in.v_ce / p->v_max;
+            const double r = hw_metab_rate(HW_METAB_MINETTI, p, &in);
+            const double o = hw_metab_rate_pre(HW_METAB_MINETTI, p, &pre, &in, vn);
+            const double u = -in.v_ce / p->v_max, aF = (in.a > 0 ? in.a : 0.0) * p->Fmax * p->v_max;
+            const double tol = fabs(hw_metab_minetti_P(u * (1 + 2 * eps)) -
+                                    hw_metab_minetti_P(u * (1 - 2 * eps))) * aF + 4 * eps * fabs(r);
+            assert_true(fabs(o - r) <= tol);
+            stale_fail += fabs(hw_metab_rate_pre(HW_METAB_MINETTI, p, &stale, &in, vn) - r) > tol;
+            for (int kind = 1; kind <= 2; kind++) {
+                const double r2 = hw_metab_rate((hw_metab_kind)kind, p, &in);
+                const double o2 = hw_metab_rate_pre((hw_metab_kind)kind, p, &pre, &in, vn);
+                assert_memory_equal(&r2, &o2, sizeof r2);
+            }
+            n += in.a > 0;
+        }
+    }
+    assert_true(stale_fail > n / 2);
+}
+
+/* hw_geom_arms_from_dl_pre against hw_geom_arms_from_dl for every GH2010 muscle (GH2010 torque arm:
+ * a product with −1/ρ instead of the division by ρ: at most 1 ulp apart, tolerance 2 eps relative)
+ * and with the consistent arm (bit for bit).  A stale constant set (another ρ) must fail. */
+static void test_arms_pre(void **state)
+{
+    (void)state;
+    const double eps = 2.220446049250313e-16;
+    long stale_fail = 0, n = 0;
+    for (int i = 0; i < g_set.n; i++)
+        for (int mode = 0; mode < 2; mode++) {
+            hw_mtu_geom g = g_set.m[i].g;
+            g.torque_arm = mode ? HW_TORQUE_CONSISTENT : HW_TORQUE_GH2010;
+            hw_mtu_geom_pre pre, stale;
+            hw_geom_prepare(&g, &pre);
+            hw_mtu_geom gs = g;
+            for (int j = 0; j < gs.nj; j++) gs.j[j].rho *= 1.25;
+            hw_geom_prepare(&gs, &stale);
+            for (int k = 0; k < 400; k++) {
+                double q[HW_MAX_Q] = {0}, dl[HW_MTU_MAX_JOINTS], a0[HW_MTU_MAX_JOINTS],
+                       a1[HW_MTU_MAX_JOINTS], a2[HW_MTU_MAX_JOINTS];
+                for (int c = 3; c < g_skel.nq; c++) q[c] = HW_PI / 2 * sin(0.37 * k * c + 0.1 * c);
+                hw_geom_length(&g, q, NULL, NULL, dl);
+                hw_geom_arms_from_dl(&g, dl, a0);
+                hw_geom_arms_from_dl_pre(&g, &pre, dl, a1);
+                hw_geom_arms_from_dl_pre(&g, &stale, dl, a2);
+                for (int j = 0; j < g.nj; j++) {
+                    if (mode) assert_memory_equal(&a0[j], &a1[j], sizeof a0[j]);
+                    assert_true(fabs(a1[j] - a0[j]) <= 2 * eps * fabs(a0[j]));
+                    stale_fail += !mode && fabs(a2[j] - a0[j]) > 2 * eps * fabs(a0[j]);
+                    n += !mode;
+                }
+            }
+        }
+    assert_true(stale_fail > n / 2);
+}
+
 static void test_pattern(void **state)
 {
     (void)state;
@@ -738,6 +938,8 @@ int main(void)
         cmocka_unit_test(test_signs_clinical),         cmocka_unit_test(test_virtual_work),
         cmocka_unit_test(test_pattern), cmocka_unit_test(test_length_pre_bitwise),
         cmocka_unit_test(test_length_cs_identity),                cmocka_unit_test(test_yaml_good_and_errors),
+        cmocka_unit_test(test_hill_pre_matches_derivs), cmocka_unit_test(test_metab_pre_matches),
+        cmocka_unit_test(test_arms_pre),
     };
     int fails = cmocka_run_group_tests_name("hill", laws, NULL, NULL);
     fails += cmocka_run_group_tests_name("muscle_geometry", geom, load_gh2010, NULL);
