@@ -154,7 +154,13 @@ static void test_gh2010_walks_20s(void **state)
     /* HILLWALK_GH2010_HASH (hex) may replace the pin (e.g. checking a re-pin elsewhere) but cannot
      * switch the check off: 0 or a value that is not a whole hex number fails the test */
     const char *pin = getenv("HILLWALK_GH2010_HASH");
-    /* 7dffd3f40dc4d70f: KLU Newton systems by static elimination + dense core (cfg.static_elim,
+    /* ff6fa62bc9b9f08e: Hill laws, Minetti rate and GH2010 moment arms with precomputed
+     * reciprocals (hw_hill_derivs_pre, hw_metab_rate_pre, hw_geom_arms_from_dl_pre;
+     * walker-speed-muscle.md; rounding-level): 36209 steps, still 20 s, 34 steps, 16/16 strides with
+     * the expected sequence; speed 1.334715 -> 1.334844 m/s (9.7e-5 relative); vs 100x tighter
+     * speed 3.7e-5, step length 7.0e-6, COT 1.9e-5 relative; 21-start ensemble speed max 4.7e-3
+     * rms 1.3e-3 (before 1.4e-3 / 5.6e-4; 61 starts: 4.7e-3 / 8.5e-4 vs 4.0e-3 / 7.9e-4 before).
+     * Before that 7dffd3f40dc4d70f: KLU Newton systems by static elimination + dense core (cfg.static_elim,
      * walker-speed-driver.md; rounding-level: another pivot order): 36091 steps, still 20 s, 34
      * steps, 16/16 strides with the expected sequence; speed 1.335418 -> 1.334715 m/s (5.3e-4
      * relative, inside the 4.7e-4..5.8e-4 convergence error); vs 100x tighter speed 5.5e-5, step
@@ -168,7 +174,7 @@ static void test_gh2010_walks_20s(void **state)
      * sequence; vs 100x tighter speed 5.8e-4, step length 9.2e-5, COT 1.6e-5 relative.
      * Before that b0ac4006750102d1: gait events that change nothing the RHS reads no longer restart
      * CVODE (HW_SIM_UNCHANGED). */
-    unsigned long long expect = 0x7dffd3f40dc4d70full;
+    unsigned long long expect = 0xff6fa62bc9b9f08eull;
     if (pin) {
         char *end = NULL;
         expect = strtoull(pin, &end, 16);
