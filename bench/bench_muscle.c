@@ -66,6 +66,34 @@ int main(int argc, char **argv)
     }
     double t1 = now();
     printf("hw_hill_derivs (SOL, spread states):          %7.1f ns/call\n", 1e9 * (t1 - t0) / iters);
+    hw_hill_pre pre;
+    hw_hill_prepare(p, &pre);
+    t0 = now();
+    for (long it = 0; it < iters; it++) {
+        int i = (int)(it & (NSTATES - 1));
+        hw_hill_derivs_pre(p, &pre, lm[i], 0.5, a[i], lc[i], &o);
+        sink += o.dl_ce;
+    }
+    t1 = now();
+    printf("hw_hill_derivs_pre (same states):             %7.1f ns/call\n", 1e9 * (t1 - t0) / iters);
+    t0 = now();
+    for (long it = 0; it < iters; it++) {
+        int i = (int)(it & (NSTATES - 1));
+        hw_hill_derivs_pre(p, &pre, lm[i], 0.5, a[i], lc[i], &o);
+        hw_metab_in in = hw_metab_in_from(&o, a[i], lc[i]);
+        sink += hw_metab_rate_pre(HW_METAB_MINETTI, p, &pre, &in, o.v_n);
+    }
+    t1 = now();
+    printf("hw_hill_derivs_pre + hw_metab_rate_pre:       %7.1f ns/call\n", 1e9 * (t1 - t0) / iters);
+    t0 = now();
+    for (long it = 0; it < iters; it++) {
+        int i = (int)(it & (NSTATES - 1));
+        hw_hill_derivs(p, lm[i], 0.5, a[i], lc[i], &o);
+        hw_metab_in in = hw_metab_in_from(&o, a[i], lc[i]);
+        sink += hw_metab_rate(HW_METAB_MINETTI, p, &in);
+    }
+    t1 = now();
+    printf("hw_hill_derivs + hw_metab_rate:               %7.1f ns/call\n", 1e9 * (t1 - t0) / iters);
 
     /* 14 MTUs: geometry from q, derivatives, torques, metabolic rate */
     double q[NSTATES / 16][HW_MAX_Q], qd[HW_MAX_Q] = {0};

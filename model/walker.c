@@ -866,8 +866,14 @@ int hw_walker_init(hw_walker *w, const hw_walker_model *m, char *err, size_t n)
         hw_walker_deinit(w);
         return hw_errorf(err, n, HW_ERR_LIMIT, "walker: cannot lay out the state vector");
     }
-    /* Jacobian pattern: q̇ rows ← q̇; q̈ rows ← q, q̇, l_CE; ȧ ← a; l̇_CE ← a, l_CE, q.  The energy
-     * quadratures feed nothing back: only their (zero) diagonal. */
+    /* Jacobian pattern: q̇ rows ← q̇; q̈ rows ← q, q̇, l_CE; ȧ ← a; l̇_CE ← a, l_CE, q.
+     * The energy quadratures feed nothing back, so their rows' off-diagonal entries (Ė ← a, l_CE and
+     * the spanned q, the columns of the l̇_CE rows) only move their own Newton corrections; they are
+     * left out of the Newton matrix (declaring them makes those 34 columns pairwise conflict: 35
+     * colours instead of 32, walker-speed-muscle.md).  Their diagonal, though, must not pick up
+     * that dependence: each l̇_CE row is declared on the energy columns (true value 0), so an energy
+     * column never shares a colour with a column the energy rows depend on, and its FD diagonal is
+     * the true 0 (before, it shared colour 0 with every a column: |h·J_ee| up to 4.6e4). */
     hw_sim_depends(w->sim, w->off_q, w->nq, w->off_qd, w->nq);
     hw_sim_depends(w->sim, w->off_qd, w->nq, w->off_q, 2 * w->nq);
     if (w->nm) {
@@ -878,6 +884,7 @@ int hw_walker_init(hw_walker *w, const hw_walker_model *m, char *err, size_t n)
                                        16);
             for (int k = 0; k < nc; k++)
                 hw_sim_depends(w->sim, w->off_l + i, 1, cols[k], 1);
+            hw_sim_depends(w->sim, w->off_l + i, 1, w->off_e, 2); /* colouring only (see above) */
         }
     }
     /* per-part absolute tolerances */
