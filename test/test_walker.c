@@ -154,7 +154,13 @@ static void test_gh2010_walks_20s(void **state)
     /* HILLWALK_GH2010_HASH (hex) may replace the pin (e.g. checking a re-pin elsewhere) but cannot
      * switch the check off: 0 or a value that is not a whole hex number fails the test */
     const char *pin = getenv("HILLWALK_GH2010_HASH");
-    /* ff6fa62bc9b9f08e: Hill laws, Minetti rate and GH2010 moment arms with precomputed
+    /* 63d8f905bf530ae4: energy columns coloured apart from the columns the energy rows depend on
+     * (each l_CE row declared on them), so the FD diagonal J_ee is the true 0 (walker-speed-muscle.md;
+     * changes the Newton matrix, not the model): 36149 steps, still 20 s, 34 steps, 16/16 strides
+     * with the expected sequence; speed 1.334844 -> 1.335013 m/s (1.3e-4 relative); vs 100x tighter
+     * speed 1.6e-4, step length 2.7e-5, COT 4.7e-6 relative; 21-start ensemble speed max 1.6e-3
+     * rms 6.7e-4, step length 1.6e-4, COT 9.9e-5.
+     * Before that ff6fa62bc9b9f08e: Hill laws, Minetti rate and GH2010 moment arms with precomputed
      * reciprocals (hw_hill_derivs_pre, hw_metab_rate_pre, hw_geom_arms_from_dl_pre;
      * walker-speed-muscle.md; rounding-level): 36209 steps, still 20 s, 34 steps, 16/16 strides with
      * the expected sequence; speed 1.334715 -> 1.334844 m/s (9.7e-5 relative); vs 100x tighter
@@ -174,7 +180,7 @@ static void test_gh2010_walks_20s(void **state)
      * sequence; vs 100x tighter speed 5.8e-4, step length 9.2e-5, COT 1.6e-5 relative.
      * Before that b0ac4006750102d1: gait events that change nothing the RHS reads no longer restart
      * CVODE (HW_SIM_UNCHANGED). */
-    unsigned long long expect = 0xff6fa62bc9b9f08eull;
+    unsigned long long expect = 0x63d8f905bf530ae4ull;
     if (pin) {
         char *end = NULL;
         expect = strtoull(pin, &end, 16);
