@@ -40,6 +40,7 @@ typedef struct walker_ws {
     double ones[HW_MAX_POINTS];
     double py[HW_MAX_POINTS];      /* point heights above the ground (controller roots) */
     int need_mus[HW_CTRL_MAX_DELAYS], need_load[HW_CTRL_MAX_DELAYS];
+    int sensed[HW_CTRL_MAX_DELAYS]; /* a term other than a constant reads delay k's snapshot */
     unsigned char mus_at[HW_CTRL_MAX_DELAYS][HW_MAX_MUSCLES]; /* what of muscle i is sensed at
                                                                  delay k: MUS_F | MUS_L | MUS_V */
     int need_kin[HW_CTRL_MAX_DELAYS]; /* body angles or loads sensed: full kinematics needed */
@@ -315,12 +316,16 @@ static void io_of(const hw_walker *w, snap *s, hw_ctrl_io *io)
     io->load = s->load;
 }
 
-/* Snapshots for every delay at time t (current state y for delay 0). */
-static void snapshots(hw_walker *w, double t, const double *y)
+/* Snapshots for every delay at time t (current state y for delay 0); sensed_only: only those of
+ * the delays a non-constant term reads (ws->sensed: the stimulation's inputs; a constant term's
+ * delay is never read), the others keep stale contents. */
+static void snapshots(hw_walker *w, double t, const double *y, int sensed_only)
 {
     walker_ws *ws = w->ws;
     const hw_ctrl *c = &w->m->ctrl;
     for (int k = 0; k < c->ndelays; k++) {
+        if (sensed_only && !ws->sensed[k])
+            continue;
         snap *s = &ws->sn[k];
         int nm = ws->need_mus[k] ? k + 1 : 0; /* 1 + delay index, 0 = no muscle sensed */
         if (c->delay[k] == 0.0) {
@@ -417,7 +422,7 @@ static int walker_rhs(double t, const double *y, double *ydot, void *user)
     w->rhs_calls++;
     kin_at(w, ws, y);
     if (!ws->stim_cacheable || !ws->stim_valid || ws->stim_t != t) {
-        snapshots(w, t, y);
+        snapshots(w, t, y, 1);
         if (ws->plan_ok)
             hw_ctrl_stimulation_plan(&ws->plan, &w->cd, ws->io, ws->S);
         else
@@ -516,7 +521,7 @@ static int ctrl_handler(double t, double *y, const int *fired, void *user)
     for (int k = 0; k < HW_CTRL_MAX_DELAYS; k++)
         ws->sn[k].valid = 0;
     ws->stim_valid = 0;
-    snapshots(w, t, y);
+    snapshots(w, t, y, 0); /* every delay: latches and the gait logic read io */
     int made = hw_ctrl_handle(c, &w->cd, t, ws->fired, ws->io);
     /* No transition made (a gait event that is only counted and logged): states, latches (set on
      * entry only) and queued actions, everything the RHS reads, are unchanged. */
@@ -848,9 +853,19 @@ int hw_walker_init(hw_walker *w, const hw_walker_model *m, char *err, size_t n)
             if (m->contact.pt[i].point == c->leg[l].heel || m->contact.pt[i].point == c->leg[l].ball)
                 ws->point_leg[i] = l;
     }
+    /* The stimulations depend on the state at t only through snapshots of delay 0 that a
+     * non-constant term reads (a constant term, such as GH2010's pre-stimulations, has delay 0 but
+     * reads nothing): without such a term they are a function of t and the controller's discrete
+     * state, and the RHS calls at one t share them. */
     ws->stim_cacheable = 1;
+    for (int k = 0; k < HW_CTRL_MAX_DELAYS; k++)
+        ws->sensed[k] = 0;
+    for (int i = 0; i < c->nterms; i++)
+        if (c->term[i].sensor != HW_SENS_CONST && c->term[i].delay >= 0 &&
+            c->term[i].delay < HW_CTRL_MAX_DELAYS)
+            ws->sensed[c->term[i].delay] = 1;
     for (int k = 0; k < c->ndelays; k++)
-        if (c->delay[k] == 0.0)
+        if (c->delay[k] == 0.0 && ws->sensed[k])
             ws->stim_cacheable = 0;
     for (int i = 0; i < c->nterms; i++) {
         const hw_ctrl_term *t = &c->term[i];
@@ -1036,7 +1051,7 @@ int hw_walker_run(hw_walker *w)
         w->outcome = HW_WALK_SOLVER;
         return st;
     }
-    snapshots(w, 0.0, y0);
+    snapshots(w, 0.0, y0, 0);
     hw_ctrl_io now = ws->io[0];
     now.point_y = py;
     hw_ctrl_data_init(c, &w->cd, &now, ws->io, w->log, w->caplog);
