@@ -38,17 +38,25 @@ int hw_errorf(char *err, size_t n, int status, const char *fmt, ...)
     return status;
 }
 
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC push_options
+#pragma GCC optimize("tree-loop-vectorize", "vect-cost-model=dynamic")
+#endif
 int hw_all_finite(const double *x, int n)
 {
-    /* isfinite(v) <=> the exponent bits are not all ones (IEEE 754 binary64).  Testing the bits
-     * with an integer OR over the whole array, without an early exit, lets the compiler vectorise
-     * the loop: the integrator calls this on every state and derivative (2 x 48 values per RHS). */
-    const uint64_t EXP = UINT64_C(0x7ff0000000000000);
-    uint64_t bad = 0;
+    /* isfinite(v) <=> the exponent bits are not all ones (IEEE 754 binary64), i.e. iff
+     * (bits & EXP) + 2^52 leaves bit 63 clear.  An integer OR of that over the whole array, without
+     * an early exit, vectorises with SSE2 alone (and, add, or; the -O2 cost model needs the pragma):
+     * the integrator calls this on every state and derivative (2 x 48 values per RHS). */
+    const uint64_t EXP = UINT64_C(0x7ff0000000000000), ONE = UINT64_C(0x0010000000000000);
+    uint64_t acc = 0;
     for (int i = 0; i < n; i++) {
         uint64_t b;
         memcpy(&b, &x[i], sizeof b);
-        bad |= (uint64_t)((b & EXP) == EXP);
+        acc |= (b & EXP) + ONE;
     }
-    return bad == 0;
+    return (acc >> 63) == 0;
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC pop_options
+#endif

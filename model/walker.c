@@ -81,29 +81,6 @@ typedef struct walker_ws {
     double met[HW_MAX_MUSCLES];
 } walker_ws;
 
-/* hw_walker_all_finite (walker.h), for the RHS's ydot and the step check's y: no per-element branch;
- * x is finite iff its exponent bits are not all set, i.e. iff (bits & EXP) + 2^52 leaves bit 63
- * clear; one OR over all elements then tells whether any is not.  Same answer for every input
- * (NaN, ±Inf, subnormals, −0). */
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC push_options
-#pragma GCC optimize("tree-loop-vectorize", "vect-cost-model=dynamic")
-#endif
-int hw_walker_all_finite(const double *x, int n)
-{
-    const uint64_t exp_mask = 0x7ff0000000000000ull, exp_one = 0x0010000000000000ull;
-    uint64_t acc = 0;
-    for (int i = 0; i < n; i++) {
-        uint64_t b;
-        memcpy(&b, &x[i], sizeof b);
-        acc |= (b & exp_mask) + exp_one;
-    }
-    return (acc >> 63) == 0;
-}
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC pop_options
-#endif
-
 /* ws->kin at the state y: hw_kin_update, skipped when q and q̇ are bitwise those of the last
  * update; when only q̇ differs, only the velocities are recomputed (hw_kin_update_velocities, the
  * part of hw_kin_update that reads q̇, so the result is bit-identical). */
@@ -440,7 +417,7 @@ static int walker_rhs(double t, const double *y, double *ydot, void *user)
         ydot[w->off_q + i] = y[w->off_qd + i];
         ydot[w->off_qd + i] = ws->qdd[i];
     }
-    if (st != 0 || bad || !hw_walker_all_finite(ydot, w->ny)) {
+    if (st != 0 || bad || !hw_all_finite(ydot, w->ny)) {
         w->numeric_issues++;
         if (w->t_nonfinite < 0.0)
             w->t_nonfinite = t;
@@ -626,7 +603,7 @@ static int step_check(double t, const double *y, void *user)
     }
     if (w->diag_steps)
         diag_step(w, t, h);
-    if (!hw_walker_all_finite(y, w->ny)) {
+    if (!hw_all_finite(y, w->ny)) {
         w->outcome = HW_WALK_NONFINITE;
         w->t_end = t;
         snprintf(w->message, sizeof w->message, "non-finite state at t = %.4f s", t);

@@ -87,9 +87,6 @@ typedef enum hw_walk_outcome {
 } hw_walk_outcome;
 
 const char *hw_walk_outcome_name(hw_walk_outcome o);
-/* hw_all_finite(x, n) (1 if every x[i] is finite, else 0; n <= 0 gives 1) for every input, without
- * a branch per element (the walker's right-hand side checks its 48 derivatives with it). */
-int hw_walker_all_finite(const double *x, int n);
 
 /* One recorded sample (every output_dt). */
 typedef struct hw_walk_sample {
