@@ -1,6 +1,7 @@
 /* bench_walk — GH2010 walking speed and accuracy.
  *   build/bench/bench_walk [model] [params] [duration]
- * Runs the walker with KLU and with the dense solver (profiled), prints the real-time factor and
+ * Runs the walker with KLU (static elimination + KLU fallback, the default; "klu-0": KLU alone) and
+ * with the dense solver (profiled), prints the real-time factor and
  * where the time goes (RHS, Jacobian, linear solve, events), the accepted-step histogram, and a
  * tolerance convergence study (speed, step length, COT at the default tolerances vs 10x and 100x
  * tighter).  BENCH_WALK_STEPS=1 adds a run with the step diagnosis (hw_walker.diag_steps);
@@ -105,7 +106,7 @@ static int run(const hw_walker_model *m0, hw_solver solver, double tol_scale, in
     const hw_sim_stats *s = &w.stats;
     printf("%-5s tol x%-6g %-9s t=%6.2f s  speed %.4f  step %.4f  COT %.4f | wall %.3f s (%.0fx) "
            "rhs %.3f jac %.3f lin %.3f ev %.3f | steps %ld rhs %ld+%ld jac %ld colours %d ev %ld\n",
-           solver == HW_SOLVER_KLU ? "klu" : "dense", tol_scale, hw_walk_outcome_name(w.outcome),
+           solver == HW_SOLVER_DENSE ? "dense" : m.cfg.static_elim ? "klu" : "klu-0", tol_scale, hw_walk_outcome_name(w.outcome),
            w.t_end, g->speed, g->step_length, g->cot_metab, w.wall, w.t_end / w.wall, s->time_rhs,
            s->time_jac, s->time_lin, s->time_events, s->steps, s->rhs_evals, s->rhs_evals_jac,
            s->jac_evals, s->jac_colors, s->events);
@@ -228,6 +229,15 @@ int main(int argc, char **argv)
     if (run(&m, HW_SOLVER_KLU, 1.0, 1, &g0) ||
         (!getenv("BENCH_WALK_KLU_ONLY") && run(&m, HW_SOLVER_DENSE, 1.0, 0, &g1)))
         return 1;
+    /* "klu-0": KLU on the whole Newton matrix, without the static-pivot elimination (the model's
+     * integrator: static_elim: 0) */
+    if (!getenv("BENCH_WALK_KLU_ONLY") && m.cfg.static_elim) {
+        static hw_walker_model m0;
+        m0 = m;
+        m0.cfg.static_elim = 0;
+        if (run(&m0, HW_SOLVER_KLU, 1.0, 0, &g1))
+            return 1;
+    }
     /* BENCH_WALK_STEPS=1: one more KLU run (untimed for comparisons) with the step diagnosis */
     if (getenv("BENCH_WALK_STEPS") && run(&m, HW_SOLVER_KLU, 1.0, 2, &g1))
         return 1;

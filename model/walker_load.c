@@ -25,7 +25,9 @@
  *   run: {duration: 20, fall_height: 0.7, output_dt: 0.001, ground_sink: 0.0,
  *         stance_foot_at_rest: 1}      (0: every joint rate 0, the whole body translating)
  *   integrator: {solver: klu|dense, rtol, atol, max_step, max_order, init_step (s, after each event),
- *                atol_q, atol_qd, atol_a, atol_lce, atol_energy (per-part atol; 0/absent = atol)}
+ *                atol_q, atol_qd, atol_a, atol_lce, atol_energy (per-part atol; 0/absent = atol),
+ *                static_elim: 1|0 (klu only: static-pivot elimination with KLU as fallback, the
+ *                default; 0 = KLU on the whole Newton matrix; see hw_sim_config)}
  *   muscle_initial: {a: 0.01}          initial activation of every muscle (CE at equilibrium)
  * Parameter file: `set: {name: value}` (see hw_walker_set_param). */
 #include <math.h>
@@ -255,7 +257,7 @@ static int read_run(hw_walker_model *m, const hw_node *root, char *err, size_t n
                                         "stance_foot_at_rest", NULL};
     static const char *const ikeys[] = {"solver", "rtol", "atol", "max_step", "max_order",
                                         "max_steps", "init_step", "atol_q", "atol_qd", "atol_a",
-                                        "atol_lce", "atol_energy", NULL};
+                                        "atol_lce", "atol_energy", "static_elim", NULL};
     static const char *const mkeys[] = {"a", NULL};
     int st;
     const hw_node *r = hw_node_get(root, "run");
@@ -282,6 +284,7 @@ static int read_run(hw_walker_model *m, const hw_node *root, char *err, size_t n
     if (ig) {
         const char *solver = NULL;
         double max_steps = 0.0;
+        int elim = m->cfg.static_elim;
         if ((st = hw_node_expect(ig, HW_NODE_MAP, "integrator", err, n)) ||
             (st = hw_node_check_keys(ig, ikeys, "integrator", err, n)) ||
             (st = hw_node_string_opt(ig, "solver", &solver, err, n)) ||
@@ -295,8 +298,14 @@ static int read_run(hw_walker_model *m, const hw_node *root, char *err, size_t n
             (st = hw_node_double_opt(ig, "atol_lce", &m->atol_part[3], err, n)) ||
             (st = hw_node_double_opt(ig, "atol_energy", &m->atol_part[4], err, n)) ||
             (st = hw_node_int_opt(ig, "max_order", &m->cfg.max_order, err, n)) ||
-            (st = hw_node_double_opt(ig, "max_steps", &max_steps, err, n)))
+            (st = hw_node_double_opt(ig, "max_steps", &max_steps, err, n)) ||
+            (st = hw_node_int_opt(ig, "static_elim", &elim, err, n)))
             return st;
+        if (elim != 0 && elim != 1)
+            return hw_node_errorf(hw_node_get(ig, "static_elim"), err, n, HW_ERR_INVALID,
+                                  "integrator: static_elim %d (expected 1: elimination with KLU as "
+                                  "fallback, or 0: KLU alone)", elim);
+        m->cfg.static_elim = elim;
         if (max_steps > 0)
             m->cfg.max_steps = (long)max_steps;
         if (solver) {
