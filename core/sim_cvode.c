@@ -640,16 +640,19 @@ typedef struct hw_elim {
     int *uptr;          /* [m+1] U entries: upos/ucol */
     long *upos;
     int *ucol;
-    int *uzptr;         /* [m+1] the U entries that are nonzero at the last factorisation (solve) */
-    long *uzpos;
+    int *uzptr;         /* [m+1] the U entries that are nonzero at the last factorisation (solve): */
     int *uzcol;
+    double *uzval;      /*   their values, in solve order */
+    double *lval;       /* [nl] multipliers, in lpos order (the solve streams them and uzval, pval) */
+    double *pval;       /* [m] pivots */
     long *tptr;         /* [m+1] update targets, for a in L, for b in U (row-major) */
     long *tgt;
     int *core;          /* [k] core variables */
     long *cpos;         /* [k*k] position of (core[r], core[s]) at cpos[s*k + r], −1 = structural 0 */
-    double *F;          /* [nnz] factor values (multipliers in L positions, U rows, pivots) */
+    double *F;          /* [nnz] working values (U rows, pivots; the multipliers are in lval) */
     double *C;          /* [k*k] dense core LU, column-major */
     int *perm;          /* [k] row interchanges of the core LU */
+    int *cgat;          /* [k] x index of z[r] after all interchanges: core[perm composed] */
     double *z;          /* [k] scratch */
 } hw_elim;
 
@@ -666,8 +669,10 @@ static void elim_free(hw_elim *e)
     free(e->upos);
     free(e->ucol);
     free(e->uzptr);
-    free(e->uzpos);
     free(e->uzcol);
+    free(e->lval);
+    free(e->uzval);
+    free(e->pval);
     free(e->tptr);
     free(e->tgt);
     free(e->core);
@@ -675,6 +680,7 @@ static void elim_free(hw_elim *e)
     free(e->F);
     free(e->C);
     free(e->perm);
+    free(e->cgat);
     free(e->z);
     memset(e, 0, sizeof *e);
 }
@@ -793,17 +799,21 @@ static int elim_build(hw_elim *e, int n, const sunindextype *colptr, const sunin
     e->upos = malloc((size_t)(nu + 1) * sizeof *e->upos);
     e->ucol = malloc((size_t)(nu + 1) * sizeof *e->ucol);
     e->uzptr = malloc((size_t)(m + 1) * sizeof *e->uzptr);
-    e->uzpos = malloc((size_t)(nu + 1) * sizeof *e->uzpos);
     e->uzcol = malloc((size_t)(nu + 1) * sizeof *e->uzcol);
+    e->lval = malloc((size_t)(nl + 1) * sizeof *e->lval);
+    e->uzval = malloc((size_t)(nu + 1) * sizeof *e->uzval);
+    e->pval = malloc((size_t)m * sizeof *e->pval);
     e->tgt = malloc((size_t)(ntgt + 1) * sizeof *e->tgt);
     e->core = malloc((size_t)(left + 1) * sizeof *e->core);
     e->cpos = malloc((size_t)left * (size_t)left * sizeof *e->cpos + sizeof *e->cpos);
     e->F = malloc((size_t)nnz * sizeof *e->F);
     e->C = malloc((size_t)left * (size_t)left * sizeof *e->C + sizeof *e->C);
     e->perm = malloc((size_t)(left + 1) * sizeof *e->perm);
+    e->cgat = malloc((size_t)(left + 1) * sizeof *e->cgat);
     e->z = malloc((size_t)(left + 1) * sizeof *e->z);
     if (!e->peel || !e->dpos || !e->lptr || !e->uptr || !e->tptr || !e->lpos || !e->lrow || !e->upos ||
-        !e->ucol || !e->uzptr || !e->uzpos || !e->uzcol || !e->tgt || !e->core || !e->cpos || !e->F || !e->C || !e->perm || !e->z) {
+        !e->ucol || !e->uzptr || !e->uzcol || !e->tgt || !e->core || !e->cpos || !e->F || !e->C || !e->perm || !e->z ||
+        !e->lval || !e->uzval || !e->pval || !e->cgat) {
         free(pos);
         free(in);
         free(order);
@@ -859,7 +869,7 @@ static int elim_build(hw_elim *e, int n, const sunindextype *colptr, const sunin
 static int elim_factor(hw_elim *e, const double *a)
 {
     /* (comparisons, not fmax: GCC calls libm's fmax, 1.5 % of the walk) */
-    double *F = e->F, amax = 0.0, gmax = 0.0;
+    double *F = e->F, *lv = e->lval, amax = 0.0, gmax = 0.0;
     for (long p = 0; p < e->nnz; p++) {
         F[p] = a[p];
         if (fabs(a[p]) > amax)
@@ -869,12 +879,13 @@ static int elim_factor(hw_elim *e, const double *a)
         double piv = F[e->dpos[jj]];
         if (!(fabs(piv) > 0.0) || !isfinite(piv))
             return 1;
+        e->pval[jj] = piv;
         const int l0 = e->lptr[jj], l1 = e->lptr[jj + 1], u0 = e->uptr[jj], nu = e->uptr[jj + 1] - u0;
         for (int p = l0; p < l1; p++) {
             double l = F[e->lpos[p]] / piv;
             if (!isfinite(l))
                 return 1;
-            F[e->lpos[p]] = l;
+            lv[p] = l; /* (F at lpos is read no more: no later update targets a peeled column) */
         }
         /* each target (i, k) gets one update per pivot, so the order is free: by U entry, skipping
          * the entries that are 0 (a declared block of which only a diagonal is nonzero) */
@@ -884,7 +895,7 @@ static int elim_factor(hw_elim *e, const double *a)
             if (u == 0.0)
                 continue;
             for (int p = l0; p < l1; p++) {
-                double lu = F[e->lpos[p]] * u;
+                double lu = lv[p] * u;
                 if (fabs(lu) > gmax)
                     gmax = fabs(lu); /* an inf sets it to inf; a NaN needs an inf before it */
                 F[tg[(long)(p - l0) * nu + b]] -= lu;
@@ -899,7 +910,7 @@ static int elim_factor(hw_elim *e, const double *a)
         e->uzptr[jj] = nz;
         for (int b = e->uptr[jj]; b < e->uptr[jj + 1]; b++)
             if (F[e->upos[b]] != 0.0) {
-                e->uzpos[nz] = e->upos[b];
+                e->uzval[nz] = F[e->upos[b]]; /* final: no later update targets a peeled row */
                 e->uzcol[nz++] = e->ucol[b];
             }
     }
@@ -936,49 +947,61 @@ static int elim_factor(hw_elim *e, const double *a)
                     C[(size_t)s * k + r] -= C[(size_t)c * k + r] * u;
         }
     }
+    /* the solve gathers z[r] = x[cgat[r]]: the core entries with all the interchanges applied */
+    for (int r = 0; r < k; r++)
+        e->cgat[r] = e->core[r];
+    for (int c = 0; c < k; c++) {
+        int p = e->perm[c], tmp = e->cgat[c];
+        e->cgat[c] = e->cgat[p];
+        e->cgat[p] = tmp;
+    }
     return 0;
 }
 
-/* Solve in place: x = M⁻¹ x with the factors of the last elim_factor that returned 0. */
+/* Solve in place: x = M⁻¹ x with the factors of the last elim_factor that returned 0.  The
+ * operands are read from the contiguous copies (lval, uzval, pval) in the order they are used. */
 static void elim_solve(const hw_elim *e, double *x)
 {
-    const double *F = e->F;
-    for (int jj = 0; jj < e->m; jj++) {
-        double xj = x[e->peel[jj]];
-        if (xj != 0.0)
-            for (int p = e->lptr[jj]; p < e->lptr[jj + 1]; p++)
-                x[e->lrow[p]] -= F[e->lpos[p]] * xj;
+    const int m = e->m, *peel = e->peel, *lptr = e->lptr, *lrow = e->lrow;
+    const double *lv = e->lval;
+    for (int jj = 0, p = 0; jj < m; jj++) {
+        const int p1 = lptr[jj + 1];
+        const double xj = x[peel[jj]];
+        if (xj != 0.0) /* (not only a saving: x − l·0 would turn a −0 into +0) */
+            for (int q = p; q < p1; q++)
+                x[lrow[q]] -= lv[q] * xj;
+        p = p1;
     }
-    const int k = e->k;
+    const int k = e->k, *cgat = e->cgat;
     const double *C = e->C;
     double *z = e->z;
+    /* the interchanges swapped whole rows (L included): gather with all of them applied */
     for (int r = 0; r < k; r++)
-        z[r] = x[e->core[r]];
-    /* the interchanges swapped whole rows (L included), so apply them all first */
+        z[r] = x[cgat[r]];
     for (int c = 0; c < k; c++) {
-        int p = e->perm[c];
-        if (p != c) {
-            double tmp = z[c];
-            z[c] = z[p];
-            z[p] = tmp;
-        }
-    }
-    for (int c = 0; c < k; c++)
+        const double zc = z[c];
+        const double *Cc = C + (size_t)c * k;
         for (int r = c + 1; r < k; r++)
-            z[r] -= C[(size_t)c * k + r] * z[c];
-    for (int c = k - 1; c >= 0; c--) {
-        z[c] /= C[(size_t)c * k + c];
-        for (int r = 0; r < c; r++)
-            z[r] -= C[(size_t)c * k + r] * z[c];
+            z[r] -= Cc[r] * zc;
     }
+    for (int c = k - 1; c >= 0; c--) {
+        const double *Cc = C + (size_t)c * k;
+        const double zc = z[c] / Cc[c];
+        z[c] = zc;
+        for (int r = 0; r < c; r++)
+            z[r] -= Cc[r] * zc;
+    }
+    const int *core = e->core;
     for (int r = 0; r < k; r++)
-        x[e->core[r]] = z[r];
-    for (int jj = e->m - 1; jj >= 0; jj--) {
-        int j = e->peel[jj];
+        x[core[r]] = z[r];
+    const int *uzptr = e->uzptr, *uzcol = e->uzcol;
+    const double *uv = e->uzval, *pv = e->pval;
+    for (int jj = m - 1; jj >= 0; jj--) {
+        const int j = peel[jj];
         double s = x[j];
-        for (int p = e->uzptr[jj]; p < e->uzptr[jj + 1]; p++)
-            s -= F[e->uzpos[p]] * x[e->uzcol[p]];
-        x[j] = s / F[e->dpos[jj]];
+        for (int p = uzptr[jj]; p < uzptr[jj + 1]; p++)
+            s -= uv[p] * x[uzcol[p]];
+        x[j] = s / pv[jj];
     }
 }
 
