@@ -4,8 +4,8 @@
  * time, the solver counts, and two FNV-1a hashes: of the whole 1 ms record (every byte of every
  * hw_walk_sample) and of the final state (every bit).  Two builds that print the same hashes
  * computed the same walk bit for bit; the test suite's pinned hash only covers 9-digit summary
- * figures.  BENCH_DRIVER_DENSE=1 adds the dense solver (same figures).  Prints figures; no
- * pass/fail. */
+ * figures.  BENCH_DRIVER_DENSE=1 adds the dense solver (same figures); BENCH_DRIVER_PROFILED=N
+ * takes N profiled walks and prints the minimum of each part too.  Prints figures; no pass/fail. */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -70,6 +70,22 @@ static int bench(const hw_walker_model *m, hw_solver solver, int rounds)
     }
     if (walk(m, solver, 1, &wall, &sp, &hr1, &he1))
         return 1;
+    /* BENCH_DRIVER_PROFILED=N: N profiled walks, the minimum of each part (finer A/B of one part) */
+    const char *pe = getenv("BENCH_DRIVER_PROFILED");
+    int np = pe ? atoi(pe) : 1;
+    hw_sim_stats pm = sp;
+    double pw = wall;
+    for (int r = 1; r < np; r++) {
+        hw_sim_stats s2;
+        uint64_t a, b;
+        if (walk(m, solver, 1, &wall, &s2, &a, &b))
+            return 1;
+        pw = wall < pw ? wall : pw;
+        pm.time_rhs = s2.time_rhs < pm.time_rhs ? s2.time_rhs : pm.time_rhs;
+        pm.time_jac = s2.time_jac < pm.time_jac ? s2.time_jac : pm.time_jac;
+        pm.time_lin = s2.time_lin < pm.time_lin ? s2.time_lin : pm.time_lin;
+        pm.time_events = s2.time_events < pm.time_events ? s2.time_events : pm.time_events;
+    }
     const char *name = solver == HW_SOLVER_KLU ? "klu" : "dense";
     printf("%-5s wall min %.3f s of %d (%.0fx real time) | profiled %.3f s: rhs %.3f jac %.3f lin %.3f "
            "ev %.3f\n",
@@ -79,6 +95,9 @@ static int bench(const hw_walker_model *m, hw_solver solver, int rounds)
            "events %ld reinits %ld outputs %ld\n",
            st.steps, st.rhs_evals, st.rhs_evals_jac, st.jac_evals, st.jac_colors, st.lin_setups,
            st.lin_solves, st.err_test_fails, st.conv_fails, st.events, st.reinits, st.outputs);
+    if (np > 1)
+        printf("      profiled min of %d: wall %.4f rhs %.4f jac %.4f lin %.4f ev %.4f\n", np, pw, pm.time_rhs,
+               pm.time_jac, pm.time_lin, pm.time_events);
     if (st.lin_core > 0)
         printf("      static elimination: %d variables, dense core %d, %ld set-ups handed to KLU\n", st.lin_peeled,
                st.lin_core, st.lin_fallbacks);

@@ -653,6 +653,8 @@ typedef struct hw_elim {
     double *C;          /* [k*k] dense core LU, column-major */
     int *perm;          /* [k] row interchanges of the core LU */
     int *cgat;          /* [k] x index of z[r] after all interchanges: core[perm composed] */
+    int npure;          /* back substitution order (set by elim_factor): bord[0..npure) are the */
+    int *bord;          /* [m] pivots with no nonzero U entry, then the others, descending */
     double *z;          /* [k] scratch */
 } hw_elim;
 
@@ -681,6 +683,7 @@ static void elim_free(hw_elim *e)
     free(e->C);
     free(e->perm);
     free(e->cgat);
+    free(e->bord);
     free(e->z);
     memset(e, 0, sizeof *e);
 }
@@ -810,10 +813,11 @@ static int elim_build(hw_elim *e, int n, const sunindextype *colptr, const sunin
     e->C = malloc((size_t)left * (size_t)left * sizeof *e->C + sizeof *e->C);
     e->perm = malloc((size_t)(left + 1) * sizeof *e->perm);
     e->cgat = malloc((size_t)(left + 1) * sizeof *e->cgat);
+    e->bord = malloc((size_t)m * sizeof *e->bord);
     e->z = malloc((size_t)(left + 1) * sizeof *e->z);
     if (!e->peel || !e->dpos || !e->lptr || !e->uptr || !e->tptr || !e->lpos || !e->lrow || !e->upos ||
         !e->ucol || !e->uzptr || !e->uzcol || !e->tgt || !e->core || !e->cpos || !e->F || !e->C || !e->perm || !e->z ||
-        !e->lval || !e->uzval || !e->pval || !e->cgat) {
+        !e->lval || !e->uzval || !e->pval || !e->cgat || !e->bord) {
         free(pos);
         free(in);
         free(order);
@@ -915,6 +919,16 @@ static int elim_factor(hw_elim *e, const double *a)
             }
     }
     e->uzptr[e->m] = nz;
+    /* a pivot with no nonzero U entry divides a value that is final after the forward sweep: the
+     * solve does those divisions first, independent of (and overlapping) the core's chain */
+    int np = 0;
+    for (int jj = e->m - 1; jj >= 0; jj--)
+        if (e->uzptr[jj + 1] == e->uzptr[jj])
+            e->bord[np++] = jj;
+    e->npure = np;
+    for (int jj = e->m - 1; jj >= 0; jj--)
+        if (e->uzptr[jj + 1] != e->uzptr[jj])
+            e->bord[np++] = jj;
     /* dense core: gather, LU with partial pivoting (column-major, right-looking) */
     const int k = e->k;
     double *C = e->C;
@@ -972,6 +986,12 @@ static void elim_solve(const hw_elim *e, double *x)
                 x[lrow[q]] -= lv[q] * xj;
         p = p1;
     }
+    const double *pv = e->pval;
+    const int *bord = e->bord;
+    for (int b = 0; b < e->npure; b++) {
+        const int jj = bord[b], j = peel[jj];
+        x[j] = x[j] / pv[jj];
+    }
     const int k = e->k, *cgat = e->cgat;
     const double *C = e->C;
     double *z = e->z;
@@ -995,9 +1015,9 @@ static void elim_solve(const hw_elim *e, double *x)
     for (int r = 0; r < k; r++)
         x[core[r]] = z[r];
     const int *uzptr = e->uzptr, *uzcol = e->uzcol;
-    const double *uv = e->uzval, *pv = e->pval;
-    for (int jj = m - 1; jj >= 0; jj--) {
-        const int j = peel[jj];
+    const double *uv = e->uzval;
+    for (int b = e->npure; b < m; b++) { /* descending: x of a later pivot is final when read */
+        const int jj = bord[b], j = peel[jj];
         double s = x[j];
         for (int p = uzptr[jj]; p < uzptr[jj + 1]; p++)
             s -= uv[p] * x[uzcol[p]];
