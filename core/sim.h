@@ -184,6 +184,13 @@ int hw_sim_check_elimination(int n, unsigned seed, char *err, size_t nerr);
  * HW_ERR_NUMERIC with the first difference in err, or another negative status. */
 int hw_sim_check_dense_ops(int n, unsigned seed, char *err, size_t nerr);
 
+/* Self-check (added for issue 6): hw_sim_history_eval finds a query's interval by a guess and a
+ * local walk instead of a bisection; this compares the two on the current history (after
+ * hw_sim_enable_history and a run of at least 2 points) at every point, its neighbouring
+ * doubles, the midpoint and quarter points to the next, and a NaN.  Returns 0, HW_ERR_NUMERIC
+ * with the first difference in err, or HW_ERR_INVALID (no history). */
+int hw_sim_check_history_search(const hw_sim *sim, char *err, size_t nerr);
+
 /* Diagnostic for declared patterns (after hw_sim_start): a full finite-difference Jacobian at (t, y)
  * (n + 1 RHS calls; allocates, not for use inside callbacks); counts the entries outside the declared
  * pattern whose magnitude exceeds `thresh`.  Returns that count (≥ 0; the first such entry in

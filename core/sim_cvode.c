@@ -1876,6 +1876,69 @@ static void hist_push(hw_sim *sim, double t, const double *y, const double *f)
     sim->h_count++;
 }
 
+/* Largest logical i with t_i <= t (the post-event point at an event time): the interval [i, i+1]
+ * of a query with t_0 <= t < t_{count−1} (count >= 2).  The times do not decrease, so that i is
+ * unique: start at the guess of a uniform spacing (the steps between t − delay and t vary
+ * little: the guess is typically off by a point or two) and walk down while t_i > t, then up
+ * while t_{i+1} <= t.  (A bisection, hist_find_bisect, costs ~log2(count) unpredictable
+ * branches; hw_sim_check_history_search compares the two.) */
+static long hist_find(const hw_sim *sim, double t)
+{
+    const long cnt = sim->h_count;
+    const double tf = sim->h_t[hidx(sim, 0)], tl = sim->h_t[hidx(sim, cnt - 1)];
+    double g = (t - tf) / (tl - tf) * (double)(cnt - 1);
+    if (!(g >= 0.0)) /* (a NaN t: then lo = 0, as the bisection gives) */
+        g = 0.0;
+    long lo = g < (double)(cnt - 2) ? (long)g : cnt - 2;
+    while (lo > 0 && sim->h_t[hidx(sim, lo)] > t)
+        lo--;
+    while (lo < cnt - 2 && sim->h_t[hidx(sim, lo + 1)] <= t)
+        lo++;
+    return lo;
+}
+
+/* The same by bisection (the reference; the search before issue 6's second driver pass). */
+static long hist_find_bisect(const hw_sim *sim, double t)
+{
+    long lo = 0, hi = sim->h_count - 1; /* t_lo <= t < t_hi */
+    while (hi - lo > 1) {
+        long mid = lo + (hi - lo) / 2;
+        if (sim->h_t[hidx(sim, mid)] <= t)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+int hw_sim_check_history_search(const hw_sim *sim, char *err, size_t nerr)
+{
+    if (sim == NULL || !sim->built || !sim->started || !sim->hist_on || sim->h_count < 2)
+        return hw_errorf(err, nerr, HW_ERR_INVALID, "hw_sim_check_history_search: no history of 2 points");
+    const long cnt = sim->h_count;
+    const double tf = sim->h_t[hidx(sim, 0)], tl = sim->h_t[hidx(sim, cnt - 1)];
+    long nq = 0;
+    for (long i = 0; i < cnt; i++) {
+        const double ti = sim->h_t[hidx(sim, i)], tn = i + 1 < cnt ? sim->h_t[hidx(sim, i + 1)] : ti;
+        /* each point, its neighbours in the doubles, the midpoint and the quarter points to the next */
+        const double q[6] = {ti, nextafter(ti, -INFINITY), nextafter(ti, INFINITY), 0.5 * (ti + tn),
+                             ti + 0.25 * (tn - ti), ti + 0.75 * (tn - ti)};
+        for (int k = 0; k < 6; k++) {
+            if (!(q[k] >= tf && q[k] < tl))
+                continue; /* the cases hw_sim_history_eval answers before the search */
+            long a = hist_find(sim, q[k]), b = hist_find_bisect(sim, q[k]);
+            if (a != b)
+                return hw_errorf(err, nerr, HW_ERR_NUMERIC,
+                                 "hw_sim_check_history_search: t = %.17g: interval %ld, bisection %ld (of %ld "
+                                 "points)", q[k], a, b, cnt);
+            nq++;
+        }
+    }
+    if (hist_find(sim, NAN) != hist_find_bisect(sim, NAN))
+        return hw_errorf(err, nerr, HW_ERR_NUMERIC, "hw_sim_check_history_search: a NaN query differs");
+    return nq > 0 ? 0 : hw_errorf(err, nerr, HW_ERR_NUMERIC, "hw_sim_check_history_search: no query tested");
+}
+
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC push_options
 #pragma GCC optimize("tree-loop-vectorize", "vect-cost-model=dynamic")
@@ -1907,16 +1970,8 @@ int hw_sim_history_eval(const hw_sim *sim, double t, double *y)
         double fuzz = 100.0 * SUN_UNIT_ROUNDOFF * (fabs(tl) + 1.0);
         return t <= tl + fuzz ? 0 : HW_ERR_INVALID;
     }
-    /* Largest i with t_i <= t (the post-event point at an event time), then [i, i+1]. */
-    long lo = 0, hi = sim->h_count - 1; /* t_lo <= t < t_hi */
-    while (hi - lo > 1) {
-        long mid = lo + (hi - lo) / 2;
-        if (sim->h_t[hidx(sim, mid)] <= t)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    long a = hidx(sim, lo), b = hidx(sim, hi);
+    const long lo = hist_find(sim, t);
+    long a = hidx(sim, lo), b = hidx(sim, lo + 1);
     double t0 = sim->h_t[a], h = sim->h_t[b] - t0;
     const double *y0 = sim->h_y + (size_t)a * n, *y1 = sim->h_y + (size_t)b * n;
     const double *f0 = sim->h_f + (size_t)a * n, *f1 = sim->h_f + (size_t)b * n;

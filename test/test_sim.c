@@ -701,6 +701,9 @@ static void test_history_delay_equation(void **state)
     /* points older than t − keep were dropped: fewer held than steps taken */
     assert_true(st.history_points > 2 && st.history_points < st.steps && st.history_dropped == 0);
     assert_true(st.last_step <= 1.0);
+    /* the interval search on a ring whose oldest points were dropped: the bisection's interval */
+    char err[256];
+    assert_int_equal(hw_sim_check_history_search(d.sim, err, sizeof err), 0);
     hw_sim_destroy(&d.sim);
 }
 
@@ -727,6 +730,10 @@ static void test_history_across_event(void **state)
     assert_true(fabs(y[1] - (b.e * v1 - G * eps)) < 1e-7);
     assert_int_equal(hw_sim_history_eval(sim, t1 + 0.05, y), 0);
     assert_true(fabs(y[0] - (b.e * v1 * 0.05 - 0.5 * G * 0.05 * 0.05)) < 1e-7);
+    /* the interval search (guess and walk) picks the bisection's interval at every point, next to
+     * it and between points, across the event's uneven steps */
+    char err[256];
+    assert_int_equal(hw_sim_check_history_search(sim, err, sizeof err), 0);
     hw_sim_destroy(&sim);
 }
 
@@ -753,6 +760,9 @@ static void test_history_grows(void **state)
     }
     /* global error at rtol 1e-10 plus the Hermite error h^4/384 |x^(4)| (h ~ 0.01, w^4 = 81): ~1e-9 */
     assert_true(err < 1e-7);
+    /* the interval search on a grown (copied, then wrapped) ring: the bisection's interval */
+    char msg[256];
+    assert_int_equal(hw_sim_check_history_search(sim, msg, sizeof msg), 0);
     hw_sim_destroy(&sim);
 }
 
