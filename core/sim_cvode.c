@@ -1876,26 +1876,7 @@ static void hist_push(hw_sim *sim, double t, const double *y, const double *f)
     sim->h_count++;
 }
 
-/* Largest logical i with t_i <= t (the post-event point at an event time): the interval [i, i+1]
- * of a query with t_0 <= t < t_{count−1} (count >= 2).  The times do not decrease, so that i is
- * unique: start at the guess of a uniform spacing (the steps between t − delay and t vary
- * little: the guess is typically off by a point or two) and walk down while t_i > t, then up
- * while t_{i+1} <= t.  (A bisection, hist_find_bisect, costs ~log2(count) unpredictable
- * branches; hw_sim_check_history_search compares the two.) */
-static long hist_find(const hw_sim *sim, double t)
-{
-    const long cnt = sim->h_count;
-    const double tf = sim->h_t[hidx(sim, 0)], tl = sim->h_t[hidx(sim, cnt - 1)];
-    double g = (t - tf) / (tl - tf) * (double)(cnt - 1);
-    if (!(g >= 0.0)) /* (a NaN t: then lo = 0, as the bisection gives) */
-        g = 0.0;
-    long lo = g < (double)(cnt - 2) ? (long)g : cnt - 2;
-    while (lo > 0 && sim->h_t[hidx(sim, lo)] > t)
-        lo--;
-    while (lo < cnt - 2 && sim->h_t[hidx(sim, lo + 1)] <= t)
-        lo++;
-    return lo;
-}
+static inline long hist_find(const hw_sim *sim, double t);
 
 /* The same by bisection (the reference; the search before issue 6's second driver pass). */
 static long hist_find_bisect(const hw_sim *sim, double t)
@@ -1943,6 +1924,32 @@ int hw_sim_check_history_search(const hw_sim *sim, char *err, size_t nerr)
 #pragma GCC push_options
 #pragma GCC optimize("tree-loop-vectorize", "vect-cost-model=dynamic")
 #endif
+/* Largest logical i with t_i <= t (the post-event point at an event time): the interval [i, i+1]
+ * of a query with t_0 <= t < t_{count−1} (count >= 2).  The times do not decrease, so that i is
+ * unique: start at the guess of a uniform spacing (the steps between t − delay and t vary
+ * little: the guess is typically off by a point or two) and walk down while t_i > t, then up
+ * while t_{i+1} <= t.  (A bisection, hist_find_bisect, costs ~log2(count) unpredictable
+ * branches; hw_sim_check_history_search compares the two.) */
+/* (inside the optimize pragma of hw_sim_history_eval and inlined there: a call costs ~0.3 % of
+ * the walk) */
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+static inline long hist_find(const hw_sim *sim, double t)
+{
+    const long cnt = sim->h_count;
+    const double tf = sim->h_t[hidx(sim, 0)], tl = sim->h_t[hidx(sim, cnt - 1)];
+    double g = (t - tf) / (tl - tf) * (double)(cnt - 1);
+    if (!(g >= 0.0)) /* (a NaN t: then lo = 0, as the bisection gives) */
+        g = 0.0;
+    long lo = g < (double)(cnt - 2) ? (long)g : cnt - 2;
+    while (lo > 0 && sim->h_t[hidx(sim, lo)] > t)
+        lo--;
+    while (lo < cnt - 2 && sim->h_t[hidx(sim, lo + 1)] <= t)
+        lo++;
+    return lo;
+}
+
 int hw_sim_history_eval(const hw_sim *sim, double t, double *y)
 {
     if (sim == NULL || y == NULL)
