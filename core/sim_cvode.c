@@ -873,12 +873,30 @@ static int elim_build(hw_elim *e, int n, const sunindextype *colptr, const sunin
 static int elim_factor(hw_elim *e, const double *a)
 {
     /* (comparisons, not fmax: GCC calls libm's fmax, 1.5 % of the walk) */
-    double *F = e->F, *lv = e->lval, amax = 0.0, gmax = 0.0;
-    for (long p = 0; p < e->nnz; p++) {
-        F[p] = a[p];
-        if (fabs(a[p]) > amax)
-            amax = fabs(a[p]);
+    double *F = e->F, *lv = e->lval, gmax = 0.0;
+    /* amax = max |a_p| over the entries that are not NaN: the same in any order, so four partial
+     * maxima (one chain of dependent comparisons was a sixth of this function) */
+    double m0 = 0.0, m1 = 0.0, m2 = 0.0, m3 = 0.0;
+    long p4 = 0;
+    for (; p4 + 4 <= e->nnz; p4 += 4) {
+        const double v0 = fabs(a[p4]), v1 = fabs(a[p4 + 1]), v2 = fabs(a[p4 + 2]), v3 = fabs(a[p4 + 3]);
+        F[p4] = a[p4];
+        F[p4 + 1] = a[p4 + 1];
+        F[p4 + 2] = a[p4 + 2];
+        F[p4 + 3] = a[p4 + 3];
+        m0 = v0 > m0 ? v0 : m0;
+        m1 = v1 > m1 ? v1 : m1;
+        m2 = v2 > m2 ? v2 : m2;
+        m3 = v3 > m3 ? v3 : m3;
     }
+    for (; p4 < e->nnz; p4++) {
+        F[p4] = a[p4];
+        m0 = fabs(a[p4]) > m0 ? fabs(a[p4]) : m0;
+    }
+    double amax = m0;
+    amax = m1 > amax ? m1 : amax;
+    amax = m2 > amax ? m2 : amax;
+    amax = m3 > amax ? m3 : amax;
     for (int jj = 0; jj < e->m; jj++) {
         double piv = F[e->dpos[jj]];
         if (!(fabs(piv) > 0.0) || !isfinite(piv))
