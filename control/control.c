@@ -89,6 +89,27 @@ static void sensor(const hw_ctrl_term *t, const hw_ctrl_io *io, double *x, doubl
     }
 }
 
+/* A term's output from its sensed value x and rate xd (snapshot s): velocity gate, PD, sign gate,
+ * gain, load scaling.  Shared by raw_value and plan_raw_value, so both are the same operations in
+ * the same order. */
+static inline double term_output(double x, double xd, int vgate, double kp, double x0, double kd,
+                                 int gate, double gain, int scale_load, int leg, const hw_ctrl_io *s)
+{
+    if (vgate != 0 && !(vgate * xd > 0.0))
+        return 0.0;
+    double v = kp * (x - x0) + kd * xd;
+    if (gate == HW_GATE_POS && v < 0.0)
+        v = 0.0;
+    else if (gate == HW_GATE_NEG && v > 0.0)
+        v = 0.0;
+    v *= gain;
+    if (scale_load) {
+        double load = (leg >= 0 && s->load) ? s->load[leg] : 0.0;
+        v *= load > 0.0 ? load : 0.0;
+    }
+    return v;
+}
+
 /* Unlatched value of term i from the delayed snapshots. */
 static double raw_value(const hw_ctrl *c, int i, const hw_ctrl_io *io)
 {
@@ -96,19 +117,7 @@ static double raw_value(const hw_ctrl *c, int i, const hw_ctrl_io *io)
     const hw_ctrl_io *s = &io[t->delay];
     double x, xd;
     sensor(t, s, &x, &xd);
-    if (t->vgate != 0 && !(t->vgate * xd > 0.0))
-        return 0.0;
-    double v = t->kp * (x - t->x0) + t->kd * xd;
-    if (t->gate == HW_GATE_POS && v < 0.0)
-        v = 0.0;
-    else if (t->gate == HW_GATE_NEG && v > 0.0)
-        v = 0.0;
-    v *= t->gain;
-    if (t->scale_load) {
-        double load = (t->leg >= 0 && s->load) ? s->load[t->leg] : 0.0;
-        v *= load > 0.0 ? load : 0.0;
-    }
-    return v;
+    return term_output(x, xd, t->vgate, t->kp, t->x0, t->kd, t->gate, t->gain, t->scale_load, t->leg, s);
 }
 
 double hw_ctrl_term_value(const hw_ctrl *c, const hw_ctrl_data *d, int i, const hw_ctrl_io *io)
@@ -205,19 +214,7 @@ static double plan_raw_value(const hw_ctrl_plan_term *t, const hw_ctrl_io *io)
         x = (t->leg >= 0 && s->load) ? s->load[t->leg] : 0.0;
         break;
     }
-    if (t->vgate != 0 && !((int)t->vgate * xd > 0.0))
-        return 0.0;
-    double v = t->kp * (x - t->x0) + t->kd * xd;
-    if (t->gate == HW_GATE_POS && v < 0.0)
-        v = 0.0;
-    else if (t->gate == HW_GATE_NEG && v > 0.0)
-        v = 0.0;
-    v *= t->gain;
-    if (t->scale_load) {
-        double load = (t->leg >= 0 && s->load) ? s->load[t->leg] : 0.0;
-        v *= load > 0.0 ? load : 0.0;
-    }
-    return v;
+    return term_output(x, xd, t->vgate, t->kp, t->x0, t->kd, t->gate, t->gain, t->scale_load, t->leg, s);
 }
 
 void hw_ctrl_stimulation_plan(const hw_ctrl_plan *p, const hw_ctrl_data *d, const hw_ctrl_io *io,

@@ -150,6 +150,21 @@ double hw_hill_mtu_force(const hw_hill_params *p, double l_mtu, double a, double
     return hw_hill_se_force(p, l_mtu - l_ce); /* hw_hill_derivs: o->l_se = l_mtu − l_ce, same law */
 }
 
+/* The outputs for an input out of the domain (non-finite, l_CE <= 0): activation rate da, the CE
+ * at rest, no force.  Shared by hw_hill_derivs and hw_hill_derivs_pre. */
+static void bad_output(hw_hill_out *o, const hw_hill_params *p, double da)
+{
+    o->da = da;
+    o->dl_ce = 0.0;
+    o->l_se = p->l_slack;
+    o->F_se = o->F_ce = o->F_pe = o->F_be = 0.0;
+    o->v_ce = 0.0;
+    o->f_l = 0.0;
+    o->f_v = 1.0;
+    o->regularised = 0;
+    o->v_n = 0.0;
+}
+
 int hw_hill_derivs(const hw_hill_params *p, double l_mtu, double stim, double a, double l_ce,
                    hw_hill_out *o)
 {
@@ -160,15 +175,7 @@ int hw_hill_derivs(const hw_hill_params *p, double l_mtu, double stim, double a,
     if (S > p->s_max) S = p->s_max;
     o->stim = S;
     if (bad) {
-        o->da = isfinite(a) ? (S - a) / p->tau : 0.0;
-        o->dl_ce = 0.0;
-        o->l_se = p->l_slack;
-        o->F_se = o->F_ce = o->F_pe = o->F_be = 0.0;
-        o->v_ce = 0.0;
-        o->f_l = 0.0;
-        o->f_v = 1.0;
-        o->regularised = 0;
-        o->v_n = 0.0;
+        bad_output(o, p, isfinite(a) ? (S - a) / p->tau : 0.0);
         return 1;
     }
     o->da = (S - a) / p->tau;
@@ -242,15 +249,7 @@ int hw_hill_derivs_pre(const hw_hill_params *p, const hw_hill_pre *pre, double l
     if (S > p->s_max) S = p->s_max;
     o->stim = S;
     if (bad) {
-        o->da = isfinite(a) ? (S - a) * pre->inv_tau : 0.0;
-        o->dl_ce = 0.0;
-        o->l_se = p->l_slack;
-        o->F_se = o->F_ce = o->F_pe = o->F_be = 0.0;
-        o->v_ce = 0.0;
-        o->f_l = 0.0;
-        o->f_v = 1.0;
-        o->regularised = 0;
-        o->v_n = 0.0;
+        bad_output(o, p, isfinite(a) ? (S - a) * pre->inv_tau : 0.0);
         return 1;
     }
     o->da = (S - a) * pre->inv_tau;
