@@ -19,7 +19,7 @@ CMOCKA_LIBS   := $(shell pkg-config --libs cmocka 2>/dev/null || echo -lcmocka)
 
 WARN     := -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wvla \
             -Wdouble-promotion $(if $(WERROR),-Werror)
-OPT      ?= -O2 -g
+OPT      ?= -O3 -g
 CPPFLAGS += -I. -I/usr/include/suitesparse -D_POSIX_C_SOURCE=200809L $(PKG_CFLAGS)
 CFLAGS   += -std=c11 $(OPT) $(WARN) -ffp-contract=off -fno-fast-math $(SANITIZE) -MMD -MP
 LDLIBS   += $(PKG_LIBS) $(SUNDIALS_LIBS) -lm -lpthread
