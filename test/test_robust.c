@@ -478,25 +478,7 @@ static void test_clutch_engage_store_release(void **state)
  * `from` replaced by `to`. */
 static void write_clutch_variant(const char *path, const char *from, const char *to)
 {
-    char *text = hwt_read_file("test/data/clutch_walker.yaml", NULL);
-    assert_non_null(text);
-    char cwd[PATH_MAX];
-    assert_non_null(realpath(".", cwd));
-    char *inc = strstr(text, "../../data/models/skeleton7.yaml");
-    assert_non_null(inc);
-    char *end = strchr(inc, ']');
-    assert_non_null(end);
-    char *at = strstr(end, from);
-    assert_non_null(at);
-    size_t len = strlen(text) + strlen(to) + 3 * PATH_MAX;
-    char *o = malloc(len);
-    assert_non_null(o);
-    snprintf(o, len, "%.*s%s/data/models/skeleton7.yaml, %s/data/models/gh2010_muscles.yaml, "
-                     "%s/test/data/clutch_secs.yaml%.*s%s%s",
-             (int)(inc - text), text, cwd, cwd, cwd, (int)(at - end), end, to, at + strlen(from));
-    assert_int_equal(hwt_write_file(path, o), 0);
-    free(o);
-    free(text);
+    assert_int_equal(hwt_write_model_variant("test/data/clutch_walker.yaml", path, from, to), 0);
 }
 
 static void test_clutch_unknown_name(void **state)

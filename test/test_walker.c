@@ -18,7 +18,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <unistd.h>
 #include "model/walker.h"
 #include "test/util.h"
 
@@ -323,34 +322,6 @@ static void test_bad_inputs(void **state)
     assert_non_null(strstr(err, "no_such_term.kp"));
 }
 
-/* Write a copy of gh2010.yaml into dir/name with its includes made absolute and `extra` inserted
- * at the start of the integrator map. */
-static void write_model_variant(const char *dir, const char *name, const char *extra, char *path,
-                                size_t np)
-{
-    size_t len = 0;
-    char *text = hwt_read_file(MODEL, &len);
-    assert_non_null(text);
-    char cwd[512];
-    assert_non_null(getcwd(cwd, sizeof cwd));
-    static const char inc[] = "include: [skeleton7.yaml, gh2010_muscles.yaml]";
-    static const char ig[] = "integrator: {";
-    char *pi = strstr(text, inc), *pg = strstr(text, ig);
-    assert_non_null(pi);
-    assert_non_null(pg);
-    assert_true(pi < pg);
-    size_t cap = len + 2048;
-    char *out = malloc(cap);
-    assert_non_null(out);
-    snprintf(out, cap, "%.*sinclude: [%s/data/models/skeleton7.yaml, %s/data/models/gh2010_muscles.yaml]%.*s%s%s",
-             (int)(pi - text), text, cwd, cwd, (int)(pg + strlen(ig) - (pi + strlen(inc))), pi + strlen(inc), extra,
-             pg + strlen(ig));
-    snprintf(path, np, "%s/%s", dir, name);
-    assert_int_equal(hwt_write_file(path, out), 0);
-    free(out);
-    free(text);
-}
-
 /* integrator: static_elim selects the KLU path's static-pivot elimination (1, the default) or KLU on
  * the whole Newton matrix (0); anything else is an error naming the file and line.  Both solve the
  * same Newton systems, so 1 s of walking agrees to the integration error: the hip travel to 1e-4 m
@@ -361,12 +332,14 @@ static void test_static_elim_option(void **state)
     (void)state;
     char dir[256], path[512], err[1024] = "";
     assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "walker_elim"), 0);
-    write_model_variant(dir, "bad.yaml", "static_elim: 2, ", path, sizeof path);
+    snprintf(path, sizeof path, "%s/bad.yaml", dir);
+    assert_int_equal(hwt_write_model_variant(MODEL, path, "integrator: {", "integrator: {static_elim: 2, "), 0);
     assert_true(hw_walker_model_load(&M, path, NULL, err, sizeof err) < 0);
     fprintf(stderr, "%s\n", err);
     assert_non_null(strstr(err, "bad.yaml:"));
     assert_non_null(strstr(err, "static_elim 2"));
-    write_model_variant(dir, "plain.yaml", "static_elim: 0, ", path, sizeof path);
+    snprintf(path, sizeof path, "%s/plain.yaml", dir);
+    assert_int_equal(hwt_write_model_variant(MODEL, path, "integrator: {", "integrator: {static_elim: 0, "), 0);
     double x[2];
     for (int k = 0; k < 2; k++) {
         int st = hw_walker_model_load(&M, k == 0 ? path : MODEL, NULL, err, sizeof err);

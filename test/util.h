@@ -39,4 +39,10 @@ struct hw_skeleton;
  * return its (nonzero) status. */
 int hwt_load_skeleton7(struct hw_skeleton *s);
 
+/* Write model file src to path with the entries of its `include: [...]` list made absolute
+ * (resolved from src's folder) and the first occurrence of `from` after that list replaced by `to`.
+ * 0, or −1 if src cannot be read, an include does not exist, `from` is absent or path cannot be
+ * written. */
+int hwt_write_model_variant(const char *src, const char *path, const char *from, const char *to);
+
 #endif

@@ -1,5 +1,12 @@
-/* hillwalk test helpers that need the model code: the shipped skeleton. */
+/* hillwalk test helpers that need the model code or model files: the shipped skeleton, model
+ * file variants. */
+#ifndef _XOPEN_SOURCE
+#define _XOPEN_SOURCE 700 /* realpath */
+#endif
+#include <limits.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "core/body.h"
 #include "test/util.h"
@@ -10,5 +17,59 @@ int hwt_load_skeleton7(struct hw_skeleton *s)
     int st = hw_skeleton_load(s, "data/models/skeleton7.yaml", err, sizeof err);
     if (st)
         fprintf(stderr, "%s\n", err);
+    return st;
+}
+
+int hwt_write_model_variant(const char *src, const char *path, const char *from, const char *to)
+{
+    char *text = hwt_read_file(src, NULL);
+    if (text == NULL)
+        return -1;
+    char dir[PATH_MAX];
+    snprintf(dir, sizeof dir, "%s", src);
+    char *slash = strrchr(dir, '/');
+    if (slash)
+        slash[1] = '\0';
+    else
+        dir[0] = '\0';
+    char *inc = strstr(text, "include: [");
+    char *end = inc ? strchr(inc, ']') : NULL;
+    char *at = strstr(end ? end : text, from);
+    size_t cap = strlen(text) + strlen(to) + 8 * PATH_MAX;
+    char *o = malloc(cap);
+    int st = -1;
+    if (at == NULL || o == NULL)
+        goto out;
+    size_t k = 0;
+    const char *p = text;
+    if (inc && end) {
+        /* everything up to the list, then each entry as an absolute path */
+        const char *list = inc + strlen("include: [");
+        k += (size_t)snprintf(o + k, cap - k, "%.*s", (int)(list - text), text);
+        for (const char *e = list; e < end;) {
+            while (e < end && (*e == ' ' || *e == ','))
+                e++;
+            const char *f = e;
+            while (f < end && *f != ',')
+                f++;
+            const char *g = f;
+            while (g > e && g[-1] == ' ')
+                g--;
+            if (g > e) {
+                char rel[2 * PATH_MAX], abs[PATH_MAX];
+                snprintf(rel, sizeof rel, "%s%.*s", *e == '/' ? "" : dir, (int)(g - e), e);
+                if (realpath(rel, abs) == NULL)
+                    goto out;
+                k += (size_t)snprintf(o + k, cap - k, "%s%s", k && o[k - 1] != '[' ? ", " : "", abs);
+            }
+            e = f;
+        }
+        p = end;
+    }
+    snprintf(o + k, cap - k, "%.*s%s%s", (int)(at - p), p, to, at + strlen(from));
+    st = hwt_write_file(path, o);
+out:
+    free(o);
+    free(text);
     return st;
 }
