@@ -1,0 +1,188 @@
+/* hillwalk — private to model/walker*.c: the run's work space (caches of the right-hand side,
+ * sensor snapshots) and the helpers the RHS, the events and the record share.
+ *
+ *   walker.c         init, run, deinit
+ *   walker_rhs.c     right-hand side, sensor snapshots, Jacobian pattern
+ *   walker_events.c  contact / controller / clutch roots and handlers, per-step checks
+ *   walker_record.c  the output callback (one hw_walk_sample per output time)
+ *
+ * The helpers called on every RHS or root evaluation are static inline here, so that each file
+ * inlines them as the single walker.c did. */
+#ifndef HW_WALKER_INTERNAL_H
+#define HW_WALKER_INTERNAL_H
+
+#include <stddef.h>
+#include <string.h>
+
+#include "model/walker.h"
+
+/* Largest state vector: q, q̇, a, l_CE and the two energy quadratures. */
+#define HW_WALKER_MAX_Y (2 * HW_MAX_Q + 2 * HW_MAX_MUSCLES + 2)
+
+/* Muscle sensors of a snapshot (walker_ws.mus_at bits): normalised force, CE length, CE velocity. */
+enum { HW_WALKER_MUS_F = 1, HW_WALKER_MUS_L = 2, HW_WALKER_MUS_V = 4 };
+
+/* One sensor snapshot (current or delayed). */
+typedef struct walker_snap {
+    double t;
+    int valid;
+    hw_kin kin;
+    double f[HW_MAX_MUSCLES], l[HW_MAX_MUSCLES], v[HW_MAX_MUSCLES];
+    double load[HW_CTRL_MAX_LEGS];
+    double py[HW_MAX_POINTS];
+} walker_snap;
+
+typedef struct walker_ws {
+    hw_kin kin;
+    double Q[HW_MAX_Q], qdd[HW_MAX_Q], Qm[HW_MAX_Q];
+    double work[HW_MAX_Q * HW_MAX_Q + 2 * HW_MAX_Q];
+    double ybuf[HW_WALKER_MAX_Y];
+    walker_snap sn[HW_CTRL_MAX_DELAYS];
+    hw_ctrl_io io[HW_CTRL_MAX_DELAYS];
+    double S[HW_MAX_MUSCLES];
+    double ones[HW_MAX_POINTS];
+    double py[HW_MAX_POINTS];      /* point heights above the ground (controller roots) */
+    int need_mus[HW_CTRL_MAX_DELAYS], need_load[HW_CTRL_MAX_DELAYS];
+    int sensed[HW_CTRL_MAX_DELAYS]; /* a term other than a constant reads delay k's snapshot */
+    unsigned char mus_at[HW_CTRL_MAX_DELAYS][HW_MAX_MUSCLES]; /* what of muscle i is sensed at
+                                                                 delay k: HW_WALKER_MUS_* bits */
+    int need_kin[HW_CTRL_MAX_DELAYS]; /* body angles or loads sensed: full kinematics needed */
+    /* coordinates whose cos/sin the geometry of the force/velocity-sensed muscles at delay k reads */
+    unsigned char cs_at[HW_CTRL_MAX_DELAYS][HW_MAX_Q];
+    int point_leg[HW_CONTACT_MAX]; /* leg of each contact point, -1 */
+    int fired[HW_CTRL_MAX_ROOTS];
+    hw_hill_out hout[HW_MAX_MUSCLES];
+    hw_contact_out cout;
+    /* Caches keyed bit for bit on the coordinates (exact: the same expressions are evaluated, only
+     * not again).  FD Jacobian columns of q̇, a and l_CE leave q unchanged, and CVODE evaluates the
+     * RHS, the contact roots and the controller roots at the same y. */
+    int kin_valid;                 /* ws->kin holds hw_kin_update(y) for kin.q, kin.qd */
+    int fact_valid, bias_valid;    /* dH (factor of M, status fact_st) / dh (bias) are at ws->kin */
+    int fact_st;
+    double dH[HW_MAX_Q * HW_MAX_Q], dh[HW_MAX_Q];
+    int geo_valid;                 /* lm/arm below hold the muscle geometry at geo_q */
+    double geo_q[HW_MAX_Q];
+    double lm[HW_MAX_MUSCLES];                      /* MTU lengths, m */
+    double arm[HW_MAX_MUSCLES][HW_MTU_MAX_JOINTS];  /* hw_geom_moment_arm per spanned joint */
+    hw_mtu_geom_pre gpre[HW_MAX_MUSCLES];           /* hw_geom_prepare of each muscle's geometry */
+    hw_hill_pre hpre[HW_MAX_MUSCLES];               /* hw_hill_prepare of each muscle's laws */
+    int rec_q[2][3];               /* q index of hip/knee/ankle per leg for the record, -1 */
+    /* Stimulation cache: with every delay > 0 the stimulations depend on t (delayed snapshots) and
+     * the controller's discrete state only, so the RHS calls at one t (Newton iterations, FD
+     * columns) share them.  Invalidated with the snapshots. */
+    int stim_cacheable, stim_valid;
+    hw_ctrl_plan plan;             /* compact controller terms (hw_ctrl_plan_init per run) */
+    int plan_ok;
+    double stim_t;
+    /* Muscle cache: hout[i] (and its metabolic rate) are reused while the inputs (l_MTU, S, a, l_CE)
+     * are bitwise those of the call that produced them — in an FD column only the muscles whose
+     * inputs the column perturbs are evaluated again. */
+    double mus_key[HW_MAX_MUSCLES][4];
+    unsigned char mus_valid[HW_MAX_MUSCLES], mus_bad[HW_MAX_MUSCLES], met_valid[HW_MAX_MUSCLES];
+    double met[HW_MAX_MUSCLES];
+} walker_ws;
+
+/* ---- shared helpers (hot: inline) ------------------------------------------------------------ */
+
+/* ws->kin at the state y: hw_kin_update, skipped when q and q̇ are bitwise those of the last
+ * update; when only q̇ differs, only the velocities are recomputed (hw_kin_update_velocities, the
+ * part of hw_kin_update that reads q̇, so the result is bit-identical). */
+static inline void walker_kin_at(const hw_walker *w, walker_ws *ws, const double *y)
+{
+    const hw_skeleton *s = &w->m->skel;
+    const double *q = y + w->off_q, *qd = y + w->off_qd;
+    const size_t nb = sizeof(double) * (size_t)w->nq;
+    hw_kin *k = &ws->kin;
+    if (!ws->kin_valid || memcmp(k->q, q, nb) != 0) {
+        hw_kin_update(s, q, qd, k);
+        ws->kin_valid = 1;
+        ws->fact_valid = ws->bias_valid = 0;
+        return;
+    }
+    if (memcmp(k->qd, qd, nb) == 0)
+        return;
+    hw_kin_update_velocities(s, qd, k);
+    ws->bias_valid = 0;
+}
+
+/* csq[k] = (cos q_k, sin q_k) of every rotational coordinate k (θ and the joints) from the segment
+ * angles of k (hw_kin_update at q): q_b = angle_b − angle_parent(b) by angle subtraction. */
+static inline void walker_joint_cs(const hw_skeleton *s, const hw_kin *k, double (*csq)[2])
+{
+    csq[2][0] = k->cs[0][0];
+    csq[2][1] = k->cs[0][1];
+    for (int b = 1; b < s->nb; b++) {
+        const int p = s->body[b].parent;
+        const double cb = k->cs[b][0], sb = k->cs[b][1], cp = k->cs[p][0], sp = k->cs[p][1];
+        csq[b + 2][0] = cb * cp + sb * sp;
+        csq[b + 2][1] = sb * cp - cb * sp;
+    }
+}
+
+/* Muscle lengths and moment arms at q = ws->kin.q (cached on q bit for bit). */
+static inline void walker_geometry_at(const hw_walker *w, walker_ws *ws, const double *q)
+{
+    const size_t nb = sizeof(double) * (size_t)w->nq;
+    if (ws->geo_valid && memcmp(ws->geo_q, q, nb) == 0)
+        return;
+    /* cos, sin of every joint coordinate from the segment angles (q_b = angle_b − angle_parent):
+     * no trigonometric call beyond the kinematics' */
+    double csq[HW_MAX_Q][2];
+    walker_joint_cs(&w->m->skel, &ws->kin, csq);
+    for (int i = 0; i < w->nm; i++) {
+        const hw_mtu_geom *g = &w->m->mus.m[i].g;
+        double dl[HW_MTU_MAX_JOINTS];
+        ws->lm[i] = hw_geom_length_cs(g, &ws->gpre[i], q, (const double (*)[2])csq, dl);
+        hw_geom_arms_from_dl_pre(g, &ws->gpre[i], dl, ws->arm[i]);
+    }
+    memcpy(ws->geo_q, q, nb);
+    ws->geo_valid = 1;
+}
+
+/* Heights above the ground of the controller's heel and ball points (others 1). */
+static inline void walker_point_heights(const hw_walker *w, const hw_kin *k, double *py)
+{
+    const hw_walker_model *m = w->m;
+    const hw_ctrl *c = &m->ctrl;
+    for (int l = 0; l < c->nlegs; l++) {
+        int pts[2] = {c->leg[l].heel, c->leg[l].ball};
+        for (int j = 0; j < 2; j++) {
+            const hw_point_def *pd = &m->skel.point[pts[j]];
+            double pos[2], vel[2];
+            hw_kin_point(&m->skel, k, pd->body, pd->r, pos, vel);
+            py[pts[j]] = pos[1] - m->contact.ground_y;
+        }
+    }
+}
+
+/* ---- across the files ------------------------------------------------------------------------ */
+
+/* walker_rhs.c */
+/* The ODE right-hand side (hw_rhs_fn; user = the hw_walker). */
+int hw_walker_rhs(double t, const double *y, double *ydot, void *user);
+/* What the controller's terms read at each delay (snapshots' muscles, coordinates, loads, full
+ * kinematics) and whether the stimulations may be cached per t: once per hw_walker_init. */
+void hw_walker_rhs_sensors(hw_walker *w);
+/* Declare the Jacobian pattern to w->sim (after the parts are laid out). */
+void hw_walker_rhs_pattern(hw_walker *w);
+/* Per-run state of the RHS caches: invalidate them and prepare the geometry, Hill and controller
+ * constants of the model's current parameters (hw_walker_run, before the initial state). */
+void hw_walker_rhs_start(hw_walker *w);
+/* Snapshots for every delay at time t into ws->sn and ws->io (see walker_rhs.c). */
+void hw_walker_snapshots(hw_walker *w, double t, const double *y, int sensed_only);
+/* Joint limits, ligaments and engaged clutches added to Q (after the muscles': the RHS and the
+ * record sum them in the same order); nonzero if a law reported a bad value. */
+int hw_walker_passive_torques(const hw_walker *w, const hw_kin *k, double *Q);
+
+/* walker_events.c */
+/* Register the contact, controller and clutch event groups (in this order) and the per-step
+ * check (fall, non-finite state, step statistics) with w->sim. */
+void hw_walker_events_add(hw_walker *w);
+
+/* walker_record.c */
+/* Storage for n record samples (contents undefined); freed with free(). */
+hw_walk_sample *hw_walker_record_alloc(size_t n);
+/* The output callback (hw_output_fn; user = the hw_walker): appends one sample to w->rec. */
+int hw_walker_record(double t, const double *y, void *user);
+
+#endif

@@ -1,0 +1,342 @@
+/* hillwalk — the walker's right-hand side: sensor snapshots (current and delayed), stimulations,
+ * muscle, limit, clutch and ground forces, forward dynamics; and the Jacobian pattern it declares.
+ * See model/walker.h (the ODE) and model/walker_internal.h (the work space and its caches). */
+#include "model/walker_internal.h"
+
+#include <math.h>
+#include <string.h>
+
+/* q̈ = M⁻¹ (Q − h) at ws->kin (hw_dyn_forward bit for bit): the mass-matrix factor is kept while q
+ * is unchanged and the bias while q and q̇ are (walker_kin_at invalidates them), so FD Jacobian
+ * columns of q̇ skip the CRBA and the factorisation, and those of a and l_CE the RNEA too. */
+static int dyn_forward_at(const hw_walker *w, walker_ws *ws, const double *Q)
+{
+    const hw_skeleton *s = &w->m->skel;
+    if (!ws->fact_valid) {
+        ws->fact_st = hw_dyn_factor(s, &ws->kin, ws->dH, ws->dh);
+        ws->fact_valid = 1;
+        ws->bias_valid = 1;
+    } else if (!ws->bias_valid) {
+        hw_dyn_bias(s, &ws->kin, ws->dh);
+        ws->bias_valid = 1;
+    }
+    if (ws->fact_st != 0)
+        return ws->fact_st;
+    return hw_dyn_solve(s, ws->dH, ws->dh, Q, ws->qdd, ws->work);
+}
+
+/* Vertical GH2010 ground force of a contact point from its position and velocity, mode-free: the
+ * load sensor (the vertical law does not depend on the stick/slip state). */
+static double vertical_force(const hw_contact_point *p, double ground_y, double y, double vy)
+{
+    double d = ground_y - y;
+    if (!(d > 0.0))
+        return 0.0;
+    if (p->law == HW_CONTACT_GH2010) {
+        double r = 1.0 - vy / p->gh.v_y;
+        return r > 0.0 ? p->gh.k_y * d * r : 0.0;
+    }
+    double f = p->hc.k * pow(d, p->hc.n) * (1.0 + 1.5 * p->hc.c * (-vy));
+    return f > 0.0 ? f : 0.0;
+}
+
+/* Fill a snapshot from a state vector y.  need_mus: 0 no muscle, else 1 + the delay index whose
+ * sensed muscles are evaluated (the others keep stale values no term reads). */
+static void fill_snap(const hw_walker *w, const double *y, walker_snap *s, int need_mus,
+                      int need_load, int need_kin)
+{
+    const hw_walker_model *m = w->m;
+    if (need_kin || need_load) {
+        hw_kin_update(&m->skel, y + w->off_q, y + w->off_qd, &s->kin);
+    } else {
+        /* coordinates only (muscle lengths and coordinate sensors read q, q̇ directly) */
+        memcpy(s->kin.q, y + w->off_q, sizeof(double) * (size_t)w->nq);
+        memcpy(s->kin.qd, y + w->off_qd, sizeof(double) * (size_t)w->nq);
+    }
+    if (need_mus) {
+        /* only what the terms at this delay read (HW_WALKER_MUS_F, _L, _V bits): the length needs
+         * no geometry, the force only F_SE(l_MTU − l_CE), the velocity the whole force balance */
+        const walker_ws *wsc = w->ws;
+        const unsigned char *use = wsc->mus_at[need_mus - 1];
+        double csq[HW_MAX_Q][2];
+        if (need_kin || need_load) {
+            walker_joint_cs(&m->skel, &s->kin, csq);
+        } else {
+            const unsigned char *cq = wsc->cs_at[need_mus - 1];
+            for (int k = 0; k < w->nq; k++)
+                if (cq[k]) {
+                    csq[k][0] = cos(s->kin.q[k]);
+                    csq[k][1] = sin(s->kin.q[k]);
+                }
+        }
+        for (int i = 0; i < w->nm; i++) {
+            if (!use[i])
+                continue;
+            const hw_muscle_def *md = &m->mus.m[i];
+            double a = y[w->off_a + i], lce = y[w->off_l + i];
+            if (use[i] & HW_WALKER_MUS_L)
+                s->l[i] = lce / md->p.l_opt;
+            if (!(use[i] & (HW_WALKER_MUS_F | HW_WALKER_MUS_V)))
+                continue;
+            double lm = hw_geom_length_cs(&md->g, &wsc->gpre[i], s->kin.q, (const double (*)[2])csq,
+                                          NULL);
+            if (use[i] & HW_WALKER_MUS_V) {
+                hw_hill_out o;
+                hw_hill_derivs(&md->p, lm, a, a, lce, &o);
+                s->f[i] = o.F_se / md->p.Fmax;
+                s->v[i] = o.v_ce / md->p.v_max;
+            } else {
+                s->f[i] = hw_hill_mtu_force(&md->p, lm, a, lce) / md->p.Fmax;
+            }
+        }
+    }
+    if (need_load) {
+        walker_ws *ws = w->ws;
+        double wt = m->mass * m->skel.gravity;
+        for (int l = 0; l < HW_CTRL_MAX_LEGS; l++)
+            s->load[l] = 0.0;
+        for (int i = 0; i < m->contact.n; i++) {
+            const hw_contact_point *p = &m->contact.pt[i];
+            double pos[2], vel[2];
+            hw_kin_point(&m->skel, &s->kin, p->body, p->r, pos, vel);
+            int leg = ws->point_leg[i];
+            if (leg >= 0)
+                s->load[leg] += vertical_force(p, m->contact.ground_y, pos[1], vel[1]) / wt;
+        }
+    }
+}
+
+static void io_of(const hw_walker *w, walker_snap *s, hw_ctrl_io *io)
+{
+    walker_ws *ws = w->ws;
+    io->q = s->kin.q;
+    io->qd = s->kin.qd;
+    io->angle = s->kin.angle;
+    io->omega = s->kin.omega;
+    io->point_y = ws->ones;
+    io->mus_f = s->f;
+    io->mus_l = s->l;
+    io->mus_v = s->v;
+    io->load = s->load;
+}
+
+/* Snapshots for every delay at time t (current state y for delay 0); sensed_only: only those of
+ * the delays a non-constant term reads (ws->sensed: the stimulation's inputs; a constant term's
+ * delay is never read), the others keep stale contents. */
+void hw_walker_snapshots(hw_walker *w, double t, const double *y, int sensed_only)
+{
+    walker_ws *ws = w->ws;
+    const hw_ctrl *c = &w->m->ctrl;
+    for (int k = 0; k < c->ndelays; k++) {
+        if (sensed_only && !ws->sensed[k])
+            continue;
+        walker_snap *s = &ws->sn[k];
+        int nm = ws->need_mus[k] ? k + 1 : 0; /* 1 + delay index, 0 = no muscle sensed */
+        if (c->delay[k] == 0.0) {
+            fill_snap(w, y, s, nm, ws->need_load[k], ws->need_kin[k]);
+        } else if (!s->valid || s->t != t) {
+            hw_sim_history_eval(w->sim, t - c->delay[k], ws->ybuf);
+            fill_snap(w, ws->ybuf, s, nm, ws->need_load[k], ws->need_kin[k]);
+            s->t = t;
+            s->valid = 1;
+            w->snapshot_evals++;
+        }
+        io_of(w, s, &ws->io[k]);
+    }
+}
+
+/* Generalised forces of the joint limits / ligaments and the engaged clutches added to Q (after
+ * the muscles', in this order: the RHS and the record sum them alike). */
+int hw_walker_passive_torques(const hw_walker *w, const hw_kin *k, double *Q)
+{
+    const hw_walker_model *m = w->m;
+    int bad = 0;
+    for (int i = 0; i < m->secs.ns; i++) {
+        const hw_spring_def *sd = &m->secs.spring[i];
+        int b = sd->body;
+        double th = hw_kin_clinical_angle(&m->skel, k, b);
+        double thd = m->skel.body[b].joint_sign * k->qd[b + 2];
+        hw_spring_out so;
+        bad |= hw_spring_eval(sd, th, thd, &so);
+        hw_spring_add_torque(sd, &m->skel, so.tau, Q);
+    }
+    /* engaged clutches (Eq. 2.1-2.3: pull-only spring from the angles at engagement) */
+    for (int i = 0; i < m->secs.n; i++) {
+        if (!w->sec[i].engaged)
+            continue;
+        const hw_sec_def *d = &m->secs.sec[i];
+        double th[HW_SEC_MAX_JOINTS], thd[HW_SEC_MAX_JOINTS];
+        hw_sec_out so;
+        hw_sec_angles(d, &m->skel, k->q, k->qd, th, thd);
+        bad |= hw_sec_eval(d, &w->sec[i], th, thd, &so);
+        hw_sec_add_torques(d, &m->skel, &so, Q);
+    }
+    return bad;
+}
+
+/* The RHS's muscle part: Hill derivatives (cached per muscle on its inputs), their torques, then
+ * hw_walker_passive_torques, all into Q; ȧ, l̇_CE and the two energy rates into ydot. */
+static int passive_and_muscle(hw_walker *w, const double *y, double *Q, double *ydot)
+{
+    walker_ws *ws = w->ws;
+    const hw_walker_model *m = w->m;
+    const hw_kin *k = &ws->kin;
+    int bad = 0;
+    double pmet = 0.0, pwork = 0.0;
+    walker_geometry_at(w, ws, k->q);
+    for (int i = 0; i < w->nm; i++) {
+        const hw_muscle_def *md = &m->mus.m[i];
+        hw_hill_out *o = &ws->hout[i];
+        const double key[4] = {ws->lm[i], ws->S[i], y[w->off_a + i], y[w->off_l + i]};
+        if (!ws->mus_valid[i] || memcmp(ws->mus_key[i], key, sizeof key) != 0) {
+            ws->mus_bad[i] = (unsigned char)(hw_hill_derivs_pre(&md->p, &ws->hpre[i], key[0], key[1],
+                                                                key[2], key[3], o) != 0);
+            memcpy(ws->mus_key[i], key, sizeof key);
+            ws->mus_valid[i] = 1;
+            ws->met_valid[i] = 0;
+        }
+        bad |= ws->mus_bad[i];
+        hw_geom_add_torques_arms(&md->g, ws->arm[i], o->F_se, Q); /* with the cached arms */
+        if (ydot) {
+            ydot[w->off_a + i] = o->da;
+            ydot[w->off_l + i] = o->dl_ce;
+            if (!ws->met_valid[i]) {
+                hw_metab_in in = hw_metab_in_from(o, key[2], key[3]);
+                ws->met[i] = hw_metab_rate_pre(m->mus.metab, &md->p, &ws->hpre[i], &in, o->v_n);
+                ws->met_valid[i] = 1;
+            }
+            pmet += ws->met[i];
+            double p = -o->F_ce * o->v_ce;
+            pwork += p > 0.0 ? p : 0.0;
+        }
+    }
+    bad |= hw_walker_passive_torques(w, k, Q);
+    if (ydot) {
+        ydot[w->off_e] = pmet;
+        ydot[w->off_e + 1] = pwork;
+    }
+    return bad;
+}
+
+int hw_walker_rhs(double t, const double *y, double *ydot, void *user)
+{
+    hw_walker *w = user;
+    walker_ws *ws = w->ws;
+    const hw_walker_model *m = w->m;
+    w->rhs_calls++;
+    walker_kin_at(w, ws, y);
+    if (!ws->stim_cacheable || !ws->stim_valid || ws->stim_t != t) {
+        hw_walker_snapshots(w, t, y, 1);
+        if (ws->plan_ok)
+            hw_ctrl_stimulation_plan(&ws->plan, &w->cd, ws->io, ws->S);
+        else
+            hw_ctrl_stimulation(&m->ctrl, &w->cd, ws->io, ws->S);
+        ws->stim_t = t;
+        ws->stim_valid = 1;
+    }
+    double *Q = ws->Q;
+    for (int i = 0; i < w->nq; i++)
+        Q[i] = 0.0;
+    int bad = passive_and_muscle(w, y, Q, ydot);
+    bad |= hw_contact_eval(&m->contact, &w->cst, &m->skel, &ws->kin, NULL, Q);
+    int st = dyn_forward_at(w, ws, Q);
+    for (int i = 0; i < w->nq; i++) {
+        ydot[w->off_q + i] = y[w->off_qd + i];
+        ydot[w->off_qd + i] = ws->qdd[i];
+    }
+    if (st != 0 || bad || !hw_all_finite(ydot, w->ny)) {
+        w->numeric_issues++;
+        if (w->t_nonfinite < 0.0)
+            w->t_nonfinite = t;
+        return 1;
+    }
+    return 0;
+}
+
+/* ---- set-up ----------------------------------------------------------------------------------- */
+
+void hw_walker_rhs_sensors(hw_walker *w)
+{
+    walker_ws *ws = w->ws;
+    const hw_walker_model *m = w->m;
+    const hw_ctrl *c = &m->ctrl;
+    /* The stimulations depend on the state at t only through snapshots of delay 0 that a
+     * non-constant term reads (a constant term, such as GH2010's pre-stimulations, has delay 0 but
+     * reads nothing): without such a term they are a function of t and the controller's discrete
+     * state, and the RHS calls at one t share them. */
+    ws->stim_cacheable = 1;
+    for (int k = 0; k < HW_CTRL_MAX_DELAYS; k++)
+        ws->sensed[k] = 0;
+    for (int i = 0; i < c->nterms; i++)
+        if (c->term[i].sensor != HW_SENS_CONST && c->term[i].delay >= 0 &&
+            c->term[i].delay < HW_CTRL_MAX_DELAYS)
+            ws->sensed[c->term[i].delay] = 1;
+    for (int k = 0; k < c->ndelays; k++)
+        if (c->delay[k] == 0.0 && ws->sensed[k])
+            ws->stim_cacheable = 0;
+    for (int i = 0; i < c->nterms; i++) {
+        const hw_ctrl_term *t = &c->term[i];
+        if (t->sensor == HW_SENS_FORCE || t->sensor == HW_SENS_LENGTH ||
+            t->sensor == HW_SENS_VELOCITY) {
+            ws->need_mus[t->delay] = 1;
+            ws->mus_at[t->delay][t->source] |=
+                (unsigned char)(t->sensor == HW_SENS_FORCE    ? HW_WALKER_MUS_F
+                                : t->sensor == HW_SENS_LENGTH ? HW_WALKER_MUS_L
+                                                              : HW_WALKER_MUS_V);
+        }
+        if (t->sensor == HW_SENS_FORCE || t->sensor == HW_SENS_VELOCITY) {
+            const hw_mtu_geom *g = &m->mus.m[t->source].g;
+            for (int j = 0; j < g->nj; j++)
+                if (g->j[j].kind == HW_ARM_COS)
+                    ws->cs_at[t->delay][g->j[j].q] = 1;
+        }
+        if (t->sensor == HW_SENS_LOAD || t->scale_load)
+            ws->need_load[t->delay] = 1;
+        if (t->sensor == HW_SENS_BODY)
+            ws->need_kin[t->delay] = 1;
+    }
+}
+
+void hw_walker_rhs_pattern(hw_walker *w)
+{
+    const hw_walker_model *m = w->m;
+    /* Jacobian pattern: q̇ rows ← q̇; q̈ rows ← q, q̇, l_CE; ȧ ← a; l̇_CE ← a, l_CE, q.
+     * The energy quadratures feed nothing back, so their rows' off-diagonal entries (Ė ← a, l_CE and
+     * the spanned q, the columns of the l̇_CE rows) only move their own Newton corrections; they are
+     * left out of the Newton matrix (declaring them makes those 34 columns pairwise conflict: 35
+     * colours instead of 32).  Their diagonal, though, must not pick up that dependence: each l̇_CE
+     * row is declared on the energy columns (true value 0), so an energy column never shares a
+     * colour with a column the energy rows depend on, and its FD diagonal is the true 0 (otherwise
+     * it would share colour 0 with every a column: |h·J_ee| up to 4.6e4). */
+    hw_sim_depends(w->sim, w->off_q, w->nq, w->off_qd, w->nq);
+    hw_sim_depends(w->sim, w->off_qd, w->nq, w->off_q, 2 * w->nq);
+    if (w->nm) {
+        hw_sim_depends(w->sim, w->off_qd, w->nq, w->off_l, w->nm);
+        for (int i = 0; i < w->nm; i++) {
+            int cols[16];
+            int nc = hw_muscle_pattern(&m->mus.m[i].g, w->off_a + i, w->off_l + i, w->off_q, cols,
+                                       16);
+            for (int k = 0; k < nc; k++)
+                hw_sim_depends(w->sim, w->off_l + i, 1, cols[k], 1);
+            hw_sim_depends(w->sim, w->off_l + i, 1, w->off_e, 2); /* colouring only (see above) */
+        }
+    }
+}
+
+void hw_walker_rhs_start(hw_walker *w)
+{
+    const hw_walker_model *m = w->m;
+    walker_ws *ws = w->ws;
+    /* the caches are keyed on their inputs, not on the model's parameters, which a caller may
+     * change between runs: nothing is kept from a previous run */
+    ws->kin_valid = 0;
+    ws->geo_valid = 0;
+    for (int i = 0; i < w->nm; i++) { /* geometry and Hill constants of this run's parameters */
+        hw_geom_prepare(&m->mus.m[i].g, &ws->gpre[i]);
+        hw_hill_prepare(&m->mus.m[i].p, &ws->hpre[i]);
+    }
+    ws->plan_ok = hw_ctrl_plan_init(&m->ctrl, &ws->plan) == 0; /* this run's gains */
+    ws->stim_valid = 0;
+    memset(ws->mus_valid, 0, sizeof ws->mus_valid);
+    memset(ws->met_valid, 0, sizeof ws->met_valid);
+}
