@@ -1,9 +1,7 @@
 /* bench_control — cost of one stimulation evaluation of a walker model's controller:
  *   build/bench/bench_control [model]
- * hw_ctrl_stimulation (the reference) against hw_ctrl_stimulation_plan (the compact term table the
- * walker uses), warm (the same call repeated) and cold (4 MiB of other memory touched before each
- * call, as between two right-hand-side times of a walk).  The two must agree bit for bit; the
- * program fails if they do not. */
+ * hw_ctrl_stimulation warm (the same call repeated) and cold (4 MiB of other memory touched before
+ * each call, as between two right-hand-side times of a walk). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -20,12 +18,11 @@ static double now_s(void)
 }
 
 static hw_walker_model M;
-static hw_ctrl_plan P;
 static unsigned char junk[4u << 20];
 
-/* ns per call of variant `plan` (0: hw_ctrl_stimulation, 1: the plan); cold: evict before each. */
-static double run(const hw_ctrl_data *d0, hw_ctrl_io *io, double *q, double *ang, int plan, int cold,
-                  long n, double *check)
+/* ns per call of hw_ctrl_stimulation; cold: evict before each. */
+static double run(const hw_ctrl_data *d0, hw_ctrl_io *io, double *q, double *ang, int cold, long n,
+                  double *check)
 {
     hw_ctrl_data d = *d0;
     double S[HW_CTRL_MAX_MUSCLES], acc = 0.0, tsum = 0.0;
@@ -38,10 +35,7 @@ static double run(const hw_ctrl_data *d0, hw_ctrl_io *io, double *q, double *ang
             for (size_t z = 0; z < sizeof junk; z += 64)
                 junk[z]++;
         double t0 = now_s();
-        if (plan)
-            hw_ctrl_stimulation_plan(&P, &d, io, S);
-        else
-            hw_ctrl_stimulation(&M.ctrl, &d, io, S);
+        hw_ctrl_stimulation(&M.ctrl, &d, io, S);
         tsum += now_s() - t0;
         for (int m = 0; m < M.ctrl.nmuscles; m++)
             acc += S[m];
@@ -56,10 +50,6 @@ int main(int argc, char **argv)
     char err[1024];
     if (hw_walker_model_load(&M, model, NULL, err, sizeof err) != 0) {
         fprintf(stderr, "bench_control: %s\n", err);
-        return 1;
-    }
-    if (hw_ctrl_plan_init(&M.ctrl, &P) != 0) {
-        fprintf(stderr, "bench_control: the controller does not fit hw_ctrl_plan\n");
         return 1;
     }
     static hw_ctrl_data d;
@@ -81,15 +71,10 @@ int main(int argc, char **argv)
     printf("bench_control: %s, %d terms, %d muscles\n", model, M.ctrl.nterms, M.ctrl.nmuscles);
     for (int cold = 0; cold < 2; cold++) {
         const long n = cold ? 100000 : 1000000;
-        double c0, c1;
-        double t0 = run(&d, io, q, ang, 0, cold, n, &c0);
-        double t1 = run(&d, io, q, ang, 1, cold, n, &c1);
-        printf("  %s: hw_ctrl_stimulation %6.1f ns, hw_ctrl_stimulation_plan %6.1f ns per call "
-               "(timer included)\n", cold ? "cold" : "warm", t0, t1);
-        if (memcmp(&c0, &c1, sizeof c0) != 0) {
-            fprintf(stderr, "bench_control: the two stimulations differ (%.17g vs %.17g)\n", c0, c1);
-            return 1;
-        }
+        double c0;
+        double t0 = run(&d, io, q, ang, cold, n, &c0);
+        printf("  %s: hw_ctrl_stimulation %6.1f ns per call (timer included; checksum %.6g)\n",
+               cold ? "cold" : "warm", t0, c0);
     }
     return 0;
 }

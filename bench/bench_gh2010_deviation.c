@@ -42,7 +42,7 @@ static int apply(hw_walker_model *m, const double *u)
                 else
                     t->kd = BASE.ctrl.term[i].kd * exp(u[v]);
             }
-    return 0;
+    return hw_ctrl_finalize(&m->ctrl, NULL, 0);
 }
 
 /* Time short of the duration (+ speed penalty) of one run at tolerance scale tol. */
@@ -52,10 +52,9 @@ static double short_of(const double *x, double tol)
     m = BASE;
     m.cfg.rtol *= tol;
     m.cfg.atol *= tol;
-    apply(&m, x);
     hw_walker w;
     char err[256];
-    if (hw_walker_init(&w, &m, err, sizeof err) != 0)
+    if (apply(&m, x) != 0 || hw_walker_init(&w, &m, err, sizeof err) != 0)
         return m.duration + 100.0;
     hw_walker_run(&w);
     hw_gait_summary s;

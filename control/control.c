@@ -49,143 +49,69 @@ static int copy_of(const hw_ctrl *c, int m, int leg)
     return (c->machine[m].per_leg && leg >= 0) ? leg : 0;
 }
 
-static int term_active(const hw_ctrl *c, const hw_ctrl_data *d, const hw_ctrl_term *t)
-{
-    if (t->machine < 0)
-        return 1;
-    int s = d->state[t->machine][copy_of(c, t->machine, t->leg)];
-    return (t->states >> s) & 1u;
-}
+static int in_range(int v, int lo, int hi) { return v >= lo && v <= hi; }
 
-/* Sensor value and rate of a term from snapshot io. */
-static void sensor(const hw_ctrl_term *t, const hw_ctrl_io *io, double *x, double *xd)
+int hw_ctrl_finalize(hw_ctrl *c, char *err, size_t n)
 {
-    *x = 0.0;
-    *xd = 0.0;
-    switch (t->sensor) {
-    case HW_SENS_CONST:
-        *x = 1.0;
-        break;
-    case HW_SENS_FORCE:
-        *x = io->mus_f[t->source];
-        break;
-    case HW_SENS_LENGTH:
-        *x = io->mus_l[t->source];
-        break;
-    case HW_SENS_VELOCITY:
-        *x = io->mus_v[t->source];
-        break;
-    case HW_SENS_COORD:
-        *x = io->q[t->source];
-        *xd = io->qd[t->source];
-        break;
-    case HW_SENS_BODY:
-        *x = io->angle[t->source];
-        *xd = io->omega[t->source];
-        break;
-    case HW_SENS_LOAD:
-        *x = (t->leg >= 0 && io->load) ? io->load[t->leg] : 0.0;
-        break;
-    }
-}
-
-/* A term's output from its sensed value x and rate xd (snapshot s): velocity gate, PD, sign gate,
- * gain, load scaling.  Shared by raw_value and plan_raw_value, so both are the same operations in
- * the same order. */
-static inline double term_output(double x, double xd, int vgate, double kp, double x0, double kd,
-                                 int gate, double gain, int scale_load, int leg, const hw_ctrl_io *s)
-{
-    if (vgate != 0 && !(vgate * xd > 0.0))
-        return 0.0;
-    double v = kp * (x - x0) + kd * xd;
-    if (gate == HW_GATE_POS && v < 0.0)
-        v = 0.0;
-    else if (gate == HW_GATE_NEG && v > 0.0)
-        v = 0.0;
-    v *= gain;
-    if (scale_load) {
-        double load = (leg >= 0 && s->load) ? s->load[leg] : 0.0;
-        v *= load > 0.0 ? load : 0.0;
-    }
-    return v;
-}
-
-/* Unlatched value of term i from the delayed snapshots. */
-static double raw_value(const hw_ctrl *c, int i, const hw_ctrl_io *io)
-{
-    const hw_ctrl_term *t = &c->term[i];
-    const hw_ctrl_io *s = &io[t->delay];
-    double x, xd;
-    sensor(t, s, &x, &xd);
-    return term_output(x, xd, t->vgate, t->kp, t->x0, t->kd, t->gate, t->gain, t->scale_load, t->leg, s);
-}
-
-double hw_ctrl_term_value(const hw_ctrl *c, const hw_ctrl_data *d, int i, const hw_ctrl_io *io)
-{
-    const hw_ctrl_term *t = &c->term[i];
-    if (!term_active(c, d, t))
-        return 0.0;
-    if (t->latch)
-        return d->latched[i];
-    return raw_value(c, i, io);
-}
-
-void hw_ctrl_stimulation(const hw_ctrl *c, const hw_ctrl_data *d, const hw_ctrl_io *io, double *S)
-{
-    for (int m = 0; m < c->nmuscles; m++)
-        S[m] = 0.0;
-    for (int i = 0; i < c->nterms; i++)
-        S[c->term[i].muscle] += hw_ctrl_term_value(c, d, i, io);
-    for (int m = 0; m < c->nmuscles; m++) {
-        double s = S[m];
-        if (!(s >= c->s_min)) /* also maps NaN to the floor */
-            s = c->s_min;
-        if (s > c->s_max)
-            s = c->s_max;
-        S[m] = s;
-    }
-}
-
-int hw_ctrl_plan_init(const hw_ctrl *c, hw_ctrl_plan *p)
-{
-    memset(p, 0, sizeof *p);
-    if (c->nterms < 0 || c->nterms > HW_CTRL_MAX_TERMS)
-        return HW_ERR_LIMIT;
-    p->nterms = c->nterms;
-    p->nmuscles = c->nmuscles;
-    p->s_min = c->s_min;
-    p->s_max = c->s_max;
+    if (!in_range(c->nterms, 0, HW_CTRL_MAX_TERMS) || !in_range(c->nmuscles, 0, HW_CTRL_MAX_MUSCLES) ||
+        !in_range(c->ndelays, 0, HW_CTRL_MAX_DELAYS) ||
+        !in_range(c->nmachines, 0, HW_CTRL_MAX_MACHINES) || !in_range(c->nlegs, 0, HW_CTRL_MAX_LEGS))
+        return hw_errorf(err, n, HW_ERR_INVALID,
+                         "controller: %d terms, %d muscles, %d delays, %d machines, %d legs (expected "
+                         "at most %d, %d, %d, %d, %d)",
+                         c->nterms, c->nmuscles, c->ndelays, c->nmachines, c->nlegs,
+                         HW_CTRL_MAX_TERMS, HW_CTRL_MAX_MUSCLES, HW_CTRL_MAX_DELAYS,
+                         HW_CTRL_MAX_MACHINES, HW_CTRL_MAX_LEGS);
     for (int i = 0; i < c->nterms; i++) {
         const hw_ctrl_term *t = &c->term[i];
-        hw_ctrl_plan_term *o = &p->t[i];
-        if (t->muscle < 0 || t->muscle > 32767 || t->source < -32768 || t->source > 32767 ||
-            t->machine < -1 || t->machine > 127 || t->delay < 0 || t->delay > 127 || t->leg < -128 ||
-            t->leg > 127 || (int)t->sensor < 0 || (int)t->sensor > 127 || t->vgate < -1 ||
-            t->vgate > 1)
-            return HW_ERR_LIMIT;
-        o->kp = t->kp;
-        o->x0 = t->x0;
-        o->kd = t->kd;
-        o->gain = t->gain;
-        o->states = t->states;
-        o->term = (short)i;
-        o->muscle = (short)t->muscle;
-        o->source = (short)t->source;
-        o->machine = (signed char)t->machine;
-        o->copy = (signed char)(t->machine >= 0 ? copy_of(c, t->machine, t->leg) : 0);
-        o->sensor = (signed char)t->sensor;
-        o->delay = (signed char)t->delay;
-        o->gate = (signed char)t->gate;
-        o->vgate = (signed char)t->vgate;
-        o->leg = (signed char)t->leg;
-        o->scale_load = (signed char)(t->scale_load != 0);
-        o->latch = (signed char)(t->latch != 0);
+        const int reads = t->sensor != HW_SENS_CONST && t->sensor != HW_SENS_LOAD;
+        if (!in_range(t->muscle, 0, c->nmuscles - 1) || !in_range(t->delay, 0, c->ndelays - 1) ||
+            !in_range(t->machine, -1, c->nmachines - 1) || !in_range(t->leg, -1, c->nlegs - 1) ||
+            !in_range((int)t->sensor, HW_SENS_CONST, HW_SENS_LOAD) ||
+            !in_range((int)t->gate, HW_GATE_NEG, HW_GATE_POS) || !in_range(t->vgate, -1, 1) ||
+            !in_range(t->source, reads ? 0 : -32768, 32767) ||
+            ((t->sensor == HW_SENS_LOAD || t->scale_load) && t->leg < 0))
+            return hw_errorf(err, n, HW_ERR_INVALID,
+                             "controller term %d ('%s'): muscle %d, delay %d, machine %d, leg %d, "
+                             "sensor %d, source %d, gate %d, vgate %d (expected indices into the "
+                             "controller's %d muscles, %d delays, %d machines, %d legs; a load term "
+                             "on a leg)",
+                             i, t->name, t->muscle, t->delay, t->machine, t->leg, (int)t->sensor,
+                             t->source, (int)t->gate, t->vgate, c->nmuscles, c->ndelays,
+                             c->nmachines, c->nlegs);
+    }
+    for (int i = 0; i < c->nterms; i++) {
+        const hw_ctrl_term *t = &c->term[i];
+        c->plan[i] = (hw_ctrl_plan_term){
+            .kp = t->kp,
+            .x0 = t->x0,
+            .kd = t->kd,
+            .gain = t->gain,
+            .states = t->states,
+            .muscle = (short)t->muscle,
+            .source = (short)t->source,
+            .machine = (signed char)t->machine,
+            .copy = (signed char)(t->machine >= 0 ? copy_of(c, t->machine, t->leg) : 0),
+            .sensor = (signed char)t->sensor,
+            .delay = (signed char)t->delay,
+            .gate = (signed char)t->gate,
+            .vgate = (signed char)t->vgate,
+            .leg = (signed char)t->leg,
+            .scale_load = (signed char)(t->scale_load != 0),
+            .latch = (signed char)(t->latch != 0),
+        };
     }
     return HW_OK;
 }
 
-/* raw_value of a plan term: the same operations in the same order (bit for bit). */
-static double plan_raw_value(const hw_ctrl_plan_term *t, const hw_ctrl_io *io)
+static int term_active(const hw_ctrl_plan_term *t, const hw_ctrl_data *d)
+{
+    return t->machine < 0 || ((t->states >> d->state[t->machine][t->copy]) & 1u);
+}
+
+/* Unlatched value of a term from the delayed snapshots io: sensor, velocity gate, PD, sign gate,
+ * gain, load scaling. */
+static double raw_value(const hw_ctrl_plan_term *t, const hw_ctrl_io *io)
 {
     const hw_ctrl_io *s = &io[t->delay];
     double x = 0.0, xd = 0.0;
@@ -211,32 +137,49 @@ static double plan_raw_value(const hw_ctrl_plan_term *t, const hw_ctrl_io *io)
         xd = s->omega[t->source];
         break;
     case HW_SENS_LOAD:
-        x = (t->leg >= 0 && s->load) ? s->load[t->leg] : 0.0;
+        x = s->load ? s->load[t->leg] : 0.0;
         break;
     }
-    return term_output(x, xd, t->vgate, t->kp, t->x0, t->kd, t->gate, t->gain, t->scale_load, t->leg, s);
+    if (t->vgate != 0 && !(t->vgate * xd > 0.0))
+        return 0.0;
+    double v = t->kp * (x - t->x0) + t->kd * xd;
+    if (t->gate == HW_GATE_POS && v < 0.0)
+        v = 0.0;
+    else if (t->gate == HW_GATE_NEG && v > 0.0)
+        v = 0.0;
+    v *= t->gain;
+    if (t->scale_load) {
+        double load = s->load ? s->load[t->leg] : 0.0;
+        v *= load > 0.0 ? load : 0.0;
+    }
+    return v;
 }
 
-void hw_ctrl_stimulation_plan(const hw_ctrl_plan *p, const hw_ctrl_data *d, const hw_ctrl_io *io,
-                              double *S)
+double hw_ctrl_term_value(const hw_ctrl *c, const hw_ctrl_data *d, int i, const hw_ctrl_io *io)
 {
-    for (int m = 0; m < p->nmuscles; m++)
+    const hw_ctrl_plan_term *t = &c->plan[i];
+    if (!term_active(t, d))
+        return 0.0;
+    return t->latch ? d->latched[i] : raw_value(t, io);
+}
+
+void hw_ctrl_stimulation(const hw_ctrl *c, const hw_ctrl_data *d, const hw_ctrl_io *io, double *S)
+{
+    for (int m = 0; m < c->nmuscles; m++)
         S[m] = 0.0;
-    /* term order as in hw_ctrl_stimulation; an inactive term's +0.0 is not added: a sum that
-     * starts at +0.0 never becomes −0.0 (x + y is −0.0 only if both are), and adding +0.0 to any
-     * other value (NaN included) leaves it as it is, so S is the same bit for bit */
-    for (int i = 0; i < p->nterms; i++) {
-        const hw_ctrl_plan_term *t = &p->t[i];
-        if (t->machine >= 0 && !((t->states >> d->state[t->machine][t->copy]) & 1u))
-            continue;
-        S[t->muscle] += t->latch ? d->latched[t->term] : plan_raw_value(t, io);
+    /* an inactive term's +0.0 is not added: a sum that starts at +0.0 never becomes −0.0 (x + y is
+     * −0.0 only if both are), and adding +0.0 to any other value (NaN included) leaves it as it is */
+    for (int i = 0; i < c->nterms; i++) {
+        const hw_ctrl_plan_term *t = &c->plan[i];
+        if (term_active(t, d))
+            S[t->muscle] += t->latch ? d->latched[i] : raw_value(t, io);
     }
-    for (int m = 0; m < p->nmuscles; m++) {
+    for (int m = 0; m < c->nmuscles; m++) {
         double s = S[m];
-        if (!(s >= p->s_min)) /* also maps NaN to the floor */
-            s = p->s_min;
-        if (s > p->s_max)
-            s = p->s_max;
+        if (!(s >= c->s_min)) /* also maps NaN to the floor */
+            s = c->s_min;
+        if (s > c->s_max)
+            s = c->s_max;
         S[m] = s;
     }
 }
@@ -268,11 +211,11 @@ void hw_ctrl_root_dirs(const hw_ctrl *c, int *dir)
 static void latch_entered(const hw_ctrl *c, hw_ctrl_data *d, int m, int copy, const hw_ctrl_io *io)
 {
     for (int i = 0; i < c->nterms; i++) {
-        const hw_ctrl_term *t = &c->term[i];
-        if (!t->latch || t->machine != m || copy_of(c, m, t->leg) != copy)
+        const hw_ctrl_plan_term *t = &c->plan[i];
+        if (!t->latch || t->machine != m || t->copy != copy)
             continue;
         if ((t->states >> d->state[m][copy]) & 1u)
-            d->latched[i] = io ? raw_value(c, i, io) : 0.0;
+            d->latched[i] = io ? raw_value(t, io) : 0.0;
     }
 }
 

@@ -26,8 +26,8 @@
  * t − delay (hw_sim_history_eval), the integrator's step being capped at the shortest delay.  This
  * module only lists the distinct delays (hw_ctrl_delay).
  *
- * hw_ctrl (constant after loading) and hw_ctrl_data (mutable: states, contact flags, latches, log) are
- * separate; evaluation and event handling never allocate. */
+ * hw_ctrl (constant during a run; after a change to it, hw_ctrl_finalize) and hw_ctrl_data (mutable:
+ * states, contact flags, latches, log) are separate; evaluation and event handling never allocate. */
 #ifndef HW_CONTROL_H
 #define HW_CONTROL_H
 
@@ -131,6 +131,18 @@ typedef struct hw_ctrl_root {
     double ref;
 } hw_ctrl_root;
 
+/* One term in the form the evaluation reads, derived from hw_ctrl_term by hw_ctrl_finalize: ~56
+ * bytes instead of hw_ctrl_term's ~130 with its name first, and the leg copy of the term's machine
+ * resolved. */
+typedef struct hw_ctrl_plan_term {
+    double kp, x0, kd, gain;
+    unsigned states;         /* active-state mask of `machine` */
+    short muscle, source;
+    signed char machine;     /* -1: always active */
+    signed char copy;        /* leg copy of `machine` that gates the term */
+    signed char sensor, delay, gate, vgate, leg, scale_load, latch;
+} hw_ctrl_plan_term;
+
 typedef struct hw_ctrl {
     int nlegs;
     hw_ctrl_leg leg[HW_CTRL_MAX_LEGS];
@@ -144,6 +156,9 @@ typedef struct hw_ctrl {
     hw_ctrl_machine machine[HW_CTRL_MAX_MACHINES];
     int nroots;
     hw_ctrl_root root[HW_CTRL_MAX_ROOTS];
+    /* Derived from term[] by hw_ctrl_finalize (never edited directly): every evaluation reads
+     * these.  Whoever changes term[] or nterms calls hw_ctrl_finalize before the next evaluation. */
+    hw_ctrl_plan_term plan[HW_CTRL_MAX_TERMS];
 } hw_ctrl;
 
 /* A sensor snapshot.  All arrays are owned by the caller and indexed like the model: q/qd (nq),
@@ -183,9 +198,15 @@ typedef struct hw_ctrl_data {
 /* ---- loading -------------------------------------------------------------------------------------- */
 /* Read `legs:`, `state_machines:` and `controllers:` of a model document.  Names in them may contain
  * "$leg", replaced by each leg's name; muscle names resolve against muscle_names[nmuscles], joints and
- * bodies and points against the skeleton.  Errors: "file:line: ..." in err. */
+ * bodies and points against the skeleton.  The result is finalized (hw_ctrl_finalize).  Errors:
+ * "file:line: ..." in err. */
 int hw_ctrl_from_doc(hw_ctrl *c, const hw_doc *doc, const hw_skeleton *s, int nmuscles,
                      const char *const *muscle_names, char *err, size_t n);
+/* Rebuild the derived evaluation form c->plan from c->term (as MuJoCo's mj_setConst): called by the
+ * loader and after any change to the terms (a gain, an offset, the term list).  Checks each term's
+ * indices against c (muscle, delay, machine, leg, sensor, gates); returns 0, or HW_ERR_INVALID with
+ * the offending term in err. */
+int hw_ctrl_finalize(hw_ctrl *c, char *err, size_t n);
 /* Index of a delay equal to d (within 1e-12 s), adding it if new; negative status if full. */
 int hw_ctrl_add_delay(hw_ctrl *c, double d);
 /* Index of a machine / of a state of machine m, or -1. */
@@ -197,31 +218,9 @@ int hw_ctrl_state_index(const hw_ctrl *c, int m, const char *name);
  * latches from io (ndelays snapshots) and the log storage (log[cap], caller-owned, may be NULL). */
 void hw_ctrl_data_init(const hw_ctrl *c, hw_ctrl_data *d, const hw_ctrl_io *io_now,
                        const hw_ctrl_io *io, hw_ctrl_record *log, int cap);
-/* Stimulations S[nmuscles] from the delayed snapshots io[ndelays]. */
+/* Stimulations S[nmuscles] from the delayed snapshots io[ndelays] (the right-hand side calls it once
+ * per new time). */
 void hw_ctrl_stimulation(const hw_ctrl *c, const hw_ctrl_data *d, const hw_ctrl_io *io, double *S);
-/* A compact copy of the terms for hw_ctrl_stimulation_plan (the model's right-hand side calls it
- * once per new time): the fields the evaluation reads, ~56 bytes a term instead of hw_ctrl_term's
- * ~130 with its name first, and the leg copy of each term's machine resolved.  Caller storage;
- * build it again after any change to c. */
-typedef struct hw_ctrl_plan_term {
-    double kp, x0, kd, gain;
-    unsigned states;         /* active-state mask of `machine` */
-    short term, muscle, source;
-    signed char machine;     /* -1: always active */
-    signed char copy;        /* leg copy of `machine` that gates the term */
-    signed char sensor, delay, gate, vgate, leg, scale_load, latch;
-} hw_ctrl_plan_term;
-typedef struct hw_ctrl_plan {
-    int nterms, nmuscles;
-    double s_min, s_max;
-    hw_ctrl_plan_term t[HW_CTRL_MAX_TERMS];
-} hw_ctrl_plan;
-/* Fill *p from c.  Returns 0, or HW_ERR_LIMIT if an index does not fit the compact fields (then
- * use hw_ctrl_stimulation). */
-int hw_ctrl_plan_init(const hw_ctrl *c, hw_ctrl_plan *p);
-/* hw_ctrl_stimulation(c, d, io, S) bit for bit, from the plan p of c. */
-void hw_ctrl_stimulation_plan(const hw_ctrl_plan *p, const hw_ctrl_data *d, const hw_ctrl_io *io,
-                              double *S);
 /* Value of one term (before clamping), for tests and plots. */
 double hw_ctrl_term_value(const hw_ctrl *c, const hw_ctrl_data *d, int i, const hw_ctrl_io *io);
 /* Root functions g[nroots] on the current snapshot; directions dir[nroots] (0 = both). */

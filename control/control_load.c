@@ -527,5 +527,5 @@ int hw_ctrl_from_doc(hw_ctrl *c, const hw_doc *doc, const hw_skeleton *s, int nm
         c->delay[i] = sorted[i];
     for (int i = 0; i < c->nterms; i++)
         c->term[i].delay = inv[c->term[i].delay];
-    return 0;
+    return hw_ctrl_finalize(c, err, n);
 }

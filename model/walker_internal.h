@@ -71,8 +71,6 @@ typedef struct walker_ws {
      * the controller's discrete state only, so the RHS calls at one t (Newton iterations, FD
      * columns) share them.  Invalidated with the snapshots. */
     int stim_cacheable, stim_valid;
-    hw_ctrl_plan plan;             /* compact controller terms (hw_ctrl_plan_init per run) */
-    int plan_ok;
     double stim_t;
     /* Muscle cache: hout[i] (and its metabolic rate) are reused while the inputs (l_MTU, S, a, l_CE)
      * are bitwise those of the call that produced them — in an FD column only the muscles whose

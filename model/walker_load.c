@@ -529,7 +529,7 @@ int hw_walker_set_param(hw_walker_model *m, const char *name, double v, char *er
                          "unknown parameter '%s' (expected <term>.<field>, muscle.<name>.<field>, "
                          "initial.<coord>, initial_qd.<coord>, run.<field>, integrator.<field>)",
                          name);
-    return 0;
+    return hw_ctrl_finalize(&m->ctrl, err, n);
 }
 
 int hw_walker_apply_params(hw_walker_model *m, const char *params_path, char *err, size_t n)

@@ -227,10 +227,7 @@ int hw_walker_rhs(double t, const double *y, double *ydot, void *user)
     walker_kin_at(w, ws, y);
     if (!ws->stim_cacheable || !ws->stim_valid || ws->stim_t != t) {
         hw_walker_snapshots(w, t, y, 1);
-        if (ws->plan_ok)
-            hw_ctrl_stimulation_plan(&ws->plan, &w->cd, ws->io, ws->S);
-        else
-            hw_ctrl_stimulation(&m->ctrl, &w->cd, ws->io, ws->S);
+        hw_ctrl_stimulation(&m->ctrl, &w->cd, ws->io, ws->S);
         ws->stim_t = t;
         ws->stim_valid = 1;
     }
@@ -335,7 +332,6 @@ void hw_walker_rhs_start(hw_walker *w)
         hw_geom_prepare(&m->mus.m[i].g, &ws->gpre[i]);
         hw_hill_prepare(&m->mus.m[i].p, &ws->hpre[i]);
     }
-    ws->plan_ok = hw_ctrl_plan_init(&m->ctrl, &ws->plan) == 0; /* this run's gains */
     ws->stim_valid = 0;
     memset(ws->mus_valid, 0, sizeof ws->mus_valid);
     memset(ws->met_valid, 0, sizeof ws->met_valid);

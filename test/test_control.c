@@ -163,11 +163,13 @@ static void test_load_scaling_and_latch(void **state)
     assert_true(fabs(S[1] - 0.25 * (0.2 - 0.1)) < 1e-15);
 }
 
-/* hw_ctrl_stimulation_plan is hw_ctrl_stimulation bit for bit: the test controller plus terms with
- * every remaining sensor and gate kind (velocity, load, negative gate, negative velocity gate), in
- * every combination of machine states, over 2000 random sensor values (including exact zeros,
- * signs that open and close each gate, and a NaN).  A plan of another controller gives other
- * stimulations, so the comparison can fail. */
+/* hw_ctrl_stimulation against the controller law written out from the loaded terms (control.h):
+ * S_m = clamp(Σ active terms gain·scale·gate(kp·(x − x0) + kd·ẋ), s_min, s_max), a latched term's
+ * value frozen, a velocity-gated term 0 unless ẋ has the gate's sign.  The test controller plus
+ * terms with every remaining sensor and gate kind (velocity, load, negative gate, negative
+ * velocity gate), in every combination of machine states, over 2000 random sensor values
+ * (including exact zeros, signs that open and close each gate, and a NaN load).  The reference
+ * performs the same operations in the same order, so the comparison is bitwise. */
 static const char PLAN_TERMS[] =
     "    - {muscle: SOL_$leg, machine: leg, states: [late], velocity: TA_$leg, kp: -3, gate: neg, "
     "delay: 0.01}\n"
@@ -183,24 +185,61 @@ static double urand_pm(uint64_t *r)
     return (double)(*r >> 11) / 9007199254740992.0 * 2.0 - 1.0;
 }
 
-static void test_plan_bitwise(void **state)
+static double ref_term(const hw_ctrl *c, const hw_ctrl_data *d, int i, const hw_ctrl_io *io)
+{
+    const hw_ctrl_term *t = &c->term[i];
+    if (t->machine >= 0) {
+        const int copy = c->machine[t->machine].per_leg && t->leg >= 0 ? t->leg : 0;
+        if (!((t->states >> d->state[t->machine][copy]) & 1u))
+            return 0.0;
+    }
+    if (t->latch)
+        return d->latched[i];
+    const hw_ctrl_io *s = &io[t->delay];
+    double x = 0.0, xd = 0.0;
+    switch (t->sensor) {
+    case HW_SENS_CONST: x = 1.0; break;
+    case HW_SENS_FORCE: x = s->mus_f[t->source]; break;
+    case HW_SENS_LENGTH: x = s->mus_l[t->source]; break;
+    case HW_SENS_VELOCITY: x = s->mus_v[t->source]; break;
+    case HW_SENS_COORD: x = s->q[t->source], xd = s->qd[t->source]; break;
+    case HW_SENS_BODY: x = s->angle[t->source], xd = s->omega[t->source]; break;
+    case HW_SENS_LOAD: x = s->load[t->leg]; break;
+    }
+    if ((t->vgate > 0 && !(xd > 0.0)) || (t->vgate < 0 && !(xd < 0.0)))
+        return 0.0;
+    double u = t->kp * (x - t->x0) + t->kd * xd;
+    if (t->gate == HW_GATE_POS)
+        u = u > 0.0 ? u : 0.0;
+    if (t->gate == HW_GATE_NEG)
+        u = u < 0.0 ? u : 0.0;
+    u *= t->gain;
+    if (t->scale_load)
+        u *= fmax(s->load[t->leg], 0.0); /* fmax: a NaN load scales by 0 */
+    return u;
+}
+
+static void ref_stimulation(const hw_ctrl *c, const hw_ctrl_data *d, const hw_ctrl_io *io, double *S)
+{
+    for (int m = 0; m < c->nmuscles; m++)
+        S[m] = 0.0;
+    for (int i = 0; i < c->nterms; i++)
+        S[c->term[i].muscle] += ref_term(c, d, i, io);
+    for (int m = 0; m < c->nmuscles; m++)
+        S[m] = fmin(fmax(S[m], c->s_min), c->s_max); /* fmax: a NaN sum goes to the floor */
+}
+
+static void test_stimulation_law(void **state)
 {
     (void)state;
     static fixture F;
     char yaml[sizeof CTRL_YAML + sizeof PLAN_TERMS];
     snprintf(yaml, sizeof yaml, "%s%s", CTRL_YAML, PLAN_TERMS);
     load(&F, yaml);
-    static hw_ctrl_plan P, other;
-    assert_int_equal(hw_ctrl_plan_init(&F.c, &P), 0);
-    {
-        static fixture G;
-        load(&G, CTRL_YAML);
-        assert_int_equal(hw_ctrl_plan_init(&G.c, &other), 0);
-    }
     hw_ctrl_data d;
     hw_ctrl_data_init(&F.c, &d, &F.io[0], F.io, NULL, 0);
     uint64_t rng = 12345;
-    long differ = 0, nonfloor = 0;
+    long nonfloor = 0, zero_terms = 0;
     for (int it = 0; it < 2000; it++) {
         for (int l = 0; l < 2; l++)
             d.state[0][l] = (it / 7 + 3 * l) % 4;
@@ -221,17 +260,53 @@ static void test_plan_bitwise(void **state)
         F.load[1] = it % 11 == 0 ? (double)NAN : 0.5 + 0.5 * urand_pm(&rng);
         for (int i = 0; i < F.c.nterms; i++)
             d.latched[i] = urand_pm(&rng);
-        double S0[4], S1[4], S2[4];
+        double S0[4], S1[4];
         hw_ctrl_stimulation(&F.c, &d, F.io, S0);
-        hw_ctrl_stimulation_plan(&P, &d, F.io, S1);
+        ref_stimulation(&F.c, &d, F.io, S1);
         assert_memory_equal(S0, S1, sizeof S0);
-        hw_ctrl_stimulation_plan(&other, &d, F.io, S2);
-        differ += memcmp(S0, S2, sizeof S0) != 0;
+        for (int i = 0; i < F.c.nterms; i++) {
+            const double v = hw_ctrl_term_value(&F.c, &d, i, F.io), r = ref_term(&F.c, &d, i, F.io);
+            assert_true(v == r || (isnan(v) && isnan(r))); /* a NaN load sensed */
+            zero_terms += v == 0.0;
+        }
         for (int m = 0; m < 4; m++)
             nonfloor += S0[m] > F.c.s_min && S0[m] < F.c.s_max;
     }
-    assert_true(differ > 0);
     assert_true(nonfloor > 1000); /* the sums are not all clamped */
+    assert_true(zero_terms > 2000 && zero_terms < 2000L * F.c.nterms); /* gates open and shut */
+}
+
+/* hw_ctrl_finalize: a changed gain reaches the stimulation once the controller is finalized (the
+ * evaluation reads the derived form only), and a term with an index out of range is refused with
+ * a message naming it. */
+static void test_finalize(void **state)
+{
+    (void)state;
+    static fixture F;
+    load(&F, CTRL_YAML);
+    hw_ctrl_data d;
+    hw_ctrl_data_init(&F.c, &d, &F.io[0], F.io, NULL, 0);
+    F.f[0] = 0.25; /* left stance: SOL_l = 0.05 + kp·0.25 */
+    double S0[4], S1[4], R[4];
+    hw_ctrl_stimulation(&F.c, &d, F.io, S0);
+    int k = -1;
+    for (int i = 0; i < F.c.nterms && k < 0; i++)
+        if (F.c.term[i].sensor == HW_SENS_FORCE && F.c.term[i].muscle == 0)
+            k = i;
+    assert_true(k >= 0);
+    F.c.term[k].kp = 2.0;
+    char err[256] = "";
+    assert_int_equal(hw_ctrl_finalize(&F.c, err, sizeof err), 0);
+    hw_ctrl_stimulation(&F.c, &d, F.io, S1);
+    ref_stimulation(&F.c, &d, F.io, R);
+    assert_memory_equal(S1, R, sizeof R);
+    assert_true(fabs(S1[0] - (0.05 + 0.5)) < 1e-15 && fabs(S0[0] - (0.05 + 0.3)) < 1e-15);
+    F.c.term[k].delay = F.c.ndelays;
+    assert_int_equal(hw_ctrl_finalize(&F.c, err, sizeof err), HW_ERR_INVALID);
+    assert_non_null(strstr(err, "controller term"));
+    F.c.term[k].delay = 0;
+    F.c.term[k].muscle = 4;
+    assert_int_equal(hw_ctrl_finalize(&F.c, err, sizeof err), HW_ERR_INVALID);
 }
 
 /* Scripted gait: every transition fires on its event and is logged with the event time. */
@@ -416,7 +491,8 @@ int main(void)
         cmocka_unit_test(test_load_and_delays),
         cmocka_unit_test(test_gain_offset_gate),
         cmocka_unit_test(test_load_scaling_and_latch),
-        cmocka_unit_test(test_plan_bitwise),
+        cmocka_unit_test(test_stimulation_law),
+        cmocka_unit_test(test_finalize),
         cmocka_unit_test(test_state_machine_script),
         cmocka_unit_test(test_delay_exact),
         cmocka_unit_test(test_loader_errors),
