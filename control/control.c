@@ -7,6 +7,7 @@
 static const char *const event_names[HW_EV_COUNT] = {
     "heel_strike", "heel_off", "ball_strike", "ball_off", "touchdown", "flat_foot", "liftoff",
     "contra_touchdown", "contra_liftoff", "contra_heel_strike", "q_max", "q_min", "q_up", "q_down",
+    "entered",
 };
 
 const char *hw_gait_event_name(hw_gait_event e)
@@ -54,6 +55,8 @@ static int in_range(int v, int lo, int hi) { return v >= lo && v <= hi; }
 int hw_ctrl_finalize(hw_ctrl *c, char *err, size_t n)
 {
     if (!in_range(c->nterms, 0, HW_CTRL_MAX_TERMS) || !in_range(c->nmuscles, 0, HW_CTRL_MAX_MUSCLES) ||
+        !in_range(c->ntorques, 0, HW_CTRL_MAX_TORQUES) ||
+        c->nmuscles + c->ntorques > HW_CTRL_MAX_MUSCLES ||
         !in_range(c->ndelays, 0, HW_CTRL_MAX_DELAYS) ||
         !in_range(c->nmachines, 0, HW_CTRL_MAX_MACHINES) || !in_range(c->nlegs, 0, HW_CTRL_MAX_LEGS))
         return hw_errorf(err, n, HW_ERR_INVALID,
@@ -65,7 +68,8 @@ int hw_ctrl_finalize(hw_ctrl *c, char *err, size_t n)
     for (int i = 0; i < c->nterms; i++) {
         const hw_ctrl_term *t = &c->term[i];
         const int reads = t->sensor != HW_SENS_CONST && t->sensor != HW_SENS_LOAD;
-        if (!in_range(t->muscle, 0, c->nmuscles - 1) || !in_range(t->delay, 0, c->ndelays - 1) ||
+        if (!in_range(t->muscle, 0, c->nmuscles + c->ntorques - 1) ||
+            !in_range((int)t->form, HW_FORM_PD, HW_FORM_GATED) || !in_range(t->negate, 0, 1) || !in_range(t->delay, 0, c->ndelays - 1) ||
             !in_range(t->machine, -1, c->nmachines - 1) || !in_range(t->leg, -1, c->nlegs - 1) ||
             !in_range((int)t->sensor, HW_SENS_CONST, HW_SENS_LOAD) ||
             !in_range((int)t->gate, HW_GATE_NEG, HW_GATE_POS) || !in_range(t->vgate, -1, 1) ||
@@ -99,6 +103,8 @@ int hw_ctrl_finalize(hw_ctrl *c, char *err, size_t n)
             .leg = (signed char)t->leg,
             .scale_load = (signed char)(t->scale_load != 0),
             .latch = (signed char)(t->latch != 0),
+            .form = (signed char)t->form,
+            .negate = (signed char)(t->negate != 0),
         };
     }
     return HW_OK;
@@ -140,13 +146,22 @@ static double raw_value(const hw_ctrl_plan_term *t, const hw_ctrl_io *io)
         x = s->load ? s->load[t->leg] : 0.0;
         break;
     }
+    if (t->negate) {
+        x = -x;
+        xd = -xd;
+    }
     if (t->vgate != 0 && !(t->vgate * xd > 0.0))
         return 0.0;
-    double v = t->kp * (x - t->x0) + t->kd * xd;
-    if (t->gate == HW_GATE_POS && v < 0.0)
-        v = 0.0;
-    else if (t->gate == HW_GATE_NEG && v > 0.0)
-        v = 0.0;
+    double v;
+    if (t->form == HW_FORM_GATED) {
+        v = x - t->x0 > 0.0 ? t->kp * x : 0.0; /* Eq. 3.5: G·x·u(x − x0) */
+    } else {
+        v = t->kp * (x - t->x0) + t->kd * xd;
+        if (t->gate == HW_GATE_POS && v < 0.0)
+            v = 0.0;
+        else if (t->gate == HW_GATE_NEG && v > 0.0)
+            v = 0.0;
+    }
     v *= t->gain;
     if (t->scale_load) {
         double load = s->load ? s->load[t->leg] : 0.0;
@@ -165,7 +180,7 @@ double hw_ctrl_term_value(const hw_ctrl *c, const hw_ctrl_data *d, int i, const 
 
 void hw_ctrl_stimulation(const hw_ctrl *c, const hw_ctrl_data *d, const hw_ctrl_io *io, double *S)
 {
-    for (int m = 0; m < c->nmuscles; m++)
+    for (int m = 0; m < c->nmuscles + c->ntorques; m++)
         S[m] = 0.0;
     /* an inactive term's +0.0 is not added: a sum that starts at +0.0 never becomes −0.0 (x + y is
      * −0.0 only if both are), and adding +0.0 to any other value (NaN included) leaves it as it is */
@@ -219,8 +234,56 @@ static void latch_entered(const hw_ctrl *c, hw_ctrl_data *d, int m, int copy, co
     }
 }
 
-static void enter(const hw_ctrl *c, hw_ctrl_data *d, double t, int m, int copy, int to,
-                  hw_gait_event e, const hw_ctrl_io *io)
+/* Guard of a transition on the current value of its coordinate (the delay-0 snapshot). */
+static int guard_ok(const hw_ctrl *c, const hw_ctrl_trans *tr, int copy, const hw_ctrl_io *io)
+{
+    if (tr->guard == 0)
+        return 1;
+    if (!io || c->delay0 < 0 || tr->coord[copy] < 0 || !io[c->delay0].q)
+        return 0;
+    double q = io[c->delay0].q[tr->coord[copy]];
+    return tr->guard > 0 ? q > tr->ref : q < tr->ref;
+}
+
+/* Chained machines (HW_EV_ENTERED) may enter states in turn; a cycle of such transitions is cut
+ * after this many links. */
+#define HW_CTRL_MAX_CHAIN 8
+
+static int enter(const hw_ctrl *c, hw_ctrl_data *d, double t, int m, int copy, int to,
+                 hw_gait_event e, const hw_ctrl_io *io, int depth);
+
+/* Transitions fired by machine m (leg copy `copy`) entering state `st`. */
+static int entered(const hw_ctrl *c, hw_ctrl_data *d, double t, int m, int copy, int st,
+                   const hw_ctrl_io *io, int depth)
+{
+    if (depth >= HW_CTRL_MAX_CHAIN)
+        return 0;
+    const int leg = c->machine[m].per_leg ? copy : 0;
+    int made = 0;
+    for (int m2 = 0; m2 < c->nmachines; m2++) {
+        const hw_ctrl_machine *M = &c->machine[m2];
+        if (M->per_leg != c->machine[m].per_leg)
+            continue;
+        const int copy2 = copy_of(c, m2, leg);
+        const int cur = d->state[m2][copy2];
+        for (int k = 0; k < M->ntrans; k++) {
+            const hw_ctrl_trans *tr = &M->trans[k];
+            if (tr->event != HW_EV_ENTERED || tr->src_machine != m || tr->src_state != st ||
+                (tr->from >= 0 && tr->from != cur) || !guard_ok(c, tr, copy2, io))
+                continue;
+            if (leg >= 0 && leg < HW_CTRL_MAX_LEGS)
+                d->events[leg][HW_EV_ENTERED]++;
+            made += enter(c, d, t, m2, copy2, tr->to, HW_EV_ENTERED, io, depth + 1);
+            break; /* one transition per event and machine */
+        }
+    }
+    return made;
+}
+
+/* Enter state `to` of machine m (copy): log, latches, queued entry actions, then the transitions
+ * this entry fires.  Returns the number of transitions made (this one included). */
+static int enter(const hw_ctrl *c, hw_ctrl_data *d, double t, int m, int copy, int to,
+                 hw_gait_event e, const hw_ctrl_io *io, int depth)
 {
     int from = d->state[m][copy];
     d->state[m][copy] = to;
@@ -239,6 +302,7 @@ static void enter(const hw_ctrl *c, hw_ctrl_data *d, double t, int m, int copy, 
             d->npending++;
         }
     }
+    return 1 + entered(c, d, t, m, copy, to, io, depth);
 }
 
 int hw_ctrl_fire(const hw_ctrl *c, hw_ctrl_data *d, double t, int leg, hw_gait_event e, int coord,
@@ -263,19 +327,39 @@ int hw_ctrl_fire_ref(const hw_ctrl *c, hw_ctrl_data *d, double t, int leg, hw_ga
             const hw_ctrl_trans *tr = &M->trans[k];
             if (tr->event != e || (tr->from >= 0 && tr->from != cur))
                 continue;
-            if (e >= HW_EV_Q_MAX) {
+            if (e >= HW_EV_Q_MAX && e <= HW_EV_Q_DOWN) {
                 if (tr->coord[copy] != coord)
                     continue;
                 if ((e == HW_EV_Q_UP || e == HW_EV_Q_DOWN) && !isnan(ref) &&
                     fabs(tr->ref - ref) > 1e-12)
                     continue;
             }
-            enter(c, d, t, m, copy, tr->to, e, io);
-            made++;
+            if (!guard_ok(c, tr, copy, io))
+                continue;
+            made += enter(c, d, t, m, copy, tr->to, e, io, 0);
             break; /* one transition per event and machine */
         }
     }
     return made;
+}
+
+int hw_ctrl_set_trans_ref(hw_ctrl *c, const char *name, double ref)
+{
+    int changed = 0;
+    if (!name || !name[0])
+        return 0;
+    for (int m = 0; m < c->nmachines; m++)
+        for (int k = 0; k < c->machine[m].ntrans; k++) {
+            hw_ctrl_trans *tr = &c->machine[m].trans[k];
+            if (strcmp(tr->name, name) != 0)
+                continue;
+            tr->ref = ref;
+            for (int l = 0; l < HW_CTRL_MAX_LEGS; l++)
+                if (tr->root[l] >= 0 && tr->root[l] < c->nroots)
+                    c->root[tr->root[l]].ref = ref;
+            changed++;
+        }
+    return changed;
 }
 
 /* Point-height root of leg/point changed: derive the contact events. */
@@ -350,6 +434,14 @@ void hw_ctrl_data_init(const hw_ctrl *c, hw_ctrl_data *d, const hw_ctrl_io *io_n
         }
     }
     for (int m = 0; m < c->nmachines; m++)
-        for (int l = 0; l < (c->machine[m].per_leg ? c->nlegs : 1); l++)
+        for (int l = 0; l < (c->machine[m].per_leg ? c->nlegs : 1); l++) {
             latch_entered(c, d, m, l, io);
+            const hw_ctrl_machine *M = &c->machine[m];
+            const int s0 = d->state[m][l];
+            for (int a = 0; a < M->nact[s0]; a++)
+                if (d->npending < (int)(sizeof d->pending / sizeof d->pending[0])) {
+                    d->pending[d->npending] = M->act[s0][a];
+                    d->pending_leg[d->npending++] = l;
+                }
+        }
 }

@@ -46,6 +46,7 @@
 #define HW_CTRL_MAX_TRANS 32
 #define HW_CTRL_MAX_ROOTS 64
 #define HW_CTRL_MAX_ACTIONS 8
+#define HW_CTRL_MAX_TORQUES 8
 
 /* Sensor of a term. */
 typedef enum hw_ctrl_sensor {
@@ -60,6 +61,11 @@ typedef enum hw_ctrl_sensor {
 
 typedef enum hw_ctrl_gate { HW_GATE_NONE = 0, HW_GATE_POS = 1, HW_GATE_NEG = -1 } hw_ctrl_gate;
 
+/* Law of a term.  PD: gain·gate(kp·(x − x0) + kd·ẋ) (GH2010's reflexes and PD terms).  GATED: the
+ * raw delayed signal switched on by its threshold, gain·kp·x·u(x − x0) (Endo 2012 Eq. 3.5: "the
+ * feedback terms are only enabled when the argument ... is positive"; kd and gate unused). */
+typedef enum hw_ctrl_form { HW_FORM_PD = 0, HW_FORM_GATED = 1 } hw_ctrl_form;
+
 /* Gait events (per leg).  The contralateral versions are the other leg's. */
 typedef enum hw_gait_event {
     HW_EV_HEEL_STRIKE = 0, HW_EV_HEEL_OFF, HW_EV_BALL_STRIKE, HW_EV_BALL_OFF,
@@ -71,6 +77,9 @@ typedef enum hw_gait_event {
     HW_EV_Q_MIN,          /* ... upwards (local minimum of q) */
     HW_EV_Q_UP,           /* q crosses the reference upwards */
     HW_EV_Q_DOWN,         /* q crosses the reference downwards */
+    HW_EV_ENTERED,        /* a machine (this one or another of the same leg copy) entered a
+                             given state: chains machines (Endo's thigh reference switches when the
+                             knee machine reaches max swing extension) */
     HW_EV_COUNT
 } hw_gait_event;
 
@@ -79,7 +88,9 @@ const char *hw_gait_event_name(hw_gait_event e);
 
 typedef struct hw_ctrl_term {
     char name[HW_NAME_MAX]; /* optional name (parameter files address every leg copy by it), "" */
-    int muscle;           /* target muscle index (into the model's muscle list) */
+    int muscle;           /* target: index into the output S of hw_ctrl_stimulation; below
+                             nmuscles a muscle's stimulation, else the ideal joint torque
+                             hw_ctrl.torque_q[muscle − nmuscles] */
     int leg;              /* leg whose machine state gates the term; -1 global */
     int machine;          /* state machine index, -1: always active */
     unsigned states;      /* bit mask of active states of `machine` */
@@ -91,6 +102,8 @@ typedef struct hw_ctrl_term {
     int vgate;            /* 0, +1 (only while ẋ > 0), −1 (only while ẋ < 0) */
     int scale_load;       /* multiply by the leg's load */
     int latch;            /* value frozen on entry to the active state */
+    hw_ctrl_form form;
+    int negate;           /* 1: the sensor reads −x, −ẋ (e.g. a shortening-positive CE velocity) */
 } hw_ctrl_term;
 
 typedef struct hw_ctrl_action {
@@ -99,11 +112,16 @@ typedef struct hw_ctrl_action {
 } hw_ctrl_action;
 
 typedef struct hw_ctrl_trans {
+    char name[HW_NAME_MAX]; /* optional: parameter files set `name.ref` of every such transition */
     int from;             /* state index, -1 = any */
     int to;
     hw_gait_event event;
-    int coord[HW_CTRL_MAX_LEGS]; /* coordinate (per leg copy) for Q_* events, else -1 */
-    double ref;           /* reference for Q_UP / Q_DOWN, rad or m */
+    int coord[HW_CTRL_MAX_LEGS]; /* coordinate (per leg copy) for Q_* events and guards, else -1 */
+    double ref;           /* reference for Q_UP / Q_DOWN and for the guard, rad or m */
+    int root[HW_CTRL_MAX_LEGS]; /* Q_UP / Q_DOWN: root index per leg copy (its ref follows), -1 */
+    int src_machine, src_state; /* HW_EV_ENTERED: the machine and state whose entry fires it */
+    int guard;            /* 0 none; +1 fires only if q > ref, -1 only if q < ref (current q of
+                             coord, read from the delay-0 snapshot) */
 } hw_ctrl_trans;
 
 typedef struct hw_ctrl_machine {
@@ -140,7 +158,7 @@ typedef struct hw_ctrl_plan_term {
     short muscle, source;
     signed char machine;     /* -1: always active */
     signed char copy;        /* leg copy of `machine` that gates the term */
-    signed char sensor, delay, gate, vgate, leg, scale_load, latch;
+    signed char sensor, delay, gate, vgate, leg, scale_load, latch, form, negate;
 } hw_ctrl_plan_term;
 
 typedef struct hw_ctrl {
@@ -156,6 +174,10 @@ typedef struct hw_ctrl {
     hw_ctrl_machine machine[HW_CTRL_MAX_MACHINES];
     int nroots;
     hw_ctrl_root root[HW_CTRL_MAX_ROOTS];
+    int ntorques;             /* ideal joint torques (terms with `torque:`), metabolically free */
+    int torque_q[HW_CTRL_MAX_TORQUES];          /* generalised coordinate each one acts on */
+    char torque_name[HW_CTRL_MAX_TORQUES][HW_NAME_MAX];
+    int delay0;               /* index of the zero delay (the current state), -1 if none */
     /* Derived from term[] by hw_ctrl_finalize (never edited directly): every evaluation reads
      * these.  Whoever changes term[] or nterms calls hw_ctrl_finalize before the next evaluation. */
     hw_ctrl_plan_term plan[HW_CTRL_MAX_TERMS];
@@ -212,14 +234,20 @@ int hw_ctrl_add_delay(hw_ctrl *c, double d);
 /* Index of a machine / of a state of machine m, or -1. */
 int hw_ctrl_machine_index(const hw_ctrl *c, const char *name);
 int hw_ctrl_state_index(const hw_ctrl *c, int m, const char *name);
+/* Set the reference of every transition named `name` (rad or m; its Q_UP/Q_DOWN roots follow).
+ * Returns the number of transitions changed (0: no such name). */
+int hw_ctrl_set_trans_ref(hw_ctrl *c, const char *name, double ref);
 
 /* ---- running -------------------------------------------------------------------------------------- */
 /* Initialise states (machine initial states), contact flags from io_now (point height < 0 = down),
- * latches from io (ndelays snapshots) and the log storage (log[cap], caller-owned, may be NULL). */
+ * latches from io (ndelays snapshots) and the log storage (log[cap], caller-owned, may be NULL).
+ * The entry actions of the initial states are queued in d->pending, as if each machine had just
+ * entered its initial state at t = 0 (an initial state that engages a clutch starts engaged). */
 void hw_ctrl_data_init(const hw_ctrl *c, hw_ctrl_data *d, const hw_ctrl_io *io_now,
                        const hw_ctrl_io *io, hw_ctrl_record *log, int cap);
-/* Stimulations S[nmuscles] from the delayed snapshots io[ndelays] (the right-hand side calls it once
- * per new time). */
+/* Stimulations S[nmuscles] (clamped to [s_min, s_max]) followed by the ideal joint torques
+ * S[nmuscles + k] (N·m on coordinate torque_q[k], unclamped) from the delayed snapshots io[ndelays]
+ * (the right-hand side calls it once per new time). */
 void hw_ctrl_stimulation(const hw_ctrl *c, const hw_ctrl_data *d, const hw_ctrl_io *io, double *S);
 /* Value of one term (before clamping), for tests and plots. */
 double hw_ctrl_term_value(const hw_ctrl *c, const hw_ctrl_data *d, int i, const hw_ctrl_io *io);

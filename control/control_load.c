@@ -11,6 +11,11 @@
  *         - {from: swing, to: stance, on: touchdown}          # from: any = every state
  *         - {from: a, to: b, on: q_max, coord: knee_$leg}    # q_max/q_min/q_up/q_down need coord
  *         - {from: a, to: b, on: q_up, coord: knee_$leg, ref: -0.3}   # ref in rad (or ref_deg)
+ *         - {from: a, to: b, on: entered, machine: knee, state: s1}   # another machine (listed
+ *                                   # earlier, same leg copy) or this one entered state s1
+ *         - {from: a, to: b, on: entered, state: a, coord: knee_$leg, ref: -0.6, guard: above}
+ *                                   # guard: fires only if q(coord) > ref (below: < ref) now
+ *         - {name: theta_k, ...}    # a named transition: parameter files set `theta_k.ref`
  *       entry:
  *         - {state: stance, engage: clutch_$leg}              # or disengage: name
  *   controllers:
@@ -20,7 +25,11 @@
  *       - {muscle: SOL_$leg, machine: leg, states: [stance, ds], force: SOL_$leg, kp: 1.2,
  *          delay: 0.020}
  *
- * A term may have a `name` (parameter files set its fields on every leg copy).
+ * A term may have a `name` (parameter files set its fields on every leg copy).  Its target is
+ * `muscle: NAME` (a stimulation, clamped to [s_min, s_max]) or `torque: JOINT` (an ideal joint
+ * torque in N·m on the joint's generalised coordinate, unclamped, metabolically free).
+ * `form: gated` makes the term gain·kp·x·u(x − x0) (Endo Eq. 3.5) instead of the PD form;
+ * `negate: 1` reads the sensor as −x (e.g. a shortening-positive CE velocity).
  * A term's sensor is one of const: value | force: muscle | length: muscle | velocity: muscle |
  * coord: joint name (or x, y, theta) | body: name | load: 1.  Term keys: gain (1), kp (1), kd (0),
  * x0 (0; or x0_deg), gate: none|pos|neg, vgate: pos|neg, scale: load, latch: 1, delay (s, 0).
@@ -66,6 +75,14 @@ static int parse_event(const char *s, hw_gait_event *e)
             return 0;
         }
     return -1;
+}
+
+static int add_root_new(hw_ctrl *c, int kind, int index, int leg, double ref)
+{
+    if (c->nroots >= HW_CTRL_MAX_ROOTS)
+        return HW_ERR_LIMIT;
+    c->root[c->nroots] = (hw_ctrl_root){kind, index, leg, ref};
+    return c->nroots++;
 }
 
 static int add_root(hw_ctrl *c, int kind, int index, int leg, double ref)
@@ -148,7 +165,8 @@ static int read_machine(hw_ctrl *c, const hw_node *mn, const hw_skeleton *s, cha
 {
     static const char *const keys[] = {"name", "per_leg", "states", "initial", "transitions",
                                        "entry", NULL};
-    static const char *const tkeys[] = {"from", "to", "on", "coord", "ref", "ref_deg", NULL};
+    static const char *const tkeys[] = {"name", "from", "to", "on", "coord", "ref", "ref_deg",
+                                        "machine", "state", "guard", NULL};
     static const char *const ekeys[] = {"state", "engage", "disengage", NULL};
     int st;
     if ((st = hw_node_expect(mn, HW_NODE_MAP, "state machine", err, n)) ||
@@ -217,12 +235,20 @@ static int read_machine(hw_ctrl *c, const hw_node *mn, const hw_skeleton *s, cha
             if (M->ntrans >= HW_CTRL_MAX_TRANS)
                 return hw_node_errorf(T, err, n, HW_ERR_LIMIT, "too many transitions");
             hw_ctrl_trans *t = &M->trans[M->ntrans];
-            const char *from = NULL, *to = NULL, *on = NULL, *coord = NULL;
-            if ((st = hw_node_string(T, "from", &from, err, n)) ||
+            memset(t, 0, sizeof *t);
+            const char *from = NULL, *to = NULL, *on = NULL, *coord = NULL, *tname = NULL,
+                       *srcm = NULL, *srcs = NULL, *guard = NULL;
+            if ((st = hw_node_string_opt(T, "name", &tname, err, n)) ||
+                (st = hw_node_string(T, "from", &from, err, n)) ||
                 (st = hw_node_string(T, "to", &to, err, n)) ||
                 (st = hw_node_string(T, "on", &on, err, n)) ||
-                (st = hw_node_string_opt(T, "coord", &coord, err, n)))
+                (st = hw_node_string_opt(T, "coord", &coord, err, n)) ||
+                (st = hw_node_string_opt(T, "machine", &srcm, err, n)) ||
+                (st = hw_node_string_opt(T, "state", &srcs, err, n)) ||
+                (st = hw_node_string_opt(T, "guard", &guard, err, n)))
                 return st;
+            if (tname)
+                snprintf(t->name, sizeof t->name, "%s", tname);
             if ((st = state_of(M, T, from, 1, &t->from, err, n)) ||
                 (st = state_of(M, T, to, 0, &t->to, err, n)))
                 return st;
@@ -230,17 +256,60 @@ static int read_machine(hw_ctrl *c, const hw_node *mn, const hw_skeleton *s, cha
                 return hw_node_errorf(T, err, n, HW_ERR_INVALID,
                                       "unknown gait event '%s' (expected touchdown, liftoff, "
                                       "flat_foot, heel_strike, ball_off, contra_touchdown, q_max, "
-                                      "q_min, q_up, q_down, ...)",
+                                      "q_min, q_up, q_down, entered, ...)",
                                       on);
             t->ref = 0.0;
             if ((st = hw_node_angle_opt(T, "ref", &t->ref, err, n)))
                 return st;
             for (int l = 0; l < HW_CTRL_MAX_LEGS; l++)
-                t->coord[l] = -1;
-            if (t->event >= HW_EV_Q_MAX) {
-                if (!coord)
+                t->coord[l] = t->root[l] = -1;
+            t->src_machine = t->src_state = -1;
+            if (t->event == HW_EV_ENTERED) {
+                /* the source machine is this one or an earlier one (a later one is not read yet) */
+                if (!srcs)
                     return hw_node_errorf(T, err, n, HW_ERR_PARSE,
-                                          "transition on '%s' needs 'coord'", on);
+                                          "transition on 'entered' needs 'state' (and 'machine' "
+                                          "if it is another machine's)");
+                const hw_ctrl_machine *S = M;
+                t->src_machine = c->nmachines;
+                if (srcm && strcmp(srcm, M->name) != 0) {
+                    t->src_machine = hw_ctrl_machine_index(c, srcm);
+                    if (t->src_machine < 0)
+                        return hw_node_errorf(T, err, n, HW_ERR_NOTFOUND,
+                                              "unknown state machine '%s' (expected this machine "
+                                              "or one listed before it)",
+                                              srcm);
+                    S = &c->machine[t->src_machine];
+                    if (S->per_leg != M->per_leg)
+                        return hw_node_errorf(T, err, n, HW_ERR_INVALID,
+                                              "machine '%s' and '%s': an 'entered' transition "
+                                              "links machines that are both per leg or both global",
+                                              srcm, M->name);
+                }
+                if ((st = state_of(S, T, srcs, 0, &t->src_state, err, n)))
+                    return st;
+            } else if (srcm || srcs) {
+                return hw_node_errorf(T, err, n, HW_ERR_PARSE,
+                                      "'machine' and 'state' belong to transitions on 'entered'");
+            }
+            if (guard) {
+                if (strcmp(guard, "above") == 0)
+                    t->guard = 1;
+                else if (strcmp(guard, "below") == 0)
+                    t->guard = -1;
+                else
+                    return hw_node_errorf(T, err, n, HW_ERR_INVALID,
+                                          "guard '%s' (expected above or below: coord vs ref)",
+                                          guard);
+                if (hw_ctrl_add_delay(c, 0.0) < 0) /* the guard reads the current state */
+                    return hw_node_errorf(T, err, n, HW_ERR_LIMIT,
+                                          "too many distinct delays (max %d)", HW_CTRL_MAX_DELAYS);
+            }
+            const int crossing = t->event >= HW_EV_Q_MAX && t->event <= HW_EV_Q_DOWN;
+            if ((crossing || t->guard) && !coord)
+                return hw_node_errorf(T, err, n, HW_ERR_PARSE, "transition on '%s'%s needs 'coord'",
+                                      on, t->guard ? " with a guard" : "");
+            if (coord) {
                 int ncopy = M->per_leg ? c->nlegs : 1;
                 for (int l = 0; l < ncopy; l++) {
                     char nm[2 * HW_NAME_MAX];
@@ -252,10 +321,18 @@ static int read_machine(hw_ctrl *c, const hw_node *mn, const hw_skeleton *s, cha
                                               "y or theta)",
                                               nm);
                     t->coord[l] = qi;
+                    if (!crossing)
+                        continue;
                     int kind = (t->event == HW_EV_Q_MAX || t->event == HW_EV_Q_MIN) ? 1 : 2;
-                    int r = add_root(c, kind, qi, M->per_leg ? l : 0, kind == 2 ? t->ref : 0.0);
+                    /* a named crossing's reference is a parameter (hw_ctrl_set_trans_ref moves
+                     * its roots), so it gets roots of its own */
+                    int r = kind == 2 && t->name[0] ? add_root_new(c, kind, qi, M->per_leg ? l : 0, t->ref)
+                                                    : add_root(c, kind, qi, M->per_leg ? l : 0,
+                                                               kind == 2 ? t->ref : 0.0);
                     if (r < 0)
                         return hw_node_errorf(T, err, n, r, "too many event roots");
+                    if (kind == 2)
+                        t->root[l] = r;
                 }
             }
             M->ntrans++;
@@ -300,24 +377,52 @@ static int find_name(const char *const *names, int count, const char *name)
     return -1;
 }
 
+/* Index (into the stimulation output) of the ideal joint torque on joint `joint`, added if new. */
+static int torque_target(hw_ctrl *c, const hw_node *T, const hw_skeleton *s, const char *joint,
+                         int *out, char *err, size_t n)
+{
+    int qi = coord_index(s, joint);
+    if (qi < 3)
+        return hw_node_errorf(T, err, n, HW_ERR_NOTFOUND,
+                              "torque: unknown joint '%s' (expected a joint name)", joint);
+    for (int k = 0; k < c->ntorques; k++)
+        if (c->torque_q[k] == qi) {
+            *out = c->nmuscles + k;
+            return 0;
+        }
+    if (c->ntorques >= HW_CTRL_MAX_TORQUES || c->nmuscles + c->ntorques >= HW_CTRL_MAX_MUSCLES)
+        return hw_node_errorf(T, err, n, HW_ERR_LIMIT, "too many torque targets (max %d)",
+                              HW_CTRL_MAX_TORQUES);
+    c->torque_q[c->ntorques] = qi;
+    snprintf(c->torque_name[c->ntorques], HW_NAME_MAX, "%.*s", HW_NAME_MAX - 1, joint);
+    *out = c->nmuscles + c->ntorques++;
+    return 0;
+}
+
 static int read_term(hw_ctrl *c, const hw_node *T, const hw_skeleton *s, int nm,
                      const char *const *mnames, char *err, size_t n)
 {
-    static const char *const keys[] = {"name", "muscle", "machine", "states", "const", "force", "length",
-                                       "velocity", "coord", "body", "load", "gain", "kp", "kd",
-                                       "x0", "x0_deg", "gate", "vgate", "scale", "latch", "delay",
-                                       NULL};
+    static const char *const keys[] = {"name", "muscle", "torque", "machine", "states", "const",
+                                       "force", "length", "velocity", "coord", "body", "load",
+                                       "gain", "kp", "kd", "x0", "x0_deg", "gate", "vgate",
+                                       "scale", "latch", "delay", "form", "negate", NULL};
     static const char *const sens_keys[] = {"const", "force", "length", "velocity", "coord",
                                             "body", "load"};
     int st;
     if ((st = hw_node_expect(T, HW_NODE_MAP, "controller term", err, n)) ||
         (st = hw_node_check_keys(T, keys, "controller term", err, n)))
         return st;
-    const char *muscle = NULL, *machine = NULL, *tname = NULL;
+    const char *muscle = NULL, *torque = NULL, *machine = NULL, *tname = NULL;
     if ((st = hw_node_string_opt(T, "name", &tname, err, n)) ||
-        (st = hw_node_string(T, "muscle", &muscle, err, n)) ||
+        (st = hw_node_string_opt(T, "muscle", &muscle, err, n)) ||
+        (st = hw_node_string_opt(T, "torque", &torque, err, n)) ||
         (st = hw_node_string_opt(T, "machine", &machine, err, n)))
         return st;
+    if (!muscle == !torque)
+        return hw_node_errorf(T, err, n, HW_ERR_PARSE,
+                              "term: expected exactly one target, 'muscle: NAME' (a stimulation) or "
+                              "'torque: JOINT' (an ideal joint torque)");
+    const char *target = muscle ? muscle : torque;
     int which = -1;
     for (int k = 0; k < 7; k++)
         if (hw_node_get(T, sens_keys[k])) {
@@ -340,7 +445,7 @@ static int read_term(hw_ctrl *c, const hw_node *T, const hw_skeleton *s, int nm,
         if ((st = hw_node_string(T, sens_keys[which], &src, err, n)))
             return st;
     }
-    int per_leg = has_leg(muscle) || has_leg(src);
+    int per_leg = has_leg(target) || has_leg(src);
     int mi = -1;
     if (machine && (mi = hw_ctrl_machine_index(c, machine)) < 0)
         return hw_node_errorf(T, err, n, HW_ERR_NOTFOUND, "unknown state machine '%s'", machine);
@@ -383,13 +488,30 @@ static int read_term(hw_ctrl *c, const hw_node *T, const hw_skeleton *s, int nm,
         proto.sensor = HW_SENS_CONST;
         proto.gain *= cval;
     }
-    const char *gate = NULL, *vgate = NULL, *scale = NULL;
-    int latch = 0;
-    if ((st = hw_node_string_opt(T, "gate", &gate, err, n)) ||
+    const char *gate = NULL, *vgate = NULL, *scale = NULL, *form = NULL;
+    int latch = 0, negate = 0;
+    if ((st = hw_node_string_opt(T, "form", &form, err, n)) ||
+        (st = hw_node_int_opt(T, "negate", &negate, err, n)) ||
+        (st = hw_node_string_opt(T, "gate", &gate, err, n)) ||
         (st = hw_node_string_opt(T, "vgate", &vgate, err, n)) ||
         (st = hw_node_string_opt(T, "scale", &scale, err, n)) ||
         (st = hw_node_int_opt(T, "latch", &latch, err, n)))
         return st;
+    if (form) {
+        if (strcmp(form, "gated") == 0)
+            proto.form = HW_FORM_GATED;
+        else if (strcmp(form, "pd") != 0)
+            return hw_node_errorf(T, err, n, HW_ERR_INVALID,
+                                  "form '%s' (expected pd: gain·gate(kp·(x − x0) + kd·ẋ), or gated: "
+                                  "gain·kp·x·u(x − x0))",
+                                  form);
+        if (proto.form == HW_FORM_GATED && (hw_node_get(T, "kd") || hw_node_get(T, "gate")))
+            return hw_node_errorf(T, err, n, HW_ERR_PARSE,
+                                  "term: a gated term has no 'kd' or 'gate' (its threshold is x0)");
+    }
+    if (negate != 0 && negate != 1)
+        return hw_node_errorf(T, err, n, HW_ERR_INVALID, "negate: expected 0 or 1");
+    proto.negate = negate;
     if (gate) {
         if (strcmp(gate, "pos") == 0)
             proto.gate = HW_GATE_POS;
@@ -430,9 +552,13 @@ static int read_term(hw_ctrl *c, const hw_node *T, const hw_skeleton *s, int nm,
         if (proto.machine >= 0 && c->machine[proto.machine].per_leg && !per_leg)
             return hw_node_errorf(T, err, n, HW_ERR_PARSE,
                                   "term on a per-leg machine must name a muscle with $leg");
-        subst(nmb, sizeof nmb, muscle, legname);
-        if ((t.muscle = find_name(mnames, nm, nmb)) < 0)
-            return hw_node_errorf(T, err, n, HW_ERR_NOTFOUND, "unknown muscle '%s'", nmb);
+        subst(nmb, sizeof nmb, target, legname);
+        if (muscle) {
+            if ((t.muscle = find_name(mnames, nm, nmb)) < 0)
+                return hw_node_errorf(T, err, n, HW_ERR_NOTFOUND, "unknown muscle '%s'", nmb);
+        } else if ((st = torque_target(c, T, s, nmb, &t.muscle, err, n))) {
+            return st;
+        }
         if (which >= 1 && which <= 5) {
             subst(nmb, sizeof nmb, src, legname);
             if (which <= 3) {
@@ -527,5 +653,9 @@ int hw_ctrl_from_doc(hw_ctrl *c, const hw_doc *doc, const hw_skeleton *s, int nm
         c->delay[i] = sorted[i];
     for (int i = 0; i < c->nterms; i++)
         c->term[i].delay = inv[c->term[i].delay];
+    c->delay0 = -1;
+    for (int i = 0; i < c->ndelays; i++)
+        if (c->delay[i] == 0.0)
+            c->delay0 = i;
     return hw_ctrl_finalize(c, err, n);
 }
