@@ -172,6 +172,7 @@ int hw_walker_init(hw_walker *w, const hw_walker_model *m, char *err, size_t n)
         hw_walker_deinit(w);
         return hw_errorf(err, n, HW_ERR_LIMIT, "walker: cannot lay out the state vector");
     }
+    hw_walker_junctions_start(w); /* the pattern reads which muscle feeds which junction */
     hw_walker_rhs_pattern(w);
     /* per-part absolute tolerances */
     {
@@ -211,6 +212,31 @@ void hw_walker_deinit(hw_walker *w)
 
 const double *hw_walker_state(const hw_walker *w) { return w->sim ? hw_sim_state(w->sim) : NULL; }
 
+/* Initial CE length of an Achilles junction's AP muscle at activation a: the Hill static
+ * equilibrium at the MTU length the junction gives, which itself depends on l_CE (the branch
+ * springs are in series).  Bisection on l_CE of the residual l_CE − l_eq(l_MTU(l_CE)), which is
+ * increasing: a longer CE shortens the loaded springs' share, so the fixed point is unique. */
+static double junction_equilibrium(hw_walker *w, int j, const double *q, double *y, double a)
+{
+    const walker_ws *ws = w->ws;
+    const int i = ws->jdef[j].muscle;
+    const hw_hill_params *p = &w->m->mus.m[i].p;
+    double lo = 0.2 * p->l_opt, hi = 3.0 * p->l_opt;
+    for (int it = 0; it < 200 && hi - lo > 1e-13 * p->l_opt; it++) {
+        double mid = 0.5 * (lo + hi), leq = mid;
+        hw_junction_out jo;
+        y[w->off_l + i] = mid;
+        walker_junction_eval(w, j, q, y, &jo);
+        if (hw_hill_equilibrium(p, jo.l_mtu, a, &leq) != 0)
+            leq = p->l_opt;
+        if (mid - leq > 0.0)
+            hi = mid;
+        else
+            lo = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
 int hw_walker_run(hw_walker *w)
 {
     const hw_walker_model *m = w->m;
@@ -241,11 +267,18 @@ int hw_walker_run(hw_walker *w)
             stance_foot_at_rest(m, l, q, qd);
     memcpy(y0 + w->off_q, q, sizeof(double) * (size_t)w->nq);
     memcpy(y0 + w->off_qd, qd, sizeof(double) * (size_t)w->nq);
+    for (int i = 0; i < m->secs.n; i++) {
+        hw_sec_state_init(&w->sec[i]);
+        w->sec_e_max[i] = 0.0;
+        w->sec_s_release[i] = NAN;
+    }
     for (int i = 0; i < w->nm; i++) {
         const hw_muscle_def *md = &m->mus.m[i];
         double a = m->a0[i] > 0.0 ? m->a0[i] : md->p.s_min;
         double lce = m->lce0[i];
-        if (!(lce > 0.0)) {
+        if (!(lce > 0.0) && ws->mus_junction[i] >= 0) {
+            lce = junction_equilibrium(w, ws->mus_junction[i], q, y0, a);
+        } else if (!(lce > 0.0)) {
             double lm = hw_geom_length(&md->g, q, NULL, NULL, NULL);
             if (hw_hill_equilibrium(&md->p, lm, a, &lce) != 0)
                 lce = md->p.l_opt;
@@ -274,6 +307,9 @@ int hw_walker_run(hw_walker *w)
     hw_ctrl_io now = ws->io[0];
     now.point_y = py;
     hw_ctrl_data_init(c, &w->cd, &now, ws->io, w->log, w->caplog);
+    /* the initial states' entry actions (clutches engaged at t = 0 with zero stretch: the state
+     * vector and so the integrator's start are unchanged) */
+    hw_walker_do_actions(w, 0.0, y0);
     for (int k = 0; k < HW_CTRL_MAX_DELAYS; k++)
         ws->sn[k].valid = 0;
     ws->stim_valid = 0;
@@ -281,11 +317,6 @@ int hw_walker_run(hw_walker *w)
     w->t_end = m->duration;
     w->nrec = 0;
     w->t_nonfinite = -1.0;
-    for (int i = 0; i < m->secs.n; i++) {
-        hw_sec_state_init(&w->sec[i]);
-        w->sec_e_max[i] = 0.0;
-        w->sec_s_release[i] = NAN;
-    }
     double t0 = now_s();
     int r = hw_sim_run(w->sim, m->duration);
     w->wall = now_s() - t0;

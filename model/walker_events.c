@@ -69,21 +69,66 @@ static int ctrl_handler(double t, double *y, const int *fired, void *user)
      * entry only) and queued actions, everything the RHS reads, are unchanged. */
     if (made == 0)
         return HW_SIM_UNCHANGED;
-    /* entry actions of the states entered: engage (equilibrium = current angles) or release a
-     * clutch; names were resolved against secs: when the model was loaded */
+    hw_walker_do_actions(w, t, y);
+    return HW_SIM_CONTINUE;
+}
+
+/* The junction input of clutch i's junction at state y (angles from ws->kin.q). */
+static void junction_in_at(const hw_walker *w, int j, const double *y, hw_junction_in *in)
+{
+    const walker_ws *ws = w->ws;
+    const hw_junction_def *jd = &ws->jdef[j];
+    memset(in, 0, sizeof *in);
+    hw_junction_angles(jd, jd->sec >= 0 ? &w->m->secs.sec[jd->sec] : NULL, &w->m->skel, ws->kin.q,
+                       in);
+    if (jd->muscle >= 0)
+        in->l_ce = y[w->off_l + jd->muscle];
+}
+
+/* Root of clutch i's release at state y: its stretch while engaged (through the junction for a
+ * junction clutch), 1 while disengaged. */
+static double sec_root_at(const hw_walker *w, int i, const double *y)
+{
+    const walker_ws *ws = w->ws;
+    const hw_walker_model *m = w->m;
+    const int j = ws->sec_junction[i];
+    if (j >= 0) {
+        hw_junction_in in;
+        junction_in_at(w, j, y, &in);
+        return hw_junction_sec_root(&ws->jdef[j], &m->secs.sec[i], &w->sec[i], &in);
+    }
+    double th[HW_SEC_MAX_JOINTS];
+    hw_sec_angles(&m->secs.sec[i], &m->skel, ws->kin.q, NULL, th, NULL);
+    return hw_sec_root(&m->secs.sec[i], &w->sec[i], th);
+}
+
+void hw_walker_do_actions(hw_walker *w, double t, const double *y)
+{
+    walker_ws *ws = w->ws;
+    walker_kin_at(w, ws, y);
+    /* entry actions of the states entered: engage (equilibrium = current angles, or the current
+     * branch length through the junction) or release a clutch; names were resolved against secs:
+     * when the model was loaded */
     for (int a = 0; a < w->cd.npending; a++) {
         int i = hw_walker_action_sec(w->m, &w->cd.pending[a], w->cd.pending_leg[a], NULL, 0);
         if (i < 0)
             continue;
         const hw_sec_def *d = &w->m->secs.sec[i];
+        const int j = ws->sec_junction[i];
         double th[HW_SEC_MAX_JOINTS];
         hw_sec_angles(d, &w->m->skel, ws->kin.q, NULL, th, NULL);
-        if (w->cd.pending[a].engage)
+        if (w->cd.pending[a].engage && j >= 0) {
+            hw_junction_in in;
+            junction_in_at(w, j, y, &in);
+            if (!(w->sec[i].engaged && sec_root_at(w, i, y) > 0.0)) /* as hw_sec_engage */
+                hw_junction_engage_sec(&ws->jdef[j], d, &w->sec[i], &in, t);
+        } else if (w->cd.pending[a].engage) {
             hw_sec_engage(d, &w->sec[i], th, t);
-        else
+        } else {
             hw_sec_release(d, &w->sec[i], th, t);
+        }
     }
-    return HW_SIM_CONTINUE;
+    w->cd.npending = 0;
 }
 
 /* Clutch release roots: the stretch of every engaged SEC (falling through 0), 1 when disengaged. */
@@ -94,11 +139,8 @@ static int sec_roots(double t, const double *y, double *g, void *user)
     walker_ws *ws = w->ws;
     const hw_walker_model *m = w->m;
     walker_kin_at(w, ws, y);
-    for (int i = 0; i < m->secs.n; i++) {
-        double th[HW_SEC_MAX_JOINTS];
-        hw_sec_angles(&m->secs.sec[i], &m->skel, ws->kin.q, NULL, th, NULL);
-        g[i] = hw_sec_root(&m->secs.sec[i], &w->sec[i], th);
-    }
+    for (int i = 0; i < m->secs.n; i++)
+        g[i] = sec_root_at(w, i, y);
     return 0;
 }
 
@@ -112,9 +154,7 @@ static int sec_handler(double t, double *y, const int *fired, void *user)
     for (int i = 0; i < m->secs.n; i++) {
         if (!fired[i] || !w->sec[i].engaged)
             continue;
-        double th[HW_SEC_MAX_JOINTS];
-        hw_sec_angles(&m->secs.sec[i], &m->skel, ws->kin.q, NULL, th, NULL);
-        w->sec_s_release[i] = hw_sec_root(&m->secs.sec[i], &w->sec[i], th);
+        w->sec_s_release[i] = sec_root_at(w, i, y);
         hw_sec_on_root(&w->sec[i], t);
         changed = 1;
     }

@@ -39,7 +39,7 @@ typedef struct walker_ws {
     double ybuf[HW_WALKER_MAX_Y];
     walker_snap sn[HW_CTRL_MAX_DELAYS];
     hw_ctrl_io io[HW_CTRL_MAX_DELAYS];
-    double S[HW_MAX_MUSCLES];
+    double S[HW_MAX_MUSCLES];      /* stimulations, then the ideal joint torques (control.h) */
     double ones[HW_MAX_POINTS];
     double py[HW_MAX_POINTS];      /* point heights above the ground (controller roots) */
     int need_mus[HW_CTRL_MAX_DELAYS], need_load[HW_CTRL_MAX_DELAYS];
@@ -78,6 +78,12 @@ typedef struct walker_ws {
     double mus_key[HW_MAX_MUSCLES][4];
     unsigned char mus_valid[HW_MAX_MUSCLES], mus_bad[HW_MAX_MUSCLES], met_valid[HW_MAX_MUSCLES];
     double met[HW_MAX_MUSCLES];
+    /* Achilles junctions (m->secs.junction): this run's definitions, the AP series element taken
+     * from the muscle's current parameters (hw_walker_rhs_start), and which junction each muscle
+     * feeds (its MTU length is the junction's, its torque the junction's), -1 for none */
+    hw_junction_def jdef[HW_MAX_JUNCTIONS];
+    signed char mus_junction[HW_MAX_MUSCLES];
+    signed char sec_junction[HW_MAX_SECS]; /* junction whose SEC branch clutch i is, -1 */
 } walker_ws;
 
 /* ---- shared helpers (hot: inline) ------------------------------------------------------------ */
@@ -137,6 +143,22 @@ static inline void walker_geometry_at(const hw_walker *w, walker_ws *ws, const d
     ws->geo_valid = 1;
 }
 
+/* Solve junction j at coordinates q with AP CE lengths from y (its clutch as currently engaged or
+ * not).  Returns 0 or 1 (recoverable: non-finite input, out zeroed). */
+static inline int walker_junction_eval(const hw_walker *w, int j, const double *q, const double *y,
+                                       hw_junction_out *out)
+{
+    const walker_ws *ws = w->ws;
+    const hw_junction_def *jd = &ws->jdef[j];
+    const hw_sec_def *sd = jd->sec >= 0 ? &w->m->secs.sec[jd->sec] : NULL;
+    const hw_sec_state *ss = jd->sec >= 0 ? &w->sec[jd->sec] : NULL;
+    hw_junction_in in = {0};
+    hw_junction_angles(jd, sd, &w->m->skel, q, &in);
+    if (jd->muscle >= 0)
+        in.l_ce = y[w->off_l + jd->muscle];
+    return hw_junction_solve(jd, sd, ss, &in, out);
+}
+
 /* Heights above the ground of the controller's heel and ball points (others 1). */
 static inline void walker_point_heights(const hw_walker *w, const hw_kin *k, double *py)
 {
@@ -166,6 +188,12 @@ void hw_walker_rhs_pattern(hw_walker *w);
 /* Per-run state of the RHS caches: invalidate them and prepare the geometry, Hill and controller
  * constants of the model's current parameters (hw_walker_run, before the initial state). */
 void hw_walker_rhs_start(hw_walker *w);
+/* walker_events.c: execute the controller's queued entry actions (w->cd.pending) at state y and
+ * clear them. */
+void hw_walker_do_actions(hw_walker *w, double t, const double *y);
+/* This run's Achilles junction definitions and the muscle/clutch → junction maps (ws->jdef,
+ * mus_junction, sec_junction); called by hw_walker_rhs_start and before the pattern. */
+void hw_walker_junctions_start(hw_walker *w);
 /* Snapshots for every delay at time t into ws->sn and ws->io (see walker_rhs.c). */
 void hw_walker_snapshots(hw_walker *w, double t, const double *y, int sensed_only);
 /* Joint limits, ligaments and engaged clutches added to Q (after the muscles': the RHS and the

@@ -99,7 +99,8 @@ static int read_ground(hw_walker_model *m, const hw_node *g, char *err, size_t n
 
 /* Clutches, ligaments and map-form joint limits (muscle/sec.h schema): read from the first document
  * that has `secs:`, `ligaments:`/`springs:` or `achilles:`, and map-form `joint_limits:` of the
- * model file itself.  The walker does not model Achilles junctions (rejected).  Entry actions of
+ * model file itself.  An Achilles junction must carry a Hill muscle with a linear series element
+ * (muscle_mode ce: the walker integrates its CE).  Entry actions of
  * the state machines must name a SEC (after $leg substitution) for every leg copy. */
 static int read_secs(hw_walker_model *m, const hw_doc *const *docs, int nd, char *err, size_t n)
 {
@@ -115,11 +116,6 @@ static int read_secs(hw_walker_model *m, const hw_doc *const *docs, int nd, char
     int jl_map = jl && hw_node_kind_of(jl) == HW_NODE_MAP;
     int st;
     if (sd) {
-        const hw_node *ach = hw_node_get(hw_doc_root(sd), "achilles");
-        if (ach)
-            return hw_node_errorf(ach, err, n, HW_ERR_INVALID,
-                                  "achilles: Achilles junctions are not supported by the walker "
-                                  "(expected secs, ligaments, joint_limits)");
         const hw_node *sjl = hw_node_get(hw_doc_root(sd), "joint_limits");
         if (sjl && hw_node_kind_of(sjl) != HW_NODE_MAP)
             return hw_node_errorf(sjl, err, n, HW_ERR_PARSE,
@@ -144,6 +140,17 @@ static int read_secs(hw_walker_model *m, const hw_doc *const *docs, int nd, char
         free(tmp);
         if (st)
             return st;
+    }
+    for (int j = 0; j < m->secs.nj; j++) {
+        const hw_junction_def *jd = &m->secs.junction[j];
+        const hw_node *ach = sd ? hw_node_get(hw_doc_root(sd), "achilles") : NULL;
+        if (jd->muscle_kind != HW_JUNCTION_MUSCLE_CE || jd->muscle < 0 ||
+            m->mus.m[jd->muscle].p.se_kind != HW_SE_LINEAR)
+            return hw_node_errorf(ach, err, n, HW_ERR_INVALID,
+                                  "achilles '%s': the walker needs a muscle with a linear series "
+                                  "element in muscle_mode ce (the AP branch is integrated: its CE "
+                                  "length is a state)",
+                                  jd->name);
     }
     /* entry actions name clutches */
     const hw_ctrl *c = &m->ctrl;

@@ -70,10 +70,25 @@ int hw_walker_record(double t, const double *y, void *user)
     for (int i = 0; i < w->nq; i++)
         ws->Qm[i] = 0.0;
     walker_geometry_at(w, ws, ws->kin.q);
+    for (int j = 0; j < m->secs.nj; j++) { /* as the RHS: junction lengths and torques */
+        hw_junction_out jo;
+        walker_junction_eval(w, j, ws->kin.q, y, &jo);
+        const int si = ws->jdef[j].sec;
+        if (ws->jdef[j].muscle >= 0)
+            ws->lm[ws->jdef[j].muscle] = jo.l_mtu;
+        hw_junction_add_torques(&ws->jdef[j], si >= 0 ? &m->secs.sec[si] : NULL, &m->skel, &jo,
+                                ws->Qm);
+        if (si >= 0 && w->sec[si].engaged) {
+            const double e = 0.5 * m->secs.sec[si].k * jo.s_sec * jo.s_sec;
+            if (jo.s_sec > 0.0 && e > w->sec_e_max[si])
+                w->sec_e_max[si] = e;
+        }
+    }
     for (int i = 0; i < w->nm; i++) {
         const hw_muscle_def *md = &m->mus.m[i];
         s->force[i] = hw_hill_mtu_force(&md->p, ws->lm[i], y[w->off_a + i], y[w->off_l + i]);
-        hw_geom_add_torques_arms(&md->g, ws->arm[i], s->force[i], ws->Qm);
+        if (ws->mus_junction[i] < 0)
+            hw_geom_add_torques_arms(&md->g, ws->arm[i], s->force[i], ws->Qm);
     }
     hw_walker_passive_torques(w, &ws->kin, ws->Qm);
     for (int i = 0; i < m->secs.n; i++) {

@@ -78,8 +78,17 @@ static void fill_snap(const hw_walker *w, const double *y, walker_snap *s, int n
                 s->l[i] = lce / md->p.l_opt;
             if (!(use[i] & (HW_WALKER_MUS_F | HW_WALKER_MUS_V)))
                 continue;
-            double lm = hw_geom_length_cs(&md->g, &wsc->gpre[i], s->kin.q, (const double (*)[2])csq,
-                                          NULL);
+            double lm;
+            if (wsc->mus_junction[i] >= 0) {
+                /* the AP branch of an Achilles junction: its MTU length from the junction balance
+                 * at the snapshot's state (the clutch of the SEC branch as it is now) */
+                hw_junction_out jo;
+                walker_junction_eval(w, wsc->mus_junction[i], s->kin.q, y, &jo);
+                lm = jo.l_mtu;
+            } else {
+                lm = hw_geom_length_cs(&md->g, &wsc->gpre[i], s->kin.q, (const double (*)[2])csq,
+                                       NULL);
+            }
             if (use[i] & HW_WALKER_MUS_V) {
                 hw_hill_out o;
                 hw_hill_derivs(&md->p, lm, a, a, lce, &o);
@@ -145,12 +154,16 @@ void hw_walker_snapshots(hw_walker *w, double t, const double *y, int sensed_onl
     }
 }
 
-/* Generalised forces of the joint limits / ligaments and the engaged clutches added to Q (after
- * the muscles', in this order: the RHS and the record sum them alike). */
+/* Generalised forces of the joint limits / ligaments, the engaged clutches and the controller's
+ * ideal joint torques (ws->S after the stimulations) added to Q (after the muscles', in this
+ * order: the RHS and the record sum them alike). */
 int hw_walker_passive_torques(const hw_walker *w, const hw_kin *k, double *Q)
 {
     const hw_walker_model *m = w->m;
+    const walker_ws *ws = w->ws;
     int bad = 0;
+    for (int i = 0; i < m->ctrl.ntorques; i++)
+        Q[m->ctrl.torque_q[i]] += ws->S[m->ctrl.nmuscles + i];
     for (int i = 0; i < m->secs.ns; i++) {
         const hw_spring_def *sd = &m->secs.spring[i];
         int b = sd->body;
@@ -184,6 +197,16 @@ static int passive_and_muscle(hw_walker *w, const double *y, double *Q, double *
     int bad = 0;
     double pmet = 0.0, pwork = 0.0;
     walker_geometry_at(w, ws, k->q);
+    /* Achilles junctions: the AP branch's MTU length replaces the geometric one, and the junction's
+     * torques (AP and SEC branch) replace the AP's geometric torque */
+    for (int j = 0; j < m->secs.nj; j++) {
+        hw_junction_out jo;
+        bad |= walker_junction_eval(w, j, k->q, y, &jo);
+        if (ws->jdef[j].muscle >= 0)
+            ws->lm[ws->jdef[j].muscle] = jo.l_mtu;
+        const int si = ws->jdef[j].sec;
+        hw_junction_add_torques(&ws->jdef[j], si >= 0 ? &m->secs.sec[si] : NULL, &m->skel, &jo, Q);
+    }
     for (int i = 0; i < w->nm; i++) {
         const hw_muscle_def *md = &m->mus.m[i];
         hw_hill_out *o = &ws->hout[i];
@@ -196,7 +219,8 @@ static int passive_and_muscle(hw_walker *w, const double *y, double *Q, double *
             ws->met_valid[i] = 0;
         }
         bad |= ws->mus_bad[i];
-        hw_geom_add_torques_arms(&md->g, ws->arm[i], o->F_se, Q); /* with the cached arms */
+        if (ws->mus_junction[i] < 0)
+            hw_geom_add_torques_arms(&md->g, ws->arm[i], o->F_se, Q); /* with the cached arms */
         if (ydot) {
             ydot[w->off_a + i] = o->da;
             ydot[w->off_l + i] = o->dl_ce;
@@ -318,6 +342,26 @@ void hw_walker_rhs_pattern(hw_walker *w)
             hw_sim_depends(w->sim, w->off_l + i, 1, w->off_e, 2); /* colouring only (see above) */
         }
     }
+    /* an Achilles junction's AP branch: its l̇_CE also depends on the SEC branch's joints */
+    const walker_ws *ws = w->ws;
+    for (int j = 0; j < m->secs.nj; j++) {
+        const hw_junction_def *jd = &ws->jdef[j];
+        if (jd->muscle < 0 || jd->sec < 0)
+            continue;
+        const hw_sec_def *sd = &m->secs.sec[jd->sec];
+        for (int k = 0; k < sd->nj; k++)
+            hw_sim_depends(w->sim, w->off_l + jd->muscle, 1, w->off_q + sd->body[k] + 2, 1);
+    }
+    /* stimulations read at delay 0 from a non-constant sensor: ȧ then depends on the state now */
+    const hw_ctrl *c = &m->ctrl;
+    for (int i = 0; i < c->nterms; i++) {
+        const hw_ctrl_term *t = &c->term[i];
+        if (t->muscle >= c->nmuscles || t->sensor == HW_SENS_CONST || c->delay[t->delay] != 0.0)
+            continue;
+        hw_sim_depends(w->sim, w->off_a + t->muscle, 1, w->off_q, 2 * w->nq);
+        if (w->nm)
+            hw_sim_depends(w->sim, w->off_a + t->muscle, 1, w->off_a, 2 * w->nm);
+    }
 }
 
 void hw_walker_rhs_start(hw_walker *w)
@@ -335,4 +379,28 @@ void hw_walker_rhs_start(hw_walker *w)
     ws->stim_valid = 0;
     memset(ws->mus_valid, 0, sizeof ws->mus_valid);
     memset(ws->met_valid, 0, sizeof ws->met_valid);
+    hw_walker_junctions_start(w);
+}
+
+void hw_walker_junctions_start(hw_walker *w)
+{
+    const hw_walker_model *m = w->m;
+    walker_ws *ws = w->ws;
+    memset(ws->mus_junction, -1, sizeof ws->mus_junction);
+    memset(ws->sec_junction, -1, sizeof ws->sec_junction);
+    for (int j = 0; j < m->secs.nj; j++) {
+        hw_junction_def *jd = &ws->jdef[j];
+        *jd = m->secs.junction[j];
+        if (jd->muscle >= 0 && jd->muscle_kind == HW_JUNCTION_MUSCLE_CE) {
+            /* the AP series element as the muscle has it now (a parameter may have changed) */
+            const hw_hill_params *p = &m->mus.m[jd->muscle].p;
+            jd->k_se = p->k_se;
+            jd->l_slack = p->l_slack;
+            if (jd->path_ref_auto)
+                jd->path_ref = jd->l_achilles + p->l_opt + p->l_slack;
+            ws->mus_junction[jd->muscle] = (signed char)j;
+        }
+        if (jd->sec >= 0)
+            ws->sec_junction[jd->sec] = (signed char)j;
+    }
 }

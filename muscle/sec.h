@@ -176,6 +176,9 @@ typedef struct hw_junction_def {
     double k_se;                   /* AP series-element stiffness, N/m (CE mode) */
     double l_slack;                /* AP series-element slack length, m (CE mode) */
     double path_ref;               /* heel-to-AP-origin path length at theta_ref, m (CE mode) */
+    int path_ref_auto;             /* 1: path_ref = l_achilles + l_opt + l_slack of the muscle (the
+                                      default: CE at l_opt, both springs slack at theta_ref), kept
+                                      so by users that change the muscle's parameters */
     double theta_ref;              /* clinical ankle angle of path_ref, rad */
     int sec;                       /* index into hw_sec_set.sec of the ankle–knee posterior SEC, −1 */
 } hw_junction_def;

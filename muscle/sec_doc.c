@@ -333,6 +333,7 @@ static int read_junction(hw_sec_set *set, const hw_node *m, const hw_skeleton *s
                 return st;
         } else if (md) {
             j.path_ref = j.l_achilles + md->p.l_opt + j.l_slack;
+            j.path_ref_auto = 1;
         } else {
             return hw_node_errorf(m, err, n, HW_ERR_PARSE,
                                   "achilles '%s': muscle_mode ce without a known muscle needs "

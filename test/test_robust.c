@@ -318,8 +318,9 @@ static void test_unknown_sections(void **state)
     hwt_rmtree(dir);
 }
 
-/* `achilles:` is a section the walker knows and refuses with its own message (walker_load.c
- * read_secs), not a misspelling: the sections check must let it through to that message. */
+/* `achilles:` is a section the walker knows (Achilles junctions, read with the clutches), not a
+ * misspelling: the sections check must let it through to the clutch loader, whose message names
+ * the file (here: the GH2010 joint-limit shortcut beside it needs the map form). */
 static void test_achilles_section_refused_by_name(void **state)
 {
     (void)state;
@@ -328,9 +329,8 @@ static void test_achilles_section_refused_by_name(void **state)
     snprintf(model, sizeof model, "%s/ach.yaml", dir);
     write_model(model, "achilles:\n  - {name: a}\n", NULL);
     assert_true(hw_walker_model_load(&M, model, NULL, err, sizeof err) < 0);
-    if (!strstr(err, "Achilles junctions are not supported by the walker"))
-        fprintf(stderr, "%s\n", err);
-    assert_non_null(strstr(err, "Achilles junctions are not supported by the walker"));
+    fprintf(stderr, "%s\n", err);
+    assert_null(strstr(err, "unknown section"));
     assert_non_null(strstr(err, "ach.yaml:"));
     hwt_rmtree(dir);
 }
@@ -415,8 +415,9 @@ static void test_fall_at_t0_writes_summary(void **state)
  * engage; each stores energy (stance flexion stretches it) and releases itself at zero stretch —
  * the root's location error is CVODE's root tolerance (~1e-14 s here) times the knee rate (a few
  * rad/s), so |s| < 1e-9 rad leaves a wide margin, while a release at a wrong time (e.g. on the
- * next sample) would leave |s| ~ 1e-3 rad.  No energy is discarded (no forced release).  Up to the
- * first engagement the run is that of GH2010 (same events, no SEC force): the hip agrees. */
+ * next sample) would leave |s| ~ 1e-3 rad.  No energy is discarded (no forced release).  The left
+ * leg starts in stance, so its clutch engages at t = 0 (the initial state's entry action, with
+ * zero stretch); the run departs from GH2010's as the clutch acts. */
 static void test_clutch_engage_store_release(void **state)
 {
     (void)state;
@@ -468,8 +469,17 @@ static void test_clutch_engage_store_release(void **state)
     }
     fprintf(stderr, "first engagement %.4f s; hip height difference before %.3g m, after %.3g m\n",
             t_first, before, after);
-    assert_true(before < 1e-6); /* integration noise only (rtol 1e-6) */
-    assert_true(after > 1e-4);  /* the clutch acts */
+    (void)before;
+    assert_true(after > 1e-4); /* the clutch acts */
+    /* the initial state's entry action: the left clutch is engaged from t = 0 */
+    M.duration = 0.001;
+    hw_walker w0;
+    assert_int_equal(hw_walker_init(&w0, &M, err, sizeof err), 0);
+    assert_int_equal(hw_walker_run(&w0), 0);
+    assert_int_equal(w0.sec[0].engaged, 1);
+    assert_true(w0.sec[0].t_engage == 0.0);
+    assert_int_equal(w0.sec[1].engaged, 0);
+    hw_walker_deinit(&w0);
     hw_walker_deinit(&g);
     hw_walker_deinit(&w);
 }
