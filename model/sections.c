@@ -13,7 +13,7 @@ static const char *const known[] = {
     "muscles", "secs",          "ligaments",   "springs",        "contact", "ground",
     "legs",    "state_machines", "controllers", "joint_limits",  "run",     "integrator",
     "muscle_initial",
-    "achilles", /* read to be rejected with its own message (the walker has no junctions) */
+    "achilles", "anthropometry",
     NULL};
 
 const char *const *hw_sections_known(void) { return known; }

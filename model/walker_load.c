@@ -220,6 +220,39 @@ static int read_limits(hw_walker_model *m, const hw_node *jl, char *err, size_t 
     return 0;
 }
 
+/* `anthropometry: {scaling: dempster, mass: kg, leg_length: m}`: the 7-segment body scaled from
+ * Winter/Dempster fractions (hw_skeleton_scaled_dempster, the Chapter 2 clamped model's scaling)
+ * instead of `bodies:`; `hillwalk --participant N` sets mass and leg length from Table A.1. */
+static int read_anthropometry(hw_walker_model *m, const hw_node *a, int have_bodies, char *err,
+                              size_t n)
+{
+    static const char *const keys[] = {"scaling", "mass", "leg_length", NULL};
+    const char *sc = NULL;
+    double mass = 0.0, leg = 0.0;
+    int st;
+    if ((st = hw_node_expect(a, HW_NODE_MAP, "anthropometry", err, n)) ||
+        (st = hw_node_check_keys(a, keys, "anthropometry", err, n)) ||
+        (st = hw_node_string(a, "scaling", &sc, err, n)) ||
+        (st = hw_node_double(a, "mass", &mass, err, n)) ||
+        (st = hw_node_double(a, "leg_length", &leg, err, n)))
+        return st;
+    if (have_bodies)
+        return hw_node_errorf(a, err, n, HW_ERR_PARSE,
+                              "anthropometry: a scaled body and 'bodies:' both given; expected one");
+    if (strcmp(sc, "dempster") != 0)
+        return hw_node_errorf(a, err, n, HW_ERR_INVALID,
+                              "anthropometry: scaling '%s' (expected dempster)", sc);
+    if (!(mass >= 20.0 && mass <= 300.0) || !(leg >= 0.4 && leg <= 1.5))
+        return hw_node_errorf(a, err, n, HW_ERR_INVALID,
+                              "anthropometry: mass %g kg, leg length %g m (expected 20..300 kg, "
+                              "0.4..1.5 m)",
+                              mass, leg);
+    char msg[256];
+    if ((st = hw_skeleton_scaled_dempster(&m->skel, mass, leg, msg, sizeof msg)))
+        return hw_node_errorf(a, err, n, st, "%s", msg);
+    return 0;
+}
+
 /* `initial:` in the model file itself (when the skeleton comes from an include): every coordinate
  * given there overrides the included value; keys as in the skeleton's `initial` (x, y, theta, joint
  * names; suffix _deg for degrees). */
@@ -399,13 +432,19 @@ int hw_walker_model_load(hw_walker_model *m, const char *path, const char *param
         }
     }
     const hw_doc *from = NULL;
-    if (!section(docs, nd, "bodies", &from)) {
+    const hw_node *anthro = hw_node_get(root, "anthropometry");
+    if (anthro) {
+        if ((st = read_anthropometry(m, anthro, section(docs, nd, "bodies", NULL) != NULL, err, n)))
+            goto done;
+        from = NULL; /* the scaled body: the model file's `initial:` overrides its posture */
+    } else if (!section(docs, nd, "bodies", &from)) {
         st = hw_node_errorf(root, err, n, HW_ERR_PARSE,
-                            "no 'bodies' section in the model file or its includes");
+                            "no 'bodies' section in the model file or its includes (or "
+                            "'anthropometry' for a scaled body)");
+        goto done;
+    } else if ((st = hw_skeleton_from_doc(&m->skel, from, err, n))) {
         goto done;
     }
-    if ((st = hw_skeleton_from_doc(&m->skel, from, err, n)))
-        goto done;
     if (from != own[0] && hw_node_get(root, "initial") &&
         (st = read_initial_override(m, hw_node_get(root, "initial"), err, n)))
         goto done;
@@ -445,8 +484,89 @@ done:
     return st;
 }
 
+/* Parameters of the elements of the Chapter 3 walker: sec.<clutch>.k, ligament.<name>.k | angle
+ * (rad), achilles.<name>.k | rest_length, <term>.delay (s), <transition>.ref.  Returns 1 if the
+ * name is not one of these (the caller tries the others), else 0 or a negative status. */
+static int set_element_param(hw_walker_model *m, const char *a, const char *b, double v,
+                             const char *name, char *err, size_t n)
+{
+    if (strncmp(a, "sec.", 4) == 0 || strncmp(a, "ligament.", 9) == 0 ||
+        strncmp(a, "achilles.", 9) == 0) {
+        const int kind = a[0] == 's' ? 0 : a[0] == 'l' ? 1 : 2;
+        const char *el = a + (kind == 0 ? 4 : 9);
+        const int i = kind == 0 ? hw_sec_index(&m->secs, el)
+                      : kind == 1 ? hw_spring_index(&m->secs, el)
+                                  : hw_junction_index(&m->secs, el);
+        if (i < 0)
+            return hw_errorf(err, n, HW_ERR_NOTFOUND, "parameter '%s': no %s named '%s'", name,
+                             kind == 0 ? "clutch (secs:)" : kind == 1 ? "ligament" : "Achilles junction",
+                             el);
+        const int is_k = strcmp(b, "k") == 0;
+        if (is_k && !(v > 0.0))
+            return hw_errorf(err, n, HW_ERR_INVALID, "parameter '%s': %g (expected > 0)", name, v);
+        if (kind == 0 && is_k)
+            m->secs.sec[i].k = v;
+        else if (kind == 1 && is_k)
+            m->secs.spring[i].k = v;
+        else if (kind == 1 && strcmp(b, "angle") == 0)
+            m->secs.spring[i].bound = v;
+        else if (kind == 2 && is_k)
+            m->secs.junction[i].k_achilles = v;
+        else if (kind == 2 && strcmp(b, "rest_length") == 0 && v > 0.0)
+            m->secs.junction[i].l_achilles = v;
+        else
+            return hw_errorf(err, n, HW_ERR_NOTFOUND, "parameter '%s': field '%s' (expected %s)",
+                             name, b, kind == 0 ? "k" : kind == 1 ? "k or angle" : "k or rest_length");
+        return 0;
+    }
+    if (strcmp(b, "delay") == 0) {
+        int hits = 0;
+        if (!(v >= 0.0 && v <= 1.0))
+            return hw_errorf(err, n, HW_ERR_INVALID, "parameter '%s': %g s (expected 0..1)", name, v);
+        for (int i = 0; i < m->ctrl.nterms; i++) {
+            if (strcmp(m->ctrl.term[i].name, a) != 0)
+                continue;
+            int di = hw_ctrl_add_delay(&m->ctrl, v);
+            if (di < 0)
+                return hw_errorf(err, n, HW_ERR_LIMIT, "parameter '%s': too many distinct delays",
+                                 name);
+            m->ctrl.term[i].delay = di;
+            hits++;
+        }
+        if (hits)
+            return hw_ctrl_finalize(&m->ctrl, err, n);
+        return 1;
+    }
+    if (strcmp(b, "ref") == 0 && hw_ctrl_set_trans_ref(&m->ctrl, a, v) > 0)
+        return 0;
+    return 1;
+}
+
 int hw_walker_set_param(hw_walker_model *m, const char *name, double v, char *err, size_t n)
 {
+    /* a name with $leg sets every leg's copy */
+    if (strstr(name, "$leg")) {
+        if (m->ctrl.nlegs == 0)
+            return hw_errorf(err, n, HW_ERR_NOTFOUND, "parameter '%s': the model has no legs", name);
+        for (int l = 0; l < m->ctrl.nlegs; l++) {
+            char nm[3 * HW_NAME_MAX];
+            size_t o = 0;
+            for (const char *p = name; *p && o + 1 < sizeof nm;) {
+                if (strncmp(p, "$leg", 4) == 0) {
+                    for (const char *q = m->ctrl.leg[l].name; *q && o + 1 < sizeof nm; q++)
+                        nm[o++] = *q;
+                    p += 4;
+                } else {
+                    nm[o++] = *p++;
+                }
+            }
+            nm[o] = '\0';
+            int st = hw_walker_set_param(m, nm, v, err, n);
+            if (st)
+                return st;
+        }
+        return 0;
+    }
     char a[HW_NAME_MAX * 2], b[HW_NAME_MAX * 2];
     const char *dot = strrchr(name, '.');
     if (!dot)
@@ -494,6 +614,11 @@ int hw_walker_set_param(hw_walker_model *m, const char *name, double v, char *er
             m->skel.qd0[qi] = v;
         return 0;
     }
+    {
+        int st = set_element_param(m, a, b, v, name, err, n);
+        if (st <= 0)
+            return st;
+    }
     if (strncmp(a, "muscle.", 7) == 0) {
         int i = hw_muscle_index(&m->mus, a + 7);
         if (i < 0)
@@ -509,6 +634,8 @@ int hw_walker_set_param(hw_walker_model *m, const char *name, double v, char *er
             p->v_max = v * p->l_opt;
         else if (strcmp(b, "l_slack") == 0)
             p->l_slack = v;
+        else if (strcmp(b, "k_se") == 0 && p->se_kind == HW_SE_LINEAR)
+            p->k_se = v;
         else
             return hw_errorf(err, n, HW_ERR_NOTFOUND, "unknown parameter '%s'", name);
         return 0;
