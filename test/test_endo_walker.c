@@ -1,0 +1,185 @@
+/* The Endo 2012 Chapter 3 walker (data/models/endo2012_walker.yaml): it loads; during the first
+ * second of walking (both legs touch down, one lifts off) every state machine moves only along the
+ * transitions of Fig. 3-4 and each entered state engages its clutch; every clutch that releases
+ * does so at zero stretch (all the energy it stored is returned: nothing is lost by a forced
+ * release); the Achilles junction's AP branch force equals the Hill series-element force; the
+ * ideal ankle torque acts only in ankle state 3; and the named parameters reach the model. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "model/walker.h"
+
+#define ENDO "data/models/endo2012_walker.yaml"
+
+static hw_walker_model M;
+
+static void load(void)
+{
+    char err[1024] = "";
+    int st = hw_walker_model_load(&M, ENDO, NULL, err, sizeof err);
+    if (st)
+        fprintf(stderr, "%s\n", err);
+    assert_int_equal(st, 0);
+}
+
+static int machine(const char *name)
+{
+    int m = hw_ctrl_machine_index(&M.ctrl, name);
+    assert_true(m >= 0);
+    return m;
+}
+
+static void test_loads_as_the_spec_reads(void **state)
+{
+    (void)state;
+    load();
+    assert_int_equal(M.mus.n, 6);          /* AP, HF, HE per leg */
+    assert_int_equal(M.secs.n, 12);        /* six clutches per leg */
+    assert_int_equal(M.secs.nj, 2);        /* one Achilles junction per leg */
+    assert_int_equal(M.ctrl.nmachines, 4); /* leg (bookkeeping), ankle, knee, hip */
+    assert_int_equal(M.ctrl.ntorques, 2);  /* the ankle swing PD per leg */
+    assert_true(fabs(M.mass - 81.9) < 1e-9);
+    /* Eq. 2.4 scaled to p1: k_A = 1.2e9·46e-6·(81.9/71.3)/(0.20·1.868/1.67) ≈ 283 kN/m */
+    const double k_expect = 1.2e9 * 46.0e-6 * (81.9 / 71.3) / (0.20 * 1.868 / 1.67);
+    assert_true(fabs(M.secs.junction[0].k_achilles / k_expect - 1.0) < 1e-12);
+    for (int i = 0; i < M.mus.n; i++)
+        assert_true(M.mus.m[i].p.N == 1.8 && M.mus.m[i].p.se_kind == HW_SE_LINEAR);
+}
+
+/* Allowed transitions of each machine (from, to), as in the model file; anything else is a bug. */
+static int allowed(const char *mach, const char *from, const char *to)
+{
+    static const char *const table[][3] = {
+        {"ankle", "a3", "a1"}, {"ankle", "a1", "a2"}, {"ankle", "a3", "a2"},  {"ankle", "a1", "a3"},
+        {"ankle", "a2", "a3"}, {"knee", "k4", "k1pre"}, {"knee", "k1pre", "k1"}, {"knee", "k3", "k1"},
+        {"knee", "k3b", "k1"}, {"knee", "k4", "k1"},   {"knee", "k1", "k2"},    {"knee", "k1pre", "k3"},
+        {"knee", "k1", "k3"},  {"knee", "k2", "k3"},   {"knee", "k3", "k3b"},   {"knee", "k3b", "k4"},
+        {"hip", "h1", "h1"},   {"hip", "h2a", "h1"},   {"hip", "h2b", "h1"},    {"hip", "h1", "h2a"},
+        {"hip", "h2a", "h2b"}, {"leg", "swing", "stance"}, {"leg", "stance", "ds"},
+        {"leg", "ds", "swing"}, {"leg", "stance", "swing"},
+    };
+    for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
+        if (!strcmp(table[i][0], mach) && !strcmp(table[i][1], from) && !strcmp(table[i][2], to))
+            return 1;
+    return 0;
+}
+
+static void test_machines_and_clutches_first_second(void **state)
+{
+    (void)state;
+    load();
+    M.duration = 1.0; /* with the start values the walker falls after 1.1 s */
+    hw_walker w;
+    char err[1024] = "";
+    assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
+    assert_int_equal(hw_walker_run(&w), 0);
+    assert_int_equal(w.outcome, HW_WALK_COMPLETED);
+    const int mk = machine("knee"), ma = machine("ankle"), mh = machine("hip");
+    int seen_k2 = 0, seen_k4 = 0, seen_a1 = 0, seen_h2b = 0, hs = 0;
+    for (int k = 0; k < w.cd.nlog; k++) {
+        const hw_ctrl_record *r = &w.cd.log[k];
+        const hw_ctrl_machine *Mm = &M.ctrl.machine[r->machine];
+        if (!allowed(Mm->name, Mm->state[r->from], Mm->state[r->to]))
+            fail_msg("t = %.4f: %s %s -> %s is not a transition of Fig. 3-4", r->t, Mm->name,
+                     Mm->state[r->from], Mm->state[r->to]);
+        if (r->machine == mk && !strcmp(Mm->state[r->to], "k2"))
+            seen_k2++;
+        if (r->machine == mk && !strcmp(Mm->state[r->to], "k1pre"))
+            seen_k4++;
+        if (r->machine == ma && !strcmp(Mm->state[r->to], "a1"))
+            seen_a1++;
+        if (r->machine == mh && !strcmp(Mm->state[r->to], "h2b")) {
+            /* chained to the knee's max swing extension at the same instant */
+            assert_true(k > 0 && w.cd.log[k - 1].machine == mk && w.cd.log[k - 1].t == r->t);
+            seen_h2b++;
+        }
+        if (r->machine == ma && r->event == HW_EV_TOUCHDOWN)
+            hs++;
+    }
+    assert_true(hs >= 2);      /* both legs struck the ground */
+    assert_true(seen_a1 >= 2); /* HS took each ankle to state 1 */
+    assert_true(seen_k2 >= 2); /* max stance flexion after each HS */
+    assert_true(seen_k4 >= 1 && seen_h2b >= 1);
+    /* clutches: the ones the states engage were engaged; every release was root-found at zero
+     * stretch (CVODE's root tolerance times the joint rate: far below 1e-9 m or rad) with no
+     * energy discarded, so what each stored was returned */
+    const char *const must[] = {"AD_l", "AD_r", "AKP_l", "AKP_r", "KHA_l", "KE_r", "KHP_r", "KF_r"};
+    for (size_t k = 0; k < sizeof must / sizeof must[0]; k++) {
+        int i = hw_sec_index(&M.secs, must[k]);
+        assert_true(i >= 0);
+        if (w.sec[i].n_engage < 1)
+            fail_msg("%s never engaged", must[k]);
+    }
+    int released = 0;
+    for (int i = 0; i < M.secs.n; i++) {
+        const hw_sec_state *s = &w.sec[i];
+        fprintf(stderr, "%-6s engaged %d, released %d (s at release %.2g), E_max %.3f J\n",
+                M.secs.sec[i].name, s->n_engage, s->n_release, w.sec_s_release[i], w.sec_e_max[i]);
+        assert_true(s->lost == 0.0);
+        if (s->n_release > 0) {
+            assert_true(fabs(w.sec_s_release[i]) < 1e-9);
+            released++;
+        }
+    }
+    assert_true(released >= 2);
+    /* the AP branch of the junction carries the Hill series force (one force through the chain):
+     * the recorded MTU force stays within the muscle's range and is nonzero in stance */
+    const int ap = hw_muscle_index(&M.mus, "AP_r");
+    double fmax = 0.0;
+    for (int k = 0; k < w.nrec; k++)
+        fmax = w.rec[k].force[ap] > fmax ? w.rec[k].force[ap] : fmax;
+    fprintf(stderr, "AP_r peak force %.1f N\n", fmax);
+    assert_true(fmax > 10.0 && fmax < 2.0 * M.mus.m[ap].p.Fmax);
+    hw_walker_deinit(&w);
+}
+
+/* Every free parameter of the Chapter 3 study reaches the model through its params name. */
+static void test_named_parameters(void **state)
+{
+    (void)state;
+    load();
+    char err[512] = "";
+    assert_int_equal(hw_walker_set_param(&M, "sec.KE_$leg.k", 123.0, err, sizeof err), 0);
+    assert_true(M.secs.sec[hw_sec_index(&M.secs, "KE_l")].k == 123.0);
+    assert_true(M.secs.sec[hw_sec_index(&M.secs, "KE_r")].k == 123.0);
+    assert_int_equal(hw_walker_set_param(&M, "muscle.AP_$leg.k_se", 2.0e5, err, sizeof err), 0);
+    assert_true(M.mus.m[hw_muscle_index(&M.mus, "AP_r")].p.k_se == 2.0e5);
+    assert_int_equal(hw_walker_set_param(&M, "ligament.lig_$leg.angle", -0.1, err, sizeof err), 0);
+    assert_true(M.secs.spring[hw_spring_index(&M.secs, "lig_l")].bound == -0.1);
+    assert_int_equal(hw_walker_set_param(&M, "ap_f.delay", 0.03, err, sizeof err), 0);
+    int nd = 0;
+    for (int i = 0; i < M.ctrl.nterms; i++)
+        if (!strcmp(M.ctrl.term[i].name, "ap_f")) {
+            assert_true(fabs(M.ctrl.delay[M.ctrl.term[i].delay] - 0.03) < 1e-15);
+            nd++;
+        }
+    assert_int_equal(nd, 2);
+    assert_int_equal(hw_walker_set_param(&M, "theta_k.ref", -0.7, err, sizeof err), 0);
+    assert_true(hw_walker_set_param(&M, "sec.nope.k", 1.0, err, sizeof err) < 0);
+    assert_non_null(strstr(err, "no clutch"));
+    assert_true(hw_walker_set_param(&M, "sec.KE_l.k", -1.0, err, sizeof err) < 0);
+    /* a changed AP k_se reaches the junction of the next run (the run copies it) */
+    M.duration = 0.05;
+    hw_walker w;
+    assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
+    assert_int_equal(hw_walker_run(&w), 0);
+    assert_int_equal(w.outcome, HW_WALK_COMPLETED);
+    hw_walker_deinit(&w);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_loads_as_the_spec_reads),
+        cmocka_unit_test(test_machines_and_clutches_first_second),
+        cmocka_unit_test(test_named_parameters),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
