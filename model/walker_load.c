@@ -544,6 +544,17 @@ static int set_element_param(hw_walker_model *m, const char *a, const char *b, d
 
 int hw_walker_set_param(hw_walker_model *m, const char *name, double v, char *err, size_t n)
 {
+    /* "a.kp+b.kp": one value for several parameters (e.g. a gain shared by two terms) */
+    const char *plus = strchr(name, '+');
+    if (plus) {
+        char first[3 * HW_NAME_MAX];
+        if ((size_t)(plus - name) >= sizeof first || plus == name || plus[1] == '\0')
+            return hw_errorf(err, n, HW_ERR_NOTFOUND,
+                             "parameter '%s': expected names joined by '+' (a.kp+b.kp)", name);
+        snprintf(first, sizeof first, "%.*s", (int)(plus - name), name);
+        int st = hw_walker_set_param(m, first, v, err, n);
+        return st ? st : hw_walker_set_param(m, plus + 1, v, err, n);
+    }
     /* a name with $leg sets every leg's copy */
     if (strstr(name, "$leg")) {
         if (m->ctrl.nlegs == 0)

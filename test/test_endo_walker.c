@@ -162,6 +162,12 @@ static void test_named_parameters(void **state)
         }
     assert_int_equal(nd, 2);
     assert_int_equal(hw_walker_set_param(&M, "theta_k.ref", -0.7, err, sizeof err), 0);
+    /* one value for two terms' gains */
+    assert_int_equal(hw_walker_set_param(&M, "thigh_pd1.kp+thigh_pd2.kp", 2.5, err, sizeof err), 0);
+    for (int i = 0; i < M.ctrl.nterms; i++)
+        if (!strncmp(M.ctrl.term[i].name, "thigh_pd", 8))
+            assert_true(M.ctrl.term[i].kp == 2.5);
+    assert_true(hw_walker_set_param(&M, "thigh_pd1.kp+", 1.0, err, sizeof err) < 0);
     assert_true(hw_walker_set_param(&M, "sec.nope.k", 1.0, err, sizeof err) < 0);
     assert_non_null(strstr(err, "no clutch"));
     assert_true(hw_walker_set_param(&M, "sec.KE_l.k", -1.0, err, sizeof err) < 0);
