@@ -4,6 +4,8 @@
  *   log.csv          one row per generation (evaluations, failures, best per objective, HV, IGD)
  *   indicators.json  hypervolume at the stated reference point, IGD against data/pareto-fronts/
  *   checkpoint.txt   the run's state after the last generation (nsga2/checkpoint.c); --resume uses it
+ * The checkpoint records the problem, sizes, settings, HV reference and IGD reference front: --resume
+ * refuses one of another run, naming what differs, and a new run refuses to overwrite one (--force).
  * A status line per generation goes to stderr when it is a terminal (or with --progress). */
 #include <errno.h>
 #include <math.h>
@@ -19,13 +21,15 @@
 
 static const char *const USAGE =
     "hillwalk nsga2 --problem NAME [--pop N] [--evals E | --generations G] [--seed S]\n"
-    "       [--workers W|auto] [--timeout SEC] [--out DIR] [--resume] [--nobj M] [--nvar N]\n"
+    "       [--workers W|auto] [--timeout SEC] [--out DIR] [--resume | --force] [--nobj M] [--nvar N]\n"
     "       [--eta-c X] [--eta-m X] [--pc P] [--pm P] [--hv-ref a,b,..] [--ref-front FILE]\n"
     "       [--eval-delay-ms D] [--progress | --quiet]\n"
     "  NAME: ZDT1 ZDT2 ZDT3 ZDT4 ZDT6 DTLZ1..DTLZ7 BNH SRN TNK OSY CONSTR\n"
     "  defaults: --pop 100 --evals 25000 --seed 1 --workers auto (one process per core; 0 = serial\n"
     "  in-process) --eta-c 20 --eta-m 20 --pc 0.9 --pm 1/n --out out/nsga2-NAME; --eval-delay-ms sleeps\n"
-    "  in every evaluation (to test kill/resume and the pool)";
+    "  in every evaluation (to test kill/resume and the pool)\n"
+    "  --resume continues the run whose checkpoint.txt is in DIR (it must be of the same problem and\n"
+    "  settings; the budget may grow); a new run into a DIR holding a checkpoint is refused unless --force";
 
 typedef struct cli_eval {
     hw_nsga2_bench b;
@@ -256,7 +260,7 @@ int hw_cmd_nsga2(int argc, char **argv)
     const char *cmd = "nsga2", *problem = NULL, *out = NULL, *ref_path_opt = NULL, *hvref_opt = NULL;
     long pop = 100, evals = -1, gens = -1, seed = 1, workers = -1, nobj = 0, nvar = 0, delay = 0;
     double eta_c = 20.0, eta_m = 20.0, pc = 0.9, pm = -1.0, timeout = 0.0;
-    int resume = 0, progress = isatty(STDERR_FILENO);
+    int resume = 0, force = 0, progress = isatty(STDERR_FILENO);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -266,6 +270,9 @@ int hw_cmd_nsga2(int argc, char **argv)
             return 0;
         } else if (strcmp(a, "--resume") == 0) {
             resume = 1;
+            takes = 0;
+        } else if (strcmp(a, "--force") == 0) {
+            force = 1;
             takes = 0;
         } else if (strcmp(a, "--progress") == 0) {
             progress = 1;
@@ -322,6 +329,8 @@ int hw_cmd_nsga2(int argc, char **argv)
     }
     if (problem == NULL)
         return hw_cmd_usage_error(cmd, USAGE, "--problem is required");
+    if (resume && force)
+        return hw_cmd_usage_error(cmd, USAGE, "--force starts a new run: give --resume or --force, not both");
     if (evals > 0 && gens > 0)
         return hw_cmd_usage_error(cmd, USAGE, "give --evals or --generations, not both");
     if (evals > 0 && evals < pop)
@@ -374,6 +383,24 @@ int hw_cmd_nsga2(int argc, char **argv)
         }
     }
 
+    /* what the checkpoint belongs to beyond the run's own settings: the problem, and the references
+     * the log's HV and IGD columns are computed against (a resumed log must stay consistent) */
+    char hvref_s[32 * 32] = "", front_s[24] = "none";
+    for (int k = 0; k < m; k++) {
+        size_t len = strlen(hvref_s);
+        snprintf(hvref_s + len, sizeof hvref_s - len, "%s%.17g", k ? " " : "", ref[k]);
+    }
+    if (ref_front != NULL) {
+        uint64_t h = HW_NSGA2_HASH_INIT;
+        if (hw_nsga2_hash_file(ref_path, &h, err, sizeof err) != 0) {
+            fprintf(stderr, "hillwalk nsga2: %s\n", err);
+            free(ref_front);
+            return 1;
+        }
+        snprintf(front_s, sizeof front_s, "%016llx", (unsigned long long)h);
+    }
+    const hw_nsga2_id_field idf[2] = {{"hv_ref", hvref_s}, {"igd_ref_front", front_s}};
+
     hw_nsga2_config cfg = hw_nsga2_default_config();
     cfg.pop_size = (int)pop;
     cfg.max_evals = evals > 0 ? evals : (gens > 0 ? 0 : 25000);
@@ -388,6 +415,10 @@ int hw_cmd_nsga2(int argc, char **argv)
     char ckpt[4200];
     snprintf(ckpt, sizeof ckpt, "%s/checkpoint.txt", out);
     cfg.checkpoint_path = ckpt;
+    cfg.identity.name = ce.b.name;
+    cfg.identity.program = "hillwalk nsga2";
+    cfg.identity.fields = idf;
+    cfg.identity.nfields = 2;
     snprintf(path, sizeof path, "%s/log.csv", out);
     cli_log lg = {NULL, m, ref_front, nref};
     cfg.on_generation = on_gen;
@@ -400,11 +431,17 @@ int hw_cmd_nsga2(int argc, char **argv)
         fprintf(stderr, "hillwalk nsga2: %s\n", err);
         goto done;
     }
-    if (resume) {
-        if ((st = hw_nsga2_load_checkpoint(run, ckpt, err, sizeof err)) != 0) {
+    if ((st = hw_nsga2_checkpoint_begin(run, ckpt, resume, force, err, sizeof err)) != 0) {
+        if (!resume)
+            fprintf(stderr, "hillwalk nsga2: %s (--resume, --force)\n", err);
+        else if (st == HW_ERR_INVALID)
+            fprintf(stderr, "hillwalk nsga2: cannot resume: %s\n  to start this folder over: the same command "
+                    "without --resume, with --force\n", err);
+        else
             fprintf(stderr, "hillwalk nsga2: cannot resume: %s\n", err);
-            goto done;
-        }
+        goto done;
+    }
+    if (resume) {
         if (truncate_log(path, hw_nsga2_generation(run)) != 0) {
             fprintf(stderr, "hillwalk nsga2: cannot resume: %s: %s\n", path, strerror(errno));
             goto done;

@@ -1,11 +1,12 @@
 /* nsga2 checkpoints: the complete state of a run after a generation, in a line-oriented text format
- * with every double as a C99 hex float (%a), so a resumed run continues bit-identically.
+ * with every double of the state as a C99 hex float (%a), so a resumed run continues bit-identically.
  *
- *   hillwalk-nsga2-checkpoint 1
- *   sizes <N> <nvar> <nobj> <ncon>
- *   settings <seed> <pc> <eta_c> <pm> <eta_m>      (seed decimal, the rest %a)
- *   lower <nvar x %a>
- *   upper <nvar x %a>
+ *   hillwalk-nsga2-checkpoint 2
+ *   id <key> <value>                               (the run's identity, one entry a line, see
+ *   ...                                             hw_nsga2_identity: library, name, hash, program,
+ *                                                   population, nvar, nobj, ncon, seed, pc, eta_c, pm,
+ *                                                   eta_m, init, select, crossover, mutate, lower,
+ *                                                   upper, then the caller's fields)
  *   generation <g>
  *   evals <e>
  *   failures <total> <by kind 0..5>
@@ -13,9 +14,11 @@
  *   ind <x (nvar)> <f (nobj)> <g (ncon)> <cv> <status> <rank> <crowd>     (N lines, doubles %a)
  *   end
  *
- * Written to <path>.tmp, flushed, fsync'ed, renamed over <path>, then the directory is fsync'ed, so a
- * reader (or a run killed at any instant) sees either the previous or the new checkpoint, complete.
- * There is no archive: the population is the whole state. */
+ * A load compares the identity entry by entry before it reads the state and refuses a checkpoint of
+ * another run (or of format 1, which had no identity).  Written to <path>.tmp, flushed, fsync'ed,
+ * renamed over <path>, then the directory is fsync'ed, so a reader (or a run killed at any instant)
+ * sees either the previous or the new checkpoint, complete.  There is no archive: the population is
+ * the whole state. */
 #include <errno.h>
 #include <fcntl.h>
 #include <inttypes.h>
@@ -26,7 +29,9 @@
 
 #include "nsga2/internal.h"
 
-#define MAGIC "hillwalk-nsga2-checkpoint 1"
+#define MAGIC_PREFIX "hillwalk-nsga2-checkpoint "
+#define MAGIC MAGIC_PREFIX "2"
+#define MAX_ID_ENTRIES 4096
 
 static void put_doubles(FILE *fp, const double *v, int n)
 {
@@ -61,14 +66,10 @@ int hw_nsga2_save_checkpoint(const hw_nsga2 *r, const char *path, char *err, siz
     if (fp == NULL)
         return hw_errorf(err, errn, HW_ERR_IO, "%s: cannot write: %s", tmp, strerror(errno));
     const hw_nsga2_pop *p = &r->pop;
-    const hw_nsga2_config *c = &r->cfg;
-    fprintf(fp, "%s\nsizes %d %d %d %d\n", MAGIC, c->pop_size, p->nvar, p->nobj, p->ncon);
-    fprintf(fp, "settings %" PRIu64 " %a %a %a %a\n", c->seed, c->pc, c->eta_c, c->pm, c->eta_m);
-    fprintf(fp, "lower");
-    put_doubles(fp, r->lower, p->nvar);
-    fprintf(fp, "\nupper");
-    put_doubles(fp, r->upper, p->nvar);
-    fprintf(fp, "\ngeneration %d\nevals %ld\nfailures %ld", r->generation, r->evals, r->failures);
+    fprintf(fp, "%s\n", MAGIC);
+    for (int i = 0; i < r->nid; i++)
+        fprintf(fp, "id %s %s\n", r->id_key[i], r->id_val[i]);
+    fprintf(fp, "generation %d\nevals %ld\nfailures %ld", r->generation, r->evals, r->failures);
     for (int k = 0; k < HW_NSGA2_NKIND; k++)
         fprintf(fp, " %ld", r->fail_kind[k]);
     fprintf(fp, "\nrng");
@@ -176,10 +177,87 @@ static int rd_end(rd *q)
     return 0;
 }
 
-static int mismatch(rd *q, const char *what)
+/* The identity entries of a checkpoint (lines "id <key> <value>" after the magic line). */
+typedef struct idlist {
+    int n;
+    char **key, **val;
+} idlist;
+
+static void idlist_free(idlist *l)
 {
-    return hw_errorf(q->err, q->errn, HW_ERR_INVALID, "%s:%d: checkpoint was written with other %s", q->path,
-                     q->lineno, what);
+    for (int i = 0; i < l->n; i++) {
+        free(l->key[i]);
+        free(l->val[i]);
+    }
+    free(l->key);
+    free(l->val);
+    memset(l, 0, sizeof *l);
+}
+
+/* Check the magic line: format 2, or a message for format 1 (no identity) and for other files. */
+static int rd_magic(rd *q)
+{
+    if (getline(&q->line, &q->cap, q->fp) < 0)
+        return hw_errorf(q->err, q->errn, HW_ERR_PARSE, "%s:1: empty file, expected an nsga2 checkpoint", q->path);
+    q->lineno = 1;
+    q->line[strcspn(q->line, "\r\n")] = '\0';
+    if (strcmp(q->line, MAGIC) == 0)
+        return 0;
+    if (strcmp(q->line, MAGIC_PREFIX "1") == 0)
+        return hw_errorf(q->err, q->errn, HW_ERR_INVALID,
+                         "%s: a checkpoint of format 1, which does not record which problem, program and "
+                         "settings it belongs to, so it cannot be checked against this run and is not resumed; "
+                         "start the run again from the beginning (with the same seed it gives the same result)",
+                         q->path);
+    if (strncmp(q->line, MAGIC_PREFIX, strlen(MAGIC_PREFIX)) == 0)
+        return hw_errorf(q->err, q->errn, HW_ERR_INVALID, "%s:1: checkpoint format '%s', this program reads format 2",
+                         q->path, q->line + strlen(MAGIC_PREFIX));
+    return hw_errorf(q->err, q->errn, HW_ERR_PARSE, "%s:1: not an nsga2 checkpoint (expected '%s')", q->path, MAGIC);
+}
+
+/* Read the "id" lines; leaves the first other line in q->line (q->s after its key is not set). */
+static int rd_ids(rd *q, idlist *l)
+{
+    for (;;) {
+        if (getline(&q->line, &q->cap, q->fp) < 0)
+            return hw_errorf(q->err, q->errn, HW_ERR_PARSE, "%s:%d: unexpected end of file, expected 'generation'",
+                             q->path, q->lineno + 1);
+        q->lineno++;
+        if (strncmp(q->line, "id ", 3) != 0)
+            return 0;
+        char *k = q->line + 3, *sp = strchr(k, ' ');
+        if (sp == NULL || sp == k)
+            return hw_errorf(q->err, q->errn, HW_ERR_PARSE, "%s:%d: expected 'id <key> <value>'", q->path, q->lineno);
+        if (l->n >= MAX_ID_ENTRIES)
+            return hw_errorf(q->err, q->errn, HW_ERR_PARSE, "%s:%d: more than %d identity entries", q->path,
+                             q->lineno, MAX_ID_ENTRIES);
+        *sp = '\0';
+        char *v = sp + 1;
+        v[strcspn(v, "\r\n")] = '\0';
+        char **nk = realloc(l->key, sizeof *nk * (size_t)(l->n + 1));
+        if (nk == NULL)
+            return HW_ERR_NOMEM;
+        l->key = nk;
+        char **nv = realloc(l->val, sizeof *nv * (size_t)(l->n + 1));
+        if (nv == NULL)
+            return HW_ERR_NOMEM;
+        l->val = nv;
+        l->key[l->n] = strdup(k);
+        l->val[l->n] = strdup(v);
+        l->n++;
+        if (l->key[l->n - 1] == NULL || l->val[l->n - 1] == NULL)
+            return HW_ERR_NOMEM;
+    }
+}
+
+/* q->line (already read) must start with key. */
+static int rd_this_line(rd *q, const char *key)
+{
+    size_t k = strlen(key);
+    if (strncmp(q->line, key, k) != 0 || (q->line[k] != ' ' && q->line[k] != '\n' && q->line[k] != '\0'))
+        return hw_errorf(q->err, q->errn, HW_ERR_PARSE, "%s:%d: expected a '%s' line", q->path, q->lineno, key);
+    q->s = q->line + k;
+    return 0;
 }
 
 int hw_nsga2_load_checkpoint(hw_nsga2 *r, const char *path, char *err, size_t errn)
@@ -193,51 +271,21 @@ int hw_nsga2_load_checkpoint(hw_nsga2 *r, const char *path, char *err, size_t er
         return hw_errorf(err, errn, HW_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
     hw_nsga2_pop *p = &r->pop;
     int N = r->cfg.pop_size, st;
-    long v[4];
-    double d[4];
-    uint64_t seed;
-    double *tmp = malloc(sizeof *tmp * (size_t)p->nvar);
-    if (tmp == NULL) {
-        fclose(q.fp);
-        return HW_ERR_NOMEM;
-    }
+    idlist ids = {0};
     /* a scratch copy so a failed load leaves the run untouched */
     hw_nsga2_pop np;
     if ((st = hw_nsga2_pop_init(&np, N, p->nvar, p->nobj, p->ncon)) != 0)
         goto done;
     long gen, evals, fails, kinds[HW_NSGA2_NKIND];
     uint64_t s[4];
-    if ((st = rd_line(&q, MAGIC)) != 0 || (st = rd_end(&q)) != 0)
+    if ((st = rd_magic(&q)) != 0 || (st = rd_ids(&q, &ids)) != 0)
         goto done;
-    if ((st = rd_line(&q, "sizes")) != 0)
-        goto done;
-    for (int k = 0; k < 4 && st == 0; k++)
-        st = rd_long(&q, &v[k]);
-    if (st != 0 || (st = rd_end(&q)) != 0)
-        goto done;
-    if (v[0] != N || v[1] != p->nvar || v[2] != p->nobj || v[3] != p->ncon) {
-        st = mismatch(&q, "sizes (population, variables, objectives, constraints)");
+    char diff[1024];
+    if (hw_nsga2_identity_compare(r, ids.n, ids.key, ids.val, diff, sizeof diff) > 0) {
+        st = hw_errorf(err, errn, HW_ERR_INVALID, "%s: the checkpoint belongs to another run: %s", path, diff);
         goto done;
     }
-    if ((st = rd_line(&q, "settings")) != 0 || (st = rd_u64(&q, &seed, 10)) != 0 ||
-        (st = rd_doubles(&q, d, 4)) != 0 || (st = rd_end(&q)) != 0)
-        goto done;
-    if (seed != r->cfg.seed || d[0] != r->cfg.pc || d[1] != r->cfg.eta_c || d[2] != r->cfg.pm ||
-        d[3] != r->cfg.eta_m) {
-        st = mismatch(&q, "settings (seed, pc, eta_c, pm, eta_m)");
-        goto done;
-    }
-    const char *bk[2] = {"lower", "upper"};
-    const double *bv[2] = {r->lower, r->upper};
-    for (int b = 0; b < 2; b++) {
-        if ((st = rd_line(&q, bk[b])) != 0 || (st = rd_doubles(&q, tmp, p->nvar)) != 0 || (st = rd_end(&q)) != 0)
-            goto done;
-        if (memcmp(tmp, bv[b], sizeof *tmp * (size_t)p->nvar) != 0) {
-            st = mismatch(&q, "bounds");
-            goto done;
-        }
-    }
-    if ((st = rd_line(&q, "generation")) != 0 || (st = rd_long(&q, &gen)) != 0 || (st = rd_end(&q)) != 0 ||
+    if ((st = rd_this_line(&q, "generation")) != 0 || (st = rd_long(&q, &gen)) != 0 || (st = rd_end(&q)) != 0 ||
         (st = rd_line(&q, "evals")) != 0 || (st = rd_long(&q, &evals)) != 0 || (st = rd_end(&q)) != 0 ||
         (st = rd_line(&q, "failures")) != 0 || (st = rd_long(&q, &fails)) != 0)
         goto done;
@@ -277,9 +325,61 @@ int hw_nsga2_load_checkpoint(hw_nsga2 *r, const char *path, char *err, size_t er
     memcpy(r->rng.s, s, sizeof s);
     r->stop = 0;
 done:
+    if (st == HW_ERR_NOMEM)
+        hw_errorf(err, errn, st, "%s: out of memory reading the checkpoint", path);
+    idlist_free(&ids);
     hw_nsga2_pop_deinit(&np);
-    free(tmp);
     free(q.line);
     fclose(q.fp);
     return st;
+}
+
+/* "name 'ZDT1', generation 12" of the checkpoint at path, as far as it can be read. */
+static void describe_existing(const char *path, char *buf, size_t n)
+{
+    snprintf(buf, n, "unreadable");
+    FILE *fp = fopen(path, "r");
+    if (fp == NULL)
+        return;
+    char *line = NULL, name[128] = "", gen[32] = "";
+    size_t cap = 0;
+    int magic = 0;
+    for (int k = 0; k < MAX_ID_ENTRIES + 2 && getline(&line, &cap, fp) >= 0; k++) {
+        line[strcspn(line, "\r\n")] = '\0';
+        if (k == 0)
+            magic = strncmp(line, MAGIC_PREFIX, strlen(MAGIC_PREFIX)) == 0;
+        else if (strncmp(line, "id name ", 8) == 0)
+            snprintf(name, sizeof name, "%.100s", line + 8);
+        else if (strncmp(line, "generation ", 11) == 0) {
+            snprintf(gen, sizeof gen, "%.20s", line + 11);
+            break;
+        }
+    }
+    free(line);
+    fclose(fp);
+    if (!magic)
+        snprintf(buf, n, "not an nsga2 checkpoint");
+    else if (name[0] != '\0')
+        snprintf(buf, n, "run of '%s', generation %s", name, gen[0] ? gen : "?");
+    else
+        snprintf(buf, n, "generation %s", gen[0] ? gen : "?");
+}
+
+int hw_nsga2_checkpoint_begin(hw_nsga2 *r, const char *path, int resume, int force, char *err, size_t errn)
+{
+    if (resume)
+        return hw_nsga2_load_checkpoint(r, path, err, errn);
+    if (access(path, F_OK) != 0)
+        return 0;
+    if (!force) {
+        char what[200];
+        describe_existing(path, what, sizeof what);
+        return hw_errorf(err, errn, HW_ERR_INVALID,
+                         "%s already holds a checkpoint (%s); a new run would overwrite it: resume it instead, "
+                         "or force a new run, or choose another folder",
+                         path, what);
+    }
+    if (unlink(path) != 0)
+        return hw_errorf(err, errn, HW_ERR_IO, "%s: cannot remove: %s", path, strerror(errno));
+    return 0;
 }

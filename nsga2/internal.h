@@ -22,6 +22,16 @@ struct hw_nsga2 {
     long evals, failures;
     long fail_kind[HW_NSGA2_NKIND];
     int stop;                /* on_generation asked to stop */
+    int nid;                 /* identity entries (checkpoint.c) */
+    char **id_key, **id_val; /* (nid) owned copies */
 };
+
+/* Build the run's identity from cfg.identity and its own settings (checkpoint.c); free it. */
+int hw_nsga2_identity_build(hw_nsga2 *r, char *err, size_t errn);
+void hw_nsga2_identity_free(hw_nsga2 *r);
+/* Compare the run's identity with the n entries key/val read from a checkpoint: the number of
+ * entries that differ (or are missing on one side), each described in msg ("; "-separated). */
+int hw_nsga2_identity_compare(const hw_nsga2 *r, int n, char *const *key, char *const *val, char *msg,
+                              size_t msgn);
 
 #endif

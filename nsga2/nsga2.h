@@ -200,6 +200,41 @@ typedef struct hw_nsga2_progress {
     const hw_nsga2_pop *pop; /* the current (survived) population */
 } hw_nsga2_progress;
 
+/* ---- checkpoint identity ------------------------------------------------------------------ */
+
+/* Version of the library's algorithm and checkpoint contents; a checkpoint of another version is
+ * refused (a resumed run must continue exactly as the interrupted one would have). */
+#define HW_NSGA2_VERSION "2"
+
+/* One caller-defined identity setting: key is 1..47 characters of [A-Za-z0-9_.-], value any text
+ * without control characters (both borrowed; copied by hw_nsga2_create). */
+typedef struct hw_nsga2_id_field {
+    const char *key;
+    const char *value;
+} hw_nsga2_id_field;
+
+/* What a checkpoint belongs to, as the caller knows it.  The run adds what it knows itself (library
+ * version, population size, nvar, nobj, ncon, seed, pc, eta_c, pm, eta_m, bounds, and whether each
+ * operator is the default); the caller names the problem or study, hashes its definition (the
+ * problem/study/model files, hw_nsga2_hash_file), names the program and its version, and adds as
+ * fields every other setting its evaluations or outputs depend on (custom operators, model options,
+ * reference data).  A checkpoint whose identity differs in any entry is refused with the entry, the
+ * checkpoint's value and the run's.  All strings are borrowed; NULL means empty. */
+typedef struct hw_nsga2_identity {
+    const char *name;                /* problem or study name, e.g. "ZDT1", "endo2012-ch3" */
+    uint64_t hash;                   /* content hash of the definition; 0 = none (built-in problem) */
+    const char *program;             /* program and version, e.g. "hillwalk nsga2 1" */
+    const hw_nsga2_id_field *fields; /* (nfields) further settings, in a fixed order */
+    int nfields;
+} hw_nsga2_identity;
+
+/* 64-bit FNV-1a: fold n bytes into h (start from HW_NSGA2_HASH_INIT). */
+#define HW_NSGA2_HASH_INIT UINT64_C(0xcbf29ce484222325)
+uint64_t hw_nsga2_hash_bytes(uint64_t h, const void *data, size_t n);
+/* Fold the contents of file path into *h (files up to 1 GiB).  0 or HW_ERR_IO / HW_ERR_LIMIT with a
+ * message naming the file. */
+int hw_nsga2_hash_file(const char *path, uint64_t *h, char *err, size_t errn);
+
 /* Run settings; get them from hw_nsga2_default_config() and change what you need. */
 struct hw_nsga2_config {
     int pop_size;        /* N, even, >= 4 (default 100) */
@@ -216,6 +251,7 @@ struct hw_nsga2_config {
     int (*on_generation)(void *ctx, const hw_nsga2_progress *p); /* nonzero return stops the run */
     void *on_generation_ctx;
     const char *checkpoint_path; /* written atomically after every generation, NULL = none */
+    hw_nsga2_identity identity;  /* recorded in the checkpoint and checked on load (default empty) */
 };
 
 /* Defaults: N 100, generations 0, max_evals 25000, seed 1, pc 0.9, eta_c 20, pm 1/n, eta_m 20. */
@@ -230,9 +266,18 @@ int hw_nsga2_create(hw_nsga2 **out, const hw_nsga2_config *cfg, const hw_nsga2_p
                     size_t errn);
 /* Free a run, set *run = NULL (NULL-safe). */
 void hw_nsga2_destroy(hw_nsga2 **run);
-/* Replace the run's state with a checkpoint written by a run of the same problem and settings.
- * HW_ERR_IO, HW_ERR_PARSE ("file:line: ..."), or HW_ERR_INVALID (checkpoint of other settings). */
+/* Replace the run's state with a checkpoint written by a run of the same identity (cfg.identity and
+ * the settings the run adds, see hw_nsga2_identity).  HW_ERR_IO, HW_ERR_PARSE ("file:line: ..."), or
+ * HW_ERR_INVALID: the checkpoint belongs to another run (the message lists every entry that differs:
+ * "name: checkpoint 'ZDT1', this run 'ZDT2'"), or it is of an older format that records no identity.
+ * On any error the run is left untouched. */
 int hw_nsga2_load_checkpoint(hw_nsga2 *run, const char *path, char *err, size_t errn);
+/* Begin a run whose checkpoint lives at path (normally cfg.checkpoint_path).  resume: load it
+ * (hw_nsga2_load_checkpoint; a missing file is HW_ERR_IO).  Otherwise a file already at path is
+ * refused with HW_ERR_INVALID and a message naming its run and generation, so a new run never
+ * overwrites another's state, unless force, which removes it first.  0 or a negative status. */
+int hw_nsga2_checkpoint_begin(hw_nsga2 *run, const char *path, int resume, int force, char *err,
+                              size_t errn);
 /* Write the state atomically (path.tmp, fsync, rename) in the text format of checkpoint.c. */
 int hw_nsga2_save_checkpoint(const hw_nsga2 *run, const char *path, char *err, size_t errn);
 /* One step: the first call creates and evaluates the initial population (generation 0); each later

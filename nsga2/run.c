@@ -84,6 +84,7 @@ void hw_nsga2_destroy(hw_nsga2 **run)
     free(r->parents);
     free(r->idx);
     free(r->best);
+    hw_nsga2_identity_free(r);
     free(r);
     *run = NULL;
 }
@@ -146,6 +147,14 @@ int hw_nsga2_create(hw_nsga2 **out, const hw_nsga2_config *cfg, const hw_nsga2_p
         r->cfg.ops.crossover = hw_nsga2_crossover_sbx;
     if (r->cfg.ops.mutate == NULL)
         r->cfg.ops.mutate = hw_nsga2_mutate_pm;
+    if ((st = hw_nsga2_identity_build(r, err, errn)) != 0) {
+        hw_nsga2_destroy(&r);
+        return st;
+    }
+    /* the identity is copied; its borrowed strings must not be reached through the run later */
+    r->cfg.identity.name = r->cfg.identity.program = NULL;
+    r->cfg.identity.fields = NULL;
+    r->cfg.identity.nfields = 0;
     hw_nsga2_rng_seed(&r->rng, cfg->seed);
     r->rand = hw_nsga2_rand_from_rng(&r->rng);
     r->generation = -1;

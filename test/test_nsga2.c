@@ -2,7 +2,8 @@
  * mutation distribution against its analytic CDF, constrained domination and tournament, the 2-D fast
  * sort against Deb's O(MN^2) sort (itself checked against the definition), crowding, hypervolume
  * (exact values, inclusion-exclusion, the analytic ZDT1 and DTLZ2 fronts), IGD, bad inputs,
- * single-objective runs, the constrained problems, checkpoint round trips and a determinism hash. */
+ * single-objective runs, the constrained problems and a determinism hash (checkpoints:
+ * test_nsga2_ckpt.c). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -16,7 +17,6 @@
 #include <unistd.h>
 
 #include "nsga2/nsga2.h"
-#include "test/util.h"
 
 /* ---- scripted random source ---------------------------------------------------------------- */
 typedef struct script {
@@ -738,83 +738,6 @@ static void test_golden_hash(void **state)
     hw_nsga2_pop_deinit(&pop);
 }
 
-/* Checkpoint: save after 10 generations, load into a fresh run, continue to 25: bit-identical to an
- * uninterrupted 25-generation run; a save of the loaded state is byte-identical to the file. */
-static void test_checkpoint_roundtrip(void **state)
-{
-    (void)state;
-    hw_nsga2_bench b;
-    char err[512], path[] = "/tmp/hw_nsga2_ckptXXXXXX";
-    int fd = mkstemp(path);
-    assert_true(fd >= 0);
-    close(fd);
-    hw_nsga2_bench_init(&b, "BNH", 0, 0, err, sizeof err);
-    hw_nsga2_config c = hw_nsga2_default_config();
-    c.pop_size = 24;
-    c.max_evals = 0;
-    c.generations = 25;
-    c.seed = 99;
-    hw_nsga2_serial s = {hw_nsga2_bench_eval, &b};
-    hw_nsga2_evaluator ev = hw_nsga2_serial_evaluator(&s);
-    hw_nsga2_pop full;
-    assert_int_equal(hw_nsga2_run(&c, &b.prob, &ev, &full, err, sizeof err), 0);
-    hw_nsga2 *r1, *r2;
-    assert_int_equal(hw_nsga2_create(&r1, &c, &b.prob, err, sizeof err), 0);
-    for (int k = 0; k <= 10; k++)
-        assert_int_equal(hw_nsga2_step(r1, &ev, err, sizeof err), 0);
-    assert_int_equal(hw_nsga2_generation(r1), 10);
-    assert_int_equal(hw_nsga2_save_checkpoint(r1, path, err, sizeof err), 0);
-    hw_nsga2_destroy(&r1);
-    assert_null(r1);
-    assert_int_equal(hw_nsga2_create(&r2, &c, &b.prob, err, sizeof err), 0);
-    assert_int_equal(hw_nsga2_load_checkpoint(r2, path, err, sizeof err), 0);
-    assert_int_equal(hw_nsga2_generation(r2), 10);
-    assert_int_equal(hw_nsga2_evals(r2), 11 * 24);
-    char path2[600];
-    snprintf(path2, sizeof path2, "%s.again", path);
-    assert_int_equal(hw_nsga2_save_checkpoint(r2, path2, err, sizeof err), 0);
-    size_t len1 = 0, len2 = 0;
-    char *t1 = hwt_read_file(path, &len1), *t2 = hwt_read_file(path2, &len2);
-    assert_non_null(t1);
-    assert_non_null(t2);
-    assert_int_equal(len1, len2);
-    assert_memory_equal(t1, t2, len1); /* byte-identical */
-    free(t1);
-    free(t2);
-    assert_int_equal(hw_nsga2_solve(r2, &ev, err, sizeof err), 0);
-    const hw_nsga2_pop *p = hw_nsga2_population(r2);
-    assert_int_equal(p->n, full.n);
-    assert_memory_equal(p->x, full.x, sizeof(double) * (size_t)(p->n * p->nvar));
-    assert_memory_equal(p->f, full.f, sizeof(double) * (size_t)(p->n * p->nobj));
-    assert_memory_equal(p->g, full.g, sizeof(double) * (size_t)(p->n * p->ncon));
-    assert_memory_equal(p->crowd, full.crowd, sizeof(double) * (size_t)p->n);
-    /* a checkpoint of other settings or a damaged one is refused, and the run is left untouched */
-    hw_nsga2 *r3;
-    c.seed = 100;
-    assert_int_equal(hw_nsga2_create(&r3, &c, &b.prob, err, sizeof err), 0);
-    assert_int_equal(hw_nsga2_load_checkpoint(r3, path, err, sizeof err), HW_ERR_INVALID);
-    assert_non_null(strstr(err, "settings"));
-    assert_int_equal(hw_nsga2_generation(r3), -1);
-    FILE *fp = fopen(path, "r+");
-    assert_non_null(fp);
-    fseek(fp, 0, SEEK_END);
-    long size = ftell(fp);
-    fclose(fp);
-    assert_int_equal(truncate(path, size / 2), 0);
-    c.seed = 99;
-    hw_nsga2_destroy(&r3);
-    assert_int_equal(hw_nsga2_create(&r3, &c, &b.prob, err, sizeof err), 0);
-    assert_int_equal(hw_nsga2_load_checkpoint(r3, path, err, sizeof err), HW_ERR_PARSE);
-    assert_true(strncmp(err, path, strlen(path)) == 0 && err[strlen(path)] == ':');
-    assert_int_equal(hw_nsga2_generation(r3), -1);
-    unlink(path);
-    unlink(path2);
-    assert_int_equal(hw_nsga2_load_checkpoint(r3, path, err, sizeof err), HW_ERR_IO);
-    hw_nsga2_destroy(&r3);
-    hw_nsga2_destroy(&r2);
-    hw_nsga2_pop_deinit(&full);
-}
-
 /* Bench problems against values at known points: ZDT1 at x = 0 except x1 = 0.25: (0.25, 0.5);
  * DTLZ2 M=3 with x_M = 0.5: on the unit sphere; DTLZ1 M=3 g=0: sum f = 0.5; ZDT4 g=1 at x_i = 0. */
 static void test_bench_values(void **state)
@@ -866,7 +789,6 @@ int main(void)
         cmocka_unit_test(test_single_objective),
         cmocka_unit_test(test_constrained_problems),
         cmocka_unit_test(test_golden_hash),
-        cmocka_unit_test(test_checkpoint_roundtrip),
         cmocka_unit_test(test_bench_values),
     };
     return cmocka_run_group_tests_name("nsga2", tests, NULL, NULL);

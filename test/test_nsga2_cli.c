@@ -1,5 +1,5 @@
 /* `hillwalk nsga2`: usage errors exit 2; a run writes its front, log, population, indicators and
- * checkpoint; a run killed by SIGKILL in the middle of a generation and resumed with --resume ends
+ * checkpoint; a checkpoint of another run is refused, as is overwriting one without --force; a run killed by SIGKILL in the middle of a generation and resumed with --resume ends
  * with files byte-identical to an uninterrupted run (also across 1, 2 and 3 worker processes). */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -99,6 +99,64 @@ static void test_outputs(void **state)
     assert_int_equal(hwt_rmtree(dir), 0);
 }
 
+/* The checkpoint identifies its run: --resume with another problem of the same size (ZDT1 -> ZDT2) or
+ * another seed is refused naming what differs, a new run refuses to overwrite a checkpoint unless
+ * --force, and a format-1 checkpoint is refused with what to do.  Refusals leave the folder as it was. */
+static void test_refusals(void **state)
+{
+    (void)state;
+    char dir[256], args[1024], out[8192];
+    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "nsga2_refuse"), 0);
+    const char *common = "--pop 20 --generations 6 --workers 0 --quiet";
+    snprintf(args, sizeof args, "--problem ZDT1 %s --out %s", common, dir);
+    assert_int_equal(run(args, out, sizeof out), 0);
+    char *ck = slurp(dir, "checkpoint.txt"), *log = slurp(dir, "log.csv"), *front = slurp(dir, "front.csv");
+    struct {
+        const char *args;
+        const char *want;
+    } cases[] = {
+        {"--problem zdt2 --resume", "belongs to another run: name: checkpoint 'ZDT1', this run 'ZDT2'"},
+        {"--problem ZDT1 --seed 5 --resume", "belongs to another run: seed: checkpoint '1', this run '5'"},
+        {"--problem ZDT1 --hv-ref 2,2 --resume", "hv_ref: checkpoint '1 1', this run '2 2'"},
+        {"--problem ZDT1", "checkpoint.txt already holds a checkpoint (run of 'ZDT1', generation 6)"},
+        {"--problem zdt2", "a new run would overwrite it"},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        snprintf(args, sizeof args, "%s %s --out %s", cases[k].args, common, dir);
+        int st = run(args, out, sizeof out);
+        if (st != 1 || strstr(out, cases[k].want) == NULL)
+            fail_msg("'%s': exit %d, output '%s'", args, st, out);
+        char *ck2 = slurp(dir, "checkpoint.txt"), *log2 = slurp(dir, "log.csv"), *front2 = slurp(dir, "front.csv");
+        assert_string_equal(ck, ck2);
+        assert_string_equal(log, log2);
+        assert_string_equal(front, front2);
+        free(ck2);
+        free(log2);
+        free(front2);
+    }
+    assert_non_null(strstr(out, "--resume, --force"));
+    snprintf(args, sizeof args, "--problem ZDT1 --resume --force %s --out %s", common, dir);
+    assert_int_equal(run(args, out, sizeof out), 2);
+    /* --force starts over: the checkpoint is now ZDT2's */
+    snprintf(args, sizeof args, "--problem zdt2 --force %s --out %s", common, dir);
+    assert_int_equal(run(args, out, sizeof out), 0);
+    char *ck2 = slurp(dir, "checkpoint.txt");
+    assert_non_null(strstr(ck2, "\nid name ZDT2\n"));
+    free(ck2);
+    /* a checkpoint of format 1 (no identity) */
+    char p[512];
+    snprintf(p, sizeof p, "%s/checkpoint.txt", dir);
+    assert_int_equal(hwt_write_file(p, "hillwalk-nsga2-checkpoint 1\nsizes 20 30 2 0\n"), 0);
+    snprintf(args, sizeof args, "--problem ZDT2 --resume %s --out %s", common, dir);
+    assert_int_equal(run(args, out, sizeof out), 1);
+    assert_non_null(strstr(out, "format 1"));
+    assert_non_null(strstr(out, "without --resume, with --force"));
+    free(ck);
+    free(log);
+    free(front);
+    assert_int_equal(hwt_rmtree(dir), 0);
+}
+
 /* Generation number in dir/checkpoint.txt, -1 if none (the file is replaced atomically). */
 static int ckpt_generation(const char *dir)
 {
@@ -174,6 +232,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_usage_errors),
         cmocka_unit_test(test_outputs),
+        cmocka_unit_test(test_refusals),
         cmocka_unit_test(test_kill_and_resume),
     };
     return cmocka_run_group_tests_name("nsga2_cli", tests, NULL, NULL);
