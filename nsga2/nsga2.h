@@ -131,8 +131,11 @@ typedef struct hw_nsga2_serial {
 hw_nsga2_evaluator hw_nsga2_serial_evaluator(hw_nsga2_serial *s);
 
 /* Local process pool: `workers` forked children (0 = one per online core), each evaluating fn(ctx, ..)
- * on requests sent over a socketpair.  A child killed by a signal, or one that exceeds `timeout`
- * seconds on one evaluation (then killed with SIGKILL), fails that evaluation only and is respawned. */
+ * on requests sent over a socketpair.  A child that dies during an evaluation (killed by a signal,
+ * from outside or by its own crash, or exiting) is replaced and the evaluation re-run once on the
+ * fresh child; only a second death fails it (status SIGNAL or LOST of that death), so a worker killed
+ * from outside changes nothing in the run.  A child that exceeds `timeout` seconds on one evaluation
+ * is killed with SIGKILL and replaced, and that evaluation fails at once (TIMEOUT). */
 typedef struct hw_nsga2_pool_def {
     int workers;    /* 0 = sysconf(_SC_NPROCESSORS_ONLN) */
     double timeout; /* seconds per evaluation; <= 0 = no limit */
@@ -140,8 +143,9 @@ typedef struct hw_nsga2_pool_def {
 
 /* Counters of a pool since creation. */
 typedef struct hw_nsga2_pool_stats {
-    long evals;    /* evaluations dispatched */
+    long evals;    /* evaluations dispatched (a re-run counts again) */
     long crashes;  /* children that died by a signal or exited during an evaluation */
+    long retries;  /* evaluations re-run after the first death of their child */
     long timeouts; /* evaluations killed by the timeout */
     long respawns; /* children forked to replace dead ones */
 } hw_nsga2_pool_stats;

@@ -4,9 +4,15 @@
  * Protocol (native binary doubles, so results are bit-exact): the master sends the nvar doubles of
  * one individual; the worker answers an int32 return code followed by nobj + ncon doubles.  One
  * request is outstanding per worker; the master multiplexes with poll() and enforces a per-evaluation
- * deadline.  A worker that dies (EOF) is reaped and its evaluation recorded as SIGNAL (with the
- * signal) or LOST (with the exit status); one past its deadline is killed with SIGKILL and recorded
- * as TIMEOUT.  Either way a fresh worker is forked and the batch continues. */
+ * deadline.  A worker that dies during an evaluation (EOF) is reaped and replaced by a fresh one, and
+ * the evaluation is sent again, once, to that fresh worker; if it dies again the evaluation is
+ * recorded as SIGNAL (with the signal) or LOST (with the exit status) of that second death.  The
+ * master cannot tell a kill from outside (a user, the OOM killer) from a crash of the evaluation
+ * itself (a segfault may be either), so it treats every death alike: an evaluation that crashes by
+ * itself crashes twice and fails with its reason, one whose worker was killed is re-run and gives the
+ * result any other worker would.  A worker past its deadline is killed with SIGKILL and its
+ * evaluation recorded as TIMEOUT at once (a re-run would wait as long again).  Either way the batch
+ * continues. */
 #include <errno.h>
 #include <fcntl.h>
 #include <poll.h>
@@ -41,6 +47,8 @@ struct hw_nsga2_pool {
     struct pollfd *pfd; /* (nw) */
     int *pw;            /* (nw) worker of each pollfd */
     unsigned char *ans; /* (nw * anslen) answer buffers */
+    unsigned char *tries; /* (tries_cap) deaths of each individual of the current batch */
+    int tries_cap;
     size_t reqlen, anslen;
     hw_nsga2_pool_stats stats;
 };
@@ -240,6 +248,7 @@ void hw_nsga2_pool_destroy(hw_nsga2_pool **pp)
     free(p->pfd);
     free(p->pw);
     free(p->ans);
+    free(p->tries);
     free(p);
     *pp = NULL;
 }
@@ -254,10 +263,9 @@ hw_nsga2_pool_stats hw_nsga2_pool_get_stats(const hw_nsga2_pool *p)
     return p->stats;
 }
 
-/* Record a failed evaluation of worker i's job, respawn the worker. */
-static int fail_job(hw_nsga2_pool *p, int i, int status, int *out_status)
+/* Replace dead worker i (already buried). */
+static int respawn(hw_nsga2_pool *p, int i)
 {
-    out_status[p->w[i].job] = status;
     if (spawn(p, i) != 0)
         return HW_ERR_CHILD;
     p->stats.respawns++;
@@ -276,9 +284,8 @@ static int dispatch(hw_nsga2_pool *p, int i, int j, const double *x)
             return 0;
         }
         bury(p, i, 1);
-        if (spawn(p, i) != 0)
+        if (respawn(p, i) != 0)
             return HW_ERR_CHILD;
-        p->stats.respawns++;
     }
     return HW_ERR_CHILD;
 }
@@ -289,6 +296,15 @@ static int pool_batch(void *ctx, const hw_nsga2_problem *prob, int n, const doub
     hw_nsga2_pool *p = ctx;
     if (prob->nvar != p->nvar || prob->nobj != p->nobj || prob->ncon != p->ncon)
         return HW_ERR_INVALID;
+    if (n > p->tries_cap) {
+        unsigned char *t = realloc(p->tries, (size_t)n);
+        if (t == NULL)
+            return HW_ERR_NOMEM;
+        p->tries = t;
+        p->tries_cap = n;
+    }
+    if (n > 0)
+        memset(p->tries, 0, (size_t)n);
     int next = 0, done = 0, st;
     for (int i = 0; i < p->nw && next < n; i++)
         if ((st = dispatch(p, i, next++, x)) != 0)
@@ -323,10 +339,16 @@ static int pool_batch(void *ctx, const hw_nsga2_problem *prob, int n, const doub
                 continue;
             if (r <= 0) { /* EOF or error: the worker died during the evaluation */
                 int job = w->job, s = bury(p, i, 0);
-                w->job = job;
                 p->stats.crashes++;
-                if ((st = fail_job(p, i, s, status)) != 0)
+                if ((st = respawn(p, i)) != 0)
                     return st;
+                if (p->tries[job]++ == 0) { /* first death: the same evaluation on the fresh worker */
+                    p->stats.retries++;
+                    if ((st = dispatch(p, i, job, x)) != 0)
+                        return st;
+                    continue;
+                }
+                status[job] = s;
             } else {
                 w->got += (size_t)r;
                 if (w->got < p->anslen)
@@ -352,9 +374,9 @@ static int pool_batch(void *ctx, const hw_nsga2_problem *prob, int n, const doub
                 if (p->w[i].job >= 0 && tnow >= p->w[i].deadline) {
                     int job = p->w[i].job;
                     bury(p, i, 1);
-                    p->w[i].job = job;
                     p->stats.timeouts++;
-                    if ((st = fail_job(p, i, HW_NSGA2_EVAL_MAKE(HW_NSGA2_EVAL_TIMEOUT, 0), status)) != 0)
+                    status[job] = HW_NSGA2_EVAL_MAKE(HW_NSGA2_EVAL_TIMEOUT, 0);
+                    if ((st = respawn(p, i)) != 0)
                         return st;
                     done++;
                     if (next < n && (st = dispatch(p, i, next++, x)) != 0)

@@ -1,7 +1,9 @@
 /* nsga2 evaluation backends: the forked worker pool gives bit-identical runs with 1, 2, 3 or one per
- * core workers (and the serial backend); failure injection — an evaluation that segfaults, one that
- * hangs past the timeout, one that returns NaN, one that returns an error — fails that individual only
- * (status recorded, counted, worker respawned) and the run finishes; a fatal backend error stops it. */
+ * core workers (and the serial backend), also when another process SIGKILLs workers in the middle of
+ * evaluations or an evaluation crashes once (the evaluation is re-run on a fresh worker); failure
+ * injection — an evaluation that segfaults (on every attempt), one that hangs past the timeout, one
+ * that returns NaN, one that returns an error — fails that individual only (status and reason
+ * recorded, counted, worker respawned) and the run finishes; a fatal backend error stops it. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -15,6 +17,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/mman.h>
+#include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "nsga2/nsga2.h"
@@ -134,17 +138,137 @@ static void test_pool_failures_batch(void **state)
     assert_true(f[0] == 0.5 && fabs(f[1] - (1.0 - sqrt(0.5) + 0.1)) < 1e-15);
     assert_true(f[14] == 0.9);
     assert_true(isnan(f[9]));
+    /* each segfaulting evaluation crashed twice (the first death is re-run on a fresh worker) */
     hw_nsga2_pool_stats s = hw_nsga2_pool_get_stats(pool);
-    assert_int_equal(s.evals, 8);
-    assert_int_equal(s.crashes, 2);
+    assert_int_equal(s.evals, 10);
+    assert_int_equal(s.crashes, 4);
+    assert_int_equal(s.retries, 2);
     assert_int_equal(s.timeouts, 1);
-    assert_int_equal(s.respawns, 3);
+    assert_int_equal(s.respawns, 5);
     assert_int_equal(hw_nsga2_pool_workers(pool), 2);
     /* respawned workers serve the next batch */
     double y[4] = {0.7, 0.0, 0.8, 0.0};
     assert_int_equal(ev.eval_batch(ev.ctx, &prob, 2, y, f, NULL, st), 0);
     assert_true(st[0] == 0 && st[1] == 0 && f[0] == 0.7 && f[2] == 0.8);
     hw_nsga2_pool_destroy(&pool);
+}
+
+/* ---- workers that die: killed from outside, or crashing once ---------------------------------- */
+
+/* Shared by the test, its killer process and the pool workers (an anonymous shared mapping made
+ * before they are forked). */
+typedef struct shared {
+    int started;        /* evaluations started, over all workers (atomic) */
+    int victim;         /* pid of a worker waiting to be killed, 0 = none (atomic) */
+    int kills;          /* SIGKILLs the killer sent */
+    int stop;           /* the killer exits when set */
+    int crash_once_at;  /* the evaluation with this start number segfaults (-1 = none) */
+} shared;
+
+#define NTARGET 3
+static const int TARGET[NTARGET] = {17, 150, 301}; /* start numbers whose worker gets killed */
+
+typedef struct killctx {
+    const hw_nsga2_bench *b;
+    shared *sh;
+} killctx;
+
+static void segfault_now(void)
+{
+    int fd = open("/dev/zero", O_RDONLY);
+    volatile int *p = mmap(NULL, 4096, PROT_NONE, MAP_PRIVATE, fd, 0);
+    *p = 1;
+}
+
+/* The benchmark, except that the evaluations numbered TARGET[] publish their worker's pid and wait
+ * (up to 10 s) to be killed, and the one numbered crash_once_at segfaults.  A re-run gets a new
+ * number, so it evaluates normally. */
+static int killable_eval(void *ctx, const double *x, double *f, double *g)
+{
+    killctx *k = ctx;
+    int seq = __atomic_fetch_add(&k->sh->started, 1, __ATOMIC_SEQ_CST);
+    for (int t = 0; t < NTARGET; t++)
+        if (seq == TARGET[t]) {
+            __atomic_store_n(&k->sh->victim, (int)getpid(), __ATOMIC_SEQ_CST);
+            for (int ms = 0; ms < 10000; ms++) {
+                struct timespec nap = {0, 1000000};
+                nanosleep(&nap, NULL);
+            }
+        }
+    if (seq == k->sh->crash_once_at)
+        segfault_now();
+    return hw_nsga2_bench_eval((void *)k->b, x, f, g);
+}
+
+/* A process that SIGKILLs each pid published in sh->victim, until sh->stop. */
+static pid_t start_killer(shared *sh)
+{
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        while (!__atomic_load_n(&sh->stop, __ATOMIC_SEQ_CST)) {
+            int v = __atomic_exchange_n(&sh->victim, 0, __ATOMIC_SEQ_CST);
+            if (v > 0 && kill(v, SIGKILL) == 0)
+                __atomic_fetch_add(&sh->kills, 1, __ATOMIC_SEQ_CST);
+            struct timespec nap = {0, 200000};
+            nanosleep(&nap, NULL);
+        }
+        _exit(0);
+    }
+    return pid;
+}
+
+/* Workers SIGKILLed by another process in the middle of an evaluation (three times in a run), or an
+ * evaluation that segfaults once: the run is bit-identical to the serial one with 1, 2 and 3
+ * workers, nothing counts as failed, and the pool re-ran exactly the evaluations that died. */
+static void test_killed_workers_rerun(void **state)
+{
+    (void)state;
+    hw_nsga2_bench b;
+    assert_int_equal(hw_nsga2_bench_init(&b, "ZDT1", 0, 0, NULL, 0), 0);
+    const int N = 20, G = 15;
+    hw_nsga2_pop ref = run_with(&b, -1, N, G);
+    int zfd = open("/dev/zero", O_RDWR);
+    assert_true(zfd >= 0);
+    shared *sh = mmap(NULL, sizeof *sh, PROT_READ | PROT_WRITE, MAP_SHARED, zfd, 0);
+    close(zfd);
+    assert_true(sh != MAP_FAILED);
+    for (int workers = 1; workers <= 3; workers++) {
+        memset(sh, 0, sizeof *sh);
+        sh->crash_once_at = 200;
+        pid_t killer = start_killer(sh);
+        killctx kc = {&b, sh};
+        hw_nsga2_config c = hw_nsga2_default_config();
+        c.pop_size = N;
+        c.max_evals = 0;
+        c.generations = G;
+        c.seed = 2024;
+        char err[256];
+        hw_nsga2_pool *pool;
+        hw_nsga2_pool_def d = {workers, 0.0};
+        assert_int_equal(hw_nsga2_pool_create(&pool, &d, &b.prob, killable_eval, &kc, err, sizeof err), 0);
+        hw_nsga2_evaluator ev = hw_nsga2_pool_evaluator(pool);
+        hw_nsga2 *run;
+        assert_int_equal(hw_nsga2_create(&run, &c, &b.prob, err, sizeof err), 0);
+        assert_int_equal(hw_nsga2_solve(run, &ev, err, sizeof err), 0);
+        __atomic_store_n(&sh->stop, 1, __ATOMIC_SEQ_CST);
+        int ws;
+        assert_int_equal(waitpid(killer, &ws, 0), killer);
+        assert_int_equal(sh->kills, NTARGET);
+        hw_nsga2_pool_stats st = hw_nsga2_pool_get_stats(pool);
+        printf("# %d workers: %ld evaluations dispatched, %ld deaths, %ld re-run, %d killed from outside\n",
+               workers, st.evals, st.crashes, st.retries, sh->kills);
+        assert_int_equal(st.crashes, NTARGET + 1);
+        assert_int_equal(st.retries, NTARGET + 1);
+        assert_int_equal(st.evals, (long)N * (G + 1) + NTARGET + 1);
+        assert_int_equal(hw_nsga2_failures(run), 0);
+        assert_int_equal(hw_nsga2_evals(run), (long)N * (G + 1));
+        assert_pop_equal(&ref, hw_nsga2_population(run));
+        hw_nsga2_destroy(&run);
+        hw_nsga2_pool_destroy(&pool);
+    }
+    munmap(sh, sizeof *sh);
+    hw_nsga2_pop_deinit(&ref);
 }
 
 /* Seeded initial population (a pluggable init): individuals 0..3 hit the four failure kinds. */
@@ -161,6 +285,7 @@ static void init_faulty(void *ctx, const hw_nsga2_config *cfg, const hw_nsga2_pr
 typedef struct gen0 {
     int seen;
     int kinds[4];
+    int status0;
     double cv[4];
 } gen0;
 
@@ -173,6 +298,7 @@ static int watch(void *ctx, const hw_nsga2_progress *p)
             g->kinds[i] = HW_NSGA2_EVAL_KIND(p->pop->status[i]);
             g->cv[i] = p->pop->cv[i];
         }
+        g->status0 = p->pop->status[0];
     }
     return 0;
 }
@@ -204,6 +330,13 @@ static void test_run_survives_failures(void **state)
         assert_int_equal(g0.kinds[i], want[i]);
         assert_true(g0.cv[i] == HW_NSGA2_FAIL_CV);
     }
+    /* the segfaulting individual crashed on its fresh worker too: it failed with its reason */
+    char why[128];
+    hw_nsga2_eval_describe(g0.status0, why, sizeof why);
+    assert_non_null(strstr(why, "killed by signal 11"));
+    hw_nsga2_pool_stats ps = hw_nsga2_pool_get_stats(pool);
+    assert_int_equal(ps.crashes, 2 * hw_nsga2_failures_of_kind(run, CRASH_KIND));
+    assert_int_equal(ps.retries, hw_nsga2_failures_of_kind(run, CRASH_KIND));
     assert_true(hw_nsga2_failures_of_kind(run, CRASH_KIND) >= 1);
     assert_true(hw_nsga2_failures_of_kind(run, HW_NSGA2_EVAL_TIMEOUT) >= 1);
     assert_true(hw_nsga2_failures_of_kind(run, HW_NSGA2_EVAL_NONFINITE) >= 1);
@@ -292,6 +425,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_determinism_across_workers),
         cmocka_unit_test(test_pool_failures_batch),
+        cmocka_unit_test(test_killed_workers_rerun),
         cmocka_unit_test(test_run_survives_failures),
         cmocka_unit_test(test_serial_failures),
         cmocka_unit_test(test_fatal_backend_and_bad_pool),
