@@ -3,7 +3,8 @@
  *   population.csv   the whole final population (variables, objectives, cv, rank, crowding, status)
  *   log.csv          one row per generation (evaluations, failures, best per objective, HV, IGD)
  *   indicators.json  hypervolume at the stated reference point, IGD against data/pareto-fronts/
- *   checkpoint.txt   the run's state after the last generation (nsga2/checkpoint.c); --resume uses it
+ *   checkpoint.txt   the run's state (nsga2/checkpoint.c), written during the run as
+ *                    --checkpoint-every says and after the last generation; --resume uses it
  * The checkpoint records the problem, sizes, settings, HV reference and IGD reference front: --resume
  * refuses one of another run, naming what differs, and a new run refuses to overwrite one (--force).
  * A status line per generation goes to stderr when it is a terminal (or with --progress). */
@@ -23,13 +24,16 @@ static const char *const USAGE =
     "hillwalk nsga2 --problem NAME [--pop N] [--evals E | --generations G] [--seed S]\n"
     "       [--workers W|auto] [--timeout SEC] [--out DIR] [--resume | --force] [--nobj M] [--nvar N]\n"
     "       [--eta-c X] [--eta-m X] [--pc P] [--pm P] [--hv-ref a,b,..] [--ref-front FILE]\n"
-    "       [--eval-delay-ms D] [--progress | --quiet]\n"
+    "       [--checkpoint-every G|Ts] [--eval-delay-ms D] [--progress | --quiet]\n"
     "  NAME: ZDT1 ZDT2 ZDT3 ZDT4 ZDT6 DTLZ1..DTLZ7 BNH SRN TNK OSY CONSTR\n"
     "  defaults: --pop 100 --evals 25000 --seed 1 --workers auto (one process per core; 0 = serial\n"
     "  in-process) --eta-c 20 --eta-m 20 --pc 0.9 --pm 1/n --out out/nsga2-NAME; --eval-delay-ms sleeps\n"
     "  in every evaluation (to test kill/resume and the pool)\n"
     "  --resume continues the run whose checkpoint.txt is in DIR (it must be of the same problem and\n"
-    "  settings; the budget may grow); a new run into a DIR holding a checkpoint is refused unless --force";
+    "  settings; the budget may grow); a new run into a DIR holding a checkpoint is refused unless --force.\n"
+    "  --checkpoint-every: write checkpoint.txt after every G generations, or (Ts) after the first\n"
+    "  generation ending T seconds after the last write; always after generation 0 and the last one\n"
+    "  (default 1s: a killed run redoes at most about a second of work)";
 
 typedef struct cli_eval {
     hw_nsga2_bench b;
@@ -259,7 +263,8 @@ int hw_cmd_nsga2(int argc, char **argv)
 {
     const char *cmd = "nsga2", *problem = NULL, *out = NULL, *ref_path_opt = NULL, *hvref_opt = NULL;
     long pop = 100, evals = -1, gens = -1, seed = 1, workers = -1, nobj = 0, nvar = 0, delay = 0;
-    double eta_c = 20.0, eta_m = 20.0, pc = 0.9, pm = -1.0, timeout = 0.0;
+    double eta_c = 20.0, eta_m = 20.0, pc = 0.9, pm = -1.0, timeout = 0.0, ckpt_seconds = 1.0;
+    long ckpt_every = 1;
     int resume = 0, force = 0, progress = isatty(STDERR_FILENO);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -319,7 +324,18 @@ int hw_cmd_nsga2(int argc, char **argv)
             bad = hw_cmd_parse_double(v, &pc) || pc < 0 || pc > 1;
         else if (strcmp(a, "--pm") == 0)
             bad = hw_cmd_parse_double(v, &pm) || pm < 0 || pm > 1;
-        else if (strcmp(a, "--timeout") == 0)
+        else if (strcmp(a, "--checkpoint-every") == 0) {
+            size_t len = strlen(v);
+            if (len > 1 && v[len - 1] == 's') {
+                char num[64];
+                snprintf(num, sizeof num, "%.*s", (int)(len - 1), v);
+                bad = len - 1 >= sizeof num || hw_cmd_parse_double(num, &ckpt_seconds) || !(ckpt_seconds > 0) ||
+                      ckpt_seconds > 1e6;
+            } else {
+                bad = hw_cmd_parse_long(v, 1, 100000000, &ckpt_every);
+                ckpt_seconds = 0.0;
+            }
+        } else if (strcmp(a, "--timeout") == 0)
             bad = hw_cmd_parse_double(v, &timeout) || timeout < 0;
         else
             return hw_cmd_usage_error(cmd, USAGE, "unknown option '%s'", a);
@@ -415,6 +431,8 @@ int hw_cmd_nsga2(int argc, char **argv)
     char ckpt[4200];
     snprintf(ckpt, sizeof ckpt, "%s/checkpoint.txt", out);
     cfg.checkpoint_path = ckpt;
+    cfg.checkpoint_every = (int)ckpt_every;
+    cfg.checkpoint_seconds = ckpt_seconds;
     cfg.identity.name = ce.b.name;
     cfg.identity.program = "hillwalk nsga2";
     cfg.identity.fields = idf;

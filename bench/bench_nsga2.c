@@ -3,13 +3,16 @@
  *     survival; no checkpoint) for N = 100, 1 000, 10 000, two objectives, a trivial objective
  *     (ZDT1, 30 variables: ~0.1 us per evaluation), and the 2-D fast sort vs Deb's sort on 2N points;
  *  2. pool overhead per evaluation (an empty evaluation) vs the serial backend;
- *  3. parallel efficiency on 2 workers with a 10 ms evaluation (sleeping, and spinning on CPU time).
- * Usage: build/bench/bench_nsga2 [--quick] */
+ *  3. parallel efficiency on 2 workers with a 10 ms evaluation (sleeping, and spinning on CPU time);
+ *  4. the checkpoint's cost: time per generation with the checkpoint written (to a folder under
+ *     /tmp) against the same run without, for N = 100, 1 000, 10 000 (ZDT1, serial).
+ * Usage: build/bench/bench_nsga2 [--quick] [--checkpoint]   (--checkpoint: part 4 only) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "nsga2/nsga2.h"
 
@@ -102,6 +105,70 @@ static void per_generation(int N, int gens)
     hw_nsga2_destroy(&run);
 }
 
+/* Wall and CPU seconds per generation of a ZDT1 run of N over gens generations (after generation 0),
+ * the checkpoint written to ckpt every `every` generations (ckpt NULL = none). */
+static void gen_time(int N, int gens, const char *ckpt, int every, double *wall, double *cpu)
+{
+    hw_nsga2_bench b;
+    hw_nsga2_bench_init(&b, "ZDT1", 0, 0, NULL, 0);
+    hw_nsga2_config c = hw_nsga2_default_config();
+    c.pop_size = N;
+    c.max_evals = 0;
+    c.generations = gens;
+    c.checkpoint_path = ckpt;
+    c.checkpoint_every = every;
+    c.identity.name = "ZDT1";
+    hw_nsga2_serial s = {hw_nsga2_bench_eval, &b};
+    hw_nsga2_evaluator ev = hw_nsga2_serial_evaluator(&s);
+    hw_nsga2 *run;
+    char err[256];
+    if (hw_nsga2_create(&run, &c, &b.prob, err, sizeof err) != 0 || hw_nsga2_step(run, &ev, err, sizeof err) != 0) {
+        fprintf(stderr, "bench_nsga2: %s\n", err);
+        exit(1);
+    }
+    double t0 = now(), c0 = cpu_now();
+    while (!hw_nsga2_done(run))
+        if (hw_nsga2_step(run, &ev, err, sizeof err) != 0) {
+            fprintf(stderr, "bench_nsga2: %s\n", err);
+            exit(1);
+        }
+    *wall = (now() - t0) / gens;
+    *cpu = (cpu_now() - c0) / gens;
+    hw_nsga2_destroy(&run);
+}
+
+/* Min over 3 alternating rounds of the time per generation without the checkpoint, with it every
+ * generation and every 10: wall time (includes waiting for fsync, which varies with the disk's other
+ * traffic) and CPU time (formatting and system calls). */
+static void checkpoint_cost(int N, int gens)
+{
+    char dir[] = "/tmp/hw_bench_nsga2_XXXXXX", path[64], tmp[80];
+    if (mkdtemp(dir) == NULL) {
+        perror("bench_nsga2: mkdtemp");
+        exit(1);
+    }
+    snprintf(path, sizeof path, "%s/checkpoint.txt", dir);
+    double w[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, c[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL};
+    const int every[3] = {1, 1, 10};
+    for (int r = 0; r < 3; r++)
+        for (int k = 0; k < 3; k++) {
+            double a, b;
+            gen_time(N, gens, k == 0 ? NULL : path, every[k], &a, &b);
+            w[k] = a < w[k] ? a : w[k];
+            c[k] = b < c[k] ? b : c[k];
+        }
+    printf("  N = %5d, %d generations: algorithm %.3f ms wall %.3f ms CPU per generation; checkpoint every "
+           "generation +%.3f ms wall (%.0f %%) +%.3f ms CPU (%.0f %%); every 10 +%.3f ms wall (%.0f %%) "
+           "+%.3f ms CPU (%.0f %%)\n",
+           N, gens, 1e3 * w[0], 1e3 * c[0], 1e3 * (w[1] - w[0]), 100.0 * (w[1] - w[0]) / w[0], 1e3 * (c[1] - c[0]),
+           100.0 * (c[1] - c[0]) / c[0], 1e3 * (w[2] - w[0]), 100.0 * (w[2] - w[0]) / w[0], 1e3 * (c[2] - c[0]),
+           100.0 * (c[2] - c[0]) / c[0]);
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    unlink(path);
+    unlink(tmp);
+    rmdir(dir);
+}
+
 /* Seconds for `reps` batches of n evaluations with the given backend. */
 static double batch_time(hw_nsga2_eval_fn fn, int workers, int n, int reps)
 {
@@ -137,7 +204,13 @@ static double batch_time(hw_nsga2_eval_fn fn, int workers, int n, int reps)
 
 int main(int argc, char **argv)
 {
-    int quick = argc > 1 && strcmp(argv[1], "--quick") == 0;
+    int quick = 0, only_ckpt = 0;
+    for (int i = 1; i < argc; i++) {
+        quick |= strcmp(argv[i], "--quick") == 0;
+        only_ckpt |= strcmp(argv[i], "--checkpoint") == 0;
+    }
+    if (only_ckpt)
+        goto ckpt;
     printf("bench_nsga2: time per generation, algorithm alone (ZDT1, 2 objectives, serial, no checkpoint)\n");
     per_generation(100, quick ? 50 : 500);
     per_generation(1000, quick ? 10 : 50);
@@ -159,5 +232,10 @@ int main(int argc, char **argv)
         printf("  %-15s serial %.3f s, pool 1 worker %.3f s, 2 workers %.3f s: speed-up %.2f, efficiency %.0f %%\n",
                what[k], a, p1, p2, a / p2, 100.0 * a / (2.0 * p2));
     }
+ckpt:
+    printf("bench_nsga2: checkpoint cost (ZDT1, serial, written every generation)\n");
+    checkpoint_cost(100, quick ? 50 : 250);
+    checkpoint_cost(1000, quick ? 10 : 25);
+    checkpoint_cost(10000, quick ? 2 : 5);
     return 0;
 }

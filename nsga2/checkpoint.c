@@ -15,10 +15,9 @@
  *   end
  *
  * A load compares the identity entry by entry before it reads the state and refuses a checkpoint of
- * another run (or of format 1, which had no identity).  Written to <path>.tmp, flushed, fsync'ed,
- * renamed over <path>, then the directory is fsync'ed, so a reader (or a run killed at any instant)
- * sees either the previous or the new checkpoint, complete.  There is no archive: the population is
- * the whole state. */
+ * another run (or of format 1, which had no identity).  Written to <path>.tmp, fsync'ed and renamed
+ * over <path>, so a reader (or a run killed at any instant, or a power loss) sees either the previous
+ * or the new checkpoint, complete.  There is no archive: the population is the whole state. */
 #include <errno.h>
 #include <fcntl.h>
 #include <inttypes.h>
@@ -33,68 +32,154 @@
 #define MAGIC MAGIC_PREFIX "2"
 #define MAX_ID_ENTRIES 4096
 
-static void put_doubles(FILE *fp, const double *v, int n)
+/* C99 %a of v, as glibc prints it ("0x1.8p+1", "0x0p+0", "0x0.0000000000001p-1022" for subnormals,
+ * "inf", "-nan"), into out (at least HW_NSGA2_HEX_MAX bytes, not terminated); returns the length.
+ * Hand-written because a checkpoint holds every double of the population and printf's %a is slow. */
+int hw_nsga2_fmt_hex(char *out, double v)
 {
-    for (int i = 0; i < n; i++)
-        fprintf(fp, " %a", v[i]);
+    static const char hex[] = "0123456789abcdef";
+    uint64_t u;
+    memcpy(&u, &v, sizeof u);
+    char *o = out;
+    int neg = (int)(u >> 63), e = (int)((u >> 52) & 0x7ff);
+    uint64_t m = u & ((UINT64_C(1) << 52) - 1);
+    if (neg)
+        *o++ = '-';
+    if (e == 0x7ff) {
+        memcpy(o, m ? "nan" : "inf", 3);
+        return (int)(o + 3 - out);
+    }
+    *o++ = '0';
+    *o++ = 'x';
+    *o++ = e == 0 ? '0' : '1';
+    int exp = e == 0 ? (m ? -1022 : 0) : e - 1023;
+    if (m != 0) {
+        *o++ = '.';
+        int nd = 13;
+        while ((m & 0xf) == 0) { /* strip trailing zero digits */
+            m >>= 4;
+            nd--;
+        }
+        for (int k = nd - 1; k >= 0; k--)
+            o[k] = hex[(m >> (4 * (nd - 1 - k))) & 0xf];
+        o += nd;
+    }
+    *o++ = 'p';
+    *o++ = exp < 0 ? '-' : '+';
+    unsigned ax = (unsigned)(exp < 0 ? -exp : exp);
+    char d[8];
+    int nd = 0;
+    do {
+        d[nd++] = (char)('0' + ax % 10);
+        ax /= 10;
+    } while (ax > 0);
+    while (nd > 0)
+        *o++ = d[--nd];
+    return (int)(o - out);
 }
 
-static int fsync_dir_of(const char *path)
+/* Decimal integer into out; returns the length. */
+static int fmt_long(char *out, long v)
 {
-    char dir[4096];
-    const char *slash = strrchr(path, '/');
-    if (slash == NULL)
-        snprintf(dir, sizeof dir, ".");
-    else if (slash == path)
-        snprintf(dir, sizeof dir, "/");
-    else
-        snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
-    int fd = open(dir, O_RDONLY);
-    if (fd < 0)
-        return -1;
-    int rc = fsync(fd);
-    close(fd);
-    return rc;
+    char d[24];
+    int nd = 0, n = 0;
+    unsigned long a = v < 0 ? 0UL - (unsigned long)v : (unsigned long)v;
+    do {
+        d[nd++] = (char)('0' + a % 10);
+        a /= 10;
+    } while (a > 0);
+    if (v < 0)
+        out[n++] = '-';
+    while (nd > 0)
+        out[n++] = d[--nd];
+    return n;
 }
 
+/* " %a" of each of v (n) at o; returns the end. */
+static char *put_doubles(char *o, const double *v, int n)
+{
+    for (int i = 0; i < n; i++) {
+        *o++ = ' ';
+        o += hw_nsga2_fmt_hex(o, v[i]);
+    }
+    return o;
+}
+
+static int write_all(int fd, const char *buf, size_t n)
+{
+    while (n > 0) {
+        ssize_t k = write(fd, buf, n);
+        if (k < 0 && errno == EINTR)
+            continue;
+        if (k <= 0)
+            return -1;
+        buf += k;
+        n -= (size_t)k;
+    }
+    return 0;
+}
+
+/* The whole checkpoint is formatted into one buffer and written with one write(), one fsync() of the
+ * file (so the renamed file is complete on disk even after a power loss) and an atomic rename().  The
+ * directory is not fsync'ed: if a power loss undoes the rename, the previous checkpoint (itself
+ * complete and fsync'ed) is found, and a resume from it reaches the same result. */
 int hw_nsga2_save_checkpoint(const hw_nsga2 *r, const char *path, char *err, size_t errn)
 {
     char tmp[4096];
     if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp)
         return hw_errorf(err, errn, HW_ERR_INVALID, "%s: path too long", path);
-    FILE *fp = fopen(tmp, "w");
-    if (fp == NULL)
-        return hw_errorf(err, errn, HW_ERR_IO, "%s: cannot write: %s", tmp, strerror(errno));
     const hw_nsga2_pop *p = &r->pop;
-    fprintf(fp, "%s\n", MAGIC);
+    size_t cap = 256 + (size_t)HW_NSGA2_NKIND * 24;
     for (int i = 0; i < r->nid; i++)
-        fprintf(fp, "id %s %s\n", r->id_key[i], r->id_val[i]);
-    fprintf(fp, "generation %d\nevals %ld\nfailures %ld", r->generation, r->evals, r->failures);
+        cap += strlen(r->id_key[i]) + strlen(r->id_val[i]) + 5;
+    cap += (size_t)p->n * (((size_t)p->nvar + (size_t)p->nobj + (size_t)p->ncon + 2) * (HW_NSGA2_HEX_MAX + 1) + 32);
+    char *buf = malloc(cap), *o = buf;
+    if (buf == NULL)
+        return hw_errorf(err, errn, HW_ERR_NOMEM, "%s: out of memory for the checkpoint", path);
+    o += snprintf(o, cap, "%s\n", MAGIC);
+    for (int i = 0; i < r->nid; i++)
+        o += snprintf(o, cap - (size_t)(o - buf), "id %s %s\n", r->id_key[i], r->id_val[i]);
+    o += snprintf(o, cap - (size_t)(o - buf), "generation %d\nevals %ld\nfailures %ld", r->generation, r->evals,
+                  r->failures);
     for (int k = 0; k < HW_NSGA2_NKIND; k++)
-        fprintf(fp, " %ld", r->fail_kind[k]);
-    fprintf(fp, "\nrng");
+        o += snprintf(o, cap - (size_t)(o - buf), " %ld", r->fail_kind[k]);
+    o += snprintf(o, cap - (size_t)(o - buf), "\nrng");
     for (int k = 0; k < 4; k++)
-        fprintf(fp, " %016" PRIx64, r->rng.s[k]);
-    fputc('\n', fp);
+        o += snprintf(o, cap - (size_t)(o - buf), " %016" PRIx64, r->rng.s[k]);
+    *o++ = '\n';
     for (int i = 0; i < p->n; i++) {
-        fprintf(fp, "ind");
-        put_doubles(fp, p->x + (size_t)i * p->nvar, p->nvar);
-        put_doubles(fp, p->f + (size_t)i * p->nobj, p->nobj);
+        memcpy(o, "ind", 3);
+        o = put_doubles(o + 3, p->x + (size_t)i * p->nvar, p->nvar);
+        o = put_doubles(o, p->f + (size_t)i * p->nobj, p->nobj);
         if (p->ncon > 0)
-            put_doubles(fp, p->g + (size_t)i * p->ncon, p->ncon);
-        fprintf(fp, " %a %d %d %a\n", p->cv[i], p->status[i], p->rank[i], p->crowd[i]);
+            o = put_doubles(o, p->g + (size_t)i * p->ncon, p->ncon);
+        o = put_doubles(o, &p->cv[i], 1);
+        *o++ = ' ';
+        o += fmt_long(o, p->status[i]);
+        *o++ = ' ';
+        o += fmt_long(o, p->rank[i]);
+        o = put_doubles(o, &p->crowd[i], 1);
+        *o++ = '\n';
     }
-    fprintf(fp, "end\n");
-    int bad = ferror(fp) != 0;
-    bad |= fflush(fp) != 0;
-    bad |= fsync(fileno(fp)) != 0;
-    bad |= fclose(fp) != 0;
-    if (bad || rename(tmp, path) != 0) {
+    memcpy(o, "end\n", 4);
+    o += 4;
+    HW_ASSERT((size_t)(o - buf) <= cap);
+    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd < 0) {
         int e = errno;
+        free(buf);
+        return hw_errorf(err, errn, HW_ERR_IO, "%s: cannot write: %s", tmp, strerror(e));
+    }
+    int bad = write_all(fd, buf, (size_t)(o - buf)) != 0;
+    bad |= fsync(fd) != 0;
+    int e = errno;
+    bad |= close(fd) != 0;
+    free(buf);
+    if (bad || rename(tmp, path) != 0) {
+        e = bad ? e : errno;
         remove(tmp);
         return hw_errorf(err, errn, HW_ERR_IO, "%s: cannot write checkpoint: %s", path, strerror(e));
     }
-    fsync_dir_of(path); /* best effort: the rename itself is atomic */
     return 0;
 }
 

@@ -22,9 +22,15 @@ struct hw_nsga2 {
     long evals, failures;
     long fail_kind[HW_NSGA2_NKIND];
     int stop;                /* on_generation asked to stop */
+    double ckpt_time;        /* CLOCK_MONOTONIC seconds of the last checkpoint write */
     int nid;                 /* identity entries (checkpoint.c) */
     char **id_key, **id_val; /* (nid) owned copies */
 };
+
+/* C99 %a of v exactly as glibc's printf writes it, into out (HW_NSGA2_HEX_MAX bytes, no NUL);
+ * returns the length (checkpoint.c). */
+#define HW_NSGA2_HEX_MAX 24
+int hw_nsga2_fmt_hex(char *out, double v);
 
 /* Build the run's identity from cfg.identity and its own settings (checkpoint.c); free it. */
 int hw_nsga2_identity_build(hw_nsga2 *r, char *err, size_t errn);

@@ -254,11 +254,17 @@ struct hw_nsga2_config {
     FILE *progress;             /* one status line per generation, NULL = quiet */
     int (*on_generation)(void *ctx, const hw_nsga2_progress *p); /* nonzero return stops the run */
     void *on_generation_ctx;
-    const char *checkpoint_path; /* written atomically after every generation, NULL = none */
+    const char *checkpoint_path; /* written atomically (hw_nsga2_save_checkpoint), NULL = none: after
+                                  * generation 0, as checkpoint_every / checkpoint_seconds say, and
+                                  * after the last generation */
+    int checkpoint_every;        /* after every this many generations (default 1; <= 0 means 1) */
+    double checkpoint_seconds;   /* > 0: instead after the first generation that ends at least this
+                                  * many seconds (monotonic clock) after the last write (default 0) */
     hw_nsga2_identity identity;  /* recorded in the checkpoint and checked on load (default empty) */
 };
 
-/* Defaults: N 100, generations 0, max_evals 25000, seed 1, pc 0.9, eta_c 20, pm 1/n, eta_m 20. */
+/* Defaults: N 100, generations 0, max_evals 25000, seed 1, pc 0.9, eta_c 20, pm 1/n, eta_m 20,
+ * checkpoint every generation. */
 hw_nsga2_config hw_nsga2_default_config(void);
 
 /* ---- the run ------------------------------------------------------------------------------- */
@@ -286,7 +292,8 @@ int hw_nsga2_checkpoint_begin(hw_nsga2 *run, const char *path, int resume, int f
 int hw_nsga2_save_checkpoint(const hw_nsga2 *run, const char *path, char *err, size_t errn);
 /* One step: the first call creates and evaluates the initial population (generation 0); each later
  * call does one generation (selection, variation, evaluation of N offspring, survival).  Then writes
- * the checkpoint (if configured), the progress line and calls on_generation. */
+ * the progress line, calls on_generation and writes the checkpoint when it is due (see
+ * checkpoint_path). */
 int hw_nsga2_step(hw_nsga2 *run, const hw_nsga2_evaluator *ev, char *err, size_t errn);
 /* 1 when the generation or evaluation budget is used up or on_generation asked to stop. */
 int hw_nsga2_done(const hw_nsga2 *run);

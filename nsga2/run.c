@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "nsga2/internal.h"
 
@@ -19,6 +20,7 @@ hw_nsga2_config hw_nsga2_default_config(void)
     c.eta_c = 20.0;
     c.pm = -1.0;
     c.eta_m = 20.0;
+    c.checkpoint_every = 1;
     return c;
 }
 
@@ -105,6 +107,9 @@ int hw_nsga2_create(hw_nsga2 **out, const hw_nsga2_config *cfg, const hw_nsga2_p
         !(cfg->eta_m >= 0.0))
         return hw_errorf(err, errn, HW_ERR_INVALID,
                          "need 0 <= pc <= 1, pm <= 1 (negative = 1/n), eta_c >= 0, eta_m >= 0");
+    if (!(cfg->checkpoint_seconds >= 0.0) || cfg->checkpoint_seconds > 1e9)
+        return hw_errorf(err, errn, HW_ERR_INVALID, "checkpoint_seconds must be in [0, 1e9] (got %g)",
+                         cfg->checkpoint_seconds);
     if (prob->nvar < 1 || prob->nobj < 1 || prob->ncon < 0 || !prob->lower || !prob->upper)
         return hw_errorf(err, errn, HW_ERR_INVALID, "problem needs nvar >= 1, nobj >= 1, ncon >= 0, bounds");
     for (int j = 0; j < prob->nvar; j++)
@@ -329,6 +334,25 @@ int hw_nsga2_done(const hw_nsga2 *r)
     return 0;
 }
 
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* Whether the generation just finished gets a checkpoint: generation 0 and the last always (a run
+ * killed early leaves a checkpoint that marks its folder; a finished one leaves its end state). */
+static int checkpoint_due(const hw_nsga2 *r)
+{
+    if (r->generation == 0 || hw_nsga2_done(r))
+        return 1;
+    if (r->cfg.checkpoint_seconds > 0.0)
+        return now_s() - r->ckpt_time >= r->cfg.checkpoint_seconds;
+    int every = r->cfg.checkpoint_every > 0 ? r->cfg.checkpoint_every : 1;
+    return r->generation % every == 0;
+}
+
 int hw_nsga2_step(hw_nsga2 *r, const hw_nsga2_evaluator *ev, char *err, size_t errn)
 {
     int N = r->cfg.pop_size, nv = r->prob.nvar, st;
@@ -364,9 +388,11 @@ int hw_nsga2_step(hw_nsga2 *r, const hw_nsga2_evaluator *ev, char *err, size_t e
     r->generation++;
     /* report first: a run killed between the two re-does this generation on resume */
     report(r);
-    if (r->cfg.checkpoint_path != NULL &&
-        (st = hw_nsga2_save_checkpoint(r, r->cfg.checkpoint_path, err, errn)) != 0)
-        return st;
+    if (r->cfg.checkpoint_path != NULL && checkpoint_due(r)) {
+        if ((st = hw_nsga2_save_checkpoint(r, r->cfg.checkpoint_path, err, errn)) != 0)
+            return st;
+        r->ckpt_time = now_s();
+    }
     return 0;
 }
 

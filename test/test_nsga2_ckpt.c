@@ -2,7 +2,8 @@
  * records (problem name, content hash, program, sizes, settings, operators, bounds, the caller's
  * fields) refuses a checkpoint of another run naming each entry that differs with both values, and an
  * old format-1 checkpoint with a message saying what to do; hw_nsga2_checkpoint_begin refuses to
- * overwrite an existing checkpoint unless forced; the FNV-1a hash against its published test vectors. */
+ * overwrite an existing checkpoint unless forced; checkpoint_every / checkpoint_seconds; the hex-float
+ * writer against printf's %a; the FNV-1a hash against its published test vectors. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -15,6 +16,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "nsga2/internal.h"
 #include "nsga2/nsga2.h"
 #include "test/util.h"
 
@@ -351,6 +353,97 @@ static void test_hash(void **state)
     assert_int_equal(hwt_rmtree(dir), 0);
 }
 
+/* The checkpoint's own %a writer prints exactly what glibc's printf prints, for special values and
+ * a million random bit patterns (every exponent, subnormals included). */
+static void test_hex_format(void **state)
+{
+    (void)state;
+    const double special[] = {0.0, -0.0, 1.0, -1.0, 0.5, 3.0, 0.1, 1e300, -2.5e-300, 4.9406564584124654e-324,
+                              2.2250738585072009e-308, 2.2250738585072014e-308, 1.7976931348623157e308,
+                              (double)INFINITY, -(double)INFINITY, (double)NAN, -(double)NAN, HW_NSGA2_FAIL_F};
+    char a[64], b[64];
+    hw_nsga2_rng g;
+    hw_nsga2_rng_seed(&g, 42);
+    const int n = 1000000, ns = (int)(sizeof special / sizeof special[0]);
+    for (int i = 0; i < ns + n; i++) {
+        double v;
+        if (i < ns)
+            v = special[i];
+        else {
+            uint64_t u = hw_nsga2_rng_next(&g);
+            if (i % 4 == 0)
+                u &= ~(UINT64_C(0x7ff) << 52); /* subnormal or zero */
+            else if (i % 4 == 1)
+                u &= ~((UINT64_C(1) << 40) - 1); /* short mantissa: trailing zeros stripped */
+            memcpy(&v, &u, sizeof v);
+        }
+        int k = hw_nsga2_fmt_hex(a, v);
+        assert_true(k > 0 && k <= HW_NSGA2_HEX_MAX);
+        a[k] = '\0';
+        snprintf(b, sizeof b, "%a", v);
+        if (strcmp(a, b) != 0)
+            fail_msg("%d: wrote '%s', printf '%s'", i, a, b);
+    }
+}
+
+/* Generation in the checkpoint at path, -1 if none. */
+static int ckpt_gen(const char *path)
+{
+    char *s = hwt_read_file(path, NULL);
+    if (s == NULL)
+        return -1;
+    const char *g = strstr(s, "\ngeneration ");
+    int gen = g ? atoi(g + 12) : -1;
+    free(s);
+    return gen;
+}
+
+/* checkpoint_every 3 over 10 generations writes after 0, 3, 6, 9 and 10 (the last); checkpoint_seconds
+ * far in the future writes after 0 and the last only. */
+static void test_checkpoint_schedule(void **state)
+{
+    (void)state;
+    char dir[256], path[512], err[512];
+    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "nsga2_sched"), 0);
+    snprintf(path, sizeof path, "%s/ck.txt", dir);
+    hw_nsga2_bench b;
+    hw_nsga2_bench_init(&b, "ZDT1", 0, 0, NULL, 0);
+    hw_nsga2_serial s = {hw_nsga2_bench_eval, &b};
+    hw_nsga2_evaluator ev = hw_nsga2_serial_evaluator(&s);
+    for (int mode = 0; mode < 2; mode++) {
+        hw_nsga2_config c = hw_nsga2_default_config();
+        c.pop_size = 12;
+        c.max_evals = 0;
+        c.generations = 10;
+        c.checkpoint_path = path;
+        if (mode == 0)
+            c.checkpoint_every = 3;
+        else
+            c.checkpoint_seconds = 1e6;
+        hw_nsga2 *r;
+        assert_int_equal(hw_nsga2_create(&r, &c, &b.prob, err, sizeof err), 0);
+        unlink(path);
+        int seen[11];
+        for (int gen = 0; gen <= 10; gen++) {
+            assert_int_equal(hw_nsga2_step(r, &ev, err, sizeof err), 0);
+            seen[gen] = ckpt_gen(path);
+        }
+        assert_true(hw_nsga2_done(r));
+        const int want[2][11] = {{0, 0, 0, 3, 3, 3, 6, 6, 6, 9, 10}, {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 10}};
+        for (int gen = 0; gen <= 10; gen++)
+            if (seen[gen] != want[mode][gen])
+                fail_msg("mode %d: after generation %d the checkpoint is of %d, expected %d", mode, gen, seen[gen],
+                         want[mode][gen]);
+        hw_nsga2_destroy(&r);
+    }
+    hw_nsga2_config c = hw_nsga2_default_config();
+    c.checkpoint_seconds = NAN;
+    hw_nsga2 *r;
+    assert_int_equal(hw_nsga2_create(&r, &c, &b.prob, err, sizeof err), HW_ERR_INVALID);
+    assert_non_null(strstr(err, "checkpoint_seconds"));
+    assert_int_equal(hwt_rmtree(dir), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -359,6 +452,8 @@ int main(void)
         cmocka_unit_test(test_identity_run_entries),
         cmocka_unit_test(test_old_format_and_foreign_files),
         cmocka_unit_test(test_checkpoint_begin),
+        cmocka_unit_test(test_hex_format),
+        cmocka_unit_test(test_checkpoint_schedule),
         cmocka_unit_test(test_hash),
     };
     return cmocka_run_group_tests_name("nsga2_ckpt", tests, NULL, NULL);

@@ -44,6 +44,10 @@ static void test_usage_errors(void **state)
         "--problem BNH --nobj 3",
         "--problem ZDT1 --evals 10",               /* below the population */
         "--problem",                               /* missing value */
+        "--problem ZDT1 --checkpoint-every 0",
+        "--problem ZDT1 --checkpoint-every 0s",
+        "--problem ZDT1 --checkpoint-every xs",
+        "--problem ZDT1 --checkpoint-every s",
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         int st = run(bad[i], out, sizeof out);
@@ -197,7 +201,8 @@ static void test_kill_and_resume(void **state)
         dup2(devnull, 1);
         dup2(devnull, 2);
         execl(hwt_hillwalk(), "hillwalk", "nsga2", "--problem", "ZDT1", "--pop", "20", "--generations", "40", "--seed",
-              "7", "--eval-delay-ms", "2", "--quiet", "--workers", "2", "--out", b, (char *)NULL);
+              "7", "--eval-delay-ms", "2", "--quiet", "--workers", "2", "--checkpoint-every", "1", "--out", b,
+              (char *)NULL);
         _exit(127);
     }
     /* kill once a few generations are checkpointed: it is then evaluating the next one (20
