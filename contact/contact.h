@@ -1,4 +1,4 @@
-/* hillwalk — penalty ground contact for foot points (DESIGN.md §4.3).
+/* hillwalk — penalty ground contact for foot points (ARCHITECTURE.md).
  *
  * Ground: the level line y = ground_y (world frame: x forward, y up).  Each contact point is a named
  * skeleton point (heel and ball of each foot) with its own law:

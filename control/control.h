@@ -3,7 +3,7 @@
  * The controller is data (model-file sections `state_machines:` and `controllers:`), and it is pure:
  * it never touches the integrator or the physics.  The model hands it "sensor snapshots"
  * (hw_ctrl_io) — one per distinct sensory delay, taken from the recorded solution at t − delay — and
- * gets back a stimulation per muscle (DESIGN.md §4.4, Eq. 3.5–3.11 style terms):
+ * gets back a stimulation per muscle (ARCHITECTURE.md, Eq. 3.5–3.11 style terms):
  *
  *     S_m = clamp( Σ_terms active in the current state   gain · scale · gate( kp·(x − x0) + kd·ẋ ) ,
  *                  s_min, s_max )
@@ -22,7 +22,7 @@
  * Entering a state may request actions (engage / disengage a named clutch); the model executes them.
  * Every transition is logged with its time.
  *
- * Delay scheme (DESIGN.md §4.4): the model evaluates each snapshot from the integrator's history at
+ * Delay scheme (ARCHITECTURE.md): the model evaluates each snapshot from the integrator's history at
  * t − delay (hw_sim_history_eval), the integrator's step being capped at the shortest delay.  This
  * module only lists the distinct delays (hw_ctrl_delay).
  *

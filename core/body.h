@@ -9,7 +9,7 @@
  * at the body's joint (the base: at its reference point, the hip for the HAT); all geometry (joint
  * position in the parent, centre of mass, named points) is given in the body's frame, and at q = 0 all
  * frames are aligned with the world.  A joint coordinate is the child's rotation relative to its parent.
- * Reported (clinical) joint angles are sign·q + offset (DESIGN.md §3), stored per joint.
+ * Reported (clinical) joint angles are sign·q + offset (ARCHITECTURE.md), stored per joint.
  *
  * hw_skeleton is constant after loading (the "model"); hw_kin is caller-owned workspace/state derived
  * from (q, q̇) (the "data").  Nothing here allocates after hw_skeleton_create / load. */

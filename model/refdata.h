@@ -10,7 +10,7 @@
  *   percent,hip_angle,knee_angle,ankle_angle,hip_moment,knee_moment,ankle_moment[,optional...]
  * Required columns: percent (gait cycle 0..100, strictly increasing, first 0, last <= 100) and the
  * six angle/moment columns.  Optional: hip_power, knee_power, ankle_power, grf_x, grf_y, and "<col>_sd"
- * for any data column.  Signs (DESIGN.md §3): hip flexion +, knee flexion +, ankle dorsiflexion +;
+ * for any data column.  Signs (ARCHITECTURE.md): hip flexion +, knee flexion +, ankle dorsiflexion +;
  * internal moments hip extensor +, knee extensor +, ankle plantarflexor +; GRF forward +, up +
  * (one leg, the leg whose heel strike starts the cycle).
  *

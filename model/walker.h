@@ -12,7 +12,7 @@
  * relaxes faster than v_y lose its force while still in the ground and regain it a moment later;
  * that chatter must not be read as lift-off and touch-down of the leg.
  *
- * Delays (DESIGN.md §4.4): snapshots are evaluated from the integrator history at t − delay (cubic
+ * Delays (ARCHITECTURE.md): snapshots are evaluated from the integrator history at t − delay (cubic
  * Hermite between accepted steps) and the step is capped at the shortest delay.  Snapshots are
  * cached per t, so the finite-difference Jacobian (same t, perturbed y) reuses them.
  *

@@ -1,4 +1,4 @@
-/* hillwalk — the figures and OpenSim files of a walking run (DESIGN.md §8), written with the shared
+/* hillwalk — the figures and OpenSim files of a walking run (ARCHITECTURE.md), written with the shared
  * output layer (model/plot.h) from a finished hw_walker and its hw_gait_summary:
  *   angles.svg      hip/knee/ankle angle over the gait cycle, model mean ± SD vs the reference ± SD
  *   moments.svg     joint moments, model mean ± SD vs the reference

@@ -1,6 +1,6 @@
 /* Hill-type MTU laws and state derivatives (thesis Eq. 3.1–3.4, Geyer & Herr 2010).
  *
- * Regularisation of the force-velocity inversion (DESIGN.md §4.2 asks for it to be documented):
+ * Regularisation of the force-velocity inversion (ARCHITECTURE.md asks for it to be documented):
  *  1. The force balance F_SE + F_BE = (a·f_l·Fmax + F_PE)·f_v is solved for f_v with the denominator
  *     D = a·f_l·Fmax + F_PE floored at D_min = HW_HILL_DEN_MIN·Fmax (a continuous max()).  With the
  *     stimulation clamp S ≥ 0.01 the activation stays ≥ 0.01, so D < D_min needs f_l < 1e-4, i.e.

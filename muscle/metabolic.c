@@ -1,6 +1,6 @@
 /* Muscle metabolic power (thesis Eq. 3.13 and two published alternatives).
  *
- * Minetti & Alexander 1997 (J. theor. Biol. 186:467–476), DESIGN.md §4.2 default:
+ * Minetti & Alexander 1997 (J. theor. Biol. 186:467–476), ARCHITECTURE.md default:
  *   Ė = P(u)·a·Fmax·v_max,   u = v_CE/v_max(thesis) = −v_CE/V (shortening positive), clamped to [−1, 1],
  *   P(u) = (0.054 + 0.506u + 2.46u²)/(1 − 1.13u + 12.8u² − 1.64u³)  for u ≥ 0 (their fit, shortening).
  *   Lengthening branch (u < 0; the fit is for shortening only and the thesis's P is unpublished): the

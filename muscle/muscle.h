@@ -5,7 +5,7 @@
  * the state vector; this module only evaluates laws.  (SECs, passive springs, the Achilles junction
  * are declared in muscle/sec.h.)
  *
- * Sign conventions (DESIGN.md §4.2, thesis §3.1.2):
+ * Sign conventions (ARCHITECTURE.md, thesis §3.1.2):
  *   - lengths in m, forces in N, time in s;
  *   - v_CE > 0 is lengthening (eccentric), v_CE < 0 shortening (concentric), as in the thesis;
  *   - hw_hill_params.v_max is the POSITIVE magnitude of the maximum shortening speed, m/s (the thesis

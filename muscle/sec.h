@@ -6,7 +6,7 @@
  * rates): no allocation, no global state, safe to call from CVODE right-hand-side, root and event
  * callbacks.  The caller (model assembly) owns the discrete state structs and the state vector.
  *
- * Angles.  Every element works on the CLINICAL joint angles of DESIGN.md §3 (rad; hip flexion +,
+ * Angles.  Every element works on the CLINICAL joint angles of ARCHITECTURE.md (rad; hip flexion +,
  * knee flexion +, ankle dorsiflexion +): θ = joint_sign·q + joint_offset of the skeleton joint.
  * The torques returned (τ, N·m) are generalised forces conjugate to those clinical angles
  * (τ = −∂V/∂θ for a spring of potential V): a positive τ drives the clinical angle up.  The

@@ -1,4 +1,4 @@
-/* Robustness of the walker and its CLI (notes/audit.md gaps; notes/robustness.md):
+/* Robustness of the walker and its CLI:
  *  - every subcommand: --help prints usage and exits 0, no "usage: usage:", bad options exit 2;
  *  - simulate --duration / params run.duration / hw_walker_init: range checked before any cast
  *    (1e308, nan, inf, 0, > 3600 s), the 1 ms record grows past its first chunk;

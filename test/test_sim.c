@@ -140,7 +140,7 @@ static void test_error_shrinks_with_tolerance(void **state)
         le[i] = log10(m.err);
     }
     /* Least-squares slope of log(error) vs log(tol).  Tolerance proportionality of CVODE's BDF is
-     * roughly linear; observed slope 0.87 (notes/issue2-sim.md).  Bound 0.8: a driver that ignored
+     * roughly linear; observed slope 0.87.  Bound 0.8: a driver that ignored
      * the tolerance (slope 0) or sampled wrongly (error floor) fails. */
     double mx = 0, my = 0;
     for (int i = 0; i < NT; i++) {

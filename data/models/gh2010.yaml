@@ -23,10 +23,10 @@ run:
   output_dt: 0.001
   ground_sink: 0.002                 # m: stance foot starts 2 mm into the ground (in contact)
 
-# Tolerances by the convergence study in bench/bench_walk (notes/issue6.md): joint velocities and
+# Tolerances by the convergence study in bench/bench_walk (docs/RESULTS.md): joint velocities and
 # activations get looser absolute tolerances (1e-3 rad/s, 1e-5): the ankle velocities and activations
 # were the step-limiting components; results agree with a 100x tighter run to ~1e-4.
-# BDF order at most 3 (notes/walker-speed.md): with orders 4-5 allowed CVODE spends ~half its steps
+# BDF order at most 3 (same study): with orders 4-5 allowed CVODE spends ~half its steps
 # there, yet the step count hardly responds to the tolerance (x10 looser: 5 % fewer steps, speed off
 # by 11 %) - the high orders are stability-limited on this model.  With max_order 3, vs 100x tighter:
 # speed 5.8e-4, step length 9.2e-5, COT 1.6e-5 relative (max_order 5: 1.5e-3, 2.0e-4, 6.2e-5); x3
@@ -83,7 +83,7 @@ controllers:
     # positive-part gate on the PD term (only the total stimulation is clamped to [0.01, 1]), and the PD
     # acts in stance only: in the trailing leg's double support that leg does swing initiation alone.
     # (An earlier reading gated the PD term positive and kept it on in double support; the trunk then
-    # settled at 10.7 deg lean and the walker took fast short steps, 128 /min: notes, gh2010 diagnosis.)
+    # settled at 10.7 deg lean and the walker took fast short steps, 128 /min.)
     - {name: hip_s0, muscle: GLU_$leg, machine: leg, states: [stance, ds], const: 0.05}
     - {name: ham_s0, muscle: HAM_$leg, machine: leg, states: [stance, ds], const: 0.05}
     - {name: hfl_s0, muscle: HFL_$leg, machine: leg, states: [stance, ds], const: 0.05}

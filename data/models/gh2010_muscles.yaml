@@ -7,7 +7,7 @@
 #
 # Schema of the `muscles:` section (read by muscle/muscle_doc.c, hw_muscles_from_doc; unknown keys are
 # errors with file:line; SI units unless stated):
-#   metabolics: minetti | umberger | bhargava       (optional, default minetti; DESIGN.md 4.2)
+#   metabolics: minetti | umberger | bhargava       (optional, default minetti; ARCHITECTURE.md)
 #   defaults: {...}    any muscle key except name/joints, used where a muscle does not set it
 #   list: sequence of muscles, each
 #     name          unique name (referred to by controllers)

@@ -22,7 +22,7 @@
 # Frames: world x forward, y up, angles counter-clockwise positive.  Each body frame has its origin at
 # its joint (the HAT's at the hip); at q = 0 every frame is aligned with the world: the body stands
 # straight, legs vertical, feet flat (heel-ball line horizontal through the ankle, GH2010's
-# phi12 = 90 deg).  Clinical angles (DESIGN.md section 3): hip flexion = +q_hip, knee flexion = -q_knee,
+# phi12 = 90 deg).  Clinical angles (ARCHITECTURE.md): hip flexion = +q_hip, knee flexion = -q_knee,
 # ankle dorsiflexion = +q_ankle.
 gravity: 9.81
 

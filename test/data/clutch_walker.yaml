@@ -15,7 +15,7 @@ run:
   output_dt: 0.001
   ground_sink: 0.002                 # m: stance foot starts 2 mm into the ground (in contact)
 
-# Tolerances by the convergence study in bench/bench_walk (notes/issue6.md): joint velocities and
+# Tolerances by the convergence study in bench/bench_walk (docs/RESULTS.md): joint velocities and
 # activations get looser absolute tolerances (1e-3 rad/s, 1e-5): the ankle velocities and activations
 # were the step-limiting components; results agree with a 100x tighter run to ~1e-4.
 integrator: {solver: klu, rtol: 1.0e-6, atol: 1.0e-8, atol_qd: 1.0e-3, atol_a: 1.0e-5, max_order: 3}
@@ -72,7 +72,7 @@ controllers:
     # positive-part gate on the PD term (only the total stimulation is clamped to [0.01, 1]), and the PD
     # acts in stance only: in the trailing leg's double support that leg does swing initiation alone.
     # (An earlier reading gated the PD term positive and kept it on in double support; the trunk then
-    # settled at 10.7 deg lean and the walker took fast short steps, 128 /min: notes, gh2010 diagnosis.)
+    # settled at 10.7 deg lean and the walker took fast short steps, 128 /min.)
     - {name: hip_s0, muscle: GLU_$leg, machine: leg, states: [stance, ds], const: 0.05}
     - {name: ham_s0, muscle: HAM_$leg, machine: leg, states: [stance, ds], const: 0.05}
     - {name: hfl_s0, muscle: HFL_$leg, machine: leg, states: [stance, ds], const: 0.05}
