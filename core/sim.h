@@ -6,8 +6,13 @@
  * the Jacobian for KLU (finite differences with column colouring).  Events are root functions with a
  * direction and a handler that may change discrete state (and y); the driver locates the root,
  * calls the handler and re-initialises CVODE.  Accepted steps are recorded in a history that
- * right-hand sides may read at t − delay.  This header includes no SUNDIALS header: core/sim_cvode.c
- * is the only file of the project that does.
+ * right-hand sides may read at t − delay.
+ *
+ * This header is the integrator's whole API and includes no SUNDIALS header.  The implementation is
+ * core/sim*.c (the driver's set-up in sim.c and its run in sim_run.c, the Jacobian in sim_jac.c, the
+ * static elimination in sim_elim.c, the dense LU in sim_dense.c, the vector kernels in sim_vec.c,
+ * the history in sim_history.c; core/sim_internal.h, private, is what they share): these are the
+ * only files of hillwalk that include SUNDIALS or KLU headers.
  *
  * Callback return convention (CVODE's): 0 ok, > 0 recoverable (the step is retried smaller: use it for
  * a non-finite value or a length out of domain), < 0 fatal.  Callbacks never allocate. */
@@ -32,7 +37,7 @@ typedef struct hw_sim_config {
     int max_order;       /* BDF order limit, 1..5 (default 5) */
     long max_steps;      /* maximum internal steps per hw_sim_run call, 0 = unlimited */
     int profile;         /* nonzero: time RHS / Jacobian / linear solve / events (wall clock) */
-    /* (Added for issue 6) KLU solver only; default 1.  1 = where the declared pattern lets
+    /* KLU solver only; default 1.  1 = where the declared pattern lets
      * variables be eliminated without fill (diagonal pivots, in an order fixed at start: e.g. a
      * part whose derivative is another part, activations, CE lengths), do that and factor the core
      * left densely with partial pivoting, handing any set-up whose eliminations grow the entries by
@@ -57,7 +62,7 @@ typedef int (*hw_step_fn)(double t, const double *y, void *user);
 typedef int (*hw_output_fn)(double t, const double *y, void *user);
 
 enum { HW_SIM_CONTINUE = 0, HW_SIM_STOP = 1 };
-/* (Added) A handler may return HW_SIM_UNCHANGED: continue, and the handler changed neither y nor
+/* A handler may return HW_SIM_UNCHANGED: continue, and the handler changed neither y nor
  * anything the RHS reads (e.g. a gait event that only counts or logs).  When every handler fired at
  * a root returns it, the driver continues the integration without re-initialising CVODE (no order-1
  * restart, no new Jacobian); the root still counts in events, not in reinits. */
@@ -78,13 +83,12 @@ typedef struct hw_sim_stats {
     int last_order;
     double last_step;
     double time_rhs, time_jac, time_lin, time_events, time_total; /* s of wall clock, if profiled */
-    /* Added by the driver (issue 2): */
     int jac_colors;        /* column colours of the sparse FD Jacobian (RHS calls per Jacobian); 0 dense */
     long roots_ignored;    /* root returns dropped by the re-fire guard just after a re-initialisation */
     long history_points;   /* points currently held by the history (0 if disabled) */
     long history_dropped;  /* points dropped while still inside `keep` (history hard cap reached) */
     long warnings;         /* CVODE warnings (e.g. t + h = t), text of the last in hw_sim_message if failed */
-    /* Added for issue 6 (KLU with static elimination, cfg.static_elim = 1; all 0 otherwise): */
+    /* KLU with static elimination (cfg.static_elim = 1; all 0 otherwise): */
     int lin_peeled;        /* variables eliminated with static pivots */
     int lin_core;          /* size of the dense core */
     long lin_fallbacks;    /* set-ups handed to KLU because a static pivot failed */
@@ -112,7 +116,7 @@ int hw_sim_set_step_callback(hw_sim *sim, hw_step_fn fn, void *user);
 int hw_sim_set_output(hw_sim *sim, double dt, hw_output_fn fn, void *user);
 /* Keep the accepted solution for at least `keep` seconds so that RHS evaluations can read
  * y(t − d) for d ≤ keep; min_delay (> 0) caps the step so that t − d never passes the last accepted
- * point (DESIGN.md §4.4).  The history grows as needed between steps (never inside a callback) up
+ * point (a delayed read never extrapolates).  The history grows as needed between steps (never inside a callback) up
  * to 64 MiB; beyond that the oldest points go even inside `keep` (counted in history_dropped). */
 int hw_sim_enable_history(hw_sim *sim, double keep, double min_delay);
 
@@ -120,7 +124,7 @@ int hw_sim_enable_history(hw_sim *sim, double keep, double min_delay);
 /* Initialise at (t0, y0).  May be called again to restart (clears history). */
 int hw_sim_start(hw_sim *sim, double t0, const double *y0);
 /* Integrate to t_end (or until stopped); returns hw_sim_outcome.  y at the final time is in
- * hw_sim_state().  Details (core/sim_cvode.c): hw_sim_state / hw_sim_time are the last accepted point
+ * hw_sim_state().  Details (core/sim_run.c): hw_sim_state / hw_sim_time are the last accepted point
  * (or event); a stopped run may be continued by calling hw_sim_run again; a failed one needs
  * hw_sim_start.  Groups whose roots fire at the same instant are handled together (all their handlers,
  * in registration order, then one re-initialisation); a root of a component that fired at the last
@@ -140,7 +144,7 @@ int hw_sim_history_eval(const hw_sim *sim, double t, double *y);
  * after events); rhs_evals_jac: calls for finite-difference Jacobians (KLU: one per colour per
  * Jacobian; dense: CVODE's internal difference quotients).  lin_solves = Newton iterations. */
 void hw_sim_get_stats(const hw_sim *sim, hw_sim_stats *st);
-/* Diagnostic (added for issue 6): per component, |estimated local error × error weight| of the last
+/* Diagnostic: per component, |estimated local error × error weight| of the last
  * accepted step (CVodeGetEstLocalErrors × CVodeGetErrWeights; CVODE accepts a step when the WRMS norm
  * of these, times its error constant, is ≤ 1), into e[hw_sim_size(sim)] (caller storage).  Meant for
  * the step callback; right after a re-initialisation there is no estimate (all 0).  Uses the
@@ -148,11 +152,11 @@ void hw_sim_get_stats(const hw_sim *sim, hw_sim_stats *st);
 int hw_sim_weighted_errors(hw_sim *sim, double *e);
 /* Last failure message (CVODE flag name and text, or a callback's), "" if none. */
 const char *hw_sim_message(const hw_sim *sim);
-/* Why the run failed (added for the walker's outcome; compatible addition): HW_SIM_FAIL_NONE if it
- * has not failed since hw_sim_start, HW_SIM_FAIL_RHS if CVODE gave up on right-hand-side failures
- * (its flags CV_RHSFUNC_FAIL, CV_FIRST_RHSFUNC_ERR, CV_REPTD_RHSFUNC_ERR, CV_UNREC_RHSFUNC_ERR —
- * the ones whose names hw_sim_message shows with "RHSFUNC"), HW_SIM_FAIL_OTHER for anything else
- * (other CVODE flags, max_steps, the stall guard, a fatal handler, ...). */
+/* Why the run failed: HW_SIM_FAIL_NONE if it has not failed since hw_sim_start, HW_SIM_FAIL_RHS if
+ * CVODE gave up on right-hand-side failures (its flags CV_RHSFUNC_FAIL, CV_FIRST_RHSFUNC_ERR,
+ * CV_REPTD_RHSFUNC_ERR, CV_UNREC_RHSFUNC_ERR — the ones whose names hw_sim_message shows with
+ * "RHSFUNC"), HW_SIM_FAIL_OTHER for anything else (other CVODE flags, max_steps, the stall guard, a
+ * fatal handler, ...). */
 typedef enum hw_sim_failure {
     HW_SIM_FAIL_NONE = 0,
     HW_SIM_FAIL_RHS = 1,
@@ -160,41 +164,10 @@ typedef enum hw_sim_failure {
 } hw_sim_failure;
 hw_sim_failure hw_sim_failure_kind(const hw_sim *sim);
 
-/* Self-check (added for issue 6): the driver replaces SUNDIALS' serial vector kernels with its own
- * (compiled with the project's flags; the packaged library is built without optimisation) that
- * must give bit-identical results.  This compares every replaced kernel with the library's on
- * vectors of length n (1..4096) drawn from `seed`, over all special cases of N_VLinearSum and
- * N_VScale (a, b in {±1, 0, ±2, ...}, z aliased to x or y).  Allocates; not for callbacks.
- * Returns 0, HW_ERR_NUMERIC with the first difference in err, or another negative status. */
-int hw_sim_check_vector_ops(int n, unsigned seed, char *err, size_t nerr);
-
-/* Self-check (added for issue 6) of the KLU path's static elimination (cfg.static_elim = 1): on 24
- * random n×n patterns (2..128) from `seed` with a dense core and sparse couplings, and random
- * values without diagonal dominance, every factorisation it accepts must solve with a normwise
- * backward error below 1e-8, a tiny static pivot with unit entries through it must be refused,
- * and at least one trial must use it.  Allocates; not for callbacks.  Returns 0, HW_ERR_NUMERIC
- * with the first failure in err, or another negative status. */
-int hw_sim_check_elimination(int n, unsigned seed, char *err, size_t nerr);
-
-/* Self-check (added for issue 6): the dense solver keeps SUNDIALS' algorithm, but its LU
- * (denseGETRF/GETRS) and the dense matrix's zero / copy / scale-add-identity / clone run as the
- * driver's own copies (the packaged library is unoptimised).  This compares them, bit for bit,
- * with the library's on 12 random n×n matrices (1..512) from `seed` (exact zeros, pivoting, one
- * singular matrix that both must refuse alike).  Allocates; not for callbacks.  Returns 0,
- * HW_ERR_NUMERIC with the first difference in err, or another negative status. */
-int hw_sim_check_dense_ops(int n, unsigned seed, char *err, size_t nerr);
-
-/* Self-check (added for issue 6): hw_sim_history_eval finds a query's interval by a guess and a
- * local walk instead of a bisection; this compares the two on the current history (after
- * hw_sim_enable_history and a run of at least 2 points) at every point, its neighbouring
- * doubles, the midpoint and quarter points to the next, and a NaN.  Returns 0, HW_ERR_NUMERIC
- * with the first difference in err, or HW_ERR_INVALID (no history). */
-int hw_sim_check_history_search(const hw_sim *sim, char *err, size_t nerr);
-
-/* Diagnostic for declared patterns (after hw_sim_start): a full finite-difference Jacobian at (t, y)
- * (n + 1 RHS calls; allocates, not for use inside callbacks); counts the entries outside the declared
- * pattern whose magnitude exceeds `thresh`.  Returns that count (≥ 0; the first such entry in
- * *row, *col if non-NULL) or a negative status. */
+/* Diagnostic for a module's declared pattern (after hw_sim_start; the modules' tests call it): a full
+ * finite-difference Jacobian at (t, y) (n + 1 RHS calls; allocates, not for use inside callbacks);
+ * counts the entries outside the declared pattern whose magnitude exceeds `thresh`.  Returns that
+ * count (≥ 0; the first such entry in *row, *col if non-NULL) or a negative status. */
 int hw_sim_check_pattern(hw_sim *sim, double t, const double *y, double thresh, int *row, int *col);
 
 #endif
