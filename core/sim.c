@@ -1,6 +1,7 @@
 /* hillwalk — the integrator driver's set-up: the system's definition (parts, Jacobian pattern,
  * tolerances, events, callbacks), the CVODE objects built from it, and hw_sim_start.  The run itself
- * (steps, events, outputs, statistics) is in sim_run.c; core/sim_internal.h lists the other files.
+ * (steps, events, outputs, statistics) is in sim_run.c: the two halves share only struct hw_sim and
+ * the RHS wrapper, and together would pass 1 000 lines.  core/sim_internal.h lists the other files.
  *
  * - Everything hw_sim_add_part .. hw_sim_enable_history declares is only recorded; the first
  *   hw_sim_start builds the CVODE objects from it (build) and later calls re-initialise them.

@@ -13,8 +13,10 @@
  * The cut follows the calls: the driver calls the other files when it builds and once per step or
  * event; every hot loop (a vector kernel, an elimination solve, a history lookup, a Jacobian) sits in
  * one file together with the helpers it inlines and is entered through a SUNDIALS ops table, a CVODE
- * callback or hw_sim_history_eval, so no hot call crosses a file.  What the files share at run time
- * and is small enough to inline (the profiling clock, the history ring index) is static inline here.
+ * callback or hw_sim_history_eval, calls that were never inlined.  The one call between files inside
+ * a hot path, the Jacobian's RHS call per colour (hw_sim_cv_rhs), was an out-of-line call before the
+ * split too.  What the files share at run time and is small enough to inline (the profiling clock, the
+ * history ring index) is static inline here.
  *
  * These files are the only ones of hillwalk that include SUNDIALS or KLU headers; this header includes
  * the few that declare the types held by struct hw_sim. */

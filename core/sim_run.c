@@ -5,14 +5,16 @@
  *   CVodeGetDky on the last step's interpolating polynomial, so sampling never changes step selection.
  * - Events: one CVodeRootInit over all groups.  At a root, handlers of the groups with a fired
  *   component are called in registration order (all of them, then the run stops if one asked to;
- *   a negative status fails the run at once), then CVodeReInit(t_root, y).  Re-fire guard: CVODE
+ *   a negative status fails the run at once), then CVodeReInit(t_root, y) — unless every one of them
+ *   returned HW_SIM_UNCHANGED: then CVODE carries on from its own state.  Re-fire guard: CVODE
  *   ignores a root function that is exactly zero at the initial time, but the located root lies just
  *   past the crossing, so after a handler g may sit at ±1e-16 and cross again immediately.  A root
  *   of a component that fired at the last event and is reported again within
  *   1000·uround·(|t_e| + |h_last|) (ten times CVODE's own root tolerance) of that event is ignored
  *   (counted in roots_ignored).  Zeno-like chattering beyond that window is the model's business
  *   (max_steps bounds it).
- * - Every accepted step and both sides of every event go into the history (sim_history.c).
+ * - Every accepted step and both sides of every re-initialising event go into the history
+ *   (sim_history.c).
  * - Statistics accumulate from hw_sim_start across re-initialisations (CVodeReInit zeroes CVODE's
  *   counters, so they are banked before each).  lin_solves counts Newton iterations (one linear
  *   solve each).  Profiling ticks are converted to seconds at the end of each hw_sim_run. */
