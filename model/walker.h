@@ -106,6 +106,14 @@ typedef struct hw_walk_sample {
     int state[2];               /* first machine's state per leg */
 } hw_walk_sample;
 
+struct hw_walker;
+/* An observer of a run (e.g. a live publisher): called at every output time, after the sample s has
+ * been recorded, with the state vector y at that time (layout off_q, off_qd, off_a, off_l, off_e of
+ * the walker).  It sees the walker read-only, must not block, and cannot stop or change the run;
+ * s and y are valid during the call only. */
+typedef void (*hw_walk_observer)(void *ctx, const struct hw_walker *w, const hw_walk_sample *s,
+                                 const double *y);
+
 typedef struct hw_walker {
     const hw_walker_model *m;
     hw_sim *sim;
@@ -148,6 +156,10 @@ typedef struct hw_walker {
     long err_dom[HW_WALK_DIAG_MAX];
     long phase_steps[3], restart_steps;
     double phase_time[3], restart_time, t_restart;
+    /* observer called at the output times; NULL (hw_walker_init's default) = none.  Set between
+     * hw_walker_init and hw_walker_run. */
+    hw_walk_observer observer;
+    void *observer_ctx;
     /* work space (RHS) */
     void *ws;
 } hw_walker;
