@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "apps/cmds.h"
+#include "dds/live.h"
 #include "model/plot.h"
 #include "model/refdata.h"
 #include "model/walker.h"
@@ -19,7 +20,8 @@
 static const char USAGE[] =
     "hillwalk simulate [--model FILE] [--params FILE] [--duration S] [--out DIR]\n"
     "                         [--solver klu|dense] [--rtol R] [--atol A] [--ref FILE] [--quiet]\n"
-    "                         [--profile]\n"
+    "                         [--profile] [--live [--live-rate HZ] [--domain N] [--run-id ID]\n"
+    "                         [--live-wait S] [--live-linger S]]\n"
     "  --model FILE     walker model file (default data/models/gh2010.yaml)\n"
     "  --params FILE    parameter overrides (set: {name: value})\n"
     "  --duration S     simulated time, s, 0 < S <= 3600 (default: the model's run.duration, 20)\n"
@@ -27,6 +29,14 @@ static const char USAGE[] =
     "  --ref FILE       reference gait cycle (default data/reference/winter1991_normal.csv)\n"
     "  --profile        time the right-hand side, Jacobian, linear solver and events (summary.json\n"
     "                   \"profile_s\"; the timers cost a few per cent of the run)\n"
+    "  --live           publish the walk's state on DDS while it runs (best-effort: never waits\n"
+    "                   for a reader) and its summary at the end (reliable, transient-local);\n"
+    "                   watch with `hillwalk monitor`\n"
+    "  --live-rate HZ   samples per simulated second (default 100)\n"
+    "  --domain N       DDS domain id 0..230 (default: CYCLONEDDS_URI's, else 0)\n"
+    "  --run-id ID      the run's key on the domain (default host:pid)\n"
+    "  --live-wait S    before the run, wait up to S s for a monitor to connect (default 0)\n"
+    "  --live-linger S  after the run, keep the summary available to late monitors S s (default 0)\n"
     "exit status: 0 when the run was simulated and its outputs written, whatever its outcome\n"
     "  (completed, fell, non-finite state, integrator failure: see summary.json \"outcome\");\n"
     "  1 runtime failure (unreadable or invalid model, parameter or reference file, --out not\n"
@@ -38,7 +48,8 @@ int hw_cmd_simulate(int argc, char **argv)
     const char *ref = "data/reference/winter1991_normal.csv";
     const char *solver = NULL;
     double duration = 0.0, rtol = 0.0, atol = 0.0;
-    int quiet = 0, profile = 0;
+    int quiet = 0, profile = 0, live = 0;
+    hw_live_config lc = hw_live_default_config();
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         int has = i + 1 < argc;
@@ -60,6 +71,31 @@ int hw_cmd_simulate(int argc, char **argv)
             quiet = 1;
         else if (strcmp(a, "--profile") == 0)
             profile = 1;
+        else if (strcmp(a, "--live") == 0)
+            live = 1;
+        else if (strcmp(a, "--run-id") == 0 && has)
+            lc.run_id = argv[++i];
+        else if (strcmp(a, "--domain") == 0 && has) {
+            long d = 0;
+            if (hw_cmd_parse_long(argv[++i], 0, 230, &d) != 0)
+                return hw_cmd_usage_error("simulate", USAGE,
+                                          "--domain: expected an integer 0..230, got '%s'", argv[i]);
+            lc.domain = (int)d;
+        } else if ((strcmp(a, "--live-rate") == 0 || strcmp(a, "--live-wait") == 0 ||
+                    strcmp(a, "--live-linger") == 0) &&
+                   has) {
+            double v = 0.0;
+            const int rate = a[6] == 'r';
+            if (hw_cmd_parse_double(argv[++i], &v) != 0 || !(rate ? v > 0 && v <= 1e6 : v >= 0 && v <= 3600))
+                return hw_cmd_usage_error("simulate", USAGE, "%s: expected %s, got '%s'", a,
+                                          rate ? "0 < HZ <= 1e6" : "0 <= S <= 3600", argv[i]);
+            if (rate)
+                lc.rate_hz = v;
+            else if (a[6] == 'w')
+                lc.wait_s = v;
+            else
+                lc.linger_s = v;
+        }
         else if ((strcmp(a, "--duration") == 0 || strcmp(a, "--rtol") == 0 ||
                   strcmp(a, "--atol") == 0) &&
                  has) {
@@ -122,23 +158,50 @@ int hw_cmd_simulate(int argc, char **argv)
             return 1;
         }
     }
+    hw_live *lv = NULL;
+    if (live) {
+        lc.model = model;
+        if (hw_live_open(&lv, &lc, err, sizeof err) != 0) {
+            fprintf(stderr, "hillwalk simulate: --live: %s\n", err);
+            return 1;
+        }
+        if (lc.wait_s > 0 && !hw_live_wait_reader(lv) && !quiet)
+            fprintf(stderr, "hillwalk simulate: --live-wait: no monitor after %g s; running\n",
+                    lc.wait_s);
+    }
     hw_walker w;
     if (hw_walker_init(&w, &m, err, sizeof err) != 0) {
         fprintf(stderr, "hillwalk simulate: %s\n", err);
+        hw_live_close(lv);
         return 1;
     }
+    if (lv)
+        hw_live_attach(lv, &w);
     if (!quiet)
-        fprintf(stderr, "hillwalk simulate: %s, %.1f s ...\n", model, m.duration);
+        fprintf(stderr, "hillwalk simulate: %s, %.1f s%s%s ...\n", model, m.duration,
+                lv ? ", live as " : "", lv ? hw_live_run_id(lv) : "");
     if (hw_walker_run(&w) != 0) {
         fprintf(stderr, "hillwalk simulate: %s\n", w.message);
         hw_walker_deinit(&w);
+        hw_live_close(lv);
         return 1;
     }
     static hw_gait_summary g;
     if (hw_walker_summarise_ref(&w, rdp, &g, err, sizeof err) != 0 && !quiet)
         fprintf(stderr, "hillwalk simulate: warning: %s\n", err);
     hw_walker_print_summary(stdout, &w, &g);
+    fflush(stdout);
     int rc = 0;
+    if (lv) {
+        if (hw_live_publish_summary(lv, &w, &g, err, sizeof err) != 0) {
+            fprintf(stderr, "hillwalk simulate: --live: %s\n", err);
+            rc = 1;
+        } else if (!quiet) {
+            fprintf(stderr, "hillwalk simulate: published %ld live sample(s) and the summary as %s\n",
+                    hw_live_published(lv), hw_live_run_id(lv));
+        }
+        hw_live_close(lv);
+    }
     if (out) {
         if (hw_walker_write_outputs(out, model, params, &w, &g, err, sizeof err) != 0) {
             fprintf(stderr, "hillwalk simulate: %s\n", err);

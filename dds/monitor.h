@@ -1,0 +1,29 @@
+/* hillwalk dds/ — `hillwalk monitor`: what is on a DDS domain, live.
+ *
+ * Reads the live state of every walk (best-effort, latest sample per run), every run summary and
+ * every study's progress (reliable, transient-local: a monitor that joins late receives the latest
+ * of each).  On a terminal it redraws a table of walks (time, speed, state machines, metabolic
+ * energy) and studies (generation, evaluations per second, walkers, best R and COT, hypervolume);
+ * otherwise it prints one line per new run, per summary and per study generation.  --csv records
+ * every sample received.  SIGINT and SIGTERM end it cleanly (the signals are blocked and polled, so
+ * no handler and no global state). */
+#ifndef HW_DDS_MONITOR_H
+#define HW_DDS_MONITOR_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+typedef struct hw_monitor_config {
+    int domain;         /* DDS domain id, < 0 = the configuration's default */
+    double duration;    /* s of wall clock, 0 = until a signal */
+    const char *csv;    /* record every sample received here (NULL = none) */
+    int summaries;      /* exit after this many run summaries (0 = never) */
+    int view;           /* 1: redraw a terminal table; 0: line per event */
+    FILE *out;          /* the view's stream */
+} hw_monitor_config;
+
+/* Watch until the duration, the summary count or a signal.  0, or HW_ERR_IO (DDS, the CSV file)
+ * with the reason. */
+int hw_monitor_run(const hw_monitor_config *c, char *err, size_t n);
+
+#endif
