@@ -85,13 +85,13 @@ int hw_cmd_simulate(int argc, char **argv)
                     strcmp(a, "--live-linger") == 0) &&
                    has) {
             double v = 0.0;
-            const int rate = a[6] == 'r';
+            const int rate = a[7] == 'r';
             if (hw_cmd_parse_double(argv[++i], &v) != 0 || !(rate ? v > 0 && v <= 1e6 : v >= 0 && v <= 3600))
                 return hw_cmd_usage_error("simulate", USAGE, "%s: expected %s, got '%s'", a,
                                           rate ? "0 < HZ <= 1e6" : "0 <= S <= 3600", argv[i]);
             if (rate)
                 lc.rate_hz = v;
-            else if (a[6] == 'w')
+            else if (a[7] == 'w')
                 lc.wait_s = v;
             else
                 lc.linger_s = v;

@@ -1,0 +1,243 @@
+/* dds/ on loopback (CYCLONEDDS_URI = test/data/cyclonedds-loopback.xml, set here as well as by
+ * scripts/runtests.sh; domain ids from the pid, so parallel runs keep apart).  A monitor receives a
+ * walk's live state at the requested rate, in order, and its summary with the walk's own figures;
+ * a monitor that joins after the walk ended receives the summary (transient-local) but no live
+ * sample (volatile).  Every child process is waited for with a deadline and killed past it. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <fcntl.h>
+#include <limits.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "test/util.h"
+
+typedef struct dds_fixture {
+    char dir[256];
+    int domain;
+} dds_fixture;
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void sleep_ms(int ms)
+{
+    struct timespec t = {ms / 1000, (long)(ms % 1000) * 1000000L};
+    nanosleep(&t, NULL);
+}
+
+/* Start `hillwalk args...` (NULL-terminated) with stdout and stderr to `log`; the pid or -1. */
+static pid_t spawn(const char *log, const char *const *args)
+{
+    pid_t pid = fork();
+    if (pid != 0)
+        return pid;
+    int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0)
+        _exit(127);
+    dup2(fd, 1);
+    dup2(fd, 2);
+    const char *argv[32];
+    int k = 0;
+    argv[k++] = hwt_hillwalk();
+    for (int i = 0; args[i] && k < 31; i++)
+        argv[k++] = args[i];
+    argv[k] = NULL;
+    execv(argv[0], (char *const *)argv);
+    _exit(127);
+}
+
+/* Wait up to `timeout` s for pid to exit; past it kill it (SIGKILL) and reap it.  The exit status,
+ * or -1 (killed, or ended by a signal). */
+static int wait_exit(pid_t pid, double timeout)
+{
+    const double end = now_s() + timeout;
+    int st = 0;
+    for (;;) {
+        pid_t r = waitpid(pid, &st, WNOHANG);
+        if (r == pid)
+            return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+        if (r < 0 || now_s() > end)
+            break;
+        sleep_ms(10);
+    }
+    kill(pid, SIGKILL);
+    waitpid(pid, &st, 0);
+    return -1;
+}
+
+/* Wait up to `timeout` s until the file holds needle; 1 or 0. */
+static int wait_for_text(const char *path, const char *needle, double timeout)
+{
+    const double end = now_s() + timeout;
+    do {
+        if (hwt_count_in_file(path, needle, NULL) > 0)
+            return 1;
+        sleep_ms(20);
+    } while (now_s() < end);
+    return 0;
+}
+
+static int setup(void **state)
+{
+    static const char cfg[] = "test/data/cyclonedds-loopback.xml";
+    char cwd[PATH_MAX], uri[PATH_MAX + 64];
+    if (!getcwd(cwd, sizeof cwd) || access(cfg, R_OK) != 0)
+        return -1; /* run from the repository root */
+    snprintf(uri, sizeof uri, "file://%s/%s", cwd, cfg);
+    setenv("CYCLONEDDS_URI", uri, 1); /* loopback only, whoever runs this binary */
+    dds_fixture *f = calloc(1, sizeof *f);
+    if (!f || hwt_mkdtemp(f->dir, sizeof f->dir, "dds") != 0)
+        return -1;
+    f->domain = 100 + (int)(getpid() % 60) * 2; /* 100..218: two per run (one per test) */
+    *state = f;
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    dds_fixture *f = *state;
+    hwt_rmtree(f->dir);
+    free(f);
+    return 0;
+}
+
+/* The CSV rows of `kind` for run `id`: count, and the field `col` (0-based) of each row into v[]
+ * (up to nv). */
+static int csv_rows(const char *path, const char *kind, const char *id, int col, double *v, int nv)
+{
+    FILE *fp = fopen(path, "r");
+    if (!fp)
+        return -1;
+    char line[1024], pre[160];
+    snprintf(pre, sizeof pre, "%s,%s,", kind, id);
+    int n = 0;
+    while (fgets(line, sizeof line, fp))
+        if (strncmp(line, pre, strlen(pre)) == 0) {
+            const char *p = line;
+            for (int c = 0; c < col && p; c++) {
+                p = strchr(p, ',');
+                p = p ? p + 1 : NULL;
+            }
+            if (n < nv)
+                v[n] = p ? strtod(p, NULL) : (double)NAN;
+            n++;
+        }
+    fclose(fp);
+    return n;
+}
+
+static void test_monitor_gets_live_and_summary(void **state)
+{
+    dds_fixture *f = *state;
+    char dom[16], csv[300], mlog[300], id[64], args[512], out[8192];
+    snprintf(dom, sizeof dom, "%d", f->domain);
+    snprintf(csv, sizeof csv, "%s/monitor.csv", f->dir);
+    snprintf(mlog, sizeof mlog, "%s/monitor.log", f->dir);
+    snprintf(id, sizeof id, "live-%ld", (long)getpid());
+    const char *margs[] = {"monitor", "--domain", dom, "--duration", "30", "--summaries", "1",
+                           "--lines", "--csv", csv, NULL};
+    pid_t mon = spawn(mlog, margs);
+    assert_true(mon > 0);
+    assert_true(wait_for_text(mlog, "listening on domain", 10.0));
+    /* 2 s at 50 Hz: samples at t = 0, 0.02, ..., 2.00 */
+    snprintf(args, sizeof args,
+             "simulate --duration 2 --live --live-rate 50 --live-wait 10 --domain %s --run-id %s",
+             dom, id);
+    int rc = hwt_run(args, out, sizeof out);
+    int mrc = wait_exit(mon, 20.0);
+    if (rc != 0 || mrc != 0) {
+        char *ml = hwt_read_file(mlog, NULL);
+        fprintf(stderr, "simulate (%d):\n%s\nmonitor (%d):\n%s\n", rc, out, mrc, ml ? ml : "");
+        free(ml);
+    }
+    assert_int_equal(rc, 0);
+    assert_int_equal(mrc, 0); /* it stopped at its first summary, well before --duration */
+    assert_non_null(strstr(out, "published 101 live sample(s)"));
+    double t[128];
+    int nl = csv_rows(csv, "live", id, 3, t, 128);
+    /* best-effort on loopback: everything after the match arrives; allow a few lost */
+    assert_true(nl >= 90 && nl <= 101);
+    for (int i = 0; i < nl && i < 128; i++) {
+        assert_true(fabs(t[i] * 50.0 - round(t[i] * 50.0)) < 1e-6); /* at k / HZ */
+        if (i > 0)
+            assert_true(t[i] > t[i - 1]);
+    }
+    assert_true(fabs(t[nl - 1] - 2.0) < 1e-9);
+    /* the summary carries the walk's figures: distance as simulate printed it */
+    double d[2];
+    assert_int_equal(csv_rows(csv, "summary", id, 4, d, 2), 1);
+    const char *p = strstr(out, "distance ");
+    assert_non_null(p);
+    assert_true(fabs(strtod(p + 9, NULL) - d[0]) < 1e-3);
+    assert_true(d[0] > 1.0);
+}
+
+static void test_late_monitor_gets_summary(void **state)
+{
+    dds_fixture *f = *state;
+    char dom[16], csv[300], mlog[300], slog[300], id[64];
+    snprintf(dom, sizeof dom, "%d", f->domain + 1);
+    snprintf(csv, sizeof csv, "%s/late.csv", f->dir);
+    snprintf(mlog, sizeof mlog, "%s/late.log", f->dir);
+    snprintf(slog, sizeof slog, "%s/sim.log", f->dir);
+    snprintf(id, sizeof id, "late-%ld", (long)getpid());
+    const char *sargs[] = {"simulate", "--duration", "1", "--live", "--domain", dom, "--run-id",
+                           id, "--live-linger", "20", NULL};
+    pid_t sim = spawn(slog, sargs);
+    assert_true(sim > 0);
+    /* the walk has ended and its summary is written before the monitor starts */
+    int ended = wait_for_text(slog, "and the summary as", 20.0);
+    const char *margs[] = {"monitor", "--domain", dom, "--duration", "15", "--summaries", "1",
+                           "--lines", "--csv", csv, NULL};
+    pid_t mon = ended ? spawn(mlog, margs) : -1;
+    int mrc = mon > 0 ? wait_exit(mon, 20.0) : -2;
+    kill(sim, SIGTERM); /* still lingering */
+    wait_exit(sim, 5.0);
+    assert_true(ended);
+    assert_int_equal(mrc, 0);
+    double d[2];
+    assert_int_equal(csv_rows(csv, "summary", id, 4, d, 2), 1);
+    assert_true(d[0] > 0.5);
+    assert_int_equal(csv_rows(csv, "live", id, 3, d, 2), 0); /* live state is volatile */
+}
+
+static void test_usage_errors(void **state)
+{
+    (void)state;
+    char out[4096];
+    const char *bad[] = {"monitor --domain 231", "monitor --duration -1", "monitor --frob",
+                         "simulate --live --live-rate 0", "simulate --live --domain x",
+                         "simulate --live --live-wait -2"};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        int rc = hwt_run(bad[i], out, sizeof out);
+        if (rc != 2)
+            fprintf(stderr, "'%s' -> %d:\n%s\n", bad[i], rc, out);
+        assert_int_equal(rc, 2);
+        assert_non_null(strstr(out, "usage"));
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_usage_errors),
+        cmocka_unit_test(test_monitor_gets_live_and_summary),
+        cmocka_unit_test(test_late_monitor_gets_summary),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
