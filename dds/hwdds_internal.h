@@ -26,13 +26,16 @@ typedef enum hwdds_purpose {
 
 /* One participant on a domain with the topics it uses (0 = not created). */
 typedef struct hwdds_node {
+    dds_entity_t domain; /* created here (batch), else 0 */
     dds_entity_t pp;
     dds_entity_t live, summary, progress, task, result;
 } hwdds_node;
 
 /* Create the participant on `domain` (< 0: the configuration's default) and every hillwalk topic.
- * Cyclone DDS reads its configuration from CYCLONEDDS_URI.  0 or HW_ERR_IO with the reason. */
-int hwdds_node_open(hwdds_node *nd, int domain, char *err, size_t n);
+ * Cyclone DDS reads its configuration from CYCLONEDDS_URI; batch = 1 adds write batching (writes
+ * go out at dds_write_flush, many samples per datagram: the live publisher's writer thread).  0 or
+ * HW_ERR_IO with the reason. */
+int hwdds_node_open(hwdds_node *nd, int domain, int batch, char *err, size_t n);
 /* Delete the participant and everything it owns (safe on a node that failed to open). */
 void hwdds_node_close(hwdds_node *nd);
 /* A new QoS object for the purpose (the caller deletes it with dds_delete_qos). */

@@ -1,9 +1,10 @@
 /* hillwalk dds/ — the live publisher of a walk: its state at a fixed rate while it runs and its
  * summary when it ends, on a DDS domain (topics and QoS in dds/hillwalk.idl).
  *
- * The state goes out best-effort, keep-last, volatile, from the walker's output-time observer
- * (hw_walker.observer): a write never waits for a reader, so a slow or absent monitor cannot slow
- * the run.  The rate counts samples per second of simulated time (the walk may run 100 times faster
+ * The state goes out best-effort, keep-last, volatile.  The walker's output-time observer
+ * (hw_walker.observer) only copies a due sample into a queue of 256 and never waits (a full queue
+ * drops the sample, counted); a writer thread of the publisher hands the queue to DDS, whose
+ * best-effort write never waits for a reader, so a slow or absent monitor cannot slow the run.  The rate counts samples per second of simulated time (the walk may run 100 times faster
  * than real time): at rate HZ the samples are the output times at or after k / HZ, k = 0, 1, ...
  * The summary goes out reliable and transient-local: a monitor present at the end receives it (the
  * close waits for its acknowledgement, bounded), and one that joins while the publisher lingers
@@ -38,11 +39,16 @@ const char *hw_live_run_id(const hw_live *l);
 int hw_live_wait_reader(hw_live *l);
 /* Make l the observer of w (between hw_walker_init and hw_walker_run). */
 void hw_live_attach(hw_live *l, hw_walker *w);
-/* Publish one sample now, whatever the rate (the observer calls this when a sample is due). */
+/* Queue one sample for publishing now, whatever the rate (the observer calls this when a sample is
+ * due); never waits. */
 void hw_live_publish(hw_live *l, const hw_walker *w, const hw_walk_sample *s, const double *y);
-/* Samples published so far, and write calls that failed. */
-long hw_live_published(const hw_live *l);
-long hw_live_failed(const hw_live *l);
+/* Samples written so far and writes that failed (both after the queue has drained, waiting up to
+ * 2 s), and samples dropped because the queue was full. */
+long hw_live_published(hw_live *l);
+long hw_live_failed(hw_live *l);
+long hw_live_dropped(hw_live *l);
+/* CPU time the writer thread has used, s (-1 if unknown). */
+double hw_live_writer_cpu(hw_live *l);
 /* Publish the run's summary (reliable, transient-local).  0 or HW_ERR_IO. */
 int hw_live_publish_summary(hw_live *l, const hw_walker *w, const hw_gait_summary *g, char *err,
                             size_t n);

@@ -235,7 +235,7 @@ int hw_monitor_run(const hw_monitor_config *c, char *err, size_t n)
     sigaddset(&stop, SIGTERM);
     pthread_sigmask(SIG_BLOCK, &stop, &old);
     hwdds_node nd;
-    int st = hwdds_node_open(&nd, c->domain, err, n);
+    int st = hwdds_node_open(&nd, c->domain, 0, err, n);
     dds_entity_t r_live = 0, r_sum = 0, r_prog = 0;
     if (st == 0) {
         /* the writer keeps only its latest sample; the reader keeps a few hundred per run so that

@@ -1,5 +1,6 @@
 /* hillwalk dds/ — the participant, its topics and the QoS by purpose (dds/hillwalk.idl). */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
@@ -48,9 +49,20 @@ static int make_topic(hwdds_node *nd, dds_entity_t *t, const dds_topic_descripto
     return 0;
 }
 
-int hwdds_node_open(hwdds_node *nd, int domain, char *err, size_t n)
+int hwdds_node_open(hwdds_node *nd, int domain, int batch, char *err, size_t n)
 {
     memset(nd, 0, sizeof *nd);
+    if (batch) {
+        /* the configuration CYCLONEDDS_URI names, with writes batched until dds_write_flush */
+        static const char frag[] = "<CycloneDDS><Domain id=\"any\"><Internal><WriteBatch>true"
+                                   "</WriteBatch></Internal></Domain></CycloneDDS>";
+        const char *uri = getenv("CYCLONEDDS_URI");
+        char cfg[4096];
+        snprintf(cfg, sizeof cfg, "%s%s%s", uri && *uri ? uri : "", uri && *uri ? "," : "", frag);
+        nd->domain = dds_create_domain(domain < 0 ? 0 : (dds_domainid_t)domain, cfg);
+        if (nd->domain < 0)
+            nd->domain = 0; /* exists already in this process: its configuration is used */
+    }
     nd->pp = dds_create_participant(domain < 0 ? DDS_DOMAIN_DEFAULT : (dds_domainid_t)domain, NULL,
                                     NULL);
     if (nd->pp < 0) {
@@ -82,5 +94,7 @@ void hwdds_node_close(hwdds_node *nd)
 {
     if (nd->pp > 0)
         dds_delete(nd->pp);
+    if (nd->domain > 0)
+        dds_delete(nd->domain);
     memset(nd, 0, sizeof *nd);
 }
