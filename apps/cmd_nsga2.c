@@ -18,6 +18,7 @@
 
 #include "apps/cmds.h"
 #include "core/json.h"
+#include "dds/progress.h"
 #include "nsga2/nsga2.h"
 
 static const char *const USAGE =
@@ -25,6 +26,7 @@ static const char *const USAGE =
     "       [--workers W|auto] [--timeout SEC] [--out DIR] [--resume | --force] [--nobj M] [--nvar N]\n"
     "       [--eta-c X] [--eta-m X] [--pc P] [--pm P] [--hv-ref a,b,..] [--ref-front FILE]\n"
     "       [--checkpoint-every G|Ts] [--eval-delay-ms D] [--progress | --quiet]\n"
+    "       [--live [--domain N] [--study-id ID] [--live-linger S]]\n"
     "  NAME: ZDT1 ZDT2 ZDT3 ZDT4 ZDT6 DTLZ1..DTLZ7 BNH SRN TNK OSY CONSTR\n"
     "  defaults: --pop 100 --evals 25000 --seed 1 --workers auto (one process per core; 0 = serial\n"
     "  in-process) --eta-c 20 --eta-m 20 --pc 0.9 --pm 1/n --out out/nsga2-NAME; --eval-delay-ms sleeps\n"
@@ -33,7 +35,10 @@ static const char *const USAGE =
     "  settings; the budget may grow); a new run into a DIR holding a checkpoint is refused unless --force.\n"
     "  --checkpoint-every: write checkpoint.txt after every G generations, or (Ts) after the first\n"
     "  generation ending T seconds after the last write; always after generation 0 and the last one\n"
-    "  (default 1s: a killed run redoes at most about a second of work)";
+    "  (default 1s: a killed run redoes at most about a second of work)\n"
+    "  --live publishes each generation on DDS (reliable, transient-local; `hillwalk monitor`):\n"
+    "  front (f1, f2) as (R, COT), hypervolume, evaluations; --live-linger keeps the last one\n"
+    "  available to late monitors S s after the run (default 0)";
 
 typedef struct cli_eval {
     hw_nsga2_bench b;
@@ -56,6 +61,8 @@ typedef struct cli_log {
     int m;
     const double *ref_front;
     int nref;
+    hw_progress *live; /* --live: the generation is published too (NULL = not) */
+    int walkers;
 } cli_log;
 
 /* IGD of the feasible first front of pop against ref (NAN without a reference front). */
@@ -88,6 +95,9 @@ static int on_gen(void *ctx, const hw_nsga2_progress *p)
         fprintf(l->fp, ",%.17g", p->best[k]);
     fprintf(l->fp, ",%.17g,%.17g\n", p->hv, front_igd(p->pop, l->ref_front, l->nref));
     fflush(l->fp);
+    char err[256];
+    if (l->live && hw_progress_publish(l->live, p, l->walkers, 1.0, err, sizeof err) != 0)
+        fprintf(stderr, "hillwalk nsga2: --live: %s\n", err);
     return 0;
 }
 
@@ -265,7 +275,10 @@ int hw_cmd_nsga2(int argc, char **argv)
     long pop = 100, evals = -1, gens = -1, seed = 1, workers = -1, nobj = 0, nvar = 0, delay = 0;
     double eta_c = 20.0, eta_m = 20.0, pc = 0.9, pm = -1.0, timeout = 0.0, ckpt_seconds = 1.0;
     long ckpt_every = 1;
-    int resume = 0, force = 0, progress = isatty(STDERR_FILENO);
+    int resume = 0, force = 0, progress = isatty(STDERR_FILENO), live = 0;
+    long domain = -1;
+    double linger = 0.0;
+    const char *study_id = NULL;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -284,6 +297,9 @@ int hw_cmd_nsga2(int argc, char **argv)
             takes = 0;
         } else if (strcmp(a, "--quiet") == 0) {
             progress = 0;
+            takes = 0;
+        } else if (strcmp(a, "--live") == 0) {
+            live = 1;
             takes = 0;
         } else if (v == NULL) {
             if (strncmp(a, "--", 2) == 0 && strlen(a) > 2)
@@ -314,6 +330,12 @@ int hw_cmd_nsga2(int argc, char **argv)
             bad = hw_cmd_parse_long(v, 2, 32, &nobj);
         else if (strcmp(a, "--nvar") == 0)
             bad = hw_cmd_parse_long(v, 2, HW_NSGA2_BENCH_MAXVAR, &nvar);
+        else if (strcmp(a, "--domain") == 0)
+            bad = hw_cmd_parse_long(v, 0, 230, &domain);
+        else if (strcmp(a, "--study-id") == 0)
+            bad = v[0] == '\0' || strlen(v) > 63, study_id = v;
+        else if (strcmp(a, "--live-linger") == 0)
+            bad = hw_cmd_parse_double(v, &linger) || linger < 0 || linger > 3600;
         else if (strcmp(a, "--eval-delay-ms") == 0)
             bad = hw_cmd_parse_long(v, 0, 60000, &delay);
         else if (strcmp(a, "--eta-c") == 0)
@@ -438,7 +460,7 @@ int hw_cmd_nsga2(int argc, char **argv)
     cfg.identity.fields = idf;
     cfg.identity.nfields = 2;
     snprintf(path, sizeof path, "%s/log.csv", out);
-    cli_log lg = {NULL, m, ref_front, nref};
+    cli_log lg = {NULL, m, ref_front, nref, NULL, 1};
     cfg.on_generation = on_gen;
     cfg.on_generation_ctx = &lg;
 
@@ -491,6 +513,18 @@ int hw_cmd_nsga2(int argc, char **argv)
         }
         ev = hw_nsga2_pool_evaluator(pool);
         nw = hw_nsga2_pool_workers(pool);
+        lg.walkers = nw;
+    }
+    /* after the pool has forked its workers: they do not inherit the DDS threads */
+    if (live) {
+        char id[64];
+        if (!study_id)
+            snprintf(id, sizeof id, "nsga2-%s-%ld", ce.b.name, (long)getpid());
+        if ((st = hw_progress_open(&lg.live, (int)domain, study_id ? study_id : id, linger, err,
+                                   sizeof err)) != 0) {
+            fprintf(stderr, "hillwalk nsga2: --live: %s\n", err);
+            goto done;
+        }
     }
     if (!(hw_nsga2_generation(run) >= 0 && hw_nsga2_done(run)) &&
         (st = hw_nsga2_solve(run, &ev, err, sizeof err)) != 0) {
@@ -506,6 +540,7 @@ int hw_cmd_nsga2(int argc, char **argv)
                 ce.b.name, hw_nsga2_generation(run), hw_nsga2_evals(run), hw_nsga2_failures(run), out);
     rc = 0;
 done:
+    hw_progress_close(lg.live);
     hw_nsga2_pool_destroy(&pool);
     hw_nsga2_destroy(&run);
     if (lg.fp != NULL)

@@ -197,8 +197,10 @@ int hw_cmd_simulate(int argc, char **argv)
             fprintf(stderr, "hillwalk simulate: --live: %s\n", err);
             rc = 1;
         } else if (!quiet) {
-            fprintf(stderr, "hillwalk simulate: published %ld live sample(s) and the summary as %s\n",
-                    hw_live_published(lv), hw_live_run_id(lv));
+            fprintf(stderr,
+                    "hillwalk simulate: published %ld live sample(s) (%ld dropped by a full "
+                    "queue) and the summary as %s\n",
+                    hw_live_published(lv), hw_live_dropped(lv), hw_live_run_id(lv));
         }
         hw_live_close(lv);
     }

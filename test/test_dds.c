@@ -2,7 +2,8 @@
  * scripts/runtests.sh; domain ids from the pid, so parallel runs keep apart).  A monitor receives a
  * walk's live state at the requested rate, in order, and its summary with the walk's own figures;
  * a monitor that joins after the walk ended receives the summary (transient-local) but no live
- * sample (volatile).  Every child process is waited for with a deadline and killed past it. */
+ * sample (volatile); one that joins after a study ended receives its last generation's progress.
+ * Every child process is waited for with a deadline and killed past it. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -167,7 +168,7 @@ static void test_monitor_gets_live_and_summary(void **state)
     }
     assert_int_equal(rc, 0);
     assert_int_equal(mrc, 0); /* it stopped at its first summary, well before --duration */
-    assert_non_null(strstr(out, "published 101 live sample(s)"));
+    assert_non_null(strstr(out, "published 101 live sample(s) (0 dropped"));
     double t[128];
     int nl = csv_rows(csv, "live", id, 3, t, 128);
     /* best-effort on loopback: everything after the match arrives; allow a few lost */
@@ -216,6 +217,41 @@ static void test_late_monitor_gets_summary(void **state)
     assert_int_equal(csv_rows(csv, "live", id, 3, d, 2), 0); /* live state is volatile */
 }
 
+static void test_late_monitor_gets_progress(void **state)
+{
+    dds_fixture *f = *state;
+    char dom[16], out[300], mlog[300], nlog[300], id[64], done[340], want[128];
+    snprintf(dom, sizeof dom, "%d", f->domain + 1); /* after the summary test on this domain */
+    snprintf(out, sizeof out, "%s/zdt1", f->dir);
+    snprintf(mlog, sizeof mlog, "%s/prog.log", f->dir);
+    snprintf(nlog, sizeof nlog, "%s/nsga2.log", f->dir);
+    snprintf(done, sizeof done, "%s/indicators.json", out);
+    snprintf(id, sizeof id, "study-%ld", (long)getpid());
+    const char *nargs[] = {"nsga2", "--problem", "ZDT1", "--pop", "8", "--generations", "5",
+                           "--workers", "0", "--out", out, "--quiet", "--live", "--domain", dom,
+                           "--study-id", id, "--live-linger", "20", NULL};
+    pid_t ns = spawn(nlog, nargs);
+    assert_true(ns > 0);
+    int ended = 0;
+    for (double end = now_s() + 20.0; !ended && now_s() < end; sleep_ms(20))
+        ended = access(done, R_OK) == 0;
+    sleep_ms(100); /* the outputs are written before the last progress is acknowledged */
+    const char *margs[] = {"monitor", "--domain", dom, "--duration", "1.5", "--lines", NULL};
+    pid_t mon = ended ? spawn(mlog, margs) : -1;
+    int mrc = mon > 0 ? wait_exit(mon, 20.0) : -2;
+    kill(ns, SIGTERM);
+    wait_exit(ns, 5.0);
+    assert_true(ended);
+    assert_int_equal(mrc, 0);
+    snprintf(want, sizeof want, "study %s: generation 5, 48 evaluations", id);
+    if (hwt_count_in_file(mlog, want, NULL) != 1) {
+        char *ml = hwt_read_file(mlog, NULL);
+        fprintf(stderr, "monitor:\n%s\n", ml ? ml : "");
+        free(ml);
+    }
+    assert_int_equal(hwt_count_in_file(mlog, want, NULL), 1); /* the latest, once */
+}
+
 static void test_usage_errors(void **state)
 {
     (void)state;
@@ -238,6 +274,7 @@ int main(void)
         cmocka_unit_test(test_usage_errors),
         cmocka_unit_test(test_monitor_gets_live_and_summary),
         cmocka_unit_test(test_late_monitor_gets_summary),
+        cmocka_unit_test(test_late_monitor_gets_progress),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
