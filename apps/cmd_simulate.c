@@ -68,10 +68,10 @@ int hw_cmd_simulate(int argc, char **argv)
                 return hw_cmd_usage_error("simulate", USAGE,
                                           "%s: expected a finite positive number, got '%s'", a,
                                           argv[i]);
-            if (a[2] == 'd' && !hw_walk_duration_ok(v))
+            if (a[2] == 'd' && !hw_walker_duration_ok(v))
                 return hw_cmd_usage_error("simulate", USAGE,
                                           "--duration %s: expected 0 < S <= %g s (the longest run)",
-                                          argv[i], HW_WALK_MAX_DURATION);
+                                          argv[i], HW_WALKER_MAX_DURATION);
             if (a[2] == 'd')
                 duration = v;
             else if (a[2] == 'r')

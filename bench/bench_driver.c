@@ -2,7 +2,7 @@
  *   build/bench/bench_driver [model] [rounds]          (default data/models/gh2010.yaml, 5 rounds)
  * Runs the walk `rounds` times unprofiled (KLU) and once profiled, and prints the minimum wall
  * time, the solver counts, and two FNV-1a hashes: of the whole 1 ms record (every byte of every
- * hw_walk_sample) and of the final state (every bit).  Two builds that print the same hashes
+ * hw_walker_sample) and of the final state (every bit).  Two builds that print the same hashes
  * computed the same walk bit for bit; the test suite's pinned hash only covers 9-digit summary
  * figures.  BENCH_DRIVER_DENSE=1 adds the dense solver (same figures); BENCH_DRIVER_PROFILED=N
  * takes N profiled walks and prints the minimum of each part too.  Prints figures; no pass/fail. */
@@ -37,7 +37,7 @@ static int walk(const hw_walker_model *m0, hw_solver solver, int profile, double
         fprintf(stderr, "bench_driver: %s\n", err);
         return 1;
     }
-    if (hw_walker_run(&w) != 0 || w.outcome != HW_WALK_COMPLETED) {
+    if (hw_walker_run(&w) != 0 || w.outcome != HW_WALKER_COMPLETED) {
         fprintf(stderr, "bench_driver: run did not complete: %s\n", w.message);
         hw_walker_deinit(&w);
         return 1;

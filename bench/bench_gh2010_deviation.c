@@ -60,7 +60,7 @@ static double short_of(const double *x, double tol)
     hw_gait_summary s;
     hw_walker_summarise(&w, NULL, &s, err, sizeof err);
     double f = m.duration - w.t_end;
-    if (w.outcome == HW_WALK_COMPLETED) {
+    if (w.outcome == HW_WALKER_COMPLETED) {
         f = 0.0;
         if (s.speed < 1.1)
             f += 10 * (1.1 - s.speed);

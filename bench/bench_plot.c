@@ -51,7 +51,7 @@ int main(int argc, char **argv)
     hw_walker_summarise(&w, ref, &g, err, sizeof err);
     mkdir(dir, 0777);
     printf("run: %s, %.2f s simulated (%s), %d samples, %d strides averaged\n", model, w.t_end,
-           hw_walk_outcome_name(w.outcome), w.nrec, g.strides_used);
+           hw_walker_outcome_name(w.outcome), w.nrec, g.strides_used);
     double t0 = now();
     if (hw_walker_figures_write(dir, &w, &g, ref, err, sizeof err)) {
         fprintf(stderr, "bench_plot: %s\n", err);

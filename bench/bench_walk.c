@@ -38,12 +38,12 @@ static void comp_name(const hw_walker *w, int i, char *buf, size_t n)
 static void print_diag(const hw_walker *w)
 {
     long tot = 0;
-    for (int i = 0; i < w->ny && i < HW_WALK_DIAG_MAX; i++)
+    for (int i = 0; i < w->ny && i < HW_WALKER_DIAG_MAX; i++)
         tot += w->err_dom[i];
     if (tot == 0)
         return;
     long q = 0, qd = 0, a = 0, l = 0;
-    for (int i = 0; i < w->ny && i < HW_WALK_DIAG_MAX; i++) {
+    for (int i = 0; i < w->ny && i < HW_WALKER_DIAG_MAX; i++) {
         long c = w->err_dom[i];
         if (i >= w->off_e)
             ;
@@ -59,10 +59,10 @@ static void print_diag(const hw_walker *w)
     printf("  largest weighted local error at %ld accepted steps: q %.1f %%, qd %.1f %%, a %.1f %%, "
            "lce %.1f %%; top:", tot, 100.0 * q / tot, 100.0 * qd / tot, 100.0 * a / tot,
            100.0 * l / tot);
-    long used[HW_WALK_DIAG_MAX] = {0};
+    long used[HW_WALKER_DIAG_MAX] = {0};
     for (int r = 0; r < 10; r++) {
         int best = -1;
-        for (int i = 0; i < w->ny && i < HW_WALK_DIAG_MAX; i++)
+        for (int i = 0; i < w->ny && i < HW_WALKER_DIAG_MAX; i++)
             if (!used[i] && (best < 0 || w->err_dom[i] > w->err_dom[best]))
                 best = i;
         if (best < 0 || w->err_dom[best] == 0)
@@ -106,7 +106,7 @@ static int run(const hw_walker_model *m0, hw_solver solver, double tol_scale, in
     const hw_sim_stats *s = &w.stats;
     printf("%-5s tol x%-6g %-9s t=%6.2f s  speed %.4f  step %.4f  COT %.4f | wall %.3f s (%.0fx) "
            "rhs %.3f jac %.3f lin %.3f ev %.3f | steps %ld rhs %ld+%ld jac %ld colours %d ev %ld\n",
-           solver == HW_SOLVER_DENSE ? "dense" : m.cfg.static_elim ? "klu" : "klu-0", tol_scale, hw_walk_outcome_name(w.outcome),
+           solver == HW_SOLVER_DENSE ? "dense" : m.cfg.static_elim ? "klu" : "klu-0", tol_scale, hw_walker_outcome_name(w.outcome),
            w.t_end, g->speed, g->step_length, g->cot_metab, w.wall, w.t_end / w.wall, s->time_rhs,
            s->time_jac, s->time_lin, s->time_events, s->steps, s->rhs_evals, s->rhs_evals_jac,
            s->jac_evals, s->jac_colors, s->events);
@@ -151,7 +151,7 @@ static int quiet_run(const hw_walker_model *m0, double tol_scale, double dtheta,
     }
     int st = hw_walker_summarise(&w, NULL, g, err, sizeof err);
     *steps = w.stats.steps;
-    *completed = w.outcome == HW_WALK_COMPLETED;
+    *completed = w.outcome == HW_WALKER_COMPLETED;
     hw_walker_deinit(&w);
     if (st != 0)
         fprintf(stderr, "bench_walk: %s\n", err);

@@ -11,18 +11,18 @@
 #include <time.h>
 
 /* First record chunk, samples (~40 MB; 32.8 s at the default 1 ms): longer runs double it. */
-#define HW_WALK_REC_CHUNK 32768
+#define HW_WALKER_REC_CHUNK 32768
 
-const char *hw_walk_outcome_name(hw_walk_outcome o)
+const char *hw_walker_outcome_name(hw_walker_outcome o)
 {
     switch (o) {
-    case HW_WALK_COMPLETED:
+    case HW_WALKER_COMPLETED:
         return "completed";
-    case HW_WALK_FELL:
+    case HW_WALKER_FELL:
         return "fell";
-    case HW_WALK_NONFINITE:
+    case HW_WALKER_NONFINITE:
         return "non-finite state";
-    case HW_WALK_SOLVER:
+    case HW_WALKER_SOLVER:
         return "integrator failure";
     }
     return "?";
@@ -114,20 +114,20 @@ int hw_walker_init(hw_walker *w, const hw_walker_model *m, char *err, size_t n)
     w->caplog = 8192;
     w->log = calloc((size_t)w->caplog, sizeof *w->log);
     /* validated before any conversion: a huge or non-finite duration must not reach a cast */
-    if (!hw_walk_duration_ok(m->duration) ||
+    if (!hw_walker_duration_ok(m->duration) ||
         !(isfinite(m->output_dt) && m->output_dt > 0.0 && m->output_dt <= 0.1) ||
         !(m->duration / m->output_dt < (double)(INT_MAX / 4))) {
         hw_walker_deinit(w);
         return hw_errorf(err, n, HW_ERR_INVALID,
                          "walker: run duration %g s with output_dt %g s (expected 0 < duration <= "
                          "%g s, 0 < output_dt <= 0.1 s, duration/output_dt < %d samples)",
-                         m->duration, m->output_dt, HW_WALK_MAX_DURATION, INT_MAX / 4);
+                         m->duration, m->output_dt, HW_WALKER_MAX_DURATION, INT_MAX / 4);
     }
     /* the record grows in hw_walker_record (doubling); the first chunk holds the whole run up to
-     * HW_WALK_REC_CHUNK samples, so a default 20 s run allocates once */
+     * HW_WALKER_REC_CHUNK samples, so a default 20 s run allocates once */
     {
         double need = ceil(m->duration / m->output_dt) + 16.0;
-        w->caprec = need < (double)HW_WALK_REC_CHUNK ? (int)need : HW_WALK_REC_CHUNK;
+        w->caprec = need < (double)HW_WALKER_REC_CHUNK ? (int)need : HW_WALKER_REC_CHUNK;
     }
     w->rec = hw_walker_record_alloc((size_t)w->caprec);
     if (!w->ws || !w->log || !w->rec) {
@@ -300,7 +300,7 @@ int hw_walker_run(hw_walker *w)
     if (st != 0) {
         snprintf(w->message, sizeof w->message, "cannot start the integrator: %s",
                  hw_sim_message(w->sim));
-        w->outcome = HW_WALK_SOLVER;
+        w->outcome = HW_WALKER_SOLVER;
         return st;
     }
     hw_walker_snapshots(w, 0.0, y0, 0);
@@ -313,7 +313,7 @@ int hw_walker_run(hw_walker *w)
     for (int k = 0; k < HW_CTRL_MAX_DELAYS; k++)
         ws->sn[k].valid = 0;
     ws->stim_valid = 0;
-    w->outcome = HW_WALK_COMPLETED;
+    w->outcome = HW_WALKER_COMPLETED;
     w->t_end = m->duration;
     w->nrec = 0;
     w->t_nonfinite = -1.0;
@@ -326,13 +326,13 @@ int hw_walker_run(hw_walker *w)
     if (r == HW_SIM_FAILED && w->t_nonfinite >= 0.0 && hw_sim_failure_kind(w->sim) == HW_SIM_FAIL_RHS) {
         /* CVODE gave up on repeated right-hand-side failures, and the RHS failed because the
          * derivatives were non-finite: the state left the model's domain */
-        w->outcome = HW_WALK_NONFINITE;
+        w->outcome = HW_WALKER_NONFINITE;
         w->t_end = hw_sim_time(w->sim);
         snprintf(w->message, sizeof w->message,
                  "non-finite state: non-finite derivatives from t = %.4f s on; %s", w->t_nonfinite,
                  hw_sim_message(w->sim));
     } else if (r == HW_SIM_FAILED) {
-        w->outcome = HW_WALK_SOLVER;
+        w->outcome = HW_WALKER_SOLVER;
         w->t_end = hw_sim_time(w->sim);
         snprintf(w->message, sizeof w->message, "integrator failure at t = %.4f s: %s", w->t_end,
                  hw_sim_message(w->sim));

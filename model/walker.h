@@ -34,10 +34,10 @@
 
 /* Longest run accepted (s): model file `run.duration`, parameter `run.duration`, `simulate
  * --duration` and hw_walker_init all check 0 < duration <= this (finite) before using it. */
-#define HW_WALK_MAX_DURATION 3600.0
-/* The accepted run durations, the one predicate of those four checks: 0 < d <= HW_WALK_MAX_DURATION
- * (false for NaN and ±inf). */
-static inline int hw_walk_duration_ok(double d) { return d > 0.0 && d <= HW_WALK_MAX_DURATION; }
+#define HW_WALKER_MAX_DURATION 3600.0
+/* The accepted run durations, the one predicate of those four checks:
+ * 0 < d <= HW_WALKER_MAX_DURATION (false for NaN and ±inf). */
+static inline int hw_walker_duration_ok(double d) { return d > 0.0 && d <= HW_WALKER_MAX_DURATION; }
 
 typedef struct hw_walker_model {
     char name[HW_NAME_MAX];
@@ -79,17 +79,17 @@ int hw_walker_action_sec(const hw_walker_model *m, const hw_ctrl_action *a, int 
 /* Set one named parameter (as in the parameter file) to value. */
 int hw_walker_set_param(hw_walker_model *m, const char *name, double value, char *err, size_t n);
 
-typedef enum hw_walk_outcome {
-    HW_WALK_COMPLETED = 0,   /* reached the duration */
-    HW_WALK_FELL = 1,        /* hip below fall_height */
-    HW_WALK_NONFINITE = 2,   /* non-finite state */
-    HW_WALK_SOLVER = 3       /* integrator failure */
-} hw_walk_outcome;
+typedef enum hw_walker_outcome {
+    HW_WALKER_COMPLETED = 0, /* reached the duration */
+    HW_WALKER_FELL = 1,      /* hip below fall_height */
+    HW_WALKER_NONFINITE = 2, /* non-finite state */
+    HW_WALKER_SOLVER = 3     /* integrator failure */
+} hw_walker_outcome;
 
-const char *hw_walk_outcome_name(hw_walk_outcome o);
+const char *hw_walker_outcome_name(hw_walker_outcome o);
 
 /* One recorded sample (every output_dt). */
-typedef struct hw_walk_sample {
+typedef struct hw_walker_sample {
     double t;
     double q[HW_MAX_Q], qd[HW_MAX_Q];
     double grf[2][2];           /* per leg (0 = first leg, l) ground force, N (x fwd, y up) */
@@ -104,7 +104,7 @@ typedef struct hw_walk_sample {
     double work_pos;            /* positive CE work so far, J */
     double energy_mech;         /* kinetic + potential energy, J */
     int state[2];               /* first machine's state per leg */
-} hw_walk_sample;
+} hw_walker_sample;
 
 typedef struct hw_walker {
     const hw_walker_model *m;
@@ -117,7 +117,7 @@ typedef struct hw_walker {
     hw_ctrl_record *log;
     int caplog;
     /* recorded series */
-    hw_walk_sample *rec;         /* grows during the run (doubling, from the output callback) */
+    hw_walker_sample *rec;       /* grows during the run (doubling, from the output callback) */
     int nrec, caprec;
     int rec_oom;                 /* 1: the record could not grow; the run stopped (w->message) */
     /* clutches (m->secs.sec): discrete state, the stretch found at each root-found release (m or
@@ -128,7 +128,7 @@ typedef struct hw_walker {
     double sec_e_max[HW_MAX_SECS];
     double t_nonfinite;          /* first t of a non-finite right-hand side, s (-1: none) */
     /* outcome */
-    hw_walk_outcome outcome;
+    hw_walker_outcome outcome;
     double t_end;
     char message[256];
     hw_sim_stats stats;
@@ -136,16 +136,16 @@ typedef struct hw_walker {
     long rhs_calls, snapshot_evals, numeric_issues;
     long step_hist[16];          /* accepted steps by size: bin b holds h in [2^b, 2^(b+1)) µs */
     double t_prev_step;
-    /* Step diagnosis (issue 6), only if the caller sets diag_steps = 1 between hw_walker_init and
-     * hw_walker_run (bench_walk does; costs ~2 % of a run): at every accepted step, the component
-     * of y with the largest weighted local error (hw_sim_weighted_errors) is counted in
-     * err_dom[i] (y layout: off_q, off_qd, off_a, off_l, off_e; a state of more than
-     * HW_WALK_DIAG_MAX components is not diagnosed at all: no step is counted anywhere), and the step in phase_steps/phase_time by the number of legs with a contact
-     * point on the ground (0, 1, 2) and separately in restart_steps/restart_time if it ends within
-     * 2 ms of the last CVODE re-initialisation. */
+    /* Step diagnosis, only if the caller sets diag_steps = 1 between hw_walker_init and
+     * hw_walker_run (bench_walk does): at every accepted step, the component of y with the largest
+     * weighted local error (hw_sim_weighted_errors) is counted in err_dom[i] (y layout: off_q,
+     * off_qd, off_a, off_l, off_e; a state of more than HW_WALKER_DIAG_MAX components is not
+     * diagnosed at all: no step is counted anywhere), and the step in phase_steps/phase_time by
+     * the number of legs with a contact point on the ground (0, 1, 2) and separately in
+     * restart_steps/restart_time if it ends within 2 ms of the last CVODE re-initialisation. */
     int diag_steps;
-#define HW_WALK_DIAG_MAX 128
-    long err_dom[HW_WALK_DIAG_MAX];
+#define HW_WALKER_DIAG_MAX 128
+    long err_dom[HW_WALKER_DIAG_MAX];
     long phase_steps[3], restart_steps;
     double phase_time[3], restart_time, t_restart;
     /* work space (RHS) */
@@ -167,7 +167,7 @@ const double *hw_walker_state(const hw_walker *w);
 #define HW_GAIT_POINTS 101
 
 typedef struct hw_gait_summary {
-    hw_walk_outcome outcome;
+    hw_walker_outcome outcome;
     double time;               /* s walked */
     double distance;           /* m, forward hip (HAT base) travel */
     double speed;              /* m/s, mean over the analysed strides (or distance/time) */

@@ -165,8 +165,8 @@ static int sec_handler(double t, double *y, const int *fired, void *user)
 static void diag_step(hw_walker *w, double t, double h)
 {
     walker_ws *ws = w->ws;
-    double e[HW_WALK_DIAG_MAX];
-    if (w->ny > HW_WALK_DIAG_MAX || hw_sim_weighted_errors(w->sim, e) != 0)
+    double e[HW_WALKER_DIAG_MAX];
+    if (w->ny > HW_WALKER_DIAG_MAX || hw_sim_weighted_errors(w->sim, e) != 0)
         return;
     int imax = -1;
     double emax = 0.0;
@@ -209,7 +209,7 @@ static int step_check(double t, const double *y, void *user)
     if (w->diag_steps)
         diag_step(w, t, h);
     if (!hw_all_finite(y, w->ny)) {
-        w->outcome = HW_WALK_NONFINITE;
+        w->outcome = HW_WALKER_NONFINITE;
         w->t_end = t;
         snprintf(w->message, sizeof w->message, "non-finite state at t = %.4f s", t);
         return HW_SIM_STOP;
@@ -217,7 +217,7 @@ static int step_check(double t, const double *y, void *user)
     double hip = y[w->off_q + 1];
     double th = y[w->off_q + 2];
     if (hip < w->m->fall_height || fabs(th) > 1.2) {
-        w->outcome = HW_WALK_FELL;
+        w->outcome = HW_WALKER_FELL;
         w->t_end = t;
         snprintf(w->message, sizeof w->message,
                  "fell at t = %.3f s: hip height %.3f m (threshold %.3f m), trunk angle %.1f deg", t,

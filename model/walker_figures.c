@@ -367,7 +367,7 @@ int hw_walker_stick_write(const char *dir, const hw_walker *w, char *err, size_t
     for (int i = 0; i < nf; i++) {
         double ti = i == nf - 1 ? t1 : t0 + i / fps;
         while (r + 1 < w->nrec && w->rec[r + 1].t <= ti + 1e-12) r++;
-        const hw_walk_sample *smp = &w->rec[r];
+        const hw_walker_sample *smp = &w->rec[r];
         hw_kin k;
         hw_kin_update(sk, smp->q, smp->qd, &k);
         t[i] = t0 + (t1 - t0) * i / (nf - 1); /* evenly spaced: no keyTimes */
@@ -401,7 +401,7 @@ int hw_walker_stick_write(const char *dir, const hw_walker *w, char *err, size_t
     }
     char title[160], path[2048];
     snprintf(title, sizeof title, "%s: %.2f s, %s (blue: left, red: right; green: GRF)", m->name, t1 - t0,
-             hw_walk_outcome_name(w->outcome));
+             hw_walker_outcome_name(w->outcome));
     hw_anim_input in = {0};
     in.nframes = nf;
     in.t = t;
@@ -454,7 +454,7 @@ int hw_walker_opensim_write(const char *dir, const hw_walker *w, char *err, size
     }
     int two = m->ctrl.nlegs == 2, nfeet = two ? 2 : 1;
     for (int r = 0; r < nrow; r++) {
-        const hw_walk_sample *s = &w->rec[r * stride];
+        const hw_walker_sample *s = &w->rec[r * stride];
         t[r] = s->t;
         for (int i = 0; i < nq; i++) {
             double v = s->q[i];

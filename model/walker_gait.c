@@ -36,7 +36,7 @@ static double pearson(const double *a, const double *b, int n)
 }
 
 /* Linear interpolation of a recorded quantity at time t. */
-typedef double (*getter)(const hw_walk_sample *s, int leg, int k);
+typedef double (*getter)(const hw_walker_sample *s, int leg, int k);
 
 static double sample_at(const hw_walker *w, double t, getter g, int leg, int k)
 {
@@ -51,22 +51,22 @@ static double sample_at(const hw_walker *w, double t, getter g, int leg, int k)
     return (1 - f) * g(&w->rec[i], leg, k) + f * g(&w->rec[i + 1], leg, k);
 }
 
-static double get_angle(const hw_walk_sample *s, int leg, int k) { return s->angle[leg][k] / HW_DEG; }
-static double get_moment(const hw_walk_sample *s, int leg, int k) { return s->moment[leg][k]; }
-static double get_grf(const hw_walk_sample *s, int leg, int k) { return s->grf[leg][k]; }
-static double get_x(const hw_walk_sample *s, int leg, int k)
+static double get_angle(const hw_walker_sample *s, int leg, int k) { return s->angle[leg][k] / HW_DEG; }
+static double get_moment(const hw_walker_sample *s, int leg, int k) { return s->moment[leg][k]; }
+static double get_grf(const hw_walker_sample *s, int leg, int k) { return s->grf[leg][k]; }
+static double get_x(const hw_walker_sample *s, int leg, int k)
 {
     (void)leg;
     (void)k;
     return s->q[0];
 }
-static double get_metab(const hw_walk_sample *s, int leg, int k)
+static double get_metab(const hw_walker_sample *s, int leg, int k)
 {
     (void)leg;
     (void)k;
     return s->metab;
 }
-static double get_work(const hw_walk_sample *s, int leg, int k)
+static double get_work(const hw_walker_sample *s, int leg, int k)
 {
     (void)leg;
     (void)k;
@@ -108,7 +108,7 @@ int hw_walker_summarise_ref(const hw_walker *w, const hw_refdata *ref, hw_gait_s
     g->cot_metab = g->cot_mech = NAN;
     if (w->nrec < 2)
         return hw_errorf(err, n, HW_ERR_INVALID, "run recorded fewer than 2 samples");
-    const hw_walk_sample *last = &w->rec[w->nrec - 1];
+    const hw_walker_sample *last = &w->rec[w->nrec - 1];
     g->distance = last->q[0] - w->rec[0].q[0];
     g->e_metab = last->metab;
     g->w_pos = last->work_pos;
@@ -151,7 +151,7 @@ int hw_walker_summarise_ref(const hw_walker *w, const hw_refdata *ref, hw_gait_s
         }
     }
     /* a run that did not complete: its last stride ends in the fall, not in steady walking */
-    if (w->outcome != HW_WALK_COMPLETED && nhs > 1)
+    if (w->outcome != HW_WALKER_COMPLETED && nhs > 1)
         ok[nhs - 2] = 0;
     if (g->time > 0)
         g->speed = g->distance / g->time;
@@ -265,7 +265,7 @@ int hw_walker_write_summary_json(FILE *f, const char *model_path, const char *pa
     hw_json_object(&j, NULL, 1);
     hw_json_str(&j, "model", model_path ? model_path : "");
     hw_json_str(&j, "params", params_path ? params_path : "");
-    hw_json_str(&j, "outcome", hw_walk_outcome_name(g->outcome));
+    hw_json_str(&j, "outcome", hw_walker_outcome_name(g->outcome));
     hw_json_str(&j, "message", w->message);
     hw_json_sig(&j, "duration_s", w->m->duration, 10);
     hw_json_sig(&j, "time_walked_s", g->time, 10);
@@ -327,7 +327,7 @@ int hw_walker_write_summary_json(FILE *f, const char *model_path, const char *pa
 
 void hw_walker_print_summary(FILE *f, const hw_walker *w, const hw_gait_summary *g)
 {
-    fprintf(f, "outcome: %s%s%s\n", hw_walk_outcome_name(g->outcome), w->message[0] ? " — " : "",
+    fprintf(f, "outcome: %s%s%s\n", hw_walker_outcome_name(g->outcome), w->message[0] ? " — " : "",
             w->message);
     fprintf(f, "time %.3f s, distance %.3f m, speed %.3f m/s, steps %d, strides %d (%d with the "
                "expected events)\n",
@@ -408,7 +408,7 @@ int hw_walker_write_outputs(const char *dir, const char *model_path, const char 
     if (stride < 1)
         stride = 1;
     for (int r = 0; r < w->nrec; r += stride) {
-        const hw_walk_sample *s = &w->rec[r];
+        const hw_walker_sample *s = &w->rec[r];
         fprintf(f, "%.4f", s->t);
         for (int i = 0; i < m->skel.nq; i++)
             fprintf(f, ",%.6g", s->q[i]);

@@ -4,7 +4,7 @@
  *   walker.c         init, run, deinit
  *   walker_rhs.c     right-hand side, sensor snapshots, Jacobian pattern
  *   walker_events.c  contact / controller / clutch roots and handlers, per-step checks
- *   walker_record.c  the output callback (one hw_walk_sample per output time)
+ *   walker_record.c  the output callback (one hw_walker_sample per output time)
  *
  * The helpers called on every RHS or root evaluation are static inline here, so that each file
  * inlines them as the single walker.c did. */
@@ -207,7 +207,7 @@ void hw_walker_events_add(hw_walker *w);
 
 /* walker_record.c */
 /* Storage for n record samples (contents undefined); freed with free(). */
-hw_walk_sample *hw_walker_record_alloc(size_t n);
+hw_walker_sample *hw_walker_record_alloc(size_t n);
 /* The output callback (hw_output_fn; user = the hw_walker): appends one sample to w->rec. */
 int hw_walker_record(double t, const double *y, void *user);
 

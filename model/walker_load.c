@@ -311,10 +311,10 @@ static int read_run(hw_walker_model *m, const hw_node *root, char *err, size_t n
             (st = hw_node_double_opt(r, "ground_sink", &sink, err, n)) ||
             (st = hw_node_int_opt(r, "stance_foot_at_rest", &m->stance_foot_at_rest, err, n)))
             return st;
-        if (!hw_walk_duration_ok(m->duration))
+        if (!hw_walker_duration_ok(m->duration))
             return hw_node_errorf(r, err, n, HW_ERR_INVALID,
                                   "run: duration %g s (expected 0 < duration <= %g s)", m->duration,
-                                  HW_WALK_MAX_DURATION);
+                                  HW_WALKER_MAX_DURATION);
         if (!(m->output_dt > 0.0 && m->output_dt <= 0.1))
             return hw_node_errorf(r, err, n, HW_ERR_INVALID,
                                   "run: output_dt %g s (expected 0..0.1)", m->output_dt);
@@ -588,10 +588,10 @@ int hw_walker_set_param(hw_walker_model *m, const char *name, double v, char *er
         return hw_errorf(err, n, HW_ERR_NONFINITE, "parameter '%s': non-finite value", name);
     if (strcmp(a, "run") == 0) {
         if (strcmp(b, "duration") == 0) {
-            if (!hw_walk_duration_ok(v))
+            if (!hw_walker_duration_ok(v))
                 return hw_errorf(err, n, HW_ERR_INVALID,
                                  "parameter '%s': %g s (expected 0 < duration <= %g s)", name, v,
-                                 HW_WALK_MAX_DURATION);
+                                 HW_WALKER_MAX_DURATION);
             m->duration = v;
         }
         else if (strcmp(b, "fall_height") == 0)

@@ -1,4 +1,4 @@
-/* hillwalk — the walker's record: one hw_walk_sample per output time (coordinates, joint moments
+/* hillwalk — the walker's record: one hw_walker_sample per output time (coordinates, joint moments
  * and clinical angles per leg, ground forces and centres of pressure, activations and MTU forces,
  * energies, machine states), written from the output callback into a buffer that grows by
  * doubling. */
@@ -18,12 +18,12 @@
  * touch costs thousands of page faults, so where the system offers transparent huge pages on
  * request the buffer is 2 MiB aligned and advised, and faults in a few huge pages instead.
  * Freed with free(). */
-hw_walk_sample *hw_walker_record_alloc(size_t n)
+hw_walker_sample *hw_walker_record_alloc(size_t n)
 {
 #if defined(MADV_HUGEPAGE)
     const size_t huge = (size_t)2 << 20;
-    size_t bytes = n * sizeof(hw_walk_sample);
-    if (bytes >= huge && n <= ((size_t)-1 - huge) / sizeof(hw_walk_sample)) {
+    size_t bytes = n * sizeof(hw_walker_sample);
+    if (bytes >= huge && n <= ((size_t)-1 - huge) / sizeof(hw_walker_sample)) {
         bytes = (bytes + huge - 1) / huge * huge;
         void *p = aligned_alloc(huge, bytes);
         if (p) {
@@ -32,7 +32,7 @@ hw_walk_sample *hw_walker_record_alloc(size_t n)
         }
     }
 #endif
-    return malloc(n * sizeof(hw_walk_sample));
+    return malloc(n * sizeof(hw_walker_sample));
 }
 
 /* Recording at output times. */
@@ -44,7 +44,7 @@ int hw_walker_record(double t, const double *y, void *user)
     if (w->nrec >= w->caprec) {
         /* grow the record (outside the RHS: output callback); failure stops the run cleanly */
         size_t cap = (size_t)w->caprec * 2;
-        hw_walk_sample *p = cap <= (size_t)INT_MAX && cap <= SIZE_MAX / sizeof *p
+        hw_walker_sample *p = cap <= (size_t)INT_MAX && cap <= SIZE_MAX / sizeof *p
                                 ? realloc(w->rec, cap * sizeof *p)
                                 : NULL;
         if (!p) {
@@ -57,7 +57,7 @@ int hw_walker_record(double t, const double *y, void *user)
         w->rec = p;
         w->caprec = (int)cap;
     }
-    hw_walk_sample *s = &w->rec[w->nrec++];
+    hw_walker_sample *s = &w->rec[w->nrec++];
     memset(s, 0, sizeof *s); /* the buffer is not zeroed (hw_walker_record_alloc); grf/cop add up */
     s->t = t;
     walker_kin_at(w, ws, y);

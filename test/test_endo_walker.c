@@ -80,7 +80,7 @@ static void test_machines_and_clutches_first_second(void **state)
     char err[1024] = "";
     assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
     assert_int_equal(hw_walker_run(&w), 0);
-    assert_int_equal(w.outcome, HW_WALK_COMPLETED);
+    assert_int_equal(w.outcome, HW_WALKER_COMPLETED);
     const int mk = machine("knee"), ma = machine("ankle"), mh = machine("hip");
     int seen_k2 = 0, seen_k4 = 0, seen_a1 = 0, seen_h2b = 0, hs = 0;
     for (int k = 0; k < w.cd.nlog; k++) {
@@ -176,7 +176,7 @@ static void test_named_parameters(void **state)
     hw_walker w;
     assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
     assert_int_equal(hw_walker_run(&w), 0);
-    assert_int_equal(w.outcome, HW_WALK_COMPLETED);
+    assert_int_equal(w.outcome, HW_WALKER_COMPLETED);
     hw_walker_deinit(&w);
 }
 

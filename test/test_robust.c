@@ -138,7 +138,7 @@ static void test_record_grows(void **state)
     assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
     assert_true(w.caprec < 35001); /* the first chunk does not hold the run */
     assert_int_equal(hw_walker_run(&w), 0);
-    assert_int_equal(w.outcome, HW_WALK_COMPLETED);
+    assert_int_equal(w.outcome, HW_WALKER_COMPLETED);
     assert_true(w.caprec >= w.nrec);
     assert_true(w.nrec >= 35000 && w.nrec <= 35002);
     for (int i = 1; i < w.nrec; i++)
@@ -356,7 +356,7 @@ static void test_outcome_solver_failure(void **state)
     hw_walker w;
     assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
     assert_int_equal(hw_walker_run(&w), 0);
-    assert_int_equal(w.outcome, HW_WALK_SOLVER);
+    assert_int_equal(w.outcome, HW_WALKER_SOLVER);
     assert_non_null(strstr(w.message, "integrator failure"));
     assert_non_null(strstr(w.message, "max_steps"));
     assert_true(w.t_end > 0.0 && w.t_end < 1.0);
@@ -379,9 +379,9 @@ static void test_outcome_nonfinite(void **state)
     hw_walker w;
     assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
     assert_int_equal(hw_walker_run(&w), 0);
-    if (w.outcome != HW_WALK_NONFINITE)
-        fprintf(stderr, "outcome %s: %s\n", hw_walk_outcome_name(w.outcome), w.message);
-    assert_int_equal(w.outcome, HW_WALK_NONFINITE);
+    if (w.outcome != HW_WALKER_NONFINITE)
+        fprintf(stderr, "outcome %s: %s\n", hw_walker_outcome_name(w.outcome), w.message);
+    assert_int_equal(w.outcome, HW_WALKER_NONFINITE);
     assert_non_null(strstr(w.message, "non-finite"));
     assert_true(w.t_nonfinite >= 0.0 && w.t_nonfinite < 1e-3);
     hw_walker_deinit(&w);

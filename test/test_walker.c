@@ -65,7 +65,7 @@ static void test_standing_zero_stimulation_collapses(void **state)
         M.ctrl.machine[0].initial[1] = M.ctrl.machine[0].initial[0];
         hw_walker w;
         run(&w);
-        assert_int_equal(w.outcome, HW_WALK_FELL);
+        assert_int_equal(w.outcome, HW_WALKER_FELL);
         t_fall[r] = w.t_end;
         x_end[r] = hw_walker_state(&w)[w.off_q + 1];
         hw_walker_deinit(&w);
@@ -102,7 +102,7 @@ static void test_delay_step_cap_vs_finer(void **state)
             M.cfg.max_step = 0.00125;
         hw_walker w;
         run(&w);
-        assert_int_equal(w.outcome, HW_WALK_COMPLETED);
+        assert_int_equal(w.outcome, HW_WALKER_COMPLETED);
         x[r] = hw_walker_state(&w)[w.off_q];
         hw_walker_deinit(&w);
     }
@@ -131,7 +131,7 @@ static void test_gh2010_walks_20s(void **state)
     char err[512] = "";
     assert_int_equal(hw_walker_summarise(&w, REF, &g, err, sizeof err), 0);
     hw_walker_print_summary(stderr, &w, &g);
-    assert_int_equal(w.outcome, HW_WALK_COMPLETED);
+    assert_int_equal(w.outcome, HW_WALKER_COMPLETED);
     assert_true(g.speed >= 1.1 && g.speed <= 1.5);
     assert_true(g.strides >= 10);
     assert_int_equal(g.sequence_ok, g.strides);
@@ -210,7 +210,7 @@ static void test_rerun_resets_per_run_state(void **state)
     assert_true(mi >= 0);
     hw_walker w;
     run(&w); /* first run at the original Fmax */
-    assert_int_equal(w.outcome, HW_WALK_COMPLETED);
+    assert_int_equal(w.outcome, HW_WALKER_COMPLETED);
     const double *y = hw_walker_state(&w);
     for (int i = 0; i < w.nq; i++) {
         M.skel.q0[i] = y[w.off_q + i];
@@ -227,7 +227,7 @@ static void test_rerun_resets_per_run_state(void **state)
     assert_true(ny <= MAX_Y_TEST);
     memcpy(y_again, hw_walker_state(&w), sizeof(double) * ny);
     const long steps_again = w.stats.steps, rhs_again = w.rhs_calls;
-    const hw_walk_outcome out_again = w.outcome; /* a fall is fine: the same one in all runs */
+    const hw_walker_outcome out_again = w.outcome; /* a fall is fine: the same one in all runs */
     /* an out-of-memory run leaves rec_oom set; the next run must not return HW_ERR_NOMEM at once */
     w.rec_oom = 1;
     assert_int_equal(hw_walker_run(&w), 0);
@@ -350,7 +350,7 @@ static void test_static_elim_option(void **state)
         M.duration = 1.0;
         hw_walker w;
         run(&w);
-        assert_int_equal(w.outcome, HW_WALK_COMPLETED);
+        assert_int_equal(w.outcome, HW_WALKER_COMPLETED);
         x[k] = hw_walker_state(&w)[w.off_q];
         hw_walker_deinit(&w);
     }
