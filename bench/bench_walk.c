@@ -88,8 +88,11 @@ static int run(const hw_walker_model *m0, hw_solver solver, double tol_scale, in
     m.cfg.solver = solver;
     m.cfg.rtol *= tol_scale;
     m.cfg.atol *= tol_scale;
-    for (int k = 0; k < 5; k++)
-        m.atol_part[k] *= tol_scale;
+    m.atol_q *= tol_scale;
+    m.atol_qd *= tol_scale;
+    m.atol_a *= tol_scale;
+    m.atol_lce *= tol_scale;
+    m.atol_energy *= tol_scale;
     m.cfg.profile = 1;
     hw_walker w;
     char err[512];
@@ -135,8 +138,11 @@ static int quiet_run(const hw_walker_model *m0, double tol_scale, double dtheta,
     m = *m0;
     m.cfg.rtol *= tol_scale;
     m.cfg.atol *= tol_scale;
-    for (int k = 0; k < 5; k++)
-        m.atol_part[k] *= tol_scale;
+    m.atol_q *= tol_scale;
+    m.atol_qd *= tol_scale;
+    m.atol_a *= tol_scale;
+    m.atol_lce *= tol_scale;
+    m.atol_energy *= tol_scale;
     m.skel.q0[2] += dtheta;
     hw_walker w;
     char err[512];

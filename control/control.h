@@ -112,7 +112,8 @@ typedef struct hw_ctrl_action {
 } hw_ctrl_action;
 
 typedef struct hw_ctrl_trans {
-    char name[HW_NAME_MAX]; /* optional: parameter files set `name.ref` of every such transition */
+    char name[HW_NAME_MAX]; /* optional: parameter files set the ref of every such transition
+                             (state_machines.<machine>.transitions.<name>.ref) */
     int from;             /* state index, -1 = any */
     int to;
     hw_gait_event event;

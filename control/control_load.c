@@ -15,7 +15,8 @@
  *                                   # earlier, same leg copy) or this one entered state s1
  *         - {from: a, to: b, on: entered, state: a, coord: knee_$leg, ref: -0.6, guard: above}
  *                                   # guard: fires only if q(coord) > ref (below: < ref) now
- *         - {name: theta_k, ...}    # a named transition: parameter files set `theta_k.ref`
+ *         - {name: theta_k, ...}    # a named transition: parameter files set its ref
+ *                                   # (state_machines.<machine>.transitions.theta_k.ref)
  *       entry:
  *         - {state: stance, engage: clutch_$leg}              # or disengage: name
  *   controllers:

@@ -1,6 +1,6 @@
 /* hillwalk — the assembled walker: set-up (record, sensors, integrator parts, pattern,
  * tolerances, events, history), the initial state and the run.  The right-hand side is in
- * walker_rhs.c, the events in walker_events.c, the record in walker_record.c.  See model/walker.h. */
+ * walker_rhs.c, the events in walker_events.c, the record in walker_record.c (model/walker.h). */
 #include "model/walker_internal.h"
 
 #include <limits.h>
@@ -156,10 +156,11 @@ int hw_walker_init(hw_walker *w, const hw_walker_model *m, char *err, size_t n)
     }
     hw_walker_rhs_sensors(w);
 
-    w->sim = hw_sim_create(&m->cfg, hw_walker_rhs, w, err, n);
+    char msg[256] = "";
+    w->sim = hw_sim_create(&m->cfg, hw_walker_rhs, w, msg, sizeof msg);
     if (!w->sim) {
         hw_walker_deinit(w);
-        return HW_ERR_SOLVER;
+        return hw_errorf(err, n, HW_ERR_SOLVER, "walker: %s", msg);
     }
     w->off_q = hw_sim_add_part(w->sim, "q", w->nq);
     w->off_qd = hw_sim_add_part(w->sim, "qd", w->nq);
@@ -173,17 +174,35 @@ int hw_walker_init(hw_walker *w, const hw_walker_model *m, char *err, size_t n)
         return hw_errorf(err, n, HW_ERR_LIMIT, "walker: cannot lay out the state vector");
     }
     hw_walker_junctions_start(w); /* the pattern reads which muscle feeds which junction */
-    hw_walker_rhs_pattern(w);
-    /* per-part absolute tolerances */
-    {
-        int off[5] = {w->off_q, w->off_qd, w->off_a, w->off_l, w->off_e};
-        int len[5] = {w->nq, w->nq, w->nm, w->nm, 2};
-        for (int k = 0; k < 5; k++)
-            if (m->atol_part[k] > 0.0 && len[k] > 0)
-                hw_sim_set_atol(w->sim, off[k], len[k], m->atol_part[k]);
+    int st;
+    if ((st = hw_walker_rhs_pattern(w, err, n))) {
+        hw_walker_deinit(w);
+        return st;
     }
-    hw_walker_events_add(w);
-    hw_sim_set_output(w->sim, m->output_dt, hw_walker_record, w);
+    /* per-part absolute tolerances (0: the integrator's atol) */
+    {
+        const int off[5] = {w->off_q, w->off_qd, w->off_a, w->off_l, w->off_e};
+        const int len[5] = {w->nq, w->nq, w->nm, w->nm, 2};
+        const double atol[5] = {m->atol_q, m->atol_qd, m->atol_a, m->atol_lce, m->atol_energy};
+        static const char *const part[5] = {"atol_q", "atol_qd", "atol_a", "atol_lce",
+                                            "atol_energy"};
+        for (int k = 0; k < 5; k++)
+            if (atol[k] > 0.0 && len[k] > 0 &&
+                (st = hw_sim_set_atol(w->sim, off[k], len[k], atol[k])) < 0) {
+                hw_walker_deinit(w);
+                return hw_errorf(err, n, st, "walker: integrator.%s %g: %s", part[k], atol[k],
+                                 hw_status_string(st));
+            }
+    }
+    if ((st = hw_walker_events_add(w, err, n))) {
+        hw_walker_deinit(w);
+        return st;
+    }
+    if ((st = hw_sim_set_output(w->sim, m->output_dt, hw_walker_record, w)) < 0) {
+        hw_walker_deinit(w);
+        return hw_errorf(err, n, st, "walker: cannot set the output every %g s: %s", m->output_dt,
+                         hw_status_string(st));
+    }
     double dmax = 0.0, dmin = 0.0;
     for (int k = 0; k < c->ndelays; k++) {
         if (c->delay[k] > dmax)
@@ -191,9 +210,10 @@ int hw_walker_init(hw_walker *w, const hw_walker_model *m, char *err, size_t n)
         if (c->delay[k] > 0.0 && (dmin == 0.0 || c->delay[k] < dmin))
             dmin = c->delay[k];
     }
-    if (dmax > 0.0 && hw_sim_enable_history(w->sim, dmax + 0.01, dmin) != 0) {
+    if (dmax > 0.0 && (st = hw_sim_enable_history(w->sim, dmax + 0.01, dmin)) < 0) {
         hw_walker_deinit(w);
-        return hw_errorf(err, n, HW_ERR_SOLVER, "walker: cannot enable the history");
+        return hw_errorf(err, n, st, "walker: cannot keep a %g s history for the delays: %s",
+                         dmax + 0.01, hw_status_string(st));
     }
     return 0;
 }

@@ -41,43 +41,56 @@ static inline int hw_walker_duration_ok(double d) { return d > 0.0 && d <= HW_WA
 
 typedef struct hw_walker_model {
     char name[HW_NAME_MAX];
-    hw_skeleton skel;
-    hw_muscle_set mus;
+    hw_skeleton skel;             /* skel.q0[1] is derived: initial_y - ground_sink */
+    hw_muscle_set mus;            /* mus.m[i].p.v_max and .g.l_ref are derived (finalize) */
     hw_sec_set secs;              /* joint limits, ligaments and SECs (clutches; GH2010 has none) */
     hw_contact_model contact;
-    hw_ctrl ctrl;
+    hw_ctrl ctrl;                 /* ctrl.delay[] is derived from the terms' delays (finalize) */
     double mass;                  /* total body mass, kg */
     double duration;              /* s (model file `run: duration`, default 20) */
     double fall_height;           /* m: the run ends as a fall when the hip height drops below */
     double output_dt;             /* s, recording interval of the time series (default 0.001) */
+    double ground_sink;           /* m (model file `run: ground_sink`): initial y lowered by this */
+    double initial_y;             /* m, the base height y as written (skeleton `initial: q: y`) */
+    double v_max_rel[HW_MAX_MUSCLES]; /* each muscle's v_max as written, l_opt/s */
     double a0[HW_MAX_MUSCLES];    /* initial activations (default: the stimulation floor) */
     double lce0[HW_MAX_MUSCLES];  /* initial CE lengths, m (0 = static equilibrium at a0) */
     int hip_point;                /* skeleton point index used for the fall height (hip_l) */
     int stance_foot_at_rest;      /* 1 (default): initial stance-leg rates put its foot at rest */
     hw_sim_config cfg;            /* integrator settings (model file `integrator:`) */
-    /* per-part absolute tolerances (model file integrator: atol_q, atol_qd, atol_a, atol_lce,
-     * atol_energy); 0 = cfg.atol.  Units: m or rad, m/s or rad/s, 1, m, J. */
-    double atol_part[5];
+    /* Per-part absolute tolerances (model file integrator: atol_q, ...; 0 = cfg.atol): coordinates
+     * (m or rad), their rates (m/s or rad/s), activations (1), CE lengths (m), energies (J). */
+    double atol_q, atol_qd, atol_a, atol_lce, atol_energy;
 } hw_walker_model;
 
 /* Read a complete walker model file (sections bodies, points, initial, muscles, joint_limits,
  * contact, legs, state_machines, controllers, run, integrator, muscle_initial).  If params_path is
- * not NULL, its `set:` map overrides values (see hw_walker_apply_params).  Errors "file:line: ..." */
+ * not NULL, its `set:` map overrides values (see hw_walker_apply_params).  The model is finalized
+ * (hw_walker_model_finalize).  Errors "file:line: ..." */
 int hw_walker_model_load(hw_walker_model *m, const char *path, const char *params_path, char *err,
                          size_t n);
-/* Apply a parameter file: `set: {name: value, ...}` where name is
- *   <term-name>.<gain|kp|kd|x0|delay>  (every leg copy of a named controller term),
- *   muscle.<muscle>.<Fmax|l_opt|v_max|l_slack>, initial.<coord> (rad, m) / initial_qd.<coord>,
- *   run.<duration|fall_height>, integrator.<rtol|atol|max_step|init_step|max_steps>.
- * Returns 0 or a negative status with "file:line: unknown parameter ..." in err. */
+/* Apply a parameter file `set: {path: value, ...}`: each path names a number of the model file by
+ * its keys joined with '.', a list entry by its name (model/walker_params.c lists them), e.g.
+ *   run.duration, integrator.rtol, integrator.atol_qd, muscle_initial.a,
+ *   initial.q.theta_deg, initial.qd.x, muscles.list.SOL_l.l_opt, controllers.s_max,
+ *   controllers.terms.sol_kf.kp (every leg copy of the named term).
+ * Values in the model file's units and with its checks.  Returns 0 or a negative status with
+ * "file:line: ..." in err (an unknown path lists the nearest valid ones). */
 int hw_walker_apply_params(hw_walker_model *m, const char *params_path, char *err, size_t n);
 /* The SEC (index into m->secs.sec) an entry action names for leg copy `leg` ($leg replaced by the
  * leg's name; leg < 0 or a global machine: the name as written), or -1.  The resolved name goes to
  * name[n] unless NULL. */
 int hw_walker_action_sec(const hw_walker_model *m, const hw_ctrl_action *a, int leg, char *name,
                          size_t n);
-/* Set one named parameter (as in the parameter file) to value. */
+/* Set one parameter (a path as in the parameter file) to value and finalize the model.  Returns 0,
+ * or a negative status with "path: what is wrong (expected ...)" in err (the model unchanged). */
 int hw_walker_set_param(hw_walker_model *m, const char *name, double value, char *err, size_t n);
+/* Recompute every derived constant of the model from the values as written (muscle v_max from
+ * v_max_rel and l_opt, the geometry's l_ref = l_opt + l_slack, the initial y from initial_y and
+ * ground_sink, the controller's table of distinct delays): called by the loader and by
+ * hw_walker_set_param; a caller that edits fields directly calls it before hw_walker_init.
+ * Returns 0 or a negative status with a message in err. */
+int hw_walker_model_finalize(hw_walker_model *m, char *err, size_t n);
 
 typedef enum hw_walker_outcome {
     HW_WALKER_COMPLETED = 0, /* reached the duration */

@@ -227,27 +227,47 @@ static int step_check(double t, const double *y, void *user)
     return HW_SIM_CONTINUE;
 }
 
-void hw_walker_events_add(hw_walker *w)
+/* hw_sim_add_events with its status checked (a group index >= 0 on success). */
+static int add_events(hw_walker *w, const char *what, int ng, const int *dir, hw_roots_fn roots,
+                      hw_handler_fn handler, char *err, size_t n)
+{
+    int st = hw_sim_add_events(w->sim, ng, dir, roots, handler, w);
+    if (st < 0)
+        return hw_errorf(err, n, st, "walker: cannot add the %d %s events: %s", ng, what,
+                         hw_status_string(st));
+    return 0;
+}
+
+int hw_walker_events_add(hw_walker *w, char *err, size_t n)
 {
     const hw_walker_model *m = w->m;
     const hw_ctrl *c = &m->ctrl;
+    int st;
     int ncr = hw_contact_num_roots(&m->contact);
+    if (ncr > 3 * HW_CONTACT_MAX)
+        return hw_errorf(err, n, HW_ERR_LIMIT, "walker: %d contact roots (at most %d)", ncr,
+                         3 * HW_CONTACT_MAX);
     if (ncr > 0) {
         int dir[3 * HW_CONTACT_MAX];
         for (int i = 0; i < ncr; i++)
             dir[i] = 0;
-        hw_sim_add_events(w->sim, ncr, dir, contact_roots, contact_handler, w);
+        if ((st = add_events(w, "contact", ncr, dir, contact_roots, contact_handler, err, n)))
+            return st;
     }
     if (c->nroots > 0) {
         int dir[HW_CTRL_MAX_ROOTS];
         hw_ctrl_root_dirs(c, dir);
-        hw_sim_add_events(w->sim, c->nroots, dir, ctrl_roots, ctrl_handler, w);
+        if ((st = add_events(w, "controller", c->nroots, dir, ctrl_roots, ctrl_handler, err, n)))
+            return st;
     }
     if (m->secs.n > 0) { /* clutch release events (none for GH2010: its event groups unchanged) */
         int dir[HW_MAX_SECS];
         for (int i = 0; i < m->secs.n; i++)
             dir[i] = -1;
-        hw_sim_add_events(w->sim, m->secs.n, dir, sec_roots, sec_handler, w);
+        if ((st = add_events(w, "clutch", m->secs.n, dir, sec_roots, sec_handler, err, n)))
+            return st;
     }
-    hw_sim_set_step_callback(w->sim, step_check, w);
+    if ((st = hw_sim_set_step_callback(w->sim, step_check, w)) < 0)
+        return hw_errorf(err, n, st, "walker: cannot set the step check: %s", hw_status_string(st));
+    return 0;
 }

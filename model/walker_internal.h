@@ -5,6 +5,7 @@
  *   walker_rhs.c     right-hand side, sensor snapshots, Jacobian pattern
  *   walker_events.c  contact / controller / clutch roots and handlers, per-step checks
  *   walker_record.c  the output callback (one hw_walker_sample per output time)
+ *   walker_load.c    the model file;  walker_params.c  parameters by path, derived constants
  *
  * The helpers called on every RHS or root evaluation are static inline here, so that each file
  * inlines them as the single walker.c did. */
@@ -183,8 +184,9 @@ int hw_walker_rhs(double t, const double *y, double *ydot, void *user);
 /* What the controller's terms read at each delay (snapshots' muscles, coordinates, loads, full
  * kinematics) and whether the stimulations may be cached per t: once per hw_walker_init. */
 void hw_walker_rhs_sensors(hw_walker *w);
-/* Declare the Jacobian pattern to w->sim (after the parts are laid out). */
-void hw_walker_rhs_pattern(hw_walker *w);
+/* Declare the Jacobian pattern to w->sim (after the parts are laid out): 0, or the first failing
+ * status with a message in err. */
+int hw_walker_rhs_pattern(hw_walker *w, char *err, size_t n);
 /* Per-run state of the RHS caches: invalidate them and prepare the geometry, Hill and controller
  * constants of the model's current parameters (hw_walker_run, before the initial state). */
 void hw_walker_rhs_start(hw_walker *w);
@@ -202,8 +204,16 @@ int hw_walker_passive_torques(const hw_walker *w, const hw_kin *k, double *Q);
 
 /* walker_events.c */
 /* Register the contact, controller and clutch event groups (in this order) and the per-step
- * check (fall, non-finite state, step statistics) with w->sim. */
-void hw_walker_events_add(hw_walker *w);
+ * check (fall, non-finite state, step statistics) with w->sim: 0, or the first failing status with
+ * a message in err. */
+int hw_walker_events_add(hw_walker *w, char *err, size_t n);
+
+/* walker_params.c */
+/* Check and store one number of the model file's run:, integrator: or muscle_initial: section
+ * (sec) by its key: 0, HW_ERR_NOTFOUND for an unknown key, HW_ERR_INVALID with
+ * "sec.key: expected ..., got v" in err.  The loader and hw_walker_set_param share it. */
+int hw_walker_section_value(hw_walker_model *m, const char *sec, const char *key, double v,
+                            char *err, size_t n);
 
 /* walker_record.c */
 /* Storage for n record samples (contents undefined); freed with free(). */

@@ -1,4 +1,4 @@
-/* hillwalk — reading a walker model file and parameter files.
+/* hillwalk — reading a walker model file (parameter files and derived constants: walker_params.c).
  *
  * Model file (YAML):
  *   name: gh2010
@@ -29,7 +29,9 @@
  *                static_elim: 1|0 (klu only: static-pivot elimination with KLU as fallback, the
  *                default; 0 = KLU on the whole Newton matrix; see hw_sim_config)}
  *   muscle_initial: {a: 0.01}          initial activation of every muscle (CE at equilibrium)
- * Parameter file: `set: {name: value}` (see hw_walker_set_param). */
+ * Every number of run:, integrator: and muscle_initial: is checked as a parameter file's is
+ * (walker_params.c: ranges, messages "file:line: integrator.rtol: expected ...").  A parameter
+ * file `set: {path: value}` names the model file's numbers by path (walker_params.c). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -37,6 +39,7 @@
 
 #include "model/sections.h"
 #include "model/walker.h"
+#include "model/walker_internal.h"
 
 #define MAX_INCLUDES 4
 
@@ -291,6 +294,40 @@ static int read_initial_override(hw_walker_model *m, const hw_node *in, char *er
     return 0;
 }
 
+/* Every number of a `run:`, `integrator:` or `muscle_initial:` map through the checks the
+ * parameter files share (hw_walker_section_value): "file:line: integrator.rtol: expected ...". */
+static int read_numbers(hw_walker_model *m, const hw_node *map, const char *sec,
+                        const char *const *keys, char *err, size_t n)
+{
+    int st;
+    if ((st = hw_node_expect(map, HW_NODE_MAP, sec, err, n)) ||
+        (st = hw_node_check_keys(map, keys, sec, err, n)))
+        return st;
+    for (int i = 0; i < hw_node_size(map); i++) {
+        const char *key = hw_node_key_at(map, i);
+        const hw_node *val = hw_node_at(map, i);
+        if (strcmp(sec, "integrator") == 0 && strcmp(key, "solver") == 0) {
+            const char *solver = hw_node_scalar(val);
+            if (solver && strcmp(solver, "klu") == 0)
+                m->cfg.solver = HW_SOLVER_KLU;
+            else if (solver && strcmp(solver, "dense") == 0)
+                m->cfg.solver = HW_SOLVER_DENSE;
+            else
+                return hw_node_errorf(val, err, n, HW_ERR_INVALID,
+                                      "integrator.solver: expected klu or dense, got '%s'",
+                                      solver ? solver : "?");
+            continue;
+        }
+        double v;
+        char msg[256];
+        if ((st = hw_node_as_double(val, &v, err, n)))
+            return st;
+        if ((st = hw_walker_section_value(m, sec, key, v, msg, sizeof msg)))
+            return hw_node_errorf(val, err, n, st, "%s", msg);
+    }
+    return 0;
+}
+
 static int read_run(hw_walker_model *m, const hw_node *root, char *err, size_t n)
 {
     static const char *const rkeys[] = {"duration", "fall_height", "output_dt", "ground_sink",
@@ -299,74 +336,32 @@ static int read_run(hw_walker_model *m, const hw_node *root, char *err, size_t n
                                         "max_steps", "init_step", "atol_q", "atol_qd", "atol_a",
                                         "atol_lce", "atol_energy", "static_elim", NULL};
     static const char *const mkeys[] = {"a", NULL};
+    const hw_node *r = hw_node_get(root, "run"), *ig = hw_node_get(root, "integrator"),
+                  *mi = hw_node_get(root, "muscle_initial");
     int st;
-    const hw_node *r = hw_node_get(root, "run");
-    double sink = 0.0;
-    if (r) {
-        if ((st = hw_node_expect(r, HW_NODE_MAP, "run", err, n)) ||
-            (st = hw_node_check_keys(r, rkeys, "run", err, n)) ||
-            (st = hw_node_double_opt(r, "duration", &m->duration, err, n)) ||
-            (st = hw_node_double_opt(r, "fall_height", &m->fall_height, err, n)) ||
-            (st = hw_node_double_opt(r, "output_dt", &m->output_dt, err, n)) ||
-            (st = hw_node_double_opt(r, "ground_sink", &sink, err, n)) ||
-            (st = hw_node_int_opt(r, "stance_foot_at_rest", &m->stance_foot_at_rest, err, n)))
+    if ((r && (st = read_numbers(m, r, "run", rkeys, err, n))) ||
+        (ig && (st = read_numbers(m, ig, "integrator", ikeys, err, n))) ||
+        (mi && (st = read_numbers(m, mi, "muscle_initial", mkeys, err, n))))
+        return st;
+    return 0;
+}
+
+/* Each muscle's v_max as written (l_opt/s: the entry's, else the section's defaults), which
+ * hw_walker_model_finalize multiplies by l_opt as the muscle loader does. */
+static int read_v_max_rel(hw_walker_model *m, const hw_doc *from, char *err, size_t n)
+{
+    const hw_node *sec = hw_node_get(hw_doc_root(from), "muscles");
+    const hw_node *def = hw_node_get(sec, "defaults"), *list = hw_node_get(sec, "list");
+    int st;
+    for (int i = 0; i < hw_node_size(list); i++) {
+        const hw_node *e = hw_node_at(list, i);
+        const char *name = hw_node_scalar(hw_node_get(e, "name"));
+        int k = name ? hw_muscle_index(&m->mus, name) : -1;
+        const hw_node *map = hw_node_get(e, "v_max") ? e : def;
+        if (k < 0 || !map)
+            return hw_node_errorf(e, err, n, HW_ERR_INVALID, "muscle entry without name or v_max");
+        if ((st = hw_node_double(map, "v_max", &m->v_max_rel[k], err, n)))
             return st;
-        if (!hw_walker_duration_ok(m->duration))
-            return hw_node_errorf(r, err, n, HW_ERR_INVALID,
-                                  "run: duration %g s (expected 0 < duration <= %g s)", m->duration,
-                                  HW_WALKER_MAX_DURATION);
-        if (!(m->output_dt > 0.0 && m->output_dt <= 0.1))
-            return hw_node_errorf(r, err, n, HW_ERR_INVALID,
-                                  "run: output_dt %g s (expected 0..0.1)", m->output_dt);
-    }
-    m->skel.q0[1] -= sink;
-    const hw_node *ig = hw_node_get(root, "integrator");
-    if (ig) {
-        const char *solver = NULL;
-        double max_steps = 0.0;
-        int elim = m->cfg.static_elim;
-        if ((st = hw_node_expect(ig, HW_NODE_MAP, "integrator", err, n)) ||
-            (st = hw_node_check_keys(ig, ikeys, "integrator", err, n)) ||
-            (st = hw_node_string_opt(ig, "solver", &solver, err, n)) ||
-            (st = hw_node_double_opt(ig, "rtol", &m->cfg.rtol, err, n)) ||
-            (st = hw_node_double_opt(ig, "atol", &m->cfg.atol, err, n)) ||
-            (st = hw_node_double_opt(ig, "max_step", &m->cfg.max_step, err, n)) ||
-            (st = hw_node_double_opt(ig, "init_step", &m->cfg.init_step, err, n)) ||
-            (st = hw_node_double_opt(ig, "atol_q", &m->atol_part[0], err, n)) ||
-            (st = hw_node_double_opt(ig, "atol_qd", &m->atol_part[1], err, n)) ||
-            (st = hw_node_double_opt(ig, "atol_a", &m->atol_part[2], err, n)) ||
-            (st = hw_node_double_opt(ig, "atol_lce", &m->atol_part[3], err, n)) ||
-            (st = hw_node_double_opt(ig, "atol_energy", &m->atol_part[4], err, n)) ||
-            (st = hw_node_int_opt(ig, "max_order", &m->cfg.max_order, err, n)) ||
-            (st = hw_node_double_opt(ig, "max_steps", &max_steps, err, n)) ||
-            (st = hw_node_int_opt(ig, "static_elim", &elim, err, n)))
-            return st;
-        if (elim != 0 && elim != 1)
-            return hw_node_errorf(hw_node_get(ig, "static_elim"), err, n, HW_ERR_INVALID,
-                                  "integrator: static_elim %d (expected 1: elimination with KLU as "
-                                  "fallback, or 0: KLU alone)", elim);
-        m->cfg.static_elim = elim;
-        if (max_steps > 0)
-            m->cfg.max_steps = (long)max_steps;
-        if (solver) {
-            if (strcmp(solver, "klu") == 0)
-                m->cfg.solver = HW_SOLVER_KLU;
-            else if (strcmp(solver, "dense") == 0)
-                m->cfg.solver = HW_SOLVER_DENSE;
-            else
-                return hw_node_errorf(ig, err, n, HW_ERR_INVALID,
-                                      "integrator: solver '%s' (expected klu or dense)", solver);
-        }
-    }
-    const hw_node *mi = hw_node_get(root, "muscle_initial");
-    if (mi) {
-        double a = 0.0;
-        if ((st = hw_node_expect(mi, HW_NODE_MAP, "muscle_initial", err, n)) ||
-            (st = hw_node_check_keys(mi, mkeys, "muscle_initial", err, n)) ||
-            (st = hw_node_double_opt(mi, "a", &a, err, n)))
-            return st;
-        for (int i = 0; i < m->mus.n; i++)
-            m->a0[i] = a;
     }
     return 0;
 }
@@ -452,7 +447,9 @@ int hw_walker_model_load(hw_walker_model *m, const char *path, const char *param
     m->mass = 0.0;
     for (int i = 0; i < m->skel.nb; i++)
         m->mass += m->skel.body[i].mass;
-    if (section(docs, nd, "muscles", &from) && (st = hw_muscles_from_doc(&m->mus, from, &m->skel, err, n)))
+    if (section(docs, nd, "muscles", &from) &&
+        ((st = hw_muscles_from_doc(&m->mus, from, &m->skel, err, n)) ||
+         (st = read_v_max_rel(m, from, err, n))))
         goto done;
     const char *names[HW_MAX_MUSCLES];
     for (int i = 0; i < m->mus.n; i++)
@@ -474,235 +471,13 @@ int hw_walker_model_load(hw_walker_model *m, const char *path, const char *param
         goto done;
     if ((st = read_limits(m, hw_node_get(root, "joint_limits"), err, n)))
         goto done;
-    if ((st = read_run(m, root, err, n)))
+    m->initial_y = m->skel.q0[1];
+    if ((st = read_run(m, root, err, n)) || (st = hw_walker_model_finalize(m, err, n)))
         goto done;
     if (params_path && (st = hw_walker_apply_params(m, params_path, err, n)))
         goto done;
 done:
     for (int i = 0; i < nd; i++)
         hw_doc_destroy(&own[i]);
-    return st;
-}
-
-/* Parameters of the elements of the Chapter 3 walker: sec.<clutch>.k, ligament.<name>.k | angle
- * (rad), achilles.<name>.k | rest_length, <term>.delay (s), <transition>.ref.  Returns 1 if the
- * name is not one of these (the caller tries the others), else 0 or a negative status. */
-static int set_element_param(hw_walker_model *m, const char *a, const char *b, double v,
-                             const char *name, char *err, size_t n)
-{
-    if (strncmp(a, "sec.", 4) == 0 || strncmp(a, "ligament.", 9) == 0 ||
-        strncmp(a, "achilles.", 9) == 0) {
-        const int kind = a[0] == 's' ? 0 : a[0] == 'l' ? 1 : 2;
-        const char *el = a + (kind == 0 ? 4 : 9);
-        const int i = kind == 0 ? hw_sec_index(&m->secs, el)
-                      : kind == 1 ? hw_spring_index(&m->secs, el)
-                                  : hw_junction_index(&m->secs, el);
-        if (i < 0)
-            return hw_errorf(err, n, HW_ERR_NOTFOUND, "parameter '%s': no %s named '%s'", name,
-                             kind == 0 ? "clutch (secs:)" : kind == 1 ? "ligament" : "Achilles junction",
-                             el);
-        const int is_k = strcmp(b, "k") == 0;
-        if (is_k && !(v > 0.0))
-            return hw_errorf(err, n, HW_ERR_INVALID, "parameter '%s': %g (expected > 0)", name, v);
-        if (kind == 0 && is_k)
-            m->secs.sec[i].k = v;
-        else if (kind == 1 && is_k)
-            m->secs.spring[i].k = v;
-        else if (kind == 1 && strcmp(b, "angle") == 0)
-            m->secs.spring[i].bound = v;
-        else if (kind == 2 && is_k)
-            m->secs.junction[i].k_achilles = v;
-        else if (kind == 2 && strcmp(b, "rest_length") == 0 && v > 0.0)
-            m->secs.junction[i].l_achilles = v;
-        else
-            return hw_errorf(err, n, HW_ERR_NOTFOUND, "parameter '%s': field '%s' (expected %s)",
-                             name, b, kind == 0 ? "k" : kind == 1 ? "k or angle" : "k or rest_length");
-        return 0;
-    }
-    if (strcmp(b, "delay") == 0) {
-        int hits = 0;
-        if (!(v >= 0.0 && v <= 1.0))
-            return hw_errorf(err, n, HW_ERR_INVALID, "parameter '%s': %g s (expected 0..1)", name, v);
-        for (int i = 0; i < m->ctrl.nterms; i++) {
-            if (strcmp(m->ctrl.term[i].name, a) != 0)
-                continue;
-            int di = hw_ctrl_add_delay(&m->ctrl, v);
-            if (di < 0)
-                return hw_errorf(err, n, HW_ERR_LIMIT, "parameter '%s': too many distinct delays",
-                                 name);
-            m->ctrl.term[i].delay = di;
-            hits++;
-        }
-        if (hits)
-            return hw_ctrl_finalize(&m->ctrl, err, n);
-        return 1;
-    }
-    if (strcmp(b, "ref") == 0 && hw_ctrl_set_trans_ref(&m->ctrl, a, v) > 0)
-        return 0;
-    return 1;
-}
-
-int hw_walker_set_param(hw_walker_model *m, const char *name, double v, char *err, size_t n)
-{
-    /* "a.kp+b.kp": one value for several parameters (e.g. a gain shared by two terms) */
-    const char *plus = strchr(name, '+');
-    if (plus) {
-        char first[3 * HW_NAME_MAX];
-        if ((size_t)(plus - name) >= sizeof first || plus == name || plus[1] == '\0')
-            return hw_errorf(err, n, HW_ERR_NOTFOUND,
-                             "parameter '%s': expected names joined by '+' (a.kp+b.kp)", name);
-        snprintf(first, sizeof first, "%.*s", (int)(plus - name), name);
-        int st = hw_walker_set_param(m, first, v, err, n);
-        return st ? st : hw_walker_set_param(m, plus + 1, v, err, n);
-    }
-    /* a name with $leg sets every leg's copy */
-    if (strstr(name, "$leg")) {
-        if (m->ctrl.nlegs == 0)
-            return hw_errorf(err, n, HW_ERR_NOTFOUND, "parameter '%s': the model has no legs", name);
-        for (int l = 0; l < m->ctrl.nlegs; l++) {
-            char nm[3 * HW_NAME_MAX];
-            size_t o = 0;
-            for (const char *p = name; *p && o + 1 < sizeof nm;) {
-                if (strncmp(p, "$leg", 4) == 0) {
-                    for (const char *q = m->ctrl.leg[l].name; *q && o + 1 < sizeof nm; q++)
-                        nm[o++] = *q;
-                    p += 4;
-                } else {
-                    nm[o++] = *p++;
-                }
-            }
-            nm[o] = '\0';
-            int st = hw_walker_set_param(m, nm, v, err, n);
-            if (st)
-                return st;
-        }
-        return 0;
-    }
-    char a[HW_NAME_MAX * 2], b[HW_NAME_MAX * 2];
-    const char *dot = strrchr(name, '.');
-    if (!dot)
-        return hw_errorf(err, n, HW_ERR_NOTFOUND, "unknown parameter '%s' (expected a.b)", name);
-    snprintf(a, sizeof a, "%.*s", (int)(dot - name), name);
-    snprintf(b, sizeof b, "%s", dot + 1);
-    if (!isfinite(v))
-        return hw_errorf(err, n, HW_ERR_NONFINITE, "parameter '%s': non-finite value", name);
-    if (strcmp(a, "run") == 0) {
-        if (strcmp(b, "duration") == 0) {
-            if (!hw_walker_duration_ok(v))
-                return hw_errorf(err, n, HW_ERR_INVALID,
-                                 "parameter '%s': %g s (expected 0 < duration <= %g s)", name, v,
-                                 HW_WALKER_MAX_DURATION);
-            m->duration = v;
-        }
-        else if (strcmp(b, "fall_height") == 0)
-            m->fall_height = v;
-        else
-            return hw_errorf(err, n, HW_ERR_NOTFOUND, "unknown parameter '%s'", name);
-        return 0;
-    }
-    if (strcmp(a, "integrator") == 0) {
-        if (strcmp(b, "rtol") == 0 && v > 0)
-            m->cfg.rtol = v;
-        else if (strcmp(b, "atol") == 0 && v > 0)
-            m->cfg.atol = v;
-        else if (strcmp(b, "max_step") == 0 && v >= 0)
-            m->cfg.max_step = v;
-        else if (strcmp(b, "init_step") == 0 && v >= 0)
-            m->cfg.init_step = v;
-        else if (strcmp(b, "max_steps") == 0 && v >= 0 && v <= 1e12 && v == floor(v))
-            m->cfg.max_steps = (long)v; /* 0 = unlimited; a run past it is an integrator failure */
-        else
-            return hw_errorf(err, n, HW_ERR_NOTFOUND, "unknown parameter '%s'", name);
-        return 0;
-    }
-    if (strcmp(a, "initial") == 0 || strcmp(a, "initial_qd") == 0) {
-        int qi = hw_skeleton_q_index(&m->skel, b);
-        if (qi < 0)
-            return hw_errorf(err, n, HW_ERR_NOTFOUND, "parameter '%s': unknown coordinate", name);
-        if (a[7] == '\0')
-            m->skel.q0[qi] = v;
-        else
-            m->skel.qd0[qi] = v;
-        return 0;
-    }
-    {
-        int st = set_element_param(m, a, b, v, name, err, n);
-        if (st <= 0)
-            return st;
-    }
-    if (strncmp(a, "muscle.", 7) == 0) {
-        int i = hw_muscle_index(&m->mus, a + 7);
-        if (i < 0)
-            return hw_errorf(err, n, HW_ERR_NOTFOUND, "parameter '%s': unknown muscle", name);
-        hw_hill_params *p = &m->mus.m[i].p;
-        if (!(v > 0))
-            return hw_errorf(err, n, HW_ERR_INVALID, "parameter '%s' must be > 0", name);
-        if (strcmp(b, "Fmax") == 0)
-            p->Fmax = v;
-        else if (strcmp(b, "l_opt") == 0)
-            p->l_opt = v;
-        else if (strcmp(b, "v_max") == 0)
-            p->v_max = v * p->l_opt;
-        else if (strcmp(b, "l_slack") == 0)
-            p->l_slack = v;
-        else if (strcmp(b, "k_se") == 0 && p->se_kind == HW_SE_LINEAR)
-            p->k_se = v;
-        else
-            return hw_errorf(err, n, HW_ERR_NOTFOUND, "unknown parameter '%s'", name);
-        return 0;
-    }
-    int hits = 0;
-    for (int i = 0; i < m->ctrl.nterms; i++) {
-        hw_ctrl_term *t = &m->ctrl.term[i];
-        if (strcmp(t->name, a) != 0)
-            continue;
-        if (strcmp(b, "gain") == 0)
-            t->gain = v;
-        else if (strcmp(b, "kp") == 0)
-            t->kp = v;
-        else if (strcmp(b, "kd") == 0)
-            t->kd = v;
-        else if (strcmp(b, "x0") == 0)
-            t->x0 = v;
-        else
-            return hw_errorf(err, n, HW_ERR_NOTFOUND,
-                             "parameter '%s': term field '%s' (expected gain, kp, kd, x0)", name, b);
-        hits++;
-    }
-    if (!hits)
-        return hw_errorf(err, n, HW_ERR_NOTFOUND,
-                         "unknown parameter '%s' (expected <term>.<field>, muscle.<name>.<field>, "
-                         "initial.<coord>, initial_qd.<coord>, run.<field>, integrator.<field>)",
-                         name);
-    return hw_ctrl_finalize(&m->ctrl, err, n);
-}
-
-int hw_walker_apply_params(hw_walker_model *m, const char *params_path, char *err, size_t n)
-{
-    hw_doc *doc = hw_doc_load(params_path, err, n);
-    if (!doc)
-        return HW_ERR_IO;
-    int st = 0;
-    const hw_node *set = hw_node_get(hw_doc_root(doc), "set");
-    if (!set) {
-        st = hw_node_errorf(hw_doc_root(doc), err, n, HW_ERR_PARSE,
-                            "parameter file: missing 'set:' map of name: value");
-        goto done;
-    }
-    if ((st = hw_node_expect(set, HW_NODE_MAP, "set", err, n)))
-        goto done;
-    for (int i = 0; i < hw_node_size(set); i++) {
-        double v;
-        const hw_node *val = hw_node_at(set, i);
-        if ((st = hw_node_as_double(val, &v, err, n)))
-            goto done;
-        char msg[256];
-        if ((st = hw_walker_set_param(m, hw_node_key_at(set, i), v, msg, sizeof msg))) {
-            hw_node_errorf(val, err, n, st, "%s", msg);
-            goto done;
-        }
-    }
-done:
-    hw_doc_destroy(&doc);
     return st;
 }

@@ -274,7 +274,7 @@ int hw_walker_rhs(double t, const double *y, double *ydot, void *user)
     return 0;
 }
 
-/* ---- set-up ----------------------------------------------------------------------------------- */
+/* ---- set-up ---------------------------------------------------------------------------------- */
 
 void hw_walker_rhs_sensors(hw_walker *w)
 {
@@ -318,7 +318,17 @@ void hw_walker_rhs_sensors(hw_walker *w)
     }
 }
 
-void hw_walker_rhs_pattern(hw_walker *w)
+/* Each hw_sim_depends call of the pattern, its status checked. */
+static int depends(hw_walker *w, int r0, int nr, int c0, int nc, char *err, size_t n)
+{
+    int st = hw_sim_depends(w->sim, r0, nr, c0, nc);
+    if (st < 0)
+        return hw_errorf(err, n, st, "walker: Jacobian pattern: rows %d+%d on columns %d+%d: %s",
+                         r0, nr, c0, nc, hw_status_string(st));
+    return 0;
+}
+
+int hw_walker_rhs_pattern(hw_walker *w, char *err, size_t n)
 {
     const hw_walker_model *m = w->m;
     /* Jacobian pattern: q̇ rows ← q̇; q̈ rows ← q, q̇, l_CE; ȧ ← a; l̇_CE ← a, l_CE, q.
@@ -329,18 +339,23 @@ void hw_walker_rhs_pattern(hw_walker *w)
      * row is declared on the energy columns (true value 0), so an energy column never shares a
      * colour with a column the energy rows depend on, and its FD diagonal is the true 0 (otherwise
      * it would share colour 0 with every a column: |h·J_ee| up to 4.6e4). */
-    hw_sim_depends(w->sim, w->off_q, w->nq, w->off_qd, w->nq);
-    hw_sim_depends(w->sim, w->off_qd, w->nq, w->off_q, 2 * w->nq);
-    if (w->nm) {
-        hw_sim_depends(w->sim, w->off_qd, w->nq, w->off_l, w->nm);
-        for (int i = 0; i < w->nm; i++) {
-            int cols[16];
-            int nc = hw_muscle_pattern(&m->mus.m[i].g, w->off_a + i, w->off_l + i, w->off_q, cols,
-                                       16);
-            for (int k = 0; k < nc; k++)
-                hw_sim_depends(w->sim, w->off_l + i, 1, cols[k], 1);
-            hw_sim_depends(w->sim, w->off_l + i, 1, w->off_e, 2); /* colouring only (see above) */
-        }
+    int st;
+    if ((st = depends(w, w->off_q, w->nq, w->off_qd, w->nq, err, n)) ||
+        (st = depends(w, w->off_qd, w->nq, w->off_q, 2 * w->nq, err, n)))
+        return st;
+    if (w->nm && (st = depends(w, w->off_qd, w->nq, w->off_l, w->nm, err, n)))
+        return st;
+    for (int i = 0; i < w->nm; i++) {
+        int cols[16];
+        int nc = hw_muscle_pattern(&m->mus.m[i].g, w->off_a + i, w->off_l + i, w->off_q, cols, 16);
+        if (nc < 0)
+            return hw_errorf(err, n, nc, "walker: Jacobian pattern of muscle '%s': %s",
+                             m->mus.m[i].name, hw_status_string(nc));
+        for (int k = 0; k < nc; k++)
+            if ((st = depends(w, w->off_l + i, 1, cols[k], 1, err, n)))
+                return st;
+        if ((st = depends(w, w->off_l + i, 1, w->off_e, 2, err, n))) /* colouring only (above) */
+            return st;
     }
     /* an Achilles junction's AP branch: its l̇_CE also depends on the SEC branch's joints */
     const walker_ws *ws = w->ws;
@@ -350,7 +365,8 @@ void hw_walker_rhs_pattern(hw_walker *w)
             continue;
         const hw_sec_def *sd = &m->secs.sec[jd->sec];
         for (int k = 0; k < sd->nj; k++)
-            hw_sim_depends(w->sim, w->off_l + jd->muscle, 1, w->off_q + sd->body[k] + 2, 1);
+            if ((st = depends(w, w->off_l + jd->muscle, 1, w->off_q + sd->body[k] + 2, 1, err, n)))
+                return st;
     }
     /* stimulations read at delay 0 from a non-constant sensor: ȧ then depends on the state now */
     const hw_ctrl *c = &m->ctrl;
@@ -358,10 +374,11 @@ void hw_walker_rhs_pattern(hw_walker *w)
         const hw_ctrl_term *t = &c->term[i];
         if (t->muscle >= c->nmuscles || t->sensor == HW_SENS_CONST || c->delay[t->delay] != 0.0)
             continue;
-        hw_sim_depends(w->sim, w->off_a + t->muscle, 1, w->off_q, 2 * w->nq);
-        if (w->nm)
-            hw_sim_depends(w->sim, w->off_a + t->muscle, 1, w->off_a, 2 * w->nm);
+        if ((st = depends(w, w->off_a + t->muscle, 1, w->off_q, 2 * w->nq, err, n)) ||
+            (w->nm && (st = depends(w, w->off_a + t->muscle, 1, w->off_a, 2 * w->nm, err, n))))
+            return st;
     }
+    return 0;
 }
 
 void hw_walker_rhs_start(hw_walker *w)

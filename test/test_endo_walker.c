@@ -146,14 +146,14 @@ static void test_named_parameters(void **state)
     (void)state;
     load();
     char err[512] = "";
-    assert_int_equal(hw_walker_set_param(&M, "sec.KE_$leg.k", 123.0, err, sizeof err), 0);
+    assert_int_equal(hw_walker_set_param(&M, "secs.KE_$leg.stiffness", 123.0, err, sizeof err), 0);
     assert_true(M.secs.sec[hw_sec_index(&M.secs, "KE_l")].k == 123.0);
     assert_true(M.secs.sec[hw_sec_index(&M.secs, "KE_r")].k == 123.0);
-    assert_int_equal(hw_walker_set_param(&M, "muscle.AP_$leg.k_se", 2.0e5, err, sizeof err), 0);
+    assert_int_equal(hw_walker_set_param(&M, "muscles.list.AP_$leg.k_se", 2.0e5, err, sizeof err), 0);
     assert_true(M.mus.m[hw_muscle_index(&M.mus, "AP_r")].p.k_se == 2.0e5);
-    assert_int_equal(hw_walker_set_param(&M, "ligament.lig_$leg.angle", -0.1, err, sizeof err), 0);
+    assert_int_equal(hw_walker_set_param(&M, "ligaments.lig_$leg.angle", -0.1, err, sizeof err), 0);
     assert_true(M.secs.spring[hw_spring_index(&M.secs, "lig_l")].bound == -0.1);
-    assert_int_equal(hw_walker_set_param(&M, "ap_f.delay", 0.03, err, sizeof err), 0);
+    assert_int_equal(hw_walker_set_param(&M, "controllers.terms.ap_f.delay", 0.03, err, sizeof err), 0);
     int nd = 0;
     for (int i = 0; i < M.ctrl.nterms; i++)
         if (!strcmp(M.ctrl.term[i].name, "ap_f")) {
@@ -161,16 +161,16 @@ static void test_named_parameters(void **state)
             nd++;
         }
     assert_int_equal(nd, 2);
-    assert_int_equal(hw_walker_set_param(&M, "theta_k.ref", -0.7, err, sizeof err), 0);
+    assert_int_equal(hw_walker_set_param(&M, "state_machines.knee.transitions.theta_k.ref", -0.7, err, sizeof err), 0);
     /* one value for two terms' gains */
-    assert_int_equal(hw_walker_set_param(&M, "thigh_pd1.kp+thigh_pd2.kp", 2.5, err, sizeof err), 0);
+    assert_int_equal(hw_walker_set_param(&M, "controllers.terms.thigh_pd1.kp+controllers.terms.thigh_pd2.kp", 2.5, err, sizeof err), 0);
     for (int i = 0; i < M.ctrl.nterms; i++)
         if (!strncmp(M.ctrl.term[i].name, "thigh_pd", 8))
             assert_true(M.ctrl.term[i].kp == 2.5);
-    assert_true(hw_walker_set_param(&M, "thigh_pd1.kp+", 1.0, err, sizeof err) < 0);
-    assert_true(hw_walker_set_param(&M, "sec.nope.k", 1.0, err, sizeof err) < 0);
-    assert_non_null(strstr(err, "no clutch"));
-    assert_true(hw_walker_set_param(&M, "sec.KE_l.k", -1.0, err, sizeof err) < 0);
+    assert_true(hw_walker_set_param(&M, "controllers.terms.thigh_pd1.kp+", 1.0, err, sizeof err) < 0);
+    assert_true(hw_walker_set_param(&M, "secs.nope.stiffness", 1.0, err, sizeof err) < 0);
+    assert_non_null(strstr(err, "unknown parameter 'secs.nope.stiffness' (nearest: secs."));
+    assert_true(hw_walker_set_param(&M, "secs.KE_l.stiffness", -1.0, err, sizeof err) < 0);
     /* a changed AP k_se reaches the junction of the next run (the run copies it) */
     M.duration = 0.05;
     hw_walker w;

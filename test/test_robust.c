@@ -367,14 +367,14 @@ static void test_outcome_solver_failure(void **state)
     hwt_rmtree(dir);
 }
 
-/* A vanishing optimal fibre length (1e-300 m: normalised lengths overflow) makes the derivatives
+/* A vanishing activation time constant (1e-300 s: ȧ = (S − a)/τ overflows) makes the derivatives
  * non-finite at once; CVODE gives up on the repeated RHS failures: outcome "non-finite state". */
 static void test_outcome_nonfinite(void **state)
 {
     (void)state;
     char dir[256], p[512], sum[600], err[1024] = "";
     assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "robust_nan"), 0);
-    params_file(p, sizeof p, dir, "lopt.yaml", "set:\n  muscle.SOL_l.l_opt: 1e-300\n");
+    params_file(p, sizeof p, dir, "tau.yaml", "set:\n  muscles.list.SOL_l.tau: 1e-300\n");
     assert_int_equal(hw_walker_model_load(&M, MODEL, p, err, sizeof err), 0);
     hw_walker w;
     assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
@@ -397,7 +397,7 @@ static void test_fall_at_t0_writes_summary(void **state)
     (void)state;
     char dir[256], p[512], sum[600];
     assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "robust_fall"), 0);
-    params_file(p, sizeof p, dir, "low.yaml", "set:\n  initial.y: -5\n");
+    params_file(p, sizeof p, dir, "low.yaml", "set:\n  initial.q.y: -5\n");
     int rc = run_cli("simulate --params %s --out %s/o", p, dir);
     if (rc != 0)
         fprintf(stderr, "%s\n", OUT);

@@ -96,8 +96,11 @@ static void test_delay_step_cap_vs_finer(void **state)
          * noise, not the delay scheme.  At 10x tighter both agree with rtol 1e-8 to < 0.1 mm. */
         M.cfg.rtol *= 0.1;
         M.cfg.atol *= 0.1;
-        for (int k = 0; k < 5; k++)
-            M.atol_part[k] *= 0.1;
+        M.atol_q *= 0.1;
+        M.atol_qd *= 0.1;
+        M.atol_a *= 0.1;
+        M.atol_lce *= 0.1;
+        M.atol_energy *= 0.1;
         if (r == 1)
             M.cfg.max_step = 0.00125;
         hw_walker w;
@@ -282,8 +285,9 @@ static void test_params_apply(void **state)
     char dir[256], path[512];
     assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "walker_params"), 0); /* no fixed paths */
     snprintf(path, sizeof path, "%s/good_params.yaml", dir);
-    assert_int_equal(hwt_write_file(path, "set:\n  sol_kf.kp: 1.5\n  muscle.VAS_l.Fmax: 5000\n"
-                                          "  initial.theta: -0.2\n  initial_qd.x: 1.1\n"
+    assert_int_equal(hwt_write_file(path, "set:\n  controllers.terms.sol_kf.kp: 1.5\n"
+                                          "  muscles.list.VAS_l.Fmax: 5000\n"
+                                          "  initial.q.theta: -0.2\n  initial.qd.x: 1.1\n"
                                           "  run.duration: 7\n  integrator.rtol: 1e-5\n"),
                      0);
     char err[1024] = "";
@@ -314,7 +318,7 @@ static void test_bad_inputs(void **state)
     char dir[256], path[512];
     assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "walker_bad"), 0);
     snprintf(path, sizeof path, "%s/bad_params.yaml", dir);
-    assert_int_equal(hwt_write_file(path, "set:\n  no_such_term.kp: 1\n"), 0);
+    assert_int_equal(hwt_write_file(path, "set:\n  controllers.terms.no_such_term.kp: 1\n"), 0);
     err[0] = '\0';
     assert_true(hw_walker_model_load(&M, MODEL, path, err, sizeof err) < 0);
     hwt_rmtree(dir);
@@ -337,7 +341,7 @@ static void test_static_elim_option(void **state)
     assert_true(hw_walker_model_load(&M, path, NULL, err, sizeof err) < 0);
     fprintf(stderr, "%s\n", err);
     assert_non_null(strstr(err, "bad.yaml:"));
-    assert_non_null(strstr(err, "static_elim 2"));
+    assert_non_null(strstr(err, "integrator.static_elim: expected 1"));
     snprintf(path, sizeof path, "%s/plain.yaml", dir);
     assert_int_equal(hwt_write_model_variant(MODEL, path, "integrator: {", "integrator: {static_elim: 0, "), 0);
     double x[2];

@@ -3,4 +3,4 @@
 # (1.36 m/s, stride 1.14 s); with the earlier, wrong reading of the stance trunk PD (gated positive and
 # on in double support) it fell after 6.2 s.
 set:
-  initial.theta: -0.0872664626
+  initial.q.theta: -0.0872664626
