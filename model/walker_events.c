@@ -165,8 +165,8 @@ static int sec_handler(double t, double *y, const int *fired, void *user)
 static void diag_step(hw_walker *w, double t, double h)
 {
     walker_ws *ws = w->ws;
-    double e[HW_WALK_DIAG_MAX];
-    if (w->ny > HW_WALK_DIAG_MAX || hw_sim_weighted_errors(w->sim, e) != 0)
+    double e[HW_WALKER_DIAG_MAX];
+    if (w->ny > HW_WALKER_DIAG_MAX || hw_sim_weighted_errors(w->sim, e) != 0)
         return;
     int imax = -1;
     double emax = 0.0;
@@ -209,7 +209,7 @@ static int step_check(double t, const double *y, void *user)
     if (w->diag_steps)
         diag_step(w, t, h);
     if (!hw_all_finite(y, w->ny)) {
-        w->outcome = HW_WALK_NONFINITE;
+        w->outcome = HW_WALKER_NONFINITE;
         w->t_end = t;
         snprintf(w->message, sizeof w->message, "non-finite state at t = %.4f s", t);
         return HW_SIM_STOP;
@@ -217,7 +217,7 @@ static int step_check(double t, const double *y, void *user)
     double hip = y[w->off_q + 1];
     double th = y[w->off_q + 2];
     if (hip < w->m->fall_height || fabs(th) > 1.2) {
-        w->outcome = HW_WALK_FELL;
+        w->outcome = HW_WALKER_FELL;
         w->t_end = t;
         snprintf(w->message, sizeof w->message,
                  "fell at t = %.3f s: hip height %.3f m (threshold %.3f m), trunk angle %.1f deg", t,
@@ -227,27 +227,47 @@ static int step_check(double t, const double *y, void *user)
     return HW_SIM_CONTINUE;
 }
 
-void hw_walker_events_add(hw_walker *w)
+/* hw_sim_add_events with its status checked (a group index >= 0 on success). */
+static int add_events(hw_walker *w, const char *what, int ng, const int *dir, hw_roots_fn roots,
+                      hw_handler_fn handler, char *err, size_t n)
+{
+    int st = hw_sim_add_events(w->sim, ng, dir, roots, handler, w);
+    if (st < 0)
+        return hw_errorf(err, n, st, "walker: cannot add the %d %s events: %s", ng, what,
+                         hw_status_string(st));
+    return 0;
+}
+
+int hw_walker_events_add(hw_walker *w, char *err, size_t n)
 {
     const hw_walker_model *m = w->m;
     const hw_ctrl *c = &m->ctrl;
+    int st;
     int ncr = hw_contact_num_roots(&m->contact);
+    if (ncr > 3 * HW_CONTACT_MAX)
+        return hw_errorf(err, n, HW_ERR_LIMIT, "walker: %d contact roots (at most %d)", ncr,
+                         3 * HW_CONTACT_MAX);
     if (ncr > 0) {
         int dir[3 * HW_CONTACT_MAX];
         for (int i = 0; i < ncr; i++)
             dir[i] = 0;
-        hw_sim_add_events(w->sim, ncr, dir, contact_roots, contact_handler, w);
+        if ((st = add_events(w, "contact", ncr, dir, contact_roots, contact_handler, err, n)))
+            return st;
     }
     if (c->nroots > 0) {
         int dir[HW_CTRL_MAX_ROOTS];
         hw_ctrl_root_dirs(c, dir);
-        hw_sim_add_events(w->sim, c->nroots, dir, ctrl_roots, ctrl_handler, w);
+        if ((st = add_events(w, "controller", c->nroots, dir, ctrl_roots, ctrl_handler, err, n)))
+            return st;
     }
     if (m->secs.n > 0) { /* clutch release events (none for GH2010: its event groups unchanged) */
         int dir[HW_MAX_SECS];
         for (int i = 0; i < m->secs.n; i++)
             dir[i] = -1;
-        hw_sim_add_events(w->sim, m->secs.n, dir, sec_roots, sec_handler, w);
+        if ((st = add_events(w, "clutch", m->secs.n, dir, sec_roots, sec_handler, err, n)))
+            return st;
     }
-    hw_sim_set_step_callback(w->sim, step_check, w);
+    if ((st = hw_sim_set_step_callback(w->sim, step_check, w)) < 0)
+        return hw_errorf(err, n, st, "walker: cannot set the step check: %s", hw_status_string(st));
+    return 0;
 }

@@ -138,7 +138,7 @@ static void test_record_grows(void **state)
     assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
     assert_true(w.caprec < 35001); /* the first chunk does not hold the run */
     assert_int_equal(hw_walker_run(&w), 0);
-    assert_int_equal(w.outcome, HW_WALK_COMPLETED);
+    assert_int_equal(w.outcome, HW_WALKER_COMPLETED);
     assert_true(w.caprec >= w.nrec);
     assert_true(w.nrec >= 35000 && w.nrec <= 35002);
     for (int i = 1; i < w.nrec; i++)
@@ -356,7 +356,7 @@ static void test_outcome_solver_failure(void **state)
     hw_walker w;
     assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
     assert_int_equal(hw_walker_run(&w), 0);
-    assert_int_equal(w.outcome, HW_WALK_SOLVER);
+    assert_int_equal(w.outcome, HW_WALKER_SOLVER);
     assert_non_null(strstr(w.message, "integrator failure"));
     assert_non_null(strstr(w.message, "max_steps"));
     assert_true(w.t_end > 0.0 && w.t_end < 1.0);
@@ -367,21 +367,21 @@ static void test_outcome_solver_failure(void **state)
     hwt_rmtree(dir);
 }
 
-/* A vanishing optimal fibre length (1e-300 m: normalised lengths overflow) makes the derivatives
+/* A vanishing activation time constant (1e-300 s: ȧ = (S − a)/τ overflows) makes the derivatives
  * non-finite at once; CVODE gives up on the repeated RHS failures: outcome "non-finite state". */
 static void test_outcome_nonfinite(void **state)
 {
     (void)state;
     char dir[256], p[512], sum[600], err[1024] = "";
     assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "robust_nan"), 0);
-    params_file(p, sizeof p, dir, "lopt.yaml", "set:\n  muscle.SOL_l.l_opt: 1e-300\n");
+    params_file(p, sizeof p, dir, "tau.yaml", "set:\n  muscles.list.SOL_l.tau: 1e-300\n");
     assert_int_equal(hw_walker_model_load(&M, MODEL, p, err, sizeof err), 0);
     hw_walker w;
     assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
     assert_int_equal(hw_walker_run(&w), 0);
-    if (w.outcome != HW_WALK_NONFINITE)
-        fprintf(stderr, "outcome %s: %s\n", hw_walk_outcome_name(w.outcome), w.message);
-    assert_int_equal(w.outcome, HW_WALK_NONFINITE);
+    if (w.outcome != HW_WALKER_NONFINITE)
+        fprintf(stderr, "outcome %s: %s\n", hw_walker_outcome_name(w.outcome), w.message);
+    assert_int_equal(w.outcome, HW_WALKER_NONFINITE);
     assert_non_null(strstr(w.message, "non-finite"));
     assert_true(w.t_nonfinite >= 0.0 && w.t_nonfinite < 1e-3);
     hw_walker_deinit(&w);
@@ -397,7 +397,7 @@ static void test_fall_at_t0_writes_summary(void **state)
     (void)state;
     char dir[256], p[512], sum[600];
     assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "robust_fall"), 0);
-    params_file(p, sizeof p, dir, "low.yaml", "set:\n  initial.y: -5\n");
+    params_file(p, sizeof p, dir, "low.yaml", "set:\n  initial.q.y: -5\n");
     int rc = run_cli("simulate --params %s --out %s/o", p, dir);
     if (rc != 0)
         fprintf(stderr, "%s\n", OUT);

@@ -65,7 +65,7 @@ static void test_standing_zero_stimulation_collapses(void **state)
         M.ctrl.machine[0].initial[1] = M.ctrl.machine[0].initial[0];
         hw_walker w;
         run(&w);
-        assert_int_equal(w.outcome, HW_WALK_FELL);
+        assert_int_equal(w.outcome, HW_WALKER_FELL);
         t_fall[r] = w.t_end;
         x_end[r] = hw_walker_state(&w)[w.off_q + 1];
         hw_walker_deinit(&w);
@@ -96,13 +96,16 @@ static void test_delay_step_cap_vs_finer(void **state)
          * noise, not the delay scheme.  At 10x tighter both agree with rtol 1e-8 to < 0.1 mm. */
         M.cfg.rtol *= 0.1;
         M.cfg.atol *= 0.1;
-        for (int k = 0; k < 5; k++)
-            M.atol_part[k] *= 0.1;
+        M.atol_q *= 0.1;
+        M.atol_qd *= 0.1;
+        M.atol_a *= 0.1;
+        M.atol_lce *= 0.1;
+        M.atol_energy *= 0.1;
         if (r == 1)
             M.cfg.max_step = 0.00125;
         hw_walker w;
         run(&w);
-        assert_int_equal(w.outcome, HW_WALK_COMPLETED);
+        assert_int_equal(w.outcome, HW_WALKER_COMPLETED);
         x[r] = hw_walker_state(&w)[w.off_q];
         hw_walker_deinit(&w);
     }
@@ -131,7 +134,7 @@ static void test_gh2010_walks_20s(void **state)
     char err[512] = "";
     assert_int_equal(hw_walker_summarise(&w, REF, &g, err, sizeof err), 0);
     hw_walker_print_summary(stderr, &w, &g);
-    assert_int_equal(w.outcome, HW_WALK_COMPLETED);
+    assert_int_equal(w.outcome, HW_WALKER_COMPLETED);
     assert_true(g.speed >= 1.1 && g.speed <= 1.5);
     assert_true(g.strides >= 10);
     assert_int_equal(g.sequence_ok, g.strides);
@@ -210,7 +213,7 @@ static void test_rerun_resets_per_run_state(void **state)
     assert_true(mi >= 0);
     hw_walker w;
     run(&w); /* first run at the original Fmax */
-    assert_int_equal(w.outcome, HW_WALK_COMPLETED);
+    assert_int_equal(w.outcome, HW_WALKER_COMPLETED);
     const double *y = hw_walker_state(&w);
     for (int i = 0; i < w.nq; i++) {
         M.skel.q0[i] = y[w.off_q + i];
@@ -227,7 +230,7 @@ static void test_rerun_resets_per_run_state(void **state)
     assert_true(ny <= MAX_Y_TEST);
     memcpy(y_again, hw_walker_state(&w), sizeof(double) * ny);
     const long steps_again = w.stats.steps, rhs_again = w.rhs_calls;
-    const hw_walk_outcome out_again = w.outcome; /* a fall is fine: the same one in all runs */
+    const hw_walker_outcome out_again = w.outcome; /* a fall is fine: the same one in all runs */
     /* an out-of-memory run leaves rec_oom set; the next run must not return HW_ERR_NOMEM at once */
     w.rec_oom = 1;
     assert_int_equal(hw_walker_run(&w), 0);
@@ -282,8 +285,9 @@ static void test_params_apply(void **state)
     char dir[256], path[512];
     assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "walker_params"), 0); /* no fixed paths */
     snprintf(path, sizeof path, "%s/good_params.yaml", dir);
-    assert_int_equal(hwt_write_file(path, "set:\n  sol_kf.kp: 1.5\n  muscle.VAS_l.Fmax: 5000\n"
-                                          "  initial.theta: -0.2\n  initial_qd.x: 1.1\n"
+    assert_int_equal(hwt_write_file(path, "set:\n  controllers.terms.sol_kf.kp: 1.5\n"
+                                          "  muscles.list.VAS_l.Fmax: 5000\n"
+                                          "  initial.q.theta: -0.2\n  initial.qd.x: 1.1\n"
                                           "  run.duration: 7\n  integrator.rtol: 1e-5\n"),
                      0);
     char err[1024] = "";
@@ -314,7 +318,7 @@ static void test_bad_inputs(void **state)
     char dir[256], path[512];
     assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "walker_bad"), 0);
     snprintf(path, sizeof path, "%s/bad_params.yaml", dir);
-    assert_int_equal(hwt_write_file(path, "set:\n  no_such_term.kp: 1\n"), 0);
+    assert_int_equal(hwt_write_file(path, "set:\n  controllers.terms.no_such_term.kp: 1\n"), 0);
     err[0] = '\0';
     assert_true(hw_walker_model_load(&M, MODEL, path, err, sizeof err) < 0);
     hwt_rmtree(dir);
@@ -337,7 +341,7 @@ static void test_static_elim_option(void **state)
     assert_true(hw_walker_model_load(&M, path, NULL, err, sizeof err) < 0);
     fprintf(stderr, "%s\n", err);
     assert_non_null(strstr(err, "bad.yaml:"));
-    assert_non_null(strstr(err, "static_elim 2"));
+    assert_non_null(strstr(err, "integrator.static_elim: expected 1"));
     snprintf(path, sizeof path, "%s/plain.yaml", dir);
     assert_int_equal(hwt_write_model_variant(MODEL, path, "integrator: {", "integrator: {static_elim: 0, "), 0);
     double x[2];
@@ -350,7 +354,7 @@ static void test_static_elim_option(void **state)
         M.duration = 1.0;
         hw_walker w;
         run(&w);
-        assert_int_equal(w.outcome, HW_WALK_COMPLETED);
+        assert_int_equal(w.outcome, HW_WALKER_COMPLETED);
         x[k] = hw_walker_state(&w)[w.off_q];
         hw_walker_deinit(&w);
     }
