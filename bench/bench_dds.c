@@ -66,7 +66,7 @@ static int per_sample(const hw_walker_model *m, hw_live *lv, double *us_queue, d
         hw_walker_deinit(&w);
         return -1;
     }
-    const hw_walk_sample *s = &w.rec[w.nrec - 1];
+    const hw_walker_sample *s = &w.rec[w.nrec - 1];
     const double *y = hw_walker_state(&w);
     const int batches = 100, per = 200;
     double tq = 0.0;

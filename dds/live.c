@@ -199,7 +199,7 @@ int hw_live_wait_reader(hw_live *l)
     return 1;
 }
 
-void hw_live_publish(hw_live *l, const hw_walker *w, const hw_walk_sample *s, const double *y)
+void hw_live_publish(hw_live *l, const hw_walker *w, const hw_walker_sample *s, const double *y)
 {
     const unsigned long h = atomic_load_explicit(&l->head, memory_order_relaxed);
     if (h - atomic_load_explicit(&l->tail, memory_order_acquire) >= LIVE_RING) {
@@ -242,7 +242,7 @@ void hw_live_publish(hw_live *l, const hw_walker *w, const hw_walk_sample *s, co
     atomic_store_explicit(&l->head, h + 1, memory_order_release);
 }
 
-static void observe(void *ctx, const hw_walker *w, const hw_walk_sample *s, const double *y)
+static void observe(void *ctx, const hw_walker *w, const hw_walker_sample *s, const double *y)
 {
     hw_live *l = ctx;
     if (s->t < l->t_next)
@@ -267,7 +267,7 @@ int hw_live_publish_summary(hw_live *l, const hw_walker *w, const hw_gait_summar
     memset(&s, 0, sizeof s);
     memcpy(s.run_id, l->run_id, sizeof s.run_id);
     snprintf(s.model, sizeof s.model, "%s", l->model);
-    snprintf(s.outcome, sizeof s.outcome, "%s", hw_walk_outcome_name(w->outcome));
+    snprintf(s.outcome, sizeof s.outcome, "%s", hw_walker_outcome_name(w->outcome));
     s.t_end = w->t_end;
     s.distance = g->distance;
     s.speed = g->speed;

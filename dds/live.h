@@ -41,7 +41,7 @@ int hw_live_wait_reader(hw_live *l);
 void hw_live_attach(hw_live *l, hw_walker *w);
 /* Queue one sample for publishing now, whatever the rate (the observer calls this when a sample is
  * due); never waits. */
-void hw_live_publish(hw_live *l, const hw_walker *w, const hw_walk_sample *s, const double *y);
+void hw_live_publish(hw_live *l, const hw_walker *w, const hw_walker_sample *s, const double *y);
 /* Samples written so far and writes that failed (both after the queue has drained, waiting up to
  * 2 s), and samples dropped because the queue was full. */
 long hw_live_published(hw_live *l);

@@ -124,7 +124,7 @@ struct hw_walker;
  * been recorded, with the state vector y at that time (layout off_q, off_qd, off_a, off_l, off_e of
  * the walker).  It sees the walker read-only, must not block, and cannot stop or change the run;
  * s and y are valid during the call only. */
-typedef void (*hw_walk_observer)(void *ctx, const struct hw_walker *w, const hw_walk_sample *s,
+typedef void (*hw_walker_observer)(void *ctx, const struct hw_walker *w, const hw_walker_sample *s,
                                  const double *y);
 
 typedef struct hw_walker {
@@ -171,7 +171,7 @@ typedef struct hw_walker {
     double phase_time[3], restart_time, t_restart;
     /* observer called at the output times; NULL (hw_walker_init's default) = none.  Set between
      * hw_walker_init and hw_walker_run. */
-    hw_walk_observer observer;
+    hw_walker_observer observer;
     void *observer_ctx;
     /* work space (RHS) */
     void *ws;
