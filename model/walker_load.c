@@ -154,6 +154,15 @@ static int read_secs(hw_walker_model *m, const hw_doc *const *docs, int nd, char
                                   "element in muscle_mode ce (the AP branch is integrated: its CE "
                                   "length is a state)",
                                   jd->name);
+        /* the junction's AP branch is the muscle's series element: one law, one set of numbers
+         * (each run copies them from the muscle, so that a parameter change reaches both) */
+        const hw_hill_params *p = &m->mus.m[jd->muscle].p;
+        if (jd->k_se != p->k_se || jd->l_slack != p->l_slack)
+            return hw_node_errorf(ach, err, n, HW_ERR_INVALID,
+                                  "achilles '%s': k_se %g N/m, l_slack %g m differ from muscle "
+                                  "'%s' (%g N/m, %g m); expected them set on the muscle only",
+                                  jd->name, jd->k_se, jd->l_slack, m->mus.m[jd->muscle].name,
+                                  p->k_se, p->l_slack);
     }
     /* entry actions name clutches */
     const hw_ctrl *c = &m->ctrl;

@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "model/walker.h"
+#include "test/util.h"
 
 #define ENDO "data/models/endo2012_walker.yaml"
 
@@ -180,12 +181,31 @@ static void test_named_parameters(void **state)
     hw_walker_deinit(&w);
 }
 
+/* The junction's AP branch and the muscle's series element are one spring: different numbers for
+ * them in the achilles entry are refused with the file and line. */
+static void test_junction_spring_is_the_muscles(void **state)
+{
+    (void)state;
+    char dir[256], path[512], err[1024] = "";
+    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "endo_ach"), 0);
+    snprintf(path, sizeof path, "%s/endo.yaml", dir);
+    assert_int_equal(hwt_write_model_variant(ENDO, path, "muscle: AP_l, muscle_mode: ce,",
+                                             "muscle: AP_l, muscle_mode: ce, k_se: 1.0e5,"),
+                     0);
+    assert_true(hw_walker_model_load(&M, path, NULL, err, sizeof err) < 0);
+    fprintf(stderr, "%s\n", err);
+    assert_non_null(strstr(err, "endo.yaml:"));
+    assert_non_null(strstr(err, "expected them set on the muscle only"));
+    hwt_rmtree(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_loads_as_the_spec_reads),
         cmocka_unit_test(test_machines_and_clutches_first_second),
         cmocka_unit_test(test_named_parameters),
+        cmocka_unit_test(test_junction_spring_is_the_muscles),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
