@@ -18,9 +18,10 @@
 
 #include "apps/cmds.h"
 #include "core/json.h"
+#include "gait/anthro.h"
+#include "gait/refdata.h"
 #include "model/clamped.h"
 #include "model/plot.h"
-#include "model/refdata.h"
 
 static const char *const USAGE =
     "hillwalk fit [--data FILE] [--participant N] [--participants FILE] [--model FILE] "
@@ -230,7 +231,7 @@ static int write_fig28(const char *dir, const hw_clamped_model *m, const hw_cl_i
     static double width[FIG28_SEG];
     static char lab[FIG28_FRAMES][32];
     const char *labp[FIG28_FRAMES];
-    const hw_leg_anthro *a = &in->anthro;
+    const hw_anthro_leg *a = &in->anthro;
     const double sc = 150.0 / (a->length[0] + a->length[1]); /* px per m */
     const int nseg = 8 + m->nu;
     for (int k = 0; k < nseg; k++)
@@ -896,7 +897,7 @@ int hw_cmd_fit(int argc, char **argv)
     }
     hw_participant pp[HW_MAX_PARTICIPANTS];
     int np = 0;
-    if (hw_participants_load(o.participants, pp, HW_MAX_PARTICIPANTS, &np, err, sizeof err)) {
+    if (hw_anthro_participants_load(o.participants, pp, HW_MAX_PARTICIPANTS, &np, err, sizeof err)) {
         fprintf(stderr, "hillwalk fit: %s\n", err);
         return 2;
     }

@@ -11,8 +11,9 @@
 
 #include "apps/cmds.h"
 #include "dds/live.h"
+#include "gait/gait.h"
+#include "gait/refdata.h"
 #include "model/plot.h"
-#include "model/refdata.h"
 #include "model/walker.h"
 #include "model/walker_figures.h"
 
@@ -187,7 +188,7 @@ int hw_cmd_simulate(int argc, char **argv)
         return 1;
     }
     static hw_gait_summary g;
-    if (hw_walker_summarise_ref(&w, rdp, &g, err, sizeof err) != 0 && !quiet)
+    if (hw_gait_summarise_ref(&w, rdp, &g, err, sizeof err) != 0 && !quiet)
         fprintf(stderr, "hillwalk simulate: warning: %s\n", err);
     hw_walker_print_summary(stdout, &w, &g);
     fflush(stdout);

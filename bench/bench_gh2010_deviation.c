@@ -15,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "gait/gait.h"
 #include "model/walker.h"
 #include "nsga2/nsga2.h"
 
@@ -58,7 +59,7 @@ static double short_of(const double *x, double tol)
         return m.duration + 100.0;
     hw_walker_run(&w);
     hw_gait_summary s;
-    hw_walker_summarise(&w, NULL, &s, err, sizeof err);
+    hw_gait_summarise(&w, NULL, &s, err, sizeof err);
     double f = m.duration - w.t_end;
     if (w.outcome == HW_WALKER_COMPLETED) {
         f = 0.0;

@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 #include <time.h>
 
+#include "gait/gait.h"
 #include "model/plot.h"
 #include "model/walker.h"
 #include "model/walker_figures.h"
@@ -48,7 +49,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "bench_plot: %s\n", err);
         return 1;
     }
-    hw_walker_summarise(&w, ref, &g, err, sizeof err);
+    hw_gait_summarise(&w, ref, &g, err, sizeof err);
     mkdir(dir, 0777);
     printf("run: %s, %.2f s simulated (%s), %d samples, %d strides averaged\n", model, w.t_end,
            hw_walker_outcome_name(w.outcome), w.nrec, g.strides_used);

@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "gait/gait.h"
 #include "model/walker.h"
 
 /* Name of state component i of walker w into buf (q.<coord>, qd.<coord>, a.<muscle>, lce.<muscle>,
@@ -105,7 +106,7 @@ static int run(const hw_walker_model *m0, hw_solver solver, double tol_scale, in
         fprintf(stderr, "bench_walk: %s\n", w.message);
         return 1;
     }
-    hw_walker_summarise(&w, NULL, g, err, sizeof err);
+    hw_gait_summarise(&w, NULL, g, err, sizeof err);
     const hw_sim_stats *s = &w.stats;
     printf("%-5s tol x%-6g %-9s t=%6.2f s  speed %.4f  step %.4f  COT %.4f | wall %.3f s (%.0fx) "
            "rhs %.3f jac %.3f lin %.3f ev %.3f | steps %ld rhs %ld+%ld jac %ld colours %d ev %ld\n",
@@ -155,7 +156,7 @@ static int quiet_run(const hw_walker_model *m0, double tol_scale, double dtheta,
         hw_walker_deinit(&w);
         return 1;
     }
-    int st = hw_walker_summarise(&w, NULL, g, err, sizeof err);
+    int st = hw_gait_summarise(&w, NULL, g, err, sizeof err);
     *steps = w.stats.steps;
     *completed = w.outcome == HW_WALKER_COMPLETED;
     hw_walker_deinit(&w);

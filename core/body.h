@@ -96,34 +96,6 @@ int hw_skeleton_joint_ref(const hw_skeleton *s, const hw_node *map, const char *
 int hw_skeleton_joint_named(const hw_skeleton *s, const hw_node *at, const char *name, int *body,
                             char *err, size_t n);
 
-/* Scale a Winter/Dempster (1955) 7-segment body to a participant of total mass (kg) and leg length
- * (ground to hip joint standing, m); segment lengths from the Winter height fractions with height
- * estimated from leg length (documented in the implementation).  Result has the same body and point
- * names as data/models/skeleton7.yaml. */
-int hw_skeleton_scaled_dempster(hw_skeleton *s, double mass, double leg_length, char *err, size_t n);
-
-/* The anthropometric fractions of hw_skeleton_scaled_dempster, also used by model/refdata.c's
- * hw_leg_anthro_scaled, so that both scale a participant the same way: Winter (2009) Table 4.1
- * (Dempster's segment masses, COM and radius-of-gyration fractions) and Fig. 4.1 (height fractions,
- * Drillis & Contini).  Height from leg length (ground to greater trochanter): H = L_leg / 0.530. */
-#define HW_ANTHRO_LEG_OF_HEIGHT 0.530 /* leg length / standing height */
-#define HW_ANTHRO_HAT_LEN 0.288       /* hip to shoulder, × H */
-#define HW_ANTHRO_THIGH_LEN 0.245     /* × H */
-#define HW_ANTHRO_SHANK_LEN 0.246     /* × H */
-#define HW_ANTHRO_ANKLE_HEIGHT 0.039  /* × H */
-#define HW_ANTHRO_FOOT_LEN 0.152      /* heel to toe, × H */
-#define HW_ANTHRO_HAT_MASS 0.678      /* × body mass */
-#define HW_ANTHRO_THIGH_MASS 0.100    /* × body mass */
-#define HW_ANTHRO_SHANK_MASS 0.0465   /* × body mass */
-#define HW_ANTHRO_FOOT_MASS 0.0145    /* × body mass */
-#define HW_ANTHRO_HAT_COM 0.626       /* COM from the hip, × HAT length */
-#define HW_ANTHRO_THIGH_COM 0.433     /* COM from the proximal joint, × segment length */
-#define HW_ANTHRO_SHANK_COM 0.433     /* COM from the proximal joint, × segment length */
-#define HW_ANTHRO_HAT_RG 0.496        /* radius of gyration about the COM, × segment length */
-#define HW_ANTHRO_THIGH_RG 0.323
-#define HW_ANTHRO_SHANK_RG 0.302
-#define HW_ANTHRO_FOOT_RG 0.475
-
 /* ---- kinematics ------------------------------------------------------------------------------- */
 void hw_kin_update(const hw_skeleton *s, const double *q, const double *qd, hw_kin *k);
 /* The velocity part of hw_kin_update (k->qd, omega, vorigin) at new rates qd[nq], for a k whose

@@ -14,6 +14,7 @@
 
 #include <stddef.h>
 
+#include "gait/gait.h"
 #include "model/walker.h"
 
 typedef struct hw_live hw_live;

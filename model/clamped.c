@@ -335,7 +335,7 @@ int hw_cl_input_from_ref(hw_cl_input *in, const hw_refdata *ref, const hw_partic
             in->grf[0][i] = ref->v[HW_REF_GRF_X][i] * p->mass;
             in->grf[1][i] = ref->v[HW_REF_GRF_Y][i] * p->mass;
         }
-    hw_leg_anthro_scaled(p->mass, p->leg_length, &in->anthro);
+    hw_anthro_leg_scaled(p->mass, p->leg_length, &in->anthro);
     return 0;
 }
 
@@ -640,7 +640,7 @@ static void integrate_periodic(const double *rate, double dt, double *out)
 /* Segment COM positions (relative to the hip) and absolute angles of one leg at sample i. */
 static void leg_segments(const hw_cl_input *in, const double th[3], double pos[3][2], double ang[3])
 {
-    const hw_leg_anthro *a = &in->anthro;
+    const hw_anthro_leg *a = &in->anthro;
     double ph_t = th[HW_CL_HIP], ph_s = ph_t - th[HW_CL_KNEE];
     double knee[2] = {a->length[0] * sin(ph_t), -a->length[0] * cos(ph_t)};
     double ankle[2] = {knee[0] + a->length[1] * sin(ph_s), knee[1] - a->length[1] * cos(ph_s)};
@@ -689,7 +689,7 @@ static void wholebody(const hw_cl_input *in, hw_cl_result *r)
             double th[3] = {in->theta[0][s], in->theta[1][s], in->theta[2][s]};
             leg_segments(in, th, &pos[i][3 * leg], &ang[i][3 * leg]);
         }
-    const hw_leg_anthro *a = &in->anthro;
+    const hw_anthro_leg *a = &in->anthro;
     for (int i = 0; i < HW_CL_M; i++) {
         int ip = (i + 1) % HW_CL_M, im = (i + HW_CL_M - 1) % HW_CL_M;
         double v[6][2], w[6], vc[2] = {0, 0};

@@ -1,6 +1,6 @@
 /* hillwalk — the kinematically clamped leg model of thesis Chapter 2 (§2.1.2–2.1.4).
  *
- * Joint angles follow a reference gait cycle (model/refdata.h).  Units (arrangement from a model file,
+ * Joint angles follow a reference gait cycle (gait/refdata.h).  Units (arrangement from a model file,
  * data/models/endo2012_clamped.yaml):
  *   - SEC  series-elastic clutch: spring + clutch, engaged once per cycle at time t0 (percent of the
  *          cycle), equilibrium = the unit's length at t0, pulls only, disengages when its stretch
@@ -33,7 +33,8 @@
 #include <stdint.h>
 
 #include "core/hw.h"
-#include "model/refdata.h"
+#include "gait/anthro.h"
+#include "gait/refdata.h"
 
 #define HW_CL_MAX_UNITS 16
 #define HW_CL_NJ 3 /* joints: 0 hip, 1 knee, 2 ankle */
@@ -97,7 +98,7 @@ typedef struct hw_cl_input {
     int has_grf;
     double mass, leg_length, cm_height; /* kg, m, m */
     double speed, stride_time;          /* m/s, s */
-    hw_leg_anthro anthro;
+    hw_anthro_leg anthro;
 } hw_cl_input;
 
 /* Scale a reference (per kg) to a participant.  Stride time and speed come from the reference file

@@ -1,5 +1,6 @@
 /* hillwalk — the assembled forward-dynamics walker (skeleton + Hill muscles + joint soft limits +
- * ground contact + reflex controller + gait state machines), its run, and its gait measures.
+ * ground contact + reflex controller + gait state machines) and its run.  Its gait measures are in
+ * gait/gait.h, its output files in report/.
  *
  * One ODE (core/sim.h parts): q (nq), q̇ (nq), activation a (nm), CE length l_CE (nm), and two
  * quadratures: metabolic energy (J, Eq. 3.13) and positive CE work (J).  The right-hand side:
@@ -28,7 +29,6 @@
 #include "control/control.h"
 #include "core/body.h"
 #include "core/sim.h"
-#include "model/refdata.h"
 #include "muscle/muscle.h"
 #include "muscle/sec.h"
 
@@ -187,59 +187,5 @@ void hw_walker_deinit(hw_walker *w);
 int hw_walker_run(hw_walker *w);
 /* The state vector at the end and its size. */
 const double *hw_walker_state(const hw_walker *w);
-
-/* ---- gait measures ---------------------------------------------------------------------------- */
-#define HW_GAIT_POINTS 101
-
-typedef struct hw_gait_summary {
-    hw_walker_outcome outcome;
-    double time;               /* s walked */
-    double distance;           /* m, forward hip (HAT base) travel */
-    double speed;              /* m/s, mean over the analysed strides (or distance/time) */
-    double step_length;        /* m */
-    double stride_time;        /* s */
-    double cadence;            /* steps/min */
-    int steps;                 /* touchdowns of either leg */
-    int strides;               /* complete right-leg strides */
-    int strides_used;          /* strides averaged (last ≤ 10) */
-    int sequence_ok;           /* strides whose event sequence was swing→stance→ds→swing */
-    double R_angle[3];         /* Pearson R model vs reference: hip, knee, ankle */
-    double R_moment[3];
-    double R_angle_mean, R_moment_mean;
-    double grf_peak1, grf_peak2, grf_valley; /* vertical GRF of the right leg (BW): first (8–30 % of
-                                                the cycle) and second (30–62 %) hump of the mean
-                                                cycle and the valley between */
-    double grf_impact;         /* largest vertical GRF in 0–8 % (heel/foot-flat impact), BW */
-    double cot_metab;          /* metabolic energy / (m g distance) (net, Eq. 3.13) */
-    double cot_mech;           /* positive CE work / (m g distance) */
-    double e_metab, w_pos;     /* J over the run */
-    /* mean ± SD gait cycles (right heel strike to right heel strike), right leg */
-    double angle_mean[3][HW_GAIT_POINTS], angle_sd[3][HW_GAIT_POINTS]; /* deg */
-    double moment_mean[3][HW_GAIT_POINTS], moment_sd[3][HW_GAIT_POINTS]; /* N·m/kg */
-    double grf_mean[2][HW_GAIT_POINTS], grf_sd[2][HW_GAIT_POINTS];       /* BW */
-    int have_ref;
-    double ref_angle[3][HW_GAIT_POINTS], ref_moment[3][HW_GAIT_POINTS];
-} hw_gait_summary;
-
-/* Gait measures from a finished run.  ref_csv: Winter-style reference (may be NULL: R are NaN). */
-int hw_walker_summarise(const hw_walker *w, const char *ref_csv, hw_gait_summary *g, char *err,
-                        size_t n);
-/* The same with the reference already loaded (ref may be NULL: R are NaN; not kept), so that a
- * caller that loaded it once (simulate) does not read the file again.  hw_walker_summarise loads
- * ref_csv and calls this. */
-int hw_walker_summarise_ref(const hw_walker *w, const hw_refdata *ref, hw_gait_summary *g,
-                            char *err, size_t n);
-
-/* ---- outputs ---------------------------------------------------------------------------------- */
-/* Short human-readable summary (outcome, distance, speed, R, COT, integrator, wall time). */
-void hw_walker_print_summary(FILE *f, const hw_walker *w, const hw_gait_summary *g);
-/* Write dir/summary.json, dir/gait_cycle.csv (mean ± SD beside the reference), dir/timeseries.csv
- * (every recorded sample: q, GRF, activations, states) and dir/events.csv (every transition). */
-int hw_walker_write_outputs(const char *dir, const char *model_path, const char *params_path,
-                            const hw_walker *w, const hw_gait_summary *g, char *err, size_t n);
-/* Write summary.json only (to an open stream).  Returns 0, or hw_json_finish's status (HW_ERR_IO
- * for a write error on f, HW_ERR_INVALID for a misuse of the writer). */
-int hw_walker_write_summary_json(FILE *f, const char *model_path, const char *params_path,
-                                 const hw_walker *w, const hw_gait_summary *g);
 
 #endif

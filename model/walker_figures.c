@@ -13,8 +13,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "gait/gait.h"
+#include "gait/refdata.h"
 #include "model/plot.h"
-#include "model/refdata.h"
 #include "model/walker.h"
 #include "model/walker_figures.h"
 

@@ -7,7 +7,7 @@
 #include <stddef.h>
 
 #include "core/body.h"
-#include "model/walker.h"
+#include "gait/gait.h"
 
 /* Everything of a finished run: angles.svg, moments.svg, grf.svg (gait-cycle mean ± SD of g beside
  * the reference, skipped when g has no complete stride), activations.svg and timeline.svg (last 4 s),

@@ -37,6 +37,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "gait/anthro.h"
 #include "model/sections.h"
 #include "model/walker.h"
 #include "model/walker_internal.h"
@@ -233,7 +234,7 @@ static int read_limits(hw_walker_model *m, const hw_node *jl, char *err, size_t 
 }
 
 /* `anthropometry: {scaling: dempster, mass: kg, leg_length: m}`: the 7-segment body scaled from
- * Winter/Dempster fractions (hw_skeleton_scaled_dempster, the Chapter 2 clamped model's scaling)
+ * Winter/Dempster fractions (hw_anthro_skeleton_scaled, the Chapter 2 clamped model's scaling)
  * instead of `bodies:`; `hillwalk --participant N` sets mass and leg length from Table A.1. */
 static int read_anthropometry(hw_walker_model *m, const hw_node *a, int have_bodies, char *err,
                               size_t n)
@@ -260,7 +261,7 @@ static int read_anthropometry(hw_walker_model *m, const hw_node *a, int have_bod
                               "0.4..1.5 m)",
                               mass, leg);
     char msg[256];
-    if ((st = hw_skeleton_scaled_dempster(&m->skel, mass, leg, msg, sizeof msg)))
+    if ((st = hw_anthro_skeleton_scaled(&m->skel, mass, leg, msg, sizeof msg)))
         return hw_node_errorf(a, err, n, st, "%s", msg);
     return 0;
 }

@@ -1,6 +1,6 @@
 /* Building a skeleton (core/body.c, core/body_load.c): the shipped skeleton7's initial posture and
- * standing geometry against the numbers in its file, the scaled Dempster body against its mass and
- * leg length, and the builder's refusals (the dynamics on built skeletons: test_body). */
+ * standing geometry against the numbers in its file and the builder's refusals (the dynamics on built
+ * skeletons: test_body; the scaled Dempster body: test_anthro). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -65,51 +65,6 @@ static void test_skeleton7_initial_posture(void **state)
     assert_true(fabs(c[1] - (53.5 * 1.35 + 2 * (8.5 * 0.8 + 3.5 * 0.3)) / 80.0) < 1e-14);
 }
 
-/* Scaled Dempster body: masses add to the participant's, the standing hip height is the leg length,
- * every name of skeleton7 exists. */
-static void test_scaled_dempster(void **state)
-{
-    (void)state;
-    hw_skeleton s, ref;
-    char err[256];
-    load7(&ref);
-    const double cases[][2] = {{81.9, 0.99}, {50.1, 0.75}, {80.0, 1.0}};
-    for (size_t c = 0; c < 3; c++) {
-        const double mass = cases[c][0], leg = cases[c][1];
-        assert_int_equal(hw_skeleton_scaled_dempster(&s, mass, leg, err, sizeof err), 0);
-        assert_int_equal(s.nq, 9);
-        double m = 0;
-        for (int i = 0; i < s.nb; i++) {
-            m += s.body[i].mass;
-            assert_string_equal(s.body[i].name, ref.body[i].name);
-            assert_string_equal(s.body[i].joint_name, ref.body[i].joint_name);
-            assert_true(s.body[i].joint_sign == ref.body[i].joint_sign);
-        }
-        assert_true(fabs(m - mass) < 1e-12 * mass); /* fractions sum to 1.000 (Winter Table 4.1) */
-        for (int p = 0; p < ref.np; p++)
-            assert_true(hw_skeleton_point_index(&s, ref.point[p].name) >= 0);
-        /* standing straight with the hip at y = leg length: heel and ball on the ground */
-        double q[NQ_MAX] = {0, leg}, z[NQ_MAX] = {0}, pos[2];
-        hw_kin k;
-        hw_kin_update(&s, q, z, &k);
-        const char *pts[] = {"heel_l", "ball_r"};
-        for (int i = 0; i < 2; i++) {
-            const hw_point_def *p = &s.point[hw_skeleton_point_index(&s, pts[i])];
-            hw_kin_point(&s, &k, p->body, p->r, pos, NULL);
-            assert_true(fabs(pos[1]) < 1e-12);
-        }
-        /* thigh mass 10 % of body mass (Dempster via Winter) */
-        assert_true(fabs(s.body[1].mass - 0.1 * mass) < 1e-12);
-        /* initial state: left foot flat on the ground */
-        hw_kin_update(&s, s.q0, s.qd0, &k);
-        const hw_point_def *b = &s.point[hw_skeleton_point_index(&s, "ball_l")];
-        hw_kin_point(&s, &k, b->body, b->r, pos, NULL);
-        assert_true(fabs(pos[1]) < 1e-12);
-    }
-    assert_true(hw_skeleton_scaled_dempster(&s, -1, 1, err, sizeof err) < 0);
-    assert_true(hw_skeleton_scaled_dempster(&s, 70, NAN, err, sizeof err) < 0);
-}
-
 /* Builder errors and a non-positive-definite M. */
 static void test_builder_errors(void **state)
 {
@@ -150,7 +105,6 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_skeleton7_initial_posture),
-        cmocka_unit_test(test_scaled_dempster),
         cmocka_unit_test(test_builder_errors),
     };
     return cmocka_run_group_tests_name("body_build", tests, NULL, NULL);

@@ -14,10 +14,11 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "gait/anthro.h"
+#include "gait/refdata.h"
 #include "model/clamped.h"
 #include "model/clamped_internal.h"
 #include "model/plot.h"
-#include "model/refdata.h"
 #include "muscle/sec.h"
 #include "test/util.h"
 
@@ -35,7 +36,7 @@ static int setup(void **state)
     int n = 0;
     if (hw_refdata_load(&REF, "data/reference/winter1991_normal.csv", err, sizeof err) ||
         hw_clamped_load(&MODEL, "data/models/endo2012_clamped.yaml", err, sizeof err) ||
-        hw_participants_load("data/participants.csv", p, HW_MAX_PARTICIPANTS, &n, err, sizeof err)) {
+        hw_anthro_participants_load("data/participants.csv", p, HW_MAX_PARTICIPANTS, &n, err, sizeof err)) {
         print_error("%s\n", err);
         return -1;
     }
@@ -154,7 +155,7 @@ static void sine_input(hw_cl_input *in, double A)
     in->stride_time = 1.0;
     for (int i = 0; i < HW_REF_N; i++)
         in->theta[HW_CL_KNEE][i] = A * sin(2 * HW_PI * i / 100.0);
-    hw_leg_anthro_scaled(70, 0.9, &in->anthro);
+    hw_anthro_leg_scaled(70, 0.9, &in->anthro);
 }
 
 static void test_sec_law_closed_form(void **state)

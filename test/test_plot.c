@@ -15,6 +15,7 @@
 #include <string.h>
 #include <strings.h>
 
+#include "gait/gait.h"
 #include "model/plot.h"
 #include "model/walker.h"
 #include "model/walker_figures.h"
@@ -684,7 +685,7 @@ static void test_walker_figures(void **state)
     assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
     assert_int_equal(hw_walker_run(&w), 0);
     static hw_gait_summary g;
-    hw_walker_summarise(&w, "data/reference/winter1991_normal.csv", &g, err, sizeof err);
+    hw_gait_summarise(&w, "data/reference/winter1991_normal.csv", &g, err, sizeof err);
     assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "plotw"), 0);
     st = hw_walker_figures_write(dir, &w, &g, "data/reference/winter1991_normal.csv", err, sizeof err);
     if (st) fprintf(stderr, "%s\n", err);

@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "gait/gait.h"
 #include "model/walker.h"
 #include "test/util.h"
 
@@ -132,7 +133,7 @@ static void test_gh2010_walks_20s(void **state)
     run(&w);
     static hw_gait_summary g;
     char err[512] = "";
-    assert_int_equal(hw_walker_summarise(&w, REF, &g, err, sizeof err), 0);
+    assert_int_equal(hw_gait_summarise(&w, REF, &g, err, sizeof err), 0);
     hw_walker_print_summary(stderr, &w, &g);
     assert_int_equal(w.outcome, HW_WALKER_COMPLETED);
     assert_true(g.speed >= 1.1 && g.speed <= 1.5);

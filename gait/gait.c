@@ -1,4 +1,4 @@
-/* hillwalk — gait measures of a finished walker run and its output files.
+/* hillwalk — gait measures of a finished walker run (see gait/gait.h) and its output files.
  *
  * Gait cycle: right (second leg) touch-down to the next right touch-down (the controller's logged
  * swing→stance transitions), resampled to 101 points by linear interpolation of the recorded series
@@ -12,8 +12,7 @@
 #include <string.h>
 
 #include "core/json.h"
-#include "model/refdata.h"
-#include "model/walker.h"
+#include "gait/gait.h"
 
 #define MAX_STRIDES 1024
 
@@ -73,8 +72,8 @@ static double get_work(const hw_walker_sample *s, int leg, int k)
     return s->work_pos;
 }
 
-int hw_walker_summarise(const hw_walker *w, const char *ref_csv, hw_gait_summary *g, char *err,
-                        size_t n)
+int hw_gait_summarise(const hw_walker *w, const char *ref_csv, hw_gait_summary *g, char *err,
+                      size_t n)
 {
     /* the reference's errors come after the summary's own (as when the file was read last) */
     hw_refdata *ref = NULL;
@@ -88,13 +87,13 @@ int hw_walker_summarise(const hw_walker *w, const char *ref_csv, hw_gait_summary
             ref = NULL;
         }
     }
-    int st = hw_walker_summarise_ref(w, ref, g, err, n);
+    int st = hw_gait_summarise_ref(w, ref, g, err, n);
     free(ref);
     return st != 0 ? st : lst;
 }
 
-int hw_walker_summarise_ref(const hw_walker *w, const hw_refdata *ref, hw_gait_summary *g,
-                            char *err, size_t n)
+int hw_gait_summarise_ref(const hw_walker *w, const hw_refdata *ref, hw_gait_summary *g,
+                          char *err, size_t n)
 {
     const hw_walker_model *m = w->m;
     memset(g, 0, sizeof *g);

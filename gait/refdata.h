@@ -1,5 +1,5 @@
-/* hillwalk — human gait-cycle reference data (joint angles, moments, GRF), study participants and
- * anthropometric scaling.
+/* hillwalk — human gait-cycle reference data (joint angles, moments, GRF).  The study participants
+ * and the anthropometric scaling are in gait/anthro.h.
  *
  * File format ("hillwalk-refdata 1", documented in data/reference/README.md): a CSV file with
  *   #! hillwalk-refdata 1                         (required first directive)
@@ -18,8 +18,8 @@
  * cycle is periodic) by periodic monotone-free cubic Hermite (Catmull–Rom with non-uniform spacing),
  * and stored in SI per kilogram: rad, N·m/kg, W/kg, N/kg.  Loaders never print; errors are
  * "file:line: column C (name): what is wrong, what was expected" in a caller buffer. */
-#ifndef HW_MODEL_REFDATA_H
-#define HW_MODEL_REFDATA_H
+#ifndef HW_GAIT_REFDATA_H
+#define HW_GAIT_REFDATA_H
 
 #include <stddef.h>
 
@@ -70,41 +70,5 @@ void hw_refdata_other_leg(const hw_refdata *r, int col, double out[HW_REF_N]);
 /* Periodic derivative d/d(percent) of a 101-point cycle (central differences on 0..99, out[100] =
  * out[0]); units per percent of the cycle. */
 void hw_refdata_dpercent(const double in[HW_REF_N], double out[HW_REF_N]);
-
-/* ---- participants (thesis Table A.1) ---------------------------------------------------------- */
-
-typedef struct hw_participant {
-    int id;            /* 1-based */
-    double mass;       /* kg */
-    double speed;      /* self-selected walking speed, m/s */
-    double cm_height;  /* standing whole-body centre-of-mass height, m */
-    double leg_length; /* ground to hip joint standing, m */
-} hw_participant;
-
-#define HW_MAX_PARTICIPANTS 32
-
-/* Read data/participants.csv (header participant,mass_kg,speed_m_per_s,cm_height_m,leg_length_m;
- * '#' comments).  Fills p[0..*count).  Errors "file:line: ...". */
-int hw_participants_load(const char *path, hw_participant *p, int max, int *count, char *err,
-                         size_t n);
-
-/* ---- anthropometry ---------------------------------------------------------------------------- */
-
-/* One leg's segments scaled from Dempster (1955) via Winter's table (mass fractions thigh 0.100,
- * shank 0.0465, foot 0.0145; COM from proximal 0.433/0.433/0.50; radius of gyration about the COM
- * 0.323/0.302/0.475 of the segment length) and Winter's height fractions (thigh 0.245 H, shank
- * 0.246 H, foot 0.152 H), height estimated from leg length as H = L_leg / 0.530 (greater-trochanter
- * height fraction, the same estimate core/body.c uses).  Index 0 thigh, 1 shank, 2 foot. */
-typedef struct hw_leg_anthro {
-    double height;    /* estimated standing height, m */
-    double mass[3];   /* kg */
-    double length[3]; /* m (foot: heel to toe) */
-    double com[3];    /* COM distance from the proximal joint, m */
-    double rg[3];     /* radius of gyration about the COM, m */
-    double hat_mass;  /* body mass minus both legs, kg */
-} hw_leg_anthro;
-
-/* Fill *a for a body of mass (kg) and leg length (m, ground to hip) with the fractions above. */
-void hw_leg_anthro_scaled(double mass, double leg_length, hw_leg_anthro *a);
 
 #endif

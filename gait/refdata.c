@@ -1,6 +1,6 @@
-/* hillwalk — reference gait data loader, resampling, participants, anthropometric scaling.
- * Format: see model/refdata.h and data/reference/README.md. */
-#include "model/refdata.h"
+/* hillwalk — reference gait data loader and resampling.
+ * Format: see gait/refdata.h and data/reference/README.md. */
+#include "gait/refdata.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -8,8 +8,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-#include "core/body.h"
 
 #define REF_MAX_ROWS 1024
 #define REF_MAX_FIELDS 32
@@ -496,81 +494,4 @@ void hw_refdata_dpercent(const double in[HW_REF_N], double out[HW_REF_N])
     for (int i = 0; i < m; i++)
         out[i] = 0.5 * (in[(i + 1) % m] - in[(i + m - 1) % m]);
     out[m] = out[0];
-}
-
-/* ---- participants ----------------------------------------------------------------------------- */
-
-int hw_participants_load(const char *path, hw_participant *p, int max, int *count, char *err,
-                         size_t n)
-{
-    HW_ASSERT(p != NULL && count != NULL);
-    *count = 0;
-    FILE *f = fopen(path, "r");
-    if (!f)
-        return hw_errorf(err, n, HW_ERR_IO, "%s: cannot read participants file (%s)", path,
-                         strerror(errno));
-    char line[512];
-    int lineno = 0, header = 0, st = 0;
-    while (fgets(line, sizeof line, f)) {
-        lineno++;
-        char *l = trim(line);
-        size_t ll = strlen(l);
-        if (ll && l[ll - 1] == '\n')
-            l[--ll] = '\0';
-        if (!*l || l[0] == '#')
-            continue;
-        if (!header) {
-            if (strcmp(l, "participant,mass_kg,speed_m_per_s,cm_height_m,leg_length_m") != 0) {
-                st = hw_errorf(err, n, HW_ERR_PARSE,
-                               "%s:%d: header '%s', expected "
-                               "participant,mass_kg,speed_m_per_s,cm_height_m,leg_length_m",
-                               path, lineno, l);
-                break;
-            }
-            header = 1;
-            continue;
-        }
-        if (*count >= max) {
-            st = hw_errorf(err, n, HW_ERR_LIMIT, "%s:%d: more than %d participants", path, lineno,
-                           max);
-            break;
-        }
-        hw_participant q;
-        char extra;
-        if (sscanf(l, "%d,%lf,%lf,%lf,%lf%c", &q.id, &q.mass, &q.speed, &q.cm_height,
-                   &q.leg_length, &extra) != 5 ||
-            !(q.mass > 0) || !(q.speed > 0) || !(q.cm_height > 0) || !(q.leg_length > 0) ||
-            !isfinite(q.mass + q.speed + q.cm_height + q.leg_length)) {
-            st = hw_errorf(err, n, HW_ERR_PARSE,
-                           "%s:%d: '%s', expected id and four finite numbers > 0", path, lineno, l);
-            break;
-        }
-        p[(*count)++] = q;
-    }
-    fclose(f);
-    if (st == 0 && !header)
-        st = hw_errorf(err, n, HW_ERR_PARSE, "%s: no header line", path);
-    return st;
-}
-
-/* ---- anthropometry ---------------------------------------------------------------------------- */
-
-void hw_leg_anthro_scaled(double mass, double leg_length, hw_leg_anthro *a)
-{
-    HW_ASSERT(a != NULL);
-    /* the fractions of hw_skeleton_scaled_dempster (core/body.h); foot COM at mid-length */
-    static const double mf[3] = {HW_ANTHRO_THIGH_MASS, HW_ANTHRO_SHANK_MASS, HW_ANTHRO_FOOT_MASS};
-    static const double lf[3] = {HW_ANTHRO_THIGH_LEN, HW_ANTHRO_SHANK_LEN, HW_ANTHRO_FOOT_LEN};
-    static const double cf[3] = {HW_ANTHRO_THIGH_COM, HW_ANTHRO_SHANK_COM, 0.50};
-    static const double rf[3] = {HW_ANTHRO_THIGH_RG, HW_ANTHRO_SHANK_RG, HW_ANTHRO_FOOT_RG};
-    a->height = leg_length / HW_ANTHRO_LEG_OF_HEIGHT;
-    double legs = 0;
-    for (int i = 0; i < 3; i++) {
-        a->mass[i] = mf[i] * mass;
-        a->length[i] = lf[i] * a->height;
-        a->com[i] = cf[i] * a->length[i];
-        a->rg[i] = rf[i] * a->length[i];
-        legs += 2 * a->mass[i];
-    }
-    a->hat_mass = mass - legs;
 }

@@ -1,0 +1,66 @@
+/* hillwalk — gait measures of a finished walker run: gait cycles (right touch-down to right
+ * touch-down), strides, step length, cadence, the Pearson R of the mean cycle against a human
+ * reference (Tables 3.3–3.4), GRF humps and the cost of transport.  Method in gait/gait.c. */
+#ifndef HW_GAIT_GAIT_H
+#define HW_GAIT_GAIT_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "gait/refdata.h"
+#include "model/walker.h"
+
+#define HW_GAIT_POINTS 101
+
+typedef struct hw_gait_summary {
+    hw_walker_outcome outcome;
+    double time;               /* s walked */
+    double distance;           /* m, forward hip (HAT base) travel */
+    double speed;              /* m/s, mean over the analysed strides (or distance/time) */
+    double step_length;        /* m */
+    double stride_time;        /* s */
+    double cadence;            /* steps/min */
+    int steps;                 /* touchdowns of either leg */
+    int strides;               /* complete right-leg strides */
+    int strides_used;          /* strides averaged (last ≤ 10) */
+    int sequence_ok;           /* strides whose event sequence was swing→stance→ds→swing */
+    double R_angle[3];         /* Pearson R model vs reference: hip, knee, ankle */
+    double R_moment[3];
+    double R_angle_mean, R_moment_mean;
+    double grf_peak1, grf_peak2, grf_valley; /* vertical GRF of the right leg (BW): first (8–30 % of
+                                                the cycle) and second (30–62 %) hump of the mean
+                                                cycle and the valley between */
+    double grf_impact;         /* largest vertical GRF in 0–8 % (heel/foot-flat impact), BW */
+    double cot_metab;          /* metabolic energy / (m g distance) (net, Eq. 3.13) */
+    double cot_mech;           /* positive CE work / (m g distance) */
+    double e_metab, w_pos;     /* J over the run */
+    /* mean ± SD gait cycles (right heel strike to right heel strike), right leg */
+    double angle_mean[3][HW_GAIT_POINTS], angle_sd[3][HW_GAIT_POINTS]; /* deg */
+    double moment_mean[3][HW_GAIT_POINTS], moment_sd[3][HW_GAIT_POINTS]; /* N·m/kg */
+    double grf_mean[2][HW_GAIT_POINTS], grf_sd[2][HW_GAIT_POINTS];       /* BW */
+    int have_ref;
+    double ref_angle[3][HW_GAIT_POINTS], ref_moment[3][HW_GAIT_POINTS];
+} hw_gait_summary;
+
+/* Gait measures from a finished run.  ref_csv: Winter-style reference (may be NULL: R are NaN). */
+int hw_gait_summarise(const hw_walker *w, const char *ref_csv, hw_gait_summary *g, char *err,
+                      size_t n);
+/* The same with the reference already loaded (ref may be NULL: R are NaN; not kept), so that a
+ * caller that loaded it once (simulate) does not read the file again.  hw_gait_summarise loads
+ * ref_csv and calls this. */
+int hw_gait_summarise_ref(const hw_walker *w, const hw_refdata *ref, hw_gait_summary *g,
+                          char *err, size_t n);
+
+/* ---- outputs ---------------------------------------------------------------------------------- */
+/* Short human-readable summary (outcome, distance, speed, R, COT, integrator, wall time). */
+void hw_walker_print_summary(FILE *f, const hw_walker *w, const hw_gait_summary *g);
+/* Write dir/summary.json, dir/gait_cycle.csv (mean ± SD beside the reference), dir/timeseries.csv
+ * (every recorded sample: q, GRF, activations, states) and dir/events.csv (every transition). */
+int hw_walker_write_outputs(const char *dir, const char *model_path, const char *params_path,
+                            const hw_walker *w, const hw_gait_summary *g, char *err, size_t n);
+/* Write summary.json only (to an open stream).  Returns 0, or hw_json_finish's status (HW_ERR_IO
+ * for a write error on f, HW_ERR_INVALID for a misuse of the writer). */
+int hw_walker_write_summary_json(FILE *f, const char *model_path, const char *params_path,
+                                 const hw_walker *w, const hw_gait_summary *g);
+
+#endif
