@@ -20,8 +20,8 @@
 #include "core/json.h"
 #include "gait/anthro.h"
 #include "gait/refdata.h"
-#include "model/clamped.h"
 #include "model/plot.h"
+#include "study/clamped.h"
 
 static const char *const USAGE =
     "hillwalk fit [--data FILE] [--participant N] [--participants FILE] [--model FILE] "

@@ -8,7 +8,7 @@
 
 #include "gait/anthro.h"
 #include "gait/refdata.h"
-#include "model/clamped.h"
+#include "study/clamped.h"
 
 static double now(void)
 {

@@ -47,7 +47,7 @@
 
 /* ==== the linear pull-only spring law ========================================================= */
 /* Every spring here (SEC, Achilles, AP series element, hip ligament, the elastic part of a soft
- * limit) and the Chapter-2 clamped model (model/clamped.c) use these two forms of one law, so that
+ * limit) and the Chapter-2 clamped model (study/clamped.c) use these two forms of one law, so that
  * the law is written once.  Inline: they sit in RHS loops and in the clamped fit's objective. */
 
 /* Force (N or N·m) of a pull-only linear spring of stiffness k at stretch s (m or rad):

@@ -1,4 +1,4 @@
-/* The clamped Chapter-2 model (model/clamped.c, clamped_fit.c) and `hillwalk fit`:
+/* The clamped Chapter-2 model (study/clamped.c, clamped_fit.c) and `hillwalk fit`:
  * SEC law against a closed form, energy bookkeeping of every unit, SEA motor work closed form,
  * fit-back of a synthetic reference generated from known SEC parameters, optimality of steps 4/5,
  * determinism, measures (R², %REC, COM reconstruction), model-file and CLI error paths. */
@@ -16,10 +16,10 @@
 
 #include "gait/anthro.h"
 #include "gait/refdata.h"
-#include "model/clamped.h"
-#include "model/clamped_internal.h"
 #include "model/plot.h"
 #include "muscle/sec.h"
+#include "study/clamped.h"
+#include "study/clamped_internal.h"
 #include "test/util.h"
 
 static hw_refdata REF;

@@ -1,8 +1,8 @@
-/* hillwalk — internals shared by model/clamped.c (evaluation) and model/clamped_fit.c (fitting). */
+/* hillwalk — internals shared by study/clamped.c (evaluation) and study/clamped_fit.c (fitting). */
 #ifndef HW_MODEL_CLAMPED_INTERNAL_H
 #define HW_MODEL_CLAMPED_INTERNAL_H
 
-#include "model/clamped.h"
+#include "study/clamped.h"
 
 /* A unit's length components over the cycle (samples 0..99): comp[j] = R_j·θ_j for the three joints,
  * comp[3] = −x_A (junction units), lam = Σ comp (the generalised length λ of sec.h). */

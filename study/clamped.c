@@ -1,5 +1,5 @@
 /* hillwalk — the clamped leg model of thesis Chapter 2: model file, evaluation over the cycle,
- * measures (Eq. 2.5–2.12).  Fitting (steps 1–5) is in model/clamped_fit.c.
+ * measures (Eq. 2.5–2.12).  Fitting (steps 1–5) is in study/clamped_fit.c.
  *
  * The spring law of every unit (SEC and ligament: F = k·s₊, E = ½ k s₊²; SEA series spring and
  * Achilles: s = F/k, E = ½ F²/k) is muscle/sec.h's hw_sec_force / hw_sec_stretch, the same functions
@@ -8,15 +8,15 @@
  * so that the work of every interval equals the exact change of the linear spring's energy (the
  * continuous-state hw_sec_eval / hw_junction_* work with root-found events instead).  Winter moments
  * M_j = R_j·F are −τ_j of sec.h.  The Achilles stiffness is hw_achilles_stiffness (Eq. 2.4). */
-#include "model/clamped.h"
+#include "study/clamped.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "core/doc.h"
-#include "model/clamped_internal.h"
 #include "muscle/sec.h"
+#include "study/clamped_internal.h"
 
 #define CL_G 9.81
 

@@ -6,9 +6,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "model/clamped.h"
-#include "model/clamped_internal.h"
 #include "nsga2/nsga2.h"
+#include "study/clamped.h"
+#include "study/clamped_internal.h"
 
 typedef double (*cl_obj)(void *ctx, const double *x);
 
