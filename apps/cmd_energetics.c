@@ -11,6 +11,7 @@
 #include "apps/cmds.h"
 #include "model/plot.h"
 #include "muscle/muscle.h"
+#include "study/appendix_b.h"
 
 /* Without the "usage: " prefix: hw_cmd_usage_error and --help add it. */
 static const char *const USAGE =
@@ -64,7 +65,7 @@ static int write_svg(const char *path, int n, const double *k, double *const cos
 int hw_cmd_energetics(int argc, char **argv)
 {
     const char *cmd = "energetics", *out = "out/energetics";
-    hw_appb_config c = hw_appendix_b_default();
+    hw_appendix_b_config c = hw_appendix_b_default();
     int npts = 121;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -116,7 +117,7 @@ int hw_cmd_energetics(int argc, char **argv)
     double c1[NIN], a_worst = 0, kmin[NIN * 4], cmin[NIN * 4];
     int nmin[NIN];
     for (int s = 0; s < NIN; s++) {
-        hw_appb_result r;
+        hw_appendix_b_result r;
         if (hw_appendix_b_cost(&c, s, 1.0, &r)) goto fail;
         c1[s] = r.cost;
         for (int i = 0; i < npts; i++) {

@@ -57,9 +57,9 @@ static FILE *open_out(const char *dir, const char *name)
     return f;
 }
 
-static const char *kind_name(hw_cl_kind k)
+static const char *kind_name(hw_clamped_kind k)
 {
-    return k == HW_CL_SEC ? "sec" : k == HW_CL_SEA ? "sea" : "ligament";
+    return k == HW_CLAMPED_SEC ? "sec" : k == HW_CLAMPED_SEA ? "sea" : "ligament";
 }
 
 /* ---- figures (model/plot.h) --------------------------------------------------------------------- */
@@ -96,8 +96,8 @@ static void cycle_chart(hw_plot_chart *c, const char *title, const char *xlabel,
 }
 
 /* Fig. 2-6 (a): knee moment, reference (± SD band if the data file has one), model, R². */
-static int write_fig26(const char *dir, const hw_cl_input *in, const hw_refdata *ref,
-                       const hw_cl_result *r)
+static int write_fig26(const char *dir, const hw_clamped_input *in, const hw_refdata *ref,
+                       const hw_clamped_result *r)
 {
     double pct[HW_REF_N], sd[HW_REF_N];
     percent_axis(pct);
@@ -107,7 +107,7 @@ static int write_fig26(const char *dir, const hw_cl_input *in, const hw_refdata 
     hw_plot_chart c;
     cycle_chart(&c, title, "Gait cycle (%)", "Knee moment (N m, extensor +)", HW_PLOT_LEGEND_INSIDE);
     hw_plot_series *s = hw_plot_add_series(&c, "reference (biological)", HW_REF_N, pct,
-                                           in->moment[HW_CL_KNEE]);
+                                           in->moment[HW_CLAMPED_KNEE]);
     s->color = "#d62728";
     s->width = 2;
     if (ref->has_sd & (1u << HW_REF_KNEE_MOMENT)) {
@@ -115,7 +115,7 @@ static int write_fig26(const char *dir, const hw_cl_input *in, const hw_refdata 
             sd[i] = ref->sd[HW_REF_KNEE_MOMENT][i] * in->mass;
         s->sd = sd;
     }
-    s = hw_plot_add_series(&c, "model (SEC sum)", HW_REF_N, pct, r->M_model[HW_CL_KNEE]);
+    s = hw_plot_add_series(&c, "model (SEC sum)", HW_REF_N, pct, r->M_model[HW_CLAMPED_KNEE]);
     s->color = "#2ca02c";
     s->width = 2;
     s->dash = "6,3";
@@ -124,7 +124,7 @@ static int write_fig26(const char *dir, const hw_cl_input *in, const hw_refdata 
 }
 
 /* Fig. 2-7: potential/kinetic, elastic and total energy (variation about the mean) / (M g h_cm). */
-static int write_fig27(const char *dir, const hw_cl_input *in, const hw_cl_result *r)
+static int write_fig27(const char *dir, const hw_clamped_input *in, const hw_clamped_result *r)
 {
     double pct[HW_REF_N], cv[3][HW_REF_N];
     percent_axis(pct);
@@ -140,9 +140,9 @@ static int write_fig27(const char *dir, const hw_cl_input *in, const hw_cl_resul
     cycle_chart(&c, title, "Gait cycle (%)", "Energy / (M g h_cm), mean removed", HW_PLOT_LEGEND_BELOW);
     for (int k = 0; k < 3; k++) {
         double mean = 0;
-        for (int i = 0; i < HW_CL_M; i++)
+        for (int i = 0; i < HW_CLAMPED_M; i++)
             mean += src[k][i];
-        mean /= HW_CL_M;
+        mean /= HW_CLAMPED_M;
         for (int i = 0; i < HW_REF_N; i++)
             cv[k][i] = (src[k][i] - mean) * norm;
         hw_plot_series *s = hw_plot_add_series(&c, label[k], HW_REF_N, pct, cv[k]);
@@ -155,12 +155,12 @@ static int write_fig27(const char *dir, const hw_cl_input *in, const hw_cl_resul
 
 /* Fig. 2-9: per-unit power at each joint (ankle, knee, hip), with a bar row per unit for the samples
  * where the model engages it and a grey row for its muscle's EMG-on intervals. */
-static int write_fig29(const char *dir, const hw_clamped_model *m, const hw_cl_result *r)
+static int write_fig29(const char *dir, const hw_clamped_model *m, const hw_clamped_result *r)
 {
     static const char *const pname[3] = {"(c) hip", "(b) knee", "(a) ankle"};
-    static const int order[3] = {HW_CL_ANKLE, HW_CL_KNEE, HW_CL_HIP};
+    static const int order[3] = {HW_CLAMPED_ANKLE, HW_CLAMPED_KNEE, HW_CLAMPED_HIP};
     static hw_plot_chart c[3];
-    static double curves[3][HW_CL_MAX_UNITS][HW_REF_N];
+    static double curves[3][HW_CLAMPED_MAX_UNITS][HW_REF_N];
     static char rowlab[3][HW_PLOT_MAX_ROWS][HW_NAME_MAX + 24];
     double pct[HW_REF_N];
     percent_axis(pct);
@@ -177,11 +177,11 @@ static int write_fig29(const char *dir, const hw_clamped_model *m, const hw_cl_r
         for (int u = 0; u < m->nu && row + 2 <= HW_PLOT_MAX_ROWS; u++) {
             if (!m->u[u].enabled || m->u[u].arm[j] == 0)
                 continue;
-            const hw_cl_unit_out *o = &r->u[u];
+            const hw_clamped_unit_out *o = &r->u[u];
             int a = ch->nseries;
             for (int i = 0; i < HW_REF_N; i++)
                 curves[pi][a][i] =
-                    o->P[j][i] + ((j == HW_CL_ANKLE && m->u[u].junction) ? o->P[3][i] : 0);
+                    o->P[j][i] + ((j == HW_CLAMPED_ANKLE && m->u[u].junction) ? o->P[3][i] : 0);
             /* palette colour 7 is grey: keep grey for the EMG rows */
             const char *col = hw_plot_palette(u < 7 ? u : u + 1);
             hw_plot_series *s = hw_plot_add_series(ch, m->u[u].name, HW_REF_N, pct, curves[pi][a]);
@@ -192,11 +192,11 @@ static int write_fig29(const char *dir, const hw_clamped_model *m, const hw_cl_r
             /* model engaged: runs of on[i] over [i, i + 1] */
             snprintf(rowlab[pi][row], sizeof rowlab[pi][row], "%s engaged", m->u[u].name);
             hw_plot_add_bar(ch, row, rowlab[pi][row], 0, 0, col); /* empty: the row keeps its label */
-            for (int i = 0; i < HW_CL_M; i++) {
+            for (int i = 0; i < HW_CLAMPED_M; i++) {
                 if (!o->on[i] || (i > 0 && o->on[i - 1]))
                     continue;
                 int e = i;
-                while (e < HW_CL_M && o->on[e])
+                while (e < HW_CLAMPED_M && o->on[e])
                     e++;
                 if (hw_plot_add_bar(ch, row, rowlab[pi][row], i, e, col))
                     break;
@@ -221,9 +221,9 @@ static int write_fig29(const char *dir, const hw_clamped_model *m, const hw_cl_r
  * (blue: spring storing / actuator absorbing, red: releasing / generating).  Drawn with the old
  * schematic geometry in px relative to the hip (y down), converted to m (y up) at SC px/m. */
 #define FIG28_FRAMES 9
-#define FIG28_SEG (8 + HW_CL_MAX_UNITS)
-static int write_fig28(const char *dir, const hw_clamped_model *m, const hw_cl_input *in,
-                       const hw_cl_result *r)
+#define FIG28_SEG (8 + HW_CLAMPED_MAX_UNITS)
+static int write_fig28(const char *dir, const hw_clamped_model *m, const hw_clamped_input *in,
+                       const hw_clamped_result *r)
 {
     static const int pct[FIG28_FRAMES] = {0, 10, 40, 47, 55, 62, 70, 85, 96};
     static double seg[FIG28_FRAMES][FIG28_SEG][4];
@@ -235,7 +235,7 @@ static int write_fig28(const char *dir, const hw_clamped_model *m, const hw_cl_i
     const double sc = 150.0 / (a->length[0] + a->length[1]); /* px per m */
     const int nseg = 8 + m->nu;
     for (int k = 0; k < nseg; k++)
-        width[k] = k < 8 ? 4 : (m->u[k - 8].kind == HW_CL_SEA ? 5 : 2.5);
+        width[k] = k < 8 ? 4 : (m->u[k - 8].kind == HW_CLAMPED_SEA ? 5 : 2.5);
 #define PUT(k_, kk, x1_, y1_, x2_, y2_, col_)                                                      \
     do {                                                                                           \
         seg[k_][kk][0] = (x1_) / sc;                                                               \
@@ -252,9 +252,9 @@ static int write_fig28(const char *dir, const hw_clamped_model *m, const hw_cl_i
         for (int kk = 0; kk < nseg; kk++)
             PUT(k, kk, (double)NAN, (double)NAN, (double)NAN, (double)NAN, NULL);
         for (int leg = 1; leg >= 0; leg--) {
-            int s = leg ? (i + 50) % HW_CL_M : i;
-            double th = in->theta[HW_CL_HIP][s], ps = th - in->theta[HW_CL_KNEE][s];
-            double pf = ps + in->theta[HW_CL_ANKLE][s];
+            int s = leg ? (i + 50) % HW_CLAMPED_M : i;
+            double th = in->theta[HW_CLAMPED_HIP][s], ps = th - in->theta[HW_CLAMPED_KNEE][s];
+            double pf = ps + in->theta[HW_CLAMPED_ANKLE][s];
             double kx = hx + sc * a->length[0] * sin(th), ky = hy + sc * a->length[0] * cos(th);
             double ax = kx + sc * a->length[1] * sin(ps), ay = ky + sc * a->length[1] * cos(ps);
             double tx = ax + sc * 0.75 * a->length[2] * cos(pf),
@@ -274,38 +274,38 @@ static int write_fig28(const char *dir, const hw_clamped_model *m, const hw_cl_i
             for (int u = 0; u < m->nu; u++) {
                 if (!m->u[u].enabled || !r->u[u].on[s])
                     continue;
-                const hw_cl_unit *un = &m->u[u];
+                const hw_clamped_unit *un = &m->u[u];
                 double pw = 0;
                 for (int c = 0; c < 4; c++)
                     pw += r->u[u].P[c][s];
-                if (un->kind == HW_CL_SEA)
+                if (un->kind == HW_CLAMPED_SEA)
                     pw = r->u[u].Pm[s];
                 /* spring: delivering power to the joints = releasing (red) */
                 const char *uc = pw > 0 ? "#d62728" : "#1f77b4";
                 double x1, y1, x2, y2;
                 double side = 1.0;
-                if (un->arm[HW_CL_KNEE] != 0)
-                    side = un->arm[HW_CL_KNEE] > 0 ? 1.0 : -1.0; /* extensors in front */
-                else if (un->arm[HW_CL_ANKLE] != 0)
-                    side = un->arm[HW_CL_ANKLE] > 0 ? -1.0 : 1.0;
+                if (un->arm[HW_CLAMPED_KNEE] != 0)
+                    side = un->arm[HW_CLAMPED_KNEE] > 0 ? 1.0 : -1.0; /* extensors in front */
+                else if (un->arm[HW_CLAMPED_ANKLE] != 0)
+                    side = un->arm[HW_CLAMPED_ANKLE] > 0 ? -1.0 : 1.0;
                 else
-                    side = un->arm[HW_CL_HIP] > 0 ? -1.0 : 1.0;
+                    side = un->arm[HW_CLAMPED_HIP] > 0 ? -1.0 : 1.0;
                 double off = 6.0 * side;
-                if (un->arm[HW_CL_HIP] != 0 && un->arm[HW_CL_KNEE] != 0) {
+                if (un->arm[HW_CLAMPED_HIP] != 0 && un->arm[HW_CLAMPED_KNEE] != 0) {
                     x1 = hx + off; y1 = hy - 10; x2 = kx + off; y2 = ky + 12;
-                } else if (un->arm[HW_CL_HIP] != 0) {
+                } else if (un->arm[HW_CLAMPED_HIP] != 0) {
                     x1 = hx + off; y1 = hy - 18; x2 = hx + 0.4 * (kx - hx) + off;
                     y2 = hy + 0.4 * (ky - hy);
-                } else if (un->arm[HW_CL_KNEE] != 0 && un->arm[HW_CL_ANKLE] != 0) {
+                } else if (un->arm[HW_CLAMPED_KNEE] != 0 && un->arm[HW_CLAMPED_ANKLE] != 0) {
                     x1 = hx + 0.8 * (kx - hx) + off; y1 = hy + 0.8 * (ky - hy);
                     x2 = heelx + 2 * off; y2 = heely - 6;
-                } else if (un->arm[HW_CL_KNEE] != 0) {
+                } else if (un->arm[HW_CLAMPED_KNEE] != 0) {
                     x1 = hx + 0.6 * (kx - hx) + off; y1 = hy + 0.6 * (ky - hy);
                     x2 = kx + 0.2 * (ax - kx) + off; y2 = ky + 0.2 * (ay - ky);
                 } else {
                     x1 = kx + 0.4 * (ax - kx) + off; y1 = ky + 0.4 * (ay - ky);
-                    x2 = un->arm[HW_CL_ANKLE] > 0 ? heelx : ax + 0.5 * (tx - ax);
-                    y2 = un->arm[HW_CL_ANKLE] > 0 ? heely - 4 : ay + 0.5 * (ty - ay);
+                    x2 = un->arm[HW_CLAMPED_ANKLE] > 0 ? heelx : ax + 0.5 * (tx - ax);
+                    y2 = un->arm[HW_CLAMPED_ANKLE] > 0 ? heely - 4 : ay + 0.5 * (ty - ay);
                 }
                 PUT(k, 8 + u, x1, y1, x2, y2, uc);
             }
@@ -328,7 +328,8 @@ static int write_fig28(const char *dir, const hw_clamped_model *m, const hw_cl_i
     static const char *pcol[FIG28_FRAMES * FIG28_SEG];
     for (int k = 0; k < FIG28_FRAMES; k++)
         for (int kk = 0; kk < nseg; kk++) {
-            memcpy(&packed[((size_t)k * (size_t)nseg + (size_t)kk) * 4], seg[k][kk], sizeof seg[k][kk]);
+            memcpy(&packed[((size_t)k * (size_t)nseg + (size_t)kk) * 4], seg[k][kk],
+                   sizeof seg[k][kk]);
             pcol[(size_t)k * (size_t)nseg + (size_t)kk] = color[k][kk];
         }
     fr.seg = packed;
@@ -340,8 +341,8 @@ static int write_fig28(const char *dir, const hw_clamped_model *m, const hw_cl_i
 
 /* ---- CSV curves ------------------------------------------------------------------------------- */
 
-static int write_curves(const char *dir, const hw_clamped_model *m, const hw_cl_input *in,
-                        const hw_cl_result *r)
+static int write_curves(const char *dir, const hw_clamped_model *m, const hw_clamped_input *in,
+                        const hw_clamped_result *r)
 {
     FILE *f = open_out(dir, "curves.csv");
     if (!f)
@@ -375,7 +376,7 @@ static int write_curves(const char *dir, const hw_clamped_model *m, const hw_cl_
     for (int u = 0; u < m->nu; u++) {
         if (!m->u[u].enabled)
             continue;
-        const hw_cl_unit_out *o = &r->u[u];
+        const hw_clamped_unit_out *o = &r->u[u];
         for (int i = 0; i < HW_REF_N; i++)
             fprintf(f, "%s,%d,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%d\n",
                     m->u[u].name, i, o->F[i], o->s[i], o->E[i], o->M[0][i], o->M[1][i],
@@ -388,8 +389,9 @@ static int write_curves(const char *dir, const hw_clamped_model *m, const hw_cl_
 /* ---- summary.json ----------------------------------------------------------------------------- */
 
 static int write_summary(const char *dir, const fit_opts *o, const hw_clamped_model *m,
-                         const hw_participant *pp, const hw_cl_input *in, const hw_refdata *ref,
-                         const hw_cl_result *r, const hw_cl_fit_info *info, double seconds)
+                         const hw_participant *pp, const hw_clamped_input *in,
+                         const hw_refdata *ref, const hw_clamped_result *r,
+                         const hw_clamped_fit_info *info, double seconds)
 {
     FILE *f = open_out(dir, "summary.json");
     if (!f)
@@ -473,13 +475,14 @@ static int write_summary(const char *dir, const fit_opts *o, const hw_clamped_mo
     hw_json_end(&j);
     hw_json_object(&j, "energy_transfer_per_unit", 0);
     for (int u = 0; u < m->nu; u++) {
-        const hw_cl_unit *un = &m->u[u];
-        const hw_cl_unit_out *uo = &r->u[u];
-        if (!un->enabled || un->kind != HW_CL_SEC || un->arm[HW_CL_KNEE] == 0 ||
-            (!un->junction && un->arm[HW_CL_HIP] == 0))
+        const hw_clamped_unit *un = &m->u[u];
+        const hw_clamped_unit_out *uo = &r->u[u];
+        if (!un->enabled || un->kind != HW_CLAMPED_SEC || un->arm[HW_CLAMPED_KNEE] == 0 ||
+            (!un->junction && un->arm[HW_CLAMPED_HIP] == 0))
             continue;
-        double J = un->junction ? 0.5 * ((uo->W[HW_CL_ANKLE] + uo->W[3]) - uo->W[HW_CL_KNEE])
-                                : 0.5 * (uo->W[HW_CL_HIP] - uo->W[HW_CL_KNEE]);
+        double J = un->junction
+                       ? 0.5 * ((uo->W[HW_CLAMPED_ANKLE] + uo->W[3]) - uo->W[HW_CLAMPED_KNEE])
+                       : 0.5 * (uo->W[HW_CLAMPED_HIP] - uo->W[HW_CLAMPED_KNEE]);
         hw_json_object(&j, un->name, 0);
         hw_json_str(&j, "direction", un->junction ? "knee->ankle" : "knee->hip");
         hw_json_fixed(&j, "J", J, 4);
@@ -501,8 +504,8 @@ static int write_summary(const char *dir, const fit_opts *o, const hw_clamped_mo
     hw_json_array(&j, "units", 1);
     int nparam = 2;
     for (int u = 0; u < m->nu; u++) {
-        const hw_cl_unit *un = &m->u[u];
-        const hw_cl_unit_out *uo = &r->u[u];
+        const hw_clamped_unit *un = &m->u[u];
+        const hw_clamped_unit_out *uo = &r->u[u];
         hw_json_object(&j, NULL, 0);
         hw_json_str(&j, "name", un->name);
         hw_json_str(&j, "kind", kind_name(un->kind));
@@ -512,12 +515,12 @@ static int write_summary(const char *dir, const fit_opts *o, const hw_clamped_mo
             hw_json_str(&j, "k_unit", un->rotary ? "N m/rad" : "N/m");
             hw_json_sig(&j, "k_per_kg", r->par.k[u] / in->mass, 6);
             nparam++;
-            if (un->kind == HW_CL_SEC) {
+            if (un->kind == HW_CLAMPED_SEC) {
                 hw_json_fixed(&j, "engage_pct", r->par.t0[u], 3);
                 hw_json_fixed(&j, "release_pct", uo->t_release, 3);
                 nparam++;
             }
-            if (un->kind == HW_CL_LIGAMENT) {
+            if (un->kind == HW_CLAMPED_LIGAMENT) {
                 hw_json_fixed(&j, "engage_angle_deg", r->par.angle[u] / HW_DEG, 3);
                 nparam++;
             }
@@ -531,7 +534,7 @@ static int write_summary(const char *dir, const fit_opts *o, const hw_clamped_mo
             hw_json_fixed(&j, "junction", uo->W[3], 4);
             hw_json_end(&j);
             hw_json_fixed(&j, "spring_released_J", uo->E_release, 4);
-            if (un->kind == HW_CL_SEA) {
+            if (un->kind == HW_CLAMPED_SEA) {
                 hw_json_fixed(&j, "motor_pos_J", uo->Wm_pos, 4);
                 hw_json_fixed(&j, "motor_neg_J", uo->Wm_neg, 4);
             }
@@ -607,7 +610,7 @@ typedef struct cmp_row {
     const char *why;
 } cmp_row;
 
-static int write_comparison(const char *dir, const fit_opts *o, const hw_cl_result *r)
+static int write_comparison(const char *dir, const fit_opts *o, const hw_clamped_result *r)
 {
     double p1[9], mean[9], sd[9];
     for (int k = 0; k < 9; k++)
@@ -689,12 +692,12 @@ static int write_comparison(const char *dir, const fit_opts *o, const hw_cl_resu
 
 /* ---- one fit ---------------------------------------------------------------------------------- */
 
-static int do_fit(const hw_clamped_model *m, const hw_cl_input *in, uint64_t seed, hw_cl_result *r,
-                  hw_cl_fit_info *info, double *secs)
+static int do_fit(const hw_clamped_model *m, const hw_clamped_input *in, uint64_t seed,
+                  hw_clamped_result *r, hw_clamped_fit_info *info, double *secs)
 {
     char err[512];
     double t = now_s();
-    int st = hw_cl_fit(m, in, seed, r, info, err, sizeof err);
+    int st = hw_clamped_fit(m, in, seed, r, info, err, sizeof err);
     *secs = now_s() - t;
     if (st) {
         fprintf(stderr, "hillwalk fit: fit failed: %s\n", err);
@@ -722,9 +725,9 @@ static int do_fit(const hw_clamped_model *m, const hw_cl_input *in, uint64_t see
             return HW_ERR_NUMERIC;
         }
     for (int u = 0; u < m->nu; u++) {
-        const hw_cl_unit_out *o = &r->u[u];
+        const hw_clamped_unit_out *o = &r->u[u];
         double s = o->E_release + o->Wm_pos + o->Wm_neg + r->par.k[u];
-        for (int j = 0; j < HW_CL_NJ + 1; j++)
+        for (int j = 0; j < HW_CLAMPED_NJ + 1; j++)
             s += o->W[j];
         if (m->u[u].enabled && !isfinite(s)) {
             fprintf(stderr, "hillwalk fit: the fit gave non-finite works for unit '%s'; check the "
@@ -741,7 +744,7 @@ static const char *const TABLE22_UNITS[] = {"hip_ligament",       "ankle_dorsifl
                                             "knee_hip_posterior"};
 
 static int write_table22(const char *dir, const fit_opts *o, const hw_clamped_model *base,
-                         const hw_cl_input *in, const hw_cl_result *full)
+                         const hw_clamped_input *in, const hw_clamped_result *full)
 {
     FILE *f = open_out(dir, "table2_2.csv");
     FILE *g = open_out(dir, "table2_2.md");
@@ -761,19 +764,19 @@ static int write_table22(const char *dir, const fit_opts *o, const hw_clamped_mo
                "| removed | Rk | cmt | ET k→h | ET k→a | ActNet | ActPos | ActNeg | ElaPos | note |\n"
                "|---|---|---|---|---|---|---|---|---|---|\n",
             (unsigned long long)o->seed, o->data, o->participant);
-    static hw_cl_result r;
+    static hw_clamped_result r;
     int st = 0;
     for (int k = -1; k < 7 && !st; k++) {
         const char *name = k < 0 ? "none" : TABLE22_UNITS[k];
         hw_clamped_model m = *base;
         char err[512];
-        const hw_cl_result *rr = full;
+        const hw_clamped_result *rr = full;
         if (k >= 0) {
             if (hw_clamped_remove(&m, name, err, sizeof err)) {
                 fprintf(stderr, "hillwalk fit: --table2-2: %s (skipped)\n", err);
                 continue;
             }
-            hw_cl_fit_info info;
+            hw_clamped_fit_info info;
             double secs;
             if ((st = do_fit(&m, in, o->seed, &r, &info, &secs)))
                 break;
@@ -800,7 +803,7 @@ static int write_table22(const char *dir, const fit_opts *o, const hw_clamped_mo
             size_t l = (size_t)snprintf(note, sizeof note, "Rk pattern differs; units pulling at "
                                                            "the knee at 40 %%:");
             for (int u = 0; u < m.nu; u++)
-                if (m.u[u].enabled && rr->u[u].on[40] && rr->u[u].M[HW_CL_KNEE][40] != 0 &&
+                if (m.u[u].enabled && rr->u[u].on[40] && rr->u[u].M[HW_CLAMPED_KNEE][40] != 0 &&
                     l < sizeof note)
                     l += (size_t)snprintf(note + l, sizeof note - l, " %s (on %.1f%%->%.1f%%)",
                                           m.u[u].name, rr->par.t0[u], rr->u[u].t_release);
@@ -922,8 +925,8 @@ int hw_cmd_fit(int argc, char **argv)
         m.fit.ga_gens = o.ga_gens;
     if (o.local_evals >= 0)
         m.fit.local_evals = o.local_evals;
-    static hw_cl_input in;
-    if (hw_cl_input_from_ref(&in, &ref, part, err, sizeof err)) {
+    static hw_clamped_input in;
+    if (hw_clamped_input_from_ref(&in, &ref, part, err, sizeof err)) {
         fprintf(stderr, "hillwalk fit: %s\n", err);
         return 2;
     }
@@ -931,8 +934,8 @@ int hw_cmd_fit(int argc, char **argv)
         fprintf(stderr, "hillwalk fit: cannot create %s (%s)\n", o.out, strerror(errno));
         return 1;
     }
-    static hw_cl_result r;
-    hw_cl_fit_info info;
+    static hw_clamped_result r;
+    hw_clamped_fit_info info;
     double secs = 0;
     if (do_fit(&m, &in, o.seed, &r, &info, &secs))
         return 1;

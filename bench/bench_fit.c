@@ -34,17 +34,17 @@ int main(int argc, char **argv)
         fprintf(stderr, "bench_fit: %s (run from the repository root)\n", err);
         return 1;
     }
-    hw_cl_input in;
-    if (hw_cl_input_from_ref(&in, &ref, &p[0], err, sizeof err)) {
+    hw_clamped_input in;
+    if (hw_clamped_input_from_ref(&in, &ref, &p[0], err, sizeof err)) {
         fprintf(stderr, "bench_fit: %s\n", err);
         return 1;
     }
-    static hw_cl_result r;
-    hw_cl_fit_info info;
+    static hw_clamped_result r;
+    hw_clamped_fit_info info;
     double best = 1e30, total = 0;
     for (int k = 0; k < reps; k++) {
         double t = now();
-        if (hw_cl_fit(&m, &in, 1, &r, &info, err, sizeof err)) {
+        if (hw_clamped_fit(&m, &in, 1, &r, &info, err, sizeof err)) {
             fprintf(stderr, "bench_fit: %s\n", err);
             return 1;
         }
@@ -67,7 +67,7 @@ int main(int argc, char **argv)
     int n_eval = 2000;
     double t = now();
     for (int k = 0; k < n_eval; k++)
-        hw_cl_evaluate(&m, &in, &r.par, &r);
+        hw_clamped_evaluate(&m, &in, &r.par, &r);
     t = now() - t;
     printf("bench_fit: full model evaluation (all units + measures) %.1f us\n", 1e6 * t / n_eval);
     return 0;

@@ -321,43 +321,4 @@ int hw_muscles_from_node(hw_muscle_set *set, const hw_node *node, const hw_skele
 /* Index of a muscle by name, −1 if absent. */
 int hw_muscle_index(const hw_muscle_set *set, const char *name);
 
-/* ==== Appendix B study: one Hill MTU with enforced force and length ============================ */
-
-/* Thesis Appendix B: the MTU length change x(t) and force F(t) = k'·x(t) are enforced; with a linear
- * SEE of stiffness k the CE follows exactly: l_CE = l_opt + (1 − k'/k)·x, v_CE = (1 − k'/k)·ẋ, and the
- * activation needed is a = (F/f_v − F_PE)/(Fmax·f_l) (Eq. 3.1; F_PE = 0 by default: Fig. B-1 has only
- * CE and SEE).  The cost is ∫ Ė dt/(Fmax·v_max) over one cycle (s). */
-typedef struct hw_appb_config {
-    hw_hill_params p;  /* Table B.1: w 0.56, c ln 0.05, N 1.8, K 5, l_opt 0.1 m, v_max 6 l_opt/s;
-                          Fmax 1000 N (the normalised Minetti cost does not depend on it); PE, BE off */
-    double T;          /* cycle, s (1) */
-    double amp;        /* peak length change, m (l_opt: "stretch at first to l_opt") */
-    double force;      /* peak force k'·amp as a fraction of Fmax (0.1; the cost scales with it) */
-    int nt;            /* midpoint-rule samples per cycle (4000) */
-    hw_metab_kind metab;
-} hw_appb_config;
-
-typedef struct hw_appb_result {
-    double cost;                 /* ∫ Ė dt / (Fmax·v_max), s */
-    double a_max;                /* largest required activation (> 1 means the task is infeasible) */
-    double l_ce_min, l_ce_max;   /* m */
-    double v_ce_min, v_ce_max;   /* m/s */
-} hw_appb_result;
-
-/* The Appendix B set-up (Table B.1: N 1.8, K 5, w 0.56, c = ln 0.05; l_opt 0.1 m, v_max 6 l_opt/s,
- * Fmax 1000 N, linear SE, no PE/BE; T 1 s, amplitude 0.1 m, peak force 0.1 Fmax, 4000 samples,
- * Minetti metabolics).  Returned by value; the caller changes fields before use. */
-hw_appb_config hw_appendix_b_default(void);
-/* Input `input` (0, 1, 2: peak at T/4, T/2, 3T/4): x(t) rises as a half cosine from 0 to amp at the
- * peak time t_p and returns as a half cosine to 0 at T (C¹, zero speed at 0, t_p and T; the mean of x
- * is amp/2 for every input, which is why the thesis finds one common value at k = k').  x in m, xd m/s. */
-void hw_appendix_b_input(const hw_appb_config *c, int input, double t, double *x, double *xd);
-/* Cost of one cycle at stiffness ratio k/k' (> 0).  Returns 0 or HW_ERR_INVALID. */
-int hw_appendix_b_cost(const hw_appb_config *c, int input, double k_ratio, hw_appb_result *r);
-/* Local minima of the cost over k/k' ∈ [lo, hi]: grid of n points, each interior grid minimum
- * refined by golden-section search to 1e-6.  Writes up to max minima (ascending k/k'); returns the
- * count or a negative status. */
-int hw_appendix_b_minima(const hw_appb_config *c, int input, double lo, double hi, int n,
-                         double *k_min, double *cost_min, int max);
-
 #endif

@@ -12,11 +12,11 @@
  * half cosines joined at the peak (C¹) and a peak force `force`·Fmax. */
 #include <math.h>
 
-#include "muscle/muscle.h"
+#include "study/appendix_b.h"
 
-hw_appb_config hw_appendix_b_default(void)
+hw_appendix_b_config hw_appendix_b_default(void)
 {
-    hw_appb_config c;
+    hw_appendix_b_config c;
     c.p = hw_hill_default_params();
     c.p.N = 1.8; /* Table B.1 */
     c.p.K = 5.0;
@@ -38,7 +38,7 @@ hw_appb_config hw_appendix_b_default(void)
     return c;
 }
 
-void hw_appendix_b_input(const hw_appb_config *c, int input, double t, double *x, double *xd)
+void hw_appendix_b_input(const hw_appendix_b_config *c, int input, double t, double *x, double *xd)
 {
     const double tp = c->T * 0.25 * (double)(input + 1), A = c->amp;
     if (t < tp) {
@@ -51,7 +51,8 @@ void hw_appendix_b_input(const hw_appb_config *c, int input, double t, double *x
     }
 }
 
-int hw_appendix_b_cost(const hw_appb_config *c, int input, double k_ratio, hw_appb_result *r)
+int hw_appendix_b_cost(const hw_appendix_b_config *c, int input, double k_ratio,
+                       hw_appendix_b_result *r)
 {
     if (!(k_ratio > 0) || input < 0 || input > 2 || c->nt < 1 || !(c->T > 0) || !(c->amp > 0))
         return HW_ERR_INVALID;
@@ -87,15 +88,15 @@ int hw_appendix_b_cost(const hw_appb_config *c, int input, double k_ratio, hw_ap
     return HW_OK;
 }
 
-static double cost_at(const hw_appb_config *c, int input, double k, int *st)
+static double cost_at(const hw_appendix_b_config *c, int input, double k, int *st)
 {
-    hw_appb_result r;
+    hw_appendix_b_result r;
     int s = hw_appendix_b_cost(c, input, k, &r);
     if (s) *st = s;
     return s ? HUGE_VAL : r.cost;
 }
 
-int hw_appendix_b_minima(const hw_appb_config *c, int input, double lo, double hi, int n,
+int hw_appendix_b_minima(const hw_appendix_b_config *c, int input, double lo, double hi, int n,
                          double *k_min, double *cost_min, int max)
 {
     if (n < 3 || !(hi > lo) || !(lo > 0)) return HW_ERR_INVALID;

@@ -41,7 +41,7 @@ static int read_pair(const hw_node *map, const char *key, double out[2], int req
     return 1;
 }
 
-static int load_unit(hw_cl_unit *u, const hw_node *map, char *err, size_t n)
+static int load_unit(hw_clamped_unit *u, const hw_node *map, char *err, size_t n)
 {
     static const char *const keys[] = {"name",   "kind",   "rotary",    "junction", "arms",
                                        "stiffness", "engage", "angle_deg", "emg",      "enabled",
@@ -61,11 +61,11 @@ static int load_unit(hw_cl_unit *u, const hw_node *map, char *err, size_t n)
         return hw_node_errorf(map, err, n, HW_ERR_INVALID, "unit name '%s' too long", name);
     snprintf(u->name, sizeof u->name, "%s", name);
     if (strcmp(kind, "sec") == 0)
-        u->kind = HW_CL_SEC;
+        u->kind = HW_CLAMPED_SEC;
     else if (strcmp(kind, "sea") == 0)
-        u->kind = HW_CL_SEA;
+        u->kind = HW_CLAMPED_SEA;
     else if (strcmp(kind, "ligament") == 0)
-        u->kind = HW_CL_LIGAMENT;
+        u->kind = HW_CLAMPED_LIGAMENT;
     else
         return hw_node_errorf(hw_node_get(map, "kind"), err, n, HW_ERR_INVALID,
                               "unknown unit kind '%s', expected sec, sea or ligament", kind);
@@ -93,7 +93,7 @@ static int load_unit(hw_cl_unit *u, const hw_node *map, char *err, size_t n)
         (st = hw_node_check_keys(arms, jkeys, "arms", err, n)))
         return st;
     int nz = 0;
-    for (int j = 0; j < HW_CL_NJ; j++) {
+    for (int j = 0; j < HW_CLAMPED_NJ; j++) {
         if ((st = hw_node_double_opt(arms, jkeys[j], &u->arm[j], err, n)))
             return st;
         nz += u->arm[j] != 0.0;
@@ -110,7 +110,7 @@ static int load_unit(hw_cl_unit *u, const hw_node *map, char *err, size_t n)
     if (nz == 0 || nz > 2)
         return hw_node_errorf(arms, err, n, HW_ERR_INVALID,
                               "unit '%s': %d joints, expected 1 or 2 nonzero arms", u->name, nz);
-    if (u->junction && u->arm[HW_CL_ANKLE] <= 0)
+    if (u->junction && u->arm[HW_CLAMPED_ANKLE] <= 0)
         return hw_node_errorf(arms, err, n, HW_ERR_INVALID,
                               "unit '%s': a junction unit needs an ankle arm > 0", u->name);
     double b[2] = {0, 0};
@@ -121,13 +121,13 @@ static int load_unit(hw_cl_unit *u, const hw_node *map, char *err, size_t n)
                               "negative stiffness bound %g", b[0]);
     /* an SEA's series spring has s = F/k: k = 0 would divide by zero (SECs and the ligament may be
        switched off by k = 0) */
-    if (u->kind == HW_CL_SEA && !(b[0] > 0))
+    if (u->kind == HW_CLAMPED_SEA && !(b[0] > 0))
         return hw_node_errorf(hw_node_get(map, "stiffness"), err, n, HW_ERR_INVALID,
                               "SEA '%s': stiffness bounds [%g, %g], expected lo > 0", u->name, b[0],
                               b[1]);
     u->k_lo = b[0];
     u->k_hi = b[1];
-    if (u->kind == HW_CL_SEC) {
+    if (u->kind == HW_CLAMPED_SEC) {
         if ((st = read_pair(map, "engage", b, 1, err, n)) < 0)
             return st;
         if (b[1] - b[0] > 100)
@@ -136,16 +136,16 @@ static int load_unit(hw_cl_unit *u, const hw_node *map, char *err, size_t n)
         u->t_lo = b[0];
         u->t_hi = b[1];
     }
-    if (u->kind == HW_CL_LIGAMENT) {
+    if (u->kind == HW_CLAMPED_LIGAMENT) {
         if ((st = read_pair(map, "angle_deg", b, 1, err, n)) < 0)
             return st;
         u->a_lo = b[0] * HW_DEG;
         u->a_hi = b[1] * HW_DEG;
-        if (!u->rotary || u->arm[HW_CL_HIP] == 0 || nz != 1)
+        if (!u->rotary || u->arm[HW_CLAMPED_HIP] == 0 || nz != 1)
             return hw_node_errorf(map, err, n, HW_ERR_INVALID,
                                   "ligament '%s': expected a rotary hip-only unit", u->name);
     }
-    if (u->kind == HW_CL_SEA && nz != 1)
+    if (u->kind == HW_CLAMPED_SEA && nz != 1)
         return hw_node_errorf(map, err, n, HW_ERR_INVALID,
                               "SEA '%s': expected one joint (monoarticular)", u->name);
     const hw_node *emg = hw_node_get(map, "emg");
@@ -226,8 +226,8 @@ int hw_clamped_load(hw_clamped_model *m, const char *path, char *err, size_t n)
                                     akeys[i]);
         }
     }
-    m->fit = (hw_cl_fit_def){.ga_pop = 100, .ga_gens = 120, .local_evals = 4000, .local_starts = 4,
-                             .w_push = 100.0};
+    m->fit = (hw_clamped_fit_def){.ga_pop = 100, .ga_gens = 120, .local_evals = 4000,
+                                  .local_starts = 4, .w_push = 100.0};
     const hw_node *fit = st ? NULL : hw_node_get(root, "fit");
     if (fit) {
         static const char *const fkeys[] = {"ga_population", "ga_generations", "local_max_evals",
@@ -257,9 +257,9 @@ int hw_clamped_load(hw_clamped_model *m, const char *path, char *err, size_t n)
     if (!st)
         st = hw_node_expect(units, HW_NODE_SEQ, "units", err, n);
     for (int i = 0; !st && i < hw_node_size(units); i++) {
-        if (m->nu >= HW_CL_MAX_UNITS) {
+        if (m->nu >= HW_CLAMPED_MAX_UNITS) {
             st = hw_node_errorf(units, err, n, HW_ERR_LIMIT, "more than %d units",
-                                HW_CL_MAX_UNITS);
+                                HW_CLAMPED_MAX_UNITS);
             break;
         }
         const hw_node *un = hw_node_at(units, i);
@@ -300,8 +300,8 @@ int hw_clamped_remove(hw_clamped_model *m, const char *name, char *err, size_t n
 
 /* ---- inputs ----------------------------------------------------------------------------------- */
 
-int hw_cl_input_from_ref(hw_cl_input *in, const hw_refdata *ref, const hw_participant *p, char *err,
-                         size_t n)
+int hw_clamped_input_from_ref(hw_clamped_input *in, const hw_refdata *ref, const hw_participant *p,
+                              char *err, size_t n)
 {
     HW_ASSERT(in != NULL && ref != NULL && p != NULL);
     memset(in, 0, sizeof *in);
@@ -323,7 +323,7 @@ int hw_cl_input_from_ref(hw_cl_input *in, const hw_refdata *ref, const hw_partic
                          "walking speed %g m/s, stride time %g s (from the data file, else from "
                          "participant %d): expected 0.1..5 m/s and 0.3..5 s",
                          in->speed, in->stride_time, p->id);
-    for (int j = 0; j < HW_CL_NJ; j++)
+    for (int j = 0; j < HW_CLAMPED_NJ; j++)
         for (int i = 0; i < HW_REF_N; i++) {
             in->theta[j][i] = ref->v[HW_REF_HIP_ANGLE + j][i];
             in->moment[j][i] = ref->v[HW_REF_HIP_MOMENT + j][i] * p->mass;
@@ -341,16 +341,17 @@ int hw_cl_input_from_ref(hw_cl_input *in, const hw_refdata *ref, const hw_partic
 
 /* ---- parameters ------------------------------------------------------------------------------- */
 
-void hw_cl_params_default(const hw_clamped_model *m, const hw_cl_input *in, hw_cl_params *p)
+void hw_clamped_params_default(const hw_clamped_model *m, const hw_clamped_input *in,
+                               hw_clamped_params *p)
 {
     memset(p, 0, sizeof *p);
     double arm_scale = in->leg_length / m->arm_ref_leg;
     for (int i = 0; i < m->nu; i++) {
-        const hw_cl_unit *u = &m->u[i];
-        for (int j = 0; j < HW_CL_NJ; j++)
+        const hw_clamped_unit *u = &m->u[i];
+        for (int j = 0; j < HW_CLAMPED_NJ; j++)
             p->arm[i][j] = u->rotary ? u->arm[j] : u->arm[j] * arm_scale;
         p->k[i] = 0.5 * (u->k_lo + u->k_hi) * in->mass;
-        p->t0[i] = cl_wrap(0.5 * (u->t_lo + u->t_hi));
+        p->t0[i] = hw_clamped_wrap(0.5 * (u->t_lo + u->t_hi));
         p->angle[i] = 0.5 * (u->a_lo + u->a_hi);
     }
     double height = in->anthro.height;
@@ -360,7 +361,7 @@ void hw_cl_params_default(const hw_clamped_model *m, const hw_cl_input *in, hw_c
     p->r_achilles = m->ach_arm * arm_scale;
 }
 
-double cl_wrap(double t)
+double hw_clamped_wrap(double t)
 {
     double w = fmod(t, 100.0);
     if (w < 0)
@@ -372,12 +373,12 @@ double cl_wrap(double t)
 
 /* ---- geometry and unit laws ------------------------------------------------------------------- */
 
-void cl_geom_build(const hw_cl_unit *u, const double arm[HW_CL_NJ], const hw_cl_input *in,
-                   const double *x_ach, cl_geom *g)
+void hw_clamped_geom_build(const hw_clamped_unit *u, const double arm[HW_CLAMPED_NJ],
+                           const hw_clamped_input *in, const double *x_ach, hw_clamped_geom *g)
 {
-    for (int i = 0; i < HW_CL_M; i++) {
+    for (int i = 0; i < HW_CLAMPED_M; i++) {
         double lam = 0;
-        for (int j = 0; j < HW_CL_NJ; j++) {
+        for (int j = 0; j < HW_CLAMPED_NJ; j++) {
             g->comp[j][i] = arm[j] * in->theta[j][i];
             lam += g->comp[j][i];
         }
@@ -386,37 +387,37 @@ void cl_geom_build(const hw_cl_unit *u, const double arm[HW_CL_NJ], const hw_cl_
     }
 }
 
-static void out_zero(hw_cl_unit_out *o)
+static void out_zero(hw_clamped_unit_out *o)
 {
     memset(o, 0, sizeof *o);
 }
 
 /* Per-sample powers from interval works wint[c][i] (interval i -> i+1), dt seconds. */
-static void powers_from_intervals(double wint[4][HW_CL_M], double dt, hw_cl_unit_out *o)
+static void powers_from_intervals(double wint[4][HW_CLAMPED_M], double dt, hw_clamped_unit_out *o)
 {
     for (int c = 0; c < 4; c++) {
         double W = 0;
-        for (int i = 0; i < HW_CL_M; i++) {
+        for (int i = 0; i < HW_CLAMPED_M; i++) {
             W += wint[c][i];
-            o->P[c][i] = 0.5 * (wint[c][(i + HW_CL_M - 1) % HW_CL_M] + wint[c][i]) / dt;
+            o->P[c][i] = 0.5 * (wint[c][(i + HW_CLAMPED_M - 1) % HW_CLAMPED_M] + wint[c][i]) / dt;
         }
-        o->P[c][HW_CL_M] = o->P[c][0];
+        o->P[c][HW_CLAMPED_M] = o->P[c][0];
         o->W[c] = W;
     }
 }
 
-void cl_sec_eval(const cl_geom *g, double k, double t0, double dt, const double arm[HW_CL_NJ],
-                 int junction, hw_cl_unit_out *o)
+void hw_clamped_sec_eval(const hw_clamped_geom *g, double k, double t0, double dt,
+                         const double arm[HW_CLAMPED_NJ], int junction, hw_clamped_unit_out *o)
 {
     out_zero(o);
-    double wint[4][HW_CL_M];
+    double wint[4][HW_CLAMPED_M];
     memset(wint, 0, sizeof wint);
-    t0 = cl_wrap(t0);
+    t0 = hw_clamped_wrap(t0);
     int i0 = (int)floor(t0);
-    if (i0 >= HW_CL_M)
-        i0 = HW_CL_M - 1;
+    if (i0 >= HW_CLAMPED_M)
+        i0 = HW_CLAMPED_M - 1;
     double f0 = t0 - i0;
-    int i1 = (i0 + 1) % HW_CL_M;
+    int i1 = (i0 + 1) % HW_CLAMPED_M;
     double lam0 = g->lam[i0] + f0 * (g->lam[i1] - g->lam[i0]);
     double cA[4];
     for (int c = 0; c < 4; c++)
@@ -428,16 +429,16 @@ void cl_sec_eval(const cl_geom *g, double k, double t0, double dt, const double 
        again by periodicity; if t0 is a sample, sample i0 + 100 is that point) */
     double cA0[4];
     memcpy(cA0, cA, sizeof cA0);
-    int npts = f0 > 0.0 ? HW_CL_M + 1 : HW_CL_M;
+    int npts = f0 > 0.0 ? HW_CLAMPED_M + 1 : HW_CLAMPED_M;
     for (int step = 1; step <= npts; step++) {
-        int fin = step == HW_CL_M + 1;
-        int i = (i0 + step) % HW_CL_M;
+        int fin = step == HW_CLAMPED_M + 1;
+        int i = (i0 + step) % HW_CLAMPED_M;
         double tB = fin ? t0 + 100.0 : (double)(i0 + step);
         double sB = fin ? 0.0 : g->lam[i] - lam0;
         double cB[4];
         for (int c = 0; c < 4; c++)
             cB[c] = fin ? cA0[c] : g->comp[c][i];
-        int slot = ((int)floor(tA)) % HW_CL_M; /* the interval (tA, tB) lies in */
+        int slot = ((int)floor(tA)) % HW_CLAMPED_M; /* the interval (tA, tB) lies in */
         if (sB > 0.0) {
             double Favg = 0.5 * k * (sA + sB);
             for (int c = 0; c < 4; c++)
@@ -460,41 +461,41 @@ void cl_sec_eval(const cl_geom *g, double k, double t0, double dt, const double 
     }
     /* energy given back by the spring: the sum of its energy decrements (= the work it delivers in
        the intervals where it shortens; each interval's work is the exact energy change) */
-    for (int i = 0; i < HW_CL_M; i++) {
+    for (int i = 0; i < HW_CLAMPED_M; i++) {
         double w = wint[0][i] + wint[1][i] + wint[2][i] + wint[3][i];
         if (w > 0)
             o->E_release += w;
     }
-    for (int i = 0; i < HW_CL_M; i++)
-        for (int j = 0; j < HW_CL_NJ; j++)
-            o->M[j][i] = (junction && j == HW_CL_ANKLE) ? 0.0 : arm[j] * o->F[i];
+    for (int i = 0; i < HW_CLAMPED_M; i++)
+        for (int j = 0; j < HW_CLAMPED_NJ; j++)
+            o->M[j][i] = (junction && j == HW_CLAMPED_ANKLE) ? 0.0 : arm[j] * o->F[i];
     powers_from_intervals(wint, dt, o);
-    for (int j = 0; j < HW_CL_NJ; j++)
-        o->M[j][HW_CL_M] = o->M[j][0];
-    o->F[HW_CL_M] = o->F[0];
-    o->s[HW_CL_M] = o->s[0];
-    o->E[HW_CL_M] = o->E[0];
-    o->on[HW_CL_M] = o->on[0];
+    for (int j = 0; j < HW_CLAMPED_NJ; j++)
+        o->M[j][HW_CLAMPED_M] = o->M[j][0];
+    o->F[HW_CLAMPED_M] = o->F[0];
+    o->s[HW_CLAMPED_M] = o->s[0];
+    o->E[HW_CLAMPED_M] = o->E[0];
+    o->on[HW_CLAMPED_M] = o->on[0];
 }
 
-void cl_ligament_eval(const cl_geom *g, double k, double angle, double dt,
-                      const double arm[HW_CL_NJ], hw_cl_unit_out *o)
+void hw_clamped_ligament_eval(const hw_clamped_geom *g, double k, double angle, double dt,
+                              const double arm[HW_CLAMPED_NJ], hw_clamped_unit_out *o)
 {
     out_zero(o);
-    double wint[4][HW_CL_M];
+    double wint[4][HW_CLAMPED_M];
     memset(wint, 0, sizeof wint);
-    double lam0 = arm[HW_CL_HIP] * angle;
-    double s[HW_CL_M];
-    for (int i = 0; i < HW_CL_M; i++) {
+    double lam0 = arm[HW_CLAMPED_HIP] * angle;
+    double s[HW_CLAMPED_M];
+    for (int i = 0; i < HW_CLAMPED_M; i++) {
         s[i] = g->lam[i] - lam0;
         o->s[i] = s[i] > 0 ? s[i] : 0;
         o->F[i] = hw_sec_force(k, s[i], &o->E[i]);
         o->on[i] = s[i] > 0;
-        o->M[HW_CL_HIP][i] = arm[HW_CL_HIP] * o->F[i];
+        o->M[HW_CLAMPED_HIP][i] = arm[HW_CLAMPED_HIP] * o->F[i];
     }
-    for (int i = 0; i < HW_CL_M; i++) {
-        int b = (i + 1) % HW_CL_M;
-        double sA = s[i], sB = s[b], dc = g->comp[HW_CL_HIP][b] - g->comp[HW_CL_HIP][i];
+    for (int i = 0; i < HW_CLAMPED_M; i++) {
+        int b = (i + 1) % HW_CLAMPED_M;
+        double sA = s[i], sB = s[b], dc = g->comp[HW_CLAMPED_HIP][b] - g->comp[HW_CLAMPED_HIP][i];
         double w = 0;
         if (sA > 0 && sB > 0)
             w = -0.5 * k * (sA + sB) * dc;
@@ -502,35 +503,35 @@ void cl_ligament_eval(const cl_geom *g, double k, double angle, double dt,
             w = -0.5 * k * sA * (sA / (sA - sB)) * dc;
         else if (sB > 0)
             w = -0.5 * k * sB * (sB / (sB - sA)) * dc;
-        wint[HW_CL_HIP][i] = w;
+        wint[HW_CLAMPED_HIP][i] = w;
         if (w > 0)
             o->E_release += w;
     }
     powers_from_intervals(wint, dt, o);
-    o->F[HW_CL_M] = o->F[0];
-    o->s[HW_CL_M] = o->s[0];
-    o->E[HW_CL_M] = o->E[0];
-    o->on[HW_CL_M] = o->on[0];
-    o->M[HW_CL_HIP][HW_CL_M] = o->M[HW_CL_HIP][0];
+    o->F[HW_CLAMPED_M] = o->F[0];
+    o->s[HW_CLAMPED_M] = o->s[0];
+    o->E[HW_CLAMPED_M] = o->E[0];
+    o->on[HW_CLAMPED_M] = o->on[0];
+    o->M[HW_CLAMPED_HIP][HW_CLAMPED_M] = o->M[HW_CLAMPED_HIP][0];
 }
 
-void cl_sea_eval(const cl_geom *g, const double *F, double k, double dt, const double arm[HW_CL_NJ],
-                 int junction, hw_cl_unit_out *o)
+void hw_clamped_sea_eval(const hw_clamped_geom *g, const double *F, double k, double dt,
+                         const double arm[HW_CLAMPED_NJ], int junction, hw_clamped_unit_out *o)
 {
     out_zero(o);
-    double wint[4][HW_CL_M], wm[HW_CL_M];
+    double wint[4][HW_CLAMPED_M], wm[HW_CLAMPED_M];
     memset(wint, 0, sizeof wint);
-    for (int i = 0; i < HW_CL_M; i++) {
+    for (int i = 0; i < HW_CLAMPED_M; i++) {
         o->F[i] = F[i];
         o->s[i] = hw_sec_stretch(k, F[i], &o->E[i]);
         o->on[i] = F[i] > 0;
         if (-F[i] > o->push)
             o->push = -F[i];
-        for (int j = 0; j < HW_CL_NJ; j++)
-            o->M[j][i] = (junction && j == HW_CL_ANKLE) ? 0.0 : arm[j] * F[i];
+        for (int j = 0; j < HW_CLAMPED_NJ; j++)
+            o->M[j][i] = (junction && j == HW_CLAMPED_ANKLE) ? 0.0 : arm[j] * F[i];
     }
-    for (int i = 0; i < HW_CL_M; i++) {
-        int b = (i + 1) % HW_CL_M;
+    for (int i = 0; i < HW_CLAMPED_M; i++) {
+        int b = (i + 1) % HW_CLAMPED_M;
         double Favg = 0.5 * (F[i] + F[b]), wj = 0;
         for (int c = 0; c < 4; c++) {
             wint[c][i] = -Favg * (g->comp[c][b] - g->comp[c][i]);
@@ -545,22 +546,23 @@ void cl_sea_eval(const cl_geom *g, const double *F, double k, double dt, const d
         if (dE < 0)
             o->E_release -= dE;
     }
-    for (int i = 0; i < HW_CL_M; i++)
-        o->Pm[i] = 0.5 * (wm[(i + HW_CL_M - 1) % HW_CL_M] + wm[i]) / dt;
-    o->Pm[HW_CL_M] = o->Pm[0];
+    for (int i = 0; i < HW_CLAMPED_M; i++)
+        o->Pm[i] = 0.5 * (wm[(i + HW_CLAMPED_M - 1) % HW_CLAMPED_M] + wm[i]) / dt;
+    o->Pm[HW_CLAMPED_M] = o->Pm[0];
     powers_from_intervals(wint, dt, o);
-    o->F[HW_CL_M] = o->F[0];
-    o->s[HW_CL_M] = o->s[0];
-    o->E[HW_CL_M] = o->E[0];
-    o->on[HW_CL_M] = o->on[0];
-    for (int j = 0; j < HW_CL_NJ; j++)
-        o->M[j][HW_CL_M] = o->M[j][0];
+    o->F[HW_CLAMPED_M] = o->F[0];
+    o->s[HW_CLAMPED_M] = o->s[0];
+    o->E[HW_CLAMPED_M] = o->E[0];
+    o->on[HW_CLAMPED_M] = o->on[0];
+    for (int j = 0; j < HW_CLAMPED_NJ; j++)
+        o->M[j][HW_CLAMPED_M] = o->M[j][0];
 }
 
-void cl_achilles(const hw_cl_input *in, const hw_cl_params *p, double *F, double *x, double *E)
+void hw_clamped_achilles(const hw_clamped_input *in, const hw_clamped_params *p, double *F,
+                         double *x, double *E)
 {
     for (int i = 0; i < HW_REF_N; i++) {
-        double Ma = in->moment[HW_CL_ANKLE][i];
+        double Ma = in->moment[HW_CLAMPED_ANKLE][i];
         F[i] = Ma > 0 ? Ma / p->r_achilles : 0.0; /* step 1: plantarflexor part of the moment */
         x[i] = p->l_achilles + hw_sec_stretch(p->k_achilles, F[i], &E[i]);
     }
@@ -568,13 +570,13 @@ void cl_achilles(const hw_cl_input *in, const hw_cl_params *p, double *F, double
 
 /* ---- measures --------------------------------------------------------------------------------- */
 
-double hw_cl_r2(const double *ref, const double *sim)
+double hw_clamped_r2(const double *ref, const double *sim)
 {
     double mean = 0, sse = 0, sst = 0;
-    for (int i = 0; i < HW_CL_M; i++)
+    for (int i = 0; i < HW_CLAMPED_M; i++)
         mean += ref[i];
-    mean /= HW_CL_M;
-    for (int i = 0; i < HW_CL_M; i++) {
+    mean /= HW_CLAMPED_M;
+    for (int i = 0; i < HW_CLAMPED_M; i++) {
         sse += (ref[i] - sim[i]) * (ref[i] - sim[i]);
         sst += (ref[i] - mean) * (ref[i] - mean);
     }
@@ -584,19 +586,19 @@ double hw_cl_r2(const double *ref, const double *sim)
 static double pos_increments(const double *E)
 {
     double w = 0;
-    for (int i = 0; i < HW_CL_M; i++) {
-        double d = E[(i + 1) % HW_CL_M] - E[i];
+    for (int i = 0; i < HW_CLAMPED_M; i++) {
+        double d = E[(i + 1) % HW_CLAMPED_M] - E[i];
         if (d > 0)
             w += d;
     }
     return w;
 }
 
-double hw_cl_rec_pct(const double *E_pk, const double *E_el, double *W_pk, double *W_el,
-                     double *W_tot)
+double hw_clamped_rec_pct(const double *E_pk, const double *E_el, double *W_pk, double *W_el,
+                          double *W_tot)
 {
-    double tot[HW_CL_M];
-    for (int i = 0; i < HW_CL_M; i++)
+    double tot[HW_CLAMPED_M];
+    for (int i = 0; i < HW_CLAMPED_M; i++)
         tot[i] = E_pk[i] + E_el[i];
     double a = pos_increments(E_pk), b = pos_increments(E_el), c = pos_increments(tot);
     if (W_pk)
@@ -612,8 +614,8 @@ double hw_cl_rec_pct(const double *E_pk, const double *E_el, double *W_pk, doubl
 static double joint_work(const double *M, const double *th)
 {
     double w = 0;
-    for (int i = 0; i < HW_CL_M; i++) {
-        int b = (i + 1) % HW_CL_M;
+    for (int i = 0; i < HW_CLAMPED_M; i++) {
+        int b = (i + 1) % HW_CLAMPED_M;
         w -= 0.5 * (M[i] + M[b]) * (th[b] - th[i]);
     }
     return w;
@@ -623,28 +625,29 @@ static double joint_work(const double *M, const double *th)
 static void integrate_periodic(const double *rate, double dt, double *out)
 {
     double mean = 0;
-    for (int i = 0; i < HW_CL_M; i++)
+    for (int i = 0; i < HW_CLAMPED_M; i++)
         mean += rate[i];
-    mean /= HW_CL_M;
+    mean /= HW_CLAMPED_M;
     out[0] = 0;
-    for (int i = 1; i < HW_CL_M; i++)
+    for (int i = 1; i < HW_CLAMPED_M; i++)
         out[i] = out[i - 1] + 0.5 * ((rate[i - 1] - mean) + (rate[i] - mean)) * dt;
     double m2 = 0;
-    for (int i = 0; i < HW_CL_M; i++)
+    for (int i = 0; i < HW_CLAMPED_M; i++)
         m2 += out[i];
-    m2 /= HW_CL_M;
-    for (int i = 0; i < HW_CL_M; i++)
+    m2 /= HW_CLAMPED_M;
+    for (int i = 0; i < HW_CLAMPED_M; i++)
         out[i] -= m2;
 }
 
 /* Segment COM positions (relative to the hip) and absolute angles of one leg at sample i. */
-static void leg_segments(const hw_cl_input *in, const double th[3], double pos[3][2], double ang[3])
+static void leg_segments(const hw_clamped_input *in, const double th[3], double pos[3][2],
+                         double ang[3])
 {
     const hw_anthro_leg *a = &in->anthro;
-    double ph_t = th[HW_CL_HIP], ph_s = ph_t - th[HW_CL_KNEE];
+    double ph_t = th[HW_CLAMPED_HIP], ph_s = ph_t - th[HW_CLAMPED_KNEE];
     double knee[2] = {a->length[0] * sin(ph_t), -a->length[0] * cos(ph_t)};
     double ankle[2] = {knee[0] + a->length[1] * sin(ph_s), knee[1] - a->length[1] * cos(ph_s)};
-    double ph_f = ph_s + th[HW_CL_ANKLE]; /* foot axis: forward at neutral, toes up + */
+    double ph_f = ph_s + th[HW_CLAMPED_ANKLE]; /* foot axis: forward at neutral, toes up + */
     pos[0][0] = a->com[0] * sin(ph_t);
     pos[0][1] = -a->com[0] * cos(ph_t);
     pos[1][0] = knee[0] + a->com[1] * sin(ph_s);
@@ -662,14 +665,14 @@ static void leg_segments(const hw_cl_input *in, const double th[3], double pos[3
  * acceleration and mean vertical velocity removed, mean height = standing CM height of Table A.1,
  * mean forward velocity = walking speed); segment kinetic energy about the COM from the clamped
  * kinematics (HAT upright, moving with the hip). */
-static void wholebody(const hw_cl_input *in, hw_cl_result *r)
+static void wholebody(const hw_clamped_input *in, hw_clamped_result *r)
 {
-    const double M = in->mass, dt = in->stride_time / HW_CL_M;
+    const double M = in->mass, dt = in->stride_time / HW_CLAMPED_M;
     r->has_com = in->has_grf;
-    double ax[HW_CL_M], ay[HW_CL_M], vx[HW_CL_M], vy[HW_CL_M], h[HW_CL_M];
+    double ax[HW_CLAMPED_M], ay[HW_CLAMPED_M], vx[HW_CLAMPED_M], vy[HW_CLAMPED_M], h[HW_CLAMPED_M];
     if (in->has_grf) {
-        for (int i = 0; i < HW_CL_M; i++) {
-            int o = (i + 50) % HW_CL_M;
+        for (int i = 0; i < HW_CLAMPED_M; i++) {
+            int o = (i + 50) % HW_CLAMPED_M;
             ax[i] = (in->grf[0][i] + in->grf[0][o]) / M;
             ay[i] = (in->grf[1][i] + in->grf[1][o]) / M - CL_G;
         }
@@ -682,16 +685,16 @@ static void wholebody(const hw_cl_input *in, hw_cl_result *r)
         memset(h, 0, sizeof h);
     }
     /* segment positions relative to the hip, both legs */
-    double pos[HW_CL_M][6][2], ang[HW_CL_M][6];
-    for (int i = 0; i < HW_CL_M; i++)
+    double pos[HW_CLAMPED_M][6][2], ang[HW_CLAMPED_M][6];
+    for (int i = 0; i < HW_CLAMPED_M; i++)
         for (int leg = 0; leg < 2; leg++) {
-            int s = leg ? (i + 50) % HW_CL_M : i;
+            int s = leg ? (i + 50) % HW_CLAMPED_M : i;
             double th[3] = {in->theta[0][s], in->theta[1][s], in->theta[2][s]};
             leg_segments(in, th, &pos[i][3 * leg], &ang[i][3 * leg]);
         }
     const hw_anthro_leg *a = &in->anthro;
-    for (int i = 0; i < HW_CL_M; i++) {
-        int ip = (i + 1) % HW_CL_M, im = (i + HW_CL_M - 1) % HW_CL_M;
+    for (int i = 0; i < HW_CLAMPED_M; i++) {
+        int ip = (i + 1) % HW_CLAMPED_M, im = (i + HW_CLAMPED_M - 1) % HW_CLAMPED_M;
         double v[6][2], w[6], vc[2] = {0, 0};
         for (int s = 0; s < 6; s++) {
             for (int c = 0; c < 2; c++) {
@@ -715,135 +718,136 @@ static void wholebody(const hw_cl_input *in, hw_cl_result *r)
         r->E_pk[i] = r->E_pot[i] + r->E_kin[i] + r->E_rel[i];
     }
     /* elastic energy of both legs */
-    double el[HW_CL_M];
-    for (int i = 0; i < HW_CL_M; i++) {
+    double el[HW_CLAMPED_M];
+    for (int i = 0; i < HW_CLAMPED_M; i++) {
         el[i] = r->E_ach[i];
-        for (int u = 0; u < HW_CL_MAX_UNITS; u++)
+        for (int u = 0; u < HW_CLAMPED_MAX_UNITS; u++)
             el[i] += r->u[u].E[i];
     }
-    for (int i = 0; i < HW_CL_M; i++) {
-        r->E_el[i] = el[i] + el[(i + 50) % HW_CL_M];
+    for (int i = 0; i < HW_CLAMPED_M; i++) {
+        r->E_el[i] = el[i] + el[(i + 50) % HW_CLAMPED_M];
         r->E_tot[i] = r->E_pk[i] + r->E_el[i];
     }
-    r->rec_pct = hw_cl_rec_pct(r->E_pk, r->E_el, &r->W_pk, &r->W_el, &r->W_tot);
+    r->rec_pct = hw_clamped_rec_pct(r->E_pk, r->E_el, &r->W_pk, &r->W_el, &r->W_tot);
     if (!in->has_grf)
         r->rec_pct = (double)NAN;
     double *arr[] = {r->com_h, r->com_vx, r->com_vy, r->E_pot, r->E_kin,
                      r->E_rel, r->E_pk,   r->E_el,   r->E_tot};
     for (size_t k = 0; k < sizeof arr / sizeof arr[0]; k++)
-        arr[k][HW_CL_M] = arr[k][0];
+        arr[k][HW_CLAMPED_M] = arr[k][0];
 }
 
 /* ---- whole-model evaluation ------------------------------------------------------------------- */
 
-void cl_hip_residual(const hw_clamped_model *m, const hw_cl_input *in, const hw_cl_result *r,
-                     int skip_sea, double *R)
+void hw_clamped_hip_residual(const hw_clamped_model *m, const hw_clamped_input *in,
+                             const hw_clamped_result *r, int skip_sea, double *R)
 {
-    for (int i = 0; i < HW_CL_M; i++) {
-        R[i] = in->moment[HW_CL_HIP][i];
+    for (int i = 0; i < HW_CLAMPED_M; i++) {
+        R[i] = in->moment[HW_CLAMPED_HIP][i];
         for (int u = 0; u < m->nu; u++)
-            if (m->u[u].enabled && (m->u[u].kind != HW_CL_SEA || !skip_sea))
-                R[i] -= r->u[u].M[HW_CL_HIP][i];
+            if (m->u[u].enabled && (m->u[u].kind != HW_CLAMPED_SEA || !skip_sea))
+                R[i] -= r->u[u].M[HW_CLAMPED_HIP][i];
     }
 }
 
-void hw_cl_evaluate(const hw_clamped_model *m, const hw_cl_input *in, const hw_cl_params *p,
-                    hw_cl_result *r)
+void hw_clamped_evaluate(const hw_clamped_model *m, const hw_clamped_input *in,
+                         const hw_clamped_params *p, hw_clamped_result *r)
 {
     HW_ASSERT(m != NULL && in != NULL && p != NULL && r != NULL);
     memset(r, 0, sizeof *r);
     r->par = *p;
-    const double dt = in->stride_time / HW_CL_M;
+    const double dt = in->stride_time / HW_CLAMPED_M;
     const double MgL = in->mass * CL_G * in->leg_length;
-    cl_achilles(in, p, r->F_ach, r->x_ach, r->E_ach);
-    cl_geom g;
+    hw_clamped_achilles(in, p, r->F_ach, r->x_ach, r->E_ach);
+    hw_clamped_geom g;
     /* SECs and ligaments */
     for (int u = 0; u < m->nu; u++) {
-        const hw_cl_unit *un = &m->u[u];
-        if (!un->enabled || un->kind == HW_CL_SEA)
+        const hw_clamped_unit *un = &m->u[u];
+        if (!un->enabled || un->kind == HW_CLAMPED_SEA)
             continue;
-        cl_geom_build(un, p->arm[u], in, r->x_ach, &g);
-        if (un->kind == HW_CL_SEC)
-            cl_sec_eval(&g, p->k[u], p->t0[u], dt, p->arm[u], un->junction, &r->u[u]);
+        hw_clamped_geom_build(un, p->arm[u], in, r->x_ach, &g);
+        if (un->kind == HW_CLAMPED_SEC)
+            hw_clamped_sec_eval(&g, p->k[u], p->t0[u], dt, p->arm[u], un->junction, &r->u[u]);
         else
-            cl_ligament_eval(&g, p->k[u], p->angle[u], dt, p->arm[u], &r->u[u]);
+            hw_clamped_ligament_eval(&g, p->k[u], p->angle[u], dt, p->arm[u], &r->u[u]);
     }
     /* hip SEAs: the hip moment left by the SECs and ligaments, split by sign */
-    double R[HW_CL_M], F[HW_CL_M];
-    cl_hip_residual(m, in, r, 1, R);
+    double R[HW_CLAMPED_M], F[HW_CLAMPED_M];
+    hw_clamped_hip_residual(m, in, r, 1, R);
     int used_pos = 0, used_neg = 0;
     for (int u = 0; u < m->nu; u++) {
-        const hw_cl_unit *un = &m->u[u];
-        if (!un->enabled || un->kind != HW_CL_SEA)
+        const hw_clamped_unit *un = &m->u[u];
+        if (!un->enabled || un->kind != HW_CLAMPED_SEA)
             continue;
-        cl_geom_build(un, p->arm[u], in, r->x_ach, &g);
+        hw_clamped_geom_build(un, p->arm[u], in, r->x_ach, &g);
         if (un->junction) {
-            for (int i = 0; i < HW_CL_M; i++) {
+            for (int i = 0; i < HW_CLAMPED_M; i++) {
                 F[i] = r->F_ach[i];
                 for (int v = 0; v < m->nu; v++)
-                    if (m->u[v].enabled && m->u[v].kind == HW_CL_SEC && m->u[v].junction)
+                    if (m->u[v].enabled && m->u[v].kind == HW_CLAMPED_SEC && m->u[v].junction)
                         F[i] -= r->u[v].F[i];
             }
         } else {
-            double a = p->arm[u][HW_CL_HIP] + p->arm[u][HW_CL_KNEE] + p->arm[u][HW_CL_ANKLE];
+            double a =
+                p->arm[u][HW_CLAMPED_HIP] + p->arm[u][HW_CLAMPED_KNEE] + p->arm[u][HW_CLAMPED_ANKLE];
             int *used = a > 0 ? &used_pos : &used_neg;
-            for (int i = 0; i < HW_CL_M; i++) {
+            for (int i = 0; i < HW_CLAMPED_M; i++) {
                 double need = R[i] / a; /* force this unit must pull with */
                 F[i] = (!*used && need > 0) ? need : 0.0;
             }
             *used = 1;
         }
-        cl_sea_eval(&g, F, p->k[u], dt, p->arm[u], un->junction, &r->u[u]);
+        hw_clamped_sea_eval(&g, F, p->k[u], dt, p->arm[u], un->junction, &r->u[u]);
         if (r->u[u].push > r->sea_push)
             r->sea_push = r->u[u].push;
     }
     /* model joint moments */
     for (int i = 0; i < HW_REF_N; i++) {
-        int s = i % HW_CL_M;
-        for (int j = 0; j < HW_CL_NJ; j++) {
-            double Mj = (j == HW_CL_ANKLE) ? p->r_achilles * r->F_ach[s] : 0.0;
+        int s = i % HW_CLAMPED_M;
+        for (int j = 0; j < HW_CLAMPED_NJ; j++) {
+            double Mj = (j == HW_CLAMPED_ANKLE) ? p->r_achilles * r->F_ach[s] : 0.0;
             for (int u = 0; u < m->nu; u++)
                 if (m->u[u].enabled)
                     Mj += r->u[u].M[j][s];
             r->M_model[j][i] = Mj;
         }
     }
-    for (int i = 0; i < HW_CL_M; i++) {
-        double e = fabs(r->M_model[HW_CL_HIP][i] - in->moment[HW_CL_HIP][i]);
+    for (int i = 0; i < HW_CLAMPED_M; i++) {
+        double e = fabs(r->M_model[HW_CLAMPED_HIP][i] - in->moment[HW_CLAMPED_HIP][i]);
         if (e > r->hip_unmatched)
             r->hip_unmatched = e;
     }
-    r->r2_hip = hw_cl_r2(in->moment[HW_CL_HIP], r->M_model[HW_CL_HIP]);
-    r->r2_knee = hw_cl_r2(in->moment[HW_CL_KNEE], r->M_model[HW_CL_KNEE]);
-    r->r2_ankle = hw_cl_r2(in->moment[HW_CL_ANKLE], r->M_model[HW_CL_ANKLE]);
-    for (int j = 0; j < HW_CL_NJ; j++) {
+    r->r2_hip = hw_clamped_r2(in->moment[HW_CLAMPED_HIP], r->M_model[HW_CLAMPED_HIP]);
+    r->r2_knee = hw_clamped_r2(in->moment[HW_CLAMPED_KNEE], r->M_model[HW_CLAMPED_KNEE]);
+    r->r2_ankle = hw_clamped_r2(in->moment[HW_CLAMPED_ANKLE], r->M_model[HW_CLAMPED_ANKLE]);
+    for (int j = 0; j < HW_CLAMPED_NJ; j++) {
         r->W_ref[j] = joint_work(in->moment[j], in->theta[j]);
         r->W_model[j] = joint_work(r->M_model[j], in->theta[j]);
     }
     /* Achilles energy released */
-    for (int i = 0; i < HW_CL_M; i++) {
-        double d = r->E_ach[(i + 1) % HW_CL_M] - r->E_ach[i];
+    for (int i = 0; i < HW_CLAMPED_M; i++) {
+        double d = r->E_ach[(i + 1) % HW_CLAMPED_M] - r->E_ach[i];
         if (d < 0)
             r->ach_release -= d;
     }
     /* Eq. 2.7 energy transfer; actuator and spring work */
     double ela = r->ach_release;
     for (int u = 0; u < m->nu; u++) {
-        const hw_cl_unit *un = &m->u[u];
-        const hw_cl_unit_out *o = &r->u[u];
+        const hw_clamped_unit *un = &m->u[u];
+        const hw_clamped_unit_out *o = &r->u[u];
         if (!un->enabled)
             continue;
         ela += o->E_release;
-        if (un->kind == HW_CL_SEA) {
+        if (un->kind == HW_CLAMPED_SEA) {
             r->act_pos_J += o->Wm_pos;
             r->act_neg_J += o->Wm_neg;
         }
-        if (un->kind != HW_CL_SEC || un->arm[HW_CL_KNEE] == 0)
+        if (un->kind != HW_CLAMPED_SEC || un->arm[HW_CLAMPED_KNEE] == 0)
             continue;
         if (un->junction)
-            r->et_a_k_J += 0.5 * ((o->W[HW_CL_ANKLE] + o->W[3]) - o->W[HW_CL_KNEE]);
-        else if (un->arm[HW_CL_HIP] != 0)
-            r->et_k_h_J += 0.5 * (o->W[HW_CL_HIP] - o->W[HW_CL_KNEE]);
+            r->et_a_k_J += 0.5 * ((o->W[HW_CLAMPED_ANKLE] + o->W[3]) - o->W[HW_CLAMPED_KNEE]);
+        else if (un->arm[HW_CLAMPED_HIP] != 0)
+            r->et_k_h_J += 0.5 * (o->W[HW_CLAMPED_HIP] - o->W[HW_CLAMPED_KNEE]);
     }
     r->et_k_h = r->et_k_h_J / MgL;
     r->et_a_k = r->et_a_k_J / MgL;

@@ -26,8 +26,8 @@
  * the knee moment (GA = nsga2 with one objective, then NLopt bounded local search); the hip SEA
  * springs + ligament minimise the hip motors' positive work; the ankle SEA spring minimises its motor's
  * positive work.  Deterministic for a given seed.  No global state; nothing prints. */
-#ifndef HW_MODEL_CLAMPED_H
-#define HW_MODEL_CLAMPED_H
+#ifndef HW_STUDY_CLAMPED_H
+#define HW_STUDY_CLAMPED_H
 
 #include <stddef.h>
 #include <stdint.h>
@@ -36,50 +36,54 @@
 #include "gait/anthro.h"
 #include "gait/refdata.h"
 
-#define HW_CL_MAX_UNITS 16
-#define HW_CL_NJ 3 /* joints: 0 hip, 1 knee, 2 ankle */
-#define HW_CL_MAX_PARAMS 40
-#define HW_CL_M (HW_REF_N - 1) /* unique samples per cycle */
+#define HW_CLAMPED_MAX_UNITS 16
+#define HW_CLAMPED_NJ 3 /* joints: 0 hip, 1 knee, 2 ankle */
+#define HW_CLAMPED_MAX_PARAMS 40
+#define HW_CLAMPED_M (HW_REF_N - 1) /* unique samples per cycle */
 
-enum { HW_CL_HIP = 0, HW_CL_KNEE = 1, HW_CL_ANKLE = 2 };
+enum { HW_CLAMPED_HIP = 0, HW_CLAMPED_KNEE = 1, HW_CLAMPED_ANKLE = 2 };
 
-typedef enum hw_cl_kind { HW_CL_SEC = 0, HW_CL_SEA = 1, HW_CL_LIGAMENT = 2 } hw_cl_kind;
+typedef enum hw_clamped_kind {
+    HW_CLAMPED_SEC = 0,
+    HW_CLAMPED_SEA = 1,
+    HW_CLAMPED_LIGAMENT = 2
+} hw_clamped_kind;
 
 /* One unit of the arrangement (constant after loading). */
-typedef struct hw_cl_unit {
+typedef struct hw_clamped_unit {
     char name[HW_NAME_MAX];
-    hw_cl_kind kind;
-    int enabled;          /* 0: removed (variant file or --remove) */
-    int rotary;           /* 1: arms are ±1 and k is N·m/rad; 0: arms in m and k is N/m */
-    int junction;         /* 1: the ankle part of the path ends on the Achilles junction */
-    double arm[HW_CL_NJ]; /* signed arms (see sec.h): m at the reference leg length, or ±1 */
-    double k_lo, k_hi;    /* stiffness search bounds per kg of body mass (N·m/rad/kg or N/m/kg) */
-    double t_lo, t_hi;    /* SEC engagement bounds, % of the cycle (may extend below 0 / above 100) */
-    double a_lo, a_hi;    /* LIGAMENT engagement angle bounds, rad (clinical hip angle) */
-    char emg[16];         /* muscle whose EMG the unit corresponds to (plots), "" if none */
+    hw_clamped_kind kind;
+    int enabled;               /* 0: removed (variant file or --remove) */
+    int rotary;                /* 1: arms are ±1 and k is N·m/rad; 0: arms in m and k is N/m */
+    int junction;              /* 1: the ankle part of the path ends on the Achilles junction */
+    double arm[HW_CLAMPED_NJ]; /* signed arms (see sec.h): m at the reference leg length, or ±1 */
+    double k_lo, k_hi;         /* stiffness search bounds per kg of body mass (N·m/rad/kg or N/m/kg) */
+    double t_lo, t_hi;         /* SEC engagement bounds, % of the cycle (may extend below 0 / above 100) */
+    double a_lo, a_hi;         /* LIGAMENT engagement angle bounds, rad (clinical hip angle) */
+    char emg[16];              /* muscle whose EMG the unit corresponds to (plots), "" if none */
     int nemg;
     double emg_on[2][2];  /* EMG-on intervals, % (Perry 1992 as in thesis Fig. 2-9) */
-} hw_cl_unit;
+} hw_clamped_unit;
 
 /* Fit settings (model file `fit:`). */
-typedef struct hw_cl_fit_def {
+typedef struct hw_clamped_fit_def {
     int ga_pop;          /* GA population (even, >= 4) */
     int ga_gens;         /* GA generations */
     int local_evals;     /* NLopt evaluations per local search */
     int local_starts;    /* local searches from the best distinct GA individuals */
     double w_push;       /* penalty weight: soleus SEA asked to push (ankle N·m)² vs knee (N·m)² */
-} hw_cl_fit_def;
+} hw_clamped_fit_def;
 
 /* The clamped model (arrangement + literature constants). */
 typedef struct hw_clamped_model {
     char name[HW_NAME_MAX];
     int nu;
-    hw_cl_unit u[HW_CL_MAX_UNITS];
+    hw_clamped_unit u[HW_CLAMPED_MAX_UNITS];
     double arm_ref_leg; /* m: arms scale ∝ L_leg / arm_ref_leg */
     /* Achilles (Eq. 2.4): Y Pa, CSA m² at csa_ref_mass kg (∝ mass), length m at len_ref_height m
        (∝ height), heel moment arm m at arm_ref_leg (∝ leg length) */
     double ach_Y, ach_csa, ach_csa_ref_mass, ach_len, ach_len_ref_height, ach_arm;
-    hw_cl_fit_def fit;
+    hw_clamped_fit_def fit;
 } hw_clamped_model;
 
 /* Read a clamped-model file (schema in data/models/endo2012_clamped.yaml).  Errors "file:line: ...". */
@@ -91,61 +95,61 @@ int hw_clamped_unit_index(const hw_clamped_model *m, const char *name);
 int hw_clamped_remove(hw_clamped_model *m, const char *name, char *err, size_t n);
 
 /* Participant-scaled inputs: angles rad, moments N·m, GRF N (the cycle's leg), body data. */
-typedef struct hw_cl_input {
-    double theta[HW_CL_NJ][HW_REF_N];  /* clinical angles, rad */
-    double moment[HW_CL_NJ][HW_REF_N]; /* reference moments, N·m (Winter sign) */
-    double grf[2][HW_REF_N];           /* one leg's GRF forward/up, N */
+typedef struct hw_clamped_input {
+    double theta[HW_CLAMPED_NJ][HW_REF_N];  /* clinical angles, rad */
+    double moment[HW_CLAMPED_NJ][HW_REF_N]; /* reference moments, N·m (Winter sign) */
+    double grf[2][HW_REF_N];                /* one leg's GRF forward/up, N */
     int has_grf;
     double mass, leg_length, cm_height; /* kg, m, m */
     double speed, stride_time;          /* m/s, s */
     hw_anthro_leg anthro;
-} hw_cl_input;
+} hw_clamped_input;
 
 /* Scale a reference (per kg) to a participant.  Stride time and speed come from the reference file
  * (its kinematics define the motion); if absent, speed = the participant's and stride time =
  * 1.1396 s (Winter).  HW_ERR_INVALID if the participant is not plausible or the speed / stride time
  * are outside 0.1..5 m/s / 0.3..5 s. */
-int hw_cl_input_from_ref(hw_cl_input *in, const hw_refdata *ref, const hw_participant *p, char *err,
-                         size_t n);
+int hw_clamped_input_from_ref(hw_clamped_input *in, const hw_refdata *ref, const hw_participant *p,
+                              char *err, size_t n);
 
 /* Parameters of every unit (SI, absolute: N·m/rad or N/m). */
-typedef struct hw_cl_params {
-    double k[HW_CL_MAX_UNITS];
-    double t0[HW_CL_MAX_UNITS];    /* SEC engagement, % in [0, 100) */
-    double angle[HW_CL_MAX_UNITS]; /* LIGAMENT engagement angle, rad */
-    double k_achilles, l_achilles; /* N/m, m */
-    double r_achilles;             /* m */
-    double arm[HW_CL_MAX_UNITS][HW_CL_NJ]; /* scaled arms */
-} hw_cl_params;
+typedef struct hw_clamped_params {
+    double k[HW_CLAMPED_MAX_UNITS];
+    double t0[HW_CLAMPED_MAX_UNITS];    /* SEC engagement, % in [0, 100) */
+    double angle[HW_CLAMPED_MAX_UNITS]; /* LIGAMENT engagement angle, rad */
+    double k_achilles, l_achilles;      /* N/m, m */
+    double r_achilles;                  /* m */
+    double arm[HW_CLAMPED_MAX_UNITS][HW_CLAMPED_NJ]; /* scaled arms */
+} hw_clamped_params;
 
 /* Everything computed for one unit over the cycle. */
-typedef struct hw_cl_unit_out {
-    double F[HW_REF_N];                 /* force N or torque N·m (≥ 0 for SEC/ligament/feasible SEA) */
-    double s[HW_REF_N];                 /* stretch m or rad (spring deflection for SEAs) */
-    double E[HW_REF_N];                 /* spring energy, J */
-    double M[HW_CL_NJ][HW_REF_N];       /* Winter moments at each joint, N·m (junction units: knee only) */
-    double P[HW_CL_NJ + 1][HW_REF_N];   /* power delivered at each joint [+ junction side, index 3], W */
-    double Pm[HW_REF_N];                /* SEA motor power, W (+ concentric) */
-    int on[HW_REF_N];                   /* 1 engaged / force > 0 / motor active */
-    double W[HW_CL_NJ + 1];             /* net work delivered per cycle at each joint [+ junction], J */
-    double Wm_pos, Wm_neg;              /* SEA motor positive / negative work, J */
-    double E_release;                   /* energy released by the spring per cycle (ElaPos part), J */
-    double t_engage;                    /* SEC: engagement percent (= t0) */
-    double t_release;                   /* SEC: release percent, in (t0, t0 + 100] (periodic motion: the
-                                           stretch is back to 0 one period after t0 at the latest) */
-    double push;                        /* ankle SEA: max compression asked of it, N (0 = feasible) */
-} hw_cl_unit_out;
+typedef struct hw_clamped_unit_out {
+    double F[HW_REF_N];                    /* force N or torque N·m (≥ 0 for SEC/ligament/feasible SEA) */
+    double s[HW_REF_N];                    /* stretch m or rad (spring deflection for SEAs) */
+    double E[HW_REF_N];                    /* spring energy, J */
+    double M[HW_CLAMPED_NJ][HW_REF_N];     /* Winter moments at each joint, N·m (junction units: knee only) */
+    double P[HW_CLAMPED_NJ + 1][HW_REF_N]; /* power delivered at each joint [+ junction side, index 3], W */
+    double Pm[HW_REF_N];                   /* SEA motor power, W (+ concentric) */
+    int on[HW_REF_N];                      /* 1 engaged / force > 0 / motor active */
+    double W[HW_CLAMPED_NJ + 1];           /* net work delivered per cycle at each joint [+ junction], J */
+    double Wm_pos, Wm_neg;                 /* SEA motor positive / negative work, J */
+    double E_release;                      /* energy released by the spring per cycle (ElaPos part), J */
+    double t_engage;                       /* SEC: engagement percent (= t0) */
+    double t_release;                      /* SEC: release percent, in (t0, t0 + 100] (periodic motion: the
+                                              stretch is back to 0 one period after t0 at the latest) */
+    double push;                           /* ankle SEA: max compression asked of it, N (0 = feasible) */
+} hw_clamped_unit_out;
 
 /* Whole-leg results and the thesis measures (Eq. 2.5–2.12). */
-typedef struct hw_cl_result {
-    hw_cl_params par;
-    hw_cl_unit_out u[HW_CL_MAX_UNITS];
-    double M_model[HW_CL_NJ][HW_REF_N]; /* model joint moments, N·m */
+typedef struct hw_clamped_result {
+    hw_clamped_params par;
+    hw_clamped_unit_out u[HW_CLAMPED_MAX_UNITS];
+    double M_model[HW_CLAMPED_NJ][HW_REF_N]; /* model joint moments, N·m */
     double F_ach[HW_REF_N], x_ach[HW_REF_N], E_ach[HW_REF_N]; /* Achilles force N, length m, energy J */
     double ach_release;                 /* Achilles energy released per cycle, J */
     double r2_knee, r2_ankle, r2_hip;   /* Eq. 2.5 */
-    double W_ref[HW_CL_NJ];             /* net joint works of the reference moments, J */
-    double W_model[HW_CL_NJ];           /* net joint works of the model moments, J */
+    double W_ref[HW_CLAMPED_NJ];        /* net joint works of the reference moments, J */
+    double W_model[HW_CLAMPED_NJ];      /* net joint works of the model moments, J */
     /* Eq. 2.7, ET_1→2 = (W_2 − W_1)/2 with W_j the unit's net work delivered at joint j: et_k_h over
        the knee–hip SECs (+ = knee to hip); et_a_k over the junction SEC (gastrocnemius), + = from the
        knee to the ankle side (ankle + Achilles junction), the direction of the thesis's Table 2.1
@@ -166,32 +170,34 @@ typedef struct hw_cl_result {
     int has_com;                        /* 1 if the COM motion was reconstructed (GRF present) */
     double sea_push;                    /* max compression asked of any SEA, N or N·m (0 = feasible) */
     double hip_unmatched;               /* max |hip moment error|, N·m (0 unless a hip SEA is removed) */
-} hw_cl_result;
+} hw_clamped_result;
 
 /* Default parameters: SEC t0 and k at the middle of their bounds, Achilles from the literature.
  * Fills the scaled arms. */
-void hw_cl_params_default(const hw_clamped_model *m, const hw_cl_input *in, hw_cl_params *p);
+void hw_clamped_params_default(const hw_clamped_model *m, const hw_clamped_input *in,
+                               hw_clamped_params *p);
 
 /* Evaluate the model over the cycle for given parameters (no fitting).  Never allocates. */
-void hw_cl_evaluate(const hw_clamped_model *m, const hw_cl_input *in, const hw_cl_params *p,
-                    hw_cl_result *r);
+void hw_clamped_evaluate(const hw_clamped_model *m, const hw_clamped_input *in,
+                         const hw_clamped_params *p, hw_clamped_result *r);
 
 /* Fit statistics per step. */
-typedef struct hw_cl_fit_info {
+typedef struct hw_clamped_fit_info {
     long evals[6];       /* objective evaluations per step 1..5 (index 0 unused) */
     double objective[6]; /* final objective per step (step 2/3: SSE N²m²; 4/5: J) */
     double ga_best[6];   /* objective of the GA's best, before local search */
-} hw_cl_fit_info;
+} hw_clamped_fit_info;
 
 /* Steps 1–5 with the model's fit settings and RNG seed.  info may be NULL.  0 or a negative status
  * (GA / NLopt failure) with a message in err. */
-int hw_cl_fit(const hw_clamped_model *m, const hw_cl_input *in, uint64_t seed, hw_cl_result *r,
-              hw_cl_fit_info *info, char *err, size_t n);
+int hw_clamped_fit(const hw_clamped_model *m, const hw_clamped_input *in, uint64_t seed,
+                   hw_clamped_result *r, hw_clamped_fit_info *info, char *err, size_t n);
 
 /* Eq. 2.5: 1 − Σ(x_ref − x_sim)² / Σ(x_ref − mean(x_ref))² over samples 0..99. */
-double hw_cl_r2(const double *ref, const double *sim);
+double hw_clamped_r2(const double *ref, const double *sim);
 
 /* Eq. 2.12 from two energy curves (101 points, periodic): writes the sums of positive increments. */
-double hw_cl_rec_pct(const double *E_pk, const double *E_el, double *W_pk, double *W_el, double *W_tot);
+double hw_clamped_rec_pct(const double *E_pk, const double *E_el, double *W_pk, double *W_el,
+                          double *W_tot);
 
 #endif

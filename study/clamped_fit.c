@@ -10,18 +10,18 @@
 #include "study/clamped.h"
 #include "study/clamped_internal.h"
 
-typedef double (*cl_obj)(void *ctx, const double *x);
+typedef double (*objective_fn)(void *ctx, const double *x);
 
-typedef struct cl_min {
-    cl_obj f;
+typedef struct min_ctx {
+    objective_fn f;
     void *ctx;
     long evals;
-} cl_min;
+} min_ctx;
 
 static int ga_eval(void *ctx, const double *x, double *f, double *g)
 {
     (void)g;
-    cl_min *c = ctx;
+    min_ctx *c = ctx;
     f[0] = c->f(c->ctx, x);
     c->evals++;
     return isfinite(f[0]) ? 0 : 1;
@@ -31,20 +31,20 @@ static double nl_eval(unsigned nv, const double *x, double *grad, void *ctx)
 {
     (void)nv;
     (void)grad;
-    cl_min *c = ctx;
+    min_ctx *c = ctx;
     c->evals++;
     double v = c->f(c->ctx, x);
     return isfinite(v) ? v : HUGE_VAL;
 }
 
-/* Minimise f over the box [lo, hi] (nvar <= HW_CL_MAX_PARAMS): GA then local searches.  x gets the
- * best point; returns 0 or a negative status. */
-static int cl_minimise(cl_obj f, void *ctx, int nvar, const double *lo, const double *hi,
-                       const hw_cl_fit_def *fd, uint64_t seed, double *x, double *fbest,
-                       double *ga_best, long *evals, char *err, size_t n)
+/* Minimise f over the box [lo, hi] (nvar <= HW_CLAMPED_MAX_PARAMS): GA then local searches.  x gets
+ * the best point; returns 0 or a negative status. */
+static int minimise(objective_fn f, void *ctx, int nvar, const double *lo, const double *hi,
+                    const hw_clamped_fit_def *fd, uint64_t seed, double *x, double *fbest,
+                    double *ga_best, long *evals, char *err, size_t n)
 {
-    cl_min mc = {f, ctx, 0};
-    double starts[8][HW_CL_MAX_PARAMS];
+    min_ctx mc = {f, ctx, 0};
+    double starts[8][HW_CLAMPED_MAX_PARAMS];
     int nstart = 0;
     int st = 0;
     if (fd->ga_gens > 0) {
@@ -104,7 +104,7 @@ static int cl_minimise(cl_obj f, void *ctx, int nvar, const double *lo, const do
     *fbest = HUGE_VAL;
     memcpy(x, starts[0], sizeof(double) * (size_t)nvar);
     for (int s = 0; s < nstart; s++) {
-        double xs[HW_CL_MAX_PARAMS], step[HW_CL_MAX_PARAMS], fv = f(ctx, starts[s]);
+        double xs[HW_CLAMPED_MAX_PARAMS], step[HW_CLAMPED_MAX_PARAMS], fv = f(ctx, starts[s]);
         memcpy(xs, starts[s], sizeof(double) * (size_t)nvar);
         if (fd->local_evals > 0) {
             nlopt_opt o = nlopt_create(NLOPT_LN_SBPLX, (unsigned)nvar);
@@ -145,38 +145,38 @@ static int cl_minimise(cl_obj f, void *ctx, int nvar, const double *lo, const do
 
 /* ---- steps 2 and 3: SEC least squares --------------------------------------------------------- */
 
-typedef struct cl_sec_ctx {
+typedef struct sec_ctx {
     const hw_clamped_model *m;
-    const hw_cl_input *in;
-    int nu, idx[HW_CL_MAX_UNITS];
-    cl_geom g[HW_CL_MAX_UNITS];
-    hw_cl_unit_out out;
-    int joint;                /* joint whose moment is fitted */
-    double target[HW_CL_M];   /* N·m */
-    const double *F_ach;      /* N */
+    const hw_clamped_input *in;
+    int nu, idx[HW_CLAMPED_MAX_UNITS];
+    hw_clamped_geom g[HW_CLAMPED_MAX_UNITS];
+    hw_clamped_unit_out out;
+    int joint;                   /* joint whose moment is fitted */
+    double target[HW_CLAMPED_M]; /* N·m */
+    const double *F_ach;         /* N */
     double r_ach, w_push, dt, mass;
-    const hw_cl_params *p;
-} cl_sec_ctx;
+    const hw_clamped_params *p;
+} sec_ctx;
 
 /* x = (k per kg, t0 %) per unit. */
 static double sec_obj(void *vctx, const double *x)
 {
-    cl_sec_ctx *c = vctx;
-    double sum[HW_CL_M], fj[HW_CL_M];
+    sec_ctx *c = vctx;
+    double sum[HW_CLAMPED_M], fj[HW_CLAMPED_M];
     memset(sum, 0, sizeof sum);
     memset(fj, 0, sizeof fj);
     for (int a = 0; a < c->nu; a++) {
         int u = c->idx[a];
-        cl_sec_eval(&c->g[a], x[2 * a] * c->mass, x[2 * a + 1], c->dt, c->p->arm[u],
-                    c->m->u[u].junction, &c->out);
-        for (int i = 0; i < HW_CL_M; i++) {
+        hw_clamped_sec_eval(&c->g[a], x[2 * a] * c->mass, x[2 * a + 1], c->dt, c->p->arm[u],
+                            c->m->u[u].junction, &c->out);
+        for (int i = 0; i < HW_CLAMPED_M; i++) {
             sum[i] += c->out.M[c->joint][i];
             if (c->m->u[u].junction)
                 fj[i] += c->out.F[i];
         }
     }
     double e = 0;
-    for (int i = 0; i < HW_CL_M; i++) {
+    for (int i = 0; i < HW_CLAMPED_M; i++) {
         double d = c->target[i] - sum[i];
         e += d * d;
         double push = fj[i] - c->F_ach[i]; /* the ankle SEA would have to push */
@@ -186,40 +186,40 @@ static double sec_obj(void *vctx, const double *x)
     return e;
 }
 
-static int fit_secs(const hw_clamped_model *m, const hw_cl_input *in, hw_cl_params *p,
+static int fit_secs(const hw_clamped_model *m, const hw_clamped_input *in, hw_clamped_params *p,
                     const double *x_ach, const double *F_ach, int step, uint64_t seed,
-                    hw_cl_fit_info *info, char *err, size_t n)
+                    hw_clamped_fit_info *info, char *err, size_t n)
 {
-    cl_sec_ctx *c = calloc(1, sizeof *c);
+    sec_ctx *c = calloc(1, sizeof *c);
     if (!c)
         return HW_ERR_NOMEM;
     c->m = m;
     c->in = in;
     c->p = p;
-    c->joint = step == 2 ? HW_CL_ANKLE : HW_CL_KNEE;
+    c->joint = step == 2 ? HW_CLAMPED_ANKLE : HW_CLAMPED_KNEE;
     c->F_ach = F_ach;
     c->r_ach = p->r_achilles;
     c->w_push = step == 3 ? m->fit.w_push : 0.0;
-    c->dt = in->stride_time / HW_CL_M;
+    c->dt = in->stride_time / HW_CLAMPED_M;
     c->mass = in->mass;
-    double lo[HW_CL_MAX_PARAMS], hi[HW_CL_MAX_PARAMS], x[HW_CL_MAX_PARAMS];
+    double lo[HW_CLAMPED_MAX_PARAMS], hi[HW_CLAMPED_MAX_PARAMS], x[HW_CLAMPED_MAX_PARAMS];
     for (int u = 0; u < m->nu; u++) {
-        const hw_cl_unit *un = &m->u[u];
-        if (!un->enabled || un->kind != HW_CL_SEC)
+        const hw_clamped_unit *un = &m->u[u];
+        if (!un->enabled || un->kind != HW_CLAMPED_SEC)
             continue;
-        int spans_knee = un->arm[HW_CL_KNEE] != 0;
-        int ankle_only = !spans_knee && un->arm[HW_CL_ANKLE] != 0 && !un->junction;
+        int spans_knee = un->arm[HW_CLAMPED_KNEE] != 0;
+        int ankle_only = !spans_knee && un->arm[HW_CLAMPED_ANKLE] != 0 && !un->junction;
         if ((step == 3 && !spans_knee) || (step == 2 && !ankle_only))
             continue;
         int a = c->nu++;
         c->idx[a] = u;
-        cl_geom_build(un, p->arm[u], in, x_ach, &c->g[a]);
+        hw_clamped_geom_build(un, p->arm[u], in, x_ach, &c->g[a]);
         lo[2 * a] = un->k_lo;
         hi[2 * a] = un->k_hi;
         lo[2 * a + 1] = un->t_lo;
         hi[2 * a + 1] = un->t_hi;
     }
-    for (int i = 0; i < HW_CL_M; i++) {
+    for (int i = 0; i < HW_CLAMPED_M; i++) {
         double t = in->moment[c->joint][i];
         c->target[i] = step == 2 ? (t < 0 ? t : 0.0) : t; /* step 2: the dorsiflexor part */
     }
@@ -227,11 +227,11 @@ static int fit_secs(const hw_clamped_model *m, const hw_cl_input *in, hw_cl_para
     if (c->nu > 0) {
         double fb = 0, gb = 0;
         long ev = 0;
-        st = cl_minimise(sec_obj, c, 2 * c->nu, lo, hi, &m->fit, seed, x, &fb, &gb, &ev, err, n);
+        st = minimise(sec_obj, c, 2 * c->nu, lo, hi, &m->fit, seed, x, &fb, &gb, &ev, err, n);
         if (!st) {
             for (int a = 0; a < c->nu; a++) {
                 p->k[c->idx[a]] = x[2 * a] * in->mass;
-                p->t0[c->idx[a]] = cl_wrap(x[2 * a + 1]);
+                p->t0[c->idx[a]] = hw_clamped_wrap(x[2 * a + 1]);
             }
             if (info) {
                 info->evals[step] = ev;
@@ -246,82 +246,83 @@ static int fit_secs(const hw_clamped_model *m, const hw_cl_input *in, hw_cl_para
 
 /* ---- step 4: hip SEA springs and ligament ----------------------------------------------------- */
 
-typedef struct cl_hip_ctx {
+typedef struct hip_ctx {
     const hw_clamped_model *m;
-    const hw_cl_params *p;
+    const hw_clamped_params *p;
     int nsea, sea[4], nlig, lig[4];
-    cl_geom gsea[4], glig[4];
-    double base[HW_CL_M]; /* hip moment minus the knee–hip SEC moments, N·m */
-    hw_cl_unit_out out;
+    hw_clamped_geom gsea[4], glig[4];
+    double base[HW_CLAMPED_M]; /* hip moment minus the knee–hip SEC moments, N·m */
+    hw_clamped_unit_out out;
     double dt, mass;
-} cl_hip_ctx;
+} hip_ctx;
 
 /* x = (k per kg for each SEA, then k per kg and angle rad for each ligament). */
 static double hip_obj(void *vctx, const double *x)
 {
-    cl_hip_ctx *c = vctx;
-    double R[HW_CL_M], F[HW_CL_M];
+    hip_ctx *c = vctx;
+    double R[HW_CLAMPED_M], F[HW_CLAMPED_M];
     memcpy(R, c->base, sizeof R);
     for (int a = 0; a < c->nlig; a++) {
         int u = c->lig[a];
-        cl_ligament_eval(&c->glig[a], x[c->nsea + 2 * a] * c->mass, x[c->nsea + 2 * a + 1], c->dt,
-                         c->p->arm[u], &c->out);
-        for (int i = 0; i < HW_CL_M; i++)
-            R[i] -= c->out.M[HW_CL_HIP][i];
+        hw_clamped_ligament_eval(&c->glig[a], x[c->nsea + 2 * a] * c->mass, x[c->nsea + 2 * a + 1],
+                                 c->dt, c->p->arm[u], &c->out);
+        for (int i = 0; i < HW_CLAMPED_M; i++)
+            R[i] -= c->out.M[HW_CLAMPED_HIP][i];
     }
     double wpos = 0;
     int used_pos = 0, used_neg = 0;
     for (int a = 0; a < c->nsea; a++) {
         int u = c->sea[a];
-        double arm = c->p->arm[u][HW_CL_HIP];
+        double arm = c->p->arm[u][HW_CLAMPED_HIP];
         int *used = arm > 0 ? &used_pos : &used_neg;
-        for (int i = 0; i < HW_CL_M; i++) {
+        for (int i = 0; i < HW_CLAMPED_M; i++) {
             double need = R[i] / arm;
             F[i] = (!*used && need > 0) ? need : 0.0;
         }
         *used = 1;
-        cl_sea_eval(&c->gsea[a], F, x[a] * c->mass, c->dt, c->p->arm[u], 0, &c->out);
+        hw_clamped_sea_eval(&c->gsea[a], F, x[a] * c->mass, c->dt, c->p->arm[u], 0, &c->out);
         wpos += c->out.Wm_pos;
     }
     return wpos;
 }
 
-static int fit_hip(const hw_clamped_model *m, const hw_cl_input *in, hw_cl_params *p,
-                   const hw_cl_result *r, uint64_t seed, hw_cl_fit_info *info, char *err, size_t n)
+static int fit_hip(const hw_clamped_model *m, const hw_clamped_input *in, hw_clamped_params *p,
+                   const hw_clamped_result *r, uint64_t seed, hw_clamped_fit_info *info, char *err,
+                   size_t n)
 {
-    cl_hip_ctx *c = calloc(1, sizeof *c);
+    hip_ctx *c = calloc(1, sizeof *c);
     if (!c)
         return HW_ERR_NOMEM;
     c->m = m;
     c->p = p;
-    c->dt = in->stride_time / HW_CL_M;
+    c->dt = in->stride_time / HW_CLAMPED_M;
     c->mass = in->mass;
-    for (int i = 0; i < HW_CL_M; i++) {
-        c->base[i] = in->moment[HW_CL_HIP][i];
+    for (int i = 0; i < HW_CLAMPED_M; i++) {
+        c->base[i] = in->moment[HW_CLAMPED_HIP][i];
         for (int u = 0; u < m->nu; u++)
-            if (m->u[u].enabled && m->u[u].kind == HW_CL_SEC)
-                c->base[i] -= r->u[u].M[HW_CL_HIP][i];
+            if (m->u[u].enabled && m->u[u].kind == HW_CLAMPED_SEC)
+                c->base[i] -= r->u[u].M[HW_CLAMPED_HIP][i];
     }
     for (int u = 0; u < m->nu; u++) {
-        const hw_cl_unit *un = &m->u[u];
-        if (!un->enabled || un->arm[HW_CL_HIP] == 0)
+        const hw_clamped_unit *un = &m->u[u];
+        if (!un->enabled || un->arm[HW_CLAMPED_HIP] == 0)
             continue;
-        if (un->kind == HW_CL_SEA && c->nsea < 4) {
-            cl_geom_build(un, p->arm[u], in, r->x_ach, &c->gsea[c->nsea]);
+        if (un->kind == HW_CLAMPED_SEA && c->nsea < 4) {
+            hw_clamped_geom_build(un, p->arm[u], in, r->x_ach, &c->gsea[c->nsea]);
             c->sea[c->nsea++] = u;
-        } else if (un->kind == HW_CL_LIGAMENT && c->nlig < 4) {
-            cl_geom_build(un, p->arm[u], in, r->x_ach, &c->glig[c->nlig]);
+        } else if (un->kind == HW_CLAMPED_LIGAMENT && c->nlig < 4) {
+            hw_clamped_geom_build(un, p->arm[u], in, r->x_ach, &c->glig[c->nlig]);
             c->lig[c->nlig++] = u;
         }
     }
-    double lo[HW_CL_MAX_PARAMS], hi[HW_CL_MAX_PARAMS], x[HW_CL_MAX_PARAMS];
+    double lo[HW_CLAMPED_MAX_PARAMS], hi[HW_CLAMPED_MAX_PARAMS], x[HW_CLAMPED_MAX_PARAMS];
     int nv = 0;
     for (int a = 0; a < c->nsea; a++) {
         lo[nv] = m->u[c->sea[a]].k_lo;
         hi[nv++] = m->u[c->sea[a]].k_hi;
     }
     for (int a = 0; a < c->nlig; a++) {
-        const hw_cl_unit *un = &m->u[c->lig[a]];
+        const hw_clamped_unit *un = &m->u[c->lig[a]];
         lo[nv] = un->k_lo;
         hi[nv++] = un->k_hi;
         lo[nv] = un->a_lo;
@@ -331,7 +332,7 @@ static int fit_hip(const hw_clamped_model *m, const hw_cl_input *in, hw_cl_param
     if (nv > 0 && c->nsea > 0) {
         double fb = 0, gb = 0;
         long ev = 0;
-        st = cl_minimise(hip_obj, c, nv, lo, hi, &m->fit, seed, x, &fb, &gb, &ev, err, n);
+        st = minimise(hip_obj, c, nv, lo, hi, &m->fit, seed, x, &fb, &gb, &ev, err, n);
         if (!st) {
             for (int a = 0; a < c->nsea; a++)
                 p->k[c->sea[a]] = x[a] * in->mass;
@@ -352,48 +353,48 @@ static int fit_hip(const hw_clamped_model *m, const hw_cl_input *in, hw_cl_param
 
 /* ---- step 5: the ankle SEA spring ------------------------------------------------------------- */
 
-typedef struct cl_ank_ctx {
-    const hw_cl_params *p;
+typedef struct ank_ctx {
+    const hw_clamped_params *p;
     int u;
-    cl_geom g;
-    double F[HW_CL_M];
-    hw_cl_unit_out out;
+    hw_clamped_geom g;
+    double F[HW_CLAMPED_M];
+    hw_clamped_unit_out out;
     double dt, mass;
-} cl_ank_ctx;
+} ank_ctx;
 
 static double ankle_obj(void *vctx, const double *x)
 {
-    cl_ank_ctx *c = vctx;
-    cl_sea_eval(&c->g, c->F, x[0] * c->mass, c->dt, c->p->arm[c->u], 1, &c->out);
+    ank_ctx *c = vctx;
+    hw_clamped_sea_eval(&c->g, c->F, x[0] * c->mass, c->dt, c->p->arm[c->u], 1, &c->out);
     return c->out.Wm_pos;
 }
 
-static int fit_ankle(const hw_clamped_model *m, const hw_cl_input *in, hw_cl_params *p,
-                     const hw_cl_result *r, uint64_t seed, hw_cl_fit_info *info, char *err,
-                     size_t n)
+static int fit_ankle(const hw_clamped_model *m, const hw_clamped_input *in, hw_clamped_params *p,
+                     const hw_clamped_result *r, uint64_t seed, hw_clamped_fit_info *info,
+                     char *err, size_t n)
 {
     int st = 0;
     for (int u = 0; u < m->nu && !st; u++) {
-        const hw_cl_unit *un = &m->u[u];
-        if (!un->enabled || un->kind != HW_CL_SEA || !un->junction)
+        const hw_clamped_unit *un = &m->u[u];
+        if (!un->enabled || un->kind != HW_CLAMPED_SEA || !un->junction)
             continue;
-        cl_ank_ctx *c = calloc(1, sizeof *c);
+        ank_ctx *c = calloc(1, sizeof *c);
         if (!c)
             return HW_ERR_NOMEM;
         c->p = p;
         c->u = u;
-        c->dt = in->stride_time / HW_CL_M;
+        c->dt = in->stride_time / HW_CLAMPED_M;
         c->mass = in->mass;
-        cl_geom_build(un, p->arm[u], in, r->x_ach, &c->g);
-        for (int i = 0; i < HW_CL_M; i++) {
+        hw_clamped_geom_build(un, p->arm[u], in, r->x_ach, &c->g);
+        for (int i = 0; i < HW_CLAMPED_M; i++) {
             c->F[i] = r->F_ach[i];
             for (int v = 0; v < m->nu; v++)
-                if (m->u[v].enabled && m->u[v].kind == HW_CL_SEC && m->u[v].junction)
+                if (m->u[v].enabled && m->u[v].kind == HW_CLAMPED_SEC && m->u[v].junction)
                     c->F[i] -= r->u[v].F[i];
         }
         double lo = un->k_lo, hi = un->k_hi, x = 0, fb = 0, gb = 0;
         long ev = 0;
-        st = cl_minimise(ankle_obj, c, 1, &lo, &hi, &m->fit, seed, &x, &fb, &gb, &ev, err, n);
+        st = minimise(ankle_obj, c, 1, &lo, &hi, &m->fit, seed, &x, &fb, &gb, &ev, err, n);
         if (!st) {
             p->k[u] = x * in->mass;
             if (info) {
@@ -409,31 +410,31 @@ static int fit_ankle(const hw_clamped_model *m, const hw_cl_input *in, hw_cl_par
 
 /* ---- the procedure ---------------------------------------------------------------------------- */
 
-int hw_cl_fit(const hw_clamped_model *m, const hw_cl_input *in, uint64_t seed, hw_cl_result *r,
-              hw_cl_fit_info *info, char *err, size_t n)
+int hw_clamped_fit(const hw_clamped_model *m, const hw_clamped_input *in, uint64_t seed,
+                   hw_clamped_result *r, hw_clamped_fit_info *info, char *err, size_t n)
 {
     HW_ASSERT(m != NULL && in != NULL && r != NULL);
     if (info)
         memset(info, 0, sizeof *info);
-    hw_cl_params p;
-    hw_cl_params_default(m, in, &p);
+    hw_clamped_params p;
+    hw_clamped_params_default(m, in, &p);
     /* step 1: Achilles force and junction motion (fixed by the ankle moment and the literature
        constants) */
     double F_ach[HW_REF_N], x_ach[HW_REF_N], E_ach[HW_REF_N];
-    cl_achilles(in, &p, F_ach, x_ach, E_ach);
+    hw_clamped_achilles(in, &p, F_ach, x_ach, E_ach);
     /* steps 2 and 3: SEC least squares (independent seeds per step, derived from the run's seed) */
     int st = fit_secs(m, in, &p, x_ach, F_ach, 2, seed ^ 0x2000u, info, err, n);
     if (!st)
         st = fit_secs(m, in, &p, x_ach, F_ach, 3, seed ^ 0x3000u, info, err, n);
     if (st)
         return st;
-    hw_cl_evaluate(m, in, &p, r);
+    hw_clamped_evaluate(m, in, &p, r);
     /* step 4: hip SEA springs + ligament; step 5: ankle SEA spring */
     st = fit_hip(m, in, &p, r, seed ^ 0x4000u, info, err, n);
     if (!st)
         st = fit_ankle(m, in, &p, r, seed ^ 0x5000u, info, err, n);
     if (st)
         return st;
-    hw_cl_evaluate(m, in, &p, r);
+    hw_clamped_evaluate(m, in, &p, r);
     return 0;
 }

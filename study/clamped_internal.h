@@ -1,35 +1,36 @@
 /* hillwalk — internals shared by study/clamped.c (evaluation) and study/clamped_fit.c (fitting). */
-#ifndef HW_MODEL_CLAMPED_INTERNAL_H
-#define HW_MODEL_CLAMPED_INTERNAL_H
+#ifndef HW_STUDY_CLAMPED_INTERNAL_H
+#define HW_STUDY_CLAMPED_INTERNAL_H
 
 #include "study/clamped.h"
 
 /* A unit's length components over the cycle (samples 0..99): comp[j] = R_j·θ_j for the three joints,
  * comp[3] = −x_A (junction units), lam = Σ comp (the generalised length λ of sec.h). */
-typedef struct cl_geom {
-    double comp[4][HW_CL_M];
-    double lam[HW_CL_M];
-} cl_geom;
+typedef struct hw_clamped_geom {
+    double comp[4][HW_CLAMPED_M];
+    double lam[HW_CLAMPED_M];
+} hw_clamped_geom;
 
 /* t mod 100 in [0, 100). */
-double cl_wrap(double t);
+double hw_clamped_wrap(double t);
 /* Length components of unit u with scaled arms arm[] over the cycle of `in`; x_ach (≥ 100 samples,
  * m) is read only for a junction unit. */
-void cl_geom_build(const hw_cl_unit *u, const double arm[HW_CL_NJ], const hw_cl_input *in,
-                   const double *x_ach, cl_geom *g);
+void hw_clamped_geom_build(const hw_clamped_unit *u, const double arm[HW_CLAMPED_NJ],
+                           const hw_clamped_input *in, const double *x_ach, hw_clamped_geom *g);
 /* SEC with stiffness k engaged at t0 (%), sampling interval dt (s). */
-void cl_sec_eval(const cl_geom *g, double k, double t0, double dt, const double arm[HW_CL_NJ],
-                 int junction, hw_cl_unit_out *o);
+void hw_clamped_sec_eval(const hw_clamped_geom *g, double k, double t0, double dt,
+                         const double arm[HW_CLAMPED_NJ], int junction, hw_clamped_unit_out *o);
 /* One-sided rotary spring (hip ligament) engaging at clinical angle `angle` (rad). */
-void cl_ligament_eval(const cl_geom *g, double k, double angle, double dt,
-                      const double arm[HW_CL_NJ], hw_cl_unit_out *o);
+void hw_clamped_ligament_eval(const hw_clamped_geom *g, double k, double angle, double dt,
+                              const double arm[HW_CLAMPED_NJ], hw_clamped_unit_out *o);
 /* SEA producing force F[0..100) (N or N·m) through a series spring k. */
-void cl_sea_eval(const cl_geom *g, const double *F, double k, double dt, const double arm[HW_CL_NJ],
-                 int junction, hw_cl_unit_out *o);
+void hw_clamped_sea_eval(const hw_clamped_geom *g, const double *F, double k, double dt,
+                         const double arm[HW_CLAMPED_NJ], int junction, hw_clamped_unit_out *o);
 /* Step 1: Achilles force (plantarflexor part of the moment / r_A), length and energy (101 points). */
-void cl_achilles(const hw_cl_input *in, const hw_cl_params *p, double *F, double *x, double *E);
+void hw_clamped_achilles(const hw_clamped_input *in, const hw_clamped_params *p, double *F,
+                         double *x, double *E);
 /* Hip moment minus the hip moments of enabled non-SEA units (skip_sea) already in r. */
-void cl_hip_residual(const hw_clamped_model *m, const hw_cl_input *in, const hw_cl_result *r,
-                     int skip_sea, double *R);
+void hw_clamped_hip_residual(const hw_clamped_model *m, const hw_clamped_input *in,
+                             const hw_clamped_result *r, int skip_sea, double *R);
 
 #endif

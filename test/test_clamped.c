@@ -25,8 +25,8 @@
 static hw_refdata REF;
 static hw_clamped_model MODEL;
 static hw_participant P1;
-static hw_cl_input IN;
-static hw_cl_result RES, RES2;
+static hw_clamped_input IN;
+static hw_clamped_result RES, RES2;
 
 static int setup(void **state)
 {
@@ -41,7 +41,7 @@ static int setup(void **state)
         return -1;
     }
     P1 = p[0];
-    return hw_cl_input_from_ref(&IN, &REF, &P1, err, sizeof err);
+    return hw_clamped_input_from_ref(&IN, &REF, &P1, err, sizeof err);
 }
 
 /* Small budgets for tests: the GA finds the region, the local search refines. */
@@ -62,10 +62,10 @@ static void test_model_file_has_19_parameters(void **state)
     int np = 2; /* Achilles k and rest length (Eq. 2.4, literature) */
     int nsec = 0, nsea = 0, nlig = 0;
     for (int u = 0; u < MODEL.nu; u++) {
-        np += MODEL.u[u].kind == HW_CL_SEA ? 1 : 2;
-        nsec += MODEL.u[u].kind == HW_CL_SEC;
-        nsea += MODEL.u[u].kind == HW_CL_SEA;
-        nlig += MODEL.u[u].kind == HW_CL_LIGAMENT;
+        np += MODEL.u[u].kind == HW_CLAMPED_SEA ? 1 : 2;
+        nsec += MODEL.u[u].kind == HW_CLAMPED_SEC;
+        nsea += MODEL.u[u].kind == HW_CLAMPED_SEA;
+        nlig += MODEL.u[u].kind == HW_CLAMPED_LIGAMENT;
     }
     /* thesis §2.1.3: six SECs, three SEAs, one ligament, the Achilles: 19 parameters */
     assert_int_equal(nsec, 6);
@@ -73,8 +73,8 @@ static void test_model_file_has_19_parameters(void **state)
     assert_int_equal(nlig, 1);
     assert_int_equal(np, 19);
     /* Achilles (Eq. 2.4) for participant 1: Y·CSA/l = 1.2e9 · 46e-6·81.9/71.3 / (0.20·H/1.67) */
-    hw_cl_params p;
-    hw_cl_params_default(&MODEL, &IN, &p);
+    hw_clamped_params p;
+    hw_clamped_params_default(&MODEL, &IN, &p);
     double H = 0.99 / 0.53;
     double k = 1.2e9 * 46e-6 * 81.9 / 71.3 / (0.20 * H / 1.67);
     assert_true(fabs(p.k_achilles - k) < 1e-6 * k);
@@ -128,24 +128,24 @@ static void test_input_speed_checked(void **state)
 {
     (void)state;
     static hw_refdata ref;
-    static hw_cl_input in;
+    static hw_clamped_input in;
     char err[512];
     ref = REF;
     ref.speed = 0; /* no speed in the file: the participant's is used */
     hw_participant p = P1;
-    assert_int_equal(hw_cl_input_from_ref(&in, &ref, &p, err, sizeof err), 0);
+    assert_int_equal(hw_clamped_input_from_ref(&in, &ref, &p, err, sizeof err), 0);
     assert_true(in.speed == P1.speed);
     p.speed = 1e300;
-    assert_int_equal(hw_cl_input_from_ref(&in, &ref, &p, err, sizeof err), HW_ERR_INVALID);
+    assert_int_equal(hw_clamped_input_from_ref(&in, &ref, &p, err, sizeof err), HW_ERR_INVALID);
     assert_non_null(strstr(err, "speed"));
     ref = REF;
     ref.stride_time = 1e-3;
-    assert_int_equal(hw_cl_input_from_ref(&in, &ref, &P1, err, sizeof err), HW_ERR_INVALID);
+    assert_int_equal(hw_clamped_input_from_ref(&in, &ref, &P1, err, sizeof err), HW_ERR_INVALID);
     assert_non_null(strstr(err, "stride time"));
 }
 
 /* Input with a sinusoidal knee angle θ = A sin(2π t/100) and everything else zero. */
-static void sine_input(hw_cl_input *in, double A)
+static void sine_input(hw_clamped_input *in, double A)
 {
     memset(in, 0, sizeof *in);
     in->mass = 70;
@@ -154,22 +154,22 @@ static void sine_input(hw_cl_input *in, double A)
     in->speed = 1.3;
     in->stride_time = 1.0;
     for (int i = 0; i < HW_REF_N; i++)
-        in->theta[HW_CL_KNEE][i] = A * sin(2 * HW_PI * i / 100.0);
+        in->theta[HW_CLAMPED_KNEE][i] = A * sin(2 * HW_PI * i / 100.0);
     hw_anthro_leg_scaled(70, 0.9, &in->anthro);
 }
 
 static void test_sec_law_closed_form(void **state)
 {
     (void)state;
-    static hw_cl_input in;
+    static hw_clamped_input in;
     sine_input(&in, 0.5);
-    hw_cl_unit u = {.kind = HW_CL_SEC, .rotary = 1, .enabled = 1};
+    hw_clamped_unit u = {.kind = HW_CLAMPED_SEC, .rotary = 1, .enabled = 1};
     double arm[3] = {0, 1, 0}; /* knee extensor: stretched by flexion */
-    cl_geom g;
-    cl_geom_build(&u, arm, &in, in.theta[0], &g); /* x_ach unused: no junction */
-    static hw_cl_unit_out o;
+    hw_clamped_geom g;
+    hw_clamped_geom_build(&u, arm, &in, in.theta[0], &g); /* x_ach unused: no junction */
+    static hw_clamped_unit_out o;
     const double k = 300.0, t0 = 10.0, dt = in.stride_time / 100;
-    cl_sec_eval(&g, k, t0, dt, arm, 0, &o);
+    hw_clamped_sec_eval(&g, k, t0, dt, arm, 0, &o);
     /* engaged at 10 % with θ0 = A sin(0.2π): stretch A(sin(2πt/100) − sin(0.2π)) while positive,
        i.e. until t = 40 % by symmetry of the sine about 25 %.  Samples are exact; the release is
        located by linear interpolation between samples 39 and 40 -> at most the curvature error of
@@ -177,7 +177,7 @@ static void test_sec_law_closed_form(void **state)
     for (int i = 11; i < 40; i++) {
         double s = 0.5 * (sin(2 * HW_PI * i / 100.0) - sin(0.2 * HW_PI));
         assert_true(fabs(o.F[i] - k * s) < 1e-9);
-        assert_true(fabs(o.M[HW_CL_KNEE][i] - k * s) < 1e-9);
+        assert_true(fabs(o.M[HW_CLAMPED_KNEE][i] - k * s) < 1e-9);
         assert_int_equal(o.on[i], 1);
     }
     for (int i = 41; i < 100; i++)
@@ -185,13 +185,13 @@ static void test_sec_law_closed_form(void **state)
     assert_true(fabs(o.t_release - 40.0) < 0.05);
     /* all stored energy is returned: net work at the knee is zero; released = peak energy
        ½ k A²(1 − sin 0.2π)² at the peak of the sine (25 %, a sample) */
-    assert_true(fabs(o.W[HW_CL_KNEE]) < 1e-9);
+    assert_true(fabs(o.W[HW_CLAMPED_KNEE]) < 1e-9);
     double smax = 0.5 * (1 - sin(0.2 * HW_PI));
     assert_true(fabs(o.E[25] - 0.5 * k * smax * smax) < 1e-9);
     /* one storing and one releasing phase: the energy given back is the peak energy */
     assert_true(fabs(o.E_release - 0.5 * k * smax * smax) < 1e-9);
     /* a unit engaged while the joint moves the shortening way never pulls */
-    cl_sec_eval(&g, k, 30.0, dt, arm, 0, &o);
+    hw_clamped_sec_eval(&g, k, 30.0, dt, arm, 0, &o);
     double fsum = 0;
     for (int i = 0; i < 100; i++)
         fsum += o.F[i];
@@ -208,46 +208,46 @@ static void test_sec_law_closed_form(void **state)
 static void test_signs_agree_with_sec_h(void **state)
 {
     (void)state;
-    hw_cl_params p;
-    hw_cl_params_default(&MODEL, &IN, &p);
+    hw_clamped_params p;
+    hw_clamped_params_default(&MODEL, &IN, &p);
     const double dt = IN.stride_time / 100;
     int checked = 0, pulling = 0;
     for (int u = 0; u < MODEL.nu; u++) {
-        const hw_cl_unit *un = &MODEL.u[u];
-        if (un->junction || un->kind == HW_CL_SEA)
+        const hw_clamped_unit *un = &MODEL.u[u];
+        if (un->junction || un->kind == HW_CLAMPED_SEA)
             continue;
         hw_sec_def d = {.nj = 0, .k = p.k[u] > 0 ? p.k[u] : 1.0, .junction = -1};
-        int jj[HW_CL_NJ];
-        for (int j = 0; j < HW_CL_NJ; j++)
+        int jj[HW_CLAMPED_NJ];
+        for (int j = 0; j < HW_CLAMPED_NJ; j++)
             if (p.arm[u][j] != 0.0) {
                 jj[d.nj] = j;
                 d.R[d.nj++] = p.arm[u][j];
             }
-        cl_geom g;
-        cl_geom_build(un, p.arm[u], &IN, RES.x_ach, &g);
-        static hw_cl_unit_out o;
+        hw_clamped_geom g;
+        hw_clamped_geom_build(un, p.arm[u], &IN, RES.x_ach, &g);
+        static hw_clamped_unit_out o;
         const int t0 = 20 + 7 * u % 60;
         hw_sec_state st;
         hw_sec_state_init(&st);
-        if (un->kind == HW_CL_SEC) {
-            cl_sec_eval(&g, d.k, t0, dt, p.arm[u], 0, &o);
+        if (un->kind == HW_CLAMPED_SEC) {
+            hw_clamped_sec_eval(&g, d.k, t0, dt, p.arm[u], 0, &o);
             double th0[HW_SEC_MAX_JOINTS];
             for (int q = 0; q < d.nj; q++)
                 th0[q] = IN.theta[jj[q]][t0];
             hw_sec_engage(&d, &st, th0, 0.0);
         } else {
-            cl_ligament_eval(&g, d.k, p.angle[u], dt, p.arm[u], &o);
+            hw_clamped_ligament_eval(&g, d.k, p.angle[u], dt, p.arm[u], &o);
         }
         hw_spring_def lig = {.kind = HW_SPRING_LIGAMENT, .bound = p.angle[u],
-                             .side = p.arm[u][HW_CL_HIP] > 0 ? 1 : -1, .k = d.k};
+                             .side = p.arm[u][HW_CLAMPED_HIP] > 0 ? 1 : -1, .k = d.k};
         /* the SEC is engaged from t0 until its release; compare on the samples after t0 up to the
            release (periodic), the ligament on all samples */
         for (int step = 1; step < 100; step++) {
-            int i = un->kind == HW_CL_SEC ? (t0 + step) % 100 : step;
-            if (un->kind == HW_CL_SEC && t0 + step >= o.t_release)
+            int i = un->kind == HW_CLAMPED_SEC ? (t0 + step) % 100 : step;
+            if (un->kind == HW_CLAMPED_SEC && t0 + step >= o.t_release)
                 break;
-            double tau[HW_CL_NJ] = {0, 0, 0}, F;
-            if (un->kind == HW_CL_SEC) {
+            double tau[HW_CLAMPED_NJ] = {0, 0, 0}, F;
+            if (un->kind == HW_CLAMPED_SEC) {
                 double th[HW_SEC_MAX_JOINTS];
                 for (int q = 0; q < d.nj; q++)
                     th[q] = IN.theta[jj[q]][i];
@@ -258,13 +258,13 @@ static void test_signs_agree_with_sec_h(void **state)
                 F = so.F;
             } else {
                 hw_spring_out so;
-                assert_int_equal(hw_spring_eval(&lig, IN.theta[HW_CL_HIP][i], 0.0, &so), 0);
-                tau[HW_CL_HIP] = so.tau;
+                assert_int_equal(hw_spring_eval(&lig, IN.theta[HW_CLAMPED_HIP][i], 0.0, &so), 0);
+                tau[HW_CLAMPED_HIP] = so.tau;
                 F = so.tau != 0.0 ? fabs(so.tau) : 0.0;
             }
             assert_int_equal(o.on[i], F > 0.0);
             pulling += F > 0.0;
-            for (int j = 0; j < HW_CL_NJ; j++) {
+            for (int j = 0; j < HW_CLAMPED_NJ; j++) {
                 double tol = 1e-12 * (1.0 + fabs(tau[j]));
                 if (fabs(o.M[j][i] + tau[j]) > tol)
                     fail_msg("unit %s sample %d joint %d: clamped M %g, sec.h -tau %g", un->name, i,
@@ -281,17 +281,17 @@ static void test_sea_motor_work_closed_form(void **state)
     (void)state;
     /* isometric joint (θ = 0): the motor only stretches the series spring, so its positive work is
        the peak spring energy F_max²/(2k) and its net work over the cycle is zero */
-    static hw_cl_input in;
+    static hw_clamped_input in;
     sine_input(&in, 0.0);
-    hw_cl_unit u = {.kind = HW_CL_SEA, .rotary = 1, .enabled = 1};
+    hw_clamped_unit u = {.kind = HW_CLAMPED_SEA, .rotary = 1, .enabled = 1};
     double arm[3] = {1, 0, 0}, F[HW_REF_N];
     for (int i = 0; i < HW_REF_N; i++)
         F[i] = 50.0 * pow(sin(HW_PI * i / 100.0), 2);
-    cl_geom g;
-    cl_geom_build(&u, arm, &in, in.theta[0], &g);
-    static hw_cl_unit_out o;
+    hw_clamped_geom g;
+    hw_clamped_geom_build(&u, arm, &in, in.theta[0], &g);
+    static hw_clamped_unit_out o;
     const double k = 400.0;
-    cl_sea_eval(&g, F, k, 0.01, arm, 0, &o);
+    hw_clamped_sea_eval(&g, F, k, 0.01, arm, 0, &o);
     assert_true(fabs(o.Wm_pos - 50.0 * 50.0 / (2 * k)) < 1e-9);
     assert_true(fabs(o.Wm_pos + o.Wm_neg) < 1e-9);
     assert_true(fabs(o.E_release - 50.0 * 50.0 / (2 * k)) < 1e-9);
@@ -303,22 +303,22 @@ static void test_sea_motor_work_closed_form(void **state)
 static void test_energy_bookkeeping_closes(void **state)
 {
     (void)state;
-    hw_cl_params p;
-    hw_cl_params_default(&MODEL, &IN, &p);
+    hw_clamped_params p;
+    hw_clamped_params_default(&MODEL, &IN, &p);
     /* non-trivial engagement times inside sampling intervals */
     const double t[6] = {97.3, 3.7, 88.2, 11.4, 52.9, 86.6};
     int s = 0;
     for (int u = 0; u < MODEL.nu; u++)
-        if (MODEL.u[u].kind == HW_CL_SEC)
+        if (MODEL.u[u].kind == HW_CLAMPED_SEC)
             p.t0[u] = t[s++];
     p.angle[hw_clamped_unit_index(&MODEL, "hip_ligament")] = -5 * HW_DEG;
-    hw_cl_evaluate(&MODEL, &IN, &p, &RES);
+    hw_clamped_evaluate(&MODEL, &IN, &p, &RES);
     int engaged = 0;
     for (int u = 0; u < MODEL.nu; u++) {
-        const hw_cl_unit_out *o = &RES.u[u];
+        const hw_clamped_unit_out *o = &RES.u[u];
         double sum = o->W[0] + o->W[1] + o->W[2] + o->W[3];
         double scale = 1.0 + o->E_release; /* J */
-        if (MODEL.u[u].kind == HW_CL_SEA)
+        if (MODEL.u[u].kind == HW_CLAMPED_SEA)
             assert_true(fabs(o->Wm_pos + o->Wm_neg - sum) < 1e-9 * scale);
         else
             assert_true(fabs(sum) < 1e-9 * scale);
@@ -344,13 +344,13 @@ static void test_measures(void **state)
         b[i] = 0.0; /* the mean of a */
         c[i] = -a[i];
     }
-    assert_true(fabs(hw_cl_r2(a, a) - 1.0) < 1e-15);
-    assert_true(fabs(hw_cl_r2(a, b)) < 1e-12);
+    assert_true(fabs(hw_clamped_r2(a, a) - 1.0) < 1e-15);
+    assert_true(fabs(hw_clamped_r2(a, b)) < 1e-12);
     /* Eq. 2.12: mirror-image energy curves recover 100 %; no elastic energy recovers 0 % */
     double wpk, wel, wtot;
-    assert_true(fabs(hw_cl_rec_pct(a, c, &wpk, &wel, &wtot) - 100.0) < 1e-9);
+    assert_true(fabs(hw_clamped_rec_pct(a, c, &wpk, &wel, &wtot) - 100.0) < 1e-9);
     assert_true(fabs(wpk - 2.0) < 1e-3); /* a sine of unit amplitude rises by 2 per cycle */
-    assert_true(fabs(hw_cl_rec_pct(a, b, NULL, NULL, NULL)) < 1e-12);
+    assert_true(fabs(hw_clamped_rec_pct(a, b, NULL, NULL, NULL)) < 1e-12);
 }
 
 static void test_com_from_grf_closed_form(void **state)
@@ -359,22 +359,22 @@ static void test_com_from_grf_closed_form(void **state)
     /* vertical GRF per leg (M g/2)(1 + a cos(4π t/T)): both legs give M g (1 + a cos ωt), ω = 4π/T,
        so the COM height is h̄ − (g a/ω²) cos ωt.  Double trapezoid integration at 100 samples per
        cycle (25 per period of ω): relative error ~(ωΔt)²/12 = 0.5 % -> tolerance 2 %. */
-    static hw_cl_input in;
+    static hw_clamped_input in;
     sine_input(&in, 0.0);
     in.has_grf = 1;
     const double a = 0.2, T = in.stride_time, w = 4 * HW_PI / T, g = 9.81;
     for (int i = 0; i < HW_REF_N; i++)
         in.grf[1][i] = 0.5 * in.mass * g * (1 + a * cos(w * T * i / 100.0));
-    hw_cl_params p;
-    hw_cl_params_default(&MODEL, &in, &p);
-    hw_cl_evaluate(&MODEL, &in, &p, &RES2);
+    hw_clamped_params p;
+    hw_clamped_params_default(&MODEL, &in, &p);
+    hw_clamped_evaluate(&MODEL, &in, &p, &RES2);
     double amp = g * a / (w * w);
     for (int i = 0; i < 100; i++) {
         double h = in.cm_height - amp * cos(w * T * i / 100.0);
         assert_true(fabs(RES2.com_h[i] - h) < 0.02 * amp);
     }
     /* Winter's GRF: peak-to-peak vertical COM excursion of walking is 3–6 cm */
-    hw_cl_evaluate(&MODEL, &IN, &p, &RES2);
+    hw_clamped_evaluate(&MODEL, &IN, &p, &RES2);
     double lo = 1e9, hi = -1e9;
     for (int i = 0; i < 100; i++) {
         lo = RES2.com_h[i] < lo ? RES2.com_h[i] : lo;
@@ -392,8 +392,8 @@ static void test_fit_back_synthetic(void **state)
     /* three knee units with distinct roles (a unique solution), plus the dorsiflexor */
     assert_int_equal(hw_clamped_remove(&m, "knee_flexor", err, sizeof err), 0);
     assert_int_equal(hw_clamped_remove(&m, "knee_hip_anterior", err, sizeof err), 0);
-    hw_cl_params truth;
-    hw_cl_params_default(&m, &IN, &truth);
+    hw_clamped_params truth;
+    hw_clamped_params_default(&m, &IN, &truth);
     int ta = hw_clamped_unit_index(&m, "ankle_dorsiflexor"),
         ke = hw_clamped_unit_index(&m, "knee_extensor"),
         gas = hw_clamped_unit_index(&m, "ankle_knee_posterior"),
@@ -406,17 +406,17 @@ static void test_fit_back_synthetic(void **state)
     truth.t0[gas] = 12.5;
     truth.k[ham] = 250.0 * IN.mass;
     truth.t0[ham] = 87.0;
-    hw_cl_evaluate(&m, &IN, &truth, &RES);
-    static hw_cl_input syn;
+    hw_clamped_evaluate(&m, &IN, &truth, &RES);
+    static hw_clamped_input syn;
     syn = IN;
     for (int i = 0; i < HW_REF_N; i++) {
-        syn.moment[HW_CL_KNEE][i] = RES.M_model[HW_CL_KNEE][i];
+        syn.moment[HW_CLAMPED_KNEE][i] = RES.M_model[HW_CLAMPED_KNEE][i];
         /* ankle: the dorsiflexor alone where it pulls, Winter's plantarflexor part elsewhere */
-        double ta_m = RES.u[ta].M[HW_CL_ANKLE][i], pf = IN.moment[HW_CL_ANKLE][i];
-        syn.moment[HW_CL_ANKLE][i] = ta_m < 0 ? ta_m : (pf > 0 ? pf : 0.0);
+        double ta_m = RES.u[ta].M[HW_CLAMPED_ANKLE][i], pf = IN.moment[HW_CLAMPED_ANKLE][i];
+        syn.moment[HW_CLAMPED_ANKLE][i] = ta_m < 0 ? ta_m : (pf > 0 ? pf : 0.0);
     }
-    hw_cl_fit_info info;
-    assert_int_equal(hw_cl_fit(&m, &syn, 7, &RES2, &info, err, sizeof err), 0);
+    hw_clamped_fit_info info;
+    assert_int_equal(hw_clamped_fit(&m, &syn, 7, &RES2, &info, err, sizeof err), 0);
     /* exact data: the fit must reproduce them (R² > 0.999) and find the generating parameters:
        stiffness within 2 %, engagement within 0.3 % of the cycle (the objective is flat along
        neither: each unit carries a distinct part of the moment) */
@@ -440,8 +440,8 @@ static void test_fit_winter_participant1(void **state)
     (void)state;
     hw_clamped_model m = small_budget();
     char err[512];
-    hw_cl_fit_info info;
-    assert_int_equal(hw_cl_fit(&m, &IN, 1, &RES, &info, err, sizeof err), 0);
+    hw_clamped_fit_info info;
+    assert_int_equal(hw_clamped_fit(&m, &IN, 1, &RES, &info, err, sizeof err), 0);
     assert_true(RES.r2_knee >= 0.90);                     /* acceptance: R² ≥ 0.90 */
     assert_true(RES.cmt >= 0.02 && RES.cmt <= 0.07);      /* acceptance: cmt in [0.02, 0.07] */
     assert_true(RES.rec_pct > 0 && RES.rec_pct < 100);
@@ -455,14 +455,14 @@ static void test_fit_winter_participant1(void **state)
         int u = us[a];
         double best = RES.u[u].Wm_pos;
         for (int b = 0; b < 2; b++) {
-            hw_cl_params p = RES.par;
+            hw_clamped_params p = RES.par;
             p.k[u] = (b ? m.u[u].k_hi : m.u[u].k_lo) * IN.mass;
-            hw_cl_evaluate(&m, &IN, &p, &RES2);
+            hw_clamped_evaluate(&m, &IN, &p, &RES2);
             assert_true(best <= RES2.u[u].Wm_pos + 1e-9);
         }
     }
     /* same seed, same answer, bit for bit */
-    assert_int_equal(hw_cl_fit(&m, &IN, 1, &RES2, NULL, err, sizeof err), 0);
+    assert_int_equal(hw_clamped_fit(&m, &IN, 1, &RES2, NULL, err, sizeof err), 0);
     assert_memory_equal(&RES.par, &RES2.par, sizeof RES.par);
 }
 

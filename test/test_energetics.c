@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "muscle/muscle.h"
+#include "study/appendix_b.h"
 #include "test/util.h"
 
 /* x(0) = 0, x(t_p) = amp, x(T) = 0 and mean x = amp/2 for each input (midpoint sum of half cosines:
@@ -19,7 +20,7 @@
 static void test_inputs(void **state)
 {
     (void)state;
-    hw_appb_config c = hw_appendix_b_default();
+    hw_appendix_b_config c = hw_appendix_b_default();
     for (int s = 0; s < 3; s++) {
         double x, xd, tp = 0.25 * (s + 1);
         hw_appendix_b_input(&c, s, 0.0, &x, &xd);
@@ -42,16 +43,16 @@ static void test_inputs(void **state)
 static void test_cost_at_k_equal(void **state)
 {
     (void)state;
-    hw_appb_config c = hw_appendix_b_default();
+    hw_appendix_b_config c = hw_appendix_b_default();
     for (int s = 0; s < 3; s++) {
-        hw_appb_result r;
+        hw_appendix_b_result r;
         assert_int_equal(hw_appendix_b_cost(&c, s, 1.0, &r), 0);
         assert_true(fabs(r.cost - 0.054 * c.force * c.T / 2) < 1e-12 * r.cost);
         assert_true(fabs(r.l_ce_min - c.p.l_opt) < 1e-15 && fabs(r.l_ce_max - c.p.l_opt) < 1e-15);
         assert_true(fabs(r.a_max - c.force) < 1e-6); /* peak sampled within 1/4000 of a cycle */
     }
     /* the cost is linear in the enforced force (no parallel element) */
-    hw_appb_result r1, r2;
+    hw_appendix_b_result r1, r2;
     assert_int_equal(hw_appendix_b_cost(&c, 1, 0.9, &r1), 0);
     c.force *= 3;
     assert_int_equal(hw_appendix_b_cost(&c, 1, 0.9, &r2), 0);
@@ -63,8 +64,8 @@ static void test_cost_at_k_equal(void **state)
 static void test_ce_kinematics(void **state)
 {
     (void)state;
-    hw_appb_config c = hw_appendix_b_default();
-    hw_appb_result r;
+    hw_appendix_b_config c = hw_appendix_b_default();
+    hw_appendix_b_result r;
     assert_int_equal(hw_appendix_b_cost(&c, 1, 0.8, &r), 0);
     assert_true(fabs(r.l_ce_min - (c.p.l_opt - 0.25 * c.amp)) < 1e-6);
     assert_true(fabs(r.l_ce_max - c.p.l_opt) < 1e-6);
@@ -81,11 +82,11 @@ static void test_ce_kinematics(void **state)
 static void test_time_reversal_symmetry(void **state)
 {
     (void)state;
-    hw_appb_config c = hw_appendix_b_default();
+    hw_appendix_b_config c = hw_appendix_b_default();
     const double ks[] = {0.75, 0.9, 0.97, 1.05, 1.2};
     for (int i = 0; i < 5; i++) {
         double kstar = 1.0 / (2.0 - 1.0 / ks[i]);
-        hw_appb_result a, b;
+        hw_appendix_b_result a, b;
         assert_int_equal(hw_appendix_b_cost(&c, 0, ks[i], &a), 0);
         assert_int_equal(hw_appendix_b_cost(&c, 2, kstar, &b), 0);
         assert_true(fabs(a.cost - b.cost) < 1e-12 * a.cost);
@@ -99,7 +100,7 @@ static void test_time_reversal_symmetry(void **state)
 static void test_two_minima_around_one(void **state)
 {
     (void)state;
-    hw_appb_config c = hw_appendix_b_default();
+    hw_appendix_b_config c = hw_appendix_b_default();
     c.nt = 2000; /* keeps the test fast; minima move by < 1e-4 */
     double worst = 0;
     for (int s = 0; s < 3; s++) {
@@ -108,7 +109,7 @@ static void test_two_minima_around_one(void **state)
         assert_int_equal(n, 2);
         assert_true(k[0] > 0.95 && k[0] < 1.0);
         assert_true(k[1] > 1.0 && k[1] < 1.05);
-        hw_appb_result r1;
+        hw_appendix_b_result r1;
         assert_int_equal(hw_appendix_b_cost(&c, s, 1.0, &r1), 0);
         for (int m = 0; m < 2; m++) {
             double d = 1 - cm[m] / r1.cost;
@@ -116,7 +117,7 @@ static void test_two_minima_around_one(void **state)
             if (d > worst) worst = d;
         }
         /* k = k' is a local maximum (a kink: shortening costs more than lengthening saves) */
-        hw_appb_result lo, hi;
+        hw_appendix_b_result lo, hi;
         assert_int_equal(hw_appendix_b_cost(&c, s, 0.999, &lo), 0);
         assert_int_equal(hw_appendix_b_cost(&c, s, 1.001, &hi), 0);
         assert_true(lo.cost < r1.cost && hi.cost < r1.cost);

@@ -1,5 +1,5 @@
 # Endo (2012) thesis Chapter 2: the kinematically clamped leg model (§2.1.2–2.1.3), as data.
-# Read by model/clamped.c (hw_clamped_load); used by `hillwalk fit`.  Variants (Table 2.2) are copies
+# Read by study/clamped.c (hw_clamped_load); used by `hillwalk fit`.  Variants (Table 2.2) are copies
 # of this file with `enabled: false` on a unit, or `hillwalk fit --remove NAME`.
 #
 # Units of the numbers below:
