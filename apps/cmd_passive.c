@@ -1,5 +1,5 @@
 /* hillwalk passive — the 7-segment skeleton falling and swaying passively (joint springs and dampers)
- * on the demo penalty ground of apps/passive.h.  Writes DIR/q.csv (generalised coordinates and
+ * on the demo penalty ground of model/passive.h.  Writes DIR/q.csv (generalised coordinates and
  * energies at every output time) and DIR/summary.json (energy balance, final posture, integrator
  * statistics).  Exit status: 0 ok, 1 runtime failure, 2 usage error. */
 #include <errno.h>
@@ -9,8 +9,8 @@
 #include <string.h>
 
 #include "apps/cmds.h"
-#include "apps/passive.h"
 #include "core/json.h"
+#include "model/passive.h"
 #include "model/sections.h"
 
 #define USAGE                                                                                           \

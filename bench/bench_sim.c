@@ -1,4 +1,4 @@
-/* bench_sim — the integrator driver on the passive fall of the 7-segment skeleton (apps/passive.h):
+/* bench_sim — the integrator driver on the passive fall of the 7-segment skeleton (model/passive.h):
  * simulated seconds per wall second with KLU and with the dense solver (same process, same run),
  * their ratio, the wall-clock profile of one run, and the RHS cost in ns per call.  A chain of
  * coupled oscillators shows where the sparse solver pays (larger n, banded Jacobian).
@@ -9,8 +9,8 @@
 #include <string.h>
 #include <time.h>
 
-#include "apps/passive.h"
 #include "core/sim.h"
+#include "model/passive.h"
 
 static double now(void)
 {

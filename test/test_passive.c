@@ -1,4 +1,4 @@
-/* The passive demo (apps/passive.h, `hillwalk passive`): the 7-segment skeleton of
+/* The passive demo (model/passive.h, `hillwalk passive`): the 7-segment skeleton of
  * data/models/skeleton7.yaml on the demo penalty ground.  Checks that only need physics every such
  * system must obey (a passive system never gains energy), the two linear solvers against each other on
  * the real skeleton, the declared Jacobian pattern, and the command line. */
@@ -13,7 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "apps/passive.h"
+#include "model/passive.h"
 #include "test/util.h"
 
 #define MODEL "data/models/skeleton7.yaml"
@@ -85,7 +85,7 @@ static void test_energy_never_rises_and_settles(void **state)
         rise = fmax(rise, r->e[k] - r->e[k - 1]);
     double e0 = r->e[0], e1 = r->e[NOUT - 1];
     print_message("passive: E %.3f -> %.3f J, largest rise %.3g J, %ld steps\n", e0, e1, rise, st.steps);
-    /* Every non-conservative force of the model dissipates (apps/passive.h), so E is non-increasing;
+    /* Every non-conservative force of the model dissipates (model/passive.h), so E is non-increasing;
      * the integrator may add ~rtol·E = 1e-6 · 900 J ≈ 1e-3 J of error per sample.  Observed rise ≈ 1e-13 J.
      * A sign error in a damper, or a ground that pulls, shows as a rise of joules. */
     assert_true(rise < 1e-3);

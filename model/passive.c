@@ -1,5 +1,5 @@
-/* hillwalk — passive-dynamics demo model (see apps/passive.h). */
-#include "apps/passive.h"
+/* hillwalk — passive-dynamics demo model (see model/passive.h). */
+#include "model/passive.h"
 
 #include <math.h>
 #include <string.h>

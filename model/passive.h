@@ -8,8 +8,8 @@
  * Joint torques τ = −k_j (q − q_ref) − c_j q̇ with q_ref the initial posture.  Every non-conservative
  * force dissipates, so the mechanical energy KE + PE + ½k·d² (ground) + ½k_j(q − q_ref)² (joints)
  * never increases: hw_passive_energy reports it for checks. */
-#ifndef HW_APPS_PASSIVE_H
-#define HW_APPS_PASSIVE_H
+#ifndef HW_MODEL_PASSIVE_H
+#define HW_MODEL_PASSIVE_H
 
 #include <stddef.h>
 
