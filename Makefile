@@ -3,7 +3,7 @@
 # installs the Debian packages.  Every module folder is one static library built from its *.c files;
 # every test/test_*.c is one cmocka binary; every bench/bench_*.c is one benchmark binary.
 
-MODULES   := core muscle contact control model gait study nsga2 dds apps
+MODULES   := core muscle contact control model gait study report nsga2 dds apps
 BUILD     ?= build
 CC        ?= cc
 WERROR    ?=

@@ -9,8 +9,8 @@
 #include <string.h>
 
 #include "apps/cmds.h"
-#include "model/plot.h"
 #include "muscle/muscle.h"
+#include "report/plot.h"
 #include "study/appendix_b.h"
 
 /* Without the "usage: " prefix: hw_cmd_usage_error and --help add it. */
@@ -30,7 +30,7 @@ static const char *const USAGE =
 static const char *const input_name[NIN] = {"peak_T/4", "peak_T/2", "peak_3T/4"};
 static const char *const input_colour[NIN] = {"#d62728", "#1f77b4", "#2ca02c"}; /* as Fig. B-2 */
 
-/* The three cost curves and their local minima (model/plot.h), y fixed to [ymin, ymax] (clipped). */
+/* The three cost curves and their local minima (report/plot.h), y fixed to [ymin, ymax] (clipped). */
 static int write_svg(const char *path, int n, const double *k, double *const cost[NIN], double ymin,
                      double ymax, const double *kmin, const double *cmin, const int *nmin, double force,
                      char *err, size_t errn)

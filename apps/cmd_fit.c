@@ -17,10 +17,10 @@
 #include <time.h>
 
 #include "apps/cmds.h"
-#include "core/json.h"
 #include "gait/anthro.h"
 #include "gait/refdata.h"
-#include "model/plot.h"
+#include "report/json.h"
+#include "report/plot.h"
 #include "study/clamped.h"
 
 static const char *const USAGE =
@@ -62,7 +62,7 @@ static const char *kind_name(hw_clamped_kind k)
     return k == HW_CLAMPED_SEC ? "sec" : k == HW_CLAMPED_SEA ? "sea" : "ligament";
 }
 
-/* ---- figures (model/plot.h) --------------------------------------------------------------------- */
+/* ---- figures (report/plot.h) --------------------------------------------------------------------- */
 
 /* Report a plot error; 0 or -1. */
 static int plot_status(int st, const char *err)

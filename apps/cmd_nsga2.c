@@ -17,9 +17,9 @@
 #include <unistd.h>
 
 #include "apps/cmds.h"
-#include "core/json.h"
 #include "dds/progress.h"
 #include "nsga2/nsga2.h"
+#include "report/json.h"
 
 static const char *const USAGE =
     "hillwalk nsga2 --problem NAME [--pop N] [--evals E | --generations G] [--seed S]\n"

@@ -9,9 +9,9 @@
 #include <string.h>
 
 #include "apps/cmds.h"
-#include "core/json.h"
 #include "model/passive.h"
 #include "model/sections.h"
+#include "report/json.h"
 
 #define USAGE                                                                                           \
     "hillwalk passive [--model FILE] [--duration S] [--solver klu|dense] [--out DIR] [--dt S]\n"      \

@@ -1,10 +1,10 @@
 /* hillwalk report DIR — build DIR/report.html from a run folder: summary.json as tables, every SVG
- * figure of the folder, links to the CSV, .sto and .mot files (model/report.c). */
+ * figure of the folder, links to the CSV, .sto and .mot files (report/report.c). */
 #include <stdio.h>
 #include <string.h>
 
 #include "apps/cmds.h"
-#include "model/plot.h"
+#include "report/plot.h"
 
 /* Without the "usage: " prefix: hw_cmd_usage_error and --help add it. */
 static const char *const USAGE =

@@ -13,9 +13,9 @@
 #include "dds/live.h"
 #include "gait/gait.h"
 #include "gait/refdata.h"
-#include "model/plot.h"
 #include "model/walker.h"
-#include "model/walker_figures.h"
+#include "report/plot.h"
+#include "report/walker_figures.h"
 
 /* Without the "usage: " prefix: hw_cmd_usage_error and --help add it. */
 static const char USAGE[] =

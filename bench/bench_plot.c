@@ -1,4 +1,4 @@
-/* bench_plot — cost of the output layer (model/plot.h).
+/* bench_plot — cost of the output layer (report/plot.h).
  *   build/bench/bench_plot [model] [duration] [outdir]
  * Runs the walker once (default data/models/gh2010.yaml, 20 s), then times each output of
  * hw_walker_figures_write separately (SVG figures, animated stick figure, .sto/.mot, report.html)
@@ -11,9 +11,9 @@
 #include <time.h>
 
 #include "gait/gait.h"
-#include "model/plot.h"
 #include "model/walker.h"
-#include "model/walker_figures.h"
+#include "report/plot.h"
+#include "report/walker_figures.h"
 
 static double now(void)
 {

@@ -11,8 +11,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/json.h"
 #include "gait/gait.h"
+#include "report/json.h"
 
 #define MAX_STRIDES 1024
 

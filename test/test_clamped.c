@@ -16,8 +16,8 @@
 
 #include "gait/anthro.h"
 #include "gait/refdata.h"
-#include "model/plot.h"
 #include "muscle/sec.h"
+#include "report/plot.h"
 #include "study/clamped.h"
 #include "study/clamped_internal.h"
 #include "test/util.h"
@@ -583,7 +583,7 @@ static void test_cli_writes_outputs(void **state)
         if (!text)
             print_error("missing %s\n", path);
         assert_non_null(text);
-        if (strstr(files[i], ".svg")) /* one complete SVG document, titles escaped by model/plot.h */
+        if (strstr(files[i], ".svg")) /* one complete SVG document, titles escaped by report/plot.h */
             assert_true(strstr(text, "<svg ") && strstr(text, "</svg>") && !strstr(text, "nan"));
         free(text);
     }
@@ -595,7 +595,7 @@ static void test_cli_writes_outputs(void **state)
     assert_true(hwt_count_in_file(path, " EMG on</text>", NULL) >= 8);
     snprintf(path, sizeof path, "%s/out/fig2_8_sequence.svg", dir);
     assert_int_equal(hwt_count_in_file(path, "%</text>", NULL), 9);
-    /* summary.json passes the strict reader of model/report.c (no nan, balanced, well-formed) */
+    /* summary.json passes the strict reader of report/report.c (no nan, balanced, well-formed) */
     char err[512] = "";
     snprintf(path, sizeof path, "%s/out", dir);
     assert_int_equal(hw_report_build(path, NULL, err, sizeof err), 0);

@@ -14,8 +14,8 @@
 #include <string.h>
 
 #include "core/hw.h"
-#include "core/json.h"
-#include "model/plot.h"
+#include "report/json.h"
+#include "report/plot.h"
 #include "test/util.h"
 
 /* A writer on a memory stream; *buf gets the text after fclose. */
@@ -192,7 +192,7 @@ static void test_io_error(void **state)
     fclose(f);
 }
 
-/* The strict reader of model/report.c (rejects nan, needs balanced, well-formed JSON) accepts a
+/* The strict reader of report/report.c (rejects nan, needs balanced, well-formed JSON) accepts a
  * summary written by the writer, nulls and escaped strings included. */
 static void test_report_reads_it(void **state)
 {

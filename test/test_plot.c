@@ -1,4 +1,4 @@
-/* The output layer (model/plot.h): nice ticks for known ranges, well-formed and deterministic SVG
+/* The output layer (report/plot.h): nice ticks for known ranges, well-formed and deterministic SVG
  * (a tiny XML checker: balanced tags, quoted attributes, no nan/inf in attribute values), NaN breaking
  * lines, error paths, OpenSim .sto/.mot headers, the animated stick figure, report.html, the walker
  * figures of a short GH2010 run, and `hillwalk report`. */
@@ -16,9 +16,9 @@
 #include <strings.h>
 
 #include "gait/gait.h"
-#include "model/plot.h"
 #include "model/walker.h"
-#include "model/walker_figures.h"
+#include "report/plot.h"
+#include "report/walker_figures.h"
 #include "test/util.h"
 
 /* ---- a tiny XML checker --------------------------------------------------------------------------- */

@@ -12,8 +12,8 @@
  * a fixed precision: coordinates "%.2f" px, tick labels with the digits the tick step needs).  A
  * non-finite x or y breaks a line (and a band) instead of being written; a series with no finite
  * point at all is an error (HW_ERR_NONFINITE).  All text is escaped for XML. */
-#ifndef HW_MODEL_PLOT_H
-#define HW_MODEL_PLOT_H
+#ifndef HW_REPORT_PLOT_H
+#define HW_REPORT_PLOT_H
 
 #include <stddef.h>
 #include <stdio.h>
@@ -158,7 +158,7 @@ const char *hw_plot_palette(int i);
  * background; the caller writes the content and "</svg>\n".  Shared by the charts and animations. */
 void hw_plot_svg_begin(FILE *out, double W, double H);
 
-/* ---- OpenSim files (model/opensim.c) ------------------------------------------------------------ */
+/* ---- OpenSim files (report/opensim.c) ------------------------------------------------------------ */
 
 /* Write an OpenSim 4 storage file (.sto kinematics, or .mot motion) with header
  *   <name>\nversion=1\nnRows=<rows>\nnColumns=<1 + ncol>\ninDegrees=<yes|no>\nendheader
@@ -178,7 +178,7 @@ int hw_opensim_write_table(const char *path, const char *name, int in_degrees, i
 int hw_opensim_write_grf(const char *path, int nrows, const double *time, int nfeet,
                          const double *force, const double *cop, char *err, size_t n);
 
-/* ---- animated stick figure (model/anim.c) ---------------------------------------------------------- */
+/* ---- animated stick figure (report/anim.c) ---------------------------------------------------------- */
 
 /* A segment drawn between two world points given per frame. */
 typedef struct hw_anim_input {
@@ -224,7 +224,7 @@ typedef struct hw_frames_input {
  * finite segment at all), HW_ERR_IO; all text XML-escaped. */
 int hw_anim_write_frames(const char *path, const hw_frames_input *in, char *err, size_t n);
 
-/* ---- report (model/report.c) ------------------------------------------------------------------------ */
+/* ---- report (report/report.c) ------------------------------------------------------------------------ */
 
 /* Build dir/report.html: dir/summary.json (if present) as tables (nested objects flattened to
  * "a.b" keys; arrays of numbers on one line), every *.svg of the folder embedded as <img> (sorted

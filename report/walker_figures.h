@@ -1,8 +1,8 @@
 /* hillwalk — figures and OpenSim files of a walking run, written with the shared output layer
- * (model/plot.h).  Every function writes into an existing folder `dir` and returns 0 or a negative
+ * (report/plot.h).  Every function writes into an existing folder `dir` and returns 0 or a negative
  * status with a message in err (HW_ERR_IO for an unwritable folder). */
-#ifndef HW_MODEL_WALKER_FIGURES_H
-#define HW_MODEL_WALKER_FIGURES_H
+#ifndef HW_REPORT_WALKER_FIGURES_H
+#define HW_REPORT_WALKER_FIGURES_H
 
 #include <stddef.h>
 

@@ -1,5 +1,5 @@
-/* hillwalk — streaming JSON writer (see core/json.h). */
-#include "core/json.h"
+/* hillwalk — streaming JSON writer (see report/json.h). */
+#include "report/json.h"
 
 #include <math.h>
 

@@ -1,5 +1,5 @@
 /* hillwalk — the figures and OpenSim files of a walking run (ARCHITECTURE.md), written with the shared
- * output layer (model/plot.h) from a finished hw_walker and its hw_gait_summary:
+ * output layer (report/plot.h) from a finished hw_walker and its hw_gait_summary:
  *   angles.svg      hip/knee/ankle angle over the gait cycle, model mean ± SD vs the reference ± SD
  *   moments.svg     joint moments, model mean ± SD vs the reference
  *   grf.svg         vertical and horizontal GRF of the right leg (BW), with toe-off markers
@@ -15,9 +15,9 @@
 
 #include "gait/gait.h"
 #include "gait/refdata.h"
-#include "model/plot.h"
 #include "model/walker.h"
-#include "model/walker_figures.h"
+#include "report/plot.h"
+#include "report/walker_figures.h"
 
 #define WINDOW_S 4.0   /* s: time-series figures show the last WINDOW_S of the run */
 #define ANIM_FPS 25.0

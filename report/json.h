@@ -14,8 +14,8 @@
  * Ownership: hw_json is caller storage wrapping a caller-owned open stream; nothing is allocated,
  * there is no global state.  Misuse (a key where none belongs, a missing key, too deep nesting,
  * unbalanced ends) sets a sticky error that hw_json_finish reports. */
-#ifndef HW_CORE_JSON_H
-#define HW_CORE_JSON_H
+#ifndef HW_REPORT_JSON_H
+#define HW_REPORT_JSON_H
 
 #include <stdio.h>
 

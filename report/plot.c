@@ -1,10 +1,10 @@
-/* hillwalk — SVG figures (see model/plot.h).  Plain fprintf of fixed-precision numbers: the same
+/* hillwalk — SVG figures (see report/plot.h).  Plain fprintf of fixed-precision numbers: the same
  * input gives the same bytes on every machine. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
-#include "model/plot.h"
+#include "report/plot.h"
 
 static const char *const palette[10] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
                                         "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};

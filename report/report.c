@@ -1,4 +1,4 @@
-/* hillwalk — report.html of a run folder (see model/plot.h, hw_report_build).  A small JSON reader
+/* hillwalk — report.html of a run folder (see report/plot.h, hw_report_build).  A small JSON reader
  * (RFC 8259 subset: objects, arrays, strings with escapes, numbers, true/false/null) flattens
  * summary.json into key/value rows; numbers are shown exactly as written in the file. */
 #include <dirent.h>
@@ -7,7 +7,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "model/plot.h"
+#include "report/plot.h"
 
 /* ---- JSON → HTML rows ----------------------------------------------------------------------------- */
 
