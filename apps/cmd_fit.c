@@ -19,6 +19,7 @@
 #include "apps/cmds.h"
 #include "gait/anthro.h"
 #include "gait/refdata.h"
+#include "report/anim.h"
 #include "report/json.h"
 #include "report/plot.h"
 #include "study/clamped.h"

@@ -4,7 +4,7 @@
 #include <string.h>
 
 #include "apps/cmds.h"
-#include "report/plot.h"
+#include "report/report.h"
 
 /* Without the "usage: " prefix: hw_cmd_usage_error and --help add it. */
 static const char *const USAGE =

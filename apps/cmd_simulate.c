@@ -14,8 +14,9 @@
 #include "gait/gait.h"
 #include "gait/refdata.h"
 #include "model/walker.h"
-#include "report/plot.h"
+#include "report/report.h"
 #include "report/walker_figures.h"
+#include "report/walker_out.h"
 
 /* Without the "usage: " prefix: hw_cmd_usage_error and --help add it. */
 static const char USAGE[] =

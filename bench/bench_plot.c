@@ -13,6 +13,7 @@
 #include "gait/gait.h"
 #include "model/walker.h"
 #include "report/plot.h"
+#include "report/report.h"
 #include "report/walker_figures.h"
 
 static double now(void)

@@ -5,7 +5,6 @@
 #define HW_GAIT_GAIT_H
 
 #include <stddef.h>
-#include <stdio.h>
 
 #include "gait/refdata.h"
 #include "model/walker.h"
@@ -50,17 +49,5 @@ int hw_gait_summarise(const hw_walker *w, const char *ref_csv, hw_gait_summary *
  * ref_csv and calls this. */
 int hw_gait_summarise_ref(const hw_walker *w, const hw_refdata *ref, hw_gait_summary *g,
                           char *err, size_t n);
-
-/* ---- outputs ---------------------------------------------------------------------------------- */
-/* Short human-readable summary (outcome, distance, speed, R, COT, integrator, wall time). */
-void hw_walker_print_summary(FILE *f, const hw_walker *w, const hw_gait_summary *g);
-/* Write dir/summary.json, dir/gait_cycle.csv (mean ± SD beside the reference), dir/timeseries.csv
- * (every recorded sample: q, GRF, activations, states) and dir/events.csv (every transition). */
-int hw_walker_write_outputs(const char *dir, const char *model_path, const char *params_path,
-                            const hw_walker *w, const hw_gait_summary *g, char *err, size_t n);
-/* Write summary.json only (to an open stream).  Returns 0, or hw_json_finish's status (HW_ERR_IO
- * for a write error on f, HW_ERR_INVALID for a misuse of the writer). */
-int hw_walker_write_summary_json(FILE *f, const char *model_path, const char *params_path,
-                                 const hw_walker *w, const hw_gait_summary *g);
 
 #endif

@@ -1,4 +1,4 @@
-/* hillwalk — animated stick-figure SVG (see report/plot.h, hw_anim_write).  Every moving line carries
+/* hillwalk — animated stick-figure SVG (see report/anim.h, hw_anim_write).  Every moving line carries
  * four SMIL <animate> elements (x1, y1, x2, y2) with one value per frame; the animation loops over the
  * run's duration.  Frames evenly spaced in time need no keyTimes (the common case: the caller
  * resamples); otherwise keyTimes are written. */
@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "report/anim.h"
 #include "report/plot.h"
 
 typedef struct view {

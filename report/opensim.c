@@ -1,12 +1,12 @@
 /* hillwalk — OpenSim 4 storage files: .sto kinematics and .mot ground reaction forces (see
- * report/plot.h).  Header as OpenSim's Storage reader expects:
+ * report/opensim.h).  Header as OpenSim's Storage reader expects:
  *   name / version=1 / nRows=N / nColumns=M (time included) / inDegrees=yes|no / endheader
  * followed by one tab-separated line of column labels and N rows. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
-#include "report/plot.h"
+#include "report/opensim.h"
 
 static int write_header(FILE *f, const char *name, int in_degrees, int nrows, int ncolumns)
 {

@@ -1,7 +1,7 @@
-/* hillwalk — the output layer shared by every subcommand (DESIGN.md §8): SVG figures (line charts
- * with mean ± SD bands, horizontal interval bars and vertical event markers, scatter plots, state
- * timelines, multi-panel figures), OpenSim .sto/.mot writers, the animated stick figure and the
- * report page.
+/* hillwalk — SVG charts, shared by every subcommand (DESIGN.md §8): line charts with mean ± SD
+ * bands, horizontal interval bars and vertical event markers, scatter plots, state timelines,
+ * multi-panel figures.  The rest of the output layer: report/anim.h (animated and static stick
+ * figures), report/opensim.h (OpenSim files), report/report.h (report.html), report/json.h.
  *
  * Ownership: every struct here is caller storage and only points at caller-owned arrays and strings,
  * which must stay alive until the write call returns; nothing is allocated and there is no global
@@ -157,81 +157,5 @@ const char *hw_plot_palette(int i);
 /* Open an SVG document of W x H px on out: the <svg> element (sans-serif, 12 px) and a white
  * background; the caller writes the content and "</svg>\n".  Shared by the charts and animations. */
 void hw_plot_svg_begin(FILE *out, double W, double H);
-
-/* ---- OpenSim files (report/opensim.c) ------------------------------------------------------------ */
-
-/* Write an OpenSim 4 storage file (.sto kinematics, or .mot motion) with header
- *   <name>\nversion=1\nnRows=<rows>\nnColumns=<1 + ncol>\ninDegrees=<yes|no>\nendheader
- * then a tab-separated row "time\t<col names>" and rows of time and data[r * ncol + c]
- * ("%.8g").  Non-finite values are an error (OpenSim cannot read "nan"). */
-int hw_opensim_write_table(const char *path, const char *name, int in_degrees, int nrows,
-                           const double *time, int ncol, const char *const *colname,
-                           const double *data, char *err, size_t n);
-
-/* Ground reaction forces of nfeet feet (OpenSim external-loads layout, one force per foot):
- * columns <prefix>ground_force_vx/vy/vz, <prefix>ground_force_px/py/pz, <prefix>ground_torque_x/y/z
- * per foot, where prefix is "" for foot 0 and "<k>_" for foot k (k ≥ 1), as OpenSim's example
- * external-loads files (subject01_walk1_grf.mot) name them.  force[r*nfeet*2 + 2k + {0,1}] is the
- * planar force of foot k (N, x forward, y up) and cop[r*nfeet + k] its centre-of-pressure x (m, on
- * the ground y = 0; z = 0); torques are 0 (the force acts at the COP).  A foot with no load may
- * have a non-finite COP: it is written as 0. */
-int hw_opensim_write_grf(const char *path, int nrows, const double *time, int nfeet,
-                         const double *force, const double *cop, char *err, size_t n);
-
-/* ---- animated stick figure (report/anim.c) ---------------------------------------------------------- */
-
-/* A segment drawn between two world points given per frame. */
-typedef struct hw_anim_input {
-    int nframes;
-    const double *t;          /* (nframes) s, increasing */
-    int nseg;
-    const double *seg;        /* (nframes × nseg × 4): x1, y1, x2, y2 in m, world frame */
-    const char *const *seg_color; /* (nseg) or NULL (black) */
-    int nforce;
-    const double *force;      /* (nframes × nforce × 4) or NULL: x, y of the point of action (m),
-                                 fx, fy (N); drawn as an arrow of length force_scale·|f| */
-    double force_scale;       /* m/N (0 = 1/1500: body weight ≈ 0.5 m) */
-    const double *follow_x;   /* (nframes) or NULL: the view follows this x (e.g. the hip) */
-    const char *title;
-    double width, height;     /* px (0 = 640 × 400) */
-    double px_per_m;          /* 0 = 200 */
-} hw_anim_input;
-
-/* Write an SVG whose lines move by SMIL <animate> (values per frame, linear in time, looping):
- * the segments, a ground line y = 0 with tick marks every 0.5 m (moving when following), and the
- * optional force arrows (hidden while |f| < 1 N).  Plays in a browser.  Errors as hw_plot. */
-int hw_anim_write(const char *path, const hw_anim_input *in, char *err, size_t n);
-
-/* Static frames side by side (a walking sequence, thesis Fig. 2-8): frame r is drawn in its own cell
- * of width width/nframes, world x origin_x[r] at the cell centre, y up.  A segment with a non-finite
- * end is not drawn in that frame (e.g. a unit that is not engaged).  Caller-owned arrays. */
-typedef struct hw_frames_input {
-    int nframes;
-    int nseg;
-    const double *seg;            /* (nframes × nseg × 4): x1, y1, x2, y2 in m */
-    const char *const *color;     /* (nframes × nseg) or NULL; a NULL entry = black */
-    const double *seg_width;      /* (nseg) px or NULL (4 px) */
-    const double *origin_x;       /* (nframes) m or NULL (0) */
-    const char *const *label;     /* (nframes) or NULL: caption under each frame */
-    const char *title;            /* top line (may be NULL) */
-    const char *caption;          /* small text at the bottom, '\n' breaks lines (may be NULL) */
-    double width, height;         /* px (0 = 900 × 330) */
-    double px_per_m;              /* 0 = the largest scale that fits every frame in its cell */
-    int ground;                   /* 1: draw the ground line y = 0 */
-} hw_frames_input;
-
-/* Write the frames as one static SVG.  0, HW_ERR_INVALID (no frames/segments, NULL arrays, no
- * finite segment at all), HW_ERR_IO; all text XML-escaped. */
-int hw_anim_write_frames(const char *path, const hw_frames_input *in, char *err, size_t n);
-
-/* ---- report (report/report.c) ------------------------------------------------------------------------ */
-
-/* Build dir/report.html: dir/summary.json (if present) as tables (nested objects flattened to
- * "a.b" keys; arrays of numbers on one line), every *.svg of the folder embedded as <img> (sorted
- * by name), and links to every *.csv, *.sto, *.mot, *.json and *.txt file.  Static HTML, no
- * scripts.  Returns 0, HW_ERR_IO (no such folder, unwritable), HW_ERR_PARSE (summary.json
- * malformed: "summary.json:line: ..."), HW_ERR_INVALID (neither summary.json nor an SVG: not a run
- * folder; nothing is written).  *nsvg (may be NULL) gets the number of figures listed. */
-int hw_report_build(const char *dir, int *nsvg, char *err, size_t n);
 
 #endif

@@ -1,4 +1,4 @@
-/* hillwalk — report.html of a run folder (see report/plot.h, hw_report_build).  A small JSON reader
+/* hillwalk — report.html of a run folder (see report/report.h, hw_report_build).  A small JSON reader
  * (RFC 8259 subset: objects, arrays, strings with escapes, numbers, true/false/null) flattens
  * summary.json into key/value rows; numbers are shown exactly as written in the file. */
 #include <dirent.h>
@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 
 #include "report/plot.h"
+#include "report/report.h"
 
 /* ---- JSON → HTML rows ----------------------------------------------------------------------------- */
 

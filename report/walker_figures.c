@@ -16,6 +16,8 @@
 #include "gait/gait.h"
 #include "gait/refdata.h"
 #include "model/walker.h"
+#include "report/anim.h"
+#include "report/opensim.h"
 #include "report/plot.h"
 #include "report/walker_figures.h"
 

@@ -17,7 +17,7 @@
 #include "gait/anthro.h"
 #include "gait/refdata.h"
 #include "muscle/sec.h"
-#include "report/plot.h"
+#include "report/report.h"
 #include "study/clamped.h"
 #include "study/clamped_internal.h"
 #include "test/util.h"

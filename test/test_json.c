@@ -15,7 +15,7 @@
 
 #include "core/hw.h"
 #include "report/json.h"
-#include "report/plot.h"
+#include "report/report.h"
 #include "test/util.h"
 
 /* A writer on a memory stream; *buf gets the text after fclose. */

@@ -17,7 +17,10 @@
 
 #include "gait/gait.h"
 #include "model/walker.h"
+#include "report/anim.h"
+#include "report/opensim.h"
 #include "report/plot.h"
+#include "report/report.h"
 #include "report/walker_figures.h"
 #include "test/util.h"
 

@@ -20,6 +20,7 @@
 
 #include "gait/gait.h"
 #include "model/walker.h"
+#include "report/walker_out.h"
 #include "test/util.h"
 
 static const char *MODEL = "data/models/gh2010.yaml";
