@@ -298,6 +298,15 @@ int hw_clamped_remove(hw_clamped_model *m, const char *name, char *err, size_t n
     return 0;
 }
 
+const char *hw_clamped_table22_unit(int k)
+{
+    static const char *const units[] = {"hip_ligament",         "ankle_dorsiflexor",
+                                        "ankle_knee_posterior", "knee_extensor",
+                                        "knee_flexor",          "knee_hip_anterior",
+                                        "knee_hip_posterior"};
+    return (k >= 0 && k < (int)(sizeof units / sizeof units[0])) ? units[k] : NULL;
+}
+
 /* ---- inputs ----------------------------------------------------------------------------------- */
 
 int hw_clamped_input_from_ref(hw_clamped_input *in, const hw_refdata *ref, const hw_participant *p,

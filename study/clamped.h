@@ -93,6 +93,9 @@ int hw_clamped_unit_index(const hw_clamped_model *m, const char *name);
 /* Disable unit `name` (a Table 2.2 variant).  HW_ERR_NOTFOUND with "unknown unit 'x' (expected one
  * of: ...)" in err. */
 int hw_clamped_remove(hw_clamped_model *m, const char *name, char *err, size_t n);
+/* The units thesis Table 2.2 removes one at a time (re-fitting each variant), in the table's row
+ * order: k = 0, 1, ..; NULL past the last. */
+const char *hw_clamped_table22_unit(int k);
 
 /* Participant-scaled inputs: angles rad, moments N·m, GRF N (the cycle's leg), body data. */
 typedef struct hw_clamped_input {
@@ -192,6 +195,11 @@ typedef struct hw_clamped_fit_info {
  * (GA / NLopt failure) with a message in err. */
 int hw_clamped_fit(const hw_clamped_model *m, const hw_clamped_input *in, uint64_t seed,
                    hw_clamped_result *r, hw_clamped_fit_info *info, char *err, size_t n);
+/* Whether the outputs of a fit are finite (every Table 2.1 measure and every enabled unit's works
+ * and stiffness; NaN only allowed for the knee R² and %REC): 0, or HW_ERR_NUMERIC with "the fit
+ * gave a non-finite ..." in err. */
+int hw_clamped_result_check(const hw_clamped_model *m, const hw_clamped_result *r, char *err,
+                            size_t n);
 
 /* Eq. 2.5: 1 − Σ(x_ref − x_sim)² / Σ(x_ref − mean(x_ref))² over samples 0..99. */
 double hw_clamped_r2(const double *ref, const double *sim);

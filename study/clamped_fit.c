@@ -438,3 +438,41 @@ int hw_clamped_fit(const hw_clamped_model *m, const hw_clamped_input *in, uint64
     hw_clamped_evaluate(m, in, &p, r);
     return 0;
 }
+
+/* Valid but extreme model constants (e.g. an Achilles arm of 1e-300 m) can overflow; the outputs
+ * must not carry inf/nan.  NaN is legitimate only for R² (a constant reference moment) and %REC
+ * (no GRF). */
+int hw_clamped_result_check(const hw_clamped_model *m, const hw_clamped_result *r, char *err,
+                            size_t n)
+{
+    HW_ASSERT(m != NULL && r != NULL);
+    const struct {
+        const char *name;
+        double v;
+    } chk[] = {{"cmt", r->cmt},
+               {"ActPos", r->act_pos},
+               {"ActNeg", r->act_neg},
+               {"ElaPos", r->ela_pos},
+               {"ET k->h", r->et_k_h},
+               {"ET a->k", r->et_a_k},
+               {"Achilles energy", r->ach_release},
+               {"W_tot", r->W_tot},
+               {"knee R2", isnan(r->r2_knee) ? 0.0 : r->r2_knee}};
+    for (size_t i = 0; i < sizeof chk / sizeof chk[0]; i++)
+        if (!isfinite(chk[i].v))
+            return hw_errorf(err, n, HW_ERR_NUMERIC,
+                             "the fit gave a non-finite %s (%g); check the model file's constants",
+                             chk[i].name, chk[i].v);
+    for (int u = 0; u < m->nu; u++) {
+        const hw_clamped_unit_out *o = &r->u[u];
+        double s = o->E_release + o->Wm_pos + o->Wm_neg + r->par.k[u];
+        for (int j = 0; j < HW_CLAMPED_NJ + 1; j++)
+            s += o->W[j];
+        if (m->u[u].enabled && !isfinite(s))
+            return hw_errorf(err, n, HW_ERR_NUMERIC,
+                             "the fit gave non-finite works for unit '%s'; check the model file's "
+                             "constants",
+                             m->u[u].name);
+    }
+    return 0;
+}
