@@ -184,7 +184,7 @@ const char *hw_contact_law_name(hw_contact_law law);
 const char *hw_contact_mode_name(hw_contact_mode mode);
 
 /* ---- model file ----------------------------------------------------------------------------- */
-/* Read the `contact:` section (schema in contact/contact_doc.c; points are skeleton point names;
+/* Read the `contact:` section (schema in contact/contact_load.c; points are skeleton point names;
  * `law:` per model and per point; parameter maps `gh2010:` / `hunt_crossley:` per model and per
  * point override the defaults computed from the skeleton's total mass).  Absent section: n = 0.
  * Errors "file:line: ..." in err, negative status. */

@@ -302,7 +302,7 @@ typedef struct hw_sec_set {
 } hw_sec_set;
 
 /* Read the sections `secs:`, `achilles:`, `ligaments:` (alias `springs:`) and `joint_limits:` of a
- * model document (schema in muscle/sec_doc.c and data/models).  Joint names are checked against the
+ * model document (schema in muscle/sec_load.c and data/models).  Joint names are checked against the
  * skeleton; the AP muscle of an `achilles:` entry is looked up by name in `muscles` (may be NULL: the
  * index stays −1 and the name is not checked).  Absent sections: zero entries.  Errors:
  * "file:line: what is wrong, what was expected" in err, negative status. */

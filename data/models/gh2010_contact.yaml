@@ -1,4 +1,4 @@
-# hillwalk — GH2010 ground contact, a `contact:` fragment (read by contact/contact_doc.c,
+# hillwalk — GH2010 ground contact, a `contact:` fragment (read by contact/contact_load.c,
 # hw_contact_from_doc; schema in that file's header comment).
 #
 # Source of the numbers: Geyer H, Herr H (2010) IEEE TNSRE 18(3):263-273, the published Simulink

@@ -1,4 +1,4 @@
-# hillwalk — GH2010 joint soft limits, a `joint_limits:` fragment (read by muscle/sec_doc.c,
+# hillwalk — GH2010 joint soft limits, a `joint_limits:` fragment (read by muscle/sec_load.c,
 # hw_secs_from_doc; schema in that file's header comment).
 #
 # Source of the numbers: Geyer H, Herr H (2010) IEEE TNSRE 18(3):263-273, the published Simulink

@@ -5,7 +5,7 @@
 # there against the SCONE port).  Figures only; cite Geyer & Herr 2010.  Slow-twitch fractions: same
 # README (metabolics only).
 #
-# Schema of the `muscles:` section (read by muscle/muscle_doc.c, hw_muscles_from_doc; unknown keys are
+# Schema of the `muscles:` section (read by muscle/muscle_load.c, hw_muscles_from_doc; unknown keys are
 # errors with file:line; SI units unless stated):
 #   metabolics: minetti | umberger | bhargava       (optional, default minetti; ARCHITECTURE.md)
 #   defaults: {...}    any muscle key except name/joints, used where a muscle does not set it
