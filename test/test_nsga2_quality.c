@@ -4,7 +4,8 @@
  * HILLWALK_QUALITY=full (make check-quality): 31 seeds (as the reference results in
  * data/pareto-fronts/SOURCE.txt).  Otherwise (make test): 5 seeds, same budget and thresholds — the
  * median of 5 is noisier but every median of 5 measured so far clears the thresholds with margin (see
- * notes/issue4.md).  Medians of HV and of IGD (against data/pareto-fronts/) are printed. */
+ * notes/issue4.md).  Medians of HV and of IGD (against data/pareto-fronts/) are printed.  DTLZ1, which
+ * has no threshold, is a benchmark: bench/bench_nsga2_dtlz1.c. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -36,7 +37,7 @@ typedef struct target {
     double min_hv;
 } target;
 
-static void quality(const target *t, int nseeds, int check)
+static void quality(const target *t, int nseeds)
 {
     hw_nsga2_bench b;
     char err[256];
@@ -75,7 +76,7 @@ static void quality(const target *t, int nseeds, int check)
     printf("# %-6s %2d seeds: median HV %.5f (min %.5f, max %.5f; threshold %.3f), median IGD %.5f\n", t->name,
            nseeds, mhv, lo, hi, t->min_hv, migd);
     free(ref);
-    if (check && !(mhv >= t->min_hv))
+    if (!(mhv >= t->min_hv))
         fail_msg("%s: median hypervolume %.5f below %.3f", t->name, mhv, t->min_hv);
 }
 
@@ -95,7 +96,7 @@ static const target targets[] = {
     static void test_quality_##i(void **state)                                                     \
     {                                                                                               \
         (void)state;                                                                                \
-        quality(&targets[i], full() ? 31 : 5, 1);                                                   \
+        quality(&targets[i], full() ? 31 : 5);                                                      \
     }
 QTEST(0)
 QTEST(1)
@@ -104,23 +105,11 @@ QTEST(3)
 QTEST(4)
 QTEST(5)
 
-/* Not part of the issue's thresholds: DTLZ1 (M = 2, n = 6), reference median 0.87287; printed in the
- * full study only. */
-static void test_quality_dtlz1_report(void **state)
-{
-    (void)state;
-    if (!full())
-        skip();
-    target t = {"DTLZ1", "data/pareto-fronts/DTLZ1.2D.pf", 0.0};
-    quality(&t, 31, 0);
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_quality_0), cmocka_unit_test(test_quality_1), cmocka_unit_test(test_quality_2),
         cmocka_unit_test(test_quality_3), cmocka_unit_test(test_quality_4), cmocka_unit_test(test_quality_5),
-        cmocka_unit_test(test_quality_dtlz1_report),
     };
     return cmocka_run_group_tests_name(full() ? "nsga2_quality (full)" : "nsga2_quality (reduced)", tests, NULL,
                                        NULL);
