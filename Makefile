@@ -1,7 +1,8 @@
 # hillwalk — plain GNU Make.  `make` builds, `make test` runs every test, `make run` runs the main job,
-# `make bench` runs the benchmarks, `make asan` builds and tests with the sanitizers, `make deps`
-# installs the Debian packages.  Every module folder is one static library built from its *.c files;
-# every test/test_*.c is one cmocka binary; every bench/bench_*.c is one benchmark binary.
+# `make bench` runs the benchmarks, `make asan` builds and tests with the sanitizers, `make
+# check-layers` checks the module layering, `make deps` installs the Debian packages.  Every module
+# folder is one static library built from its *.c files; every test/test_*.c is one cmocka binary;
+# every bench/bench_*.c is one benchmark binary.
 
 MODULES   := core muscle contact control model gait study report nsga2 dds apps
 BUILD     ?= build
@@ -42,7 +43,7 @@ BENCH_BINS := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRCS))
 HILLWALK   := $(BUILD)/hillwalk
 
 .SECONDARY:
-.PHONY: all deps check-deps test run bench asan clean check-quality
+.PHONY: all deps check-deps test run bench asan clean check-quality check-layers
 .DEFAULT_GOAL := all
 
 all: $(HILLWALK) $(TEST_BINS) $(BENCH_BINS)
@@ -102,6 +103,12 @@ run: check-deps
 test: check-deps
 	@$(MAKE) --no-print-directory $(HILLWALK) $(TEST_BINS)
 	@HILLWALK=$(HILLWALK) scripts/runtests.sh $(TEST_BINS)
+
+# Includes follow the module order (core <- muscle/contact/control <- model <- gait <- study <- report
+# <- apps; nsga2 without physics), third-party headers stay behind their wrappers, and the nsga2
+# tests link without SUNDIALS (scripts/check-layers.sh says which file and line break a rule).
+check-layers: check-deps
+	@BUILD=$(BUILD) CC=$(CC) scripts/check-layers.sh
 
 check-quality: check-deps
 	@$(MAKE) --no-print-directory $(TEST_BINS)
