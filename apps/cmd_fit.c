@@ -17,7 +17,6 @@
 #include <time.h>
 
 #include "apps/cmds.h"
-#include "gait/anthro.h"
 #include "gait/refdata.h"
 #include "report/clamped_out.h"
 #include "study/clamped.h"
@@ -185,7 +184,7 @@ int hw_cmd_fit(int argc, char **argv)
     }
     hw_participant pp[HW_MAX_PARTICIPANTS];
     int np = 0;
-    if (hw_anthro_participants_load(o.participants, pp, HW_MAX_PARTICIPANTS, &np, err, sizeof err)) {
+    if (hw_refdata_participants_load(o.participants, pp, HW_MAX_PARTICIPANTS, &np, err, sizeof err)) {
         fprintf(stderr, "hillwalk fit: %s\n", err);
         return 2;
     }

@@ -6,7 +6,6 @@
 #include <stdlib.h>
 #include <time.h>
 
-#include "gait/anthro.h"
 #include "gait/refdata.h"
 #include "study/clamped.h"
 
@@ -29,8 +28,8 @@ int main(int argc, char **argv)
     int np = 0;
     if (hw_refdata_load(&ref, "data/reference/winter1991_normal.csv", err, sizeof err) ||
         hw_clamped_load(&m, "data/models/endo2012_clamped.yaml", err, sizeof err) ||
-        hw_anthro_participants_load("data/participants.csv", p, HW_MAX_PARTICIPANTS, &np, err,
-                                    sizeof err)) {
+        hw_refdata_participants_load("data/participants.csv", p, HW_MAX_PARTICIPANTS, &np, err,
+                                     sizeof err)) {
         fprintf(stderr, "bench_fit: %s (run from the repository root)\n", err);
         return 1;
     }

@@ -1,4 +1,4 @@
-/* hillwalk — reference gait data loader and resampling.
+/* hillwalk — reference gait data loader and resampling; the participants file.
  * Format: see gait/refdata.h and data/reference/README.md. */
 #include "gait/refdata.h"
 
@@ -494,4 +494,59 @@ void hw_refdata_dpercent(const double in[HW_REF_N], double out[HW_REF_N])
     for (int i = 0; i < m; i++)
         out[i] = 0.5 * (in[(i + 1) % m] - in[(i + m - 1) % m]);
     out[m] = out[0];
+}
+
+/* ---- participants ----------------------------------------------------------------------------- */
+
+int hw_refdata_participants_load(const char *path, hw_participant *p, int max, int *count,
+                                 char *err, size_t n)
+{
+    HW_ASSERT(p != NULL && count != NULL);
+    *count = 0;
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return hw_errorf(err, n, HW_ERR_IO, "%s: cannot read participants file (%s)", path,
+                         strerror(errno));
+    char line[512];
+    int lineno = 0, header = 0, st = 0;
+    while (fgets(line, sizeof line, f)) {
+        lineno++;
+        char *l = trim(line);
+        size_t ll = strlen(l);
+        if (ll && l[ll - 1] == '\n')
+            l[--ll] = '\0';
+        if (!*l || l[0] == '#')
+            continue;
+        if (!header) {
+            if (strcmp(l, "participant,mass_kg,speed_m_per_s,cm_height_m,leg_length_m") != 0) {
+                st = hw_errorf(err, n, HW_ERR_PARSE,
+                               "%s:%d: header '%s', expected "
+                               "participant,mass_kg,speed_m_per_s,cm_height_m,leg_length_m",
+                               path, lineno, l);
+                break;
+            }
+            header = 1;
+            continue;
+        }
+        if (*count >= max) {
+            st = hw_errorf(err, n, HW_ERR_LIMIT, "%s:%d: more than %d participants", path, lineno,
+                           max);
+            break;
+        }
+        hw_participant q;
+        char extra;
+        if (sscanf(l, "%d,%lf,%lf,%lf,%lf%c", &q.id, &q.mass, &q.speed, &q.cm_height,
+                   &q.leg_length, &extra) != 5 ||
+            !(q.mass > 0) || !(q.speed > 0) || !(q.cm_height > 0) || !(q.leg_length > 0) ||
+            !isfinite(q.mass + q.speed + q.cm_height + q.leg_length)) {
+            st = hw_errorf(err, n, HW_ERR_PARSE,
+                           "%s:%d: '%s', expected id and four finite numbers > 0", path, lineno, l);
+            break;
+        }
+        p[(*count)++] = q;
+    }
+    fclose(f);
+    if (st == 0 && !header)
+        st = hw_errorf(err, n, HW_ERR_PARSE, "%s: no header line", path);
+    return st;
 }

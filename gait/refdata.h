@@ -1,5 +1,5 @@
-/* hillwalk — human gait-cycle reference data (joint angles, moments, GRF).  The study participants
- * and the anthropometric scaling are in gait/anthro.h.
+/* hillwalk — human gait-cycle reference data (joint angles, moments, GRF) and the study participants.
+ * The anthropometric scaling from a participant's measures is in model/anthro.h.
  *
  * File format ("hillwalk-refdata 1", documented in data/reference/README.md): a CSV file with
  *   #! hillwalk-refdata 1                         (required first directive)
@@ -70,5 +70,22 @@ void hw_refdata_other_leg(const hw_refdata *r, int col, double out[HW_REF_N]);
 /* Periodic derivative d/d(percent) of a 101-point cycle (central differences on 0..99, out[100] =
  * out[0]); units per percent of the cycle. */
 void hw_refdata_dpercent(const double in[HW_REF_N], double out[HW_REF_N]);
+
+/* ---- participants (thesis Table A.1) ---------------------------------------------------------- */
+
+typedef struct hw_participant {
+    int id;            /* 1-based */
+    double mass;       /* kg */
+    double speed;      /* self-selected walking speed, m/s */
+    double cm_height;  /* standing whole-body centre-of-mass height, m */
+    double leg_length; /* ground to hip joint standing, m */
+} hw_participant;
+
+#define HW_MAX_PARTICIPANTS 32
+
+/* Read data/participants.csv (header participant,mass_kg,speed_m_per_s,cm_height_m,leg_length_m;
+ * '#' comments).  Fills p[0..*count).  Errors "file:line: ...". */
+int hw_refdata_participants_load(const char *path, hw_participant *p, int max, int *count,
+                                 char *err, size_t n);
 
 #endif

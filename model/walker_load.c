@@ -37,7 +37,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "gait/anthro.h"
+#include "model/anthro.h"
 #include "model/sections.h"
 #include "model/walker.h"
 #include "model/walker_internal.h"

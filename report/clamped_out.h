@@ -11,7 +11,6 @@
 #include <stdint.h>
 #include <stdio.h>
 
-#include "gait/anthro.h"
 #include "gait/refdata.h"
 #include "study/clamped.h"
 

@@ -33,8 +33,8 @@
 #include <stdint.h>
 
 #include "core/hw.h"
-#include "gait/anthro.h"
 #include "gait/refdata.h"
+#include "model/anthro.h"
 
 #define HW_CLAMPED_MAX_UNITS 16
 #define HW_CLAMPED_NJ 3 /* joints: 0 hip, 1 knee, 2 ankle */

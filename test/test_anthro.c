@@ -1,6 +1,6 @@
-/* Human body measures (gait/anthro.c): the participants file (Table A.1), the Dempster leg scaling
- * against Winter's fractions, and the scaled 7-segment body against skeleton7.yaml's names and its
- * standing geometry (hip at leg length, heel and ball on the ground). */
+/* Anthropometric scaling (model/anthro.c): the Dempster leg scaling against Winter's fractions, and
+ * the scaled 7-segment body against skeleton7.yaml's names and its standing geometry (hip at leg
+ * length, heel and ball on the ground). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -12,7 +12,7 @@
 #include <string.h>
 
 #include "core/body.h"
-#include "gait/anthro.h"
+#include "model/anthro.h"
 
 #define NQ_MAX HW_MAX_Q
 
@@ -21,32 +21,6 @@ static void load7(hw_skeleton *s)
     char err[512] = "";
     if (hw_skeleton_load(s, "data/models/skeleton7.yaml", err, sizeof err) != 0)
         fail_msg("%s", err);
-}
-
-static void test_participants(void **state)
-{
-    (void)state;
-    hw_participant p[HW_MAX_PARTICIPANTS];
-    int n = 0;
-    char err[256];
-    assert_int_equal(hw_anthro_participants_load("data/participants.csv", p, HW_MAX_PARTICIPANTS,
-                                                 &n, err, sizeof err),
-                     0);
-    assert_int_equal(n, 9);
-    /* Table A.1, participant 1 and 9 */
-    assert_int_equal(p[0].id, 1);
-    assert_true(p[0].mass == 81.9 && p[0].leg_length == 0.99 && p[0].cm_height == 1.08);
-    assert_true(p[8].mass == 62.7 && p[8].speed == 1.38);
-    /* Table A.1 prints the mean mass as 65.3 kg; the nine masses give 65.36 (the thesis truncates):
-       0.1 kg tolerance */
-    double mean = 0;
-    for (int i = 0; i < n; i++)
-        mean += p[i].mass / n;
-    assert_true(fabs(mean - 65.3) < 0.1);
-    assert_int_equal(hw_anthro_participants_load("data/reference/winter1991_normal.csv", p,
-                                                 HW_MAX_PARTICIPANTS, &n, err, sizeof err),
-                     HW_ERR_PARSE);
-    assert_non_null(strstr(err, "header"));
 }
 
 static void test_anthropometry(void **state)
@@ -112,7 +86,6 @@ static void test_scaled_dempster(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_participants),
         cmocka_unit_test(test_anthropometry),
         cmocka_unit_test(test_scaled_dempster),
     };

@@ -14,8 +14,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "gait/anthro.h"
 #include "gait/refdata.h"
+#include "model/anthro.h"
 #include "muscle/sec.h"
 #include "report/report.h"
 #include "study/clamped.h"
@@ -36,7 +36,7 @@ static int setup(void **state)
     int n = 0;
     if (hw_refdata_load(&REF, "data/reference/winter1991_normal.csv", err, sizeof err) ||
         hw_clamped_load(&MODEL, "data/models/endo2012_clamped.yaml", err, sizeof err) ||
-        hw_anthro_participants_load("data/participants.csv", p, HW_MAX_PARTICIPANTS, &n, err, sizeof err)) {
+        hw_refdata_participants_load("data/participants.csv", p, HW_MAX_PARTICIPANTS, &n, err, sizeof err)) {
         print_error("%s\n", err);
         return -1;
     }

@@ -1,4 +1,4 @@
-/* core/json: the streaming JSON writer.  Exact layout of a small document, non-finite numbers as
+/* report/json: the streaming JSON writer.  Exact layout of a small document, non-finite numbers as
  * null, %.17g round trip, string escaping, misuse errors, I/O errors, and the project's own strict
  * reader (hw_report_build) accepting what the writer produces. */
 #include <setjmp.h>

@@ -1,5 +1,6 @@
 /* Reference-data loader (gait/refdata.c): the shipped Winter file, periodic resampling against a
- * closed form, the 50 % shift of the second leg, every validation error path with file:line:column. */
+ * closed form, the 50 % shift of the second leg, every validation error path with file:line:column,
+ * and the participants file (Table A.1). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -171,6 +172,32 @@ static void test_error_paths_name_line_and_column(void **state)
     assert_non_null(strstr(e2, "no/such/file.csv"));
 }
 
+static void test_participants(void **state)
+{
+    (void)state;
+    hw_participant p[HW_MAX_PARTICIPANTS];
+    int n = 0;
+    char err[256];
+    assert_int_equal(hw_refdata_participants_load("data/participants.csv", p, HW_MAX_PARTICIPANTS,
+                                                  &n, err, sizeof err),
+                     0);
+    assert_int_equal(n, 9);
+    /* Table A.1, participant 1 and 9 */
+    assert_int_equal(p[0].id, 1);
+    assert_true(p[0].mass == 81.9 && p[0].leg_length == 0.99 && p[0].cm_height == 1.08);
+    assert_true(p[8].mass == 62.7 && p[8].speed == 1.38);
+    /* Table A.1 prints the mean mass as 65.3 kg; the nine masses give 65.36 (the thesis truncates):
+       0.1 kg tolerance */
+    double mean = 0;
+    for (int i = 0; i < n; i++)
+        mean += p[i].mass / n;
+    assert_true(fabs(mean - 65.3) < 0.1);
+    assert_int_equal(hw_refdata_participants_load("data/reference/winter1991_normal.csv", p,
+                                                  HW_MAX_PARTICIPANTS, &n, err, sizeof err),
+                     HW_ERR_PARSE);
+    assert_non_null(strstr(err, "header"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -178,6 +205,7 @@ int main(void)
         cmocka_unit_test(test_resampling_matches_closed_form),
         cmocka_unit_test(test_other_leg_is_shifted_half_cycle),
         cmocka_unit_test(test_error_paths_name_line_and_column),
+        cmocka_unit_test(test_participants),
     };
     return cmocka_run_group_tests_name("refdata", tests, NULL, NULL);
 }

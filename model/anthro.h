@@ -1,13 +1,12 @@
-/* hillwalk — human body measures: the study participants (thesis Table A.1) and the Winter/Dempster
- * anthropometric scaling from a participant's mass and leg length (one leg's segments for the
- * clamped study, the 7-segment skeleton).
+/* hillwalk — the Winter/Dempster anthropometric scaling of a body from its mass and leg length: the
+ * 7-segment skeleton (a walker's `anthropometry:` section) and one leg's segments (the clamped study).
  *
  * The fractions: Winter (2009) Table 4.1 (Dempster's segment masses, COM and radius-of-gyration
  * fractions) and Fig. 4.1 (height fractions, Drillis & Contini).  Height from leg length (ground to
  * greater trochanter): H = L_leg / 0.530.  hw_anthro_leg_scaled and hw_anthro_skeleton_scaled use the
  * same fractions, so both scale a participant the same way. */
-#ifndef HW_GAIT_ANTHRO_H
-#define HW_GAIT_ANTHRO_H
+#ifndef HW_MODEL_ANTHRO_H
+#define HW_MODEL_ANTHRO_H
 
 #include <stddef.h>
 
@@ -30,23 +29,6 @@
 #define HW_ANTHRO_THIGH_RG 0.323
 #define HW_ANTHRO_SHANK_RG 0.302
 #define HW_ANTHRO_FOOT_RG 0.475
-
-/* ---- participants (thesis Table A.1) ---------------------------------------------------------- */
-
-typedef struct hw_participant {
-    int id;            /* 1-based */
-    double mass;       /* kg */
-    double speed;      /* self-selected walking speed, m/s */
-    double cm_height;  /* standing whole-body centre-of-mass height, m */
-    double leg_length; /* ground to hip joint standing, m */
-} hw_participant;
-
-#define HW_MAX_PARTICIPANTS 32
-
-/* Read data/participants.csv (header participant,mass_kg,speed_m_per_s,cm_height_m,leg_length_m;
- * '#' comments).  Fills p[0..*count).  Errors "file:line: ...". */
-int hw_anthro_participants_load(const char *path, hw_participant *p, int max, int *count,
-                                char *err, size_t n);
 
 /* ---- one leg ---------------------------------------------------------------------------------- */
 
