@@ -11,6 +11,8 @@
  * T/4, T/2 and 3T/4 ... stretch at first to l_opt, contract and then return", Fig. B-2) nor k'; we use
  * half cosines joined at the peak (C¹) and a peak force `force`·Fmax. */
 #include <math.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "study/appendix_b.h"
 
@@ -130,4 +132,58 @@ int hw_appendix_b_minima(const hw_appendix_b_config *c, int input, double lo, do
     }
     if (st) return st;
     return found < max ? found : max;
+}
+
+int hw_appendix_b_sweep_run(hw_appendix_b_sweep *s, const hw_appendix_b_config *c, double lo,
+                            double hi, int n)
+{
+    HW_ASSERT(s != NULL && c != NULL);
+    memset(s, 0, sizeof *s);
+    if (n < 3 || !(lo > 0) || !(hi > lo))
+        return HW_ERR_INVALID;
+    s->n = n;
+    s->lo = lo;
+    s->hi = hi;
+    s->k = malloc(sizeof(double) * (size_t)n);
+    int oom = s->k == NULL;
+    for (int in = 0; in < HW_APPENDIX_B_NIN; in++) {
+        s->cost[in] = malloc(sizeof(double) * (size_t)n);
+        s->a_max[in] = malloc(sizeof(double) * (size_t)n);
+        oom |= s->cost[in] == NULL || s->a_max[in] == NULL;
+    }
+    if (oom)
+        return HW_ERR_NOMEM;
+    for (int in = 0; in < HW_APPENDIX_B_NIN; in++) {
+        hw_appendix_b_result r;
+        if (hw_appendix_b_cost(c, in, 1.0, &r))
+            return HW_ERR_INVALID;
+        s->cost_k1[in] = r.cost;
+        for (int i = 0; i < n; i++) {
+            s->k[i] = lo + (hi - lo) * i / (n - 1);
+            if (hw_appendix_b_cost(c, in, s->k[i], &r))
+                return HW_ERR_INVALID;
+            s->cost[in][i] = r.cost;
+            s->a_max[in][i] = r.a_max;
+            if (r.a_max > s->a_worst)
+                s->a_worst = r.a_max;
+        }
+        s->nmin[in] = hw_appendix_b_minima(c, in, lo, hi, n, s->k_min[in], s->cost_min[in],
+                                           HW_APPENDIX_B_MAX_MIN);
+        if (s->nmin[in] < 0)
+            return s->nmin[in];
+    }
+    return 0;
+}
+
+void hw_appendix_b_sweep_deinit(hw_appendix_b_sweep *s)
+{
+    if (s == NULL)
+        return;
+    free(s->k);
+    s->k = NULL;
+    for (int in = 0; in < HW_APPENDIX_B_NIN; in++) {
+        free(s->cost[in]);
+        free(s->a_max[in]);
+        s->cost[in] = s->a_max[in] = NULL;
+    }
 }

@@ -42,4 +42,30 @@ int hw_appendix_b_cost(const hw_appendix_b_config *c, int input, double k_ratio,
 int hw_appendix_b_minima(const hw_appendix_b_config *c, int input, double lo, double hi, int n,
                          double *k_min, double *cost_min, int max);
 
+/* ---- the study: the three inputs over a range of stiffness ratios ----------------------------- */
+
+#define HW_APPENDIX_B_NIN 3     /* inputs: peak at T/4, T/2, 3T/4 */
+#define HW_APPENDIX_B_MAX_MIN 4 /* local minima kept per input */
+
+typedef struct hw_appendix_b_sweep {
+    int n;                                  /* stiffness ratios */
+    double lo, hi;                          /* k/k' range */
+    double *k;                              /* (n) k/k', evenly spaced on [lo, hi] */
+    double *cost[HW_APPENDIX_B_NIN];        /* (n) cost per input, s */
+    double *a_max[HW_APPENDIX_B_NIN];       /* (n) largest required activation per input */
+    double cost_k1[HW_APPENDIX_B_NIN];      /* cost at k = k', s */
+    double a_worst;                         /* largest a_max over the sweep (> 1: infeasible) */
+    int nmin[HW_APPENDIX_B_NIN];            /* local minima found per input (at most MAX_MIN kept) */
+    double k_min[HW_APPENDIX_B_NIN][HW_APPENDIX_B_MAX_MIN];
+    double cost_min[HW_APPENDIX_B_NIN][HW_APPENDIX_B_MAX_MIN];
+} hw_appendix_b_sweep;
+
+/* Cost curves of the three inputs at n >= 3 stiffness ratios on [lo, hi] (0 < lo < 1 < hi), their
+ * cost at k = k' and their local minima (hw_appendix_b_minima on the same grid).  *s is caller
+ * storage; the curves are allocated (hw_appendix_b_sweep_deinit frees them, also after a failure).
+ * 0, HW_ERR_NOMEM, or HW_ERR_INVALID (the CE would have to shorten faster than v_max). */
+int hw_appendix_b_sweep_run(hw_appendix_b_sweep *s, const hw_appendix_b_config *c, double lo,
+                            double hi, int n);
+void hw_appendix_b_sweep_deinit(hw_appendix_b_sweep *s);
+
 #endif
