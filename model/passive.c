@@ -4,6 +4,9 @@
 #include <math.h>
 #include <string.h>
 
+#include "core/doc.h"
+#include "model/sections.h"
+
 void hw_passive_default_params(hw_passive_params *p)
 {
     memset(p, 0, sizeof *p);
@@ -15,6 +18,18 @@ void hw_passive_default_params(hw_passive_params *p)
     p->c_joint = 30.0;
     p->drop = 0.02;
     p->keep_velocity = 0;
+}
+
+int hw_passive_load_skeleton(hw_skeleton *s, const char *path, char *err, size_t n)
+{
+    hw_doc *doc = hw_doc_load(path, err, n);
+    if (!doc)
+        return HW_ERR_PARSE;
+    int st = hw_sections_check(doc, err, n);
+    if (st == 0)
+        st = hw_skeleton_from_doc(s, doc, err, n);
+    hw_doc_destroy(&doc);
+    return st;
 }
 
 int hw_passive_init(hw_passive *pm, const hw_skeleton *s, const hw_passive_params *p, char *err, size_t n)
