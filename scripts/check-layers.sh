@@ -9,8 +9,9 @@
 #   3. anything but apps includes dds/ (the DDS layer may include dds/, nsga2/ and core/hw.h only);
 #   4. a private header (*internal.h) is included from outside its folder (test/ may);
 #   5. a third-party header is included outside the one place that wraps it: SUNDIALS and KLU in
-#      core/sim*.c (and core/sim_internal.h), libyaml in core/doc.c, Cyclone DDS in dds/, NLopt in
-#      study/, cmocka in test/;
+#      core/sim*.c and core/sim_internal.h (and the integrator's white-box tests test/test_sim*.c,
+#      which compare its kernels with the library's), libyaml in core/doc.c, Cyclone DDS in dds/,
+#      NLopt in study/, cmocka in test/;
 # and 6. links the nsga2 test programs against libnsga2.a and core/hw.o alone (no libcore.a, no
 #      SUNDIALS, no NLopt or libyaml): nsga2 must need nothing of the physics.
 # test/ and bench/ may include every module.  Usage: scripts/check-layers.sh [--no-link]
@@ -84,8 +85,8 @@ third_party() {
     case $hdr in
     cvode/* | cvodes/* | arkode/* | ida/* | nvector/* | sundials/* | sunlinsol/* | sunmatrix/* | \
         sunnonlinsol/* | klu.h | btf.h | amd.h | colamd.h | suitesparse/*)
-        case $file in core/sim*.c | core/sim_internal.h) return 0 ;; esac
-        REASON="SUNDIALS/KLU headers belong in core/sim*.c only" ;;
+        case $file in core/sim*.c | core/sim_internal.h | test/test_sim*.c) return 0 ;; esac
+        REASON="SUNDIALS/KLU headers belong in core/sim*.c only (and the integrator's white-box tests, test/test_sim*.c)" ;;
     yaml.h)
         [ "$file" = core/doc.c ] && return 0
         REASON="libyaml belongs in core/doc.c only" ;;

@@ -2,7 +2,7 @@
  * the GH2010 joint soft limits.  Physics is checked against closed
  * forms (harmonic half-periods, Eq. 2.4 numbers), conservation (energy returned = energy stored,
  * power balance), an independent bisection of the junction force balance, virtual work (torque =
- * −∂V/∂θ by finite differences) and continuity sweeps (the model-file sections: test_sec_doc). */
+ * −∂V/∂θ by finite differences) and continuity sweeps (the model-file sections: test_sec_load). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>

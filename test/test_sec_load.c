@@ -1,6 +1,7 @@
-/* The model-file sections of muscle/sec.h (secs, achilles, ligaments, joint_limits): a valid file
- * read into the numbers it states, every kind of bad entry refused with a file:line message, and the
- * links between clutches, junctions and muscles (the laws themselves: test_sec). */
+/* The model-file sections of muscle/sec.h read by muscle/sec_load.c (secs, achilles, ligaments,
+ * joint_limits): a valid file read into the numbers it states, every kind of bad entry refused with a
+ * file:line message, and the links between clutches, junctions and muscles (the laws themselves:
+ * test_sec). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -186,5 +187,5 @@ int main(void)
         cmocka_unit_test(test_sec_doc_errors),
         cmocka_unit_test(test_sec_doc_muscle_link),
     };
-    return cmocka_run_group_tests_name("sec_doc", tests, load_skel, NULL);
+    return cmocka_run_group_tests_name("sec_load", tests, load_skel, NULL);
 }
