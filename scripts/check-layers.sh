@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # hillwalk layering check (make check-layers; run in CI).  Fails, naming file:line, when
 #   1. an #include "dir/x.h" points upward or sideways against the module order
-#        core <- muscle, contact, control <- model <- gait <- study <- report <- apps
+#        core <- muscle, contact, control <- model <- gait <- study <- report, dds <- apps
 #      (a module includes its own folder and folders of a lower rank only; muscle, contact and control
-#      share a rank and do not include each other);
+#      share a rank and do not include each other, nor do report and dds);
 #   2. nsga2 includes anything of the physics (it may include nsga2/ and core/hw.h only), or a module
 #      below study includes nsga2 (a study may use it; model, gait and the laws may not);
-#   3. anything but apps includes dds/ (the DDS layer may include dds/, nsga2/ and core/hw.h only);
+#   3. anything but apps includes dds/ (dds publishes walks, their gait summaries and nsga2 progress:
+#      it may include everything below report, and nsga2);
 #   4. a private header (*internal.h) is included from outside its folder (test/ may);
 #   5. a third-party header is included outside the one place that wraps it: SUNDIALS and KLU in
 #      core/sim*.c and core/sim_internal.h (and the integrator's white-box tests test/test_sim*.c,
@@ -25,8 +26,8 @@ LINK=1
 [ "${1:-}" = "--no-link" ] && LINK=0
 
 declare -A RANK=([core]=0 [muscle]=1 [contact]=1 [control]=1 [model]=2 [gait]=3 [study]=4
-                 [report]=5 [apps]=6)
-ORDER="core <- muscle, contact, control <- model <- gait <- study <- report <- apps"
+                 [report]=5 [dds]=5 [apps]=6)
+ORDER="core <- muscle, contact, control <- model <- gait <- study <- report, dds <- apps"
 
 fail=0
 bad() { # file line message
@@ -48,10 +49,6 @@ why_not() {
         [ "$path" = core/hw.h ] && return 0
         REASON="nsga2 depends on nothing of the physics: it may include nsga2/ and core/hw.h only"
         return 0 ;;
-    dds)
-        case $path in core/hw.h | nsga2/*) return 0 ;; esac
-        REASON="the DDS layer may include dds/, nsga2/ and core/hw.h only"
-        return 0 ;;
     esac
     case $to in
     nsga2)
@@ -60,7 +57,7 @@ why_not() {
         return 0 ;;
     dds)
         [ "$from" = apps ] && return 0
-        REASON="only apps may include dds/"
+        REASON="only apps may include dds/ ($ORDER)"
         return 0 ;;
     esac
     if [ -z "${RANK[$from]:-}" ]; then
@@ -110,6 +107,8 @@ for f in $files; do
         if [[ $text =~ ^[[:space:]]*#[[:space:]]*include[[:space:]]*\"([^\"]+)\" ]]; then
             path=${BASH_REMATCH[1]}
             if [[ $path != */* ]]; then
+                # dds/: the types idlc generates from dds/*.idl into $(BUILD)/dds/gen
+                if [ "$from" = dds ] && [ -f "dds/${path%.h}.idl" ]; then continue; fi
                 bad "$f" "$line" "#include \"$path\": project headers are included as \"folder/file.h\""
                 continue
             fi
