@@ -21,7 +21,7 @@
  *   initial.q.<coord>_deg, initial.qd.<coord>_deg   joint name; _deg: degrees, angles only
  *   muscles.list.<muscle>.<key>   Fmax, l_opt, v_max (l_opt/s), l_slack, w, c, N, K, k_se, eps_ref,
  *                                 tau, s_min, s_max, a_pre, slow_twitch, mass, pe, be
- *                                 (muscle/muscle_doc.c; checked as there, and by hw_hill_check)
+ *                                 (muscle/muscle_load.c; checked as there, and by hw_hill_check)
  *   controllers.s_min, controllers.s_max      0 <= s_min < s_max <= 1
  *   controllers.terms.<term>.<key>   kp, kd, gain, x0 (rad or the sensor's unit), x0_deg, delay
  *                                 (s, 0..1): every leg copy of the named term (and every term of
