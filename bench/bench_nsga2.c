@@ -183,7 +183,7 @@ static double batch_time(hw_nsga2_eval_fn fn, int workers, int n, int reps)
     hw_nsga2_pool *pool = NULL;
     char err[256];
     if (workers > 0) {
-        hw_nsga2_pool_def d = {workers, 0.0};
+        hw_nsga2_pool_def d = {workers, 0.0, NULL, NULL};
         if (hw_nsga2_pool_create(&pool, &d, &prob, fn, NULL, err, sizeof err) != 0) {
             fprintf(stderr, "bench_nsga2: %s\n", err);
             exit(1);

@@ -19,7 +19,8 @@
     X(HW_ERR_LIMIT, -8, "capacity exceeded")                                   \
     X(HW_ERR_NUMERIC, -9, "numerical failure (matrix not positive definite)")  \
     X(HW_ERR_CHILD, -10, "worker process failed")                              \
-    X(HW_ERR_TIMEOUT, -11, "timed out")
+    X(HW_ERR_TIMEOUT, -11, "timed out")                                        \
+    X(HW_ERR_CANCELLED, -12, "cancelled")
 
 enum hw_status {
 #define HW_STATUS_ENUM(name, value, text) name = value,

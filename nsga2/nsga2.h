@@ -135,10 +135,15 @@ hw_nsga2_evaluator hw_nsga2_serial_evaluator(hw_nsga2_serial *s);
  * from outside or by its own crash, or exiting) is replaced and the evaluation re-run once on the
  * fresh child; only a second death fails it (status SIGNAL or LOST of that death), so a worker killed
  * from outside changes nothing in the run.  A child that exceeds `timeout` seconds on one evaluation
- * is killed with SIGKILL and replaced, and that evaluation fails at once (TIMEOUT). */
+ * is killed with SIGKILL and replaced, and that evaluation fails at once (TIMEOUT).
+ * cancel (optional) is asked at least every 50 ms during a batch; when it returns nonzero the busy
+ * children are killed and replaced, and the batch returns HW_ERR_CANCELLED with status[j] < 0 for
+ * every individual not evaluated (the others are complete). */
 typedef struct hw_nsga2_pool_def {
     int workers;    /* 0 = sysconf(_SC_NPROCESSORS_ONLN) */
     double timeout; /* seconds per evaluation; <= 0 = no limit */
+    int (*cancel)(void *ctx); /* NULL = never cancelled */
+    void *cancel_ctx;
 } hw_nsga2_pool_def;
 
 /* Counters of a pool since creation. */
@@ -152,7 +157,7 @@ typedef struct hw_nsga2_pool_stats {
 
 typedef struct hw_nsga2_pool hw_nsga2_pool;
 
-/* Defaults: workers 0 (one per core), no timeout. */
+/* Defaults: workers 0 (one per core), no timeout, no cancel. */
 hw_nsga2_pool_def hw_nsga2_default_pool_def(void);
 /* Fork the workers.  fn and ctx are used in the children (inherited by fork, never sent): each child
  * sees *ctx as it was when it was forked (at creation, or later when it replaces a dead worker), so

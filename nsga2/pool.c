@@ -4,9 +4,9 @@
  * Protocol (native binary doubles, so results are bit-exact): the master sends the nvar doubles of
  * one individual; the worker answers an int32 return code followed by nobj + ncon doubles.  One
  * request is outstanding per worker; the master multiplexes with poll() and enforces a per-evaluation
- * deadline.  A worker that dies during an evaluation (EOF) is reaped and replaced by a fresh one, and
- * the evaluation is sent again, once, to that fresh worker; if it dies again the evaluation is
- * recorded as SIGNAL (with the signal) or LOST (with the exit status) of that second death.  The
+ * deadline (and asks the caller's cancel hook, if any, every 50 ms).  A worker that dies during an
+ * evaluation (EOF) is reaped and replaced by a fresh one, and the evaluation is sent again, once, to
+ * that fresh worker; if it dies again the evaluation is recorded as SIGNAL (with the signal) or LOST (with the exit status) of that second death.  The
  * master cannot tell a kill from outside (a user, the OOM killer) from a crash of the evaluation
  * itself (a segfault may be either), so it treats every death alike: an evaluation that crashes by
  * itself crashes twice and fails with its reason, one whose worker was killed is re-run and gives the
@@ -40,6 +40,8 @@ typedef struct worker {
 struct hw_nsga2_pool {
     int nw;
     double timeout;
+    int (*cancel)(void *ctx);
+    void *cancel_ctx;
     int nvar, nobj, ncon;
     hw_nsga2_eval_fn fn;
     void *ctx;
@@ -55,7 +57,7 @@ struct hw_nsga2_pool {
 
 hw_nsga2_pool_def hw_nsga2_default_pool_def(void)
 {
-    hw_nsga2_pool_def d = {0, 0.0};
+    hw_nsga2_pool_def d = {0, 0.0, NULL, NULL};
     return d;
 }
 
@@ -205,6 +207,8 @@ int hw_nsga2_pool_create(hw_nsga2_pool **out, const hw_nsga2_pool_def *def, cons
         return HW_ERR_NOMEM;
     p->nw = nw;
     p->timeout = def->timeout;
+    p->cancel = def->cancel;
+    p->cancel_ctx = def->cancel_ctx;
     p->nvar = prob->nvar;
     p->nobj = prob->nobj;
     p->ncon = prob->ncon;
@@ -305,6 +309,8 @@ static int pool_batch(void *ctx, const hw_nsga2_problem *prob, int n, const doub
     }
     if (n > 0)
         memset(p->tries, 0, (size_t)n);
+    for (int j = 0; j < n; j++)
+        status[j] = -1; /* not evaluated yet */
     int next = 0, done = 0, st;
     for (int i = 0; i < p->nw && next < n; i++)
         if ((st = dispatch(p, i, next++, x)) != 0)
@@ -325,9 +331,20 @@ static int pool_batch(void *ctx, const hw_nsga2_problem *prob, int n, const doub
                 }
             }
         int ms = wait < 0.0 ? -1 : (int)(wait * 1000.0) + 1;
+        if (p->cancel && (ms < 0 || ms > 50))
+            ms = 50;
         int k = poll(p->pfd, (nfds_t)np, ms);
         if (k < 0 && errno != EINTR)
             return HW_ERR_CHILD;
+        if (p->cancel && p->cancel(p->cancel_ctx)) {
+            for (int i = 0; i < p->nw; i++)
+                if (p->w[i].job >= 0) {
+                    bury(p, i, 1);
+                    if ((st = respawn(p, i)) != 0)
+                        return st;
+                }
+            return HW_ERR_CANCELLED;
+        }
         for (int q = 0; q < np && k > 0; q++) {
             if (p->pfd[q].revents == 0)
                 continue;

@@ -116,7 +116,7 @@ static void test_pool_failures_batch(void **state)
     (void)state;
     double lo[2] = {0, 0}, hi[2] = {1, 1};
     hw_nsga2_problem prob = {2, 2, 0, lo, hi};
-    hw_nsga2_pool_def d = {2, 0.2};
+    hw_nsga2_pool_def d = {2, 0.2, NULL, NULL};
     hw_nsga2_pool *pool;
     char err[256];
     assert_int_equal(hw_nsga2_pool_create(&pool, &d, &prob, faulty, NULL, err, sizeof err), 0);
@@ -245,7 +245,7 @@ static void test_killed_workers_rerun(void **state)
         c.seed = 2024;
         char err[256];
         hw_nsga2_pool *pool;
-        hw_nsga2_pool_def d = {workers, 0.0};
+        hw_nsga2_pool_def d = {workers, 0.0, NULL, NULL};
         assert_int_equal(hw_nsga2_pool_create(&pool, &d, &b.prob, killable_eval, &kc, err, sizeof err), 0);
         hw_nsga2_evaluator ev = hw_nsga2_pool_evaluator(pool);
         hw_nsga2 *run;
@@ -319,7 +319,7 @@ static void test_run_survives_failures(void **state)
     hw_nsga2 *run;
     char err[256];
     hw_nsga2_pool *pool = NULL;
-    hw_nsga2_pool_def d = {2, 0.1};
+    hw_nsga2_pool_def d = {2, 0.1, NULL, NULL};
     assert_int_equal(hw_nsga2_pool_create(&pool, &d, &prob, faulty, NULL, err, sizeof err), 0);
     hw_nsga2_evaluator ev = hw_nsga2_pool_evaluator(pool);
     assert_int_equal(hw_nsga2_create(&run, &c, &prob, err, sizeof err), 0);
@@ -413,11 +413,67 @@ static void test_fatal_backend_and_bad_pool(void **state)
     assert_non_null(strstr(err, "evaluator"));
     hw_nsga2_destroy(&run);
     hw_nsga2_pool *pool = NULL;
-    hw_nsga2_pool_def d = {5000, 0};
+    hw_nsga2_pool_def d = {5000, 0, NULL, NULL};
     assert_int_equal(hw_nsga2_pool_create(&pool, &d, &b.prob, hw_nsga2_bench_eval, &b, err, sizeof err),
                      HW_ERR_INVALID);
     assert_null(pool);
     hw_nsga2_pool_destroy(&pool); /* NULL-safe */
+}
+
+/* An evaluation that sleeps 1 s unless x[0] < 0.5 (then it returns at once). */
+static int slow_unless_small(void *ctx, const double *x, double *f, double *g)
+{
+    (void)ctx, (void)g;
+    if (x[0] >= 0.5) {
+        struct timespec t = {1, 0};
+        nanosleep(&t, NULL);
+    }
+    f[0] = x[0];
+    f[1] = x[1];
+    return 0;
+}
+
+static double mono_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* Cancels once 0.2 s have passed since *ctx (a start time). */
+static int cancel_after(void *ctx)
+{
+    return mono_s() - *(const double *)ctx > 0.2;
+}
+
+/* A cancel hook stops a batch within its 50 ms polling: the quick individuals are complete, the slow
+ * ones report status < 0, and the pool evaluates the next batch normally on fresh children. */
+static void test_pool_cancel(void **state)
+{
+    (void)state;
+    double lo[2] = {0, 0}, hi[2] = {1, 1}, t0 = 0.0;
+    hw_nsga2_problem prob = {2, 2, 0, lo, hi};
+    hw_nsga2_pool_def d = {2, 0.0, cancel_after, &t0};
+    hw_nsga2_pool *pool;
+    char err[256];
+    assert_int_equal(hw_nsga2_pool_create(&pool, &d, &prob, slow_unless_small, NULL, err, sizeof err), 0);
+    hw_nsga2_evaluator ev = hw_nsga2_pool_evaluator(pool);
+    double x[8] = {0.1, 0.2, 0.9, 0.1, 0.2, 0.3, 0.8, 0.4}, f[8];
+    int st[4];
+    t0 = mono_s();
+    assert_int_equal(ev.eval_batch(ev.ctx, &prob, 4, x, f, NULL, st), HW_ERR_CANCELLED);
+    double took = mono_s() - t0;
+    assert_true(took > 0.2 && took < 0.6);
+    assert_int_equal(st[0], HW_NSGA2_EVAL_OK);
+    assert_true(f[0] == 0.1 && f[1] == 0.2);
+    assert_int_equal(st[2], HW_NSGA2_EVAL_OK);
+    assert_true(st[1] < 0 && st[3] < 0);
+    t0 = mono_s() + 100.0; /* no cancel during the next batch */
+    double y[4] = {0.3, 0.7, 0.4, 0.6};
+    assert_int_equal(ev.eval_batch(ev.ctx, &prob, 2, y, f, NULL, st), 0);
+    assert_true(st[0] == HW_NSGA2_EVAL_OK && st[1] == HW_NSGA2_EVAL_OK);
+    assert_true(f[0] == 0.3 && f[3] == 0.6);
+    hw_nsga2_pool_destroy(&pool);
 }
 
 int main(void)
@@ -429,6 +485,7 @@ int main(void)
         cmocka_unit_test(test_run_survives_failures),
         cmocka_unit_test(test_serial_failures),
         cmocka_unit_test(test_fatal_backend_and_bad_pool),
+        cmocka_unit_test(test_pool_cancel),
     };
     return cmocka_run_group_tests_name("nsga2_pool", tests, NULL, NULL);
 }
