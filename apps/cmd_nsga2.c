@@ -17,6 +17,8 @@
 #include <unistd.h>
 
 #include "apps/cmds.h"
+#include "apps/farm_kinds.h"
+#include "dds/farm.h"
 #include "dds/progress.h"
 #include "nsga2/nsga2.h"
 #include "report/json.h"
@@ -26,7 +28,7 @@ static const char *const USAGE =
     "       [--workers W|auto] [--timeout SEC] [--out DIR] [--resume | --force] [--nobj M] [--nvar N]\n"
     "       [--eta-c X] [--eta-m X] [--pc P] [--pm P] [--hv-ref a,b,..] [--ref-front FILE]\n"
     "       [--checkpoint-every G|Ts] [--eval-delay-ms D] [--progress | --quiet]\n"
-    "       [--live [--domain N] [--study-id ID] [--live-linger S]]\n"
+    "       [--live [--live-linger S]] [--farm [--farm-wait S]] [--domain N] [--study-id ID]\n"
     "  NAME: ZDT1 ZDT2 ZDT3 ZDT4 ZDT6 DTLZ1..DTLZ7 BNH SRN TNK OSY CONSTR\n"
     "  defaults: --pop 100 --evals 25000 --seed 1 --workers auto (one process per core; 0 = serial\n"
     "  in-process) --eta-c 20 --eta-m 20 --pc 0.9 --pm 1/n --out out/nsga2-NAME; --eval-delay-ms sleeps\n"
@@ -38,23 +40,10 @@ static const char *const USAGE =
     "  (default 1s: a killed run redoes at most about a second of work)\n"
     "  --live publishes each generation on DDS (reliable, transient-local; `hillwalk monitor`):\n"
     "  front (f1, f2) as (R, COT), hypervolume, evaluations; --live-linger keeps the last one\n"
-    "  available to late monitors S s after the run (default 0)";
-
-typedef struct cli_eval {
-    hw_nsga2_bench b;
-    int delay_ms;
-} cli_eval;
-
-static int cli_eval_fn(void *ctx, const double *x, double *f, double *g)
-{
-    cli_eval *c = ctx;
-    if (c->delay_ms > 0) {
-        struct timespec t = {c->delay_ms / 1000, (long)(c->delay_ms % 1000) * 1000000L};
-        while (nanosleep(&t, &t) != 0 && errno == EINTR)
-            ;
-    }
-    return hw_nsga2_bench_eval(&c->b, x, f, g);
-}
+    "  available to late monitors S s after the run (default 0)\n"
+    "  --farm evaluates on the `hillwalk worker` processes of the DDS domain instead of a local pool\n"
+    "  (same front as a serial run; workers may join, leave or be killed during the run); the run\n"
+    "  fails when no worker has been live for --farm-wait S s (default 60)";
 
 typedef struct cli_log {
     FILE *fp;
@@ -63,6 +52,7 @@ typedef struct cli_log {
     int nref;
     hw_progress *live; /* --live: the generation is published too (NULL = not) */
     int walkers;
+    const hw_farm *farm; /* --farm: walkers are its live slots */
 } cli_log;
 
 /* IGD of the feasible first front of pop against ref (NAN without a reference front). */
@@ -96,7 +86,8 @@ static int on_gen(void *ctx, const hw_nsga2_progress *p)
     fprintf(l->fp, ",%.17g,%.17g\n", p->hv, front_igd(p->pop, l->ref_front, l->nref));
     fflush(l->fp);
     char err[256];
-    if (l->live && hw_progress_publish(l->live, p, l->walkers, 1.0, err, sizeof err) != 0)
+    int walkers = l->farm ? hw_farm_slots(l->farm) : l->walkers;
+    if (l->live && hw_progress_publish(l->live, p, walkers, 1.0, err, sizeof err) != 0)
         fprintf(stderr, "hillwalk nsga2: --live: %s\n", err);
     return 0;
 }
@@ -275,7 +266,8 @@ int hw_cmd_nsga2(int argc, char **argv)
     long pop = 100, evals = -1, gens = -1, seed = 1, workers = -1, nobj = 0, nvar = 0, delay = 0;
     double eta_c = 20.0, eta_m = 20.0, pc = 0.9, pm = -1.0, timeout = 0.0, ckpt_seconds = 1.0;
     long ckpt_every = 1;
-    int resume = 0, force = 0, progress = isatty(STDERR_FILENO), live = 0;
+    int resume = 0, force = 0, progress = isatty(STDERR_FILENO), live = 0, farm = 0;
+    double farm_wait = 60.0;
     long domain = -1;
     double linger = 0.0;
     const char *study_id = NULL;
@@ -300,6 +292,9 @@ int hw_cmd_nsga2(int argc, char **argv)
             takes = 0;
         } else if (strcmp(a, "--live") == 0) {
             live = 1;
+            takes = 0;
+        } else if (strcmp(a, "--farm") == 0) {
+            farm = 1;
             takes = 0;
         } else if (v == NULL) {
             if (strncmp(a, "--", 2) == 0 && strlen(a) > 2)
@@ -334,6 +329,8 @@ int hw_cmd_nsga2(int argc, char **argv)
             bad = hw_cmd_parse_long(v, 0, 230, &domain);
         else if (strcmp(a, "--study-id") == 0)
             bad = v[0] == '\0' || strlen(v) > 63, study_id = v;
+        else if (strcmp(a, "--farm-wait") == 0)
+            bad = hw_cmd_parse_double(v, &farm_wait) || !(farm_wait > 0 && farm_wait <= 1e6);
         else if (strcmp(a, "--live-linger") == 0)
             bad = hw_cmd_parse_double(v, &linger) || linger < 0 || linger > 3600;
         else if (strcmp(a, "--eval-delay-ms") == 0)
@@ -374,7 +371,7 @@ int hw_cmd_nsga2(int argc, char **argv)
     if (evals > 0 && evals < pop)
         return hw_cmd_usage_error(cmd, USAGE, "--evals %ld is below the population size %ld", evals, pop);
     char err[512];
-    cli_eval ce;
+    hw_nsga2_cli_eval ce;
     ce.delay_ms = (int)delay;
     int st = hw_nsga2_bench_init(&ce.b, problem, (int)nobj, (int)nvar, err, sizeof err);
     if (st != 0)
@@ -460,12 +457,13 @@ int hw_cmd_nsga2(int argc, char **argv)
     cfg.identity.fields = idf;
     cfg.identity.nfields = 2;
     snprintf(path, sizeof path, "%s/log.csv", out);
-    cli_log lg = {NULL, m, ref_front, nref, NULL, 1};
+    cli_log lg = {NULL, m, ref_front, nref, NULL, 1, NULL};
     cfg.on_generation = on_gen;
     cfg.on_generation_ctx = &lg;
 
     hw_nsga2 *run = NULL;
     hw_nsga2_pool *pool = NULL;
+    hw_farm *farm_ev = NULL;
     int rc = 1;
     if ((st = hw_nsga2_create(&run, &cfg, prob, err, sizeof err)) != 0) {
         fprintf(stderr, "hillwalk nsga2: %s\n", err);
@@ -500,14 +498,31 @@ int hw_cmd_nsga2(int argc, char **argv)
         fprintf(stderr, "hillwalk nsga2: %s: %s\n", path, strerror(errno));
         goto done;
     }
-    hw_nsga2_serial ser = {cli_eval_fn, &ce};
+    hw_nsga2_serial ser = {hw_nsga2_cli_eval_fn, &ce};
     hw_nsga2_evaluator ev = hw_nsga2_serial_evaluator(&ser);
     int nw = 0;
-    if (workers != 0) {
+    char sid[64];
+    if (study_id)
+        snprintf(sid, sizeof sid, "%s", study_id);
+    else
+        snprintf(sid, sizeof sid, "nsga2-%s-%ld", ce.b.name, (long)getpid());
+    if (farm) {
+        char content[256];
+        int len = hw_farm_nsga2_content(&ce, content, sizeof content);
+        hw_farm_def fd = {.domain = (int)domain, .study_id = sid, .program = HW_FARM_PROGRAM,
+                          .kind = "nsga2", .content = content, .content_len = len > 0 ? (size_t)len : 0,
+                          .timeout = timeout, .wait_s = farm_wait, .log = stderr};
+        if ((st = hw_farm_open(&farm_ev, &fd, prob, err, sizeof err)) != 0) {
+            fprintf(stderr, "hillwalk nsga2: --farm: %s\n", err);
+            goto done;
+        }
+        ev = hw_farm_evaluator(farm_ev);
+        lg.farm = farm_ev;
+    } else if (workers != 0) {
         hw_nsga2_pool_def pd = hw_nsga2_default_pool_def();
         pd.workers = workers < 0 ? 0 : (int)workers;
         pd.timeout = timeout;
-        if ((st = hw_nsga2_pool_create(&pool, &pd, prob, cli_eval_fn, &ce, err, sizeof err)) != 0) {
+        if ((st = hw_nsga2_pool_create(&pool, &pd, prob, hw_nsga2_cli_eval_fn, &ce, err, sizeof err)) != 0) {
             fprintf(stderr, "hillwalk nsga2: %s\n", err);
             goto done;
         }
@@ -517,11 +532,7 @@ int hw_cmd_nsga2(int argc, char **argv)
     }
     /* after the pool has forked its workers: they do not inherit the DDS threads */
     if (live) {
-        char id[64];
-        if (!study_id)
-            snprintf(id, sizeof id, "nsga2-%s-%ld", ce.b.name, (long)getpid());
-        if ((st = hw_progress_open(&lg.live, (int)domain, study_id ? study_id : id, linger, err,
-                                   sizeof err)) != 0) {
+        if ((st = hw_progress_open(&lg.live, (int)domain, sid, linger, err, sizeof err)) != 0) {
             fprintf(stderr, "hillwalk nsga2: --live: %s\n", err);
             goto done;
         }
@@ -541,6 +552,13 @@ int hw_cmd_nsga2(int argc, char **argv)
     rc = 0;
 done:
     hw_progress_close(lg.live);
+    if (farm_ev && progress) {
+        hw_farm_stats fs = hw_farm_get_stats(farm_ev);
+        fprintf(stderr, "hillwalk nsga2: farm: %ld tasks sent, %ld results, %ld reassigned, %ld handed back, "
+                "%ld duplicates dropped, %ld joins, %ld refusals, %ld lost\n", fs.sent, fs.results,
+                fs.reassigned, fs.handed_back, fs.duplicates, fs.joins, fs.refusals, fs.losses);
+    }
+    hw_farm_close(&farm_ev);
     hw_nsga2_pool_destroy(&pool);
     hw_nsga2_destroy(&run);
     if (lg.fp != NULL)

@@ -17,7 +17,7 @@ static const command commands[] = {
     {"energetics", hw_cmd_energetics, "single Hill MTU energetics vs series stiffness (Appendix B)"},
     {"nsga2", hw_cmd_nsga2, "run NSGA-II on a benchmark problem (ZDT, DTLZ, constrained)"},
     {"optimize", hw_cmd_optimize, "NSGA-II optimisation of a walking model (Chapter 3) (not implemented yet)"},
-    {"worker", hw_cmd_worker, "evaluation worker on a DDS domain (not implemented yet)"},
+    {"worker", hw_cmd_worker, "evaluate a farm's tasks on a DDS domain (nsga2 --farm)"},
     {"monitor", hw_cmd_monitor, "live view of simulations and optimisations on a DDS domain (not implemented yet)"},
     {"report", hw_cmd_report, "gather a run folder into report.html"},
 };

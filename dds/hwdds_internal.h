@@ -14,6 +14,8 @@
 #define HWDDS_TOPIC_LIVE "hillwalk/live"
 #define HWDDS_TOPIC_SUMMARY "hillwalk/summary"
 #define HWDDS_TOPIC_PROGRESS "hillwalk/progress"
+#define HWDDS_TOPIC_PROBLEM "hillwalk/problem"
+#define HWDDS_TOPIC_JOIN "hillwalk/join"
 #define HWDDS_TOPIC_TASK "hillwalk/task"
 #define HWDDS_TOPIC_RESULT "hillwalk/result"
 
@@ -21,14 +23,19 @@
 typedef enum hwdds_purpose {
     HWDDS_LIVE,    /* best-effort, keep-last 1, volatile: never stalls the writer */
     HWDDS_LATEST,  /* reliable, keep-last 1, transient-local: a late reader gets the latest */
-    HWDDS_FARM     /* reliable, keep-all, volatile */
+    HWDDS_FARM,    /* reliable, keep-all, volatile */
+    HWDDS_PRESENCE /* reliable, keep-last 1, transient-local, automatic liveliness, lease
+                    * HWDDS_LEASE_MS: a lost writer's instances go not-alive */
 } hwdds_purpose;
+
+/* Liveliness lease of a farm worker's presence (FarmJoin), ms. */
+#define HWDDS_LEASE_MS 1000
 
 /* One participant on a domain with the topics it uses (0 = not created). */
 typedef struct hwdds_node {
     dds_entity_t domain; /* created here (batch), else 0 */
     dds_entity_t pp;
-    dds_entity_t live, summary, progress, task, result;
+    dds_entity_t live, summary, progress, problem, join, task, result;
 } hwdds_node;
 
 /* Create the participant on `domain` (< 0: the configuration's default) and every hillwalk topic.

@@ -33,6 +33,12 @@ dds_qos_t *hwdds_qos(hwdds_purpose p)
         dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
         dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
         break;
+    case HWDDS_PRESENCE:
+        dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+        dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+        dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+        dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, DDS_MSECS(HWDDS_LEASE_MS));
+        break;
     }
     return q;
 }
@@ -80,6 +86,10 @@ int hwdds_node_open(hwdds_node *nd, int domain, int batch, char *err, size_t n)
                          HWDDS_LATEST, err, n)) != 0 ||
         (st = make_topic(nd, &nd->progress, &hwdds_StudyProgress_desc, HWDDS_TOPIC_PROGRESS,
                          HWDDS_LATEST, err, n)) != 0 ||
+        (st = make_topic(nd, &nd->problem, &hwdds_FarmProblem_desc, HWDDS_TOPIC_PROBLEM,
+                         HWDDS_LATEST, err, n)) != 0 ||
+        (st = make_topic(nd, &nd->join, &hwdds_FarmJoin_desc, HWDDS_TOPIC_JOIN, HWDDS_PRESENCE,
+                         err, n)) != 0 ||
         (st = make_topic(nd, &nd->task, &hwdds_FarmTask_desc, HWDDS_TOPIC_TASK, HWDDS_FARM, err,
                          n)) != 0 ||
         (st = make_topic(nd, &nd->result, &hwdds_FarmResult_desc, HWDDS_TOPIC_RESULT, HWDDS_FARM,

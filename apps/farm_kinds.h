@@ -1,0 +1,30 @@
+/* hillwalk CLI — what a farm worker can evaluate: each kind of study content a master sends (its
+ * format, how it is built by the master and loaded by the worker) and the program string both sides
+ * compare (a worker of another version refuses). */
+#ifndef HW_APPS_FARM_KINDS_H
+#define HW_APPS_FARM_KINDS_H
+
+#include <stddef.h>
+
+#include "dds/farm.h"
+#include "nsga2/nsga2.h"
+
+/* Changes whenever an evaluation of any kind could give another result. */
+#define HW_FARM_PROGRAM "hillwalk farm 1, nsga2 " HW_NSGA2_VERSION
+
+/* Kind "nsga2": a benchmark problem of `hillwalk nsga2`, evaluated with an optional sleep. */
+typedef struct hw_nsga2_cli_eval {
+    hw_nsga2_bench b;
+    int delay_ms;
+} hw_nsga2_cli_eval;
+
+/* The evaluation (an hw_nsga2_eval_fn over a hw_nsga2_cli_eval): sleep delay_ms, then the problem. */
+int hw_nsga2_cli_eval_fn(void *ctx, const double *x, double *f, double *g);
+/* The content of kind "nsga2" for e into buf (a few lines of "key value"); its length, or -1 if it
+ * does not fit. */
+int hw_farm_nsga2_content(const hw_nsga2_cli_eval *e, char *buf, size_t n);
+/* The worker's loader (hw_farm_load_fn) for every kind this build knows; ctx unused. */
+int hw_farm_load(void *ctx, const char *kind, const void *content, size_t len, hw_farm_loaded *out,
+                 char *err, size_t n);
+
+#endif

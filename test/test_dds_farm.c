@@ -1,0 +1,306 @@
+/* The evaluation farm on loopback (CYCLONEDDS_URI = test/data/cyclonedds-loopback.xml, set here as
+ * well as by scripts/runtests.sh; domain ids from the pid, apart from test_dds's): `nsga2 --farm` on
+ * a master with `hillwalk worker` processes gives, byte for byte, the population and front of a
+ * serial run — with three workers; with one killed (SIGKILL) mid-study, one joining mid-study and one
+ * whose hash disagrees (its refusal in the master's log); and with one stopped by SIGTERM, which
+ * hands its task back.  Every process is waited for with a deadline and killed past it; workers
+ * also carry a --duration-limit so none outlives a crashed test. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <fcntl.h>
+#include <limits.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "test/util.h"
+
+#define MAXPROC 8
+
+typedef struct farm_fixture {
+    char dir[256];
+    int domain;
+    pid_t pid[MAXPROC]; /* started and not yet reaped */
+    int np;
+} farm_fixture;
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void sleep_s(double s)
+{
+    struct timespec t = {(time_t)s, (long)((s - (double)(time_t)s) * 1e9)};
+    nanosleep(&t, NULL);
+}
+
+/* Start `hillwalk args...` (NULL-terminated) with stdout and stderr to dir/<log>; remembered in f. */
+static pid_t start(farm_fixture *f, const char *log, const char *const *args)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", f->dir, log);
+    pid_t pid = fork();
+    if (pid == 0) {
+        int fd = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (fd < 0)
+            _exit(127);
+        dup2(fd, 1);
+        dup2(fd, 2);
+        const char *argv[40];
+        int k = 0;
+        argv[k++] = hwt_hillwalk();
+        for (int i = 0; args[i] && k < 39; i++)
+            argv[k++] = args[i];
+        argv[k] = NULL;
+        execv(argv[0], (char *const *)argv);
+        _exit(127);
+    }
+    if (pid > 0 && f->np < MAXPROC)
+        f->pid[f->np++] = pid;
+    return pid;
+}
+
+static void forget(farm_fixture *f, pid_t pid)
+{
+    for (int i = 0; i < f->np; i++)
+        if (f->pid[i] == pid)
+            f->pid[i] = f->pid[--f->np];
+}
+
+/* Wait up to `timeout` s for pid; past it SIGKILL and reap.  Exit status, or -1 (killed/signal). */
+static int wait_exit(farm_fixture *f, pid_t pid, double timeout)
+{
+    const double end = now_s() + timeout;
+    int st = 0;
+    for (;;) {
+        pid_t r = waitpid(pid, &st, WNOHANG);
+        if (r == pid) {
+            forget(f, pid);
+            return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+        }
+        if (r < 0 || now_s() > end)
+            break;
+        sleep_s(0.01);
+    }
+    kill(pid, SIGKILL);
+    waitpid(pid, &st, 0);
+    forget(f, pid);
+    return -1;
+}
+
+/* Wait up to `timeout` s until dir/<log> holds needle; 1 or 0. */
+static int wait_for_text(const farm_fixture *f, const char *log, const char *needle, double timeout)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", f->dir, log);
+    const double end = now_s() + timeout;
+    do {
+        if (hwt_count_in_file(path, needle, NULL) > 0)
+            return 1;
+        sleep_s(0.02);
+    } while (now_s() < end);
+    return 0;
+}
+
+static int count_in(const farm_fixture *f, const char *log, const char *needle)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", f->dir, log);
+    return hwt_count_in_file(path, needle, NULL);
+}
+
+/* The files `name` of runs a and b (folders under dir) are byte-identical and non-empty. */
+static int same_file(const farm_fixture *f, const char *a, const char *b, const char *name)
+{
+    char pa[512], pb[512];
+    snprintf(pa, sizeof pa, "%s/%s/%s", f->dir, a, name);
+    snprintf(pb, sizeof pb, "%s/%s/%s", f->dir, b, name);
+    size_t la = 0, lb = 0;
+    char *ta = hwt_read_file(pa, &la), *tb = hwt_read_file(pb, &lb);
+    int same = ta && tb && la > 0 && la == lb && memcmp(ta, tb, la) == 0;
+    if (!same)
+        fprintf(stderr, "%s and %s differ\n", pa, pb);
+    free(ta);
+    free(tb);
+    return same;
+}
+
+static int setup(void **state)
+{
+    static const char cfg[] = "test/data/cyclonedds-loopback.xml";
+    char cwd[PATH_MAX], uri[PATH_MAX + 64];
+    if (!getcwd(cwd, sizeof cwd) || access(cfg, R_OK) != 0)
+        return -1; /* run from the repository root */
+    snprintf(uri, sizeof uri, "file://%s/%s", cwd, cfg);
+    setenv("CYCLONEDDS_URI", uri, 1);
+    static int next; /* one domain per test within this run: 1..96, apart from test_dds's 100.. */
+    farm_fixture *f = calloc(1, sizeof *f);
+    if (!f || hwt_mkdtemp(f->dir, sizeof f->dir, "farm") != 0)
+        return -1;
+    f->domain = 1 + (int)(getpid() % 24) * 4 + (next++ % 4);
+    *state = f;
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    farm_fixture *f = *state;
+    while (f->np > 0)
+        wait_exit(f, f->pid[0], 0.0);
+    hwt_rmtree(f->dir);
+    free(f);
+    return 0;
+}
+
+/* The serial reference: `nsga2 --workers 0` into dir/serial. */
+static void run_serial(const farm_fixture *f, const char *opts)
+{
+    char args[1024], out[4096];
+    snprintf(args, sizeof args, "nsga2 --problem ZDT1 --seed 3 %s --workers 0 --quiet --out %s/serial", opts,
+             f->dir);
+    assert_int_equal(hwt_run(args, out, sizeof out), 0);
+}
+
+static pid_t start_worker(farm_fixture *f, const char *name, const char *extra)
+{
+    char dom[16], log[80];
+    snprintf(dom, sizeof dom, "%d", f->domain);
+    snprintf(log, sizeof log, "%s.log", name);
+    const char *a[] = {"worker", "--domain", dom, "--name", name, "--duration-limit", "60",
+                       extra ? "--test-hash-salt" : NULL, extra, NULL};
+    pid_t p = start(f, log, a);
+    assert_true(p > 0);
+    return p;
+}
+
+static pid_t start_master(farm_fixture *f, const char *pop, const char *gens, const char *delay)
+{
+    char dom[16], out[300];
+    snprintf(dom, sizeof dom, "%d", f->domain);
+    snprintf(out, sizeof out, "%s/farm", f->dir);
+    const char *a[] = {"nsga2", "--problem", "ZDT1", "--seed", "3", "--pop", pop, "--generations", gens,
+                       "--eval-delay-ms", delay, "--farm", "--domain", dom, "--farm-wait", "20",
+                       "--progress", "--out", out, NULL};
+    pid_t p = start(f, "master.log", a);
+    assert_true(p > 0);
+    return p;
+}
+
+static void test_three_workers_give_the_serial_front(void **state)
+{
+    farm_fixture *f = *state;
+    run_serial(f, "--pop 20 --generations 6");
+    pid_t w[3] = {start_worker(f, "w1", NULL), start_worker(f, "w2", NULL), start_worker(f, "w3", NULL)};
+    for (int i = 0; i < 3; i++) {
+        char log[16];
+        snprintf(log, sizeof log, "w%d.log", i + 1);
+        assert_true(wait_for_text(f, log, "waiting for studies", 10.0));
+    }
+    pid_t m = start_master(f, "20", "6", "10");
+    assert_int_equal(wait_exit(f, m, 60.0), 0);
+    assert_true(same_file(f, "serial", "farm", "population.csv"));
+    assert_true(same_file(f, "serial", "farm", "front.csv"));
+    assert_int_equal(count_in(f, "master.log", "joined ("), 3);
+    assert_int_equal(count_in(f, "master.log", "140 results"), 1); /* 20 + 6 x 20 evaluations */
+    for (int i = 0; i < 3; i++) {
+        kill(w[i], SIGTERM);
+        assert_int_equal(wait_exit(f, w[i], 10.0), 0);
+    }
+    assert_int_equal(count_in(f, "w1.log", "joined study nsga2-ZDT1-"), 1);
+}
+
+/* Worker a is killed with SIGKILL 0.6 s into the study; 'late' starts then; 'bad' hashes the
+ * content differently and refuses.  Same population and front as the serial run. */
+static void test_killed_late_and_mismatched_workers(void **state)
+{
+    farm_fixture *f = *state;
+    run_serial(f, "--pop 20 --generations 10");
+    pid_t a = start_worker(f, "a", NULL), b = start_worker(f, "b", NULL), bad = start_worker(f, "bad", "7");
+    assert_true(wait_for_text(f, "a.log", "waiting for studies", 10.0));
+    assert_true(wait_for_text(f, "bad.log", "waiting for studies", 10.0));
+    pid_t m = start_master(f, "20", "10", "30");
+    assert_true(wait_for_text(f, "master.log", "worker a joined", 10.0));
+    sleep_s(0.6);
+    kill(a, SIGKILL);
+    assert_int_equal(wait_exit(f, a, 5.0), -1);
+    pid_t late = start_worker(f, "late", NULL);
+    assert_int_equal(wait_exit(f, m, 90.0), 0);
+    assert_true(same_file(f, "serial", "farm", "population.csv"));
+    assert_true(same_file(f, "serial", "farm", "front.csv"));
+    assert_int_equal(count_in(f, "master.log", "worker a lost (liveliness)"), 1);
+    assert_int_equal(count_in(f, "master.log", "worker late joined"), 1);
+    assert_int_equal(count_in(f, "master.log", "worker bad refused study nsga2-ZDT1-"), 1);
+    assert_int_equal(count_in(f, "master.log", "content hash mismatch"), 1);
+    assert_int_equal(count_in(f, "master.log", "220 results"), 1);
+    assert_int_equal(count_in(f, "bad.log", "refused study"), 1);
+    assert_int_equal(count_in(f, "late.log", "joined study"), 1);
+    const pid_t rest[3] = {b, bad, late};
+    for (int i = 0; i < 3; i++) {
+        kill(rest[i], SIGTERM);
+        assert_int_equal(wait_exit(f, rest[i], 10.0), 0);
+    }
+}
+
+/* w1 is stopped by SIGTERM during a 0.6 s evaluation: it hands the task back at once and exits 0;
+ * the master gives the task to w2.  Same population and front as the serial run. */
+static void test_sigterm_hands_back(void **state)
+{
+    farm_fixture *f = *state;
+    run_serial(f, "--pop 4 --generations 1");
+    pid_t w1 = start_worker(f, "w1", NULL), w2 = start_worker(f, "w2", NULL);
+    assert_true(wait_for_text(f, "w1.log", "waiting for studies", 10.0));
+    assert_true(wait_for_text(f, "w2.log", "waiting for studies", 10.0));
+    pid_t m = start_master(f, "4", "1", "600");
+    assert_true(wait_for_text(f, "master.log", "worker w1 joined", 10.0));
+    assert_true(wait_for_text(f, "master.log", "worker w2 joined", 10.0));
+    sleep_s(0.3);
+    const double t0 = now_s();
+    kill(w1, SIGTERM);
+    assert_int_equal(wait_exit(f, w1, 5.0), 0);
+    assert_true(now_s() - t0 < 2.0); /* did not finish the remaining evaluations first */
+    assert_int_equal(count_in(f, "w1.log", "handed back task"), 1);
+    assert_int_equal(wait_exit(f, m, 30.0), 0);
+    assert_true(same_file(f, "serial", "farm", "population.csv"));
+    assert_true(same_file(f, "serial", "farm", "front.csv"));
+    assert_int_equal(count_in(f, "master.log", "worker w1 handed back task"), 1);
+    assert_int_equal(count_in(f, "master.log", "worker w1 left (stopping)"), 1);
+    assert_int_equal(count_in(f, "master.log", "8 results"), 1);
+    kill(w2, SIGTERM);
+    assert_int_equal(wait_exit(f, w2, 10.0), 0);
+}
+
+static void test_worker_usage_errors(void **state)
+{
+    (void)state;
+    char out[4096];
+    assert_int_equal(hwt_run("worker --jobs 0", out, sizeof out), 2);
+    assert_non_null(strstr(out, "--jobs: expected 1..4096, got '0'"));
+    assert_int_equal(hwt_run("worker --domain 999", out, sizeof out), 2);
+    assert_non_null(strstr(out, "--domain: expected 0..230"));
+    assert_int_equal(hwt_run("worker --bogus 1", out, sizeof out), 2);
+    assert_non_null(strstr(out, "unknown option '--bogus'"));
+    assert_int_equal(hwt_run("nsga2 --problem ZDT1 --farm --farm-wait 0", out, sizeof out), 2);
+    assert_non_null(strstr(out, "bad value '0' for --farm-wait"));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup_teardown(test_three_workers_give_the_serial_front, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_killed_late_and_mismatched_workers, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_sigterm_hands_back, setup, teardown),
+        cmocka_unit_test(test_worker_usage_errors),
+    };
+    return cmocka_run_group_tests_name("dds_farm", tests, NULL, NULL);
+}
