@@ -112,8 +112,10 @@ int hw_farm_open(hw_farm **out, const hw_farm_def *def, const hw_nsga2_problem *
     f->rjoin = dds_create_reader(f->nd.pp, f->nd.join, q, NULL);
     dds_delete_qos(q);
     q = hwdds_qos(HWDDS_FARM);
-    f->wtask = dds_create_writer(f->nd.pp, f->nd.task, q, NULL);
     f->rres = dds_create_reader(f->nd.pp, f->nd.result, q, NULL);
+    /* a write blocked by unacknowledged tasks gives up soon, so that results keep being read */
+    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(50));
+    f->wtask = dds_create_writer(f->nd.pp, f->nd.task, q, NULL);
     dds_delete_qos(q);
     if (f->wprob < 0 || f->rjoin < 0 || f->wtask < 0 || f->rres < 0)
         return fail_io(f, err, n, "cannot create the farm's readers and writers",
@@ -317,6 +319,8 @@ static int send_task(hw_farm *f, int i, long long base, int j, const double *x)
     t.x._buffer = (double *)(uintptr_t)(x + (size_t)j * (size_t)f->nvar);
     t.x._length = t.x._maximum = (uint32_t)f->nvar;
     dds_return_t rc = dds_write(f->wtask, &t);
+    if (rc == DDS_RETCODE_TIMEOUT)
+        return 1; /* the readers' acknowledgements lag (a loaded machine): try again later */
     if (rc != 0) {
         flog(f, "cannot send task %lld: %s\n", (long long)t.task_id, dds_strretcode(rc));
         return HW_ERR_IO;
@@ -429,8 +433,11 @@ static int farm_batch(void *ctx, const hw_nsga2_problem *prob, int n, const doub
                         next++;
                     if (next >= n)
                         break;
-                    if (send_task(f, i, base, next, x) != 0)
+                    int sent = send_task(f, i, base, next, x);
+                    if (sent < 0)
                         return HW_ERR_IO;
+                    if (sent > 0)
+                        break;
                     pass = 1;
                 }
                 f->rr = (f->rr + 1) % (f->nw > 0 ? f->nw : 1);

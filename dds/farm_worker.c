@@ -297,7 +297,10 @@ static int send_result(worker *w, const queued *t, int status, const char *msg, 
     r.f._length = r.f._maximum = f ? (uint32_t)nobj : 0;
     r.g._buffer = (double *)(uintptr_t)g;
     r.g._length = r.g._maximum = g ? (uint32_t)ncon : 0;
-    dds_return_t rc = dds_write(w->wres, &r);
+    dds_return_t rc;
+    const double give_up = hwdds_now() + 30.0;
+    while ((rc = dds_write(w->wres, &r)) == DDS_RETCODE_TIMEOUT && hwdds_now() < give_up)
+        ; /* the master's acknowledgements lag (a loaded machine): a result must not be lost */
     if (rc != 0)
         wlog(w, "cannot send the result of task %lld: %s", (long long)t->task_id, dds_strretcode(rc));
     return rc == 0 ? 0 : -1;

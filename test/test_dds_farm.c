@@ -197,6 +197,20 @@ static pid_t start_master(farm_fixture *f, const char *pop, const char *gens, co
     return p;
 }
 
+/* The master's exit status; its log goes to stderr when it is not 0 (the reason of a failure). */
+static int master_exit(farm_fixture *f, pid_t m, double timeout)
+{
+    int st = wait_exit(f, m, timeout);
+    if (st != 0) {
+        char path[512];
+        snprintf(path, sizeof path, "%s/master.log", f->dir);
+        char *t = hwt_read_file(path, NULL);
+        fprintf(stderr, "master exit %d, log:\n%s\n", st, t ? t : "(none)");
+        free(t);
+    }
+    return st;
+}
+
 static void test_three_workers_give_the_serial_front(void **state)
 {
     farm_fixture *f = *state;
@@ -208,7 +222,7 @@ static void test_three_workers_give_the_serial_front(void **state)
         assert_true(wait_for_text(f, log, "waiting for studies", 10.0));
     }
     pid_t m = start_master(f, "20", "6", "10");
-    assert_int_equal(wait_exit(f, m, 60.0), 0);
+    assert_int_equal(master_exit(f, m, 60.0), 0);
     assert_true(same_file(f, "serial", "farm", "population.csv"));
     assert_true(same_file(f, "serial", "farm", "front.csv"));
     assert_int_equal(count_in(f, "master.log", "joined ("), 3);
@@ -235,7 +249,7 @@ static void test_killed_late_and_mismatched_workers(void **state)
     kill(a, SIGKILL);
     assert_int_equal(wait_exit(f, a, 5.0), -1);
     pid_t late = start_worker(f, "late", NULL);
-    assert_int_equal(wait_exit(f, m, 90.0), 0);
+    assert_int_equal(master_exit(f, m, 90.0), 0);
     assert_true(same_file(f, "serial", "farm", "population.csv"));
     assert_true(same_file(f, "serial", "farm", "front.csv"));
     assert_int_equal(count_in(f, "master.log", "worker a lost (liveliness)"), 1);
@@ -270,7 +284,7 @@ static void test_sigterm_hands_back(void **state)
     assert_int_equal(wait_exit(f, w1, 5.0), 0);
     assert_true(now_s() - t0 < 2.0); /* did not finish the remaining evaluations first */
     assert_int_equal(count_in(f, "w1.log", "handed back task"), 1);
-    assert_int_equal(wait_exit(f, m, 30.0), 0);
+    assert_int_equal(master_exit(f, m, 30.0), 0);
     assert_true(same_file(f, "serial", "farm", "population.csv"));
     assert_true(same_file(f, "serial", "farm", "front.csv"));
     assert_int_equal(count_in(f, "master.log", "worker w1 handed back task"), 1);
