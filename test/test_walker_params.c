@@ -128,8 +128,7 @@ static void test_params_equal_model_edits(void **state)
         {"gh2010.yaml", "atol_qd: 1.0e-3", "atol_qd: 2.0e-3", "integrator.atol_qd: 2.0e-3"},
         {"gh2010.yaml", "kp: 1.2, delay: 0.020}", "kp: 1.2, delay: 0.015}",
          "controllers.terms.sol_kf.delay: 0.015"},
-        {"gh2010.yaml", "q: {theta_deg: -6}", "q: {theta_deg: -6, y: 0.9985}",
-         "initial.q.y: 0.9985"},
+        {"skeleton7.yaml", "    y: 0.998097\n", "    y: 0.9985\n", "initial.q.y: 0.9985"},
     };
     assert_int_equal(load(&BASE, MODEL, NULL), 0);
     const walk_hash h0 = walk(&BASE, WALK_S);
@@ -210,10 +209,10 @@ static void test_derived_constants(void **state)
     assert_true(hw_walker_set_param(&A, "muscles.list.TA_l.w", 2.0, err, sizeof err) < 0);
     assert_non_null(strstr(err, "muscles.list.TA_l.w: w must be in (0, 1)"));
     assert_true(memcmp(&A.mus, &B.mus, sizeof A.mus) == 0);
-    /* the initial height is the written one lowered by run.ground_sink (0.002 m in gh2010.yaml) */
+    /* the initial height is the written one lowered by run.ground_sink (0 in gh2010.yaml) */
     assert_int_equal(hw_walker_set_param(&A, "run.ground_sink", 0.001, err, sizeof err), 0);
     assert_true(A.skel.q0[1] == A.initial_y - 0.001);
-    assert_true(B.skel.q0[1] == B.initial_y - 0.002);
+    assert_true(B.skel.q0[1] == B.initial_y && B.ground_sink == 0.0);
 }
 
 /* ---- errors ---------------------------------------------------------------------------------- */

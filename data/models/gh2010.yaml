@@ -1,14 +1,19 @@
 # hillwalk — the Geyer & Herr 2010 reflex walker (complete model file).
 #
 # Source of the numbers: Geyer H, Herr H (2010) "A muscle-reflex model that encodes principles of legged
-# mechanics produces human walking dynamics and muscle activities", IEEE TNSRE 18(3):263-273; values of
-# the published Simulink initialisation files as collected in the shared gh2010/README.md (figures only;
-# cite Geyer & Herr 2010).  Skeleton and muscles come from the two included files (GH2010 segments,
-# 7 muscles per leg); this file adds the ground, the joint soft limits and the reflex controller.
+# mechanics produces human walking dynamics and muscle activities", IEEE TNSRE 18(3):263-273.  This
+# file follows the published Simulink initialisation files (NMS_Model_MechInit.m,
+# nms_model_ControlInit.m, H. Geyer, 2006; values collected in the shared gh2010/README.md), their
+# exact expressions where they give one: K_P = 1/(30 deg) = 1.9098593 /rad, theta_ref = 6 deg,
+# k_lean = 2/100*180/pi = 1.1459156 /rad, l_off,TA = 1 - 0.5 w = 0.72.  The paper's own parameter
+# table differs in eight values; data/params/gh2010_paper.yaml sets them (docs/RESULTS.md compares the
+# two walks).  Figures only; cite Geyer & Herr 2010.  Skeleton and muscles come from the two included
+# files (GH2010 segments, 7 muscles per leg); this file adds the ground, the joint soft limits and the
+# reflex controller.
 #
 # Angles: the controller works on generalised coordinates (q, rad, ccw +) and the HAT's world angle
 # theta (ccw +, so a forward lean is theta < 0).  GH2010's trunk lean theta_GH = -theta; its reference
-# lean 6 deg forward is theta_ref = -0.1047 rad.  GH2010's knee angle phi23 = 180 deg + q_knee, so the
+# lean 6 deg forward is theta_ref = -6 deg.  GH2010's knee angle phi23 = 180 deg + q_knee, so the
 # over-extension threshold phi23 > 170 deg is q_knee > -10 deg, "extending" is dq_knee/dt > 0.
 # Muscle sensors are normalised: force F/Fmax, length l_CE/l_opt.
 name: gh2010
@@ -21,7 +26,6 @@ run:
   duration: 20.0
   fall_height: 0.7                   # m: hip (HAT base) below this ends the run as a fall
   output_dt: 0.001
-  ground_sink: 0.002                 # m: stance foot starts 2 mm into the ground (in contact)
 
 # Tolerances by the convergence study in bench/bench_walk (docs/RESULTS.md): joint velocities and
 # activations get looser absolute tolerances (1e-3 rad/s, 1e-5): the ankle velocities and activations
@@ -35,14 +39,14 @@ integrator: {solver: klu, rtol: 1.0e-6, atol: 1.0e-8, atol_qd: 1.0e-3, atol_a: 1
 
 muscle_initial: {a: 0.01}
 
-# Initial state: GH2010's (1.3 m/s forward; left stance leg phi12/phi23/phi34 = 85/175/175 deg, right
-# swing leg 90/175/140 deg) from skeleton7.yaml.  GH2010 does not state the trunk angle; the HAT
-# starts at its reference lean theta_ref = 6 deg forward (theta = -6 deg), which leaves the stance
-# foot 1 deg toe-down (skeleton7.yaml's -5 deg would put it flat: that reading walks too, see
-# data/params/gh2010_foot_flat.yaml).  The stance leg's
-# rates are set so its foot starts at rest (run.stance_foot_at_rest).
-initial:
-  q: {theta_deg: -6}
+# Initial state: the published one (nms_model_ControlInit.m, from skeleton7.yaml): 1.3 m/s forward;
+# left (stance) leg phi12/phi23/phi34 = 85/175/175 deg, right (swing) leg 90/175/140 deg; the floating
+# base placed so that the left ball is at the origin with the left foot flat (the init file builds
+# the HAT's position along the chain from the ball), which makes the thigh vertical and puts the HAT
+# at 5 deg forward lean (theta = -5 deg) - 1 deg short of the posture reference theta_ref = 6 deg.
+# The stance leg's rates are set so its foot starts at rest (run.stance_foot_at_rest).
+# (Another start, 6 deg lean with the foot 2 mm into the ground, is the parameter set
+# {initial.q.theta_deg: -6, run.ground_sink: 0.002}.)
 
 legs:
   - {name: l, contra: r, heel: heel_l, ball: ball_l}
@@ -87,9 +91,9 @@ controllers:
     - {name: hip_s0, muscle: GLU_$leg, machine: leg, states: [stance, ds], const: 0.05}
     - {name: ham_s0, muscle: HAM_$leg, machine: leg, states: [stance, ds], const: 0.05}
     - {name: hfl_s0, muscle: HFL_$leg, machine: leg, states: [stance, ds], const: 0.05}
-    - {name: glu_pd, muscle: GLU_$leg, machine: leg, states: [stance], body: hat, kp: -1.909, kd: -0.2, x0: -0.1047, scale: load, delay: 0.005}
-    - {name: ham_pd, muscle: HAM_$leg, machine: leg, states: [stance], body: hat, kp: -1.909, kd: -0.2, x0: -0.1047, scale: load, delay: 0.005}
-    - {name: hfl_pd, muscle: HFL_$leg, machine: leg, states: [stance], body: hat, kp: 1.909, kd: 0.2, x0: -0.1047, scale: load, delay: 0.005}
+    - {name: glu_pd, muscle: GLU_$leg, machine: leg, states: [stance], body: hat, kp: -1.9098593171, kd: -0.2, x0_deg: -6, scale: load, delay: 0.005}
+    - {name: ham_pd, muscle: HAM_$leg, machine: leg, states: [stance], body: hat, kp: -1.9098593171, kd: -0.2, x0_deg: -6, scale: load, delay: 0.005}
+    - {name: hfl_pd, muscle: HFL_$leg, machine: leg, states: [stance], body: hat, kp: 1.9098593171, kd: 0.2, x0_deg: -6, scale: load, delay: 0.005}
     # swing initiation in trailing double support
     - {name: ds_hfl, muscle: HFL_$leg, machine: leg, states: [ds], const: 0.25}
     - {name: ds_glu, muscle: GLU_$leg, machine: leg, states: [ds], const: -0.25}
@@ -97,7 +101,7 @@ controllers:
     - {name: hfl_sw0, muscle: HFL_$leg, machine: leg, states: [swing], const: 0.01}
     - {name: hfl_kl, muscle: HFL_$leg, machine: leg, states: [swing], length: HFL_$leg, kp: 0.5, x0: 0.65, gate: pos, delay: 0.005}
     - {name: hfl_ham, muscle: HFL_$leg, machine: leg, states: [swing], length: HAM_$leg, kp: 4.0, x0: 0.85, gate: pos, gain: -1, delay: 0.005}
-    - {name: hfl_lean, muscle: HFL_$leg, machine: leg, states: [swing], body: hat, kp: -1.15, x0: -0.1047, latch: 1, delay: 0.005}
+    - {name: hfl_lean, muscle: HFL_$leg, machine: leg, states: [swing], body: hat, kp: -1.1459155903, x0_deg: -6, latch: 1, delay: 0.005}
     - {name: ham_sw0, muscle: HAM_$leg, machine: leg, states: [swing], const: 0.01}
     - {name: ham_kf, muscle: HAM_$leg, machine: leg, states: [swing], force: HAM_$leg, kp: 0.65, delay: 0.005}
     - {name: glu_sw0, muscle: GLU_$leg, machine: leg, states: [swing], const: 0.01}

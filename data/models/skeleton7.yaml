@@ -101,9 +101,12 @@ points:
 
 # GH2010 initial state in the project convention: left (stance) leg phi12/phi23/phi34 = 85/175/175 deg
 # -> 5 deg dorsiflexion, 5 deg knee flexion, 5 deg hip flexion; right (swing) leg 90/175/140 deg ->
-# 0 deg, 5 deg knee flexion, 40 deg hip flexion; forward speed 1.3 m/s.  GH2010 does not state the
-# trunk angle: 5 deg forward lean (theta = -5 deg) is chosen so that the left foot is flat; y puts the
-# left heel and ball on the ground: y = 0.5 + 0.5 cos(5 deg) = 0.998097 m.
+# 0 deg, 5 deg knee flexion, 40 deg hip flexion; forward speed 1.3 m/s (nms_model_ControlInit.m).  The
+# init file places the floating base from the left ball at the origin with the left foot flat, so
+# the HAT's world angle follows from the joint angles: 5 deg forward lean (theta = -5 deg); y puts
+# the left heel and ball on the ground: y = 0.5 + 0.5 cos(5 deg) = 0.998097 m (rounded: both points
+# 0.35 um above it, so they touch down at the first step).  x = 0 is the hip, not the ball: the
+# horizontal origin does not enter the dynamics.
 initial:
   q:
     x: 0.0

@@ -1,6 +1,8 @@
-# GH2010 published gains with the other reading of GH2010's unstated initial trunk angle: 5 deg forward
-# lean (theta = -5 deg), which puts the stance foot flat (data/models/skeleton7.yaml).  It walks 20 s
-# (1.36 m/s, stride 1.14 s); with the earlier, wrong reading of the stance trunk PD (gated positive and
-# on in double support) it fell after 6.2 s.
+# The published GH2010 initial state (nms_model_ControlInit.m), written out: the left ball at the
+# origin with the left foot flat, which puts the HAT at 5 deg forward lean (theta = -5 deg), and no
+# ground sink.  It is data/models/gh2010.yaml's default; this file states it explicitly for tools that
+# must start from it whatever the model file's default (bench/bench_gh2010_deviation).  It walks
+# 20 s (docs/RESULTS.md, "GH2010 walker").
 set:
-  initial.q.theta: -0.0872664626
+  initial.q.theta_deg: -5
+  run.ground_sink: 0.0

@@ -22,12 +22,10 @@ integrator: {solver: klu, rtol: 1.0e-6, atol: 1.0e-8, atol_qd: 1.0e-3, atol_a: 1
 
 muscle_initial: {a: 0.01}
 
-# Initial state: GH2010's (1.3 m/s forward; left stance leg phi12/phi23/phi34 = 85/175/175 deg, right
-# swing leg 90/175/140 deg) from skeleton7.yaml.  GH2010 does not state the trunk angle; the HAT
-# starts at its reference lean theta_ref = 6 deg forward (theta = -6 deg), which leaves the stance
-# foot 1 deg toe-down (skeleton7.yaml's -5 deg would put it flat: that reading walks too, see
-# data/params/gh2010_foot_flat.yaml).  The stance leg's
-# rates are set so its foot starts at rest (run.stance_foot_at_rest).
+# Initial state: GH2010's joint angles and speed (skeleton7.yaml) with the HAT at 6 deg forward lean
+# (theta = -6 deg, the stance foot 1 deg toe-down), not the published 5 deg of data/models/gh2010.yaml:
+# test_robust's clutch scenario runs from this start (and run.ground_sink 2 mm).  The stance leg's rates are set so its foot
+# starts at rest (run.stance_foot_at_rest).
 initial:
   q: {theta_deg: -6}
 
