@@ -159,7 +159,12 @@ static void test_gh2010_walks_20s(void **state)
     /* HILLWALK_GH2010_HASH (hex) may replace the pin (e.g. checking a re-pin elsewhere) but cannot
      * switch the check off: 0 or a value that is not a whole hex number fails the test */
     const char *pin = getenv("HILLWALK_GH2010_HASH");
-    /* 63d8f905bf530ae4: energy columns coloured apart from the columns the energy rows depend on
+    /* c670a72763fa9612: the published initial state (HAT 5 deg forward lean, foot flat, no ground
+     * sink; was 6 deg and 2 mm) and the init files' exact K_P = 1/(30 deg), theta_ref = 6 deg,
+     * k_lean = 2/100*180/pi (were 1.909, 0.1047 rad, 1.15) - a change of the model, not of the
+     * engine: 36710 steps, still 20 s, 35 steps (was 34), 17/17 strides with the expected sequence
+     * (was 16/16); speed 1.335013 -> 1.360253 m/s, stride 1.166 -> 1.144 s, COT 0.2198 -> 0.2194.
+     * Before that 63d8f905bf530ae4: energy columns coloured apart from the columns the energy rows depend on
      * (each l_CE row declared on them), so the FD diagonal J_ee is the true 0 (walker-speed-muscle.md;
      * changes the Newton matrix, not the model): 36149 steps, still 20 s, 34 steps, 16/16 strides
      * with the expected sequence; speed 1.334844 -> 1.335013 m/s (1.3e-4 relative); vs 100x tighter
@@ -185,7 +190,7 @@ static void test_gh2010_walks_20s(void **state)
      * sequence; vs 100x tighter speed 5.8e-4, step length 9.2e-5, COT 1.6e-5 relative.
      * Before that b0ac4006750102d1: gait events that change nothing the RHS reads no longer restart
      * CVODE (HW_SIM_UNCHANGED). */
-    unsigned long long expect = 0x63d8f905bf530ae4ull;
+    unsigned long long expect = 0xc670a72763fa9612ull;
     if (pin) {
         char *end = NULL;
         expect = strtoull(pin, &end, 16);
