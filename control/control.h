@@ -98,6 +98,8 @@ typedef struct hw_ctrl_term {
     int source;           /* muscle / coordinate / body index of the sensor */
     int delay;            /* index into hw_ctrl.delay */
     double gain, kp, kd, x0;
+    double c_gain, c_value; /* a constant term: its written gain and const (gain = c_gain·c_value
+                             after loading; parameter files set either); 0 for other sensors */
     hw_ctrl_gate gate;
     int vgate;            /* 0, +1 (only while ẋ > 0), −1 (only while ẋ < 0) */
     int scale_load;       /* multiply by the leg's load */

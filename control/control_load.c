@@ -487,6 +487,8 @@ static int read_term(hw_ctrl *c, const hw_node *T, const hw_skeleton *s, int nm,
         return hw_node_errorf(T, err, n, HW_ERR_INVALID, "term: delay %g s out of [0, 1]", delay);
     if (which == 0) {
         proto.sensor = HW_SENS_CONST;
+        proto.c_gain = proto.gain;
+        proto.c_value = cval;
         proto.gain *= cval;
     }
     const char *gate = NULL, *vgate = NULL, *scale = NULL, *form = NULL;

@@ -25,7 +25,7 @@
  *   controllers.s_min, controllers.s_max      0 <= s_min < s_max <= 1
  *   controllers.terms.<term>.<key>   kp, kd, gain, x0 (rad or the sensor's unit), x0_deg, delay
  *                                 (s, 0..1): every leg copy of the named term (and every term of
- *                                 that name)
+ *                                 that name); a constant term: const, gain
  *   state_machines.<machine>.transitions.<name>.ref, .ref_deg   rad (or m) of a named transition
  *   secs.<clutch>.stiffness       N·m/rad (one joint) or N/m (arms), > 0; .stiffness_per_deg
  *                                 N·m/deg (one joint)
@@ -38,8 +38,8 @@
  *
  * Not settable (edit the model file): names and choices (integrator.solver, a muscle's series,
  * torque_arm, a term's sensor, gate, states ...), structure (a muscle's joints, bodies, points,
- * contact, state machines), the `defaults:` of the muscles, and a constant term's `const:` and
- * `gain:` (folded into one number at load). */
+ * contact, state machines) and the `defaults:` of the muscles.  A constant term's `const` and `gain`
+ * are settable: its value is their product, as in the model file. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -297,13 +297,23 @@ static int set_term(hw_walker_model *m, const char *name, const char *path, cons
         hits += strcmp(c->term[i].name, name) == 0;
     if (hits == 0 || (!in_list(term_keys, key) && !in_list(fixed_keys, key)))
         return HW_ERR_NOTFOUND;
+    /* a constant term: gain and const are the written numbers, the term's value their product
+     * (as the loader folds them), so either set equals the same edit of the model file */
+    int is_const = 0;
     for (int i = 0; i < c->nterms; i++)
-        if (strcmp(c->term[i].name, name) == 0 && c->term[i].sensor == HW_SENS_CONST &&
-            (strcmp(key, "gain") == 0 || strcmp(key, "const") == 0))
-            return hw_errorf(err, n, HW_ERR_INVALID,
-                             "%s: not settable from a parameter file: the term is constant, its "
-                             "const and gain are one number after loading (edit the model file)",
-                             path);
+        is_const |= strcmp(c->term[i].name, name) == 0 && c->term[i].sensor == HW_SENS_CONST;
+    if (is_const && (strcmp(key, "gain") == 0 || strcmp(key, "const") == 0)) {
+        if (!isfinite(v))
+            return hw_errorf(err, n, HW_ERR_INVALID, "%s: expected a finite value, got %g", path, v);
+        for (int i = 0; i < c->nterms; i++) {
+            hw_ctrl_term *t = &c->term[i];
+            if (strcmp(t->name, name) != 0 || t->sensor != HW_SENS_CONST)
+                continue;
+            *(key[0] == 'g' ? &t->c_gain : &t->c_value) = v;
+            t->gain = t->c_gain * t->c_value;
+        }
+        return 0;
+    }
     if (!in_list(term_keys, key))
         return hw_errorf(err, n, HW_ERR_INVALID,
                          "%s: not settable from a parameter file (not a number; expected one of "
@@ -628,9 +638,11 @@ static void consider_all(nearest *nr, const hw_walker_model *m)
         if (!first)
             continue;
         for (int k = 0; term_keys[k]; k++) {
-            if (m->ctrl.term[i].sensor == HW_SENS_CONST && strcmp(term_keys[k], "gain") == 0)
-                continue;
             snprintf(p, sizeof p, "controllers.terms.%s.%s", tn, term_keys[k]);
+            consider(nr, p);
+        }
+        if (m->ctrl.term[i].sensor == HW_SENS_CONST) {
+            snprintf(p, sizeof p, "controllers.terms.%s.const", tn);
             consider(nr, p);
         }
     }

@@ -129,6 +129,10 @@ static void test_params_equal_model_edits(void **state)
         {"gh2010.yaml", "kp: 1.2, delay: 0.020}", "kp: 1.2, delay: 0.015}",
          "controllers.terms.sol_kf.delay: 0.015"},
         {"skeleton7.yaml", "    y: 0.998097\n", "    y: 0.9985\n", "initial.q.y: 0.9985"},
+        {"gh2010.yaml", "states: [stance], const: 0.08}", "states: [stance], const: 0.09}",
+         "controllers.terms.vas_s0.const: 0.09"},
+        {"gh2010.yaml", "states: [ds], const: 0.25}", "states: [ds], const: 0.25, gain: 1.2}",
+         "controllers.terms.ds_hfl.gain: 1.2"},
     };
     assert_int_equal(load(&BASE, MODEL, NULL), 0);
     const walk_hash h0 = walk(&BASE, WALK_S);
@@ -151,6 +155,8 @@ static void test_params_equal_model_edits(void **state)
         assert_int_equal(ha.nrec, hb.nrec);
         assert_true(ha.rec == hb.rec);
         assert_true(ha.end == hb.end);
+        if (ha.rec == h0.rec)
+            fprintf(stderr, "%s: the walk did not change\n", v[i].param);
         assert_true(ha.rec != h0.rec); /* the value changes the walk */
     }
 }
@@ -297,9 +303,7 @@ static void test_params_file_errors(void **state)
         {"muscles.list.SOL_l.s_min", "2", "muscles.list.SOL_l.s_min: stimulation clamp must"},
         {"muscles.list.SOL_l.series", "1", "muscles.list.SOL_l.series: not settable from a "
                                            "parameter file (not a number"},
-        {"controllers.terms.s0_sol.gain", "2", "controllers.terms.s0_sol.gain: not settable from a "
-                                               "parameter file: the term is constant"},
-        {"controllers.terms.s0_sol.const", "0.02", "controllers.terms.s0_sol.const: not settable"},
+        {"controllers.terms.s0_sol.cnst", "0.02", "(nearest: controllers.terms.s0_sol.const, "},
         {"controllers.terms.sol_kf.gate", "1", "controllers.terms.sol_kf.gate: not settable"},
         {"controllers.terms.sol_kf.delay", "2", "controllers.terms.sol_kf.delay: expected a delay "
                                                 "in [0, 1] s, got 2"},
