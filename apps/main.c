@@ -19,6 +19,7 @@ static const command commands[] = {
     {"optimize", hw_cmd_optimize, "NSGA-II optimisation of a walking model (Chapter 3) (not implemented yet)"},
     {"worker", hw_cmd_worker, "evaluate a farm's tasks on a DDS domain (nsga2 --farm)"},
     {"monitor", hw_cmd_monitor, "live view of simulations and optimisations on a DDS domain (not implemented yet)"},
+    {"sweep", hw_cmd_sweep, "robustness map: walks over a grid of a parameter or a gain scale"},
     {"report", hw_cmd_report, "gather a run folder into report.html"},
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])

@@ -1,0 +1,229 @@
+/* hillwalk — robustness maps over a grid of parameters or gain scales (study/sweep.h). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gait/gait.h"
+#include "nsga2/nsga2.h"
+#include "study/sweep.h"
+
+/* A point's results travel through the evaluator as objectives, which must be finite: a NaN (speed
+ * or COT of a walk without strides) is sent as this value and read back as NaN. */
+#define NAN_CODE (-1.0e300)
+#define NRES 7
+
+static int term_exists(const hw_walker_model *m, const char *name)
+{
+    for (int i = 0; i < m->ctrl.nterms; i++)
+        if (strcmp(m->ctrl.term[i].name, name) == 0)
+            return 1;
+    return 0;
+}
+
+int hw_sweep_axis_init(hw_sweep_axis *a, const hw_walker_model *m, const char *name, double from,
+                       double to, int steps, char *err, size_t n)
+{
+    memset(a, 0, sizeof *a);
+    if (!name || !name[0] || strlen(name) >= sizeof a->name)
+        return hw_errorf(err, n, HW_ERR_INVALID, "sweep axis: expected a parameter path, gain:TERM "
+                         "or gains (at most %d characters)", HW_SWEEP_NAME_MAX - 1);
+    if (!isfinite(from) || !isfinite(to))
+        return hw_errorf(err, n, HW_ERR_INVALID, "sweep axis '%s': expected finite from and to",
+                         name);
+    if (steps < 1 || steps > HW_SWEEP_MAX_STEPS)
+        return hw_errorf(err, n, HW_ERR_INVALID, "sweep axis '%s': expected 1..%d steps, got %d",
+                         name, HW_SWEEP_MAX_STEPS, steps);
+    snprintf(a->name, sizeof a->name, "%s", name);
+    a->from = from;
+    a->to = to;
+    a->steps = steps;
+    if (strcmp(name, "gains") == 0) {
+        a->kind = HW_SWEEP_GAINS_SCALE;
+    } else if (strncmp(name, "gain:", 5) == 0) {
+        a->kind = HW_SWEEP_TERM_SCALE;
+        if (strlen(name + 5) >= sizeof a->term || !term_exists(m, name + 5))
+            return hw_errorf(err, n, HW_ERR_NOTFOUND,
+                             "sweep axis '%s': no controller term named '%s' (expected gain:TERM "
+                             "with a term's name, e.g. gain:sol_kf)", name, name + 5);
+        snprintf(a->term, sizeof a->term, "%s", name + 5);
+    } else {
+        a->kind = HW_SWEEP_PARAM;
+    }
+    /* the model must take both ends (an unknown path or a refused value fails here, not per point) */
+    hw_walker_model *t = malloc(sizeof *t);
+    if (!t)
+        return hw_errorf(err, n, HW_ERR_NOMEM, "sweep: out of memory");
+    int st = 0;
+    for (int e = 0; e < 2 && st == 0; e++) {
+        *t = *m;
+        char msg[1024];
+        st = hw_sweep_apply(t, a, e ? to : from, msg, sizeof msg);
+        if (st)
+            hw_errorf(err, n, st, "sweep axis '%s' = %g: %s", name, e ? to : from, msg);
+    }
+    free(t);
+    return st;
+}
+
+double hw_sweep_axis_value(const hw_sweep_axis *a, int k)
+{
+    if (a->steps <= 1)
+        return a->from;
+    return a->from + (a->to - a->from) * (double)k / (double)(a->steps - 1);
+}
+
+int hw_sweep_apply(hw_walker_model *m, const hw_sweep_axis *a, double v, char *err, size_t n)
+{
+    if (a->kind == HW_SWEEP_PARAM)
+        return hw_walker_set_param(m, a->name, v, err, n);
+    if (!isfinite(v))
+        return hw_errorf(err, n, HW_ERR_INVALID, "%s: expected a finite scale, got %g", a->name, v);
+    for (int i = 0; i < m->ctrl.nterms; i++) {
+        hw_ctrl_term *t = &m->ctrl.term[i];
+        int hit = a->kind == HW_SWEEP_GAINS_SCALE ? t->sensor != HW_SENS_CONST
+                                                  : strcmp(t->name, a->term) == 0;
+        if (hit) {
+            t->kp *= v;
+            t->kd *= v;
+        }
+    }
+    return hw_walker_model_finalize(m, err, n);
+}
+
+/* ---- evaluation ----------------------------------------------------------------------------- */
+
+typedef struct sweep_ctx {
+    const hw_walker_model *base;
+    const hw_sweep_axis *axes;
+    int naxes;
+    hw_walker_model *scratch; /* one per process: a forked worker uses its own copy */
+} sweep_ctx;
+
+static double enc(double x) { return isfinite(x) ? x : NAN_CODE; }
+static double dec(double x) { return x == NAN_CODE ? (double)NAN : x; }
+
+/* One point: f = outcome, time, distance, speed, steps, strides, COT.  Returns nonzero if the point
+ * could not be set up or run. */
+static int eval_point(void *vctx, const double *x, double *f, double *g)
+{
+    (void)g;
+    sweep_ctx *c = vctx;
+    hw_walker_model *m = c->scratch;
+    *m = *c->base;
+    char err[1024];
+    for (int k = 0; k < c->naxes; k++)
+        if (hw_sweep_apply(m, &c->axes[k], x[k], err, sizeof err) != 0)
+            return 1;
+    hw_walker w;
+    if (hw_walker_init(&w, m, err, sizeof err) != 0)
+        return 2;
+    int st = hw_walker_run(&w);
+    hw_gait_summary *gs = st == 0 ? malloc(sizeof *gs) : NULL;
+    if (gs && hw_gait_summarise_ref(&w, NULL, gs, err, sizeof err) == 0) {
+        f[0] = (double)gs->outcome;
+        f[1] = enc(gs->time);
+        f[2] = enc(gs->distance);
+        f[3] = enc(gs->speed);
+        f[4] = (double)gs->steps;
+        f[5] = (double)gs->strides;
+        f[6] = enc(gs->cot_metab);
+    } else {
+        st = st ? st : 3;
+    }
+    free(gs);
+    hw_walker_deinit(&w);
+    return st != 0;
+}
+
+int hw_sweep_run(hw_sweep *s, const hw_walker_model *base, const hw_sweep_axis *axes, int naxes,
+                 int workers, char *err, size_t n)
+{
+    memset(s, 0, sizeof *s);
+    if (naxes < 1 || naxes > HW_SWEEP_MAX_AXES)
+        return hw_errorf(err, n, HW_ERR_INVALID, "sweep: expected 1 or 2 axes, got %d", naxes);
+    s->naxes = naxes;
+    s->npoints = 1;
+    for (int k = 0; k < naxes; k++) {
+        s->axis[k] = axes[k];
+        s->npoints *= axes[k].steps;
+    }
+    s->duration = base->duration;
+    const int np = s->npoints;
+    s->pt = calloc((size_t)np, sizeof *s->pt);
+    double *x = calloc((size_t)np * HW_SWEEP_MAX_AXES, sizeof *x);
+    double *f = calloc((size_t)np * NRES, sizeof *f);
+    int *status = calloc((size_t)np, sizeof *status);
+    sweep_ctx ctx = {base, s->axis, naxes, malloc(sizeof(hw_walker_model))};
+    int st = 0;
+    if (!s->pt || !x || !f || !status || !ctx.scratch) {
+        st = hw_errorf(err, n, HW_ERR_NOMEM, "sweep: out of memory");
+        goto done;
+    }
+    for (int p = 0; p < np; p++) {
+        int k0 = p % axes[0].steps, k1 = naxes > 1 ? p / axes[0].steps : 0;
+        x[(size_t)p * naxes] = hw_sweep_axis_value(&axes[0], k0);
+        if (naxes > 1)
+            x[(size_t)p * naxes + 1] = hw_sweep_axis_value(&axes[1], k1);
+    }
+    double lo[HW_SWEEP_MAX_AXES], hi[HW_SWEEP_MAX_AXES];
+    for (int k = 0; k < naxes; k++) {
+        lo[k] = fmin(axes[k].from, axes[k].to);
+        hi[k] = fmax(axes[k].from, axes[k].to);
+    }
+    hw_nsga2_problem prob = {naxes, NRES, 0, lo, hi};
+    hw_nsga2_pool *pool = NULL;
+    hw_nsga2_serial ser = {eval_point, &ctx};
+    hw_nsga2_evaluator ev = hw_nsga2_serial_evaluator(&ser);
+    if (workers != 1) {
+        hw_nsga2_pool_def pd = hw_nsga2_default_pool_def();
+        pd.workers = workers;
+        if ((st = hw_nsga2_pool_create(&pool, &pd, &prob, eval_point, &ctx, err, n)) != 0)
+            goto done;
+        ev = hw_nsga2_pool_evaluator(pool);
+    }
+    st = ev.eval_batch(ev.ctx, &prob, np, x, f, NULL, status);
+    hw_nsga2_pool_destroy(&pool);
+    if (st) {
+        hw_errorf(err, n, st, "sweep: the evaluator failed (status %d)", st);
+        goto done;
+    }
+    for (int p = 0; p < np; p++) {
+        hw_sweep_point *q = &s->pt[p];
+        const double *r = f + (size_t)p * NRES;
+        for (int k = 0; k < naxes; k++)
+            q->v[k] = x[(size_t)p * naxes + k];
+        q->status = status[p];
+        if (status[p] != 0) {
+            q->outcome = HW_WALKER_SOLVER;
+            q->time = q->distance = q->speed = q->cot = NAN;
+            continue;
+        }
+        q->outcome = (hw_walker_outcome)(int)r[0];
+        q->time = dec(r[1]);
+        q->distance = dec(r[2]);
+        q->speed = dec(r[3]);
+        q->steps = (int)r[4];
+        q->strides = (int)r[5];
+        q->cot = dec(r[6]);
+    }
+done:
+    free(ctx.scratch);
+    free(x);
+    free(f);
+    free(status);
+    if (st) {
+        free(s->pt);
+        s->pt = NULL;
+    }
+    return st;
+}
+
+void hw_sweep_free(hw_sweep *s)
+{
+    if (!s)
+        return;
+    free(s->pt);
+    s->pt = NULL;
+    s->npoints = 0;
+}
