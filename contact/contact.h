@@ -25,6 +25,12 @@
  *     that starts at exactly zero).  Touch-down enters SLIP (dir = sgn ẋ) if |ẋ| ≥ v_stick, else
  *     STICK with anchor = x.
  *
+ * Pressure sheet (GH2010's thigh pressure sheet, NMS_Model_MechInit.m §1.5): the GH2010 vertical law
+ * alone, frictionless: F_y = k·d·max(0, 1 − ẏ/v_max), F_x = 0; defaults k = m_HAT·g/0.005 (the HAT's
+ * weight compresses it 5 mm), v_max = 0.5 m/s (m_HAT = the floating base's mass).  Parameters in the
+ * point's hw_gh2010_ground (k_y = k, v_y = v_max; the horizontal fields unused).  Root g0 as GH2010's;
+ * modes AIR and STICK (= in contact, no anchor force); no friction roots.
+ *
  * Hunt–Crossley (alternative, smooth; no mode switching except the AIR/CONTACT flag for reporting)
  *   F_y = max(0, k·dⁿ·(1 + 1.5·c·ḋ)),  ḋ = −ẏ
  *   F_x = −μ(ẋ)·F_y,  μ(v) = [μ_d + (μ_s − μ_d)·exp(−(v/v_s)²)]·tanh(v/v_t)   (Stribeck-like)
@@ -52,7 +58,11 @@
 #define HW_CONTACT_EPS_F 1e-6   /* N */
 #define HW_CONTACT_EPS_V 1e-6   /* m/s */
 
-typedef enum hw_contact_law { HW_CONTACT_GH2010 = 0, HW_CONTACT_HUNT_CROSSLEY = 1 } hw_contact_law;
+typedef enum hw_contact_law {
+    HW_CONTACT_GH2010 = 0,
+    HW_CONTACT_HUNT_CROSSLEY = 1,
+    HW_CONTACT_SHEET = 2           /* GH2010's vertical law only, frictionless (pressure sheet) */
+} hw_contact_law;
 
 typedef enum hw_contact_mode {
     HW_CONTACT_AIR = 0,
@@ -125,6 +135,9 @@ typedef struct hw_contact_out {
 /* ---- parameters ----------------------------------------------------------------------------- */
 /* GH2010 defaults for a body of total mass m (kg) and gravity g (m/s²). */
 hw_gh2010_ground hw_gh2010_ground_default(double mass, double g);
+/* Pressure-sheet defaults (in a hw_gh2010_ground, k_y and v_y used): k_y = m_hat·g/0.005,
+ * v_y = 0.5 m/s; the horizontal fields are GH2010's for mass m_hat (unused by the law). */
+hw_gh2010_ground hw_pressure_sheet_default(double m_hat, double g);
 /* Hunt–Crossley defaults (own choice, not fitted): n 1.5, k = m g / 0.01^1.5 (1 cm static
  * penetration), c 1 s/m, μ_s 0.9, μ_d 0.8, v_t 0.01 m/s, v_s 0.05 m/s. */
 hw_hunt_crossley hw_hunt_crossley_default(double mass, double g);
@@ -178,7 +191,7 @@ int hw_contact_handle(const hw_contact_model *m, hw_contact_state *st, const hw_
 /* Per-foot totals and COP from per-point forces already in out->f and out->pos. */
 void hw_contact_totals(const hw_contact_model *m, hw_contact_out *out);
 
-/* "gh2010" / "hunt_crossley" ↔ law. */
+/* "gh2010" / "hunt_crossley" / "sheet" ↔ law. */
 int hw_contact_law_parse(const char *name, hw_contact_law *law);
 const char *hw_contact_law_name(hw_contact_law law);
 const char *hw_contact_mode_name(hw_contact_mode mode);

@@ -7,10 +7,13 @@
  *     gh2010: {k_y: 78480, v_y: 0.03, k_x: 7848, v_x: 0.03, mu_stick: 0.9, mu_slide: 0.8,
  *              v_stick: 0.01}             # optional overrides (N/m, m/s)
  *     hunt_crossley: {k: ..., n: 1.5, c: 1, mu_s: 0.9, mu_d: 0.8, v_t: 0.01, v_s: 0.05}
+ *     sheet: {k: ..., v_max: 0.5}           # pressure sheet (law sheet): default k = m_HAT g / 0.005
  *     points:
  *       - {point: heel_l, foot: left}     # skeleton point name; foot label for GRF/COP
  *       - {point: ball_l, foot: left, law: hunt_crossley, hunt_crossley: {c: 2}}
+ *       - {point: thigh_sheet_l, law: sheet}   # no foot: not part of a foot's GRF
  *
+ * m_HAT is the floating base's mass (body 0).
  * Per-point `gh2010:` / `hunt_crossley:` maps override the section's.  Unknown keys, unknown points,
  * non-positive stiffness or speeds, μ_slide > μ_stick are errors with file:line. */
 #include <math.h>
@@ -19,9 +22,10 @@
 
 #include "contact/contact.h"
 
-static const char *const sec_keys[] = {"law", "mass", "ground_y", "gh2010", "hunt_crossley", "points",
-                                       NULL};
-static const char *const pt_keys[] = {"point", "foot", "law", "gh2010", "hunt_crossley", NULL};
+static const char *const sec_keys[] = {"law", "mass", "ground_y", "gh2010", "hunt_crossley", "sheet",
+                                       "points", NULL};
+static const char *const pt_keys[] = {"point", "foot", "law", "gh2010", "hunt_crossley", "sheet", NULL};
+static const char *const sheet_keys[] = {"k", "v_max", NULL};
 static const char *const gh_keys[] = {"k_y", "v_y", "k_x", "v_x", "mu_stick", "mu_slide", "v_stick",
                                       NULL};
 static const char *const hc_keys[] = {"k", "n", "c", "mu_s", "mu_d", "v_t", "v_s", NULL};
@@ -59,6 +63,19 @@ static int read_gh(const hw_node *m, hw_gh2010_ground *p, char *err, size_t n)
     return 0;
 }
 
+static int read_sheet(const hw_node *m, hw_gh2010_ground *p, char *err, size_t n)
+{
+    int st;
+    if (!m)
+        return 0;
+    if ((st = hw_node_expect(m, HW_NODE_MAP, "'sheet' parameters", err, n)) ||
+        (st = hw_node_check_keys(m, sheet_keys, "'sheet' parameters", err, n)) ||
+        (st = pos_opt(m, "k", &p->k_y, 0, "N/m", err, n)) ||
+        (st = pos_opt(m, "v_max", &p->v_y, 0, "m/s", err, n)))
+        return st;
+    return 0;
+}
+
 static int read_hc(const hw_node *m, hw_hunt_crossley *p, char *err, size_t n)
 {
     int st;
@@ -91,7 +108,8 @@ static int read_law(const hw_node *m, hw_contact_law *law, char *err, size_t n)
         return st;
     if (hw_contact_law_parse(s, law) != HW_OK)
         return hw_node_errorf(hw_node_get(m, "law"), err, n, HW_ERR_INVALID,
-                              "unknown contact law '%s' (expected one of: gh2010, hunt_crossley)", s);
+                              "unknown contact law '%s' (expected one of: gh2010, hunt_crossley, sheet)",
+                              s);
     return 0;
 }
 
@@ -117,8 +135,10 @@ int hw_contact_from_node(hw_contact_model *m, const hw_node *node, const hw_skel
     hw_contact_law law = HW_CONTACT_GH2010;
     hw_gh2010_ground gh = hw_gh2010_ground_default(mass, g);
     hw_hunt_crossley hc = hw_hunt_crossley_default(mass, g);
+    hw_gh2010_ground sh = hw_pressure_sheet_default(s->nb > 0 ? s->body[0].mass : mass, g);
     if ((st = read_law(node, &law, err, n)) || (st = read_gh(hw_node_get(node, "gh2010"), &gh, err, n)) ||
-        (st = read_hc(hw_node_get(node, "hunt_crossley"), &hc, err, n)))
+        (st = read_hc(hw_node_get(node, "hunt_crossley"), &hc, err, n)) ||
+        (st = read_sheet(hw_node_get(node, "sheet"), &sh, err, n)))
         return st;
     const hw_node *pts = hw_node_get(node, "points");
     if (!pts)
@@ -144,9 +164,13 @@ int hw_contact_from_node(hw_contact_model *m, const hw_node *node, const hw_skel
         hw_contact_law pl = law;
         hw_gh2010_ground pgh = gh;
         hw_hunt_crossley phc = hc;
+        hw_gh2010_ground psh = sh;
         if ((st = read_law(p, &pl, err, n)) || (st = read_gh(hw_node_get(p, "gh2010"), &pgh, err, n)) ||
-            (st = read_hc(hw_node_get(p, "hunt_crossley"), &phc, err, n)))
+            (st = read_hc(hw_node_get(p, "hunt_crossley"), &phc, err, n)) ||
+            (st = read_sheet(hw_node_get(p, "sheet"), &psh, err, n)))
             return st;
+        if (pl == HW_CONTACT_SHEET)
+            pgh = psh;
         if (pgh.mu_slide > pgh.mu_stick)
             return hw_node_errorf(p, err, n, HW_ERR_INVALID,
                                   "mu_slide %g > mu_stick %g; expected sliding friction <= stiction",

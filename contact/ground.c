@@ -21,6 +21,14 @@ hw_gh2010_ground hw_gh2010_ground_default(double mass, double g)
     return p;
 }
 
+hw_gh2010_ground hw_pressure_sheet_default(double m_hat, double g)
+{
+    hw_gh2010_ground p = hw_gh2010_ground_default(m_hat, g);
+    p.k_y = m_hat * g / 0.005;
+    p.v_y = 0.5;
+    return p;
+}
+
 hw_hunt_crossley hw_hunt_crossley_default(double mass, double g)
 {
     hw_hunt_crossley p;
@@ -128,6 +136,8 @@ int hw_contact_point_force(const hw_contact_point *p, const hw_contact_point_sta
     if (st->mode == HW_CONTACT_AIR)
         return 0;
     f[1] = gh_fy(&p->gh, d, vel[1]);
+    if (p->law == HW_CONTACT_SHEET)
+        return 0;
     if (st->mode == HW_CONTACT_STICK)
         f[0] = gh_fx_stick(&p->gh, pos[0] - st->anchor, vel[0]);
     else
@@ -157,6 +167,8 @@ void hw_contact_point_roots(const hw_contact_point *p, const hw_contact_point_st
     }
     const double v2 = TAU_G * (p->gh.v_y - vel[1]);
     g[0] = d < v2 ? d : v2;
+    if (p->law == HW_CONTACT_SHEET)
+        return;
     if (st->mode == HW_CONTACT_STICK) {
         double fy = gh_fy(&p->gh, d, vel[1]);
         double fx = gh_fx_stick(&p->gh, pos[0] - st->anchor, vel[0]);
@@ -186,7 +198,7 @@ int hw_contact_point_handle(const hw_contact_point *p, hw_contact_point_state *s
 {
     const hw_contact_mode before = st->mode;
     (void)ground_y;
-    if (p->law == HW_CONTACT_HUNT_CROSSLEY) {
+    if (p->law != HW_CONTACT_GH2010) { /* Hunt–Crossley, sheet: in contact or not */
         if (fired[0] > 0 && st->mode == HW_CONTACT_AIR) {
             st->mode = HW_CONTACT_STICK;
             st->n_touch++;
@@ -234,7 +246,7 @@ void hw_contact_point_state_init(const hw_contact_point *p, hw_contact_point_sta
     hw_contact_point_roots(p, &air, ground_y, pos, vel, g);
     if (g[0] <= 0.0)
         return;
-    if (p->law == HW_CONTACT_HUNT_CROSSLEY)
+    if (p->law != HW_CONTACT_GH2010)
         st->mode = HW_CONTACT_STICK;
     else
         touch_down(p, st, pos, vel);
@@ -320,11 +332,11 @@ int hw_contact_eval(const hw_contact_model *m, const hw_contact_state *st, const
             out->pos[i][0] = pos[0];
             out->pos[i][1] = pos[1];
             out->power[i] = f[0] * vel[0] + f[1] * vel[1];
-            if (p->law == HW_CONTACT_GH2010 && st->pt[i].mode != HW_CONTACT_AIR) {
+            if (p->law != HW_CONTACT_HUNT_CROSSLEY && st->pt[i].mode != HW_CONTACT_AIR) {
                 double d = m->ground_y - pos[1];
                 if (d > 0.0)
                     out->energy += 0.5 * p->gh.k_y * d * d;
-                if (st->pt[i].mode == HW_CONTACT_STICK) {
+                if (p->law == HW_CONTACT_GH2010 && st->pt[i].mode == HW_CONTACT_STICK) {
                     double dx = pos[0] - st->pt[i].anchor;
                     out->energy += 0.5 * p->gh.k_x * dx * dx;
                 }
@@ -367,6 +379,8 @@ int hw_contact_law_parse(const char *name, hw_contact_law *law)
         *law = HW_CONTACT_GH2010;
     else if (strcmp(name, "hunt_crossley") == 0)
         *law = HW_CONTACT_HUNT_CROSSLEY;
+    else if (strcmp(name, "sheet") == 0)
+        *law = HW_CONTACT_SHEET;
     else
         return HW_ERR_NOTFOUND;
     return HW_OK;
@@ -374,7 +388,7 @@ int hw_contact_law_parse(const char *name, hw_contact_law *law)
 
 const char *hw_contact_law_name(hw_contact_law law)
 {
-    return law == HW_CONTACT_HUNT_CROSSLEY ? "hunt_crossley" : "gh2010";
+    return law == HW_CONTACT_HUNT_CROSSLEY ? "hunt_crossley" : law == HW_CONTACT_SHEET ? "sheet" : "gh2010";
 }
 
 const char *hw_contact_mode_name(hw_contact_mode mode)

@@ -12,7 +12,9 @@
  *   contact: (contact/contact.h schema, e.g. include gh2010_contact.yaml) — or the shortcut
  *   ground: {law: gh2010, y: 0}        GH2010 ground on every leg's heel and ball (defaults from the
  *                                      total mass; optional k_y, v_y, k_x, v_x, mu_stick, mu_slide,
- *                                      v_stick override)
+ *                                      v_stick override; thigh_sheet: 1 adds GH2010's thigh
+ *                                      pressure sheets, sheet_k, sheet_v_max, sheet_at: see
+ *                                      read_thigh_sheet)
  *   joint_limits: gh2010               GH2010 soft limits on every leg (or none; or the map form of
  *                                      muscle/sec.h, e.g. data/models/gh2010_limits.yaml)
  *   secs: / ligaments:                 series-elastic clutches and pull-only springs (muscle/sec.h;
@@ -57,10 +59,57 @@ static const hw_node *section(const hw_doc *const *docs, int nd, const char *key
     return NULL;
 }
 
+/* GH2010's thigh pressure sheet (ground shorthand `thigh_sheet: 1`): one frictionless contact point
+ * per leg on the thigh at sheet_at (default 4/5) of its length from the knee, law sheet
+ * (contact/contact.h; sheet_k default m_HAT g / 0.005, sheet_v_max default 0.5 m/s).  The points are
+ * added to the skeleton as thigh_sheet_<leg>; they belong to no foot (not in GRF, COP or the leg
+ * load).  Called after the feet's points, so the feet keep their contact indices. */
+static int read_thigh_sheet(hw_walker_model *m, const hw_node *g, char *err, size_t n)
+{
+    int on = 0, st;
+    hw_gh2010_ground sh = hw_pressure_sheet_default(m->skel.body[0].mass, m->skel.gravity);
+    double at = 0.8;
+    if ((st = hw_node_int_opt(g, "thigh_sheet", &on, err, n)) ||
+        (st = hw_node_double_opt(g, "sheet_k", &sh.k_y, err, n)) ||
+        (st = hw_node_double_opt(g, "sheet_v_max", &sh.v_y, err, n)) ||
+        (st = hw_node_double_opt(g, "sheet_at", &at, err, n)))
+        return st;
+    if (on != 0 && on != 1)
+        return hw_node_errorf(hw_node_get(g, "thigh_sheet"), err, n, HW_ERR_INVALID,
+                              "ground.thigh_sheet: expected 0 or 1, got %d", on);
+    if (!(sh.k_y > 0.0) || !(sh.v_y > 0.0) || !(at >= 0.0 && at <= 1.0))
+        return hw_node_errorf(g, err, n, HW_ERR_INVALID,
+                              "ground: expected sheet_k > 0 N/m, sheet_v_max > 0 m/s and sheet_at in "
+                              "[0, 1] (fraction of the thigh from the knee), got %g, %g, %g",
+                              sh.k_y, sh.v_y, at);
+    if (!on)
+        return 0;
+    for (int l = 0; l < m->ctrl.nlegs; l++) {
+        /* heel on the foot, whose parent is the shank, whose parent is the thigh */
+        int foot = m->skel.point[m->ctrl.leg[l].heel].body;
+        int shank = foot > 0 ? m->skel.body[foot].parent : -1;
+        int thigh = shank > 0 ? m->skel.body[shank].parent : -1;
+        if (thigh <= 0)
+            return hw_node_errorf(hw_node_get(g, "thigh_sheet"), err, n, HW_ERR_INVALID,
+                                  "ground.thigh_sheet: leg '%s' has no thigh (expected heel on a "
+                                  "foot below a shank below a thigh)", m->ctrl.leg[l].name);
+        const double *knee = m->skel.body[shank].joint; /* the knee in the thigh's frame */
+        double r[2] = {(1.0 - at) * knee[0], (1.0 - at) * knee[1]};
+        char name[HW_NAME_MAX];
+        snprintf(name, sizeof name, "thigh_sheet_%s", m->ctrl.leg[l].name);
+        int pi = hw_skeleton_add_point(&m->skel, name, thigh, r[0], r[1]);
+        if (pi < 0 || hw_contact_add_point(&m->contact, name, pi, thigh, r, -1, HW_CONTACT_SHEET, &sh,
+                                           NULL) < 0)
+            return hw_errorf(err, n, HW_ERR_LIMIT, "ground.thigh_sheet: too many points");
+    }
+    return 0;
+}
+
 static int read_ground(hw_walker_model *m, const hw_node *g, char *err, size_t n)
 {
-    static const char *const keys[] = {"law", "y", "k_y", "v_y", "k_x", "v_x", "mu_stick",
-                                       "mu_slide", "v_stick", NULL};
+    static const char *const keys[] = {"law",      "y",           "k_y",     "v_y",     "k_x",
+                                       "v_x",      "mu_stick",    "mu_slide", "v_stick", "thigh_sheet",
+                                       "sheet_k",  "sheet_v_max", "sheet_at", NULL};
     hw_contact_model_init(&m->contact);
     hw_gh2010_ground gh = hw_gh2010_ground_default(m->mass, m->skel.gravity);
     hw_hunt_crossley hc = hw_hunt_crossley_default(m->mass, m->skel.gravity);
@@ -98,7 +147,7 @@ static int read_ground(hw_walker_model *m, const hw_node *g, char *err, size_t n
                 return hw_errorf(err, n, HW_ERR_LIMIT, "too many contact points");
         }
     }
-    return 0;
+    return g ? read_thigh_sheet(m, g, err, n) : 0;
 }
 
 /* Clutches, ligaments and map-form joint limits (muscle/sec.h schema): read from the first document

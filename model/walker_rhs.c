@@ -25,14 +25,14 @@ static int dyn_forward_at(const hw_walker *w, walker_ws *ws, const double *Q)
     return hw_dyn_solve(s, ws->dH, ws->dh, Q, ws->qdd, ws->work);
 }
 
-/* Vertical GH2010 ground force of a contact point from its position and velocity, mode-free: the
+/* Vertical ground force of a contact point from its position and velocity, mode-free: the
  * load sensor (the vertical law does not depend on the stick/slip state). */
 static double vertical_force(const hw_contact_point *p, double ground_y, double y, double vy)
 {
     double d = ground_y - y;
     if (!(d > 0.0))
         return 0.0;
-    if (p->law == HW_CONTACT_GH2010) {
+    if (p->law != HW_CONTACT_HUNT_CROSSLEY) { /* GH2010 and the sheet: the same vertical law */
         double r = 1.0 - vy / p->gh.v_y;
         return r > 0.0 ? p->gh.k_y * d * r : 0.0;
     }
