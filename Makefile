@@ -1,6 +1,9 @@
 # hillwalk — plain GNU Make.  `make` builds, `make test` runs every test, `make run` runs the main job,
 # `make bench` runs the benchmarks, `make asan` builds and tests with the sanitizers, `make
-# check-layers` checks the module layering, `make deps` installs the Debian packages.  Every module
+# check-layers` checks the module layering, `make deps` installs the Debian packages, `make install
+# PREFIX=...` installs the program, the data, the engine's headers and libraries with hillwalk.pc,
+# `make check-install` tests that installation from another folder, `make fuzz` runs the libFuzzer
+# harnesses of test/fuzz/ for FUZZ_SECONDS each.  Every module
 # folder is one static library built from its *.c files; every test/test_*.c is one cmocka binary;
 # every bench/bench_*.c is one benchmark binary.
 
@@ -9,6 +12,14 @@ BUILD     ?= build
 CC        ?= cc
 WERROR    ?=
 SANITIZE  ?=
+VERSION   := 0.9.0
+PREFIX    ?= /usr/local
+# The git revision compiled into the program (core/build.c): "unknown" outside a git checkout (a
+# tarball); "-dirty" when the work tree differs from HEAD.
+GIT_REV   := $(shell test -e .git && git rev-parse --short=12 HEAD 2>/dev/null || echo unknown)
+ifneq ($(GIT_REV),unknown)
+GIT_REV   := $(GIT_REV)$(shell git diff --quiet HEAD -- 2>/dev/null || echo -dirty)
+endif
 
 # SUNDIALS 6 on Debian ships no .pc files: libraries are named here; the rest via pkg-config.
 SUNDIALS_LIBS := -lsundials_cvode -lsundials_nvecserial -lsundials_sunlinsolklu \
@@ -43,7 +54,8 @@ BENCH_BINS := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRCS))
 HILLWALK   := $(BUILD)/hillwalk
 
 .SECONDARY:
-.PHONY: all deps check-deps test run bench asan clean check-quality check-layers
+.PHONY: all deps check-deps test run bench asan clean check-quality check-layers install \
+        check-install fuzz FORCE
 .DEFAULT_GOAL := all
 
 all: $(HILLWALK) $(TEST_BINS) $(BENCH_BINS)
@@ -81,6 +93,17 @@ $(DDS_GEN)/%.o: $(DDS_GEN)/%.c
 $(call lib_objs,dds): CPPFLAGS += -I$(DDS_GEN) $(DDS_CFLAGS)
 $(call lib_objs,dds): | $(patsubst %.o,%.h,$(DDS_GENO))
 $(BUILD)/libdds.a: $(DDS_GENO)
+
+# core/build.c gets the version, git revision and flags; it is recompiled when one of them changes
+# (the stamp file is rewritten only then).
+BUILD_ID := $(VERSION) $(GIT_REV) $(strip $(filter-out -MMD -MP,$(CFLAGS)))
+$(BUILD)/build-id: FORCE
+	@mkdir -p $(BUILD)
+	@echo '$(BUILD_ID)' | cmp -s - $@ || echo '$(BUILD_ID)' > $@
+$(BUILD)/core/build.o: $(BUILD)/build-id
+$(BUILD)/core/build.o: CPPFLAGS += -DHW_VERSION='"$(VERSION)"' -DHW_GIT_REV='"$(GIT_REV)"' \
+    -DHW_BUILD_CFLAGS='"$(strip $(filter-out -MMD -MP,$(CFLAGS)))"'
+$(BUILD)/apps/util.o: CPPFLAGS += -DHW_DATADIR='"$(PREFIX)/share/hillwalk"'
 
 $(HILLWALK): $(BUILD)/apps/main.o $(LIBS)
 	$(CC) $(LDFLAGS) -o $@ $< $(LINKLIBS) $(LDLIBS)
@@ -122,7 +145,59 @@ asan: check-deps
 	@$(MAKE) --no-print-directory BUILD=build-asan OPT="-O1 -g" \
 	    SANITIZE="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" test
 
+# ---- installation ---------------------------------------------------------------------------
+# The engine (every module but apps and dds) as libhillwalk_<module>.a, its public headers under
+# include/hillwalk/<module>/ (private *_internal.h are not installed), the data under
+# share/hillwalk (found there by the installed program: apps/util.c hw_data_path), and hillwalk.pc:
+#   cc prog.c $$(pkg-config --cflags --libs hillwalk)
+ENGINE := core muscle contact control model gait study report nsga2
+install: $(HILLWALK) $(foreach m,$(ENGINE),$(BUILD)/lib$(m).a)
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig \
+	    $(DESTDIR)$(PREFIX)/include/hillwalk $(DESTDIR)$(PREFIX)/share/hillwalk
+	install -m 755 $(HILLWALK) $(DESTDIR)$(PREFIX)/bin/hillwalk
+	for m in $(ENGINE); do \
+	    install -m 644 $(BUILD)/lib$$m.a $(DESTDIR)$(PREFIX)/lib/libhillwalk_$$m.a || exit 1; \
+	    install -d $(DESTDIR)$(PREFIX)/include/hillwalk/$$m || exit 1; \
+	    for h in $$m/*.h; do case $$h in *_internal.h) ;; \
+	        *) install -m 644 $$h $(DESTDIR)$(PREFIX)/include/hillwalk/$$m/ || exit 1 ;; esac; done; \
+	done
+	cp -R data/. $(DESTDIR)$(PREFIX)/share/hillwalk/
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(VERSION)|' \
+	    -e 's|@LIBS@|$(foreach m,report study gait model control contact muscle core nsga2,-lhillwalk_$(m))|' \
+	    -e 's|@SUNDIALS_LIBS@|$(SUNDIALS_LIBS)|' scripts/hillwalk.pc.in \
+	    > $(DESTDIR)$(PREFIX)/lib/pkgconfig/hillwalk.pc
+
+# Install into a temporary prefix, build and run a small C program against it with pkg-config, and
+# run the installed program from another folder (scripts/test-install.sh).
+check-install: check-deps
+	@$(MAKE) --no-print-directory $(HILLWALK)
+	@MAKE="$(MAKE)" BUILD=$(BUILD) scripts/test-install.sh
+
+# ---- fuzzing --------------------------------------------------------------------------------
+# libFuzzer harnesses (test/fuzz/fuzz_*.c) built with clang, ASan and UBSan into build-fuzz/; each
+# runs FUZZ_SECONDS on a copy of its seed corpus test/fuzz/corpus/<name>/ (new inputs found stay in
+# build-fuzz/, not in the repository).  A crash, a leak or a timeout fails the target.
+FUZZ_SECONDS ?= 60
+FUZZ_CC      ?= clang
+FUZZ_SRCS    := $(wildcard test/fuzz/fuzz_*.c)
+FUZZ_NAMES   := $(patsubst test/fuzz/fuzz_%.c,%,$(FUZZ_SRCS))
+fuzz: check-deps
+	@$(MAKE) --no-print-directory BUILD=build-fuzz CC=$(FUZZ_CC) OPT="-O1 -g" \
+	    SANITIZE="-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" \
+	    $(foreach m,core muscle contact control model gait,build-fuzz/lib$(m).a)
+	@for f in $(FUZZ_NAMES); do \
+	    echo "== fuzz_$$f ($(FUZZ_SECONDS) s)"; \
+	    $(FUZZ_CC) -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
+	        $(CPPFLAGS) -std=c11 test/fuzz/fuzz_$$f.c -o build-fuzz/fuzz_$$f \
+	        -Wl,--start-group $(foreach m,core muscle contact control model gait,build-fuzz/lib$(m).a) -Wl,--end-group \
+	        $(PKG_LIBS) $(SUNDIALS_LIBS) -lm -lpthread || exit 1; \
+	    rm -rf build-fuzz/corpus-$$f; mkdir -p build-fuzz/corpus-$$f; \
+	    cp test/fuzz/corpus/$$f/* build-fuzz/corpus-$$f/; \
+	    (cd build-fuzz && ./fuzz_$$f -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -timeout=10 \
+	        -rss_limit_mb=1024 -print_final_stats=1 corpus-$$f) || exit 1; \
+	done
+
 clean:
-	rm -rf build build-asan
+	rm -rf build build-asan build-fuzz
 
 -include $(shell find $(BUILD) -name '*.d' 2>/dev/null)

@@ -105,10 +105,11 @@ static int table22(const char *dir, const hw_clamped_run *run, const hw_clamped_
 
 int hw_cmd_fit(int argc, char **argv)
 {
-    fit_opts o = {.data = "data/reference/winter1991_normal.csv",
-                  .participants = "data/participants.csv",
-                  .model = "data/models/endo2012_clamped.yaml",
-                  .thesis = "data/endo2012",
+    char data_buf[4200], part_buf[4200], model_buf[4200], thesis_buf[4200];
+    fit_opts o = {.data = hw_data_path("reference/winter1991_normal.csv", data_buf, sizeof data_buf),
+                  .participants = hw_data_path("participants.csv", part_buf, sizeof part_buf),
+                  .model = hw_data_path("models/endo2012_clamped.yaml", model_buf, sizeof model_buf),
+                  .thesis = hw_data_path("endo2012", thesis_buf, sizeof thesis_buf),
                   .participant = 1,
                   .seed = 1,
                   .ga_pop = -1,

@@ -217,6 +217,7 @@ static int write_outputs(const char *dir, const hw_nsga2_bench *b, const hw_nsga
         hw_json_init(&j, fp);
         hw_json_object(&j, NULL, 1);
         hw_json_str(&j, "problem", b->name);
+        hw_json_build(&j);
         hw_json_int(&j, "nobj", m);
         hw_json_int(&j, "nvar", nv);
         hw_json_int(&j, "ncon", p->ncon);
@@ -399,17 +400,18 @@ int hw_cmd_nsga2(int argc, char **argv)
         fprintf(stderr, "hillwalk nsga2: cannot create %s: %s\n", out, strerror(errno));
         return 1;
     }
-    /* reference front for IGD: --ref-front, else $HILLWALK_DATA (default data)/pareto-fronts/ */
+    /* reference front for IGD: --ref-front, else DATA/pareto-fronts/ (hw_data_path) */
     double *ref_front = NULL;
     int nref = 0;
     if (ref_path_opt != NULL)
         snprintf(ref_path, sizeof ref_path, "%s", ref_path_opt);
     else {
-        const char *data = getenv("HILLWALK_DATA");
+        char rel[128];
         if (strncmp(ce.b.name, "DTLZ", 4) == 0)
-            snprintf(ref_path, sizeof ref_path, "%s/pareto-fronts/%s.%dD.pf", data ? data : "data", ce.b.name, m);
+            snprintf(rel, sizeof rel, "pareto-fronts/%s.%dD.pf", ce.b.name, m);
         else
-            snprintf(ref_path, sizeof ref_path, "%s/pareto-fronts/%s.pf", data ? data : "data", ce.b.name);
+            snprintf(rel, sizeof rel, "pareto-fronts/%s.pf", ce.b.name);
+        hw_data_path(rel, ref_path, sizeof ref_path);
     }
     if (access(ref_path, R_OK) == 0 || ref_path_opt != NULL) {
         if (hw_nsga2_front_load(ref_path, m, &ref_front, &nref, err, sizeof err) != 0) {

@@ -16,7 +16,7 @@
     "hillwalk passive [--model FILE] [--duration S] [--solver klu|dense] [--out DIR] [--dt S]\n"      \
     "                 [--rtol R] [--atol A] [--k-joint N*m/rad] [--c-joint N*m*s/rad] [--drop M]\n"    \
     "                 [--keep-velocity]\n"                                                            \
-    "  defaults: --model data/models/skeleton7.yaml --duration 5 --solver klu --out out/passive\n"    \
+    "  defaults: --model DATA/models/skeleton7.yaml --duration 5 --solver klu --out out/passive\n"    \
     "            --dt 0.01 --rtol 1e-6 --atol 1e-8 --k-joint 1000 --c-joint 30 --drop 0.02"
 
 static int run(const char *model, const char *out, const char *solver, double duration, double dt,
@@ -24,7 +24,8 @@ static int run(const char *model, const char *out, const char *solver, double du
 
 int hw_cmd_passive(int argc, char **argv)
 {
-    const char *model = "data/models/skeleton7.yaml", *out = "out/passive", *solver = "klu";
+    char model_buf[4200];
+    const char *model = hw_data_path("models/skeleton7.yaml", model_buf, sizeof model_buf), *out = "out/passive", *solver = "klu";
     double duration = 5.0, dt = 0.01;
     hw_passive_params pp;
     hw_passive_default_params(&pp);

@@ -24,11 +24,11 @@ static const char USAGE[] =
     "                         [--solver klu|dense] [--rtol R] [--atol A] [--ref FILE] [--quiet]\n"
     "                         [--profile] [--live [--live-rate HZ] [--domain N] [--run-id ID]\n"
     "                         [--live-wait S] [--live-linger S]]\n"
-    "  --model FILE     walker model file (default data/models/gh2010.yaml)\n"
+    "  --model FILE     walker model file (default DATA/models/gh2010.yaml)\n"
     "  --params FILE    parameter overrides (set: {name: value})\n"
     "  --duration S     simulated time, s, 0 < S <= 3600 (default: the model's run.duration, 20)\n"
     "  --out DIR        write summary.json, gait_cycle.csv, timeseries.csv, events.csv there\n"
-    "  --ref FILE       reference gait cycle (default data/reference/winter1991_normal.csv)\n"
+    "  --ref FILE       reference gait cycle (default DATA/reference/winter1991_normal.csv)\n"
     "  --profile        time the right-hand side, Jacobian, linear solver and events (summary.json\n"
     "                   \"profile_s\"; the timers cost a few per cent of the run)\n"
     "  --live           publish the walk's state on DDS while it runs (best-effort: never waits\n"
@@ -46,8 +46,10 @@ static const char USAGE[] =
 
 int hw_cmd_simulate(int argc, char **argv)
 {
-    const char *model = "data/models/gh2010.yaml", *params = NULL, *out = NULL;
-    const char *ref = "data/reference/winter1991_normal.csv";
+    char model_buf[4200], ref_buf[4200];
+    const char *model = hw_data_path("models/gh2010.yaml", model_buf, sizeof model_buf);
+    const char *params = NULL, *out = NULL;
+    const char *ref = hw_data_path("reference/winter1991_normal.csv", ref_buf, sizeof ref_buf);
     const char *solver = NULL;
     double duration = 0.0, rtol = 0.0, atol = 0.0;
     int quiet = 0, profile = 0, live = 0;

@@ -3,6 +3,8 @@
 #ifndef HW_APPS_CMDS_H
 #define HW_APPS_CMDS_H
 
+#include <stddef.h>
+
 int hw_cmd_simulate(int argc, char **argv);
 int hw_cmd_fit(int argc, char **argv);
 int hw_cmd_optimize(int argc, char **argv);
@@ -12,6 +14,7 @@ int hw_cmd_monitor(int argc, char **argv);
 int hw_cmd_energetics(int argc, char **argv);
 int hw_cmd_report(int argc, char **argv);
 int hw_cmd_passive(int argc, char **argv);
+int hw_cmd_verify(int argc, char **argv);
 
 /* Shared by the subcommands: print "hillwalk <cmd>: <msg>" and a usage hint to stderr; returns 2. */
 int hw_cmd_usage_error(const char *cmd, const char *usage, const char *fmt, ...)
@@ -23,6 +26,16 @@ int hw_cmd_usage_error(const char *cmd, const char *usage, const char *fmt, ...)
  * range for strtod/strtol, non-finite, or outside [lo, hi]); *out is untouched on failure. */
 int hw_cmd_parse_double(const char *s, double *out);
 int hw_cmd_parse_long(const char *s, long lo, long hi, long *out);
+/* The shipped data folder (models, reference data, fronts, participants), for every default path:
+ *   1. $HILLWALK_DATA, if set and not empty (the one override; used as given, never searched past);
+ *   2. next to the executable: <exe dir>/data, then <exe dir>/../data (build/hillwalk in a checkout);
+ *   3. the installed data folder: <exe dir>/../share/hillwalk (make install PREFIX=...), then the
+ *      PREFIX compiled in (HW_DATADIR);
+ *   4. ./data.
+ * The first candidate that holds `rel` wins (rel "" : the first that is a folder).  Writes
+ * "<folder>/<rel>" into buf and returns buf; when no candidate holds it, the $HILLWALK_DATA path or
+ * the ./data one, so the loader's message names a path. */
+const char *hw_data_path(const char *rel, char *buf, size_t n);
 /* Create a directory and its parents (mkdir -p); 0 or -1 with errno. */
 int hw_mkdirs(const char *path);
 

@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "apps/cmds.h"
+#include "core/build.h"
 
 typedef struct command {
     const char *name;
@@ -20,6 +21,7 @@ static const command commands[] = {
     {"worker", hw_cmd_worker, "evaluate a farm's tasks on a DDS domain (nsga2 --farm)"},
     {"monitor", hw_cmd_monitor, "live view of simulations and optimisations on a DDS domain (not implemented yet)"},
     {"report", hw_cmd_report, "gather a run folder into report.html"},
+    {"verify", hw_cmd_verify, "re-run the shipped reference cases and compare their hashes (bit for bit)"},
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 
@@ -29,6 +31,22 @@ static void usage(FILE *f)
     for (size_t i = 0; i < NCOMMANDS; i++)
         fprintf(f, "  %-11s %s\n", commands[i].name, commands[i].summary);
     fprintf(f, "  %-11s %s\n", "help", "this list; `hillwalk <command> --help` for a command's options");
+    fprintf(f, "  %-11s %s\n", "--version", "version, git revision, compiler, libraries, CPU");
+    fprintf(f, "\nDATA in the options' defaults is the shipped data folder: $HILLWALK_DATA if set, else\n"
+               "the data/ folder next to the executable (or its parent: a build tree), else the\n"
+               "installed share/hillwalk (make install PREFIX=...).\n");
+}
+
+static void version(void)
+{
+    hw_build_info b;
+    hw_build_info_get(&b);
+    char data[4200];
+    printf("hillwalk %s (git %s)\n", b.version, b.git_rev);
+    printf("compiler:    %s\ncflags:      %s\n", b.compiler, b.cflags);
+    printf("sundials:    %s\nsuitesparse: %s\n", b.sundials, b.suitesparse);
+    printf("cpu:         %s\nos:          %s\n", b.cpu, b.os);
+    printf("data:        %s\n", hw_data_path("", data, sizeof data));
 }
 
 int main(int argc, char **argv)
@@ -40,6 +58,10 @@ int main(int argc, char **argv)
     const char *cmd = argv[1];
     if (strcmp(cmd, "help") == 0 || strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0) {
         usage(stdout);
+        return 0;
+    }
+    if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "version") == 0) {
+        version();
         return 0;
     }
     for (size_t i = 0; i < NCOMMANDS; i++)

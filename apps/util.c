@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "apps/cmds.h"
 
@@ -61,4 +62,45 @@ int hw_mkdirs(const char *path)
         }
     }
     return 0;
+}
+
+#ifndef HW_DATADIR
+#define HW_DATADIR "/usr/local/share/hillwalk"
+#endif
+
+static int holds(const char *dir, const char *rel, char *buf, size_t n)
+{
+    int w = snprintf(buf, n, "%s%s%s", dir, *rel ? "/" : "", rel);
+    if (w < 0 || (size_t)w >= n)
+        return 0;
+    struct stat sb;
+    return stat(buf, &sb) == 0 && (*rel || S_ISDIR(sb.st_mode));
+}
+
+const char *hw_data_path(const char *rel, char *buf, size_t n)
+{
+    const char *env = getenv("HILLWALK_DATA");
+    if (env != NULL && *env) {
+        snprintf(buf, n, "%s%s%s", env, *rel ? "/" : "", rel);
+        return buf;
+    }
+    char exe[4096];
+    ssize_t len = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (len > 0) {
+        exe[len] = '\0';
+        char *slash = strrchr(exe, '/');
+        if (slash)
+            *slash = '\0';
+        static const char *const sub[] = {"/data", "/../data", "/../share/hillwalk"};
+        char dir[4200];
+        for (size_t i = 0; i < sizeof sub / sizeof sub[0]; i++) {
+            snprintf(dir, sizeof dir, "%s%s", exe, sub[i]);
+            if (holds(dir, rel, buf, n))
+                return buf;
+        }
+    }
+    if (holds(HW_DATADIR, rel, buf, n))
+        return buf;
+    snprintf(buf, n, "data%s%s", *rel ? "/" : "", rel);
+    return buf;
 }

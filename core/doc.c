@@ -378,45 +378,10 @@ hw_doc *hw_doc_parse(const char *text, size_t len, const char *name, char *err, 
 
 hw_doc *hw_doc_load(const char *path, char *err, size_t n)
 {
-    if (path == NULL) {
-        hw_errorf(err, n, HW_ERR_INVALID, "no model file name given");
+    char *buf = NULL;
+    size_t len = 0;
+    if (hw_input_read(path, 0, "YAML file", &buf, &len, err, n) != HW_OK)
         return NULL;
-    }
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        hw_errorf(err, n, HW_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-        return NULL;
-    }
-    size_t cap = 1 << 14, len = 0;
-    char *buf = malloc(cap);
-    int ok = buf != NULL;
-    while (ok) {
-        if (len == cap) {
-            char *b = realloc(buf, cap * 2);
-            if (b == NULL) {
-                ok = 0;
-                break;
-            }
-            buf = b;
-            cap *= 2;
-        }
-        size_t got = fread(buf + len, 1, cap - len, f);
-        len += got;
-        if (got == 0)
-            break;
-    }
-    int read_err = ferror(f);
-    fclose(f);
-    if (!ok) {
-        free(buf);
-        hw_errorf(err, n, HW_ERR_NOMEM, "%s: out of memory reading file", path);
-        return NULL;
-    }
-    if (read_err) {
-        free(buf);
-        hw_errorf(err, n, HW_ERR_IO, "%s: read error", path);
-        return NULL;
-    }
     hw_doc *doc = hw_doc_parse(buf, len, path, err, n);
     free(buf);
     return doc;
@@ -487,6 +452,7 @@ int hw_node_errorf(const hw_node *node, char *err, size_t n, int status, const c
     va_start(ap, fmt);
     vsnprintf(err + used, n - (size_t)used, fmt, ap);
     va_end(ap);
+    hw_text_sanitize(err);
     return status;
 }
 

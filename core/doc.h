@@ -17,6 +17,9 @@ typedef struct hw_doc hw_doc;
 
 /* Parse a YAML file / an in-memory YAML text (name is used in messages).  Returns NULL and fills err
  * on failure (unreadable file, YAML syntax error, anchors/aliases, duplicate keys, empty document).
+ * A file is read through hw_input_read (core/hw.h): a directory, device or FIFO, or more than
+ * HW_INPUT_MAX bytes, is refused before reading; a UTF-8 byte order mark and CRLF line ends are
+ * accepted.
  * The document owns every node; free with hw_doc_destroy(&doc). */
 hw_doc *hw_doc_load(const char *path, char *err, size_t n);
 hw_doc *hw_doc_parse(const char *text, size_t len, const char *name, char *err, size_t n);

@@ -1,12 +1,16 @@
 /* hillwalk — status strings, assertion handler, error formatting. */
 #include "core/hw.h"
 
+#include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdint.h>
 #include <string.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 const char *hw_status_string(int status)
 {
@@ -34,6 +38,7 @@ int hw_errorf(char *err, size_t n, int status, const char *fmt, ...)
         va_start(ap, fmt);
         vsnprintf(err, n, fmt, ap);
         va_end(ap);
+        hw_text_sanitize(err);
     }
     return status;
 }
@@ -60,3 +65,133 @@ int hw_all_finite(const double *x, int n)
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC pop_options
 #endif
+
+FILE *hw_input_open(const char *path, size_t max, const char *what, char *err, size_t n)
+{
+    if (max == 0)
+        max = HW_INPUT_MAX;
+    if (what == NULL)
+        what = "input file";
+    if (path == NULL || path[0] == '\0') {
+        hw_errorf(err, n, HW_ERR_INVALID, "no %s name given", what);
+        return NULL;
+    }
+    /* O_NONBLOCK: opening a FIFO without a writer must not wait; a regular file ignores the flag */
+    int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY);
+    if (fd < 0) {
+        hw_errorf(err, n, HW_ERR_IO, "%s: cannot open %s: %s", path, what, strerror(errno));
+        return NULL;
+    }
+    struct stat sb;
+    const char *why = NULL;
+    char size_msg[160];
+    if (fstat(fd, &sb) != 0)
+        why = strerror(errno);
+    else if (S_ISDIR(sb.st_mode))
+        why = "is a directory";
+    else if (!S_ISREG(sb.st_mode))
+        why = S_ISFIFO(sb.st_mode) ? "is a FIFO" : S_ISCHR(sb.st_mode) || S_ISBLK(sb.st_mode) ? "is a device" : "is not a regular file";
+    else if ((unsigned long long)sb.st_size > (unsigned long long)max) {
+        snprintf(size_msg, sizeof size_msg, "%lld bytes, more than the limit of %zu bytes",
+                 (long long)sb.st_size, max);
+        why = size_msg;
+    }
+    if (why != NULL) {
+        close(fd);
+        hw_errorf(err, n, HW_ERR_IO, "%s: %s %s; expected a regular file of at most %zu bytes", path,
+                  what, why, max);
+        return NULL;
+    }
+    int fl = fcntl(fd, F_GETFL);
+    if (fl >= 0)
+        (void)fcntl(fd, F_SETFL, fl & ~O_NONBLOCK);
+    FILE *f = fdopen(fd, "rb");
+    if (f == NULL) {
+        close(fd);
+        hw_errorf(err, n, HW_ERR_NOMEM, "%s: cannot open %s: %s", path, what, strerror(errno));
+    }
+    return f;
+}
+
+int hw_input_read(const char *path, size_t max, const char *what, char **buf, size_t *len, char *err,
+                  size_t n)
+{
+    *buf = NULL;
+    *len = 0;
+    if (max == 0)
+        max = HW_INPUT_MAX;
+    FILE *f = hw_input_open(path, max, what, err, n);
+    if (f == NULL)
+        return HW_ERR_IO;
+    size_t cap = 1 << 14, used = 0;
+    char *b = malloc(cap);
+    int st = b ? HW_OK : HW_ERR_NOMEM;
+    while (st == HW_OK) {
+        if (used + 1 >= cap) {
+            char *nb = realloc(b, cap * 2);
+            if (nb == NULL) {
+                st = HW_ERR_NOMEM;
+                break;
+            }
+            b = nb;
+            cap *= 2;
+        }
+        size_t got = fread(b + used, 1, cap - used - 1, f);
+        used += got;
+        if (used > max) /* grew after the check: still bounded */
+            st = HW_ERR_LIMIT;
+        if (got == 0)
+            break;
+    }
+    if (st == HW_OK && ferror(f))
+        st = HW_ERR_IO;
+    fclose(f);
+    if (st != HW_OK) {
+        free(b);
+        if (st == HW_ERR_NOMEM)
+            return hw_errorf(err, n, st, "%s: out of memory reading %s", path, what ? what : "it");
+        if (st == HW_ERR_LIMIT)
+            return hw_errorf(err, n, st, "%s: more than %zu bytes; expected a smaller file", path, max);
+        return hw_errorf(err, n, st, "%s: read error", path);
+    }
+    if (used >= 3 && memcmp(b, "\xEF\xBB\xBF", 3) == 0) {
+        memmove(b, b + 3, used - 3);
+        used -= 3;
+    }
+    b[used] = '\0';
+    *buf = b;
+    *len = used;
+    return HW_OK;
+}
+
+/* Length of the valid UTF-8 sequence at s (2..4), or 0. */
+static int utf8_len(const unsigned char *s)
+{
+    int k = s[0] >= 0xF0 && s[0] <= 0xF4 ? 4 : s[0] >= 0xE0 ? 3 : s[0] >= 0xC2 && s[0] <= 0xDF ? 2 : 0;
+    if (s[0] >= 0xF5)
+        k = 0;
+    for (int i = 1; i < k; i++)
+        if ((s[i] & 0xC0) != 0x80)
+            return 0;
+    return k;
+}
+
+void hw_text_sanitize(char *s)
+{
+    if (s == NULL)
+        return;
+    unsigned char *p = (unsigned char *)s;
+    while (*p) {
+        if ((*p < 0x20 && *p != '\n' && *p != '\t') || *p == 0x7f) {
+            *p++ = '?';
+        } else if (*p < 0x80) {
+            p++;
+        } else {
+            int k = utf8_len(p);
+            if (k == 0)
+                *p++ = '?';
+            else
+                p += k;
+        }
+    }
+}

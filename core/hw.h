@@ -5,6 +5,7 @@
 #define HW_HW_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 /* One list, both the enum and the strings (SUNDIALS style). */
 #define HW_STATUS_LIST(X)                                                      \
@@ -50,6 +51,26 @@ int hw_errorf(char *err, size_t n, int status, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)))
 #endif
     ;
+
+/* ---- bounded input files ----------------------------------------------------------------------
+ * Every model, parameter and data file is opened through these, so a directory, a device, a FIFO or
+ * a socket is refused at once with its name (without blocking on a FIFO), and so is a file larger
+ * than HW_INPUT_MAX bytes (16 MiB: the largest shipped input is under 100 kB). */
+#define HW_INPUT_MAX ((size_t)16 << 20)
+
+/* Open `path` for reading if it is a regular file of at most `max` bytes (0: HW_INPUT_MAX); `what`
+ * names the file's role in messages ("model file", "reference data file").  NULL and a message
+ * "<path>: <what>: is a directory|not a regular file|N bytes, more than the limit" on refusal. */
+FILE *hw_input_open(const char *path, size_t max, const char *what, char *err, size_t n);
+/* Read such a file whole into a NUL-terminated malloc'd buffer (*len excludes the NUL); a UTF-8 byte
+ * order mark at the start is dropped.  0 or a negative status with the message in err. */
+int hw_input_read(const char *path, size_t max, const char *what, char **buf, size_t *len, char *err,
+                  size_t n);
+
+/* Make a message safe for a terminal, in place: control bytes (below 0x20 but newline and tab, and 0x7f) and bytes that are
+ * not part of valid UTF-8 become '?', so quoting a token of a binary file never sends escape
+ * sequences to the terminal.  hw_errorf and hw_node_errorf apply it to every message. */
+void hw_text_sanitize(char *s);
 
 /* 1 if every x[0..n) is finite. */
 int hw_all_finite(const double *x, int n);

@@ -212,6 +212,21 @@ static SUNLinearSolver lsw_create(hw_sim *sim, SUNLinearSolver inner)
 
 /* ---- set-up ---------------------------------------------------------------------------------------- */
 
+#define HW_STR2(x) #x
+#define HW_STR(x) HW_STR2(x)
+
+const char *hw_sim_sundials_version(void) { return SUNDIALS_VERSION; }
+
+const char *hw_sim_suitesparse_version(void)
+{
+#if defined(SUITESPARSE_MAIN_VERSION)
+    return HW_STR(SUITESPARSE_MAIN_VERSION) "." HW_STR(SUITESPARSE_SUB_VERSION) "." HW_STR(
+        SUITESPARSE_SUBSUB_VERSION) " (KLU " HW_STR(KLU_MAIN_VERSION) "." HW_STR(KLU_SUB_VERSION) "." HW_STR(KLU_SUBSUB_VERSION) ")";
+#else
+    return "KLU " HW_STR(KLU_MAIN_VERSION) "." HW_STR(KLU_SUB_VERSION) "." HW_STR(KLU_SUBSUB_VERSION);
+#endif
+}
+
 hw_sim_config hw_sim_default_config(void)
 {
     hw_sim_config c;

@@ -47,6 +47,10 @@ typedef struct hw_sim_config {
 } hw_sim_config;
 
 hw_sim_config hw_sim_default_config(void);
+/* The SUNDIALS and SuiteSparse (KLU) versions this integrator was compiled against, e.g. "6.4.1" and
+ * "5.12.0 (KLU 1.3.9)": static strings. */
+const char *hw_sim_sundials_version(void);
+const char *hw_sim_suitesparse_version(void);
 
 /* Right-hand side: ydot = f(t, y).  user is the pointer given to hw_sim_create. */
 typedef int (*hw_rhs_fn)(double t, const double *y, double *ydot, void *user);

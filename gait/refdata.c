@@ -34,43 +34,14 @@ static int col_kind(int c) /* 0 angle, 1 moment, 2 power, 3 grf */
     return 3;
 }
 
-static char *read_file(const char *path, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    size_t cap = 8192, n = 0;
-    char *buf = malloc(cap);
-    while (buf) {
-        size_t got = fread(buf + n, 1, cap - n - 1, f);
-        n += got;
-        if (n + 1 < cap)
-            break;
-        cap *= 2;
-        char *nb = realloc(buf, cap);
-        if (!nb) {
-            free(buf);
-            buf = NULL;
-        } else {
-            buf = nb;
-        }
-    }
-    fclose(f);
-    if (buf) {
-        buf[n] = '\0';
-        *len = n;
-    }
-    return buf;
-}
-
 int hw_refdata_load(hw_refdata *r, const char *path, char *err, size_t n)
 {
     size_t len = 0;
-    char *text = read_file(path, &len);
-    if (!text)
-        return hw_errorf(err, n, HW_ERR_IO, "%s: cannot read reference data file (%s)", path,
-                         strerror(errno));
-    int st = hw_refdata_parse(r, text, path, err, n);
+    char *text = NULL;
+    int st = hw_input_read(path, 0, "reference data file", &text, &len, err, n);
+    if (st != 0)
+        return st;
+    st = hw_refdata_parse(r, text, path, err, n);
     free(text);
     return st;
 }
@@ -217,6 +188,8 @@ int hw_refdata_parse(hw_refdata *r, const char *text, const char *name, char *er
         return hw_errorf(err, n, HW_ERR_NOMEM, "%s: out of memory", name);
     }
     memcpy(buf, text, len + 1);
+    if (strncmp(buf, "\xEF\xBB\xBF", 3) == 0) /* a UTF-8 byte order mark: text as without it */
+        memmove(buf, buf + 3, len - 2);
 
     int st = 0, lineno = 0, have_magic = 0, have_header = 0, nfield = 0, nrow = 0;
     int units_seen[4] = {0, 0, 0, 0};
@@ -503,18 +476,22 @@ int hw_refdata_participants_load(const char *path, hw_participant *p, int max, i
 {
     HW_ASSERT(p != NULL && count != NULL);
     *count = 0;
-    FILE *f = fopen(path, "r");
+    FILE *f = hw_input_open(path, 0, "participants file", err, n);
     if (!f)
-        return hw_errorf(err, n, HW_ERR_IO, "%s: cannot read participants file (%s)", path,
-                         strerror(errno));
+        return HW_ERR_IO;
     char line[512];
     int lineno = 0, header = 0, st = 0;
     while (fgets(line, sizeof line, f)) {
         lineno++;
-        char *l = trim(line);
-        size_t ll = strlen(l);
-        if (ll && l[ll - 1] == '\n')
-            l[--ll] = '\0';
+        size_t ll = strlen(line);
+        if (ll && line[ll - 1] == '\n')
+            line[--ll] = '\0';
+        else if (!feof(f)) {
+            st = hw_errorf(err, n, HW_ERR_PARSE, "%s:%d: line longer than %zu bytes; expected a "
+                           "participants CSV line", path, lineno, sizeof line - 2);
+            break;
+        }
+        char *l = trim(lineno == 1 && strncmp(line, "\xEF\xBB\xBF", 3) == 0 ? line + 3 : line);
         if (!*l || l[0] == '#')
             continue;
         if (!header) {

@@ -22,13 +22,22 @@ void hw_passive_default_params(hw_passive_params *p)
 
 int hw_passive_load_skeleton(hw_skeleton *s, const char *path, char *err, size_t n)
 {
-    hw_doc *doc = hw_doc_load(path, err, n);
-    if (!doc)
-        return HW_ERR_PARSE;
-    int st = hw_sections_check(doc, err, n);
-    if (st == 0)
-        st = hw_skeleton_from_doc(s, doc, err, n);
-    hw_doc_destroy(&doc);
+    static const hw_model_docs zero;
+    hw_model_docs d = zero;
+    int st = hw_model_docs_load(&d, path, err, n);
+    if (st)
+        return st;
+    const hw_doc *from = NULL;
+    for (int i = 0; i < d.n && !from; i++)
+        if (hw_node_get(hw_doc_root(d.doc[i]), "bodies"))
+            from = d.doc[i];
+    if (from)
+        st = hw_skeleton_from_doc(s, from, err, n);
+    else
+        st = hw_errorf(err, n, HW_ERR_PARSE,
+                       "%s: no 'bodies' section in the file or its includes; expected a skeleton "
+                       "(e.g. data/models/skeleton7.yaml)", path);
+    hw_model_docs_free(&d);
     return st;
 }
 

@@ -43,9 +43,10 @@ typedef struct hw_passive {
 } hw_passive;
 
 void hw_passive_default_params(hw_passive_params *p);
-/* Read the skeleton of a model file for the passive model: one parse, whose top-level sections must
- * all be known (hw_sections_check: a misspelt `bodis:` is an error, not dropped), then the skeleton
- * sections.  Errors "file:line: ..." in err. */
+/* Read the skeleton of a model file for the passive model: the file and its includes
+ * (hw_model_docs_load: cycles and duplicate sections refused, every top-level section known, so a
+ * misspelt `bodis:` is an error, not dropped), then the skeleton sections of the first file that has
+ * `bodies:` (its own gravity, points and initial posture).  Errors "file:line: ..." in err. */
 int hw_passive_load_skeleton(hw_skeleton *s, const char *path, char *err, size_t n);
 /* Set up from a loaded skeleton: contact points are heel_*, ball_* (feet) and, so that a fall lands on
  * something, knee_*, hip_l and hat_top when the model names them.  Initial posture: the model's q

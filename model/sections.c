@@ -3,6 +3,7 @@
 
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "core/hw.h"
 
@@ -43,4 +44,142 @@ int hw_sections_check(const hw_doc *doc, char *err, size_t n)
                          hw_doc_name(doc), hw_node_key_line(root, i), key, list);
     }
     return 0;
+}
+
+/* ---- a model file and its includes ------------------------------------------------------------- */
+
+int hw_model_docs_includes(const hw_model_docs *d, int a, int b)
+{
+    for (int p = d->parent[b]; p >= 0; p = d->parent[p])
+        if (p == a)
+            return 1;
+    return 0;
+}
+
+static const char *section_group(const char *key)
+{
+    static const char *const secs[] = {"secs", "ligaments", "springs", "achilles"};
+    for (int i = 0; i < 4; i++)
+        if (strcmp(key, secs[i]) == 0)
+            return "secs";
+    return key;
+}
+
+/* Load `path` as doc d->n (included from `parent` at `line`, 0 for the model file), then its
+ * includes, recursively. */
+static int load_rec(hw_model_docs *d, const char *path, int parent, const hw_node *at, int depth,
+                    char *err, size_t n)
+{
+    if (d->n >= HW_MODEL_MAX_DOCS)
+        return hw_node_errorf(at, err, n, HW_ERR_LIMIT,
+                              "include '%s': more than %d files in the model; expected fewer includes",
+                              path, HW_MODEL_MAX_DOCS);
+    if (depth > HW_MODEL_MAX_DEPTH)
+        return hw_node_errorf(at, err, n, HW_ERR_LIMIT,
+                              "include '%s': includes nested deeper than %d levels", path,
+                              HW_MODEL_MAX_DEPTH);
+    struct stat sb;
+    if (stat(path, &sb) == 0) {
+        for (int p = parent; p >= 0; p = d->parent[p])
+            if (d->dev[p] == (unsigned long long)sb.st_dev && d->ino[p] == (unsigned long long)sb.st_ino)
+                return hw_node_errorf(at, err, n, HW_ERR_PARSE,
+                                      "include '%s' is %s, which includes this file (an include "
+                                      "cycle); expected each file included by files above it only",
+                                      path, hw_doc_name(d->doc[p]));
+    }
+    hw_doc *doc = hw_doc_load(path, err, n);
+    if (!doc) {
+        if (at != NULL) { /* say where the file was included from */
+            char inner[768];
+            snprintf(inner, sizeof inner, "%s", err);
+            hw_node_errorf(at, err, n, HW_ERR_IO, "include: %s", inner);
+        }
+        return HW_ERR_IO;
+    }
+    const int me = d->n++;
+    d->doc[me] = doc;
+    d->parent[me] = parent;
+    d->dev[me] = (unsigned long long)sb.st_dev;
+    d->ino[me] = (unsigned long long)sb.st_ino;
+    int st = hw_sections_check(doc, err, n);
+    if (st)
+        return st;
+    const hw_node *root = hw_doc_root(doc);
+    const hw_node *inc = root && hw_node_kind_of(root) == HW_NODE_MAP ? hw_node_get(root, "include") : NULL;
+    if (!inc)
+        return 0;
+    if ((st = hw_node_expect(inc, HW_NODE_SEQ, "include", err, n)))
+        return st;
+    if (hw_node_size(inc) > HW_MODEL_MAX_INCLUDES)
+        return hw_node_errorf(inc, err, n, HW_ERR_LIMIT, "include: at most %d files; got %d",
+                              HW_MODEL_MAX_INCLUDES, hw_node_size(inc));
+    char dir[1024];
+    snprintf(dir, sizeof dir, "%s", path);
+    char *slash = strrchr(dir, '/');
+    if (slash)
+        slash[1] = '\0';
+    else
+        dir[0] = '\0';
+    for (int i = 0; i < hw_node_size(inc); i++) {
+        const hw_node *e = hw_node_at(inc, i);
+        const char *f = hw_node_scalar(e);
+        if (!f || !*f)
+            return hw_node_errorf(e, err, n, HW_ERR_PARSE, "include: expected a file name");
+        char full[2048];
+        int w = snprintf(full, sizeof full, "%s%s", f[0] == '/' ? "" : dir, f);
+        if (w < 0 || (size_t)w >= sizeof full)
+            return hw_node_errorf(e, err, n, HW_ERR_LIMIT, "include: file name too long");
+        if ((st = load_rec(d, full, me, e, depth + 1, err, n)))
+            return st;
+    }
+    return 0;
+}
+
+/* The same section in two files of which neither includes the other. */
+static int check_duplicates(const hw_model_docs *d, char *err, size_t n)
+{
+    for (int b = 1; b < d->n; b++) {
+        const hw_node *rb = hw_doc_root(d->doc[b]);
+        if (!rb || hw_node_kind_of(rb) != HW_NODE_MAP)
+            continue;
+        for (int kb = 0; kb < hw_node_size(rb); kb++) {
+            const char *key = hw_node_key_at(rb, kb);
+            if (strcmp(key, "include") == 0)
+                continue;
+            for (int a = 0; a < b; a++) {
+                if (hw_model_docs_includes(d, a, b))
+                    continue;
+                const hw_node *ra = hw_doc_root(d->doc[a]);
+                if (!ra || hw_node_kind_of(ra) != HW_NODE_MAP)
+                    continue;
+                for (int ka = 0; ka < hw_node_size(ra); ka++)
+                    if (strcmp(section_group(hw_node_key_at(ra, ka)), section_group(key)) == 0)
+                        return hw_errorf(err, n, HW_ERR_PARSE,
+                                         "%s:%d: section '%s' is also defined in %s:%d (%s '%s'); "
+                                         "expected it in one included file only",
+                                         hw_doc_name(d->doc[b]), hw_node_key_line(rb, kb), key,
+                                         hw_doc_name(d->doc[a]), hw_node_key_line(ra, ka),
+                                         "as", hw_node_key_at(ra, ka));
+            }
+        }
+    }
+    return 0;
+}
+
+int hw_model_docs_load(hw_model_docs *d, const char *path, char *err, size_t n)
+{
+    memset(d, 0, sizeof *d);
+    int st = load_rec(d, path, -1, NULL, 0, err, n);
+    if (st == 0)
+        st = check_duplicates(d, err, n);
+    if (st)
+        hw_model_docs_free(d);
+    return st;
+}
+
+void hw_model_docs_free(hw_model_docs *d)
+{
+    for (int i = 0; i < d->n; i++)
+        hw_doc_destroy(&d->doc[i]);
+    d->n = 0;
 }

@@ -20,4 +20,32 @@ const char *const *hw_sections_known(void);
  * not a mapping is left to the loaders (0). */
 int hw_sections_check(const hw_doc *doc, char *err, size_t n);
 
+/* ---- a model file and its includes --------------------------------------------------------------
+ * `include: [a.yaml, b.yaml]` names files relative to the including file (or absolute).  Includes
+ * are followed to any depth up to HW_MODEL_MAX_DEPTH, depth first, so doc[] is in pre-order: every
+ * file comes before the files it includes, and a section is taken from the first file that has it (a
+ * file's own section overrides its includes').  Refused with a message naming the files:
+ *   - an include cycle (a file that includes itself directly or through others);
+ *   - the same section in two files of which neither includes the other (two included files
+ *     defining `muscles:`): which one would win is not obvious, so neither does;
+ *     `secs`, `ligaments`, `springs` and `achilles` count as one section (they are read together);
+ *   - more than HW_MODEL_MAX_DOCS files, more than HW_MODEL_MAX_INCLUDES per include list;
+ *   - an unknown section in any of the files (hw_sections_check). */
+#define HW_MODEL_MAX_DOCS 16
+#define HW_MODEL_MAX_INCLUDES 8
+#define HW_MODEL_MAX_DEPTH 8
+
+typedef struct hw_model_docs {
+    hw_doc *doc[HW_MODEL_MAX_DOCS];
+    int parent[HW_MODEL_MAX_DOCS];  /* index of the including file; -1 for the model file */
+    unsigned long long dev[HW_MODEL_MAX_DOCS], ino[HW_MODEL_MAX_DOCS]; /* file identity */
+    int n;
+} hw_model_docs;
+
+/* 0, or a negative status with "file:line: ..." in err (d is then empty). */
+int hw_model_docs_load(hw_model_docs *d, const char *path, char *err, size_t n);
+void hw_model_docs_free(hw_model_docs *d);
+/* 1 if doc a includes doc b, directly or through others. */
+int hw_model_docs_includes(const hw_model_docs *d, int a, int b);
+
 #endif

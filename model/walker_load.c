@@ -2,9 +2,15 @@
  *
  * Model file (YAML):
  *   name: gh2010
- *   include: [skeleton7.yaml, gh2010_muscles.yaml]   # relative to this file; a section missing
- *                                                     # here is taken from the first include
- *                                                     # that has it
+ *   include: [skeleton7.yaml, gh2010_muscles.yaml]   # relative to this file, followed to any
+ *                                                     # depth (model/sections.h: cycles and the
+ *                                                     # same section in two includes refused); a
+ *                                                     # section missing here is taken from the
+ *                                                     # first include that has it.  Includes hold
+ *                                                     # bodies (with gravity, points, initial),
+ *                                                     # muscles, contact, secs/ligaments/springs/
+ *                                                     # achilles (with joint_limits); the other
+ *                                                     # sections only the model file itself
  *   bodies/points/initial/gravity  (core/body.h)      muscles (muscle/muscle.h)
  *   initial: {q: {...}, qd: {...}}     here, with the skeleton from an include: overrides the
  *                                      included initial coordinates one by one
@@ -42,7 +48,46 @@
 #include "model/walker.h"
 #include "model/walker_internal.h"
 
-#define MAX_INCLUDES 4
+/* A section an include may hold (the loader reads it from the first file that has it); the others
+ * (name, anthropometry, ground, run, integrator, muscle_initial, legs, state_machines, controllers)
+ * are read from the model file itself, so in an include they are refused rather than ignored.
+ * gravity, points and initial go with bodies, joint_limits with the secs of the same file. */
+static int check_included_sections(const hw_doc *const *docs, int nd, char *err, size_t n)
+{
+    static const char *const ok[] = {"include", "bodies", "muscles", "contact", "secs", "ligaments",
+                                     "springs", "achilles", NULL};
+    for (int i = 1; i < nd; i++) {
+        const hw_node *r = hw_doc_root(docs[i]);
+        if (!r || hw_node_kind_of(r) != HW_NODE_MAP)
+            return hw_node_errorf(r, err, n, HW_ERR_PARSE, "an included file's top level must be a "
+                                  "mapping of sections");
+        int has_bodies = hw_node_get(r, "bodies") != NULL;
+        int has_secs = 0;
+        for (int k = 4; k < 8; k++)
+            has_secs |= hw_node_get(r, ok[k]) != NULL;
+        for (int k = 0; k < hw_node_size(r); k++) {
+            const char *key = hw_node_key_at(r, k);
+            int fine = 0;
+            for (int j = 0; ok[j] && !fine; j++)
+                fine = strcmp(key, ok[j]) == 0;
+            if (!fine && has_bodies)
+                fine = strcmp(key, "gravity") == 0 || strcmp(key, "points") == 0 ||
+                       strcmp(key, "initial") == 0;
+            if (!fine && has_secs)
+                fine = strcmp(key, "joint_limits") == 0;
+            if (!fine)
+                return hw_errorf(err, n, HW_ERR_PARSE,
+                                 "%s:%d: section '%s' is read from the model file itself (%s), not "
+                                 "from an include%s; expected it there",
+                                 hw_doc_name(docs[i]), hw_node_key_line(r, k), key,
+                                 hw_doc_name(docs[0]),
+                                 strcmp(key, "joint_limits") == 0 ? " without secs or ligaments" :
+                                 strcmp(key, "gravity") == 0 || strcmp(key, "points") == 0 ||
+                                 strcmp(key, "initial") == 0 ? " without bodies" : "");
+        }
+    }
+    return 0;
+}
 
 static const hw_node *section(const hw_doc *const *docs, int nd, const char *key, const hw_doc **from)
 {
@@ -385,57 +430,23 @@ int hw_walker_model_load(hw_walker_model *m, const char *path, const char *param
     m->output_dt = 0.001;
     m->stance_foot_at_rest = 1;
     m->cfg = hw_sim_default_config();
-    const hw_doc *docs[1 + MAX_INCLUDES] = {NULL};
-    hw_doc *own[1 + MAX_INCLUDES] = {NULL};
-    int nd = 0, st = 0;
-    own[0] = hw_doc_load(path, err, n);
-    if (!own[0])
-        return HW_ERR_IO;
-    docs[nd++] = own[0];
-    if ((st = hw_sections_check(own[0], err, n)))
-        goto done;
-    const hw_node *root = hw_doc_root(own[0]);
-    if ((st = hw_node_expect(root, HW_NODE_MAP, "the model file's top level", err, n)))
+    static const hw_model_docs zero;
+    hw_model_docs set = zero;
+    const hw_doc *docs[HW_MODEL_MAX_DOCS] = {NULL};
+    int st = hw_model_docs_load(&set, path, err, n);
+    if (st)
+        return st;
+    const int nd = set.n;
+    for (int i = 0; i < nd; i++)
+        docs[i] = set.doc[i];
+    const hw_node *root = hw_doc_root(docs[0]);
+    if ((st = hw_node_expect(root, HW_NODE_MAP, "the model file's top level", err, n)) ||
+        (st = check_included_sections(docs, nd, err, n)))
         goto done;
     const char *name = NULL;
     if ((st = hw_node_string_opt(root, "name", &name, err, n)))
         goto done;
     snprintf(m->name, sizeof m->name, "%s", name ? name : "walker");
-    const hw_node *inc = hw_node_get(root, "include");
-    if (inc) {
-        if ((st = hw_node_expect(inc, HW_NODE_SEQ, "include", err, n)))
-            goto done;
-        if (hw_node_size(inc) > MAX_INCLUDES) {
-            st = hw_node_errorf(inc, err, n, HW_ERR_LIMIT, "include: at most %d files",
-                                MAX_INCLUDES);
-            goto done;
-        }
-        char dir[1024];
-        snprintf(dir, sizeof dir, "%s", path);
-        char *slash = strrchr(dir, '/');
-        if (slash)
-            slash[1] = '\0';
-        else
-            dir[0] = '\0';
-        for (int i = 0; i < hw_node_size(inc); i++) {
-            const char *f = hw_node_scalar(hw_node_at(inc, i));
-            if (!f) {
-                st = hw_node_errorf(inc, err, n, HW_ERR_PARSE, "include: expected file names");
-                goto done;
-            }
-            char full[2048];
-            snprintf(full, sizeof full, "%s%s", f[0] == '/' ? "" : dir, f);
-            own[nd] = hw_doc_load(full, err, n);
-            if (!own[nd]) {
-                st = HW_ERR_IO;
-                goto done;
-            }
-            docs[nd] = own[nd];
-            nd++;
-            if ((st = hw_sections_check(own[nd - 1], err, n)))
-                goto done;
-        }
-    }
     const hw_doc *from = NULL;
     const hw_node *anthro = hw_node_get(root, "anthropometry");
     if (anthro) {
@@ -450,7 +461,7 @@ int hw_walker_model_load(hw_walker_model *m, const char *path, const char *param
     } else if ((st = hw_skeleton_from_doc(&m->skel, from, err, n))) {
         goto done;
     }
-    if (from != own[0] && hw_node_get(root, "initial") &&
+    if (from != docs[0] && hw_node_get(root, "initial") &&
         (st = read_initial_override(m, hw_node_get(root, "initial"), err, n)))
         goto done;
     m->hip_point = hw_skeleton_point_index(&m->skel, "hip_l");
@@ -464,7 +475,7 @@ int hw_walker_model_load(hw_walker_model *m, const char *path, const char *param
     const char *names[HW_MAX_MUSCLES];
     for (int i = 0; i < m->mus.n; i++)
         names[i] = m->mus.m[i].name;
-    if ((st = hw_ctrl_from_doc(&m->ctrl, own[0], &m->skel, m->mus.n, names, err, n)))
+    if ((st = hw_ctrl_from_doc(&m->ctrl, docs[0], &m->skel, m->mus.n, names, err, n)))
         goto done;
     if (section(docs, nd, "contact", &from)) {
         if (hw_node_get(root, "ground")) {
@@ -487,7 +498,6 @@ int hw_walker_model_load(hw_walker_model *m, const char *path, const char *param
     if (params_path && (st = hw_walker_apply_params(m, params_path, err, n)))
         goto done;
 done:
-    for (int i = 0; i < nd; i++)
-        hw_doc_destroy(&own[i]);
+    hw_model_docs_free(&set);
     return st;
 }

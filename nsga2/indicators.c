@@ -168,9 +168,9 @@ int hw_nsga2_front_load(const char *path, int m, double **f, int *n, char *err, 
 {
     *f = NULL;
     *n = 0;
-    FILE *fp = fopen(path, "r");
+    FILE *fp = hw_input_open(path, 0, "reference front", err, errn);
     if (fp == NULL)
-        return hw_errorf(err, errn, HW_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+        return HW_ERR_IO;
     size_t cap = 1024, cnt = 0;
     double *a = malloc(sizeof *a * cap * (size_t)m);
     char line[4096];
@@ -182,6 +182,8 @@ int hw_nsga2_front_load(const char *path, int m, double **f, int *n, char *err, 
     while (fgets(line, sizeof line, fp) != NULL) {
         lineno++;
         char *s = line;
+        if (lineno == 1 && strncmp(s, "\xEF\xBB\xBF", 3) == 0)
+            s += 3;
         while (*s == ' ' || *s == '\t')
             s++;
         if (*s == '#' || *s == '\n' || *s == '\r' || *s == '\0')

@@ -382,6 +382,7 @@ static int write_summary(const char *dir, const hw_clamped_run *o, const hw_clam
     hw_json_init(&j, f);
     hw_json_object(&j, NULL, 1);
     hw_json_str(&j, "command", "hillwalk fit");
+    hw_json_build(&j);
     hw_json_str(&j, "model", m->name);
     hw_json_str(&j, "model_file", o->model_file);
     hw_json_str(&j, "data_file", o->data_file);

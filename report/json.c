@@ -3,6 +3,7 @@
 
 #include <math.h>
 
+#include "core/build.h"
 #include "core/hw.h"
 
 void hw_json_init(hw_json *j, FILE *f)
@@ -191,4 +192,20 @@ int hw_json_finish(hw_json *j)
             j->status = HW_ERR_IO;
     }
     return j->status;
+}
+
+void hw_json_build(hw_json *j)
+{
+    hw_build_info b;
+    hw_build_info_get(&b);
+    hw_json_object(j, "build", 1);
+    hw_json_str(j, "version", b.version);
+    hw_json_str(j, "git_rev", b.git_rev);
+    hw_json_str(j, "compiler", b.compiler);
+    hw_json_str(j, "cflags", b.cflags);
+    hw_json_str(j, "sundials", b.sundials);
+    hw_json_str(j, "suitesparse", b.suitesparse);
+    hw_json_str(j, "cpu", b.cpu);
+    hw_json_str(j, "os", b.os);
+    hw_json_end(j);
 }

@@ -55,6 +55,10 @@ void hw_json_null(hw_json *j, const char *key);
  * the stream). */
 int hw_json_finish(hw_json *j);
 
+/* The reproducibility stamp every summary file carries: an object "build" {version, git_rev,
+ * compiler, cflags, sundials, suitesparse, cpu, os} (core/build.h). */
+void hw_json_build(hw_json *j);
+
 /* Write s as a quoted, escaped JSON string (NULL writes null). */
 void hw_json_write_string(FILE *f, const char *s);
 

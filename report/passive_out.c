@@ -73,6 +73,7 @@ int hw_passive_write_summary(const char *path, const hw_passive_run *run, hw_pas
     hw_json_init(&j, js);
     hw_json_object(&j, NULL, 1);
     hw_json_str(&j, "command", "passive");
+    hw_json_build(&j);
     hw_json_str(&j, "model", run->model);
     hw_json_str(&j, "solver", run->solver);
     hw_json_sig(&j, "duration_s", run->duration, 6);

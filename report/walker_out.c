@@ -14,6 +14,7 @@ int hw_walker_write_summary_json(FILE *f, const char *model_path, const char *pa
     hw_json_object(&j, NULL, 1);
     hw_json_str(&j, "model", model_path ? model_path : "");
     hw_json_str(&j, "params", params_path ? params_path : "");
+    hw_json_build(&j);
     hw_json_str(&j, "outcome", hw_walker_outcome_name(g->outcome));
     hw_json_str(&j, "message", w->message);
     hw_json_sig(&j, "duration_s", w->m->duration, 10);
