@@ -193,7 +193,7 @@ fuzz: check-deps
 	        $(PKG_LIBS) $(SUNDIALS_LIBS) -lm -lpthread || exit 1; \
 	    rm -rf build-fuzz/corpus-$$f; mkdir -p build-fuzz/corpus-$$f; \
 	    cp test/fuzz/corpus/$$f/* build-fuzz/corpus-$$f/; \
-	    (cd build-fuzz && ./fuzz_$$f -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -timeout=10 \
+	    (cd build-fuzz && ./fuzz_$$f -max_total_time=$(FUZZ_SECONDS) -max_len=16384 -timeout=10 \
 	        -rss_limit_mb=1024 -print_final_stats=1 corpus-$$f) || exit 1; \
 	done
 

@@ -62,10 +62,8 @@ int hw_cmd_energetics(int argc, char **argv)
             return hw_cmd_usage_error(cmd, USAGE, "unknown option '%s'", a);
         }
     }
-    if (hw_mkdirs(out)) {
-        fprintf(stderr, "hillwalk energetics: cannot create '%s': %s\n", out, strerror(errno));
+    if (hw_cmd_out_dir("energetics", out))
         return 1;
-    }
 
     hw_appendix_b_sweep sw;
     int st = hw_appendix_b_sweep_run(&sw, &c, K_LO, K_HI, npts);

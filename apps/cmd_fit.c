@@ -215,10 +215,8 @@ int hw_cmd_fit(int argc, char **argv)
         fprintf(stderr, "hillwalk fit: %s\n", err);
         return 2;
     }
-    if (hw_mkdirs(o.out)) {
-        fprintf(stderr, "hillwalk fit: cannot create %s (%s)\n", o.out, strerror(errno));
+    if (hw_cmd_out_dir("fit", o.out))
         return 1;
-    }
     static hw_clamped_result r;
     hw_clamped_fit_info info;
     double secs = 0;

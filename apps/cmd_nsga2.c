@@ -45,6 +45,9 @@ static const char *const USAGE =
     "  (same front as a serial run; workers may join, leave or be killed during the run); the run\n"
     "  fails when no worker has been live for --farm-wait S s (default 60)";
 
+/* Forked worker processes at most: beyond this a typo (--workers 100000) would fork-bomb the host. */
+#define MAX_WORKERS 1024
+
 typedef struct cli_log {
     FILE *fp;
     int m;
@@ -320,8 +323,10 @@ int hw_cmd_nsga2(int argc, char **argv)
         else if (strcmp(a, "--workers") == 0) {
             if (strcmp(v, "auto") == 0)
                 workers = -1;
-            else
-                bad = hw_cmd_parse_long(v, 0, 4096, &workers);
+            else if (hw_cmd_parse_long(v, 0, MAX_WORKERS, &workers) != 0)
+                return hw_cmd_usage_error(cmd, USAGE,
+                                          "--workers '%s': expected auto or 0..%d worker processes",
+                                          v, MAX_WORKERS);
         } else if (strcmp(a, "--nobj") == 0)
             bad = hw_cmd_parse_long(v, 2, 32, &nobj);
         else if (strcmp(a, "--nvar") == 0)
@@ -396,10 +401,8 @@ int hw_cmd_nsga2(int argc, char **argv)
         snprintf(dirbuf, sizeof dirbuf, "out/nsga2-%s", ce.b.name);
         out = dirbuf;
     }
-    if (hw_mkdirs(out) != 0) {
-        fprintf(stderr, "hillwalk nsga2: cannot create %s: %s\n", out, strerror(errno));
+    if (hw_cmd_out_dir("nsga2", out))
         return 1;
-    }
     /* reference front for IGD: --ref-front, else DATA/pareto-fronts/ (hw_data_path) */
     double *ref_front = NULL;
     int nref = 0;
@@ -418,6 +421,10 @@ int hw_cmd_nsga2(int argc, char **argv)
             fprintf(stderr, "hillwalk nsga2: %s\n", err);
             return 1;
         }
+    } else if (strncmp(ce.b.name, "ZDT", 3) == 0 || strncmp(ce.b.name, "DTLZ", 4) == 0) {
+        /* a shipped benchmark whose front should be there: say that IGD is missing, and why */
+        fprintf(stderr, "hillwalk nsga2: no reference front %s (HILLWALK_DATA?): IGD not computed\n",
+                ref_path);
     }
 
     /* what the checkpoint belongs to beyond the run's own settings: the problem, and the references

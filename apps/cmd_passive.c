@@ -117,10 +117,8 @@ static int run(const char *model, const char *out, const char *solver, double du
     }
     hw_passive *pm = pmp;
     hw_sim_config cfg = *cfgp;
-    if (hw_mkdirs(out) != 0) {
-        fprintf(stderr, "hillwalk passive: cannot create '%s': %s\n", out, strerror(errno));
+    if (hw_cmd_out_dir("passive", out))
         return 1;
-    }
     char path[4200];
     snprintf(path, sizeof path, "%s/q.csv", out);
     FILE *f = fopen(path, "w");

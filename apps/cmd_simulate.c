@@ -151,16 +151,8 @@ int hw_cmd_simulate(int argc, char **argv)
     }
     const hw_refdata *rdp = ref ? &rd : NULL;
     if (out) {
-        if (hw_mkdirs(out) != 0) {
-            fprintf(stderr, "hillwalk simulate: --out: cannot create '%s': %s\n", out,
-                    strerror(errno));
+        if (hw_cmd_out_dir("simulate", out))
             return 1;
-        }
-        if (access(out, W_OK | X_OK) != 0) {
-            fprintf(stderr, "hillwalk simulate: --out: folder '%s' is not writable: %s\n", out,
-                    strerror(errno));
-            return 1;
-        }
     }
     hw_live *lv = NULL;
     if (live) {

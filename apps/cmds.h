@@ -36,7 +36,12 @@ int hw_cmd_parse_long(const char *s, long lo, long hi, long *out);
  * "<folder>/<rel>" into buf and returns buf; when no candidate holds it, the $HILLWALK_DATA path or
  * the ./data one, so the loader's message names a path. */
 const char *hw_data_path(const char *rel, char *buf, size_t n);
-/* Create a directory and its parents (mkdir -p); 0 or -1 with errno. */
+/* The output folder of a command: created with its parents if missing, and writable.  0, or 1 with
+ * "hillwalk <cmd>: --out '<dir>' names a file, not a folder" (or why it cannot be created or
+ * written) on stderr. */
+int hw_cmd_out_dir(const char *cmd, const char *dir);
+/* Create a directory and its parents (mkdir -p); 0 or -1 with errno (ENOTDIR when path or one of
+ * its parents exists and is not a folder). */
 int hw_mkdirs(const char *path);
 
 #endif

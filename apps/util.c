@@ -61,6 +61,34 @@ int hw_mkdirs(const char *path)
             buf[i] = c;
         }
     }
+    struct stat sb;
+    if (stat(path, &sb) != 0)
+        return -1;
+    if (!S_ISDIR(sb.st_mode)) {
+        errno = ENOTDIR;
+        return -1;
+    }
+    return 0;
+}
+
+int hw_cmd_out_dir(const char *cmd, const char *dir)
+{
+    struct stat sb;
+    if (stat(dir, &sb) == 0 && !S_ISDIR(sb.st_mode)) {
+        fprintf(stderr, "hillwalk %s: --out '%s' names a file, not a folder; expected a folder "
+                "(created if missing)\n", cmd, dir);
+        return 1;
+    }
+    if (hw_mkdirs(dir) != 0) {
+        fprintf(stderr, "hillwalk %s: --out: cannot create folder '%s': %s\n", cmd, dir,
+                strerror(errno));
+        return 1;
+    }
+    if (access(dir, W_OK | X_OK) != 0) {
+        fprintf(stderr, "hillwalk %s: --out: folder '%s' is not writable: %s\n", cmd, dir,
+                strerror(errno));
+        return 1;
+    }
     return 0;
 }
 

@@ -24,6 +24,9 @@
 #define HW_MAX_BODIES 16
 #define HW_MAX_Q (HW_MAX_BODIES + 2)
 #define HW_MAX_POINTS 96
+/* A body's mass in a model file: 1 g .. 10 t (core/body_load.c). */
+#define HW_BODY_MIN_MASS 1e-3
+#define HW_BODY_MAX_MASS 1e4
 
 typedef struct hw_body_def {
     char name[HW_NAME_MAX];

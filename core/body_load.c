@@ -214,6 +214,11 @@ static int read_body(hw_skeleton *s, const hw_node *b, char *err, size_t n)
                                   d.name, required[r][0], required[r][1]);
     if ((st = read_positive(b, "mass", "kg", &d.mass, err, n)) != HW_OK)
         return st;
+    if (!(d.mass >= HW_BODY_MIN_MASS && d.mass <= HW_BODY_MAX_MASS))
+        return hw_node_errorf(hw_node_get(b, "mass"), err, n, HW_ERR_INVALID,
+                              "mass %g kg; expected %g..%g kg (a lighter body makes the mass "
+                              "matrix ill-conditioned)",
+                              d.mass, HW_BODY_MIN_MASS, HW_BODY_MAX_MASS);
     if ((st = read_vec2(b, "com", 1, d.com, err, n)) != HW_OK)
         return st;
     if ((st = read_positive(b, "inertia", "kg·m² about the centre of mass", &d.inertia, err, n)) !=
@@ -226,6 +231,13 @@ static int read_body(hw_skeleton *s, const hw_node *b, char *err, size_t n)
             return st;
         if ((st = read_vec2(b, "joint", 1, d.joint, err, n)) != HW_OK)
             return st;
+        /* the parent's segment runs from its own joint (its frame's origin) to this joint: a
+         * zero length is a typo (the floating base may carry joints at its origin: the hips) */
+        if (s->body[d.parent].parent >= 0 && d.joint[0] == 0.0 && d.joint[1] == 0.0)
+            return hw_node_errorf(hw_node_get(b, "joint"), err, n, HW_ERR_INVALID,
+                                  "joint [0, 0]: at the joint of '%s', a segment of zero length; "
+                                  "expected the joint's position in %s's frame",
+                                  s->body[d.parent].name, s->body[d.parent].name);
         if ((st = read_name(b, "joint_name", 1, d.joint_name, err, n)) != HW_OK)
             return st;
         const hw_node *jn = hw_node_get(b, "joint_name");

@@ -79,7 +79,7 @@ FILE *hw_input_open(const char *path, size_t max, const char *what, char *err, s
     /* O_NONBLOCK: opening a FIFO without a writer must not wait; a regular file ignores the flag */
     int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY);
     if (fd < 0) {
-        hw_errorf(err, n, HW_ERR_IO, "%s: cannot open %s: %s", path, what, strerror(errno));
+        hw_errorf(err, n, HW_ERR_IO, "%s: cannot read %s: %s", path, what, strerror(errno));
         return NULL;
     }
     struct stat sb;

@@ -83,9 +83,10 @@ static int load_rec(hw_model_docs *d, const char *path, int parent, const hw_nod
         for (int p = parent; p >= 0; p = d->parent[p])
             if (d->dev[p] == (unsigned long long)sb.st_dev && d->ino[p] == (unsigned long long)sb.st_ino)
                 return hw_node_errorf(at, err, n, HW_ERR_PARSE,
-                                      "include '%s' is %s, which includes this file (an include "
-                                      "cycle); expected each file included by files above it only",
-                                      path, hw_doc_name(d->doc[p]));
+                                      "include %s: an include cycle (that file includes this one, "
+                                      "directly or through others); expected no file to include "
+                                      "itself",
+                                      path);
     }
     hw_doc *doc = hw_doc_load(path, err, n);
     if (!doc) {

@@ -93,8 +93,10 @@ static int set_section_value(hw_walker_model *m, const char *sec, const char *ke
                 return HW_ERR_INVALID;
             m->output_dt = v;
         } else if (strcmp(key, "fall_height") == 0 || strcmp(key, "ground_sink") == 0) {
-            snprintf(expected, ne, "a finite length, m");
-            if (!isfinite(v))
+            /* a hip height below the ground (fall_height < 0) can never be reached: no fall
+             * would ever be detected */
+            snprintf(expected, ne, key[0] == 'f' ? "0 <= fall_height <= 10 m" : "a finite length, m");
+            if (!isfinite(v) || (key[0] == 'f' && !(v >= 0.0 && v <= 10.0)))
                 return HW_ERR_INVALID;
             *(key[0] == 'f' ? &m->fall_height : &m->ground_sink) = v;
         } else if (strcmp(key, "stance_foot_at_rest") == 0) {

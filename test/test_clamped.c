@@ -522,7 +522,7 @@ static void test_cli_bad_inputs_exit_2(void **state)
     assert_non_null(strstr(out, "none.csv: cannot read participants"));
     snprintf(args, sizeof args, "--model %s/none.yaml", dir);
     assert_int_equal(run_fit(dir, args, out, sizeof out), 2);
-    assert_non_null(strstr(out, "none.yaml: cannot open"));
+    assert_non_null(strstr(out, "none.yaml: cannot read"));
     /* a model file with a unit error: file:line in the message */
     snprintf(path, sizeof path, "%s/bad_model.yaml", dir);
     assert_int_equal(hwt_write_file(path, "model: x\nunits:\n  - name: a\n    kind: sea\n"

@@ -86,7 +86,8 @@ static void test_outputs(void **state)
         assert_true(file_exists(dir, files[i]));
     char *js = slurp(dir, "indicators.json"), *log = slurp(dir, "log.csv");
     assert_non_null(strstr(js, "\"hv_ref\": [1, 1]"));
-    assert_non_null(strstr(js, "\"igd_ref_front\": \"data/pareto-fronts/ZDT1.pf\""));
+    /* found through hw_data_path: the data folder beside build/ */
+    assert_non_null(strstr(js, "data/pareto-fronts/ZDT1.pf\""));
     assert_non_null(strstr(js, "\"evals\": 220"));
     /* header + generations 0..10 */
     int lines = 0;

@@ -1,0 +1,1 @@
+bodies: [{name: a, mass: 0, length: -1}]

@@ -1,0 +1,2 @@
+include: [skeleton7.yaml, skeleton7.yaml]
+run: {duration: 1}
