@@ -22,9 +22,21 @@
 #include "study/clamped.h"
 
 static const char *const USAGE =
-    "hillwalk fit [--data FILE] [--participant N] [--participants FILE] [--model FILE] "
-    "[--remove UNIT]... [--seed S] [--ga-pop N] [--ga-gens N] [--local-evals N] [--thesis DIR] "
-    "[--table2-2] --out DIR";
+    "hillwalk fit [--data FILE] [--participant N] [--participants FILE] [--model FILE]\n"
+    "             [--remove UNIT]... [--seed S] [--ga-pop N] [--ga-gens N] [--local-evals N]\n"
+    "             [--thesis DIR] [--table2-2] --out DIR\n"
+    "  --data FILE          gait data to fit (default DATA/reference/winter1991_normal.csv)\n"
+    "  --participant N      participant of Table A.1 whose body is scaled (default 1)\n"
+    "  --participants FILE  the participants (default DATA/participants.csv)\n"
+    "  --model FILE         clamped model (default DATA/models/endo2012_clamped.yaml)\n"
+    "  --remove UNIT        fit without this unit (repeatable; names in the model file)\n"
+    "  --seed S             random seed of the GA (default 1)\n"
+    "  --ga-pop N           GA population, even, >= 4 (default: the model file's)\n"
+    "  --ga-gens N          GA generations (default: the model file's)\n"
+    "  --local-evals N      NLopt local-search evaluations (default: the model file's)\n"
+    "  --thesis DIR         the thesis's tables to compare with (default DATA/endo2012)\n"
+    "  --table2-2           also refit with each unit removed (Table 2.2)\n"
+    "  --out DIR            output folder (required): summary.json, curves, figures, comparison";
 
 #define MAX_REMOVE 8
 

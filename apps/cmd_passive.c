@@ -16,8 +16,17 @@
     "hillwalk passive [--model FILE] [--duration S] [--solver klu|dense] [--out DIR] [--dt S]\n"      \
     "                 [--rtol R] [--atol A] [--k-joint N*m/rad] [--c-joint N*m*s/rad] [--drop M]\n"    \
     "                 [--keep-velocity]\n"                                                            \
-    "  defaults: --model DATA/models/skeleton7.yaml --duration 5 --solver klu --out out/passive\n"    \
-    "            --dt 0.01 --rtol 1e-6 --atol 1e-8 --k-joint 1000 --c-joint 30 --drop 0.02"
+    "  --model FILE        skeleton model file, includes followed (default DATA/models/skeleton7.yaml)\n" \
+    "  --duration S        simulated time, s > 0 (default 5)\n"                                        \
+    "  --solver klu|dense  linear solver (default klu)\n"                                             \
+    "  --out DIR           output folder: q.csv, summary.json (default out/passive)\n"               \
+    "  --dt S              output interval, s (default 0.01)\n"                                       \
+    "  --rtol R            relative tolerance, 0 < R < 1 (default 1e-6)\n"                           \
+    "  --atol A            absolute tolerance (default 1e-8)\n"                                       \
+    "  --k-joint N*m/rad   joint spring stiffness towards the initial posture (default 1000)\n"      \
+    "  --c-joint N*m*s/rad joint damping (default 30)\n"                                              \
+    "  --drop M            start with the lowest contact point M above the ground, 0..10 (default 0.02)\n" \
+    "  --keep-velocity     start with the model file's initial velocities (default: at rest)"
 
 static int run(const char *model, const char *out, const char *solver, double duration, double dt,
                const hw_passive_params *pp, hw_sim_config *cfgp, hw_skeleton *skel, hw_passive *pmp);
