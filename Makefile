@@ -182,7 +182,7 @@ FUZZ_CC      ?= clang
 FUZZ_SRCS    := $(wildcard test/fuzz/fuzz_*.c)
 FUZZ_NAMES   := $(patsubst test/fuzz/fuzz_%.c,%,$(FUZZ_SRCS))
 fuzz: check-deps
-	@$(MAKE) --no-print-directory BUILD=build-fuzz CC=$(FUZZ_CC) OPT="-O1 -g" \
+	@$(MAKE) --no-print-directory BUILD=build-fuzz CC=$(FUZZ_CC) WERROR= OPT="-O1 -g" \
 	    SANITIZE="-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" \
 	    $(foreach m,core muscle contact control model gait,build-fuzz/lib$(m).a)
 	@for f in $(FUZZ_NAMES); do \

@@ -284,7 +284,10 @@ int hw_refdata_parse(hw_refdata *r, const char *text, const char *name, char *er
                 size_t hl = strlen(h);
                 char base[64];
                 snprintf(base, sizeof base, "%s", h);
-                if (hl > 3 && strcmp(h + hl - 3, "_sd") == 0) {
+                /* a name longer than base is no known column (and must not be cut into one) */
+                if (hl >= sizeof base)
+                    base[0] = '\0';
+                else if (hl > 3 && strcmp(h + hl - 3, "_sd") == 0) {
                     base[hl - 3] = '\0';
                     sd = 1;
                 }

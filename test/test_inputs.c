@@ -178,6 +178,14 @@ static void test_binary_never_echoed(void **state)
     assert_int_equal(hwt_write_file(path, "\x1b]0;title\x07: 1\n"), 0);
     assert_int_not_equal(hw_walker_model_load(&M, path, NULL, err, sizeof err), 0);
     assert_false(has_control_bytes(err));
+    /* a column name longer than any known one, ending in _sd (found by fuzz_refdata: it was cut
+     * to its known prefix past the end of a 64-byte buffer) */
+    char csv[512];
+    snprintf(csv, sizeof csv, "#! hillwalk-refdata 1\n#! units angle=deg moment=Nm/kg\npercent,%0100d_sd\n0,1\n", 0);
+    snprintf(path, sizeof path, "%s/long.csv", dir);
+    assert_int_equal(hwt_write_file(path, csv), 0);
+    assert_int_not_equal(hw_refdata_load(&R, path, err, sizeof err), 0);
+    assert_non_null(strstr(err, "long.csv:3: column 2: unknown column"));
     /* the sanitiser keeps valid UTF-8 and replaces the rest */
     char s[] = "ok \xc2\xb5m \x1b[31m \xc3 end\tx";
     hw_text_sanitize(s);
