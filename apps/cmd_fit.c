@@ -22,9 +22,21 @@
 #include "study/clamped.h"
 
 static const char *const USAGE =
-    "hillwalk fit [--data FILE] [--participant N] [--participants FILE] [--model FILE] "
-    "[--remove UNIT]... [--seed S] [--ga-pop N] [--ga-gens N] [--local-evals N] [--thesis DIR] "
-    "[--table2-2] --out DIR";
+    "hillwalk fit [--data FILE] [--participant N] [--participants FILE] [--model FILE]\n"
+    "             [--remove UNIT]... [--seed S] [--ga-pop N] [--ga-gens N] [--local-evals N]\n"
+    "             [--thesis DIR] [--table2-2] --out DIR\n"
+    "  --data FILE          gait data to fit (default DATA/reference/winter1991_normal.csv)\n"
+    "  --participant N      participant of Table A.1 whose body is scaled (default 1)\n"
+    "  --participants FILE  the participants (default DATA/participants.csv)\n"
+    "  --model FILE         clamped model (default DATA/models/endo2012_clamped.yaml)\n"
+    "  --remove UNIT        fit without this unit (repeatable; names in the model file)\n"
+    "  --seed S             random seed of the GA (default 1)\n"
+    "  --ga-pop N           GA population, even, >= 4 (default: the model file's)\n"
+    "  --ga-gens N          GA generations (default: the model file's)\n"
+    "  --local-evals N      NLopt local-search evaluations (default: the model file's)\n"
+    "  --thesis DIR         the thesis's tables to compare with (default DATA/endo2012)\n"
+    "  --table2-2           also refit with each unit removed (Table 2.2)\n"
+    "  --out DIR            output folder (required): summary.json, curves, figures, comparison";
 
 #define MAX_REMOVE 8
 
@@ -105,10 +117,11 @@ static int table22(const char *dir, const hw_clamped_run *run, const hw_clamped_
 
 int hw_cmd_fit(int argc, char **argv)
 {
-    fit_opts o = {.data = "data/reference/winter1991_normal.csv",
-                  .participants = "data/participants.csv",
-                  .model = "data/models/endo2012_clamped.yaml",
-                  .thesis = "data/endo2012",
+    char data_buf[4200], part_buf[4200], model_buf[4200], thesis_buf[4200];
+    fit_opts o = {.data = hw_data_path("reference/winter1991_normal.csv", data_buf, sizeof data_buf),
+                  .participants = hw_data_path("participants.csv", part_buf, sizeof part_buf),
+                  .model = hw_data_path("models/endo2012_clamped.yaml", model_buf, sizeof model_buf),
+                  .thesis = hw_data_path("endo2012", thesis_buf, sizeof thesis_buf),
                   .participant = 1,
                   .seed = 1,
                   .ga_pop = -1,
@@ -214,10 +227,8 @@ int hw_cmd_fit(int argc, char **argv)
         fprintf(stderr, "hillwalk fit: %s\n", err);
         return 2;
     }
-    if (hw_mkdirs(o.out)) {
-        fprintf(stderr, "hillwalk fit: cannot create %s (%s)\n", o.out, strerror(errno));
+    if (hw_cmd_out_dir("fit", o.out))
         return 1;
-    }
     static hw_clamped_result r;
     hw_clamped_fit_info info;
     double secs = 0;

@@ -29,21 +29,44 @@ static const char *const USAGE =
     "       [--eta-c X] [--eta-m X] [--pc P] [--pm P] [--hv-ref a,b,..] [--ref-front FILE]\n"
     "       [--checkpoint-every G|Ts] [--eval-delay-ms D] [--progress | --quiet]\n"
     "       [--live [--live-linger S]] [--farm [--farm-wait S]] [--domain N] [--study-id ID]\n"
-    "  NAME: ZDT1 ZDT2 ZDT3 ZDT4 ZDT6 DTLZ1..DTLZ7 BNH SRN TNK OSY CONSTR\n"
-    "  defaults: --pop 100 --evals 25000 --seed 1 --workers auto (one process per core; 0 = serial\n"
-    "  in-process) --eta-c 20 --eta-m 20 --pc 0.9 --pm 1/n --out out/nsga2-NAME; --eval-delay-ms sleeps\n"
-    "  in every evaluation (to test kill/resume and the pool)\n"
-    "  --resume continues the run whose checkpoint.txt is in DIR (it must be of the same problem and\n"
-    "  settings; the budget may grow); a new run into a DIR holding a checkpoint is refused unless --force.\n"
-    "  --checkpoint-every: write checkpoint.txt after every G generations, or (Ts) after the first\n"
-    "  generation ending T seconds after the last write; always after generation 0 and the last one\n"
-    "  (default 1s: a killed run redoes at most about a second of work)\n"
-    "  --live publishes each generation on DDS (reliable, transient-local; `hillwalk monitor`):\n"
-    "  front (f1, f2) as (R, COT), hypervolume, evaluations; --live-linger keeps the last one\n"
-    "  available to late monitors S s after the run (default 0)\n"
-    "  --farm evaluates on the `hillwalk worker` processes of the DDS domain instead of a local pool\n"
-    "  (same front as a serial run; workers may join, leave or be killed during the run); the run\n"
-    "  fails when no worker has been live for --farm-wait S s (default 60)";
+    "  --problem NAME      ZDT1 ZDT2 ZDT3 ZDT4 ZDT6 DTLZ1..DTLZ7 BNH SRN TNK OSY CONSTR\n"
+    "  --pop N             population size, even (default 100)\n"
+    "  --evals E           evaluation budget (default 25000), or\n"
+    "  --generations G     generations after the initial population\n"
+    "  --seed S            random seed (default 1); same seed, same front, whatever --workers\n"
+    "  --workers W|auto    worker processes 0..1024 (default auto: one per core; 0 = serial\n"
+    "                      in-process)\n"
+    "  --timeout SEC       per evaluation in a worker; a slower one counts as failed (default 0: none)\n"
+    "  --out DIR           output folder (default out/nsga2-NAME)\n"
+    "  --resume            continue the run whose checkpoint.txt is in DIR (same problem and\n"
+    "                      settings, else refused naming what differs; the budget may grow)\n"
+    "  --force             start a new run into a DIR that holds a checkpoint (else refused)\n"
+    "  --nobj M            objectives of a DTLZ problem (default 2)\n"
+    "  --nvar N            variables (default: the problem's)\n"
+    "  --eta-c X           SBX crossover distribution index (default 20)\n"
+    "  --eta-m X           polynomial mutation distribution index (default 20)\n"
+    "  --pc P              crossover probability (default 0.9)\n"
+    "  --pm P              mutation probability per variable (default 1/nvar)\n"
+    "  --hv-ref a,b,..     hypervolume reference point (default: the problem's)\n"
+    "  --ref-front FILE    reference front for IGD (default DATA/pareto-fronts/NAME[.MD].pf)\n"
+    "  --checkpoint-every G|Ts  write checkpoint.txt after every G generations, or (Ts) after the\n"
+    "                      first generation ending T s after the last write; always after\n"
+    "                      generation 0 and the last one (default 1s)\n"
+    "  --eval-delay-ms D   sleep D ms in every evaluation (to test kill/resume and the pool)\n"
+    "  --progress          a status line per generation on stderr (default when it is a terminal)\n"
+    "  --quiet             no status lines\n"
+    "  --live              publish each generation on DDS (reliable, transient-local; `hillwalk\n"
+    "                      monitor`): front (f1, f2) as (R, COT), hypervolume, evaluations\n"
+    "  --domain N          DDS domain id 0..230 (default: CYCLONEDDS_URI's, else 0)\n"
+    "  --study-id ID       the run's key on the domain, 1..63 characters (default nsga2-NAME-pid)\n"
+    "  --live-linger S     keep the last generation available to late monitors S s (default 0)\n"
+    "  --farm              evaluate on the `hillwalk worker` processes of the DDS domain instead of\n"
+    "                      a local pool (same front as a serial run; workers may join, leave or be\n"
+    "                      killed during the run)\n"
+    "  --farm-wait S       with --farm: fail when no worker has been live for S s (default 60)";
+
+/* Forked worker processes at most: beyond this a typo (--workers 100000) would fork-bomb the host. */
+#define MAX_WORKERS 1024
 
 typedef struct cli_log {
     FILE *fp;
@@ -217,6 +240,7 @@ static int write_outputs(const char *dir, const hw_nsga2_bench *b, const hw_nsga
         hw_json_init(&j, fp);
         hw_json_object(&j, NULL, 1);
         hw_json_str(&j, "problem", b->name);
+        hw_json_build(&j);
         hw_json_int(&j, "nobj", m);
         hw_json_int(&j, "nvar", nv);
         hw_json_int(&j, "ncon", p->ncon);
@@ -319,8 +343,10 @@ int hw_cmd_nsga2(int argc, char **argv)
         else if (strcmp(a, "--workers") == 0) {
             if (strcmp(v, "auto") == 0)
                 workers = -1;
-            else
-                bad = hw_cmd_parse_long(v, 0, 4096, &workers);
+            else if (hw_cmd_parse_long(v, 0, MAX_WORKERS, &workers) != 0)
+                return hw_cmd_usage_error(cmd, USAGE,
+                                          "--workers '%s': expected auto or 0..%d worker processes",
+                                          v, MAX_WORKERS);
         } else if (strcmp(a, "--nobj") == 0)
             bad = hw_cmd_parse_long(v, 2, 32, &nobj);
         else if (strcmp(a, "--nvar") == 0)
@@ -395,27 +421,30 @@ int hw_cmd_nsga2(int argc, char **argv)
         snprintf(dirbuf, sizeof dirbuf, "out/nsga2-%s", ce.b.name);
         out = dirbuf;
     }
-    if (hw_mkdirs(out) != 0) {
-        fprintf(stderr, "hillwalk nsga2: cannot create %s: %s\n", out, strerror(errno));
+    if (hw_cmd_out_dir("nsga2", out))
         return 1;
-    }
-    /* reference front for IGD: --ref-front, else $HILLWALK_DATA (default data)/pareto-fronts/ */
+    /* reference front for IGD: --ref-front, else DATA/pareto-fronts/ (hw_data_path) */
     double *ref_front = NULL;
     int nref = 0;
     if (ref_path_opt != NULL)
         snprintf(ref_path, sizeof ref_path, "%s", ref_path_opt);
     else {
-        const char *data = getenv("HILLWALK_DATA");
+        char rel[128];
         if (strncmp(ce.b.name, "DTLZ", 4) == 0)
-            snprintf(ref_path, sizeof ref_path, "%s/pareto-fronts/%s.%dD.pf", data ? data : "data", ce.b.name, m);
+            snprintf(rel, sizeof rel, "pareto-fronts/%s.%dD.pf", ce.b.name, m);
         else
-            snprintf(ref_path, sizeof ref_path, "%s/pareto-fronts/%s.pf", data ? data : "data", ce.b.name);
+            snprintf(rel, sizeof rel, "pareto-fronts/%s.pf", ce.b.name);
+        hw_data_path(rel, ref_path, sizeof ref_path);
     }
     if (access(ref_path, R_OK) == 0 || ref_path_opt != NULL) {
         if (hw_nsga2_front_load(ref_path, m, &ref_front, &nref, err, sizeof err) != 0) {
             fprintf(stderr, "hillwalk nsga2: %s\n", err);
             return 1;
         }
+    } else if (strncmp(ce.b.name, "ZDT", 3) == 0 || strncmp(ce.b.name, "DTLZ", 4) == 0) {
+        /* a shipped benchmark whose front should be there: say that IGD is missing, and why */
+        fprintf(stderr, "hillwalk nsga2: no reference front %s (HILLWALK_DATA?): IGD not computed\n",
+                ref_path);
     }
 
     /* what the checkpoint belongs to beyond the run's own settings: the problem, and the references

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "apps/cmds.h"
 
@@ -60,5 +61,74 @@ int hw_mkdirs(const char *path)
             buf[i] = c;
         }
     }
+    struct stat sb;
+    if (stat(path, &sb) != 0)
+        return -1;
+    if (!S_ISDIR(sb.st_mode)) {
+        errno = ENOTDIR;
+        return -1;
+    }
     return 0;
+}
+
+int hw_cmd_out_dir(const char *cmd, const char *dir)
+{
+    struct stat sb;
+    if (stat(dir, &sb) == 0 && !S_ISDIR(sb.st_mode)) {
+        fprintf(stderr, "hillwalk %s: --out '%s' names a file, not a folder; expected a folder "
+                "(created if missing)\n", cmd, dir);
+        return 1;
+    }
+    if (hw_mkdirs(dir) != 0) {
+        fprintf(stderr, "hillwalk %s: --out: cannot create folder '%s': %s\n", cmd, dir,
+                strerror(errno));
+        return 1;
+    }
+    if (access(dir, W_OK | X_OK) != 0) {
+        fprintf(stderr, "hillwalk %s: --out: folder '%s' is not writable: %s\n", cmd, dir,
+                strerror(errno));
+        return 1;
+    }
+    return 0;
+}
+
+#ifndef HW_DATADIR
+#define HW_DATADIR "/usr/local/share/hillwalk"
+#endif
+
+static int holds(const char *dir, const char *rel, char *buf, size_t n)
+{
+    int w = snprintf(buf, n, "%s%s%s", dir, *rel ? "/" : "", rel);
+    if (w < 0 || (size_t)w >= n)
+        return 0;
+    struct stat sb;
+    return stat(buf, &sb) == 0 && (*rel || S_ISDIR(sb.st_mode));
+}
+
+const char *hw_data_path(const char *rel, char *buf, size_t n)
+{
+    const char *env = getenv("HILLWALK_DATA");
+    if (env != NULL && *env) {
+        snprintf(buf, n, "%s%s%s", env, *rel ? "/" : "", rel);
+        return buf;
+    }
+    char exe[4096];
+    ssize_t len = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (len > 0) {
+        exe[len] = '\0';
+        char *slash = strrchr(exe, '/');
+        if (slash)
+            *slash = '\0';
+        static const char *const sub[] = {"/data", "/../data", "/../share/hillwalk"};
+        char dir[4200];
+        for (size_t i = 0; i < sizeof sub / sizeof sub[0]; i++) {
+            snprintf(dir, sizeof dir, "%s%s", exe, sub[i]);
+            if (holds(dir, rel, buf, n))
+                return buf;
+        }
+    }
+    if (holds(HW_DATADIR, rel, buf, n))
+        return buf;
+    snprintf(buf, n, "data%s%s", *rel ? "/" : "", rel);
+    return buf;
 }

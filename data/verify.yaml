@@ -1,0 +1,7 @@
+# hillwalk verify: the result hashes of the shipped reference cases (apps/cmd_verify.c says what
+# each hash covers).  A change that is meant to change results updates them: run
+# `hillwalk verify --print` and commit its output here, saying why in the commit message.
+cases:
+  walk: "d5e241399c7558f1 16e20acd16513e3d"
+  fit: "b7ae18747d5ac068"
+  nsga2: "8fbb52a5282a3a46"
