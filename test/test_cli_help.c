@@ -131,11 +131,26 @@ static void test_verify(void **state)
     char dir[256], path[512];
     assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "cli_help"), 0);
     snprintf(path, sizeof path, "%s/verify.yaml", dir);
-    /* one hash off by one digit */
-    assert_int_equal(hwt_write_model_variant("data/verify.yaml", path, "walk: \"c", "walk: \"d"), 0);
+    /* one hash off by one digit: the walk hash's first digit, whatever it is, changed */
+    char from[16], to[16], expect[32];
+    {
+        FILE *f = fopen("data/verify.yaml", "r");
+        assert_non_null(f);
+        char text[4096];
+        size_t got = fread(text, 1, sizeof text - 1, f);
+        fclose(f);
+        text[got] = '\0';
+        const char *w = strstr(text, "walk: \"");
+        assert_non_null(w);
+        const char d = w[7], e = d == '0' ? '1' : '0';
+        snprintf(from, sizeof from, "walk: \"%c", d);
+        snprintf(to, sizeof to, "walk: \"%c", e);
+        snprintf(expect, sizeof expect, "expected %c", e);
+    }
+    assert_int_equal(hwt_write_model_variant("data/verify.yaml", path, from, to), 0);
     assert_int_equal(run_cli("verify --case walk --file %s", path), 1);
     assert_non_null(strstr(OUT, "FAIL walk"));
-    assert_non_null(strstr(OUT, "expected d"));
+    assert_non_null(strstr(OUT, expect));
     assert_int_equal(run_cli("verify --case nope"), 2);
     assert_int_equal(hwt_rmtree(dir), 0);
 }
