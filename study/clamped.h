@@ -184,17 +184,37 @@ void hw_clamped_params_default(const hw_clamped_model *m, const hw_clamped_input
 void hw_clamped_evaluate(const hw_clamped_model *m, const hw_clamped_input *in,
                          const hw_clamped_params *p, hw_clamped_result *r);
 
+/* How one step's search went: local searches run from the GA's best distinct individuals (cold)
+ * and from the caller's warm starts. */
+typedef struct hw_clamped_search_stats {
+    int starts;          /* local searches run */
+    int warm;            /* of which from warm starts */
+    int won_by_warm;     /* 1 if the best came from a warm start */
+    double warm_gain;    /* best cold objective − best objective (> 0: a warm start found better) */
+    double restart_gain; /* objective gained by restarting Subplex from its own result */
+} hw_clamped_search_stats;
+
+/* At most this many warm starts per fit are used. */
+#define HW_CLAMPED_MAX_WARM 12
+
 /* Fit statistics per step. */
 typedef struct hw_clamped_fit_info {
     long evals[6];       /* objective evaluations per step 1..5 (index 0 unused) */
     double objective[6]; /* final objective per step (step 2/3: SSE N²m²; 4/5: J) */
     double ga_best[6];   /* objective of the GA's best, before local search */
+    hw_clamped_search_stats search[6];
 } hw_clamped_fit_info;
 
 /* Steps 1–5 with the model's fit settings and RNG seed.  info may be NULL.  0 or a negative status
  * (GA / NLopt failure) with a message in err. */
 int hw_clamped_fit(const hw_clamped_model *m, const hw_clamped_input *in, uint64_t seed,
                    hw_clamped_result *r, hw_clamped_fit_info *info, char *err, size_t n);
+/* The same, with local searches also started from the parameters of nwarm earlier fits (of this
+ * model or of one with units removed or added: the engagement times and spring constants of the
+ * units this model has are used).  A removed unit's stiffness is 0 in r->par. */
+int hw_clamped_fit_from(const hw_clamped_model *m, const hw_clamped_input *in, uint64_t seed,
+                        const hw_clamped_params *warm, int nwarm, hw_clamped_result *r,
+                        hw_clamped_fit_info *info, char *err, size_t n);
 /* Whether the outputs of a fit are finite (every Table 2.1 measure and every enabled unit's works
  * and stiffness; NaN only allowed for the knee R² and %REC): 0, or HW_ERR_NUMERIC with "the fit
  * gave a non-finite ..." in err. */

@@ -1,6 +1,9 @@
 /* hillwalk — fitting the clamped model (thesis §2.1.3, steps 1–5): a GA (nsga2 with one objective)
  * for the global region, then NLopt's bounded Subplex (derivative-free; the objectives have kinks at
- * engagement/release) from the best distinct GA individuals.  NLopt is used only in this file. */
+ * engagement/release) from the best distinct GA individuals and from the caller's warm starts, each
+ * local search restarted from its own result while that improves.  In the SEC steps the search runs
+ * over the engagement times only and the stiffnesses are solved for exactly (clamped_lsq.c).  NLopt
+ * is used only in this file. */
 #include <math.h>
 #include <nlopt.h>
 #include <stdlib.h>
@@ -37,14 +40,61 @@ static double nl_eval(unsigned nv, const double *x, double *grad, void *ctx)
     return isfinite(v) ? v : HUGE_VAL;
 }
 
-/* Minimise f over the box [lo, hi] (nvar <= HW_CLAMPED_MAX_PARAMS): GA then local searches.  x gets
- * the best point; returns 0 or a negative status. */
+#define MAX_COLD 8
+#define MAX_STARTS (MAX_COLD + HW_CLAMPED_MAX_WARM + 1)
+
+/* One bounded Subplex search from xs (in/out, clipped to the box), repeated from its own result with
+ * a fresh simplex while that still improves (Subplex can stall on the kinks at engagement and
+ * release); returns the best value and adds the restarts' gain to *gain. */
+static int local_search(min_ctx *mc, int nvar, const double *lo, const double *hi, int maxeval,
+                        double *xs, double *fv, double *gain, char *err, size_t n)
+{
+    double step[HW_CLAMPED_MAX_PARAMS], xt[HW_CLAMPED_MAX_PARAMS];
+    for (int v = 0; v < nvar; v++) {
+        step[v] = hi[v] > lo[v] ? 0.02 * (hi[v] - lo[v]) : 1e-6;
+        xs[v] = xs[v] < lo[v] ? lo[v] : (xs[v] > hi[v] ? hi[v] : xs[v]);
+    }
+    *fv = mc->f(mc->ctx, xs);
+    double first = HUGE_VAL;
+    for (int rep = 0; rep < 4; rep++) {
+        nlopt_opt o = nlopt_create(NLOPT_LN_SBPLX, (unsigned)nvar);
+        if (!o)
+            return hw_errorf(err, n, HW_ERR_NOMEM, "NLopt: cannot create the optimiser");
+        nlopt_set_lower_bounds(o, lo);
+        nlopt_set_upper_bounds(o, hi);
+        nlopt_set_min_objective(o, nl_eval, mc);
+        nlopt_set_maxeval(o, maxeval);
+        nlopt_set_xtol_rel(o, 1e-10);
+        nlopt_set_ftol_rel(o, 1e-13);
+        nlopt_set_initial_step(o, step);
+        memcpy(xt, xs, sizeof(double) * (size_t)nvar);
+        double fl = HUGE_VAL;
+        nlopt_result res = nlopt_optimize(o, xt, &fl);
+        nlopt_destroy(o);
+        if (res < 0 && res != NLOPT_ROUNDOFF_LIMITED)
+            return hw_errorf(err, n, HW_ERR_SOLVER, "NLopt Subplex failed (code %d)", (int)res);
+        if (rep == 0)
+            first = fl < *fv ? fl : *fv;
+        if (!(fl < *fv - 1e-12 * fabs(*fv)))
+            break;
+        *fv = fl;
+        memcpy(xs, xt, sizeof(double) * (size_t)nvar);
+    }
+    if (first > *fv)
+        *gain += first - *fv;
+    return 0;
+}
+
+/* Minimise f over the box [lo, hi] (nvar <= HW_CLAMPED_MAX_PARAMS): GA, then local searches from
+ * the best distinct GA individuals and from the nwarm caller's starts warm[nwarm][nvar].  x gets the
+ * best point; st (may be NULL) how the search went.  Returns 0 or a negative status. */
 static int minimise(objective_fn f, void *ctx, int nvar, const double *lo, const double *hi,
-                    const hw_clamped_fit_def *fd, uint64_t seed, double *x, double *fbest,
-                    double *ga_best, long *evals, char *err, size_t n)
+                    const hw_clamped_fit_def *fd, uint64_t seed, const double *warm, int nwarm,
+                    double *x, double *fbest, double *ga_best, long *evals,
+                    hw_clamped_search_stats *ss, char *err, size_t n)
 {
     min_ctx mc = {f, ctx, 0};
-    double starts[8][HW_CLAMPED_MAX_PARAMS];
+    double starts[MAX_STARTS][HW_CLAMPED_MAX_PARAMS];
     int nstart = 0;
     int st = 0;
     if (fd->ga_gens > 0) {
@@ -77,7 +127,9 @@ static int minimise(objective_fn f, void *ctx, int nvar, const double *lo, const
             }
             order[j + 1] = v;
         }
-        int maxs = fd->local_starts < 8 ? fd->local_starts : 8;
+        int maxs = fd->local_starts < MAX_COLD ? fd->local_starts : MAX_COLD;
+        if (maxs < 1)
+            maxs = 1;
         for (int a = 0; a < pop.n && nstart < maxs; a++) {
             const double *xa = pop.x + (size_t)order[a] * (size_t)nvar;
             int distinct = 1;
@@ -101,50 +153,49 @@ static int minimise(objective_fn f, void *ctx, int nvar, const double *lo, const
         nstart = 1;
         *ga_best = f(ctx, starts[0]);
     }
+    const int ncold = nstart;
+    if (nwarm > HW_CLAMPED_MAX_WARM)
+        nwarm = HW_CLAMPED_MAX_WARM;
+    for (int w = 0; w < nwarm; w++)
+        memcpy(starts[nstart++], warm + (size_t)w * (size_t)nvar, sizeof(double) * (size_t)nvar);
     *fbest = HUGE_VAL;
+    double best_cold = HUGE_VAL, gain = 0;
+    int won = 0;
     memcpy(x, starts[0], sizeof(double) * (size_t)nvar);
     for (int s = 0; s < nstart; s++) {
-        double xs[HW_CLAMPED_MAX_PARAMS], step[HW_CLAMPED_MAX_PARAMS], fv = f(ctx, starts[s]);
+        double xs[HW_CLAMPED_MAX_PARAMS], fv;
         memcpy(xs, starts[s], sizeof(double) * (size_t)nvar);
-        if (fd->local_evals > 0) {
-            nlopt_opt o = nlopt_create(NLOPT_LN_SBPLX, (unsigned)nvar);
-            if (!o)
-                return hw_errorf(err, n, HW_ERR_NOMEM, "NLopt: cannot create the optimiser");
-            for (int v = 0; v < nvar; v++) {
-                step[v] = hi[v] > lo[v] ? 0.02 * (hi[v] - lo[v]) : 1e-6;
-                if (xs[v] < lo[v])
-                    xs[v] = lo[v];
-                if (xs[v] > hi[v])
-                    xs[v] = hi[v];
-            }
-            nlopt_set_lower_bounds(o, lo);
-            nlopt_set_upper_bounds(o, hi);
-            nlopt_set_min_objective(o, nl_eval, &mc);
-            nlopt_set_maxeval(o, fd->local_evals);
-            nlopt_set_xtol_rel(o, 1e-10);
-            nlopt_set_ftol_rel(o, 1e-13);
-            nlopt_set_initial_step(o, step);
-            double fl = HUGE_VAL;
-            nlopt_result res = nlopt_optimize(o, xs, &fl);
-            nlopt_destroy(o);
-            if (res < 0 && res != NLOPT_ROUNDOFF_LIMITED)
-                return hw_errorf(err, n, HW_ERR_SOLVER, "NLopt Subplex failed (code %d)", (int)res);
-            if (fl < fv)
-                fv = fl;
-            else
-                memcpy(xs, starts[s], sizeof(double) * (size_t)nvar);
-        }
+        if (fd->local_evals > 0)
+            st = local_search(&mc, nvar, lo, hi, fd->local_evals, xs, &fv, &gain, err, n);
+        else
+            fv = f(ctx, xs);
+        if (st)
+            return st;
+        if (s < ncold && fv < best_cold)
+            best_cold = fv;
         if (fv < *fbest) {
             *fbest = fv;
+            won = s;
             memcpy(x, xs, sizeof(double) * (size_t)nvar);
         }
     }
     *evals = mc.evals;
+    if (ss) {
+        ss->starts = nstart;
+        ss->warm = nstart - ncold;
+        ss->won_by_warm = won >= ncold;
+        ss->warm_gain = best_cold - *fbest;
+        ss->restart_gain = gain;
+    }
     return 0;
 }
 
 /* ---- steps 2 and 3: SEC least squares --------------------------------------------------------- */
 
+/* The search runs over the engagement times only: for given times the best stiffnesses solve a
+ * convex bounded least-squares problem exactly (study/clamped_lsq.c; a unit's moment is its
+ * stiffness times a profile the stiffness does not change).  A removed unit is the same problem with
+ * that stiffness held at zero, so from a reduced model's times the full model can only do better. */
 typedef struct sec_ctx {
     const hw_clamped_model *m;
     const hw_clamped_input *in;
@@ -156,39 +207,45 @@ typedef struct sec_ctx {
     const double *F_ach;         /* N */
     double r_ach, w_push, dt, mass;
     const hw_clamped_params *p;
+    double klo[HW_CLAMPED_MAX_UNITS], khi[HW_CLAMPED_MAX_UNITS]; /* per kg */
+    double A[HW_CLAMPED_MAX_UNITS * HW_CLAMPED_M], C[HW_CLAMPED_MAX_UNITS * HW_CLAMPED_M];
+    double d[HW_CLAMPED_M];
+    double k[HW_CLAMPED_MAX_UNITS]; /* per kg: the inner solution at the last times evaluated */
 } sec_ctx;
 
-/* x = (k per kg, t0 %) per unit. */
+/* x = t0 (%) per unit; the stiffnesses are solved for (left in c->k, per kg). */
 static double sec_obj(void *vctx, const double *x)
 {
     sec_ctx *c = vctx;
-    double sum[HW_CLAMPED_M], fj[HW_CLAMPED_M];
-    memset(sum, 0, sizeof sum);
-    memset(fj, 0, sizeof fj);
+    int pen = 0;
     for (int a = 0; a < c->nu; a++) {
         int u = c->idx[a];
-        hw_clamped_sec_eval(&c->g[a], x[2 * a] * c->mass, x[2 * a + 1], c->dt, c->p->arm[u],
-                            c->m->u[u].junction, &c->out);
+        int jn = c->m->u[u].junction;
+        hw_clamped_sec_eval(&c->g[a], c->mass, x[a], c->dt, c->p->arm[u], jn, &c->out);
         for (int i = 0; i < HW_CLAMPED_M; i++) {
-            sum[i] += c->out.M[c->joint][i];
-            if (c->m->u[u].junction)
-                fj[i] += c->out.F[i];
+            c->A[a * HW_CLAMPED_M + i] = c->out.M[c->joint][i];
+            c->C[a * HW_CLAMPED_M + i] = jn ? c->r_ach * c->out.F[i] : 0.0;
         }
+        pen |= jn;
     }
-    double e = 0;
-    for (int i = 0; i < HW_CLAMPED_M; i++) {
-        double d = c->target[i] - sum[i];
-        e += d * d;
-        double push = fj[i] - c->F_ach[i]; /* the ankle SEA would have to push */
-        if (push > 0)
-            e += c->w_push * (c->r_ach * push) * (c->r_ach * push);
-    }
-    return e;
+    hw_clamped_lsq q = {.n = c->nu,
+                        .m = HW_CLAMPED_M,
+                        .A = c->A,
+                        .b = c->target,
+                        .C = (pen && c->w_push > 0) ? c->C : NULL,
+                        .d = c->d,
+                        .w = c->w_push,
+                        .lo = c->klo,
+                        .hi = c->khi};
+    for (int a = 0; a < c->nu; a++)
+        c->k[a] = c->klo[a]; /* a fixed start: the objective is a function of x alone */
+    return hw_clamped_lsq_solve(&q, c->k);
 }
 
 static int fit_secs(const hw_clamped_model *m, const hw_clamped_input *in, hw_clamped_params *p,
                     const double *x_ach, const double *F_ach, int step, uint64_t seed,
-                    hw_clamped_fit_info *info, char *err, size_t n)
+                    const hw_clamped_params *warm, int nwarm, hw_clamped_fit_info *info, char *err,
+                    size_t n)
 {
     sec_ctx *c = calloc(1, sizeof *c);
     if (!c)
@@ -214,29 +271,53 @@ static int fit_secs(const hw_clamped_model *m, const hw_clamped_input *in, hw_cl
         int a = c->nu++;
         c->idx[a] = u;
         hw_clamped_geom_build(un, p->arm[u], in, x_ach, &c->g[a]);
-        lo[2 * a] = un->k_lo;
-        hi[2 * a] = un->k_hi;
-        lo[2 * a + 1] = un->t_lo;
-        hi[2 * a + 1] = un->t_hi;
+        c->klo[a] = un->k_lo;
+        c->khi[a] = un->k_hi;
+        lo[a] = un->t_lo;
+        hi[a] = un->t_hi;
     }
     for (int i = 0; i < HW_CLAMPED_M; i++) {
         double t = in->moment[c->joint][i];
         c->target[i] = step == 2 ? (t < 0 ? t : 0.0) : t; /* step 2: the dorsiflexor part */
+        c->d[i] = c->r_ach * F_ach[i];
     }
+    /* warm starts: their engagement times, moved into this unit's window by whole cycles */
+    double wx[HW_CLAMPED_MAX_WARM * HW_CLAMPED_MAX_UNITS];
+    if (nwarm > HW_CLAMPED_MAX_WARM)
+        nwarm = HW_CLAMPED_MAX_WARM;
+    for (int w = 0; w < nwarm; w++)
+        for (int a = 0; a < c->nu; a++) {
+            double t = warm[w].t0[c->idx[a]];
+            while (t > hi[a] && t - 100.0 >= lo[a] - 1e-9)
+                t -= 100.0;
+            while (t < lo[a] && t + 100.0 <= hi[a] + 1e-9)
+                t += 100.0;
+            wx[w * c->nu + a] = t;
+        }
     int st = 0;
+    if (c->nu == 0 && info) { /* nothing to fit: the objective is the whole target */
+        double e = 0;
+        for (int i = 0; i < HW_CLAMPED_M; i++)
+            e += c->target[i] * c->target[i];
+        info->objective[step] = info->ga_best[step] = e;
+    }
     if (c->nu > 0) {
         double fb = 0, gb = 0;
         long ev = 0;
-        st = minimise(sec_obj, c, 2 * c->nu, lo, hi, &m->fit, seed, x, &fb, &gb, &ev, err, n);
+        hw_clamped_search_stats ss;
+        st = minimise(sec_obj, c, c->nu, lo, hi, &m->fit, seed, wx, nwarm, x, &fb, &gb, &ev, &ss,
+                      err, n);
         if (!st) {
+            sec_obj(c, x);
             for (int a = 0; a < c->nu; a++) {
-                p->k[c->idx[a]] = x[2 * a] * in->mass;
-                p->t0[c->idx[a]] = hw_clamped_wrap(x[2 * a + 1]);
+                p->k[c->idx[a]] = c->k[a] * in->mass;
+                p->t0[c->idx[a]] = hw_clamped_wrap(x[a]);
             }
             if (info) {
                 info->evals[step] = ev;
                 info->objective[step] = fb;
                 info->ga_best[step] = gb;
+                info->search[step] = ss;
             }
         }
     }
@@ -250,6 +331,7 @@ typedef struct hip_ctx {
     const hw_clamped_model *m;
     const hw_clamped_params *p;
     int nsea, sea[4], nlig, lig[4];
+    int lig_on; /* 0: the ligaments are held at zero stiffness and x has the SEAs only */
     hw_clamped_geom gsea[4], glig[4];
     double base[HW_CLAMPED_M]; /* hip moment minus the knee–hip SEC moments, N·m */
     hw_clamped_unit_out out;
@@ -262,7 +344,7 @@ static double hip_obj(void *vctx, const double *x)
     hip_ctx *c = vctx;
     double R[HW_CLAMPED_M], F[HW_CLAMPED_M];
     memcpy(R, c->base, sizeof R);
-    for (int a = 0; a < c->nlig; a++) {
+    for (int a = 0; c->lig_on && a < c->nlig; a++) {
         int u = c->lig[a];
         hw_clamped_ligament_eval(&c->glig[a], x[c->nsea + 2 * a] * c->mass, x[c->nsea + 2 * a + 1],
                                  c->dt, c->p->arm[u], &c->out);
@@ -287,8 +369,8 @@ static double hip_obj(void *vctx, const double *x)
 }
 
 static int fit_hip(const hw_clamped_model *m, const hw_clamped_input *in, hw_clamped_params *p,
-                   const hw_clamped_result *r, uint64_t seed, hw_clamped_fit_info *info, char *err,
-                   size_t n)
+                   const hw_clamped_result *r, uint64_t seed, const hw_clamped_params *warm,
+                   int nwarm, hw_clamped_fit_info *info, char *err, size_t n)
 {
     hip_ctx *c = calloc(1, sizeof *c);
     if (!c)
@@ -328,11 +410,46 @@ static int fit_hip(const hw_clamped_model *m, const hw_clamped_input *in, hw_cla
         lo[nv] = un->a_lo;
         hi[nv++] = un->a_hi;
     }
+    /* warm starts: the caller's, and the model with its ligaments at zero stiffness (searched
+       first), so the ligament can only lower the hip motors' work */
+    double wx[HW_CLAMPED_MAX_WARM * HW_CLAMPED_MAX_PARAMS];
+    int nw = 0;
     int st = 0;
-    if (nv > 0 && c->nsea > 0) {
+    long ev0 = 0;
+    if (nwarm > HW_CLAMPED_MAX_WARM - 1)
+        nwarm = HW_CLAMPED_MAX_WARM - 1;
+    for (int w = 0; w < nwarm; w++, nw++) {
+        int v = 0;
+        for (int a = 0; a < c->nsea; a++)
+            wx[nw * nv + v++] = warm[w].k[c->sea[a]] / in->mass;
+        for (int a = 0; a < c->nlig; a++) {
+            wx[nw * nv + v++] = warm[w].k[c->lig[a]] / in->mass;
+            wx[nw * nv + v++] = warm[w].angle[c->lig[a]];
+        }
+    }
+    if (c->nlig > 0 && c->nsea > 0) {
+        double xs[HW_CLAMPED_MAX_PARAMS], fb = 0, gb = 0;
+        c->lig_on = 0;
+        st = minimise(hip_obj, c, c->nsea, lo, hi, &m->fit, seed ^ 0x40u, NULL, 0, xs, &fb, &gb,
+                      &ev0, NULL, err, n);
+        int v = 0;
+        for (int a = 0; a < c->nsea; a++)
+            wx[nw * nv + v++] = xs[a];
+        for (int a = 0; a < c->nlig; a++) {
+            wx[nw * nv + v++] = lo[c->nsea + 2 * a] > 0 ? lo[c->nsea + 2 * a] : 0.0;
+            wx[nw * nv + v++] = 0.5 * (lo[c->nsea + 2 * a + 1] + hi[c->nsea + 2 * a + 1]);
+        }
+        nw++;
+    }
+    c->lig_on = 1;
+    if (!st && nv > 0 && c->nsea > 0) {
         double fb = 0, gb = 0;
         long ev = 0;
-        st = minimise(hip_obj, c, nv, lo, hi, &m->fit, seed, x, &fb, &gb, &ev, err, n);
+        hw_clamped_search_stats ss;
+        st = minimise(hip_obj, c, nv, lo, hi, &m->fit, seed, wx, nw, x, &fb, &gb, &ev, &ss, err, n);
+        ev += ev0;
+        if (!st && info)
+            info->search[4] = ss;
         if (!st) {
             for (int a = 0; a < c->nsea; a++)
                 p->k[c->sea[a]] = x[a] * in->mass;
@@ -370,8 +487,8 @@ static double ankle_obj(void *vctx, const double *x)
 }
 
 static int fit_ankle(const hw_clamped_model *m, const hw_clamped_input *in, hw_clamped_params *p,
-                     const hw_clamped_result *r, uint64_t seed, hw_clamped_fit_info *info,
-                     char *err, size_t n)
+                     const hw_clamped_result *r, uint64_t seed, const hw_clamped_params *warm,
+                     int nwarm, hw_clamped_fit_info *info, char *err, size_t n)
 {
     int st = 0;
     for (int u = 0; u < m->nu && !st; u++) {
@@ -394,7 +511,15 @@ static int fit_ankle(const hw_clamped_model *m, const hw_clamped_input *in, hw_c
         }
         double lo = un->k_lo, hi = un->k_hi, x = 0, fb = 0, gb = 0;
         long ev = 0;
-        st = minimise(ankle_obj, c, 1, &lo, &hi, &m->fit, seed, &x, &fb, &gb, &ev, err, n);
+        hw_clamped_search_stats ss;
+        double wx[HW_CLAMPED_MAX_WARM];
+        int nw = nwarm < HW_CLAMPED_MAX_WARM ? nwarm : HW_CLAMPED_MAX_WARM;
+        for (int w = 0; w < nw; w++)
+            wx[w] = warm[w].k[u] / in->mass;
+        st = minimise(ankle_obj, c, 1, &lo, &hi, &m->fit, seed, wx, nw, &x, &fb, &gb, &ev, &ss,
+                      err, n);
+        if (!st && info)
+            info->search[5] = ss;
         if (!st) {
             p->k[u] = x * in->mass;
             if (info) {
@@ -410,10 +535,11 @@ static int fit_ankle(const hw_clamped_model *m, const hw_clamped_input *in, hw_c
 
 /* ---- the procedure ---------------------------------------------------------------------------- */
 
-int hw_clamped_fit(const hw_clamped_model *m, const hw_clamped_input *in, uint64_t seed,
-                   hw_clamped_result *r, hw_clamped_fit_info *info, char *err, size_t n)
+int hw_clamped_fit_from(const hw_clamped_model *m, const hw_clamped_input *in, uint64_t seed,
+                        const hw_clamped_params *warm, int nwarm, hw_clamped_result *r,
+                        hw_clamped_fit_info *info, char *err, size_t n)
 {
-    HW_ASSERT(m != NULL && in != NULL && r != NULL);
+    HW_ASSERT(m != NULL && in != NULL && r != NULL && (nwarm == 0 || warm != NULL));
     if (info)
         memset(info, 0, sizeof *info);
     hw_clamped_params p;
@@ -423,20 +549,30 @@ int hw_clamped_fit(const hw_clamped_model *m, const hw_clamped_input *in, uint64
     double F_ach[HW_REF_N], x_ach[HW_REF_N], E_ach[HW_REF_N];
     hw_clamped_achilles(in, &p, F_ach, x_ach, E_ach);
     /* steps 2 and 3: SEC least squares (independent seeds per step, derived from the run's seed) */
-    int st = fit_secs(m, in, &p, x_ach, F_ach, 2, seed ^ 0x2000u, info, err, n);
+    int st = fit_secs(m, in, &p, x_ach, F_ach, 2, seed ^ 0x2000u, warm, nwarm, info, err, n);
     if (!st)
-        st = fit_secs(m, in, &p, x_ach, F_ach, 3, seed ^ 0x3000u, info, err, n);
+        st = fit_secs(m, in, &p, x_ach, F_ach, 3, seed ^ 0x3000u, warm, nwarm, info, err, n);
     if (st)
         return st;
     hw_clamped_evaluate(m, in, &p, r);
     /* step 4: hip SEA springs + ligament; step 5: ankle SEA spring */
-    st = fit_hip(m, in, &p, r, seed ^ 0x4000u, info, err, n);
+    st = fit_hip(m, in, &p, r, seed ^ 0x4000u, warm, nwarm, info, err, n);
     if (!st)
-        st = fit_ankle(m, in, &p, r, seed ^ 0x5000u, info, err, n);
+        st = fit_ankle(m, in, &p, r, seed ^ 0x5000u, warm, nwarm, info, err, n);
     if (st)
         return st;
+    /* a removed unit is that spring at zero */
+    for (int u = 0; u < m->nu; u++)
+        if (!m->u[u].enabled)
+            p.k[u] = 0.0;
     hw_clamped_evaluate(m, in, &p, r);
     return 0;
+}
+
+int hw_clamped_fit(const hw_clamped_model *m, const hw_clamped_input *in, uint64_t seed,
+                   hw_clamped_result *r, hw_clamped_fit_info *info, char *err, size_t n)
+{
+    return hw_clamped_fit_from(m, in, seed, NULL, 0, r, info, err, n);
 }
 
 /* Valid but extreme model constants (e.g. an Achilles arm of 1e-300 m) can overflow; the outputs

@@ -33,4 +33,18 @@ void hw_clamped_achilles(const hw_clamped_input *in, const hw_clamped_params *p,
 void hw_clamped_hip_residual(const hw_clamped_model *m, const hw_clamped_input *in,
                              const hw_clamped_result *r, int skip_sea, double *R);
 
+/* The SEC steps' inner problem (study/clamped_lsq.c): min over lo ≤ x ≤ hi of
+ * Σ_i (b_i − (A x)_i)² + w Σ_i ((C x)_i − d_i)₊²; A and C column-major m×n (C may be NULL). */
+#define HW_CLAMPED_LSQ_MAX HW_CLAMPED_MAX_UNITS
+typedef struct hw_clamped_lsq {
+    int n, m;
+    const double *A, *b;
+    const double *C, *d;
+    double w;
+    const double *lo, *hi;
+} hw_clamped_lsq;
+/* Global minimiser (the problem is convex): x holds the start on entry (clipped to the box) and the
+ * minimiser on return; returns the objective there.  Never allocates. */
+double hw_clamped_lsq_solve(const hw_clamped_lsq *p, double *x);
+
 #endif
