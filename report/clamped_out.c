@@ -483,7 +483,7 @@ static int write_summary(const char *dir, const hw_clamped_run *o, const hw_clam
     hw_json_sig(&j, "csa_m2", m->ach_csa * in->mass / m->ach_csa_ref_mass, 4);
     hw_json_end(&j);
     hw_json_array(&j, "units", 1);
-    int nparam = 2;
+    int nparam = m->achilles ? 2 : 0; /* the Achilles stiffness and rest length */
     for (int u = 0; u < m->nu; u++) {
         const hw_clamped_unit *un = &m->u[u];
         const hw_clamped_unit_out *uo = &r->u[u];

@@ -210,7 +210,16 @@ int hw_clamped_load(hw_clamped_model *m, const char *path, char *err, size_t n)
     m->ach_len = HW_ACHILLES_LEN_REF;
     m->ach_len_ref_height = HW_ACHILLES_HEIGHT_REF;
     m->ach_arm = 0.05;
+    m->achilles = 1;
     const hw_node *ach = st ? NULL : hw_node_get(root, "achilles");
+    const char *ach_s = ach ? hw_node_scalar(ach) : NULL;
+    if (ach_s) {
+        if (strcmp(ach_s, "none") != 0)
+            st = hw_node_errorf(ach, err, n, HW_ERR_INVALID,
+                                "achilles: '%s', expected a map or 'none'", ach_s);
+        m->achilles = 0;
+        ach = NULL;
+    }
     if (ach) {
         static const char *const akeys[] = {"youngs_modulus", "csa", "csa_reference_mass", "length",
                                             "length_reference_height", "arm", NULL};
@@ -368,6 +377,8 @@ void hw_clamped_params_default(const hw_clamped_model *m, const hw_clamped_input
     p->l_achilles = m->ach_len * height / m->ach_len_ref_height;
     p->k_achilles = hw_achilles_stiffness(m->ach_Y, csa, p->l_achilles);
     p->r_achilles = m->ach_arm * arm_scale;
+    if (!m->achilles)
+        p->k_achilles = 0.0; /* no Achilles: hw_clamped_achilles gives zero force */
 }
 
 double hw_clamped_wrap(double t)
@@ -572,8 +583,10 @@ void hw_clamped_achilles(const hw_clamped_input *in, const hw_clamped_params *p,
 {
     for (int i = 0; i < HW_REF_N; i++) {
         double Ma = in->moment[HW_CLAMPED_ANKLE][i];
-        F[i] = Ma > 0 ? Ma / p->r_achilles : 0.0; /* step 1: plantarflexor part of the moment */
-        x[i] = p->l_achilles + hw_sec_stretch(p->k_achilles, F[i], &E[i]);
+        F[i] = (Ma > 0 && p->k_achilles > 0) ? Ma / p->r_achilles : 0.0; /* step 1: plantarflexor
+                                                                            part of the moment */
+        x[i] = p->k_achilles > 0 ? p->l_achilles + hw_sec_stretch(p->k_achilles, F[i], &E[i])
+                                 : (E[i] = 0.0, p->l_achilles);
     }
 }
 

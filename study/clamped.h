@@ -83,6 +83,8 @@ typedef struct hw_clamped_model {
     /* Achilles (Eq. 2.4): Y Pa, CSA m² at csa_ref_mass kg (∝ mass), length m at len_ref_height m
        (∝ height), heel moment arm m at arm_ref_leg (∝ leg length) */
     double ach_Y, ach_csa, ach_csa_ref_mass, ach_len, ach_len_ref_height, ach_arm;
+    int achilles; /* 0 (`achilles: none`): no biological ankle (Appendix C's prosthesis): no
+                     Achilles force, no ankle moment from the model */
     hw_clamped_fit_def fit;
 } hw_clamped_model;
 
@@ -215,6 +217,37 @@ int hw_clamped_fit(const hw_clamped_model *m, const hw_clamped_input *in, uint64
 int hw_clamped_fit_from(const hw_clamped_model *m, const hw_clamped_input *in, uint64_t seed,
                         const hw_clamped_params *warm, int nwarm, hw_clamped_result *r,
                         hw_clamped_fit_info *info, char *err, size_t n);
+/* Thesis Table 2.2 for one participant: row 0 the full model ("none"), then one row per unit of
+ * hw_clamped_table22_unit that the model has, re-fitted with that unit removed.  Cross-seeded
+ * (study/clamped_family.c): each variant also starts from the full optimum, and the full model is
+ * re-fitted from every variant that beats it at the unit's step (and the variants again from the
+ * new full optimum), at most 3 rounds.  Objectives are compared step by step in the procedure's
+ * order, equal within HW_CLAMPED_NEST_RTOL (relative): the SEC steps' stiffnesses are solved
+ * exactly for given engagement times, so the full model evaluated at a variant's optimum equals the
+ * variant's objective to rounding (~1e-14), and 1e-9 leaves room for the Subplex stopping tests. */
+#define HW_CLAMPED_MAX_ROWS 10
+#define HW_CLAMPED_NEST_RTOL 1e-9
+typedef struct hw_clamped_family {
+    int nrow;
+    char removed[HW_CLAMPED_MAX_ROWS][HW_NAME_MAX];
+    int step[HW_CLAMPED_MAX_ROWS]; /* the fit step the removed unit belongs to (2..5; row 0: 5) */
+    hw_clamped_model model[HW_CLAMPED_MAX_ROWS];
+    hw_clamped_result res[HW_CLAMPED_MAX_ROWS];
+    hw_clamped_fit_info info[HW_CLAMPED_MAX_ROWS];
+    int variants_changed; /* variant fits whose answer a warm start changed */
+    int full_changed;     /* re-fits of the full model that changed its answer */
+    int rounds;           /* re-fit rounds of the full model */
+    int nest_violations;  /* variants still better than the full model (0 unless 3 rounds were not
+                             enough) */
+    hw_clamped_result scratch;
+} hw_clamped_family;
+
+/* Fit the family (with_variants 0: row 0 only).  f is large (heap-allocate it).  0 or a negative
+ * status with the message in err. */
+int hw_clamped_family_fit(hw_clamped_family *f, const hw_clamped_model *base,
+                          const hw_clamped_input *in, uint64_t seed, int with_variants, char *err,
+                          size_t n);
+
 /* Whether the outputs of a fit are finite (every Table 2.1 measure and every enabled unit's works
  * and stiffness; NaN only allowed for the knee R² and %REC): 0, or HW_ERR_NUMERIC with "the fit
  * gave a non-finite ..." in err. */
