@@ -1,12 +1,17 @@
 /* hillwalk fit — the kinematically clamped leg model of thesis Chapter 2 fitted to gait data.
  *
- *   hillwalk fit [--data FILE] [--participant N] [--participants FILE] [--model FILE]
+ *   hillwalk fit [--data FILE] [--participant N|all] [--participants FILE] [--model FILE]
  *                [--remove UNIT]... [--seed S] [--ga-pop N] [--ga-gens N] [--local-evals N]
- *                [--thesis DIR] [--table2-2] --out DIR
+ *                [--thesis DIR] [--table2-2] [--jobs N] --out DIR
  *
  * Writes into DIR: summary.json (every Table 2.1 number and more), curves.csv, units.csv (per-unit
  * curves), fig2_6a_knee_moment.svg, fig2_7_energies.svg, fig2_8_sequence.svg, fig2_9_unit_power.svg,
  * comparison.md/.csv (this run beside the thesis), and with --table2-2 table2_2.csv/.md.
+ * With --participant all: those files per participant in DIR/pN/, and in DIR comparison.md/.csv
+ * (Table 2.1 per participant and mean ± SD beside the thesis), fig2_6a_knee_moment_all.svg, with
+ * --table2-2 table2_2.csv/.md over the participants, and for a model without an Achilles (Appendix
+ * C) tableC_1.csv/.md.  --jobs N fits N participants at once in forked processes; the results do not
+ * depend on N.
  * Exit status: 0 ok, 1 runtime failure, 2 usage error or bad input file. */
 #include <errno.h>
 #include <math.h>
@@ -16,15 +21,19 @@
 #include <string.h>
 #include <time.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include "apps/cmds.h"
 #include "gait/refdata.h"
 #include "report/clamped_out.h"
+#include "report/clamped_table.h"
 #include "study/clamped.h"
 
 static const char *const USAGE =
     "hillwalk fit [--data FILE] [--participant N] [--participants FILE] [--model FILE] "
     "[--remove UNIT]... [--seed S] [--ga-pop N] [--ga-gens N] [--local-evals N] [--thesis DIR] "
-    "[--table2-2] --out DIR";
+    "[--table2-2] [--jobs N] --out DIR   (--participant all: the participants of the file)";
 
 #define MAX_REMOVE 8
 
@@ -32,7 +41,8 @@ typedef struct fit_opts {
     const char *data, *participants, *model, *out, *thesis;
     const char *remove[MAX_REMOVE];
     int nremove;
-    int participant;
+    int participant; /* 0: all */
+    int jobs;
     uint64_t seed;
     int ga_pop, ga_gens, local_evals; /* -1: model file's */
     int table22;
@@ -45,60 +55,154 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* One fit, timed, with its results checked for non-finite numbers; messages to stderr. */
-static int do_fit(const hw_clamped_model *m, const hw_clamped_input *in, uint64_t seed,
-                  hw_clamped_result *r, hw_clamped_fit_info *info, double *secs)
+/* The fit (and with table22 its Table 2.2 variants), timed, with the full fit's results checked for
+ * non-finite numbers; messages to stderr. */
+static int do_fit(const hw_clamped_model *m, const hw_clamped_input *in, uint64_t seed, int table22,
+                  hw_clamped_family *fam, double *secs)
 {
     char err[512];
     double t = now_s();
-    int st = hw_clamped_fit(m, in, seed, r, info, err, sizeof err);
+    int st = hw_clamped_family_fit(fam, m, in, seed, table22, err, sizeof err);
     *secs = now_s() - t;
     if (st) {
         fprintf(stderr, "hillwalk fit: fit failed: %s\n", err);
         return st;
     }
-    if ((st = hw_clamped_result_check(m, r, err, sizeof err)))
-        fprintf(stderr, "hillwalk fit: %s\n", err);
+    for (int r = 0; r < fam->nrow && !st; r++)
+        if ((st = hw_clamped_result_check(&fam->model[r], &fam->res[r], err, sizeof err)))
+            fprintf(stderr, "hillwalk fit: %s\n", err);
     return st;
 }
 
-/* Table 2.2: the full fit, then one re-fit per removed unit (a unit the model does not have is
- * skipped with a message). */
-static int table22(const char *dir, const hw_clamped_run *run, const hw_clamped_model *base,
-                   const hw_clamped_input *in, const hw_clamped_result *full)
+/* One participant's outputs into dir (created): the fit's files, comparison, Table 2.2 rows. */
+static int write_one(const char *dir, const hw_clamped_run *run, const hw_participant *part,
+                     const hw_clamped_input *in, const hw_refdata *ref, const hw_clamped_family *fam)
 {
-    char err[512];
-    hw_clamped_table22 t;
-    if (hw_clamped_table22_begin(&t, dir, run, err, sizeof err)) {
-        fprintf(stderr, "hillwalk fit: %s\n", err);
+    char err[1024];
+    if (hw_mkdirs(dir)) {
+        fprintf(stderr, "hillwalk fit: cannot create %s (%s)\n", dir, strerror(errno));
         return 1;
     }
-    static hw_clamped_result r;
-    int st = 0;
-    for (int k = -1; !st && (k < 0 || hw_clamped_table22_unit(k)); k++) {
-        const char *name = k < 0 ? "none" : hw_clamped_table22_unit(k);
-        hw_clamped_model m = *base;
-        const hw_clamped_result *rr = full;
-        if (k >= 0) {
-            if (hw_clamped_remove(&m, name, err, sizeof err)) {
-                fprintf(stderr, "hillwalk fit: --table2-2: %s (skipped)\n", err);
-                continue;
-            }
-            hw_clamped_fit_info info;
-            double secs;
-            if ((st = do_fit(&m, in, run->seed, &r, &info, &secs)))
-                break;
-            rr = &r;
+    int bad = 0;
+    if (hw_clamped_write_outputs(dir, run, &fam->model[0], part, in, ref, &fam->res[0],
+                                 &fam->info[0], err, sizeof err)) {
+        fprintf(stderr, "hillwalk fit: %s\n", err);
+        bad = 1;
+    }
+    int cst = hw_clamped_write_comparison(dir, run, &fam->res[0], err, sizeof err);
+    if (cst == HW_ERR_NOTFOUND)
+        fprintf(stderr, "hillwalk fit: note: %s\n", err);
+    else if (cst) {
+        fprintf(stderr, "hillwalk fit: %s\n", err);
+        bad = 1;
+    }
+    if (fam->nrow > 1) {
+        hw_clamped_table22 t;
+        if (hw_clamped_table22_begin(&t, dir, run, err, sizeof err)) {
+            fprintf(stderr, "hillwalk fit: %s\n", err);
+            return 1;
         }
-        hw_clamped_table22_row(&t, name, &m, rr);
-        fprintf(stderr, "hillwalk fit: table 2.2: removed %-22s Rk %.3f  cmt %.4f\n", name,
-                rr->r2_knee, rr->cmt);
+        for (int r = 0; r < fam->nrow; r++)
+            hw_clamped_table22_row(&t, fam->removed[r], &fam->model[r], &fam->res[r]);
+        if (hw_clamped_table22_end(&t, err, sizeof err)) {
+            fprintf(stderr, "hillwalk fit: %s\n", err);
+            bad = 1;
+        }
     }
-    if (hw_clamped_table22_end(&t, err, sizeof err)) {
-        fprintf(stderr, "hillwalk fit: %s\n", err);
-        return 1;
+    return bad;
+}
+
+static int read_all(int fd, void *buf, size_t len)
+{
+    char *p = buf;
+    while (len > 0) {
+        ssize_t k = read(fd, p, len);
+        if (k < 0 && errno == EINTR)
+            continue;
+        if (k <= 0)
+            return -1;
+        p += k;
+        len -= (size_t)k;
     }
-    return st ? 1 : 0;
+    return 0;
+}
+
+static int write_all(int fd, const void *buf, size_t len)
+{
+    const char *p = buf;
+    while (len > 0) {
+        ssize_t k = write(fd, p, len);
+        if (k < 0 && errno == EINTR)
+            continue;
+        if (k <= 0)
+            return -1;
+        p += k;
+        len -= (size_t)k;
+    }
+    return 0;
+}
+
+/* Fit participants [0, np) into fam[]: `jobs` forked processes at a time, each fitting one
+ * participant and sending its family back through a pipe; every fit is a function of its own inputs
+ * and the seed, and the results are placed by index, so the answer does not depend on jobs. */
+static int fit_all(const hw_clamped_model *m, const hw_clamped_input *in, int np, const fit_opts *o,
+                   hw_clamped_family *fam, double *secs)
+{
+    if (o->jobs <= 1) {
+        for (int k = 0; k < np; k++)
+            if (do_fit(m, &in[k], o->seed, o->table22, &fam[k], &secs[k]))
+                return 1;
+        return 0;
+    }
+    int bad = 0;
+    for (int b = 0; b < np && !bad; b += o->jobs) {
+        int fds[HW_MAX_PARTICIPANTS];
+        pid_t pid[HW_MAX_PARTICIPANTS];
+        int e = b + o->jobs < np ? b + o->jobs : np;
+        int started = b;
+        for (int k = b; k < e; k++, started++) {
+            int pf[2];
+            if (pipe(pf)) {
+                fprintf(stderr, "hillwalk fit: pipe: %s\n", strerror(errno));
+                bad = 1;
+                break;
+            }
+            fflush(NULL);
+            pid[k] = fork();
+            if (pid[k] < 0) {
+                fprintf(stderr, "hillwalk fit: fork: %s\n", strerror(errno));
+                close(pf[0]);
+                close(pf[1]);
+                bad = 1;
+                break;
+            }
+            if (pid[k] == 0) {
+                close(pf[0]);
+                int st = do_fit(m, &in[k], o->seed, o->table22, &fam[k], &secs[k]);
+                if (!st && (write_all(pf[1], &fam[k], sizeof fam[k]) ||
+                            write_all(pf[1], &secs[k], sizeof secs[k])))
+                    st = 1;
+                close(pf[1]);
+                _exit(st ? 1 : 0);
+            }
+            close(pf[1]);
+            fds[k] = pf[0];
+        }
+        for (int k = b; k < started; k++) {
+            if (read_all(fds[k], &fam[k], sizeof fam[k]) ||
+                read_all(fds[k], &secs[k], sizeof secs[k]))
+                bad = 1;
+            close(fds[k]);
+            int ws = 0;
+            while (waitpid(pid[k], &ws, 0) < 0 && errno == EINTR)
+                ;
+            if (!WIFEXITED(ws) || WEXITSTATUS(ws) != 0)
+                bad = 1;
+        }
+    }
+    if (bad)
+        fprintf(stderr, "hillwalk fit: a participant's fit failed\n");
+    return bad;
 }
 
 /* ---- CLI -------------------------------------------------------------------------------------- */
@@ -110,6 +214,7 @@ int hw_cmd_fit(int argc, char **argv)
                   .model = "data/models/endo2012_clamped.yaml",
                   .thesis = "data/endo2012",
                   .participant = 1,
+                  .jobs = 1,
                   .seed = 1,
                   .ga_pop = -1,
                   .ga_gens = -1,
@@ -143,9 +248,16 @@ int hw_cmd_fit(int argc, char **argv)
             if (o.nremove >= MAX_REMOVE)
                 return hw_cmd_usage_error("fit", USAGE, "at most %d --remove options", MAX_REMOVE);
             o.remove[o.nremove++] = val;
+        } else if (strcmp(a, "--participant") == 0 && strcmp(val, "all") == 0) {
+            o.participant = 0;
+        } else if (strcmp(a, "--jobs") == 0) {
+            if (hw_cmd_parse_long(val, 1, HW_MAX_PARTICIPANTS, &v))
+                return hw_cmd_usage_error("fit", USAGE, "--jobs '%s': expected 1..%d", val,
+                                          HW_MAX_PARTICIPANTS);
+            o.jobs = (int)v;
         } else if (strcmp(a, "--participant") == 0) {
             if (hw_cmd_parse_long(val, 1, HW_MAX_PARTICIPANTS, &v))
-                return hw_cmd_usage_error("fit", USAGE, "--participant '%s': expected 1..%d", val,
+                return hw_cmd_usage_error("fit", USAGE, "--participant '%s': expected 1..%d or all", val,
                                           HW_MAX_PARTICIPANTS);
             o.participant = (int)v;
         } else if (strcmp(a, "--seed") == 0) {
@@ -188,11 +300,11 @@ int hw_cmd_fit(int argc, char **argv)
         fprintf(stderr, "hillwalk fit: %s\n", err);
         return 2;
     }
-    const hw_participant *part = NULL;
+    int sel[HW_MAX_PARTICIPANTS], ns = 0;
     for (int k = 0; k < np; k++)
-        if (pp[k].id == o.participant)
-            part = &pp[k];
-    if (!part)
+        if (o.participant == 0 || pp[k].id == o.participant)
+            sel[ns++] = k;
+    if (ns == 0)
         return hw_cmd_usage_error("fit", USAGE, "participant %d not in %s (%d participants)",
                                   o.participant, o.participants, np);
     static hw_clamped_model m;
@@ -209,47 +321,77 @@ int hw_cmd_fit(int argc, char **argv)
         m.fit.ga_gens = o.ga_gens;
     if (o.local_evals >= 0)
         m.fit.local_evals = o.local_evals;
-    static hw_clamped_input in;
-    if (hw_clamped_input_from_ref(&in, &ref, part, err, sizeof err)) {
-        fprintf(stderr, "hillwalk fit: %s\n", err);
-        return 2;
+    hw_clamped_input *in = calloc((size_t)ns, sizeof *in);
+    hw_clamped_family *fam = calloc((size_t)ns, sizeof *fam);
+    double secs[HW_MAX_PARTICIPANTS] = {0};
+    int rc = 0;
+    if (!in || !fam) {
+        fprintf(stderr, "hillwalk fit: out of memory\n");
+        rc = 1;
+        goto done;
     }
+    for (int k = 0; k < ns; k++)
+        if (hw_clamped_input_from_ref(&in[k], &ref, &pp[sel[k]], err, sizeof err)) {
+            fprintf(stderr, "hillwalk fit: %s\n", err);
+            rc = 2;
+            goto done;
+        }
     if (hw_mkdirs(o.out)) {
         fprintf(stderr, "hillwalk fit: cannot create %s (%s)\n", o.out, strerror(errno));
-        return 1;
+        rc = 1;
+        goto done;
     }
-    static hw_clamped_result r;
-    hw_clamped_fit_info info;
-    double secs = 0;
-    if (do_fit(&m, &in, o.seed, &r, &info, &secs))
-        return 1;
-    const hw_clamped_run run = {.model_file = o.model,
-                                .data_file = o.data,
-                                .thesis_dir = o.thesis,
-                                .participant = o.participant,
-                                .seed = o.seed,
-                                .seconds = secs};
-    int bad = 0;
-    if (hw_clamped_write_outputs(o.out, &run, &m, part, &in, &ref, &r, &info, err, sizeof err)) {
-        fprintf(stderr, "hillwalk fit: %s\n", err);
-        bad = 1;
+    if (fit_all(&m, in, ns, &o, fam, secs)) {
+        rc = 1;
+        goto done;
     }
-    int cst = hw_clamped_write_comparison(o.out, &run, &r, err, sizeof err);
-    if (cst == HW_ERR_NOTFOUND)
-        fprintf(stderr, "hillwalk fit: note: %s\n", err);
-    else if (cst) {
-        fprintf(stderr, "hillwalk fit: %s\n", err);
-        bad = 1;
+    hw_clamped_cohort coh = {.np = ns};
+    for (int k = 0; k < ns; k++) {
+        const hw_participant *part = &pp[sel[k]];
+        const hw_clamped_result *r = &fam[k].res[0];
+        char dir[4096];
+        if (o.participant == 0)
+            snprintf(dir, sizeof dir, "%s/p%d", o.out, part->id);
+        else
+            snprintf(dir, sizeof dir, "%s", o.out);
+        const hw_clamped_run run = {.model_file = o.model,
+                                    .data_file = o.data,
+                                    .thesis_dir = o.thesis,
+                                    .participant = part->id,
+                                    .seed = o.seed,
+                                    .seconds = secs[k]};
+        if (write_one(dir, &run, part, &in[k], &ref, &fam[k]))
+            rc = 1;
+        printf("hillwalk fit: %s, participant %d, seed %llu: knee R2 %.3f, cmt %.4f, %%REC %.1f, "
+               "ET k->h %.4f, ET a->k %.4f, ActNet %.4f, ActPos %.4f, ActNeg %.4f, ElaPos %.4f "
+               "(%.2f s) -> %s\n",
+               o.data, part->id, (unsigned long long)o.seed, r->r2_knee, r->cmt, r->rec_pct,
+               r->et_k_h, r->et_a_k, r->act_net, r->act_pos, r->act_neg, r->ela_pos, secs[k], dir);
+        for (int q = 1; q < fam[k].nrow; q++)
+            fprintf(stderr, "hillwalk fit: table 2.2: removed %-24s Rk %.3f  cmt %.4f\n",
+                    fam[k].removed[q], fam[k].res[q].r2_knee, fam[k].res[q].cmt);
+        if (fam[k].nrow > 1)
+            fprintf(stderr, "hillwalk fit: table 2.2: warm starts changed %d variant fit(s) and %d "
+                            "full re-fit(s); %d nesting violation(s)\n",
+                    fam[k].variants_changed, fam[k].full_changed, fam[k].nest_violations);
+        coh.id[k] = part->id;
+        coh.in[k] = &in[k];
+        coh.fam[k] = &fam[k];
     }
-    if (bad)
-        return 1;
-    printf("hillwalk fit: %s, participant %d, seed %llu: knee R2 %.3f, cmt %.4f, %%REC %.1f, "
-           "ET k->h %.4f, ET a->k %.4f, ActNet %.4f, ActPos %.4f, ActNeg %.4f, ElaPos %.4f "
-           "(%.2f s) -> %s\n",
-           ref.source[0] ? o.data : o.data, o.participant, (unsigned long long)o.seed, r.r2_knee,
-           r.cmt, r.rec_pct, r.et_k_h, r.et_a_k, r.act_net, r.act_pos, r.act_neg, r.ela_pos, secs,
-           o.out);
-    if (o.table22 && table22(o.out, &run, &m, &in, &r))
-        return 1;
-    return 0;
+    if (o.participant == 0) {
+        const hw_clamped_run run = {.model_file = o.model,
+                                    .data_file = o.data,
+                                    .thesis_dir = o.thesis,
+                                    .participant = 0,
+                                    .seed = o.seed};
+        if (hw_clamped_write_cohort(o.out, &run, &coh, err, sizeof err)) {
+            fprintf(stderr, "hillwalk fit: %s\n", err);
+            rc = 1;
+        } else
+            printf("hillwalk fit: %d participants -> %s/comparison.md\n", ns, o.out);
+    }
+done:
+    free(in);
+    free(fam);
+    return rc;
 }

@@ -552,8 +552,7 @@ static int write_summary(const char *dir, const hw_clamped_run *o, const hw_clam
 
 /* ---- thesis tables ---------------------------------------------------------------------------- */
 
-/* Read one row (first column == key) of a thesis CSV into vals (after the key); returns count. */
-static int thesis_row(const char *dir, const char *file, const char *key, double *vals, int max)
+int hw_clamped_thesis_row(const char *dir, const char *file, const char *key, double *vals, int max)
 {
     char path[4096], line[1024];
     snprintf(path, sizeof path, "%s/%s", dir, file);
@@ -593,9 +592,9 @@ int hw_clamped_write_comparison(const char *dir, const hw_clamped_run *o, const 
     double p1[9], mean[9], sd[9];
     for (int k = 0; k < 9; k++)
         p1[k] = mean[k] = sd[k] = (double)NAN;
-    int a = thesis_row(o->thesis_dir, "table2_1_clamped_model.csv", "1", p1, 9);
-    thesis_row(o->thesis_dir, "table2_1_clamped_model.csv", "mean", mean, 9);
-    thesis_row(o->thesis_dir, "table2_1_clamped_model.csv", "sd", sd, 9);
+    int a = hw_clamped_thesis_row(o->thesis_dir, "table2_1_clamped_model.csv", "1", p1, 9);
+    hw_clamped_thesis_row(o->thesis_dir, "table2_1_clamped_model.csv", "mean", mean, 9);
+    hw_clamped_thesis_row(o->thesis_dir, "table2_1_clamped_model.csv", "sd", sd, 9);
     if (a < 0) {
         return hw_errorf(err, n, HW_ERR_NOTFOUND, "no thesis tables in %s; comparison.md not written",
                          o->thesis_dir);
@@ -730,7 +729,7 @@ void hw_clamped_table22_row(hw_clamped_table22 *t, const char *removed, const hw
     double th[8];
     for (int q = 0; q < 8; q++)
         th[q] = (double)NAN;
-    thesis_row(t->run->thesis_dir, "table2_2_component_removal.csv", removed, th, 8);
+    hw_clamped_thesis_row(t->run->thesis_dir, "table2_2_component_removal.csv", removed, th, 8);
     double v[8] = {r->r2_knee, r->cmt,     r->et_k_h,  r->et_a_k,
                    r->act_net, r->act_pos, r->act_neg, r->ela_pos};
     fprintf(t->csv, "%s", removed);

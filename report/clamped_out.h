@@ -53,4 +53,9 @@ void hw_clamped_table22_row(hw_clamped_table22 *t, const char *removed, const hw
                             const hw_clamped_result *r);
 int hw_clamped_table22_end(hw_clamped_table22 *t, char *err, size_t n);
 
+/* One row of a thesis CSV in dir/file (the row whose first column is key): the numbers after the
+ * key into vals[max] (NaN for an empty field); returns their count, or -1 if the file or the row is
+ * missing. */
+int hw_clamped_thesis_row(const char *dir, const char *file, const char *key, double *vals, int max);
+
 #endif
