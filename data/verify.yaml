@@ -3,5 +3,5 @@
 # `hillwalk verify --print` and commit its output here, saying why in the commit message.
 cases:
   walk: "d5e241399c7558f1 16e20acd16513e3d"
-  fit: "b7ae18747d5ac068"
+  fit: "626cbd81b7693810"
   nsga2: "8fbb52a5282a3a46"

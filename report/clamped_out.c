@@ -484,7 +484,7 @@ static int write_summary(const char *dir, const hw_clamped_run *o, const hw_clam
     hw_json_sig(&j, "csa_m2", m->ach_csa * in->mass / m->ach_csa_ref_mass, 4);
     hw_json_end(&j);
     hw_json_array(&j, "units", 1);
-    int nparam = 2;
+    int nparam = m->achilles ? 2 : 0; /* the Achilles stiffness and rest length */
     for (int u = 0; u < m->nu; u++) {
         const hw_clamped_unit *un = &m->u[u];
         const hw_clamped_unit_out *uo = &r->u[u];
@@ -553,8 +553,7 @@ static int write_summary(const char *dir, const hw_clamped_run *o, const hw_clam
 
 /* ---- thesis tables ---------------------------------------------------------------------------- */
 
-/* Read one row (first column == key) of a thesis CSV into vals (after the key); returns count. */
-static int thesis_row(const char *dir, const char *file, const char *key, double *vals, int max)
+int hw_clamped_thesis_row(const char *dir, const char *file, const char *key, double *vals, int max)
 {
     char path[4096], line[1024];
     snprintf(path, sizeof path, "%s/%s", dir, file);
@@ -594,9 +593,9 @@ int hw_clamped_write_comparison(const char *dir, const hw_clamped_run *o, const 
     double p1[9], mean[9], sd[9];
     for (int k = 0; k < 9; k++)
         p1[k] = mean[k] = sd[k] = (double)NAN;
-    int a = thesis_row(o->thesis_dir, "table2_1_clamped_model.csv", "1", p1, 9);
-    thesis_row(o->thesis_dir, "table2_1_clamped_model.csv", "mean", mean, 9);
-    thesis_row(o->thesis_dir, "table2_1_clamped_model.csv", "sd", sd, 9);
+    int a = hw_clamped_thesis_row(o->thesis_dir, "table2_1_clamped_model.csv", "1", p1, 9);
+    hw_clamped_thesis_row(o->thesis_dir, "table2_1_clamped_model.csv", "mean", mean, 9);
+    hw_clamped_thesis_row(o->thesis_dir, "table2_1_clamped_model.csv", "sd", sd, 9);
     if (a < 0) {
         return hw_errorf(err, n, HW_ERR_NOTFOUND, "no thesis tables in %s; comparison.md not written",
                          o->thesis_dir);
@@ -731,7 +730,7 @@ void hw_clamped_table22_row(hw_clamped_table22 *t, const char *removed, const hw
     double th[8];
     for (int q = 0; q < 8; q++)
         th[q] = (double)NAN;
-    thesis_row(t->run->thesis_dir, "table2_2_component_removal.csv", removed, th, 8);
+    hw_clamped_thesis_row(t->run->thesis_dir, "table2_2_component_removal.csv", removed, th, 8);
     double v[8] = {r->r2_knee, r->cmt,     r->et_k_h,  r->et_a_k,
                    r->act_net, r->act_pos, r->act_neg, r->ela_pos};
     fprintf(t->csv, "%s", removed);
