@@ -1,5 +1,6 @@
-/* hillwalk — OpenSim 4 storage files: .sto kinematics and .mot ground reaction forces.  Errors as
- * report/plot.h: 0 or a negative status with the message in err[n]; output deterministic. */
+/* hillwalk — OpenSim 4 files: .sto/.mot storage tables, ground reaction forces named per foot as
+ * OpenSim's ExternalLoads expect, and the matching external-loads XML.  Errors as report/plot.h: 0 or
+ * a negative status with the message in err[n]; output deterministic. */
 #ifndef HW_REPORT_OPENSIM_H
 #define HW_REPORT_OPENSIM_H
 
@@ -7,22 +8,32 @@
 
 #include "core/hw.h"
 
-/* Write an OpenSim 4 storage file (.sto kinematics, or .mot motion) with header
- *   <name>\nversion=1\nnRows=<rows>\nnColumns=<1 + ncol>\ninDegrees=<yes|no>\nendheader
- * then a tab-separated row "time\t<col names>" and rows of time and data[r * ncol + c]
- * ("%.8g").  Non-finite values are an error (OpenSim cannot read "nan"). */
-int hw_opensim_write_table(const char *path, const char *name, int in_degrees, int nrows,
-                           const double *time, int ncol, const char *const *colname,
-                           const double *data, char *err, size_t n);
+/* Write an OpenSim 4 storage file (.sto kinematics, or .mot motion) with the header
+ *   <name>\nversion=1\nnRows=<rows>\nnColumns=<1 + ncol>\ninDegrees=<yes|no>\n<note lines>\nendheader
+ * then a tab-separated row "time\t<col names>" and rows of time and data[r * ncol + c] ("%.8g").
+ * note (may be NULL) is free text for people, one or more lines: OpenSim's readers keep lines
+ * without '=' as header text, so a note line may not contain '=' nor the word that ends the header.
+ * Non-finite values are an error (OpenSim cannot read "nan"). */
+int hw_opensim_write_table(const char *path, const char *name, const char *note, int in_degrees, int nrows,
+                           const double *time, int ncol, const char *const *colname, const double *data,
+                           char *err, size_t n);
 
-/* Ground reaction forces of nfeet feet (OpenSim external-loads layout, one force per foot):
- * columns <prefix>ground_force_vx/vy/vz, <prefix>ground_force_px/py/pz, <prefix>ground_torque_x/y/z
- * per foot, where prefix is "" for foot 0 and "<k>_" for foot k (k ≥ 1), as OpenSim's example
- * external-loads files (subject01_walk1_grf.mot) name them.  force[r*nfeet*2 + 2k + {0,1}] is the
- * planar force of foot k (N, x forward, y up) and cop[r*nfeet + k] its centre-of-pressure x (m, on
- * the ground y = 0; z = 0); torques are 0 (the force acts at the COP).  A foot with no load may
- * have a non-finite COP: it is written as 0. */
-int hw_opensim_write_grf(const char *path, int nrows, const double *time, int nfeet,
-                         const double *force, const double *cop, char *err, size_t n);
+/* Ground reaction forces of nfeet feet, one external force per foot, named by side[k] ("r", "l"):
+ * columns ground_force_<s>_vx/vy/vz (N), ground_force_<s>_px/py/pz (m), ground_torque_<s>_x/y/z
+ * (N·m), foot after foot, as OpenSim's gait pipelines name them (force_identifier
+ * "ground_force_<s>_v", point_identifier "ground_force_<s>_p", torque_identifier
+ * "ground_torque_<s>_").  force[(r*nfeet + k)*3 + {0,1,2}] and point[...] are foot k's force and
+ * point of application in ground axes (x forward, y up, z to the right); torque[...] its torque
+ * about that point (NULL: zero).  note as hw_opensim_write_table.  Non-finite values are an error. */
+int hw_opensim_write_grf(const char *path, const char *note, int nrows, const double *time, int nfeet,
+                         const char *const *side, const double *force, const double *point,
+                         const double *torque, char *err, size_t n);
+
+/* external_loads.xml for a file written by hw_opensim_write_grf: one ExternalForce per foot named
+ * <side>, applied to body[k] (e.g. "calcn_r"), force and point expressed in ground, identifiers as
+ * hw_opensim_write_grf names the columns, datafile = the .mot file's name (relative to the XML's
+ * folder, as OpenSim resolves it). */
+int hw_opensim_write_external_loads(const char *path, const char *datafile, int nfeet,
+                                    const char *const *side, const char *const *body, char *err, size_t n);
 
 #endif

@@ -6,8 +6,8 @@
  *   activations.svg muscle activations over the last seconds (both legs), right heel strikes marked
  *   timeline.svg    gait state machines over the last seconds (thesis Fig. 3-8)
  *   stick.svg       animated stick figure with GRF arrows (SMIL; open in a browser)
- *   kinematics.sto  OpenSim coordinates (pelvis_tx/ty/tilt, hip_flexion, knee_angle, ankle_angle; deg)
- *   grf.mot         OpenSim external loads (foot 0 = right, "1_" = left) */
+ *   kinematics.sto, grf.mot, external_loads.xml: OpenSim files mapped onto gait10dof18musc
+ *                   (report/walker_opensim.c) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,14 +17,13 @@
 #include "gait/refdata.h"
 #include "model/walker.h"
 #include "report/anim.h"
-#include "report/opensim.h"
 #include "report/plot.h"
 #include "report/walker_figures.h"
+#include "report/walker_opensim.h"
 
 #define WINDOW_S 4.0   /* s: time-series figures show the last WINDOW_S of the run */
 #define ANIM_FPS 25.0
 #define ANIM_MAX_FRAMES 1000
-#define STO_DT 0.01    /* s between .sto/.mot rows */
 
 static const char *const jname[3] = {"Hip", "Knee", "Ankle"};
 
@@ -421,65 +420,6 @@ int hw_walker_stick_write(const char *dir, const hw_walker *w, char *err, size_t
     in.px_per_m = 180;
     snprintf(path, sizeof path, "%s/stick.svg", dir);
     int st = hw_anim_write(path, &in, err, n);
-    free(mem);
-    return st;
-}
-
-/* ---- OpenSim ---------------------------------------------------------------------------------------- */
-
-int hw_walker_opensim_write(const char *dir, const hw_walker *w, char *err, size_t n)
-{
-    const hw_walker_model *m = w->m;
-    const hw_skeleton *sk = &m->skel;
-    int nq = sk->nq;
-    int stride = (int)(STO_DT / (m->output_dt > 0 ? m->output_dt : STO_DT) + 0.5);
-    if (stride < 1) stride = 1;
-    int nrow = (w->nrec + stride - 1) / stride;
-    double *mem = malloc(sizeof(double) * (size_t)nrow * (size_t)(1 + nq + 4 + 2));
-    if (!mem) return hw_errorf(err, n, HW_ERR_NOMEM, "OpenSim files: out of memory");
-    double *t = mem, *q = t + nrow, *f = q + (size_t)nrow * (size_t)nq, *cop = f + (size_t)nrow * 4;
-    char names[HW_MAX_Q][HW_NAME_MAX + 16];
-    const char *cn[HW_MAX_Q];
-    static const char *const base[3] = {"pelvis_tx", "pelvis_ty", "pelvis_tilt"};
-    for (int i = 0; i < nq; i++) {
-        if (i < 3) snprintf(names[i], sizeof names[i], "%s", base[i]);
-        else {
-            /* hip_l -> hip_flexion_l, knee_l -> knee_angle_l, ankle_l -> ankle_angle_l (OpenSim gait models;
-             * clinical signs: knee flexion +, as Rajagopal 2015) */
-            const char *jn = sk->body[i - 2].joint_name;
-            const char *u = strrchr(jn, '_');
-            int len = u ? (int)(u - jn) : (int)strlen(jn);
-            const char *kind = strncmp(jn, "hip", 3) == 0 && len == 3 ? "flexion" : "angle";
-            if (u) snprintf(names[i], sizeof names[i], "%.*s_%s%s", len, jn, kind, u);
-            else snprintf(names[i], sizeof names[i], "%s_%s", jn, kind);
-        }
-        cn[i] = names[i];
-    }
-    int two = m->ctrl.nlegs == 2, nfeet = two ? 2 : 1;
-    for (int r = 0; r < nrow; r++) {
-        const hw_walker_sample *s = &w->rec[r * stride];
-        t[r] = s->t;
-        for (int i = 0; i < nq; i++) {
-            double v = s->q[i];
-            if (i == 2) v /= HW_DEG;
-            else if (i >= 3) v = (sk->body[i - 2].joint_sign * v + sk->body[i - 2].joint_offset) / HW_DEG;
-            q[(size_t)r * (size_t)nq + (size_t)i] = v;
-        }
-        /* foot 0 = right leg (leg index 1), foot 1 = left, as OpenSim's example external loads */
-        for (int k = 0; k < nfeet; k++) {
-            int l = two ? 1 - k : 0;
-            f[r * 2 * nfeet + 2 * k] = s->grf[l][0];
-            f[r * 2 * nfeet + 2 * k + 1] = s->grf[l][1];
-            cop[r * nfeet + k] = s->cop[l];
-        }
-    }
-    char path[2048];
-    snprintf(path, sizeof path, "%s/kinematics.sto", dir);
-    int st = hw_opensim_write_table(path, "hillwalk kinematics", 1, nrow, t, nq, cn, q, err, n);
-    if (!st) {
-        snprintf(path, sizeof path, "%s/grf.mot", dir);
-        st = hw_opensim_write_grf(path, nrow, t, nfeet, f, cop, err, n);
-    }
     free(mem);
     return st;
 }

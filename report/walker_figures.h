@@ -8,10 +8,12 @@
 
 #include "core/body.h"
 #include "gait/gait.h"
+#include "report/walker_opensim.h"
 
 /* Everything of a finished run: angles.svg, moments.svg, grf.svg (gait-cycle mean ± SD of g beside
  * the reference, skipped when g has no complete stride), activations.svg and timeline.svg (last 4 s),
- * stick.svg (animated), kinematics.sto and grf.mot.  ref_csv (may be NULL) is read again only for
+ * stick.svg (animated), kinematics.sto, grf.mot and external_loads.xml (report/walker_opensim.h).
+ * ref_csv (may be NULL) is read again only for
  * the reference SD bands (angles, GRF). */
 int hw_walker_figures_write(const char *dir, const hw_walker *w, const hw_gait_summary *g,
                             const char *ref_csv, char *err, size_t n);
@@ -22,9 +24,6 @@ int hw_walker_figures_write_ref(const char *dir, const hw_walker *w, const hw_ga
 /* stick.svg only: the skeleton of w's model at 25 frames/s (at most 1000 frames) from its recorded q,
  * GRF arrows at each leg's centre of pressure (body weight drawn 0.5 m long). */
 int hw_walker_stick_write(const char *dir, const hw_walker *w, char *err, size_t n);
-/* kinematics.sto (pelvis_tx/ty in m, pelvis_tilt and clinical joint angles in deg, every 0.01 s) and
- * grf.mot (foot 0 = right leg, "1_" = left) only. */
-int hw_walker_opensim_write(const char *dir, const hw_walker *w, char *err, size_t n);
 
 /* Stick-figure segments of a skeleton: body origin to each child's joint, origin to each named point
  * of the body (not at a child's joint), and for a body without children its first to last point (a

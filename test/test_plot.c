@@ -1,6 +1,6 @@
 /* The output layer (report/plot.h): nice ticks for known ranges, well-formed and deterministic SVG
  * (a tiny XML checker: balanced tags, quoted attributes, no nan/inf in attribute values), NaN breaking
- * lines, error paths, OpenSim .sto/.mot headers, the animated stick figure, report.html, the walker
+ * lines, error paths, the animated stick figure, report.html, the walker
  * figures of a short GH2010 run, and `hillwalk report`. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -18,7 +18,6 @@
 #include "gait/gait.h"
 #include "model/walker.h"
 #include "report/anim.h"
-#include "report/opensim.h"
 #include "report/plot.h"
 #include "report/report.h"
 #include "report/walker_figures.h"
@@ -345,90 +344,6 @@ static void test_figure_errors(void **state)
     assert_int_equal(hwt_rmtree(dir), 0);
 }
 
-/* ---- OpenSim -------------------------------------------------------------------------------------- */
-
-/* Header value of key ("nRows") or -1; *endrow = line index after "endheader". */
-static long header_int(const char *s, const char *key)
-{
-    char k[64];
-    snprintf(k, sizeof k, "\n%s=", key);
-    const char *p = strstr(s, k);
-    return p ? strtol(p + strlen(k), NULL, 10) : -1;
-}
-
-/* Lines after endheader: labels line then rows; every line must have ncol tab-separated fields. */
-static int rows_after_header(const char *s, int ncol)
-{
-    const char *p = strstr(s, "\nendheader\n");
-    if (!p) return -1;
-    p += strlen("\nendheader\n");
-    int lines = 0;
-    while (*p) {
-        const char *e = strchr(p, '\n');
-        if (!e) return -1;
-        int fields = 1;
-        for (const char *q = p; q < e; q++) fields += *q == '\t';
-        if (fields != ncol) return -1;
-        lines++;
-        p = e + 1;
-    }
-    return lines - 1;
-}
-
-static void test_opensim(void **state)
-{
-    (void)state;
-    char dir[256], p[300], err[256] = "";
-    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "plot"), 0);
-    double t[5] = {0, 0.01, 0.02, 0.03, 0.04}, q[15];
-    for (int i = 0; i < 15; i++) q[i] = 0.5 * i;
-    const char *cn[3] = {"pelvis_tx", "hip_flexion_r", "knee_angle_r"};
-    snprintf(p, sizeof p, "%s/k.sto", dir);
-    assert_int_equal(hw_opensim_write_table(p, "kin", 1, 5, t, 3, cn, q, err, sizeof err), 0);
-    char *s = hwt_read_file(p, NULL);
-    assert_non_null(s);
-    assert_true(strncmp(s, "kin\nversion=1\n", 14) == 0);
-    assert_int_equal(header_int(s, "nRows"), 5);
-    assert_int_equal(header_int(s, "nColumns"), 4);
-    assert_non_null(strstr(s, "\ninDegrees=yes\nendheader\ntime\tpelvis_tx\thip_flexion_r\tknee_angle_r\n"));
-    assert_int_equal(rows_after_header(s, 4), 5);
-    assert_non_null(strstr(s, "\n0.04\t6\t6.5\t7\n")); /* last row: q[12..14] */
-    free(s);
-    /* bad input */
-    q[7] = NAN;
-    assert_int_equal(hw_opensim_write_table(p, "kin", 1, 5, t, 3, cn, q, err, sizeof err), HW_ERR_NONFINITE);
-    assert_non_null(strstr(err, "row 3"));
-    q[7] = 0;
-    t[2] = 0.01;
-    assert_int_equal(hw_opensim_write_table(p, "kin", 1, 5, t, 3, cn, q, err, sizeof err), HW_ERR_INVALID);
-    t[2] = 0.02;
-    const char *bad[3] = {"a", "b c", "d"};
-    assert_int_equal(hw_opensim_write_table(p, "kin", 1, 5, t, 3, bad, q, err, sizeof err), HW_ERR_INVALID);
-    assert_int_equal(hw_opensim_write_table("/nonexistent/k.sto", "kin", 1, 5, t, 3, cn, q, err, sizeof err),
-                     HW_ERR_IO);
-
-    /* GRF: 2 feet, 3 rows */
-    double f[12] = {10, 700, 0, 0, 20, 650, 5, 30, -10, 600, 7, 80}, cop[6] = {0.1, NAN, 0.12, 0.9, 0.14, 0.95};
-    snprintf(p, sizeof p, "%s/g.mot", dir);
-    assert_int_equal(hw_opensim_write_grf(p, 3, t, 2, f, cop, err, sizeof err), 0);
-    s = hwt_read_file(p, NULL);
-    assert_int_equal(header_int(s, "nRows"), 3);
-    assert_int_equal(header_int(s, "nColumns"), 19);
-    assert_non_null(strstr(s, "\ninDegrees=no\n"));
-    assert_int_equal(rows_after_header(s, 19), 3);
-    const char *need[] = {"\tground_force_vx\tground_force_vy\tground_force_vz\tground_force_px\tground_force_py\t"
-                          "ground_force_pz\tground_torque_x\tground_torque_y\tground_torque_z\t1_ground_force_vx",
-                          "\t1_ground_force_px", "\t1_ground_torque_z\n"};
-    for (int i = 0; i < 3; i++) assert_non_null(strstr(s, need[i]));
-    /* row 0: foot 0 (10, 700) at 0.1; foot 1 unloaded with NaN COP written as 0 */
-    assert_non_null(strstr(s, "\n0\t10\t700\t0\t0.1\t0\t0\t0\t0\t0\t0\t0\t0\t0\t0\t0\t0\t0\t0\n"));
-    assert_null(strstr(s, "nan"));
-    free(s);
-    f[3] = NAN;
-    assert_int_equal(hw_opensim_write_grf(p, 3, t, 2, f, cop, err, sizeof err), HW_ERR_NONFINITE);
-    assert_int_equal(hwt_rmtree(dir), 0);
-}
-
 /* ---- animation ------------------------------------------------------------------------------------ */
 
 static void test_anim(void **state)
@@ -712,22 +627,12 @@ static void test_walker_figures(void **state)
     char *s = hwt_read_file(p, NULL);
     assert_int_equal(count(s, "<animate "), 11 * 4 + 2 * 5);
     free(s);
-    /* .sto rows every 0.01 s of the 3 s run */
-    snprintf(p, sizeof p, "%s/kinematics.sto", dir);
-    s = hwt_read_file(p, NULL);
-    assert_non_null(s);
-    long nr = header_int(s, "nRows");
-    assert_true(nr >= 290 && nr <= 302);
-    assert_int_equal(header_int(s, "nColumns"), 1 + M.skel.nq);
-    assert_int_equal(rows_after_header(s, 1 + M.skel.nq), (int)nr);
-    assert_non_null(strstr(s, "\nendheader\ntime\tpelvis_tx\tpelvis_ty\tpelvis_tilt\thip_flexion_l\tknee_angle_l\t"
-                              "ankle_angle_l\thip_flexion_r"));
-    free(s);
-    snprintf(p, sizeof p, "%s/grf.mot", dir);
-    s = hwt_read_file(p, NULL);
-    assert_int_equal(header_int(s, "nRows"), nr);
-    assert_int_equal(rows_after_header(s, 19), (int)nr);
-    free(s);
+    /* the OpenSim files are there (their content: test_opensim) */
+    const char *osim[] = {"kinematics.sto", "grf.mot", "external_loads.xml"};
+    for (int i = 0; i < 3; i++) {
+        snprintf(p, sizeof p, "%s/%s", dir, osim[i]);
+        assert_true(hwt_count_in_file(p, i ? "ground_force_r_v" : "knee_angle_r", NULL) > 0);
+    }
     /* unwritable folder: clear error */
     assert_int_equal(hw_walker_figures_write("/nonexistent/out", &w, &g, NULL, err, sizeof err), HW_ERR_IO);
     assert_non_null(strstr(err, "/nonexistent/out"));
@@ -740,7 +645,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_xml_checker),    cmocka_unit_test(test_ticks),
         cmocka_unit_test(test_figure_wellformed_deterministic), cmocka_unit_test(test_figure_errors),
-        cmocka_unit_test(test_opensim),        cmocka_unit_test(test_anim),
+        cmocka_unit_test(test_anim),
         cmocka_unit_test(test_report),         cmocka_unit_test(test_report_refuses_non_run_folder),
         cmocka_unit_test(test_walker_figures),
         cmocka_unit_test(test_anim_frames),    cmocka_unit_test(test_marker_labels_over_lines),
