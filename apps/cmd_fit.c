@@ -214,6 +214,19 @@ int hw_cmd_fit(int argc, char **argv)
         fprintf(stderr, "hillwalk fit: %s\n", err);
         return 2;
     }
+    /* the data must agree with themselves, and a value taken from elsewhere is said */
+    char warn[1600];
+    if (hw_refdata_check_powers(&ref, NULL, warn, sizeof warn) > 0)
+        for (char *l = warn, *e; l && *l; l = e ? e + 1 : NULL) {
+            e = strchr(l, '\n');
+            fprintf(stderr, "hillwalk fit: warning: %s: %.*s\n", o.data, e ? (int)(e - l) : (int)strlen(l), l);
+        }
+    if (!(ref.stride_time > 0))
+        fprintf(stderr, "hillwalk fit: note: %s gives no stride time (#! meta stride_time_s=...): using Winter "
+                        "1991's %.4g s\n", o.data, in.stride_time);
+    if (!(ref.speed > 0))
+        fprintf(stderr, "hillwalk fit: note: %s gives no walking speed (#! meta speed_m_per_s=...): using "
+                        "participant %d's %.4g m/s (Table A.1)\n", o.data, part->id, in.speed);
     if (hw_mkdirs(o.out)) {
         fprintf(stderr, "hillwalk fit: cannot create %s (%s)\n", o.out, strerror(errno));
         return 1;
@@ -225,6 +238,7 @@ int hw_cmd_fit(int argc, char **argv)
         return 1;
     const hw_clamped_run run = {.model_file = o.model,
                                 .data_file = o.data,
+                                .data_source = ref.source,
                                 .thesis_dir = o.thesis,
                                 .participant = o.participant,
                                 .seed = o.seed,

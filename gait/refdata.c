@@ -496,6 +496,58 @@ void hw_refdata_dpercent(const double in[HW_REF_N], double out[HW_REF_N])
     out[m] = out[0];
 }
 
+int hw_refdata_check_powers(const hw_refdata *r, double corr[3], char *msg, size_t n)
+{
+    HW_ASSERT(r != NULL);
+    static const char *const joint[3] = {"hip", "knee", "ankle"};
+    static const char *const moment_sign[3] = {"extensor +", "extensor +", "plantarflexor +"};
+    static const char *const angle_sign[3] = {"flexion +", "flexion +", "dorsiflexion +"};
+    int bad = 0;
+    size_t used = 0;
+    if (msg && n) msg[0] = 0;
+    for (int j = 0; j < 3; j++) {
+        if (corr) corr[j] = NAN;
+        unsigned need = (1u << (HW_REF_HIP_ANGLE + j)) | (1u << (HW_REF_HIP_MOMENT + j)) |
+                        (1u << (HW_REF_HIP_POWER + j));
+        if ((r->has & need) != need) continue;
+        double d[HW_REF_N];
+        hw_refdata_dpercent(r->v[HW_REF_HIP_ANGLE + j], d);
+        /* q = −M·dθ/d(percent); the file's power P = q·100/T */
+        double sq = 0, sp = 0, sqq = 0, spp = 0, sqp = 0;
+        const int m = HW_REF_N - 1;
+        for (int i = 0; i < m; i++) {
+            double q = -r->v[HW_REF_HIP_MOMENT + j][i] * d[i], p = r->v[HW_REF_HIP_POWER + j][i];
+            sq += q, sp += p, sqq += q * q, spp += p * p, sqp += q * p;
+        }
+        double cov = sqp - sq * sp / m, vq = sqq - sq * sq / m, vp = spp - sp * sp / m;
+        double c = vq > 0 && vp > 0 ? cov / sqrt(vq * vp) : (double)NAN;
+        if (corr) corr[j] = c;
+        char line[400] = "";
+        if (!(c >= 0.5))
+            snprintf(line, sizeof line,
+                     "%s: %s_power contradicts %s_moment x angular velocity (correlation %.2f over the cycle, "
+                     "expected near +1): check the signs of %s_moment (%s), %s_angle (%s) and %s_power\n",
+                     joint[j], joint[j], joint[j], c, joint[j], moment_sign[j], joint[j], angle_sign[j], joint[j]);
+        else if (r->stride_time > 0 && sqp > 0) {
+            double t_implied = 100.0 * sqq / sqp; /* least squares of P = q·100/T */
+            if (fabs(t_implied / r->stride_time - 1) > 0.25)
+                snprintf(line, sizeof line,
+                         "%s: %s_power is %.2f times %s_moment x angular velocity at the file's stride time %.4g s "
+                         "(the powers imply %.3g s): check the units of the moment, angle and power columns\n",
+                         joint[j], joint[j], r->stride_time / t_implied, joint[j], r->stride_time, t_implied);
+        }
+        if (line[0]) {
+            bad++;
+            if (msg && used < n) {
+                snprintf(msg + used, n - used, "%s", line);
+                used += strlen(msg + used);
+            }
+        }
+    }
+    if (msg && used > 0 && msg[used - 1] == '\n') msg[used - 1] = 0;
+    return bad;
+}
+
 /* ---- participants ----------------------------------------------------------------------------- */
 
 int hw_refdata_participants_load(const char *path, hw_participant *p, int max, int *count,

@@ -71,6 +71,16 @@ void hw_refdata_other_leg(const hw_refdata *r, int col, double out[HW_REF_N]);
  * out[0]); units per percent of the cycle. */
 void hw_refdata_dpercent(const double in[HW_REF_N], double out[HW_REF_N]);
 
+/* Check the file's joint powers against its moments and angles: the power of an internal moment in
+ * this convention is P = −M·dθ/dt at every joint (extensor / plantarflexor moment against flexion /
+ * dorsiflexion velocity).  For each joint with angle, moment and power, corr[j] (may be NULL) gets
+ * the correlation over the cycle of the file's power with −M·dθ/d(percent) (NaN: not checked); a
+ * correlation below 0.5 means a sign (or a column) is wrong, and when the file gives a stride time
+ * the powers' size must also match it within 25 %.  Each contradiction is one line in msg[n]
+ * ("knee: ..."), naming the columns to check; returns how many joints contradict (0 also when no
+ * power column is present). */
+int hw_refdata_check_powers(const hw_refdata *r, double corr[3], char *msg, size_t n);
+
 /* ---- participants (thesis Table A.1) ---------------------------------------------------------- */
 
 typedef struct hw_participant {

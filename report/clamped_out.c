@@ -587,6 +587,43 @@ static int thesis_row(const char *dir, const char *file, const char *key, double
     return got;
 }
 
+/* The data file has a "#! meta source=" line (the loader's default source is the file name). */
+static int has_source(const hw_clamped_run *run)
+{
+    return run->data_source && *run->data_source && (!run->data_file || strcmp(run->data_source, run->data_file));
+}
+
+/* A short name of the data set for prose: its source up to the first ')' (an author-year citation)
+ * or ',' (at most 60 characters), else the data file's name; no quotes. */
+static void data_label(const hw_clamped_run *run, char *out, size_t n)
+{
+    const char *src = has_source(run) ? run->data_source : run->data_file;
+    const char *slash = src == run->data_file && src ? strrchr(src, '/') : NULL;
+    if (slash) src = slash + 1;
+    size_t len = src ? strcspn(src, ",") : 0;
+    const char *paren = src ? strchr(src, ')') : NULL;
+    if (paren && (size_t)(paren - src) < len) len = (size_t)(paren - src) + 1;
+    if (len > 60) len = 60;
+    size_t k = 0;
+    for (size_t i = 0; i < len && k + 1 < n; i++)
+        if (src[i] != '"') out[k++] = src[i];
+    if (n) out[k < n ? k : n - 1] = 0;
+}
+
+/* why with every "{ref}" replaced by the data set's name. */
+static void put_why(FILE *f, const char *why, const char *label)
+{
+    for (const char *p = why; *p;) {
+        const char *q = strstr(p, "{ref}");
+        if (!q) {
+            fputs(p, f);
+            break;
+        }
+        fprintf(f, "%.*s%s", (int)(q - p), p, label);
+        p = q + 5;
+    }
+}
+
 int hw_clamped_write_comparison(const char *dir, const hw_clamped_run *o, const hw_clamped_result *r,
                                 char *err, size_t n)
 {
@@ -608,20 +645,21 @@ int hw_clamped_write_comparison(const char *dir, const hw_clamped_run *o, const 
                                          "ActPos",                 "ActNeg",
                                          "ElaPos"};
     static const char *const why[9] = {
-        "Winter's ensemble average is smoother than one participant's mean, which helps the fit; "
+        "the data ({ref}) may be smoother than one participant's mean (an ensemble average is), which "
+        "helps the fit; "
         "moment arms are GH2010's, not the thesis's (unpublished) ones",
         "both legs' positive motor work / (M g D) (the thesis does not say one or two legs; one leg "
-        "gives half, see summary.json cmt_one_leg); Winter's data and speed, not participant 1's",
+        "gives half, see summary.json cmt_one_leg); the data and speed of {ref}, not participant 1's",
         "depends on the knee-hip moment arms (thesis values unpublished; RF arms assumed) and on "
-        "Winter's hip/knee angles; participant 1's own data are not available",
+        "the hip/knee angles of {ref}; participant 1's own data are not available",
         "reported + for knee-to-ankle transfer through the gastrocnemius SEC (the thesis's "
         "direction for this column, see clamped.h); depends on the Achilles stiffness/length "
         "(scaled literature values) and the GAS arms",
-        "COM motion reconstructed from Winter's GRF by double integration (the thesis used VICON "
+        "COM motion reconstructed from the GRF of {ref} by double integration (the thesis used VICON "
         "segment positions, Eq. 2.11); our elastic energy includes every spring of both legs",
-        "net = hip + ankle + model knee work; Winter's net joint works differ from participant 1's "
+        "net = hip + ankle + model knee work; the net joint works of {ref} differ from participant 1's "
         "(16.5 J ankle, 16.9 J hip, -6.2 J knee)",
-        "positive motor work of one leg's three SEAs; spring constants re-optimised on Winter data",
+        "positive motor work of one leg's three SEAs; spring constants re-optimised on {ref}",
         "negative motor work (eccentric) of the SEAs; not minimised by the procedure, so it follows "
         "from the choice of the spring constants",
         "energy released by all springs of one leg (SECs, SEA springs, ligament, Achilles); which "
@@ -636,11 +674,14 @@ int hw_clamped_write_comparison(const char *dir, const hw_clamped_run *o, const 
         return HW_ERR_IO;
     }
     fprintf(f, "quantity,this_run,thesis_participant1,thesis_mean,thesis_sd,within_thesis_range,why\n");
-    fprintf(g, "# This run vs Endo 2012 Table 2.1\n\nData: `%s`, participant %d scaling, seed %llu. "
+    char label[64];
+    data_label(o, label, sizeof label);
+    fprintf(g, "# This run vs Endo 2012 Table 2.1\n\nData: `%s` (%s), participant %d scaling, seed %llu. "
                "Thesis columns from `%s/table2_1_clamped_model.csv` (participant 1 and the mean ± SD "
                "over nine participants). \"In range\": within the thesis's mean ± 2 SD, or within "
                "25 %% of participant 1 where no SD is given.\n\n",
-            o->data_file, o->participant, (unsigned long long)o->seed, o->thesis_dir);
+            o->data_file, has_source(o) ? o->data_source : "no source line in the file", o->participant,
+            (unsigned long long)o->seed, o->thesis_dir);
     fprintf(g, "| quantity | this run | thesis P1 | thesis mean ± SD | in range | why it may differ |\n"
                "|---|---|---|---|---|---|\n");
     for (int k = 0; k < 9; k++) {
@@ -649,15 +690,17 @@ int hw_clamped_write_comparison(const char *dir, const hw_clamped_run *o, const 
             in = fabs(ours[k] - mean[k]) <= 2 * sd[k] + 1e-12;
         else
             in = fabs(ours[k] - p1[k]) <= 0.25 * fabs(p1[k]) + 1e-12;
-        fprintf(f, "%s,%.4g,%.4g,%.4g,%.4g,%s,\"%s\"\n", names[k], ours[k], p1[k], mean[k], sd[k],
-                in ? "yes" : "no", in ? "" : why[k]);
+        fprintf(f, "%s,%.4g,%.4g,%.4g,%.4g,%s,\"", names[k], ours[k], p1[k], mean[k], sd[k], in ? "yes" : "no");
+        put_why(f, in ? "" : why[k], label);
+        fputs("\"\n", f);
         char msd[64];
         if (isfinite(sd[k]))
             snprintf(msd, sizeof msd, "%.4g ± %.4g", mean[k], sd[k]);
         else
             snprintf(msd, sizeof msd, "%.4g (no SD printed)", mean[k]);
-        fprintf(g, "| %s | %.4g | %.4g | %s | %s | %s |\n", names[k], ours[k], p1[k], msd,
-                in ? "yes" : "**no**", in ? "" : why[k]);
+        fprintf(g, "| %s | %.4g | %.4g | %s | %s | ", names[k], ours[k], p1[k], msd, in ? "yes" : "**no**");
+        put_why(g, in ? "" : why[k], label);
+        fputs(" |\n", g);
     }
     fprintf(g, "\nNet joint works per cycle (J): reference hip %.2f, knee %.2f, ankle %.2f; model "
                "hip %.2f, knee %.2f, ankle %.2f (thesis participant 1: hip 16.9, knee -6.2, "

@@ -18,6 +18,7 @@
 typedef struct hw_clamped_run {
     const char *model_file; /* the clamped model file */
     const char *data_file;  /* the reference gait data file */
+    const char *data_source; /* its "#! meta source=" (or NULL): names the data set in comparison.md */
     const char *thesis_dir; /* the thesis tables: table2_1_clamped_model.csv,
                                table2_2_component_removal.csv */
     int participant;        /* id of the participant the reference was scaled to */

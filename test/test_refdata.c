@@ -1,6 +1,7 @@
 /* Reference-data loader (gait/refdata.c): the shipped Winter file, periodic resampling against a
  * closed form, the 50 % shift of the second leg, every validation error path with file:line:column,
- * and the participants file (Table A.1). */
+ * the joint powers' sign check against moment × angular velocity, and the participants file
+ * (Table A.1). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -172,6 +173,64 @@ static void test_error_paths_name_line_and_column(void **state)
     assert_non_null(strstr(e2, "no/such/file.csv"));
 }
 
+/* A cycle whose powers are −M·dθ/dt at stride time T (closed form, every 2 %); knee_moment_sign
+ * flips the knee's moment column only, power_scale scales every power column, with_power 0 leaves
+ * the power columns out. */
+static void power_file(char *buf, size_t n, double knee_moment_sign, double power_scale, int with_power)
+{
+    const double T = 1.2, w = 2 * HW_PI / 100.0; /* per percent */
+    size_t u = (size_t)snprintf(buf, n, "#! hillwalk-refdata 1\n#! units angle=rad moment=Nm/kg%s\n"
+                                "#! meta stride_time_s=1.2 speed_m_per_s=1.3\n"
+                                "percent,hip_angle,knee_angle,ankle_angle,hip_moment,knee_moment,ankle_moment%s\n",
+                                with_power ? " power=W/kg" : "", with_power ? ",hip_power,knee_power,ankle_power" : "");
+    for (int p = 0; p <= 100; p += 2) {
+        double th[3], dth[3], m[3];
+        for (int j = 0; j < 3; j++) {
+            th[j] = (0.3 + 0.1 * j) * sin(w * p + j);
+            dth[j] = (0.3 + 0.1 * j) * w * cos(w * p + j) * 100.0 / T; /* rad/s */
+            m[j] = (0.5 + 0.2 * j) * sin(w * p + j + 0.4);
+        }
+        u += (size_t)snprintf(buf + u, n - u, "%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", p, th[0], th[1], th[2], m[0],
+                              knee_moment_sign * m[1], m[2]);
+        if (with_power)
+            u += (size_t)snprintf(buf + u, n - u, ",%.9g,%.9g,%.9g", -m[0] * dth[0] * power_scale,
+                                  -m[1] * dth[1] * power_scale, -m[2] * dth[2] * power_scale);
+        u += (size_t)snprintf(buf + u, n - u, "\n");
+    }
+}
+
+static void test_power_sign_check(void **state)
+{
+    (void)state;
+    static char buf[16384];
+    char err[256], msg[1024];
+    double corr[3];
+    /* consistent: no warning, correlations near 1 */
+    power_file(buf, sizeof buf, 1, 1, 1);
+    assert_int_equal(hw_refdata_parse(&R, buf, "pow", err, sizeof err), 0);
+    assert_int_equal(hw_refdata_check_powers(&R, corr, msg, sizeof msg), 0);
+    for (int j = 0; j < 3; j++) assert_true(corr[j] > 0.99);
+    assert_string_equal(msg, "");
+    /* the knee's moment sign flipped: one warning, naming the knee and its columns */
+    power_file(buf, sizeof buf, -1, 1, 1);
+    assert_int_equal(hw_refdata_parse(&R, buf, "pow", err, sizeof err), 0);
+    assert_int_equal(hw_refdata_check_powers(&R, corr, msg, sizeof msg), 1);
+    assert_true(corr[1] < -0.99 && corr[0] > 0.99 && corr[2] > 0.99);
+    assert_true(strncmp(msg, "knee: knee_power contradicts knee_moment", 40) == 0);
+    assert_non_null(strstr(msg, "knee_angle"));
+    assert_null(strchr(msg, '\n'));
+    /* powers twice too large for the stated stride time: every joint warns about size */
+    power_file(buf, sizeof buf, 1, 2, 1);
+    assert_int_equal(hw_refdata_parse(&R, buf, "pow", err, sizeof err), 0);
+    assert_int_equal(hw_refdata_check_powers(&R, NULL, msg, sizeof msg), 3);
+    assert_non_null(strstr(msg, "ankle: ankle_power is 2.00 times"));
+    /* no power columns: nothing to check */
+    power_file(buf, sizeof buf, -1, 1, 0);
+    assert_int_equal(hw_refdata_parse(&R, buf, "pow", err, sizeof err), 0);
+    assert_int_equal(hw_refdata_check_powers(&R, corr, msg, sizeof msg), 0);
+    assert_true(isnan(corr[0]) && isnan(corr[1]) && isnan(corr[2]));
+}
+
 static void test_participants(void **state)
 {
     (void)state;
@@ -205,6 +264,7 @@ int main(void)
         cmocka_unit_test(test_resampling_matches_closed_form),
         cmocka_unit_test(test_other_leg_is_shifted_half_cycle),
         cmocka_unit_test(test_error_paths_name_line_and_column),
+        cmocka_unit_test(test_power_sign_check),
         cmocka_unit_test(test_participants),
     };
     return cmocka_run_group_tests_name("refdata", tests, NULL, NULL);
