@@ -17,6 +17,7 @@
 #include <time.h>
 
 #include "apps/cmds.h"
+#include "apps/progress.h"
 #include "gait/refdata.h"
 #include "report/clamped_out.h"
 #include "study/clamped.h"
@@ -24,7 +25,9 @@
 static const char *const USAGE =
     "hillwalk fit [--data FILE] [--participant N] [--participants FILE] [--model FILE] "
     "[--remove UNIT]... [--seed S] [--ga-pop N] [--ga-gens N] [--local-evals N] [--thesis DIR] "
-    "[--table2-2] --out DIR";
+    "[--table2-2] [--progress | --quiet] --out DIR\n"
+    "  progress: one updating line on a terminal (--progress: a line per Table 2.2 variant on any stream,\n"
+    "  --quiet: none); the one-line result always";
 
 #define MAX_REMOVE 8
 
@@ -36,6 +39,7 @@ typedef struct fit_opts {
     uint64_t seed;
     int ga_pop, ga_gens, local_evals; /* -1: model file's */
     int table22;
+    hw_cli_progress_mode progress;
 } fit_opts;
 
 static double now_s(void)
@@ -65,7 +69,7 @@ static int do_fit(const hw_clamped_model *m, const hw_clamped_input *in, uint64_
 /* Table 2.2: the full fit, then one re-fit per removed unit (a unit the model does not have is
  * skipped with a message). */
 static int table22(const char *dir, const hw_clamped_run *run, const hw_clamped_model *base,
-                   const hw_clamped_input *in, const hw_clamped_result *full)
+                   const hw_clamped_input *in, const hw_clamped_result *full, hw_cli_progress *pr)
 {
     char err[512];
     hw_clamped_table22 t;
@@ -74,30 +78,38 @@ static int table22(const char *dir, const hw_clamped_run *run, const hw_clamped_
         return 1;
     }
     static hw_clamped_result r;
-    int st = 0;
+    int st = 0, nunits = 0, done = 0;
+    while (hw_clamped_table22_unit(nunits)) nunits++;
     for (int k = -1; !st && (k < 0 || hw_clamped_table22_unit(k)); k++) {
         const char *name = k < 0 ? "none" : hw_clamped_table22_unit(k);
         hw_clamped_model m = *base;
         const hw_clamped_result *rr = full;
         if (k >= 0) {
             if (hw_clamped_remove(&m, name, err, sizeof err)) {
+                hw_cli_progress_clear(pr);
                 fprintf(stderr, "hillwalk fit: --table2-2: %s (skipped)\n", err);
                 continue;
             }
             hw_clamped_fit_info info;
             double secs;
+            hw_cli_progress_update(pr, 1, "hillwalk fit: table 2.2: fitting without %s (%d of %d)", name, k + 1,
+                                   nunits);
             if ((st = do_fit(&m, in, run->seed, &r, &info, &secs)))
                 break;
             rr = &r;
         }
         hw_clamped_table22_row(&t, name, &m, rr);
-        fprintf(stderr, "hillwalk fit: table 2.2: removed %-22s Rk %.3f  cmt %.4f\n", name,
-                rr->r2_knee, rr->cmt);
+        done++;
+        hw_cli_progress_update(pr, 1, "hillwalk fit: table 2.2: removed %-22s Rk %.3f  cmt %.4f", name, rr->r2_knee,
+                               rr->cmt);
     }
+    hw_cli_progress_clear(pr);
     if (hw_clamped_table22_end(&t, err, sizeof err)) {
         fprintf(stderr, "hillwalk fit: %s\n", err);
         return 1;
     }
+    if (!st)
+        printf("hillwalk fit: table 2.2: the full model and %d variant(s) fitted -> %s/table2_2.md\n", done - 1, dir);
     return st ? 1 : 0;
 }
 
@@ -120,6 +132,10 @@ int hw_cmd_fit(int argc, char **argv)
         long v = 0;
         if (strcmp(a, "--table2-2") == 0) {
             o.table22 = 1;
+            continue;
+        }
+        if (strcmp(a, "--progress") == 0 || strcmp(a, "--quiet") == 0) {
+            o.progress = a[2] == 'p' ? HW_PROGRESS_LINES : HW_PROGRESS_OFF;
             continue;
         }
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
@@ -234,7 +250,13 @@ int hw_cmd_fit(int argc, char **argv)
     static hw_clamped_result r;
     hw_clamped_fit_info info;
     double secs = 0;
-    if (do_fit(&m, &in, o.seed, &r, &info, &secs))
+    hw_cli_progress pr;
+    hw_cli_progress_init(&pr, stderr, o.progress);
+    hw_cli_progress_update(&pr, 1, "hillwalk fit: fitting %s to %s (GA %d x %d, then up to %d local evaluations) ...",
+                           o.model, o.data, m.fit.ga_pop, m.fit.ga_gens, m.fit.local_evals);
+    int fst = do_fit(&m, &in, o.seed, &r, &info, &secs);
+    hw_cli_progress_clear(&pr);
+    if (fst)
         return 1;
     const hw_clamped_run run = {.model_file = o.model,
                                 .data_file = o.data,
@@ -263,7 +285,7 @@ int hw_cmd_fit(int argc, char **argv)
            ref.source[0] ? o.data : o.data, o.participant, (unsigned long long)o.seed, r.r2_knee,
            r.cmt, r.rec_pct, r.et_k_h, r.et_a_k, r.act_net, r.act_pos, r.act_neg, r.ela_pos, secs,
            o.out);
-    if (o.table22 && table22(o.out, &run, &m, &in, &r))
+    if (o.table22 && table22(o.out, &run, &m, &in, &r, &pr))
         return 1;
     return 0;
 }

@@ -7,7 +7,8 @@
  *                    --checkpoint-every says and after the last generation; --resume uses it
  * The checkpoint records the problem, sizes, settings, HV reference and IGD reference front: --resume
  * refuses one of another run, naming what differs, and a new run refuses to overwrite one (--force).
- * A status line per generation goes to stderr when it is a terminal (or with --progress). */
+ * Progress: one updating line on a terminal's stderr (--progress: one line per generation on any
+ * stream, --quiet: none); a one-line summary at the end always (but with --quiet). */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -19,6 +20,9 @@
 #include "apps/cmds.h"
 #include "apps/farm_kinds.h"
 #include "dds/farm.h"
+#include "apps/progress.h"
+#include "report/nsga2_out.h"
+#include "report/report.h"
 #include "dds/progress.h"
 #include "nsga2/nsga2.h"
 #include "report/json.h"
@@ -53,6 +57,11 @@ typedef struct cli_log {
     hw_progress *live; /* --live: the generation is published too (NULL = not) */
     int walkers;
     const hw_farm *farm; /* --farm: walkers are its live slots */
+    hw_cli_progress pr; /* the progress line */
+    long total_evals;   /* for the line: the budget in evaluations (0: by generations) */
+    int total_gens;
+    int nfront;         /* the last generation's front size, hypervolume and IGD, for the summary */
+    double hv, igd;
 } cli_log;
 
 /* IGD of the feasible first front of pop against ref (NAN without a reference front). */
@@ -83,8 +92,15 @@ static int on_gen(void *ctx, const hw_nsga2_progress *p)
     fprintf(l->fp, "%d,%ld,%ld,%d,%d", p->generation, p->evals, p->failures, p->nfeasible, p->nfront);
     for (int k = 0; k < l->m; k++)
         fprintf(l->fp, ",%.17g", p->best[k]);
-    fprintf(l->fp, ",%.17g,%.17g\n", p->hv, front_igd(p->pop, l->ref_front, l->nref));
+    double igd = front_igd(p->pop, l->ref_front, l->nref);
+    fprintf(l->fp, ",%.17g,%.17g\n", p->hv, igd);
     fflush(l->fp);
+    l->nfront = p->nfront, l->hv = p->hv, l->igd = igd;
+    char budget[64];
+    if (l->total_gens > 0) snprintf(budget, sizeof budget, "gen %d/%d, %ld evals", p->generation, l->total_gens, p->evals);
+    else snprintf(budget, sizeof budget, "gen %d, %ld/%ld evals", p->generation, p->evals, l->total_evals);
+    hw_cli_progress_update(&l->pr, 0, "hillwalk nsga2: %s, %ld failed, %d feasible, front %d, hv %.6g, IGD %.4g",
+                           budget, p->failures, p->nfeasible, p->nfront, p->hv, igd);
     char err[256];
     int walkers = l->farm ? hw_farm_slots(l->farm) : l->walkers;
     if (l->live && hw_progress_publish(l->live, p, walkers, 1.0, err, sizeof err) != 0)
@@ -155,7 +171,7 @@ static void default_ref(const hw_nsga2_bench *b, double *ref)
 
 static int write_outputs(const char *dir, const hw_nsga2_bench *b, const hw_nsga2 *run, const double *ref,
                          const double *ref_front, int nref, const char *ref_path, const hw_nsga2_config *cfg,
-                         int workers, char *err, size_t errn)
+                         int workers, double *hv_out, double *igd_out, int *front_out, char *err, size_t errn)
 {
     const hw_nsga2_pop *p = hw_nsga2_population(run);
     int m = p->nobj, nv = p->nvar, *idx = NULL;
@@ -209,6 +225,12 @@ static int write_outputs(const char *dir, const hw_nsga2_bench *b, const hw_nsga
     if (ff != NULL && m <= 5 && hw_nsga2_hypervolume(k, m, ff, ref, &hv) != 0)
         hv = NAN;
     double igd = ref_front && ff && k > 0 ? hw_nsga2_igd(k, m, ff, nref, ref_front) : (double)NAN;
+    *hv_out = hv, *igd_out = igd, *front_out = k;
+    /* the pictures: front against the reference, hypervolume and IGD by generation */
+    char ferr[512];
+    snprintf(path, sizeof path, "%s/front.svg", dir);
+    if (ff && (k > 0 || nref > 0) && hw_nsga2_front_figure(path, b->name, m, k, ff, nref, ref_front, ferr, sizeof ferr))
+        fprintf(stderr, "hillwalk nsga2: warning: %s\n", ferr);
     free(ff);
     free(idx);
     snprintf(path, sizeof path, "%s/indicators.json", dir);
@@ -266,7 +288,8 @@ int hw_cmd_nsga2(int argc, char **argv)
     long pop = 100, evals = -1, gens = -1, seed = 1, workers = -1, nobj = 0, nvar = 0, delay = 0;
     double eta_c = 20.0, eta_m = 20.0, pc = 0.9, pm = -1.0, timeout = 0.0, ckpt_seconds = 1.0;
     long ckpt_every = 1;
-    int resume = 0, force = 0, progress = isatty(STDERR_FILENO), live = 0, farm = 0;
+    int resume = 0, force = 0, live = 0, farm = 0;
+    hw_cli_progress_mode progress = HW_PROGRESS_AUTO;
     double farm_wait = 60.0;
     long domain = -1;
     double linger = 0.0;
@@ -285,10 +308,10 @@ int hw_cmd_nsga2(int argc, char **argv)
             force = 1;
             takes = 0;
         } else if (strcmp(a, "--progress") == 0) {
-            progress = 1;
+            progress = HW_PROGRESS_LINES;
             takes = 0;
         } else if (strcmp(a, "--quiet") == 0) {
-            progress = 0;
+            progress = HW_PROGRESS_OFF;
             takes = 0;
         } else if (strcmp(a, "--live") == 0) {
             live = 1;
@@ -446,7 +469,7 @@ int hw_cmd_nsga2(int argc, char **argv)
     cfg.pc = pc;
     cfg.pm = pm;
     cfg.hv_ref = m <= 3 ? ref : NULL; /* HSO costs O(N^(M-1)): per generation only up to 3 objectives */
-    cfg.progress = progress ? stderr : NULL;
+    cfg.progress = NULL; /* the progress line is this command's (on_gen) */
     char ckpt[4200];
     snprintf(ckpt, sizeof ckpt, "%s/checkpoint.txt", out);
     cfg.checkpoint_path = ckpt;
@@ -457,7 +480,8 @@ int hw_cmd_nsga2(int argc, char **argv)
     cfg.identity.fields = idf;
     cfg.identity.nfields = 2;
     snprintf(path, sizeof path, "%s/log.csv", out);
-    cli_log lg = {NULL, m, ref_front, nref, NULL, 1, NULL};
+    cli_log lg = {NULL, m, ref_front, nref, NULL, 1, NULL, {0}, cfg.max_evals, cfg.generations, 0, NAN, NAN};
+    hw_cli_progress_init(&lg.pr, stderr, progress);
     cfg.on_generation = on_gen;
     cfg.on_generation_ctx = &lg;
 
@@ -539,20 +563,30 @@ int hw_cmd_nsga2(int argc, char **argv)
     }
     if (!(hw_nsga2_generation(run) >= 0 && hw_nsga2_done(run)) &&
         (st = hw_nsga2_solve(run, &ev, err, sizeof err)) != 0) {
+        hw_cli_progress_clear(&lg.pr);
         fprintf(stderr, "hillwalk nsga2: %s\n", err);
         goto done;
     }
-    if ((st = write_outputs(out, &ce.b, run, ref, ref_front, nref, ref_path, &cfg, nw, err, sizeof err)) != 0) {
+    hw_cli_progress_clear(&lg.pr);
+    fflush(lg.fp); /* the hypervolume figure reads the log */
+    if ((st = write_outputs(out, &ce.b, run, ref, ref_front, nref, ref_path, &cfg, nw, &lg.hv, &lg.igd, &lg.nfront,
+                            err, sizeof err)) != 0) {
         fprintf(stderr, "hillwalk nsga2: %s\n", err);
         goto done;
     }
-    if (progress)
-        fprintf(stderr, "hillwalk nsga2: %s: %d generations, %ld evaluations, %ld failed; results in %s\n",
-                ce.b.name, hw_nsga2_generation(run), hw_nsga2_evals(run), hw_nsga2_failures(run), out);
+    if (hw_nsga2_hv_figure(out, ce.b.name, err, sizeof err) != 0)
+        fprintf(stderr, "hillwalk nsga2: warning: %s\n", err);
+    if (hw_report_build(out, NULL, err, sizeof err) != 0)
+        fprintf(stderr, "hillwalk nsga2: warning: %s\n", err);
+    if (progress != HW_PROGRESS_OFF)
+        fprintf(stderr, "hillwalk nsga2: %s: %d generations, %ld evaluations, %ld failed, front %d, hv %.6g, "
+                "IGD %.4g; results in %s\n", ce.b.name, hw_nsga2_generation(run), hw_nsga2_evals(run),
+                hw_nsga2_failures(run), lg.nfront, lg.hv, lg.igd, out);
     rc = 0;
 done:
+    hw_cli_progress_clear(&lg.pr);
     hw_progress_close(lg.live);
-    if (farm_ev && progress) {
+    if (farm_ev && (lg.pr.tty || lg.pr.lines)) {
         hw_farm_stats fs = hw_farm_get_stats(farm_ev);
         fprintf(stderr, "hillwalk nsga2: farm: %ld tasks sent, %ld results, %ld reassigned, %ld handed back, "
                 "%ld duplicates dropped, %ld joins, %ld refusals, %ld lost\n", fs.sent, fs.results,

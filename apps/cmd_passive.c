@@ -9,18 +9,23 @@
 #include <string.h>
 
 #include "apps/cmds.h"
+#include "apps/progress.h"
+#include "model/walker.h"
 #include "model/passive.h"
 #include "report/passive_out.h"
 
 #define USAGE                                                                                           \
     "hillwalk passive [--model FILE] [--duration S] [--solver klu|dense] [--out DIR] [--dt S]\n"      \
     "                 [--rtol R] [--atol A] [--k-joint N*m/rad] [--c-joint N*m*s/rad] [--drop M]\n"    \
-    "                 [--keep-velocity]\n"                                                            \
+    "                 [--keep-velocity] [--progress | --quiet]\n"                                     \
     "  defaults: --model data/models/skeleton7.yaml --duration 5 --solver klu --out out/passive\n"    \
-    "            --dt 0.01 --rtol 1e-6 --atol 1e-8 --k-joint 1000 --c-joint 30 --drop 0.02"
+    "            --dt 0.01 --rtol 1e-6 --atol 1e-8 --k-joint 1000 --c-joint 30 --drop 0.02\n"          \
+    "  --duration S: 0 < S <= 3600 (as simulate); progress: one updating line on a terminal\n"       \
+    "  (--progress: a line per simulated second on any stream, --quiet: none)"
 
 static int run(const char *model, const char *out, const char *solver, double duration, double dt,
-               const hw_passive_params *pp, hw_sim_config *cfgp, hw_skeleton *skel, hw_passive *pmp);
+               const hw_passive_params *pp, hw_sim_config *cfgp, hw_skeleton *skel, hw_passive *pmp,
+               hw_cli_progress_mode mode);
 
 int hw_cmd_passive(int argc, char **argv)
 {
@@ -29,6 +34,7 @@ int hw_cmd_passive(int argc, char **argv)
     hw_passive_params pp;
     hw_passive_default_params(&pp);
     hw_sim_config cfg = hw_sim_default_config();
+    hw_cli_progress_mode mode = HW_PROGRESS_AUTO;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
@@ -37,6 +43,10 @@ int hw_cmd_passive(int argc, char **argv)
         }
         if (strcmp(a, "--keep-velocity") == 0) {
             pp.keep_velocity = 1;
+            continue;
+        }
+        if (strcmp(a, "--progress") == 0 || strcmp(a, "--quiet") == 0) {
+            mode = a[2] == 'p' ? HW_PROGRESS_LINES : HW_PROGRESS_OFF;
             continue;
         }
         if (strncmp(a, "--", 2) != 0)
@@ -55,8 +65,9 @@ int hw_cmd_passive(int argc, char **argv)
                 return hw_cmd_usage_error("passive", USAGE, "--solver '%s': expected klu or dense", v);
             solver = v;
         } else if (strcmp(a, "--duration") == 0) {
-            if (!num || !(x > 0))
-                return hw_cmd_usage_error("passive", USAGE, "--duration '%s': expected seconds > 0", v);
+            if (!num || !hw_walker_duration_ok(x))
+                return hw_cmd_usage_error("passive", USAGE, "--duration '%s': expected 0 < S <= %g s (the longest run)",
+                                          v, HW_WALKER_MAX_DURATION);
             duration = x;
         } else if (strcmp(a, "--dt") == 0) {
             if (!num || !(x > 0))
@@ -96,14 +107,34 @@ int hw_cmd_passive(int argc, char **argv)
         fprintf(stderr, "hillwalk passive: out of memory\n");
         return 1;
     }
-    int rc = run(model, out, solver, duration, dt, &pp, &cfg, skel, pmp);
+    int rc = run(model, out, solver, duration, dt, &pp, &cfg, skel, pmp, mode);
     free(skel);
     free(pmp);
     return rc;
 }
 
+/* The q.csv logger and the progress line. */
+typedef struct passive_watch {
+    hw_passive_log *log;
+    hw_cli_progress pr;
+    double duration, next_line;
+} passive_watch;
+
+static int watch_output(double t, const double *y, void *user)
+{
+    passive_watch *w = user;
+    int st = hw_passive_log_output(t, y, w->log);
+    if (w->pr.tty || t >= w->next_line) {
+        hw_cli_progress_update(&w->pr, 0, "hillwalk passive: t = %.2f / %.2f s (%.0f %%)", t, w->duration,
+                               100.0 * t / w->duration);
+        while (w->next_line <= t) w->next_line += 1.0;
+    }
+    return st;
+}
+
 static int run(const char *model, const char *out, const char *solver, double duration, double dt,
-               const hw_passive_params *pp, hw_sim_config *cfgp, hw_skeleton *skel, hw_passive *pmp)
+               const hw_passive_params *pp, hw_sim_config *cfgp, hw_skeleton *skel, hw_passive *pmp,
+               hw_cli_progress_mode mode)
 {
     char err[1024] = "";
     if (hw_passive_load_skeleton(skel, model, err, sizeof err) != 0) {
@@ -135,9 +166,12 @@ static int run(const char *model, const char *out, const char *solver, double du
         return 1;
     }
     hw_passive_log log = {.f = f, .pm = pm};
-    hw_sim_set_output(sim, dt, hw_passive_log_output, &log);
+    passive_watch pw = {&log, {0}, duration, 1.0};
+    hw_cli_progress_init(&pw.pr, stderr, mode);
+    hw_sim_set_output(sim, dt, watch_output, &pw);
     const hw_passive_run r = {.model = model, .solver = solver, .duration = duration,
                               .outcome = hw_sim_run(sim, duration)};
+    hw_cli_progress_clear(&pw.pr);
     int io_bad = log.io_error || fclose(f) != 0;
     snprintf(path, sizeof path, "%s/summary.json", out);
     if (hw_passive_write_summary(path, &r, pm, sim, &cfg, &log, err, sizeof err) != 0) {

@@ -19,6 +19,7 @@ typedef struct jp {
     size_t n;
     int status;
     int depth;
+    const char *name;   /* the file, for messages */
 } jp;
 
 static int jline(const jp *j)
@@ -30,7 +31,7 @@ static int jline(const jp *j)
 
 static int jfail(jp *j, const char *what)
 {
-    if (!j->status) j->status = hw_errorf(j->err, j->n, HW_ERR_PARSE, "summary.json:%d: %s", jline(j), what);
+    if (!j->status) j->status = hw_errorf(j->err, j->n, HW_ERR_PARSE, "%s:%d: %s", j->name, jline(j), what);
     return j->status;
 }
 
@@ -270,9 +271,15 @@ int hw_report_build(const char *dir, int *nsvg, char *err, size_t n)
     if (status) goto done;
     if (nn > 1) qsort(names, (size_t)nn, sizeof *names, cmp_str); /* names is NULL when nn == 0 (UB for qsort) */
 
-    /* summary.json, validated before anything is written */
-    snprintf(path, sizeof path, "%s/summary.json", dir);
+    /* summary.json (an NSGA-II folder: indicators.json), validated before anything is written */
+    const char *jname = "summary.json";
+    snprintf(path, sizeof path, "%s/%s", dir, jname);
     FILE *jf = fopen(path, "rb");
+    if (!jf) {
+        jname = "indicators.json";
+        snprintf(path, sizeof path, "%s/%s", dir, jname);
+        jf = fopen(path, "rb");
+    }
     if (jf) {
         long len = 0;
         if (fseek(jf, 0, SEEK_END) == 0) len = ftell(jf);
@@ -286,7 +293,7 @@ int hw_report_build(const char *dir, int *nsvg, char *err, size_t n)
         size_t got = fread(json, 1, (size_t)(len > 0 ? len : 0), jf);
         json[got] = 0;
         fclose(jf);
-        jp j = {json, json, NULL, err, n, 0, 0};
+        jp j = {json, json, NULL, err, n, 0, 0, jname};
         ws(&j);
         if (*j.p != '{') jfail(&j, "expected a JSON object at the top");
         else if (!jvalue(&j, "", 1)) {
@@ -304,7 +311,8 @@ int hw_report_build(const char *dir, int *nsvg, char *err, size_t n)
     /* a folder with neither a summary nor a figure is not a run folder: nothing is written */
     if (!json && ns == 0) {
         status = hw_errorf(err, n, HW_ERR_INVALID,
-                           "'%s' holds no summary.json and no SVG figure: not a run folder", dir);
+                           "'%s' holds no summary.json (or indicators.json) and no SVG figure: not a run folder",
+                           dir);
         goto done;
     }
 
@@ -328,12 +336,12 @@ int hw_report_build(const char *dir, int *nsvg, char *err, size_t n)
     fputs("<h2>Summary</h2>\n", o);
     if (json) {
         fputs("<table>\n", o);
-        jp j = {json, json, o, err, n, 0, 0};
+        jp j = {json, json, o, err, n, 0, 0, jname};
         ws(&j);
         jvalue(&j, "", 1);
         fputs("</table>\n", o);
     } else {
-        fputs("<p>No summary.json in this folder.</p>\n", o);
+        fputs("<p>No summary.json or indicators.json in this folder.</p>\n", o);
     }
     fprintf(o, "<h2>Figures (%d)</h2>\n", ns);
     for (int i = 0; i < nn; i++) {
