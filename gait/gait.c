@@ -91,6 +91,30 @@ int hw_gait_summarise(const hw_walker *w, const char *ref_csv, hw_gait_summary *
     return st != 0 ? st : lst;
 }
 
+void hw_gait_grf_humps(const double fy[HW_GAIT_POINTS], double *impact, double *peak1, double *valley,
+                       double *peak2)
+{
+    /* vertical GRF double hump: peaks in 8–30 % and 30–62 % (after the touch-down impact, which
+     * is reported on its own from 0–8 %), valley between */
+    int i1 = 8, i2 = 30;
+    *impact = 0.0;
+    for (int p = 0; p < 8; p++)
+        if (fy[p] > *impact)
+            *impact = fy[p];
+    for (int p = 8; p <= 30; p++)
+        if (fy[p] > fy[i1])
+            i1 = p;
+    for (int p = 30; p <= 62; p++)
+        if (fy[p] > fy[i2])
+            i2 = p;
+    *peak1 = fy[i1];
+    *peak2 = fy[i2];
+    *valley = *peak1;
+    for (int p = i1; p <= i2; p++)
+        if (fy[p] < *valley)
+            *valley = fy[p];
+}
+
 int hw_gait_summarise_ref(const hw_walker *w, const hw_refdata *ref, hw_gait_summary *g,
                           char *err, size_t n)
 {
@@ -212,25 +236,7 @@ int hw_gait_summarise_ref(const hw_walker *w, const hw_refdata *ref, hw_gait_sum
             g->grf_sd[k][p] = sqrt(fmax(0.0, sg2[k] / used - g->grf_mean[k][p] * g->grf_mean[k][p]));
         }
     }
-    /* vertical GRF double hump: peaks in 8–30 % and 30–62 % (after the touch-down impact, which
-     * is reported on its own from 0–8 %), valley between */
-    int i1 = 8, i2 = 30;
-    g->grf_impact = 0.0;
-    for (int p = 0; p < 8; p++)
-        if (g->grf_mean[1][p] > g->grf_impact)
-            g->grf_impact = g->grf_mean[1][p];
-    for (int p = 8; p <= 30; p++)
-        if (g->grf_mean[1][p] > g->grf_mean[1][i1])
-            i1 = p;
-    for (int p = 30; p <= 62; p++)
-        if (g->grf_mean[1][p] > g->grf_mean[1][i2])
-            i2 = p;
-    g->grf_peak1 = g->grf_mean[1][i1];
-    g->grf_peak2 = g->grf_mean[1][i2];
-    g->grf_valley = g->grf_peak1;
-    for (int p = i1; p <= i2; p++)
-        if (g->grf_mean[1][p] < g->grf_valley)
-            g->grf_valley = g->grf_mean[1][p];
+    hw_gait_grf_humps(g->grf_mean[1], &g->grf_impact, &g->grf_peak1, &g->grf_valley, &g->grf_peak2);
     free(hs);
     /* reference */
     if (ref) {

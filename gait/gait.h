@@ -41,6 +41,11 @@ typedef struct hw_gait_summary {
     double ref_angle[3][HW_GAIT_POINTS], ref_moment[3][HW_GAIT_POINTS];
 } hw_gait_summary;
 
+/* The vertical GRF's double hump of a mean cycle fy (any unit): the touch-down impact (maximum over
+ * 0–8 %), the first peak (8–30 %), the second (30–62 %) and the valley between them. */
+void hw_gait_grf_humps(const double fy[HW_GAIT_POINTS], double *impact, double *peak1, double *valley,
+                       double *peak2);
+
 /* Gait measures from a finished run.  ref_csv: Winter-style reference (may be NULL: R are NaN). */
 int hw_gait_summarise(const hw_walker *w, const char *ref_csv, hw_gait_summary *g, char *err,
                       size_t n);

@@ -496,6 +496,28 @@ void hw_refdata_dpercent(const double in[HW_REF_N], double out[HW_REF_N])
     out[m] = out[0];
 }
 
+void hw_refdata_label(const char *source, char *out, size_t n)
+{
+    if (!out || n == 0) return;
+    const char *s = source && *source ? source : "reference";
+    const char *slash = strrchr(s, '/');
+    if (slash && slash[1]) s = slash + 1;
+    size_t word = strcspn(s, " ,(");
+    const char *year = NULL;
+    for (const char *p = s; *p && !year; p++)
+        if ((p[0] == '1' && p[1] == '9') || (p[0] == '2' && p[1] == '0'))
+            if (isdigit((unsigned char)p[2]) && isdigit((unsigned char)p[3]) && !isdigit((unsigned char)p[4]) &&
+                (p == s || !isdigit((unsigned char)p[-1])))
+                year = p;
+    if (year && word > 0 && word < 40 && year > s + word) {
+        snprintf(out, n, "%.*s %.4s", (int)word, s, year);
+        return;
+    }
+    size_t len = strcspn(s, ",");
+    if (len > 40) len = 40;
+    snprintf(out, n, "%.*s", (int)len, s);
+}
+
 int hw_refdata_check_powers(const hw_refdata *r, double corr[3], char *msg, size_t n)
 {
     HW_ASSERT(r != NULL);

@@ -71,6 +71,11 @@ void hw_refdata_other_leg(const hw_refdata *r, int col, double out[HW_REF_N]);
  * out[0]); units per percent of the cycle. */
 void hw_refdata_dpercent(const double in[HW_REF_N], double out[HW_REF_N]);
 
+/* A short name of a data set for legends and prose: "Surname YYYY" from a source such as
+ * "Winter DA (1991) Biomechanics ..." (its first word and the first year 1900..2099 in it), else
+ * the source up to its first ',' (at most 40 characters; a path: its file name).  Never empty. */
+void hw_refdata_label(const char *source, char *out, size_t n);
+
 /* Check the file's joint powers against its moments and angles: the power of an internal moment in
  * this convention is P = −M·dθ/dt at every joint (extensor / plantarflexor moment against flexion /
  * dorsiflexion velocity).  For each joint with angle, moment and power, corr[j] (may be NULL) gets

@@ -593,21 +593,12 @@ static int has_source(const hw_clamped_run *run)
     return run->data_source && *run->data_source && (!run->data_file || strcmp(run->data_source, run->data_file));
 }
 
-/* A short name of the data set for prose: its source up to the first ')' (an author-year citation)
- * or ',' (at most 60 characters), else the data file's name; no quotes. */
+/* A short name of the data set for prose (gait/refdata.h), without quotes (it goes into a CSV cell). */
 static void data_label(const hw_clamped_run *run, char *out, size_t n)
 {
-    const char *src = has_source(run) ? run->data_source : run->data_file;
-    const char *slash = src == run->data_file && src ? strrchr(src, '/') : NULL;
-    if (slash) src = slash + 1;
-    size_t len = src ? strcspn(src, ",") : 0;
-    const char *paren = src ? strchr(src, ')') : NULL;
-    if (paren && (size_t)(paren - src) < len) len = (size_t)(paren - src) + 1;
-    if (len > 60) len = 60;
-    size_t k = 0;
-    for (size_t i = 0; i < len && k + 1 < n; i++)
-        if (src[i] != '"') out[k++] = src[i];
-    if (n) out[k < n ? k : n - 1] = 0;
+    hw_refdata_label(has_source(run) ? run->data_source : run->data_file, out, n);
+    for (char *c = out; *c; c++)
+        if (*c == '"') *c = '\'';
 }
 
 /* why with every "{ref}" replaced by the data set's name. */

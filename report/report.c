@@ -233,6 +233,91 @@ static void href(FILE *o, const char *name)
     }
 }
 
+/* headline.csv (report/walker_headline.h) as the first table: "# reference: NAME", the header
+ * measure,unit,model,reference,note, rows of five cells (no quoting).  0, or HW_ERR_PARSE naming the
+ * line; o NULL: validate only. */
+static int headline(const char *path, FILE *o, char *err, size_t n)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) return 0; /* optional */
+    char line[1024], ref[256] = "the reference";
+    int lineno = 0, st = 0, header = 0;
+    while (fgets(line, sizeof line, f)) {
+        lineno++;
+        line[strcspn(line, "\r\n")] = 0;
+        if (line[0] == '#') {
+            if (strncmp(line, "# reference: ", 13) == 0) snprintf(ref, sizeof ref, "%.200s", line + 13);
+            continue;
+        }
+        if (!header) {
+            if (strcmp(line, "measure,unit,model,reference,note") != 0) {
+                st = hw_errorf(err, n, HW_ERR_PARSE, "headline.csv:%d: expected the header "
+                               "measure,unit,model,reference,note", lineno);
+                break;
+            }
+            header = 1;
+            if (o) {
+                fputs("<h2>Headline</h2>\n<table class=\"headline\">\n<tr><th>measure</th><th>model</th><th>human "
+                      "reference (", o);
+                hw_plot_xml_escape(o, ref);
+                fputs(")</th><th>unit</th><th>note</th></tr>\n", o);
+            }
+            continue;
+        }
+        char *cell[5];
+        int nc = 0;
+        for (char *p = line; p && nc < 5; nc++) {
+            cell[nc] = p;
+            char *c = strchr(p, ',');
+            if (c) *c = 0;
+            p = c ? c + 1 : NULL;
+            if (nc == 4 && p) nc = 99; /* a sixth cell */
+        }
+        if (nc != 5) {
+            st = hw_errorf(err, n, HW_ERR_PARSE, "headline.csv:%d: expected 5 cells (measure,unit,model,reference,"
+                           "note)", lineno);
+            break;
+        }
+        if (o) {
+            static const int order[4] = {0, 2, 3, 1};
+            fputs("<tr><th>", o);
+            hw_plot_xml_escape(o, cell[0]);
+            fputs("</th>", o);
+            for (int k = 1; k < 4; k++) {
+                fputs("<td>", o);
+                hw_plot_xml_escape(o, *cell[order[k]] ? cell[order[k]] : "–");
+                fputs("</td>", o);
+            }
+            fputs("<td>", o);
+            hw_plot_xml_escape(o, cell[4]);
+            fputs("</td></tr>\n", o);
+        }
+    }
+    fclose(f);
+    if (!st && !header) st = hw_errorf(err, n, HW_ERR_PARSE, "headline.csv: no header line");
+    if (!st && o) fputs("</table>\n", o);
+    return st;
+}
+
+/* Rank of a figure in the order a gait researcher reads a run (angles, moments, GRF, activations,
+ * timeline, energy, stick figures; an NSGA-II run's front, then its progress); others after, by name. */
+static int fig_rank(const char *name)
+{
+    static const char *const order[] = {"angles.svg", "moments.svg", "grf.svg", "activations.svg", "timeline.svg",
+                                        "energy.svg", "stick_frames.svg", "stick.svg", "front.svg",
+                                        "hypervolume.svg"};
+    for (size_t k = 0; k < sizeof order / sizeof *order; k++)
+        if (strcmp(name, order[k]) == 0) return (int)k;
+    return 1000;
+}
+
+static int cmp_fig(const void *a, const void *b)
+{
+    const char *x = *(char *const *)a, *y = *(char *const *)b;
+    int rx = fig_rank(x), ry = fig_rank(y);
+    return rx != ry ? (rx < ry ? -1 : 1) : strcmp(x, y);
+}
+
 int hw_report_build(const char *dir, int *nsvg, char *err, size_t n)
 {
     if (nsvg) *nsvg = 0;
@@ -306,6 +391,10 @@ int hw_report_build(const char *dir, int *nsvg, char *err, size_t n)
         }
     }
 
+    /* headline.csv, validated before anything is written */
+    char hpath[4096];
+    snprintf(hpath, sizeof hpath, "%s/headline.csv", dir);
+    if ((status = headline(hpath, NULL, err, n)) != 0) goto done;
     int ns = 0;
     for (int i = 0; i < nn; i++) ns += ends_with(names[i], ".svg");
     /* a folder with neither a summary nor a figure is not a run folder: nothing is written */
@@ -327,12 +416,35 @@ int hw_report_build(const char *dir, int *nsvg, char *err, size_t n)
     fputs("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>hillwalk report: ", o);
     hw_plot_xml_escape(o, base);
     fputs("</title>\n<style>\nbody{font-family:sans-serif;margin:2em;max-width:1400px}\n"
-          "table{border-collapse:collapse;margin-bottom:1em}\nth,td{border:1px solid #ccc;padding:2px 8px;"
+          "table{border-collapse:collapse;margin-bottom:1em}\ntable.headline td{font-family:monospace}\nth,td{border:1px solid #ccc;padding:2px 8px;"
           "text-align:left;font-size:90%}\nth{background:#f4f4f4;font-weight:normal;font-family:monospace}\n"
           "figure{display:inline-block;margin:0 1em 1em 0;vertical-align:top}\nimg{max-width:100%;border:1px solid "
           "#ddd}\nfigcaption{font-family:monospace;font-size:85%}\n</style>\n</head>\n<body>\n<h1>hillwalk report: ", o);
     hw_plot_xml_escape(o, base);
     fputs("</h1>\n", o);
+    headline(hpath, o, err, n);
+    fprintf(o, "<h2>Figures (%d)</h2>\n", ns);
+    char **figs = malloc(sizeof *figs * (size_t)(ns > 0 ? ns : 1));
+    if (!figs) {
+        status = hw_errorf(err, n, HW_ERR_NOMEM, "report: out of memory");
+        goto done;
+    }
+    int nf = 0;
+    for (int i = 0; i < nn; i++)
+        if (ends_with(names[i], ".svg")) figs[nf++] = names[i];
+    if (nf > 1) qsort(figs, (size_t)nf, sizeof *figs, cmp_fig);
+    for (int i = 0; i < nf; i++) {
+        fputs("<figure><a href=\"", o);
+        href(o, figs[i]);
+        fputs("\"><img src=\"", o);
+        href(o, figs[i]);
+        fputs("\" alt=\"", o);
+        hw_plot_xml_escape(o, figs[i]);
+        fputs("\"></a><figcaption>", o);
+        hw_plot_xml_escape(o, figs[i]);
+        fputs("</figcaption></figure>\n", o);
+    }
+    free(figs);
     fputs("<h2>Summary</h2>\n", o);
     if (json) {
         fputs("<table>\n", o);
@@ -343,20 +455,7 @@ int hw_report_build(const char *dir, int *nsvg, char *err, size_t n)
     } else {
         fputs("<p>No summary.json or indicators.json in this folder.</p>\n", o);
     }
-    fprintf(o, "<h2>Figures (%d)</h2>\n", ns);
-    for (int i = 0; i < nn; i++) {
-        if (!ends_with(names[i], ".svg")) continue;
-        fputs("<figure><a href=\"", o);
-        href(o, names[i]);
-        fputs("\"><img src=\"", o);
-        href(o, names[i]);
-        fputs("\" alt=\"", o);
-        hw_plot_xml_escape(o, names[i]);
-        fputs("\"></a><figcaption>", o);
-        hw_plot_xml_escape(o, names[i]);
-        fputs("</figcaption></figure>\n", o);
-    }
-    static const char *const ext[] = {".csv", ".sto", ".mot", ".json", ".txt"};
+    static const char *const ext[] = {".csv", ".sto", ".mot", ".xml", ".json", ".md", ".txt"};
     fputs("<h2>Data files</h2>\n<ul>\n", o);
     for (int i = 0; i < nn; i++) {
         int ok = 0;

@@ -19,6 +19,7 @@
 #include "report/anim.h"
 #include "report/plot.h"
 #include "report/walker_figures.h"
+#include "report/walker_headline.h"
 #include "report/walker_opensim.h"
 
 #define WINDOW_S 4.0   /* s: time-series figures show the last WINDOW_S of the run */
@@ -41,7 +42,7 @@ static int gait_figure(const char *path, const char *title, int np, const char *
                        const char *ylab, const double *const *mean, const double *const *sd,
                        const double *const *ref, const double *const *ref_sd,
                        const int *has_ref_sd, const double *to_model, const double *to_ref, int zero,
-                       char *err, size_t n)
+                       const char *ref_label, char *err, size_t n)
 {
     double pct[HW_GAIT_POINTS];
     for (int p = 0; p < HW_GAIT_POINTS; p++) pct[p] = p;
@@ -57,7 +58,7 @@ static int gait_figure(const char *path, const char *title, int np, const char *
         c[k].zero_line = zero;
         c[k].legend = k > 0 ? HW_PLOT_LEGEND_NONE : HW_PLOT_LEGEND_BELOW; /* one legend, hiding no curve */
         if (ref) {
-            hw_plot_series *s = hw_plot_add_series(&c[k], "reference", HW_GAIT_POINTS, pct, ref[k]);
+            hw_plot_series *s = hw_plot_add_series(&c[k], ref_label, HW_GAIT_POINTS, pct, ref[k]);
             s->color = "#555555";
             s->dash = "6,3";
             if (ref_sd && has_ref_sd && has_ref_sd[k]) s->sd = ref_sd[k];
@@ -90,6 +91,62 @@ static int leg_of(const char *name, const hw_ctrl *ctrl)
         if (strcmp(u + 1, ctrl->leg[l].name) == 0) return l;
     return -1;
 }
+
+/* energy.svg: metabolic power over the last window (W/kg, central differences of the metabolic
+ * energy), and over the whole run the metabolic energy, the positive CE work and the change of
+ * mechanical (kinetic + potential) energy (J/kg).  tt[nw]: the window's times (samples r0 + r*dec). */
+static int energy_figure(const char *dir, const hw_walker *w, const double *tt, int nw, int r0, int dec,
+                         char *err, size_t n)
+{
+    const hw_walker_model *m = w->m;
+    double mass = m->mass > 0 ? m->mass : 1;
+    int nr = w->nrec;
+    int stride = nr > 2000 ? (nr + 1999) / 2000 : 1, nn = (nr + stride - 1) / stride;
+    double *mem = malloc(sizeof(double) * (4 * (size_t)nn + (size_t)nw));
+    if (!mem) return hw_errorf(err, n, HW_ERR_NOMEM, "energy figure: out of memory");
+    double *pw = mem + 4 * (size_t)nn;
+    for (int r = 0; r < nw; r++) {
+        int a = r0 + r * dec, lo = a - dec < 0 ? 0 : a - dec, hi = a + dec >= nr ? nr - 1 : a + dec;
+        double dt = w->rec[hi].t - w->rec[lo].t;
+        pw[r] = dt > 0 ? (w->rec[hi].metab - w->rec[lo].metab) / dt / mass : (double)NAN;
+    }
+    double *t = mem, *em = t + nn, *wp = em + nn, *mech = wp + nn;
+    for (int i = 0; i < nn; i++) {
+        const hw_walker_sample *s = &w->rec[i * stride];
+        t[i] = s->t;
+        em[i] = s->metab / mass;
+        wp[i] = s->work_pos / mass;
+        mech[i] = (s->energy_mech - w->rec[0].energy_mech) / mass;
+    }
+    hw_plot_chart c[2];
+    hw_plot_chart_init(&c[0], "Metabolic power (last seconds)", "Time (s)", "Power (W/kg)");
+    hw_plot_series *s = hw_plot_add_series(&c[0], "metabolic power", nw, tt, pw);
+    s->color = "#d62728";
+    c[0].legend = HW_PLOT_LEGEND_NONE;
+    c[0].xlim[0] = tt[0];
+    c[0].xlim[1] = tt[nw - 1];
+    hw_plot_chart_init(&c[1], "Energy over the run", "Time (s)", "Energy (J/kg)");
+    c[1].legend = HW_PLOT_LEGEND_INSIDE;
+    c[1].zero_line = 1;
+    hw_plot_add_series(&c[1], "metabolic energy", nn, t, em)->color = "#d62728";
+    hw_plot_add_series(&c[1], "positive CE work", nn, t, wp)->color = "#1f77b4";
+    s = hw_plot_add_series(&c[1], "mechanical energy change", nn, t, mech);
+    s->color = "#2ca02c";
+    s->dash = "5,3";
+    hw_plot_figure f;
+    hw_plot_figure_init(&f, "Energy: metabolic power and mechanical work", 1, 2);
+    f.panel_w = 520;
+    f.panel_h = 300;
+    f.panel[0] = &c[0];
+    f.panel[1] = &c[1];
+    char path[2048];
+    snprintf(path, sizeof path, "%s/energy.svg", dir);
+    int st = hw_plot_figure_write(path, &f, err, n);
+    free(mem);
+    return st;
+}
+
+static int stick_frames(const char *dir, const hw_walker *w, char *err, size_t n);
 
 int hw_walker_figures_write(const char *dir, const hw_walker *w, const hw_gait_summary *g,
                             const char *ref_csv, char *err, size_t n)
@@ -131,6 +188,11 @@ int hw_walker_figures_write_ref(const char *dir, const hw_walker *w, const hw_ga
             }
         }
     }
+    /* every legend names the reference (e.g. "Winter 1991") */
+    char rname[64], rlab[96], rlab_sd[96];
+    hw_refdata_label(have_ref ? ref->source : NULL, rname, sizeof rname);
+    snprintf(rlab, sizeof rlab, "%s (mean)", rname);
+    snprintf(rlab_sd, sizeof rlab_sd, "%s (mean ± SD)", rname);
     double to_m = toe_off(g->grf_mean[1], 0.02), to_r = have_ref && has_grf[1] ? toe_off(ref_grf[1], 0.02) : (double)NAN;
     int have_cycle = g->strides_used > 0;
 
@@ -149,7 +211,7 @@ int hw_walker_figures_write_ref(const char *dir, const hw_walker *w, const hw_ga
         }
         snprintf(path, sizeof path, "%s/angles.svg", dir);
         st = gait_figure(path, "Joint angles, right leg (flexion +, ankle dorsiflexion +)", 3, pt, "Angle (deg)",
-                         am, as, g->have_ref ? ar : NULL, have_ref ? ars : NULL, has_sd, &to_m, &to_r, 0, err, n);
+                         am, as, g->have_ref ? ar : NULL, have_ref ? ars : NULL, has_sd, &to_m, &to_r, 0, rlab_sd, err, n);
         if (st) return st;
         for (int k = 0; k < 3; k++) {
             if (isfinite(g->R_moment[k])) snprintf(tb[k], sizeof tb[k], "%s (R = %.3f)", jname[k], g->R_moment[k]);
@@ -157,7 +219,7 @@ int hw_walker_figures_write_ref(const char *dir, const hw_walker *w, const hw_ga
         }
         snprintf(path, sizeof path, "%s/moments.svg", dir);
         st = gait_figure(path, "Internal joint moments, right leg (extensor / plantarflexor +)", 3, pt,
-                         "Moment (N m/kg)", mm, ms, g->have_ref ? mr : NULL, NULL, NULL, &to_m, &to_r, 1, err, n);
+                         "Moment (N m/kg)", mm, ms, g->have_ref ? mr : NULL, NULL, NULL, &to_m, &to_r, 1, rlab, err, n);
         if (st) return st;
         /* panel 0 vertical (index 1 of the summary's x, y), panel 1 horizontal */
         static const char *const gt[2] = {"Vertical GRF", "Horizontal GRF (forward +)"};
@@ -166,7 +228,7 @@ int hw_walker_figures_write_ref(const char *dir, const hw_walker *w, const hw_ga
         int hs2[2] = {has_grf_sd[1], has_grf_sd[0]};
         snprintf(path, sizeof path, "%s/grf.svg", dir);
         st = gait_figure(path, "Ground reaction force, right leg", 2, gt, "Force (body weights)", gm, gs,
-                         have_ref && has_grf[0] && has_grf[1] ? gr : NULL, grs, hs2, &to_m, &to_r, 1, err, n);
+                         have_ref && has_grf[0] && has_grf[1] ? gr : NULL, grs, hs2, &to_m, &to_r, 1, rlab_sd, err, n);
         if (st) return st;
     }
 
@@ -290,7 +352,13 @@ int hw_walker_figures_write_ref(const char *dir, const hw_walker *w, const hw_ga
         if (st) goto done;
     }
 
-    /* ---- animated stick figure and OpenSim files ---- */
+    /* ---- energy, headline, stick figures (static frames and animated), OpenSim files ---- */
+    st = energy_figure(dir, w, tt, nw, r0, dec, err, n);
+    if (st) goto done;
+    st = hw_walker_headline_write(dir, g, ref, grav, err, n);
+    if (st) goto done;
+    st = stick_frames(dir, w, err, n);
+    if (st) goto done;
     st = hw_walker_stick_write(dir, w, err, n);
     if (st) goto done;
     st = hw_walker_opensim_write(dir, w, err, n);
@@ -422,4 +490,70 @@ int hw_walker_stick_write(const char *dir, const hw_walker *w, char *err, size_t
     int st = hw_anim_write(path, &in, err, n);
     free(mem);
     return st;
+}
+
+/* stick_frames.svg: 8 static frames over the last complete stride (right heel strike to the next;
+ * the last 1.2 s when the run has fewer than two), labelled with their percent of the stride. */
+#define NFRAMES 8
+static int stick_frames(const char *dir, const hw_walker *w, char *err, size_t n)
+{
+    const hw_walker_model *m = w->m;
+    const hw_skeleton *sk = &m->skel;
+    int fb[MAX_SEG], fp[MAX_SEG], tb[MAX_SEG], tp[MAX_SEG];
+    int ns = hw_walker_stick_segments(sk, MAX_SEG, fb, fp, tb, tp);
+    if (ns < 1) return hw_errorf(err, n, HW_ERR_INVALID, "stick frames: the skeleton gives %d segments", ns);
+    double t_end = w->rec[w->nrec - 1].t, ta = fmax(w->rec[0].t, t_end - 1.2), tb_ = t_end;
+    int leg = m->ctrl.nlegs > 1 ? 1 : 0, stance = m->ctrl.nmachines ? hw_ctrl_state_index(&m->ctrl, 0, "stance") : -1;
+    double hs[2] = {NAN, NAN}; /* the last two right heel strikes */
+    for (int i = 0; i < w->cd.nlog; i++) {
+        const hw_ctrl_record *e = &w->cd.log[i];
+        if (e->machine == 0 && e->leg == leg && e->to == stance) hs[0] = hs[1], hs[1] = e->t;
+    }
+    int stride = isfinite(hs[0]) && isfinite(hs[1]) && hs[1] > hs[0];
+    if (stride) ta = hs[0], tb_ = hs[1];
+    double seg[NFRAMES * MAX_SEG * 4], ox[NFRAMES];
+    const char *col[NFRAMES * MAX_SEG];
+    char lab[NFRAMES][24];
+    const char *labp[NFRAMES];
+    int r = 0;
+    for (int i = 0; i < NFRAMES; i++) {
+        double ti = ta + (tb_ - ta) * i / NFRAMES;
+        while (r + 1 < w->nrec && w->rec[r + 1].t <= ti + 1e-12) r++;
+        const hw_walker_sample *smp = &w->rec[r];
+        hw_kin k;
+        hw_kin_update(sk, smp->q, smp->qd, &k);
+        ox[i] = smp->q[0];
+        for (int j = 0; j < ns; j++) {
+            double a[2], b[2];
+            seg_end(sk, &k, fb[j], fp[j], a);
+            seg_end(sk, &k, tb[j], tp[j], b);
+            double *o = seg + ((size_t)i * (size_t)ns + (size_t)j) * 4;
+            o[0] = a[0], o[1] = a[1], o[2] = b[0], o[3] = b[1];
+            const char *bn = sk->body[tb[j]].name;
+            size_t L = strlen(bn);
+            col[i * ns + j] = L > 2 && bn[L - 2] == '_' ? (bn[L - 1] == 'r' ? "#d62728" : bn[L - 1] == 'l' ? "#1f77b4" : NULL) : NULL;
+        }
+        if (stride) snprintf(lab[i], sizeof lab[i], "%.0f %%", 100.0 * i / NFRAMES);
+        else snprintf(lab[i], sizeof lab[i], "t = %.2f s", smp->t);
+        labp[i] = lab[i];
+    }
+    char title[160];
+    if (stride)
+        snprintf(title, sizeof title, "%s: one stride, right heel strike at %.2f s to %.2f s (red: right leg)",
+                 m->name, ta, tb_);
+    else snprintf(title, sizeof title, "%s: the last %.2f s (red: right leg)", m->name, tb_ - ta);
+    hw_frames_input in = {0};
+    in.nframes = NFRAMES;
+    in.nseg = ns;
+    in.seg = seg;
+    in.color = col;
+    in.origin_x = ox;
+    in.label = labp;
+    in.title = title;
+    in.width = 960;
+    in.height = 300;
+    in.ground = 1;
+    char path[2048];
+    snprintf(path, sizeof path, "%s/stick_frames.svg", dir);
+    return hw_anim_write_frames(path, &in, err, n);
 }

@@ -231,6 +231,22 @@ static void test_power_sign_check(void **state)
     assert_true(isnan(corr[0]) && isnan(corr[1]) && isnan(corr[2]));
 }
 
+static void test_label(void **state)
+{
+    (void)state;
+    char b[64];
+    hw_refdata_label("Winter DA (1991) Biomechanics and Motor Control of Human Gait, 2nd ed.", b, sizeof b);
+    assert_string_equal(b, "Winter 1991");
+    hw_refdata_label("data/reference/my_lab.csv", b, sizeof b);
+    assert_string_equal(b, "my_lab.csv");
+    hw_refdata_label("Fukuchi et al. 2018, running and walking", b, sizeof b);
+    assert_string_equal(b, "Fukuchi 2018");
+    hw_refdata_label("", b, sizeof b);
+    assert_string_equal(b, "reference");
+    hw_refdata_label("lab data, 12 subjects", b, sizeof b);
+    assert_string_equal(b, "lab data");
+}
+
 static void test_participants(void **state)
 {
     (void)state;
@@ -265,6 +281,7 @@ int main(void)
         cmocka_unit_test(test_other_leg_is_shifted_half_cycle),
         cmocka_unit_test(test_error_paths_name_line_and_column),
         cmocka_unit_test(test_power_sign_check),
+        cmocka_unit_test(test_label),
         cmocka_unit_test(test_participants),
     };
     return cmocka_run_group_tests_name("refdata", tests, NULL, NULL);
