@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "apps/cmds.h"
+#include "report/report.h"
 #include "muscle/muscle.h"
 #include "report/appendix_b_out.h"
 #include "study/appendix_b.h"
@@ -75,7 +76,7 @@ int hw_cmd_energetics(int argc, char **argv)
         fprintf(stderr, "hillwalk energetics: out of memory\n");
     else if (st)
         fprintf(stderr, "hillwalk energetics: the study failed (CE would have to shorten faster than v_max)\n");
-    else if (hw_appendix_b_write_outputs(out, &c, &sw, err, sizeof err))
+    else if (hw_appendix_b_write_outputs(out, &c, &sw, err, sizeof err) || hw_report_build(out, NULL, err, sizeof err))
         fprintf(stderr, "hillwalk energetics: %s\n", err);
     else {
         hw_appendix_b_print_summary(stdout, &c, &sw, out);

@@ -6,7 +6,8 @@
  *
  * Writes into DIR: summary.json (every Table 2.1 number and more), curves.csv, units.csv (per-unit
  * curves), fig2_6a_knee_moment.svg, fig2_7_energies.svg, fig2_8_sequence.svg, fig2_9_unit_power.svg,
- * comparison.md/.csv (this run beside the thesis), and with --table2-2 table2_2.csv/.md.
+ * comparison.md/.csv (this run beside the thesis), report.html (report/report.h), and with --table2-2
+ * table2_2.csv/.md.
  * Exit status: 0 ok, 1 runtime failure, 2 usage error or bad input file. */
 #include <errno.h>
 #include <math.h>
@@ -20,6 +21,7 @@
 #include "apps/progress.h"
 #include "gait/refdata.h"
 #include "report/clamped_out.h"
+#include "report/report.h"
 #include "study/clamped.h"
 
 static const char *const USAGE =
@@ -274,6 +276,10 @@ int hw_cmd_fit(int argc, char **argv)
     if (cst == HW_ERR_NOTFOUND)
         fprintf(stderr, "hillwalk fit: note: %s\n", err);
     else if (cst) {
+        fprintf(stderr, "hillwalk fit: %s\n", err);
+        bad = 1;
+    }
+    if (!bad && hw_report_build(o.out, NULL, err, sizeof err)) {
         fprintf(stderr, "hillwalk fit: %s\n", err);
         bad = 1;
     }

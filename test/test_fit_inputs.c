@@ -1,7 +1,8 @@
 /* `hillwalk fit` says what it took from where: a data file whose joint powers contradict its knee
  * moment (the moment's sign flipped) still fits but warns naming the knee; a file without stride
  * time or speed says which values were used instead; comparison.md names the data set used, never
- * "Winter's" for another one.  The data are Winter's own cycle with powers computed as −M·dθ/dt. */
+ * "Winter's" for another one; fit and energetics write report.html.  The data are Winter's own cycle
+ * with powers computed as −M·dθ/dt. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -95,6 +96,13 @@ static void test_fit_warns_and_names(void **state)
     assert_non_null(md);
     assert_null(strstr(md, "Winter"));
     free(md);
+    /* fit and energetics write report.html themselves */
+    snprintf(path, sizeof path, "%s/a/report.html", dir);
+    assert_true(hwt_count_in_file(path, "<img src=\"fig2_6a_knee_moment.svg\"", NULL) == 1);
+    snprintf(cmd, sizeof cmd, "energetics --points 5 --samples 200 --out %s/e", dir);
+    assert_int_equal(hwt_run(cmd, out, sizeof out), 0);
+    snprintf(path, sizeof path, "%s/e/report.html", dir);
+    assert_true(hwt_count_in_file(path, "<img src=\"energetics.svg\"", NULL) == 1);
     assert_int_equal(hwt_rmtree(dir), 0);
 }
 
