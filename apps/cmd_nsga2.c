@@ -103,8 +103,10 @@ static int on_gen(void *ctx, const hw_nsga2_progress *p)
                            budget, p->failures, p->nfeasible, p->nfront, p->hv, igd);
     char err[256];
     int walkers = l->farm ? hw_farm_slots(l->farm) : l->walkers;
-    if (l->live && hw_progress_publish(l->live, p, walkers, 1.0, err, sizeof err) != 0)
+    if (l->live && hw_progress_publish(l->live, p, walkers, 1.0, err, sizeof err) != 0) {
+        hw_cli_progress_clear(&l->pr);
         fprintf(stderr, "hillwalk nsga2: --live: %s\n", err);
+    }
     return 0;
 }
 
@@ -578,10 +580,13 @@ int hw_cmd_nsga2(int argc, char **argv)
         fprintf(stderr, "hillwalk nsga2: warning: %s\n", err);
     if (hw_report_build(out, NULL, err, sizeof err) != 0)
         fprintf(stderr, "hillwalk nsga2: warning: %s\n", err);
-    if (progress != HW_PROGRESS_OFF)
-        fprintf(stderr, "hillwalk nsga2: %s: %d generations, %ld evaluations, %ld failed, front %d, hv %.6g, "
-                "IGD %.4g; results in %s\n", ce.b.name, hw_nsga2_generation(run), hw_nsga2_evals(run),
-                hw_nsga2_failures(run), lg.nfront, lg.hv, lg.igd, out);
+    if (progress != HW_PROGRESS_OFF) {
+        char ind[96] = "";
+        if (isfinite(lg.hv)) snprintf(ind, sizeof ind, ", hv %.6g", lg.hv);
+        if (isfinite(lg.igd)) snprintf(ind + strlen(ind), sizeof ind - strlen(ind), ", IGD %.4g", lg.igd);
+        fprintf(stderr, "hillwalk nsga2: %s: %d generations, %ld evaluations, %ld failed, front %d%s; results in %s\n",
+                ce.b.name, hw_nsga2_generation(run), hw_nsga2_evals(run), hw_nsga2_failures(run), lg.nfront, ind, out);
+    }
     rc = 0;
 done:
     hw_cli_progress_clear(&lg.pr);
