@@ -6,7 +6,8 @@
  *
  * Writes into DIR: summary.json (every Table 2.1 number and more), curves.csv, units.csv (per-unit
  * curves), fig2_6a_knee_moment.svg, fig2_7_energies.svg, fig2_8_sequence.svg, fig2_9_unit_power.svg,
- * comparison.md/.csv (this run beside the thesis), and with --table2-2 table2_2.csv/.md.
+ * comparison.md/.csv (this run beside the thesis), report.html (report/report.h), and with --table2-2
+ * table2_2.csv/.md.
  * With --participant all: those files per participant in DIR/pN/, and in DIR comparison.md/.csv
  * (Table 2.1 per participant and mean ± SD beside the thesis), fig2_6a_knee_moment_all.svg, with
  * --table2-2 table2_2.csv/.md over the participants, and for a model without an Achilles (Appendix
@@ -25,15 +26,17 @@
 #include <unistd.h>
 
 #include "apps/cmds.h"
+#include "apps/progress.h"
 #include "gait/refdata.h"
 #include "report/clamped_out.h"
 #include "report/clamped_table.h"
+#include "report/report.h"
 #include "study/clamped.h"
 
 static const char *const USAGE =
     "hillwalk fit [--data FILE] [--participant N|all] [--participants FILE] [--model FILE]\n"
     "             [--remove UNIT]... [--seed S] [--ga-pop N] [--ga-gens N] [--local-evals N]\n"
-    "             [--thesis DIR] [--table2-2] [--jobs N] --out DIR\n"
+    "             [--thesis DIR] [--table2-2] [--jobs N] [--progress | --quiet] --out DIR\n"
     "  --data FILE          gait data to fit (default DATA/reference/winter1991_normal.csv)\n"
     "  --participant N|all  participant of Table A.1 whose body is scaled (default 1); all: each\n"
     "                       participant of the file, with the tables as mean +- SD\n"
@@ -48,7 +51,11 @@ static const char *const USAGE =
     "  --table2-2           also refit with each unit removed (Table 2.2)\n"
     "  --jobs N             participants fitted in parallel processes (default 1; results do not\n"
     "                       depend on it)\n"
-    "  --out DIR            output folder (required): summary.json, curves, figures, comparison";
+    "  --progress           a progress line per fit on any stream (default: one updating line on a\n"
+    "                       terminal)\n"
+    "  --quiet              no progress line (the one-line result is always printed)\n"
+    "  --out DIR            output folder (required): summary.json, curves, figures, comparison,\n"
+    "                       report.html";
 
 #define MAX_REMOVE 8
 
@@ -61,6 +68,7 @@ typedef struct fit_opts {
     uint64_t seed;
     int ga_pop, ga_gens, local_evals; /* -1: model file's */
     int table22;
+    hw_cli_progress_mode progress;
 } fit_opts;
 
 static double now_s(void)
@@ -108,6 +116,10 @@ static int write_one(const char *dir, const hw_clamped_run *run, const hw_partic
     if (cst == HW_ERR_NOTFOUND)
         fprintf(stderr, "hillwalk fit: note: %s\n", err);
     else if (cst) {
+        fprintf(stderr, "hillwalk fit: %s\n", err);
+        bad = 1;
+    }
+    if (!bad && hw_report_build(dir, NULL, err, sizeof err)) {
         fprintf(stderr, "hillwalk fit: %s\n", err);
         bad = 1;
     }
@@ -243,6 +255,10 @@ int hw_cmd_fit(int argc, char **argv)
             o.table22 = 1;
             continue;
         }
+        if (strcmp(a, "--progress") == 0 || strcmp(a, "--quiet") == 0) {
+            o.progress = a[2] == 'p' ? HW_PROGRESS_LINES : HW_PROGRESS_OFF;
+            continue;
+        }
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             printf("usage: %s\n", USAGE);
             return 0;
@@ -352,11 +368,37 @@ int hw_cmd_fit(int argc, char **argv)
             rc = 2;
             goto done;
         }
+    /* the data must agree with themselves, and a value taken from elsewhere is said */
+    char warn[1600];
+    if (hw_refdata_check_powers(&ref, NULL, warn, sizeof warn) > 0)
+        for (char *l = warn, *e; l && *l; l = e ? e + 1 : NULL) {
+            e = strchr(l, '\n');
+            fprintf(stderr, "hillwalk fit: warning: %s: %.*s\n", o.data,
+                    e ? (int)(e - l) : (int)strlen(l), l);
+        }
+    if (!(ref.stride_time > 0))
+        fprintf(stderr, "hillwalk fit: note: %s gives no stride time (#! meta stride_time_s=...): "
+                        "using Winter 1991's %.4g s\n", o.data, in[0].stride_time);
+    if (!(ref.speed > 0) && ns == 1)
+        fprintf(stderr, "hillwalk fit: note: %s gives no walking speed (#! meta speed_m_per_s=...): "
+                        "using participant %d's %.4g m/s (Table A.1)\n", o.data, pp[sel[0]].id,
+                        in[0].speed);
+    else if (!(ref.speed > 0))
+        fprintf(stderr, "hillwalk fit: note: %s gives no walking speed (#! meta speed_m_per_s=...): "
+                        "using each participant's Table A.1 speed\n", o.data);
     if (hw_cmd_out_dir("fit", o.out)) {
         rc = 1;
         goto done;
     }
-    if (fit_all(&m, in, ns, &o, fam, secs)) {
+    hw_cli_progress pr;
+    hw_cli_progress_init(&pr, stderr, o.progress);
+    hw_cli_progress_update(&pr, 1, "hillwalk fit: fitting %s to %s for %d participant(s)%s (GA %d x "
+                           "%d, then up to %d local evaluations) ...", o.model, o.data, ns,
+                           o.table22 ? " with Table 2.2" : "", m.fit.ga_pop, m.fit.ga_gens,
+                           m.fit.local_evals);
+    int fst = fit_all(&m, in, ns, &o, fam, secs);
+    hw_cli_progress_clear(&pr);
+    if (fst) {
         rc = 1;
         goto done;
     }
@@ -371,6 +413,7 @@ int hw_cmd_fit(int argc, char **argv)
             snprintf(dir, sizeof dir, "%s", o.out);
         const hw_clamped_run run = {.model_file = o.model,
                                     .data_file = o.data,
+                                    .data_source = ref.source,
                                     .thesis_dir = o.thesis,
                                     .participant = part->id,
                                     .seed = o.seed,
@@ -396,6 +439,7 @@ int hw_cmd_fit(int argc, char **argv)
     if (o.participant == 0) {
         const hw_clamped_run run = {.model_file = o.model,
                                     .data_file = o.data,
+                                    .data_source = ref.source,
                                     .thesis_dir = o.thesis,
                                     .participant = 0,
                                     .seed = o.seed};

@@ -6,8 +6,8 @@
  *   activations.svg muscle activations over the last seconds (both legs), right heel strikes marked
  *   timeline.svg    gait state machines over the last seconds (thesis Fig. 3-8)
  *   stick.svg       animated stick figure with GRF arrows (SMIL; open in a browser)
- *   kinematics.sto  OpenSim coordinates (pelvis_tx/ty/tilt, hip_flexion, knee_angle, ankle_angle; deg)
- *   grf.mot         OpenSim external loads (foot 0 = right, "1_" = left) */
+ *   kinematics.sto, grf.mot, external_loads.xml: OpenSim files mapped onto gait10dof18musc
+ *                   (report/walker_opensim.c) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,14 +17,14 @@
 #include "gait/refdata.h"
 #include "model/walker.h"
 #include "report/anim.h"
-#include "report/opensim.h"
 #include "report/plot.h"
 #include "report/walker_figures.h"
+#include "report/walker_headline.h"
+#include "report/walker_opensim.h"
 
 #define WINDOW_S 4.0   /* s: time-series figures show the last WINDOW_S of the run */
 #define ANIM_FPS 25.0
 #define ANIM_MAX_FRAMES 1000
-#define STO_DT 0.01    /* s between .sto/.mot rows */
 
 static const char *const jname[3] = {"Hip", "Knee", "Ankle"};
 
@@ -42,7 +42,7 @@ static int gait_figure(const char *path, const char *title, int np, const char *
                        const char *ylab, const double *const *mean, const double *const *sd,
                        const double *const *ref, const double *const *ref_sd,
                        const int *has_ref_sd, const double *to_model, const double *to_ref, int zero,
-                       char *err, size_t n)
+                       const char *ref_label, char *err, size_t n)
 {
     double pct[HW_GAIT_POINTS];
     for (int p = 0; p < HW_GAIT_POINTS; p++) pct[p] = p;
@@ -58,7 +58,7 @@ static int gait_figure(const char *path, const char *title, int np, const char *
         c[k].zero_line = zero;
         c[k].legend = k > 0 ? HW_PLOT_LEGEND_NONE : HW_PLOT_LEGEND_BELOW; /* one legend, hiding no curve */
         if (ref) {
-            hw_plot_series *s = hw_plot_add_series(&c[k], "reference", HW_GAIT_POINTS, pct, ref[k]);
+            hw_plot_series *s = hw_plot_add_series(&c[k], ref_label, HW_GAIT_POINTS, pct, ref[k]);
             s->color = "#555555";
             s->dash = "6,3";
             if (ref_sd && has_ref_sd && has_ref_sd[k]) s->sd = ref_sd[k];
@@ -91,6 +91,62 @@ static int leg_of(const char *name, const hw_ctrl *ctrl)
         if (strcmp(u + 1, ctrl->leg[l].name) == 0) return l;
     return -1;
 }
+
+/* energy.svg: metabolic power over the last window (W/kg, central differences of the metabolic
+ * energy), and over the whole run the metabolic energy, the positive CE work and the change of
+ * mechanical (kinetic + potential) energy (J/kg).  tt[nw]: the window's times (samples r0 + r*dec). */
+static int energy_figure(const char *dir, const hw_walker *w, const double *tt, int nw, int r0, int dec,
+                         char *err, size_t n)
+{
+    const hw_walker_model *m = w->m;
+    double mass = m->mass > 0 ? m->mass : 1;
+    int nr = w->nrec;
+    int stride = nr > 2000 ? (nr + 1999) / 2000 : 1, nn = (nr + stride - 1) / stride;
+    double *mem = malloc(sizeof(double) * (4 * (size_t)nn + (size_t)nw));
+    if (!mem) return hw_errorf(err, n, HW_ERR_NOMEM, "energy figure: out of memory");
+    double *pw = mem + 4 * (size_t)nn;
+    for (int r = 0; r < nw; r++) {
+        int a = r0 + r * dec, lo = a - dec < 0 ? 0 : a - dec, hi = a + dec >= nr ? nr - 1 : a + dec;
+        double dt = w->rec[hi].t - w->rec[lo].t;
+        pw[r] = dt > 0 ? (w->rec[hi].metab - w->rec[lo].metab) / dt / mass : (double)NAN;
+    }
+    double *t = mem, *em = t + nn, *wp = em + nn, *mech = wp + nn;
+    for (int i = 0; i < nn; i++) {
+        const hw_walker_sample *s = &w->rec[i * stride];
+        t[i] = s->t;
+        em[i] = s->metab / mass;
+        wp[i] = s->work_pos / mass;
+        mech[i] = (s->energy_mech - w->rec[0].energy_mech) / mass;
+    }
+    hw_plot_chart c[2];
+    hw_plot_chart_init(&c[0], "Metabolic power (last seconds)", "Time (s)", "Power (W/kg)");
+    hw_plot_series *s = hw_plot_add_series(&c[0], "metabolic power", nw, tt, pw);
+    s->color = "#d62728";
+    c[0].legend = HW_PLOT_LEGEND_NONE;
+    c[0].xlim[0] = tt[0];
+    c[0].xlim[1] = tt[nw - 1];
+    hw_plot_chart_init(&c[1], "Energy over the run", "Time (s)", "Energy (J/kg)");
+    c[1].legend = HW_PLOT_LEGEND_INSIDE;
+    c[1].zero_line = 1;
+    hw_plot_add_series(&c[1], "metabolic energy", nn, t, em)->color = "#d62728";
+    hw_plot_add_series(&c[1], "positive CE work", nn, t, wp)->color = "#1f77b4";
+    s = hw_plot_add_series(&c[1], "mechanical energy change", nn, t, mech);
+    s->color = "#2ca02c";
+    s->dash = "5,3";
+    hw_plot_figure f;
+    hw_plot_figure_init(&f, "Energy: metabolic power and mechanical work", 1, 2);
+    f.panel_w = 520;
+    f.panel_h = 300;
+    f.panel[0] = &c[0];
+    f.panel[1] = &c[1];
+    char path[2048];
+    snprintf(path, sizeof path, "%s/energy.svg", dir);
+    int st = hw_plot_figure_write(path, &f, err, n);
+    free(mem);
+    return st;
+}
+
+static int stick_frames(const char *dir, const hw_walker *w, char *err, size_t n);
 
 int hw_walker_figures_write(const char *dir, const hw_walker *w, const hw_gait_summary *g,
                             const char *ref_csv, char *err, size_t n)
@@ -132,6 +188,11 @@ int hw_walker_figures_write_ref(const char *dir, const hw_walker *w, const hw_ga
             }
         }
     }
+    /* every legend names the reference (e.g. "Winter 1991") */
+    char rname[64], rlab[96], rlab_sd[96];
+    hw_refdata_label(have_ref ? ref->source : NULL, rname, sizeof rname);
+    snprintf(rlab, sizeof rlab, "%s (mean)", rname);
+    snprintf(rlab_sd, sizeof rlab_sd, "%s (mean ± SD)", rname);
     double to_m = toe_off(g->grf_mean[1], 0.02), to_r = have_ref && has_grf[1] ? toe_off(ref_grf[1], 0.02) : (double)NAN;
     int have_cycle = g->strides_used > 0;
 
@@ -150,7 +211,7 @@ int hw_walker_figures_write_ref(const char *dir, const hw_walker *w, const hw_ga
         }
         snprintf(path, sizeof path, "%s/angles.svg", dir);
         st = gait_figure(path, "Joint angles, right leg (flexion +, ankle dorsiflexion +)", 3, pt, "Angle (deg)",
-                         am, as, g->have_ref ? ar : NULL, have_ref ? ars : NULL, has_sd, &to_m, &to_r, 0, err, n);
+                         am, as, g->have_ref ? ar : NULL, have_ref ? ars : NULL, has_sd, &to_m, &to_r, 0, rlab_sd, err, n);
         if (st) return st;
         for (int k = 0; k < 3; k++) {
             if (isfinite(g->R_moment[k])) snprintf(tb[k], sizeof tb[k], "%s (R = %.3f)", jname[k], g->R_moment[k]);
@@ -158,7 +219,7 @@ int hw_walker_figures_write_ref(const char *dir, const hw_walker *w, const hw_ga
         }
         snprintf(path, sizeof path, "%s/moments.svg", dir);
         st = gait_figure(path, "Internal joint moments, right leg (extensor / plantarflexor +)", 3, pt,
-                         "Moment (N m/kg)", mm, ms, g->have_ref ? mr : NULL, NULL, NULL, &to_m, &to_r, 1, err, n);
+                         "Moment (N m/kg)", mm, ms, g->have_ref ? mr : NULL, NULL, NULL, &to_m, &to_r, 1, rlab, err, n);
         if (st) return st;
         /* panel 0 vertical (index 1 of the summary's x, y), panel 1 horizontal */
         static const char *const gt[2] = {"Vertical GRF", "Horizontal GRF (forward +)"};
@@ -167,7 +228,7 @@ int hw_walker_figures_write_ref(const char *dir, const hw_walker *w, const hw_ga
         int hs2[2] = {has_grf_sd[1], has_grf_sd[0]};
         snprintf(path, sizeof path, "%s/grf.svg", dir);
         st = gait_figure(path, "Ground reaction force, right leg", 2, gt, "Force (body weights)", gm, gs,
-                         have_ref && has_grf[0] && has_grf[1] ? gr : NULL, grs, hs2, &to_m, &to_r, 1, err, n);
+                         have_ref && has_grf[0] && has_grf[1] ? gr : NULL, grs, hs2, &to_m, &to_r, 1, rlab_sd, err, n);
         if (st) return st;
     }
 
@@ -291,7 +352,13 @@ int hw_walker_figures_write_ref(const char *dir, const hw_walker *w, const hw_ga
         if (st) goto done;
     }
 
-    /* ---- animated stick figure and OpenSim files ---- */
+    /* ---- energy, headline, stick figures (static frames and animated), OpenSim files ---- */
+    st = energy_figure(dir, w, tt, nw, r0, dec, err, n);
+    if (st) goto done;
+    st = hw_walker_headline_write(dir, g, ref, grav, err, n);
+    if (st) goto done;
+    st = stick_frames(dir, w, err, n);
+    if (st) goto done;
     st = hw_walker_stick_write(dir, w, err, n);
     if (st) goto done;
     st = hw_walker_opensim_write(dir, w, err, n);
@@ -425,61 +492,68 @@ int hw_walker_stick_write(const char *dir, const hw_walker *w, char *err, size_t
     return st;
 }
 
-/* ---- OpenSim ---------------------------------------------------------------------------------------- */
-
-int hw_walker_opensim_write(const char *dir, const hw_walker *w, char *err, size_t n)
+/* stick_frames.svg: 8 static frames over the last complete stride (right heel strike to the next;
+ * the last 1.2 s when the run has fewer than two), labelled with their percent of the stride. */
+#define NFRAMES 8
+static int stick_frames(const char *dir, const hw_walker *w, char *err, size_t n)
 {
     const hw_walker_model *m = w->m;
     const hw_skeleton *sk = &m->skel;
-    int nq = sk->nq;
-    int stride = (int)(STO_DT / (m->output_dt > 0 ? m->output_dt : STO_DT) + 0.5);
-    if (stride < 1) stride = 1;
-    int nrow = (w->nrec + stride - 1) / stride;
-    double *mem = malloc(sizeof(double) * (size_t)nrow * (size_t)(1 + nq + 4 + 2));
-    if (!mem) return hw_errorf(err, n, HW_ERR_NOMEM, "OpenSim files: out of memory");
-    double *t = mem, *q = t + nrow, *f = q + (size_t)nrow * (size_t)nq, *cop = f + (size_t)nrow * 4;
-    char names[HW_MAX_Q][HW_NAME_MAX + 16];
-    const char *cn[HW_MAX_Q];
-    static const char *const base[3] = {"pelvis_tx", "pelvis_ty", "pelvis_tilt"};
-    for (int i = 0; i < nq; i++) {
-        if (i < 3) snprintf(names[i], sizeof names[i], "%s", base[i]);
-        else {
-            /* hip_l -> hip_flexion_l, knee_l -> knee_angle_l, ankle_l -> ankle_angle_l (OpenSim gait models;
-             * clinical signs: knee flexion +, as Rajagopal 2015) */
-            const char *jn = sk->body[i - 2].joint_name;
-            const char *u = strrchr(jn, '_');
-            int len = u ? (int)(u - jn) : (int)strlen(jn);
-            const char *kind = strncmp(jn, "hip", 3) == 0 && len == 3 ? "flexion" : "angle";
-            if (u) snprintf(names[i], sizeof names[i], "%.*s_%s%s", len, jn, kind, u);
-            else snprintf(names[i], sizeof names[i], "%s_%s", jn, kind);
-        }
-        cn[i] = names[i];
+    int fb[MAX_SEG], fp[MAX_SEG], tb[MAX_SEG], tp[MAX_SEG];
+    int ns = hw_walker_stick_segments(sk, MAX_SEG, fb, fp, tb, tp);
+    if (ns < 1) return hw_errorf(err, n, HW_ERR_INVALID, "stick frames: the skeleton gives %d segments", ns);
+    double t_end = w->rec[w->nrec - 1].t, ta = fmax(w->rec[0].t, t_end - 1.2), tb_ = t_end;
+    int leg = m->ctrl.nlegs > 1 ? 1 : 0, stance = m->ctrl.nmachines ? hw_ctrl_state_index(&m->ctrl, 0, "stance") : -1;
+    double hs[2] = {NAN, NAN}; /* the last two right heel strikes */
+    for (int i = 0; i < w->cd.nlog; i++) {
+        const hw_ctrl_record *e = &w->cd.log[i];
+        if (e->machine == 0 && e->leg == leg && e->to == stance) hs[0] = hs[1], hs[1] = e->t;
     }
-    int two = m->ctrl.nlegs == 2, nfeet = two ? 2 : 1;
-    for (int r = 0; r < nrow; r++) {
-        const hw_walker_sample *s = &w->rec[r * stride];
-        t[r] = s->t;
-        for (int i = 0; i < nq; i++) {
-            double v = s->q[i];
-            if (i == 2) v /= HW_DEG;
-            else if (i >= 3) v = (sk->body[i - 2].joint_sign * v + sk->body[i - 2].joint_offset) / HW_DEG;
-            q[(size_t)r * (size_t)nq + (size_t)i] = v;
+    int stride = isfinite(hs[0]) && isfinite(hs[1]) && hs[1] > hs[0];
+    if (stride) ta = hs[0], tb_ = hs[1];
+    double seg[NFRAMES * MAX_SEG * 4], ox[NFRAMES];
+    const char *col[NFRAMES * MAX_SEG];
+    char lab[NFRAMES][24];
+    const char *labp[NFRAMES];
+    int r = 0;
+    for (int i = 0; i < NFRAMES; i++) {
+        double ti = ta + (tb_ - ta) * i / NFRAMES;
+        while (r + 1 < w->nrec && w->rec[r + 1].t <= ti + 1e-12) r++;
+        const hw_walker_sample *smp = &w->rec[r];
+        hw_kin k;
+        hw_kin_update(sk, smp->q, smp->qd, &k);
+        ox[i] = smp->q[0];
+        for (int j = 0; j < ns; j++) {
+            double a[2], b[2];
+            seg_end(sk, &k, fb[j], fp[j], a);
+            seg_end(sk, &k, tb[j], tp[j], b);
+            double *o = seg + ((size_t)i * (size_t)ns + (size_t)j) * 4;
+            o[0] = a[0], o[1] = a[1], o[2] = b[0], o[3] = b[1];
+            const char *bn = sk->body[tb[j]].name;
+            size_t L = strlen(bn);
+            col[i * ns + j] = L > 2 && bn[L - 2] == '_' ? (bn[L - 1] == 'r' ? "#d62728" : bn[L - 1] == 'l' ? "#1f77b4" : NULL) : NULL;
         }
-        /* foot 0 = right leg (leg index 1), foot 1 = left, as OpenSim's example external loads */
-        for (int k = 0; k < nfeet; k++) {
-            int l = two ? 1 - k : 0;
-            f[r * 2 * nfeet + 2 * k] = s->grf[l][0];
-            f[r * 2 * nfeet + 2 * k + 1] = s->grf[l][1];
-            cop[r * nfeet + k] = s->cop[l];
-        }
+        if (stride) snprintf(lab[i], sizeof lab[i], "%.0f %%", 100.0 * i / NFRAMES);
+        else snprintf(lab[i], sizeof lab[i], "t = %.2f s", smp->t);
+        labp[i] = lab[i];
     }
+    char title[160];
+    if (stride)
+        snprintf(title, sizeof title, "%s: one stride, right heel strike at %.2f s to %.2f s (red: right leg)",
+                 m->name, ta, tb_);
+    else snprintf(title, sizeof title, "%s: the last %.2f s (red: right leg)", m->name, tb_ - ta);
+    hw_frames_input in = {0};
+    in.nframes = NFRAMES;
+    in.nseg = ns;
+    in.seg = seg;
+    in.color = col;
+    in.origin_x = ox;
+    in.label = labp;
+    in.title = title;
+    in.width = 960;
+    in.height = 300;
+    in.ground = 1;
     char path[2048];
-    snprintf(path, sizeof path, "%s/kinematics.sto", dir);
-    int st = hw_opensim_write_table(path, "hillwalk kinematics", 1, nrow, t, nq, cn, q, err, n);
-    if (!st) {
-        snprintf(path, sizeof path, "%s/grf.mot", dir);
-        st = hw_opensim_write_grf(path, nrow, t, nfeet, f, cop, err, n);
-    }
-    free(mem);
-    return st;
+    snprintf(path, sizeof path, "%s/stick_frames.svg", dir);
+    return hw_anim_write_frames(path, &in, err, n);
 }
