@@ -217,7 +217,7 @@ static void test_three_workers_give_the_serial_front(void **state)
     run_serial(f, "--pop 20 --generations 6");
     pid_t w[3] = {start_worker(f, "w1", NULL), start_worker(f, "w2", NULL), start_worker(f, "w3", NULL)};
     for (int i = 0; i < 3; i++) {
-        char log[16];
+        char log[32];
         snprintf(log, sizeof log, "w%d.log", i + 1);
         assert_true(wait_for_text(f, log, "waiting for studies", 10.0));
     }
