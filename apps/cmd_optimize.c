@@ -1,16 +1,162 @@
-/* hillwalk optimize — not implemented in this version (see the issue tracker). */
+/* hillwalk optimize — an NSGA-II study over walker model parameters (study/study.h): the study
+ * file's settings, some overridden by options; the result files in --out; the optimum simulated
+ * again into --out/optimal/ by the `simulate` code path (apps/simulate.h). */
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "apps/cmds.h"
+#include "apps/simulate.h"
+#include "study/study.h"
+
+/* Without the "usage: " prefix: hw_cmd_usage_error and --help add it. */
+static const char USAGE[] =
+    "hillwalk optimize --study FILE --out DIR [--pop N] [--generations G] [--seed S]\n"
+    "                         [--workers W|auto] [--ref FILE] [--duration S] [--timeout SEC]\n"
+    "                         [--resume] [--force] [--quiet]\n"
+    "  --study FILE     study file (format: study/study_load.c; example\n"
+    "                   data/studies/gh2010_reflex.yaml)\n"
+    "  --out DIR        result folder: front.csv, archive.csv (every walker), evaluations.csv,\n"
+    "                   log.csv, optimal.yaml, optimal/ (its run folder), summary.json,\n"
+    "                   checkpoint.txt and identity.txt (for --resume)\n"
+    "  --pop N, --generations G, --seed S    override the study file's (N even, >= 4)\n"
+    "  --workers W      worker processes (default auto: one per core; 0 = serial in-process)\n"
+    "  --ref FILE       reference gait cycle for R (default: the study's, else\n"
+    "                   data/reference/winter1991_normal.csv)\n"
+    "  --duration S     simulated time per walk, s (default: the study's, else the model's)\n"
+    "  --timeout SEC    kill an evaluation after SEC s of wall clock (it counts as failed)\n"
+    "  --resume         continue the study checkpointed in DIR (same study, model, params,\n"
+    "                   reference, sizes, seed and budget, else refused)\n"
+    "  --force          start afresh in a DIR that holds another run's checkpoint\n"
+    "  --quiet          no progress line (one updating line on a terminal, else one per generation)\n"
+    "exit status: 0 the study ran and its results were written (with or without a walker in the\n"
+    "  speed window: see summary.json \"optimal\"); 1 runtime failure (unreadable or invalid study,\n"
+    "  model, params or reference file, with file:line; a refused --resume or overwrite; an\n"
+    "  unwritable DIR); 2 usage error\n";
 
 int hw_cmd_optimize(int argc, char **argv)
 {
-    for (int i = 1; i < argc; i++)
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            printf("usage: hillwalk optimize (not implemented in this version: NSGA-II optimisation of a walking model)\n");
+    const char *cmd = "optimize", *study = NULL, *out = NULL, *ref = NULL;
+    long pop = -1, gens = -1, seed = -1, workers = -1;
+    double duration = 0.0, timeout = 0.0;
+    int resume = 0, force = 0, quiet = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        int bad = 0;
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            printf("usage: %s", USAGE);
             return 0;
-        }
-    fprintf(stderr, "hillwalk optimize: not implemented in this version\n");
-    return 2;
+        } else if (strcmp(a, "--resume") == 0) {
+            resume = 1;
+            continue;
+        } else if (strcmp(a, "--force") == 0) {
+            force = 1;
+            continue;
+        } else if (strcmp(a, "--quiet") == 0) {
+            quiet = 1;
+            continue;
+        } else if (v == NULL)
+            return hw_cmd_usage_error(cmd, USAGE, "unknown option '%s' or missing value", a);
+        else if (strcmp(a, "--study") == 0)
+            study = v;
+        else if (strcmp(a, "--out") == 0)
+            out = v;
+        else if (strcmp(a, "--ref") == 0)
+            ref = v;
+        else if (strcmp(a, "--pop") == 0)
+            bad = hw_cmd_parse_long(v, 4, 100000, &pop) || pop % 2 != 0;
+        else if (strcmp(a, "--generations") == 0)
+            bad = hw_cmd_parse_long(v, 1, 1000000, &gens);
+        else if (strcmp(a, "--seed") == 0)
+            bad = hw_cmd_parse_long(v, 0, 0x7fffffffffffffffL, &seed);
+        else if (strcmp(a, "--workers") == 0) {
+            if (strcmp(v, "auto") == 0)
+                workers = -1;
+            else
+                bad = hw_cmd_parse_long(v, 0, 4096, &workers);
+        } else if (strcmp(a, "--duration") == 0)
+            bad = hw_cmd_parse_double(v, &duration) || !hw_walker_duration_ok(duration);
+        else if (strcmp(a, "--timeout") == 0)
+            bad = hw_cmd_parse_double(v, &timeout) || !(timeout > 0);
+        else
+            return hw_cmd_usage_error(cmd, USAGE, "unknown option '%s'", a);
+        if (bad)
+            return hw_cmd_usage_error(cmd, USAGE, "bad value '%s' for %s", v, a);
+        i++;
+    }
+    if (!study)
+        return hw_cmd_usage_error(cmd, USAGE, "--study is required");
+    if (!out)
+        return hw_cmd_usage_error(cmd, USAGE, "--out is required");
+    if (resume && force)
+        return hw_cmd_usage_error(cmd, USAGE, "give --resume or --force, not both");
+
+    static hw_study s; /* 80 kB: not on the stack; one study per process */
+    char err[2048];
+    if (hw_study_load(&s, study, err, sizeof err) != 0) {
+        fprintf(stderr, "hillwalk optimize: %s\n", err);
+        return 1;
+    }
+    if (pop > 0)
+        s.pop = (int)pop;
+    if (gens > 0)
+        s.generations = (int)gens;
+    if (seed >= 0)
+        s.seed = (uint64_t)seed;
+    if (duration > 0)
+        s.duration = duration;
+    if (ref) {
+        if (strlen(ref) >= sizeof s.ref)
+            return hw_cmd_usage_error(cmd, USAGE, "--ref: path too long");
+        snprintf(s.ref, sizeof s.ref, "%s", ref);
+    }
+    if (hw_mkdirs(out) != 0 || access(out, W_OK | X_OK) != 0) {
+        fprintf(stderr, "hillwalk optimize: --out: cannot create or write '%s'\n", out);
+        return 1;
+    }
+    hw_study_run_def def = hw_study_default_run_def();
+    def.out = out;
+    def.workers = (int)workers;
+    def.timeout = timeout;
+    def.resume = resume;
+    def.force = force;
+    def.progress = quiet ? NULL : stderr;
+    def.progress_tty = isatty(STDERR_FILENO);
+    def.program = "hillwalk optimize 1";
+    static hw_study_run_result res;
+    if (hw_study_optimize(&s, &def, &res, err, sizeof err) != 0) {
+        fprintf(stderr, "hillwalk optimize: %s\n", err);
+        return 1;
+    }
+    char path[4096], opt_dir[4096], params[4096];
+    static hw_gait_summary g;
+    int have_g = 0;
+    if (res.have_optimal) {
+        snprintf(opt_dir, sizeof opt_dir, "%s/optimal", out);
+        snprintf(params, sizeof params, "%s/optimal.yaml", out);
+        hw_simulate_req rq = {s.model, params, s.ref, opt_dir, NULL, 0.0, 0.0, 0.0, 0, 1,
+                              quiet ? NULL : stdout, cmd};
+        if (!quiet)
+            printf("optimum (generation %d, evaluation %d; COT %s the band [%g, %g]), simulated "
+                   "again into %s:\n", res.optimal_generation, res.optimal_index,
+                   res.optimal_in_band ? "inside" : "OUTSIDE", s.cot_lo, s.cot_hi, opt_dir);
+        if (hw_simulate_run(&rq, &g) != 0)
+            return 1;
+        have_g = 1;
+    }
+    snprintf(path, sizeof path, "%s/summary.json", out);
+    if (hw_study_write_summary(path, &s, &def, &res, have_g ? &g : NULL, err, sizeof err) != 0) {
+        fprintf(stderr, "hillwalk optimize: %s\n", err);
+        return 1;
+    }
+    if (!res.have_optimal)
+        fprintf(stderr, "hillwalk optimize: warning: no walker reached the duration inside the "
+                "speed window; no optimal.yaml\n");
+    if (!quiet)
+        fprintf(stderr, "hillwalk optimize: %s: %d generations, %ld evaluations (%ld walkers, %ld "
+                "in the speed window, %ld fallers, %ld failed); results in %s\n", s.name,
+                res.generations, res.evals, res.walkers, res.feasible, res.fallers, res.failures,
+                out);
+    return 0;
 }

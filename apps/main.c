@@ -17,7 +17,7 @@ static const command commands[] = {
     {"fit", hw_cmd_fit, "kinematically clamped model fitted to gait data (Chapter 2)"},
     {"energetics", hw_cmd_energetics, "single Hill MTU energetics vs series stiffness (Appendix B)"},
     {"nsga2", hw_cmd_nsga2, "run NSGA-II on a benchmark problem (ZDT, DTLZ, constrained)"},
-    {"optimize", hw_cmd_optimize, "NSGA-II optimisation of a walking model (Chapter 3) (not implemented yet)"},
+    {"optimize", hw_cmd_optimize, "NSGA-II study over the parameters of a walker model (Chapter 3)"},
     {"worker", hw_cmd_worker, "evaluate a farm's tasks on a DDS domain (nsga2 --farm)"},
     {"monitor", hw_cmd_monitor, "live view of simulations and optimisations on a DDS domain (not implemented yet)"},
     {"sweep", hw_cmd_sweep, "robustness map: walks over a grid of a parameter or a gain scale"},

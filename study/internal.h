@@ -1,0 +1,61 @@
+/* study internal: the evaluation record files shared by optimize.c, study_csv.c and study_out.c. */
+#ifndef HW_STUDY_INTERNAL_H
+#define HW_STUDY_INTERNAL_H
+
+#include <stdio.h>
+
+#include "nsga2/nsga2.h"
+#include "study/study.h"
+
+/* evaluations.csv / archive.csv / front.csv rows: generation, index, status (nsga2 kind string),
+ * outcome (walker outcome name, "-" for a failed evaluation), then the numeric columns:
+ * the nvar physical parameters, the nobj objectives, cv, v_fall, v_speed and aux[1 ..
+ * HW_STUDY_NAUX) (study.h order: steady, time, distance, D, N, strides, speed, cot_metab, cot_mech,
+ * R_hip, R_knee, R_ankle, R_mean, R_moment_mean, cost1).  Numbers "%.17g" (exact round trip). */
+#define HW_STUDY_NFIXED 3                 /* cv, v_fall, v_speed */
+#define HW_STUDY_NUMCOLS(s) ((s)->nvar + (s)->nobj + HW_STUDY_NFIXED + HW_STUDY_NAUX - 1)
+
+typedef struct hw_study_row {
+    int gen, idx;
+    int ok;          /* status "ok" */
+    int outcome;     /* hw_walker_outcome, -1 for a failed evaluation */
+    double *v;       /* (HW_STUDY_NUMCOLS) into hw_study_rows.data */
+} hw_study_row;
+
+typedef struct hw_study_rows {
+    int n, cap, ncols;
+    hw_study_row *row;
+    double *data;
+} hw_study_rows;
+
+void hw_study_csv_header(FILE *fp, const hw_study *s);
+/* One row: x (nvar physical), f (nobj), cvs (cv, v_fall, v_speed), aux (HW_STUDY_NAUX); status is
+ * the nsga2 evaluation status; for a failed one the numbers after x are written as nan. */
+void hw_study_csv_row(FILE *fp, const hw_study *s, int gen, int idx, int status, const double *x,
+                      const double *f, const double *cvs, const double *aux);
+/* Keep the header and the complete rows of generations <= maxgen (a run killed while writing
+ * leaves a partial last line; a resumed run re-evaluates the later generations).  A missing file
+ * with maxgen < 0 is fine.  0 or HW_ERR_IO / HW_ERR_PARSE (a header other than this study's). */
+int hw_study_csv_truncate(const char *path, const hw_study *s, int maxgen, char *err, size_t n);
+/* Read every row of a record file.  0 or HW_ERR_IO / HW_ERR_PARSE ("file:line: ...") /
+ * HW_ERR_NOMEM.  Free with hw_study_rows_free. */
+int hw_study_csv_load(const char *path, const hw_study *s, hw_study_rows *rows, char *err, size_t n);
+void hw_study_rows_free(hw_study_rows *rows);
+
+/* Numeric column offsets within hw_study_row.v. */
+static inline int hw_study_col_f(const hw_study *s) { return s->nvar; }
+static inline int hw_study_col_cv(const hw_study *s) { return s->nvar + s->nobj; }
+/* aux[k] (k >= 1) of study.h's packing */
+static inline int hw_study_col_aux(const hw_study *s, int k)
+{
+    return s->nvar + s->nobj + HW_STUDY_NFIXED + k - 1;
+}
+
+/* Outputs of a finished run (study_out.c): front.csv from the final population, the optimum
+ * from every walker in rows, optimal.yaml (with run.duration = duration, s).  res gets front_size,
+ * hv and the optimum. */
+int hw_study_write_results(const char *dir, const hw_study *s, double duration,
+                           const hw_nsga2_pop *pop, const hw_study_rows *rows,
+                           hw_study_run_result *res, char *err, size_t n);
+
+#endif

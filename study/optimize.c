@@ -1,0 +1,630 @@
+/* hillwalk — running a study: NSGA-II (constrained domination) over the nsga2 process pool, a
+ * checkpoint every generation, the evaluation record files, progress (study/study.h).
+ *
+ * The genes are the parameters normalised to [0, 1] by their bounds (CH3-SPEC §4.1).  Each
+ * evaluation returns, besides the objectives and the two constraints (fall, speed window), the
+ * gait measures of study.h's packing; they travel through the pool as extra constraint slots of an
+ * enlarged problem and are taken off by this file's evaluator before NSGA-II sees the batch, so the
+ * record files hold every evaluation's measures whatever process evaluated it.
+ *
+ * Resume: the checkpoint holds the population; the record files are cut back to the checkpoint's
+ * generation (a run killed inside a generation re-evaluates it, with the same results), so a resumed
+ * study ends with the same files as an uninterrupted one.  identity.txt records what the study's
+ * results depend on; --resume refuses a checkpoint of another identity and a new run refuses to
+ * overwrite another's checkpoint unless forced. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "core/doc.h"
+#include "nsga2/nsga2.h"
+#include "study/internal.h"
+
+#define NCON 2
+
+typedef struct opt {
+    const hw_study *s;
+    const hw_study_run_def *def;
+    hw_study_eval ev;
+    hw_nsga2 *run;
+    hw_nsga2_evaluator inner;
+    hw_nsga2_problem prob_aux;
+    int ncon_aux;
+    double *fbuf, *gbuf;
+    int cap;
+    FILE *evals_fp, *arch_fp, *log_fp;
+    long walkers, steady, feasible, fallers;
+    double t0;
+    int gen0;
+    int tty_line;      /* an updating progress line is open */
+} opt;
+
+hw_study_run_def hw_study_default_run_def(void)
+{
+    hw_study_run_def d;
+    memset(&d, 0, sizeof d);
+    d.workers = -1;
+    d.program = "hillwalk optimize";
+    return d;
+}
+
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* ---- evaluation -------------------------------------------------------------------------------- */
+
+/* The pool's evaluation function: u (nvar genes) → f (nobj), g (NCON + HW_STUDY_NAUX). */
+static int eval_fn(void *ctx, const double *u, double *f, double *g)
+{
+    const hw_study_eval *e = ctx;
+    double x[HW_STUDY_MAX_VARS];
+    hw_study_denormalise(e->s, u, x);
+    hw_study_result r;
+    char err[256];
+    int st = hw_study_evaluate(e, x, &r, err, sizeof err);
+    if (st)
+        return st;
+    memcpy(f, r.f, sizeof *f * (size_t)e->s->nobj);
+    g[0] = -r.v_fall;
+    g[1] = -r.v_speed;
+    hw_study_result_pack(&r, g + NCON);
+    return 0;
+}
+
+static int ensure(opt *o, int n)
+{
+    if (n <= o->cap)
+        return 0;
+    const hw_study *s = o->s;
+    double *f = realloc(o->fbuf, sizeof *f * (size_t)n * (size_t)s->nobj);
+    if (f)
+        o->fbuf = f;
+    double *g = realloc(o->gbuf, sizeof *g * (size_t)n * (size_t)o->ncon_aux);
+    if (g)
+        o->gbuf = g;
+    if (!f || !g)
+        return HW_ERR_NOMEM;
+    o->cap = n;
+    return 0;
+}
+
+/* NSGA-II's evaluator: the inner one (pool or serial) on the enlarged problem; the measures go to
+ * the record files, objectives and constraints to NSGA-II. */
+static int study_batch(void *ctx, const hw_nsga2_problem *prob, int n, const double *x, double *f,
+                       double *g, int *status)
+{
+    opt *o = ctx;
+    const hw_study *s = o->s;
+    if (ensure(o, n) != 0)
+        return HW_ERR_NOMEM;
+    memset(o->gbuf, 0, sizeof *o->gbuf * (size_t)n * (size_t)o->ncon_aux);
+    int st = o->inner.eval_batch(o->inner.ctx, &o->prob_aux, n, x, o->fbuf, o->gbuf, status);
+    if (st)
+        return st;
+    int gen = hw_nsga2_generation(o->run) + 1;
+    for (int i = 0; i < n; i++) {
+        const double *gi = o->gbuf + (size_t)i * o->ncon_aux, *aux = gi + NCON;
+        memcpy(f + (size_t)i * s->nobj, o->fbuf + (size_t)i * s->nobj, sizeof *f * (size_t)s->nobj);
+        memcpy(g + (size_t)i * prob->ncon, gi, sizeof *g * NCON);
+        double xp[HW_STUDY_MAX_VARS], cvs[3] = {-gi[0] - gi[1], -gi[0], -gi[1]};
+        hw_study_denormalise(s, x + (size_t)i * s->nvar, xp);
+        int ok = status[i] == HW_NSGA2_EVAL_OK;
+        hw_study_csv_row(o->evals_fp, s, gen, i, status[i], xp, f + (size_t)i * s->nobj, cvs, aux);
+        if (ok && (int)aux[0] == HW_WALKER_COMPLETED) {
+            hw_study_csv_row(o->arch_fp, s, gen, i, status[i], xp, f + (size_t)i * s->nobj, cvs,
+                             aux);
+            o->walkers++;
+            o->steady += aux[1] != 0.0;
+            o->feasible += cvs[0] == 0.0;
+        } else if (ok)
+            o->fallers++;
+    }
+    if (fflush(o->evals_fp) != 0 || fflush(o->arch_fp) != 0)
+        return HW_ERR_IO;
+    return 0;
+}
+
+/* Gene u with lo + u (hi − lo) == x exactly where a few ulps of u allow it (the seed at the starts
+ * evaluates the starts themselves), else the nearest. */
+static double gene_of(const hw_study_var *v, double x)
+{
+    double r = v->hi - v->lo;
+    if (!(r > 0))
+        return 0.0;
+    double u = fmin(1.0, fmax(0.0, (x - v->lo) / r));
+    double best = u, err = fabs(v->lo + u * r - x);
+    double dn = u, up = u;
+    for (int k = 0; k < 8 && err > 0; k++) {
+        dn = nextafter(dn, 0.0);
+        up = nextafter(up, 1.0);
+        double c[2] = {dn, up};
+        for (int j = 0; j < 2; j++) {
+            double e = fabs(v->lo + c[j] * r - x);
+            if (e < err) {
+                err = e;
+                best = c[j];
+            }
+        }
+    }
+    return best;
+}
+
+/* Initial population: uniform in the bounds, then the first round(fraction N) individuals at the
+ * starts (the first exactly, the others scattered by ± spread of each range). */
+static void init_seeded(void *ctx, const hw_nsga2_config *cfg, const hw_nsga2_problem *prob,
+                        const hw_nsga2_rand *r, int n, double *x)
+{
+    const hw_study *s = ctx;
+    hw_nsga2_init_uniform(NULL, cfg, prob, r, n, x);
+    int k = (int)floor(s->seed_fraction * n + 0.5);
+    for (int i = 0; i < k && i < n; i++)
+        for (int j = 0; j < s->nvar; j++) {
+            const hw_study_var *v = &s->var[j];
+            if (!v->has_start)
+                continue;
+            double u = gene_of(v, v->x0);
+            if (i > 0)
+                u = fmin(1.0, fmax(0.0, u + s->seed_spread * (2.0 * r->uniform(r->ctx) - 1.0)));
+            x[(size_t)i * s->nvar + j] = u;
+        }
+}
+
+/* ---- progress and log -------------------------------------------------------------------------- */
+
+static void fmt_time(char *b, size_t n, double t)
+{
+    if (!isfinite(t) || t < 0)
+        snprintf(b, n, "?");
+    else if (t < 60)
+        snprintf(b, n, "%.0fs", t);
+    else if (t < 3600)
+        snprintf(b, n, "%dm%02ds", (int)(t / 60), (int)fmod(t, 60));
+    else
+        snprintf(b, n, "%dh%02dm", (int)(t / 3600), (int)fmod(t / 60, 60));
+}
+
+static int on_gen(void *ctx, const hw_nsga2_progress *p)
+{
+    opt *o = ctx;
+    const hw_study *s = o->s;
+    fprintf(o->log_fp, "%d,%ld,%ld,%ld,%ld,%ld,%ld,%d,%d", p->generation, p->evals, p->failures,
+            o->walkers, o->steady, o->feasible, o->fallers, p->nfeasible, p->nfront);
+    for (int j = 0; j < s->nobj; j++)
+        fprintf(o->log_fp, isfinite(p->best[j]) ? ",%.17g" : ",nan", p->best[j]);
+    fprintf(o->log_fp, ",%.17g\n", p->hv);
+    fflush(o->log_fp);
+    FILE *pf = o->def->progress;
+    if (!pf)
+        return 0;
+    double el = now_s() - o->t0;
+    int done = p->generation - o->gen0, left = s->generations - p->generation;
+    char te[32], tl[32], line[512];
+    fmt_time(te, sizeof te, el);
+    fmt_time(tl, sizeof tl, done > 0 ? el / done * left : (double)NAN);
+    int k = snprintf(line, sizeof line, "%s: gen %d/%d  evals %ld  walkers %ld (%ld in window)  best",
+                     s->name, p->generation, s->generations, p->evals, o->walkers, o->feasible);
+    for (int j = 0; j < s->nobj && k > 0 && (size_t)k < sizeof line; j++) {
+        int ob = s->obj[j];
+        const char *lab = ob == HW_STUDY_COT_METAB ? "COT" : ob == HW_STUDY_COT_MECH ? "COTmech"
+                          : ob == HW_STUDY_ONE_MINUS_R ? "R" : "Rmoment";
+        double v = ob == HW_STUDY_ONE_MINUS_R || ob == HW_STUDY_ONE_MINUS_R_MOMENT ? 1.0 - p->best[j]
+                                                                                 : p->best[j];
+        k += snprintf(line + k, sizeof line - (size_t)k, isfinite(p->best[j]) ? " %s %.4f" : " %s -",
+                      lab, v);
+    }
+    if (k > 0 && (size_t)k < sizeof line)
+        snprintf(line + k, sizeof line - (size_t)k, "  hv %.4g  %s elapsed, %s left", p->hv, te,
+                 left > 0 ? tl : "0s");
+    if (o->def->progress_tty) {
+        fprintf(pf, "\r%s\033[K", line);
+        o->tty_line = 1;
+    } else
+        fprintf(pf, "%s\n", line);
+    fflush(pf);
+    return 0;
+}
+
+static void log_header(FILE *fp, const hw_study *s)
+{
+    fprintf(fp, "generation,evals,failures,walkers,steady,in_window,fallers,pop_feasible,front");
+    for (int j = 0; j < s->nobj; j++)
+        fprintf(fp, ",best_%s", hw_study_obj_name(s->obj[j]));
+    fprintf(fp, ",hv\n");
+}
+
+/* Cut log.csv back to generations <= gen (header kept); 0 or -1. */
+static int truncate_log(const char *path, int gen)
+{
+    FILE *fp = fopen(path, "r");
+    if (!fp)
+        return -1;
+    char *keep = NULL, *line = NULL;
+    size_t nkeep = 0, cap = 0;
+    ssize_t len;
+    int first = 1, ok = 1;
+    while (ok && (len = getline(&line, &cap, fp)) > 0) {
+        if (line[len - 1] != '\n' || (!first && atoi(line) > gen))
+            continue;
+        first = 0;
+        char *nk = realloc(keep, nkeep + (size_t)len);
+        if (!nk)
+            ok = 0;
+        else {
+            keep = nk;
+            memcpy(keep + nkeep, line, (size_t)len);
+            nkeep += (size_t)len;
+        }
+    }
+    fclose(fp);
+    free(line);
+    if (ok && (fp = fopen(path, "w")) != NULL) {
+        ok = nkeep == 0 || fwrite(keep, 1, nkeep, fp) == nkeep;
+        ok &= fclose(fp) == 0;
+    } else
+        ok = 0;
+    free(keep);
+    return ok ? 0 : -1;
+}
+
+/* ---- identity ---------------------------------------------------------------------------------- */
+
+static uint64_t fnv(uint64_t h, const void *p, size_t n)
+{
+    const unsigned char *b = p;
+    for (size_t i = 0; i < n; i++) {
+        h ^= b[i];
+        h *= UINT64_C(0x100000001b3);
+    }
+    return h;
+}
+
+static int hash_file(uint64_t *h, const char *path, char *err, size_t n)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return hw_errorf(err, n, HW_ERR_IO, "%s: %s", path, strerror(errno));
+    unsigned char buf[8192];
+    size_t k;
+    while ((k = fread(buf, 1, sizeof buf, fp)) > 0)
+        *h = fnv(*h, buf, k);
+    int bad = ferror(fp);
+    fclose(fp);
+    return bad ? hw_errorf(err, n, HW_ERR_IO, "%s: read error", path) : 0;
+}
+
+/* Content hash of the study file, the model file and its includes, the base params and the
+ * reference curves. */
+static int study_hash(const hw_study *s, uint64_t *h, char *err, size_t n)
+{
+    *h = UINT64_C(0xcbf29ce484222325);
+    int st;
+    if ((st = hash_file(h, s->path, err, n)) || (st = hash_file(h, s->model, err, n)) ||
+        (s->params[0] && (st = hash_file(h, s->params, err, n))) ||
+        (st = hash_file(h, s->ref, err, n)))
+        return st;
+    hw_doc *doc = hw_doc_load(s->model, err, n);
+    if (!doc)
+        return HW_ERR_IO;
+    const hw_node *inc = hw_node_get(hw_doc_root(doc), "include");
+    const char *slash = strrchr(s->model, '/');
+    for (int i = 0; st == 0 && inc && i < hw_node_size(inc); i++) {
+        const char *f = hw_node_scalar(hw_node_at(inc, i));
+        char full[2 * HW_STUDY_PATH];
+        if (!f)
+            continue;
+        if (f[0] == '/' || !slash)
+            snprintf(full, sizeof full, "%s", f);
+        else
+            snprintf(full, sizeof full, "%.*s%s", (int)(slash - s->model + 1), s->model, f);
+        st = hash_file(h, full, err, n);
+    }
+    hw_doc_destroy(&doc);
+    return st;
+}
+
+/* The identity as "key value" lines into buf (malloc'd). */
+static char *identity_text(const opt *o, uint64_t hash)
+{
+    const hw_study *s = o->s;
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *m = open_memstream(&buf, &len);
+    if (!m)
+        return NULL;
+    fprintf(m, "program %s\nstudy %s\nhash %016llx\n", o->def->program ? o->def->program : "",
+            s->name, (unsigned long long)hash);
+    fprintf(m, "sizes %d %d %d %d\n", s->pop, s->nvar, s->nobj, NCON);
+    fprintf(m, "generations %d\nseed %llu\n", s->generations, (unsigned long long)s->seed);
+    fprintf(m, "operators sbx %a %a pm %a %a\n", s->pc, s->eta_c, s->pm, s->eta_m);
+    fprintf(m, "seeding %a %a\n", s->seed_fraction, s->seed_spread);
+    fprintf(m, "duration %a\nleg_length %a\n", o->ev.model->duration, o->ev.leg_length);
+    fprintf(m, "speed_window %d %a %a\n", s->speed_on, s->speed_lo, s->speed_hi);
+    fprintf(m, "falls %a %a %a\n", s->fall_base, s->fall_scale, s->fall_min_progress);
+    fprintf(m, "objectives");
+    for (int j = 0; j < s->nobj; j++)
+        fprintf(m, " %s %a", hw_study_obj_name(s->obj[j]), s->hv_ref[j]);
+    fprintf(m, "\nparameters");
+    for (int i = 0; i < s->nvar; i++)
+        fprintf(m, " %s %a %a", s->var[i].key, s->var[i].lo, s->var[i].hi);
+    fputc('\n', m);
+    if (fclose(m) != 0) {
+        free(buf);
+        return NULL;
+    }
+    return buf;
+}
+
+static char *slurp(const char *path)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return NULL;
+    char *b = NULL;
+    size_t cap = 0, len = 0, k;
+    char tmp[4096];
+    while ((k = fread(tmp, 1, sizeof tmp, fp)) > 0) {
+        if (len + k + 1 > cap) {
+            cap = 2 * (len + k + 1);
+            char *nb = realloc(b, cap);
+            if (!nb) {
+                free(b);
+                fclose(fp);
+                return NULL;
+            }
+            b = nb;
+        }
+        memcpy(b + len, tmp, k);
+        len += k;
+    }
+    fclose(fp);
+    if (!b)
+        b = calloc(1, 1);
+    else
+        b[len] = '\0';
+    return b;
+}
+
+/* Lines of have (a checkpoint's identity) that differ from want, into err. */
+static int identity_diff(const char *have, const char *want, const char *path, char *err, size_t n)
+{
+    size_t k = (size_t)snprintf(err, n, "%s: the checkpoint belongs to another study run:", path);
+    int diffs = 0;
+    const char *a = have, *b = want;
+    while (*a || *b) {
+        const char *ea = strchr(a, '\n'), *eb = strchr(b, '\n');
+        size_t la = ea ? (size_t)(ea - a) : strlen(a), lb = eb ? (size_t)(eb - b) : strlen(b);
+        if (la != lb || memcmp(a, b, la) != 0) {
+            diffs++;
+            if (k < n)
+                k += (size_t)snprintf(err + k, n - k, " checkpoint '%.*s', this run '%.*s';",
+                                      (int)(la > 120 ? 120 : la), a, (int)(lb > 120 ? 120 : lb), b);
+        }
+        a += la + (ea != NULL);
+        b += lb + (eb != NULL);
+    }
+    if (k < n)
+        snprintf(err + k, n - k, " (expected the same study, model, params, reference, sizes, "
+                 "seed and budget; start it in another folder, or --force to overwrite)");
+    return diffs ? HW_ERR_INVALID : 0;
+}
+
+/* Begin the checkpointed run: a resume loads the checkpoint of the same identity; a new run refuses
+ * a folder holding a checkpoint unless forced (then removes the old run's files). */
+static int begin(opt *o, char *err, size_t n)
+{
+    const char *out = o->def->out;
+    char ck[HW_STUDY_PATH + 32], idp[HW_STUDY_PATH + 32];
+    snprintf(ck, sizeof ck, "%s/checkpoint.txt", out);
+    snprintf(idp, sizeof idp, "%s/identity.txt", out);
+    uint64_t h = 0;
+    int st = study_hash(o->s, &h, err, n);
+    if (st)
+        return st;
+    char *want = identity_text(o, h);
+    if (!want)
+        return hw_errorf(err, n, HW_ERR_NOMEM, "out of memory");
+    if (o->def->resume) {
+        char *have = slurp(idp);
+        if (!have || access(ck, R_OK) != 0)
+            st = hw_errorf(err, n, HW_ERR_IO, "cannot resume: %s has no checkpoint of a study "
+                           "(expected checkpoint.txt and identity.txt from an earlier run)", out);
+        else if ((st = identity_diff(have, want, idp, err, n)) == 0)
+            st = hw_nsga2_load_checkpoint(o->run, ck, err, n);
+        free(have);
+    } else {
+        if (access(ck, F_OK) == 0 && !o->def->force) {
+            char *have = slurp(idp);
+            const char *sn = have ? strstr(have, "\nstudy ") : NULL;
+            st = hw_errorf(err, n, HW_ERR_INVALID,
+                           "%s already holds the checkpoint of a study run (%.*s); expected --resume "
+                           "to continue it, --force to start over, or another --out", out,
+                           sn ? (int)strcspn(sn + 1, "\n") : 1, sn ? sn + 1 : "?");
+            free(have);
+        } else {
+            static const char *const files[] = {"checkpoint.txt", "identity.txt", "evaluations.csv",
+                                                "archive.csv", "log.csv", "front.csv",
+                                                "optimal.yaml", "summary.json"};
+            for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
+                char p[HW_STUDY_PATH + 32];
+                snprintf(p, sizeof p, "%s/%s", out, files[i]);
+                remove(p);
+            }
+            FILE *fp = fopen(idp, "w");
+            if (!fp || fputs(want, fp) < 0 || fclose(fp) != 0)
+                st = hw_errorf(err, n, HW_ERR_IO, "%s: cannot write: %s", idp, strerror(errno));
+        }
+    }
+    free(want);
+    return st;
+}
+
+/* ---- the run ----------------------------------------------------------------------------------- */
+
+static FILE *open_record(const char *dir, const char *name, const hw_study *s, int resume, int gen,
+                         char *err, size_t n)
+{
+    char p[HW_STUDY_PATH + 32];
+    snprintf(p, sizeof p, "%s/%s", dir, name);
+    if (resume && hw_study_csv_truncate(p, s, gen, err, n) != 0)
+        return NULL;
+    FILE *fp = fopen(p, resume ? "a" : "w");
+    if (!fp) {
+        hw_errorf(err, n, HW_ERR_IO, "%s: %s", p, strerror(errno));
+        return NULL;
+    }
+    if (!resume)
+        hw_study_csv_header(fp, s);
+    return fp;
+}
+
+/* Counters of the kept rows of a resumed run. */
+static int count_rows(opt *o, char *err, size_t n)
+{
+    char p[HW_STUDY_PATH + 32];
+    snprintf(p, sizeof p, "%s/evaluations.csv", o->def->out);
+    hw_study_rows r;
+    int st = hw_study_csv_load(p, o->s, &r, err, n);
+    if (st)
+        return st;
+    int cv = hw_study_col_cv(o->s), sd = hw_study_col_aux(o->s, 1);
+    for (int i = 0; i < r.n; i++) {
+        if (!r.row[i].ok)
+            continue;
+        if (r.row[i].outcome == HW_WALKER_COMPLETED) {
+            o->walkers++;
+            o->steady += r.row[i].v[sd] != 0.0;
+            o->feasible += r.row[i].v[cv] == 0.0;
+        } else
+            o->fallers++;
+    }
+    hw_study_rows_free(&r);
+    return 0;
+}
+
+int hw_study_optimize(const hw_study *s, const hw_study_run_def *def, hw_study_run_result *res,
+                      char *err, size_t n)
+{
+    memset(res, 0, sizeof *res);
+    opt o;
+    memset(&o, 0, sizeof o);
+    o.s = s;
+    o.def = def;
+    o.t0 = now_s();
+    o.ncon_aux = NCON + HW_STUDY_NAUX;
+    double lower[HW_STUDY_MAX_VARS], upper[HW_STUDY_MAX_VARS];
+    for (int i = 0; i < s->nvar; i++) {
+        lower[i] = 0.0;
+        upper[i] = 1.0;
+    }
+    hw_nsga2_problem prob = {s->nvar, s->nobj, NCON, lower, upper};
+    o.prob_aux = prob;
+    o.prob_aux.ncon = o.ncon_aux;
+    hw_nsga2_pool *pool = NULL;
+    hw_nsga2_serial ser = {eval_fn, &o.ev};
+    hw_study_rows rows = {0};
+    char ck[HW_STUDY_PATH + 32], lp[HW_STUDY_PATH + 32];
+    snprintf(ck, sizeof ck, "%s/checkpoint.txt", def->out);
+    snprintf(lp, sizeof lp, "%s/log.csv", def->out);
+    int st = hw_study_eval_init(&o.ev, s, err, n);
+    if (st)
+        return st;
+
+    hw_nsga2_config cfg = hw_nsga2_default_config();
+    cfg.pop_size = s->pop;
+    cfg.generations = s->generations;
+    cfg.max_evals = 0;
+    cfg.seed = s->seed;
+    cfg.pc = s->pc;
+    cfg.eta_c = s->eta_c;
+    cfg.pm = s->pm;
+    cfg.eta_m = s->eta_m;
+    cfg.ops.init = init_seeded;
+    cfg.ops.ctx = (void *)s;
+    cfg.hv_ref = s->nobj <= 3 ? s->hv_ref : NULL;
+    cfg.on_generation = on_gen;
+    cfg.on_generation_ctx = &o;
+    cfg.checkpoint_path = ck;
+    if ((st = hw_nsga2_create(&o.run, &cfg, &prob, err, n)) || (st = begin(&o, err, n)))
+        goto done;
+    int gen = hw_nsga2_generation(o.run);
+    long evals0 = hw_nsga2_evals(o.run);
+    o.gen0 = gen;
+    if (!(o.evals_fp = open_record(def->out, "evaluations.csv", s, def->resume, gen, err, n)) ||
+        !(o.arch_fp = open_record(def->out, "archive.csv", s, def->resume, gen, err, n))) {
+        st = HW_ERR_IO;
+        goto done;
+    }
+    if (def->resume) {
+        if ((st = count_rows(&o, err, n)))
+            goto done;
+        if (truncate_log(lp, gen) != 0 || !(o.log_fp = fopen(lp, "a"))) {
+            st = hw_errorf(err, n, HW_ERR_IO, "%s: cannot resume the log: %s", lp, strerror(errno));
+            goto done;
+        }
+    } else if ((o.log_fp = fopen(lp, "w")) != NULL)
+        log_header(o.log_fp, s);
+    else {
+        st = hw_errorf(err, n, HW_ERR_IO, "%s: %s", lp, strerror(errno));
+        goto done;
+    }
+    o.inner = hw_nsga2_serial_evaluator(&ser);
+    if (def->workers != 0) {
+        hw_nsga2_pool_def pd = hw_nsga2_default_pool_def();
+        pd.workers = def->workers < 0 ? 0 : def->workers;
+        pd.timeout = def->timeout;
+        fflush(NULL); /* the children must not inherit unwritten buffers */
+        if ((st = hw_nsga2_pool_create(&pool, &pd, &o.prob_aux, eval_fn, &o.ev, err, n)))
+            goto done;
+        o.inner = hw_nsga2_pool_evaluator(pool);
+    }
+    hw_nsga2_evaluator ev = {study_batch, &o};
+    if (!(gen >= 0 && hw_nsga2_done(o.run)) && (st = hw_nsga2_solve(o.run, &ev, err, n)))
+        goto done;
+    if (o.tty_line) {
+        fputc('\n', def->progress);
+        o.tty_line = 0;
+    }
+    if (fflush(o.evals_fp) != 0 || fflush(o.arch_fp) != 0) {
+        st = hw_errorf(err, n, HW_ERR_IO, "%s: cannot write the record files", def->out);
+        goto done;
+    }
+    char ep[HW_STUDY_PATH + 32];
+    snprintf(ep, sizeof ep, "%s/evaluations.csv", def->out);
+    if ((st = hw_study_csv_load(ep, s, &rows, err, n)) ||
+        (st = hw_study_write_results(def->out, s, o.ev.model->duration, hw_nsga2_population(o.run),
+                                        &rows, res, err, n)))
+        goto done;
+    res->generations = hw_nsga2_generation(o.run);
+    res->evals = hw_nsga2_evals(o.run);
+    res->evals_run = res->evals - evals0;
+    res->failures = hw_nsga2_failures(o.run);
+    res->walkers = o.walkers;
+    res->steady = o.steady;
+    res->feasible = o.feasible;
+    res->fallers = o.fallers;
+done:
+    if (o.tty_line)
+        fputc('\n', def->progress);
+    res->wall = now_s() - o.t0;
+    hw_nsga2_pool_destroy(&pool);
+    hw_nsga2_destroy(&o.run);
+    hw_study_rows_free(&rows);
+    if (o.evals_fp)
+        fclose(o.evals_fp);
+    if (o.arch_fp)
+        fclose(o.arch_fp);
+    if (o.log_fp)
+        fclose(o.log_fp);
+    free(o.fbuf);
+    free(o.gbuf);
+    hw_study_eval_deinit(&o.ev);
+    return st;
+}

@@ -1,0 +1,191 @@
+/* hillwalk — optimisation studies: NSGA-II over the parameters of any walker model file
+ * (CH3-SPEC §3–§4, issue 11).
+ *
+ * A study file (YAML, read with core/doc.h; every error "file:line: what is wrong, what was
+ * expected") names a walker model, optional base parameters, the free parameters (params keys of
+ * hw_walker_set_param with bounds), the objectives, the speed window, the treatment of falls, the
+ * NSGA-II settings and the human COT band used to pick the "optimal" individual.  The format is
+ * documented in study/study_load.c and by example in data/studies/gh2010_reflex.yaml.
+ *
+ * An evaluation is a pure function of the model and the parameter vector: the model is loaded once
+ * (hw_study_eval_init), each evaluation copies it, applies the vector, runs the walker and summarises
+ * the gait (hw_study_evaluate).  hw_study_optimize runs the study over the nsga2 process pool with a
+ * checkpoint every generation and writes its result files (study/optimize.c).
+ *
+ * Constraints and falls (CH3-SPEC §4.2, §4.5), as NSGA-II constrained domination:
+ *   a run that ends before the duration (fall, non-finite state, integrator failure) is infeasible
+ *   with violation base + scale / max(D + N, min_progress) (defaults 10, 10, 0.1), D = forward hip
+ *   travel / leg length, N = touch-downs of both legs; its objectives are the thesis's literal
+ *   cost₁ = 10 / (D + N) for the COT objectives and 1 for the 1 − R objectives;
+ *   a run that reaches the duration without one analysable stride (no steady gait) has violation
+ *   `base`, so it ranks above every fall and below every steady walker;
+ *   a steady walker's violation is the distance of its mean speed to the speed window. */
+#ifndef HW_STUDY_STUDY_H
+#define HW_STUDY_STUDY_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "gait/gait.h"
+#include "gait/refdata.h"
+#include "model/walker.h"
+
+#define HW_STUDY_MAX_VARS 64
+#define HW_STUDY_MAX_OBJ 4
+#define HW_STUDY_PATH 1024
+#define HW_STUDY_KEY 96
+
+/* Objectives (all minimised).  Names as written in study files. */
+typedef enum hw_study_obj {
+    HW_STUDY_COT_METAB = 0,     /* "cot_metab": net metabolic COT over the analysed strides, Eq. 3.13 */
+    HW_STUDY_ONE_MINUS_R,       /* "one_minus_mean_R": 1 − mean R of hip, knee, ankle angles, Eq. 3.14 */
+    HW_STUDY_COT_MECH,          /* "cot_mech": positive CE work / (m g d) over the analysed strides */
+    HW_STUDY_ONE_MINUS_R_MOMENT,/* "one_minus_mean_R_moment": 1 − mean R of the joint moments */
+    HW_STUDY_NOBJ_KINDS
+} hw_study_obj;
+
+/* The file name of an objective ("cot_metab", ...); NULL if out of range. */
+const char *hw_study_obj_name(int obj);
+
+/* One free parameter. */
+typedef struct hw_study_var {
+    char key[HW_STUDY_KEY];  /* params path (hw_walker_set_param), e.g. "controllers.terms.sol_kf.kp" */
+    double lower, upper;     /* bounds as written */
+    double start;            /* as written (valid if has_start) */
+    int has_start;
+    int per_kg;              /* bounds and start are per kg of body mass */
+    double lo, hi, x0;       /* effective bounds and start (× body mass if per_kg) */
+    int line;                /* line of the entry in the study file */
+} hw_study_var;
+
+typedef struct hw_study {
+    char path[HW_STUDY_PATH];    /* the study file */
+    char name[HW_NAME_MAX];      /* `name:` (default: the file name without folder and .yaml) */
+    char model[HW_STUDY_PATH];   /* model file, resolved relative to the study file */
+    char params[HW_STUDY_PATH];  /* base params file, resolved; "" = none */
+    char ref[HW_STUDY_PATH];     /* reference curves (default data/reference/winter1991_normal.csv,
+                                    relative to the working directory; a `reference:` entry is
+                                    resolved relative to the study file) */
+    double duration;             /* s per evaluation; 0 = the model's run.duration */
+    double leg_length;           /* m, for D; 0 = hip height above the feet with every joint at 0 */
+    double mass;                 /* kg, the model's body mass (hw_study_load) */
+    int nvar;
+    hw_study_var var[HW_STUDY_MAX_VARS];
+    int nobj;
+    int obj[HW_STUDY_MAX_OBJ];       /* hw_study_obj */
+    double hv_ref[HW_STUDY_MAX_OBJ]; /* hypervolume reference point (default 1 each) */
+    int speed_on;                /* 0: `speed_window: none` */
+    double speed_lo, speed_hi;   /* m/s (default 1.2, 1.35) */
+    double fall_base, fall_scale, fall_min_progress; /* violation of a fall (10, 10, 0.1) */
+    int pop;                     /* even, >= 4 (default 100) */
+    int generations;             /* >= 1 (default 200) */
+    uint64_t seed;               /* default 1 */
+    double pc, eta_c;            /* SBX (0.9, 15) */
+    double pm, eta_m;            /* polynomial mutation (pm < 0: 1/nvar; eta 20) */
+    double seed_fraction;        /* share of the initial population seeded at/near the starts (0.1) */
+    double seed_spread;          /* half-width of the seeds' uniform scatter, share of each range
+                                    (0.05; the first seed is the starts exactly) */
+    double cot_lo, cot_hi;       /* human net metabolic COT band for the optimum (0.19, 0.28) */
+} hw_study;
+
+/* Read and check a study file: syntax, ranges, bounds and starts, objectives; then load its model
+ * (and base params) and try every free parameter's bounds and start with hw_walker_set_param, so an
+ * unknown name or an invalid value is reported at the parameter's line.  0, or HW_ERR_IO /
+ * HW_ERR_PARSE / HW_ERR_INVALID / HW_ERR_NOTFOUND with "file:line: ..." in err. */
+int hw_study_load(hw_study *s, const char *path, char *err, size_t n);
+
+/* Physical parameter values x (nvar) of the normalised genes u (nvar, each in [0, 1]):
+ * x_i = lo_i + u_i (hi_i − lo_i).  NSGA-II works on u (CH3-SPEC §4.1). */
+void hw_study_denormalise(const hw_study *s, const double *u, double *x);
+
+/* ---- one evaluation ---------------------------------------------------------------------------- */
+
+typedef struct hw_study_result {
+    int outcome;           /* hw_walker_outcome */
+    int steady;            /* reached the duration with at least one analysed stride */
+    double time;           /* s walked */
+    double distance;       /* m, forward hip travel */
+    double D;              /* distance / leg length */
+    int N;                 /* touch-downs of both legs */
+    int strides_used;      /* strides in the gait averages */
+    double speed;          /* m/s, mean over the analysed strides (else distance / time) */
+    double cot_metab, cot_mech;     /* NaN without a forward distance */
+    double R[3];           /* angle R: hip, knee, ankle (NaN without analysed strides) */
+    double R_mean, R_moment_mean;
+    double cost1;          /* the thesis's literal cost₁: 10 / (D + N) for a fall, else cot_metab */
+    double v_fall;         /* violation from falling / no steady gait (>= 0) */
+    double v_speed;        /* violation of the speed window (>= 0; 0 unless steady) */
+    double f[HW_STUDY_MAX_OBJ]; /* objectives (study order) */
+} hw_study_result;
+
+/* Evaluation context: the study, its model loaded once (with the base params) and the reference
+ * curves.  Constant after init, so it can be shared by forked pool workers. */
+typedef struct hw_study_eval {
+    const hw_study *s;
+    hw_walker_model *model; /* owned */
+    hw_refdata *ref;        /* owned */
+    double leg_length;      /* m, effective */
+} hw_study_eval;
+
+int hw_study_eval_init(hw_study_eval *e, const hw_study *s, char *err, size_t n);
+void hw_study_eval_deinit(hw_study_eval *e);
+/* Run the walker with physical parameters x (nvar) and fill *r.  0, or a negative status when the
+ * run could not be set up (a parameter the walker rejects, an impossible initial state, out of
+ * memory), with the message in err. */
+int hw_study_evaluate(const hw_study_eval *e, const double *x, hw_study_result *r, char *err,
+                      size_t n);
+
+/* The evaluation outputs beyond objectives and constraints, as doubles (NaN allowed), so that they
+ * travel with them through the process pool. */
+#define HW_STUDY_NAUX 16
+void hw_study_result_pack(const hw_study_result *r, double *aux);
+void hw_study_result_unpack(const double *aux, int nobj, const double *f, hw_study_result *r);
+
+/* ---- the optimisation -------------------------------------------------------------------------- */
+
+typedef struct hw_study_run_def {
+    const char *out;     /* existing folder for the result files */
+    int workers;         /* worker processes; 0 = serial in-process; < 0 = one per core */
+    double timeout;      /* s per evaluation in the pool; <= 0 = none */
+    int resume;          /* continue from out/checkpoint.txt */
+    int force;           /* start afresh even if out/ holds another run's checkpoint */
+    FILE *progress;      /* progress line per generation (NULL = quiet) */
+    int progress_tty;    /* 1: one updating line (\r), 0: a plain line per generation */
+    const char *program; /* program name and version recorded in the identity */
+} hw_study_run_def;
+
+hw_study_run_def hw_study_default_run_def(void);
+
+typedef struct hw_study_run_result {
+    int generations;       /* generation of the final population */
+    long evals, failures;  /* evaluations and failed evaluations (crash, timeout, set-up error) */
+    long evals_run;        /* evaluations done by this process (a resumed run: since the resume) */
+    long walkers;          /* evaluations that reached the duration */
+    long steady;           /* ... with an analysable gait */
+    long feasible;         /* ... inside the speed window */
+    long fallers;          /* evaluations that ended before the duration */
+    int front_size;
+    double hv;             /* hypervolume of the final feasible front at the study's hv_ref */
+    int have_optimal;      /* an optimum was chosen (some feasible walker exists) */
+    int optimal_in_band;   /* its COT lies in the band (else: the best R of all feasible walkers) */
+    int optimal_generation, optimal_index;
+    double optimal_x[HW_STUDY_MAX_VARS];
+    hw_study_result optimal;
+    double wall;           /* s of this process's optimisation */
+} hw_study_run_result;
+
+/* Run (or resume) the study; writes into def->out: checkpoint.txt, identity.txt, log.csv,
+ * evaluations.csv (every evaluation), archive.csv (every walker), front.csv and optimal.yaml (a
+ * params file for `simulate --params`, absent without a feasible walker).  0 or a negative status
+ * with a message. */
+int hw_study_optimize(const hw_study *s, const hw_study_run_def *def, hw_study_run_result *res,
+                      char *err, size_t n);
+
+/* Write out/summary.json of a finished study; resim (may be NULL) is the optimum simulated again
+ * from optimal.yaml, compared with its evaluation. */
+int hw_study_write_summary(const char *path, const hw_study *s, const hw_study_run_def *def,
+                           const hw_study_run_result *res, const hw_gait_summary *resim, char *err,
+                           size_t n);
+
+#endif

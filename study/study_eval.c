@@ -1,0 +1,196 @@
+/* hillwalk — one study evaluation: the walker with a parameter vector, its gait summary, the
+ * objectives and the constraint violations (study/study.h; CH3-SPEC §4.2–§4.5). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "study/study.h"
+
+/* Hip height above the lower of the first leg's heel and ball with every coordinate at 0 (the
+ * standing leg length, ground to hip joint), or NaN if the model has no hip point or legs. */
+static double model_leg_length(const hw_walker_model *m)
+{
+    if (m->hip_point < 0 || m->ctrl.nlegs < 1)
+        return NAN;
+    double q[HW_MAX_Q] = {0}, qd[HW_MAX_Q] = {0};
+    hw_kin k;
+    hw_kin_update(&m->skel, q, qd, &k);
+    int pts[3] = {m->hip_point, m->ctrl.leg[0].heel, m->ctrl.leg[0].ball};
+    double y[3];
+    for (int i = 0; i < 3; i++) {
+        if (pts[i] < 0)
+            return NAN;
+        const hw_point_def *p = &m->skel.point[pts[i]];
+        double pos[2], vel[2];
+        hw_kin_point(&m->skel, &k, p->body, p->r, pos, vel);
+        y[i] = pos[1];
+    }
+    return y[0] - fmin(y[1], y[2]);
+}
+
+int hw_study_eval_init(hw_study_eval *e, const hw_study *s, char *err, size_t n)
+{
+    memset(e, 0, sizeof *e);
+    e->s = s;
+    e->model = malloc(sizeof *e->model);
+    e->ref = malloc(sizeof *e->ref);
+    if (!e->model || !e->ref) {
+        hw_study_eval_deinit(e);
+        return hw_errorf(err, n, HW_ERR_NOMEM, "out of memory");
+    }
+    char msg[768];
+    int st = hw_walker_model_load(e->model, s->model, s->params[0] ? s->params : NULL, msg,
+                                  sizeof msg);
+    if (st) {
+        hw_study_eval_deinit(e);
+        return hw_errorf(err, n, st, "%s: model: %s", s->path, msg);
+    }
+    if (s->duration > 0)
+        e->model->duration = s->duration;
+    if ((st = hw_refdata_load(e->ref, s->ref, msg, sizeof msg))) {
+        hw_study_eval_deinit(e);
+        return hw_errorf(err, n, st, "reference curves: %s", msg);
+    }
+    e->leg_length = s->leg_length > 0 ? s->leg_length : model_leg_length(e->model);
+    if (!(e->leg_length > 0)) {
+        hw_study_eval_deinit(e);
+        return hw_errorf(err, n, HW_ERR_INVALID,
+                         "%s: the model has no hip point (hip_l) or legs to measure the leg length "
+                         "from; expected 'leg_length: <m>' in the study file", s->path);
+    }
+    return 0;
+}
+
+void hw_study_eval_deinit(hw_study_eval *e)
+{
+    free(e->model);
+    free(e->ref);
+    e->model = NULL;
+    e->ref = NULL;
+}
+
+/* Objectives and violations from the gait measures (study.h, "Constraints and falls"). */
+static void score(const hw_study *s, hw_study_result *r)
+{
+    double progress = r->D + (double)r->N;
+    if (r->outcome != HW_WALKER_COMPLETED) {
+        r->cost1 = progress > 0 ? 10.0 / progress : HUGE_VAL; /* Eq. 3.12, the literal branch */
+        r->v_fall = s->fall_base + s->fall_scale / fmax(progress, s->fall_min_progress);
+    } else {
+        r->cost1 = r->cot_metab;
+        r->v_fall = r->steady ? 0.0 : s->fall_base;
+    }
+    r->v_speed = 0.0;
+    if (r->v_fall == 0.0 && s->speed_on) {
+        if (r->speed < s->speed_lo)
+            r->v_speed = s->speed_lo - r->speed;
+        else if (r->speed > s->speed_hi)
+            r->v_speed = r->speed - s->speed_hi;
+    }
+    double lit = 10.0 / fmax(progress, s->fall_min_progress);
+    for (int j = 0; j < s->nobj; j++) {
+        double v;
+        switch (s->obj[j]) {
+        case HW_STUDY_COT_METAB: v = r->cot_metab; break;
+        case HW_STUDY_COT_MECH: v = r->cot_mech; break;
+        case HW_STUDY_ONE_MINUS_R: v = 1.0 - r->R_mean; break;
+        default: v = 1.0 - r->R_moment_mean; break;
+        }
+        if (r->v_fall > 0.0) /* no steady gait: the literal cost₁ and R = 0 */
+            v = s->obj[j] == HW_STUDY_COT_METAB || s->obj[j] == HW_STUDY_COT_MECH ? lit : 1.0;
+        r->f[j] = v;
+    }
+}
+
+int hw_study_evaluate(const hw_study_eval *e, const double *x, hw_study_result *r, char *err,
+                      size_t n)
+{
+    const hw_study *s = e->s;
+    memset(r, 0, sizeof *r);
+    hw_walker_model *m = malloc(sizeof *m);
+    hw_gait_summary *g = malloc(sizeof *g);
+    hw_walker w;
+    int st = 0, have_w = 0;
+    if (!m || !g) {
+        st = hw_errorf(err, n, HW_ERR_NOMEM, "out of memory");
+        goto done;
+    }
+    memcpy(m, e->model, sizeof *m);
+    for (int i = 0; i < s->nvar && st == 0; i++)
+        st = hw_walker_set_param(m, s->var[i].key, x[i], err, n);
+    if (st || (st = hw_walker_init(&w, m, err, n)))
+        goto done;
+    have_w = 1;
+    if ((st = hw_walker_run(&w))) {
+        hw_errorf(err, n, st, "%s", w.message);
+        goto done;
+    }
+    char msg[256];
+    if (hw_gait_summarise_ref(&w, e->ref, g, msg, sizeof msg) != 0) {
+        /* fewer than 2 samples (a run ending at once): nothing walked */
+        g->distance = 0.0;
+        g->steps = 0;
+        g->strides_used = 0;
+    }
+    r->outcome = w.outcome;
+    r->time = w.t_end;
+    r->distance = g->distance;
+    r->D = g->distance / e->leg_length;
+    r->N = g->steps;
+    r->strides_used = g->strides_used;
+    r->speed = g->speed;
+    r->cot_metab = g->cot_metab;
+    r->cot_mech = g->cot_mech;
+    for (int k = 0; k < 3; k++)
+        r->R[k] = g->R_angle[k];
+    r->R_mean = g->R_angle_mean;
+    r->R_moment_mean = g->R_moment_mean;
+    r->steady = w.outcome == HW_WALKER_COMPLETED && g->strides_used >= 1 && isfinite(r->speed);
+    for (int j = 0; j < s->nobj && r->steady; j++) {
+        int o = s->obj[j];
+        double v = o == HW_STUDY_COT_METAB ? r->cot_metab
+                   : o == HW_STUDY_COT_MECH ? r->cot_mech
+                   : o == HW_STUDY_ONE_MINUS_R ? r->R_mean
+                                                 : r->R_moment_mean;
+        if (!isfinite(v))
+            r->steady = 0;
+    }
+    score(s, r);
+done:
+    if (have_w)
+        hw_walker_deinit(&w);
+    free(m);
+    free(g);
+    return st;
+}
+
+void hw_study_result_pack(const hw_study_result *r, double *a)
+{
+    double v[HW_STUDY_NAUX] = {(double)r->outcome, (double)r->steady, r->time, r->distance, r->D,
+                               (double)r->N, (double)r->strides_used, r->speed, r->cot_metab,
+                               r->cot_mech, r->R[0], r->R[1], r->R[2], r->R_mean,
+                               r->R_moment_mean, r->cost1};
+    memcpy(a, v, sizeof v);
+}
+
+void hw_study_result_unpack(const double *a, int nobj, const double *f, hw_study_result *r)
+{
+    memset(r, 0, sizeof *r);
+    r->outcome = (int)a[0];
+    r->steady = (int)a[1];
+    r->time = a[2];
+    r->distance = a[3];
+    r->D = a[4];
+    r->N = (int)a[5];
+    r->strides_used = (int)a[6];
+    r->speed = a[7];
+    r->cot_metab = a[8];
+    r->cot_mech = a[9];
+    for (int k = 0; k < 3; k++)
+        r->R[k] = a[10 + k];
+    r->R_mean = a[13];
+    r->R_moment_mean = a[14];
+    r->cost1 = a[15];
+    for (int j = 0; j < nobj; j++)
+        r->f[j] = f[j];
+}

@@ -1,0 +1,418 @@
+/* hillwalk — reading and checking a study file.
+ *
+ * Study file (YAML; paths relative to the study file's folder; every key but model, parameters and
+ * objectives optional; unknown keys are errors):
+ *   name: gh2010_reflex                      default: the file name without folder and extension
+ *   description: "..."                       free text
+ *   model: ../models/gh2010.yaml             walker model file
+ *   params: ../params/x.yaml                 base params file applied before the free parameters
+ *   reference: ../reference/winter1991_normal.csv   reference curves for R (default
+ *                                            data/reference/winter1991_normal.csv, relative to the
+ *                                            working directory; `optimize --ref` overrides)
+ *   duration: 20                             s per evaluation (default: the model's run.duration)
+ *   leg_length: 1.0                          m, normalises the fall progress D (default: the hip's
+ *                                            height above the feet with every joint at 0)
+ *   parameters:                              the free parameters (1..64)
+ *     - {name: controllers.terms.sol_kf.kp, lower: 0.96, upper: 1.44, start: 1.2}
+ *     - {name: muscles.list.SOL_l.Fmax, lower: 20, upper: 80, per_kg: true}  bounds, start × mass
+ *   objectives: [cot_metab, one_minus_mean_R]   1..4 of cot_metab, one_minus_mean_R, cot_mech,
+ *                                            one_minus_mean_R_moment
+ *   hypervolume_ref: [1.0, 1.0]              one per objective (default 1 each)
+ *   speed_window: [1.2, 1.35]                m/s, or `none`
+ *   falls: {base: 10, scale: 10, min_progress: 0.1}   violation base + scale / max(D + N, min)
+ *   population: 100                          even, >= 4
+ *   generations: 200                         >= 1
+ *   seed: 1                                  0 .. 2^63 - 1
+ *   crossover: {probability: 0.9, eta: 15}   SBX
+ *   mutation: {probability: 0.05, eta: 20}   polynomial; probability absent: 1 / (number of parameters)
+ *   seeding: {fraction: 0.1, spread: 0.05}   share of the initial population seeded at the starts
+ *                                            (the first exactly, the others scattered uniformly by
+ *                                            ± spread of each range; a parameter without start is
+ *                                            drawn uniformly); the rest uniform in the bounds
+ *   cot_band: [0.19, 0.28]                   human net metabolic COT band: the optimum is the best-R
+ *                                            walker inside it (CH3-SPEC §4.8)
+ * A parameter's name is a params key (model/walker.h, hw_walker_set_param); run.* and integrator.*
+ * keys are not accepted (they change how a walker is simulated, not the walker). */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/doc.h"
+#include "study/study.h"
+
+static const char *const obj_names[HW_STUDY_NOBJ_KINDS] = {"cot_metab", "one_minus_mean_R",
+                                                           "cot_mech", "one_minus_mean_R_moment"};
+
+const char *hw_study_obj_name(int obj)
+{
+    return obj >= 0 && obj < HW_STUDY_NOBJ_KINDS ? obj_names[obj] : NULL;
+}
+
+void hw_study_denormalise(const hw_study *s, const double *u, double *x)
+{
+    for (int i = 0; i < s->nvar; i++)
+        x[i] = s->var[i].lo + u[i] * (s->var[i].hi - s->var[i].lo);
+}
+
+/* path relative to the folder of `base` (absolute paths unchanged) into out[n]. */
+static int resolve(char *out, size_t n, const char *base, const char *path)
+{
+    const char *slash = strrchr(base, '/');
+    int len;
+    if (path[0] == '/' || slash == NULL)
+        len = snprintf(out, n, "%s", path);
+    else
+        len = snprintf(out, n, "%.*s%s", (int)(slash - base + 1), base, path);
+    return len >= 0 && (size_t)len < n ? 0 : -1;
+}
+
+static int read_path(const hw_node *root, const char *key, const char *study, char *out, size_t on,
+                     char *err, size_t n)
+{
+    const char *p = NULL;
+    int st = hw_node_string_opt(root, key, &p, err, n);
+    if (st || !p)
+        return st;
+    if (p[0] == '\0' || resolve(out, on, study, p) != 0)
+        return hw_node_errorf(hw_node_get(root, key), err, n, HW_ERR_INVALID,
+                              "%s: '%s' (expected a file path shorter than %zu characters)", key, p,
+                              on);
+    return 0;
+}
+
+/* A number pair [a, b] with lo <= a <= b (strictly a < b if strict). */
+static int read_pair(const hw_node *root, const char *key, double lo, int strict, double *a,
+                     double *b, char *err, size_t n)
+{
+    const hw_node *v = hw_node_get(root, key);
+    if (!v)
+        return 0;
+    double p[2];
+    int got = 0, st = hw_node_doubles(root, key, p, 2, 2, &got, err, n);
+    if (st)
+        return st;
+    if (!(p[0] >= lo) || (strict ? !(p[0] < p[1]) : !(p[0] <= p[1])))
+        return hw_node_errorf(v, err, n, HW_ERR_INVALID, "%s: [%g, %g] (expected %g <= low %s high)",
+                              key, p[0], p[1], lo, strict ? "<" : "<=");
+    *a = p[0];
+    *b = p[1];
+    return 0;
+}
+
+/* A number in [lo, hi] at map[key] (left unchanged if absent). */
+static int read_range(const hw_node *map, const char *key, const char *what, double lo, double hi,
+                      double *out, char *err, size_t n)
+{
+    double v = *out;
+    int st = hw_node_double_opt(map, key, &v, err, n);
+    if (st)
+        return st;
+    if (hw_node_get(map, key) && !(v >= lo && v <= hi))
+        return hw_node_errorf(hw_node_get(map, key), err, n, HW_ERR_INVALID,
+                              "%s %g (expected %g <= %s <= %g)", what, v, lo, key, hi);
+    *out = v;
+    return 0;
+}
+
+static int read_bool(const hw_node *map, const char *key, int *out, char *err, size_t n)
+{
+    const hw_node *v = hw_node_get(map, key);
+    if (!v)
+        return 0;
+    const char *t = hw_node_scalar(v);
+    if (t && (strcmp(t, "true") == 0 || strcmp(t, "1") == 0))
+        *out = 1;
+    else if (t && (strcmp(t, "false") == 0 || strcmp(t, "0") == 0))
+        *out = 0;
+    else
+        return hw_node_errorf(v, err, n, HW_ERR_PARSE, "%s: '%s' (expected true or false)", key,
+                              t ? t : "(not a scalar)");
+    return 0;
+}
+
+static int read_var(hw_study *s, const hw_node *e, char *err, size_t n)
+{
+    static const char *const keys[] = {"name", "lower", "upper", "start", "per_kg", NULL};
+    int st;
+    if ((st = hw_node_expect(e, HW_NODE_MAP, "a parameter entry", err, n)) ||
+        (st = hw_node_check_keys(e, keys, "a parameter entry", err, n)))
+        return st;
+    if (s->nvar >= HW_STUDY_MAX_VARS)
+        return hw_node_errorf(e, err, n, HW_ERR_LIMIT, "more than %d free parameters",
+                              HW_STUDY_MAX_VARS);
+    hw_study_var *v = &s->var[s->nvar];
+    memset(v, 0, sizeof *v);
+    v->line = hw_node_line(e);
+    const char *name = NULL;
+    if ((st = hw_node_string(e, "name", &name, err, n)))
+        return st;
+    if (strlen(name) >= sizeof v->key || name[0] == '\0')
+        return hw_node_errorf(e, err, n, HW_ERR_INVALID,
+                              "parameter name '%s' (expected 1..%zu characters)", name,
+                              sizeof v->key - 1);
+    if (strncmp(name, "run.", 4) == 0 || strncmp(name, "integrator.", 11) == 0)
+        return hw_node_errorf(e, err, n, HW_ERR_INVALID,
+                              "parameter '%s': run.* and integrator.* settings cannot be free "
+                              "(expected a walker parameter: controllers.terms.<term>.<key>, "
+                              "muscles.list.<muscle>.<key>, secs.<clutch>.stiffness, ...)", name);
+    snprintf(v->key, sizeof v->key, "%s", name);
+    for (int i = 0; i < s->nvar; i++)
+        if (strcmp(s->var[i].key, v->key) == 0)
+            return hw_node_errorf(e, err, n, HW_ERR_INVALID,
+                                  "parameter '%s' is already free (line %d); expected each name once",
+                                  name, s->var[i].line);
+    if ((st = hw_node_double(e, "lower", &v->lower, err, n)) ||
+        (st = hw_node_double(e, "upper", &v->upper, err, n)) ||
+        (st = read_bool(e, "per_kg", &v->per_kg, err, n)))
+        return st;
+    if (hw_node_get(e, "start")) {
+        if ((st = hw_node_double(e, "start", &v->start, err, n)))
+            return st;
+        v->has_start = 1;
+    }
+    if (!(v->lower <= v->upper))
+        return hw_node_errorf(e, err, n, HW_ERR_INVALID,
+                              "parameter '%s': lower %g > upper %g (expected lower <= upper)", name,
+                              v->lower, v->upper);
+    if (v->has_start && !(v->start >= v->lower && v->start <= v->upper))
+        return hw_node_errorf(hw_node_get(e, "start"), err, n, HW_ERR_INVALID,
+                              "parameter '%s': start %g outside its bounds [%g, %g]", name,
+                              v->start, v->lower, v->upper);
+    s->nvar++;
+    return 0;
+}
+
+static int read_objectives(hw_study *s, const hw_node *root, char *err, size_t n)
+{
+    const hw_node *o = hw_node_get(root, "objectives");
+    if (!o)
+        return hw_node_errorf(root, err, n, HW_ERR_PARSE,
+                              "missing 'objectives' (expected a list of 1..%d of: cot_metab, "
+                              "one_minus_mean_R, cot_mech, one_minus_mean_R_moment)",
+                              HW_STUDY_MAX_OBJ);
+    int st = hw_node_expect(o, HW_NODE_SEQ, "objectives", err, n);
+    if (st)
+        return st;
+    if (hw_node_size(o) < 1 || hw_node_size(o) > HW_STUDY_MAX_OBJ)
+        return hw_node_errorf(o, err, n, HW_ERR_INVALID, "objectives: %d given (expected 1..%d)",
+                              hw_node_size(o), HW_STUDY_MAX_OBJ);
+    for (int i = 0; i < hw_node_size(o); i++) {
+        const hw_node *e = hw_node_at(o, i);
+        const char *t = hw_node_scalar(e);
+        int k = 0;
+        while (k < HW_STUDY_NOBJ_KINDS && !(t && strcmp(t, obj_names[k]) == 0))
+            k++;
+        if (k == HW_STUDY_NOBJ_KINDS)
+            return hw_node_errorf(e, err, n, HW_ERR_NOTFOUND,
+                                  "unknown objective '%s' (expected cot_metab, one_minus_mean_R, "
+                                  "cot_mech or one_minus_mean_R_moment)", t ? t : "(not a name)");
+        for (int j = 0; j < s->nobj; j++)
+            if (s->obj[j] == k)
+                return hw_node_errorf(e, err, n, HW_ERR_INVALID,
+                                      "objective '%s' given twice (expected each once)", t);
+        s->obj[s->nobj++] = k;
+    }
+    for (int j = 0; j < s->nobj; j++)
+        s->hv_ref[j] = 1.0;
+    const hw_node *hv = hw_node_get(root, "hypervolume_ref");
+    if (hv) {
+        int got = 0;
+        if ((st = hw_node_doubles(root, "hypervolume_ref", s->hv_ref, s->nobj, s->nobj, &got, err,
+                                  n)))
+            return st;
+    }
+    return 0;
+}
+
+static int read_sub(const hw_node *root, const char *key, const char *const *keys, const hw_node **m,
+                    char *err, size_t n)
+{
+    *m = hw_node_get(root, key);
+    int st = 0;
+    if (*m && ((st = hw_node_expect(*m, HW_NODE_MAP, key, err, n)) ||
+               (st = hw_node_check_keys(*m, keys, key, err, n))))
+        return st;
+    return 0;
+}
+
+static int read_settings(hw_study *s, const hw_node *root, char *err, size_t n)
+{
+    static const char *const fall_keys[] = {"base", "scale", "min_progress", NULL};
+    static const char *const op_keys[] = {"probability", "eta", NULL};
+    static const char *const seed_keys[] = {"fraction", "spread", NULL};
+    int st;
+    const hw_node *sw = hw_node_get(root, "speed_window");
+    if (sw && hw_node_scalar(sw) && strcmp(hw_node_scalar(sw), "none") == 0)
+        s->speed_on = 0;
+    else if ((st = read_pair(root, "speed_window", 0.0, 0, &s->speed_lo, &s->speed_hi, err, n)))
+        return st;
+    if ((st = read_pair(root, "cot_band", 0.0, 1, &s->cot_lo, &s->cot_hi, err, n)))
+        return st;
+    const hw_node *m;
+    if ((st = read_sub(root, "falls", fall_keys, &m, err, n)))
+        return st;
+    if (m && ((st = read_range(m, "base", "falls:", 1e-9, 1e12, &s->fall_base, err, n)) ||
+              (st = read_range(m, "scale", "falls:", 0.0, 1e12, &s->fall_scale, err, n)) ||
+              (st = read_range(m, "min_progress", "falls:", 1e-9, 1e12, &s->fall_min_progress, err,
+                               n))))
+        return st;
+    if ((st = read_sub(root, "crossover", op_keys, &m, err, n)))
+        return st;
+    if (m && ((st = read_range(m, "probability", "crossover:", 0.0, 1.0, &s->pc, err, n)) ||
+              (st = read_range(m, "eta", "crossover:", 0.0, 1e6, &s->eta_c, err, n))))
+        return st;
+    if ((st = read_sub(root, "mutation", op_keys, &m, err, n)))
+        return st;
+    if (m && ((st = read_range(m, "probability", "mutation:", 0.0, 1.0, &s->pm, err, n)) ||
+              (st = read_range(m, "eta", "mutation:", 0.0, 1e6, &s->eta_m, err, n))))
+        return st;
+    if ((st = read_sub(root, "seeding", seed_keys, &m, err, n)))
+        return st;
+    if (m && ((st = read_range(m, "fraction", "seeding:", 0.0, 1.0, &s->seed_fraction, err, n)) ||
+              (st = read_range(m, "spread", "seeding:", 0.0, 1.0, &s->seed_spread, err, n))))
+        return st;
+    if ((st = hw_node_int_opt(root, "population", &s->pop, err, n)) ||
+        (st = hw_node_int_opt(root, "generations", &s->generations, err, n)))
+        return st;
+    if (s->pop < 4 || s->pop % 2 != 0 || s->pop > 100000)
+        return hw_node_errorf(hw_node_get(root, "population"), err, n, HW_ERR_INVALID,
+                              "population %d (expected an even number, 4 .. 100000)", s->pop);
+    if (s->generations < 1 || s->generations > 1000000)
+        return hw_node_errorf(hw_node_get(root, "generations"), err, n, HW_ERR_INVALID,
+                              "generations %d (expected 1 .. 1000000)", s->generations);
+    const hw_node *sd = hw_node_get(root, "seed");
+    if (sd) {
+        const char *t = hw_node_scalar(sd);
+        char *end = NULL;
+        errno = 0;
+        unsigned long long v = t && t[0] >= '0' && t[0] <= '9' ? strtoull(t, &end, 10) : 0;
+        if (!t || !end || *end != '\0' || errno != 0 || v > 0x7fffffffffffffffULL)
+            return hw_node_errorf(sd, err, n, HW_ERR_PARSE,
+                                  "seed '%s' (expected an integer 0 .. 2^63 - 1)", t ? t : "?");
+        s->seed = (uint64_t)v;
+    }
+    if ((st = read_range(root, "duration", "duration", 1e-9, HW_WALKER_MAX_DURATION, &s->duration,
+                         err, n)) ||
+        (st = read_range(root, "leg_length", "leg_length", 1e-6, 1e3, &s->leg_length, err, n)))
+        return st;
+    return 0;
+}
+
+static void study_defaults(hw_study *s)
+{
+    memset(s, 0, sizeof *s);
+    snprintf(s->ref, sizeof s->ref, "data/reference/winter1991_normal.csv");
+    s->speed_on = 1;
+    s->speed_lo = 1.2;
+    s->speed_hi = 1.35;
+    s->fall_base = 10.0;
+    s->fall_scale = 10.0;
+    s->fall_min_progress = 0.1;
+    s->pop = 100;
+    s->generations = 200;
+    s->seed = 1;
+    s->pc = 0.9;
+    s->eta_c = 15.0;
+    s->pm = -1.0;
+    s->eta_m = 20.0;
+    s->seed_fraction = 0.1;
+    s->seed_spread = 0.05;
+    s->cot_lo = 0.19;
+    s->cot_hi = 0.28;
+}
+
+/* Load the model (and base params) and try every free parameter's bounds and start on it. */
+static int check_against_model(hw_study *s, char *err, size_t n)
+{
+    hw_walker_model *m = malloc(sizeof *m);
+    if (!m)
+        return hw_errorf(err, n, HW_ERR_NOMEM, "out of memory");
+    char msg[768];
+    int st = hw_walker_model_load(m, s->model, s->params[0] ? s->params : NULL, msg, sizeof msg);
+    if (st) {
+        hw_errorf(err, n, st, "%s: model: %s", s->path, msg);
+        free(m);
+        return st;
+    }
+    s->mass = m->mass;
+    for (int i = 0; i < s->nvar && st == 0; i++) {
+        hw_study_var *v = &s->var[i];
+        double k = v->per_kg ? m->mass : 1.0;
+        v->lo = v->lower * k;
+        v->hi = v->upper * k;
+        v->x0 = v->start * k;
+        double tries[3] = {v->lo, v->hi, v->x0};
+        for (int t = 0; t < (v->has_start ? 3 : 2) && st == 0; t++)
+            if ((st = hw_walker_set_param(m, v->key, tries[t], msg, sizeof msg)) != 0)
+                hw_errorf(err, n, st, "%s:%d: parameter '%s' = %g (%s of %s): %s", s->path, v->line,
+                          v->key, tries[t], t == 0 ? "lower" : t == 1 ? "upper" : "start",
+                          s->model, msg);
+    }
+    free(m);
+    return st;
+}
+
+int hw_study_load(hw_study *s, const char *path, char *err, size_t n)
+{
+    static const char *const keys[] = {
+        "name", "description", "model", "params", "reference", "duration", "leg_length",
+        "parameters", "objectives", "hypervolume_ref", "speed_window", "falls", "population",
+        "generations", "seed", "crossover", "mutation", "seeding", "cot_band", NULL};
+    study_defaults(s);
+    if (strlen(path) >= sizeof s->path)
+        return hw_errorf(err, n, HW_ERR_INVALID, "%s: path too long", path);
+    snprintf(s->path, sizeof s->path, "%s", path);
+    hw_doc *doc = hw_doc_load(path, err, n);
+    if (!doc)
+        return HW_ERR_IO;
+    const hw_node *root = hw_doc_root(doc);
+    int st;
+    if ((st = hw_node_expect(root, HW_NODE_MAP, "the study file's top level", err, n)) ||
+        (st = hw_node_check_keys(root, keys, "a study file", err, n)))
+        goto done;
+    const char *name = NULL;
+    if ((st = hw_node_string_opt(root, "name", &name, err, n)))
+        goto done;
+    if (name)
+        snprintf(s->name, sizeof s->name, "%s", name);
+    else {
+        const char *b = strrchr(path, '/');
+        b = b ? b + 1 : path;
+        const char *dot = strrchr(b, '.');
+        snprintf(s->name, sizeof s->name, "%.*s", dot && dot > b ? (int)(dot - b) : (int)strlen(b),
+                 b);
+    }
+    if (!hw_node_get(root, "model")) {
+        st = hw_node_errorf(root, err, n, HW_ERR_PARSE, "missing 'model' (expected the walker "
+                            "model file, relative to the study file)");
+        goto done;
+    }
+    if ((st = read_path(root, "model", path, s->model, sizeof s->model, err, n)) ||
+        (st = read_path(root, "params", path, s->params, sizeof s->params, err, n)) ||
+        (st = read_path(root, "reference", path, s->ref, sizeof s->ref, err, n)))
+        goto done;
+    const hw_node *ps = hw_node_get(root, "parameters");
+    if (!ps) {
+        st = hw_node_errorf(root, err, n, HW_ERR_PARSE,
+                            "missing 'parameters' (expected a list of {name, lower, upper})");
+        goto done;
+    }
+    if ((st = hw_node_expect(ps, HW_NODE_SEQ, "parameters", err, n)))
+        goto done;
+    if (hw_node_size(ps) < 1) {
+        st = hw_node_errorf(ps, err, n, HW_ERR_INVALID, "parameters: empty (expected 1..%d)",
+                            HW_STUDY_MAX_VARS);
+        goto done;
+    }
+    for (int i = 0; i < hw_node_size(ps); i++)
+        if ((st = read_var(s, hw_node_at(ps, i), err, n)))
+            goto done;
+    if ((st = read_objectives(s, root, err, n)) || (st = read_settings(s, root, err, n)))
+        goto done;
+    st = check_against_model(s, err, n);
+done:
+    hw_doc_destroy(&doc);
+    return st;
+}

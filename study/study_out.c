@@ -1,0 +1,313 @@
+/* hillwalk — the result files of a finished study: front.csv, the choice of the optimum,
+ * optimal.yaml and summary.json (study/study.h, study/internal.h). */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/doc.h"
+#include "report/json.h"
+#include "nsga2/nsga2.h"
+#include "study/internal.h"
+
+/* Write a parsed row again (front.csv takes the evaluation's row as recorded). */
+static void put_row(FILE *fp, const hw_study *s, const hw_study_row *r)
+{
+    double aux[HW_STUDY_NAUX];
+    aux[0] = r->outcome;
+    for (int k = 1; k < HW_STUDY_NAUX; k++)
+        aux[k] = r->v[hw_study_col_aux(s, k)];
+    hw_study_csv_row(fp, s, r->gen, r->idx, r->ok ? HW_NSGA2_EVAL_OK : HW_NSGA2_EVAL_ERROR, r->v,
+                     r->v + hw_study_col_f(s), r->v + hw_study_col_cv(s), aux);
+}
+
+/* The first successful evaluation of exactly the parameters x, or -1. */
+static int find_row(const hw_study *s, const hw_study_rows *rows, const double *x)
+{
+    for (int i = 0; i < rows->n; i++) {
+        if (!rows->row[i].ok)
+            continue;
+        int j = 0;
+        while (j < s->nvar && rows->row[i].v[j] == x[j])
+            j++;
+        if (j == s->nvar)
+            return i;
+    }
+    return -1;
+}
+
+/* Among the feasible walkers (completed, steady, in the speed window): the best mean angle R with
+ * the net metabolic COT in the band; failing that, the best R of all (in_band = 0).  Ties: lower COT,
+ * then the earlier evaluation. */
+static int choose_optimum(const hw_study *s, const hw_study_rows *rows, int *in_band)
+{
+    int best = -1, best_in = 0, cv = hw_study_col_cv(s), cR = hw_study_col_aux(s, 13),
+        cC = hw_study_col_aux(s, 8), cS = hw_study_col_aux(s, 1);
+    for (int i = 0; i < rows->n; i++) {
+        const hw_study_row *r = &rows->row[i];
+        if (!r->ok || r->outcome != HW_WALKER_COMPLETED || r->v[cS] == 0.0 || r->v[cv] != 0.0 ||
+            !isfinite(r->v[cR]) || !isfinite(r->v[cC]))
+            continue;
+        int in = r->v[cC] >= s->cot_lo && r->v[cC] <= s->cot_hi;
+        int better;
+        if (best < 0 || in != best_in)
+            better = best < 0 || in > best_in;
+        else {
+            const double *b = rows->row[best].v;
+            better = r->v[cR] > b[cR] || (r->v[cR] == b[cR] && r->v[cC] < b[cC]);
+        }
+        if (better) {
+            best = i;
+            best_in = in;
+        }
+    }
+    *in_band = best_in;
+    return best;
+}
+
+static int write_optimal_yaml(const char *path, const hw_study *s, const hw_study_row *r,
+                              double duration, int in_band, char *err, size_t n)
+{
+    FILE *fp = fopen(path, "w");
+    if (!fp)
+        return hw_errorf(err, n, HW_ERR_IO, "%s: %s", path, strerror(errno));
+    double R = r->v[hw_study_col_aux(s, 13)], cot = r->v[hw_study_col_aux(s, 8)];
+    fprintf(fp, "# hillwalk optimize: the optimum of study '%s' (%s), generation %d, evaluation %d.\n",
+            s->name, s->path, r->gen, r->idx);
+    if (in_band)
+        fprintf(fp, "# The best mean joint-angle R (%.4f) of the walkers in the speed window whose net "
+                "metabolic COT (%.4f)\n# lies in the human band [%g, %g].\n", R, cot, s->cot_lo,
+                s->cot_hi);
+    else
+        fprintf(fp, "# No walker in the speed window had its net metabolic COT in the band [%g, %g]: "
+                "this is the best\n# mean joint-angle R (%.4f) of all of them, COT %.4f.\n",
+                s->cot_lo, s->cot_hi, R, cot);
+    fprintf(fp, "# Speed %.4f m/s.  Base params (%s) and the free parameters; the run's duration.\n"
+            "# Simulate it: hillwalk simulate --model %s --params %s\nset:\n",
+            r->v[hw_study_col_aux(s, 7)], s->params[0] ? s->params : "none", s->model, path);
+    int st = 0;
+    if (s->params[0]) {
+        hw_doc *doc = hw_doc_load(s->params, err, n);
+        if (!doc) {
+            fclose(fp);
+            return HW_ERR_IO;
+        }
+        const hw_node *set = hw_node_get(hw_doc_root(doc), "set");
+        for (int i = 0; st == 0 && set && i < hw_node_size(set); i++) {
+            const char *key = hw_node_key_at(set, i);
+            int free_ = strcmp(key, "run.duration") == 0;
+            for (int j = 0; j < s->nvar && !free_; j++)
+                free_ = strcmp(s->var[j].key, key) == 0;
+            double v;
+            if (!free_ && (st = hw_node_as_double(hw_node_at(set, i), &v, err, n)) == 0)
+                fprintf(fp, "  %s: %.17g\n", key, v);
+        }
+        hw_doc_destroy(&doc);
+    }
+    for (int j = 0; j < s->nvar; j++)
+        fprintf(fp, "  %s: %.17g\n", s->var[j].key, r->v[j]);
+    fprintf(fp, "  run.duration: %.17g\n", duration);
+    if (fclose(fp) != 0 && st == 0)
+        st = hw_errorf(err, n, HW_ERR_IO, "%s: write error", path);
+    return st;
+}
+
+static void row_result(const hw_study *s, const hw_study_row *r, hw_study_result *o)
+{
+    double aux[HW_STUDY_NAUX];
+    aux[0] = r->outcome;
+    for (int k = 1; k < HW_STUDY_NAUX; k++)
+        aux[k] = r->v[hw_study_col_aux(s, k)];
+    hw_study_result_unpack(aux, s->nobj, r->v + hw_study_col_f(s), o);
+    o->v_fall = r->v[hw_study_col_cv(s) + 1];
+    o->v_speed = r->v[hw_study_col_cv(s) + 2];
+}
+
+int hw_study_write_results(const char *dir, const hw_study *s, double duration,
+                           const hw_nsga2_pop *pop, const hw_study_rows *rows,
+                           hw_study_run_result *res, char *err, size_t n)
+{
+    char path[HW_STUDY_PATH + 32];
+    int *idx = NULL, k = hw_nsga2_front_indices(pop, &idx);
+    if (k < 0)
+        return hw_errorf(err, n, HW_ERR_NOMEM, "out of memory");
+    snprintf(path, sizeof path, "%s/front.csv", dir);
+    FILE *fp = fopen(path, "w");
+    double *ff = malloc(sizeof *ff * (size_t)(k > 0 ? k : 1) * (size_t)s->nobj);
+    int st = 0;
+    if (!fp || !ff) {
+        st = hw_errorf(err, n, fp ? HW_ERR_NOMEM : HW_ERR_IO, "%s: cannot write", path);
+        goto done;
+    }
+    hw_study_csv_header(fp, s);
+    for (int i = 0; i < k; i++) {
+        double x[HW_STUDY_MAX_VARS];
+        hw_study_denormalise(s, pop->x + (size_t)idx[i] * s->nvar, x);
+        memcpy(ff + (size_t)i * s->nobj, pop->f + (size_t)idx[i] * s->nobj,
+               sizeof *ff * (size_t)s->nobj);
+        int r = find_row(s, rows, x);
+        if (r < 0) {
+            st = hw_errorf(err, n, HW_ERR_INVALID, "%s: a front member is not in evaluations.csv "
+                           "(the record files do not belong to this checkpoint)", dir);
+            goto done;
+        }
+        put_row(fp, s, &rows->row[r]);
+    }
+    res->front_size = k;
+    res->hv = NAN;
+    if (s->nobj <= 5 && hw_nsga2_hypervolume(k, s->nobj, ff, s->hv_ref, &res->hv) != 0)
+        res->hv = NAN;
+    int in_band = 0, best = choose_optimum(s, rows, &in_band);
+    snprintf(path, sizeof path, "%s/optimal.yaml", dir);
+    remove(path);
+    res->have_optimal = best >= 0;
+    res->optimal_in_band = in_band;
+    if (best >= 0) {
+        const hw_study_row *r = &rows->row[best];
+        res->optimal_generation = r->gen;
+        res->optimal_index = r->idx;
+        memcpy(res->optimal_x, r->v, sizeof(double) * (size_t)s->nvar);
+        row_result(s, r, &res->optimal);
+        st = write_optimal_yaml(path, s, r, duration, in_band, err, n);
+    }
+done:
+    if (fp && fclose(fp) != 0 && st == 0)
+        st = hw_errorf(err, n, HW_ERR_IO, "%s/front.csv: write error", dir);
+    free(ff);
+    free(idx);
+    return st;
+}
+
+static void result_json(hw_json *j, const char *key, const hw_study *s, const hw_study_result *r)
+{
+    hw_json_object(j, key, 1);
+    hw_json_str(j, "outcome", hw_walker_outcome_name((hw_walker_outcome)r->outcome));
+    hw_json_num(j, "time_s", r->time);
+    hw_json_num(j, "distance_m", r->distance);
+    hw_json_num(j, "speed_m_per_s", r->speed);
+    hw_json_int(j, "steps", r->N);
+    hw_json_int(j, "strides_used", r->strides_used);
+    hw_json_num(j, "cot_metabolic", r->cot_metab);
+    hw_json_num(j, "cot_mechanical", r->cot_mech);
+    hw_json_array(j, "R_angle_hip_knee_ankle", 0);
+    for (int k = 0; k < 3; k++)
+        hw_json_num(j, NULL, r->R[k]);
+    hw_json_end(j);
+    hw_json_num(j, "R_angle_mean", r->R_mean);
+    hw_json_object(j, "objectives", 0);
+    for (int q = 0; q < s->nobj; q++)
+        hw_json_num(j, hw_study_obj_name(s->obj[q]), r->f[q]);
+    hw_json_end(j);
+    hw_json_end(j);
+}
+
+int hw_study_write_summary(const char *path, const hw_study *s, const hw_study_run_def *def,
+                           const hw_study_run_result *res, const hw_gait_summary *resim, char *err,
+                           size_t n)
+{
+    FILE *fp = fopen(path, "w");
+    if (!fp)
+        return hw_errorf(err, n, HW_ERR_IO, "%s: %s", path, strerror(errno));
+    hw_json j;
+    hw_json_init(&j, fp);
+    hw_json_object(&j, NULL, 1);
+    hw_json_str(&j, "study", s->name);
+    hw_json_str(&j, "study_file", s->path);
+    hw_json_str(&j, "model", s->model);
+    hw_json_str(&j, "params", s->params[0] ? s->params : NULL);
+    hw_json_str(&j, "reference", s->ref);
+    hw_json_num(&j, "body_mass_kg", s->mass);
+    hw_json_array(&j, "parameters", 1);
+    for (int i = 0; i < s->nvar; i++) {
+        const hw_study_var *v = &s->var[i];
+        hw_json_object(&j, NULL, 0);
+        hw_json_str(&j, "name", v->key);
+        hw_json_num(&j, "lower", v->lo);
+        hw_json_num(&j, "upper", v->hi);
+        if (v->has_start)
+            hw_json_num(&j, "start", v->x0);
+        else
+            hw_json_null(&j, "start");
+        hw_json_bool(&j, "per_kg", v->per_kg);
+        hw_json_end(&j);
+    }
+    hw_json_end(&j);
+    hw_json_array(&j, "objectives", 0);
+    for (int q = 0; q < s->nobj; q++)
+        hw_json_str(&j, NULL, hw_study_obj_name(s->obj[q]));
+    hw_json_end(&j);
+    if (s->speed_on) {
+        hw_json_array(&j, "speed_window_m_per_s", 0);
+        hw_json_num(&j, NULL, s->speed_lo);
+        hw_json_num(&j, NULL, s->speed_hi);
+        hw_json_end(&j);
+    } else
+        hw_json_null(&j, "speed_window_m_per_s");
+    hw_json_object(&j, "falls", 0);
+    hw_json_num(&j, "base", s->fall_base);
+    hw_json_num(&j, "scale", s->fall_scale);
+    hw_json_num(&j, "min_progress", s->fall_min_progress);
+    hw_json_end(&j);
+    hw_json_object(&j, "nsga2", 0);
+    hw_json_int(&j, "population", s->pop);
+    hw_json_int(&j, "generations", s->generations);
+    hw_json_uint(&j, "seed", (unsigned long long)s->seed);
+    hw_json_num(&j, "pc", s->pc);
+    hw_json_num(&j, "eta_c", s->eta_c);
+    hw_json_num(&j, "pm", s->pm < 0 ? 1.0 / s->nvar : s->pm);
+    hw_json_num(&j, "eta_m", s->eta_m);
+    hw_json_num(&j, "seed_fraction", s->seed_fraction);
+    hw_json_num(&j, "seed_spread", s->seed_spread);
+    hw_json_end(&j);
+    hw_json_int(&j, "workers", def->workers);
+    hw_json_int(&j, "generation", res->generations);
+    hw_json_int(&j, "evaluations", res->evals);
+    hw_json_int(&j, "failed_evaluations", res->failures);
+    hw_json_int(&j, "walkers", res->walkers);
+    hw_json_int(&j, "steady_walkers", res->steady);
+    hw_json_int(&j, "walkers_in_speed_window", res->feasible);
+    hw_json_int(&j, "fallers", res->fallers);
+    hw_json_num(&j, "faller_share", res->evals > 0 ? (double)res->fallers / (double)res->evals : (double)NAN);
+    hw_json_int(&j, "front_size", res->front_size);
+    hw_json_array(&j, "hv_ref", 0);
+    for (int q = 0; q < s->nobj; q++)
+        hw_json_num(&j, NULL, s->hv_ref[q]);
+    hw_json_end(&j);
+    hw_json_num(&j, "hv", res->hv);
+    hw_json_array(&j, "cot_band", 0);
+    hw_json_num(&j, NULL, s->cot_lo);
+    hw_json_num(&j, NULL, s->cot_hi);
+    hw_json_end(&j);
+    if (res->have_optimal) {
+        hw_json_object(&j, "optimal", 1);
+        hw_json_bool(&j, "cot_in_band", res->optimal_in_band);
+        hw_json_int(&j, "generation", res->optimal_generation);
+        hw_json_int(&j, "index", res->optimal_index);
+        hw_json_object(&j, "parameters", 1);
+        for (int i = 0; i < s->nvar; i++)
+            hw_json_num(&j, s->var[i].key, res->optimal_x[i]);
+        hw_json_end(&j);
+        result_json(&j, "evaluation", s, &res->optimal);
+        if (resim) {
+            const hw_study_result *r = &res->optimal;
+            int same = (int)resim->outcome == r->outcome && resim->time == r->time &&
+                       resim->distance == r->distance && resim->steps == r->N &&
+                       resim->cot_metab == r->cot_metab &&
+                       (resim->R_angle_mean == r->R_mean ||
+                        (isnan(resim->R_angle_mean) && isnan(r->R_mean)));
+            hw_json_bool(&j, "resimulation_identical", same);
+            hw_json_str(&j, "run_folder", "optimal");
+        }
+        hw_json_end(&j);
+    } else
+        hw_json_null(&j, "optimal");
+    hw_json_num(&j, "wall_s", res->wall);
+    hw_json_int(&j, "evaluations_this_process", res->evals_run);
+    hw_json_num(&j, "evaluations_per_s", res->wall > 0 ? (double)res->evals_run / res->wall : (double)NAN);
+    hw_json_end(&j);
+    int st = hw_json_finish(&j);
+    if (fclose(fp) != 0 && st == 0)
+        st = HW_ERR_IO;
+    return st ? hw_errorf(err, n, st, "%s: cannot write", path) : 0;
+}
