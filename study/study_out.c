@@ -84,8 +84,8 @@ static int write_optimal_yaml(const char *path, const hw_study *s, const hw_stud
                 "this is the best\n# mean joint-angle R (%.4f) of all of them, COT %.4f.\n",
                 s->cot_lo, s->cot_hi, R, cot);
     fprintf(fp, "# Speed %.4f m/s.  Base params (%s) and the free parameters; the run's duration.\n"
-            "# Simulate it: hillwalk simulate --model %s --params %s\nset:\n",
-            r->v[hw_study_col_aux(s, 7)], s->params[0] ? s->params : "none", s->model, path);
+            "# Simulate it: hillwalk simulate --model %s --params <this file>\nset:\n",
+            r->v[hw_study_col_aux(s, 7)], s->params[0] ? s->params : "none", s->model);
     int st = 0;
     if (s->params[0]) {
         hw_doc *doc = hw_doc_load(s->params, err, n);
@@ -239,26 +239,26 @@ int hw_study_write_summary(const char *path, const hw_study *s, const hw_study_r
     hw_json_end(&j);
     if (s->speed_on) {
         hw_json_array(&j, "speed_window_m_per_s", 0);
-        hw_json_num(&j, NULL, s->speed_lo);
-        hw_json_num(&j, NULL, s->speed_hi);
+        hw_json_sig(&j, NULL, s->speed_lo, 12);
+        hw_json_sig(&j, NULL, s->speed_hi, 12);
         hw_json_end(&j);
     } else
         hw_json_null(&j, "speed_window_m_per_s");
     hw_json_object(&j, "falls", 0);
-    hw_json_num(&j, "base", s->fall_base);
-    hw_json_num(&j, "scale", s->fall_scale);
-    hw_json_num(&j, "min_progress", s->fall_min_progress);
+    hw_json_sig(&j, "base", s->fall_base, 12);
+    hw_json_sig(&j, "scale", s->fall_scale, 12);
+    hw_json_sig(&j, "min_progress", s->fall_min_progress, 12);
     hw_json_end(&j);
     hw_json_object(&j, "nsga2", 0);
     hw_json_int(&j, "population", s->pop);
     hw_json_int(&j, "generations", s->generations);
     hw_json_uint(&j, "seed", (unsigned long long)s->seed);
-    hw_json_num(&j, "pc", s->pc);
-    hw_json_num(&j, "eta_c", s->eta_c);
-    hw_json_num(&j, "pm", s->pm < 0 ? 1.0 / s->nvar : s->pm);
-    hw_json_num(&j, "eta_m", s->eta_m);
-    hw_json_num(&j, "seed_fraction", s->seed_fraction);
-    hw_json_num(&j, "seed_spread", s->seed_spread);
+    hw_json_sig(&j, "pc", s->pc, 12);
+    hw_json_sig(&j, "eta_c", s->eta_c, 12);
+    hw_json_sig(&j, "pm", s->pm < 0 ? 1.0 / s->nvar : s->pm, 12);
+    hw_json_sig(&j, "eta_m", s->eta_m, 12);
+    hw_json_sig(&j, "seed_fraction", s->seed_fraction, 12);
+    hw_json_sig(&j, "seed_spread", s->seed_spread, 12);
     hw_json_end(&j);
     hw_json_int(&j, "workers", def->workers);
     hw_json_int(&j, "generation", res->generations);
@@ -276,8 +276,8 @@ int hw_study_write_summary(const char *path, const hw_study *s, const hw_study_r
     hw_json_end(&j);
     hw_json_num(&j, "hv", res->hv);
     hw_json_array(&j, "cot_band", 0);
-    hw_json_num(&j, NULL, s->cot_lo);
-    hw_json_num(&j, NULL, s->cot_hi);
+    hw_json_sig(&j, NULL, s->cot_lo, 12);
+    hw_json_sig(&j, NULL, s->cot_hi, 12);
     hw_json_end(&j);
     if (res->have_optimal) {
         hw_json_object(&j, "optimal", 1);

@@ -1,0 +1,320 @@
+/* `hillwalk optimize` on a tiny GH2010 study (population 8, 2 generations, 3 s walks):
+ *  - it runs end to end: every result file, the optimum's run folder, an optimum that is the best-R
+ *    walker of archive.csv inside the COT band, re-simulated identically from optimal.yaml; the
+ *    first evaluation is the starts exactly;
+ *  - the front and every record file are byte-identical with 1 and 2 worker processes;
+ *  - a run killed by SIGKILL inside a generation (serial evaluator) and resumed with --resume ends
+ *    with the same files; a --resume of another study run and an overwrite without --force are
+ *    refused (exit 1), --force starts afresh;
+ *  - bad study files get file:line messages and exit 1, usage errors exit 2. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <fcntl.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "study/internal.h"
+#include "test/util.h"
+
+typedef struct fixture {
+    char dir[256];      /* temporary folder */
+    char study[512];    /* the tiny study file */
+    char ref_out[512];  /* the reference run (1 worker) */
+} fixture;
+
+static const char *const STUDY_BODY =
+    "duration: 3\n"
+    "speed_window: [1.0, 1.5]\n"
+    "parameters:\n"
+    "  - {name: controllers.terms.sol_kf.kp, lower: 0.96, upper: 1.44, start: 1.2}\n"
+    "  - {name: controllers.terms.gas_kf.kp, lower: 0.88, upper: 1.32, start: 1.1}\n"
+    "  - {name: controllers.terms.vas_kf.kp, lower: 0.96, upper: 1.44, start: 1.2}\n"
+    "  - {name: controllers.terms.hfl_kl.kp, lower: 0.4, upper: 0.6, start: 0.5}\n"
+    "objectives: [cot_metab, one_minus_mean_R]\n"
+    "population: 8\n"
+    "generations: 2\n"
+    "seed: 3\n"
+    "seeding: {fraction: 0.25, spread: 0.05}\n";
+
+static int run(const char *args, char *out, size_t n)
+{
+    char cmd[4096];
+    snprintf(cmd, sizeof cmd, "optimize %s", args);
+    return hwt_run(cmd, out, n);
+}
+
+static char *slurp(const char *dir, const char *name)
+{
+    char p[1024];
+    snprintf(p, sizeof p, "%s/%s", dir, name);
+    return hwt_read_file(p, NULL);
+}
+
+static int file_exists(const char *dir, const char *name)
+{
+    char p[1024];
+    snprintf(p, sizeof p, "%s/%s", dir, name);
+    struct stat st;
+    return stat(p, &st) == 0 && st.st_size > 0;
+}
+
+static int write_study(const char *path, const char *body)
+{
+    char cwd[2048], text[8192];
+    if (!getcwd(cwd, sizeof cwd))
+        return -1;
+    snprintf(text, sizeof text, "model: %s/data/models/gh2010.yaml\n%s", cwd, body);
+    return hwt_write_file(path, text);
+}
+
+static int setup(void **state)
+{
+    fixture *f = calloc(1, sizeof *f);
+    if (!f || hwt_mkdtemp(f->dir, sizeof f->dir, "optimize_cli") != 0)
+        return -1;
+    snprintf(f->study, sizeof f->study, "%s/tiny.yaml", f->dir);
+    snprintf(f->ref_out, sizeof f->ref_out, "%s/w1", f->dir);
+    if (write_study(f->study, STUDY_BODY) != 0)
+        return -1;
+    char args[2048], out[16384];
+    snprintf(args, sizeof args, "--study %s --workers 1 --out %s", f->study, f->ref_out);
+    int st = run(args, out, sizeof out);
+    if (st != 0) {
+        fprintf(stderr, "reference run: exit %d\n%s\n", st, out);
+        return -1;
+    }
+    *state = f;
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    fixture *f = *state;
+    if (f)
+        hwt_rmtree(f->dir);
+    free(f);
+    return 0;
+}
+
+static int lines_of(const char *s)
+{
+    int n = 0;
+    for (; *s; s++)
+        n += *s == '\n';
+    return n;
+}
+
+static void test_end_to_end(void **state)
+{
+    fixture *f = *state;
+    const char *d = f->ref_out;
+    const char *files[] = {"front.csv", "archive.csv", "evaluations.csv", "log.csv", "optimal.yaml",
+                           "summary.json", "checkpoint.txt", "identity.txt", "optimal/summary.json",
+                           "optimal/report.html", "optimal/gait_cycle.csv"};
+    for (size_t i = 0; i < sizeof files / sizeof files[0]; i++)
+        if (!file_exists(d, files[i]))
+            fail_msg("%s/%s missing", d, files[i]);
+    char *ev = slurp(d, "evaluations.csv"), *log = slurp(d, "log.csv"), *js = slurp(d, "summary.json");
+    assert_int_equal(lines_of(ev), 1 + 24); /* 8 + 8 + 8 evaluations */
+    assert_int_equal(lines_of(log), 1 + 3); /* generations 0, 1, 2 */
+    /* the first individual is seeded at the starts exactly */
+    const char *row1 = strchr(ev, '\n') + 1;
+    assert_int_equal(strncmp(row1, "0,0,ok,", 7), 0);
+    assert_non_null(strstr(row1, ",1.2,1.1000000000000001,1.2,0.5,"));
+    assert_non_null(strstr(js, "\"evaluations\": 24"));
+    assert_non_null(strstr(js, "\"resimulation_identical\": true"));
+    assert_non_null(strstr(js, "\"cot_in_band\": true"));
+
+    /* the optimum is the best-R walker of archive.csv in the speed window with COT in the band */
+    static hw_study s;
+    char err[1024] = "", path[1024];
+    assert_int_equal(hw_study_load(&s, f->study, err, sizeof err), 0);
+    hw_study_rows rows;
+    snprintf(path, sizeof path, "%s/archive.csv", d);
+    assert_int_equal(hw_study_csv_load(path, &s, &rows, err, sizeof err), 0);
+    int walkers = 0, best = -1;
+    for (int i = 0; i < rows.n; i++) {
+        const double *v = rows.row[i].v;
+        double cv = v[hw_study_col_cv(&s)], R = v[hw_study_col_aux(&s, 13)],
+               cot = v[hw_study_col_aux(&s, 8)];
+        assert_int_equal(rows.row[i].outcome, HW_WALKER_COMPLETED);
+        walkers++;
+        if (cv == 0 && cot >= 0.19 && cot <= 0.28 &&
+            (best < 0 || R > rows.row[best].v[hw_study_col_aux(&s, 13)]))
+            best = i;
+    }
+    char want[128];
+    snprintf(want, sizeof want, "\"walkers\": %d", walkers);
+    assert_non_null(strstr(js, want));
+    assert_true(best >= 0);
+    char *yaml = slurp(d, "optimal.yaml");
+    for (int j = 0; j < s.nvar; j++) {
+        snprintf(want, sizeof want, "  %s: %.17g\n", s.var[j].key, rows.row[best].v[j]);
+        if (!strstr(yaml, want))
+            fail_msg("optimal.yaml lacks '%s'", want);
+    }
+    assert_non_null(strstr(yaml, "  run.duration: 3\n"));
+    hw_study_rows_free(&rows);
+    /* optimal.yaml is a params file that simulate accepts */
+    char args[2048], out[16384];
+    snprintf(args, sizeof args, "simulate --quiet --params %s/optimal.yaml", d);
+    assert_int_equal(hwt_run(args, out, sizeof out), 0);
+    assert_non_null(strstr(out, "outcome: completed"));
+    free(ev);
+    free(log);
+    free(js);
+    free(yaml);
+}
+
+static void same_files(const char *a, const char *b)
+{
+    const char *names[] = {"front.csv", "evaluations.csv", "archive.csv", "log.csv",
+                           "optimal.yaml", "checkpoint.txt", "optimal/gait_cycle.csv",
+                           "optimal/timeseries.csv"};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        char *x = slurp(a, names[i]), *y = slurp(b, names[i]);
+        assert_non_null(x);
+        assert_non_null(y);
+        if (strcmp(x, y) != 0)
+            fail_msg("%s differs between %s and %s", names[i], a, b);
+        free(x);
+        free(y);
+    }
+}
+
+static void test_workers_identical(void **state)
+{
+    fixture *f = *state;
+    char d2[512], args[2048], out[16384];
+    snprintf(d2, sizeof d2, "%s/w2", f->dir);
+    snprintf(args, sizeof args, "--study %s --workers 2 --quiet --out %s", f->study, d2);
+    assert_int_equal(run(args, out, sizeof out), 0);
+    same_files(f->ref_out, d2);
+}
+
+static int ckpt_generation(const char *dir)
+{
+    char *s = slurp(dir, "checkpoint.txt");
+    if (!s)
+        return -1;
+    const char *g = strstr(s, "\ngeneration ");
+    int gen = g ? atoi(g + 12) : -1;
+    free(s);
+    return gen;
+}
+
+static void test_kill_and_resume(void **state)
+{
+    fixture *f = *state;
+    char d[512], args[2048], out[16384];
+    snprintf(d, sizeof d, "%s/killed", f->dir);
+    assert_int_equal(mkdir(d, 0755), 0);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        int devnull = open("/dev/null", O_WRONLY);
+        dup2(devnull, 1);
+        dup2(devnull, 2);
+        execl(hwt_hillwalk(), "hillwalk", "optimize", "--study", f->study, "--workers", "0",
+              "--out", d, (char *)NULL);
+        _exit(127);
+    }
+    /* kill as soon as generation 0 is checkpointed: it is then evaluating generation 1 (8 serial
+     * walks of 3 s, ~0.3 s; the checkpoint takes well under a millisecond) */
+    struct timespec nap = {0, 1000000};
+    int gen = -1;
+    for (int k = 0; k < 60000 && gen < 0; k++) {
+        nanosleep(&nap, NULL);
+        gen = ckpt_generation(d);
+    }
+    assert_true(gen >= 0);
+    assert_int_equal(kill(pid, SIGKILL), 0);
+    int ws;
+    assert_int_equal(waitpid(pid, &ws, 0), pid);
+    assert_true(WIFSIGNALED(ws) && WTERMSIG(ws) == SIGKILL);
+    int killed_at = ckpt_generation(d);
+    assert_true(killed_at >= 0 && killed_at < 2);
+    assert_false(file_exists(d, "front.csv")); /* it had not finished */
+    printf("# killed after the checkpoint of generation %d; resuming\n", killed_at);
+
+    /* a resume of another run (another seed) is refused; so is a fresh start over it */
+    snprintf(args, sizeof args, "--study %s --seed 4 --quiet --resume --out %s", f->study, d);
+    assert_int_equal(run(args, out, sizeof out), 1);
+    assert_non_null(strstr(out, "belongs to another study run"));
+    assert_non_null(strstr(out, "checkpoint 'seed 3', this run 'seed 4'"));
+    snprintf(args, sizeof args, "--study %s --quiet --out %s", f->study, d);
+    assert_int_equal(run(args, out, sizeof out), 1);
+    assert_non_null(strstr(out, "already holds the checkpoint"));
+
+    snprintf(args, sizeof args, "--study %s --workers 2 --quiet --resume --out %s", f->study, d);
+    assert_int_equal(run(args, out, sizeof out), 0);
+    same_files(f->ref_out, d);
+
+    /* --force starts a new run in the folder (here a smaller one) */
+    snprintf(args, sizeof args, "--study %s --pop 4 --generations 1 --quiet --force --out %s",
+             f->study, d);
+    assert_int_equal(run(args, out, sizeof out), 0);
+    char *ev = slurp(d, "evaluations.csv");
+    assert_int_equal(lines_of(ev), 1 + 8);
+    free(ev);
+}
+
+static void test_bad_input(void **state)
+{
+    fixture *f = *state;
+    static const struct {
+        const char *body, *want;
+        int line;
+    } bad[] = {
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kq, lower: 1, upper: 2}\nobjectives: [cot_metab]\n",
+         "unknown parameter 'controllers.terms.sol_kf.kq'", 3},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 2, upper: 1}\nobjectives: [cot_metab]\n",
+         "lower 2 > upper 1", 3},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2, start: 0.5}\nobjectives: [cot_metab]\n",
+         "outside its bounds", 3},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\n", "missing 'objectives'", 1},
+    };
+    char path[512], args[2048], out[16384], want[700];
+    snprintf(path, sizeof path, "%s/bad.yaml", f->dir);
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        assert_int_equal(write_study(path, bad[i].body), 0);
+        snprintf(args, sizeof args, "--study %s --quiet --out %s/bad_out", path, f->dir);
+        int st = run(args, out, sizeof out);
+        snprintf(want, sizeof want, "hillwalk optimize: %s:%d: ", path, bad[i].line);
+        if (st != 1 || !strstr(out, want) || !strstr(out, bad[i].want))
+            fail_msg("case %zu: exit %d, output '%s' (expected exit 1, '%s...%s')", i, st, out,
+                     want, bad[i].want);
+    }
+    const char *usage[] = {"", "--study x.yaml", "--out x", "--study x --out y --pop 7",
+                           "--study x --out y --workers -2", "--study x --out y --frob 1",
+                           "--study x --out y --resume --force", "--study x --out y --duration 0"};
+    for (size_t i = 0; i < sizeof usage / sizeof usage[0]; i++) {
+        int st = run(usage[i], out, sizeof out);
+        if (st != 2 || !strstr(out, "usage:"))
+            fail_msg("'%s': exit %d, output '%s'", usage[i], st, out);
+    }
+    assert_int_equal(run("--help", out, sizeof out), 0);
+    assert_non_null(strstr(out, "--study FILE"));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_end_to_end),
+        cmocka_unit_test(test_workers_identical),
+        cmocka_unit_test(test_kill_and_resume),
+        cmocka_unit_test(test_bad_input),
+    };
+    return cmocka_run_group_tests_name("optimize_cli", tests, setup, teardown);
+}

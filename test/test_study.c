@@ -1,0 +1,269 @@
+/* study/: study files and single evaluations.
+ *  - the shipped example study loads with its values and the documented defaults;
+ *  - per_kg bounds and starts are multiplied by the model's body mass;
+ *  - bad study files (unknown parameter, lower > upper, start outside its bounds, missing or unknown
+ *    objective, bad number, ...) are refused with file:line of the offending entry;
+ *  - an evaluation at the starts equals a plain run of the walker with the same parameters (the
+ *    same gait measures bit for bit), its speed violation is the distance to the window;
+ *  - a fall is infeasible with violation 10 + 10 / max(D + N, 0.1), objectives 10 / (D + N) and 1,
+ *    and more progress is less infeasible;
+ *  - the evaluation outputs survive packing for the pool. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "gait/gait.h"
+#include "study/study.h"
+#include "test/util.h"
+
+static hw_study S; /* large: static storage, set up per test */
+
+static void test_example_study(void **state)
+{
+    (void)state;
+    char err[1024] = "";
+    int st = hw_study_load(&S, "data/studies/gh2010_reflex.yaml", err, sizeof err);
+    if (st)
+        fail_msg("%s", err);
+    assert_string_equal(S.name, "gh2010_reflex");
+    assert_string_equal(S.model, "data/studies/../models/gh2010.yaml");
+    assert_string_equal(S.params, "");
+    assert_int_equal(S.nvar, 8);
+    assert_string_equal(S.var[0].key, "controllers.terms.sol_kf.kp");
+    assert_true(S.var[0].lo == 0.96 && S.var[0].hi == 1.44 && S.var[0].x0 == 1.2);
+    assert_string_equal(S.var[7].key, "controllers.terms.glu_kf.kp");
+    assert_int_equal(S.nobj, 2);
+    assert_int_equal(S.obj[0], HW_STUDY_COT_METAB);
+    assert_int_equal(S.obj[1], HW_STUDY_ONE_MINUS_R);
+    assert_true(S.speed_on && S.speed_lo == 1.2 && S.speed_hi == 1.35);
+    assert_true(S.fall_base == 10 && S.fall_scale == 10 && S.fall_min_progress == 0.1);
+    assert_int_equal(S.pop, 100);
+    assert_int_equal(S.generations, 200);
+    assert_true(S.pc == 0.9 && S.eta_c == 15 && S.pm < 0 && S.eta_m == 20);
+    assert_true(S.seed_fraction == 0.1 && S.seed_spread == 0.05);
+    assert_true(S.cot_lo == 0.19 && S.cot_hi == 0.28);
+    assert_true(fabs(S.mass - 80.0) < 1e-12);
+    /* the genes map onto the bounds */
+    double u[HW_STUDY_MAX_VARS] = {0}, x[HW_STUDY_MAX_VARS];
+    u[0] = 1.0;
+    u[1] = 0.5;
+    hw_study_denormalise(&S, u, x);
+    assert_true(x[0] == 1.44 && fabs(x[1] - 1.1) < 1e-15 && x[2] == 0.88);
+}
+
+/* A study file in dir with the model given absolutely, `body` appended; returns its path. */
+static const char *write_study(const char *dir, const char *body, char *path, size_t n)
+{
+    char cwd[2048], model[4096];
+    assert_non_null(getcwd(cwd, sizeof cwd));
+    snprintf(model, sizeof model, "%s/data/models/gh2010.yaml", cwd);
+    char *text = malloc(strlen(body) + 8192);
+    assert_non_null(text);
+    sprintf(text, "model: %s\n%s", model, body);
+    snprintf(path, n, "%s/study.yaml", dir);
+    assert_int_equal(hwt_write_file(path, text), 0);
+    free(text);
+    return path;
+}
+
+static void test_per_kg(void **state)
+{
+    (void)state;
+    char dir[256], path[512], err[1024] = "";
+    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "study_kg"), 0);
+    write_study(dir,
+                "parameters:\n"
+                "  - {name: muscles.list.SOL_l.Fmax, lower: 40, upper: 60, start: 50, per_kg: true}\n"
+                "  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2, per_kg: false}\n"
+                "objectives: [one_minus_mean_R]\n",
+                path, sizeof path);
+    int st = hw_study_load(&S, path, err, sizeof err);
+    if (st)
+        fail_msg("%s", err);
+    assert_true(S.var[0].per_kg && S.var[0].lo == 40 * 80.0 && S.var[0].hi == 60 * 80.0 &&
+                S.var[0].x0 == 50 * 80.0);
+    assert_true(!S.var[1].per_kg && S.var[1].lo == 1 && S.var[1].hi == 2 && !S.var[1].has_start);
+    assert_string_equal(S.name, "study");
+    assert_int_equal(hwt_rmtree(dir), 0);
+}
+
+static void test_bad_studies(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *body, *want;
+        int line; /* 0: no line check */
+    } bad[] = {
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\n  - {name: controllers.terms.nope.kp, lower: 1, upper: 2}\n"
+         "objectives: [cot_metab]\n", "unknown parameter 'controllers.terms.nope.kp'", 4},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 2, upper: 1}\nobjectives: [cot_metab]\n",
+         "lower 2 > upper 1", 3},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2, start: 3}\nobjectives: [cot_metab]\n",
+         "start 3 outside its bounds [1, 2]", 3},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\n", "missing 'objectives'", 1},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: []\n", "objectives: 0 given", 4},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [speed]\n",
+         "unknown objective 'speed'", 4},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: abc, upper: 2}\nobjectives: [cot_metab]\n",
+         "'abc' is not a number", 3},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\npopulation: 7\n",
+         "population 7", 5},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\nspeed_window: [1.4, 1.2]\n",
+         "speed_window: [1.4, 1.2]", 5},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\n"
+         "objectives: [cot_metab]\n", "already free (line 3)", 4},
+        {"parameters:\n  - {name: run.duration, lower: 1, upper: 2}\nobjectives: [cot_metab]\n",
+         "cannot be free", 3},
+        {"parameters:\n  - {name: muscles.list.SOL_l.Fmax, lower: -1, upper: 2}\nobjectives: [cot_metab]\n",
+         "expected a value > 0", 3},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2, per_kg: maybe}\nobjectives: [cot_metab]\n",
+         "expected true or false", 3},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\ngenerashuns: 3\n",
+         "unknown key 'generashuns'", 5},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\nseed: -3\n",
+         "seed '-3'", 5},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
+         "crossover: {probability: 1.5}\n", "crossover: 1.5", 5},
+    };
+    char dir[256], path[512], err[1024], want[600];
+    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "study_bad"), 0);
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        write_study(dir, bad[i].body, path, sizeof path);
+        err[0] = '\0';
+        int st = hw_study_load(&S, path, err, sizeof err);
+        if (st == 0 || strstr(err, bad[i].want) == NULL)
+            fail_msg("case %zu: status %d, message '%s' (expected '%s')", i, st, err, bad[i].want);
+        snprintf(want, sizeof want, "%s:%d: ", path, bad[i].line);
+        if (bad[i].line && strncmp(err, want, strlen(want)) != 0)
+            fail_msg("case %zu: '%s' does not start with '%s'", i, err, want);
+    }
+    /* a study whose model does not exist */
+    snprintf(path, sizeof path, "%s/nomodel.yaml", dir);
+    assert_int_equal(hwt_write_file(path, "model: nowhere.yaml\nparameters:\n  - {name: a.kp, "
+                                          "lower: 1, upper: 2}\nobjectives: [cot_metab]\n"), 0);
+    assert_int_not_equal(hw_study_load(&S, path, err, sizeof err), 0);
+    assert_non_null(strstr(err, "nowhere.yaml"));
+    assert_int_equal(hwt_rmtree(dir), 0);
+}
+
+static hw_walker_model M;
+static hw_gait_summary G;
+
+static void test_evaluate_matches_walker(void **state)
+{
+    (void)state;
+    char dir[256], path[512], err[1024] = "";
+    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "study_eval"), 0);
+    write_study(dir,
+                "duration: 3\n"
+                "parameters:\n"
+                "  - {name: controllers.terms.sol_kf.kp, lower: 1.0, upper: 1.4, start: 1.2}\n"
+                "  - {name: controllers.terms.hfl_kl.kp, lower: 0.4, upper: 0.6, start: 0.5}\n"
+                "objectives: [one_minus_mean_R, cot_metab]\n",
+                path, sizeof path);
+    assert_int_equal(hw_study_load(&S, path, err, sizeof err), 0);
+    hw_study_eval e;
+    int st = hw_study_eval_init(&e, &S, err, sizeof err);
+    if (st)
+        fail_msg("%s", err);
+    assert_true(e.leg_length == 1.0); /* GH2010: thigh 0.5 + shank 0.5, contact points at the ankle */
+    double x[2] = {1.25, 0.55};
+    hw_study_result r;
+    assert_int_equal(hw_study_evaluate(&e, x, &r, err, sizeof err), 0);
+    /* the same walker run directly */
+    assert_int_equal(hw_walker_model_load(&M, "data/models/gh2010.yaml", NULL, err, sizeof err), 0);
+    M.duration = 3.0;
+    assert_int_equal(hw_walker_set_param(&M, "controllers.terms.sol_kf.kp", 1.25, err, sizeof err), 0);
+    assert_int_equal(hw_walker_set_param(&M, "controllers.terms.hfl_kl.kp", 0.55, err, sizeof err), 0);
+    hw_walker w;
+    assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
+    assert_int_equal(hw_walker_run(&w), 0);
+    assert_int_equal(hw_gait_summarise(&w, "data/reference/winter1991_normal.csv", &G, err,
+                                         sizeof err), 0);
+    hw_walker_deinit(&w);
+    assert_int_equal(r.outcome, HW_WALKER_COMPLETED);
+    assert_int_equal((int)G.outcome, HW_WALKER_COMPLETED);
+    assert_true(r.steady && r.strides_used >= 1);
+    assert_true(r.time == 3.0 && r.distance == G.distance && r.speed == G.speed);
+    assert_true(r.cot_metab == G.cot_metab && r.R_mean == G.R_angle_mean && r.N == G.steps);
+    assert_true(r.f[0] == 1.0 - G.R_angle_mean && r.f[1] == G.cot_metab);
+    assert_true(r.cost1 == r.cot_metab && r.v_fall == 0.0);
+    /* speed violation: distance to [1.2, 1.35] */
+    double want = G.speed < 1.2 ? 1.2 - G.speed : G.speed > 1.35 ? G.speed - 1.35 : 0.0;
+    assert_true(r.v_speed == want);
+    assert_true(G.speed < 1.2 && want > 0); /* 3 s of GH2010 start-up is slower than the window */
+    /* packing for the pool keeps every output */
+    double aux[HW_STUDY_NAUX];
+    hw_study_result back;
+    hw_study_result_pack(&r, aux);
+    hw_study_result_unpack(aux, S.nobj, r.f, &back);
+    back.v_fall = r.v_fall;
+    back.v_speed = r.v_speed;
+    assert_memory_equal(&back, &r, sizeof r);
+    /* evaluations are pure: the same vector again gives the same result */
+    hw_study_result r2;
+    assert_int_equal(hw_study_evaluate(&e, x, &r2, err, sizeof err), 0);
+    assert_memory_equal(&r2, &r, sizeof r);
+    hw_study_eval_deinit(&e);
+    assert_int_equal(hwt_rmtree(dir), 0);
+}
+
+static void test_fall_scoring(void **state)
+{
+    (void)state;
+    char dir[256], path[512], err[1024] = "";
+    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "study_fall"), 0);
+    /* with too little vastus force feedback the knee gives way: falls after 0.7 s and 3.4 s */
+    write_study(dir,
+                "duration: 4\n"
+                "parameters:\n"
+                "  - {name: controllers.terms.vas_kf.kp, lower: 0, upper: 1.2}\n"
+                "objectives: [cot_metab, one_minus_mean_R]\n",
+                path, sizeof path);
+    assert_int_equal(hw_study_load(&S, path, err, sizeof err), 0);
+    hw_study_eval e;
+    assert_int_equal(hw_study_eval_init(&e, &S, err, sizeof err), 0);
+    double x0[1] = {0.0}, x1[1] = {0.6};
+    hw_study_result a, b;
+    assert_int_equal(hw_study_evaluate(&e, x0, &a, err, sizeof err), 0);
+    assert_int_equal(hw_study_evaluate(&e, x1, &b, err, sizeof err), 0);
+    hw_study_eval_deinit(&e);
+    for (int k = 0; k < 2; k++) {
+        const hw_study_result *r = k ? &b : &a;
+        if (r->outcome == HW_WALKER_COMPLETED)
+            fail_msg("controllers.terms.vas_kf.kp = %g walked %g s", k ? x1[0] : x0[0], r->time);
+        double p = r->D + r->N;
+        assert_true(r->time < 4.0 && !r->steady);
+        assert_true(r->D == r->distance / 1.0);
+        assert_true(fabs(r->v_fall - (10.0 + 10.0 / fmax(p, 0.1))) < 1e-12);
+        assert_true(r->v_speed == 0.0);
+        assert_true(fabs(r->cost1 - 10.0 / p) < 1e-12);
+        assert_true(fabs(r->f[0] - 10.0 / fmax(p, 0.1)) < 1e-12 && r->f[1] == 1.0);
+        assert_true(r->v_fall > 10.0);
+    }
+    /* the one that got further is less infeasible */
+    const hw_study_result *far = a.D + a.N > b.D + b.N ? &a : &b, *near = far == &a ? &b : &a;
+    assert_true(far->D + far->N > near->D + near->N);
+    assert_true(far->v_fall < near->v_fall);
+    assert_int_equal(hwt_rmtree(dir), 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_example_study),
+        cmocka_unit_test(test_per_kg),
+        cmocka_unit_test(test_bad_studies),
+        cmocka_unit_test(test_evaluate_matches_walker),
+        cmocka_unit_test(test_fall_scoring),
+    };
+    return cmocka_run_group_tests_name("study", tests, NULL, NULL);
+}
