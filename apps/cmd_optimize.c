@@ -7,6 +7,7 @@
 
 #include "apps/cmds.h"
 #include "apps/simulate.h"
+#include "report/study_out.h"
 #include "study/study.h"
 
 /* Without the "usage: " prefix: hw_cmd_usage_error and --help add it. */

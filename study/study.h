@@ -178,14 +178,8 @@ typedef struct hw_study_run_result {
 /* Run (or resume) the study; writes into def->out: checkpoint.txt, identity.txt, log.csv,
  * evaluations.csv (every evaluation), archive.csv (every walker), front.csv and optimal.yaml (a
  * params file for `simulate --params`, absent without a feasible walker).  0 or a negative status
- * with a message. */
+ * with a message.  summary.json: report/study_out.h. */
 int hw_study_optimize(const hw_study *s, const hw_study_run_def *def, hw_study_run_result *res,
                       char *err, size_t n);
-
-/* Write out/summary.json of a finished study; resim (may be NULL) is the optimum simulated again
- * from optimal.yaml, compared with its evaluation. */
-int hw_study_write_summary(const char *path, const hw_study *s, const hw_study_run_def *def,
-                           const hw_study_run_result *res, const hw_gait_summary *resim, char *err,
-                           size_t n);
 
 #endif

@@ -1,5 +1,5 @@
-/* hillwalk — the result files of a finished study: front.csv, the choice of the optimum,
- * optimal.yaml and summary.json (study/study.h, study/internal.h). */
+/* hillwalk — the result files of a finished study: front.csv, the choice of the optimum and
+ * optimal.yaml (study/study.h, study/internal.h).  summary.json is report/study_out.c's. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -7,7 +7,6 @@
 #include <string.h>
 
 #include "core/doc.h"
-#include "report/json.h"
 #include "nsga2/nsga2.h"
 #include "study/internal.h"
 
@@ -177,137 +176,4 @@ done:
     free(ff);
     free(idx);
     return st;
-}
-
-static void result_json(hw_json *j, const char *key, const hw_study *s, const hw_study_result *r)
-{
-    hw_json_object(j, key, 1);
-    hw_json_str(j, "outcome", hw_walker_outcome_name((hw_walker_outcome)r->outcome));
-    hw_json_num(j, "time_s", r->time);
-    hw_json_num(j, "distance_m", r->distance);
-    hw_json_num(j, "speed_m_per_s", r->speed);
-    hw_json_int(j, "steps", r->N);
-    hw_json_int(j, "strides_used", r->strides_used);
-    hw_json_num(j, "cot_metabolic", r->cot_metab);
-    hw_json_num(j, "cot_mechanical", r->cot_mech);
-    hw_json_array(j, "R_angle_hip_knee_ankle", 0);
-    for (int k = 0; k < 3; k++)
-        hw_json_num(j, NULL, r->R[k]);
-    hw_json_end(j);
-    hw_json_num(j, "R_angle_mean", r->R_mean);
-    hw_json_object(j, "objectives", 0);
-    for (int q = 0; q < s->nobj; q++)
-        hw_json_num(j, hw_study_obj_name(s->obj[q]), r->f[q]);
-    hw_json_end(j);
-    hw_json_end(j);
-}
-
-int hw_study_write_summary(const char *path, const hw_study *s, const hw_study_run_def *def,
-                           const hw_study_run_result *res, const hw_gait_summary *resim, char *err,
-                           size_t n)
-{
-    FILE *fp = fopen(path, "w");
-    if (!fp)
-        return hw_errorf(err, n, HW_ERR_IO, "%s: %s", path, strerror(errno));
-    hw_json j;
-    hw_json_init(&j, fp);
-    hw_json_object(&j, NULL, 1);
-    hw_json_str(&j, "study", s->name);
-    hw_json_str(&j, "study_file", s->path);
-    hw_json_str(&j, "model", s->model);
-    hw_json_str(&j, "params", s->params[0] ? s->params : NULL);
-    hw_json_str(&j, "reference", s->ref);
-    hw_json_num(&j, "body_mass_kg", s->mass);
-    hw_json_array(&j, "parameters", 1);
-    for (int i = 0; i < s->nvar; i++) {
-        const hw_study_var *v = &s->var[i];
-        hw_json_object(&j, NULL, 0);
-        hw_json_str(&j, "name", v->key);
-        hw_json_num(&j, "lower", v->lo);
-        hw_json_num(&j, "upper", v->hi);
-        if (v->has_start)
-            hw_json_num(&j, "start", v->x0);
-        else
-            hw_json_null(&j, "start");
-        hw_json_bool(&j, "per_kg", v->per_kg);
-        hw_json_end(&j);
-    }
-    hw_json_end(&j);
-    hw_json_array(&j, "objectives", 0);
-    for (int q = 0; q < s->nobj; q++)
-        hw_json_str(&j, NULL, hw_study_obj_name(s->obj[q]));
-    hw_json_end(&j);
-    if (s->speed_on) {
-        hw_json_array(&j, "speed_window_m_per_s", 0);
-        hw_json_sig(&j, NULL, s->speed_lo, 12);
-        hw_json_sig(&j, NULL, s->speed_hi, 12);
-        hw_json_end(&j);
-    } else
-        hw_json_null(&j, "speed_window_m_per_s");
-    hw_json_object(&j, "falls", 0);
-    hw_json_sig(&j, "base", s->fall_base, 12);
-    hw_json_sig(&j, "scale", s->fall_scale, 12);
-    hw_json_sig(&j, "min_progress", s->fall_min_progress, 12);
-    hw_json_end(&j);
-    hw_json_object(&j, "nsga2", 0);
-    hw_json_int(&j, "population", s->pop);
-    hw_json_int(&j, "generations", s->generations);
-    hw_json_uint(&j, "seed", (unsigned long long)s->seed);
-    hw_json_sig(&j, "pc", s->pc, 12);
-    hw_json_sig(&j, "eta_c", s->eta_c, 12);
-    hw_json_sig(&j, "pm", s->pm < 0 ? 1.0 / s->nvar : s->pm, 12);
-    hw_json_sig(&j, "eta_m", s->eta_m, 12);
-    hw_json_sig(&j, "seed_fraction", s->seed_fraction, 12);
-    hw_json_sig(&j, "seed_spread", s->seed_spread, 12);
-    hw_json_end(&j);
-    hw_json_int(&j, "workers", def->workers);
-    hw_json_int(&j, "generation", res->generations);
-    hw_json_int(&j, "evaluations", res->evals);
-    hw_json_int(&j, "failed_evaluations", res->failures);
-    hw_json_int(&j, "walkers", res->walkers);
-    hw_json_int(&j, "steady_walkers", res->steady);
-    hw_json_int(&j, "walkers_in_speed_window", res->feasible);
-    hw_json_int(&j, "fallers", res->fallers);
-    hw_json_num(&j, "faller_share", res->evals > 0 ? (double)res->fallers / (double)res->evals : (double)NAN);
-    hw_json_int(&j, "front_size", res->front_size);
-    hw_json_array(&j, "hv_ref", 0);
-    for (int q = 0; q < s->nobj; q++)
-        hw_json_num(&j, NULL, s->hv_ref[q]);
-    hw_json_end(&j);
-    hw_json_num(&j, "hv", res->hv);
-    hw_json_array(&j, "cot_band", 0);
-    hw_json_sig(&j, NULL, s->cot_lo, 12);
-    hw_json_sig(&j, NULL, s->cot_hi, 12);
-    hw_json_end(&j);
-    if (res->have_optimal) {
-        hw_json_object(&j, "optimal", 1);
-        hw_json_bool(&j, "cot_in_band", res->optimal_in_band);
-        hw_json_int(&j, "generation", res->optimal_generation);
-        hw_json_int(&j, "index", res->optimal_index);
-        hw_json_object(&j, "parameters", 1);
-        for (int i = 0; i < s->nvar; i++)
-            hw_json_num(&j, s->var[i].key, res->optimal_x[i]);
-        hw_json_end(&j);
-        result_json(&j, "evaluation", s, &res->optimal);
-        if (resim) {
-            const hw_study_result *r = &res->optimal;
-            int same = (int)resim->outcome == r->outcome && resim->time == r->time &&
-                       resim->distance == r->distance && resim->steps == r->N &&
-                       resim->cot_metab == r->cot_metab &&
-                       (resim->R_angle_mean == r->R_mean ||
-                        (isnan(resim->R_angle_mean) && isnan(r->R_mean)));
-            hw_json_bool(&j, "resimulation_identical", same);
-            hw_json_str(&j, "run_folder", "optimal");
-        }
-        hw_json_end(&j);
-    } else
-        hw_json_null(&j, "optimal");
-    hw_json_num(&j, "wall_s", res->wall);
-    hw_json_int(&j, "evaluations_this_process", res->evals_run);
-    hw_json_num(&j, "evaluations_per_s", res->wall > 0 ? (double)res->evals_run / res->wall : (double)NAN);
-    hw_json_end(&j);
-    int st = hw_json_finish(&j);
-    if (fclose(fp) != 0 && st == 0)
-        st = HW_ERR_IO;
-    return st ? hw_errorf(err, n, st, "%s: cannot write", path) : 0;
 }
