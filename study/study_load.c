@@ -152,6 +152,10 @@ static int read_var(hw_study *s, const hw_node *e, char *err, size_t n)
         return hw_node_errorf(e, err, n, HW_ERR_INVALID,
                               "parameter name '%s' (expected 1..%zu characters)", name,
                               sizeof v->key - 1);
+    if (strpbrk(name, ", \t\"'") != NULL)
+        return hw_node_errorf(e, err, n, HW_ERR_INVALID,
+                              "parameter name '%s' (expected a params key without commas, blanks "
+                              "or quotes)", name);
     if (strncmp(name, "run.", 4) == 0 || strncmp(name, "integrator.", 11) == 0)
         return hw_node_errorf(e, err, n, HW_ERR_INVALID,
                               "parameter '%s': run.* and integrator.* settings cannot be free "

@@ -122,6 +122,8 @@ static void test_bad_studies(void **state)
          "objectives: [cot_metab]\n", "already free (line 3)", 4},
         {"parameters:\n  - {name: run.duration, lower: 1, upper: 2}\nobjectives: [cot_metab]\n",
          "cannot be free", 3},
+        {"parameters:\n  - {name: \"controllers.terms.sol_kf.kp,x\", lower: 1, upper: 2}\nobjectives: [cot_metab]\n",
+         "without commas", 3},
         {"parameters:\n  - {name: muscles.list.SOL_l.Fmax, lower: -1, upper: 2}\nobjectives: [cot_metab]\n",
          "expected a value > 0", 3},
         {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2, per_kg: maybe}\nobjectives: [cot_metab]\n",
