@@ -19,7 +19,7 @@ static const char USAGE[] =
     "                   data/studies/gh2010_reflex.yaml)\n"
     "  --out DIR        result folder: front.csv, archive.csv (every walker), evaluations.csv,\n"
     "                   log.csv, optimal.yaml, optimal/ (its run folder), summary.json,\n"
-    "                   checkpoint.txt and identity.txt (for --resume)\n"
+    "                   checkpoint.txt (for --resume)\n"
     "  --pop N, --generations G, --seed S    override the study file's (N even, >= 4)\n"
     "  --workers W      worker processes (default auto: one per core; 0 = serial in-process)\n"
     "  --ref FILE       reference gait cycle for R (default: the study's, else\n"

@@ -82,7 +82,7 @@ int main(int argc, char **argv)
                 sim_s += rows.row[i].v[hw_study_col_aux(&S, 2)];
         hw_study_rows_free(&rows);
     }
-    const char *files[] = {"checkpoint.txt", "identity.txt", "evaluations.csv", "archive.csv",
+    const char *files[] = {"checkpoint.txt", "evaluations.csv", "archive.csv",
                            "log.csv", "front.csv", "optimal.yaml"};
     for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
         char p[256];

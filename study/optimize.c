@@ -9,9 +9,10 @@
  *
  * Resume: the checkpoint holds the population; the record files are cut back to the checkpoint's
  * generation (a run killed inside a generation re-evaluates it, with the same results), so a resumed
- * study ends with the same files as an uninterrupted one.  identity.txt records what the study's
- * results depend on; --resume refuses a checkpoint of another identity and a new run refuses to
- * overwrite another's checkpoint unless forced. */
+ * study ends with the same files as an uninterrupted one.  The checkpoint records the run's identity
+ * (the nsga2 settings, a content hash of the study, model, params and reference files, and the
+ * settings that can differ between runs of the same files); --resume refuses a checkpoint of another
+ * identity and a new run refuses to overwrite another's checkpoint unless forced. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -41,6 +42,7 @@ typedef struct opt {
     double t0;
     int gen0;
     int tty_line;      /* an updating progress line is open */
+    char idtext[8][4096]; /* identity field values (copied by hw_nsga2_create) */
 } opt;
 
 hw_study_run_def hw_study_default_run_def(void)
@@ -276,39 +278,15 @@ static int truncate_log(const char *path, int gen)
 
 /* ---- identity ---------------------------------------------------------------------------------- */
 
-static uint64_t fnv(uint64_t h, const void *p, size_t n)
-{
-    const unsigned char *b = p;
-    for (size_t i = 0; i < n; i++) {
-        h ^= b[i];
-        h *= UINT64_C(0x100000001b3);
-    }
-    return h;
-}
-
-static int hash_file(uint64_t *h, const char *path, char *err, size_t n)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return hw_errorf(err, n, HW_ERR_IO, "%s: %s", path, strerror(errno));
-    unsigned char buf[8192];
-    size_t k;
-    while ((k = fread(buf, 1, sizeof buf, fp)) > 0)
-        *h = fnv(*h, buf, k);
-    int bad = ferror(fp);
-    fclose(fp);
-    return bad ? hw_errorf(err, n, HW_ERR_IO, "%s: read error", path) : 0;
-}
-
 /* Content hash of the study file, the model file and its includes, the base params and the
  * reference curves. */
 static int study_hash(const hw_study *s, uint64_t *h, char *err, size_t n)
 {
-    *h = UINT64_C(0xcbf29ce484222325);
+    *h = HW_NSGA2_HASH_INIT;
     int st;
-    if ((st = hash_file(h, s->path, err, n)) || (st = hash_file(h, s->model, err, n)) ||
-        (s->params[0] && (st = hash_file(h, s->params, err, n))) ||
-        (st = hash_file(h, s->ref, err, n)))
+    if ((st = hw_nsga2_hash_file(s->path, h, err, n)) || (st = hw_nsga2_hash_file(s->model, h, err, n)) ||
+        (s->params[0] && (st = hw_nsga2_hash_file(s->params, h, err, n))) ||
+        (st = hw_nsga2_hash_file(s->ref, h, err, n)))
         return st;
     hw_doc *doc = hw_doc_load(s->model, err, n);
     if (!doc)
@@ -324,146 +302,98 @@ static int study_hash(const hw_study *s, uint64_t *h, char *err, size_t n)
             snprintf(full, sizeof full, "%s", f);
         else
             snprintf(full, sizeof full, "%.*s%s", (int)(slash - s->model + 1), s->model, f);
-        st = hash_file(h, full, err, n);
+        st = hw_nsga2_hash_file(full, h, err, n);
     }
     hw_doc_destroy(&doc);
     return st;
 }
 
-/* The identity as "key value" lines into buf (malloc'd). */
-static char *identity_text(const opt *o, uint64_t hash)
+/* The shortest %g form of v that reads back to v exactly, appended to b[n] at *len. */
+static void put_num(char *b, size_t n, size_t *len, const char *sep, double v)
+{
+    char t[40];
+    for (int prec = 6; prec <= 17; prec++) {
+        snprintf(t, sizeof t, "%.*g", prec, v);
+        if (strtod(t, NULL) == v)
+            break;
+    }
+    if (*len < n)
+        *len += (size_t)snprintf(b + *len, n - *len, "%s%s", sep, t);
+}
+
+/* The identity fields beyond what the nsga2 run records itself (sizes, seed, operators, gene
+ * bounds) and the content hash: every setting that can differ between two runs of the same files
+ * (command-line overrides, values taken from the model).  Values are written into text[n]. */
+static int identity_fields(const opt *o, hw_nsga2_id_field *f, char (*text)[4096])
 {
     const hw_study *s = o->s;
-    char *buf = NULL;
-    size_t len = 0;
-    FILE *m = open_memstream(&buf, &len);
-    if (!m)
-        return NULL;
-    fprintf(m, "program %s\nstudy %s\nhash %016llx\n", o->def->program ? o->def->program : "",
-            s->name, (unsigned long long)hash);
-    fprintf(m, "sizes %d %d %d %d\n", s->pop, s->nvar, s->nobj, NCON);
-    fprintf(m, "generations %d\nseed %llu\n", s->generations, (unsigned long long)s->seed);
-    fprintf(m, "operators sbx %a %a pm %a %a\n", s->pc, s->eta_c, s->pm, s->eta_m);
-    fprintf(m, "seeding %a %a\n", s->seed_fraction, s->seed_spread);
-    fprintf(m, "duration %a\nleg_length %a\n", o->ev.model->duration, o->ev.leg_length);
-    fprintf(m, "speed_window %d %a %a\n", s->speed_on, s->speed_lo, s->speed_hi);
-    fprintf(m, "falls %a %a %a\n", s->fall_base, s->fall_scale, s->fall_min_progress);
-    fprintf(m, "objectives");
-    for (int j = 0; j < s->nobj; j++)
-        fprintf(m, " %s %a", hw_study_obj_name(s->obj[j]), s->hv_ref[j]);
-    fprintf(m, "\nparameters");
-    for (int i = 0; i < s->nvar; i++)
-        fprintf(m, " %s %a %a", s->var[i].key, s->var[i].lo, s->var[i].hi);
-    fputc('\n', m);
-    if (fclose(m) != 0) {
-        free(buf);
-        return NULL;
+    static const char *const keys[] = {"generations", "duration", "leg_length", "speed_window",
+                                       "falls", "objectives", "init_seeding", "parameter_bounds"};
+    const size_t N = sizeof text[0];
+    size_t len[8] = {0};
+    for (int k = 0; k < 8; k++) {
+        text[k][0] = '\0';
+        f[k].key = keys[k];
+        f[k].value = text[k];
     }
-    return buf;
+    len[0] = (size_t)snprintf(text[0], N, "%d", s->generations);
+    put_num(text[1], N, &len[1], "", o->ev.model->duration);
+    put_num(text[2], N, &len[2], "", o->ev.leg_length);
+    if (s->speed_on) {
+        put_num(text[3], N, &len[3], "", s->speed_lo);
+        put_num(text[3], N, &len[3], " ", s->speed_hi);
+    } else
+        len[3] = (size_t)snprintf(text[3], N, "none");
+    put_num(text[4], N, &len[4], "", s->fall_base);
+    put_num(text[4], N, &len[4], " ", s->fall_scale);
+    put_num(text[4], N, &len[4], " ", s->fall_min_progress);
+    for (int j = 0; j < s->nobj; j++) {
+        if (len[5] < N)
+            len[5] += (size_t)snprintf(text[5] + len[5], N - len[5], "%s%s", j ? " " : "",
+                                       hw_study_obj_name(s->obj[j]));
+        put_num(text[5], N, &len[5], " ", s->hv_ref[j]);
+    }
+    len[6] = (size_t)snprintf(text[6], N, "seeded");
+    put_num(text[6], N, &len[6], " ", s->seed_fraction);
+    put_num(text[6], N, &len[6], " ", s->seed_spread);
+    /* physical bounds: per_kg ones depend on the model's mass */
+    for (int i = 0; i < s->nvar; i++) {
+        put_num(text[7], N, &len[7], i ? " " : "", s->var[i].lo);
+        put_num(text[7], N, &len[7], " ", s->var[i].hi);
+    }
+    return 8;
 }
 
-static char *slurp(const char *path)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return NULL;
-    char *b = NULL;
-    size_t cap = 0, len = 0, k;
-    char tmp[4096];
-    while ((k = fread(tmp, 1, sizeof tmp, fp)) > 0) {
-        if (len + k + 1 > cap) {
-            cap = 2 * (len + k + 1);
-            char *nb = realloc(b, cap);
-            if (!nb) {
-                free(b);
-                fclose(fp);
-                return NULL;
-            }
-            b = nb;
-        }
-        memcpy(b + len, tmp, k);
-        len += k;
-    }
-    fclose(fp);
-    if (!b)
-        b = calloc(1, 1);
-    else
-        b[len] = '\0';
-    return b;
-}
-
-/* Lines of have (a checkpoint's identity) that differ from want, into err. */
-static int identity_diff(const char *have, const char *want, const char *path, char *err, size_t n)
-{
-    size_t k = (size_t)snprintf(err, n, "%s: the checkpoint belongs to another study run:", path);
-    int diffs = 0;
-    const char *a = have, *b = want;
-    while (*a || *b) {
-        const char *ea = strchr(a, '\n'), *eb = strchr(b, '\n');
-        size_t la = ea ? (size_t)(ea - a) : strlen(a), lb = eb ? (size_t)(eb - b) : strlen(b);
-        if (la != lb || memcmp(a, b, la) != 0) {
-            diffs++;
-            if (k < n)
-                k += (size_t)snprintf(err + k, n - k, " checkpoint '%.*s', this run '%.*s';",
-                                      (int)(la > 120 ? 120 : la), a, (int)(lb > 120 ? 120 : lb), b);
-        }
-        a += la + (ea != NULL);
-        b += lb + (eb != NULL);
-    }
-    if (k < n)
-        snprintf(err + k, n - k, " (expected the same study, model, params, reference, sizes, "
-                 "seed and budget; start it in another folder, or --force to overwrite)");
-    return diffs ? HW_ERR_INVALID : 0;
-}
-
-/* Begin the checkpointed run: a resume loads the checkpoint of the same identity; a new run refuses
- * a folder holding a checkpoint unless forced (then removes the old run's files). */
+/* Begin the checkpointed run (hw_nsga2_checkpoint_begin: a resume loads a checkpoint of the same
+ * identity; a new run refuses a folder holding a checkpoint unless forced); a new run then removes
+ * the result files of an earlier one. */
 static int begin(opt *o, char *err, size_t n)
 {
     const char *out = o->def->out;
-    char ck[HW_STUDY_PATH + 32], idp[HW_STUDY_PATH + 32];
+    char ck[HW_STUDY_PATH + 32];
     snprintf(ck, sizeof ck, "%s/checkpoint.txt", out);
-    snprintf(idp, sizeof idp, "%s/identity.txt", out);
-    uint64_t h = 0;
-    int st = study_hash(o->s, &h, err, n);
-    if (st)
+    int st = hw_nsga2_checkpoint_begin(o->run, ck, o->def->resume, o->def->force, err, n);
+    if (st) {
+        char msg[1024];
+        snprintf(msg, sizeof msg, "%s", err);
+        if (o->def->resume)
+            hw_errorf(err, n, st, "cannot resume: %s%s", msg,
+                      st == HW_ERR_INVALID ? " (to start this folder over: --force without --resume)"
+                                           : "");
+        else
+            hw_errorf(err, n, st, "%s (--resume continues it, --force starts over)", msg);
         return st;
-    char *want = identity_text(o, h);
-    if (!want)
-        return hw_errorf(err, n, HW_ERR_NOMEM, "out of memory");
-    if (o->def->resume) {
-        char *have = slurp(idp);
-        if (!have || access(ck, R_OK) != 0)
-            st = hw_errorf(err, n, HW_ERR_IO, "cannot resume: %s has no checkpoint of a study "
-                           "(expected checkpoint.txt and identity.txt from an earlier run)", out);
-        else if ((st = identity_diff(have, want, idp, err, n)) == 0)
-            st = hw_nsga2_load_checkpoint(o->run, ck, err, n);
-        free(have);
-    } else {
-        if (access(ck, F_OK) == 0 && !o->def->force) {
-            char *have = slurp(idp);
-            const char *sn = have ? strstr(have, "\nstudy ") : NULL;
-            st = hw_errorf(err, n, HW_ERR_INVALID,
-                           "%s already holds the checkpoint of a study run (%.*s); expected --resume "
-                           "to continue it, --force to start over, or another --out", out,
-                           sn ? (int)strcspn(sn + 1, "\n") : 1, sn ? sn + 1 : "?");
-            free(have);
-        } else {
-            static const char *const files[] = {"checkpoint.txt", "identity.txt", "evaluations.csv",
-                                                "archive.csv", "log.csv", "front.csv",
-                                                "optimal.yaml", "summary.json"};
-            for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
-                char p[HW_STUDY_PATH + 32];
-                snprintf(p, sizeof p, "%s/%s", out, files[i]);
-                remove(p);
-            }
-            FILE *fp = fopen(idp, "w");
-            if (!fp || fputs(want, fp) < 0 || fclose(fp) != 0)
-                st = hw_errorf(err, n, HW_ERR_IO, "%s: cannot write: %s", idp, strerror(errno));
+    }
+    if (!o->def->resume) {
+        static const char *const files[] = {"evaluations.csv", "archive.csv", "log.csv",
+                                            "front.csv", "optimal.yaml", "summary.json"};
+        for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
+            char p[HW_STUDY_PATH + 32];
+            snprintf(p, sizeof p, "%s/%s", out, files[i]);
+            remove(p);
         }
     }
-    free(want);
-    return st;
+    return 0;
 }
 
 /* ---- the run ----------------------------------------------------------------------------------- */
@@ -552,6 +482,16 @@ int hw_study_optimize(const hw_study *s, const hw_study_run_def *def, hw_study_r
     cfg.on_generation = on_gen;
     cfg.on_generation_ctx = &o;
     cfg.checkpoint_path = ck;
+    cfg.checkpoint_every = 1;
+    uint64_t hash = 0;
+    hw_nsga2_id_field fields[sizeof o.idtext / sizeof o.idtext[0]];
+    if ((st = study_hash(s, &hash, err, n)))
+        goto done;
+    cfg.identity.name = s->name;
+    cfg.identity.hash = hash;
+    cfg.identity.program = def->program;
+    cfg.identity.fields = fields;
+    cfg.identity.nfields = identity_fields(&o, fields, o.idtext);
     if ((st = hw_nsga2_create(&o.run, &cfg, &prob, err, n)) || (st = begin(&o, err, n)))
         goto done;
     int gen = hw_nsga2_generation(o.run);

@@ -175,7 +175,7 @@ typedef struct hw_study_run_result {
     double wall;           /* s of this process's optimisation */
 } hw_study_run_result;
 
-/* Run (or resume) the study; writes into def->out: checkpoint.txt, identity.txt, log.csv,
+/* Run (or resume) the study; writes into def->out: checkpoint.txt (with its identity), log.csv,
  * evaluations.csv (every evaluation), archive.csv (every walker), front.csv and optimal.yaml (a
  * params file for `simulate --params`, absent without a feasible walker).  0 or a negative status
  * with a message.  summary.json: report/study_out.h. */

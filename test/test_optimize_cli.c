@@ -4,8 +4,8 @@
  *    first evaluation is the starts exactly;
  *  - the front and every record file are byte-identical with 1 and 2 worker processes;
  *  - a run killed by SIGKILL inside a generation (serial evaluator) and resumed with --resume ends
- *    with the same files; a --resume of another study run and an overwrite without --force are
- *    refused (exit 1), --force starts afresh;
+ *    with the same files; a --resume of another study run (seed, duration) and an overwrite without
+ *    --force are refused (exit 1), --force starts afresh;
  *  - bad study files get file:line messages and exit 1, usage errors exit 2. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -120,7 +120,7 @@ static void test_end_to_end(void **state)
     fixture *f = *state;
     const char *d = f->ref_out;
     const char *files[] = {"front.csv", "archive.csv", "evaluations.csv", "log.csv", "optimal.yaml",
-                           "summary.json", "checkpoint.txt", "identity.txt", "optimal/summary.json",
+                           "summary.json", "checkpoint.txt", "optimal/summary.json",
                            "optimal/report.html", "optimal/gait_cycle.csv"};
     for (size_t i = 0; i < sizeof files / sizeof files[0]; i++)
         if (!file_exists(d, files[i]))
@@ -251,11 +251,15 @@ static void test_kill_and_resume(void **state)
     /* a resume of another run (another seed) is refused; so is a fresh start over it */
     snprintf(args, sizeof args, "--study %s --seed 4 --quiet --resume --out %s", f->study, d);
     assert_int_equal(run(args, out, sizeof out), 1);
-    assert_non_null(strstr(out, "belongs to another study run"));
-    assert_non_null(strstr(out, "checkpoint 'seed 3', this run 'seed 4'"));
+    assert_non_null(strstr(out, "cannot resume"));
+    assert_non_null(strstr(out, "belongs to another run"));
+    assert_non_null(strstr(out, "seed: checkpoint '3', this run '4'"));
+    snprintf(args, sizeof args, "--study %s --duration 2.5 --quiet --resume --out %s", f->study, d);
+    assert_int_equal(run(args, out, sizeof out), 1);
+    assert_non_null(strstr(out, "duration: checkpoint '3', this run '2.5'"));
     snprintf(args, sizeof args, "--study %s --quiet --out %s", f->study, d);
     assert_int_equal(run(args, out, sizeof out), 1);
-    assert_non_null(strstr(out, "already holds the checkpoint"));
+    assert_non_null(strstr(out, "already holds a checkpoint (run of 'tiny', generation"));
 
     snprintf(args, sizeof args, "--study %s --workers 2 --quiet --resume --out %s", f->study, d);
     assert_int_equal(run(args, out, sizeof out), 0);
