@@ -2,6 +2,7 @@
  * file's settings, some overridden by options; the result files in --out; the optimum simulated
  * again into --out/optimal/ by the `simulate` code path (apps/simulate.h). */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -93,28 +94,42 @@ int hw_cmd_optimize(int argc, char **argv)
     if (resume && force)
         return hw_cmd_usage_error(cmd, USAGE, "give --resume or --force, not both");
 
-    static hw_study s; /* 80 kB: not on the stack; one study per process */
-    char err[2048];
-    if (hw_study_load(&s, study, err, sizeof err) != 0) {
-        fprintf(stderr, "hillwalk optimize: %s\n", err);
+    /* the study, its result and the optimum's gait (~100 kB) on the heap */
+    typedef struct state {
+        hw_study s;
+        hw_study_run_result res;
+        hw_gait_summary g;
+    } state;
+    state *st = calloc(1, sizeof *st);
+    if (!st) {
+        fprintf(stderr, "hillwalk optimize: out of memory\n");
         return 1;
+    }
+    hw_study *s = &st->s;
+    hw_study_run_result *res = &st->res;
+    char err[2048];
+    int rc = 1;
+    if (ref && strlen(ref) >= sizeof s->ref) {
+        free(st);
+        return hw_cmd_usage_error(cmd, USAGE, "--ref: path too long");
+    }
+    if (hw_study_load(s, study, err, sizeof err) != 0) {
+        fprintf(stderr, "hillwalk optimize: %s\n", err);
+        goto done;
     }
     if (pop > 0)
-        s.pop = (int)pop;
+        s->pop = (int)pop;
     if (gens > 0)
-        s.generations = (int)gens;
+        s->generations = (int)gens;
     if (seed >= 0)
-        s.seed = (uint64_t)seed;
+        s->seed = (uint64_t)seed;
     if (duration > 0)
-        s.duration = duration;
-    if (ref) {
-        if (strlen(ref) >= sizeof s.ref)
-            return hw_cmd_usage_error(cmd, USAGE, "--ref: path too long");
-        snprintf(s.ref, sizeof s.ref, "%s", ref);
-    }
+        s->duration = duration;
+    if (ref)
+        snprintf(s->ref, sizeof s->ref, "%s", ref);
     if (hw_mkdirs(out) != 0 || access(out, W_OK | X_OK) != 0) {
         fprintf(stderr, "hillwalk optimize: --out: cannot create or write '%s'\n", out);
-        return 1;
+        goto done;
     }
     hw_study_run_def def = hw_study_default_run_def();
     def.out = out;
@@ -125,39 +140,39 @@ int hw_cmd_optimize(int argc, char **argv)
     def.progress = quiet ? NULL : stderr;
     def.progress_tty = isatty(STDERR_FILENO);
     def.program = "hillwalk optimize 1";
-    static hw_study_run_result res;
-    if (hw_study_optimize(&s, &def, &res, err, sizeof err) != 0) {
+    if (hw_study_optimize(s, &def, res, err, sizeof err) != 0) {
         fprintf(stderr, "hillwalk optimize: %s\n", err);
-        return 1;
+        goto done;
     }
     char path[4096], opt_dir[4096], params[4096];
-    static hw_gait_summary g;
-    int have_g = 0;
-    if (res.have_optimal) {
+    if (res->have_optimal) {
         snprintf(opt_dir, sizeof opt_dir, "%s/optimal", out);
         snprintf(params, sizeof params, "%s/optimal.yaml", out);
-        hw_simulate_req rq = {s.model, params, s.ref, opt_dir, NULL, 0.0, 0.0, 0.0, 0, 1,
+        hw_simulate_req rq = {s->model, params, s->ref, opt_dir, NULL, 0.0, 0.0, 0.0, 0, 1,
                               quiet ? NULL : stdout, cmd};
         if (!quiet)
             printf("optimum (generation %d, evaluation %d; COT %s the band [%g, %g]), simulated "
-                   "again into %s:\n", res.optimal_generation, res.optimal_index,
-                   res.optimal_in_band ? "inside" : "OUTSIDE", s.cot_lo, s.cot_hi, opt_dir);
-        if (hw_simulate_run(&rq, &g) != 0)
-            return 1;
-        have_g = 1;
+                   "again into %s:\n", res->optimal_generation, res->optimal_index,
+                   res->optimal_in_band ? "inside" : "OUTSIDE", s->cot_lo, s->cot_hi, opt_dir);
+        if (hw_simulate_run(&rq, &st->g) != 0)
+            goto done;
     }
     snprintf(path, sizeof path, "%s/summary.json", out);
-    if (hw_study_write_summary(path, &s, &def, &res, have_g ? &g : NULL, err, sizeof err) != 0) {
+    if (hw_study_write_summary(path, s, &def, res, res->have_optimal ? &st->g : NULL, err,
+                               sizeof err) != 0) {
         fprintf(stderr, "hillwalk optimize: %s\n", err);
-        return 1;
+        goto done;
     }
-    if (!res.have_optimal)
+    if (!res->have_optimal)
         fprintf(stderr, "hillwalk optimize: warning: no walker reached the duration inside the "
                 "speed window; no optimal.yaml\n");
     if (!quiet)
         fprintf(stderr, "hillwalk optimize: %s: %d generations, %ld evaluations (%ld walkers, %ld "
-                "in the speed window, %ld fallers, %ld failed); results in %s\n", s.name,
-                res.generations, res.evals, res.walkers, res.feasible, res.fallers, res.failures,
-                out);
-    return 0;
+                "in the speed window, %ld fallers, %ld failed); results in %s\n", s->name,
+                res->generations, res->evals, res->walkers, res->feasible, res->fallers,
+                res->failures, out);
+    rc = 0;
+done:
+    free(st);
+    return rc;
 }
