@@ -1,13 +1,13 @@
 /* hillwalk optimize — an NSGA-II study over walker model parameters (study/study.h): the study
  * file's settings, some overridden by options; the result files in --out; the optimum simulated
- * again into --out/optimal/ by the `simulate` code path (apps/simulate.h). */
+ * again into --out/optimal/ by the `simulate` code path (report/simulate.h). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "apps/cmds.h"
-#include "apps/simulate.h"
+#include "report/simulate.h"
 #include "report/study_out.h"
 #include "study/study.h"
 
@@ -148,14 +148,17 @@ int hw_cmd_optimize(int argc, char **argv)
     if (res->have_optimal) {
         snprintf(opt_dir, sizeof opt_dir, "%s/optimal", out);
         snprintf(params, sizeof params, "%s/optimal.yaml", out);
-        hw_simulate_req rq = {s->model, params, s->ref, opt_dir, NULL, 0.0, 0.0, 0.0, 0, 1,
-                              quiet ? NULL : stdout, cmd};
+        hw_simulate_req rq = {s->model, params, s->ref, opt_dir, NULL, 0.0, 0.0, 0.0, 0,
+                              quiet ? NULL : stdout, NULL, "hillwalk optimize", NULL, NULL, NULL,
+                              NULL};
         if (!quiet)
             printf("optimum (generation %d, evaluation %d; COT %s the band [%g, %g]), simulated "
                    "again into %s:\n", res->optimal_generation, res->optimal_index,
                    res->optimal_in_band ? "inside" : "OUTSIDE", s->cot_lo, s->cot_hi, opt_dir);
-        if (hw_simulate_run(&rq, &st->g) != 0)
+        if (hw_simulate_run(&rq, &st->g, err, sizeof err) != 0) {
+            fprintf(stderr, "hillwalk optimize: the optimum's run: %s\n", err);
             goto done;
+        }
     }
     snprintf(path, sizeof path, "%s/summary.json", out);
     if (hw_study_write_summary(path, s, &def, res, res->have_optimal ? &st->g : NULL, err,

@@ -3,20 +3,12 @@
  *
  * Every input is checked before the run (model, parameters, --duration range, the reference file,
  * the --out folder: created and writable), so a bad input never costs a full simulation. */
-#include <errno.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "apps/cmds.h"
 #include "dds/live.h"
-#include "gait/gait.h"
-#include "gait/refdata.h"
-#include "model/walker.h"
-#include "report/report.h"
-#include "report/walker_figures.h"
-#include "report/walker_out.h"
+#include "report/simulate.h"
 
 /* Without the "usage: " prefix: hw_cmd_usage_error and --help add it. */
 static const char USAGE[] =
@@ -47,6 +39,56 @@ static const char USAGE[] =
     "  (completed, fell, non-finite state, integrator failure: see summary.json \"outcome\");\n"
     "  1 runtime failure (unreadable or invalid model, parameter or reference file, --out not\n"
     "  writable, out of memory); 2 usage error\n";
+
+/* The live publisher (--live) as hooks of the simulate code path: it joins the domain once every
+ * input is checked, observes the walk, and publishes the summary at the end. */
+typedef struct live_hooks {
+    const hw_live_config *lc; /* NULL: not live */
+    hw_live *lv;
+    int quiet;
+} live_hooks;
+
+static int live_ready(void *ctx, char *err, size_t n)
+{
+    live_hooks *h = ctx;
+    if (!h->lc)
+        return 0;
+    char msg[512];
+    int st = hw_live_open(&h->lv, h->lc, msg, sizeof msg);
+    if (st != 0)
+        return hw_errorf(err, n, st, "--live: %s", msg);
+    if (h->lc->wait_s > 0 && !hw_live_wait_reader(h->lv) && !h->quiet)
+        fprintf(stderr, "hillwalk simulate: --live-wait: no monitor after %g s; running\n",
+                h->lc->wait_s);
+    if (!h->quiet)
+        fprintf(stderr, "hillwalk simulate: live as %s\n", hw_live_run_id(h->lv));
+    return 0;
+}
+
+static void live_attach(void *ctx, hw_walker *w)
+{
+    live_hooks *h = ctx;
+    if (h->lv)
+        hw_live_attach(h->lv, w);
+}
+
+static int live_finished(void *ctx, const hw_walker *w, const hw_gait_summary *g, char *err,
+                         size_t n)
+{
+    live_hooks *h = ctx;
+    if (!h->lv)
+        return 0;
+    char msg[512];
+    int st = hw_live_publish_summary(h->lv, w, g, msg, sizeof msg);
+    if (st != 0)
+        return hw_errorf(err, n, st, "--live: %s", msg);
+    if (!h->quiet)
+        fprintf(stderr,
+                "hillwalk simulate: published %ld live sample(s) (%ld dropped by a full queue) and "
+                "the summary as %s\n",
+                hw_live_published(h->lv), hw_live_dropped(h->lv), hw_live_run_id(h->lv));
+    return 0;
+}
 
 int hw_cmd_simulate(int argc, char **argv)
 {
@@ -128,100 +170,17 @@ int hw_cmd_simulate(int argc, char **argv)
     if (solver && strcmp(solver, "klu") != 0 && strcmp(solver, "dense") != 0)
         return hw_cmd_usage_error("simulate", USAGE, "--solver: expected klu or dense, got '%s'",
                                   solver);
-    static hw_walker_model m;
+    live_hooks lh = {live ? &lc : NULL, NULL, quiet};
+    lc.model = model;
+    hw_simulate_req rq = {model, params, ref, out, solver, duration, rtol, atol, profile, stdout,
+                          quiet ? NULL : stderr, "hillwalk simulate", live_ready, live_attach,
+                          live_finished, &lh};
     char err[1024] = "";
-    if (hw_walker_model_load(&m, model, params, err, sizeof err) != 0) {
+    int st = hw_simulate_run(&rq, NULL, err, sizeof err);
+    hw_live_close(lh.lv);
+    if (st != 0) {
         fprintf(stderr, "hillwalk simulate: %s\n", err);
         return 1;
     }
-    if (duration > 0)
-        m.duration = duration;
-    if (rtol > 0)
-        m.cfg.rtol = rtol;
-    if (atol > 0)
-        m.cfg.atol = atol;
-    if (solver)
-        m.cfg.solver = strcmp(solver, "dense") == 0 ? HW_SOLVER_DENSE : HW_SOLVER_KLU;
-    m.cfg.profile = profile;
-    /* the reference and the output folder are checked before the run, not after it; the
-     * reference is read once, here, for the summary and the figures */
-    static hw_refdata rd;
-    if (ref) {
-        int st = hw_refdata_load(&rd, ref, err, sizeof err);
-        if (st != 0) {
-            fprintf(stderr, "hillwalk simulate: reference data (--ref): %s\n", err);
-            return 1;
-        }
-    }
-    const hw_refdata *rdp = ref ? &rd : NULL;
-    if (out) {
-        if (hw_cmd_out_dir("simulate", out))
-            return 1;
-    }
-    hw_live *lv = NULL;
-    if (live) {
-        lc.model = model;
-        if (hw_live_open(&lv, &lc, err, sizeof err) != 0) {
-            fprintf(stderr, "hillwalk simulate: --live: %s\n", err);
-            return 1;
-        }
-        if (lc.wait_s > 0 && !hw_live_wait_reader(lv) && !quiet)
-            fprintf(stderr, "hillwalk simulate: --live-wait: no monitor after %g s; running\n",
-                    lc.wait_s);
-    }
-    hw_walker w;
-    if (hw_walker_init(&w, &m, err, sizeof err) != 0) {
-        fprintf(stderr, "hillwalk simulate: %s\n", err);
-        hw_live_close(lv);
-        return 1;
-    }
-    if (lv)
-        hw_live_attach(lv, &w);
-    if (!quiet)
-        fprintf(stderr, "hillwalk simulate: %s, %.1f s%s%s ...\n", model, m.duration,
-                lv ? ", live as " : "", lv ? hw_live_run_id(lv) : "");
-    if (hw_walker_run(&w) != 0) {
-        fprintf(stderr, "hillwalk simulate: %s\n", w.message);
-        hw_walker_deinit(&w);
-        hw_live_close(lv);
-        return 1;
-    }
-    static hw_gait_summary g;
-    if (hw_gait_summarise_ref(&w, rdp, &g, err, sizeof err) != 0 && !quiet)
-        fprintf(stderr, "hillwalk simulate: warning: %s\n", err);
-    hw_walker_print_summary(stdout, &w, &g);
-    fflush(stdout);
-    int rc = 0;
-    if (lv) {
-        if (hw_live_publish_summary(lv, &w, &g, err, sizeof err) != 0) {
-            fprintf(stderr, "hillwalk simulate: --live: %s\n", err);
-            rc = 1;
-        } else if (!quiet) {
-            fprintf(stderr,
-                    "hillwalk simulate: published %ld live sample(s) (%ld dropped by a full "
-                    "queue) and the summary as %s\n",
-                    hw_live_published(lv), hw_live_dropped(lv), hw_live_run_id(lv));
-        }
-        hw_live_close(lv);
-    }
-    if (out) {
-        if (hw_walker_write_outputs(out, model, params, &w, &g, err, sizeof err) != 0) {
-            fprintf(stderr, "hillwalk simulate: %s\n", err);
-            rc = 1;
-        } else if (w.nrec < 2) {
-            /* a run that ends at t = 0 (e.g. falls at once) has no time series to plot: its
-             * summary.json and CSVs are its result */
-            if (!quiet)
-                fprintf(stderr, "hillwalk simulate: wrote %s/summary.json (%d sample(s): no figures)\n",
-                        out, w.nrec);
-        } else if (hw_walker_figures_write_ref(out, &w, &g, rdp, err, sizeof err) != 0 ||
-                   hw_report_build(out, NULL, err, sizeof err) != 0) {
-            fprintf(stderr, "hillwalk simulate: %s\n", err);
-            rc = 1;
-        } else if (!quiet) {
-            fprintf(stderr, "hillwalk simulate: wrote %s/summary.json, figures and report.html\n", out);
-        }
-    }
-    hw_walker_deinit(&w);
-    return rc;
+    return 0;
 }
