@@ -327,17 +327,22 @@ static void study_defaults(hw_study *s)
     s->cot_hi = 0.28;
 }
 
-/* Load the model (and base params) and try every free parameter's bounds and start on it. */
+/* Load the model (and base params) and try every free parameter's bounds and start, each on a
+ * fresh copy (as an evaluation applies them: some settings, e.g. a delay, add to the model). */
 static int check_against_model(hw_study *s, char *err, size_t n)
 {
-    hw_walker_model *m = malloc(sizeof *m);
-    if (!m)
+    hw_walker_model *m = malloc(sizeof *m), *c = malloc(sizeof *c);
+    if (!m || !c) {
+        free(m);
+        free(c);
         return hw_errorf(err, n, HW_ERR_NOMEM, "out of memory");
+    }
     char msg[768];
     int st = hw_walker_model_load(m, s->model, s->params[0] ? s->params : NULL, msg, sizeof msg);
     if (st) {
         hw_errorf(err, n, st, "%s: model: %s", s->path, msg);
         free(m);
+        free(c);
         return st;
     }
     s->mass = m->mass;
@@ -348,13 +353,16 @@ static int check_against_model(hw_study *s, char *err, size_t n)
         v->hi = v->upper * k;
         v->x0 = v->start * k;
         double tries[3] = {v->lo, v->hi, v->x0};
-        for (int t = 0; t < (v->has_start ? 3 : 2) && st == 0; t++)
-            if ((st = hw_walker_set_param(m, v->key, tries[t], msg, sizeof msg)) != 0)
+        for (int t = 0; t < (v->has_start ? 3 : 2) && st == 0; t++) {
+            memcpy(c, m, sizeof *c);
+            if ((st = hw_walker_set_param(c, v->key, tries[t], msg, sizeof msg)) != 0)
                 hw_errorf(err, n, st, "%s:%d: parameter '%s' = %g (%s of %s): %s", s->path, v->line,
                           v->key, tries[t], t == 0 ? "lower" : t == 1 ? "upper" : "start",
                           s->model, msg);
+        }
     }
     free(m);
+    free(c);
     return st;
 }
 
