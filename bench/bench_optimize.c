@@ -12,7 +12,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "study/internal.h"
+#include "study/study.h"
 
 static double now_s(void)
 {
@@ -72,16 +72,7 @@ int main(int argc, char **argv)
     int st = hw_study_optimize(&S, &def, &res, err, sizeof err);
     if (st != 0)
         fprintf(stderr, "bench_optimize: %s\n", err);
-    double sim_s = 0.0;
-    char ep[256];
-    snprintf(ep, sizeof ep, "%s/evaluations.csv", dir);
-    hw_study_rows rows;
-    if (st == 0 && hw_study_csv_load(ep, &S, &rows, err, sizeof err) == 0) {
-        for (int i = 0; i < rows.n; i++)
-            if (rows.row[i].ok)
-                sim_s += rows.row[i].v[hw_study_col_aux(&S, 2)];
-        hw_study_rows_free(&rows);
-    }
+    double sim_s = res.sim_time_run;
     const char *files[] = {"checkpoint.txt", "evaluations.csv", "archive.csv",
                            "log.csv", "front.csv", "optimal.yaml"};
     for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {

@@ -39,6 +39,7 @@ typedef struct opt {
     int cap;
     FILE *evals_fp, *arch_fp, *log_fp;
     long walkers, steady, feasible, fallers;
+    double sim_time;   /* s simulated by this process's evaluations */
     double t0;
     int gen0;
     int tty_line;      /* an updating progress line is open */
@@ -119,6 +120,8 @@ static int study_batch(void *ctx, const hw_nsga2_problem *prob, int n, const dou
         double xp[HW_STUDY_MAX_VARS], cvs[3] = {-gi[0] - gi[1], -gi[0], -gi[1]};
         hw_study_denormalise(s, x + (size_t)i * s->nvar, xp);
         int ok = status[i] == HW_NSGA2_EVAL_OK;
+        if (ok)
+            o->sim_time += aux[2];
         hw_study_csv_row(o->evals_fp, s, gen, i, status[i], xp, f + (size_t)i * s->nobj, cvs, aux);
         if (ok && (int)aux[0] == HW_WALKER_COMPLETED) {
             hw_study_csv_row(o->arch_fp, s, gen, i, status[i], xp, f + (size_t)i * s->nobj, cvs,
@@ -545,6 +548,7 @@ int hw_study_optimize(const hw_study *s, const hw_study_run_def *def, hw_study_r
     res->generations = hw_nsga2_generation(o.run);
     res->evals = hw_nsga2_evals(o.run);
     res->evals_run = res->evals - evals0;
+    res->sim_time_run = o.sim_time;
     res->failures = hw_nsga2_failures(o.run);
     res->walkers = o.walkers;
     res->steady = o.steady;

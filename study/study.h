@@ -161,6 +161,7 @@ typedef struct hw_study_run_result {
     int generations;       /* generation of the final population */
     long evals, failures;  /* evaluations and failed evaluations (crash, timeout, set-up error) */
     long evals_run;        /* evaluations done by this process (a resumed run: since the resume) */
+    double sim_time_run;   /* s simulated by those evaluations (successful ones) */
     long walkers;          /* evaluations that reached the duration */
     long steady;           /* ... with an analysable gait */
     long feasible;         /* ... inside the speed window */
