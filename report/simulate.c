@@ -6,11 +6,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "report/report.h"
 #include "gait/refdata.h"
+#include "report/report.h"
+#include "report/simulate.h"
 #include "report/walker_figures.h"
 #include "report/walker_out.h"
-#include "report/simulate.h"
 
 /* mkdir -p; 0 or -1 with errno (ENOTDIR when a part of the path is a file). */
 static int mkdirs(const char *path)
