@@ -223,7 +223,7 @@ static void test_fall_scoring(void **state)
     (void)state;
     char dir[256], path[512], err[1024] = "";
     assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "study_fall"), 0);
-    /* with too little vastus force feedback the knee gives way: falls after 0.7 s and 3.4 s */
+    /* with too little vastus force feedback the knee gives way: falls after 0.7 s and 0.9 s */
     write_study(dir,
                 "duration: 4\n"
                 "parameters:\n"
@@ -233,7 +233,7 @@ static void test_fall_scoring(void **state)
     assert_int_equal(hw_study_load(&S, path, err, sizeof err), 0);
     hw_study_eval e;
     assert_int_equal(hw_study_eval_init(&e, &S, err, sizeof err), 0);
-    double x0[1] = {0.0}, x1[1] = {0.6};
+    double x0[1] = {0.0}, x1[1] = {0.3};
     hw_study_result a, b;
     assert_int_equal(hw_study_evaluate(&e, x0, &a, err, sizeof err), 0);
     assert_int_equal(hw_study_evaluate(&e, x1, &b, err, sizeof err), 0);
