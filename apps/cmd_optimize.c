@@ -21,10 +21,13 @@ static const char USAGE[] =
     "  --out DIR        result folder: front.csv, archive.csv (every walker), evaluations.csv,\n"
     "                   log.csv, optimal.yaml, optimal/ (its run folder), summary.json,\n"
     "                   checkpoint.txt (for --resume)\n"
-    "  --pop N, --generations G, --seed S    override the study file's (N even, >= 4)\n"
-    "  --workers W      worker processes (default auto: one per core; 0 = serial in-process)\n"
+    "  --pop N          population (even, 4 .. 100000; default: the study file's)\n"
+    "  --generations G  generations after the first population (default: the study file's)\n"
+    "  --seed S         random seed, 0 .. 2^63 - 1 (default: the study file's)\n"
+    "  --workers W|auto worker processes 0..1024 (default auto: one per core; 0 = serial\n"
+    "                   in-process)\n"
     "  --ref FILE       reference gait cycle for R (default: the study's, else\n"
-    "                   data/reference/winter1991_normal.csv)\n"
+    "                   DATA/reference/winter1991_normal.csv)\n"
     "  --duration S     simulated time per walk, s (default: the study's, else the model's)\n"
     "  --timeout SEC    kill an evaluation after SEC s of wall clock (it counts as failed)\n"
     "  --resume         continue the study checkpointed in DIR (same study, model, params,\n"
@@ -75,8 +78,10 @@ int hw_cmd_optimize(int argc, char **argv)
         else if (strcmp(a, "--workers") == 0) {
             if (strcmp(v, "auto") == 0)
                 workers = -1;
-            else
-                bad = hw_cmd_parse_long(v, 0, 4096, &workers);
+            else if (hw_cmd_parse_long(v, 0, 1024, &workers) != 0)
+                return hw_cmd_usage_error(cmd, USAGE,
+                                          "--workers '%s': expected auto or 0..1024 worker processes",
+                                          v);
         } else if (strcmp(a, "--duration") == 0)
             bad = hw_cmd_parse_double(v, &duration) || !hw_walker_duration_ok(duration);
         else if (strcmp(a, "--timeout") == 0)
@@ -125,12 +130,13 @@ int hw_cmd_optimize(int argc, char **argv)
         s->seed = (uint64_t)seed;
     if (duration > 0)
         s->duration = duration;
+    char ref_buf[4200];
+    if (!ref && !s->ref_given) /* the installed data, wherever the program runs from */
+        ref = hw_data_path("reference/winter1991_normal.csv", ref_buf, sizeof ref_buf);
     if (ref)
         snprintf(s->ref, sizeof s->ref, "%s", ref);
-    if (hw_mkdirs(out) != 0 || access(out, W_OK | X_OK) != 0) {
-        fprintf(stderr, "hillwalk optimize: --out: cannot create or write '%s'\n", out);
+    if (hw_cmd_out_dir("optimize", out))
         goto done;
-    }
     hw_study_run_def def = hw_study_default_run_def();
     def.out = out;
     def.workers = (int)workers;

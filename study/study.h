@@ -67,6 +67,7 @@ typedef struct hw_study {
     char ref[HW_STUDY_PATH];     /* reference curves (default data/reference/winter1991_normal.csv,
                                     relative to the working directory; a `reference:` entry is
                                     resolved relative to the study file) */
+    int ref_given;               /* the study file names its reference curves */
     double duration;             /* s per evaluation; 0 = the model's run.duration */
     double leg_length;           /* m, for D; 0 = hip height above the feet with every joint at 0 */
     double mass;                 /* kg, the model's body mass (hw_study_load) */

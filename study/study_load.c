@@ -405,6 +405,7 @@ int hw_study_load(hw_study *s, const char *path, char *err, size_t n)
         (st = read_path(root, "params", path, s->params, sizeof s->params, err, n)) ||
         (st = read_path(root, "reference", path, s->ref, sizeof s->ref, err, n)))
         goto done;
+    s->ref_given = hw_node_get(root, "reference") != NULL;
     const hw_node *ps = hw_node_get(root, "parameters");
     if (!ps) {
         st = hw_node_errorf(root, err, n, HW_ERR_PARSE,
