@@ -15,7 +15,7 @@
 static const char USAGE[] =
     "hillwalk optimize --study FILE --out DIR [--pop N] [--generations G] [--seed S]\n"
     "                         [--workers W|auto] [--ref FILE] [--duration S] [--timeout SEC]\n"
-    "                         [--resume] [--force] [--quiet]\n"
+    "                         [--resume] [--force] [--progress | --quiet]\n"
     "  --study FILE     study file (format: study/study_load.c; example\n"
     "                   data/studies/gh2010_reflex.yaml)\n"
     "  --out DIR        result folder: front.csv, archive.csv (every walker), evaluations.csv,\n"
@@ -33,7 +33,10 @@ static const char USAGE[] =
     "  --resume         continue the study checkpointed in DIR (same study, model, params,\n"
     "                   reference, sizes, seed and budget, else refused)\n"
     "  --force          start afresh in a DIR that holds another run's checkpoint\n"
-    "  --quiet          no progress line (one updating line on a terminal, else one per generation)\n"
+    "  --progress       a plain progress line per generation even on a terminal (for logs); by\n"
+    "                   default one updating line on a terminal, a plain line per generation on\n"
+    "                   any other stream\n"
+    "  --quiet          no progress lines and no summary line\n"
     "exit status: 0 the study ran and its results were written (with or without a walker in the\n"
     "  speed window: see summary.json \"optimal\"); 1 runtime failure (unreadable or invalid study,\n"
     "  model, params or reference file, with file:line; a refused --resume or overwrite; an\n"
@@ -44,7 +47,7 @@ int hw_cmd_optimize(int argc, char **argv)
     const char *cmd = "optimize", *study = NULL, *out = NULL, *ref = NULL;
     long pop = -1, gens = -1, seed = -1, workers = -1;
     double duration = 0.0, timeout = 0.0;
-    int resume = 0, force = 0, quiet = 0;
+    int resume = 0, force = 0, quiet = 0, plain = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -60,6 +63,9 @@ int hw_cmd_optimize(int argc, char **argv)
             continue;
         } else if (strcmp(a, "--quiet") == 0) {
             quiet = 1;
+            continue;
+        } else if (strcmp(a, "--progress") == 0) {
+            plain = 1;
             continue;
         } else if (v == NULL)
             return hw_cmd_usage_error(cmd, USAGE, "unknown option '%s' or missing value", a);
@@ -144,7 +150,7 @@ int hw_cmd_optimize(int argc, char **argv)
     def.resume = resume;
     def.force = force;
     def.progress = quiet ? NULL : stderr;
-    def.progress_tty = isatty(STDERR_FILENO);
+    def.progress_tty = !plain && isatty(STDERR_FILENO);
     def.program = "hillwalk optimize 1";
     if (hw_study_optimize(s, &def, res, err, sizeof err) != 0) {
         fprintf(stderr, "hillwalk optimize: %s\n", err);
