@@ -1,16 +1,193 @@
-/* hillwalk optimize — not implemented in this version (see the issue tracker). */
+/* hillwalk optimize — an NSGA-II study over walker model parameters (study/study.h): the study
+ * file's settings, some overridden by options; the result files in --out; the optimum simulated
+ * again into --out/optimal/ by the `simulate` code path (report/simulate.h). */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "apps/cmds.h"
+#include "report/simulate.h"
+#include "report/study_out.h"
+#include "study/study.h"
+
+/* Without the "usage: " prefix: hw_cmd_usage_error and --help add it. */
+static const char USAGE[] =
+    "hillwalk optimize --study FILE --out DIR [--pop N] [--generations G] [--seed S]\n"
+    "                         [--workers W|auto] [--ref FILE] [--duration S] [--timeout SEC]\n"
+    "                         [--resume] [--force] [--progress | --quiet]\n"
+    "  --study FILE     study file (format: study/study_load.c; example\n"
+    "                   data/studies/gh2010_reflex.yaml)\n"
+    "  --out DIR        result folder: front.csv, archive.csv (every walker), evaluations.csv,\n"
+    "                   log.csv, optimal.yaml, optimal/ (its run folder), summary.json,\n"
+    "                   checkpoint.txt (for --resume)\n"
+    "  --pop N          population (even, 4 .. 100000; default: the study file's)\n"
+    "  --generations G  generations after the first population (default: the study file's)\n"
+    "  --seed S         random seed, 0 .. 2^63 - 1 (default: the study file's)\n"
+    "  --workers W|auto worker processes 0..1024 (default auto: one per core; 0 = serial\n"
+    "                   in-process)\n"
+    "  --ref FILE       reference gait cycle for R (default: the study's, else\n"
+    "                   DATA/reference/winter1991_normal.csv)\n"
+    "  --duration S     simulated time per walk, s (default: the study's, else the model's)\n"
+    "  --timeout SEC    kill an evaluation after SEC s of wall clock (it counts as failed)\n"
+    "  --resume         continue the study checkpointed in DIR (same study, model, params,\n"
+    "                   reference, sizes, seed and budget, else refused)\n"
+    "  --force          start afresh in a DIR that holds another run's checkpoint\n"
+    "  --progress       a plain progress line per generation even on a terminal (for logs); by\n"
+    "                   default one updating line on a terminal, a plain line per generation on\n"
+    "                   any other stream\n"
+    "  --quiet          no progress lines and no summary line\n"
+    "exit status: 0 the study ran and its results were written (with or without a walker in the\n"
+    "  speed window: see summary.json \"optimal\"); 1 runtime failure (unreadable or invalid study,\n"
+    "  model, params or reference file, with file:line; a refused --resume or overwrite; an\n"
+    "  unwritable DIR); 2 usage error\n";
 
 int hw_cmd_optimize(int argc, char **argv)
 {
-    for (int i = 1; i < argc; i++)
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            printf("usage: hillwalk optimize (not implemented in this version: NSGA-II optimisation of a walking model)\n");
+    const char *cmd = "optimize", *study = NULL, *out = NULL, *ref = NULL;
+    long pop = -1, gens = -1, seed = -1, workers = -1;
+    double duration = 0.0, timeout = 0.0;
+    int resume = 0, force = 0, quiet = 0, plain = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        int bad = 0;
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            printf("usage: %s", USAGE);
             return 0;
+        } else if (strcmp(a, "--resume") == 0) {
+            resume = 1;
+            continue;
+        } else if (strcmp(a, "--force") == 0) {
+            force = 1;
+            continue;
+        } else if (strcmp(a, "--quiet") == 0) {
+            quiet = 1;
+            continue;
+        } else if (strcmp(a, "--progress") == 0) {
+            plain = 1;
+            continue;
+        } else if (v == NULL)
+            return hw_cmd_usage_error(cmd, USAGE, "unknown option '%s' or missing value", a);
+        else if (strcmp(a, "--study") == 0)
+            study = v;
+        else if (strcmp(a, "--out") == 0)
+            out = v;
+        else if (strcmp(a, "--ref") == 0)
+            ref = v;
+        else if (strcmp(a, "--pop") == 0)
+            bad = hw_cmd_parse_long(v, 4, 100000, &pop) || pop % 2 != 0;
+        else if (strcmp(a, "--generations") == 0)
+            bad = hw_cmd_parse_long(v, 1, 1000000, &gens);
+        else if (strcmp(a, "--seed") == 0)
+            bad = hw_cmd_parse_long(v, 0, 0x7fffffffffffffffL, &seed);
+        else if (strcmp(a, "--workers") == 0) {
+            if (strcmp(v, "auto") == 0)
+                workers = -1;
+            else if (hw_cmd_parse_long(v, 0, 1024, &workers) != 0)
+                return hw_cmd_usage_error(cmd, USAGE,
+                                          "--workers '%s': expected auto or 0..1024 worker processes",
+                                          v);
+        } else if (strcmp(a, "--duration") == 0)
+            bad = hw_cmd_parse_double(v, &duration) || !hw_walker_duration_ok(duration);
+        else if (strcmp(a, "--timeout") == 0)
+            bad = hw_cmd_parse_double(v, &timeout) || !(timeout > 0);
+        else
+            return hw_cmd_usage_error(cmd, USAGE, "unknown option '%s'", a);
+        if (bad)
+            return hw_cmd_usage_error(cmd, USAGE, "bad value '%s' for %s", v, a);
+        i++;
+    }
+    if (!study)
+        return hw_cmd_usage_error(cmd, USAGE, "--study is required");
+    if (!out)
+        return hw_cmd_usage_error(cmd, USAGE, "--out is required");
+    if (resume && force)
+        return hw_cmd_usage_error(cmd, USAGE, "give --resume or --force, not both");
+
+    /* the study, its result and the optimum's gait (~100 kB) on the heap */
+    typedef struct state {
+        hw_study s;
+        hw_study_run_result res;
+        hw_gait_summary g;
+    } state;
+    state *st = calloc(1, sizeof *st);
+    if (!st) {
+        fprintf(stderr, "hillwalk optimize: out of memory\n");
+        return 1;
+    }
+    hw_study *s = &st->s;
+    hw_study_run_result *res = &st->res;
+    char err[2048];
+    int rc = 1;
+    if (ref && strlen(ref) >= sizeof s->ref) {
+        free(st);
+        return hw_cmd_usage_error(cmd, USAGE, "--ref: path too long");
+    }
+    if (hw_study_load(s, study, err, sizeof err) != 0) {
+        fprintf(stderr, "hillwalk optimize: %s\n", err);
+        goto done;
+    }
+    if (pop > 0)
+        s->pop = (int)pop;
+    if (gens > 0)
+        s->generations = (int)gens;
+    if (seed >= 0)
+        s->seed = (uint64_t)seed;
+    if (duration > 0)
+        s->duration = duration;
+    char ref_buf[4200];
+    if (!ref && !s->ref_given) /* the installed data, wherever the program runs from */
+        ref = hw_data_path("reference/winter1991_normal.csv", ref_buf, sizeof ref_buf);
+    if (ref)
+        snprintf(s->ref, sizeof s->ref, "%s", ref);
+    if (hw_cmd_out_dir("optimize", out))
+        goto done;
+    hw_study_run_def def = hw_study_default_run_def();
+    def.out = out;
+    def.workers = (int)workers;
+    def.timeout = timeout;
+    def.resume = resume;
+    def.force = force;
+    def.progress = quiet ? NULL : stderr;
+    def.progress_tty = !plain && isatty(STDERR_FILENO);
+    def.program = "hillwalk optimize 1";
+    if (hw_study_optimize(s, &def, res, err, sizeof err) != 0) {
+        fprintf(stderr, "hillwalk optimize: %s\n", err);
+        goto done;
+    }
+    char path[4096], opt_dir[4096], params[4096];
+    if (res->have_optimal) {
+        snprintf(opt_dir, sizeof opt_dir, "%s/optimal", out);
+        snprintf(params, sizeof params, "%s/optimal.yaml", out);
+        hw_simulate_req rq = {s->model, params, s->ref, opt_dir, NULL, 0.0, 0.0, 0.0, 0,
+                              quiet ? NULL : stdout, NULL, "hillwalk optimize", NULL, NULL, NULL,
+                              NULL};
+        if (!quiet)
+            printf("optimum (generation %d, evaluation %d; COT %s the band [%g, %g]), simulated "
+                   "again into %s:\n", res->optimal_generation, res->optimal_index,
+                   res->optimal_in_band ? "inside" : "OUTSIDE", s->cot_lo, s->cot_hi, opt_dir);
+        if (hw_simulate_run(&rq, &st->g, err, sizeof err) != 0) {
+            fprintf(stderr, "hillwalk optimize: the optimum's run: %s\n", err);
+            goto done;
         }
-    fprintf(stderr, "hillwalk optimize: not implemented in this version\n");
-    return 2;
+    }
+    snprintf(path, sizeof path, "%s/summary.json", out);
+    if (hw_study_write_summary(path, s, &def, res, res->have_optimal ? &st->g : NULL, err,
+                               sizeof err) != 0) {
+        fprintf(stderr, "hillwalk optimize: %s\n", err);
+        goto done;
+    }
+    if (!res->have_optimal)
+        fprintf(stderr, "hillwalk optimize: warning: no walker reached the duration inside the "
+                "speed window; no optimal.yaml\n");
+    if (!quiet)
+        fprintf(stderr, "hillwalk optimize: %s: %d generations, %ld evaluations (%ld walkers, %ld "
+                "in the speed window, %ld fallers, %ld failed); results in %s\n", s->name,
+                res->generations, res->evals, res->walkers, res->feasible, res->fallers,
+                res->failures, out);
+    rc = 0;
+done:
+    free(st);
+    return rc;
 }
