@@ -10,7 +10,8 @@
 # bounds "/kg" are per kg of body mass (per_kg: true multiplies bounds and start by 81.9 kg).
 # Angles in the params are rad (world/generalised angles, see the model file): the HAT reference
 # lean θ̂ (forward +) is x0 = −θ̂ of hat_pd; the knee threshold θ_k (flexion) is ref = −θ_k.
-# Every start is the model file's value, inside its bounds.
+# Every start is the model file's value, inside its bounds.  Stiffness lower bounds sit just above 0
+# (0.01 N·m/rad/kg, 1 N/m/kg: practically no spring) because the clutch and ligament laws need k > 0.
 name: endo2012_ch3
 description: "Endo 2012 Chapter 3: the 27-parameter forward walker, participant 1"
 
@@ -19,16 +20,16 @@ reference: ../reference/winter1991_normal.csv   # the participants' own curves a
 
 parameters:
   # 10 spring constants
-  - {name: "secs.AD_$leg.stiffness",  lower: 0.0,  upper: 15.0,   start: 0.4751, per_kg: true}   # N·m/rad
-  - {name: "secs.KE_$leg.stiffness",  lower: 0.0,  upper: 15.0,   start: 2.4615, per_kg: true}
-  - {name: "secs.KF_$leg.stiffness",  lower: 0.0,  upper: 15.0,   start: 7.3614, per_kg: true}
-  - {name: "secs.AKP_$leg.stiffness", lower: 0.0,  upper: 4000.0, start: 372.59, per_kg: true}   # N/m
-  - {name: "secs.KHA_$leg.stiffness", lower: 0.0,  upper: 4000.0, start: 54.652, per_kg: true}
-  - {name: "secs.KHP_$leg.stiffness", lower: 0.0,  upper: 4000.0, start: 220.10, per_kg: true}
+  - {name: "secs.AD_$leg.stiffness",  lower: 0.01, upper: 15.0,   start: 0.4751, per_kg: true}   # N·m/rad
+  - {name: "secs.KE_$leg.stiffness",  lower: 0.01, upper: 15.0,   start: 2.4615, per_kg: true}
+  - {name: "secs.KF_$leg.stiffness",  lower: 0.01, upper: 15.0,   start: 7.3614, per_kg: true}
+  - {name: "secs.AKP_$leg.stiffness", lower: 1.0,  upper: 4000.0, start: 372.59, per_kg: true}   # N/m
+  - {name: "secs.KHA_$leg.stiffness", lower: 1.0,  upper: 4000.0, start: 54.652, per_kg: true}
+  - {name: "secs.KHP_$leg.stiffness", lower: 1.0,  upper: 4000.0, start: 220.10, per_kg: true}
   - {name: "muscles.list.AP_$leg.k_se", lower: 20.0, upper: 15000.0, start: 3066.2, per_kg: true}
   - {name: "muscles.list.HF_$leg.k_se", lower: 20.0, upper: 15000.0, start: 6105.0, per_kg: true}
   - {name: "muscles.list.HE_$leg.k_se", lower: 20.0, upper: 15000.0, start: 3663.0, per_kg: true}
-  - {name: "ligaments.lig_$leg.stiffness", lower: 0.0, upper: 10.0, start: 0.8877, per_kg: true}
+  - {name: "ligaments.lig_$leg.stiffness", lower: 0.01, upper: 10.0, start: 0.8877, per_kg: true}
   # the hip ligament engagement angle (rad; [-25, 10] deg)
   - {name: "ligaments.lig_$leg.angle", lower: -0.43633, upper: 0.17453, start: 0.15359}
   # 12 Hill-type muscle control parameters
