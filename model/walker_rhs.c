@@ -91,9 +91,9 @@ static void fill_snap(const hw_walker *w, const double *y, walker_snap *s, int n
             }
             if (use[i] & HW_WALKER_MUS_V) {
                 hw_hill_out o;
-                hw_hill_derivs(&md->p, lm, a, a, lce, &o);
+                hw_hill_derivs_pre(&md->p, &wsc->hpre[i], lm, a, a, lce, &o);
                 s->f[i] = o.F_se / md->p.Fmax;
-                s->v[i] = o.v_ce / md->p.v_max;
+                s->v[i] = o.v_n;
             } else {
                 s->f[i] = hw_hill_mtu_force(&md->p, lm, a, lce) / md->p.Fmax;
             }
