@@ -66,25 +66,6 @@ int main(int argc, char **argv)
     }
     double t1 = now();
     printf("hw_hill_derivs (SOL, spread states):          %7.1f ns/call\n", 1e9 * (t1 - t0) / iters);
-    hw_hill_pre pre;
-    hw_hill_prepare(p, &pre);
-    t0 = now();
-    for (long it = 0; it < iters; it++) {
-        int i = (int)(it & (NSTATES - 1));
-        hw_hill_derivs_pre(p, &pre, lm[i], 0.5, a[i], lc[i], &o);
-        sink += o.dl_ce;
-    }
-    t1 = now();
-    printf("hw_hill_derivs_pre (same states):             %7.1f ns/call\n", 1e9 * (t1 - t0) / iters);
-    t0 = now();
-    for (long it = 0; it < iters; it++) {
-        int i = (int)(it & (NSTATES - 1));
-        hw_hill_derivs_pre(p, &pre, lm[i], 0.5, a[i], lc[i], &o);
-        hw_metab_in in = hw_metab_in_from(&o, a[i], lc[i]);
-        sink += hw_metab_rate_pre(HW_METAB_MINETTI, p, &pre, &in, o.v_n);
-    }
-    t1 = now();
-    printf("hw_hill_derivs_pre + hw_metab_rate_pre:       %7.1f ns/call\n", 1e9 * (t1 - t0) / iters);
     t0 = now();
     for (long it = 0; it < iters; it++) {
         int i = (int)(it & (NSTATES - 1));
@@ -110,7 +91,7 @@ int main(int argc, char **argv)
             for (int m = 0; m < set.n; m++) {
                 const hw_muscle_def *md = &set.m[m];
                 double v;
-                double l = hw_geom_length(&md->g, qq, qd, &v, NULL);
+                double l = hw_geom_length(&md->g, qq, NULL, qd, &v, NULL);
                 double lce = md->p.l_opt * (0.9 + 0.01 * m);
                 hw_hill_derivs(&md->p, l, 0.3, 0.3, lce, &o);
                 hw_geom_add_torques(&md->g, qq, o.F_se, Q);

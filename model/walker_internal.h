@@ -65,8 +65,6 @@ typedef struct walker_ws {
     double geo_q[HW_MAX_Q];
     double lm[HW_MAX_MUSCLES];                      /* MTU lengths, m */
     double arm[HW_MAX_MUSCLES][HW_MTU_MAX_JOINTS];  /* hw_geom_moment_arm per spanned joint */
-    hw_mtu_geom_pre gpre[HW_MAX_MUSCLES];           /* hw_geom_prepare of each muscle's geometry */
-    hw_hill_pre hpre[HW_MAX_MUSCLES];               /* hw_hill_prepare of each muscle's laws */
     int rec_q[2][3];               /* q index of hip/knee/ankle per leg for the record, -1 */
     /* Stimulation cache: with every delay > 0 the stimulations depend on t (delayed snapshots) and
      * the controller's discrete state only, so the RHS calls at one t (Newton iterations, FD
@@ -137,8 +135,8 @@ static inline void walker_geometry_at(const hw_walker *w, walker_ws *ws, const d
     for (int i = 0; i < w->nm; i++) {
         const hw_mtu_geom *g = &w->m->mus.m[i].g;
         double dl[HW_MTU_MAX_JOINTS];
-        ws->lm[i] = hw_geom_length_cs(g, &ws->gpre[i], q, (const double (*)[2])csq, dl);
-        hw_geom_arms_from_dl_pre(g, &ws->gpre[i], dl, ws->arm[i]);
+        ws->lm[i] = hw_geom_length(g, q, (const double (*)[2])csq, NULL, NULL, dl);
+        hw_geom_arms_from_dl(g, dl, ws->arm[i]);
     }
     memcpy(ws->geo_q, q, nb);
     ws->geo_valid = 1;

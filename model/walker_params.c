@@ -237,6 +237,10 @@ int hw_walker_model_finalize(hw_walker_model *m, char *err, size_t n)
                              md->name, m->v_max_rel[i]);
         md->p.v_max = m->v_max_rel[i] * md->p.l_opt;
         md->g.l_ref = md->p.l_opt + md->p.l_slack; /* the loader's MTU length at phi_ref */
+        hw_geom_finalize(&md->g);
+        int st = hw_hill_finalize(&md->p, err, n); /* the laws' derived constants */
+        if (st)
+            return st;
     }
     m->skel.q0[1] = m->initial_y - m->ground_sink;
     double d[HW_CTRL_MAX_TERMS];

@@ -86,12 +86,11 @@ static void fill_snap(const hw_walker *w, const double *y, walker_snap *s, int n
                 walker_junction_eval(w, wsc->mus_junction[i], s->kin.q, y, &jo);
                 lm = jo.l_mtu;
             } else {
-                lm = hw_geom_length_cs(&md->g, &wsc->gpre[i], s->kin.q, (const double (*)[2])csq,
-                                       NULL);
+                lm = hw_geom_length(&md->g, s->kin.q, (const double (*)[2])csq, NULL, NULL, NULL);
             }
             if (use[i] & HW_WALKER_MUS_V) {
                 hw_hill_out o;
-                hw_hill_derivs_pre(&md->p, &wsc->hpre[i], lm, a, a, lce, &o);
+                hw_hill_derivs(&md->p, lm, a, a, lce, &o);
                 s->f[i] = o.F_se / md->p.Fmax;
                 s->v[i] = o.v_n;
             } else {
@@ -212,8 +211,8 @@ static int passive_and_muscle(hw_walker *w, const double *y, double *Q, double *
         hw_hill_out *o = &ws->hout[i];
         const double key[4] = {ws->lm[i], ws->S[i], y[w->off_a + i], y[w->off_l + i]};
         if (!ws->mus_valid[i] || memcmp(ws->mus_key[i], key, sizeof key) != 0) {
-            ws->mus_bad[i] = (unsigned char)(hw_hill_derivs_pre(&md->p, &ws->hpre[i], key[0], key[1],
-                                                                key[2], key[3], o) != 0);
+            ws->mus_bad[i] =
+                (unsigned char)(hw_hill_derivs(&md->p, key[0], key[1], key[2], key[3], o) != 0);
             memcpy(ws->mus_key[i], key, sizeof key);
             ws->mus_valid[i] = 1;
             ws->met_valid[i] = 0;
@@ -226,7 +225,7 @@ static int passive_and_muscle(hw_walker *w, const double *y, double *Q, double *
             ydot[w->off_l + i] = o->dl_ce;
             if (!ws->met_valid[i]) {
                 hw_metab_in in = hw_metab_in_from(o, key[2], key[3]);
-                ws->met[i] = hw_metab_rate_pre(m->mus.metab, &md->p, &ws->hpre[i], &in, o->v_n);
+                ws->met[i] = hw_metab_rate(m->mus.metab, &md->p, &in);
                 ws->met_valid[i] = 1;
             }
             pmet += ws->met[i];
@@ -383,16 +382,11 @@ int hw_walker_rhs_pattern(hw_walker *w, char *err, size_t n)
 
 void hw_walker_rhs_start(hw_walker *w)
 {
-    const hw_walker_model *m = w->m;
     walker_ws *ws = w->ws;
     /* the caches are keyed on their inputs, not on the model's parameters, which a caller may
-     * change between runs: nothing is kept from a previous run */
+     * change between runs (and finalize): nothing is kept from a previous run */
     ws->kin_valid = 0;
     ws->geo_valid = 0;
-    for (int i = 0; i < w->nm; i++) { /* geometry and Hill constants of this run's parameters */
-        hw_geom_prepare(&m->mus.m[i].g, &ws->gpre[i]);
-        hw_hill_prepare(&m->mus.m[i].p, &ws->hpre[i]);
-    }
     ws->stim_valid = 0;
     memset(ws->mus_valid, 0, sizeof ws->mus_valid);
     memset(ws->met_valid, 0, sizeof ws->met_valid);

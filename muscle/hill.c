@@ -70,11 +70,40 @@ int hw_hill_check(const hw_hill_params *p, char *err, size_t n)
     return HW_OK;
 }
 
-/* Eq. 3.2 */
+int hw_hill_finalize(hw_hill_params *p, char *err, size_t n)
+{
+    int st = hw_hill_check(p, err, n);
+    if (st) return st;
+    const double V = p->v_max, K = p->K, N = p->N;
+    p->inv_lw = 1.0 / (p->l_opt * p->w);
+    p->inv_lw_half = 1.0 / (p->l_opt * p->w * 0.5);
+    p->l_min = p->l_opt * (1.0 - p->w);
+    p->inv_se = p->se_kind == HW_SE_QUADRATIC ? 1.0 / (p->l_slack * p->eps_ref) : 0.0;
+    p->inv_tau = 1.0 / p->tau;
+    p->den_min = HW_HILL_DEN_MIN * p->Fmax;
+    p->inv_n1 = 1.0 / (N - 1.0);
+    p->k756 = 7.56 * K;
+    const double s = (N - 1.0) / (V * (1.0 + 7.56 * K)); /* slope of f_v at v_max (see hw_hill_fv) */
+    p->inv_sd = 1.0 / (s * (HW_HILL_VSAT * V));
+    p->fmax_vmax = p->Fmax * V;
+    return HW_OK;
+}
+
+/* Eq. 3.2 with x = (l_CE − l_opt)/(l_opt·w) (shared with F_PE). */
+static double fl_of_x(const hw_hill_params *p, double x)
+{
+    const double ax = fabs(x);
+    return exp(p->c * ax * ax * ax);
+}
+
+static double pe_of_x(const hw_hill_params *p, double l_ce, double x)
+{
+    return (p->use_pe && l_ce > p->l_opt) ? p->Fmax * x * x : 0.0;
+}
+
 double hw_hill_fl(const hw_hill_params *p, double l_ce)
 {
-    double x = fabs((l_ce - p->l_opt) / (p->l_opt * p->w));
-    return exp(p->c * x * x * x);
+    return fl_of_x(p, (l_ce - p->l_opt) * p->inv_lw);
 }
 
 /* Eq. 3.3 with V = v_max > 0 (thesis v_max = −V), plus the documented continuation above V. */
@@ -91,30 +120,38 @@ double hw_hill_fv(const hw_hill_params *p, double v)
     return N + s * D * atanh(x);
 }
 
+/* hw_hill_fv_inverse(p, f)/v_max, formed without the factor v_max: Hill branch, thesis branch
+ * (g ∈ [−1, 0] up to rounding: denominator ≥ 1), continuation above N. */
+static double fv_inverse_n(const hw_hill_params *p, double f)
+{
+    if (!(f > 0)) return -1.0; /* also catches NaN → −v_max (finite) */
+    if (f < 1.0) return (f - 1.0) / (1.0 + p->K * f); /* 1 + K f ≥ 1 */
+    if (f <= p->N) {
+        double g = (f - p->N) * p->inv_n1;
+        return (1.0 + g) / (1.0 - p->k756 * g);
+    }
+    const double vcap_n = 1.0 + HW_HILL_VSAT; /* exact bound despite rounding */
+    double v = 1.0 + HW_HILL_VSAT * tanh((f - p->N) * p->inv_sd);
+    return v < vcap_n ? v : vcap_n;
+}
+
 double hw_hill_fv_inverse(const hw_hill_params *p, double f)
 {
-    const double V = p->v_max, K = p->K, N = p->N;
-    if (!(f > 0)) return -V; /* also catches NaN → −V (finite) */
-    if (f < 1.0) return V * (f - 1.0) / (1.0 + K * f);   /* 1 + K f ≥ 1 */
-    if (f <= N) {
-        /* g ∈ [−1, 0]: denominator 1 − 7.56 K g ≥ 1 */
-        double g = (f - N) / (N - 1.0);
-        return V * (1.0 + g) / (1.0 - 7.56 * K * g);
-    }
-    const double s = (N - 1.0) / (V * (1.0 + 7.56 * K));
-    const double D = HW_HILL_VSAT * V;
-    double v = V + D * tanh((f - N) / (s * D));
-    const double vcap = (1.0 + HW_HILL_VSAT) * V; /* exact bound despite rounding */
-    return v < vcap ? v : vcap;
+    return p->v_max * fv_inverse_n(p, f);
+}
+
+/* F_SE at SE stretch dl = l_SE − l_slack: Fmax·(ε/ε_ref)², ε/ε_ref = dl/(l_slack·ε_ref), or k_SE·dl. */
+static double se_of_dl(const hw_hill_params *p, double dl)
+{
+    if (!(dl > 0)) return 0.0;
+    if (p->se_kind == HW_SE_LINEAR) return p->k_se * dl;
+    const double e = dl * p->inv_se;
+    return p->Fmax * e * e;
 }
 
 double hw_hill_se_force(const hw_hill_params *p, double l_se)
 {
-    double dl = l_se - p->l_slack;
-    if (!(dl > 0)) return 0.0;
-    if (p->se_kind == HW_SE_LINEAR) return p->k_se * dl;
-    double e = dl / p->l_slack / p->eps_ref;
-    return p->Fmax * e * e;
+    return se_of_dl(p, l_se - p->l_slack);
 }
 
 double hw_hill_se_length(const hw_hill_params *p, double F)
@@ -126,43 +163,32 @@ double hw_hill_se_length(const hw_hill_params *p, double F)
 
 double hw_hill_pe_force(const hw_hill_params *p, double l_ce)
 {
-    if (!p->use_pe || l_ce <= p->l_opt) return 0.0;
-    double x = (l_ce - p->l_opt) / (p->l_opt * p->w);
-    return p->Fmax * x * x;
+    return pe_of_x(p, l_ce, (l_ce - p->l_opt) * p->inv_lw);
 }
 
 double hw_hill_be_force(const hw_hill_params *p, double l_ce)
 {
-    double lmin = p->l_opt * (1.0 - p->w);
-    if (!p->use_be || l_ce >= lmin) return 0.0;
-    double x = (l_ce - lmin) / (p->l_opt * p->w * 0.5);
+    if (!p->use_be || !(l_ce < p->l_min)) return 0.0;
+    const double x = (l_ce - p->l_min) * p->inv_lw_half;
     return p->Fmax * x * x;
 }
 
-double hw_hill_force(const hw_hill_params *p, double l_mtu, double l_ce)
+static int inputs_ok(double l_mtu, double stim, double a, double l_ce)
 {
-    return hw_hill_se_force(p, l_mtu - l_ce);
+    return isfinite(l_mtu) && isfinite(stim) && isfinite(a) && isfinite(l_ce) && l_ce > 0;
 }
 
 double hw_hill_mtu_force(const hw_hill_params *p, double l_mtu, double a, double l_ce)
 {
-    if (!(isfinite(l_mtu) && isfinite(a) && isfinite(l_ce)) || !(l_ce > 0)) return 0.0;
-    return hw_hill_se_force(p, l_mtu - l_ce); /* hw_hill_derivs: o->l_se = l_mtu − l_ce, same law */
-}
-
-/* The outputs for an input out of the domain (non-finite, l_CE <= 0): activation rate da, the CE
- * at rest, no force.  Shared by hw_hill_derivs and hw_hill_derivs_pre. */
-static void bad_output(hw_hill_out *o, const hw_hill_params *p, double da)
-{
-    o->da = da;
-    o->dl_ce = 0.0;
-    o->l_se = p->l_slack;
-    o->F_se = o->F_ce = o->F_pe = o->F_be = 0.0;
-    o->v_ce = 0.0;
-    o->f_l = 0.0;
-    o->f_v = 1.0;
-    o->regularised = 0;
-    o->v_n = 0.0;
+    if (!inputs_ok(l_mtu, 0.0, a, l_ce)) return 0.0;
+    /* F_SE by the quotient (l_SE − l_slack)/l_slack/eps_ref rather than se_of_dl's product with
+     * inv_se: the two round differently, and the walker's force sensors (its feedback) read this
+     * value */
+    const double dl = (l_mtu - l_ce) - p->l_slack;
+    if (!(dl > 0)) return 0.0;
+    if (p->se_kind == HW_SE_LINEAR) return p->k_se * dl;
+    const double e = dl / p->l_slack / p->eps_ref;
+    return p->Fmax * e * e;
 }
 
 int hw_hill_derivs(const hw_hill_params *p, double l_mtu, double stim, double a, double l_ce,
@@ -170,123 +196,43 @@ int hw_hill_derivs(const hw_hill_params *p, double l_mtu, double stim, double a,
 {
     /* Eq. 3.4: τ ȧ = S − a, S clamped */
     double S = stim;
-    int bad = !(isfinite(l_mtu) && isfinite(stim) && isfinite(a) && isfinite(l_ce)) || !(l_ce > 0);
     if (!(S >= p->s_min)) S = p->s_min; /* NaN → s_min */
     if (S > p->s_max) S = p->s_max;
     o->stim = S;
-    if (bad) {
-        bad_output(o, p, isfinite(a) ? (S - a) / p->tau : 0.0);
+    if (!inputs_ok(l_mtu, stim, a, l_ce)) {
+        /* out of the domain: the CE at rest, no force */
+        o->da = isfinite(a) ? (S - a) * p->inv_tau : 0.0;
+        o->dl_ce = 0.0;
+        o->l_se = p->l_slack;
+        o->F_se = o->F_ce = o->F_pe = o->F_be = 0.0;
+        o->v_ce = 0.0;
+        o->f_l = 0.0;
+        o->f_v = 1.0;
+        o->regularised = 0;
+        o->v_n = 0.0;
         return 1;
     }
-    o->da = (S - a) / p->tau;
+    o->da = (S - a) * p->inv_tau;
 
     const double ae = a > 0 ? a : 0.0; /* a negative activation exerts no force */
     o->l_se = l_mtu - l_ce;
-    o->F_se = hw_hill_se_force(p, o->l_se);
-    o->F_pe = hw_hill_pe_force(p, l_ce);
-    o->F_be = hw_hill_be_force(p, l_ce);
-    o->f_l = hw_hill_fl(p, l_ce);
+    const double F_se = se_of_dl(p, o->l_se - p->l_slack);
+    o->F_se = F_se;
+    const double x = (l_ce - p->l_opt) * p->inv_lw;
+    o->F_pe = pe_of_x(p, l_ce, x);
+    const double F_be = hw_hill_be_force(p, l_ce);
+    o->F_be = F_be;
+    o->f_l = fl_of_x(p, x);
 
     /* GH2010 force balance solved for f_v; see the regularisation notes at the top. */
     int reg = 0;
     double den = ae * o->f_l * p->Fmax + o->F_pe;
-    const double den_min = HW_HILL_DEN_MIN * p->Fmax;
-    if (den < den_min) {
-        den = den_min;
+    if (den < p->den_min) {
+        den = p->den_min;
         reg |= 1;
     }
-    double f = (o->F_se + o->F_be) / den;
-    double v = hw_hill_fv_inverse(p, f);
-    if (f > p->N) reg |= 2;
-    if (f <= 0) reg |= 4;
-    o->v_ce = v;
-    o->dl_ce = v;
-    o->v_n = v / p->v_max;
-    o->f_v = (reg & 2) ? hw_hill_fv(p, v) : (f > 0 ? f : 0.0);
-    o->F_ce = ae * p->Fmax * o->f_l * o->f_v; /* Eq. 3.1 */
-    o->regularised = reg;
-    return 0;
-}
-
-void hw_hill_prepare(const hw_hill_params *p, hw_hill_pre *pre)
-{
-    const double V = p->v_max, K = p->K, N = p->N;
-    pre->inv_lw = 1.0 / (p->l_opt * p->w);
-    pre->inv_lw_half = 1.0 / (p->l_opt * p->w * 0.5);
-    pre->l_min = p->l_opt * (1.0 - p->w);
-    pre->inv_se = p->se_kind == HW_SE_QUADRATIC ? 1.0 / (p->l_slack * p->eps_ref) : 0.0;
-    pre->inv_tau = 1.0 / p->tau;
-    pre->den_min = HW_HILL_DEN_MIN * p->Fmax;
-    pre->inv_n1 = 1.0 / (N - 1.0);
-    pre->k756 = 7.56 * K;
-    const double s = (N - 1.0) / (V * (1.0 + 7.56 * K)); /* hw_hill_fv_inverse's continuation */
-    pre->inv_sd = 1.0 / (s * (HW_HILL_VSAT * V));
-    pre->vcap_n = 1.0 + HW_HILL_VSAT;
-    pre->fmax_vmax = p->Fmax * V;
-}
-
-/* hw_hill_fv_inverse(p, f)/v_max, formed without the factor v_max: the same three branches
- * (the branch tests read f only, so they agree with hw_hill_fv_inverse's exactly). */
-static double fv_inverse_n(const hw_hill_params *p, const hw_hill_pre *pre, double f)
-{
-    if (!(f > 0)) return -1.0;
-    if (f < 1.0) return (f - 1.0) / (1.0 + p->K * f);
-    if (f <= p->N) {
-        double g = (f - p->N) * pre->inv_n1; /* ∈ [−1, 0] up to rounding: denominator ≥ 1 */
-        return (1.0 + g) / (1.0 - pre->k756 * g);
-    }
-    double v = 1.0 + HW_HILL_VSAT * tanh((f - p->N) * pre->inv_sd);
-    return v < pre->vcap_n ? v : pre->vcap_n;
-}
-
-int hw_hill_derivs_pre(const hw_hill_params *p, const hw_hill_pre *pre, double l_mtu, double stim,
-                       double a, double l_ce, hw_hill_out *o)
-{
-    /* Eq. 3.4: τ ȧ = S − a, S clamped (as hw_hill_derivs) */
-    double S = stim;
-    int bad = !(isfinite(l_mtu) && isfinite(stim) && isfinite(a) && isfinite(l_ce)) || !(l_ce > 0);
-    if (!(S >= p->s_min)) S = p->s_min;
-    if (S > p->s_max) S = p->s_max;
-    o->stim = S;
-    if (bad) {
-        bad_output(o, p, isfinite(a) ? (S - a) * pre->inv_tau : 0.0);
-        return 1;
-    }
-    o->da = (S - a) * pre->inv_tau;
-
-    const double ae = a > 0 ? a : 0.0;
-    o->l_se = l_mtu - l_ce;
-    /* F_SE: Fmax·(ε/ε_ref)², ε/ε_ref = (l_SE − l_slack)/(l_slack·ε_ref) */
-    double dl = o->l_se - p->l_slack, F_se = 0.0;
-    if (dl > 0) {
-        if (p->se_kind == HW_SE_LINEAR) {
-            F_se = p->k_se * dl;
-        } else {
-            double e = dl * pre->inv_se;
-            F_se = p->Fmax * e * e;
-        }
-    }
-    o->F_se = F_se;
-    /* x = (l_CE − l_opt)/(l_opt·w): shared by F_PE and f_l (Eq. 3.2: |x|³) */
-    const double x = (l_ce - p->l_opt) * pre->inv_lw;
-    o->F_pe = (p->use_pe && l_ce > p->l_opt) ? p->Fmax * x * x : 0.0;
-    double F_be = 0.0;
-    if (p->use_be && l_ce < pre->l_min) {
-        double xb = (l_ce - pre->l_min) * pre->inv_lw_half;
-        F_be = p->Fmax * xb * xb;
-    }
-    o->F_be = F_be;
-    const double ax = fabs(x);
-    o->f_l = exp(p->c * ax * ax * ax);
-
-    int reg = 0;
-    double den = ae * o->f_l * p->Fmax + o->F_pe;
-    if (den < pre->den_min) {
-        den = pre->den_min;
-        reg |= 1;
-    }
-    double f = (F_se + F_be) / den;
-    double vn = fv_inverse_n(p, pre, f);
+    const double f = (F_se + F_be) / den;
+    const double vn = fv_inverse_n(p, f);
     if (f > p->N) reg |= 2;
     if (f <= 0) reg |= 4;
     const double v = p->v_max * vn;

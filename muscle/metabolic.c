@@ -72,7 +72,8 @@ static double umberger(const hw_hill_params *p, const hw_metab_in *in)
     double h_am = (128.0 * ft + 25.0) * pow(A, 0.6) * S;
     if (longer) h_am *= 0.4 + 0.6 * in->f_l;
 
-    const double vt = in->v_ce / p->l_opt;
+    const double v_ce = p->v_max * in->v_n;
+    const double vt = v_ce / p->l_opt;
     const double vmax_ft = p->v_max / p->l_opt, vmax_st = vmax_ft / 2.5;
     const double as_st = 4.0 * 25.0 / vmax_st, as_ft = 153.0 / vmax_ft, al = 4.0 * as_st;
     double h_sl;
@@ -84,7 +85,7 @@ static double umberger(const hw_hill_params *p, const hw_metab_in *in)
 
     double h = h_am + h_sl;
     if (h < 1.0) h = 1.0;
-    const double w = -in->F_ce * in->v_ce / m;
+    const double w = -in->F_ce * v_ce / m;
     return m * (h + w);
 }
 
@@ -108,9 +109,10 @@ static double bhargava(const hw_hill_params *p, const hw_metab_in *in)
     const double Mdot = m * bhargava_g(in->l_ce / p->l_opt) * (74.0 * es + 111.0 * ef);
     const double a = in->a > 0 ? in->a : 0.0;
     const double F_iso = a * in->f_l * p->Fmax;
-    const double alpha = in->v_ce <= 0 ? 0.16 * F_iso + 0.18 * in->F_ce : 0.157 * in->F_ce;
-    const double Sdot = -alpha * in->v_ce;
-    const double Wdot = -in->F_ce * in->v_ce;
+    const double v_ce = p->v_max * in->v_n;
+    const double alpha = v_ce <= 0 ? 0.16 * F_iso + 0.18 * in->F_ce : 0.157 * in->F_ce;
+    const double Sdot = -alpha * v_ce;
+    const double Wdot = -in->F_ce * v_ce;
     return Adot + Mdot + Sdot + Wdot;
 }
 
@@ -125,17 +127,9 @@ double hw_metab_rate(hw_metab_kind kind, const hw_hill_params *p, const hw_metab
     default: {
         /* Eq. 3.13 integrand: P(v/v_max)·a·Fmax·|v_max| */
         double a = in->a > 0 ? in->a : 0.0;
-        return hw_metab_minetti_P(-in->v_ce / p->v_max) * a * p->Fmax * p->v_max;
+        return hw_metab_minetti_P(-in->v_n) * a * p->fmax_vmax;
     }
     }
-}
-
-double hw_metab_rate_pre(hw_metab_kind kind, const hw_hill_params *p, const hw_hill_pre *pre,
-                         const hw_metab_in *in, double v_n)
-{
-    if (kind != HW_METAB_MINETTI) return hw_metab_rate(kind, p, in);
-    double a = in->a > 0 ? in->a : 0.0;
-    return hw_metab_minetti_P(-v_n) * a * pre->fmax_vmax;
 }
 
 hw_metab_in hw_metab_in_from(const hw_hill_out *o, double a, double l_ce)
@@ -144,7 +138,7 @@ hw_metab_in hw_metab_in_from(const hw_hill_out *o, double a, double l_ce)
     in.stim = o->stim;
     in.a = a;
     in.l_ce = l_ce;
-    in.v_ce = o->v_ce;
+    in.v_n = o->v_n;
     in.F_ce = o->F_ce;
     in.f_l = o->f_l;
     return in;

@@ -62,6 +62,18 @@ typedef struct hw_hill_params {
     double slow_twitch; /* slow-twitch fibre fraction 0..1 (metabolics; GH2010 README) */
     double mass;        /* muscle mass, kg (metabolics; 0 = derive from Fmax, l_opt, see
                            hw_metab_muscle_mass) */
+    /* Derived from the fields above by hw_hill_finalize, never set directly: the laws multiply
+     * where the straightforward formulas divide.  After any change above, hw_hill_finalize. */
+    double inv_lw;      /* 1/(l_opt·w), 1/m */
+    double inv_lw_half; /* 1/(l_opt·w·0.5), 1/m (buffer element) */
+    double l_min;       /* l_opt·(1 − w), m (buffer element engages below it) */
+    double inv_se;      /* 1/(l_slack·eps_ref), 1/m (HW_SE_QUADRATIC; 0 otherwise) */
+    double inv_tau;     /* 1/tau, 1/s */
+    double den_min;     /* HW_HILL_DEN_MIN·Fmax, N */
+    double inv_n1;      /* 1/(N − 1) */
+    double k756;        /* 7.56·K */
+    double inv_sd;      /* 1/(s·Δ) of the continuation above v_max (see hw_hill_fv) */
+    double fmax_vmax;   /* Fmax·v_max, W (Minetti metabolic scale) */
 } hw_hill_params;
 
 /* Everything hw_hill_derivs computes at one instant. */
@@ -78,15 +90,19 @@ typedef struct hw_hill_out {
     double stim;        /* clamped stimulation used, 0..1 */
     int regularised;    /* bit 0: force-balance denominator floored; bit 1: f_v beyond N (v > v_max)
                            bit 2: f_v below 0 clipped (slack tendon); 0 = exact thesis law */
-    double v_n;         /* v_CE/v_max as the inversion formed it (hw_hill_derivs_pre: before the
-                           product with v_max; hw_hill_derivs: v_ce/v_max), dimensionless */
+    double v_n;         /* v_CE/v_max as the inversion formed it (v_ce = v_max·v_n), dimensionless */
 } hw_hill_out;
 
 /* Defaults: GH2010 shared constants (w 0.56, c ln 0.05, N 1.5, K 5, quadratic SE ε_ref 0.04, PE/BE on,
- * τ 0.01 s, S ∈ [0.01, 1], a_pre 0.01); Fmax, l_opt, v_max, l_slack are zero and must be set. */
+ * τ 0.01 s, S ∈ [0.01, 1], a_pre 0.01); Fmax, l_opt, v_max, l_slack are zero and must be set, then
+ * hw_hill_finalize. */
 hw_hill_params hw_hill_default_params(void);
 /* 0 if every parameter is finite and in range, else HW_ERR_INVALID with a message in err. */
 int hw_hill_check(const hw_hill_params *p, char *err, size_t n);
+/* Check p (hw_hill_check) and compute its derived constants (as MuJoCo's mj_setConst).  Every law
+ * below reads them: call it once the parameters are set and again after any change.  Returns 0, or
+ * hw_hill_check's status (the derived constants are then left as they were). */
+int hw_hill_finalize(hw_hill_params *p, char *err, size_t n);
 
 /* Force-length factor f_l(l_CE) (Eq. 3.2), in (0, 1]. */
 double hw_hill_fl(const hw_hill_params *p, double l_ce);
@@ -98,13 +114,15 @@ double hw_hill_fl(const hw_hill_params *p, double l_ce);
  * smooth saturation of v_CE at v_max + Δ.  Returns f_v ≥ 0. */
 double hw_hill_fv(const hw_hill_params *p, double v_ce);
 /* Inverse of hw_hill_fv: v_CE (m/s) for a force-velocity factor f ≥ 0 (f < 0 is treated as 0, giving
- * −v_max).  Continuous and finite for every finite f; v ∈ [−v_max, v_max·(1 + HW_HILL_VSAT)] (the upper end reached when tanh rounds to 1). */
+ * −v_max), formed as v_max·v_n with v_n in units of v_max (as hw_hill_derivs forms it).  Continuous
+ * and finite for every finite f; v ∈ [−v_max, v_max·(1 + HW_HILL_VSAT)] (the upper end reached when
+ * tanh rounds to 1). */
 double hw_hill_fv_inverse(const hw_hill_params *p, double f);
 #define HW_HILL_VSAT 9.0 /* saturation of v_CE beyond v_max, in units of v_max (v_CE < 10·v_max) */
 /* Floor on the force-balance denominator a·f_l·Fmax + F_PE, as a fraction of Fmax. */
 #define HW_HILL_DEN_MIN 1e-6
 
-/* Passive element forces, N. */
+/* Passive element forces, N (the laws hw_hill_derivs evaluates). */
 double hw_hill_se_force(const hw_hill_params *p, double l_se);
 double hw_hill_pe_force(const hw_hill_params *p, double l_ce);
 double hw_hill_be_force(const hw_hill_params *p, double l_ce);
@@ -112,45 +130,17 @@ double hw_hill_be_force(const hw_hill_params *p, double l_ce);
 double hw_hill_se_length(const hw_hill_params *p, double F);
 
 /* The MTU state derivatives and outputs at MTU length l_mtu (m), raw stimulation stim (clamped here
- * to [s_min, s_max]), activation a and CE length l_ce (m).  Regularisation (documented in hill.c):
- * denominator floored at HW_HILL_DEN_MIN·Fmax, f_v clipped at 0 below and smoothly saturated above.
- * out may not be NULL.  Returns 0, or 1 (recoverable: CVODE should retry with a smaller step) if an
- * input is non-finite or l_ce ≤ 0 — out is then still filled with finite values (zero forces). */
+ * to [s_min, s_max]), activation a and CE length l_ce (m), from the laws above (p finalized).
+ * Regularisation (documented in hill.c): denominator floored at HW_HILL_DEN_MIN·Fmax, f_v clipped at
+ * 0 below and smoothly saturated above.  out may not be NULL.  Returns 0, or 1 (recoverable: CVODE
+ * should retry with a smaller step) if an input is non-finite or l_ce ≤ 0 — out is then still filled
+ * with finite values (zero forces). */
 int hw_hill_derivs(const hw_hill_params *p, double l_mtu, double stim, double a, double l_ce,
                    hw_hill_out *out);
-/* Same force balance, but only the MTU force F_SE for given (l_mtu, l_ce) (no velocity), N. */
-double hw_hill_force(const hw_hill_params *p, double l_mtu, double l_ce);
-/* The MTU force F_SE (N) that hw_hill_derivs(p, l_mtu, stim, a, l_ce, out) puts in out->F_se for any
- * finite stim, bit for bit, without the rest of the state derivatives: F_SE(l_mtu − l_ce), or 0
- * where hw_hill_derivs rejects its inputs (non-finite l_mtu, a or l_ce; l_ce <= 0).  For callers that
- * need the force only (sensors, records). */
+/* The MTU force F_SE (N) at (l_mtu, l_ce), without the rest of the state derivatives, or 0 where
+ * hw_hill_derivs rejects its inputs (non-finite l_mtu, a or l_ce; l_ce <= 0).  For callers that need
+ * the force only (sensors, records). */
 double hw_hill_mtu_force(const hw_hill_params *p, double l_mtu, double a, double l_ce);
-
-/* Per-muscle constants of the Hill laws, computed once from the parameters (hw_hill_prepare) so
- * that the right-hand side multiplies where the straightforward laws divide.  Recompute after any
- * change to the parameters. */
-typedef struct hw_hill_pre {
-    double inv_lw;      /* 1/(l_opt·w), 1/m */
-    double inv_lw_half; /* 1/(l_opt·w·0.5), 1/m (buffer element) */
-    double l_min;       /* l_opt·(1 − w), m (buffer element engages below it) */
-    double inv_se;      /* 1/(l_slack·eps_ref), 1/m (HW_SE_QUADRATIC; 0 otherwise) */
-    double inv_tau;     /* 1/tau, 1/s */
-    double den_min;     /* HW_HILL_DEN_MIN·Fmax, N */
-    double inv_n1;      /* 1/(N − 1) */
-    double k756;        /* 7.56·K (the product hw_hill_fv_inverse forms) */
-    double inv_sd;      /* 1/(s·Δ) of the continuation above v_max (see hw_hill_fv) */
-    double vcap_n;      /* 1 + HW_HILL_VSAT: v_CE/v_max bound */
-    double fmax_vmax;   /* Fmax·v_max, W (Minetti metabolic scale) */
-} hw_hill_pre;
-/* Fill *pre from p (p valid per hw_hill_check). */
-void hw_hill_prepare(const hw_hill_params *p, hw_hill_pre *pre);
-/* hw_hill_derivs with the constants of pre = hw_hill_prepare(p): every division by a parameter
- * replaced by a product with its precomputed reciprocal, the f_l and F_PE offsets shared, and the
- * force-velocity inverse formed in units of v_max (out->v_n; out->v_ce = v_max·v_n).  Same branches,
- * same regularisation, same return value; the outputs agree with hw_hill_derivs to rounding (a few
- * ulps at the natural scales Fmax, v_max; test_hill checks it), not bit for bit. */
-int hw_hill_derivs_pre(const hw_hill_params *p, const hw_hill_pre *pre, double l_mtu, double stim,
-                       double a, double l_ce, hw_hill_out *out);
 
 /* CE length (m) in static equilibrium (v_CE = 0) at activation a and MTU length l_mtu: solves
  * F_SE(l_mtu − l) + F_BE(l) = a·Fmax·f_l(l) + F_PE(l) by bisection on l ∈ (0, l_mtu).  Useful for
@@ -187,6 +177,11 @@ typedef struct hw_mtu_joint {
     double phi_ref;     /* rad: Δl = 0 here */
     double rho;         /* length factor (pennation/compliance, GH2010), > 0 */
     double d;           /* +1 or −1, see above */
+    /* derived by hw_geom_finalize, never set directly */
+    double c;           /* −d·ρ·r, m */
+    double s_ref;       /* sin(φ_ref − φ_max) (HW_ARM_COS; else 0) */
+    double c0, s0;      /* cos, sin(φ_q0 − φ_max) (HW_ARM_COS; else 0) */
+    double arm_k;       /* moment arm per unit ∂l/∂q: −1/ρ (HW_TORQUE_GH2010) or −1 */
 } hw_mtu_joint;
 
 typedef struct hw_mtu_geom {
@@ -200,53 +195,31 @@ typedef struct hw_mtu_geom {
  * (phi_zero rad, phi_sign ±1). */
 void hw_mtu_joint_frame(hw_mtu_joint *j, const hw_skeleton *s, int body, double phi_zero,
                         double phi_sign);
+/* Compute the derived constants of every spanned joint (as MuJoCo's mj_setConst): call it once the
+ * joints and the torque-arm mode are set and again after any change. */
+void hw_geom_finalize(hw_mtu_geom *g);
 /* φ of spanned joint i at q (rad). */
 double hw_geom_phi(const hw_mtu_geom *g, int i, const double *q);
-/* MTU length (m) and lengthening speed (m/s) at (q, q̇) (q̇ may be NULL: *v_mtu = 0), and
- * dl_dq[i] = ∂l/∂q_{j[i].q} (m/rad) per spanned joint (may be NULL).  v_mtu may be NULL. */
-double hw_geom_length(const hw_mtu_geom *g, const double *q, const double *qd, double *v_mtu,
-                      double *dl_dq);
-/* The per-joint constants of hw_geom_length, computed once (hw_geom_prepare) for callers that
- * evaluate one geometry many times (the walker's right-hand side). */
-typedef struct hw_mtu_geom_pre {
-    double c[HW_MTU_MAX_JOINTS];     /* −d·ρ·r, m (evaluated in hw_geom_length's order) */
-    double s_ref[HW_MTU_MAX_JOINTS]; /* sin(φ_ref − φ_max) for HW_ARM_COS joints, else 0 */
-    double c0[HW_MTU_MAX_JOINTS], s0[HW_MTU_MAX_JOINTS]; /* cos, sin(φ_q0 − φ_max) (HW_ARM_COS) */
-    double arm_k[HW_MTU_MAX_JOINTS]; /* moment arm per unit ∂l/∂q: −1/ρ (HW_TORQUE_GH2010) or −1 */
-} hw_mtu_geom_pre;
-/* Fill *pre from g (g unchanged afterwards: recompute after any change to g). */
-void hw_geom_prepare(const hw_mtu_geom *g, hw_mtu_geom_pre *pre);
-/* hw_geom_length(g, q, NULL, NULL, dl_dq) bit for bit (dl_dq may be NULL), with the constants of
- * pre = hw_geom_prepare(g): one sin (and, for dl_dq, one cos) per GH2010 joint instead of two sins. */
-double hw_geom_length_pre(const hw_mtu_geom *g, const hw_mtu_geom_pre *pre, const double *q,
-                          double *dl_dq);
-/* hw_geom_length_pre with the sine and cosine of each GH2010 joint coordinate given instead of
- * computed: csq[k][0] = cos q_k, csq[k][1] = sin q_k for every coordinate k a HW_ARM_COS joint of g
- * spans (others not read).  sin/cos(φ − φ_max) then follow by angle addition,
- * φ − φ_max = dphi_dq·q + (φ_q0 − φ_max), so a caller that has the coordinates' sines and cosines
- * (the walker: from the segment angles of its kinematics) evaluates no trigonometric function.  Not
- * bit-identical to hw_geom_length: the identity rounds differently (a few 1e-16 relative in
- * sin/cos, i.e. ~1e-17 m in length and ~1e-17 m in dl_dq for GH2010's r <= 0.06 m). */
-double hw_geom_length_cs(const hw_mtu_geom *g, const hw_mtu_geom_pre *pre, const double *q,
-                         const double (*csq)[2], double *dl_dq);
-/* Generalised forces of MTU force F (N, ≥ 0 pulls): adds τ_i to Q[j[i].q] (N·m, acting on the
- * coordinate q, i.e. as hw_dyn_add_joint_torque would), using the torque-arm mode.  With
+/* MTU length (m) at q, its lengthening speed *v_mtu (m/s) at q̇ (q̇ may be NULL: *v_mtu = 0; v_mtu
+ * may be NULL), and dl_dq[i] = ∂l/∂q_{j[i].q} (m/rad) per spanned joint (may be NULL); g finalized.
+ * A HW_ARM_COS joint's sin/cos(φ − φ_max) follow from the cosine and sine of its coordinate by angle
+ * addition, φ − φ_max = dphi_dq·q + (φ_q0 − φ_max): csq[k][0] = cos q_k, csq[k][1] = sin q_k for
+ * every coordinate k such a joint spans (others not read), so that a caller that has them (the
+ * walker: from the segment angles of its kinematics) evaluates no trigonometric function; csq NULL:
+ * computed here from q. */
+double hw_geom_length(const hw_mtu_geom *g, const double *q, const double (*csq)[2],
+                      const double *qd, double *v_mtu, double *dl_dq);
+/* The moment arms (m) of every spanned joint, arm[g->nj] (caller storage), from the dl_dq that
+ * hw_geom_length wrote at the same q: arm[i] = dl_dq[i]·arm_k (τ_i = arm[i]·F). */
+void hw_geom_arms_from_dl(const hw_mtu_geom *g, const double *dl_dq, double *arm);
+/* Moment arm of spanned joint i (m) at q: hw_geom_arms_from_dl's arm[i]. */
+double hw_geom_moment_arm(const hw_mtu_geom *g, int i, const double *q);
+/* Adds arm[i]·F to Q[j[i].q] (N·m) for every spanned joint, arms from hw_geom_arms_from_dl. */
+void hw_geom_add_torques_arms(const hw_mtu_geom *g, const double *arm, double F, double *Q);
+/* Generalised forces of MTU force F (N, ≥ 0 pulls) at q: hw_geom_length's dl_dq, its arms, added
+ * to Q (N·m, acting on the coordinate q, i.e. as hw_dyn_add_joint_torque would).  With
  * HW_TORQUE_CONSISTENT, Σ τ_i·q̇_i = −F·v_mtu exactly. */
 void hw_geom_add_torques(const hw_mtu_geom *g, const double *q, double F, double *Q);
-/* Moment arm of spanned joint i (m) for torque about q: τ_i = arm·F. */
-double hw_geom_moment_arm(const hw_mtu_geom *g, int i, const double *q);
-/* The moment arms (m) of every spanned joint, arm[g->nj] (caller storage), from the dl_dq that
- * hw_geom_length wrote at the same q: bit-identical to hw_geom_moment_arm(g, i, q) for each i,
- * without a second cos per joint. */
-void hw_geom_arms_from_dl(const hw_mtu_geom *g, const double *dl_dq, double *arm);
-/* hw_geom_arms_from_dl with the constants of pre = hw_geom_prepare(g): arm[i] = dl_dq[i]·arm_k[i],
- * a product instead of the division by ρ (HW_TORQUE_GH2010): agrees with it to 1 ulp, not bit for
- * bit (exact for HW_TORQUE_CONSISTENT). */
-void hw_geom_arms_from_dl_pre(const hw_mtu_geom *g, const hw_mtu_geom_pre *pre, const double *dl_dq,
-                              double *arm);
-/* hw_geom_add_torques with arms from hw_geom_moment_arm / hw_geom_arms_from_dl: adds arm[i]·F to
- * Q[j[i].q] (N·m). */
-void hw_geom_add_torques_arms(const hw_mtu_geom *g, const double *arm, double F, double *Q);
 
 /* Jacobian pattern of one MTU's two state rows (a, l_CE): writes the state columns the l̇_CE row
  * depends on (a_col, lce_col, and q_off + j[i].q for each spanned joint) into cols (capacity max);
@@ -262,12 +235,12 @@ typedef enum hw_metab_kind {
     HW_METAB_BHARGAVA = 2   /* Bhargava, Pandy & Anderson 2004 */
 } hw_metab_kind;
 
-/* Instantaneous muscle state the metabolic models may need (all SI). */
+/* Instantaneous muscle state the metabolic models may need. */
 typedef struct hw_metab_in {
     double stim;  /* excitation u (clamped stimulation), 0..1 */
     double a;     /* activation */
     double l_ce;  /* m */
-    double v_ce;  /* m/s, + lengthening */
+    double v_n;   /* CE velocity in units of v_max (v_CE = v_max·v_n, + lengthening): hw_hill_out.v_n */
     double F_ce;  /* active CE force a·Fmax·f_l·f_v, N */
     double f_l;   /* force-length factor */
 } hw_metab_in;
@@ -279,14 +252,9 @@ double hw_metab_minetti_P(double u);
 double hw_metab_muscle_mass(const hw_hill_params *p);
 #define HW_METAB_SIGMA 0.25e6   /* specific tension, Pa (Umberger 2003) */
 #define HW_METAB_DENSITY 1059.7 /* muscle density, kg/m³ (Umberger 2003, after Mendez & Keys 1960) */
-/* Metabolic power (W, ≥ 0 for Minetti) of one muscle.  Pure; integrate it as a quadrature state. */
+/* Metabolic power (W, ≥ 0 for Minetti) of one muscle (p finalized).  Minetti: P(−v_n)·a·(Fmax·v_max).
+ * Pure; integrate it as a quadrature state. */
 double hw_metab_rate(hw_metab_kind kind, const hw_hill_params *p, const hw_metab_in *in);
-/* hw_metab_rate(kind, p, in) with the constants of pre = hw_hill_prepare(p) and the normalised CE
- * velocity v_n = v_CE/v_max of hw_hill_derivs_pre (out->v_n): Minetti as P(−v_n)·a·(Fmax·v_max),
- * without hw_metab_rate's division −v_CE/v_max (agrees with it to rounding, not bit for bit); the
- * other kinds call hw_metab_rate. */
-double hw_metab_rate_pre(hw_metab_kind kind, const hw_hill_params *p, const hw_hill_pre *pre,
-                         const hw_metab_in *in, double v_n);
 /* Convenience: build hw_metab_in from a hw_hill_derivs output. */
 hw_metab_in hw_metab_in_from(const hw_hill_out *o, double a, double l_ce);
 /* "minetti", "umberger", "bhargava" → kind; returns 0 or HW_ERR_NOTFOUND. */

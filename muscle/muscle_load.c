@@ -177,7 +177,7 @@ static int read_muscle(hw_muscle_def *md, const hw_node *m, const hw_node *def, 
         return hw_node_errorf(where(m, def, "torque_arm"), err, n, HW_ERR_INVALID,
                               "unknown torque_arm '%s', expected consistent or gh2010", tarm);
     char msg[256];
-    if (hw_hill_check(&p, msg, sizeof msg))
+    if (hw_hill_finalize(&p, msg, sizeof msg))
         return hw_node_errorf(m, err, n, HW_ERR_INVALID, "muscle '%s': %s", md->name, msg);
     md->p = p;
 
@@ -197,6 +197,7 @@ static int read_muscle(hw_muscle_def *md, const hw_node *m, const hw_node *def, 
     }
     md->g.nj = nj;
     md->g.l_ref = p.l_opt + p.l_slack;
+    hw_geom_finalize(&md->g);
     return 0;
 }
 

@@ -37,6 +37,7 @@ hw_appendix_b_config hw_appendix_b_default(void)
     c.force = 0.1;
     c.nt = 4000;
     c.metab = HW_METAB_MINETTI;
+    (void)hw_hill_finalize(&c.p, NULL, 0); /* valid by construction */
     return c;
 }
 
@@ -58,7 +59,9 @@ int hw_appendix_b_cost(const hw_appendix_b_config *c, int input, double k_ratio,
 {
     if (!(k_ratio > 0) || input < 0 || input > 2 || c->nt < 1 || !(c->T > 0) || !(c->amp > 0))
         return HW_ERR_INVALID;
-    const hw_hill_params *p = &c->p;
+    hw_hill_params pf = c->p; /* the caller sets c->p's fields: its derived constants from here */
+    if (hw_hill_finalize(&pf, NULL, 0)) return HW_ERR_INVALID;
+    const hw_hill_params *p = &pf;
     const double kprime = c->force * p->Fmax / c->amp; /* N/m */
     const double g = 1.0 - 1.0 / k_ratio;               /* 1 − k'/k */
     const double h = c->T / c->nt;
@@ -77,7 +80,7 @@ int hw_appendix_b_cost(const hw_appendix_b_config *c, int input, double k_ratio,
         if (fv > 0) a = (F / fv - hw_hill_pe_force(p, l)) / (p->Fmax * fl);
         if (a < 0) a = 0.0;
         if (fv <= 0) return HW_ERR_INVALID; /* CE would have to shorten at v_max or faster */
-        hw_metab_in in = {a, a, l, v, F - hw_hill_pe_force(p, l) * fv, fl};
+        hw_metab_in in = {a, a, l, v / p->v_max, F - hw_hill_pe_force(p, l) * fv, fl};
         if (in.F_ce < 0) in.F_ce = 0.0;
         sum += hw_metab_rate(c->metab, p, &in) * h;
         if (a > r->a_max) r->a_max = a;

@@ -40,7 +40,7 @@ static int leg_rhs(double t, const double *y, double *yd, void *u)
 {
     leg *L = u;
     double v_mtu;
-    double l_mtu = hw_geom_length(&L->g, y, y + 1, &v_mtu, NULL);
+    double l_mtu = hw_geom_length(&L->g, y, NULL, y + 1, &v_mtu, NULL);
     hw_hill_out o;
     if (hw_hill_derivs(&L->p, l_mtu, stim(t), y[2], y[3], &o)) {
         L->bad++;
@@ -86,7 +86,7 @@ static double e_se(const hw_hill_params *p, double l_se)
 
 static double energy(const leg *L, const double *y)
 {
-    double l_mtu = hw_geom_length(&L->g, y, NULL, NULL, NULL);
+    double l_mtu = hw_geom_length(&L->g, y, NULL, NULL, NULL, NULL);
     hw_sec_out so;
     hw_sec_eval(&L->sd, &L->ss, y, NULL, &so);
     return 0.5 * L->I * y[1] * y[1] + L->mgd * (1.0 - cos(y[0])) + e_se(&L->p, l_mtu - y[3]) + so.energy;
@@ -114,6 +114,8 @@ static void setup_leg(leg *L, hw_torque_arm arm)
     j->phi_ref = 90.0 * HW_DEG;
     j->rho = 0.7;
     j->d = 1.0;
+    assert_int_equal(hw_hill_finalize(&L->p, NULL, 0), 0);
+    hw_geom_finalize(&L->g);
     L->sd.nj = 1;
     L->sd.R[0] = 1.0; /* stretched as the muscle drives θ up: resists it */
     L->sd.k = 40.0;
@@ -131,7 +133,7 @@ static double run_leg(hw_torque_arm arm, double *W_ce, double *D, double *W_join
     static leg L;
     setup_leg(&L, arm);
     double y0[7] = {0.1, 0.0, 0.3, 0.0, 0.0, 0.0, 0.0};
-    double l_mtu = hw_geom_length(&L.g, y0, NULL, NULL, NULL);
+    double l_mtu = hw_geom_length(&L.g, y0, NULL, NULL, NULL, NULL);
     assert_int_equal(hw_hill_equilibrium(&L.p, l_mtu, y0[2], &y0[3]), 0);
     hw_sec_engage(&L.sd, &L.ss, y0, 0.0);
     hw_sim_config c = hw_sim_default_config();

@@ -22,6 +22,7 @@ static hw_hill_params sol(void)
     p.v_max = 6 * 0.04;
     p.l_slack = 0.26;
     p.slow_twitch = 0.89;
+    assert_int_equal(hw_hill_finalize(&p, NULL, 0), 0);
     return p;
 }
 
@@ -77,16 +78,54 @@ static void test_muscle_mass(void **state)
     assert_true(fabs(hw_metab_muscle_mass(&p) - 1.5) < 1e-15);
 }
 
-/* Eq. 3.13 rate: P(−v/v_max)·a·Fmax·v_max. */
+/* Eq. 3.13 rate: P(−v/v_max)·a·Fmax·v_max (hw_metab_in: v_n = v/v_max). */
 static void test_minetti_rate(void **state)
 {
     (void)state;
     hw_hill_params p = sol();
-    hw_metab_in in = {0.5, 0.5, p.l_opt, -0.5 * p.v_max, 0, 1};
+    hw_metab_in in = {.stim = 0.5, .a = 0.5, .l_ce = p.l_opt, .v_n = -0.5, .F_ce = 0, .f_l = 1};
     double r = hw_metab_rate(HW_METAB_MINETTI, &p, &in);
     assert_true(fabs(r - 0.922 / 3.43 * 0.5 * p.Fmax * p.v_max) < 1e-12 * r);
     in.a = 0;
     assert_true(hw_metab_rate(HW_METAB_MINETTI, &p, &in) == 0.0);
+}
+
+/* hw_metab_rate (Minetti) against Eq. 3.13 written out, P(−v_CE/v_max)·a·Fmax·v_max, at 20 000
+ * random states (v_CE from −1.2 to 1.2 v_max: both clamps of P; a from −0.05: the negative part;
+ * Fmax and v_max of two muscles), with v_n = v_CE/v_max as hw_hill_derivs forms it.  Tolerance
+ * 4 eps relative: the law multiplies a by Fmax·v_max formed once (hw_hill_finalize).  A parameter
+ * set changed without hw_hill_finalize (stale Fmax·v_max) fails it, so the test can fail. */
+static void test_minetti_rate_law(void **state)
+{
+    (void)state;
+    const double eps = 2.220446049250313e-16;
+    hw_hill_params ps[2] = {sol(), sol()};
+    ps[1].Fmax = 1275.0;
+    ps[1].v_max = 12 * 0.09;
+    assert_int_equal(hw_hill_finalize(&ps[1], NULL, 0), 0);
+    uint64_t r = 777;
+    long stale_fail = 0, n = 0;
+    for (int k = 0; k < 2; k++) {
+        const hw_hill_params *p = &ps[k];
+        hw_hill_params stale = *p;
+        stale.Fmax *= 1.001; /* not finalized again */
+        for (int it = 0; it < 10000; it++) {
+            r = r * 6364136223846793005ull + 1442695040888963407ull;
+            const double u1 = (double)(r >> 11) * 0x1.0p-53;
+            r = r * 6364136223846793005ull + 1442695040888963407ull;
+            const double u2 = (double)(r >> 11) * 0x1.0p-53;
+            const double v_ce = p->v_max * (2.4 * u1 - 1.2), a = 1.05 * u2 - 0.05;
+            const hw_metab_in in = {.stim = u2, .a = a, .l_ce = p->l_opt, .v_n = v_ce / p->v_max,
+                                    .F_ce = 0.0, .f_l = 1.0};
+            const double want = hw_metab_minetti_P(-v_ce / p->v_max) * fmax(a, 0.0) * p->Fmax * p->v_max;
+            const double got = hw_metab_rate(HW_METAB_MINETTI, p, &in);
+            assert_true(fabs(got - want) <= 4 * eps * want);
+            const double want_s = hw_metab_minetti_P(-v_ce / p->v_max) * fmax(a, 0.0) * stale.Fmax * p->v_max;
+            stale_fail += fabs(hw_metab_rate(HW_METAB_MINETTI, &stale, &in) - want_s) > 4 * eps * want_s;
+            n += a > 0;
+        }
+    }
+    assert_true(stale_fail == n);
 }
 
 /* Umberger et al. 2003, hand-computed:
@@ -101,10 +140,11 @@ static void test_umberger_closed_forms(void **state)
     hw_hill_params p = sol();
     p.v_max = 12 * p.l_opt;
     p.slow_twitch = 0.5;
+    assert_int_equal(hw_hill_finalize(&p, NULL, 0), 0);
     const double m = hw_metab_muscle_mass(&p);
     hw_metab_in in = {1, 1, p.l_opt, 0, p.Fmax, 1};
     assert_true(fabs(hw_metab_rate(HW_METAB_UMBERGER, &p, &in) - m * 133.5) < 1e-9);
-    in.v_ce = -2 * p.l_opt;
+    in.v_n = -2 * p.l_opt / p.v_max; /* −2 l_opt/s */
     in.F_ce = 1000;
     double want = m * (133.5 + (100.0 / 4.8 + 153.0 / 12.0) * 1.5) + 1000 * 2 * p.l_opt;
     assert_true(fabs(want - (m * (133.5 + 50.375) + 80.0)) < 1e-9); /* the hand value above */
@@ -128,15 +168,16 @@ static void test_bhargava_closed_forms(void **state)
     (void)state;
     hw_hill_params p = sol();
     p.slow_twitch = 0.5;
+    assert_int_equal(hw_hill_finalize(&p, NULL, 0), 0);
     const double m = hw_metab_muscle_mass(&p);
     hw_metab_in in = {1, 1, p.l_opt, 0, p.Fmax, 1};
     assert_true(fabs(hw_metab_rate(HW_METAB_BHARGAVA, &p, &in) - 179 * m) < 1e-9);
     in.l_ce = 1.25 * p.l_opt;
     assert_true(fabs(hw_metab_rate(HW_METAB_BHARGAVA, &p, &in) - m * (86.5 + 46.25)) < 1e-9);
-    hw_metab_in sh = {1, 1, p.l_opt, -0.1, 2000, 1};
+    hw_metab_in sh = {1, 1, p.l_opt, -0.1 / p.v_max, 2000, 1}; /* v_CE = −0.1 m/s */
     assert_true(fabs(hw_metab_rate(HW_METAB_BHARGAVA, &p, &sh) - (179 * m + 100 + 200)) < 1e-9);
     /* lengthening: Ṡ = −0.157·F_CE·v, Ẇ = −F_CE·v */
-    hw_metab_in le = {1, 1, p.l_opt, 0.1, 2000, 1};
+    hw_metab_in le = {1, 1, p.l_opt, 0.1 / p.v_max, 2000, 1};
     assert_true(fabs(hw_metab_rate(HW_METAB_BHARGAVA, &p, &le) - (179 * m - 0.157 * 2000 * 0.1 - 200)) < 1e-9);
     hw_metab_in off = {0, 0, p.l_opt, 0, 0, 1};
     assert_true(fabs(hw_metab_rate(HW_METAB_BHARGAVA, &p, &off)) < 1e-15);
@@ -230,6 +271,7 @@ int main(void)
         cmocka_unit_test(test_minetti_lengthening_branch),
         cmocka_unit_test(test_muscle_mass),
         cmocka_unit_test(test_minetti_rate),
+        cmocka_unit_test(test_minetti_rate_law),
         cmocka_unit_test(test_umberger_closed_forms),
         cmocka_unit_test(test_bhargava_closed_forms),
         cmocka_unit_test(test_kind_names),

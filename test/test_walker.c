@@ -231,6 +231,7 @@ static void test_rerun_resets_per_run_state(void **state)
         M.lce0[i] = y[w.off_l + i];
     }
     M.mus.m[mi].p.Fmax *= 1.5;
+    assert_int_equal(hw_hill_finalize(&M.mus.m[mi].p, NULL, 0), 0);
     assert_int_equal(hw_walker_run(&w), 0);
     double y_again[MAX_Y_TEST];
     const size_t ny = (size_t)w.ny;
