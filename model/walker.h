@@ -52,7 +52,6 @@ typedef struct hw_walker_model {
     double output_dt;             /* s, recording interval of the time series (default 0.001) */
     double ground_sink;           /* m (model file `run: ground_sink`): initial y lowered by this */
     double initial_y;             /* m, the base height y as written (skeleton `initial: q: y`) */
-    double v_max_rel[HW_MAX_MUSCLES]; /* each muscle's v_max as written, l_opt/s */
     double a0[HW_MAX_MUSCLES];    /* initial activations (default: the stimulation floor) */
     double lce0[HW_MAX_MUSCLES];  /* initial CE lengths, m (0 = static equilibrium at a0) */
     int hip_point;                /* skeleton point index used for the fall height (hip_l) */
@@ -85,10 +84,11 @@ int hw_walker_action_sec(const hw_walker_model *m, const hw_ctrl_action *a, int 
 /* Set one parameter (a path as in the parameter file) to value and finalize the model.  Returns 0,
  * or a negative status with "path: what is wrong (expected ...)" in err (the model unchanged). */
 int hw_walker_set_param(hw_walker_model *m, const char *name, double value, char *err, size_t n);
-/* Recompute every derived constant of the model from the values as written (muscle v_max from
- * v_max_rel and l_opt, the geometry's l_ref = l_opt + l_slack, the initial y from initial_y and
- * ground_sink, the controller's table of distinct delays): called by the loader and by
- * hw_walker_set_param; a caller that edits fields directly calls it before hw_walker_init.
+/* Recompute every derived constant of the model from the values as written (each muscle's
+ * hw_muscle_finalize: v_max from v_max_lopt and l_opt, l_ref = l_opt + l_slack, the laws'
+ * constants; the initial y from initial_y and ground_sink; the controller's table of distinct
+ * delays and hw_ctrl_finalize): called by the loader and by hw_walker_set_param; a caller that
+ * edits fields directly calls it before hw_walker_init.
  * Returns 0 or a negative status with a message in err. */
 int hw_walker_model_finalize(hw_walker_model *m, char *err, size_t n);
 

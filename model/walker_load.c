@@ -450,26 +450,6 @@ static int read_run(hw_walker_model *m, const hw_node *root, char *err, size_t n
     return 0;
 }
 
-/* Each muscle's v_max as written (l_opt/s: the entry's, else the section's defaults), which
- * hw_walker_model_finalize multiplies by l_opt as the muscle loader does. */
-static int read_v_max_rel(hw_walker_model *m, const hw_doc *from, char *err, size_t n)
-{
-    const hw_node *sec = hw_node_get(hw_doc_root(from), "muscles");
-    const hw_node *def = hw_node_get(sec, "defaults"), *list = hw_node_get(sec, "list");
-    int st;
-    for (int i = 0; i < hw_node_size(list); i++) {
-        const hw_node *e = hw_node_at(list, i);
-        const char *name = hw_node_scalar(hw_node_get(e, "name"));
-        int k = name ? hw_muscle_index(&m->mus, name) : -1;
-        const hw_node *map = hw_node_get(e, "v_max") ? e : def;
-        if (k < 0 || !map)
-            return hw_node_errorf(e, err, n, HW_ERR_INVALID, "muscle entry without name or v_max");
-        if ((st = hw_node_double(map, "v_max", &m->v_max_rel[k], err, n)))
-            return st;
-    }
-    return 0;
-}
-
 int hw_walker_model_load(hw_walker_model *m, const char *path, const char *params_path, char *err,
                          size_t n)
 {
@@ -518,8 +498,7 @@ int hw_walker_model_load(hw_walker_model *m, const char *path, const char *param
     for (int i = 0; i < m->skel.nb; i++)
         m->mass += m->skel.body[i].mass;
     if (section(docs, nd, "muscles", &from) &&
-        ((st = hw_muscles_from_doc(&m->mus, from, &m->skel, err, n)) ||
-         (st = read_v_max_rel(m, from, err, n))))
+        (st = hw_muscles_from_doc(&m->mus, from, &m->skel, err, n)))
         goto done;
     const char *names[HW_MAX_MUSCLES];
     for (int i = 0; i < m->mus.n; i++)

@@ -230,17 +230,9 @@ static int term_delays(const hw_ctrl *c, double *d, char *err, size_t n)
 int hw_walker_model_finalize(hw_walker_model *m, char *err, size_t n)
 {
     for (int i = 0; i < m->mus.n; i++) {
-        hw_muscle_def *md = &m->mus.m[i];
-        if (!(m->v_max_rel[i] > 0.0))
-            return hw_errorf(err, n, HW_ERR_INVALID, "muscle '%s': v_max as written is %g l_opt/s "
-                             "(expected > 0; a model not from the loader sets v_max_rel)",
-                             md->name, m->v_max_rel[i]);
-        md->p.v_max = m->v_max_rel[i] * md->p.l_opt;
-        md->g.l_ref = md->p.l_opt + md->p.l_slack; /* the loader's MTU length at phi_ref */
-        hw_geom_finalize(&md->g);
-        int st = hw_hill_finalize(&md->p, err, n); /* the laws' derived constants */
-        if (st)
-            return st;
+        char msg[256];
+        if (hw_muscle_finalize(&m->mus.m[i], msg, sizeof msg))
+            return hw_errorf(err, n, HW_ERR_INVALID, "muscle '%s': %s", m->mus.m[i].name, msg);
     }
     m->skel.q0[1] = m->initial_y - m->ground_sink;
     double d[HW_CTRL_MAX_TERMS];
@@ -260,37 +252,35 @@ static int set_muscle(hw_walker_model *m, const char *name, const char *path, co
         return HW_ERR_NOTFOUND;
     if (!in_list(muscle_keys, key))
         return HW_ERR_NOTFOUND;
-    hw_hill_params p = m->mus.m[i].p;
-    double vrel = m->v_max_rel[i];
+    hw_muscle_def md = m->mus.m[i]; /* changed and finalized as a copy: refused, nothing changes */
+    hw_hill_params *p = &md.p;
     static const char *const positive[] = {"Fmax", "l_opt", "v_max", "l_slack", "eps_ref", "tau",
                                            NULL};
     if (in_list(positive, key) && !(v > 0.0))
         return hw_errorf(err, n, HW_ERR_INVALID, "%s: expected a value > 0, got %g", path, v);
     if ((strcmp(key, "pe") == 0 || strcmp(key, "be") == 0) && v != 0.0 && v != 1.0)
         return hw_errorf(err, n, HW_ERR_INVALID, "%s: expected 0 or 1, got %g", path, v);
-    if (strcmp(key, "k_se") == 0 && p.se_kind == HW_SE_LINEAR && !(v > 0.0))
+    if (strcmp(key, "k_se") == 0 && p->se_kind == HW_SE_LINEAR && !(v > 0.0))
         return hw_errorf(err, n, HW_ERR_INVALID, "%s: expected a value > 0 (N/m), got %g", path, v);
     const char *const keys[] = {"Fmax", "l_opt", "l_slack", "w", "c", "N", "K", "k_se", "eps_ref",
                                 "tau", "s_min", "s_max", "a_pre", "slow_twitch", "mass"};
-    double *dst[] = {&p.Fmax, &p.l_opt, &p.l_slack, &p.w,     &p.c,     &p.N,     &p.K,
-                     &p.k_se, &p.eps_ref, &p.tau,   &p.s_min, &p.s_max, &p.a_pre,
-                     &p.slow_twitch, &p.mass};
+    double *dst[] = {&p->Fmax, &p->l_opt, &p->l_slack, &p->w,     &p->c,     &p->N,
+                     &p->K,    &p->k_se,  &p->eps_ref, &p->tau,   &p->s_min, &p->s_max,
+                     &p->a_pre, &p->slow_twitch, &p->mass};
     if (strcmp(key, "v_max") == 0)
-        vrel = v;
+        md.v_max_lopt = v;
     else if (strcmp(key, "pe") == 0)
-        p.use_pe = v != 0.0;
+        p->use_pe = v != 0.0;
     else if (strcmp(key, "be") == 0)
-        p.use_be = v != 0.0;
+        p->use_be = v != 0.0;
     else
         for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++)
             if (strcmp(key, keys[k]) == 0)
                 *dst[k] = v;
-    p.v_max = vrel * p.l_opt;
     char msg[256];
-    if (hw_hill_check(&p, msg, sizeof msg))
+    if (hw_muscle_finalize(&md, msg, sizeof msg))
         return hw_errorf(err, n, HW_ERR_INVALID, "%s: %s (muscle '%s')", path, msg, name);
-    m->mus.m[i].p = p;
-    m->v_max_rel[i] = vrel;
+    m->mus.m[i] = md;
     return 0;
 }
 

@@ -268,8 +268,9 @@ const char *hw_metab_kind_name(hw_metab_kind kind);
 
 typedef struct hw_muscle_def {
     char name[HW_NAME_MAX];
-    hw_hill_params p;
-    hw_mtu_geom g;
+    double v_max_lopt;    /* maximum shortening speed as the model file gives it, l_opt/s (> 0) */
+    hw_hill_params p;     /* p.v_max = v_max_lopt·p.l_opt (hw_muscle_finalize) */
+    hw_mtu_geom g;        /* g.l_ref = p.l_opt + p.l_slack (hw_muscle_finalize) */
 } hw_muscle_def;
 
 typedef struct hw_muscle_set {
@@ -288,5 +289,10 @@ int hw_muscles_from_node(hw_muscle_set *set, const hw_node *node, const hw_skele
                          size_t n);
 /* Index of a muscle by name, −1 if absent. */
 int hw_muscle_index(const hw_muscle_set *set, const char *name);
+/* Everything of md that follows from its other fields: p.v_max = v_max_lopt·p.l_opt, g.l_ref =
+ * p.l_opt + p.l_slack, then hw_hill_finalize(&md->p) and hw_geom_finalize(&md->g).  The loader calls
+ * it for every muscle; call it after any change to md (a parameter file's muscle.<name>.<field>).
+ * Returns 0 or hw_hill_finalize's status (message in err). */
+int hw_muscle_finalize(hw_muscle_def *md, char *err, size_t n);
 
 #endif

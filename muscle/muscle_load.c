@@ -139,7 +139,7 @@ static int read_muscle(hw_muscle_def *md, const hw_node *m, const hw_node *def, 
     if ((st = positive(m, def, "l_opt", p.l_opt, "m", err, n))) return st;
     if ((st = positive(m, def, "v_max", vmax_lopt, "l_opt/s", err, n))) return st;
     if ((st = positive(m, def, "l_slack", p.l_slack, "m", err, n))) return st;
-    p.v_max = vmax_lopt * p.l_opt;
+    md->v_max_lopt = vmax_lopt;
     const char *const opt[] = {"w", "c", "N", "K", "k_se", "eps_ref", "tau", "s_min", "s_max",
                                "a_pre", "slow_twitch", "mass"};
     double *dst[] = {&p.w,     &p.c,     &p.N,     &p.K,           &p.k_se, &p.eps_ref,
@@ -176,9 +176,6 @@ static int read_muscle(hw_muscle_def *md, const hw_node *m, const hw_node *def, 
     else
         return hw_node_errorf(where(m, def, "torque_arm"), err, n, HW_ERR_INVALID,
                               "unknown torque_arm '%s', expected consistent or gh2010", tarm);
-    char msg[256];
-    if (hw_hill_finalize(&p, msg, sizeof msg))
-        return hw_node_errorf(m, err, n, HW_ERR_INVALID, "muscle '%s': %s", md->name, msg);
     md->p = p;
 
     const hw_node *jl = hw_node_get(m, "joints");
@@ -196,8 +193,9 @@ static int read_muscle(hw_muscle_def *md, const hw_node *m, const hw_node *def, 
                                       "muscle '%s' lists the same joint twice", name);
     }
     md->g.nj = nj;
-    md->g.l_ref = p.l_opt + p.l_slack;
-    hw_geom_finalize(&md->g);
+    char msg[256];
+    if (hw_muscle_finalize(md, msg, sizeof msg))
+        return hw_node_errorf(m, err, n, HW_ERR_INVALID, "muscle '%s': %s", md->name, msg);
     return 0;
 }
 
@@ -254,6 +252,14 @@ int hw_muscles_from_doc(hw_muscle_set *set, const hw_doc *doc, const hw_skeleton
     const hw_node *node = hw_node_get(hw_doc_root(doc), "muscles");
     if (!node) return 0;
     return hw_muscles_from_node(set, node, s, err, n);
+}
+
+int hw_muscle_finalize(hw_muscle_def *md, char *err, size_t n)
+{
+    md->p.v_max = md->v_max_lopt * md->p.l_opt;
+    md->g.l_ref = md->p.l_opt + md->p.l_slack;
+    hw_geom_finalize(&md->g);
+    return hw_hill_finalize(&md->p, err, n);
 }
 
 int hw_muscle_index(const hw_muscle_set *set, const char *name)

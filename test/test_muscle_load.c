@@ -140,11 +140,53 @@ static void test_yaml_good_and_errors(void **state)
     hw_doc_destroy(&doc);
 }
 
+/* The order of a muscle's keys, and whether a key comes from the entry or from `defaults`, does not
+ * matter: v_max (l_opt/s) becomes v_max·l_opt m/s and l_ref = l_opt + l_slack whichever comes
+ * first, and every derived constant is the same bit for bit. */
+static void test_key_order(void **state)
+{
+    (void)state;
+    static const char *const texts[] = {
+        "muscles:\n  list:\n    - {name: M, Fmax: 1000, l_opt: 0.1, v_max: 10, l_slack: 0.2, w: 0.5,\n"
+        "       joints: [{joint: knee_l, arm: cos, r: 0.05, phi_max: 100, phi_ref: 90, action: 1}]}\n",
+        "muscles:\n  list:\n    - {joints: [{action: 1, phi_ref: 90, phi_max: 100, r: 0.05, arm: cos,\n"
+        "       joint: knee_l}], w: 0.5, l_slack: 0.2, v_max: 10, l_opt: 0.1, Fmax: 1000, name: M}\n",
+        "muscles:\n  defaults: {v_max: 10, w: 0.5}\n  list:\n    - {name: M, l_slack: 0.2, l_opt: 0.1,\n"
+        "       Fmax: 1000, joints: [{joint: knee_l, arm: cos, r: 0.05, phi_max: 100, phi_ref: 90,\n"
+        "       action: 1}]}\n",
+        "muscles:\n  defaults: {l_opt: 0.1, l_slack: 0.2}\n  list:\n    - {v_max: 10, w: 0.5, name: M,\n"
+        "       Fmax: 1000, joints: [{joint: knee_l, arm: cos, r: 0.05, phi_max: 100, phi_ref: 90,\n"
+        "       action: 1}]}\n",
+    };
+    double first[20];
+    for (size_t k = 0; k < sizeof texts / sizeof texts[0]; k++) {
+        char err[512] = "";
+        hw_doc *doc = hw_doc_parse(texts[k], strlen(texts[k]), "order.yaml", err, sizeof err);
+        assert_non_null(doc);
+        static hw_muscle_set set;
+        int st = hw_muscles_from_doc(&set, doc, &g_skel, err, sizeof err);
+        hw_doc_destroy(&doc);
+        if (st) fprintf(stderr, "%s\n", err);
+        assert_int_equal(st, 0);
+        const hw_muscle_def *m = &set.m[0];
+        const hw_hill_params *p = &m->p;
+        const hw_mtu_joint *j = &m->g.j[0];
+        const double f[20] = {m->v_max_lopt, p->Fmax,   p->l_opt,  p->v_max,  p->l_slack,
+                              p->w,          p->inv_lw, p->l_min,  p->inv_se, p->inv_tau,
+                              p->den_min,    p->inv_sd, p->fmax_vmax, m->g.l_ref, j->c,
+                              j->s_ref,      j->c0,     j->s0,     j->arm_k,  j->phi_max};
+        assert_true(p->v_max == 10 * 0.1 && m->g.l_ref == 0.1 + 0.2);
+        if (k == 0) memcpy(first, f, sizeof f);
+        assert_memory_equal(first, f, sizeof f);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest load[] = {
         cmocka_unit_test(test_gh2010_fragment_loaded),
         cmocka_unit_test(test_yaml_good_and_errors),
+        cmocka_unit_test(test_key_order),
     };
     return cmocka_run_group_tests_name("muscle_load", load, load_gh2010, NULL);
 }
