@@ -185,8 +185,8 @@ void hw_walker_rhs_sensors(hw_walker *w);
 /* Declare the Jacobian pattern to w->sim (after the parts are laid out): 0, or the first failing
  * status with a message in err. */
 int hw_walker_rhs_pattern(hw_walker *w, char *err, size_t n);
-/* Per-run state of the RHS caches: invalidate them and prepare the geometry, Hill and controller
- * constants of the model's current parameters (hw_walker_run, before the initial state). */
+/* Per-run state of the RHS caches: invalidate them (hw_walker_run, before the initial state; the
+ * model's derived constants are its finalize steps', see hw_walker_model_finalize). */
 void hw_walker_rhs_start(hw_walker *w);
 /* walker_events.c: execute the controller's queued entry actions (w->cd.pending) at state y and
  * clear them. */

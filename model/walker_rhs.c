@@ -25,21 +25,6 @@ static int dyn_forward_at(const hw_walker *w, walker_ws *ws, const double *Q)
     return hw_dyn_solve(s, ws->dH, ws->dh, Q, ws->qdd, ws->work);
 }
 
-/* Vertical ground force of a contact point from its position and velocity, mode-free: the
- * load sensor (the vertical law does not depend on the stick/slip state). */
-static double vertical_force(const hw_contact_point *p, double ground_y, double y, double vy)
-{
-    double d = ground_y - y;
-    if (!(d > 0.0))
-        return 0.0;
-    if (p->law != HW_CONTACT_HUNT_CROSSLEY) { /* GH2010 and the sheet: the same vertical law */
-        double r = 1.0 - vy / p->gh.v_y;
-        return r > 0.0 ? p->gh.k_y * d * r : 0.0;
-    }
-    double f = p->hc.k * pow(d, p->hc.n) * (1.0 + 1.5 * p->hc.c * (-vy));
-    return f > 0.0 ? f : 0.0;
-}
-
 /* Fill a snapshot from a state vector y.  need_mus: 0 no muscle, else 1 + the delay index whose
  * sensed muscles are evaluated (the others keep stale values no term reads). */
 static void fill_snap(const hw_walker *w, const double *y, walker_snap *s, int need_mus,
@@ -99,6 +84,8 @@ static void fill_snap(const hw_walker *w, const double *y, walker_snap *s, int n
         }
     }
     if (need_load) {
+        /* leg load: the contact laws' vertical force, which does not depend on the stick/slip
+         * state, per body weight */
         walker_ws *ws = w->ws;
         double wt = m->mass * m->skel.gravity;
         for (int l = 0; l < HW_CTRL_MAX_LEGS; l++)
@@ -109,7 +96,7 @@ static void fill_snap(const hw_walker *w, const double *y, walker_snap *s, int n
             hw_kin_point(&m->skel, &s->kin, p->body, p->r, pos, vel);
             int leg = ws->point_leg[i];
             if (leg >= 0)
-                s->load[leg] += vertical_force(p, m->contact.ground_y, pos[1], vel[1]) / wt;
+                s->load[leg] += hw_contact_point_normal_force(p, m->contact.ground_y, pos, vel) / wt;
         }
     }
 }
