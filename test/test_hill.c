@@ -16,6 +16,7 @@
 #include "core/doc.h"
 #include "core/sim.h"
 #include "muscle/muscle.h"
+#include "test/util.h"
 
 /* SOL of GH2010 with the thesis's N = 1.8 unless a test changes it. */
 static hw_hill_params sol(void)
@@ -525,13 +526,7 @@ static int param_sets(hw_hill_params *ps, int max)
 {
     static hw_skeleton s;
     static hw_muscle_set set;
-    char err[512] = "";
-    hw_doc *doc = hw_doc_load("data/models/gh2010_muscles.yaml", err, sizeof err);
-    int st = doc ? hw_skeleton_load(&s, "data/models/skeleton7.yaml", err, sizeof err) : -1;
-    if (!st) st = hw_muscles_from_doc(&set, doc, &s, err, sizeof err);
-    hw_doc_destroy(&doc);
-    if (st) fprintf(stderr, "%s\n", err);
-    assert_int_equal(st, 0);
+    assert_int_equal(hwt_load_gh2010_muscles(&s, &set), 0);
     int n = 0;
     for (int i = 0; i < set.n && n < max; i++) ps[n++] = set.m[i].p;
     if (n < max) ps[n++] = sol();

@@ -14,6 +14,7 @@
 #include "core/body.h"
 #include "core/doc.h"
 #include "muscle/muscle.h"
+#include "test/util.h"
 
 static hw_skeleton g_skel;
 static hw_muscle_set g_set;
@@ -21,20 +22,7 @@ static hw_muscle_set g_set;
 static int load_gh2010(void **state)
 {
     (void)state;
-    char err[512];
-    if (hw_skeleton_load(&g_skel, "data/models/skeleton7.yaml", err, sizeof err)) {
-        fprintf(stderr, "skeleton: %s\n", err);
-        return -1;
-    }
-    hw_doc *doc = hw_doc_load("data/models/gh2010_muscles.yaml", err, sizeof err);
-    if (!doc) {
-        fprintf(stderr, "doc: %s\n", err);
-        return -1;
-    }
-    int st = hw_muscles_from_doc(&g_set, doc, &g_skel, err, sizeof err);
-    hw_doc_destroy(&doc);
-    if (st) fprintf(stderr, "muscles: %s\n", err);
-    return st ? -1 : 0;
+    return hwt_load_gh2010_muscles(&g_skel, &g_set) ? -1 : 0;
 }
 
 /* q with the given clinical angles (deg) for the left leg. */

@@ -39,6 +39,11 @@ struct hw_skeleton;
  * return its (nonzero) status. */
 int hwt_load_skeleton7(struct hw_skeleton *s);
 
+struct hw_muscle_set;
+/* Load data/models/skeleton7.yaml into *s and data/models/gh2010_muscles.yaml on it into *set; on
+ * failure print the loader's message to stderr and return its (nonzero) status. */
+int hwt_load_gh2010_muscles(struct hw_skeleton *s, struct hw_muscle_set *set);
+
 /* Write model file src to path with the entries of its `include: [...]` list made absolute
  * (resolved from src's folder) and the first occurrence of `from` after that list replaced by `to`.
  * 0, or −1 if src cannot be read, an include does not exist, `from` is absent or path cannot be

@@ -9,12 +9,28 @@
 #include <string.h>
 
 #include "core/body.h"
+#include "core/doc.h"
+#include "muscle/muscle.h"
 #include "test/util.h"
 
 int hwt_load_skeleton7(struct hw_skeleton *s)
 {
     char err[512] = "";
     int st = hw_skeleton_load(s, "data/models/skeleton7.yaml", err, sizeof err);
+    if (st)
+        fprintf(stderr, "%s\n", err);
+    return st;
+}
+
+int hwt_load_gh2010_muscles(struct hw_skeleton *s, struct hw_muscle_set *set)
+{
+    int st = hwt_load_skeleton7(s);
+    if (st)
+        return st;
+    char err[512] = "";
+    hw_doc *doc = hw_doc_load("data/models/gh2010_muscles.yaml", err, sizeof err);
+    st = doc ? hw_muscles_from_doc(set, doc, s, err, sizeof err) : HW_ERR_IO;
+    hw_doc_destroy(&doc);
     if (st)
         fprintf(stderr, "%s\n", err);
     return st;
