@@ -77,10 +77,9 @@ int main(int argc, char **argv)
     printf("hw_hill_derivs + hw_metab_rate:               %7.1f ns/call\n", 1e9 * (t1 - t0) / iters);
 
     /* 14 MTUs: geometry from q, derivatives, torques, metabolic rate */
-    double q[NSTATES / 16][HW_MAX_Q], qd[HW_MAX_Q] = {0};
+    double q[NSTATES / 16][HW_MAX_Q];
     for (int k = 0; k < NSTATES / 16; k++)
         for (int j = 0; j < HW_MAX_Q; j++) q[k][j] = 0.2 * sin(1.7 * j + 0.3 * k);
-    for (int j = 0; j < HW_MAX_Q; j++) qd[j] = 0.5 * cos(j);
     const char *names[3] = {"minetti", "umberger", "bhargava"};
     long it14 = iters / 14;
     for (int mk = 0; mk < 3; mk++) {
@@ -90,8 +89,7 @@ int main(int argc, char **argv)
             const double *qq = q[it & (NSTATES / 16 - 1)];
             for (int m = 0; m < set.n; m++) {
                 const hw_muscle_def *md = &set.m[m];
-                double v;
-                double l = hw_geom_length(&md->g, qq, NULL, qd, &v, NULL);
+                double l = hw_geom_length(&md->g, qq, NULL, NULL);
                 double lce = md->p.l_opt * (0.9 + 0.01 * m);
                 hw_hill_derivs(&md->p, l, 0.3, 0.3, lce, &o);
                 hw_geom_add_torques(&md->g, qq, o.F_se, Q);

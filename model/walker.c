@@ -299,7 +299,7 @@ int hw_walker_run(hw_walker *w)
         if (!(lce > 0.0) && ws->mus_junction[i] >= 0) {
             lce = junction_equilibrium(w, ws->mus_junction[i], q, y0, a);
         } else if (!(lce > 0.0)) {
-            double lm = hw_geom_length(&md->g, q, NULL, NULL, NULL, NULL);
+            double lm = hw_geom_length(&md->g, q, NULL, NULL);
             if (hw_hill_equilibrium(&md->p, lm, a, &lce) != 0)
                 lce = md->p.l_opt;
         }

@@ -135,7 +135,7 @@ static inline void walker_geometry_at(const hw_walker *w, walker_ws *ws, const d
     for (int i = 0; i < w->nm; i++) {
         const hw_mtu_geom *g = &w->m->mus.m[i].g;
         double dl[HW_MTU_MAX_JOINTS];
-        ws->lm[i] = hw_geom_length(g, q, (const double (*)[2])csq, NULL, NULL, dl);
+        ws->lm[i] = hw_geom_length(g, q, (const double (*)[2])csq, dl);
         hw_geom_arms_from_dl(g, dl, ws->arm[i]);
     }
     memcpy(ws->geo_q, q, nb);

@@ -71,7 +71,7 @@ static void fill_snap(const hw_walker *w, const double *y, walker_snap *s, int n
                 walker_junction_eval(w, wsc->mus_junction[i], s->kin.q, y, &jo);
                 lm = jo.l_mtu;
             } else {
-                lm = hw_geom_length(&md->g, s->kin.q, (const double (*)[2])csq, NULL, NULL, NULL);
+                lm = hw_geom_length(&md->g, s->kin.q, (const double (*)[2])csq, NULL);
             }
             if (use[i] & HW_WALKER_MUS_V) {
                 hw_hill_out o;

@@ -68,16 +68,14 @@ static double joint_dl(const hw_mtu_geom *g, int i, const double *q, const doubl
 }
 
 double hw_geom_length(const hw_mtu_geom *g, const double *q, const double (*csq)[2],
-                      const double *qd, double *v_mtu, double *dl_dq)
+                      double *dl_dq)
 {
-    double l = g->l_ref, v = 0.0;
+    double l = g->l_ref;
     for (int i = 0; i < g->nj; i++) {
         double dq;
         l += joint_dl(g, i, q, csq ? csq[g->j[i].q] : NULL, &dq);
         if (dl_dq) dl_dq[i] = dq;
-        if (qd) v += dq * qd[g->j[i].q];
     }
-    if (v_mtu) *v_mtu = v;
     return l;
 }
 
@@ -101,7 +99,7 @@ void hw_geom_add_torques_arms(const hw_mtu_geom *g, const double *arm, double F,
 void hw_geom_add_torques(const hw_mtu_geom *g, const double *q, double F, double *Q)
 {
     double dl[HW_MTU_MAX_JOINTS], arm[HW_MTU_MAX_JOINTS];
-    hw_geom_length(g, q, NULL, NULL, NULL, dl);
+    hw_geom_length(g, q, NULL, dl);
     hw_geom_arms_from_dl(g, dl, arm);
     hw_geom_add_torques_arms(g, arm, F, Q);
 }

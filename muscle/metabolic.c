@@ -118,18 +118,11 @@ static double bhargava(const hw_hill_params *p, const hw_metab_in *in)
 
 double hw_metab_rate(hw_metab_kind kind, const hw_hill_params *p, const hw_metab_in *in)
 {
-    switch (kind) {
-    case HW_METAB_UMBERGER:
-        return umberger(p, in);
-    case HW_METAB_BHARGAVA:
-        return bhargava(p, in);
-    case HW_METAB_MINETTI:
-    default: {
-        /* Eq. 3.13 integrand: P(v/v_max)·a·Fmax·|v_max| */
-        double a = in->a > 0 ? in->a : 0.0;
-        return hw_metab_minetti_P(-in->v_n) * a * p->fmax_vmax;
-    }
-    }
+    if (kind == HW_METAB_UMBERGER) return umberger(p, in);
+    if (kind == HW_METAB_BHARGAVA) return bhargava(p, in);
+    /* Minetti, the default: Eq. 3.13 integrand P(v/v_max)·a·Fmax·|v_max| */
+    const double a = in->a > 0 ? in->a : 0.0;
+    return hw_metab_minetti_P(-in->v_n) * a * p->fmax_vmax;
 }
 
 hw_metab_in hw_metab_in_from(const hw_hill_out *o, double a, double l_ce)

@@ -200,15 +200,15 @@ void hw_mtu_joint_frame(hw_mtu_joint *j, const hw_skeleton *s, int body, double 
 void hw_geom_finalize(hw_mtu_geom *g);
 /* φ of spanned joint i at q (rad). */
 double hw_geom_phi(const hw_mtu_geom *g, int i, const double *q);
-/* MTU length (m) at q, its lengthening speed *v_mtu (m/s) at q̇ (q̇ may be NULL: *v_mtu = 0; v_mtu
- * may be NULL), and dl_dq[i] = ∂l/∂q_{j[i].q} (m/rad) per spanned joint (may be NULL); g finalized.
+/* MTU length (m) at q and dl_dq[i] = ∂l/∂q_{j[i].q} (m/rad) per spanned joint (may be NULL; the
+ * lengthening speed is Σ dl_dq[i]·q̇_{j[i].q}); g finalized.
  * A HW_ARM_COS joint's sin/cos(φ − φ_max) follow from the cosine and sine of its coordinate by angle
  * addition, φ − φ_max = dphi_dq·q + (φ_q0 − φ_max): csq[k][0] = cos q_k, csq[k][1] = sin q_k for
  * every coordinate k such a joint spans (others not read), so that a caller that has them (the
  * walker: from the segment angles of its kinematics) evaluates no trigonometric function; csq NULL:
  * computed here from q. */
 double hw_geom_length(const hw_mtu_geom *g, const double *q, const double (*csq)[2],
-                      const double *qd, double *v_mtu, double *dl_dq);
+                      double *dl_dq);
 /* The moment arms (m) of every spanned joint, arm[g->nj] (caller storage), from the dl_dq that
  * hw_geom_length wrote at the same q: arm[i] = dl_dq[i]·arm_k (τ_i = arm[i]·F). */
 void hw_geom_arms_from_dl(const hw_mtu_geom *g, const double *dl_dq, double *arm);
@@ -218,7 +218,7 @@ double hw_geom_moment_arm(const hw_mtu_geom *g, int i, const double *q);
 void hw_geom_add_torques_arms(const hw_mtu_geom *g, const double *arm, double F, double *Q);
 /* Generalised forces of MTU force F (N, ≥ 0 pulls) at q: hw_geom_length's dl_dq, its arms, added
  * to Q (N·m, acting on the coordinate q, i.e. as hw_dyn_add_joint_torque would).  With
- * HW_TORQUE_CONSISTENT, Σ τ_i·q̇_i = −F·v_mtu exactly. */
+ * HW_TORQUE_CONSISTENT, Σ τ_i·q̇_i = −F·(lengthening speed) exactly. */
 void hw_geom_add_torques(const hw_mtu_geom *g, const double *q, double F, double *Q);
 
 /* Jacobian pattern of one MTU's two state rows (a, l_CE): writes the state columns the l̇_CE row

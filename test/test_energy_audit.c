@@ -39,8 +39,7 @@ static double stim(double t)
 static int leg_rhs(double t, const double *y, double *yd, void *u)
 {
     leg *L = u;
-    double v_mtu;
-    double l_mtu = hw_geom_length(&L->g, y, NULL, y + 1, &v_mtu, NULL);
+    double l_mtu = hw_geom_length(&L->g, y, NULL, NULL);
     hw_hill_out o;
     if (hw_hill_derivs(&L->p, l_mtu, stim(t), y[2], y[3], &o)) {
         L->bad++;
@@ -86,7 +85,7 @@ static double e_se(const hw_hill_params *p, double l_se)
 
 static double energy(const leg *L, const double *y)
 {
-    double l_mtu = hw_geom_length(&L->g, y, NULL, NULL, NULL, NULL);
+    double l_mtu = hw_geom_length(&L->g, y, NULL, NULL);
     hw_sec_out so;
     hw_sec_eval(&L->sd, &L->ss, y, NULL, &so);
     return 0.5 * L->I * y[1] * y[1] + L->mgd * (1.0 - cos(y[0])) + e_se(&L->p, l_mtu - y[3]) + so.energy;
@@ -133,7 +132,7 @@ static double run_leg(hw_torque_arm arm, double *W_ce, double *D, double *W_join
     static leg L;
     setup_leg(&L, arm);
     double y0[7] = {0.1, 0.0, 0.3, 0.0, 0.0, 0.0, 0.0};
-    double l_mtu = hw_geom_length(&L.g, y0, NULL, NULL, NULL, NULL);
+    double l_mtu = hw_geom_length(&L.g, y0, NULL, NULL);
     assert_int_equal(hw_hill_equilibrium(&L.p, l_mtu, y0[2], &y0[3]), 0);
     hw_sec_engage(&L.sd, &L.ss, y0, 0.0);
     hw_sim_config c = hw_sim_default_config();

@@ -364,8 +364,8 @@ static double se_energy(const hw_hill_params *p, double l_se)
 static int pend_rhs(double t, const double *y, double *yd, void *user)
 {
     const pend_ctx *c = user;
-    double q[1] = {y[0]}, qd[1] = {y[1]}, v;
-    double l = hw_geom_length(&c->g, q, NULL, qd, &v, NULL);
+    double q[1] = {y[0]};
+    double l = hw_geom_length(&c->g, q, NULL, NULL);
     hw_hill_out o;
     int st = hw_hill_derivs(&c->p, l, 0.5 + 0.45 * sin(2 * HW_PI * 1.5 * t), y[2], y[3], &o);
     double Q[1] = {0};
@@ -382,7 +382,7 @@ static int pend_rhs(double t, const double *y, double *yd, void *user)
 static double pend_energy(const pend_ctx *c, const double *y)
 {
     double q[1] = {y[0]};
-    double l = hw_geom_length(&c->g, q, NULL, NULL, NULL, NULL);
+    double l = hw_geom_length(&c->g, q, NULL, NULL);
     return 0.5 * c->I * y[1] * y[1] + c->m * c->grav * c->L * (1 - cos(y[0])) + se_energy(&c->p, l - y[3]) +
            y[4];
 }

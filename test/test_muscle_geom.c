@@ -40,7 +40,7 @@ static void clinical_q(double *q, double hip, double knee, double ankle)
 
 static double length(const hw_mtu_geom *g, const double *q)
 {
-    return hw_geom_length(g, q, NULL, NULL, NULL, NULL);
+    return hw_geom_length(g, q, NULL, NULL);
 }
 
 /* At φ = φ_ref for every spanned joint, l_MTU = l_opt + l_slack (exact up to rounding). */
@@ -94,24 +94,19 @@ static void test_signs_clinical(void **state)
 }
 
 /* Virtual work τ·δq = −F·δl for the consistent torque arm (central differences: error O(δ²) ≈ 1e-10
- * of the arm at δ = 1e-5 rad; tolerance 1e-8 m relative), and GH2010's arm r·cos(φ − φ_max) without ρ.
- * Also v_MTU = Σ ∂l/∂q·q̇. */
+ * of the arm at δ = 1e-5 rad; tolerance 1e-8 m relative), and GH2010's arm r·cos(φ − φ_max) without ρ. */
 static void test_virtual_work(void **state)
 {
     (void)state;
     for (int i = 0; i < g_set.n; i++) {
         hw_mtu_geom g = g_set.m[i].g;
-        double q[HW_MAX_Q], qd[HW_MAX_Q] = {0};
+        double q[HW_MAX_Q];
         clinical_q(q, 20, 30, -5);
-        for (int k = 0; k < HW_MAX_Q; k++) qd[k] = 0.3 * (k % 3) - 0.4;
         /* right-leg muscles span right joints: set them too */
         const char *rn[3] = {"hip_r", "knee_r", "ankle_r"};
         for (int k = 0; k < 3; k++) q[hw_skeleton_q_index(&g_skel, rn[k])] = 0.2 - 0.15 * k;
-        double v, dl[HW_MTU_MAX_JOINTS];
-        hw_geom_length(&g, q, NULL, qd, &v, dl);
-        double vsum = 0;
-        for (int j = 0; j < g.nj; j++) vsum += dl[j] * qd[g.j[j].q];
-        assert_true(fabs(v - vsum) < 1e-15);
+        double dl[HW_MTU_MAX_JOINTS];
+        hw_geom_length(&g, q, NULL, dl);
         const double F = 1234.0, h = 1e-5;
         g.torque_arm = HW_TORQUE_CONSISTENT;
         hw_geom_finalize(&g);
@@ -198,8 +193,8 @@ static void test_length_law(void **state)
                 double dr[HW_MTU_MAX_JOINTS], ar[HW_MTU_MAX_JOINTS], d0[HW_MTU_MAX_JOINTS],
                     d1[HW_MTU_MAX_JOINTS], a0[HW_MTU_MAX_JOINTS], Q[HW_MAX_Q] = {0};
                 const double lr = ref_length(&g, q, dr, ar);
-                const double l0 = hw_geom_length(&g, q, NULL, NULL, NULL, d0);
-                const double l1 = hw_geom_length(&g, q, (const double (*)[2])cs, NULL, NULL, d1);
+                const double l0 = hw_geom_length(&g, q, NULL, d0);
+                const double l1 = hw_geom_length(&g, q, (const double (*)[2])cs, d1);
                 assert_memory_equal(&l0, &l1, sizeof l0); /* csq = the cos, sin it computes */
                 assert_memory_equal(d0, d1, sizeof(double) * (size_t)g.nj);
                 worst = fmax(worst, fabs(l0 - lr));
@@ -216,9 +211,9 @@ static void test_length_law(void **state)
                     assert_true(Q[g.j[j].q] == a0[j]); /* the joints are distinct */
                 }
                 if (has_cos) {
-                    const double ls = hw_geom_length(&g, q, (const double (*)[2])sw, NULL, NULL, NULL);
+                    const double ls = hw_geom_length(&g, q, (const double (*)[2])sw, NULL);
                     swapped_fail += fabs(ls - lr) >= 1e-15;
-                    stale_fail += fabs(hw_geom_length(&stale, q, NULL, NULL, NULL, NULL) - lr) >= 1e-15;
+                    stale_fail += fabs(hw_geom_length(&stale, q, NULL, NULL) - lr) >= 1e-15;
                     n++;
                 }
             }

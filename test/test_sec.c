@@ -649,7 +649,7 @@ static void test_conventions_agree_with_muscle_h(void **state)
         g.torque_arm = HW_TORQUE_CONSISTENT;
         hw_geom_finalize(&g);
         double dl_dq[HW_MTU_MAX_JOINTS], Qm[HW_MAX_Q] = {0}, Qs[HW_MAX_Q] = {0};
-        hw_geom_length(&g, q, NULL, NULL, NULL, dl_dq);
+        hw_geom_length(&g, q, NULL, dl_dq);
         hw_geom_add_torques(&g, q, F, Qm);
         hw_sec_def d = {.nj = g.nj, .k = F / s0, .junction = -1};
         for (int j = 0; j < g.nj; j++) {
