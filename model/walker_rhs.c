@@ -25,21 +25,6 @@ static int dyn_forward_at(const hw_walker *w, walker_ws *ws, const double *Q)
     return hw_dyn_solve(s, ws->dH, ws->dh, Q, ws->qdd, ws->work);
 }
 
-/* Vertical ground force of a contact point from its position and velocity, mode-free: the
- * load sensor (the vertical law does not depend on the stick/slip state). */
-static double vertical_force(const hw_contact_point *p, double ground_y, double y, double vy)
-{
-    double d = ground_y - y;
-    if (!(d > 0.0))
-        return 0.0;
-    if (p->law != HW_CONTACT_HUNT_CROSSLEY) { /* GH2010 and the sheet: the same vertical law */
-        double r = 1.0 - vy / p->gh.v_y;
-        return r > 0.0 ? p->gh.k_y * d * r : 0.0;
-    }
-    double f = p->hc.k * pow(d, p->hc.n) * (1.0 + 1.5 * p->hc.c * (-vy));
-    return f > 0.0 ? f : 0.0;
-}
-
 /* Fill a snapshot from a state vector y.  need_mus: 0 no muscle, else 1 + the delay index whose
  * sensed muscles are evaluated (the others keep stale values no term reads). */
 static void fill_snap(const hw_walker *w, const double *y, walker_snap *s, int need_mus,
@@ -86,20 +71,21 @@ static void fill_snap(const hw_walker *w, const double *y, walker_snap *s, int n
                 walker_junction_eval(w, wsc->mus_junction[i], s->kin.q, y, &jo);
                 lm = jo.l_mtu;
             } else {
-                lm = hw_geom_length_cs(&md->g, &wsc->gpre[i], s->kin.q, (const double (*)[2])csq,
-                                       NULL);
+                lm = hw_geom_length(&md->g, s->kin.q, (const double (*)[2])csq, NULL);
             }
             if (use[i] & HW_WALKER_MUS_V) {
                 hw_hill_out o;
                 hw_hill_derivs(&md->p, lm, a, a, lce, &o);
                 s->f[i] = o.F_se / md->p.Fmax;
-                s->v[i] = o.v_ce / md->p.v_max;
+                s->v[i] = o.v_n;
             } else {
                 s->f[i] = hw_hill_mtu_force(&md->p, lm, a, lce) / md->p.Fmax;
             }
         }
     }
     if (need_load) {
+        /* leg load: the contact laws' vertical force, which does not depend on the stick/slip
+         * state, per body weight */
         walker_ws *ws = w->ws;
         double wt = m->mass * m->skel.gravity;
         for (int l = 0; l < HW_CTRL_MAX_LEGS; l++)
@@ -110,7 +96,7 @@ static void fill_snap(const hw_walker *w, const double *y, walker_snap *s, int n
             hw_kin_point(&m->skel, &s->kin, p->body, p->r, pos, vel);
             int leg = ws->point_leg[i];
             if (leg >= 0)
-                s->load[leg] += vertical_force(p, m->contact.ground_y, pos[1], vel[1]) / wt;
+                s->load[leg] += hw_contact_point_normal_force(p, m->contact.ground_y, pos, vel) / wt;
         }
     }
 }
@@ -212,8 +198,8 @@ static int passive_and_muscle(hw_walker *w, const double *y, double *Q, double *
         hw_hill_out *o = &ws->hout[i];
         const double key[4] = {ws->lm[i], ws->S[i], y[w->off_a + i], y[w->off_l + i]};
         if (!ws->mus_valid[i] || memcmp(ws->mus_key[i], key, sizeof key) != 0) {
-            ws->mus_bad[i] = (unsigned char)(hw_hill_derivs_pre(&md->p, &ws->hpre[i], key[0], key[1],
-                                                                key[2], key[3], o) != 0);
+            ws->mus_bad[i] =
+                (unsigned char)(hw_hill_derivs(&md->p, key[0], key[1], key[2], key[3], o) != 0);
             memcpy(ws->mus_key[i], key, sizeof key);
             ws->mus_valid[i] = 1;
             ws->met_valid[i] = 0;
@@ -226,7 +212,7 @@ static int passive_and_muscle(hw_walker *w, const double *y, double *Q, double *
             ydot[w->off_l + i] = o->dl_ce;
             if (!ws->met_valid[i]) {
                 hw_metab_in in = hw_metab_in_from(o, key[2], key[3]);
-                ws->met[i] = hw_metab_rate_pre(m->mus.metab, &md->p, &ws->hpre[i], &in, o->v_n);
+                ws->met[i] = hw_metab_rate(m->mus.metab, &md->p, &in);
                 ws->met_valid[i] = 1;
             }
             pmet += ws->met[i];
@@ -383,16 +369,11 @@ int hw_walker_rhs_pattern(hw_walker *w, char *err, size_t n)
 
 void hw_walker_rhs_start(hw_walker *w)
 {
-    const hw_walker_model *m = w->m;
     walker_ws *ws = w->ws;
     /* the caches are keyed on their inputs, not on the model's parameters, which a caller may
-     * change between runs: nothing is kept from a previous run */
+     * change between runs (and finalize): nothing is kept from a previous run */
     ws->kin_valid = 0;
     ws->geo_valid = 0;
-    for (int i = 0; i < w->nm; i++) { /* geometry and Hill constants of this run's parameters */
-        hw_geom_prepare(&m->mus.m[i].g, &ws->gpre[i]);
-        hw_hill_prepare(&m->mus.m[i].p, &ws->hpre[i]);
-    }
     ws->stim_valid = 0;
     memset(ws->mus_valid, 0, sizeof ws->mus_valid);
     memset(ws->met_valid, 0, sizeof ws->met_valid);
