@@ -318,6 +318,9 @@ static void unbuild(hw_sim *sim)
     free(sim->inc);
     free(sim->jval);
     free(sim->diagpos);
+    free(sim->ucol);
+    sim->ucol = NULL;
+    sim->nucols = 0;
     free(sim->rootdir);
     free(sim->rootsfound);
     free(sim->mask);
@@ -345,6 +348,7 @@ void hw_sim_destroy(hw_sim **psim)
     free(sim->parts);
     free(sim->blocks);
     free(sim->atols);
+    free(sim->jcols);
     free(sim);
     *psim = NULL;
 }
@@ -407,6 +411,25 @@ int hw_sim_set_atol(hw_sim *sim, int i0, int nc, double atol)
     if (grow((void **)&sim->atols, &sim->cap_atols, sim->natols + 1, sizeof *sim->atols))
         return HW_ERR_NOMEM;
     sim->atols[sim->natols++] = (hw_sim_atol){i0, nc, atol};
+    return 0;
+}
+
+int hw_sim_set_jacobian(hw_sim *sim, hw_jac_fn fn, void *user)
+{
+    if (sim == NULL || sim->built)
+        return HW_ERR_INVALID;
+    sim->jac_fn = fn;
+    sim->jac_user = user;
+    return 0;
+}
+
+int hw_sim_jac_columns(hw_sim *sim, int c0, int nc)
+{
+    if (sim == NULL || sim->built || nc <= 0 || c0 < 0 || c0 > sim->n - nc)
+        return HW_ERR_INVALID;
+    if (grow((void **)&sim->jcols, &sim->cap_jcols, sim->njcols + 1, sizeof *sim->jcols))
+        return HW_ERR_NOMEM;
+    sim->jcols[sim->njcols++] = (hw_sim_atol){c0, nc, 0.0};
     return 0;
 }
 

@@ -124,6 +124,32 @@ int hw_sim_set_output(hw_sim *sim, double dt, hw_output_fn fn, void *user);
  * to 64 MiB; beyond that the oldest points go even inside `keep` (counted in history_dropped). */
 int hw_sim_enable_history(hw_sim *sim, double keep, double min_delay);
 
+/* ---- user Jacobian columns (KLU solver) ------------------------------------------------------
+ * By default every column of the declared pattern is a coloured finite difference (core/sim_jac.c).
+ * A module may instead fill some columns itself (analytically, or by any local method): it declares
+ * them with hw_sim_jac_columns and registers one callback; the columns it does not declare stay
+ * finite differences, and only those are coloured (fewer colours, fewer RHS calls per Jacobian).  The
+ * callback is called once per Jacobian evaluation, before the finite differences, with the state y
+ * and f = f(t, y); it writes ∂f_i/∂y_j of its columns through hw_sim_jac_entry (every entry of
+ * those columns starts at 0; an entry outside the declared pattern cannot be written).  The dense
+ * solver ignores all of this (CVODE's own difference quotients).  Without a callback, or with no
+ * declared column, the Jacobian is exactly the finite-difference one. */
+typedef struct hw_sim_jac hw_sim_jac;
+typedef int (*hw_jac_fn)(double t, const double *y, const double *f, hw_sim_jac *J, void *user);
+/* Register the callback (before the first hw_sim_start; NULL: none). */
+int hw_sim_set_jacobian(hw_sim *sim, hw_jac_fn fn, void *user);
+/* Columns [c0, c0+nc) are filled by the callback (before the first hw_sim_start). */
+int hw_sim_jac_columns(hw_sim *sim, int c0, int nc);
+/* Inside the callback: the storage of entry (row, col), or NULL if (row, col) is not in the pattern
+ * or col is not a callback column. */
+double *hw_sim_jac_entry(hw_sim_jac *J, int row, int col);
+/* Diagnostic (after hw_sim_start; allocates, not for use inside callbacks): the Jacobian on the
+ * declared pattern at (t, y) into Jd[n*n] (row-major, 0 outside the pattern).  user = 0: every
+ * column by central differences, step cbrt(uround)·max(|y_j|, 1) (truncation error O(step²), not the
+ * integrator's forward differences); user = 1: the callback's columns from the callback, the others
+ * as for user = 0.  Returns 0 or a negative status (HW_ERR_SOLVER if an RHS or the callback fails). */
+int hw_sim_jacobian(hw_sim *sim, double t, const double *y, int user, double *Jd);
+
 /* ---- running ---------------------------------------------------------------------------------- */
 /* Initialise at (t0, y0).  May be called again to restart (clears history). */
 int hw_sim_start(hw_sim *sim, double t0, const double *y0);

@@ -105,6 +105,14 @@ struct hw_sim {
     double *inc;
     double *jval; /* KLU: J's values in the pattern's CSC order (hw_sim_jac_linsys) */
     long *diagpos; /* position of (j, j) in the CSC arrays */
+    /* user Jacobian columns (hw_sim_set_jacobian, hw_sim_jac_columns): the declared ranges, and at
+     * build a flag per column (1: the callback fills it; such a column has no colour) */
+    hw_jac_fn jac_fn;
+    void *jac_user;
+    hw_sim_atol *jcols; /* (i0, n) ranges; atol unused */
+    int njcols, cap_jcols;
+    unsigned char *ucol;
+    int nucols;
     int *rootdir, *rootsfound, *mask;
     double mask_t, mask_win;
 
@@ -140,6 +148,12 @@ static inline hw_ticks hw_sim_ticks(void)
     return (hw_ticks)ts.tv_sec * 1000000000ull + (hw_ticks)ts.tv_nsec;
 #endif
 }
+
+/* The values of the pattern during a user Jacobian callback (hw_sim_jac_entry). */
+struct hw_sim_jac {
+    const hw_sim *sim;
+    double *val; /* [nnz], the pattern's CSC order */
+};
 
 /* ---- sim.c ---------------------------------------------------------------------------------------- */
 

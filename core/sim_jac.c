@@ -10,11 +10,14 @@
  *   recomputed as (y_j + inc_j) − y_j so that it is exactly representable.
  * - The dense solver does not come here: it keeps CVODE's internal DQ Jacobian, so comparing KLU and
  *   dense also checks this coloured Jacobian against an independent implementation.
+ * - Columns a module fills itself (hw_sim_set_jacobian, hw_sim_jac_columns) get no colour: the
+ *   callback writes them first, the coloured differences then fill the rest.
  * - hw_sim_check_pattern (public) tests a declared pattern against a full finite-difference
  *   Jacobian: it reads the same blocks, so it lives with the code that builds the pattern. */
 #include "core/sim_internal.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -51,12 +54,20 @@ int hw_sim_jac_build(hw_sim *sim)
     sim->inc = calloc((size_t)n, sizeof *sim->inc);
     sim->jval = calloc((size_t)nnz, sizeof *sim->jval);
     sim->diagpos = malloc((size_t)n * sizeof *sim->diagpos);
+    sim->ucol = calloc((size_t)n, 1);
     int st = 0;
     if (!sim->colptr || !sim->rowval || !rowptr || !rowcol || !color || !stamp || !sim->color_ptr ||
-        !sim->color_cols || !sim->inc || !sim->jval || !sim->diagpos) {
+        !sim->color_cols || !sim->inc || !sim->jval || !sim->diagpos || !sim->ucol) {
         st = HW_ERR_NOMEM;
         goto out;
     }
+    sim->nucols = 0;
+    for (int b = 0; b < sim->njcols && sim->jac_fn != NULL; b++)
+        for (int j = sim->jcols[b].i0; j < sim->jcols[b].i0 + sim->jcols[b].n; j++)
+            if (!sim->ucol[j]) {
+                sim->ucol[j] = 1;
+                sim->nucols++;
+            }
     long p = 0;
     for (int j = 0; j < n; j++) {
         sim->colptr[j] = p;
@@ -86,6 +97,8 @@ int hw_sim_jac_build(hw_sim *sim)
     }
     int ncol = 0;
     for (int j = 0; j < n; j++) {
+        if (sim->ucol[j])
+            continue; /* filled by the user's callback: no colour */
         for (sunindextype q = sim->colptr[j]; q < sim->colptr[j + 1]; q++) {
             int i = (int)sim->rowval[q];
             for (int r = rowptr[i]; r < rowptr[i + 1]; r++)
@@ -101,13 +114,15 @@ int hw_sim_jac_build(hw_sim *sim)
     }
     sim->ncolors = ncol;
     for (int j = 0; j < n; j++)
-        sim->color_ptr[color[j] + 1]++;
+        if (color[j] >= 0)
+            sim->color_ptr[color[j] + 1]++;
     for (int c = 0; c < ncol; c++)
         sim->color_ptr[c + 1] += sim->color_ptr[c];
     for (int c = 0; c < ncol; c++)
         stamp[c] = sim->color_ptr[c];
     for (int j = 0; j < n; j++)
-        sim->color_cols[stamp[color[j]]++] = j;
+        if (color[j] >= 0)
+            sim->color_cols[stamp[color[j]]++] = j;
 out:
     free(P);
     free(rowptr);
@@ -115,6 +130,37 @@ out:
     free(color);
     free(stamp);
     return st;
+}
+
+double *hw_sim_jac_entry(hw_sim_jac *J, int row, int col)
+{
+    const hw_sim *sim = J ? J->sim : NULL;
+    if (sim == NULL || col < 0 || col >= sim->n || row < 0 || row >= sim->n || !sim->ucol[col])
+        return NULL;
+    sunindextype lo = sim->colptr[col], hi = sim->colptr[col + 1]; /* rows ascending */
+    while (lo < hi) {
+        sunindextype mid = lo + (hi - lo) / 2;
+        if (sim->rowval[mid] < row)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo < sim->colptr[col + 1] && sim->rowval[lo] == row ? &J->val[lo] : NULL;
+}
+
+/* The callback's columns of a[nnz] at (t, y), f0 = f(t, y): zeroed, then filled. */
+static int user_columns(hw_sim *sim, double t, const double *y, const double *f0, double *a)
+{
+    for (int j = 0; j < sim->n; j++)
+        if (sim->ucol[j])
+            for (sunindextype p = sim->colptr[j]; p < sim->colptr[j + 1]; p++)
+                a[p] = 0.0;
+    hw_sim_jac J = {sim, a};
+    int r = sim->jac_fn(t, y, f0, &J, sim->jac_user);
+    if (r != 0)
+        snprintf(sim->cbmsg, sizeof sim->cbmsg, "Jacobian callback returned %d (%s) at t = %.17g", r,
+                 r > 0 ? "recoverable" : "fatal", t);
+    return r == 0 ? 0 : r > 0 ? 1 : -1;
 }
 
 /* Coloured finite-difference Jacobian: the values of the declared pattern (CSC order of
@@ -136,6 +182,8 @@ static int fd_jac(hw_sim *sim, realtype t, N_Vector yv, N_Vector fy, double *a, 
     const sunindextype *cp = sim->colptr, *rv = sim->rowval;
     memcpy(yp, y, (size_t)n * sizeof *yp);
     int ret = 0;
+    if (sim->nucols > 0)
+        ret = user_columns(sim, t, y, f0, a);
     for (int c = 0; c < sim->ncolors && ret == 0; c++) {
         for (int q = sim->color_ptr[c]; q < sim->color_ptr[c + 1]; q++) {
             int j = sim->color_cols[q];
@@ -243,4 +291,59 @@ out:
     free(f1);
     free(in);
     return count;
+}
+
+int hw_sim_jacobian(hw_sim *sim, double t, const double *y, int user, double *Jd)
+{
+    if (sim == NULL || y == NULL || Jd == NULL || !sim->built || sim->colptr == NULL)
+        return HW_ERR_INVALID;
+    const int n = sim->n;
+    double *yp = malloc((size_t)n * sizeof *yp), *f0 = malloc((size_t)n * sizeof *f0),
+           *f1 = malloc((size_t)n * sizeof *f1), *f2 = malloc((size_t)n * sizeof *f2),
+           *a = calloc((size_t)sim->nnz, sizeof *a);
+    int st = 0;
+    if (!yp || !f0 || !f1 || !f2 || !a) {
+        st = HW_ERR_NOMEM;
+        goto out;
+    }
+    memcpy(yp, y, (size_t)n * sizeof *yp);
+    if (sim->rhs(t, yp, f0, sim->user) != 0) {
+        st = HW_ERR_SOLVER;
+        goto out;
+    }
+    if (user && sim->nucols > 0 && user_columns(sim, t, y, f0, a) != 0) {
+        st = HW_ERR_SOLVER;
+        goto out;
+    }
+    const double step = cbrt(SUN_UNIT_ROUNDOFF);
+    for (int j = 0; j < n; j++) {
+        if (user && sim->ucol[j])
+            continue;
+        double inc = step * fmax(fabs(y[j]), 1.0);
+        yp[j] = y[j] + inc;
+        double up = yp[j] - y[j];
+        int r1 = sim->rhs(t, yp, f1, sim->user);
+        yp[j] = y[j] - inc;
+        double dn = y[j] - yp[j];
+        int r2 = sim->rhs(t, yp, f2, sim->user);
+        yp[j] = y[j];
+        if (r1 != 0 || r2 != 0) {
+            st = HW_ERR_SOLVER;
+            goto out;
+        }
+        for (sunindextype p = sim->colptr[j]; p < sim->colptr[j + 1]; p++)
+            a[p] = (f1[sim->rowval[p]] - f2[sim->rowval[p]]) / (up + dn);
+    }
+    for (size_t k = 0; k < (size_t)n * (size_t)n; k++)
+        Jd[k] = 0.0;
+    for (int j = 0; j < n; j++)
+        for (sunindextype p = sim->colptr[j]; p < sim->colptr[j + 1]; p++)
+            Jd[(size_t)sim->rowval[p] * n + j] = a[p];
+out:
+    free(yp);
+    free(f0);
+    free(f1);
+    free(f2);
+    free(a);
+    return st;
 }

@@ -175,7 +175,8 @@ int hw_walker_init(hw_walker *w, const hw_walker_model *m, char *err, size_t n)
     }
     hw_walker_junctions_start(w); /* the pattern reads which muscle feeds which junction */
     int st;
-    if ((st = hw_walker_rhs_pattern(w, err, n))) {
+    if ((st = hw_walker_rhs_pattern(w, err, n)) ||
+        (m->jacobian == HW_WALKER_JAC_ANALYTIC && (st = hw_walker_jac_declare(w, err, n)))) {
         hw_walker_deinit(w);
         return st;
     }

@@ -39,6 +39,10 @@
  * 0 < d <= HW_WALKER_MAX_DURATION (false for NaN and ±inf). */
 static inline int hw_walker_duration_ok(double d) { return d > 0.0 && d <= HW_WALKER_MAX_DURATION; }
 
+/* The KLU Jacobian: every column by coloured finite differences, or the muscles' activation and
+ * CE-length columns analytic and the rest finite differences (model/walker_jac.c). */
+typedef enum hw_walker_jacobian { HW_WALKER_JAC_FD = 0, HW_WALKER_JAC_ANALYTIC = 1 } hw_walker_jacobian;
+
 typedef struct hw_walker_model {
     char name[HW_NAME_MAX];
     hw_skeleton skel;             /* skel.q0[1] is derived: initial_y - ground_sink */
@@ -58,6 +62,7 @@ typedef struct hw_walker_model {
     int hip_point;                /* skeleton point index used for the fall height (hip_l) */
     int stance_foot_at_rest;      /* 1 (default): initial stance-leg rates put its foot at rest */
     hw_sim_config cfg;            /* integrator settings (model file `integrator:`) */
+    hw_walker_jacobian jacobian;  /* integrator.jacobian: fd (default) or analytic */
     /* Per-part absolute tolerances (model file integrator: atol_q, ...; 0 = cfg.atol): coordinates
      * (m or rad), their rates (m/s or rad/s), activations (1), CE lengths (m), energies (J). */
     double atol_q, atol_qd, atol_a, atol_lce, atol_energy;

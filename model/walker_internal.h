@@ -3,6 +3,7 @@
  *
  *   walker.c         init, run, deinit
  *   walker_rhs.c     right-hand side, sensor snapshots, Jacobian pattern
+ *   walker_jac.c     the analytic Jacobian columns (integrator.jacobian: analytic)
  *   walker_events.c  contact / controller / clutch roots and handlers, per-step checks
  *   walker_record.c  the output callback (one hw_walker_sample per output time)
  *   walker_load.c    the model file;  walker_params.c  parameters by path, derived constants
@@ -85,6 +86,10 @@ typedef struct walker_ws {
     hw_junction_def jdef[HW_MAX_JUNCTIONS];
     signed char mus_junction[HW_MAX_MUSCLES];
     signed char sec_junction[HW_MAX_SECS]; /* junction whose SEC branch clutch i is, -1 */
+    /* analytic Jacobian (walker_jac.c): muscles whose a and l_CE columns it fills, f(t, y) scratch,
+     * a zero bias (q̈ columns are M⁻¹ times a generalised-force column) */
+    unsigned char jac_mus[HW_MAX_MUSCLES];
+    double jac_f[HW_WALKER_MAX_Y], jac_zero[HW_MAX_Q], jac_Q[HW_MAX_Q], jac_dq[HW_MAX_Q];
 } walker_ws;
 
 /* ---- shared helpers (hot: inline) ------------------------------------------------------------ */
@@ -190,6 +195,12 @@ int hw_walker_rhs_pattern(hw_walker *w, char *err, size_t n);
 /* Per-run state of the RHS caches: invalidate them and prepare the geometry, Hill and controller
  * constants of the model's current parameters (hw_walker_run, before the initial state). */
 void hw_walker_rhs_start(hw_walker *w);
+/* walker_jac.c */
+/* Register the analytic Jacobian columns (integrator.jacobian: analytic) with w->sim: each
+ * muscle's activation and CE-length columns, unless a delay-0 sensor makes the stimulations depend
+ * on the state or the muscle feeds an Achilles junction (those stay finite differences).  After
+ * hw_walker_rhs_pattern; 0 or a negative status with a message in err. */
+int hw_walker_jac_declare(hw_walker *w, char *err, size_t n);
 /* walker_events.c: execute the controller's queued entry actions (w->cd.pending) at state y and
  * clear them. */
 void hw_walker_do_actions(hw_walker *w, double t, const double *y);

@@ -35,7 +35,10 @@
  *   integrator: {solver: klu|dense, rtol, atol, max_step, max_order, init_step (s, after each event),
  *                atol_q, atol_qd, atol_a, atol_lce, atol_energy (per-part atol; 0/absent = atol),
  *                static_elim: 1|0 (klu only: static-pivot elimination with KLU as fallback, the
- *                default; 0 = KLU on the whole Newton matrix; see hw_sim_config)}
+ *                default; 0 = KLU on the whole Newton matrix; see hw_sim_config),
+ *                jacobian: fd|analytic (klu only: fd, the default, every Jacobian column by
+ *                coloured finite differences; analytic: the muscles' a and l_CE columns from their
+ *                derivatives, model/walker_jac.c)}
  *   muscle_initial: {a: 0.01}          initial activation of every muscle (CE at equilibrium)
  * Every number of run:, integrator: and muscle_initial: is checked as a parameter file's is
  * (walker_params.c: ranges, messages "file:line: integrator.rtol: expected ...").  A parameter
@@ -422,6 +425,18 @@ static int read_numbers(hw_walker_model *m, const hw_node *map, const char *sec,
                                       solver ? solver : "?");
             continue;
         }
+        if (strcmp(sec, "integrator") == 0 && strcmp(key, "jacobian") == 0) {
+            const char *jac = hw_node_scalar(val);
+            if (jac && strcmp(jac, "fd") == 0)
+                m->jacobian = HW_WALKER_JAC_FD;
+            else if (jac && strcmp(jac, "analytic") == 0)
+                m->jacobian = HW_WALKER_JAC_ANALYTIC;
+            else
+                return hw_node_errorf(val, err, n, HW_ERR_INVALID,
+                                      "integrator.jacobian: expected fd or analytic, got '%s'",
+                                      jac ? jac : "?");
+            continue;
+        }
         double v;
         char msg[256];
         if ((st = hw_node_as_double(val, &v, err, n)))
@@ -438,7 +453,7 @@ static int read_run(hw_walker_model *m, const hw_node *root, char *err, size_t n
                                         "stance_foot_at_rest", NULL};
     static const char *const ikeys[] = {"solver", "rtol", "atol", "max_step", "max_order",
                                         "max_steps", "init_step", "atol_q", "atol_qd", "atol_a",
-                                        "atol_lce", "atol_energy", "static_elim", NULL};
+                                        "atol_lce", "atol_energy", "static_elim", "jacobian", NULL};
     static const char *const mkeys[] = {"a", NULL};
     const hw_node *r = hw_node_get(root, "run"), *ig = hw_node_get(root, "integrator"),
                   *mi = hw_node_get(root, "muscle_initial");

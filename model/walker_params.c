@@ -36,7 +36,7 @@
  * Two conveniences on top of the paths: "$leg" in a path sets every leg's copy (secs.KE_$leg.
  * stiffness), and paths joined by '+' take one value (controllers.terms.a.kp+controllers.terms.b.kp).
  *
- * Not settable (edit the model file): names and choices (integrator.solver, a muscle's series,
+ * Not settable (edit the model file): names and choices (integrator.solver, .jacobian, a muscle's series,
  * torque_arm, a term's sensor, gate, states ...), structure (a muscle's joints, bodies, points,
  * contact, state machines) and the `defaults:` of the muscles.  A constant term's `const` and `gain`
  * are settable: its value is their product, as in the model file. */
@@ -59,8 +59,8 @@ static const char *const muscle_keys[] = {"Fmax", "l_opt",   "v_max", "l_slack",
                                           NULL};
 static const char *const term_keys[] = {"kp", "kd", "gain", "x0", "x0_deg", "delay", NULL};
 /* model-file keys of the same entries that are not numbers a parameter file can set */
-static const char *const fixed_keys[] = {"solver", "name",   "series",  "torque_arm", "joints",
-                                         "muscle", "machine", "states", "const",      "force",
+static const char *const fixed_keys[] = {"solver", "jacobian", "name", "series", "torque_arm",
+                                         "joints", "muscle", "machine", "states", "const",      "force",
                                          "length", "velocity", "coord", "body",       "load",
                                          "gate",   "vgate",  "scale",  "latch",       "form",
                                          "negate", "torque", NULL};
@@ -448,6 +448,10 @@ static int set_value(hw_walker_model *m, const char *path, double v, char *err, 
         if (strcmp(a, "integrator") == 0 && strcmp(r1, "solver") == 0)
             return hw_errorf(err, n, HW_ERR_INVALID,
                              "%s: not settable from a parameter file (not a number: klu or dense "
+                             "in the model file)", path);
+        if (strcmp(a, "integrator") == 0 && strcmp(r1, "jacobian") == 0)
+            return hw_errorf(err, n, HW_ERR_INVALID,
+                             "%s: not settable from a parameter file (not a number: fd or analytic "
                              "in the model file)", path);
         return hw_walker_section_value(m, a, r1, v, err, n);
     }
