@@ -143,10 +143,15 @@ int hw_sim_jac_columns(hw_sim *sim, int c0, int nc);
 /* Inside the callback: the storage of entry (row, col), or NULL if (row, col) is not in the pattern
  * or col is not a callback column. */
 double *hw_sim_jac_entry(hw_sim_jac *J, int row, int col);
+/* The same storage by index, for a callback that looks its entries up once: hw_sim_jac_index gives
+ * the position of (row, col) in hw_sim_jac_values (after the first hw_sim_start, fixed for the run;
+ * −1 if (row, col) is not in the pattern or col is not a callback column). */
+long hw_sim_jac_index(const hw_sim *sim, int row, int col);
+double *hw_sim_jac_values(hw_sim_jac *J);
 /* Diagnostic (after hw_sim_start; allocates, not for use inside callbacks): the Jacobian on the
  * declared pattern at (t, y) into Jd[n*n] (row-major, 0 outside the pattern).  user = 0: every
- * column by central differences, step cbrt(uround)·max(|y_j|, 1) (truncation error O(step²), not the
- * integrator's forward differences); user = 1: the callback's columns from the callback, the others
+ * column by central differences of steps s and s/2, s = cbrt(uround)·max(|y_j|, 1), extrapolated
+ * (Richardson: truncation error O(s⁴); a reference, not the integrator's forward differences); user = 1: the callback's columns from the callback, the others
  * as for user = 0.  Returns 0 or a negative status (HW_ERR_SOLVER if an RHS or the callback fails). */
 int hw_sim_jacobian(hw_sim *sim, double t, const double *y, int user, double *Jd);
 

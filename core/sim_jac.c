@@ -132,11 +132,11 @@ out:
     return st;
 }
 
-double *hw_sim_jac_entry(hw_sim_jac *J, int row, int col)
+long hw_sim_jac_index(const hw_sim *sim, int row, int col)
 {
-    const hw_sim *sim = J ? J->sim : NULL;
-    if (sim == NULL || col < 0 || col >= sim->n || row < 0 || row >= sim->n || !sim->ucol[col])
-        return NULL;
+    if (sim == NULL || sim->ucol == NULL || col < 0 || col >= sim->n || row < 0 || row >= sim->n ||
+        !sim->ucol[col])
+        return -1;
     sunindextype lo = sim->colptr[col], hi = sim->colptr[col + 1]; /* rows ascending */
     while (lo < hi) {
         sunindextype mid = lo + (hi - lo) / 2;
@@ -145,7 +145,18 @@ double *hw_sim_jac_entry(hw_sim_jac *J, int row, int col)
         else
             hi = mid;
     }
-    return lo < sim->colptr[col + 1] && sim->rowval[lo] == row ? &J->val[lo] : NULL;
+    return lo < sim->colptr[col + 1] && sim->rowval[lo] == row ? (long)lo : -1;
+}
+
+double *hw_sim_jac_values(hw_sim_jac *J)
+{
+    return J ? J->val : NULL;
+}
+
+double *hw_sim_jac_entry(hw_sim_jac *J, int row, int col)
+{
+    long p = J ? hw_sim_jac_index(J->sim, row, col) : -1;
+    return p >= 0 ? &J->val[p] : NULL;
 }
 
 /* The callback's columns of a[nnz] at (t, y), f0 = f(t, y): zeroed, then filled. */
@@ -319,20 +330,25 @@ int hw_sim_jacobian(hw_sim *sim, double t, const double *y, int user, double *Jd
     for (int j = 0; j < n; j++) {
         if (user && sim->ucol[j])
             continue;
-        double inc = step * fmax(fabs(y[j]), 1.0);
-        yp[j] = y[j] + inc;
-        double up = yp[j] - y[j];
-        int r1 = sim->rhs(t, yp, f1, sim->user);
-        yp[j] = y[j] - inc;
-        double dn = y[j] - yp[j];
-        int r2 = sim->rhs(t, yp, f2, sim->user);
-        yp[j] = y[j];
-        if (r1 != 0 || r2 != 0) {
-            st = HW_ERR_SOLVER;
-            goto out;
+        for (int half = 0; half < 2; half++) {
+            double inc = (half ? 0.5 : 1.0) * step * fmax(fabs(y[j]), 1.0);
+            yp[j] = y[j] + inc;
+            double up = yp[j] - y[j];
+            int r1 = sim->rhs(t, yp, f1, sim->user);
+            yp[j] = y[j] - inc;
+            double dn = y[j] - yp[j];
+            int r2 = sim->rhs(t, yp, f2, sim->user);
+            yp[j] = y[j];
+            if (r1 != 0 || r2 != 0) {
+                st = HW_ERR_SOLVER;
+                goto out;
+            }
+            /* Richardson: (4·D(h/2) − D(h))/3 cancels the h² term of the central difference D */
+            for (sunindextype p = sim->colptr[j]; p < sim->colptr[j + 1]; p++) {
+                double d = (f1[sim->rowval[p]] - f2[sim->rowval[p]]) / (up + dn);
+                a[p] = half ? (4.0 * d - a[p]) / 3.0 : d;
+            }
         }
-        for (sunindextype p = sim->colptr[j]; p < sim->colptr[j + 1]; p++)
-            a[p] = (f1[sim->rowval[p]] - f2[sim->rowval[p]]) / (up + dn);
     }
     for (size_t k = 0; k < (size_t)n * (size_t)n; k++)
         Jd[k] = 0.0;

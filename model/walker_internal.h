@@ -89,7 +89,11 @@ typedef struct walker_ws {
     /* analytic Jacobian (walker_jac.c): muscles whose a and l_CE columns it fills, f(t, y) scratch,
      * a zero bias (q̈ columns are M⁻¹ times a generalised-force column) */
     unsigned char jac_mus[HW_MAX_MUSCLES];
-    double jac_f[HW_WALKER_MAX_Y], jac_zero[HW_MAX_Q], jac_Q[HW_MAX_Q], jac_dq[HW_MAX_Q];
+    unsigned char jac_q[HW_MAX_Q]; /* coordinates some such muscle spans: M⁻¹ e_k is needed */
+    int jac_ready;                 /* the positions below are this run's (hw_sim_jac_index) */
+    long jac_pos[HW_MAX_MUSCLES][3 + HW_MAX_Q]; /* (a,a), (l,a), (l,l), (q̈_k, l), −1 = none */
+    double jac_f[HW_WALKER_MAX_Y], jac_zero[HW_MAX_Q], jac_Q[HW_MAX_Q];
+    double jac_minv[HW_MAX_Q][HW_MAX_Q];        /* row k: M⁻¹ e_k for jac_q[k] */
 } walker_ws;
 
 /* ---- shared helpers (hot: inline) ------------------------------------------------------------ */

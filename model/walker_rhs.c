@@ -394,6 +394,7 @@ void hw_walker_rhs_start(hw_walker *w)
         hw_hill_prepare(&m->mus.m[i].p, &ws->hpre[i]);
     }
     ws->stim_valid = 0;
+    ws->jac_ready = 0;
     memset(ws->mus_valid, 0, sizeof ws->mus_valid);
     memset(ws->met_valid, 0, sizeof ws->met_valid);
     hw_walker_junctions_start(w);

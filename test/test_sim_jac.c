@@ -1,7 +1,8 @@
 /* The integrator's Newton matrices on the KLU path: the declared pattern and its column colouring
  * (core/sim_jac.c) against the dense solver with CVODE's own Jacobian, a wrong pattern, and the
  * static elimination (core/sim_elim.c) on random patterns (white box: through core/sim_internal.h)
- * and on the chain of test/util_sim.c. */
+ * and on the chain of test/util_sim.c; user Jacobian columns (a callback filling some columns, finite
+ * differences the rest). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -261,12 +262,116 @@ static void test_wrong_pattern_is_detectable(void **state)
     hw_sim_destroy(&sk);
 }
 
+/* ---- user Jacobian columns ------------------------------------------------------------------------ */
+
+/* ẏ = A y + sin(t)·(y_0² on row 1): a 6-variable system whose columns 2..4 a callback fills exactly
+ * (A's entries), the others staying finite differences. */
+#define UJ_N 6
+static const double UJ_A[UJ_N][UJ_N] = {
+    {-2.0, 1.0, 0.0, 0.0, 0.0, 0.0},  {0.5, -3.0, 0.2, 0.0, 0.0, 0.0}, {0.0, 0.0, -40.0, 3.0, 0.0, 0.0},
+    {0.0, 0.0, 1.0, -50.0, 2.0, 0.0}, {0.0, 0.0, 0.0, 4.0, -60.0, 0.0}, {1.0, 0.0, 0.0, 0.0, 0.5, -1.0}};
+
+static int uj_rhs(double t, const double *y, double *f, void *user)
+{
+    (void)user;
+    for (int i = 0; i < UJ_N; i++) {
+        f[i] = 0.0;
+        for (int j = 0; j < UJ_N; j++)
+            f[i] += UJ_A[i][j] * y[j];
+    }
+    f[1] += sin(t) * y[0] * y[0];
+    return 0;
+}
+
+static int uj_jac(double t, const double *y, const double *f, hw_sim_jac *J, void *user)
+{
+    (void)t, (void)y, (void)f;
+    int *calls = user;
+    (*calls)++;
+    for (int j = 2; j <= 4; j++)
+        for (int i = 0; i < UJ_N; i++)
+            if (UJ_A[i][j] != 0.0) {
+                double *e = hw_sim_jac_entry(J, i, j);
+                if (e == NULL)
+                    return -1;
+                *e = UJ_A[i][j];
+            }
+    /* outside the pattern, or a finite-difference column: no storage */
+    if (hw_sim_jac_entry(J, 0, 4) != NULL || hw_sim_jac_entry(J, 1, 0) != NULL ||
+        hw_sim_jac_entry(J, 7, 2) != NULL)
+        return -1;
+    return 0;
+}
+
+static hw_sim *uj_sim(int user, int *calls)
+{
+    hw_sim_config cfg = hw_sim_default_config();
+    cfg.rtol = 1e-8;
+    cfg.atol = 1e-10;
+    char err[256];
+    hw_sim *sim = hw_sim_create(&cfg, uj_rhs, NULL, err, sizeof err);
+    assert_non_null(sim);
+    assert_int_equal(hw_sim_add_part(sim, "y", UJ_N), 0);
+    for (int i = 0; i < UJ_N; i++)
+        for (int j = 0; j < UJ_N; j++)
+            if (UJ_A[i][j] != 0.0 || (i == 1 && j == 0))
+                assert_int_equal(hw_sim_depends(sim, i, 1, j, 1), 0);
+    if (user) {
+        assert_int_equal(hw_sim_set_jacobian(sim, uj_jac, calls), 0);
+        assert_int_equal(hw_sim_jac_columns(sim, 2, 2), 0);
+        assert_int_equal(hw_sim_jac_columns(sim, 4, 1), 0);
+        assert_true(hw_sim_jac_columns(sim, 5, 2) < 0); /* past the end */
+    }
+    const double y0[UJ_N] = {1.0, 0.5, -1.0, 2.0, 0.3, -0.2};
+    assert_int_equal(hw_sim_start(sim, 0.0, y0), 0);
+    return sim;
+}
+
+/* The callback's columns replace those finite differences (fewer colours), the diagnostic Jacobian
+ * holds its exact values, and the solution equals the finite-difference run's to the tolerance. */
+static void test_user_jacobian_columns(void **state)
+{
+    (void)state;
+    int calls = 0;
+    hw_sim *fd = uj_sim(0, NULL), *us = uj_sim(1, &calls);
+    double Jf[UJ_N * UJ_N], Ju[UJ_N * UJ_N];
+    const double *y = hw_sim_state(us);
+    assert_int_equal(hw_sim_jacobian(us, 0.3, y, 0, Jf), 0);
+    assert_int_equal(hw_sim_jacobian(us, 0.3, y, 1, Ju), 0);
+    for (int i = 0; i < UJ_N; i++)
+        for (int j = 0; j < UJ_N; j++) {
+            double e = Ju[i * UJ_N + j];
+            if (j >= 2 && j <= 4)
+                assert_true(e == UJ_A[i][j]);
+            else
+                assert_true(e == Jf[i * UJ_N + j]);
+            /* Richardson-extrapolated central differences of a polynomial of degree ≤ 2: exact to
+             * rounding */
+            double exact = UJ_A[i][j] + (i == 1 && j == 0 ? 2.0 * sin(0.3) * y[0] : 0.0);
+            assert_true(fabs(Jf[i * UJ_N + j] - exact) <= 1e-8);
+        }
+    assert_int_equal(calls, 1); /* the diagnostic's */
+    calls = 0;
+    assert_int_equal(hw_sim_run(fd, 2.0), HW_SIM_REACHED_END);
+    assert_int_equal(hw_sim_run(us, 2.0), HW_SIM_REACHED_END);
+    hw_sim_stats sf, su;
+    hw_sim_get_stats(fd, &sf);
+    hw_sim_get_stats(us, &su);
+    assert_true(su.jac_colors < sf.jac_colors);
+    assert_true(calls == su.jac_evals && calls > 0);
+    for (int i = 0; i < UJ_N; i++)
+        assert_true(fabs(hw_sim_state(us)[i] - hw_sim_state(fd)[i]) <= 1e-6 * (fabs(hw_sim_state(fd)[i]) + 1e-3));
+    hw_sim_destroy(&fd);
+    hw_sim_destroy(&us);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_klu_and_dense_agree),
         cmocka_unit_test(test_static_elimination),
         cmocka_unit_test(test_wrong_pattern_is_detectable),
+        cmocka_unit_test(test_user_jacobian_columns),
     };
     return cmocka_run_group_tests_name("sim_jac", tests, NULL, NULL);
 }
