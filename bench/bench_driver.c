@@ -5,7 +5,8 @@
  * hw_walker_sample) and of the final state (every bit).  Two builds that print the same hashes
  * computed the same walk bit for bit; the test suite's pinned hash only covers 9-digit summary
  * figures.  BENCH_DRIVER_DENSE=1 adds the dense solver (same figures); BENCH_DRIVER_PROFILED=N
- * takes N profiled walks and prints the minimum of each part too.  Prints figures; no pass/fail. */
+ * takes N profiled walks and prints the minimum of each part too; BENCH_DRIVER_JACOBIAN=analytic (or
+ * fd) overrides the model file's integrator.jacobian.  Prints figures; no pass/fail. */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -118,7 +119,17 @@ int main(int argc, char **argv)
         fprintf(stderr, "bench_driver: %s\n", err);
         return 1;
     }
-    printf("bench_driver: %s, %.1f s walk, %d rounds\n", model, m.duration, rounds);
+    const char *jac = getenv("BENCH_DRIVER_JACOBIAN");
+    if (jac && strcmp(jac, "analytic") == 0) {
+        m.jacobian = HW_WALKER_JAC_ANALYTIC;
+    } else if (jac && strcmp(jac, "fd") == 0) {
+        m.jacobian = HW_WALKER_JAC_FD;
+    } else if (jac) {
+        fprintf(stderr, "bench_driver: BENCH_DRIVER_JACOBIAN: expected fd or analytic, got '%s'\n", jac);
+        return 1;
+    }
+    printf("bench_driver: %s, %.1f s walk, %d rounds, jacobian %s\n", model, m.duration, rounds,
+           m.jacobian == HW_WALKER_JAC_ANALYTIC ? "analytic" : "fd");
     if (bench(&m, HW_SOLVER_KLU, rounds))
         return 1;
     if (getenv("BENCH_DRIVER_DENSE") && bench(&m, HW_SOLVER_DENSE, rounds))
