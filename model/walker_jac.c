@@ -60,8 +60,7 @@ static int walker_jac(double t, const double *y, const double *f, hw_sim_jac *J,
         const hw_muscle_def *md = &m->mus.m[i];
         const long *p = ws->jac_pos[i];
         hw_hill_jac d;
-        if (hw_hill_jacobian(&md->p, &ws->hpre[i], ws->lm[i], y[w->off_a + i], y[w->off_l + i],
-                             &ws->hout[i], &d) != 0)
+        if (hw_hill_jacobian(&md->p, ws->lm[i], y[w->off_a + i], y[w->off_l + i], &ws->hout[i], &d) != 0)
             return 1;
         if (p[0] >= 0)
             val[p[0]] = d.da_da;

@@ -2,7 +2,7 @@
  * differences, block by block, and the GH2010 walk with them against the finite-difference walk:
  *  - hw_hill_jacobian (∂ȧ/∂a, ∂l̇_CE/∂a, ∂l̇_CE/∂l_CE, ∂l̇_CE/∂l_MTU, ∂F_SE/∂l_CE, ∂F_SE/∂l_MTU) of
  *    every GH2010 muscle at random (l_MTU, a, l_CE) over every branch of the laws, against central
- *    differences of hw_hill_derivs_pre;
+ *    differences of hw_hill_derivs;
  *  - the walker's a and l_CE columns (including ∂q̈/∂l_CE = M⁻¹ r ∂F_SE/∂l_CE) at random states
  *    around a walking state, against central differences of the whole right-hand side
  *    (hw_sim_jacobian), and the other columns left to finite differences;
@@ -47,16 +47,16 @@ static void load(void)
 
 /* Central difference of component k of (ȧ, l̇_CE, F_SE) in input x (0 l_MTU, 1 a, 2 l_CE) with step
  * h; also the two one-sided quotients (a kink inside [x − h, x + h] shows as their disagreement). */
-static void hill_cd(const hw_hill_params *p, const hw_hill_pre *pre, const double in[3], int x,
-                    double h, double out_c[3], double out_f[3], double out_b[3])
+static void hill_cd(const hw_hill_params *p, const double in[3], int x, double h, double out_c[3],
+                    double out_f[3], double out_b[3])
 {
     double u[3] = {in[0], in[1], in[2]}, d[3] = {in[0], in[1], in[2]};
     u[x] += h;
     d[x] -= h;
     hw_hill_out o0, ou, od;
-    hw_hill_derivs_pre(p, pre, in[0], 0.3, in[1], in[2], &o0);
-    hw_hill_derivs_pre(p, pre, u[0], 0.3, u[1], u[2], &ou);
-    hw_hill_derivs_pre(p, pre, d[0], 0.3, d[1], d[2], &od);
+    hw_hill_derivs(p, in[0], 0.3, in[1], in[2], &o0);
+    hw_hill_derivs(p, u[0], 0.3, u[1], u[2], &ou);
+    hw_hill_derivs(p, d[0], 0.3, d[1], d[2], &od);
     const double hu = u[x] - in[x], hd = in[x] - d[x];
     const double vu[3] = {ou.da, ou.dl_ce, ou.F_se}, vd[3] = {od.da, od.dl_ce, od.F_se},
                  v0[3] = {o0.da, o0.dl_ce, o0.F_se};
@@ -83,8 +83,6 @@ static void test_hill_jacobian_vs_fd(void **state)
     double worst = 0.0;
     for (int i = 0; i < M.mus.n; i++) {
         const hw_hill_params *p = &M.mus.m[i].p;
-        hw_hill_pre pre;
-        hw_hill_prepare(p, &pre);
         for (int s = 0; s < 400; s++) {
             /* l_CE over BE, f_l, PE regions; l_SE from slack to 1.5 ε_ref strain; a from 0 to 1 */
             double lce = p->l_opt * (0.3 + 1.2 * urand(&seed));
@@ -92,9 +90,9 @@ static void test_hill_jacobian_vs_fd(void **state)
             double a = s % 10 == 0 ? 0.0 : urand(&seed);
             const double in[3] = {lce + lse, a, lce};
             hw_hill_out o;
-            assert_int_equal(hw_hill_derivs_pre(p, &pre, in[0], 0.3, a, lce, &o), 0);
+            assert_int_equal(hw_hill_derivs(p, in[0], 0.3, a, lce, &o), 0);
             hw_hill_jac d;
-            assert_int_equal(hw_hill_jacobian(p, &pre, in[0], a, lce, &o, &d), 0);
+            assert_int_equal(hw_hill_jacobian(p, in[0], a, lce, &o, &d), 0);
             const double an[3][3] = {{0.0, d.dv_dlm, d.dF_dlm},   /* by l_MTU: ȧ, l̇_CE, F_SE */
                                      {d.da_da, d.dv_da, 0.0},     /* by a */
                                      {0.0, d.dv_dl, d.dF_dl}};    /* by l_CE */
@@ -104,8 +102,8 @@ static void test_hill_jacobian_vs_fd(void **state)
                 if (x == 1 && a < 1e-4)
                     continue; /* a⁺ = max(a, 0): kink at 0 */
                 double c[3], fw[3], bw[3], c2[3], fw2[3], bw2[3];
-                hill_cd(p, &pre, in, x, 1e-5 * scale[x], c, fw, bw);
-                hill_cd(p, &pre, in, x, 0.5e-5 * scale[x], c2, fw2, bw2);
+                hill_cd(p, in, x, 1e-5 * scale[x], c, fw, bw);
+                hill_cd(p, in, x, 0.5e-5 * scale[x], c2, fw2, bw2);
                 for (int k = 0; k < 3; k++) {
                     double ref = fabs(c[k]) + val[k] / scale[x] + 1e-300;
                     if (fabs(fw[k] - bw[k]) > 1e-3 * ref) {
