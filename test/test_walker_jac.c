@@ -205,16 +205,15 @@ static void test_walker_columns_vs_fd(void **state)
 }
 
 /* The 20 s walk both ways.  The Jacobian enters only the Newton iteration, so the two walks differ
- * by the integration error: at the default tolerances the walk's measures scatter over the
- * convergence error the README states (speed 0.2 %, step length 0.02 %, COT 0.015 %) when anything
- * changes at rounding level (41 starts 3e-9 rad apart against a 10× tighter ensemble, docs/RESULTS.md:
- * the default's error reaches speed 5.0e-3 / 6.7e-3, step length 8.9e-4 / 1.3e-3, COT 1.2e-3 / 1.2e-3
- * with fd / analytic, rms equal), so the bounds here are that measured scatter, not the stated
- * figures (this pair agrees far inside the stated figures, but a rounding-level change of the
- * analytic columns once moved it to 3.2e-3 in speed).  What
- * a wrong Jacobian would show is a slower Newton iteration: the analytic walk must need no more
- * than 10 % more Newton iterations and 20 % more convergence failures than the finite-difference
- * walk, and fewer RHS calls for Jacobians. */
+ * by the integration error, and at the default tolerances that error scatters beyond the figures
+ * the README states (speed 0.2 %, step length 0.02 %, COT 0.015 %) whenever anything changes at
+ * rounding level: over 41 starts 3e-9 rad apart against a 10× tighter ensemble (docs/RESULTS.md) the
+ * default's error reaches speed 5.0e-3, step length 8.9e-4, COT 1.2e-3 with either Jacobian (same
+ * rms).  The bounds here are that measured scatter, not the stated figures: this pair agrees far
+ * inside the stated figures, but a rounding-level change of the analytic columns can move it
+ * anywhere in the scatter.  What a wrong Jacobian shows is a slower Newton iteration: the analytic
+ * walk must need no more than 10 % more Newton iterations and 20 % more convergence failures than
+ * the finite-difference walk, and fewer RHS calls for Jacobians. */
 static void test_walk_analytic_vs_fd(void **state)
 {
     (void)state;
@@ -245,8 +244,8 @@ static void test_walk_analytic_vs_fd(void **state)
     fprintf(stderr, "relative differences: speed %.2e step length %.2e COT %.2e\n", ds, dl, dc);
     fprintf(stderr, "Newton iterations %ld / %ld, convergence failures %ld / %ld (fd / analytic)\n",
             newton[0], newton[1], ncf[0], ncf[1]);
-    assert_true(ds <= 7e-3);
-    assert_true(dl <= 1.3e-3);
+    assert_true(ds <= 5e-3);
+    assert_true(dl <= 9e-4);
     assert_true(dc <= 1.2e-3);
     assert_true(newton[1] <= 1.1 * (double)newton[0]);
     assert_true(ncf[1] <= 1.2 * (double)ncf[0]);
