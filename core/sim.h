@@ -151,8 +151,8 @@ double *hw_sim_jac_values(hw_sim_jac *J);
 /* Diagnostic (after hw_sim_start; allocates, not for use inside callbacks): the Jacobian on the
  * declared pattern at (t, y) into Jd[n*n] (row-major, 0 outside the pattern).  user = 0: every
  * column by central differences of steps s and s/2, s = cbrt(uround)·max(|y_j|, 1), extrapolated
- * (Richardson: truncation error O(s⁴); a reference, not the integrator's forward differences); user = 1: the callback's columns from the callback, the others
- * as for user = 0.  Returns 0 or a negative status (HW_ERR_SOLVER if an RHS or the callback fails). */
+ * (Richardson: truncation error O(s⁴); a reference, not the integrator's forward differences);
+ * user = 1: the callback's columns from the callback, the others as for user = 0.  Returns 0 or a negative status (HW_ERR_SOLVER if an RHS or the callback fails). */
 int hw_sim_jacobian(hw_sim *sim, double t, const double *y, int user, double *Jd);
 
 /* ---- running ---------------------------------------------------------------------------------- */

@@ -72,8 +72,9 @@ static void hill_cd(const hw_hill_params *p, const double in[3], int x, double h
  * but up to 1e-5 on the steep continuation of the inverse force-velocity relation above v_max; so the
  * reference is the Richardson extrapolant of the steps h and h/2, allowed the measured h² term
  * |c(h) − c(h/2)| on top, and the rounding error ≈ uround·|value|/h ≈ 1e-11 of the value over the
- * scale is covered by the bound 1e-6 of (|derivative| + |value|/scale).  Samples whose one-sided quotients disagree by more than 1e-3 (a
- * breakpoint of the piecewise laws within the step) are not compared; most must be. */
+ * scale is covered by the bound 1e-6 of (|derivative| + |value|/scale).  Samples whose one-sided
+ * quotients disagree by more than 1e-3 (a breakpoint of the piecewise laws within the step, or a
+ * curvature the h² term cannot follow) are not compared; at least 90 % must be. */
 static void test_hill_jacobian_vs_fd(void **state)
 {
     (void)state;
