@@ -152,13 +152,17 @@ void hw_hill_prepare(const hw_hill_params *p, hw_hill_pre *pre);
 int hw_hill_derivs_pre(const hw_hill_params *p, const hw_hill_pre *pre, double l_mtu, double stim,
                        double a, double l_ce, hw_hill_out *out);
 
-/* Partial derivatives of the Hill MTU's ȧ, l̇_CE and F_SE (hw_hill_derivs, hw_hill_derivs_pre) with
- * respect to a, l_CE and l_MTU, at the inputs of a call that returned `o` (the stimulation is an
- * input: ∂ȧ/∂a = −1/τ).  Exact
- * derivatives of the piecewise laws (Eq. 3.2-3.4, the SE/PE/BE springs, the inverse force-velocity
+/* CE length (m) in static equilibrium (v_CE = 0) at activation a and MTU length l_mtu: solves
+ * F_SE(l_mtu − l) + F_BE(l) = a·Fmax·f_l(l) + F_PE(l) by bisection on l ∈ (0, l_mtu).  Useful for
+ * initial states.  Returns 0 or HW_ERR_NUMERIC if no bracket exists. */
+int hw_hill_equilibrium(const hw_hill_params *p, double l_mtu, double a, double *l_ce);
+
+/* Partial derivatives of the Hill MTU's ȧ, l̇_CE and F_SE (hw_hill_derivs) with respect to a, l_CE
+ * and l_MTU, at the inputs of a call that returned `o` (the stimulation is an input: ∂ȧ/∂a = −1/τ).
+ * Exact derivatives of the piecewise laws (Eq. 3.2-3.4, the SE/PE/BE springs, the inverse force-velocity
  * relation with its continuation above v_max); at a breakpoint, the derivative of the branch the law
  * takes; on a floored force-balance denominator or a capped velocity, the floor's (constant) one.
- * Returns 0, or 1 (all zero) for an input hw_hill_derivs_pre reports as out of its domain. */
+ * Returns 0, or 1 (all zero) for an input hw_hill_derivs reports as out of its domain. */
 typedef struct hw_hill_jac {
     double da_da;                 /* ∂ȧ/∂a, 1/s */
     double dv_da, dv_dl, dv_dlm;  /* ∂l̇_CE/∂a (m/s), ∂l̇_CE/∂l_CE (1/s), ∂l̇_CE/∂l_MTU (1/s) */
@@ -166,11 +170,6 @@ typedef struct hw_hill_jac {
 } hw_hill_jac;
 int hw_hill_jacobian(const hw_hill_params *p, double l_mtu, double a, double l_ce, const hw_hill_out *o,
                      hw_hill_jac *d);
-
-/* CE length (m) in static equilibrium (v_CE = 0) at activation a and MTU length l_mtu: solves
- * F_SE(l_mtu − l) + F_BE(l) = a·Fmax·f_l(l) + F_PE(l) by bisection on l ∈ (0, l_mtu).  Useful for
- * initial states.  Returns 0 or HW_ERR_NUMERIC if no bracket exists. */
-int hw_hill_equilibrium(const hw_hill_params *p, double l_mtu, double a, double *l_ce);
 
 /* ==== MTU geometry ============================================================================ */
 
