@@ -375,6 +375,7 @@ void hw_walker_rhs_start(hw_walker *w)
     ws->kin_valid = 0;
     ws->geo_valid = 0;
     ws->stim_valid = 0;
+    ws->jac_ready = 0;
     memset(ws->mus_valid, 0, sizeof ws->mus_valid);
     memset(ws->met_valid, 0, sizeof ws->met_valid);
     hw_walker_junctions_start(w);

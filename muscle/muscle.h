@@ -147,6 +147,20 @@ double hw_hill_mtu_force(const hw_hill_params *p, double l_mtu, double a, double
  * initial states.  Returns 0 or HW_ERR_NUMERIC if no bracket exists. */
 int hw_hill_equilibrium(const hw_hill_params *p, double l_mtu, double a, double *l_ce);
 
+/* Partial derivatives of the Hill MTU's ȧ, l̇_CE and F_SE (hw_hill_derivs) with respect to a, l_CE
+ * and l_MTU, at the inputs of a call that returned `o` (the stimulation is an input: ∂ȧ/∂a = −1/τ).
+ * Exact derivatives of the piecewise laws (Eq. 3.2-3.4, the SE/PE/BE springs, the inverse force-velocity
+ * relation with its continuation above v_max); at a breakpoint, the derivative of the branch the law
+ * takes; on a floored force-balance denominator or a capped velocity, the floor's (constant) one.
+ * Returns 0, or 1 (all zero) for an input hw_hill_derivs reports as out of its domain. */
+typedef struct hw_hill_jac {
+    double da_da;                 /* ∂ȧ/∂a, 1/s */
+    double dv_da, dv_dl, dv_dlm;  /* ∂l̇_CE/∂a (m/s), ∂l̇_CE/∂l_CE (1/s), ∂l̇_CE/∂l_MTU (1/s) */
+    double dF_dl, dF_dlm;         /* ∂F_SE/∂l_CE, ∂F_SE/∂l_MTU, N/m */
+} hw_hill_jac;
+int hw_hill_jacobian(const hw_hill_params *p, double l_mtu, double a, double l_ce, const hw_hill_out *o,
+                     hw_hill_jac *d);
+
 /* ==== MTU geometry ============================================================================ */
 
 #define HW_MTU_MAX_JOINTS 3
