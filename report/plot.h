@@ -1,4 +1,4 @@
-/* hillwalk — SVG charts, shared by every subcommand (DESIGN.md §8): line charts with mean ± SD
+/* hillwalk — SVG charts, shared by every subcommand (ARCHITECTURE.md): line charts with mean ± SD
  * bands, horizontal interval bars and vertical event markers, scatter plots, state timelines,
  * multi-panel figures.  The rest of the output layer: report/anim.h (animated and static stick
  * figures), report/opensim.h (OpenSim files), report/report.h (report.html), report/json.h.

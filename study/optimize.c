@@ -1,8 +1,8 @@
 /* hillwalk — running a study: NSGA-II (constrained domination) over the nsga2 process pool, a
  * checkpoint every generation, the evaluation record files, progress (study/study.h).
  *
- * The genes are the parameters normalised to [0, 1] by their bounds (CH3-SPEC §4.1).  Each
- * evaluation returns, besides the objectives and the two constraints (fall, speed window), the
+ * The genes are the parameters normalised to [0, 1] by their bounds (ARCHITECTURE.md, "The
+ * Chapter 3 study").  Each evaluation returns, besides the objectives and the two constraints (fall, speed window), the
  * gait measures of study.h's packing; they travel through the pool as extra constraint slots of an
  * enlarged problem and are taken off by this file's evaluator before NSGA-II sees the batch, so the
  * record files hold every evaluation's measures whatever process evaluated it.

@@ -1,5 +1,5 @@
 /* hillwalk — optimisation studies: NSGA-II over the parameters of any walker model file
- * (CH3-SPEC §3–§4, issue 11).
+ * (Endo 2012 §3.2: the objectives of Eq. 3.13–3.14, the fall treatment of Eq. 3.12).
  *
  * A study file (YAML, read with core/doc.h; every error "file:line: what is wrong, what was
  * expected") names a walker model, optional base parameters, the free parameters (params keys of

@@ -1,5 +1,5 @@
 /* hillwalk — one study evaluation: the walker with a parameter vector, its gait summary, the
- * objectives and the constraint violations (study/study.h; CH3-SPEC §4.2–§4.5). */
+ * objectives and the constraint violations (study/study.h; ARCHITECTURE.md, "The Chapter 3 study"). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

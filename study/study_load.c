@@ -30,7 +30,7 @@
  *                                            ± spread of each range; a parameter without start is
  *                                            drawn uniformly); the rest uniform in the bounds
  *   cot_band: [0.19, 0.28]                   human net metabolic COT band: the optimum is the best-R
- *                                            walker inside it (CH3-SPEC §4.8)
+ *                                            walker inside it (ARCHITECTURE.md, "The Chapter 3 study")
  * A parameter's name is a params key (model/walker.h, hw_walker_set_param); run.* and integrator.*
  * keys are not accepted (they change how a walker is simulated, not the walker). */
 #include <errno.h>

@@ -269,7 +269,7 @@ static void test_forward_inverse_round_trip(void **state)
         hw_kin_update(&s, q, qd, &k);
         assert_int_equal(hw_dyn_forward(&s, &k, tau, qdd, work), 0);
         hw_dyn_inverse(&s, &k, qdd, Q);
-        /* issue 2: 1e-9 relative to the size of τ (the solve loses ~cond(M)·ε ≈ 1e4·1e-16) */
+        /* 1e-9 relative to the size of τ (the solve loses ~cond(M)·ε ≈ 1e4·1e-16) */
         const double scale = maxabs(tau, s.nq);
         for (int i = 0; i < s.nq; i++)
             if (fabs(Q[i] - tau[i]) > 1e-9 * scale)

@@ -1,4 +1,4 @@
-/* Energy audit of a muscle-driven single-joint leg (issue 3): a pendulum (the shank about the knee)
+/* Energy audit of a muscle-driven single-joint leg: a pendulum (the shank about the knee)
  * driven by a Hill MTU (muscle/muscle.h: GH2010 quadratic tendon, f_l, f_v, PE; buffer elasticity
  * off) through a GH2010 cos-law moment arm with ρ = 0.7, plus a rotary SEC (muscle/sec.h) and a
  * viscous joint damper.  With E = ½Iω² + m g d (1 − cos θ) + E_SE + E_SEC,

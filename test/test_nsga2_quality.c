@@ -1,4 +1,4 @@
-/* NSGA-II quality on the ZDT and DTLZ2 benchmarks (issue 4): N = 100, 25 000 evaluations,
+/* NSGA-II quality on the ZDT and DTLZ2 benchmarks: N = 100, 25 000 evaluations,
  * eta_c = eta_m = 20, pc = 0.9, pm = 1/n; median hypervolume at reference (1, 1) over the seeds must
  * reach ZDT1 0.658, ZDT2 0.325, ZDT3 1.038, ZDT4 0.650, ZDT6 0.311, DTLZ2 (M = 2) 0.208.
  * HILLWALK_QUALITY=full (make check-quality): 31 seeds (as the reference results in

@@ -159,37 +159,9 @@ static void test_gh2010_walks_20s(void **state)
     /* HILLWALK_GH2010_HASH (hex) may replace the pin (e.g. checking a re-pin elsewhere) but cannot
      * switch the check off: 0 or a value that is not a whole hex number fails the test */
     const char *pin = getenv("HILLWALK_GH2010_HASH");
-    /* c670a72763fa9612: the published initial state (HAT 5 deg forward lean, foot flat, no ground
-     * sink; was 6 deg and 2 mm) and the init files' exact K_P = 1/(30 deg), theta_ref = 6 deg,
-     * k_lean = 2/100*180/pi (were 1.909, 0.1047 rad, 1.15) - a change of the model, not of the
-     * engine: 36710 steps, still 20 s, 35 steps (was 34), 17/17 strides with the expected sequence
-     * (was 16/16); speed 1.335013 -> 1.360253 m/s, stride 1.166 -> 1.144 s, COT 0.2198 -> 0.2194.
-     * Before that 63d8f905bf530ae4: energy columns coloured apart from the columns the energy rows depend on
-     * (each l_CE row declared on them), so the FD diagonal J_ee is the true 0 (walker-speed-muscle.md;
-     * changes the Newton matrix, not the model): 36149 steps, still 20 s, 34 steps, 16/16 strides
-     * with the expected sequence; speed 1.334844 -> 1.335013 m/s (1.3e-4 relative); vs 100x tighter
-     * speed 1.6e-4, step length 2.7e-5, COT 4.7e-6 relative; 21-start ensemble speed max 1.6e-3
-     * rms 6.7e-4, step length 1.6e-4, COT 9.9e-5.
-     * Before that ff6fa62bc9b9f08e: Hill laws, Minetti rate and GH2010 moment arms with precomputed
-     * reciprocals (hw_hill_derivs_pre, hw_metab_rate_pre, hw_geom_arms_from_dl_pre;
-     * walker-speed-muscle.md; rounding-level): 36209 steps, still 20 s, 34 steps, 16/16 strides with
-     * the expected sequence; speed 1.334715 -> 1.334844 m/s (9.7e-5 relative); vs 100x tighter
-     * speed 3.7e-5, step length 7.0e-6, COT 1.9e-5 relative; 21-start ensemble speed max 4.7e-3
-     * rms 1.3e-3 (before 1.4e-3 / 5.6e-4; 61 starts: 4.7e-3 / 8.5e-4 vs 4.0e-3 / 7.9e-4 before).
-     * Before that 7dffd3f40dc4d70f: KLU Newton systems by static elimination + dense core (cfg.static_elim,
-     * walker-speed-driver.md; rounding-level: another pivot order): 36091 steps, still 20 s, 34
-     * steps, 16/16 strides with the expected sequence; speed 1.335418 -> 1.334715 m/s (5.3e-4
-     * relative, inside the 4.7e-4..5.8e-4 convergence error); vs 100x tighter speed 5.5e-5, step
-     * length 8.7e-6, COT 1.4e-5 relative.
-     * Before that 5f1cfc34c7352352: GH2010 muscle geometry by angle addition (hw_geom_length_cs; rounding-level,
-     * walker-speed-rhs.md): 36214 steps, still 20 s, 34 steps, 16/16 strides with the expected
-     * sequence; speed 1.335554 -> 1.335418 m/s (1.0e-4 relative); vs 100x tighter speed 4.7e-4,
-     * step length 6.5e-5, COT 2.7e-5 relative.
-     * Before that 87e1e789a260afc0: gh2010.yaml integrator max_order 3 (was 5; walker-speed.md: more accurate
-     * and 6 % fewer RHS calls): 36114 steps, still 20 s, 34 steps, 16/16 strides with the expected
-     * sequence; vs 100x tighter speed 5.8e-4, step length 9.2e-5, COT 1.6e-5 relative.
-     * Before that b0ac4006750102d1: gait events that change nothing the RHS reads no longer restart
-     * CVODE (HW_SIM_UNCHANGED). */
+    /* The pin: the published GH2010 walk (init files' values and initial state) at the default
+     * tolerances — 20 s, 35 steps, 17/17 strides with the expected sequence, 1.3603 m/s.  Re-pin
+     * only after checking that; the commit that re-pins says what changed and by how much. */
     unsigned long long expect = 0xc670a72763fa9612ull;
     if (pin) {
         char *end = NULL;

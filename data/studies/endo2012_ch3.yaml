@@ -6,7 +6,7 @@
 #
 # The thesis names the 27 (@88675: "10 spring constants, the hip ligament engagement angle, 12
 # Hill-type muscle control parameters, and four reference angles") but prints neither the list nor
-# any bound; the list and the bounds are the project spec's reading (CH3-SPEC §3).  Stiffness
+# any bound; the list and the bounds are our reading (ARCHITECTURE.md, "The Chapter 3 study").  Stiffness
 # bounds "/kg" are per kg of body mass (per_kg: true multiplies bounds and start by 81.9 kg).
 # Angles in the params are rad (world/generalised angles, see the model file): the HAT reference
 # lean θ̂ (forward +) is x0 = −θ̂ of hat_pd; the knee threshold θ_k (flexion) is ref = −θ_k.

@@ -1,6 +1,6 @@
 # hillwalk — an example study: eight reflex gains of the Geyer & Herr 2010 walker, each within ±20 %
 # of its published value, tuned by NSGA-II for net metabolic economy (Eq. 3.13) and human-like joint
-# angles (Eq. 3.14) at 1.2–1.35 m/s, the Chapter 3 objectives (CH3-SPEC §4).
+# angles (Eq. 3.14) at 1.2–1.35 m/s, the Chapter 3 objectives (ARCHITECTURE.md, "The Chapter 3 study").
 #
 #   hillwalk optimize --study data/studies/gh2010_reflex.yaml --out out/gh2010_reflex
 #   hillwalk optimize --study data/studies/gh2010_reflex.yaml --pop 8 --generations 2 --duration 5 \
@@ -34,7 +34,7 @@ speed_window: [1.2, 1.35]             # m/s; violation = distance of the mean sp
 
 # A run that ends before the duration is infeasible with violation base + scale / max(D + N,
 # min_progress): D = hip travel / leg length, N = touch-downs of both legs, so more progress is
-# less infeasible and every fall ranks below every walker (CH3-SPEC §4.2).
+# less infeasible and every fall ranks below every walker (ARCHITECTURE.md, "The Chapter 3 study").
 falls: {base: 10, scale: 10, min_progress: 0.1}
 
 population: 100
@@ -44,6 +44,7 @@ crossover: {probability: 0.9, eta: 15}   # SBX on the genes (parameters normalis
 mutation: {eta: 20}                   # polynomial; probability 1 / (number of parameters)
 seeding: {fraction: 0.1, spread: 0.05}   # 10 % of the first population at the starts (the first
                                       # exactly, the others within ±5 % of each range)
-# The optimum is the best-R walker whose net metabolic COT lies in the human band (CH3-SPEC §4.8:
-# the narrowest band holding the thesis's nine optima, consistent with "human 0.2").
+# The optimum is the best-R walker whose net metabolic COT lies in the human band (the narrowest band
+# holding the thesis's nine optima, consistent with "human 0.2"; ARCHITECTURE.md, "The Chapter 3
+# study").
 cot_band: [0.19, 0.28]
