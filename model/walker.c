@@ -291,7 +291,13 @@ int hw_walker_run(hw_walker *w)
     for (int i = 0; i < m->secs.n; i++) {
         hw_sec_state_init(&w->sec[i]);
         w->sec_e_max[i] = 0.0;
+        w->sec_w_pos[i] = 0.0;
+        w->sec_e_prev[i] = 0.0;
         w->sec_s_release[i] = NAN;
+    }
+    for (int i = 0; i < w->nm; i++) {
+        w->mus_metab[i] = 0.0;
+        w->mus_met_prev[i] = 0.0;
     }
     for (int i = 0; i < w->nm; i++) {
         const hw_muscle_def *md = &m->mus.m[i];

@@ -152,6 +152,15 @@ typedef struct hw_walker {
     hw_sec_state sec[HW_MAX_SECS];
     double sec_s_release[HW_MAX_SECS];
     double sec_e_max[HW_MAX_SECS];
+    /* Per-unit energetics over the run, accumulated at the output times (Table 3.7): each
+     * clutch's positive work on the skeleton (the sum of the decreases of its stored energy between
+     * consecutive output times while engaged; its stored energy at the previous output time in
+     * sec_e_prev), J; each muscle's metabolic energy, the trapezoid over the output times of its
+     * rate at the sample's a, l_CE and l_MTU with the stimulation of the latest right-hand side
+     * evaluation (so it sums to the exact quadrature `metab` only to the order of output_dt; the
+     * rate at the previous output time in mus_met_prev), J. */
+    double sec_w_pos[HW_MAX_SECS], sec_e_prev[HW_MAX_SECS];
+    double mus_metab[HW_MAX_MUSCLES], mus_met_prev[HW_MAX_MUSCLES];
     double t_nonfinite;          /* first t of a non-finite right-hand side, s (-1: none) */
     /* outcome */
     hw_walker_outcome outcome;

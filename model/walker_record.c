@@ -70,6 +70,7 @@ int hw_walker_record(double t, const double *y, void *user)
     for (int i = 0; i < w->nq; i++)
         ws->Qm[i] = 0.0;
     walker_geometry_at(w, ws, ws->kin.q);
+    double e_sec[HW_MAX_SECS] = {0}; /* stored energy of each engaged clutch now, J */
     for (int j = 0; j < m->secs.nj; j++) { /* as the RHS: junction lengths and torques */
         hw_junction_out jo;
         walker_junction_eval(w, j, ws->kin.q, y, &jo);
@@ -80,6 +81,8 @@ int hw_walker_record(double t, const double *y, void *user)
                                 ws->Qm);
         if (si >= 0 && w->sec[si].engaged) {
             const double e = 0.5 * m->secs.sec[si].k * jo.s_sec * jo.s_sec;
+            if (jo.s_sec > 0.0)
+                e_sec[si] = e;
             if (jo.s_sec > 0.0 && e > w->sec_e_max[si])
                 w->sec_e_max[si] = e;
         }
@@ -97,9 +100,35 @@ int hw_walker_record(double t, const double *y, void *user)
         double th[HW_SEC_MAX_JOINTS];
         hw_sec_out so;
         hw_sec_angles(&m->secs.sec[i], &m->skel, ws->kin.q, NULL, th, NULL);
-        if (hw_sec_eval(&m->secs.sec[i], &w->sec[i], th, NULL, &so) == 0 &&
-            so.energy > w->sec_e_max[i])
-            w->sec_e_max[i] = so.energy;
+        if (hw_sec_eval(&m->secs.sec[i], &w->sec[i], th, NULL, &so) == 0) {
+            if (m->secs.sec[i].junction < 0)
+                e_sec[i] = so.energy;
+            if (so.energy > w->sec_e_max[i])
+                w->sec_e_max[i] = so.energy;
+        }
+    }
+    for (int i = 0; i < m->secs.n; i++) { /* a clutch's positive work: its stored energy given back */
+        if (w->sec[i].engaged && w->sec_e_prev[i] > e_sec[i])
+            w->sec_w_pos[i] += w->sec_e_prev[i] - e_sec[i];
+        else if (!w->sec[i].engaged && w->sec_e_prev[i] > 0.0) /* released between the samples */
+            w->sec_w_pos[i] += w->sec_e_prev[i];
+        w->sec_e_prev[i] = w->sec[i].engaged ? e_sec[i] : 0.0;
+    }
+    /* each muscle's metabolic rate at this sample (a local Hill evaluation: the RHS caches are
+     * left as they are), integrated by the trapezoid rule over the output times */
+    const double dt_rec = w->nrec > 1 ? t - w->rec[w->nrec - 2].t : 0.0;
+    for (int i = 0; i < w->nm; i++) {
+        const hw_muscle_def *md = &m->mus.m[i];
+        hw_hill_out o;
+        double rate = 0.0;
+        if (hw_hill_derivs(&md->p, ws->lm[i], ws->S[i], y[w->off_a + i], y[w->off_l + i], &o) == 0) {
+            hw_metab_in in = hw_metab_in_from(&o, y[w->off_a + i], y[w->off_l + i]);
+            rate = hw_metab_rate(m->mus.metab, &md->p, &in);
+        }
+        if (!isfinite(rate))
+            rate = 0.0;
+        w->mus_metab[i] += 0.5 * dt_rec * (rate + w->mus_met_prev[i]);
+        w->mus_met_prev[i] = rate;
     }
     for (int i = 0; i < w->nm; i++)
         s->act[i] = y[w->off_a + i];
