@@ -14,7 +14,7 @@
 static const char USAGE[] =
     "hillwalk simulate [--model FILE] [--params FILE] [--duration S] [--out DIR]\n"
     "                         [--solver klu|dense] [--rtol R] [--atol A] [--ref FILE] [--quiet]\n"
-    "                         [--profile] [--live [--live-rate HZ] [--domain N] [--run-id ID]\n"
+    "                         [--profile] [--ch3] [--live [--live-rate HZ] [--domain N] [--run-id ID]\n"
     "                         [--live-wait S] [--live-linger S]]\n"
     "  --model FILE     walker model file (default DATA/models/gh2010.yaml)\n"
     "  --params FILE    parameter overrides (set: {name: value})\n"
@@ -27,6 +27,8 @@ static const char USAGE[] =
     "  --quiet          no progress and status lines on stderr (the summary still goes to stdout)\n"
     "  --profile        time the right-hand side, Jacobian, linear solver and events (summary.json\n"
     "                   \"profile_s\"; the timers cost a few per cent of the run)\n"
+    "  --ch3            also write the thesis's Chapter 3 tables (3.2-3.5, 3.7: CSV and markdown),\n"
+    "                   comparison.md beside the thesis and Figs 3-7 to 3-10 into --out\n"
     "  --live           publish the walk's state on DDS while it runs (best-effort: never waits\n"
     "                   for a reader) and its summary at the end (reliable, transient-local);\n"
     "                   watch with `hillwalk monitor`\n"
@@ -98,7 +100,8 @@ int hw_cmd_simulate(int argc, char **argv)
     const char *ref = hw_data_path("reference/winter1991_normal.csv", ref_buf, sizeof ref_buf);
     const char *solver = NULL;
     double duration = 0.0, rtol = 0.0, atol = 0.0;
-    int quiet = 0, profile = 0, live = 0;
+    int quiet = 0, profile = 0, live = 0, ch3 = 0;
+    char thesis_buf[4200];
     hw_live_config lc = hw_live_default_config();
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -121,6 +124,8 @@ int hw_cmd_simulate(int argc, char **argv)
             quiet = 1;
         else if (strcmp(a, "--profile") == 0)
             profile = 1;
+        else if (strcmp(a, "--ch3") == 0)
+            ch3 = 1;
         else if (strcmp(a, "--live") == 0)
             live = 1;
         else if (strcmp(a, "--run-id") == 0 && has)
@@ -174,7 +179,10 @@ int hw_cmd_simulate(int argc, char **argv)
     lc.model = model;
     hw_simulate_req rq = {model, params, ref, out, solver, duration, rtol, atol, profile, stdout,
                           quiet ? NULL : stderr, "hillwalk simulate", live_ready, live_attach,
-                          live_finished, &lh};
+                          live_finished, &lh,
+                          ch3 ? hw_data_path("endo2012", thesis_buf, sizeof thesis_buf) : NULL};
+    if (ch3 && !out)
+        return hw_cmd_usage_error("simulate", USAGE, "--ch3 writes into the run folder: give --out DIR");
     char err[1024] = "";
     int st = hw_simulate_run(&rq, NULL, err, sizeof err);
     hw_live_close(lh.lv);

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "gait/refdata.h"
+#include "report/ch3_out.h"
 #include "report/report.h"
 #include "report/simulate.h"
 #include "report/walker_figures.h"
@@ -114,6 +115,11 @@ int hw_simulate_run(const hw_simulate_req *rq, hw_gait_summary *g_out, char *err
     if (out) {
         if ((st = hw_walker_write_outputs(out, rq->model, rq->params, &w, g, err, n)) != 0)
             goto done;
+        if (rq->ch3_thesis_dir) {
+            const hw_ch3_input ci = {&w, g, rdp, rq->ref, rq->ch3_thesis_dir};
+            if ((st = hw_ch3_write(out, &ci, err, n)) != 0)
+                goto done;
+        }
         if (w.nrec < 2) {
             /* a run that ends at t = 0 (e.g. falls at once) has no time series to plot: its
              * summary.json and CSVs are its result */

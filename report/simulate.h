@@ -30,6 +30,9 @@ typedef struct hw_simulate_req {
     void (*attach)(void *ctx, hw_walker *w);
     int (*finished)(void *ctx, const hw_walker *w, const hw_gait_summary *g, char *err, size_t n);
     void *hook_ctx;
+    /* Chapter 3 outputs (report/ch3_out.h) in the run folder: the folder of the thesis tables
+     * (data/endo2012) or NULL (none written). */
+    const char *ch3_thesis_dir;
 } hw_simulate_req;
 
 /* Checks every input before the run (model, params, reference, out writable), runs, writes.

@@ -1,0 +1,43 @@
+/* hillwalk — the thesis's Chapter 3 outputs of a walker run folder (Endo 2012, §3.2): Tables 3.2
+ * (speed, step length, stride time), 3.3 (R of joint angles), 3.4 (R of joint torques), 3.5
+ * (metabolic and mechanical COT), 3.7 (per-unit energetics of the left leg) as CSV and markdown,
+ * comparison.md beside the thesis's participant-1 values, and Figs 3-7 (angles), 3-8 (state
+ * timeline with the seven events), 3-9 (torques), 3-10 (stance GRF); for a study folder Fig. 3-5
+ * (every walker of archive.csv on the R–COT plane).  Written for any walker model: a measure the
+ * model lacks (a machine, a clutch) is left out or marked, never invented. */
+#ifndef HW_REPORT_CH3_OUT_H
+#define HW_REPORT_CH3_OUT_H
+
+#include <stddef.h>
+
+#include "gait/gait.h"
+#include "gait/refdata.h"
+#include "model/walker.h"
+
+typedef struct hw_ch3_input {
+    const hw_walker *w;         /* the finished run */
+    const hw_gait_summary *g;   /* its summary (hw_gait_summarise_ref) */
+    const hw_refdata *ref;      /* the reference it was compared with, or NULL */
+    const char *ref_path;       /* its file (named in comparison.md), or NULL */
+    const char *thesis_dir;     /* folder of the thesis tables (data/endo2012): table3_*.csv */
+} hw_ch3_input;
+
+/* table3_2.csv/.md, table3_3, table3_4, table3_5, table3_7, comparison.md, fig3_7_angles.svg,
+ * fig3_8_states.svg, fig3_9_torques.svg, fig3_10_grf.svg into the existing folder dir.  A run
+ * without a complete stride gets its tables with "no complete stride" for the stride measures and
+ * no gait-cycle figures.  Returns 0 or a negative status with the message in err. */
+int hw_ch3_write(const char *dir, const hw_ch3_input *in, char *err, size_t n);
+
+/* One walker on the R–COT plane (a point of Fig. 3-5). */
+typedef struct hw_ch3_point {
+    double R, cot;
+} hw_ch3_point;
+
+/* fig3_5_walkers.svg (and fig3_5_walkers.csv: the points plotted) in dir: every row of archive_csv
+ * (columns R_mean and cot_metab, by header) with both finite, the human COT band [cot_lo, cot_hi],
+ * the optimum and the GH2010 walker (either point NaN: left out).  Returns 0 or a negative status
+ * ("archive.csv:LINE: ..." for a malformed file). */
+int hw_ch3_fig3_5(const char *dir, const char *archive_csv, double cot_lo, double cot_hi,
+                  hw_ch3_point optimum, hw_ch3_point gh2010, char *err, size_t n);
+
+#endif
