@@ -1,12 +1,14 @@
 /* hillwalk optimize — an NSGA-II study over walker model parameters (study/study.h): the study
  * file's settings, some overridden by options; the result files in --out; the optimum simulated
  * again into --out/optimal/ by the `simulate` code path (report/simulate.h). */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "apps/cmds.h"
+#include "report/ch3_out.h"
 #include "report/simulate.h"
 #include "report/study_out.h"
 #include "study/study.h"
@@ -109,7 +111,7 @@ int hw_cmd_optimize(int argc, char **argv)
     typedef struct state {
         hw_study s;
         hw_study_run_result res;
-        hw_gait_summary g;
+        hw_gait_summary g, gh; /* the optimum's gait, the GH2010 walker's (Fig. 3-5) */
     } state;
     state *st = calloc(1, sizeof *st);
     if (!st) {
@@ -156,19 +158,39 @@ int hw_cmd_optimize(int argc, char **argv)
         fprintf(stderr, "hillwalk optimize: %s\n", err);
         goto done;
     }
-    char path[4096], opt_dir[4096], params[4096];
+    char path[4096], opt_dir[4096], params[4096], thesis[4200], gh_model[4200];
+    hw_data_path("endo2012", thesis, sizeof thesis);
     if (res->have_optimal) {
         snprintf(opt_dir, sizeof opt_dir, "%s/optimal", out);
         snprintf(params, sizeof params, "%s/optimal.yaml", out);
         hw_simulate_req rq = {s->model, params, s->ref, opt_dir, NULL, 0.0, 0.0, 0.0, 0,
                               quiet ? NULL : stdout, NULL, "hillwalk optimize", NULL, NULL, NULL,
-                              NULL};
+                              NULL, thesis};
         if (!quiet)
             printf("optimum (generation %d, evaluation %d; COT %s the band [%g, %g]), simulated "
                    "again into %s:\n", res->optimal_generation, res->optimal_index,
                    res->optimal_in_band ? "inside" : "OUTSIDE", s->cot_lo, s->cot_hi, opt_dir);
         if (hw_simulate_run(&rq, &st->g, err, sizeof err) != 0) {
             fprintf(stderr, "hillwalk optimize: the optimum's run: %s\n", err);
+            goto done;
+        }
+    }
+    {
+        /* Fig. 3-5: every walker, the optimum and the GH2010 walker measured by the same code (its
+         * model file's duration, the study's reference) */
+        hw_simulate_req gq = {hw_data_path("models/gh2010.yaml", gh_model, sizeof gh_model), NULL, s->ref,
+                              NULL, NULL, 0.0, 0.0, 0.0, 0, NULL, NULL, "hillwalk optimize", NULL, NULL,
+                              NULL, NULL, NULL};
+        hw_ch3_point opt = {NAN, NAN}, gh = {NAN, NAN};
+        if (res->have_optimal)
+            opt = (hw_ch3_point){st->g.R_angle_mean, st->g.cot_metab};
+        if (hw_simulate_run(&gq, &st->gh, err, sizeof err) == 0)
+            gh = (hw_ch3_point){st->gh.R_angle_mean, st->gh.cot_metab};
+        else
+            fprintf(stderr, "hillwalk optimize: warning: the GH2010 walker for Fig. 3-5: %s\n", err);
+        snprintf(path, sizeof path, "%s/archive.csv", out);
+        if (hw_ch3_fig3_5(out, path, s->cot_lo, s->cot_hi, opt, gh, err, sizeof err) != 0) {
+            fprintf(stderr, "hillwalk optimize: Fig. 3-5: %s\n", err);
             goto done;
         }
     }
