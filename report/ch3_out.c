@@ -405,7 +405,8 @@ int hw_ch3_write(const char *dir, const hw_ch3_input *in, char *err, size_t n)
         if ((st = write_table(dir, tab ? "table3_4" : "table3_3",
                               tab ? "Table 3.4: R of the joint torques" : "Table 3.3: R of the joint angles",
                               tab ? "Pearson R of the mean internal joint moment over the gait cycle against "
-                                    "the reference (summary.json R_*_moment)."
+                                    "the reference (summary.json R_*_moment); the thesis's printed hip SD 0.10 "
+                                    "computes to 0.18 from its nine values."
                                   : "Pearson R of the mean joint angle over the gait cycle against the "
                                     "reference (summary.json R_*_angle).",
                               r, 3, cmp, err, n)) != 0)
