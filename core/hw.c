@@ -195,3 +195,13 @@ void hw_text_sanitize(char *s)
         }
     }
 }
+
+FILE *hw_open_in_dir(const char *dir, const char *name, char *err, size_t n)
+{
+    char path[4096];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "w");
+    if (!f)
+        hw_errorf(err, n, HW_ERR_IO, "cannot write %s (%s)", path, strerror(errno));
+    return f;
+}

@@ -58,6 +58,9 @@ int hw_errorf(char *err, size_t n, int status, const char *fmt, ...)
  * than HW_INPUT_MAX bytes (16 MiB: the largest shipped input is under 100 kB). */
 #define HW_INPUT_MAX ((size_t)16 << 20)
 
+/* Open dir/name for writing ("w"): the stream, or NULL with "cannot write dir/name (reason)" in
+ * err (HW_ERR_IO).  For the writers of a run folder. */
+FILE *hw_open_in_dir(const char *dir, const char *name, char *err, size_t n);
 /* Open `path` for reading if it is a regular file of at most `max` bytes (0: HW_INPUT_MAX); `what`
  * names the file's role in messages ("model file", "reference data file").  NULL and a message
  * "<path>: <what>: is a directory|not a regular file|N bytes, more than the limit" on refusal. */

@@ -159,16 +159,6 @@ const hw_walker_sample *hw_ch3_sample_at(const hw_walker *w, double t)
     return fabs(w->rec[hi].t - t) < fabs(w->rec[lo].t - t) ? &w->rec[hi] : &w->rec[lo];
 }
 
-static FILE *open_out(const char *dir, const char *name, char *err, size_t n)
-{
-    char path[4096];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    FILE *f = fopen(path, "w");
-    if (!f)
-        hw_errorf(err, n, HW_ERR_IO, "cannot write %s", path);
-    return f;
-}
-
 /* "%.10g" or "nan" for CSV; "%.3f" or the dash for markdown. */
 static void csv_num(FILE *f, double v) { fprintf(f, isfinite(v) ? ",%.10g" : ",nan", v); }
 static void md_num(FILE *f, double v, const char *fmt)
@@ -196,7 +186,7 @@ static int write_table(const char *dir, const char *base, const char *title, con
 {
     char name[128];
     snprintf(name, sizeof name, "%s.csv", base);
-    FILE *f = open_out(dir, name, err, n);
+    FILE *f = hw_open_in_dir(dir, name, err, n);
     if (!f)
         return HW_ERR_IO;
     fprintf(f, "# %s\nquantity,unit,model,model_sd,thesis_p1,thesis_9_participants,human,note\n", title);
@@ -210,7 +200,7 @@ static int write_table(const char *dir, const char *base, const char *title, con
     if (fclose(f) != 0)
         return hw_errorf(err, n, HW_ERR_IO, "cannot write %s/%s", dir, name);
     snprintf(name, sizeof name, "%s.md", base);
-    FILE *outs[2] = {open_out(dir, name, err, n), cmp};
+    FILE *outs[2] = {hw_open_in_dir(dir, name, err, n), cmp};
     if (!outs[0])
         return HW_ERR_IO;
     for (int o = 0; o < 2; o++) {
@@ -267,8 +257,8 @@ static int table3_7(const char *dir, const hw_ch3_input *in, FILE *cmp, char *er
     const hw_walker_model *m = w->m;
     const hw_gait_summary *g = in->g;
     const double mgd = m->mass * m->skel.gravity * g->distance;
-    FILE *f = open_out(dir, "table3_7.csv", err, n);
-    FILE *md = f ? open_out(dir, "table3_7.md", err, n) : NULL;
+    FILE *f = hw_open_in_dir(dir, "table3_7.csv", err, n);
+    FILE *md = f ? hw_open_in_dir(dir, "table3_7.md", err, n) : NULL;
     if (!md) {
         if (f)
             fclose(f);
@@ -348,7 +338,7 @@ int hw_ch3_write(const char *dir, const hw_ch3_input *in, char *err, size_t n)
     int st = hw_ch3_stride_sd(w, g, ssd);
     if (st)
         return hw_errorf(err, n, st, "Chapter 3 tables: out of memory");
-    FILE *cmp = open_out(dir, "comparison.md", err, n);
+    FILE *cmp = hw_open_in_dir(dir, "comparison.md", err, n);
     if (!cmp)
         return HW_ERR_IO;
     char refname[64];

@@ -12,16 +12,6 @@
 #include "report/json.h"
 #include "report/plot.h"
 
-static FILE *open_out(const char *dir, const char *name, char *err, size_t n)
-{
-    char path[4096];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    FILE *f = fopen(path, "w");
-    if (!f)
-        hw_errorf(err, n, HW_ERR_IO, "cannot write %s (%s)", path, strerror(errno));
-    return f;
-}
-
 static const char *kind_name(hw_clamped_kind k)
 {
     return k == HW_CLAMPED_SEC ? "sec" : k == HW_CLAMPED_SEA ? "sea" : "ligament";
@@ -322,7 +312,7 @@ static int write_fig28(const char *dir, const hw_clamped_model *m, const hw_clam
 static int write_curves(const char *dir, const hw_clamped_model *m, const hw_clamped_input *in,
                         const hw_clamped_result *r, char *err, size_t n)
 {
-    FILE *f = open_out(dir, "curves.csv", err, n);
+    FILE *f = hw_open_in_dir(dir, "curves.csv", err, n);
     if (!f)
         return HW_ERR_IO;
     fprintf(f, "# hillwalk fit: gait-cycle curves (one leg unless noted). Angles deg (flexion/"
@@ -345,7 +335,7 @@ static int write_curves(const char *dir, const hw_clamped_model *m, const hw_cla
     }
     if (fclose(f) != 0)
         return hw_errorf(err, n, HW_ERR_IO, "cannot write %s/curves.csv", dir);
-    f = open_out(dir, "units.csv", err, n);
+    f = hw_open_in_dir(dir, "units.csv", err, n);
     if (!f)
         return HW_ERR_IO;
     fprintf(f, "# per-unit curves: F force (N or N m), s stretch (m or rad), E spring energy (J), "
@@ -374,7 +364,7 @@ static int write_summary(const char *dir, const hw_clamped_run *o, const hw_clam
                          const hw_refdata *ref, const hw_clamped_result *r,
                          const hw_clamped_fit_info *info, char *err, size_t n)
 {
-    FILE *f = open_out(dir, "summary.json", err, n);
+    FILE *f = hw_open_in_dir(dir, "summary.json", err, n);
     if (!f)
         return HW_ERR_IO;
     const double MgL = in->mass * 9.81 * in->leg_length;
@@ -655,8 +645,8 @@ int hw_clamped_write_comparison(const char *dir, const hw_clamped_run *o, const 
         "from the choice of the spring constants",
         "energy released by all springs of one leg (SECs, SEA springs, ligament, Achilles); which "
         "springs the thesis counted is not stated"};
-    FILE *f = open_out(dir, "comparison.csv", err, n);
-    FILE *g = f ? open_out(dir, "comparison.md", err, n) : NULL;
+    FILE *f = hw_open_in_dir(dir, "comparison.csv", err, n);
+    FILE *g = f ? hw_open_in_dir(dir, "comparison.md", err, n) : NULL;
     if (!f || !g) {
         if (f)
             fclose(f);
@@ -737,8 +727,8 @@ int hw_clamped_table22_begin(hw_clamped_table22 *t, const char *dir, const hw_cl
                              char *err, size_t n)
 {
     t->run = run;
-    t->csv = open_out(dir, "table2_2.csv", err, n);
-    t->md = t->csv ? open_out(dir, "table2_2.md", err, n) : NULL;
+    t->csv = hw_open_in_dir(dir, "table2_2.csv", err, n);
+    t->md = t->csv ? hw_open_in_dir(dir, "table2_2.md", err, n) : NULL;
     if (!t->csv || !t->md) {
         if (t->csv)
             fclose(t->csv);

@@ -46,16 +46,6 @@ static void mean_sd(const double *v, int n, double *mean, double *sd)
     *sd = k > 1 ? sqrt(q / (k - 1)) : (double)NAN;
 }
 
-static FILE *open_in(const char *dir, const char *name, char *err, size_t n)
-{
-    char path[4096];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    FILE *f = fopen(path, "w");
-    if (!f)
-        hw_errorf(err, n, HW_ERR_IO, "cannot write %s (%s)", path, strerror(errno));
-    return f;
-}
-
 static int close_both(FILE *f, FILE *g, const char *dir, const char *what, char *err, size_t n)
 {
     int bad = 0;
@@ -82,8 +72,8 @@ static int decimals(int col)
 static int write_table21(const char *dir, const hw_clamped_run *run, const hw_clamped_cohort *c,
                          char *err, size_t n)
 {
-    FILE *f = open_in(dir, "comparison.csv", err, n);
-    FILE *g = f ? open_in(dir, "comparison.md", err, n) : NULL;
+    FILE *f = hw_open_in_dir(dir, "comparison.csv", err, n);
+    FILE *g = f ? hw_open_in_dir(dir, "comparison.md", err, n) : NULL;
     if (!f || !g) {
         close_both(f, g, dir, "comparison", err, n);
         return HW_ERR_IO;
@@ -196,8 +186,8 @@ static int write_fig_all(const char *dir, const hw_clamped_cohort *c, char *err,
 static int write_table22(const char *dir, const hw_clamped_run *run, const hw_clamped_cohort *c,
                          char *err, size_t n)
 {
-    FILE *f = open_in(dir, "table2_2.csv", err, n);
-    FILE *g = f ? open_in(dir, "table2_2.md", err, n) : NULL;
+    FILE *f = hw_open_in_dir(dir, "table2_2.csv", err, n);
+    FILE *g = f ? hw_open_in_dir(dir, "table2_2.md", err, n) : NULL;
     if (!f || !g) {
         close_both(f, g, dir, "table2_2", err, n);
         return HW_ERR_IO;
@@ -260,8 +250,8 @@ static int write_table22(const char *dir, const hw_clamped_run *run, const hw_cl
 static int write_tableC1(const char *dir, const hw_clamped_run *run, const hw_clamped_cohort *c,
                          char *err, size_t n)
 {
-    FILE *f = open_in(dir, "tableC_1.csv", err, n);
-    FILE *g = f ? open_in(dir, "tableC_1.md", err, n) : NULL;
+    FILE *f = hw_open_in_dir(dir, "tableC_1.csv", err, n);
+    FILE *g = f ? hw_open_in_dir(dir, "tableC_1.md", err, n) : NULL;
     if (!f || !g) {
         close_both(f, g, dir, "tableC_1", err, n);
         return HW_ERR_IO;
