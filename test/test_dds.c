@@ -44,22 +44,7 @@ static void sleep_ms(int ms)
 /* Start `hillwalk args...` (NULL-terminated) with stdout and stderr to `log`; the pid or -1. */
 static pid_t spawn(const char *log, const char *const *args)
 {
-    pid_t pid = fork();
-    if (pid != 0)
-        return pid;
-    int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd < 0)
-        _exit(127);
-    dup2(fd, 1);
-    dup2(fd, 2);
-    const char *argv[32];
-    int k = 0;
-    argv[k++] = hwt_hillwalk();
-    for (int i = 0; args[i] && k < 31; i++)
-        argv[k++] = args[i];
-    argv[k] = NULL;
-    execv(argv[0], (char *const *)argv);
-    _exit(127);
+    return (pid_t)hwt_spawn_logged(log, args);
 }
 
 /* Wait up to `timeout` s for pid to exit; past it kill it (SIGKILL) and reap it.  The exit status,

@@ -50,22 +50,7 @@ static pid_t start(farm_fixture *f, const char *log, const char *const *args)
 {
     char path[512];
     snprintf(path, sizeof path, "%s/%s", f->dir, log);
-    pid_t pid = fork();
-    if (pid == 0) {
-        int fd = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (fd < 0)
-            _exit(127);
-        dup2(fd, 1);
-        dup2(fd, 2);
-        const char *argv[40];
-        int k = 0;
-        argv[k++] = hwt_hillwalk();
-        for (int i = 0; args[i] && k < 39; i++)
-            argv[k++] = args[i];
-        argv[k] = NULL;
-        execv(argv[0], (char *const *)argv);
-        _exit(127);
-    }
+    pid_t pid = (pid_t)hwt_spawn_logged(path, args);
     if (pid > 0 && f->np < MAXPROC)
         f->pid[f->np++] = pid;
     return pid;

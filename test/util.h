@@ -16,6 +16,9 @@ const char *hwt_hillwalk(void);
  * output go to out (NUL-terminated; the rest is read and dropped so the child never blocks).  Returns
  * the exit status, or −1 if the command could not be started or did not exit normally (a signal). */
 int hwt_run(const char *args, char *out, size_t n);
+/* Start `hillwalk args...` (args NULL-terminated, at most 38) in a child process with stdout and
+ * stderr to the file log (created); returns the child's pid (or -1), without waiting. */
+int hwt_spawn_logged(const char *log, const char *const *args);
 
 /* Create a fresh folder /tmp/hw_<tag>_XXXXXX (mkdtemp) and write its path to dir[n].  0 or −1. */
 int hwt_mkdtemp(char *dir, size_t n, const char *tag);

@@ -2,6 +2,7 @@
 #define _XOPEN_SOURCE 700 /* nftw */
 #include "test/util.h"
 
+#include <fcntl.h>
 #include <ftw.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -122,4 +123,24 @@ int hwt_count_in_file(const char *path, const char *needle, int *lines)
     if (lines)
         *lines = nl;
     return hits;
+}
+
+int hwt_spawn_logged(const char *log, const char *const *args)
+{
+    pid_t pid = fork();
+    if (pid != 0)
+        return (int)pid;
+    int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0)
+        _exit(127);
+    dup2(fd, 1);
+    dup2(fd, 2);
+    const char *argv[40];
+    int k = 0;
+    argv[k++] = hwt_hillwalk();
+    for (int i = 0; args[i] && k < 39; i++)
+        argv[k++] = args[i];
+    argv[k] = NULL;
+    execv(argv[0], (char *const *)argv);
+    _exit(127);
 }
