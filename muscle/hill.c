@@ -181,14 +181,7 @@ static int inputs_ok(double l_mtu, double stim, double a, double l_ce)
 double hw_hill_mtu_force(const hw_hill_params *p, double l_mtu, double a, double l_ce)
 {
     if (!inputs_ok(l_mtu, 0.0, a, l_ce)) return 0.0;
-    /* F_SE by the quotient (l_SE − l_slack)/l_slack/eps_ref rather than se_of_dl's product with
-     * inv_se: the two round differently, and the walker's force sensors (its feedback) read this
-     * value */
-    const double dl = (l_mtu - l_ce) - p->l_slack;
-    if (!(dl > 0)) return 0.0;
-    if (p->se_kind == HW_SE_LINEAR) return p->k_se * dl;
-    const double e = dl / p->l_slack / p->eps_ref;
-    return p->Fmax * e * e;
+    return se_of_dl(p, (l_mtu - l_ce) - p->l_slack); /* hw_hill_derivs: l_SE = l_mtu − l_ce */
 }
 
 int hw_hill_derivs(const hw_hill_params *p, double l_mtu, double stim, double a, double l_ce,

@@ -137,9 +137,10 @@ double hw_hill_se_length(const hw_hill_params *p, double F);
  * with finite values (zero forces). */
 int hw_hill_derivs(const hw_hill_params *p, double l_mtu, double stim, double a, double l_ce,
                    hw_hill_out *out);
-/* The MTU force F_SE (N) at (l_mtu, l_ce), without the rest of the state derivatives, or 0 where
- * hw_hill_derivs rejects its inputs (non-finite l_mtu, a or l_ce; l_ce <= 0).  For callers that need
- * the force only (sensors, records). */
+/* The MTU force F_SE (N) that hw_hill_derivs(p, l_mtu, stim, a, l_ce, out) puts in out->F_se for any
+ * finite stim, bit for bit, without the rest of the state derivatives: F_SE(l_mtu − l_ce), or 0
+ * where hw_hill_derivs rejects its inputs (non-finite l_mtu, a or l_ce; l_ce <= 0).  For callers that
+ * need the force only (sensors, records). */
 double hw_hill_mtu_force(const hw_hill_params *p, double l_mtu, double a, double l_ce);
 
 /* CE length (m) in static equilibrium (v_CE = 0) at activation a and MTU length l_mtu: solves

@@ -205,12 +205,10 @@ static void test_degenerate_inputs(void **state)
     assert_true(isfinite(o.dl_ce) && isfinite(o.F_se));
 }
 
-/* hw_hill_mtu_force is hw_hill_derivs' F_SE (the walker's record and force sensors rely on it): over
- * a grid of MTU lengths (slack to 2x eps_ref stretch), CE lengths on both flanks, activations
- * including 0 and < 0, several stimulations, and the rejected inputs (F = 0).  Linear SE law too.
- * The quadratic law is formed as a quotient there and as a product with 1/(l_slack·eps_ref) here:
- * 4 eps relative (the linear law bit for bit).  A version that subtracted in another order or
- * forgot the rejection would differ. */
+/* hw_hill_mtu_force is hw_hill_derivs' F_SE bit for bit (the walker's record and force sensors rely
+ * on it): over a grid of MTU lengths (slack to 2x eps_ref stretch), CE lengths on both flanks,
+ * activations including 0 and < 0, several stimulations, and the rejected inputs (F = 0).  Linear
+ * SE law too.  A version that subtracted in another order or forgot the rejection would differ. */
 static void test_mtu_force_matches_derivs(void **state)
 {
     (void)state;
@@ -228,9 +226,7 @@ static void test_mtu_force_matches_derivs(void **state)
                         hw_hill_out o;
                         hw_hill_derivs(&p, lm, stims[is], a, lce, &o);
                         const double F = hw_hill_mtu_force(&p, lm, a, lce);
-                        if (kind)
-                            assert_memory_equal(&F, &o.F_se, sizeof F);
-                        assert_true(fabs(F - o.F_se) <= 4 * 2.220446049250313e-16 * F);
+                        assert_memory_equal(&F, &o.F_se, sizeof F);
                         nonzero += F > 0;
                     }
         assert_true(nonzero > 1000); /* the grid reaches taut tendons, not only slack ones */
