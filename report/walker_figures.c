@@ -417,12 +417,33 @@ static void seg_end(const hw_skeleton *s, const hw_kin *k, int b, int p, double 
 
 #define MAX_SEG 48
 
+/* The stick figure's segments: from (fb, fp) to (tb, tp), as hw_walker_stick_segments gives them. */
+typedef struct {
+    int n, fb[MAX_SEG], fp[MAX_SEG], tb[MAX_SEG], tp[MAX_SEG];
+} stick_segs;
+
+/* The recorded sample in force at time ti (the last with t <= ti; *r is the search's cursor, so
+ * increasing times scan the record once) and its segments' end points, 4 per segment into o. */
+static const hw_walker_sample *stick_pose(const hw_skeleton *sk, const stick_segs *g, const hw_walker *w,
+                                          double ti, int *r, double *o)
+{
+    while (*r + 1 < w->nrec && w->rec[*r + 1].t <= ti + 1e-12) (*r)++;
+    const hw_walker_sample *smp = &w->rec[*r];
+    hw_kin k;
+    hw_kin_update(sk, smp->q, smp->qd, &k);
+    for (int j = 0; j < g->n; j++) {
+        seg_end(sk, &k, g->fb[j], g->fp[j], o + 4 * j);
+        seg_end(sk, &k, g->tb[j], g->tp[j], o + 4 * j + 2);
+    }
+    return smp;
+}
+
 int hw_walker_stick_write(const char *dir, const hw_walker *w, char *err, size_t n)
 {
     const hw_walker_model *m = w->m;
     const hw_skeleton *sk = &m->skel;
-    int fb[MAX_SEG], fp[MAX_SEG], tb[MAX_SEG], tp[MAX_SEG];
-    int ns = hw_walker_stick_segments(sk, MAX_SEG, fb, fp, tb, tp);
+    stick_segs g;
+    int ns = g.n = hw_walker_stick_segments(sk, MAX_SEG, g.fb, g.fp, g.tb, g.tp);
     if (ns < 1) return hw_errorf(err, n, HW_ERR_INVALID, "stick figure: the skeleton gives %d segments", ns);
     double t0 = w->rec[0].t, t1 = w->rec[w->nrec - 1].t;
     double fps = ANIM_FPS;
@@ -436,19 +457,9 @@ int hw_walker_stick_write(const char *dir, const hw_walker *w, char *err, size_t
     int r = 0;
     for (int i = 0; i < nf; i++) {
         double ti = i == nf - 1 ? t1 : t0 + i / fps;
-        while (r + 1 < w->nrec && w->rec[r + 1].t <= ti + 1e-12) r++;
-        const hw_walker_sample *smp = &w->rec[r];
-        hw_kin k;
-        hw_kin_update(sk, smp->q, smp->qd, &k);
+        const hw_walker_sample *smp = stick_pose(sk, &g, w, ti, &r, seg + (size_t)i * (size_t)ns * 4);
         t[i] = t0 + (t1 - t0) * i / (nf - 1); /* evenly spaced: no keyTimes */
         fx[i] = smp->q[0];
-        for (int j = 0; j < ns; j++) {
-            double a[2], b[2];
-            seg_end(sk, &k, fb[j], fp[j], a);
-            seg_end(sk, &k, tb[j], tp[j], b);
-            double *o = seg + ((size_t)i * (size_t)ns + (size_t)j) * 4;
-            o[0] = a[0], o[1] = a[1], o[2] = b[0], o[3] = b[1];
-        }
         for (int l = 0; l < nlegs; l++) {
             double *o = force + ((size_t)i * (size_t)nlegs + (size_t)l) * 4;
             o[0] = isfinite(smp->cop[l]) ? smp->cop[l] : smp->q[0];
@@ -460,7 +471,7 @@ int hw_walker_stick_write(const char *dir, const hw_walker *w, char *err, size_t
     }
     const char *col[MAX_SEG];
     for (int j = 0; j < ns; j++) {
-        const char *bn = sk->body[tb[j]].name;
+        const char *bn = sk->body[g.tb[j]].name;
         size_t L = strlen(bn);
         int leg = -1;
         for (int l = 0; l < m->ctrl.nlegs; l++) {
@@ -499,8 +510,8 @@ static int stick_frames(const char *dir, const hw_walker *w, char *err, size_t n
 {
     const hw_walker_model *m = w->m;
     const hw_skeleton *sk = &m->skel;
-    int fb[MAX_SEG], fp[MAX_SEG], tb[MAX_SEG], tp[MAX_SEG];
-    int ns = hw_walker_stick_segments(sk, MAX_SEG, fb, fp, tb, tp);
+    stick_segs g;
+    int ns = g.n = hw_walker_stick_segments(sk, MAX_SEG, g.fb, g.fp, g.tb, g.tp);
     if (ns < 1) return hw_errorf(err, n, HW_ERR_INVALID, "stick frames: the skeleton gives %d segments", ns);
     double t_end = w->rec[w->nrec - 1].t, ta = fmax(w->rec[0].t, t_end - 1.2), tb_ = t_end;
     int leg = m->ctrl.nlegs > 1 ? 1 : 0, stance = m->ctrl.nmachines ? hw_ctrl_state_index(&m->ctrl, 0, "stance") : -1;
@@ -518,18 +529,10 @@ static int stick_frames(const char *dir, const hw_walker *w, char *err, size_t n
     int r = 0;
     for (int i = 0; i < NFRAMES; i++) {
         double ti = ta + (tb_ - ta) * i / NFRAMES;
-        while (r + 1 < w->nrec && w->rec[r + 1].t <= ti + 1e-12) r++;
-        const hw_walker_sample *smp = &w->rec[r];
-        hw_kin k;
-        hw_kin_update(sk, smp->q, smp->qd, &k);
+        const hw_walker_sample *smp = stick_pose(sk, &g, w, ti, &r, seg + (size_t)i * (size_t)ns * 4);
         ox[i] = smp->q[0];
         for (int j = 0; j < ns; j++) {
-            double a[2], b[2];
-            seg_end(sk, &k, fb[j], fp[j], a);
-            seg_end(sk, &k, tb[j], tp[j], b);
-            double *o = seg + ((size_t)i * (size_t)ns + (size_t)j) * 4;
-            o[0] = a[0], o[1] = a[1], o[2] = b[0], o[3] = b[1];
-            const char *bn = sk->body[tb[j]].name;
+            const char *bn = sk->body[g.tb[j]].name;
             size_t L = strlen(bn);
             col[i * ns + j] = L > 2 && bn[L - 2] == '_' ? (bn[L - 1] == 'r' ? "#d62728" : bn[L - 1] == 'l' ? "#1f77b4" : NULL) : NULL;
         }

@@ -386,18 +386,6 @@ static void test_hex_format(void **state)
     }
 }
 
-/* Generation in the checkpoint at path, -1 if none. */
-static int ckpt_gen(const char *path)
-{
-    char *s = hwt_read_file(path, NULL);
-    if (s == NULL)
-        return -1;
-    const char *g = strstr(s, "\ngeneration ");
-    int gen = g ? atoi(g + 12) : -1;
-    free(s);
-    return gen;
-}
-
 /* checkpoint_every 3 over 10 generations writes after 0, 3, 6, 9 and 10 (the last); checkpoint_seconds
  * far in the future writes after 0 and the last only. */
 static void test_checkpoint_schedule(void **state)
@@ -426,7 +414,7 @@ static void test_checkpoint_schedule(void **state)
         int seen[11];
         for (int gen = 0; gen <= 10; gen++) {
             assert_int_equal(hw_nsga2_step(r, &ev, err, sizeof err), 0);
-            seen[gen] = ckpt_gen(path);
+            seen[gen] = hwt_checkpoint_generation(path);
         }
         assert_true(hw_nsga2_done(r));
         const int want[2][11] = {{0, 0, 0, 3, 3, 3, 6, 6, 6, 9, 10}, {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 10}};

@@ -162,18 +162,6 @@ static void test_refusals(void **state)
     assert_int_equal(hwt_rmtree(dir), 0);
 }
 
-/* Generation number in dir/checkpoint.txt, -1 if none (the file is replaced atomically). */
-static int ckpt_generation(const char *dir)
-{
-    char *s = slurp(dir, "checkpoint.txt");
-    if (s == NULL)
-        return -1;
-    const char *g = strstr(s, "\ngeneration ");
-    int gen = g ? atoi(g + 12) : -1;
-    free(s);
-    return gen;
-}
-
 static void same_file(const char *a, const char *b, const char *name)
 {
     char *x = slurp(a, name), *y = slurp(b, name);
@@ -195,32 +183,13 @@ static void test_kill_and_resume(void **state)
     snprintf(args, sizeof args, "%s --workers 1 --out %s", common, a);
     assert_int_equal(run(args, out, sizeof out), 0);
 
-    pid_t pid = fork();
-    assert_true(pid >= 0);
-    if (pid == 0) {
-        int devnull = open("/dev/null", O_WRONLY);
-        dup2(devnull, 1);
-        dup2(devnull, 2);
-        execl(hwt_hillwalk(), "hillwalk", "nsga2", "--problem", "ZDT1", "--pop", "20", "--generations", "40", "--seed",
-              "7", "--eval-delay-ms", "2", "--quiet", "--workers", "2", "--checkpoint-every", "1", "--out", b,
-              (char *)NULL);
-        _exit(127);
-    }
     /* kill once a few generations are checkpointed: it is then evaluating the next one (20
      * evaluations of 2 ms on 2 workers take ~20 ms, writing the checkpoint well under that) */
-    struct timespec nap = {0, 2000000};
-    int gen = -1;
-    for (int k = 0; k < 10000 && gen < 5; k++) {
-        nanosleep(&nap, NULL);
-        gen = ckpt_generation(b);
-    }
-    assert_true(gen >= 5);
-    assert_int_equal(kill(pid, SIGKILL), 0);
-    int ws;
-    assert_int_equal(waitpid(pid, &ws, 0), pid);
-    assert_true(WIFSIGNALED(ws) && WTERMSIG(ws) == SIGKILL);
+    const char *argv[] = {"nsga2", "--problem", "ZDT1", "--pop", "20", "--generations", "40", "--seed", "7",
+                          "--eval-delay-ms", "2", "--quiet", "--workers", "2", "--checkpoint-every", "1",
+                          "--out", b, NULL};
+    int killed_at = hwt_kill_after_checkpoint(argv, b, 5, 2, 10000);
     assert_false(file_exists(b, "front.csv")); /* it had not finished */
-    int killed_at = ckpt_generation(b);
     assert_true(killed_at >= 5 && killed_at < 40);
     printf("# killed after checkpoint of generation %d; resuming\n", killed_at);
 

@@ -203,47 +203,16 @@ static void test_workers_identical(void **state)
     same_files(f->ref_out, d2);
 }
 
-static int ckpt_generation(const char *dir)
-{
-    char *s = slurp(dir, "checkpoint.txt");
-    if (!s)
-        return -1;
-    const char *g = strstr(s, "\ngeneration ");
-    int gen = g ? atoi(g + 12) : -1;
-    free(s);
-    return gen;
-}
-
 static void test_kill_and_resume(void **state)
 {
     fixture *f = *state;
     char d[512], args[2048], out[16384];
     snprintf(d, sizeof d, "%s/killed", f->dir);
     assert_int_equal(mkdir(d, 0755), 0);
-    pid_t pid = fork();
-    assert_true(pid >= 0);
-    if (pid == 0) {
-        int devnull = open("/dev/null", O_WRONLY);
-        dup2(devnull, 1);
-        dup2(devnull, 2);
-        execl(hwt_hillwalk(), "hillwalk", "optimize", "--study", f->study, "--workers", "0",
-              "--out", d, (char *)NULL);
-        _exit(127);
-    }
     /* kill as soon as generation 0 is checkpointed: it is then evaluating generation 1 (8 serial
      * walks of 3 s, ~0.3 s; the checkpoint takes well under a millisecond) */
-    struct timespec nap = {0, 1000000};
-    int gen = -1;
-    for (int k = 0; k < 60000 && gen < 0; k++) {
-        nanosleep(&nap, NULL);
-        gen = ckpt_generation(d);
-    }
-    assert_true(gen >= 0);
-    assert_int_equal(kill(pid, SIGKILL), 0);
-    int ws;
-    assert_int_equal(waitpid(pid, &ws, 0), pid);
-    assert_true(WIFSIGNALED(ws) && WTERMSIG(ws) == SIGKILL);
-    int killed_at = ckpt_generation(d);
+    const char *argv[] = {"optimize", "--study", f->study, "--workers", "0", "--out", d, NULL};
+    int killed_at = hwt_kill_after_checkpoint(argv, d, 0, 1, 60000);
     assert_true(killed_at >= 0 && killed_at < 2);
     assert_false(file_exists(d, "front.csv")); /* it had not finished */
     printf("# killed after the checkpoint of generation %d; resuming\n", killed_at);

@@ -19,6 +19,15 @@ int hwt_run(const char *args, char *out, size_t n);
 /* Start `hillwalk args...` (args NULL-terminated, at most 38) in a child process with stdout and
  * stderr to the file log (created); returns the child's pid (or -1), without waiting. */
 int hwt_spawn_logged(const char *log, const char *const *args);
+/* Generation number recorded in the checkpoint file at path (its "generation N" line), -1 if the
+ * file is absent or has none.  Checkpoints are replaced atomically: a reader never sees half of one. */
+int hwt_checkpoint_generation(const char *path);
+/* Start `hillwalk args...` (output discarded), wait until dir/checkpoint.txt records generation
+ * min_gen or later (polling every nap_ms, at most max_naps times), then SIGKILL it and reap it.
+ * Returns the generation of the checkpoint it left, or -1 if it never reached min_gen, exited by
+ * itself or was not killed by the signal (the child is killed and reaped in every case). */
+int hwt_kill_after_checkpoint(const char *const *args, const char *dir, int min_gen, int nap_ms,
+                              int max_naps);
 
 /* Create a fresh folder /tmp/hw_<tag>_XXXXXX (mkdtemp) and write its path to dir[n].  0 or −1. */
 int hwt_mkdtemp(char *dir, size_t n, const char *tag);

@@ -3,10 +3,12 @@
 #include "test/util.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <ftw.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -143,4 +145,39 @@ int hwt_spawn_logged(const char *log, const char *const *args)
     argv[k] = NULL;
     execv(argv[0], (char *const *)argv);
     _exit(127);
+}
+
+int hwt_checkpoint_generation(const char *path)
+{
+    char *s = hwt_read_file(path, NULL);
+    if (s == NULL)
+        return -1;
+    const char *g = strstr(s, "\ngeneration ");
+    int gen = g ? atoi(g + 12) : -1;
+    free(s);
+    return gen;
+}
+
+int hwt_kill_after_checkpoint(const char *const *args, const char *dir, int min_gen, int nap_ms,
+                              int max_naps)
+{
+    pid_t pid = (pid_t)hwt_spawn_logged("/dev/null", args);
+    if (pid < 0)
+        return -1;
+    char path[1024];
+    snprintf(path, sizeof path, "%s/checkpoint.txt", dir);
+    struct timespec nap = {nap_ms / 1000, (long)(nap_ms % 1000) * 1000000L};
+    int gen = -1, ws = 0;
+    for (int k = 0; k < max_naps && gen < min_gen; k++) {
+        if (waitpid(pid, &ws, WNOHANG) == pid)
+            return -1; /* it ended before it could be killed */
+        nanosleep(&nap, NULL);
+        gen = hwt_checkpoint_generation(path);
+    }
+    int sent = kill(pid, SIGKILL);
+    if (waitpid(pid, &ws, 0) != pid || sent != 0 || gen < min_gen)
+        return -1;
+    if (!WIFSIGNALED(ws) || WTERMSIG(ws) != SIGKILL)
+        return -1;
+    return hwt_checkpoint_generation(path);
 }
