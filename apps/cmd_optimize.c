@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "apps/cmds.h"
+#include "gait/refdata.h"
 #include "report/ch3_out.h"
 #include "report/simulate.h"
 #include "report/study_out.h"
@@ -17,7 +18,7 @@
 static const char USAGE[] =
     "hillwalk optimize --study FILE --out DIR [--pop N] [--generations G] [--seed S]\n"
     "                         [--workers W|auto] [--ref FILE] [--duration S] [--timeout SEC]\n"
-    "                         [--resume] [--force] [--progress | --quiet]\n"
+    "                         [--participant N|all] [--resume] [--force] [--progress | --quiet]\n"
     "  --study FILE     study file (format: study/study_load.c; example\n"
     "                   data/studies/gh2010_reflex.yaml)\n"
     "  --out DIR        result folder: front.csv, archive.csv (every walker), evaluations.csv,\n"
@@ -32,6 +33,12 @@ static const char USAGE[] =
     "                   DATA/reference/winter1991_normal.csv)\n"
     "  --duration S     simulated time per walk, s (default: the study's, else the model's)\n"
     "  --timeout SEC    kill an evaluation after SEC s of wall clock (it counts as failed)\n"
+    "  --participant N|all  scale the study's model (one with an anthropometry: section) to\n"
+    "                   participant N of DATA/participants.csv (thesis Table A.1; per_kg bounds\n"
+    "                   follow the mass); all: the nine studies one after another, each in\n"
+    "                   DIR/pN, then DIR/table3_2..3_6 (.csv, .md) and comparison.md: mean +- SD\n"
+    "                   over the participants beside the thesis.  With --resume a participant\n"
+    "                   whose study finished is not run again\n"
     "  --resume         continue the study checkpointed in DIR (same study, model, params,\n"
     "                   reference, sizes, seed and budget, else refused)\n"
     "  --force          start afresh in a DIR that holds another run's checkpoint\n"
@@ -44,69 +51,19 @@ static const char USAGE[] =
     "  model, params or reference file, with file:line; a refused --resume or overwrite; an\n"
     "  unwritable DIR); 2 usage error\n";
 
-int hw_cmd_optimize(int argc, char **argv)
-{
-    const char *cmd = "optimize", *study = NULL, *out = NULL, *ref = NULL;
-    long pop = -1, gens = -1, seed = -1, workers = -1;
-    double duration = 0.0, timeout = 0.0;
-    int resume = 0, force = 0, quiet = 0, plain = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-        int bad = 0;
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            printf("usage: %s", USAGE);
-            return 0;
-        } else if (strcmp(a, "--resume") == 0) {
-            resume = 1;
-            continue;
-        } else if (strcmp(a, "--force") == 0) {
-            force = 1;
-            continue;
-        } else if (strcmp(a, "--quiet") == 0) {
-            quiet = 1;
-            continue;
-        } else if (strcmp(a, "--progress") == 0) {
-            plain = 1;
-            continue;
-        } else if (v == NULL)
-            return hw_cmd_usage_error(cmd, USAGE, "unknown option '%s' or missing value", a);
-        else if (strcmp(a, "--study") == 0)
-            study = v;
-        else if (strcmp(a, "--out") == 0)
-            out = v;
-        else if (strcmp(a, "--ref") == 0)
-            ref = v;
-        else if (strcmp(a, "--pop") == 0)
-            bad = hw_cmd_parse_long(v, 4, 100000, &pop) || pop % 2 != 0;
-        else if (strcmp(a, "--generations") == 0)
-            bad = hw_cmd_parse_long(v, 1, 1000000, &gens);
-        else if (strcmp(a, "--seed") == 0)
-            bad = hw_cmd_parse_long(v, 0, 0x7fffffffffffffffL, &seed);
-        else if (strcmp(a, "--workers") == 0) {
-            if (strcmp(v, "auto") == 0)
-                workers = -1;
-            else if (hw_cmd_parse_long(v, 0, 1024, &workers) != 0)
-                return hw_cmd_usage_error(cmd, USAGE,
-                                          "--workers '%s': expected auto or 0..1024 worker processes",
-                                          v);
-        } else if (strcmp(a, "--duration") == 0)
-            bad = hw_cmd_parse_double(v, &duration) || !hw_walker_duration_ok(duration);
-        else if (strcmp(a, "--timeout") == 0)
-            bad = hw_cmd_parse_double(v, &timeout) || !(timeout > 0);
-        else
-            return hw_cmd_usage_error(cmd, USAGE, "unknown option '%s'", a);
-        if (bad)
-            return hw_cmd_usage_error(cmd, USAGE, "bad value '%s' for %s", v, a);
-        i++;
-    }
-    if (!study)
-        return hw_cmd_usage_error(cmd, USAGE, "--study is required");
-    if (!out)
-        return hw_cmd_usage_error(cmd, USAGE, "--out is required");
-    if (resume && force)
-        return hw_cmd_usage_error(cmd, USAGE, "give --resume or --force, not both");
+/* The options of one study run. */
+typedef struct opts {
+    const char *study, *ref;
+    long pop, gens, seed, workers;
+    double duration, timeout;
+    int resume, force, quiet, plain;
+} opts;
 
+/* One study into out (created): the NSGA-II run, the optimum and the front's individuals 2 and 3
+ * simulated again with the Chapter 3 outputs, Fig. 3-5 and summary.json.  p: the participant the
+ * model is scaled to, or NULL.  0 or 1 (message on stderr). */
+static int optimize_one(const opts *o, const hw_participant *p, const char *out)
+{
     /* the study, its result and the optimum's gait (~100 kB) on the heap */
     typedef struct state {
         hw_study s;
@@ -122,22 +79,20 @@ int hw_cmd_optimize(int argc, char **argv)
     hw_study_run_result *res = &st->res;
     char err[2048];
     int rc = 1;
-    if (ref && strlen(ref) >= sizeof s->ref) {
-        free(st);
-        return hw_cmd_usage_error(cmd, USAGE, "--ref: path too long");
-    }
-    if (hw_study_load(s, study, err, sizeof err) != 0) {
+    if ((p ? hw_study_load_as(s, o->study, p->id, p->mass, p->leg_length, err, sizeof err)
+           : hw_study_load(s, o->study, err, sizeof err)) != 0) {
         fprintf(stderr, "hillwalk optimize: %s\n", err);
         goto done;
     }
-    if (pop > 0)
-        s->pop = (int)pop;
-    if (gens > 0)
-        s->generations = (int)gens;
-    if (seed >= 0)
-        s->seed = (uint64_t)seed;
-    if (duration > 0)
-        s->duration = duration;
+    if (o->pop > 0)
+        s->pop = (int)o->pop;
+    if (o->gens > 0)
+        s->generations = (int)o->gens;
+    if (o->seed >= 0)
+        s->seed = (uint64_t)o->seed;
+    if (o->duration > 0)
+        s->duration = o->duration;
+    const char *ref = o->ref;
     char ref_buf[4200];
     if (!ref && !s->ref_given) /* the installed data, wherever the program runs from */
         ref = hw_data_path("reference/winter1991_normal.csv", ref_buf, sizeof ref_buf);
@@ -147,12 +102,12 @@ int hw_cmd_optimize(int argc, char **argv)
         goto done;
     hw_study_run_def def = hw_study_default_run_def();
     def.out = out;
-    def.workers = (int)workers;
-    def.timeout = timeout;
-    def.resume = resume;
-    def.force = force;
-    def.progress = quiet ? NULL : stderr;
-    def.progress_tty = !plain && isatty(STDERR_FILENO);
+    def.workers = (int)o->workers;
+    def.timeout = o->timeout;
+    def.resume = o->resume;
+    def.force = o->force;
+    def.progress = o->quiet ? NULL : stderr;
+    def.progress_tty = !o->plain && isatty(STDERR_FILENO);
     def.program = "hillwalk optimize 1";
     if (hw_study_optimize(s, &def, res, err, sizeof err) != 0) {
         fprintf(stderr, "hillwalk optimize: %s\n", err);
@@ -160,13 +115,14 @@ int hw_cmd_optimize(int argc, char **argv)
     }
     char path[4096], opt_dir[4096], params[4096], thesis[4200], gh_model[4200];
     hw_data_path("endo2012", thesis, sizeof thesis);
+    const double pm = p ? p->mass : 0.0, pl = p ? p->leg_length : 0.0;
     if (res->have_optimal) {
         snprintf(opt_dir, sizeof opt_dir, "%s/optimal", out);
         snprintf(params, sizeof params, "%s/optimal.yaml", out);
         hw_simulate_req rq = {s->model, params, s->ref, opt_dir, NULL, 0.0, 0.0, 0.0, 0,
-                              quiet ? NULL : stdout, NULL, "hillwalk optimize", NULL, NULL, NULL,
-                              NULL, thesis};
-        if (!quiet)
+                              o->quiet ? NULL : stdout, NULL, "hillwalk optimize", NULL, NULL, NULL,
+                              NULL, thesis, pm, pl};
+        if (!o->quiet)
             printf("optimum (generation %d, evaluation %d; COT %s the band [%g, %g]), simulated "
                    "again into %s:\n", res->optimal_generation, res->optimal_index,
                    res->optimal_in_band ? "inside" : "OUTSIDE", s->cot_lo, s->cot_hi, opt_dir);
@@ -180,7 +136,7 @@ int hw_cmd_optimize(int argc, char **argv)
          * model file's duration, the study's reference) */
         hw_simulate_req gq = {hw_data_path("models/gh2010.yaml", gh_model, sizeof gh_model), NULL, s->ref,
                               NULL, NULL, 0.0, 0.0, 0.0, 0, NULL, NULL, "hillwalk optimize", NULL, NULL,
-                              NULL, NULL, NULL};
+                              NULL, NULL, NULL, 0.0, 0.0};
         hw_ch3_point opt = {NAN, NAN}, gh = {NAN, NAN};
         if (res->have_optimal)
             opt = (hw_ch3_point){st->g.R_angle_mean, st->g.cot_metab};
@@ -203,7 +159,7 @@ int hw_cmd_optimize(int argc, char **argv)
     if (!res->have_optimal)
         fprintf(stderr, "hillwalk optimize: warning: no walker reached the duration inside the "
                 "speed window; no optimal.yaml\n");
-    if (!quiet)
+    if (!o->quiet)
         fprintf(stderr, "hillwalk optimize: %s: %d generations, %ld evaluations (%ld walkers, %ld "
                 "in the speed window, %ld fallers, %ld failed); results in %s\n", s->name,
                 res->generations, res->evals, res->walkers, res->feasible, res->fallers,
@@ -212,4 +168,130 @@ int hw_cmd_optimize(int argc, char **argv)
 done:
     free(st);
     return rc;
+}
+
+static int file_exists(const char *dir, const char *name)
+{
+    char path[4400];
+    const size_t a = strlen(dir), b = strlen(name);
+    if (a + b + 2 > sizeof path)
+        return 0;
+    memcpy(path, dir, a);
+    path[a] = '/';
+    memcpy(path + a + 1, name, b + 1);
+    return access(path, F_OK) == 0;
+}
+
+int hw_cmd_optimize(int argc, char **argv)
+{
+    const char *cmd = "optimize", *out = NULL, *participant = NULL;
+    opts o = {NULL, NULL, -1, -1, -1, -1, 0.0, 0.0, 0, 0, 0, 0};
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        int bad = 0;
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            printf("usage: %s", USAGE);
+            return 0;
+        } else if (strcmp(a, "--resume") == 0) {
+            o.resume = 1;
+            continue;
+        } else if (strcmp(a, "--force") == 0) {
+            o.force = 1;
+            continue;
+        } else if (strcmp(a, "--quiet") == 0) {
+            o.quiet = 1;
+            continue;
+        } else if (strcmp(a, "--progress") == 0) {
+            o.plain = 1;
+            continue;
+        } else if (v == NULL)
+            return hw_cmd_usage_error(cmd, USAGE, "unknown option '%s' or missing value", a);
+        else if (strcmp(a, "--study") == 0)
+            o.study = v;
+        else if (strcmp(a, "--out") == 0)
+            out = v;
+        else if (strcmp(a, "--ref") == 0)
+            o.ref = v;
+        else if (strcmp(a, "--participant") == 0)
+            participant = v;
+        else if (strcmp(a, "--pop") == 0)
+            bad = hw_cmd_parse_long(v, 4, 100000, &o.pop) || o.pop % 2 != 0;
+        else if (strcmp(a, "--generations") == 0)
+            bad = hw_cmd_parse_long(v, 1, 1000000, &o.gens);
+        else if (strcmp(a, "--seed") == 0)
+            bad = hw_cmd_parse_long(v, 0, 0x7fffffffffffffffL, &o.seed);
+        else if (strcmp(a, "--workers") == 0) {
+            if (strcmp(v, "auto") == 0)
+                o.workers = -1;
+            else if (hw_cmd_parse_long(v, 0, 1024, &o.workers) != 0)
+                return hw_cmd_usage_error(cmd, USAGE,
+                                          "--workers '%s': expected auto or 0..1024 worker processes",
+                                          v);
+        } else if (strcmp(a, "--duration") == 0)
+            bad = hw_cmd_parse_double(v, &o.duration) || !hw_walker_duration_ok(o.duration);
+        else if (strcmp(a, "--timeout") == 0)
+            bad = hw_cmd_parse_double(v, &o.timeout) || !(o.timeout > 0);
+        else
+            return hw_cmd_usage_error(cmd, USAGE, "unknown option '%s'", a);
+        if (bad)
+            return hw_cmd_usage_error(cmd, USAGE, "bad value '%s' for %s", v, a);
+        i++;
+    }
+    if (!o.study)
+        return hw_cmd_usage_error(cmd, USAGE, "--study is required");
+    if (!out)
+        return hw_cmd_usage_error(cmd, USAGE, "--out is required");
+    if (o.resume && o.force)
+        return hw_cmd_usage_error(cmd, USAGE, "give --resume or --force, not both");
+    if (o.ref && strlen(o.ref) >= HW_STUDY_PATH)
+        return hw_cmd_usage_error(cmd, USAGE, "--ref: path too long");
+    if (!participant)
+        return optimize_one(&o, NULL, out);
+    hw_participant pp[HW_MAX_PARTICIPANTS];
+    int np = 0;
+    char pbuf[4200], thesis[4200];
+    int rc = hw_cmd_participants(cmd, USAGE, participant,
+                                 hw_data_path("participants.csv", pbuf, sizeof pbuf), pp,
+                                 HW_MAX_PARTICIPANTS, &np);
+    if (rc != 0)
+        return rc;
+    if (strcmp(participant, "all") != 0)
+        return optimize_one(&o, &pp[0], out);
+    /* the nine studies one after another, each resumable in its own folder */
+    if (hw_cmd_out_dir(cmd, out))
+        return 1;
+    char dirs[HW_MAX_PARTICIPANTS][4200];
+    const char *dp[HW_MAX_PARTICIPANTS];
+    int ids[HW_MAX_PARTICIPANTS];
+    for (int k = 0; k < np; k++) {
+        snprintf(dirs[k], sizeof dirs[k], "%s/p%d", out, pp[k].id);
+        dp[k] = dirs[k];
+        ids[k] = pp[k].id;
+        if (o.resume && file_exists(dirs[k], "summary.json")) {
+            if (!o.quiet)
+                fprintf(stderr, "hillwalk optimize: participant %d: finished in %s; not run again\n",
+                        pp[k].id, dirs[k]);
+            continue;
+        }
+        opts ok = o;
+        ok.resume = o.resume && file_exists(dirs[k], "checkpoint.txt");
+        if (!o.quiet)
+            fprintf(stderr, "hillwalk optimize: participant %d of %d (%g kg, leg %g m) into %s\n",
+                    pp[k].id, np, pp[k].mass, pp[k].leg_length, dirs[k]);
+        if (optimize_one(&ok, &pp[k], dirs[k]) != 0) {
+            fprintf(stderr, "hillwalk optimize: participant %d failed; the others are not run "
+                    "(rerun with --resume to continue)\n", pp[k].id);
+            return 1;
+        }
+    }
+    char err[1024];
+    if (hw_ch3_participants_write(out, dp, ids, np, hw_data_path("endo2012", thesis, sizeof thesis),
+                                  err, sizeof err) != 0) {
+        fprintf(stderr, "hillwalk optimize: the tables over the participants: %s\n", err);
+        return 1;
+    }
+    if (!o.quiet)
+        fprintf(stderr, "hillwalk optimize: Tables 3.2-3.6 over %d participants in %s\n", np, out);
+    return 0;
 }

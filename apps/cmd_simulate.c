@@ -8,13 +8,14 @@
 
 #include "apps/cmds.h"
 #include "dds/live.h"
+#include "gait/refdata.h"
 #include "report/simulate.h"
 
 /* Without the "usage: " prefix: hw_cmd_usage_error and --help add it. */
 static const char USAGE[] =
     "hillwalk simulate [--model FILE] [--params FILE] [--duration S] [--out DIR]\n"
     "                         [--solver klu|dense] [--rtol R] [--atol A] [--ref FILE] [--quiet]\n"
-    "                         [--profile] [--ch3] [--live [--live-rate HZ] [--domain N] [--run-id ID]\n"
+    "                         [--profile] [--ch3] [--participant N|all] [--live [--live-rate HZ] [--domain N] [--run-id ID]\n"
     "                         [--live-wait S] [--live-linger S]]\n"
     "  --model FILE     walker model file (default DATA/models/gh2010.yaml)\n"
     "  --params FILE    parameter overrides (set: {name: value})\n"
@@ -29,6 +30,10 @@ static const char USAGE[] =
     "                   \"profile_s\"; the timers cost a few per cent of the run)\n"
     "  --ch3            also write the thesis's Chapter 3 tables (3.2-3.5, 3.7: CSV and markdown),\n"
     "                   comparison.md beside the thesis and Figs 3-7 to 3-10 into --out\n"
+    "  --participant N|all  scale a model with an anthropometry: section to participant N of\n"
+    "                   DATA/participants.csv (thesis Table A.1: body, muscle lengths, moment arms,\n"
+    "                   stiffnesses; model/walker.h); all: every participant, run folders\n"
+    "                   --out/pN\n"
     "  --live           publish the walk's state on DDS while it runs (best-effort: never waits\n"
     "                   for a reader) and its summary at the end (reliable, transient-local);\n"
     "                   watch with `hillwalk monitor`\n"
@@ -98,7 +103,7 @@ int hw_cmd_simulate(int argc, char **argv)
     const char *model = hw_data_path("models/gh2010.yaml", model_buf, sizeof model_buf);
     const char *params = NULL, *out = NULL;
     const char *ref = hw_data_path("reference/winter1991_normal.csv", ref_buf, sizeof ref_buf);
-    const char *solver = NULL;
+    const char *solver = NULL, *participant = NULL;
     double duration = 0.0, rtol = 0.0, atol = 0.0;
     int quiet = 0, profile = 0, live = 0, ch3 = 0;
     char thesis_buf[4200];
@@ -124,6 +129,8 @@ int hw_cmd_simulate(int argc, char **argv)
             quiet = 1;
         else if (strcmp(a, "--profile") == 0)
             profile = 1;
+        else if (strcmp(a, "--participant") == 0 && has)
+            participant = argv[++i];
         else if (strcmp(a, "--ch3") == 0)
             ch3 = 1;
         else if (strcmp(a, "--live") == 0)
@@ -180,15 +187,44 @@ int hw_cmd_simulate(int argc, char **argv)
     hw_simulate_req rq = {model, params, ref, out, solver, duration, rtol, atol, profile, stdout,
                           quiet ? NULL : stderr, "hillwalk simulate", live_ready, live_attach,
                           live_finished, &lh,
-                          ch3 ? hw_data_path("endo2012", thesis_buf, sizeof thesis_buf) : NULL};
+                          ch3 ? hw_data_path("endo2012", thesis_buf, sizeof thesis_buf) : NULL,
+                          0.0, 0.0};
     if (ch3 && !out)
         return hw_cmd_usage_error("simulate", USAGE, "--ch3 writes into the run folder: give --out DIR");
     char err[1024] = "";
-    int st = hw_simulate_run(&rq, NULL, err, sizeof err);
-    hw_live_close(lh.lv);
-    if (st != 0) {
-        fprintf(stderr, "hillwalk simulate: %s\n", err);
-        return 1;
+    if (!participant) {
+        int st = hw_simulate_run(&rq, NULL, err, sizeof err);
+        hw_live_close(lh.lv);
+        if (st != 0) {
+            fprintf(stderr, "hillwalk simulate: %s\n", err);
+            return 1;
+        }
+        return 0;
     }
-    return 0;
+    hw_participant pp[HW_MAX_PARTICIPANTS];
+    int np = 0;
+    char pbuf[4200], dir[4200];
+    int rc = hw_cmd_participants("simulate", USAGE, participant,
+                                 hw_data_path("participants.csv", pbuf, sizeof pbuf), pp,
+                                 HW_MAX_PARTICIPANTS, &np);
+    if (rc == 0 && np > 1 && (!out || live))
+        rc = hw_cmd_usage_error("simulate", USAGE, "--participant all writes one run folder per "
+                                "participant: give --out DIR (and no --live)");
+    for (int k = 0; k < np && rc == 0; k++) {
+        rq.mass = pp[k].mass;
+        rq.leg_length = pp[k].leg_length;
+        if (np > 1) {
+            snprintf(dir, sizeof dir, "%s/p%d", out, pp[k].id);
+            rq.out = dir;
+        }
+        if (!quiet)
+            fprintf(stderr, "hillwalk simulate: participant %d (%g kg, leg %g m)\n", pp[k].id,
+                    pp[k].mass, pp[k].leg_length);
+        if (hw_simulate_run(&rq, NULL, err, sizeof err) != 0) {
+            fprintf(stderr, "hillwalk simulate: participant %d: %s\n", pp[k].id, err);
+            rc = 1;
+        }
+    }
+    hw_live_close(lh.lv);
+    return rc;
 }

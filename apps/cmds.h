@@ -41,6 +41,13 @@ const char *hw_data_path(const char *rel, char *buf, size_t n);
  * "hillwalk <cmd>: --out '<dir>' names a file, not a folder" (or why it cannot be created or
  * written) on stderr. */
 int hw_cmd_out_dir(const char *cmd, const char *dir);
+/* `--participant N|all` against the participants file `file` (Table A.1 layout, default
+ * DATA/participants.csv): sel[] gets participant N, or every participant of the file for "all"
+ * (*nsel of them).  0; 2 with a usage message naming the valid numbers (not an integer, or no such
+ * participant in the file); 1 with "file:line: ..." when the file cannot be read. */
+struct hw_participant;
+int hw_cmd_participants(const char *cmd, const char *usage, const char *arg, const char *file,
+                        struct hw_participant *sel, int max, int *nsel);
 /* Create a directory and its parents (mkdir -p); 0 or -1 with errno (ENOTDIR when path or one of
  * its parents exists and is not a folder). */
 int hw_mkdirs(const char *path);

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "apps/cmds.h"
+#include "gait/refdata.h"
 
 int hw_cmd_usage_error(const char *cmd, const char *usage, const char *fmt, ...)
 {
@@ -131,4 +132,30 @@ const char *hw_data_path(const char *rel, char *buf, size_t n)
         return buf;
     snprintf(buf, n, "data%s%s", *rel ? "/" : "", rel);
     return buf;
+}
+
+int hw_cmd_participants(const char *cmd, const char *usage, const char *arg, const char *file,
+                        hw_participant *sel, int max, int *nsel)
+{
+    hw_participant pp[HW_MAX_PARTICIPANTS];
+    int np = 0;
+    char err[1024];
+    *nsel = 0;
+    if (hw_refdata_participants_load(file, pp, HW_MAX_PARTICIPANTS, &np, err, sizeof err) != 0) {
+        fprintf(stderr, "hillwalk %s: --participant: %s\n", cmd, err);
+        return 1;
+    }
+    const int all = strcmp(arg, "all") == 0;
+    long v = 0;
+    if (!all && hw_cmd_parse_long(arg, 1, HW_MAX_PARTICIPANTS, &v) != 0)
+        v = -1;
+    for (int k = 0; k < np && *nsel < max; k++)
+        if (all || pp[k].id == v)
+            sel[(*nsel)++] = pp[k];
+    if (*nsel == 0) {
+        int lo = np ? pp[0].id : 0, hi = np ? pp[np - 1].id : 0;
+        return hw_cmd_usage_error(cmd, usage, "--participant '%s': expected a participant number "
+                                  "%d..%d of %s, or all", arg, lo, hi, file);
+    }
+    return 0;
 }

@@ -65,6 +65,12 @@ typedef struct hw_walker_model {
     /* Per-part absolute tolerances (model file integrator: atol_q, ...; 0 = cfg.atol): coordinates
      * (m or rad), their rates (m/s or rad/s), activations (1), CE lengths (m), energies (J). */
     double atol_q, atol_qd, atol_a, atol_lce, atol_energy;
+    /* The scaled body of an `anthropometry:` section (0, 0: `bodies:`): its mass (kg) and leg length
+     * (m) as built, and the ratios the model file's lengths and stiffnesses were scaled by to reach
+     * them from the values the file was written for (1, 1 unless loaded for another participant:
+     * hw_walker_model_load_as). */
+    double anthro_mass, anthro_leg;
+    double scale_length, scale_mass;
 } hw_walker_model;
 
 /* Read a complete walker model file (sections bodies, points, initial, muscles, joint_limits,
@@ -73,6 +79,26 @@ typedef struct hw_walker_model {
  * (hw_walker_model_finalize).  Errors "file:line: ..." */
 int hw_walker_model_load(hw_walker_model *m, const char *path, const char *params_path, char *err,
                          size_t n);
+/* hw_walker_model_load for a participant of body mass `mass` (kg) and leg length `leg_length` (m,
+ * ground to hip standing; Table A.1), both > 0, of a model file with an `anthropometry:` section
+ * written for another body (its mass M₀ and leg length L₀).  With λ = leg_length / L₀ and
+ * μ = mass / M₀ (model/walker_participant.c):
+ *   the body is built for the participant (hw_anthro_skeleton_scaled), and the ground stiffnesses
+ *   that the `ground:` shortcut derives from the body weight follow it;
+ *   ∝ λ: every muscle's l_opt, l_slack and moment arms (v_max stays in l_opt/s, so it follows
+ *   l_opt), every linear clutch arm (m), each Achilles junction's heel arm and rest length (and an
+ *   explicit path_ref), run.fall_height;
+ *   ∝ μ ("per kg"): every muscle's linear series stiffness k_se, every clutch and ligament
+ *   stiffness;
+ *   ∝ μ/λ: each Achilles stiffness (Eq. 2.4, k = Y·CSA/l with CSA ∝ mass and l ∝ height);
+ *   unscaled: Fmax (spec §1.5: forces from the literature), the controller's gains, thresholds
+ *   (normalised signals) and delays, reference angles, the joint soft limits (GH2010's
+ *   0.3 N·m/deg), ideal joint torques' gains, rotary clutch signs.
+ * The parameter file (if any) is applied after the scaling, so its values are absolute.  A model
+ * without `anthropometry:` gets HW_ERR_INVALID ("...: --participant needs an anthropometry:
+ * section").  mass = leg_length = 0: hw_walker_model_load. */
+int hw_walker_model_load_as(hw_walker_model *m, const char *path, const char *params_path,
+                            double mass, double leg_length, char *err, size_t n);
 /* Apply a parameter file `set: {path: value, ...}`: each path names a number of the model file by
  * its keys joined with '.', a list entry by its name (model/walker_params.c lists them), e.g.
  *   run.duration, integrator.rtol, integrator.atol_qd, muscle_initial.a,

@@ -188,6 +188,9 @@ static inline void walker_point_heights(const hw_walker *w, const hw_kin *k, dou
 /* walker_rhs.c */
 /* The ODE right-hand side (hw_rhs_fn; user = the hw_walker). */
 int hw_walker_rhs(double t, const double *y, double *ydot, void *user);
+/* Scale the loaded model's lengths by lam and stiffnesses by mu (the list of hw_walker_model_load_as;
+ * model/walker_participant.c); the body is built by the loader.  Call before finalize. */
+void hw_walker_model_scale(hw_walker_model *m, double lam, double mu);
 /* What the controller's terms read at each delay (snapshots' muscles, coordinates, loads, full
  * kinematics) and whether the stimulations may be cached per t: once per hw_walker_init. */
 void hw_walker_rhs_sensors(hw_walker *w);

@@ -333,8 +333,8 @@ static int read_limits(hw_walker_model *m, const hw_node *jl, char *err, size_t 
 /* `anthropometry: {scaling: dempster, mass: kg, leg_length: m}`: the 7-segment body scaled from
  * Winter/Dempster fractions (hw_anthro_skeleton_scaled, the Chapter 2 clamped model's scaling)
  * instead of `bodies:`; `hillwalk --participant N` sets mass and leg length from Table A.1. */
-static int read_anthropometry(hw_walker_model *m, const hw_node *a, int have_bodies, char *err,
-                              size_t n)
+static int read_anthropometry(hw_walker_model *m, const hw_node *a, int have_bodies,
+                              double as_mass, double as_leg, char *err, size_t n)
 {
     static const char *const keys[] = {"scaling", "mass", "leg_length", NULL};
     const char *sc = NULL;
@@ -357,6 +357,14 @@ static int read_anthropometry(hw_walker_model *m, const hw_node *a, int have_bod
                               "anthropometry: mass %g kg, leg length %g m (expected 20..300 kg, "
                               "0.4..1.5 m)",
                               mass, leg);
+    if (as_mass > 0.0) { /* another participant: the ratios scale the rest of the file */
+        m->scale_mass = as_mass / mass;
+        m->scale_length = as_leg / leg;
+        mass = as_mass;
+        leg = as_leg;
+    }
+    m->anthro_mass = mass;
+    m->anthro_leg = leg;
     char msg[256];
     if ((st = hw_anthro_skeleton_scaled(&m->skel, mass, leg, msg, sizeof msg)))
         return hw_node_errorf(a, err, n, st, "%s", msg);
@@ -468,7 +476,19 @@ static int read_run(hw_walker_model *m, const hw_node *root, char *err, size_t n
 int hw_walker_model_load(hw_walker_model *m, const char *path, const char *params_path, char *err,
                          size_t n)
 {
+    return hw_walker_model_load_as(m, path, params_path, 0.0, 0.0, err, n);
+}
+
+int hw_walker_model_load_as(hw_walker_model *m, const char *path, const char *params_path,
+                            double as_mass, double as_leg, char *err, size_t n)
+{
     memset(m, 0, sizeof *m);
+    m->scale_length = m->scale_mass = 1.0;
+    const int as = as_mass != 0.0 || as_leg != 0.0;
+    if (as && !(as_mass >= 20.0 && as_mass <= 300.0 && as_leg >= 0.4 && as_leg <= 1.5))
+        return hw_errorf(err, n, HW_ERR_INVALID,
+                         "%s: participant of mass %g kg and leg length %g m: expected 20..300 kg "
+                         "and 0.4..1.5 m", path, as_mass, as_leg);
     m->duration = 20.0;
     m->fall_height = 0.7;
     m->output_dt = 0.001;
@@ -493,8 +513,15 @@ int hw_walker_model_load(hw_walker_model *m, const char *path, const char *param
     snprintf(m->name, sizeof m->name, "%s", name ? name : "walker");
     const hw_doc *from = NULL;
     const hw_node *anthro = hw_node_get(root, "anthropometry");
+    if (as && !anthro) {
+        st = hw_node_errorf(root, err, n, HW_ERR_INVALID,
+                            "a participant (--participant) scales a model with an 'anthropometry:' "
+                            "section (mass, leg_length); this model gives 'bodies:' instead");
+        goto done;
+    }
     if (anthro) {
-        if ((st = read_anthropometry(m, anthro, section(docs, nd, "bodies", NULL) != NULL, err, n)))
+        if ((st = read_anthropometry(m, anthro, section(docs, nd, "bodies", NULL) != NULL,
+                                     as ? as_mass : 0.0, as_leg, err, n)))
             goto done;
         from = NULL; /* the scaled body: the model file's `initial:` overrides its posture */
     } else if (!section(docs, nd, "bodies", &from)) {
@@ -536,7 +563,11 @@ int hw_walker_model_load(hw_walker_model *m, const char *path, const char *param
     if ((st = read_limits(m, hw_node_get(root, "joint_limits"), err, n)))
         goto done;
     m->initial_y = m->skel.q0[1];
-    if ((st = read_run(m, root, err, n)) || (st = hw_walker_model_finalize(m, err, n)))
+    if ((st = read_run(m, root, err, n)))
+        goto done;
+    if (as)
+        hw_walker_model_scale(m, m->scale_length, m->scale_mass);
+    if ((st = hw_walker_model_finalize(m, err, n)))
         goto done;
     if (params_path && (st = hw_walker_apply_params(m, params_path, err, n)))
         goto done;

@@ -327,6 +327,28 @@ static int table3_7(const char *dir, const hw_ch3_input *in, FILE *cmp, char *er
     return st ? hw_errorf(err, n, st, "cannot write the Table 3.7 files in %s", dir) : 0;
 }
 
+/* ch3_measures.csv: the numbers of Tables 3.2–3.6 (hw_ch3_meas_key), read back by
+ * `optimize --participant all` (report/ch3_all.c). */
+static int measures_write(const char *dir, const hw_gait_summary *g, const double *t36, char *err,
+                          size_t n)
+{
+    const int s = g->strides_used > 0;
+    const double v[HW_CH3_NMEAS] = {
+        s ? g->speed : (double)NAN, s ? g->step_length : (double)NAN, s ? g->stride_time : (double)NAN,
+        s ? g->R_angle[2] : (double)NAN, s ? g->R_angle[1] : (double)NAN, s ? g->R_angle[0] : (double)NAN,
+        s ? g->R_moment[2] : (double)NAN, s ? g->R_moment[1] : (double)NAN, s ? g->R_moment[0] : (double)NAN,
+        g->cot_metab, g->cot_mech, t36[0], t36[1], t36[2], t36[3], t36[4], t36[5], t36[6],
+        (double)g->strides_used};
+    FILE *f = hw_open_in_dir(dir, "ch3_measures.csv", err, n);
+    if (!f)
+        return HW_ERR_IO;
+    fprintf(f, "# The Chapter 3 measures of this run (Tables 3.2-3.6; the tables' files say how each "
+               "is computed); nan = not defined (no complete stride)\nkey,value\n");
+    for (int k = 0; k < HW_CH3_NMEAS; k++)
+        fprintf(f, isfinite(v[k]) ? "%s,%.10g\n" : "%s,nan\n", hw_ch3_meas_key[k], v[k]);
+    return fclose(f) != 0 ? hw_errorf(err, n, HW_ERR_IO, "cannot write %s/ch3_measures.csv", dir) : 0;
+}
+
 int hw_ch3_write(const char *dir, const hw_ch3_input *in, char *err, size_t n)
 {
     const hw_gait_summary *g = in->g;
@@ -420,6 +442,9 @@ int hw_ch3_write(const char *dir, const hw_ch3_input *in, char *err, size_t n)
                           r, 2, cmp, err, n)) != 0)
         goto fail;
     if ((st = table3_7(dir, in, cmp, err, n)) != 0)
+        goto fail;
+    const double t36[7] = {NAN, NAN, NAN, NAN, NAN, NAN, NAN};
+    if ((st = measures_write(dir, g, t36, err, n)) != 0)
         goto fail;
     fprintf(cmp, "Figures: fig3_7_angles.svg, fig3_8_states.svg, fig3_9_torques.svg, fig3_10_grf.svg "
                  "(the gait-cycle ones only for a run with a complete stride).\n");

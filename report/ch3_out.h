@@ -40,4 +40,20 @@ typedef struct hw_ch3_point {
 int hw_ch3_fig3_5(const char *dir, const char *archive_csv, double cot_lo, double cot_hi,
                   hw_ch3_point optimum, hw_ch3_point gh2010, char *err, size_t n);
 
+/* The Chapter 3 measures of a run folder, ch3_measures.csv (key,value; written by hw_ch3_write): the
+ * keys in the order of the thesis's table3_forward_model.csv columns after Table 3.2's three. */
+#define HW_CH3_NMEAS 19
+extern const char *const hw_ch3_meas_key[HW_CH3_NMEAS];
+/* Read dir/ch3_measures.csv into v[HW_CH3_NMEAS] (NaN for a missing key).  0, or -1 if the file
+ * cannot be read. */
+int hw_ch3_measures_read(const char *dir, double *v);
+
+/* `optimize --participant all`: Tables 3.2–3.6 over the participants' studies in dirs[np] (each
+ * with optimal/ch3_measures.csv; a study without an optimum is listed as such and left out of the
+ * mean) as table3_N.csv/.md and comparison.md in out: each participant's value beside the
+ * thesis's, the mean ± SD beside the thesis's printed mean ± SD and the mean ± SD recomputed from
+ * its nine values (its arithmetic slips noted).  0 or a negative status with the message. */
+int hw_ch3_participants_write(const char *out, const char *const *dirs, const int *ids, int np,
+                              const char *thesis_dir, char *err, size_t n);
+
 #endif

@@ -68,7 +68,7 @@ int hw_simulate_run(const hw_simulate_req *rq, hw_gait_summary *g_out, char *err
         st = hw_errorf(err, n, HW_ERR_NOMEM, "out of memory");
         goto done;
     }
-    if ((st = hw_walker_model_load(m, rq->model, rq->params, err, n)) != 0)
+    if ((st = hw_walker_model_load_as(m, rq->model, rq->params, rq->mass, rq->leg_length, err, n)) != 0)
         goto done;
     if (rq->duration > 0)
         m->duration = rq->duration;

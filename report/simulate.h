@@ -33,6 +33,9 @@ typedef struct hw_simulate_req {
     /* Chapter 3 outputs (report/ch3_out.h) in the run folder: the folder of the thesis tables
      * (data/endo2012) or NULL (none written). */
     const char *ch3_thesis_dir;
+    /* A participant (Table A.1) whose body the model is scaled to (hw_walker_model_load_as): mass kg,
+     * leg length m; 0, 0: the model as written. */
+    double mass, leg_length;
 } hw_simulate_req;
 
 /* Checks every input before the run (model, params, reference, out writable), runs, writes.

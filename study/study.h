@@ -88,6 +88,10 @@ typedef struct hw_study {
     double seed_spread;          /* half-width of the seeds' uniform scatter, share of each range
                                     (0.05; the first seed is the starts exactly) */
     double cot_lo, cot_hi;       /* human net metabolic COT band for the optimum (0.19, 0.28) */
+    /* The participant the model is scaled to (hw_walker_model_load_as; hw_study_load_as), or 0 and
+     * 0 kg, 0 m: the model as written. */
+    int participant;
+    double p_mass, p_leg;
 } hw_study;
 
 /* Read and check a study file: syntax, ranges, bounds and starts, objectives; then load its model
@@ -95,6 +99,13 @@ typedef struct hw_study {
  * unknown name or an invalid value is reported at the parameter's line.  0, or HW_ERR_IO /
  * HW_ERR_PARSE / HW_ERR_INVALID / HW_ERR_NOTFOUND with "file:line: ..." in err. */
 int hw_study_load(hw_study *s, const char *path, char *err, size_t n);
+/* hw_study_load with the model scaled to participant `id` of body mass `mass` (kg) and leg length
+ * `leg` (m): per_kg bounds follow the participant's mass, every evaluation loads the scaled model. */
+int hw_study_load_as(hw_study *s, const char *path, int id, double mass, double leg, char *err,
+                     size_t n);
+/* The study's model (with its base params) as every evaluation loads it: the participant's
+ * scaling applied.  0 or a negative status with the loader's message. */
+int hw_study_model_load(const hw_study *s, hw_walker_model *m, char *err, size_t n);
 
 /* Physical parameter values x (nvar) of the normalised genes u (nvar, each in [0, 1]):
  * x_i = lo_i + u_i (hi_i − lo_i).  NSGA-II works on u (CH3-SPEC §4.1). */

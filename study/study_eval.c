@@ -39,8 +39,7 @@ int hw_study_eval_init(hw_study_eval *e, const hw_study *s, char *err, size_t n)
         return hw_errorf(err, n, HW_ERR_NOMEM, "out of memory");
     }
     char msg[768];
-    int st = hw_walker_model_load(e->model, s->model, s->params[0] ? s->params : NULL, msg,
-                                  sizeof msg);
+    int st = hw_study_model_load(s, e->model, msg, sizeof msg);
     if (st) {
         hw_study_eval_deinit(e);
         return hw_errorf(err, n, st, "%s: model: %s", s->path, msg);

@@ -338,7 +338,7 @@ static int check_against_model(hw_study *s, char *err, size_t n)
         return hw_errorf(err, n, HW_ERR_NOMEM, "out of memory");
     }
     char msg[768];
-    int st = hw_walker_model_load(m, s->model, s->params[0] ? s->params : NULL, msg, sizeof msg);
+    int st = hw_study_model_load(s, m, msg, sizeof msg);
     if (st) {
         hw_errorf(err, n, st, "%s: model: %s", s->path, msg);
         free(m);
@@ -366,13 +366,37 @@ static int check_against_model(hw_study *s, char *err, size_t n)
     return st;
 }
 
+int hw_study_model_load(const hw_study *s, hw_walker_model *m, char *err, size_t n)
+{
+    return hw_walker_model_load_as(m, s->model, s->params[0] ? s->params : NULL, s->p_mass,
+                                   s->p_leg, err, n);
+}
+
+static int study_load(hw_study *s, const char *path, int id, double mass, double leg, char *err,
+                      size_t n);
+
 int hw_study_load(hw_study *s, const char *path, char *err, size_t n)
+{
+    return study_load(s, path, 0, 0.0, 0.0, err, n);
+}
+
+int hw_study_load_as(hw_study *s, const char *path, int id, double mass, double leg, char *err,
+                     size_t n)
+{
+    return study_load(s, path, id, mass, leg, err, n);
+}
+
+static int study_load(hw_study *s, const char *path, int id, double mass, double leg, char *err,
+                      size_t n)
 {
     static const char *const keys[] = {
         "name", "description", "model", "params", "reference", "duration", "leg_length",
         "parameters", "objectives", "hypervolume_ref", "speed_window", "falls", "population",
         "generations", "seed", "crossover", "mutation", "seeding", "cot_band", NULL};
     study_defaults(s);
+    s->participant = id;
+    s->p_mass = mass;
+    s->p_leg = leg;
     if (strlen(path) >= sizeof s->path)
         return hw_errorf(err, n, HW_ERR_INVALID, "%s: path too long", path);
     snprintf(s->path, sizeof s->path, "%s", path);

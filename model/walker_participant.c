@@ -1,0 +1,42 @@
+/* hillwalk — a walker model file scaled to another participant (model/walker.h,
+ * hw_walker_model_load_as): the lengths and stiffnesses the body does not carry.  The body itself
+ * (segment masses ∝ M, lengths ∝ H = L_leg / 0.530, inertias ∝ M·H²) is built by the loader's
+ * `anthropometry:` section for the participant, as the Chapter 2 clamped model scales a leg
+ * (study/clamped.c: arms ∝ L_leg, stiffness bounds per kg, Achilles CSA ∝ M and length ∝ H). */
+#include <math.h>
+
+#include "model/walker_internal.h"
+
+void hw_walker_model_scale(hw_walker_model *m, double lam, double mu)
+{
+    for (int i = 0; i < m->mus.n; i++) {
+        hw_muscle_def *md = &m->mus.m[i];
+        md->p.l_opt *= lam;
+        md->p.l_slack *= lam;
+        if (md->p.se_kind == HW_SE_LINEAR)
+            md->p.k_se *= mu;
+        if (md->p.mass > 0.0) /* an explicit muscle mass (metabolics) follows its fibre length */
+            md->p.mass *= lam;
+        for (int j = 0; j < md->g.nj; j++)
+            md->g.j[j].r *= lam;
+    }
+    for (int i = 0; i < m->secs.n; i++) {
+        hw_sec_def *d = &m->secs.sec[i];
+        const int rotary = d->nj == 1 && fabs(d->R[0]) == 1.0; /* `joint:` + `sign:` */
+        for (int j = 0; j < d->nj && !rotary; j++)
+            d->R[j] *= lam;
+        d->k *= mu;
+    }
+    for (int i = 0; i < m->secs.ns; i++)
+        if (m->secs.spring[i].kind == HW_SPRING_LIGAMENT)
+            m->secs.spring[i].k *= mu;
+    for (int i = 0; i < m->secs.nj; i++) {
+        hw_junction_def *j = &m->secs.junction[i];
+        j->r_ankle *= lam;
+        j->l_achilles *= lam;
+        j->k_achilles *= mu / lam;
+        if (!j->path_ref_auto)
+            j->path_ref *= lam;
+    }
+    m->fall_height *= lam;
+}

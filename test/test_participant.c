@@ -1,0 +1,180 @@
+/* A walker model scaled to a participant of Table A.1 (model/walker.h hw_walker_model_load_as,
+ * model/walker_participant.c): the body against the anthropometric scaling computed here from
+ * Winter's fractions, the muscle lengths, moment arms and stiffnesses against the model file's
+ * participant-1 values times the ratios, and the messages for a model without `anthropometry:`
+ * and for bad participant numbers on the command line. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model/walker.h"
+#include "report/ch3_out.h"
+#include "util.h"
+
+#define ENDO "data/models/endo2012_walker.yaml"
+
+static hw_walker_model A, B;
+
+static void rel(double got, double want, double tol)
+{
+    if (!(fabs(got - want) <= tol * fabs(want)))
+        fail_msg("got %.12g, expected %.12g (relative tolerance %g)", got, want, tol);
+}
+
+/* Participant 5 (50.1 kg, leg 0.75 m) from the participant-1 file (81.9 kg, 0.99 m). */
+static void test_scaled_participant(void **state)
+{
+    (void)state;
+    char err[1024];
+    if (hw_walker_model_load(&A, ENDO, NULL, err, sizeof err) != 0 ||
+        hw_walker_model_load_as(&B, ENDO, NULL, 50.1, 0.75, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    const double lam = 0.75 / 0.99, mu = 50.1 / 81.9, H = 0.75 / 0.530;
+    rel(A.scale_length, 1.0, 0), rel(A.scale_mass, 1.0, 0);
+    rel(B.scale_length, lam, 1e-15), rel(B.scale_mass, mu, 1e-15);
+    rel(B.mass, 50.1, 1e-12);
+    rel(B.anthro_leg, 0.75, 0);
+    /* Winter/Dempster: thigh 0.100 M, shank 0.0465 M, thigh length 0.245 H, shank 0.246 H */
+    const hw_skeleton *s = &B.skel;
+    int th = hw_skeleton_body_index(s, "thigh_l"), sh = hw_skeleton_body_index(s, "shank_l");
+    assert_true(th > 0 && sh > 0);
+    rel(s->body[th].mass, 0.100 * 50.1, 1e-12);
+    rel(s->body[sh].mass, 0.0465 * 50.1, 1e-12);
+    rel(-s->body[sh].joint[1], 0.245 * H, 1e-12);
+    /* standing straight, the hip is the leg length above the heel */
+    double q[HW_MAX_Q] = {0}, z[HW_MAX_Q] = {0}, ph[2], pheel[2];
+    hw_kin k;
+    hw_kin_update(s, q, z, &k);
+    const hw_point_def *hp = &s->point[hw_skeleton_point_index(s, "hip_l")],
+                       *hl = &s->point[hw_skeleton_point_index(s, "heel_l")];
+    hw_kin_point(s, &k, hp->body, hp->r, ph, NULL);
+    hw_kin_point(s, &k, hl->body, hl->r, pheel, NULL);
+    rel(ph[1] - pheel[1], 0.75, 1e-12);
+    /* muscles: lengths and arms ∝ λ, linear series stiffness ∝ μ, Fmax unchanged, v_max in l_opt/s */
+    for (int i = 0; i < A.mus.n; i++) {
+        const hw_muscle_def *a = &A.mus.m[i], *b = &B.mus.m[i];
+        assert_string_equal(a->name, b->name);
+        rel(b->p.l_opt, lam * a->p.l_opt, 1e-14);
+        rel(b->p.l_slack, lam * a->p.l_slack, 1e-14);
+        rel(b->p.k_se, mu * a->p.k_se, 1e-14);
+        rel(b->p.Fmax, a->p.Fmax, 0);
+        rel(b->p.v_max, lam * a->p.v_max, 1e-14);
+        rel(b->g.j[0].r, lam * a->g.j[0].r, 1e-14);
+    }
+    rel(B.mus.m[hw_muscle_index(&B.mus, "AP_l")].p.l_opt, 0.04 * lam, 1e-14);
+    /* clutches: linear arms ∝ λ, rotary signs ±1, every stiffness per kg */
+    for (int i = 0; i < A.secs.n; i++) {
+        const hw_sec_def *a = &A.secs.sec[i], *b = &B.secs.sec[i];
+        rel(b->k, mu * a->k, 1e-14);
+        for (int j = 0; j < a->nj; j++)
+            rel(b->R[j], (a->nj == 1 ? 1.0 : lam) * a->R[j], 1e-14);
+    }
+    int akp = hw_sec_index(&B.secs, "AKP_l"), ad = hw_sec_index(&B.secs, "AD_l");
+    rel(B.secs.sec[akp].k, 30515 * mu, 1e-12);
+    rel(fabs(B.secs.sec[akp].R[0]), 0.0495 * lam, 1e-12);
+    rel(fabs(B.secs.sec[ad].R[0]), 1.0, 0);
+    int lig = hw_spring_index(&B.secs, "lig_l");
+    rel(B.secs.spring[lig].k, mu * A.secs.spring[lig].k, 1e-14);
+    rel(B.secs.spring[lig].bound, A.secs.spring[lig].bound, 0);
+    /* Achilles, Eq. 2.4 for the participant: k = Y·CSA/l, CSA = 46 mm² × M/71.3, l = 0.2 m × H/1.67 */
+    const hw_junction_def *j = &B.secs.junction[hw_junction_index(&B.secs, "achilles_l")];
+    const double l_a = 0.20 * H / 1.67, k_a = 1.2e9 * 46e-6 * 50.1 / 71.3 / l_a;
+    rel(j->l_achilles, l_a, 1e-3); /* the file's height 1.868 m is 0.99/0.530 to 4 digits */
+    rel(j->k_achilles, k_a, 1e-3);
+    rel(j->r_ankle, 0.0495 * lam, 1e-12);
+    rel(B.fall_height, 0.495 * lam, 1e-14);
+    /* ground: GH2010 k_y = M g / 0.01 from the participant's weight */
+    rel(B.contact.pt[0].gh.k_y / A.contact.pt[0].gh.k_y, mu, 1e-12);
+    /* a walk of the scaled model starts (its initial state is consistent) */
+    hw_walker w;
+    B.duration = 0.05;
+    assert_int_equal(hw_walker_init(&w, &B, err, sizeof err), 0);
+    assert_int_equal(hw_walker_run(&w), 0);
+    assert_true(w.t_end > 0.049);
+    hw_walker_deinit(&w);
+}
+
+static void test_bad_participants(void **state)
+{
+    (void)state;
+    char err[1024] = "", out[8192];
+    assert_true(hw_walker_model_load_as(&B, "data/models/gh2010.yaml", NULL, 60, 0.9, err, sizeof err) < 0);
+    assert_non_null(strstr(err, "anthropometry"));
+    assert_non_null(strstr(err, "gh2010.yaml:"));
+    assert_true(hw_walker_model_load_as(&B, ENDO, NULL, 5, 0.9, err, sizeof err) < 0);
+    assert_non_null(strstr(err, "expected 20..300 kg"));
+    const char *bad[] = {"0", "10", "x", "1.5", "-1"};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        char args[256];
+        snprintf(args, sizeof args, "simulate --model " ENDO " --participant %s --duration 0.01 --quiet", bad[i]);
+        assert_int_equal(hwt_run(args, out, sizeof out), 2);
+        assert_non_null(strstr(out, "expected a participant number 1..9"));
+        snprintf(args, sizeof args, "optimize --study data/studies/endo2012_ch3.yaml --participant %s --out /nonexistent/x", bad[i]);
+        assert_int_equal(hwt_run(args, out, sizeof out), 2);
+        assert_non_null(strstr(out, "expected a participant number 1..9"));
+    }
+    assert_int_equal(hwt_run("simulate --participant 3 --duration 0.01 --quiet", out, sizeof out), 1);
+    assert_non_null(strstr(out, "anthropometry"));
+}
+
+/* Tables over the participants from their ch3_measures.csv: the model mean ± SD recomputed here,
+ * a study without an optimum listed and left out, the thesis's recomputed means beside its printed
+ * ones. */
+static void test_tables_over_participants(void **state)
+{
+    (void)state;
+    char dir[256], path[2048], err[512];
+    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "ch3all"), 0);
+    const double speed[3] = {1.21, 1.30, NAN};
+    const char *dirs[3];
+    char dd[3][300];
+    int ids[3] = {1, 2, 3};
+    for (int p = 0; p < 3; p++) {
+        snprintf(dd[p], sizeof dd[p], "%s/p%d", dir, ids[p]);
+        dirs[p] = dd[p];
+        snprintf(path, sizeof path, "mkdir -p %s/optimal", dd[p]);
+        assert_int_equal(system(path), 0);
+        if (!isfinite(speed[p]))
+            continue; /* participant 3: no optimum */
+        snprintf(path, sizeof path, "%s/optimal/ch3_measures.csv", dd[p]);
+        char text[256];
+        snprintf(text, sizeof text, "key,value\nspeed,%.17g\nr_hip_torque,%g\n", speed[p], 0.5 + p);
+        assert_int_equal(hwt_write_file(path, text), 0);
+    }
+    assert_int_equal(hw_ch3_participants_write(dir, dirs, ids, 3, "data/endo2012", err, sizeof err), 0);
+    snprintf(path, sizeof path, "%s/table3_2.csv", dir);
+    char *csv = hwt_read_file(path, NULL);
+    assert_non_null(csv);
+    const char *row = strstr(csv, "\nmean_sd,");
+    assert_non_null(row);
+    double mean = strtod(row + 9, NULL);
+    rel(mean, 0.5 * (1.21 + 1.30), 1e-9);
+    const char *sd = strchr(row + 9, ',');
+    rel(strtod(sd + 1, NULL), fabs(1.30 - 1.21) / sqrt(2.0), 1e-9);
+    free(csv);
+    snprintf(path, sizeof path, "%s/table3_4.md", dir);
+    char *md = hwt_read_file(path, NULL);
+    assert_non_null(strstr(md, "| 3 | no optimum |"));
+    assert_non_null(strstr(md, "0.10; its nine values give 0.18"));
+    /* the thesis's hip torque R: printed 0.46 ± 0.10, from its nine values 0.456 ± 0.183 */
+    assert_non_null(strstr(md, "0.456 ± 0.183"));
+    free(md);
+    hwt_rmtree(dir);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_scaled_participant),
+        cmocka_unit_test(test_bad_participants),
+        cmocka_unit_test(test_tables_over_participants),
+    };
+    return cmocka_run_group_tests_name("participant", tests, NULL, NULL);
+}
