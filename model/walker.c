@@ -226,6 +226,8 @@ void hw_walker_deinit(hw_walker *w)
     free(w->ws);
     free(w->log);
     free(w->rec);
+    free(w->trace.v);
+    w->trace.v = NULL;
     w->ws = NULL;
     w->log = NULL;
     w->rec = NULL;

@@ -150,6 +150,35 @@ typedef struct hw_walker_sample {
     int state[2];               /* first machine's state per leg */
 } hw_walker_sample;
 
+/* The per-unit trace of a run (hw_walker.trace_units = 1 between hw_walker_init and hw_walker_run;
+ * model/walker_trace.c): one row of HW_WALKER_TRACE_W doubles per unit per output time, next to
+ * w->rec (row block i belongs to w->rec[i]).  Units in this order: the muscles (index i), the
+ * clutches (m->secs.sec), the ligaments (m->secs.spring of kind ligament), the Achilles junctions.
+ * Values of a unit row:
+ *   [0] elastic energy stored, J (muscle: its series element F_SE²/(2 k_se) or the quadratic law's
+ *       ∫F dl; clutch ½k s₊²; ligament ½k Δ²; junction: the Achilles spring ½F_A²/k_A alone);
+ *   [1..3] power the unit delivers to the skeleton at the coordinates q_unit[u][0..2] (W: the
+ *       unit's generalised force there times q̇; -1 coordinate: 0);
+ *   muscle [4] l_CE m, [5] v_CE m/s (+ lengthening), [6] F_CE N (a·Fmax·f_l·f_v), [7] F_SE N;
+ *   clutch [4] stretch (m or rad), [5] force (N or N·m); junction [4] F_A N. */
+#define HW_WALKER_TRACE_W 8
+typedef struct hw_walker_trace {
+    int nu;                       /* units */
+    int kind[HW_MAX_MUSCLES + HW_MAX_SECS + HW_MAX_SPRINGS + HW_MAX_JUNCTIONS]; /* 0 muscle, 1
+                                     clutch, 2 ligament, 3 junction */
+    int index[HW_MAX_MUSCLES + HW_MAX_SECS + HW_MAX_SPRINGS + HW_MAX_JUNCTIONS]; /* in its set */
+    int q[HW_MAX_MUSCLES + HW_MAX_SECS + HW_MAX_SPRINGS + HW_MAX_JUNCTIONS][3];
+    int n, cap;                   /* rows recorded (== nrec while recording), allocated */
+    double *v;                    /* n × nu × HW_WALKER_TRACE_W */
+    int oom;                      /* 1: could not grow (the trace stops; the run goes on) */
+} hw_walker_trace;
+
+/* Row of unit u at sample i (NULL past the end). */
+static inline const double *hw_walker_trace_row(const hw_walker_trace *t, int i, int u)
+{
+    return i >= 0 && i < t->n ? t->v + ((size_t)i * (size_t)t->nu + (size_t)u) * HW_WALKER_TRACE_W : NULL;
+}
+
 struct hw_walker;
 /* An observer of a run (e.g. a live publisher): called at every output time, after the sample s has
  * been recorded, with the state vector y at that time (layout off_q, off_qd, off_a, off_l, off_e of
@@ -213,6 +242,10 @@ typedef struct hw_walker {
      * hw_walker_init and hw_walker_run. */
     hw_walker_observer observer;
     void *observer_ctx;
+    /* per-unit trace (Chapter 3 outputs): set trace_units = 1 between hw_walker_init and
+     * hw_walker_run; freed by hw_walker_deinit */
+    int trace_units;
+    hw_walker_trace trace;
     /* work space (RHS) */
     void *ws;
 } hw_walker;

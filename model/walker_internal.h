@@ -236,5 +236,8 @@ int hw_walker_section_value(hw_walker_model *m, const char *sec, const char *key
 hw_walker_sample *hw_walker_record_alloc(size_t n);
 /* The output callback (hw_output_fn; user = the hw_walker): appends one sample to w->rec. */
 int hw_walker_record(double t, const double *y, void *user);
+/* walker_trace.c: one trace row block at the state y (after hw_walker_record's evaluation of the
+ * same sample: kinematics and geometry current). */
+void hw_walker_trace_record(hw_walker *w, const double *y);
 
 #endif

@@ -163,6 +163,8 @@ int hw_walker_record(double t, const double *y, void *user)
                      hw_kin_potential_energy(&m->skel, &ws->kin);
     for (int l = 0; l < 2; l++)
         s->state[l] = m->ctrl.nmachines > 0 ? w->cd.state[0][l] : 0;
+    if (w->trace_units)
+        hw_walker_trace_record(w, y);
     if (w->observer)
         w->observer(w->observer_ctx, w, s, y);
     return HW_SIM_CONTINUE;

@@ -84,11 +84,10 @@ static void thesis_load(const char *dir, thesis *t)
     misc_cell(dir, "mechanical_cot_human", 2, t->cot_human[1], sizeof t->cot_human[1]);
 }
 
-int hw_ch3_stride_sd(const hw_walker *w, const hw_gait_summary *g, double sd[3])
+int hw_ch3_strides(const hw_walker *w, const hw_gait_summary *g, double *t0, double *t1, int max)
 {
-    sd[0] = sd[1] = sd[2] = NAN;
     const hw_walker_model *m = w->m;
-    if (g->strides_used < 2 || m->ctrl.nmachines < 1)
+    if (g->strides_used < 1 || m->ctrl.nmachines < 1)
         return 0;
     int leg = m->ctrl.nlegs > 1 ? 1 : 0;
     int stance = hw_ctrl_state_index(&m->ctrl, 0, "stance"), ds = hw_ctrl_state_index(&m->ctrl, 0, "ds"),
@@ -115,9 +114,8 @@ int hw_ch3_stride_sd(const hw_walker *w, const hw_gait_summary *g, double sd[3])
     int e = nhs - 2;
     if (w->outcome != HW_WALKER_COMPLETED)
         e--;
-    double v[3][10];
     int used = 0;
-    for (; e >= 0 && used < g->strides_used; e--) {
+    for (; e >= 0 && used < g->strides_used && used < max; e--) {
         int seq[8], ns = 0;
         for (int i = 0; i < w->cd.nlog; i++) {
             const hw_ctrl_record *r = &w->cd.log[i];
@@ -126,14 +124,28 @@ int hw_ch3_stride_sd(const hw_walker *w, const hw_gait_summary *g, double sd[3])
         }
         if (!(ns == 3 && seq[0] == ds && seq[1] == swing && seq[2] == stance))
             break;
-        double dt = hs[e + 1] - hs[e];
-        double dx = hw_ch3_sample_at(w, hs[e + 1])->q[0] - hw_ch3_sample_at(w, hs[e])->q[0];
-        v[0][used] = dx / dt;
-        v[1][used] = dx / 2.0;
-        v[2][used] = dt;
+        t0[used] = hs[e];
+        t1[used] = hs[e + 1];
         used++;
     }
     free(hs);
+    return used;
+}
+
+int hw_ch3_stride_sd(const hw_walker *w, const hw_gait_summary *g, double sd[3])
+{
+    sd[0] = sd[1] = sd[2] = NAN;
+    double t0[10], t1[10], v[3][10];
+    int used = hw_ch3_strides(w, g, t0, t1, 10);
+    if (used < 0)
+        return used;
+    for (int i = 0; i < used; i++) {
+        double dt = t1[i] - t0[i];
+        double dx = hw_ch3_sample_at(w, t1[i])->q[0] - hw_ch3_sample_at(w, t0[i])->q[0];
+        v[0][i] = dx / dt;
+        v[1][i] = dx / 2.0;
+        v[2][i] = dt;
+    }
     for (int k = 0; k < 3 && used > 1; k++) {
         double mu = 0, s2 = 0;
         for (int i = 0; i < used; i++)
@@ -443,11 +455,13 @@ int hw_ch3_write(const char *dir, const hw_ch3_input *in, char *err, size_t n)
         goto fail;
     if ((st = table3_7(dir, in, cmp, err, n)) != 0)
         goto fail;
-    const double t36[7] = {NAN, NAN, NAN, NAN, NAN, NAN, NAN};
-    if ((st = measures_write(dir, g, t36, err, n)) != 0)
+    double t36[7] = {NAN, NAN, NAN, NAN, NAN, NAN, NAN};
+    if ((st = hw_ch3_units(dir, in, cmp, t36, err, n)) != 0 ||
+        (st = measures_write(dir, g, t36, err, n)) != 0)
         goto fail;
-    fprintf(cmp, "Figures: fig3_7_angles.svg, fig3_8_states.svg, fig3_9_torques.svg, fig3_10_grf.svg "
-                 "(the gait-cycle ones only for a run with a complete stride).\n");
+    fprintf(cmp, "Figures: fig3_7_angles.svg, fig3_8_states.svg, fig3_9_torques.svg, fig3_10_grf.svg, "
+                 "fig3_11_energy.svg, fig3_12_unit_power.svg, fig3_13_ap_reflex.svg (the gait-cycle "
+                 "ones only for a run with a complete stride).\n");
     if (fclose(cmp) != 0)
         return hw_errorf(err, n, HW_ERR_IO, "cannot write %s/comparison.md", dir);
     return hw_ch3_figures(dir, in, err, n);

@@ -94,6 +94,7 @@ int hw_simulate_run(const hw_simulate_req *rq, hw_gait_summary *g_out, char *err
     if ((st = hw_walker_init(&w, m, err, n)) != 0)
         goto done;
     have_w = 1;
+    w.trace_units = rq->ch3_thesis_dir != NULL && out != NULL; /* the Chapter 3 unit outputs */
     if (rq->attach)
         rq->attach(rq->hook_ctx, &w);
     if (rq->log)
