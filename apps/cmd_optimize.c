@@ -22,8 +22,10 @@ static const char USAGE[] =
     "  --study FILE     study file (format: study/study_load.c; example\n"
     "                   data/studies/gh2010_reflex.yaml)\n"
     "  --out DIR        result folder: front.csv, archive.csv (every walker), evaluations.csv,\n"
-    "                   log.csv, optimal.yaml, optimal/ (its run folder), summary.json,\n"
-    "                   checkpoint.txt (for --resume)\n"
+    "                   log.csv, optimal.yaml, optimal/ (its run folder with the Chapter 3\n"
+    "                   tables), individual2/3.yaml and folders (the front's high-R and low-COT\n"
+    "                   walkers), individuals.md (Tables 3.7-3.9), Figs 3-5, 3-14..3-16,\n"
+    "                   summary.json, checkpoint.txt (for --resume)\n"
     "  --pop N          population (even, 4 .. 100000; default: the study file's)\n"
     "  --generations G  generations after the first population (default: the study file's)\n"
     "  --seed S         random seed, 0 .. 2^63 - 1 (default: the study file's)\n"
@@ -128,6 +130,24 @@ static int optimize_one(const opts *o, const hw_participant *p, const char *out)
                    res->optimal_in_band ? "inside" : "OUTSIDE", s->cot_lo, s->cot_hi, opt_dir);
         if (hw_simulate_run(&rq, &st->g, err, sizeof err) != 0) {
             fprintf(stderr, "hillwalk optimize: the optimum's run: %s\n", err);
+            goto done;
+        }
+        /* thesis Fig. 3-14's individuals 2 and 3 of the front, their run folders, Tables 3.7-3.9 */
+        for (int k = 2; k <= 3; k++) {
+            if (!(k == 2 ? res->have_ind2 : res->have_ind3))
+                continue;
+            char idir[4200], ipar[4200];
+            snprintf(idir, sizeof idir, "%s/individual%d", out, k);
+            snprintf(ipar, sizeof ipar, "%s/individual%d.yaml", out, k);
+            hw_simulate_req iq = rq;
+            iq.params = ipar, iq.out = idir, iq.summary = NULL;
+            if (hw_simulate_run(&iq, NULL, err, sizeof err) != 0) {
+                fprintf(stderr, "hillwalk optimize: individual %d's run: %s\n", k, err);
+                goto done;
+            }
+        }
+        if (hw_ch3_front_write(out, s->model, pm, pl, thesis, err, sizeof err) != 0) {
+            fprintf(stderr, "hillwalk optimize: Tables 3.7-3.9, Figs 3-14..3-16: %s\n", err);
             goto done;
         }
     }

@@ -40,6 +40,16 @@ typedef struct hw_ch3_point {
 int hw_ch3_fig3_5(const char *dir, const char *archive_csv, double cot_lo, double cot_hi,
                   hw_ch3_point optimum, hw_ch3_point gh2010, char *err, size_t n);
 
+/* Thesis Fig. 3-14's three individuals of a study in out: run folders out/optimal,
+ * out/individual2, out/individual3 (a missing one is reported as such).  Writes
+ * fig3_14_front.svg (front.csv's feasible members on the R–COT plane, the three marked),
+ * table3_7_individuals.csv/.md (each one's per-unit contribution, its table3_7.csv), table3_8
+ * (angle R, ch3_measures.csv), table3_9 (k_SE of AP_l and the AKP_l clutch: model + its params
+ * file loaded as the study's participant), fig3_15_ap_lce.svg and fig3_16_hat.svg (ch3_cycles.csv)
+ * and individuals.md beside the thesis.  0 or a negative status. */
+int hw_ch3_front_write(const char *out, const char *model, double mass, double leg,
+                       const char *thesis_dir, char *err, size_t n);
+
 /* The Chapter 3 measures of a run folder, ch3_measures.csv (key,value; written by hw_ch3_write): the
  * keys in the order of the thesis's table3_forward_model.csv columns after Table 3.2's three. */
 #define HW_CH3_NMEAS 19

@@ -185,6 +185,7 @@ typedef struct hw_study_run_result {
     int optimal_generation, optimal_index;
     double optimal_x[HW_STUDY_MAX_VARS];
     hw_study_result optimal;
+    int have_ind2, have_ind3; /* individual2.yaml / individual3.yaml written (thesis Fig. 3-14) */
     double wall;           /* s of this process's optimisation */
 } hw_study_run_result;
 

@@ -66,15 +66,17 @@ static int choose_optimum(const hw_study *s, const hw_study_rows *rows, int *in_
 }
 
 static int write_optimal_yaml(const char *path, const hw_study *s, const hw_study_row *r,
-                              double duration, int in_band, char *err, size_t n)
+                              double duration, int in_band, const char *what, char *err, size_t n)
 {
     FILE *fp = fopen(path, "w");
     if (!fp)
         return hw_errorf(err, n, HW_ERR_IO, "%s: %s", path, strerror(errno));
     double R = r->v[hw_study_col_aux(s, 13)], cot = r->v[hw_study_col_aux(s, 8)];
-    fprintf(fp, "# hillwalk optimize: the optimum of study '%s' (%s), generation %d, evaluation %d.\n",
-            s->name, s->path, r->gen, r->idx);
-    if (in_band)
+    fprintf(fp, "# hillwalk optimize: %s of study '%s' (%s), generation %d, evaluation %d.\n",
+            what ? what : "the optimum", s->name, s->path, r->gen, r->idx);
+    if (what)
+        fprintf(fp, "# Mean joint-angle R %.4f, net metabolic COT %.4f.\n", R, cot);
+    else if (in_band)
         fprintf(fp, "# The best mean joint-angle R (%.4f) of the walkers in the speed window whose net "
                 "metabolic COT (%.4f)\n# lies in the human band [%g, %g].\n", R, cot, s->cot_lo,
                 s->cot_hi);
@@ -168,7 +170,43 @@ int hw_study_write_results(const char *dir, const hw_study *s, double duration,
         res->optimal_index = r->idx;
         memcpy(res->optimal_x, r->v, sizeof(double) * (size_t)s->nvar);
         row_result(s, r, &res->optimal);
-        st = write_optimal_yaml(path, s, r, duration, in_band, err, n);
+        st = write_optimal_yaml(path, s, r, duration, in_band, NULL, err, n);
+    }
+    /* thesis Fig. 3-14's individuals 2 (high R, higher COT) and 3 (low COT) among the final
+     * front's feasible walkers: 2 the best R with a COT above the optimum's, 3 the lowest COT
+     * (ties: the better R); neither the optimum's evaluation */
+    res->have_ind2 = res->have_ind3 = 0;
+    for (int w = 2; w <= 3 && st == 0; w++) {
+        snprintf(path, sizeof path, "%s/individual%d.yaml", dir, w);
+        remove(path);
+        if (best < 0)
+            continue;
+        const int cR = hw_study_col_aux(s, 13), cC = hw_study_col_aux(s, 8), cv = hw_study_col_cv(s),
+                  cS = hw_study_col_aux(s, 1);
+        const double *o = rows->row[best].v;
+        int pick = -1;
+        for (int i = 0; i < k; i++) {
+            double x[HW_STUDY_MAX_VARS];
+            hw_study_denormalise(s, pop->x + (size_t)idx[i] * s->nvar, x);
+            int r = find_row(s, rows, x);
+            if (r < 0 || r == best)
+                continue;
+            const double *v = rows->row[r].v;
+            if (rows->row[r].outcome != HW_WALKER_COMPLETED || v[cS] == 0.0 || v[cv] != 0.0 ||
+                !isfinite(v[cR]) || !isfinite(v[cC]))
+                continue;
+            const double *b = pick >= 0 ? rows->row[pick].v : NULL;
+            if (w == 2 && v[cC] > o[cC] && (!b || v[cR] > b[cR]))
+                pick = r;
+            if (w == 3 && (!b || v[cC] < b[cC] || (v[cC] == b[cC] && v[cR] > b[cR])))
+                pick = r;
+        }
+        if (pick < 0)
+            continue;
+        *(w == 2 ? &res->have_ind2 : &res->have_ind3) = 1;
+        st = write_optimal_yaml(path, s, &rows->row[pick], duration, 0,
+                                w == 2 ? "individual 2 (high R, higher COT than the optimum) of the final front"
+                                       : "individual 3 (the lowest COT) of the final front", err, n);
     }
 done:
     if (fp && fclose(fp) != 0 && st == 0)
