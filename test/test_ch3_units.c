@@ -15,7 +15,7 @@
 #include <string.h>
 
 #include "model/walker.h"
-#include "util.h"
+#include "test/util.h"
 
 static hw_walker_model M;
 

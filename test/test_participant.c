@@ -16,7 +16,7 @@
 
 #include "model/walker.h"
 #include "report/ch3_out.h"
-#include "util.h"
+#include "test/util.h"
 
 #define ENDO "data/models/endo2012_walker.yaml"
 
