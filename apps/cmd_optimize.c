@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "apps/cmds.h"
+#include "apps/optimize_dds.h"
 #include "gait/refdata.h"
 #include "report/ch3_out.h"
 #include "report/simulate.h"
@@ -19,6 +20,7 @@ static const char USAGE[] =
     "hillwalk optimize --study FILE --out DIR [--pop N] [--generations G] [--seed S]\n"
     "                         [--workers W|auto] [--ref FILE] [--duration S] [--timeout SEC]\n"
     "                         [--participant N|all] [--resume] [--force] [--progress | --quiet]\n"
+    HW_OPTIMIZE_DDS_USAGE_LINE
     "  --study FILE     study file (format: study/study_load.c; example\n"
     "                   data/studies/gh2010_reflex.yaml)\n"
     "  --out DIR        result folder: front.csv, archive.csv (every walker), evaluations.csv,\n"
@@ -48,6 +50,7 @@ static const char USAGE[] =
     "                   default one updating line on a terminal, a plain line per generation on\n"
     "                   any other stream\n"
     "  --quiet          no progress lines and no summary line\n"
+    HW_OPTIMIZE_DDS_USAGE
     "exit status: 0 the study ran and its results were written (with or without a walker in the\n"
     "  speed window: see summary.json \"optimal\"); 1 runtime failure (unreadable or invalid study,\n"
     "  model, params or reference file, with file:line; a refused --resume or overwrite; an\n"
@@ -59,6 +62,7 @@ typedef struct opts {
     long pop, gens, seed, workers;
     double duration, timeout;
     int resume, force, quiet, plain;
+    hw_optimize_dds dds; /* --farm, --live and their options (apps/optimize_dds.h) */
 } opts;
 
 /* One study into out (created): the NSGA-II run, the optimum and the front's individuals 2 and 3
@@ -81,6 +85,7 @@ static int optimize_one(const opts *o, const hw_participant *p, const char *out)
     hw_study_run_result *res = &st->res;
     char err[2048];
     int rc = 1;
+    hw_optimize_dds dds = o->dds; /* this study's farm and progress */
     if ((p ? hw_study_load_as(s, o->study, p->id, p->mass, p->leg_length, err, sizeof err)
            : hw_study_load(s, o->study, err, sizeof err)) != 0) {
         fprintf(stderr, "hillwalk optimize: %s\n", err);
@@ -111,6 +116,10 @@ static int optimize_one(const opts *o, const hw_participant *p, const char *out)
     def.progress = o->quiet ? NULL : stderr;
     def.progress_tty = !o->plain && isatty(STDERR_FILENO);
     def.program = "hillwalk optimize 1";
+    if (hw_optimize_dds_open(&dds, s, &def, o->timeout, err, sizeof err) != 0) {
+        fprintf(stderr, "hillwalk optimize: %s: %s\n", dds.farm ? "--farm" : "--live", err);
+        goto done;
+    }
     if (hw_study_optimize(s, &def, res, err, sizeof err) != 0) {
         fprintf(stderr, "hillwalk optimize: %s\n", err);
         goto done;
@@ -186,6 +195,7 @@ static int optimize_one(const opts *o, const hw_participant *p, const char *out)
                 res->failures, out);
     rc = 0;
 done:
+    hw_optimize_dds_close(&dds, o->quiet ? NULL : stderr); /* after summary.json: a lingering --live */
     free(st);
     return rc;
 }
@@ -205,11 +215,19 @@ static int file_exists(const char *dir, const char *name)
 int hw_cmd_optimize(int argc, char **argv)
 {
     const char *cmd = "optimize", *out = NULL, *participant = NULL;
-    opts o = {NULL, NULL, -1, -1, -1, -1, 0.0, 0.0, 0, 0, 0, 0};
+    opts o = {NULL, NULL, -1, -1, -1, -1, 0.0, 0.0, 0, 0, 0, 0, {0}};
+    hw_optimize_dds_init(&o.dds);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-        int bad = 0;
+        int bad = 0, k;
+        char msg[160];
+        if ((k = hw_optimize_dds_option(&o.dds, a, v, msg, sizeof msg)) != 0) {
+            if (k < 0)
+                return hw_cmd_usage_error(cmd, USAGE, "%s", msg);
+            i += k - 1;
+            continue;
+        }
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             printf("usage: %s", USAGE);
             return 0;

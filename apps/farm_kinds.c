@@ -90,6 +90,8 @@ int hw_farm_load(void *ctx, const char *kind, const void *content, size_t len, h
     (void)ctx;
     if (strcmp(kind, "nsga2") == 0)
         return load_nsga2(content, len, out, err, n);
-    return hw_errorf(err, n, HW_ERR_NOTFOUND, "unknown kind of study '%s' (this worker knows: nsga2)",
+    if (strcmp(kind, "study") == 0)
+        return hw_farm_load_study(content, len, out, err, n);
+    return hw_errorf(err, n, HW_ERR_NOTFOUND, "unknown kind of study '%s' (this worker knows: nsga2, study)",
                      kind);
 }

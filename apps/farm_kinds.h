@@ -8,9 +8,10 @@
 
 #include "dds/farm.h"
 #include "nsga2/nsga2.h"
+#include "study/study.h"
 
 /* Changes whenever an evaluation of any kind could give another result. */
-#define HW_FARM_PROGRAM "hillwalk farm 1, nsga2 " HW_NSGA2_VERSION
+#define HW_FARM_PROGRAM "hillwalk farm 2, nsga2 " HW_NSGA2_VERSION ", study 1"
 
 /* Kind "nsga2": a benchmark problem of `hillwalk nsga2`, evaluated with an optional sleep. */
 typedef struct hw_nsga2_cli_eval {
@@ -23,6 +24,12 @@ int hw_nsga2_cli_eval_fn(void *ctx, const double *x, double *f, double *g);
 /* The content of kind "nsga2" for e into buf (a few lines of "key value"); its length, or -1 if it
  * does not fit. */
 int hw_farm_nsga2_content(const hw_nsga2_cli_eval *e, char *buf, size_t n);
+/* Kind "study": an optimisation study's files (apps/farm_study.c).  The content of s (loaded, with
+ * the master's overrides of duration and reference applied) into *out (malloc'd) and *len; 0 or a
+ * negative status with the reason. */
+int hw_farm_study_content(const hw_study *s, char **out, size_t *len, char *err, size_t n);
+/* Unpack and load such content: the evaluation is hw_study_eval_fn. */
+int hw_farm_load_study(const char *text, size_t len, hw_farm_loaded *out, char *err, size_t n);
 /* The worker's loader (hw_farm_load_fn) for every kind this build knows; ctx unused. */
 int hw_farm_load(void *ctx, const char *kind, const void *content, size_t len, hw_farm_loaded *out,
                  char *err, size_t n);

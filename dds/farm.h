@@ -35,6 +35,9 @@ typedef struct hw_farm_def {
     size_t content_len;
     double timeout;       /* s per evaluation on the workers' pools, <= 0: none */
     double wait_s;        /* a batch fails when no worker has been live for this long (<= 0: 60) */
+    double deadline;      /* s a task may stay on a worker without a result (<= 0: none): past it
+                           * the worker is stalled and the task retried alone; a retried task past
+                           * it again fails as TIMEOUT (dds/farm_master.c) */
     FILE *log;            /* joins, refusals, losses, hand-backs (NULL: stderr) */
 } hw_farm_def;
 
@@ -45,6 +48,8 @@ typedef struct hw_farm_stats {
     long reassigned;  /* tasks of lost workers given to others */
     long handed_back; /* tasks handed back by stopping workers */
     long joins, refusals, losses, leaves;
+    long deadline_retried; /* tasks retried alone after their worker passed the deadline */
+    long deadline_failed;  /* tasks failed as TIMEOUT: past the deadline twice */
 } hw_farm_stats;
 
 typedef struct hw_farm hw_farm;

@@ -6,7 +6,15 @@
  * would never arrive).  The worker, for its part, says ok only once its result writer has matched
  * this master's result reader.  Each live worker holds at most `jobs` tasks.  A worker whose
  * FarmJoin says it leaves or goes not-alive (its lease expired) loses its tasks to the others; a
- * task lost with HW_FARM_MAX_LOSSES workers fails as LOST (it may be what kills them). */
+ * task lost with HW_FARM_MAX_LOSSES workers fails as LOST (it may be what kills them).
+ *
+ * Deadline (hw_farm_def.deadline): a worker evaluates the tasks it holds as one batch, so when one
+ * of them hangs none of them comes back, and which one hangs cannot be told.  A worker holding a
+ * task past the deadline is therefore marked stalled (it gets no task until it answers again) and
+ * every task it holds is retried alone: on an idle worker that gets nothing else until it answers.
+ * A retried task that passes the deadline again hung by itself and fails as TIMEOUT with the
+ * reason in the log, as the local pool's timeout fails it; the others complete.  Results are
+ * accepted from whichever worker answers first. */
 #include <inttypes.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -20,12 +28,15 @@
 #define HW_FARM_MAX_LOSSES 3
 #define TAKE_MAX 64
 
-enum { W_PENDING, W_LIVE, W_LEAVING, W_REFUSED, W_GONE }; /* LEAVING: handed back, gets no more */
+/* LEAVING: handed back, gets no more; STALLED: held a task past the deadline, gets no more until it
+ * answers */
+enum { W_PENDING, W_LIVE, W_LEAVING, W_REFUSED, W_GONE, W_STALLED };
 
 typedef struct fworker {
     char name[64];
     int state;
     int jobs, busy;
+    int alone; /* holds a retried task: gets nothing else until it answers */
     dds_guid_t pp; /* its participant */
 } fworker;
 
@@ -35,14 +46,15 @@ struct hw_farm {
     char id[64];
     uint64_t hash;
     int nvar, nobj, ncon;
-    double wait_s, last_live, t0;
+    double wait_s, deadline, last_live, t0;
     FILE *log;
     fworker *w;
     int nw, capw, rr;
     long long next_task;
     /* per task of the current batch */
     int *tw, *tlost;
-    unsigned char *tdone;
+    unsigned char *tdone, *tretry; /* tretry: passed the deadline once, now retried alone */
+    double *tsent;
     int tcap;
     hw_farm_stats stats;
 };
@@ -98,6 +110,7 @@ int hw_farm_open(hw_farm **out, const hw_farm_def *def, const hw_nsga2_problem *
     f->nobj = prob->nobj;
     f->ncon = prob->ncon;
     f->wait_s = def->wait_s > 0 ? def->wait_s : 60.0;
+    f->deadline = def->deadline > 0 ? def->deadline : 0.0;
     f->log = def->log ? def->log : stderr;
     f->t0 = hwdds_now();
     int st = hwdds_node_open(&f->nd, def->domain, 0, err, n);
@@ -165,6 +178,8 @@ void hw_farm_close(hw_farm **fp)
     free(f->tw);
     free(f->tlost);
     free(f->tdone);
+    free(f->tretry);
+    free(f->tsent);
     free(f);
     *fp = NULL;
 }
@@ -178,7 +193,7 @@ int hw_farm_slots(const hw_farm *f)
 {
     int s = 0;
     for (int i = 0; i < f->nw; i++)
-        if (f->w[i].state == W_LIVE)
+        if (f->w[i].state == W_LIVE || f->w[i].state == W_STALLED)
             s += f->w[i].jobs;
     return s;
 }
@@ -221,6 +236,7 @@ static void lose_worker(hw_farm *f, int i, int n, int *status, int *done, const 
     f->stats.reassigned += moved;
     f->w[i].state = W_GONE;
     f->w[i].busy = 0;
+    f->w[i].alone = 0;
     flog(f, "worker %s %s; %d task(s) reassigned%s\n", f->w[i].name, how, moved,
             failed ? ", some failed: lost with too many workers" : "");
 }
@@ -241,7 +257,7 @@ static void read_joins(hw_farm *f, int n, int *status, int *done)
             continue;
         fworker *w = &f->w[i];
         if (info[s].instance_state != DDS_IST_ALIVE) { /* lease expired (a leaving worker says so first) */
-            if (w->state == W_LIVE || w->state == W_PENDING || w->state == W_LEAVING) {
+            if (w->state == W_LIVE || w->state == W_PENDING || w->state == W_LEAVING || w->state == W_STALLED) {
                 lose_worker(f, i, n, status, done, "lost (liveliness)");
                 f->stats.losses++;
             }
@@ -249,7 +265,7 @@ static void read_joins(hw_farm *f, int n, int *status, int *done)
         }
         if (!info[s].valid_data)
             continue;
-        if (!j->ok && (w->state == W_LIVE || w->state == W_PENDING || w->state == W_LEAVING)) {
+        if (!j->ok && (w->state == W_LIVE || w->state == W_PENDING || w->state == W_LEAVING || w->state == W_STALLED)) {
             char how[600];
             snprintf(how, sizeof how, "left (%s)", j->message);
             lose_worker(f, i, n, status, done, how);
@@ -264,7 +280,7 @@ static void read_joins(hw_farm *f, int n, int *status, int *done)
             w->state = W_REFUSED;
             continue;
         }
-        if (w->state == W_LIVE || w->state == W_PENDING || w->state == W_LEAVING)
+        if (w->state == W_LIVE || w->state == W_PENDING || w->state == W_LEAVING || w->state == W_STALLED)
             continue;
         dds_builtintopic_endpoint_t *ep = dds_get_matched_publication_data(f->rjoin,
                                                                            info[s].publication_handle);
@@ -326,7 +342,9 @@ static int send_task(hw_farm *f, int i, long long base, int j, const double *x)
         return HW_ERR_IO;
     }
     f->tw[j] = i;
+    f->tsent[j] = hwdds_now();
     f->w[i].busy++;
+    f->w[i].alone = f->tretry[j];
     f->stats.sent++;
     return 0;
 }
@@ -350,6 +368,12 @@ static int take_results(hw_farm *f, long long base, int n, double *fo, double *g
             int mine = j >= 0 && j < n && wi >= 0 && f->tw[j] == wi;
             if (mine && f->w[wi].busy > 0)
                 f->w[wi].busy--;
+            if (mine)
+                f->w[wi].alone = 0;
+            if (wi >= 0 && f->w[wi].state == W_STALLED) {
+                f->w[wi].state = W_LIVE;
+                flog(f, "worker %s answers again\n", f->w[wi].name);
+            }
             if (j < 0 || j >= n || f->tdone[j]) {
                 f->stats.duplicates++;
                 continue;
@@ -382,6 +406,41 @@ static int take_results(hw_farm *f, long long base, int n, double *fo, double *g
     return done;
 }
 
+/* Tasks held past the deadline: a first time, their worker stalls and they are retried alone; a
+ * retried one fails as TIMEOUT. */
+static void check_deadlines(hw_farm *f, long long base, int n, int *status, int *done)
+{
+    const double now = hwdds_now();
+    for (int j = 0; j < n; j++) {
+        if (f->tdone[j] || f->tw[j] < 0 || now - f->tsent[j] <= f->deadline)
+            continue;
+        const int i = f->tw[j];
+        fworker *w = &f->w[i];
+        if (f->tretry[j]) {
+            status[j] = HW_NSGA2_EVAL_MAKE(HW_NSGA2_EVAL_TIMEOUT, 0);
+            f->tdone[j] = 1;
+            (*done)++;
+            f->stats.deadline_failed++;
+            flog(f, "task %lld failed: no result within the deadline of %g s, twice (the second "
+                 "time alone on worker %s)\n", base + j, f->deadline, w->name);
+        }
+        int held = 0;
+        for (int k = 0; k < n; k++)
+            if (!f->tdone[k] && f->tw[k] == i) {
+                f->tw[k] = -1;
+                f->tretry[k] = 1;
+                held++;
+            }
+        f->stats.deadline_retried += held;
+        w->busy = 0;
+        w->alone = 0;
+        if (w->state == W_LIVE)
+            w->state = W_STALLED;
+        flog(f, "worker %s stalled: no result within %g s; %d task(s) retried alone on other "
+             "workers\n", w->name, f->deadline, held);
+    }
+}
+
 static int farm_batch(void *ctx, const hw_nsga2_problem *prob, int n, const double *x, double *fo,
                       double *g, int *status)
 {
@@ -395,18 +454,28 @@ static int farm_batch(void *ctx, const hw_nsga2_problem *prob, int n, const doub
         if (tl)
             f->tlost = tl;
         unsigned char *td = tl ? realloc(f->tdone, (size_t)n) : NULL;
-        if (!td)
+        if (td)
+            f->tdone = td;
+        unsigned char *tr = td ? realloc(f->tretry, (size_t)n) : NULL;
+        if (tr)
+            f->tretry = tr;
+        double *ts = tr ? realloc(f->tsent, sizeof *ts * (size_t)n) : NULL;
+        if (!ts)
             return HW_ERR_NOMEM;
-        f->tdone = td;
+        f->tsent = ts;
         f->tcap = n;
     }
     for (int j = 0; j < n; j++) {
         f->tw[j] = -1;
         f->tlost[j] = 0;
         f->tdone[j] = 0;
+        f->tretry[j] = 0;
+        f->tsent[j] = 0.0;
     }
-    for (int i = 0; i < f->nw; i++)
+    for (int i = 0; i < f->nw; i++) {
         f->w[i].busy = 0; /* every earlier task is complete; late answers are duplicates */
+        f->w[i].alone = 0;
+    }
     const long long base = f->next_task;
     f->next_task += n;
     int done = 0, warned = 0;
@@ -414,6 +483,8 @@ static int farm_batch(void *ctx, const hw_nsga2_problem *prob, int n, const doub
         /* results first: a leaving worker's hand-backs are acknowledged before it says it leaves */
         done += take_results(f, base, n, fo, g, status);
         read_joins(f, n, status, &done);
+        if (f->deadline > 0)
+            check_deadlines(f, base, n, status, &done);
         int pending = check_pending(f);
         /* hand out the unassigned tasks, round robin over the live workers with a free slot */
         int live = 0, next = 0;
@@ -427,13 +498,17 @@ static int farm_batch(void *ctx, const hw_nsga2_problem *prob, int n, const doub
                 for (int c = 0; c < f->nw; c++) {
                     int i = (f->rr + c) % f->nw;
                     fworker *w = &f->w[i];
-                    if (w->state != W_LIVE || w->busy >= w->jobs)
+                    if (w->state != W_LIVE || w->busy >= w->jobs || w->alone)
                         continue;
+                    /* a retried task only to an idle worker, which then gets nothing else */
+                    int j = next;
+                    while (j < n && (f->tdone[j] || f->tw[j] >= 0 || (f->tretry[j] && w->busy > 0)))
+                        j++;
                     while (next < n && (f->tdone[next] || f->tw[next] >= 0))
                         next++;
-                    if (next >= n)
-                        break;
-                    int sent = send_task(f, i, base, next, x);
+                    if (j >= n)
+                        continue;
+                    int sent = send_task(f, i, base, j, x);
                     if (sent < 0)
                         return HW_ERR_IO;
                     if (sent > 0)

@@ -52,6 +52,13 @@ int hw_progress_open(hw_progress **out, int domain, const char *study_id, double
 int hw_progress_publish(hw_progress *pg, const hw_nsga2_progress *p, int walkers, double r_sign,
                         char *err, size_t n)
 {
+    hw_progress_map m = {0, 0.0, r_sign, p->pop->nobj > 1 ? 1 : -1, NULL, NULL};
+    return hw_progress_publish_map(pg, p, walkers, &m, err, n);
+}
+
+int hw_progress_publish_map(hw_progress *pg, const hw_nsga2_progress *p, int walkers,
+                            const hw_progress_map *m, char *err, size_t n)
+{
     const hw_nsga2_pop *pop = p->pop;
     hwdds_StudyProgress s;
     memset(&s, 0, sizeof s);
@@ -72,8 +79,9 @@ int hw_progress_publish(hw_progress *pg, const hw_nsga2_progress *p, int walkers
         if (pop->rank[i] != 1 || pop->cv[i] > 0.0)
             continue;
         const double *f = pop->f + (size_t)i * (size_t)pop->nobj;
-        pts[np].r = r_sign * f[0];
-        pts[np].cot = pop->nobj > 1 ? f[1] : (double)NAN;
+        pts[np].r = m->r_obj >= 0 && m->r_obj < pop->nobj ? m->r_offset + m->r_scale * f[m->r_obj]
+                                                           : (double)NAN;
+        pts[np].cot = m->cot_obj >= 0 && m->cot_obj < pop->nobj ? f[m->cot_obj] : (double)NAN;
         if (best < 0 || pts[np].r > s.best_r) {
             best = i;
             s.best_r = pts[np].r;
@@ -83,11 +91,17 @@ int hw_progress_publish(hw_progress *pg, const hw_nsga2_progress *p, int walkers
     }
     s.front._buffer = pts;
     s.front._length = s.front._maximum = (uint32_t)np;
+    double *bx = NULL;
     if (best >= 0) {
         s.best._buffer = pop->x + (size_t)best * (size_t)pop->nvar;
         s.best._length = s.best._maximum = (uint32_t)pop->nvar;
+        if (m->x_map && (bx = malloc(sizeof *bx * (size_t)pop->nvar)) != NULL) {
+            m->x_map(m->x_ctx, s.best._buffer, bx);
+            s.best._buffer = bx;
+        }
     }
     dds_return_t rc = dds_write(pg->w, &s);
+    free(bx);
     free(pts);
     if (rc != 0)
         return hw_errorf(err, n, HW_ERR_IO, "DDS: cannot publish the progress: %s",

@@ -21,6 +21,19 @@ int hw_progress_open(hw_progress **out, int domain, const char *study_id, double
  * HW_ERR_NOMEM. */
 int hw_progress_publish(hw_progress *pg, const hw_nsga2_progress *p, int walkers, double r_sign,
                         char *err, size_t n);
+/* How a population's objectives and genes map to what is published: R = r_offset + r_scale *
+ * f[r_obj] (r_obj < 0: NaN), COT = f[cot_obj] (cot_obj < 0: NaN); the best individual's decision vector is
+ * x_map(x_ctx, genes, out) (NULL: the genes as they are). */
+typedef struct hw_progress_map {
+    int r_obj;
+    double r_offset, r_scale;
+    int cot_obj;
+    void (*x_map)(void *x_ctx, const double *genes, double *out);
+    void *x_ctx;
+} hw_progress_map;
+/* As hw_progress_publish, with the objectives mapped as m says. */
+int hw_progress_publish_map(hw_progress *pg, const hw_nsga2_progress *p, int walkers,
+                            const hw_progress_map *m, char *err, size_t n);
 /* Wait (bounded, 2 s) for present readers to acknowledge, linger, leave the domain, free pg. */
 void hw_progress_close(hw_progress *pg);
 

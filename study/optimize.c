@@ -65,7 +65,7 @@ static double now_s(void)
 /* ---- evaluation -------------------------------------------------------------------------------- */
 
 /* The pool's evaluation function: u (nvar genes) → f (nobj), g (NCON + HW_STUDY_NAUX). */
-static int eval_fn(void *ctx, const double *u, double *f, double *g)
+int hw_study_eval_fn(void *ctx, const double *u, double *f, double *g)
 {
     const hw_study_eval *e = ctx;
     double x[HW_STUDY_MAX_VARS];
@@ -208,7 +208,7 @@ static int on_gen(void *ctx, const hw_nsga2_progress *p)
     fflush(o->log_fp);
     FILE *pf = o->def->progress;
     if (!pf)
-        return 0;
+        return o->def->on_generation ? o->def->on_generation(o->def->on_generation_ctx, p) : 0;
     double el = now_s() - o->t0;
     int done = p->generation - o->gen0, left = s->generations - p->generation;
     char te[32], tl[32], line[512];
@@ -234,7 +234,7 @@ static int on_gen(void *ctx, const hw_nsga2_progress *p)
     } else
         fprintf(pf, "%s\n", line);
     fflush(pf);
-    return 0;
+    return o->def->on_generation ? o->def->on_generation(o->def->on_generation_ctx, p) : 0;
 }
 
 static void log_header(FILE *fp, const hw_study *s)
@@ -461,7 +461,7 @@ int hw_study_optimize(const hw_study *s, const hw_study_run_def *def, hw_study_r
     o.prob_aux = prob;
     o.prob_aux.ncon = o.ncon_aux;
     hw_nsga2_pool *pool = NULL;
-    hw_nsga2_serial ser = {eval_fn, &o.ev};
+    hw_nsga2_serial ser = {hw_study_eval_fn, &o.ev};
     hw_study_rows rows = {0};
     char ck[HW_STUDY_PATH + 32], lp[HW_STUDY_PATH + 32];
     snprintf(ck, sizeof ck, "%s/checkpoint.txt", def->out);
@@ -519,12 +519,14 @@ int hw_study_optimize(const hw_study *s, const hw_study_run_def *def, hw_study_r
         goto done;
     }
     o.inner = hw_nsga2_serial_evaluator(&ser);
-    if (def->workers != 0) {
+    if (def->evaluator)
+        o.inner = *def->evaluator;
+    else if (def->workers != 0) {
         hw_nsga2_pool_def pd = hw_nsga2_default_pool_def();
         pd.workers = def->workers < 0 ? 0 : def->workers;
         pd.timeout = def->timeout;
         fflush(NULL); /* the children must not inherit unwritten buffers */
-        if ((st = hw_nsga2_pool_create(&pool, &pd, &o.prob_aux, eval_fn, &o.ev, err, n)))
+        if ((st = hw_nsga2_pool_create(&pool, &pd, &o.prob_aux, hw_study_eval_fn, &o.ev, err, n)))
             goto done;
         o.inner = hw_nsga2_pool_evaluator(pool);
     }

@@ -30,6 +30,7 @@
 #include "gait/gait.h"
 #include "gait/refdata.h"
 #include "model/walker.h"
+#include "nsga2/nsga2.h"
 
 #define HW_STUDY_MAX_VARS 64
 #define HW_STUDY_MAX_OBJ 4
@@ -154,6 +155,13 @@ int hw_study_evaluate(const hw_study_eval *e, const double *x, hw_study_result *
 void hw_study_result_pack(const hw_study_result *r, double *aux);
 void hw_study_result_unpack(const double *aux, int nobj, const double *f, hw_study_result *r);
 
+/* The evaluation hw_study_optimize runs in its pool (an hw_nsga2_eval_fn; ctx: an initialised
+ * hw_study_eval): normalised genes u (nvar) -> f (nobj), g (HW_STUDY_NCON_EVAL: the fall and speed
+ * constraints, then the packed measures).  Another evaluator (hw_study_run_def.evaluator, e.g. a
+ * farm of remote workers) runs this same function on the problem of HW_STUDY_NCON_EVAL constraints. */
+#define HW_STUDY_NCON_EVAL (2 + HW_STUDY_NAUX)
+int hw_study_eval_fn(void *ctx, const double *u, double *f, double *g);
+
 /* ---- the optimisation -------------------------------------------------------------------------- */
 
 typedef struct hw_study_run_def {
@@ -165,6 +173,13 @@ typedef struct hw_study_run_def {
     FILE *progress;      /* progress line per generation (NULL = quiet) */
     int progress_tty;    /* 1: one updating line (\r), 0: a plain line per generation */
     const char *program; /* program name and version recorded in the identity */
+    /* Evaluations elsewhere (NULL: the pool or serial, as `workers` says): batches of the problem
+     * with nvar genes in [0, 1], nobj objectives and HW_STUDY_NCON_EVAL constraints, each
+     * evaluated by hw_study_eval_fn on this study; borrowed. */
+    const hw_nsga2_evaluator *evaluator;
+    /* Called after each generation's own log and progress line (NULL: none); nonzero stops. */
+    int (*on_generation)(void *ctx, const hw_nsga2_progress *p);
+    void *on_generation_ctx;
 } hw_study_run_def;
 
 hw_study_run_def hw_study_default_run_def(void);
