@@ -21,6 +21,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "dds/farm.h"
 #include "test/util.h"
 
 #define MAXPROC 8
@@ -279,6 +280,115 @@ static void test_sigterm_hands_back(void **state)
     assert_int_equal(wait_exit(f, w2, 10.0), 0);
 }
 
+/* Kind "hang" of the deadline test: f = (x0, 1 - x0), but x0 > 0.9 sleeps 6 s first. */
+static int hang_fn(void *ctx, const double *x, double *fo, double *g)
+{
+    (void)ctx;
+    (void)g;
+    if (x[0] > 0.9)
+        sleep_s(6.0);
+    fo[0] = x[0];
+    fo[1] = 1.0 - x[0];
+    return 0;
+}
+
+static int hang_load(void *ctx, const char *kind, const void *content, size_t len, hw_farm_loaded *out,
+                     char *err, size_t n)
+{
+    (void)ctx;
+    (void)content;
+    (void)len;
+    if (strcmp(kind, "hang") != 0) {
+        snprintf(err, n, "not hang");
+        return -1;
+    }
+    *out = (hw_farm_loaded){hang_fn, NULL, NULL, 2, 2, 0};
+    return 0;
+}
+
+/* A worker process of kind "hang" (forked from the test before it joins the domain itself). */
+static pid_t fork_hang_worker(farm_fixture *f, const char *name)
+{
+    fflush(NULL);
+    pid_t p = fork();
+    if (p == 0) {
+        char log[512], err[256];
+        snprintf(log, sizeof log, "%s/%s.log", f->dir, name);
+        FILE *lf = fopen(log, "w");
+        hw_farm_worker_def d = {.domain = f->domain, .jobs = 1, .duration_limit = 30, .name = name,
+                                .program = "test hang 1", .load = hang_load, .log = lf};
+        int st = hw_farm_worker_run(&d, err, sizeof err);
+        if (lf)
+            fclose(lf);
+        _exit(st == 0 ? 0 : 1);
+    }
+    if (p > 0 && f->np < MAXPROC)
+        f->pid[f->np++] = p;
+    return p;
+}
+
+/* A task that hangs on a worker (no pool timeout there) passes the master's 0.5 s deadline: its
+ * worker stalls, the task is retried alone on another, passes it again and fails as TIMEOUT; the
+ * batch's other tasks complete with their values, within a bounded time, and the next batch runs
+ * at once on the worker left. */
+static void test_deadline_fails_the_hung_task(void **state)
+{
+    farm_fixture *f = *state;
+    pid_t w[3] = {fork_hang_worker(f, "h1"), fork_hang_worker(f, "h2"), fork_hang_worker(f, "h3")};
+    for (int i = 0; i < 3; i++) {
+        char log[32];
+        snprintf(log, sizeof log, "h%d.log", i + 1);
+        assert_true(w[i] > 0);
+        assert_true(wait_for_text(f, log, "waiting for studies", 10.0));
+    }
+    char lp[512], err[256];
+    snprintf(lp, sizeof lp, "%s/master.log", f->dir);
+    FILE *log = fopen(lp, "w");
+    assert_non_null(log);
+    setvbuf(log, NULL, _IOLBF, 0);
+    double lo[2] = {0, 0}, hi[2] = {1, 1};
+    hw_nsga2_problem prob = {2, 2, 0, lo, hi};
+    hw_farm_def fd = {.domain = f->domain, .study_id = "hang", .program = "test hang 1",
+                      .kind = "hang", .content = "x", .content_len = 1, .wait_s = 10,
+                      .deadline = 0.5, .log = log};
+    hw_farm *farm = NULL;
+    assert_int_equal(hw_farm_open(&farm, &fd, &prob, err, sizeof err), 0);
+    hw_nsga2_evaluator ev = hw_farm_evaluator(farm);
+    double x[12], fo[12];
+    int status[6];
+    for (int j = 0; j < 6; j++) {
+        x[2 * j] = j == 2 ? 0.95 : 0.1 * j;
+        x[2 * j + 1] = 0.5;
+    }
+    const double t0 = now_s();
+    assert_int_equal(ev.eval_batch(ev.ctx, &prob, 6, x, fo, NULL, status), 0);
+    const double took = now_s() - t0;
+    for (int j = 0; j < 6; j++) {
+        if (j == 2) {
+            assert_int_equal(HW_NSGA2_EVAL_KIND(status[j]), HW_NSGA2_EVAL_TIMEOUT);
+            continue;
+        }
+        assert_int_equal(status[j], HW_NSGA2_EVAL_OK);
+        assert_true(fo[2 * j] == x[2 * j] && fo[2 * j + 1] == 1.0 - x[2 * j]);
+    }
+    assert_true(took > 0.9 && took < 4.0); /* two deadlines, not the 6 s hang */
+    int again[2];
+    const double t1 = now_s();
+    assert_int_equal(ev.eval_batch(ev.ctx, &prob, 2, x, fo, NULL, again), 0); /* x0 0 and 0.1 */
+    assert_true(again[0] == HW_NSGA2_EVAL_OK && again[1] == HW_NSGA2_EVAL_OK);
+    assert_true(now_s() - t1 < 2.0); /* on the worker left, not after the stalled ones */
+    hw_farm_stats fs = hw_farm_get_stats(farm);
+    assert_int_equal(fs.deadline_failed, 1);
+    hw_farm_close(&farm);
+    fclose(log);
+    assert_int_equal(count_in(f, "master.log", "stalled: no result within 0.5 s"), 2);
+    assert_int_equal(count_in(f, "master.log", "task 2 failed: no result within the deadline"), 1);
+    for (int i = 0; i < 3; i++) {
+        kill(w[i], SIGTERM);
+        assert_int_equal(wait_exit(f, w[i], 10.0), 0);
+    }
+}
+
 static void test_worker_usage_errors(void **state)
 {
     (void)state;
@@ -299,6 +409,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_three_workers_give_the_serial_front, setup, teardown),
         cmocka_unit_test_setup_teardown(test_killed_late_and_mismatched_workers, setup, teardown),
         cmocka_unit_test_setup_teardown(test_sigterm_hands_back, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_deadline_fails_the_hung_task, setup, teardown),
         cmocka_unit_test(test_worker_usage_errors),
     };
     return cmocka_run_group_tests_name("dds_farm", tests, NULL, NULL);
