@@ -31,6 +31,8 @@ CMOCKA_LIBS   := $(shell pkg-config --libs cmocka 2>/dev/null || echo -lcmocka)
 # Cyclone DDS: only dds/ includes its headers; its types come from dds/*.idl through idlc.
 DDS_CFLAGS    := $(shell pkg-config --cflags CycloneDDS 2>/dev/null)
 DDS_LIBS      := $(shell pkg-config --libs CycloneDDS 2>/dev/null || echo -lddsc)
+# libmicrohttpd: the monitor's web page (dds/http.c only)
+HTTP_LIBS     := $(shell pkg-config --libs libmicrohttpd 2>/dev/null || echo -lmicrohttpd)
 IDLC          ?= idlc
 
 WARN     := -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wvla \
@@ -38,7 +40,7 @@ WARN     := -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmissing-prot
 OPT      ?= -O3 -g
 CPPFLAGS += -I. -I/usr/include/suitesparse -D_POSIX_C_SOURCE=200809L $(PKG_CFLAGS)
 CFLAGS   += -std=c11 $(OPT) $(WARN) -ffp-contract=off -fno-fast-math $(SANITIZE) -MMD -MP
-LDLIBS   += $(PKG_LIBS) $(SUNDIALS_LIBS) $(DDS_LIBS) -lm -lpthread
+LDLIBS   += $(PKG_LIBS) $(SUNDIALS_LIBS) $(DDS_LIBS) $(HTTP_LIBS) -lm -lpthread
 LDFLAGS  += $(SANITIZE)
 
 lib_srcs  = $(filter-out apps/main.c,$(wildcard $(1)/*.c))

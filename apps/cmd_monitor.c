@@ -8,6 +8,7 @@
 
 static const char USAGE[] =
     "hillwalk monitor [--duration S] [--csv FILE] [--domain N] [--summaries K] [--lines]\n"
+    "                        [--http PORT]\n"
     "  a live view of what is on the DDS domain: each walk (simulate --live: time, distance,\n"
     "  speed, state machines, metabolic energy) and each study (generation, evaluations per\n"
     "  second, walkers, best R and COT, hypervolume)\n"
@@ -16,6 +17,9 @@ static const char USAGE[] =
     "  --domain N     DDS domain id 0..230 (default: CYCLONEDDS_URI's, else 0)\n"
     "  --summaries K  stop after K run summaries\n"
     "  --lines        one line per event even on a terminal (the default when stdout is not one)\n"
+    "  --http PORT    also serve a page on http://127.0.0.1:PORT/ (this machine only) that draws\n"
+    "                 each walk's stick figure and each study's front, live; its data at\n"
+    "                 /state.json\n"
     "exit status: 0 stopped by time, count or signal; 1 DDS or --csv failure; 2 usage error\n";
 
 int hw_cmd_monitor(int argc, char **argv)
@@ -38,6 +42,12 @@ int hw_cmd_monitor(int argc, char **argv)
                 return hw_cmd_usage_error("monitor", USAGE,
                                           "--duration: expected 0 < S <= 1e7, got '%s'", argv[i]);
             c.duration = v;
+        } else if (strcmp(a, "--http") == 0 && has) {
+            long v = 0;
+            if (hw_cmd_parse_long(argv[++i], 1, 65535, &v) != 0)
+                return hw_cmd_usage_error("monitor", USAGE, "--http: expected a port 1..65535, got '%s'",
+                                          argv[i]);
+            c.http_port = (int)v;
         } else if ((strcmp(a, "--domain") == 0 || strcmp(a, "--summaries") == 0) && has) {
             long v = 0;
             const int dom = a[2] == 'd';

@@ -2,24 +2,29 @@
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
 #include "core/hw.h"
+#include "dds/http.h"
 #include "dds/hwdds_internal.h"
 #include "dds/monitor.h"
 
 #define MON_MAX_WALKS 32
 #define MON_MAX_STUDIES 16
 #define MON_TAKE 32
+#define MON_FRONT 1024 /* front points kept per study for the page */
 
 typedef struct mon_walk {
     char id[64];
     hwdds_LiveState last;   /* scalars and the states copied (sequences not kept) */
     int16_t states[hwdds_MAX_STATES];
     int nstates;
+    double q[hwdds_MAX_Q];
+    int nq;
     long samples;
     int have_summary;
     hwdds_RunSummary sum;
@@ -35,6 +40,7 @@ typedef struct mon_study {
     int npoints;
     long samples;
     double seen;
+    double front[MON_FRONT][2]; /* (R, COT) */
 } mon_study;
 
 typedef struct mon {
@@ -46,6 +52,7 @@ typedef struct mon {
     mon_study study[MON_MAX_STUDIES];
     int nstudy;
     int summaries;
+    int changed; /* since the last JSON snapshot */
 } mon;
 
 static mon_walk *find_walk(mon *m, const char *id)
@@ -101,6 +108,9 @@ static void on_live(mon *m, const hwdds_LiveState *s, double now)
     w->last = *s;
     w->nstates = (int)(s->states._length < hwdds_MAX_STATES ? s->states._length : hwdds_MAX_STATES);
     memcpy(w->states, s->states._buffer, (size_t)w->nstates * sizeof w->states[0]);
+    w->nq = (int)(s->q._length < hwdds_MAX_Q ? s->q._length : hwdds_MAX_Q);
+    memcpy(w->q, s->q._buffer, (size_t)w->nq * sizeof w->q[0]);
+    m->changed = 1;
     memset(&w->last.q, 0, sizeof w->last.q); /* the loaned buffers are not kept */
     memset(&w->last.qd, 0, sizeof w->last.qd);
     memset(&w->last.act, 0, sizeof w->last.act);
@@ -124,6 +134,7 @@ static void on_summary(mon *m, const hwdds_RunSummary *s, double now)
     mon_walk *w = find_walk(m, s->run_id);
     w->have_summary = 1;
     w->sum = *s;
+    m->changed = 1;
     w->seen = now;
     m->summaries++;
     if (m->csv)
@@ -152,7 +163,12 @@ static void on_progress(mon *m, const hwdds_StudyProgress *s, double now)
     st->hv = s->hypervolume;
     st->best_r = s->best_r;
     st->best_cot = s->best_cot;
-    st->npoints = (int)s->front._length;
+    st->npoints = (int)(s->front._length < MON_FRONT ? s->front._length : MON_FRONT);
+    for (int i = 0; i < st->npoints; i++) {
+        st->front[i][0] = s->front._buffer[i].r;
+        st->front[i][1] = s->front._buffer[i].cot;
+    }
+    m->changed = 1;
     st->samples++;
     st->seen = now;
     if (m->csv)
@@ -197,6 +213,125 @@ static void draw(const mon *m, double now)
     fflush(f);
 }
 
+/* ---- the JSON snapshot of the page ---------------------------------------------------------- */
+
+typedef struct jbuf {
+    char *p;
+    size_t len, cap;
+    int bad;
+} jbuf;
+
+static void jput(jbuf *b, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+static void jput(jbuf *b, const char *fmt, ...)
+{
+    for (int tries = 0; tries < 2 && !b->bad; tries++) {
+        va_list ap;
+        va_start(ap, fmt);
+        int k = vsnprintf(b->p ? b->p + b->len : NULL, b->p ? b->cap - b->len : 0, fmt, ap);
+        va_end(ap);
+        if (k < 0) {
+            b->bad = 1;
+            return;
+        }
+        if (b->p && b->len + (size_t)k < b->cap) {
+            b->len += (size_t)k;
+            return;
+        }
+        size_t cap = b->cap ? b->cap : 4096;
+        while (cap <= b->len + (size_t)k)
+            cap *= 2;
+        char *np = realloc(b->p, cap);
+        if (!np) {
+            b->bad = 1;
+            return;
+        }
+        b->p = np;
+        b->cap = cap;
+    }
+}
+
+/* A number, or null when not finite (JSON has no NaN). */
+static void jnum(jbuf *b, const char *sep, double v)
+{
+    if (isfinite(v))
+        jput(b, "%s%.17g", sep, v);
+    else
+        jput(b, "%snull", sep);
+}
+
+/* A JSON string of an id or name (quotes, backslashes and control characters escaped). */
+static void jstr(jbuf *b, const char *s)
+{
+    jput(b, "\"");
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\')
+            jput(b, "\\%c", c);
+        else if (c < 0x20)
+            jput(b, "\\u%04x", c);
+        else
+            jput(b, "%c", c);
+    }
+    jput(b, "\"");
+}
+
+static void publish_json(const mon *m, hw_http *h, double now)
+{
+    jbuf b = {0};
+    jput(&b, "{\"domain\":%d,\"wall\":%.3f,\"walks\":[", m->cfg->domain, now - m->t0);
+    for (int i = 0; i < m->nwalk; i++) {
+        const mon_walk *w = &m->walk[i];
+        jput(&b, "%s{\"id\":", i ? "," : "");
+        jstr(&b, w->id);
+        jnum(&b, ",\"t\":", w->have_summary ? w->sum.t_end : w->last.t);
+        jnum(&b, ",\"distance\":", w->have_summary ? w->sum.distance : w->last.distance);
+        jnum(&b, ",\"speed\":", w->have_summary ? w->sum.speed : walk_speed(&w->last));
+        jnum(&b, ",\"metab\":", w->last.metab);
+        jput(&b, ",\"samples\":%ld,\"q\":[", w->samples);
+        for (int k = 0; k < w->nq; k++)
+            jnum(&b, k ? "," : "", w->q[k]);
+        jput(&b, "],\"states\":[");
+        for (int k = 0; k < w->nstates; k++)
+            jput(&b, "%s%d", k ? "," : "", w->states[k]);
+        jput(&b, "],\"outcome\":");
+        if (w->have_summary) {
+            jstr(&b, w->sum.outcome);
+            jnum(&b, ",\"r_angle\":", w->sum.r_angle);
+            jnum(&b, ",\"cot_metab\":", w->sum.cot_metab);
+        } else
+            jput(&b, "null");
+        jput(&b, "}");
+    }
+    jput(&b, "],\"studies\":[");
+    for (int i = 0; i < m->nstudy; i++) {
+        const mon_study *s = &m->study[i];
+        jput(&b, "%s{\"id\":", i ? "," : "");
+        jstr(&b, s->id);
+        jput(&b, ",\"generation\":%ld,\"evaluations\":%lld,\"failures\":%lld,\"walkers\":%ld",
+             s->generation, s->evals, s->failures, s->walkers);
+        jnum(&b, ",\"evals_per_s\":", s->evals_per_s);
+        jnum(&b, ",\"hypervolume\":", s->hv);
+        jnum(&b, ",\"best_r\":", s->best_r);
+        jnum(&b, ",\"best_cot\":", s->best_cot);
+        jput(&b, ",\"front\":[");
+        for (int k = 0; k < s->npoints; k++) {
+            jput(&b, "%s[", k ? "," : "");
+            jnum(&b, "", s->front[k][0]);
+            jnum(&b, ",", s->front[k][1]);
+            jput(&b, "]");
+        }
+        jput(&b, "]}");
+    }
+    jput(&b, "]}\n");
+    if (!b.bad)
+        hw_http_set_json(h, b.p, b.len);
+    free(b.p);
+}
+
 /* Take what a reader holds and hand each valid sample to fn. */
 #define DRAIN(reader, type, fn)                                                                   \
     do {                                                                                          \
@@ -235,7 +370,11 @@ int hw_monitor_run(const hw_monitor_config *c, char *err, size_t n)
     sigaddset(&stop, SIGTERM);
     pthread_sigmask(SIG_BLOCK, &stop, &old);
     hwdds_node nd;
-    int st = hwdds_node_open(&nd, c->domain, 0, err, n);
+    memset(&nd, 0, sizeof nd);
+    hw_http *http = NULL;
+    int st = c->http_port > 0 ? hw_http_start(&http, c->http_port, err, n) : 0;
+    if (st == 0)
+        st = hwdds_node_open(&nd, c->domain, 0, err, n);
     dds_entity_t r_live = 0, r_sum = 0, r_prog = 0;
     if (st == 0) {
         /* the writer keeps only its latest sample; the reader keeps a few hundred per run so that
@@ -255,9 +394,12 @@ int hw_monitor_run(const hw_monitor_config *c, char *err, size_t n)
         m->t0 = hwdds_now();
         if (!c->view) {
             fprintf(c->out, "monitor: listening on domain %d\n", c->domain);
+            if (http)
+                fprintf(c->out, "monitor: page on http://127.0.0.1:%d/\n", c->http_port);
             fflush(c->out);
         }
-        double next_draw = m->t0;
+        double next_draw = m->t0, next_json = m->t0;
+        m->changed = 1;
         for (;;) {
             DRAIN(r_live, hwdds_LiveState, on_live);
             DRAIN(r_sum, hwdds_RunSummary, on_summary);
@@ -271,6 +413,11 @@ int hw_monitor_run(const hw_monitor_config *c, char *err, size_t n)
             }
             if (m->csv)
                 fflush(m->csv);
+            if (http && (m->changed || now >= next_json + 1.0) && now >= next_json) {
+                publish_json(m, http, now);
+                m->changed = 0;
+                next_json = now + 0.1;
+            }
             if (c->summaries > 0 && m->summaries >= c->summaries)
                 break;
             if (c->duration > 0 && now - m->t0 >= c->duration)
@@ -283,6 +430,7 @@ int hw_monitor_run(const hw_monitor_config *c, char *err, size_t n)
             draw(m, hwdds_now());
     }
     hwdds_node_close(&nd);
+    hw_http_stop(http);
     pthread_sigmask(SIG_SETMASK, &old, NULL);
     if (m->csv && fclose(m->csv) != 0 && st == 0)
         st = hw_errorf(err, n, HW_ERR_IO, "--csv: write error on '%s'", c->csv);

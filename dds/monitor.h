@@ -5,7 +5,8 @@
  * of each).  On a terminal it redraws a table of walks (time, speed, state machines, metabolic
  * energy) and studies (generation, evaluations per second, walkers, best R and COT, hypervolume);
  * otherwise it prints one line per new run, per summary and per study generation.  --csv records
- * every sample received.  SIGINT and SIGTERM end it cleanly (the signals are blocked and polled, so
+ * every sample received.  With http_port, a web page on 127.0.0.1 shows each walk's stick figure
+ * and each study's front, fed from a JSON snapshot of the same tables (dds/http.h).  SIGINT and SIGTERM end it cleanly (the signals are blocked and polled, so
  * no handler and no global state). */
 #ifndef HW_DDS_MONITOR_H
 #define HW_DDS_MONITOR_H
@@ -20,6 +21,7 @@ typedef struct hw_monitor_config {
     int summaries;      /* exit after this many run summaries (0 = never) */
     int view;           /* 1: redraw a terminal table; 0: line per event */
     FILE *out;          /* the view's stream */
+    int http_port;      /* > 0: also serve the page and /state.json on 127.0.0.1:port (dds/http.h) */
 } hw_monitor_config;
 
 /* Watch until the duration, the summary count or a signal.  0, or HW_ERR_IO (DDS, the CSV file)

@@ -12,7 +12,7 @@
 #   5. a third-party header is included outside the one place that wraps it: SUNDIALS and KLU in
 #      core/sim*.c and core/sim_internal.h (and the integrator's white-box tests test/test_sim*.c,
 #      which compare its kernels with the library's), libyaml in core/doc.c, Cyclone DDS in dds/,
-#      NLopt in study/, cmocka in test/;
+#      libmicrohttpd in dds/http.c, NLopt in study/, cmocka in test/;
 # and 6. links the nsga2 test programs against libnsga2.a and core/hw.o alone (no libcore.a, no
 #      SUNDIALS, no NLopt or libyaml): nsga2 must need nothing of the physics.
 # test/ and bench/ may include every module.  Usage: scripts/check-layers.sh [--no-link]
@@ -90,6 +90,9 @@ third_party() {
     dds/* | ddsc/* | ddsrt/* | ddsi/* | dds.h)
         case $file in dds/*) return 0 ;; esac
         REASON="Cyclone DDS headers belong in dds/ only" ;;
+    microhttpd.h)
+        [ "$file" = dds/http.c ] && return 0
+        REASON="libmicrohttpd belongs in dds/http.c only" ;;
     nlopt.h)
         case $file in study/*.c) return 0 ;; esac
         REASON="NLopt belongs in study/ only" ;;

@@ -1,10 +1,11 @@
 #!/bin/sh
 # hillwalk's Debian dependencies.  `deps.sh check` exits 0 when every header and tool is present;
 # `deps.sh install` installs what is missing with apt-get (as root), or says what to install.
-PKGS="build-essential pkg-config libsundials-dev libsuitesparse-dev libyaml-dev libnlopt-dev libcmocka-dev cyclonedds-dev cyclonedds-tools clang"
+PKGS="build-essential pkg-config libsundials-dev libsuitesparse-dev libyaml-dev libnlopt-dev libcmocka-dev cyclonedds-dev cyclonedds-tools libmicrohttpd-dev clang"
 # one file per package that proves it is installed
 FILES="/usr/include/cvode/cvode.h /usr/include/sunlinsol/sunlinsol_klu.h /usr/include/suitesparse/klu.h
 /usr/include/yaml.h /usr/include/nlopt.h /usr/include/cmocka.h /usr/include/dds/dds.h /usr/bin/idlc
+/usr/include/microhttpd.h
 /usr/bin/clang"
 
 # libFuzzer's runtime (make fuzz) is in a package named after clang's major version, which clang
