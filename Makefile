@@ -94,6 +94,9 @@ $(DDS_GEN)/%.o: $(DDS_GEN)/%.c
 	$(CC) $(CPPFLAGS) $(DDS_CFLAGS) -std=c11 $(OPT) $(SANITIZE) -MMD -MP -c $< -o $@
 $(call lib_objs,dds): CPPFLAGS += -I$(DDS_GEN) $(DDS_CFLAGS)
 $(call lib_objs,dds): | $(patsubst %.o,%.h,$(DDS_GENO))
+# the ROS 2 test subscribes with the types generated from dds/ros2_msgs.idl
+$(BUILD)/test/test_dds_ros2.o: CPPFLAGS += -I$(DDS_GEN) $(DDS_CFLAGS)
+$(BUILD)/test/test_dds_ros2.o: | $(DDS_GEN)/ros2_msgs.h
 $(BUILD)/libdds.a: $(DDS_GENO)
 
 # core/build.c gets the version, git revision and flags; it is recompiled when one of them changes

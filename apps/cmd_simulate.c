@@ -16,7 +16,7 @@ static const char USAGE[] =
     "hillwalk simulate [--model FILE] [--params FILE] [--duration S] [--out DIR]\n"
     "                         [--solver klu|dense] [--rtol R] [--atol A] [--ref FILE] [--quiet]\n"
     "                         [--profile] [--ch3] [--participant N|all] [--live [--live-rate HZ] [--domain N] [--run-id ID]\n"
-    "                         [--live-wait S] [--live-linger S]]\n"
+    "                         [--live-wait S] [--live-linger S] [--ros2]]\n"
     "  --model FILE     walker model file (default DATA/models/gh2010.yaml)\n"
     "  --params FILE    parameter overrides (set: {name: value})\n"
     "  --duration S     simulated time, s, 0 < S <= 3600 (default: the model's run.duration, 20)\n"
@@ -42,6 +42,9 @@ static const char USAGE[] =
     "  --run-id ID      the run's key on the domain (default host:pid)\n"
     "  --live-wait S    before the run, wait up to S s for a monitor to connect (default 0)\n"
     "  --live-linger S  after the run, keep the summary available to late monitors S s (default 0)\n"
+    "  --ros2           with --live: also the joint angles and velocities as ROS 2\n"
+    "                   sensor_msgs/msg/JointState on /hillwalk/joint_states (DDS topic\n"
+    "                   rt/hillwalk/joint_states; plot it with PlotJuggler, Foxglove, ros2 topic)\n"
     "exit status: 0 when the run was simulated and its outputs written, whatever its outcome\n"
     "  (completed, fell, non-finite state, integrator failure: see summary.json \"outcome\");\n"
     "  1 runtime failure (unreadable or invalid model, parameter or reference file, --out not\n"
@@ -135,6 +138,8 @@ int hw_cmd_simulate(int argc, char **argv)
             ch3 = 1;
         else if (strcmp(a, "--live") == 0)
             live = 1;
+        else if (strcmp(a, "--ros2") == 0)
+            lc.ros2 = 1;
         else if (strcmp(a, "--run-id") == 0 && has)
             lc.run_id = argv[++i];
         else if (strcmp(a, "--domain") == 0 && has) {
@@ -182,6 +187,8 @@ int hw_cmd_simulate(int argc, char **argv)
     if (solver && strcmp(solver, "klu") != 0 && strcmp(solver, "dense") != 0)
         return hw_cmd_usage_error("simulate", USAGE, "--solver: expected klu or dense, got '%s'",
                                   solver);
+    if (lc.ros2 && !live)
+        return hw_cmd_usage_error("simulate", USAGE, "--ros2 publishes with --live: give both");
     live_hooks lh = {live ? &lc : NULL, NULL, quiet};
     lc.model = model;
     hw_simulate_req rq = {model, params, ref, out, solver, duration, rtol, atol, profile, stdout,

@@ -26,6 +26,8 @@ typedef struct hw_live_config {
     const char *model;    /* model file named in the summary (may be NULL) */
     double wait_s;        /* before the run: wait up to this long for a live reader (0 = none) */
     double linger_s;      /* after the summary: keep it available to late readers this long */
+    int ros2;             /* also publish the joint coordinates as ROS 2 sensor_msgs/msg/JointState
+                           * on rt/hillwalk/joint_states (dds/ros2_msgs.idl) */
 } hw_live_config;
 
 /* Defaults: domain -1, 100 Hz, no wait, no linger. */

@@ -11,7 +11,8 @@
 #   4. a private header (*internal.h) is included from outside its folder (test/ may);
 #   5. a third-party header is included outside the one place that wraps it: SUNDIALS and KLU in
 #      core/sim*.c and core/sim_internal.h (and the integrator's white-box tests test/test_sim*.c,
-#      which compare its kernels with the library's), libyaml in core/doc.c, Cyclone DDS in dds/,
+#      which compare its kernels with the library's), libyaml in core/doc.c, Cyclone DDS in dds/
+#      (and test/test_dds_ros2.c, a subscriber of the ROS 2 types),
 #      libmicrohttpd in dds/http.c, NLopt in study/, cmocka in test/;
 # and 6. links the nsga2 test programs against libnsga2.a and core/hw.o alone (no libcore.a, no
 #      SUNDIALS, no NLopt or libyaml): nsga2 must need nothing of the physics.
@@ -88,8 +89,8 @@ third_party() {
         [ "$file" = core/doc.c ] && return 0
         REASON="libyaml belongs in core/doc.c only" ;;
     dds/* | ddsc/* | ddsrt/* | ddsi/* | dds.h)
-        case $file in dds/*) return 0 ;; esac
-        REASON="Cyclone DDS headers belong in dds/ only" ;;
+        case $file in dds/* | test/test_dds_ros2.c) return 0 ;; esac
+        REASON="Cyclone DDS headers belong in dds/ only (and the ROS 2 test's subscriber, test/test_dds_ros2.c)" ;;
     microhttpd.h)
         [ "$file" = dds/http.c ] && return 0
         REASON="libmicrohttpd belongs in dds/http.c only" ;;
@@ -111,7 +112,8 @@ for f in $files; do
             path=${BASH_REMATCH[1]}
             if [[ $path != */* ]]; then
                 # dds/: the types idlc generates from dds/*.idl into $(BUILD)/dds/gen
-                if [ "$from" = dds ] && [ -f "dds/${path%.h}.idl" ]; then continue; fi
+                # (and test/test_dds_ros2.c's subscriber of dds/ros2_msgs.idl)
+                if { [ "$from" = dds ] || [ "$f" = test/test_dds_ros2.c ]; } && [ -f "dds/${path%.h}.idl" ]; then continue; fi
                 bad "$f" "$line" "#include \"$path\": project headers are included as \"folder/file.h\""
                 continue
             fi
