@@ -32,7 +32,8 @@ static const char *const USAGE =
     "       [--workers W|auto] [--timeout SEC] [--out DIR] [--resume | --force] [--nobj M] [--nvar N]\n"
     "       [--eta-c X] [--eta-m X] [--pc P] [--pm P] [--hv-ref a,b,..] [--ref-front FILE]\n"
     "       [--checkpoint-every G|Ts] [--eval-delay-ms D] [--progress | --quiet]\n"
-    "       [--live [--live-linger S]] [--farm [--farm-wait S]] [--domain N] [--study-id ID]\n"
+    "       [--live [--live-linger S]] [--farm [--farm-wait S] [--farm-deadline S]] [--domain N]\n"
+    "       [--study-id ID]\n"
     "  --problem NAME      ZDT1 ZDT2 ZDT3 ZDT4 ZDT6 DTLZ1..DTLZ7 BNH SRN TNK OSY CONSTR\n"
     "  --pop N             population size, even (default 100)\n"
     "  --evals E           evaluation budget (default 25000), or\n"
@@ -67,7 +68,10 @@ static const char *const USAGE =
     "  --farm              evaluate on the `hillwalk worker` processes of the DDS domain instead of\n"
     "                      a local pool (same front as a serial run; workers may join, leave or be\n"
     "                      killed during the run)\n"
-    "  --farm-wait S       with --farm: fail when no worker has been live for S s (default 60)";
+    "  --farm-wait S       with --farm: fail when no worker has been live for S s (default 60)\n"
+    "  --farm-deadline S   with --farm: a task without a result after S s stalls its worker and is\n"
+    "                      retried alone; past S again it fails (default with --timeout T: 2 T + 10,\n"
+    "                      else none)";
 
 /* Forked worker processes at most: beyond this a typo (--workers 100000) would fork-bomb the host. */
 #define MAX_WORKERS 1024
@@ -316,7 +320,7 @@ int hw_cmd_nsga2(int argc, char **argv)
     long ckpt_every = 1;
     int resume = 0, force = 0, live = 0, farm = 0;
     hw_cli_progress_mode progress = HW_PROGRESS_AUTO;
-    double farm_wait = 60.0;
+    double farm_wait = 60.0, farm_deadline = 0.0;
     long domain = -1;
     double linger = 0.0;
     const char *study_id = NULL;
@@ -382,6 +386,8 @@ int hw_cmd_nsga2(int argc, char **argv)
             bad = v[0] == '\0' || strlen(v) > 63, study_id = v;
         else if (strcmp(a, "--farm-wait") == 0)
             bad = hw_cmd_parse_double(v, &farm_wait) || !(farm_wait > 0 && farm_wait <= 1e6);
+        else if (strcmp(a, "--farm-deadline") == 0)
+            bad = hw_cmd_parse_double(v, &farm_deadline) || !(farm_deadline > 0 && farm_deadline <= 1e6);
         else if (strcmp(a, "--live-linger") == 0)
             bad = hw_cmd_parse_double(v, &linger) || linger < 0 || linger > 3600;
         else if (strcmp(a, "--eval-delay-ms") == 0)
@@ -562,11 +568,12 @@ int hw_cmd_nsga2(int argc, char **argv)
     else
         snprintf(sid, sizeof sid, "nsga2-%s-%ld", ce.b.name, (long)getpid());
     if (farm) {
-        char content[256];
+        char content[256], prog[160];
         int len = hw_farm_nsga2_content(&ce, content, sizeof content);
-        hw_farm_def fd = {.domain = (int)domain, .study_id = sid, .program = HW_FARM_PROGRAM,
+        hw_farm_def fd = {.domain = (int)domain, .study_id = sid, .program = hw_farm_program(prog, sizeof prog),
                           .kind = "nsga2", .content = content, .content_len = len > 0 ? (size_t)len : 0,
-                          .timeout = timeout, .wait_s = farm_wait, .log = stderr};
+                          .timeout = timeout, .wait_s = farm_wait, .log = stderr,
+                          .deadline = farm_deadline > 0 ? farm_deadline : timeout > 0 ? 2 * timeout + 10 : 0};
         if ((st = hw_farm_open(&farm_ev, &fd, prob, err, sizeof err)) != 0) {
             fprintf(stderr, "hillwalk nsga2: --farm: %s\n", err);
             goto done;

@@ -10,11 +10,12 @@
 
 static const char USAGE[] =
     "hillwalk worker [--jobs J] [--domain N] [--duration-limit S] [--name NAME]\n"
-    "  joins the DDS domain and evaluates the tasks of every study a master (nsga2 --farm) runs\n"
-    "  there, until SIGTERM or Ctrl-C: the evaluations in progress are then stopped and their tasks\n"
-    "  handed back to the master, which gives them to other workers.  The master sends the study's\n"
-    "  content with its hash; a worker of another version, or whose reading of the content hashes\n"
-    "  differently, refuses the study and the master shows why.\n"
+    "  joins the DDS domain and evaluates the tasks of every study a master (nsga2 --farm,\n"
+    "  optimize --farm) runs there, until SIGTERM or Ctrl-C: the evaluations in progress are then\n"
+    "  stopped and their tasks handed back to the master, which gives them to other workers.  The\n"
+    "  master sends the study's content (for optimize: its files) with its hash; a worker of another\n"
+    "  version or build, or whose reading of the content hashes differently, refuses the study and\n"
+    "  the master shows why.\n"
     "  --jobs J            evaluations at once, each in its own process (default 1)\n"
     "  --domain N          DDS domain id 0..230 (default: CYCLONEDDS_URI's, else 0)\n"
     "  --duration-limit S  stop after S s, as on SIGTERM (default: none)\n"
@@ -24,7 +25,8 @@ static const char USAGE[] =
 
 int hw_cmd_worker(int argc, char **argv)
 {
-    hw_farm_worker_def d = {.domain = -1, .jobs = 1, .program = HW_FARM_PROGRAM, .load = hw_farm_load};
+    char prog[160];
+    hw_farm_worker_def d = {.domain = -1, .jobs = 1, .program = hw_farm_program(prog, sizeof prog), .load = hw_farm_load};
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;

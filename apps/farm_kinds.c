@@ -6,7 +6,16 @@
 #include <time.h>
 
 #include "apps/farm_kinds.h"
+#include "core/build.h"
 #include "core/hw.h"
+
+const char *hw_farm_program(char *buf, size_t n)
+{
+    hw_build_info b;
+    hw_build_info_get(&b);
+    snprintf(buf, n, "%s, hillwalk %.20s %.40s", HW_FARM_PROGRAM, b.version, b.git_rev);
+    return buf;
+}
 
 int hw_nsga2_cli_eval_fn(void *ctx, const double *x, double *f, double *g)
 {

@@ -13,6 +13,11 @@
 /* Changes whenever an evaluation of any kind could give another result. */
 #define HW_FARM_PROGRAM "hillwalk farm 2, nsga2 " HW_NSGA2_VERSION ", study 1"
 
+/* The program string master and worker compare: HW_FARM_PROGRAM and the build's version and git
+ * revision (core/build.h), so that a worker built from other sources (whose physics may differ)
+ * refuses.  Into buf[n] (128 is enough); returns buf. */
+const char *hw_farm_program(char *buf, size_t n);
+
 /* Kind "nsga2": a benchmark problem of `hillwalk nsga2`, evaluated with an optional sleep. */
 typedef struct hw_nsga2_cli_eval {
     hw_nsga2_bench b;

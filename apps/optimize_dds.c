@@ -101,7 +101,8 @@ int hw_optimize_dds_open(hw_optimize_dds *d, const hw_study *s, hw_study_run_def
         for (int i = 0; i < s->nvar; i++)
             hi[i] = 1.0;
         hw_nsga2_problem prob = {s->nvar, s->nobj, HW_STUDY_NCON_EVAL, lo, hi};
-        hw_farm_def fd = {.domain = (int)d->domain, .study_id = d->id, .program = HW_FARM_PROGRAM,
+        char prog[160];
+        hw_farm_def fd = {.domain = (int)d->domain, .study_id = d->id, .program = hw_farm_program(prog, sizeof prog),
                           .kind = "study", .content = d->content, .content_len = len,
                           .timeout = timeout, .wait_s = d->farm_wait,
                           .deadline = d->deadline > 0 ? d->deadline : timeout > 0 ? 2 * timeout + 10 : 0,
