@@ -121,8 +121,14 @@ int hw_farm_study_content(const hw_study *s, char **out, size_t *len, char *err,
     }
     while (common > 0 && f[0].path[common - 1] != '/')
         common--;
-    for (int i = 0; i < nf; i++)
+    for (int i = 0; i < nf; i++) {
         f[i].rel = f[i].path + common;
+        if (strchr(f[i].rel, '\n')) {
+            free(f);
+            return hw_errorf(err, n, HW_ERR_INVALID, "%s: a file name with a line break cannot travel "
+                             "to the workers", f[i].path);
+        }
+    }
     buf b = {0};
     char line[3 * PATH_MAX];
     const char *rs = rel_of(f, nf, s->path), *rr = rel_of(f, nf, s->ref);
@@ -232,7 +238,7 @@ static int unpack(const char *text, size_t len, const char *dir, char *study_rel
         if (!nl)
             return hw_errorf(err, n, HW_ERR_PARSE, "content:%d: unterminated line", ln);
         size_t ll = (size_t)(nl - (text + i));
-        char line[PATH_MAX + 64], key[16], val[PATH_MAX];
+        char line[PATH_MAX + 64], key[16], val[PATH_MAX + 64];
         if (ll >= sizeof line)
             return hw_errorf(err, n, HW_ERR_PARSE, "content:%d: line too long", ln);
         memcpy(line, text + i, ll);
@@ -244,17 +250,25 @@ static int unpack(const char *text, size_t len, const char *dir, char *study_rel
                                  line);
             continue;
         }
+        /* "key rest": a path is the rest of the line (it may hold blanks); a file's size is the
+         * line's last word */
         size_t size = 0;
-        char extra;
-        if (sscanf(line, "%15s %4095s %c", key, val, &extra) == 2 && strcmp(key, "study") == 0 &&
-            safe_rel(val))
-            snprintf(study_rel, PATH_MAX, "%s", val);
-        else if (sscanf(line, "%15s %4095s %c", key, val, &extra) == 2 && strcmp(key, "ref") == 0 &&
-                 safe_rel(val))
-            snprintf(ref_rel, PATH_MAX, "%s", val);
-        else if (sscanf(line, "duration %lf %c", duration, &extra) == 1 && *duration >= 0)
+        char extra, *sp = strchr(line, ' ');
+        if (!sp || (size_t)(sp - line) >= sizeof key)
+            return hw_errorf(err, n, HW_ERR_PARSE, "content:%d: '%.60s' (expected 'key value')", ln, line);
+        memcpy(key, line, (size_t)(sp - line));
+        key[sp - line] = '\0';
+        snprintf(val, sizeof val, "%s", sp + 1);
+        char *last = strrchr(val, ' ');
+        if (strcmp(key, "study") == 0 && safe_rel(val))
+            memcpy(study_rel, val, strlen(val) + 1); /* safe_rel: shorter than PATH_MAX - 64 */
+        else if (strcmp(key, "ref") == 0 && safe_rel(val))
+            memcpy(ref_rel, val, strlen(val) + 1);
+        else if (strcmp(key, "duration") == 0 && sscanf(val, "%lf %c", duration, &extra) == 1 &&
+                 *duration >= 0)
             continue;
-        else if (sscanf(line, "file %4095s %zu %c", val, &size, &extra) == 2 && safe_rel(val)) {
+        else if (strcmp(key, "file") == 0 && last && sscanf(last + 1, "%zu %c", &size, &extra) == 1 &&
+                 (*last = '\0', safe_rel(val))) {
             if (size > len - i || (size < len - i && text[i + size] != '\n'))
                 return hw_errorf(err, n, HW_ERR_PARSE, "content:%d: file %s: %zu bytes, the "
                                  "content holds fewer", ln, val, size);

@@ -5,7 +5,8 @@
  * reading every sample ($HILLWALK or build/hillwalk); rounds alternate (BENCH_DDS_ROUNDS, default
  * 5) and the minimum wall time of each is compared.  Then the cost of one sample: on the walk's
  * thread (hw_live_publish queues it) and on the publisher's writer thread (dds_write), without and
- * with the reader.  CYCLONEDDS_URI is set to test/data/cyclonedds-loopback.xml (run from the
+ * with the reader.  BENCH_DDS_ROS2=1 adds the ROS 2 JointState writer (simulate --live --ros2): the
+ * writer thread then writes two samples per sample.  CYCLONEDDS_URI is set to test/data/cyclonedds-loopback.xml (run from the
  * repository root): no traffic leaves the host. */
 #include <fcntl.h>
 #include <limits.h>
@@ -139,6 +140,7 @@ int main(int argc, char **argv)
     lc.rate_hz = rate;
     lc.run_id = "bench_dds";
     lc.wait_s = 10.0;
+    lc.ros2 = getenv("BENCH_DDS_ROS2") && strcmp(getenv("BENCH_DDS_ROS2"), "1") == 0;
     hw_live *lv = NULL;
     if (hw_live_open(&lv, &lc, err, sizeof err) != 0) {
         fprintf(stderr, "bench_dds: %s\n", err);
@@ -147,9 +149,9 @@ int main(int argc, char **argv)
     double a[50], b[50], a2[50], c[50];
     long ns = 0;
     double cpu0 = 0.0, cpu1 = 0.0;
-    printf("bench_dds: %s, %.0f s walk, live at %g Hz (simulated time), %d alternating rounds, "
+    printf("bench_dds: %s, %.0f s walk, live at %g Hz (simulated time)%s, %d alternating rounds, "
            "domain %d on loopback\n",
-           model, m.duration, rate, r, domain);
+           model, m.duration, rate, lc.ros2 ? " with the ROS 2 JointState" : "", r, domain);
     if (rounds(&m, lv, r, a, b, &ns, &cpu0) != 0)
         return 1;
     double q0 = 0, w0 = 0, q1 = 0, w1 = 0;

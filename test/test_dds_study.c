@@ -17,10 +17,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
+#include "apps/farm_kinds.h"
 #include "test/util.h"
 
 #define MAXPROC 8
@@ -268,6 +270,85 @@ static void test_late_monitor_gets_study_progress(void **state)
     assert_int_equal(count_in(f, "monitor.log", want), 1);
 }
 
+/* Copy the repository file src to dir/dst. */
+static void copy_to(const char *dir, const char *src, const char *dst)
+{
+    char p[600];
+    snprintf(p, sizeof p, "%s/%s", dir, dst);
+    char *t = hwt_read_file(src, NULL);
+    assert_non_null(t);
+    assert_int_equal(hwt_write_file(p, t), 0);
+    free(t);
+}
+
+/* Kind "study" without DDS: a study in folders with blanks in their names, its model with two
+ * includes, packed by the master's code and unpacked by the worker's, evaluates the same gene
+ * vectors to the same bits as the study read in place; the unpacked folder is gone afterwards. */
+static void test_study_content_round_trip(void **state)
+{
+    fixture *f = *state;
+    char root[400], sub[460], sp[500], err[2048];
+    snprintf(root, sizeof root, "%s/my study", f->dir);
+    assert_int_equal(mkdir(root, 0700), 0);
+    snprintf(sub, sizeof sub, "%s/models", root);
+    assert_int_equal(mkdir(sub, 0700), 0);
+    snprintf(sub, sizeof sub, "%s/the studies", root);
+    assert_int_equal(mkdir(sub, 0700), 0);
+    copy_to(root, "data/models/gh2010.yaml", "models/gh2010.yaml");
+    copy_to(root, "data/models/skeleton7.yaml", "models/skeleton7.yaml");
+    copy_to(root, "data/models/gh2010_muscles.yaml", "models/gh2010_muscles.yaml");
+    copy_to(root, "data/reference/winter1991_normal.csv", "models/ref.csv");
+    snprintf(sp, sizeof sp, "%s/the studies/s.yaml", root);
+    assert_int_equal(hwt_write_file(sp, "model: ../models/gh2010.yaml\nreference: ../models/ref.csv\n"
+                                        "duration: 1.5\nparameters:\n"
+                                        "  - {name: controllers.terms.sol_kf.kp, lower: 0.96, upper: 1.44}\n"
+                                        "  - {name: controllers.terms.gas_kf.kp, lower: 0.88, upper: 1.32}\n"
+                                        "objectives: [cot_metab, one_minus_mean_R]\n"), 0);
+    static hw_study s;
+    static hw_study_eval e;
+    assert_int_equal(hw_study_load(&s, sp, err, sizeof err), 0);
+    s.duration = 2.0; /* the master's --duration travels with the content */
+    char *content = NULL;
+    size_t len = 0;
+    assert_int_equal(hw_farm_study_content(&s, &content, &len, err, sizeof err), 0);
+    assert_non_null(strstr(content, "study the studies/s.yaml\n"));
+    assert_non_null(strstr(content, "file models/skeleton7.yaml "));
+    char tmp[300];
+    snprintf(tmp, sizeof tmp, "%s/tmp", f->dir);
+    assert_int_equal(mkdir(tmp, 0700), 0);
+    setenv("TMPDIR", tmp, 1);
+    hw_farm_loaded L;
+    memset(&L, 0, sizeof L);
+    int st = hw_farm_load(NULL, "study", content, len, &L, err, sizeof err);
+    unsetenv("TMPDIR");
+    if (st)
+        fprintf(stderr, "load: %s\n", err);
+    assert_int_equal(st, 0);
+    assert_int_equal(L.nvar, 2);
+    assert_int_equal(L.nobj, 2);
+    assert_int_equal(L.ncon, HW_STUDY_NCON_EVAL);
+    assert_int_equal(hw_study_eval_init(&e, &s, err, sizeof err), 0);
+    const double u[3][2] = {{0.5, 0.5}, {0.1, 0.9}, {1.0, 0.0}};
+    for (int k = 0; k < 3; k++) {
+        double fa[2], fb[2], ga[HW_STUDY_NCON_EVAL], gb[HW_STUDY_NCON_EVAL];
+        assert_int_equal(hw_study_eval_fn(&e, u[k], fa, ga), 0);
+        assert_int_equal(L.fn(L.ctx, u[k], fb, gb), 0);
+        assert_memory_equal(fa, fb, sizeof fa);
+        assert_memory_equal(ga, gb, sizeof ga);
+    }
+    hw_study_eval_deinit(&e);
+    L.release(L.ctx);
+    /* nothing left of the unpacked files */
+    char cmd[400];
+    snprintf(cmd, sizeof cmd, "%s/tmp", f->dir);
+    assert_int_equal(rmdir(cmd), 0);
+    /* a path with '..' is refused */
+    const char bad[] = "hillwalk-study 1\nstudy ../s.yaml\n";
+    assert_int_not_equal(hw_farm_load(NULL, "study", bad, sizeof bad - 1, &L, err, sizeof err), 0);
+    assert_non_null(strstr(err, "relative path without '..'"));
+    free(content);
+}
+
 static void test_optimize_dds_usage_errors(void **state)
 {
     (void)state;
@@ -286,6 +367,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_study_farm_survives_workers, setup, teardown),
         cmocka_unit_test_setup_teardown(test_absolute_model_path_is_refused, setup, teardown),
         cmocka_unit_test_setup_teardown(test_late_monitor_gets_study_progress, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_study_content_round_trip, setup, teardown),
         cmocka_unit_test(test_optimize_dds_usage_errors),
     };
     return cmocka_run_group_tests_name("dds_study", tests, NULL, NULL);
