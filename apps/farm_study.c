@@ -6,6 +6,7 @@
  *   study <rel>            the study file among the files below
  *   ref <rel>              the reference curves the evaluations use (--ref or the default included)
  *   duration <g>           s per walk as the master runs it (0: the study's or the model's)
+ *   participant <id> <kg> <m>   only for a study scaled to a participant (hw_study_load_as)
  *   file <rel> <bytes>     then exactly <bytes> bytes and a newline; one block per file: the study
  *   ...                    file, the model file and every file it includes, the base params file
  * <rel> is the file's path relative to the deepest folder holding all of them (after realpath), so
@@ -92,6 +93,17 @@ static const char *rel_of(const bundle_file *f, int nf, const char *path)
     return NULL;
 }
 
+/* The shortest %g form of v that reads back to v exactly, into b[32]. */
+static const char *exact(double v, char *b)
+{
+    for (int prec = 6; prec <= 17; prec++) {
+        snprintf(b, 32, "%.*g", prec, v);
+        if (strtod(b, NULL) == v)
+            break;
+    }
+    return b;
+}
+
 int hw_farm_study_content(const hw_study *s, char **out, size_t *len, char *err, size_t n)
 {
     *out = NULL;
@@ -132,8 +144,12 @@ int hw_farm_study_content(const hw_study *s, char **out, size_t *len, char *err,
     buf b = {0};
     char line[3 * PATH_MAX];
     const char *rs = rel_of(f, nf, s->path), *rr = rel_of(f, nf, s->ref);
-    int k = snprintf(line, sizeof line, "hillwalk-study 1\nstudy %s\nref %s\nduration %.17g\n",
-                     rs ? rs : "", rr ? rr : "", s->duration);
+    char du[32], pm[32], pl[32];
+    int k = snprintf(line, sizeof line, "hillwalk-study 1\nstudy %s\nref %s\nduration %s\n",
+                     rs ? rs : "", rr ? rr : "", exact(s->duration, du));
+    if (k > 0 && (size_t)k < sizeof line && s->participant > 0)
+        k += snprintf(line + k, sizeof line - (size_t)k, "participant %d %s %s\n", s->participant,
+                      exact(s->p_mass, pm), exact(s->p_leg, pl));
     if (!rs || !rr || k < 0 || (size_t)k >= sizeof line)
         st = hw_errorf(err, n, HW_ERR_IO, "%s: cannot name the study's files", s->path);
     else if (put(&b, line, (size_t)k) != 0)
@@ -226,8 +242,13 @@ static int inside(const char *dir, const char *path)
     return realpath(path, real) && strncmp(real, dir, l) == 0 && real[l] == '/';
 }
 
+typedef struct participant {
+    int id;
+    double mass, leg;
+} participant;
+
 static int unpack(const char *text, size_t len, const char *dir, char *study_rel, char *ref_rel,
-                  double *duration, char *err, size_t n)
+                  double *duration, participant *pt, char *err, size_t n)
 {
     size_t i = 0;
     int ln = 0, files = 0;
@@ -267,6 +288,9 @@ static int unpack(const char *text, size_t len, const char *dir, char *study_rel
         else if (strcmp(key, "duration") == 0 && sscanf(val, "%lf %c", duration, &extra) == 1 &&
                  *duration >= 0)
             continue;
+        else if (strcmp(key, "participant") == 0 &&
+                 sscanf(val, "%d %lf %lf %c", &pt->id, &pt->mass, &pt->leg, &extra) == 3 && pt->id > 0)
+            continue;
         else if (strcmp(key, "file") == 0 && last && sscanf(last + 1, "%zu %c", &size, &extra) == 1 &&
                  (*last = '\0', safe_rel(val))) {
             if (size > len - i || (size < len - i && text[i + size] != '\n'))
@@ -279,7 +303,8 @@ static int unpack(const char *text, size_t len, const char *dir, char *study_rel
             files++;
         } else
             return hw_errorf(err, n, HW_ERR_PARSE, "content:%d: '%.60s' (expected study, ref, "
-                             "duration or file with a relative path without '..')", ln, line);
+                             "duration, participant or file with a relative path without '..')", ln,
+                             line);
     }
     if (!study_rel[0] || !ref_rel[0] || files == 0)
         return hw_errorf(err, n, HW_ERR_PARSE, "content: expected study, ref and files");
@@ -302,11 +327,13 @@ int hw_farm_load_study(const char *text, size_t len, hw_farm_loaded *out, char *
         return hw_errorf(err, n, HW_ERR_IO, "%s: %s", dir, strerror(errno));
     study_ctx *c = calloc(1, sizeof *c);
     double duration = 0.0;
-    int st = c ? unpack(text, len, real, srel, rrel, &duration, err, n)
+    participant pt = {0, 0.0, 0.0};
+    int st = c ? unpack(text, len, real, srel, rrel, &duration, &pt, err, n)
                : hw_errorf(err, n, HW_ERR_NOMEM, "out of memory");
     if (st == 0) {
         snprintf(p, sizeof p, "%s/%s", real, srel);
-        st = hw_study_load(&c->s, p, err, n);
+        st = pt.id > 0 ? hw_study_load_as(&c->s, p, pt.id, pt.mass, pt.leg, err, n)
+                       : hw_study_load(&c->s, p, err, n);
     }
     if (st == 0) {
         snprintf(c->s.ref, sizeof c->s.ref, "%s/%s", real, rrel);

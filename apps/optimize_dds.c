@@ -39,7 +39,7 @@ int hw_optimize_dds_option(hw_optimize_dds *d, const char *a, const char *v, cha
     if (strcmp(a, "--domain") == 0)
         bad = hw_cmd_parse_long(v, 0, 230, &d->domain);
     else if (strcmp(a, "--study-id") == 0) {
-        bad = v[0] == '\0' || strlen(v) > 63;
+        bad = v[0] == '\0' || strlen(v) > 50;
         d->study_id = v;
     } else if (strcmp(a, "--farm-wait") == 0)
         bad = hw_cmd_parse_double(v, &d->farm_wait) || !(d->farm_wait > 0 && d->farm_wait <= 1e6);
@@ -81,10 +81,13 @@ int hw_optimize_dds_open(hw_optimize_dds *d, const hw_study *s, hw_study_run_def
                          double timeout, char *err, size_t n)
 {
     d->s = s;
+    char part[16] = "";
+    if (s->participant > 0) /* --participant all: one study per participant */
+        snprintf(part, sizeof part, "-p%d", s->participant);
     if (d->study_id)
-        snprintf(d->id, sizeof d->id, "%s", d->study_id);
+        snprintf(d->id, sizeof d->id, "%.50s%s", d->study_id, part);
     else
-        snprintf(d->id, sizeof d->id, "optimize-%.40s-%ld", s->name, (long)getpid());
+        snprintf(d->id, sizeof d->id, "optimize-%.36s%s-%ld", s->name, part, (long)getpid());
     for (int j = 0; j < s->nobj; j++) {
         if (s->obj[j] == HW_STUDY_ONE_MINUS_R && d->r_obj < 0)
             d->r_obj = j;

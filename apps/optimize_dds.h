@@ -27,8 +27,8 @@
     "                   is retried alone; past S again it fails (default with --timeout T:\n" \
     "                   2 T + 10, else none)\n" \
     "  --domain N       DDS domain id 0..230 (default: CYCLONEDDS_URI's, else 0)\n" \
-    "  --study-id ID    the study's key on the domain, 1..63 characters (default\n" \
-    "                   optimize-NAME-pid)\n"
+    "  --study-id ID    the study's key on the domain, 1..50 characters (default\n" \
+    "                   optimize-NAME-pid; -pN added for participant N)\n"
 
 typedef struct hw_farm hw_farm;
 typedef struct hw_progress hw_progress;

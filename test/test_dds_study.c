@@ -342,6 +342,28 @@ static void test_study_content_round_trip(void **state)
     char cmd[400];
     snprintf(cmd, sizeof cmd, "%s/tmp", f->dir);
     assert_int_equal(rmdir(cmd), 0);
+    /* a study scaled to a participant: the scaling travels with the content */
+    static hw_study sp3;
+    assert_int_equal(hw_study_load_as(&sp3, "data/studies/endo2012_ch3.yaml", 3, 50.1, 0.75, err,
+                                      sizeof err), 0);
+    sp3.duration = 0.3;
+    free(content);
+    assert_int_equal(hw_farm_study_content(&sp3, &content, &len, err, sizeof err), 0);
+    assert_non_null(strstr(content, "participant 3 50.1 0.75\n"));
+    assert_int_equal(hw_farm_load(NULL, "study", content, len, &L, err, sizeof err), 0);
+    const hw_study_eval *v = L.ctx; /* the kind's evaluation context (hw_study_eval_fn's) */
+    assert_int_equal(v->s->participant, 3);
+    assert_true(v->s->p_mass == 50.1 && v->s->p_leg == 0.75 && v->s->var[0].lo == sp3.var[0].lo);
+    assert_int_equal(hw_study_eval_init(&e, &sp3, err, sizeof err), 0);
+    double ua[HW_STUDY_MAX_VARS], fa[4], fb[4], ga[HW_STUDY_NCON_EVAL], gb[HW_STUDY_NCON_EVAL];
+    for (int j = 0; j < sp3.nvar; j++)
+        ua[j] = 0.5;
+    assert_int_equal(hw_study_eval_fn(&e, ua, fa, ga), 0);
+    assert_int_equal(L.fn(L.ctx, ua, fb, gb), 0);
+    assert_memory_equal(fa, fb, sizeof fa[0] * (size_t)sp3.nobj);
+    assert_memory_equal(ga, gb, sizeof ga);
+    hw_study_eval_deinit(&e);
+    L.release(L.ctx);
     /* a path with '..' is refused */
     const char bad[] = "hillwalk-study 1\nstudy ../s.yaml\n";
     assert_int_not_equal(hw_farm_load(NULL, "study", bad, sizeof bad - 1, &L, err, sizeof err), 0);
