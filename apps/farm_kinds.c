@@ -6,7 +6,16 @@
 #include <time.h>
 
 #include "apps/farm_kinds.h"
+#include "core/build.h"
 #include "core/hw.h"
+
+const char *hw_farm_program(char *buf, size_t n)
+{
+    hw_build_info b;
+    hw_build_info_get(&b);
+    snprintf(buf, n, "%s, hillwalk %.20s %.40s", HW_FARM_PROGRAM, b.version, b.git_rev);
+    return buf;
+}
 
 int hw_nsga2_cli_eval_fn(void *ctx, const double *x, double *f, double *g)
 {
@@ -90,6 +99,8 @@ int hw_farm_load(void *ctx, const char *kind, const void *content, size_t len, h
     (void)ctx;
     if (strcmp(kind, "nsga2") == 0)
         return load_nsga2(content, len, out, err, n);
-    return hw_errorf(err, n, HW_ERR_NOTFOUND, "unknown kind of study '%s' (this worker knows: nsga2)",
+    if (strcmp(kind, "study") == 0)
+        return hw_farm_load_study(content, len, out, err, n);
+    return hw_errorf(err, n, HW_ERR_NOTFOUND, "unknown kind of study '%s' (this worker knows: nsga2, study)",
                      kind);
 }
