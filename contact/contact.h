@@ -1,7 +1,8 @@
 /* hillwalk — penalty ground contact for foot points (ARCHITECTURE.md).
  *
- * Ground: the level line y = ground_y (world frame: x forward, y up).  Each contact point is a named
- * skeleton point (heel and ball of each foot) with its own law:
+ * Ground: the line y = ground_y + h(x) (world frame: x forward, y up), h the terrain profile
+ * (contact/terrain.h; 0 for level ground).  Each contact point is a named skeleton point (heel and
+ * ball of each foot) with its own law:
  *
  * GH2010 (Geyer & Herr 2010; ../shared/data/gh2010/README.md)
  *   vertical    F_y = k_y·d·max(0, 1 − ẏ/v_y),  d = max(0, ground_y − y)            (F_y ≥ 0)
@@ -36,6 +37,18 @@
  *   F_x = −μ(ẋ)·F_y,  μ(v) = [μ_d + (μ_s − μ_d)·exp(−(v/v_s)²)]·tanh(v/v_t)   (Stribeck-like)
  *   defaults k = m·g/0.01ⁿ (n = 1.5), c = 1 s/m, μ_s 0.9, μ_d 0.8, v_t = 0.01 m/s, v_s = 0.05 m/s.
  *
+ * On uneven ground every law acts in the surface's local frame at the point's x: unit tangent
+ * t = (c, s) = (1, h')/√(1 + h'²), outward normal n = (−s, c).  The laws above read "vertical" as
+ * along n and "horizontal" as along t: the penetration is d = (ground_y + h(x) − y)·c (the distance
+ * to the tangent line, exact on a plane), the normal and tangential speeds are v·n and v·t, a
+ * stiction anchor is a point of the surface (x_a, ground_y + h(x_a)) and the spring's stretch is
+ * (p − anchor)·t, and the force is F_t·t + F_n·n.  Chosen over "vertical with the profile's height"
+ * because under that law an incline never loads friction: the vertical force alone carries the
+ * weight, so a block would rest on an icy slope, and a step's rounded edge would push a toe up,
+ * never back.  On level ground (h' = 0: c = 1, s = 0) the local frame is
+ * the world frame and every expression reduces exactly to the level law (no rounding: the flat case
+ * skips the rotation), so the GH2010 walk is unchanged bit for bit.
+ *
  * Reported: per-point force (ground on body: forward +, up +), per-foot GRF and centre of pressure
  * COP = Σ x_i F_y,i / Σ F_y,i (if Σ F_y < HW_CONTACT_COP_MIN the COP is the mean x of the foot's
  * points and `loaded` is 0).
@@ -50,6 +63,7 @@
 #include "core/body.h"
 #include "core/doc.h"
 #include "core/hw.h"
+#include "contact/terrain.h"
 
 #define HW_CONTACT_MAX 8
 #define HW_CONTACT_MAX_FEET 4
@@ -106,11 +120,19 @@ typedef struct hw_contact_model {
     int nfoot;
     char foot_name[HW_CONTACT_MAX_FEET][HW_NAME_MAX];
     double ground_y;               /* ground height, m */
+    hw_terrain terrain;            /* profile on top of ground_y (level by default) */
 } hw_contact_model;
+
+/* The ground under a point: height y of the surface (m) and the unit tangent (c, s) there. */
+typedef struct hw_ground_at {
+    double h;
+    double c, s;
+} hw_ground_at;
 
 typedef struct hw_contact_point_state {
     hw_contact_mode mode;
     double anchor;                 /* STICK: anchor x, m */
+    double anchor_y;               /* STICK: surface height at the anchor, m */
     int dir;                       /* SLIP: slip direction ±1 */
     long n_touch, n_lift, n_slip, n_stick; /* transition counters */
 } hw_contact_point_state;
@@ -151,7 +173,14 @@ int hw_contact_add_point(hw_contact_model *m, const char *name, int point, int b
 /* Foot index by name, adding it if new; HW_ERR_LIMIT if full. */
 int hw_contact_foot(hw_contact_model *m, const char *name);
 
+/* The ground under x: ground_y + h(x) and the local tangent. */
+hw_ground_at hw_contact_ground_at(const hw_contact_model *m, double x);
+/* Height of pos above the ground surface measured vertically, y − ground_y − h(x), m. */
+double hw_contact_height_above(const hw_contact_model *m, const double pos[2]);
+
 /* ---- one point (pure law; world position pos and velocity vel of the point, m and m/s) -------- */
+/* The functions with ground_y act on level ground y = ground_y; their _on forms on the ground g
+ * under the point (hw_contact_ground_at of the point's x). */
 /* Force of the ground on the point (N) for the point's discrete state.  Returns 0, or 1
  * (recoverable) if an input is non-finite (f = 0). */
 int hw_contact_point_force(const hw_contact_point *p, const hw_contact_point_state *st, double ground_y,
@@ -172,6 +201,20 @@ int hw_contact_point_handle(const hw_contact_point *p, hw_contact_point_state *s
  * the touch-down rule (anchor = pos[0]). */
 void hw_contact_point_state_init(const hw_contact_point *p, hw_contact_point_state *st,
                                  double ground_y, const double pos[2], const double vel[2]);
+
+int hw_contact_point_force_on(const hw_contact_point *p, const hw_contact_point_state *st,
+                              const hw_ground_at *g, const double pos[2], const double vel[2],
+                              double f[2]);
+double hw_contact_point_normal_force_on(const hw_contact_point *p, const hw_ground_at *g,
+                                        const double pos[2], const double vel[2]);
+void hw_contact_point_roots_on(const hw_contact_point *p, const hw_contact_point_state *st,
+                               const hw_ground_at *g, const double pos[2], const double vel[2],
+                               double out[3]);
+int hw_contact_point_handle_on(const hw_contact_point *p, hw_contact_point_state *st,
+                               const hw_ground_at *g, const double pos[2], const double vel[2],
+                               const int fired[3]);
+void hw_contact_point_state_init_on(const hw_contact_point *p, hw_contact_point_state *st,
+                                    const hw_ground_at *g, const double pos[2], const double vel[2]);
 
 /* ---- all points on a skeleton --------------------------------------------------------------- */
 int hw_contact_num_roots(const hw_contact_model *m);   /* 3·n */
@@ -197,7 +240,8 @@ const char *hw_contact_law_name(hw_contact_law law);
 const char *hw_contact_mode_name(hw_contact_mode mode);
 
 /* ---- model file ----------------------------------------------------------------------------- */
-/* Read the `contact:` section (schema in contact/contact_load.c; points are skeleton point names;
+/* Read the `contact:` section (schema in contact/contact_load.c, `terrain:` in contact/terrain.h;
+ * points are skeleton point names;
  * `law:` per model and per point; parameter maps `gh2010:` / `hunt_crossley:` per model and per
  * point override the defaults computed from the skeleton's total mass).  Absent section: n = 0.
  * Errors "file:line: ..." in err, negative status. */

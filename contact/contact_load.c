@@ -8,6 +8,7 @@
  *              v_stick: 0.01}             # optional overrides (N/m, m/s)
  *     hunt_crossley: {k: ..., n: 1.5, c: 1, mu_s: 0.9, mu_d: 0.8, v_t: 0.01, v_s: 0.05}
  *     sheet: {k: ..., v_max: 0.5}           # pressure sheet (law sheet): default k = m_HAT g / 0.005
+ *     terrain: {step: {x: 5, height: 0.05}}  # uneven ground (contact/terrain.h); default level
  *     points:
  *       - {point: heel_l, foot: left}     # skeleton point name; foot label for GRF/COP
  *       - {point: ball_l, foot: left, law: hunt_crossley, hunt_crossley: {c: 2}}
@@ -22,8 +23,8 @@
 
 #include "contact/contact.h"
 
-static const char *const sec_keys[] = {"law", "mass", "ground_y", "gh2010", "hunt_crossley", "sheet",
-                                       "points", NULL};
+static const char *const sec_keys[] = {"law",   "mass",   "ground_y", "gh2010", "hunt_crossley",
+                                       "sheet", "points", "terrain",  NULL};
 static const char *const pt_keys[] = {"point", "foot", "law", "gh2010", "hunt_crossley", "sheet", NULL};
 static const char *const sheet_keys[] = {"k", "v_max", NULL};
 static const char *const gh_keys[] = {"k_y", "v_y", "k_x", "v_x", "mu_stick", "mu_slide", "v_stick",
@@ -130,6 +131,9 @@ int hw_contact_from_node(hw_contact_model *m, const hw_node *node, const hw_skel
         return hw_node_errorf(node, err, n, HW_ERR_INVALID,
                               "'contact' needs a body mass > 0 (the skeleton has none; set 'mass')");
     if ((st = hw_node_double_opt(node, "ground_y", &m->ground_y, err, n)))
+        return st;
+    if (hw_node_get(node, "terrain") &&
+        (st = hw_terrain_from_node(&m->terrain, hw_node_get(node, "terrain"), err, n)))
         return st;
     const double g = s->gravity > 0.0 ? s->gravity : 9.81;
     hw_contact_law law = HW_CONTACT_GH2010;

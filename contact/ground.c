@@ -45,6 +45,7 @@ hw_hunt_crossley hw_hunt_crossley_default(double mass, double g)
 void hw_contact_model_init(hw_contact_model *m)
 {
     memset(m, 0, sizeof *m);
+    hw_terrain_init(&m->terrain);
 }
 
 int hw_contact_foot(hw_contact_model *m, const char *name)
@@ -120,84 +121,179 @@ static double hc_mu(const hw_hunt_crossley *p, double v)
     return (p->mu_d + (p->mu_s - p->mu_d) * exp(-r * r)) * tanh(v / p->v_t);
 }
 
-int hw_contact_point_force(const hw_contact_point *p, const hw_contact_point_state *st, double ground_y,
-                           const double pos[2], const double vel[2], double f[2])
+hw_ground_at hw_contact_ground_at(const hw_contact_model *m, double x)
+{
+    hw_ground_at g = {m->ground_y, 1.0, 0.0};
+    if (!hw_terrain_active(&m->terrain))
+        return g;
+    double dh;
+    g.h = m->ground_y + hw_terrain_height(&m->terrain, x, &dh);
+    if (dh != 0.0) {
+        g.c = 1.0 / sqrt(1.0 + dh * dh);
+        g.s = dh * g.c;
+    }
+    return g;
+}
+
+double hw_contact_height_above(const hw_contact_model *m, const double pos[2])
+{
+    return pos[1] - hw_contact_ground_at(m, pos[0]).h;
+}
+
+/* The point in the surface's local frame: penetration d along the normal, normal speed vn
+ * (outward +) and tangential speed vt.  Level ground: the world's components, unrotated. */
+static void to_local(const hw_ground_at *g, const double pos[2], const double vel[2], double *d,
+                     double *vn, double *vt)
+{
+    if (g->s == 0.0) {
+        *d = g->h - pos[1];
+        *vn = vel[1];
+        *vt = vel[0];
+        return;
+    }
+    *d = (g->h - pos[1]) * g->c;
+    *vn = g->c * vel[1] - g->s * vel[0];
+    *vt = g->c * vel[0] + g->s * vel[1];
+}
+
+/* Stretch of the stiction spring along the tangent. */
+static double stick_stretch(const hw_ground_at *g, const hw_contact_point_state *st,
+                            const double pos[2])
+{
+    if (g->s == 0.0)
+        return pos[0] - st->anchor;
+    return (pos[0] - st->anchor) * g->c + (pos[1] - st->anchor_y) * g->s;
+}
+
+/* World force of the tangential and normal components. */
+static void to_world(const hw_ground_at *g, double ft, double fn, double f[2])
+{
+    if (g->s == 0.0) {
+        f[0] = ft;
+        f[1] = fn;
+        return;
+    }
+    f[0] = ft * g->c - fn * g->s;
+    f[1] = ft * g->s + fn * g->c;
+}
+
+static hw_ground_at level(double ground_y)
+{
+    hw_ground_at g = {ground_y, 1.0, 0.0};
+    return g;
+}
+
+int hw_contact_point_force_on(const hw_contact_point *p, const hw_contact_point_state *st,
+                              const hw_ground_at *g, const double pos[2], const double vel[2],
+                              double f[2])
 {
     f[0] = f[1] = 0.0;
     if (!finite4(pos, vel))
         return 1;
-    const double d = ground_y - pos[1];
+    double d, vn, vt, ft = 0.0, fn;
+    to_local(g, pos, vel, &d, &vn, &vt);
     if (p->law == HW_CONTACT_HUNT_CROSSLEY) {
-        f[1] = hc_fy(&p->hc, d, vel[1]);
-        if (f[1] > 0.0)
-            f[0] = -hc_mu(&p->hc, vel[0]) * f[1];
+        fn = hc_fy(&p->hc, d, vn);
+        if (fn > 0.0)
+            ft = -hc_mu(&p->hc, vt) * fn;
+        else
+            return 0;
+        to_world(g, ft, fn, f);
         return 0;
     }
     if (st->mode == HW_CONTACT_AIR)
         return 0;
-    f[1] = gh_fy(&p->gh, d, vel[1]);
+    fn = gh_fy(&p->gh, d, vn);
     if (p->law == HW_CONTACT_SHEET)
-        return 0;
-    if (st->mode == HW_CONTACT_STICK)
-        f[0] = gh_fx_stick(&p->gh, pos[0] - st->anchor, vel[0]);
+        ft = 0.0;
+    else if (st->mode == HW_CONTACT_STICK)
+        ft = gh_fx_stick(&p->gh, stick_stretch(g, st, pos), vt);
     else
-        f[0] = -p->gh.mu_slide * f[1] * (double)st->dir;
+        ft = -p->gh.mu_slide * fn * (double)st->dir;
+    to_world(g, ft, fn, f);
     return 0;
+}
+
+int hw_contact_point_force(const hw_contact_point *p, const hw_contact_point_state *st, double ground_y,
+                           const double pos[2], const double vel[2], double f[2])
+{
+    hw_ground_at g = level(ground_y);
+    return hw_contact_point_force_on(p, st, &g, pos, vel, f);
+}
+
+double hw_contact_point_normal_force_on(const hw_contact_point *p, const hw_ground_at *g,
+                                        const double pos[2], const double vel[2])
+{
+    if (!finite4(pos, vel))
+        return 0.0;
+    double d, vn, vt;
+    to_local(g, pos, vel, &d, &vn, &vt);
+    return p->law == HW_CONTACT_HUNT_CROSSLEY ? hc_fy(&p->hc, d, vn) : gh_fy(&p->gh, d, vn);
 }
 
 double hw_contact_point_normal_force(const hw_contact_point *p, double ground_y, const double pos[2],
                                      const double vel[2])
 {
+    hw_ground_at g = level(ground_y);
+    return hw_contact_point_normal_force_on(p, &g, pos, vel);
+}
+
+void hw_contact_point_roots_on(const hw_contact_point *p, const hw_contact_point_state *st,
+                               const hw_ground_at *gr, const double pos[2], const double vel[2],
+                               double g[3])
+{
+    g[0] = g[1] = g[2] = 1.0;
     if (!finite4(pos, vel))
-        return 0.0;
-    const double d = ground_y - pos[1];
-    return p->law == HW_CONTACT_HUNT_CROSSLEY ? hc_fy(&p->hc, d, vel[1]) : gh_fy(&p->gh, d, vel[1]);
+        return;
+    double d, vn, vt;
+    to_local(gr, pos, vel, &d, &vn, &vt);
+    if (p->law == HW_CONTACT_HUNT_CROSSLEY) {
+        g[0] = d; /* reporting only: AIR/CONTACT flag */
+        return;
+    }
+    const double v2 = TAU_G * (p->gh.v_y - vn);
+    g[0] = d < v2 ? d : v2;
+    if (p->law == HW_CONTACT_SHEET)
+        return;
+    if (st->mode == HW_CONTACT_STICK) {
+        double fy = gh_fy(&p->gh, d, vn);
+        double fx = gh_fx_stick(&p->gh, stick_stretch(gr, st, pos), vt);
+        g[1] = fabs(fx) - p->gh.mu_stick * fy - HW_CONTACT_EPS_F;
+    } else if (st->mode == HW_CONTACT_SLIP) {
+        g[1] = (double)st->dir * vt - p->gh.v_stick;
+        g[2] = (double)st->dir * vt + HW_CONTACT_EPS_V;
+    }
 }
 
 void hw_contact_point_roots(const hw_contact_point *p, const hw_contact_point_state *st,
                             double ground_y, const double pos[2], const double vel[2], double g[3])
 {
-    g[0] = g[1] = g[2] = 1.0;
-    if (!finite4(pos, vel))
-        return;
-    const double d = ground_y - pos[1];
-    if (p->law == HW_CONTACT_HUNT_CROSSLEY) {
-        g[0] = d; /* reporting only: AIR/CONTACT flag */
-        return;
-    }
-    const double v2 = TAU_G * (p->gh.v_y - vel[1]);
-    g[0] = d < v2 ? d : v2;
-    if (p->law == HW_CONTACT_SHEET)
-        return;
-    if (st->mode == HW_CONTACT_STICK) {
-        double fy = gh_fy(&p->gh, d, vel[1]);
-        double fx = gh_fx_stick(&p->gh, pos[0] - st->anchor, vel[0]);
-        g[1] = fabs(fx) - p->gh.mu_stick * fy - HW_CONTACT_EPS_F;
-    } else if (st->mode == HW_CONTACT_SLIP) {
-        g[1] = (double)st->dir * vel[0] - p->gh.v_stick;
-        g[2] = (double)st->dir * vel[0] + HW_CONTACT_EPS_V;
-    }
+    hw_ground_at gr = level(ground_y);
+    hw_contact_point_roots_on(p, st, &gr, pos, vel, g);
 }
 
-/* Touch-down rule: slide if already moving at least v_stick, else stick here. */
-static void touch_down(const hw_contact_point *p, hw_contact_point_state *st, const double pos[2],
-                       const double vel[2])
+/* Touch-down rule: slide if already moving at least v_stick along the surface, else stick here. */
+static void touch_down(const hw_contact_point *p, hw_contact_point_state *st, const hw_ground_at *g,
+                       const double pos[2], const double vel[2])
 {
-    if (fabs(vel[0]) >= p->gh.v_stick) {
+    double d, vn, vt;
+    to_local(g, pos, vel, &d, &vn, &vt);
+    if (fabs(vt) >= p->gh.v_stick) {
         st->mode = HW_CONTACT_SLIP;
-        st->dir = vel[0] > 0.0 ? 1 : -1;
+        st->dir = vt > 0.0 ? 1 : -1;
     } else {
         st->mode = HW_CONTACT_STICK;
         st->anchor = pos[0];
+        st->anchor_y = g->h;
         st->dir = 0;
     }
 }
 
-int hw_contact_point_handle(const hw_contact_point *p, hw_contact_point_state *st, double ground_y,
-                            const double pos[2], const double vel[2], const int fired[3])
+int hw_contact_point_handle_on(const hw_contact_point *p, hw_contact_point_state *st,
+                               const hw_ground_at *g, const double pos[2], const double vel[2],
+                               const int fired[3])
 {
     const hw_contact_mode before = st->mode;
-    (void)ground_y;
     if (p->law != HW_CONTACT_GH2010) { /* Hunt–Crossley, sheet: in contact or not */
         if (fired[0] > 0 && st->mode == HW_CONTACT_AIR) {
             st->mode = HW_CONTACT_STICK;
@@ -210,7 +306,7 @@ int hw_contact_point_handle(const hw_contact_point *p, hw_contact_point_state *s
     }
     if (st->mode == HW_CONTACT_AIR) {
         if (fired[0] > 0) {
-            touch_down(p, st, pos, vel);
+            touch_down(p, st, g, pos, vel);
             st->n_touch++;
         }
         return st->mode != before;
@@ -223,33 +319,50 @@ int hw_contact_point_handle(const hw_contact_point *p, hw_contact_point_state *s
         return 1;
     }
     if (st->mode == HW_CONTACT_STICK && fired[1] > 0) {
-        double dx = pos[0] - st->anchor;
+        double d, vn, vt;
+        to_local(g, pos, vel, &d, &vn, &vt);
+        double dx = stick_stretch(g, st, pos);
         st->mode = HW_CONTACT_SLIP;
-        st->dir = dx > 0.0 ? 1 : (dx < 0.0 ? -1 : (vel[0] >= 0.0 ? 1 : -1));
+        st->dir = dx > 0.0 ? 1 : (dx < 0.0 ? -1 : (vt >= 0.0 ? 1 : -1));
         st->n_slip++;
     } else if (st->mode == HW_CONTACT_SLIP && (fired[1] < 0 || fired[2] < 0)) {
         st->mode = HW_CONTACT_STICK;
         st->anchor = pos[0];
+        st->anchor_y = g->h;
         st->dir = 0;
         st->n_stick++;
     }
     return st->mode != before;
 }
 
-void hw_contact_point_state_init(const hw_contact_point *p, hw_contact_point_state *st,
-                                 double ground_y, const double pos[2], const double vel[2])
+int hw_contact_point_handle(const hw_contact_point *p, hw_contact_point_state *st, double ground_y,
+                            const double pos[2], const double vel[2], const int fired[3])
+{
+    hw_ground_at g = level(ground_y);
+    return hw_contact_point_handle_on(p, st, &g, pos, vel, fired);
+}
+
+void hw_contact_point_state_init_on(const hw_contact_point *p, hw_contact_point_state *st,
+                                    const hw_ground_at *gr, const double pos[2], const double vel[2])
 {
     memset(st, 0, sizeof *st);
     double g[3];
     hw_contact_point_state air;
     memset(&air, 0, sizeof air);
-    hw_contact_point_roots(p, &air, ground_y, pos, vel, g);
+    hw_contact_point_roots_on(p, &air, gr, pos, vel, g);
     if (g[0] <= 0.0)
         return;
     if (p->law != HW_CONTACT_GH2010)
         st->mode = HW_CONTACT_STICK;
     else
-        touch_down(p, st, pos, vel);
+        touch_down(p, st, gr, pos, vel);
+}
+
+void hw_contact_point_state_init(const hw_contact_point *p, hw_contact_point_state *st,
+                                 double ground_y, const double pos[2], const double vel[2])
+{
+    hw_ground_at g = level(ground_y);
+    hw_contact_point_state_init_on(p, st, &g, pos, vel);
 }
 
 /* ---- all points ------------------------------------------------------------------------------ */
@@ -272,7 +385,8 @@ void hw_contact_state_init(const hw_contact_model *m, hw_contact_state *st, cons
     for (int i = 0; i < m->n; i++) {
         double pos[2], vel[2];
         point_kin(&m->pt[i], s, k, pos, vel);
-        hw_contact_point_state_init(&m->pt[i], &st->pt[i], m->ground_y, pos, vel);
+        hw_ground_at g = hw_contact_ground_at(m, pos[0]);
+        hw_contact_point_state_init_on(&m->pt[i], &st->pt[i], &g, pos, vel);
     }
 }
 
@@ -322,7 +436,8 @@ int hw_contact_eval(const hw_contact_model *m, const hw_contact_state *st, const
         const hw_contact_point *p = &m->pt[i];
         double pos[2], vel[2], f[2];
         point_kin(p, s, k, pos, vel);
-        if (hw_contact_point_force(p, &st->pt[i], m->ground_y, pos, vel, f) != 0)
+        hw_ground_at g = hw_contact_ground_at(m, pos[0]);
+        if (hw_contact_point_force_on(p, &st->pt[i], &g, pos, vel, f) != 0)
             rc = 1;
         if (Q && (f[0] != 0.0 || f[1] != 0.0))
             hw_dyn_add_point_force(s, k, p->body, p->r, f, Q);
@@ -333,11 +448,12 @@ int hw_contact_eval(const hw_contact_model *m, const hw_contact_state *st, const
             out->pos[i][1] = pos[1];
             out->power[i] = f[0] * vel[0] + f[1] * vel[1];
             if (p->law != HW_CONTACT_HUNT_CROSSLEY && st->pt[i].mode != HW_CONTACT_AIR) {
-                double d = m->ground_y - pos[1];
+                double d, vn, vt;
+                to_local(&g, pos, vel, &d, &vn, &vt);
                 if (d > 0.0)
                     out->energy += 0.5 * p->gh.k_y * d * d;
                 if (p->law == HW_CONTACT_GH2010 && st->pt[i].mode == HW_CONTACT_STICK) {
-                    double dx = pos[0] - st->pt[i].anchor;
+                    double dx = stick_stretch(&g, &st->pt[i], pos);
                     out->energy += 0.5 * p->gh.k_x * dx * dx;
                 }
             }
@@ -354,7 +470,8 @@ void hw_contact_roots(const hw_contact_model *m, const hw_contact_state *st, con
     for (int i = 0; i < m->n; i++) {
         double pos[2], vel[2];
         point_kin(&m->pt[i], s, k, pos, vel);
-        hw_contact_point_roots(&m->pt[i], &st->pt[i], m->ground_y, pos, vel, g + 3 * i);
+        hw_ground_at gr = hw_contact_ground_at(m, pos[0]);
+        hw_contact_point_roots_on(&m->pt[i], &st->pt[i], &gr, pos, vel, g + 3 * i);
     }
 }
 
@@ -368,7 +485,8 @@ int hw_contact_handle(const hw_contact_model *m, hw_contact_state *st, const hw_
             continue;
         double pos[2], vel[2];
         point_kin(&m->pt[i], s, k, pos, vel);
-        changed += hw_contact_point_handle(&m->pt[i], &st->pt[i], m->ground_y, pos, vel, fi);
+        hw_ground_at g = hw_contact_ground_at(m, pos[0]);
+        changed += hw_contact_point_handle_on(&m->pt[i], &st->pt[i], &g, pos, vel, fi);
     }
     return changed;
 }

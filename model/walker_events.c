@@ -214,7 +214,8 @@ static int step_check(double t, const double *y, void *user)
         snprintf(w->message, sizeof w->message, "non-finite state at t = %.4f s", t);
         return HW_SIM_STOP;
     }
-    double hip = y[w->off_q + 1];
+    /* the hip's height above the terrain's profile (level ground: the base's y) */
+    double hip = y[w->off_q + 1] - hw_terrain_height(&w->m->contact.terrain, y[w->off_q], NULL);
     double th = y[w->off_q + 2];
     if (hip < w->m->fall_height || fabs(th) > 1.2) {
         w->outcome = HW_WALKER_FELL;

@@ -167,7 +167,8 @@ static inline int walker_junction_eval(const hw_walker *w, int j, const double *
     return hw_junction_solve(jd, sd, ss, &in, out);
 }
 
-/* Heights above the ground of the controller's heel and ball points (others 1). */
+/* Heights above the ground surface (vertically) of the controller's heel and ball points (others
+ * 1). */
 static inline void walker_point_heights(const hw_walker *w, const hw_kin *k, double *py)
 {
     const hw_walker_model *m = w->m;
@@ -178,7 +179,7 @@ static inline void walker_point_heights(const hw_walker *w, const hw_kin *k, dou
             const hw_point_def *pd = &m->skel.point[pts[j]];
             double pos[2], vel[2];
             hw_kin_point(&m->skel, k, pd->body, pd->r, pos, vel);
-            py[pts[j]] = pos[1] - m->contact.ground_y;
+            py[pts[j]] = hw_contact_height_above(&m->contact, pos);
         }
     }
 }

@@ -20,7 +20,8 @@
  *                                      total mass; optional k_y, v_y, k_x, v_x, mu_stick, mu_slide,
  *                                      v_stick override; thigh_sheet: 1 adds GH2010's thigh
  *                                      pressure sheets, sheet_k, sheet_v_max, sheet_at: see
- *                                      read_thigh_sheet)
+ *                                      read_thigh_sheet; terrain: uneven ground,
+ *                                      contact/terrain.h)
  *   joint_limits: gh2010               GH2010 soft limits on every leg (or none; or the map form of
  *                                      muscle/sec.h, e.g. data/models/gh2010_limits.yaml)
  *   secs: / ligaments:                 series-elastic clutches and pull-only springs (muscle/sec.h;
@@ -157,7 +158,7 @@ static int read_ground(hw_walker_model *m, const hw_node *g, char *err, size_t n
 {
     static const char *const keys[] = {"law",      "y",           "k_y",     "v_y",     "k_x",
                                        "v_x",      "mu_stick",    "mu_slide", "v_stick", "thigh_sheet",
-                                       "sheet_k",  "sheet_v_max", "sheet_at", NULL};
+                                       "sheet_k",  "sheet_v_max", "sheet_at", "terrain",  NULL};
     hw_contact_model_init(&m->contact);
     hw_gh2010_ground gh = hw_gh2010_ground_default(m->mass, m->skel.gravity);
     hw_hunt_crossley hc = hw_hunt_crossley_default(m->mass, m->skel.gravity);
@@ -181,6 +182,9 @@ static int read_ground(hw_walker_model *m, const hw_node *g, char *err, size_t n
             (st = hw_node_double_opt(g, "mu_stick", &gh.mu_stick, err, n)) ||
             (st = hw_node_double_opt(g, "mu_slide", &gh.mu_slide, err, n)) ||
             (st = hw_node_double_opt(g, "v_stick", &gh.v_stick, err, n)))
+            return st;
+        if (hw_node_get(g, "terrain") &&
+            (st = hw_terrain_from_node(&m->contact.terrain, hw_node_get(g, "terrain"), err, n)))
             return st;
     }
     for (int l = 0; l < m->ctrl.nlegs; l++) {

@@ -17,6 +17,9 @@
  *   integrator.atol_q, .atol_qd, .atol_a, .atol_lce, .atol_energy    >= 0 (0: integrator.atol)
  *   integrator.static_elim    0 or 1
  *   muscle_initial.a          initial activation of every muscle, 0..1 (0: each muscle's s_min)
+ *   ground.terrain.<feature>.<key>   uneven ground (contact/terrain.h: step.x, step.height,
+ *                             step.width, slope.angle_deg, random.roughness, random.seed, ...);
+ *                             contact.terrain.<...> is the same
  *   initial.q.<coord>, initial.qd.<coord>       m, rad (m/s, rad/s); <coord> is x, y, theta or a
  *   initial.q.<coord>_deg, initial.qd.<coord>_deg   joint name; _deg: degrees, angles only
  *   muscles.list.<muscle>.<key>   Fmax, l_opt, v_max (l_opt/s), l_slack, w, c, N, K, k_se, eps_ref,
@@ -449,6 +452,8 @@ static int set_value(hw_walker_model *m, const char *path, double v, char *err, 
                              "in the model file)", path);
         return hw_walker_section_value(m, a, r1, v, err, n);
     }
+    if ((strcmp(a, "ground") == 0 || strcmp(a, "contact") == 0) && strncmp(r1, "terrain.", 8) == 0)
+        return hw_terrain_set(&m->contact.terrain, r1 + 8, v, path, err, n);
     if (strcmp(a, "initial") == 0) {
         if (!split(r1, b, sizeof b, &r2) || (strcmp(b, "q") != 0 && strcmp(b, "qd") != 0))
             return HW_ERR_NOTFOUND;
@@ -586,6 +591,10 @@ static void consider_all(nearest *nr, const hw_walker_model *m)
         consider(nr, p);
     }
     consider(nr, "muscle_initial.a");
+    for (int i = 0; hw_terrain_keys[i]; i++) {
+        snprintf(p, sizeof p, "ground.terrain.%s", hw_terrain_keys[i]);
+        consider(nr, p);
+    }
     consider(nr, "controllers.s_min");
     consider(nr, "controllers.s_max");
     for (int part = 0; part < 2; part++)

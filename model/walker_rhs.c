@@ -95,8 +95,10 @@ static void fill_snap(const hw_walker *w, const double *y, walker_snap *s, int n
             double pos[2], vel[2];
             hw_kin_point(&m->skel, &s->kin, p->body, p->r, pos, vel);
             int leg = ws->point_leg[i];
-            if (leg >= 0)
-                s->load[leg] += hw_contact_point_normal_force(p, m->contact.ground_y, pos, vel) / wt;
+            if (leg >= 0) {
+                hw_ground_at g = hw_contact_ground_at(&m->contact, pos[0]);
+                s->load[leg] += hw_contact_point_normal_force_on(p, &g, pos, vel) / wt;
+            }
         }
     }
 }
