@@ -132,7 +132,7 @@ static int optimize_one(const opts *o, const hw_participant *p, const char *out)
         snprintf(params, sizeof params, "%s/optimal.yaml", out);
         hw_simulate_req rq = {s->model, params, s->ref, opt_dir, NULL, 0.0, 0.0, 0.0, 0,
                               o->quiet ? NULL : stdout, NULL, "hillwalk optimize", NULL, NULL, NULL,
-                              NULL, thesis, pm, pl};
+                              NULL, thesis, pm, pl, NULL};
         if (!o->quiet)
             printf("optimum (generation %d, evaluation %d; COT %s the band [%g, %g]), simulated "
                    "again into %s:\n", res->optimal_generation, res->optimal_index,
@@ -165,7 +165,7 @@ static int optimize_one(const opts *o, const hw_participant *p, const char *out)
          * model file's duration, the study's reference) */
         hw_simulate_req gq = {hw_data_path("models/gh2010.yaml", gh_model, sizeof gh_model), NULL, s->ref,
                               NULL, NULL, 0.0, 0.0, 0.0, 0, NULL, NULL, "hillwalk optimize", NULL, NULL,
-                              NULL, NULL, NULL, 0.0, 0.0};
+                              NULL, NULL, NULL, 0.0, 0.0, NULL};
         hw_ch3_point opt = {NAN, NAN}, gh = {NAN, NAN};
         if (res->have_optimal)
             opt = (hw_ch3_point){st->g.R_angle_mean, st->g.cot_metab};

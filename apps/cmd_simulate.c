@@ -14,11 +14,16 @@
 /* Without the "usage: " prefix: hw_cmd_usage_error and --help add it. */
 static const char USAGE[] =
     "hillwalk simulate [--model FILE] [--params FILE] [--duration S] [--out DIR]\n"
-    "                         [--solver klu|dense] [--rtol R] [--atol A] [--ref FILE] [--quiet]\n"
-    "                         [--profile] [--ch3] [--participant N|all] [--live [--live-rate HZ] [--domain N] [--run-id ID]\n"
-    "                         [--live-wait S] [--live-linger S] [--ros2]]\n"
+    "                         [--solver klu|dense] [--rtol R] [--atol A] [--ref FILE] [--push SPEC]\n"
+    "                         [--quiet] [--profile] [--ch3] [--participant N|all] [--live [--live-rate HZ]\n"
+    "                         [--domain N] [--run-id ID] [--live-wait S] [--live-linger S] [--ros2]]\n"
     "  --model FILE     walker model file (default DATA/models/gh2010.yaml)\n"
     "  --params FILE    parameter overrides (set: {name: value})\n"
+    "  --push SPEC      push the HAT: KEY=VALUE,... with force (N, signed), angle_deg (0 forward,\n"
+    "                   90 up), duration (s, default 0.1) and t (start, s, default 5), or event\n"
+    "                   (touchdown, liftoff, ...), leg, count (the count-th event), phase (of the\n"
+    "                   gait cycle after it, 0..1) and delay (s); e.g. force=-150,event=touchdown,\n"
+    "                   leg=l,count=4,phase=0.3\n"
     "  --duration S     simulated time, s, 0 < S <= 3600 (default: the model's run.duration, 20)\n"
     "  --out DIR        write summary.json, gait_cycle.csv, timeseries.csv, events.csv there\n"
     "  --ref FILE       reference gait cycle (default DATA/reference/winter1991_normal.csv)\n"
@@ -106,7 +111,7 @@ int hw_cmd_simulate(int argc, char **argv)
     const char *model = hw_data_path("models/gh2010.yaml", model_buf, sizeof model_buf);
     const char *params = NULL, *out = NULL;
     const char *ref = hw_data_path("reference/winter1991_normal.csv", ref_buf, sizeof ref_buf);
-    const char *solver = NULL, *participant = NULL;
+    const char *solver = NULL, *participant = NULL, *push = NULL;
     double duration = 0.0, rtol = 0.0, atol = 0.0;
     int quiet = 0, profile = 0, live = 0, ch3 = 0;
     char thesis_buf[4200];
@@ -124,6 +129,8 @@ int hw_cmd_simulate(int argc, char **argv)
             params = argv[++i];
         else if (strcmp(a, "--out") == 0 && has)
             out = argv[++i];
+        else if (strcmp(a, "--push") == 0 && has)
+            push = argv[++i];
         else if (strcmp(a, "--ref") == 0 && has)
             ref = argv[++i];
         else if (strcmp(a, "--solver") == 0 && has)
@@ -195,7 +202,7 @@ int hw_cmd_simulate(int argc, char **argv)
                           quiet ? NULL : stderr, "hillwalk simulate", live_ready, live_attach,
                           live_finished, &lh,
                           ch3 ? hw_data_path("endo2012", thesis_buf, sizeof thesis_buf) : NULL,
-                          0.0, 0.0};
+                          0.0, 0.0, push};
     if (ch3 && !out)
         return hw_cmd_usage_error("simulate", USAGE, "--ch3 writes into the run folder: give --out DIR");
     char err[1024] = "";

@@ -346,6 +346,7 @@ int hw_walker_run(hw_walker *w)
     w->t_end = m->duration;
     w->nrec = 0;
     w->t_nonfinite = -1.0;
+    walker_push_start(w);
     double t0 = now_s();
     int r = hw_sim_run(w->sim, m->duration);
     w->wall = now_s() - t0;

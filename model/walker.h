@@ -43,6 +43,25 @@ static inline int hw_walker_duration_ok(double d) { return d > 0.0 && d <= HW_WA
  * CE-length columns analytic and the rest finite differences (model/walker_jac.c). */
 typedef enum hw_walker_jacobian { HW_WALKER_JAC_FD = 0, HW_WALKER_JAC_ANALYTIC = 1 } hw_walker_jacobian;
 
+/* An external push on the HAT (model file `push:`, parameters push.*, `simulate --push`;
+ * model/walker_push.c): a constant force of `force` N (signed) along the direction angle_deg
+ * (from the forward horizontal, counter-clockwise: 0 forward, 90 up, 180 backward) at the HAT's
+ * centre of mass for `duration` s, starting at time `t`, or after the count-th gait event `event`
+ * of leg `leg` (touchdown, liftoff, heel_strike ...) by phase·(the time since the previous such
+ * event of that leg) + delay s: phase is the fraction of the gait cycle measured from that event.
+ * force 0 is no push (no event group: the walk is the unpushed one bit for bit). */
+typedef struct hw_push {
+    double force;                 /* N */
+    double angle_deg;             /* direction, degrees */
+    double duration;              /* s, > 0 */
+    double t;                     /* start time, s (event < 0) */
+    int event;                    /* hw_gait_event that starts it, -1: at time t */
+    int leg;                      /* the event's leg (index into ctrl.leg) */
+    int count;                    /* the count-th such event, >= 1 (>= 2 with phase > 0) */
+    double phase;                 /* 0 <= phase < 1: fraction of the last period of the event */
+    double delay;                 /* s, >= 0 */
+} hw_push;
+
 typedef struct hw_walker_model {
     char name[HW_NAME_MAX];
     hw_skeleton skel;             /* skel.q0[1] is derived: initial_y - ground_sink */
@@ -50,6 +69,7 @@ typedef struct hw_walker_model {
     hw_sec_set secs;              /* joint limits, ligaments and SECs (clutches; GH2010 has none) */
     hw_contact_model contact;
     hw_ctrl ctrl;                 /* ctrl.delay[] is derived from the terms' delays (finalize) */
+    hw_push push;                 /* external push on the HAT (force 0: none) */
     double mass;                  /* total body mass, kg */
     double duration;              /* s (model file `run: duration`, default 20) */
     double fall_height;           /* m: the run ends as a fall when the hip height drops below */
@@ -115,6 +135,9 @@ int hw_walker_action_sec(const hw_walker_model *m, const hw_ctrl_action *a, int 
 /* Set one parameter (a path as in the parameter file) to value and finalize the model.  Returns 0,
  * or a negative status with "path: what is wrong (expected ...)" in err (the model unchanged). */
 int hw_walker_set_param(hw_walker_model *m, const char *name, double value, char *err, size_t n);
+/* Set the push from "KEY=VALUE,..." (keys of the model file's push: section; event and leg by
+ * name), on top of the model's push.  0 or a negative status with a message (the model unchanged). */
+int hw_walker_set_push(hw_walker_model *m, const char *spec, char *err, size_t n);
 /* Recompute every derived constant of the model from the values as written (each muscle's
  * hw_muscle_finalize: v_max from v_max_lopt and l_opt, l_ref = l_opt + l_slack, the laws'
  * constants; the initial y from initial_y and ground_sink; the controller's table of distinct
@@ -217,6 +240,10 @@ typedef struct hw_walker {
     double sec_w_pos[HW_MAX_SECS], sec_e_prev[HW_MAX_SECS];
     double mus_metab[HW_MAX_MUSCLES], mus_met_prev[HW_MAX_MUSCLES];
     double t_nonfinite;          /* first t of a non-finite right-hand side, s (-1: none) */
+    /* the push (m->push): 0 waiting for its event, 1 scheduled at push_on, 2 acting until
+     * push_off, 3 done; push_prev: time of the previous counted event (for its phase) */
+    int push_mode;
+    double push_on, push_off, push_prev;
     /* outcome */
     hw_walker_outcome outcome;
     double t_end;

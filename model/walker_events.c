@@ -64,11 +64,13 @@ static int ctrl_handler(double t, double *y, const int *fired, void *user)
         ws->sn[k].valid = 0;
     ws->stim_valid = 0;
     hw_walker_snapshots(w, t, y, 0); /* every delay: latches and the gait logic read io */
+    const long seen = walker_push_seen(w);
     int made = hw_ctrl_handle(c, &w->cd, t, ws->fired, ws->io);
+    const int pushed = walker_push_gait(w, t, seen); /* 1: the push starts now */
     /* No transition made (a gait event that is only counted and logged): states, latches (set on
      * entry only) and queued actions, everything the RHS reads, are unchanged. */
     if (made == 0)
-        return HW_SIM_UNCHANGED;
+        return pushed ? HW_SIM_CONTINUE : HW_SIM_UNCHANGED;
     hw_walker_do_actions(w, t, y);
     return HW_SIM_CONTINUE;
 }
@@ -268,6 +270,8 @@ int hw_walker_events_add(hw_walker *w, char *err, size_t n)
         if ((st = add_events(w, "clutch", m->secs.n, dir, sec_roots, sec_handler, err, n)))
             return st;
     }
+    if ((st = walker_push_events_add(w, err, n)))
+        return st;
     if ((st = hw_sim_set_step_callback(w->sim, step_check, w)) < 0)
         return hw_errorf(err, n, st, "walker: cannot set the step check: %s", hw_status_string(st));
     return 0;

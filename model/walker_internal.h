@@ -186,6 +186,24 @@ static inline void walker_point_heights(const hw_walker *w, const hw_kin *k, dou
 
 /* ---- across the files ------------------------------------------------------------------------ */
 
+/* walker_push.c: the push's parameters (hw_push_set: 0, HW_ERR_NOTFOUND or HW_ERR_INVALID with
+ * "path: expected ..."; hw_push_keys: its numeric keys), the combination check, the model-file
+ * section, and the run: start state, the gait-event hook of the controller's handler (seen = the
+ * event's count before the handler; returns 1 if the push started now), its event group and its
+ * generalised force (Q += while acting). */
+extern const char *const hw_push_keys[];
+void hw_push_init(hw_push *p);
+int hw_push_set(hw_push *p, const char *key, double v, const char *path, char *err, size_t n);
+int hw_push_check(const hw_push *p, char *err, size_t n);
+int hw_push_event_parse(const char *name, int *event);
+int hw_push_leg_parse(const hw_ctrl *c, const char *name, int *leg);
+int hw_push_from_node(hw_push *p, const hw_node *node, const hw_ctrl *c, char *err, size_t n);
+void walker_push_start(hw_walker *w);
+long walker_push_seen(const hw_walker *w);
+int walker_push_gait(hw_walker *w, double t, long seen);
+int walker_push_events_add(hw_walker *w, char *err, size_t n);
+void walker_push_force(const hw_walker *w, const hw_kin *k, double *Q);
+
 /* walker_rhs.c */
 /* The ODE right-hand side (hw_rhs_fn; user = the hw_walker). */
 int hw_walker_rhs(double t, const double *y, double *ydot, void *user);

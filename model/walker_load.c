@@ -41,6 +41,8 @@
  *                coloured finite differences; analytic: the muscles' a and l_CE columns from their
  *                derivatives, model/walker_jac.c)}
  *   muscle_initial: {a: 0.01}          initial activation of every muscle (CE at equilibrium)
+ *   push: {force, angle_deg, duration, t | event, leg, count, phase, delay}   an external push on
+ *                                      the HAT (hw_push in model/walker.h, model/walker_push.c)
  * Every number of run:, integrator: and muscle_initial: is checked as a parameter file's is
  * (walker_params.c: ranges, messages "file:line: integrator.rtol: expected ...").  A parameter
  * file `set: {path: value}` names the model file's numbers by path (walker_params.c). */
@@ -565,6 +567,10 @@ int hw_walker_model_load_as(hw_walker_model *m, const char *path, const char *pa
     if ((st = read_secs(m, docs, nd, err, n)))
         goto done;
     if ((st = read_limits(m, hw_node_get(root, "joint_limits"), err, n)))
+        goto done;
+    hw_push_init(&m->push);
+    if (hw_node_get(root, "push") &&
+        (st = hw_push_from_node(&m->push, hw_node_get(root, "push"), &m->ctrl, err, n)))
         goto done;
     m->initial_y = m->skel.q0[1];
     if ((st = read_run(m, root, err, n)))

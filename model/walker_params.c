@@ -20,6 +20,8 @@
  *   ground.terrain.<feature>.<key>   uneven ground (contact/terrain.h: step.x, step.height,
  *                             step.width, slope.angle_deg, random.roughness, random.seed, ...);
  *                             contact.terrain.<...> is the same
+ *   push.force, .angle_deg, .duration, .t, .count, .phase, .delay   the push on the HAT (hw_push
+ *                             in model/walker.h; its event and leg are names: model file only)
  *   initial.q.<coord>, initial.qd.<coord>       m, rad (m/s, rad/s); <coord> is x, y, theta or a
  *   initial.q.<coord>_deg, initial.qd.<coord>_deg   joint name; _deg: degrees, angles only
  *   muscles.list.<muscle>.<key>   Fmax, l_opt, v_max (l_opt/s), l_slack, w, c, N, K, k_se, eps_ref,
@@ -240,7 +242,8 @@ int hw_walker_model_finalize(hw_walker_model *m, char *err, size_t n)
     m->skel.q0[1] = m->initial_y - m->ground_sink;
     double d[HW_CTRL_MAX_TERMS];
     int st;
-    if ((st = term_delays(&m->ctrl, d, err, n)) || (st = rebuild_delays(&m->ctrl, d, err, n)))
+    if ((st = hw_push_check(&m->push, err, n)) || (st = term_delays(&m->ctrl, d, err, n)) ||
+        (st = rebuild_delays(&m->ctrl, d, err, n)))
         return st;
     return hw_ctrl_finalize(&m->ctrl, err, n); /* the controller's evaluation form */
 }
@@ -454,6 +457,8 @@ static int set_value(hw_walker_model *m, const char *path, double v, char *err, 
     }
     if ((strcmp(a, "ground") == 0 || strcmp(a, "contact") == 0) && strncmp(r1, "terrain.", 8) == 0)
         return hw_terrain_set(&m->contact.terrain, r1 + 8, v, path, err, n);
+    if (strcmp(a, "push") == 0)
+        return hw_push_set(&m->push, r1, v, path, err, n);
     if (strcmp(a, "initial") == 0) {
         if (!split(r1, b, sizeof b, &r2) || (strcmp(b, "q") != 0 && strcmp(b, "qd") != 0))
             return HW_ERR_NOTFOUND;
@@ -591,6 +596,10 @@ static void consider_all(nearest *nr, const hw_walker_model *m)
         consider(nr, p);
     }
     consider(nr, "muscle_initial.a");
+    for (int i = 0; hw_push_keys[i]; i++) {
+        snprintf(p, sizeof p, "push.%s", hw_push_keys[i]);
+        consider(nr, p);
+    }
     for (int i = 0; hw_terrain_keys[i]; i++) {
         snprintf(p, sizeof p, "ground.terrain.%s", hw_terrain_keys[i]);
         consider(nr, p);

@@ -248,6 +248,7 @@ int hw_walker_rhs(double t, const double *y, double *ydot, void *user)
         Q[i] = 0.0;
     int bad = passive_and_muscle(w, y, Q, ydot);
     bad |= hw_contact_eval(&m->contact, &w->cst, &m->skel, &ws->kin, NULL, Q);
+    walker_push_force(w, &ws->kin, Q);
     int st = dyn_forward_at(w, ws, Q);
     for (int i = 0; i < w->nq; i++) {
         ydot[w->off_q + i] = y[w->off_qd + i];

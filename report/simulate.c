@@ -70,6 +70,8 @@ int hw_simulate_run(const hw_simulate_req *rq, hw_gait_summary *g_out, char *err
     }
     if ((st = hw_walker_model_load_as(m, rq->model, rq->params, rq->mass, rq->leg_length, err, n)) != 0)
         goto done;
+    if (rq->push && (st = hw_walker_set_push(m, rq->push, err, n)) != 0)
+        goto done;
     if (rq->duration > 0)
         m->duration = rq->duration;
     if (rq->rtol > 0)

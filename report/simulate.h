@@ -36,6 +36,8 @@ typedef struct hw_simulate_req {
     /* A participant (Table A.1) whose body the model is scaled to (hw_walker_model_load_as): mass kg,
      * leg length m; 0, 0: the model as written. */
     double mass, leg_length;
+    /* push on the HAT, "KEY=VALUE,..." (hw_walker_set_push) or NULL: the model's */
+    const char *push;
 } hw_simulate_req;
 
 /* Checks every input before the run (model, params, reference, out writable), runs, writes.
