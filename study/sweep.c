@@ -1,5 +1,7 @@
-/* hillwalk — robustness maps over a grid of parameters or gain scales (study/sweep.h). */
+/* hillwalk — robustness maps over a grid or random samples of parameters or gain scales
+ * (study/sweep.h). */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,7 +13,7 @@
 /* A point's results travel through the evaluator as objectives, which must be finite: a NaN (speed
  * or COT of a walk without strides) is sent as this value and read back as NaN. */
 #define NAN_CODE (-1.0e300)
-#define NRES 7
+#define NRES 9
 
 static int term_exists(const hw_walker_model *m, const char *name)
 {
@@ -35,6 +37,9 @@ int hw_sweep_axis_init(hw_sweep_axis *a, const hw_walker_model *m, const char *n
         return hw_errorf(err, n, HW_ERR_INVALID, "sweep axis '%s': expected 1..%d steps, got %d",
                          name, HW_SWEEP_MAX_STEPS, steps);
     snprintf(a->name, sizeof a->name, "%s", name);
+    const size_t len = strlen(name);
+    a->integer = (len > 5 && strcmp(name + len - 5, ".seed") == 0) ||
+                 (len > 6 && strcmp(name + len - 6, ".count") == 0);
     a->from = from;
     a->to = to;
     a->steps = steps;
@@ -58,9 +63,12 @@ int hw_sweep_axis_init(hw_sweep_axis *a, const hw_walker_model *m, const char *n
     for (int e = 0; e < 2 && st == 0; e++) {
         *t = *m;
         char msg[1024];
-        st = hw_sweep_apply(t, a, e ? to : from, msg, sizeof msg);
+        double v = e ? to : from;
+        if (a->integer)
+            v = round(v);
+        st = hw_sweep_apply(t, a, v, msg, sizeof msg);
         if (st)
-            hw_errorf(err, n, st, "sweep axis '%s' = %g: %s", name, e ? to : from, msg);
+            hw_errorf(err, n, st, "sweep axis '%s' = %g: %s", name, v, msg);
     }
     free(t);
     return st;
@@ -68,9 +76,71 @@ int hw_sweep_axis_init(hw_sweep_axis *a, const hw_walker_model *m, const char *n
 
 double hw_sweep_axis_value(const hw_sweep_axis *a, int k)
 {
-    if (a->steps <= 1)
-        return a->from;
-    return a->from + (a->to - a->from) * (double)k / (double)(a->steps - 1);
+    double v = a->steps <= 1 ? a->from
+                             : a->from + (a->to - a->from) * (double)k / (double)(a->steps - 1);
+    return a->integer ? round(v) : v;
+}
+
+static uint64_t splitmix64(uint64_t z)
+{
+    z += 0x9e3779b97f4a7c15ULL;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+}
+
+double hw_sweep_sample_value(const hw_sweep_axis *a, double seed, int i, int k)
+{
+    uint64_t z = splitmix64(splitmix64((uint64_t)seed) ^ ((uint64_t)i * HW_SWEEP_MAX_AXES + (uint64_t)k));
+    double u = (double)(z >> 11) * 0x1.0p-53;
+    double v = a->from + (a->to - a->from) * u;
+    return a->integer ? round(v) : v;
+}
+
+/* A finite number filling all of s[0..len). */
+static int parse_num(const char *s, size_t len, double *v)
+{
+    char buf[64];
+    if (len == 0 || len >= sizeof buf)
+        return -1;
+    memcpy(buf, s, len);
+    buf[len] = '\0';
+    char *end = NULL;
+    *v = strtod(buf, &end);
+    return end == buf + len && isfinite(*v) ? 0 : -1;
+}
+
+int hw_sweep_parse_vary(const char *spec, int steps_optional, char *name, size_t nn, double *lo,
+                        double *hi, int *steps, char *err, size_t n)
+{
+    const char *form = steps_optional ? "NAME=LO:HI or NAME=LO:HI:N" : "NAME=LO:HI:N";
+    const char *eq = spec ? strrchr(spec, '=') : NULL;
+    if (!eq || eq == spec || (size_t)(eq - spec) >= nn)
+        return hw_errorf(err, n, HW_ERR_INVALID,
+                         "--vary '%s': expected %s (a parameter path, gain:TERM or gains, then the "
+                         "range, e.g. gains=0.9:1.1:5)", spec ? spec : "", form);
+    snprintf(name, nn, "%.*s", (int)(eq - spec), spec);
+    const char *r = eq + 1, *c1 = strchr(r, ':');
+    const char *c2 = c1 ? strchr(c1 + 1, ':') : NULL;
+    if (!c1 || (c2 && strchr(c2 + 1, ':')))
+        return hw_errorf(err, n, HW_ERR_INVALID, "--vary '%s': expected %s after '=', got '%s'", spec,
+                         form, r);
+    const char *hi_end = c2 ? c2 : r + strlen(r);
+    if (parse_num(r, (size_t)(c1 - r), lo) || parse_num(c1 + 1, (size_t)(hi_end - c1 - 1), hi))
+        return hw_errorf(err, n, HW_ERR_INVALID, "--vary '%s': LO and HI must be finite numbers "
+                         "(expected %s)", spec, form);
+    *steps = 0;
+    if (c2) {
+        double v;
+        if (parse_num(c2 + 1, strlen(c2 + 1), &v) || v != floor(v) || v < 1 || v > HW_SWEEP_MAX_STEPS)
+            return hw_errorf(err, n, HW_ERR_INVALID, "--vary '%s': N must be an integer 1..%d, got '%s'",
+                             spec, HW_SWEEP_MAX_STEPS, c2 + 1);
+        *steps = (int)v;
+    } else if (!steps_optional) {
+        return hw_errorf(err, n, HW_ERR_INVALID, "--vary '%s': expected %s (N grid values; LO:HI "
+                         "alone needs --seeds K)", spec, form);
+    }
+    return 0;
 }
 
 int hw_sweep_apply(hw_walker_model *m, const hw_sweep_axis *a, double v, char *err, size_t n)
@@ -95,6 +165,7 @@ int hw_sweep_apply(hw_walker_model *m, const hw_sweep_axis *a, double v, char *e
 
 typedef struct sweep_ctx {
     const hw_walker_model *base;
+    const hw_refdata *ref;
     const hw_sweep_axis *axes;
     int naxes;
     hw_walker_model *scratch; /* one per process: a forked worker uses its own copy */
@@ -120,7 +191,7 @@ static int eval_point(void *vctx, const double *x, double *f, double *g)
         return 2;
     int st = hw_walker_run(&w);
     hw_gait_summary *gs = st == 0 ? malloc(sizeof *gs) : NULL;
-    if (gs && hw_gait_summarise_ref(&w, NULL, gs, err, sizeof err) == 0) {
+    if (gs && hw_gait_summarise_ref(&w, c->ref, gs, err, sizeof err) == 0) {
         f[0] = (double)gs->outcome;
         f[1] = enc(gs->time);
         f[2] = enc(gs->distance);
@@ -128,6 +199,8 @@ static int eval_point(void *vctx, const double *x, double *f, double *g)
         f[4] = (double)gs->steps;
         f[5] = (double)gs->strides;
         f[6] = enc(gs->cot_metab);
+        f[7] = enc(c->ref ? gs->R_angle_mean : (double)NAN);
+        f[8] = enc(c->ref ? gs->R_moment_mean : (double)NAN);
     } else {
         st = st ? st : 3;
     }
@@ -137,39 +210,63 @@ static int eval_point(void *vctx, const double *x, double *f, double *g)
 }
 
 int hw_sweep_run(hw_sweep *s, const hw_walker_model *base, const hw_sweep_axis *axes, int naxes,
-                 int workers, char *err, size_t n)
+                 const hw_sweep_opts *o, char *err, size_t n)
 {
     memset(s, 0, sizeof *s);
     if (naxes < 1 || naxes > HW_SWEEP_MAX_AXES)
-        return hw_errorf(err, n, HW_ERR_INVALID, "sweep: expected 1 or 2 axes, got %d", naxes);
+        return hw_errorf(err, n, HW_ERR_INVALID, "sweep: expected 1..%d axes, got %d",
+                         HW_SWEEP_MAX_AXES, naxes);
+    if (o->samples < 0 || o->samples > HW_SWEEP_MAX_POINTS || !(o->seed >= 0.0 && o->seed <= 4294967295.0))
+        return hw_errorf(err, n, HW_ERR_INVALID, "sweep: expected 0..%d samples and a seed "
+                         "0..4294967295, got %d and %g", HW_SWEEP_MAX_POINTS, o->samples, o->seed);
     s->naxes = naxes;
-    s->npoints = 1;
+    s->samples = o->samples;
+    s->seed = o->seed;
+    double np_d = 1.0;
     for (int k = 0; k < naxes; k++) {
         s->axis[k] = axes[k];
-        s->npoints *= axes[k].steps;
+        np_d *= axes[k].steps;
     }
+    if (o->samples > 0)
+        np_d = o->samples;
+    if (np_d > HW_SWEEP_MAX_POINTS)
+        return hw_errorf(err, n, HW_ERR_LIMIT, "sweep: %.0f walks; expected at most %d", np_d,
+                         HW_SWEEP_MAX_POINTS);
+    s->npoints = (int)np_d;
+    const int workers = o->workers;
     s->duration = base->duration;
     const int np = s->npoints;
     s->pt = calloc((size_t)np, sizeof *s->pt);
     double *x = calloc((size_t)np * HW_SWEEP_MAX_AXES, sizeof *x);
     double *f = calloc((size_t)np * NRES, sizeof *f);
     int *status = calloc((size_t)np, sizeof *status);
-    sweep_ctx ctx = {base, s->axis, naxes, malloc(sizeof(hw_walker_model))};
+    sweep_ctx ctx = {base, o->ref, s->axis, naxes, malloc(sizeof(hw_walker_model))};
     int st = 0;
     if (!s->pt || !x || !f || !status || !ctx.scratch) {
         st = hw_errorf(err, n, HW_ERR_NOMEM, "sweep: out of memory");
         goto done;
     }
     for (int p = 0; p < np; p++) {
-        int k0 = p % axes[0].steps, k1 = naxes > 1 ? p / axes[0].steps : 0;
-        x[(size_t)p * naxes] = hw_sweep_axis_value(&axes[0], k0);
-        if (naxes > 1)
-            x[(size_t)p * naxes + 1] = hw_sweep_axis_value(&axes[1], k1);
+        int rest = p;
+        for (int k = 0; k < naxes; k++) {
+            double v;
+            if (o->samples > 0) {
+                v = hw_sweep_sample_value(&axes[k], o->seed, p, k);
+            } else {
+                v = hw_sweep_axis_value(&axes[k], rest % axes[k].steps);
+                rest /= axes[k].steps;
+            }
+            x[(size_t)p * naxes + k] = v;
+        }
     }
     double lo[HW_SWEEP_MAX_AXES], hi[HW_SWEEP_MAX_AXES];
     for (int k = 0; k < naxes; k++) {
         lo[k] = fmin(axes[k].from, axes[k].to);
         hi[k] = fmax(axes[k].from, axes[k].to);
+        if (axes[k].integer) { /* the rounded values */
+            lo[k] = floor(lo[k]);
+            hi[k] = ceil(hi[k]);
+        }
     }
     hw_nsga2_problem prob = {naxes, NRES, 0, lo, hi};
     hw_nsga2_pool *pool = NULL;
@@ -196,7 +293,7 @@ int hw_sweep_run(hw_sweep *s, const hw_walker_model *base, const hw_sweep_axis *
         q->status = status[p];
         if (status[p] != 0) {
             q->outcome = HW_WALKER_SOLVER;
-            q->time = q->distance = q->speed = q->cot = NAN;
+            q->time = q->distance = q->speed = q->cot = q->r_angles = q->r_moments = NAN;
             continue;
         }
         q->outcome = (hw_walker_outcome)(int)r[0];
@@ -206,6 +303,8 @@ int hw_sweep_run(hw_sweep *s, const hw_walker_model *base, const hw_sweep_axis *
         q->steps = (int)r[4];
         q->strides = (int)r[5];
         q->cot = dec(r[6]);
+        q->r_angles = dec(r[7]);
+        q->r_moments = dec(r[8]);
     }
 done:
     free(ctx.scratch);

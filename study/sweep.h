@@ -1,5 +1,6 @@
-/* hillwalk — robustness maps: a walker model evaluated over a 1-D or 2-D grid of one or two varied
- * quantities, each grid point one walk (`hillwalk sweep`; figures in report/sweep_out.h).
+/* hillwalk — robustness maps: a walker model evaluated over a grid of one to four varied quantities,
+ * or over K random samples of them, each point one walk (`hillwalk sweep`; figures in
+ * report/sweep_out.h).
  *
  * A varied quantity ("axis") is named by
  *   a parameter path (model/walker_params.c: controllers.terms.sol_kf.kp, initial.qd.x, paths
@@ -8,8 +9,13 @@
  *     (1 = the model as loaded);
  *   gains      the grid value multiplies kp and kd of every controller term that reads a sensor
  *     (every term but the constant ones).
+ * Any parameter path works: gains, the initial state (initial.qd.x), the terrain
+ * (ground.terrain.step.height) and the push (push.force, push.phase).  A path ending in .seed or
+ * .count takes integers: its values are rounded to the nearest integer.
  * Grid values: v_k = from + (to − from)·k/(steps − 1), k = 0..steps−1 (steps = 1: from).  Points are
- * ordered with the first axis fastest.
+ * ordered with the first axis fastest.  Random samples (samples = K > 0): point i has on axis k the
+ * value from + (to − from)·u, u uniform in [0, 1) a pure function of (seed, i, k) (splitmix64), so
+ * a sample set is the same for a seed whatever the workers.
  *
  * Determinism: each point is a pure function of (model, grid values): a fresh copy of the model is
  * changed and walked, and results are placed by index, so the map is bit-identical whatever the
@@ -21,8 +27,9 @@
 
 #include "model/walker.h"
 
-#define HW_SWEEP_MAX_AXES 2
+#define HW_SWEEP_MAX_AXES 4
 #define HW_SWEEP_MAX_STEPS 1000
+#define HW_SWEEP_MAX_POINTS 100000
 #define HW_SWEEP_NAME_MAX 512
 
 typedef enum hw_sweep_kind { HW_SWEEP_PARAM = 0, HW_SWEEP_TERM_SCALE, HW_SWEEP_GAINS_SCALE } hw_sweep_kind;
@@ -32,7 +39,8 @@ typedef struct hw_sweep_axis {
     hw_sweep_kind kind;
     char term[HW_NAME_MAX];       /* HW_SWEEP_TERM_SCALE: the term's name */
     double from, to;
-    int steps;                    /* 1..HW_SWEEP_MAX_STEPS */
+    int steps;                    /* 1..HW_SWEEP_MAX_STEPS (unused with random samples) */
+    int integer;                  /* the values are rounded (a path ending in .seed or .count) */
 } hw_sweep_axis;
 
 /* One walk of the map. */
@@ -47,15 +55,36 @@ typedef struct hw_sweep_point {
                                      distance/time) */
     int steps, strides;
     double cot;                   /* net metabolic COT */
+    double r_angles, r_moments;   /* mean R of the joint angles and moments against the reference
+                                     (NaN without a reference or strides) */
 } hw_sweep_point;
 
+/* How the points are chosen and evaluated. */
+typedef struct hw_sweep_opts {
+    int workers;                  /* 1 = in this process, > 1 forked workers, 0 = one per core */
+    int samples;                  /* 0: the grid; K > 0: K random samples */
+    double seed;                  /* of the samples, an integer 0..2^32 − 1 */
+    const struct hw_refdata *ref; /* reference gait cycle for R (NULL: R is NaN) */
+} hw_sweep_opts;
+
 typedef struct hw_sweep {
-    int naxes;                    /* 1 or 2 */
+    int naxes;                    /* 1..HW_SWEEP_MAX_AXES */
     hw_sweep_axis axis[HW_SWEEP_MAX_AXES];
-    int npoints;                  /* product of the steps */
+    int samples;                  /* 0: a grid; K: K random samples */
+    double seed;
+    int npoints;                  /* product of the steps, or the samples */
     hw_sweep_point *pt;           /* (npoints), owned (hw_sweep_free) */
     double duration;              /* s, the model's run duration */
+    int map_cot;                  /* figure: completed walks coloured by COT (1) or speed (0) */
 } hw_sweep;
+
+/* Parse "NAME=LO:HI:N" (N grid values, 1..HW_SWEEP_MAX_STEPS) or, if steps_optional, also
+ * "NAME=LO:HI" (*steps = 0) into name[nn], lo, hi, steps.  0 or HW_ERR_INVALID with a message
+ * quoting spec and the expected form in err. */
+int hw_sweep_parse_vary(const char *spec, int steps_optional, char *name, size_t nn, double *lo,
+                        double *hi, int *steps, char *err, size_t n);
+/* Value of axis k of random sample i for a seed (rounded if the axis is an integer one). */
+double hw_sweep_sample_value(const hw_sweep_axis *a, double seed, int i, int k);
 
 /* Parse an axis name into a (kind, term) and check it against model m (the term or the parameter
  * exists and takes the value `from` and `to`); 0 or a negative status with a message naming the
@@ -68,12 +97,11 @@ double hw_sweep_axis_value(const hw_sweep_axis *a, int k);
  * negative status with a message. */
 int hw_sweep_apply(hw_walker_model *m, const hw_sweep_axis *a, double v, char *err, size_t n);
 
-/* Walk every point of the grid of the naxes axes over model base (unchanged): workers 1 = in this
- * process, > 1 = forked workers (nsga2 pool), 0 = one per core.  s receives the points (free with
- * hw_sweep_free).  progress (may be NULL) gets one line per finished batch.  0 or a negative status
- * with a message (a failed point is not an error: see hw_sweep_point.status). */
+/* Walk every point (the grid of the naxes axes, or o->samples random samples) over model base
+ * (unchanged) on o->workers (nsga2 pool).  s receives the points (free with hw_sweep_free).  0 or a
+ * negative status with a message (a failed point is not an error: see hw_sweep_point.status). */
 int hw_sweep_run(hw_sweep *s, const hw_walker_model *base, const hw_sweep_axis *axes, int naxes,
-                 int workers, char *err, size_t n);
+                 const hw_sweep_opts *o, char *err, size_t n);
 void hw_sweep_free(hw_sweep *s);
 
 #endif
