@@ -15,13 +15,16 @@
 
 /* Without the "usage: " prefix: hw_cmd_usage_error and --help add it. */
 static const char USAGE[] =
-    "hillwalk sweep [--model FILE] [--params FILE] [--duration S] [--workers W]\n"
+    "hillwalk sweep [--model FILE] [--params FILE] [--push SPEC] [--duration S] [--workers W]\n"
     "                      --vary NAME=LO:HI:N [--vary ...] [--seeds K [--seed S]]\n"
     "                      [--ref FILE] [--color speed|cot] --out DIR\n"
     "       hillwalk sweep ... --param NAME --from A --to B --steps N\n"
     "                      [--param2 NAME --from2 A --to2 B --steps2 N] --out DIR\n"
     "  --model FILE     walker model file (default data/models/gh2010.yaml)\n"
     "  --params FILE    parameter overrides applied before the sweep (set: {name: value})\n"
+    "  --push SPEC      a push on the HAT in every walk, as simulate --push (KEY=VALUE,...: force,\n"
+    "                   angle_deg, duration, t, event, leg, count, phase, delay); vary it with\n"
+    "                   --vary push.force=..., push.phase=...\n"
     "  --duration S     simulated time of every walk, 0 < S <= 3600 (default: the model's)\n"
     "  --workers W      worker processes, 0..256 (0 = one per core; default 1)\n"
     "  --vary NAME=LO:HI:N   a varied quantity and its grid: N values from LO to HI, ends included\n"
@@ -57,7 +60,7 @@ int hw_cmd_sweep(int argc, char **argv)
     char ref_buf[4200];
     const char *model = "data/models/gh2010.yaml", *params = NULL, *out = NULL;
     const char *ref = hw_data_path("reference/winter1991_normal.csv", ref_buf, sizeof ref_buf);
-    const char *color = "speed";
+    const char *color = "speed", *push = NULL;
     double duration = 0.0, seed = 1.0;
     long workers = 1, seeds = 0;
     static axis_opt ax[HW_SWEEP_MAX_AXES];
@@ -80,6 +83,8 @@ int hw_cmd_sweep(int argc, char **argv)
             params = argv[++i];
         } else if (strcmp(a, "--out") == 0 && has) {
             out = argv[++i];
+        } else if (strcmp(a, "--push") == 0 && has) {
+            push = argv[++i];
         } else if (strcmp(a, "--ref") == 0 && has) {
             ref = argv[++i];
         } else if (strcmp(a, "--color") == 0 && has) {
@@ -175,6 +180,8 @@ int hw_cmd_sweep(int argc, char **argv)
         goto fail;
     if (duration > 0.0)
         m->duration = duration;
+    if (push && hw_walker_set_push(m, push, err, sizeof err) != 0)
+        goto fail;
     for (int k = 0; k < naxes; k++)
         if (hw_sweep_axis_init(&axes[k], m, ax[k].name, ax[k].from, ax[k].to,
                                ax[k].steps > 0 ? (int)ax[k].steps : 1, err, sizeof err) != 0)
