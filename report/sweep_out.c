@@ -227,12 +227,14 @@ static int write_heat(FILE *out, const hw_sweep *s)
                     metric(s, q));
     }
     char lab[64];
-    for (int i = 0; i < nx; i++) {
+    /* at most about 12 labels per axis */
+    const int sx = (nx + 11) / 12, sy = (ny + 11) / 12;
+    for (int i = 0; i < nx; i += sx) {
         snprintf(lab, sizeof lab, "%.4g", hw_sweep_axis_value(&s->axis[0], i));
         fprintf(out, "<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"middle\" font-size=\"10\">%s</text>\n",
                 L + cw * (i + 0.5), T + ch * ny + 14.0, lab);
     }
-    for (int j = 0; j < ny; j++) {
+    for (int j = 0; j < ny; j += sy) {
         snprintf(lab, sizeof lab, "%.4g", hw_sweep_axis_value(&s->axis[1], j));
         fprintf(out, "<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"end\" font-size=\"10\">%s</text>\n",
                 L - 6.0, T + ch * (ny - 1 - j + 0.5) + 3.5, lab);
