@@ -88,8 +88,8 @@ static void test_step_and_slope_closed_forms(void **state)
         assert_double_equal(dh, tan(8 * DEG), 1e-15);
     }
     /* the blend: C¹ (value and slope continuous at both ends), h(x_s) = tan α · b·P(½) */
-    assert_double_equal(hw_terrain_height(&t, 1.0, NULL), tan(8 * DEG) * 0.5 * (1.0 / 64 - 3.0 / 32 + 2.5 / 16),
-                        1e-15);
+    const double p_half = 1.0 / 64 - 3.0 / 32 + 2.5 / 16; /* P(½) */
+    assert_double_equal(hw_terrain_height(&t, 1.0, NULL), tan(8 * DEG) * 0.5 * p_half, 1e-15);
     check_slope(&t, 0.6, 1.4, 1e-7);
 }
 
@@ -276,7 +276,8 @@ static void test_run_over_step(void **state)
     static pm u;
     double xe[2], ve[2];
     for (int k = 0; k < 2; k++) {
-        hw_sim *sim = pm_sim(&u, HW_CONTACT_SHEET, 0.0, 0.9, 0.8, k ? 1e-9 : 1e-6, (double[4]){4.0, -M * G / hw_gh2010_ground_default(M, G).k_y, 1.0, 0.0});
+        const double y0[4] = {4.0, -M * G / hw_gh2010_ground_default(M, G).k_y, 1.0, 0.0};
+        hw_sim *sim = pm_sim(&u, HW_CONTACT_SHEET, 0.0, 0.9, 0.8, k ? 1e-9 : 1e-6, y0);
         char err[128];
         assert_int_equal(hw_terrain_set(&u.cm.terrain, "step.x", 4.5, "s", err, sizeof err), 0);
         assert_int_equal(hw_terrain_set(&u.cm.terrain, "step.height", 0.02, "s", err, sizeof err), 0);
@@ -294,8 +295,6 @@ static void test_run_over_step(void **state)
 
 /* ---- the walker ----------------------------------------------------------------------------------- */
 
-#define WALK_S 3.0
-
 static int walk_variant(const char *ground, hw_walker *w, hw_walker_model *m)
 {
     char dir[256], path[512], err[1024];
@@ -309,7 +308,6 @@ static int walk_variant(const char *ground, hw_walker *w, hw_walker_model *m)
     hwt_rmtree(dir);
     if (st)
         return st;
-    m->duration = WALK_S;
     if ((st = hw_walker_init(w, m, err, sizeof err)) != 0 || (st = hw_walker_run(w)) != 0)
         fprintf(stderr, "%s\n", err);
     return st;
@@ -321,6 +319,7 @@ static int same_walk(const hw_walker *a, const hw_walker *b)
            memcmp(hw_walker_state(a), hw_walker_state(b), (size_t)a->ny * sizeof(double)) == 0;
 }
 
+/* The whole GH2010 walk (the model's 20 s). */
 static void test_walk_level_equivalents(void **state)
 {
     (void)state;
@@ -359,7 +358,8 @@ static void test_model_file_errors(void **state)
     } bad[] = {
         {"ground: {law: gh2010, terrain: {stairs: {x: 1}}}", "unknown key 'stairs'"},
         {"ground: {law: gh2010, terrain: {step: {x: 1, depth: 1}}}", "unknown key 'depth'"},
-        {"ground: {law: gh2010, terrain: {slope: {angle_deg: 50}}}", "slope.angle_deg: expected |angle_deg| <= 45"},
+        {"ground: {law: gh2010, terrain: {slope: {angle_deg: 50}}}",
+         "slope.angle_deg: expected |angle_deg| <= 45"},
         {"ground: {law: gh2010, terrain: {random: {seed: -1}}}", "random.seed: expected an integer seed"},
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
