@@ -156,8 +156,10 @@ static void test_page_and_json_show_what_was_published(void **state)
     for (double end = now_s() + 10.0; !up && now_s() < end; sleep_s(0.05))
         up = hwt_count_in_file(mlog, "page on http://127.0.0.1:", NULL) > 0;
     snprintf(out, sizeof out, "%s/zdt1", dir);
+    /* the study takes milliseconds, less than discovery under load: it lingers 3 s so that the
+     * monitor, once matched, receives the last generation (transient-local lives with its writer) */
     snprintf(args, sizeof args, "nsga2 --problem ZDT1 --pop 8 --generations 3 --workers 0 --quiet "
-             "--out %s --live --domain %s --study-id %s", out, dom, id);
+             "--out %s --live --live-linger 3 --domain %s --study-id %s", out, dom, id);
     int rn = up ? hwt_run(args, o, sizeof o) : -1;
     snprintf(args, sizeof args, "simulate --duration 1 --quiet --live --live-rate 20 --domain %s "
              "--run-id %s", dom, run);
