@@ -7,7 +7,7 @@
 # folder is one static library built from its *.c files; every test/test_*.c is one cmocka binary;
 # every bench/bench_*.c is one benchmark binary.
 
-MODULES   := core muscle contact control model gait study report nsga2 dds apps
+MODULES   := prosthesis core muscle contact control model gait study report nsga2 dds apps
 BUILD     ?= build
 CC        ?= cc
 WERROR    ?=
@@ -155,7 +155,7 @@ asan: check-deps
 # include/hillwalk/<module>/ (private *_internal.h are not installed), the data under
 # share/hillwalk (found there by the installed program: apps/util.c hw_data_path), and hillwalk.pc:
 #   cc prog.c $$(pkg-config --cflags --libs hillwalk)
-ENGINE := core muscle contact control model gait study report nsga2
+ENGINE := prosthesis core muscle contact control model gait study report nsga2
 install: $(HILLWALK) $(foreach m,$(ENGINE),$(BUILD)/lib$(m).a)
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig \
 	    $(DESTDIR)$(PREFIX)/include/hillwalk $(DESTDIR)$(PREFIX)/share/hillwalk
@@ -168,7 +168,7 @@ install: $(HILLWALK) $(foreach m,$(ENGINE),$(BUILD)/lib$(m).a)
 	done
 	cp -R data/. $(DESTDIR)$(PREFIX)/share/hillwalk/
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(VERSION)|' \
-	    -e 's|@LIBS@|$(foreach m,report study gait model control contact muscle core nsga2,-lhillwalk_$(m))|' \
+	    -e 's|@LIBS@|$(foreach m,report study gait model control contact muscle core prosthesis nsga2,-lhillwalk_$(m))|' \
 	    -e 's|@SUNDIALS_LIBS@|$(SUNDIALS_LIBS)|' scripts/hillwalk.pc.in \
 	    > $(DESTDIR)$(PREFIX)/lib/pkgconfig/hillwalk.pc
 

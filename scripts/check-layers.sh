@@ -14,7 +14,10 @@
 #      which compare its kernels with the library's), libyaml in core/doc.c, Cyclone DDS in dds/
 #      (and test/test_dds_ros2.c, a subscriber of the ROS 2 types),
 #      libmicrohttpd in dds/http.c, NLopt in study/, cmocka in test/;
-# and 6. links the nsga2 test programs against libnsga2.a and core/hw.o alone (no libcore.a, no
+#   6. prosthesis/ (the stand-alone prosthesis controller) includes anything but prosthesis/ and the
+#      C headers <math.h>, <stddef.h>, <stdint.h>, <float.h>, <limits.h>, or its library needs a
+#      symbol outside libm (and memcpy, memmove, memset, memcmp, which every C compiler may emit);
+# and 7. links the nsga2 test programs against libnsga2.a and core/hw.o alone (no libcore.a, no
 #      SUNDIALS, no NLopt or libyaml): nsga2 must need nothing of the physics.
 # test/ and bench/ may include every module.  Usage: scripts/check-layers.sh [--no-link]
 # (BUILD, CC as for make).
@@ -26,7 +29,7 @@ CC=${CC:-cc}
 LINK=1
 [ "${1:-}" = "--no-link" ] && LINK=0
 
-declare -A RANK=([core]=0 [muscle]=1 [contact]=1 [control]=1 [model]=2 [gait]=3 [study]=4
+declare -A RANK=([prosthesis]=0 [core]=0 [muscle]=1 [contact]=1 [control]=1 [model]=2 [gait]=3 [study]=4
                  [report]=5 [dds]=5 [apps]=6)
 ORDER="core <- muscle, contact, control <- model <- gait <- study <- report, dds <- apps"
 
@@ -46,6 +49,9 @@ why_not() {
     [ "$from" = "$to" ] && return 0
     case $from in test | bench) return 0 ;; esac
     case $from in
+    prosthesis)
+        REASON="prosthesis/ is stand-alone: it may include prosthesis/ only"
+        return 0 ;;
     nsga2)
         [ "$path" = core/hw.h ] && return 0
         REASON="nsga2 depends on nothing of the physics: it may include nsga2/ and core/hw.h only"
@@ -80,6 +86,12 @@ why_not() {
 third_party() {
     local file=$1 hdr=$2
     REASON=
+    case $file in
+    prosthesis/*)
+        case $hdr in math.h | stddef.h | stdint.h | float.h | limits.h) return 0 ;; esac
+        REASON="prosthesis/ needs nothing beyond libm: <math.h>, <stddef.h>, <stdint.h>, <float.h>, <limits.h> only"
+        return 0 ;;
+    esac
     case $hdr in
     cvode/* | cvodes/* | arkode/* | ida/* | nvector/* | sundials/* | sunlinsol/* | sunmatrix/* | \
         sunnonlinsol/* | klu.h | btf.h | amd.h | colamd.h | suitesparse/*)
@@ -103,7 +115,7 @@ third_party() {
     esac
 }
 
-files=$(find core muscle contact control model gait study report nsga2 dds apps test bench \
+files=$(find prosthesis core muscle contact control model gait study report nsga2 dds apps test bench \
              -name '*.[ch]' 2>/dev/null | sort)
 for f in $files; do
     from=${f%%/*}
@@ -139,6 +151,23 @@ fi
 echo "check-layers: includes follow $ORDER; third-party headers stay behind their wrappers"
 
 [ "$LINK" -eq 1 ] || exit 0
+
+# prosthesis/: every undefined symbol of its library is libm's (or one of the four memory functions
+# a compiler may emit for a struct copy or clear)
+make --no-print-directory -s BUILD="$BUILD" "$BUILD/libprosthesis.a"
+libm=$(${CC} -print-file-name=libm.so.6)
+[ -f "$libm" ] || libm=$(ldconfig -p 2>/dev/null | awk '/libm\.so\.6 /{print $NF; exit}')
+mathsyms=$(nm -D --defined-only "$libm" 2>/dev/null | awk '{sub(/@.*/, "", $3); print $3}' | sort -u)
+pbad=0
+for s in $(nm -u "$BUILD/libprosthesis.a" | awk '$1 == "U" {print $2}' | sort -u); do
+    case $s in memcpy | memmove | memset | memcmp) continue ;; esac
+    if ! grep -qx "$s" <<<"$mathsyms"; then
+        echo "$BUILD/libprosthesis.a: needs $s, which is not in libm: prosthesis/ must depend on libm alone" >&2
+        pbad=1
+    fi
+done
+[ "$pbad" -eq 0 ] || exit 1
+echo "check-layers: libprosthesis.a needs nothing beyond libm"
 
 # nsga2's tests linked without the physics: only libnsga2.a, core/hw.o (status codes and asserts)
 # and the test helpers that do not touch a model.
