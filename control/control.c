@@ -296,6 +296,8 @@ static int enter(const hw_ctrl *c, hw_ctrl_data *d, double t, int m, int copy, i
     const hw_ctrl_machine *M = &c->machine[m];
     for (int a = 0; a < M->nact[to]; a++) {
         int k = d->npending;
+        if (M->act[to][a].leg1 && M->act[to][a].leg1 != copy + 1)
+            continue;
         if (k < (int)(sizeof d->pending / sizeof d->pending[0])) {
             d->pending[k] = M->act[to][a];
             d->pending_leg[k] = copy;
@@ -439,7 +441,8 @@ void hw_ctrl_data_init(const hw_ctrl *c, hw_ctrl_data *d, const hw_ctrl_io *io_n
             const hw_ctrl_machine *M = &c->machine[m];
             const int s0 = d->state[m][l];
             for (int a = 0; a < M->nact[s0]; a++)
-                if (d->npending < (int)(sizeof d->pending / sizeof d->pending[0])) {
+                if ((!M->act[s0][a].leg1 || M->act[s0][a].leg1 == l + 1) &&
+                    d->npending < (int)(sizeof d->pending / sizeof d->pending[0])) {
                     d->pending[d->npending] = M->act[s0][a];
                     d->pending_leg[d->npending++] = l;
                 }

@@ -111,6 +111,7 @@ typedef struct hw_ctrl_term {
 typedef struct hw_ctrl_action {
     int engage;           /* 1 engage, 0 disengage */
     char name[HW_NAME_MAX]; /* clutch name, resolved by the model */
+    int leg1;             /* 0: every leg copy; l + 1: leg copy l only (the entry's `leg:`) */
 } hw_ctrl_action;
 
 typedef struct hw_ctrl_trans {

@@ -35,7 +35,9 @@
  * coord: joint name (or x, y, theta) | body: name | load: 1.  Term keys: gain (1), kp (1), kd (0),
  * x0 (0; or x0_deg), gate: none|pos|neg, vgate: pos|neg, scale: load, latch: 1, delay (s, 0).
  * A term, transition or leg-copied machine whose names contain "$leg" is instantiated for every
- * leg with $leg replaced by the leg's name. */
+ * leg with $leg replaced by the leg's name; `leg: NAME` on such a term or on an entry action of a
+ * per-leg machine keeps that leg's copy only (an amputee's intact leg, whose other leg's units a
+ * prosthesis replaces). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -59,6 +61,23 @@ static void subst(char *dst, size_t n, const char *src, const char *leg)
 }
 
 static int has_leg(const char *s) { return s && strstr(s, "$leg") != NULL; }
+
+/* The optional `leg: NAME` of an entry action or a term: 0 if absent, else 1 + the leg's index. */
+static int leg_only(const hw_ctrl *c, const hw_node *N, int *leg1, char *err, size_t n)
+{
+    const char *nm = NULL;
+    int st = hw_node_string_opt(N, "leg", &nm, err, n);
+    *leg1 = 0;
+    if (st || !nm)
+        return st;
+    for (int l = 0; l < c->nlegs; l++)
+        if (strcmp(c->leg[l].name, nm) == 0) {
+            *leg1 = l + 1;
+            return 0;
+        }
+    return hw_node_errorf(hw_node_get(N, "leg"), err, n, HW_ERR_NOTFOUND,
+                          "leg: unknown leg '%s' (expected a name from 'legs:')", nm);
+}
 
 static int find_leg(const hw_ctrl *c, const char *name)
 {
@@ -168,7 +187,7 @@ static int read_machine(hw_ctrl *c, const hw_node *mn, const hw_skeleton *s, cha
                                        "entry", NULL};
     static const char *const tkeys[] = {"name", "from", "to", "on", "coord", "ref", "ref_deg",
                                         "machine", "state", "guard", NULL};
-    static const char *const ekeys[] = {"state", "engage", "disengage", NULL};
+    static const char *const ekeys[] = {"state", "engage", "disengage", "leg", NULL};
     int st;
     if ((st = hw_node_expect(mn, HW_NODE_MAP, "state machine", err, n)) ||
         (st = hw_node_check_keys(mn, keys, "state machine", err, n)))
@@ -361,8 +380,15 @@ static int read_machine(hw_ctrl *c, const hw_node *mn, const hw_skeleton *s, cha
                                       "entry action: expected exactly one of engage, disengage");
             if (M->nact[k] >= HW_CTRL_MAX_ACTIONS)
                 return hw_node_errorf(E, err, n, HW_ERR_LIMIT, "too many entry actions");
+            int leg1 = 0;
+            if ((st = leg_only(c, E, &leg1, err, n)))
+                return st;
+            if (leg1 && !M->per_leg)
+                return hw_node_errorf(E, err, n, HW_ERR_PARSE,
+                                      "entry action: 'leg' needs a per-leg machine");
             hw_ctrl_action *a = &M->act[k][M->nact[k]++];
             a->engage = eng != NULL;
+            a->leg1 = leg1;
             snprintf(a->name, sizeof a->name, "%s", eng ? eng : dis);
         }
     }
@@ -406,7 +432,7 @@ static int read_term(hw_ctrl *c, const hw_node *T, const hw_skeleton *s, int nm,
     static const char *const keys[] = {"name", "muscle", "torque", "machine", "states", "const",
                                        "force", "length", "velocity", "coord", "body", "load",
                                        "gain", "kp", "kd", "x0", "x0_deg", "gate", "vgate",
-                                       "scale", "latch", "delay", "form", "negate", NULL};
+                                       "scale", "latch", "delay", "form", "negate", "leg", NULL};
     static const char *const sens_keys[] = {"const", "force", "length", "velocity", "coord",
                                             "body", "load"};
     int st;
@@ -546,8 +572,15 @@ static int read_term(hw_ctrl *c, const hw_node *T, const hw_skeleton *s, int nm,
         return hw_node_errorf(T, err, n, HW_ERR_LIMIT, "too many distinct delays (max %d)",
                               HW_CTRL_MAX_DELAYS);
     proto.delay = di;
+    int leg1 = 0;
+    if ((st = leg_only(c, T, &leg1, err, n)))
+        return st;
+    if (leg1 && !per_leg)
+        return hw_node_errorf(T, err, n, HW_ERR_PARSE, "term: 'leg' needs names with $leg");
     int ncopy = per_leg ? c->nlegs : 1;
     for (int l = 0; l < ncopy; l++) {
+        if (leg1 && l + 1 != leg1)
+            continue;
         hw_ctrl_term t = proto;
         const char *legname = per_leg ? c->leg[l].name : "";
         char nmb[2 * HW_NAME_MAX];

@@ -461,6 +461,16 @@ int hw_sim_set_step_callback(hw_sim *sim, hw_step_fn fn, void *user)
     return 0;
 }
 
+int hw_sim_set_sampler(hw_sim *sim, double dt, hw_sample_fn fn, void *user)
+{
+    if (sim == NULL || (fn && !(dt > 0.0 && isfinite(dt))))
+        return HW_ERR_INVALID;
+    sim->samp_fn = fn;
+    sim->samp_user = user;
+    sim->samp_dt = dt;
+    return 0;
+}
+
 int hw_sim_set_output(hw_sim *sim, double dt, hw_output_fn fn, void *user)
 {
     if (sim == NULL || (fn != NULL && !(dt > 0.0 && isfinite(dt))))
@@ -618,6 +628,9 @@ int hw_sim_start(hw_sim *sim, double t0, const double *y0)
     sim->t_start = t0;
     sim->t = t0;
     sim->out_k = 0;
+    sim->samp_k = 1;
+    sim->samp_t = t0 + sim->samp_dt;
+    sim->samples = 0;
     memset(&sim->bank, 0, sizeof sim->bank);
     sim->fd_rhs = sim->extra_rhs = sim->events = sim->reinits = sim->outputs = 0;
     sim->roots_ignored = sim->warnings = 0;

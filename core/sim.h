@@ -64,6 +64,13 @@ typedef int (*hw_handler_fn)(double t, double *y, const int *fired, void *user);
 typedef int (*hw_step_fn)(double t, const double *y, void *user);
 /* Called at each output time t_k = t0 + k·dt with the interpolated state. Nonzero stops the run. */
 typedef int (*hw_output_fn)(double t, const double *y, void *user);
+/* A periodic sampler (a fixed-rate digital controller): called at t_k = t0 + k·dt, k = 1, 2, ...
+ * with the state there, where the integration stops exactly (CVODE's stop time, never an
+ * interpolated or root-located time).  It may change the user's discrete state (a held command)
+ * and y.  Returns HW_SIM_CONTINUE (it changed what the RHS reads: the driver re-initialises CVODE
+ * there, a discontinuity), HW_SIM_UNCHANGED (same command: no restart), HW_SIM_STOP, or a negative
+ * status (fatal). */
+typedef int (*hw_sample_fn)(double t, double *y, void *user);
 
 enum { HW_SIM_CONTINUE = 0, HW_SIM_STOP = 1 };
 /* A handler may return HW_SIM_UNCHANGED: continue, and the handler changed neither y nor
@@ -84,6 +91,7 @@ typedef struct hw_sim_stats {
     long jac_evals, lin_setups, lin_solves;
     long err_test_fails, conv_fails;      /* error-test and nonlinear-convergence failures */
     long events, reinits, outputs;
+    long samples;          /* sampler calls (hw_sim_set_sampler) */
     int last_order;
     double last_step;
     double time_rhs, time_jac, time_lin, time_events, time_total; /* s of wall clock, if profiled */
@@ -118,6 +126,12 @@ int hw_sim_add_events(hw_sim *sim, int ng, const int *dir, hw_roots_fn roots, hw
                       void *user);
 int hw_sim_set_step_callback(hw_sim *sim, hw_step_fn fn, void *user);
 int hw_sim_set_output(hw_sim *sim, double dt, hw_output_fn fn, void *user);
+/* Call fn at t0 + k·dt, k >= 1 (t0 of hw_sim_start; the module computes its sample at t0 itself,
+ * before the start, since the RHS needs it from t0 on).  dt > 0; fn NULL removes the sampler.  The
+ * sample instants are stop times of the integration, so the held command is piecewise constant
+ * exactly between them; a sample and an output or an event at the same instant are all handled
+ * (outputs first, then the sampler). */
+int hw_sim_set_sampler(hw_sim *sim, double dt, hw_sample_fn fn, void *user);
 /* Keep the accepted solution for at least `keep` seconds so that RHS evaluations can read
  * y(t − d) for d ≤ keep; min_delay (> 0) caps the step so that t − d never passes the last accepted
  * point (a delayed read never extrapolates).  The history grows as needed between steps (never inside a callback) up

@@ -85,6 +85,11 @@ struct hw_sim {
 
     hw_step_fn step_fn;
     void *step_user;
+    /* periodic sampler (hw_sim_set_sampler): callback, period, index and time of the next sample */
+    hw_sample_fn samp_fn;
+    void *samp_user;
+    double samp_dt, samp_t;
+    long samp_k, samples;
     double out_dt;
     hw_output_fn out_fn;
     void *out_user;

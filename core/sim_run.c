@@ -220,6 +220,45 @@ static int handle_root(hw_sim *sim, double t)
     return stop ? HW_SIM_STOP : HW_SIM_CONTINUE;
 }
 
+/* The sampler at its instant t (a stop time): call it, advance to the next instant, and
+ * re-initialise CVODE when it changed what the RHS reads (as handle_root: the history gets the
+ * post-sample point; no root is masked, none fired). */
+static int handle_sample(hw_sim *sim, double t)
+{
+    double *y = NV_DATA_S(sim->y);
+    hw_ticks te = sim->cfg.profile ? hw_sim_ticks() : 0;
+    const int r = sim->samp_fn(t, y, sim->samp_user);
+    if (sim->cfg.profile)
+        sim->tk_events += hw_sim_ticks() - te;
+    sim->samples++;
+    sim->samp_k++;
+    sim->samp_t = sim->t_start + (double)sim->samp_k * sim->samp_dt;
+    if (r < 0)
+        return fail(sim, 0, "sampler returned %d (%s) at t = %.17g", r, hw_status_string(r), t);
+    if (r == HW_SIM_UNCHANGED)
+        return HW_SIM_CONTINUE;
+    for (int i = 0; i < sim->n; i++)
+        if (!isfinite(y[i]))
+            return fail(sim, 0, "sampler left a non-finite state y[%d] (part %s) at t = %.17g", i,
+                        hw_sim_part_name(sim, i), t);
+    if (sim->hist_on) {
+        int rr = hw_sim_cv_rhs(t, sim->y, sim->tmp, sim);
+        sim->extra_rhs++;
+        if (rr != 0)
+            return fail(sim, 0, "right-hand side failed after the sample at t = %.17g", t);
+        hw_sim_history_push(sim, t, y, NV_DATA_S(sim->tmp));
+    }
+    add_counters(sim, &sim->bank);
+    int fl = CVodeReInit(sim->mem, t, sim->y);
+    if (fl != CV_SUCCESS)
+        return fail(sim, fl, "in CVodeReInit at t = %.17g", t);
+    sim->reinits++;
+    for (int i = 0; i < sim->nroots; i++)
+        sim->mask[i] = 0;
+    sim->t = t;
+    return r == HW_SIM_STOP ? HW_SIM_STOP : HW_SIM_CONTINUE;
+}
+
 int hw_sim_run(hw_sim *sim, double t_end)
 {
     if (sim == NULL)
@@ -247,13 +286,15 @@ int hw_sim_run(hw_sim *sim, double t_end)
     double tstop_set = (double)NAN;
     int stalled = 0;
     for (;;) {
-        if (!(tstop_set == t_end)) {
-            int fl = CVodeSetStopTime(sim->mem, t_end);
+        /* stop at the end, or at the next sample instant before it */
+        const double tstop = sim->samp_fn && sim->samp_t <= t_end ? sim->samp_t : t_end;
+        if (!(tstop_set == tstop)) {
+            int fl = CVodeSetStopTime(sim->mem, tstop);
             if (fl != CV_SUCCESS) {
-                outcome = fail(sim, fl, "in CVodeSetStopTime(%.17g)", t_end);
+                outcome = fail(sim, fl, "in CVodeSetStopTime(%.17g)", tstop);
                 goto done;
             }
-            tstop_set = t_end;
+            tstop_set = tstop;
         }
         if (sim->cfg.max_steps > 0 && total_steps(sim) - steps0 >= sim->cfg.max_steps) {
             outcome = fail(sim, 0, "max_steps (%ld) reached at t = %.17g before t_end = %.17g", sim->cfg.max_steps,
@@ -313,7 +354,20 @@ int hw_sim_run(hw_sim *sim, double t_end)
             outcome = HW_SIM_STOPPED;
             goto done;
         }
-        if (fl == CV_TSTOP_RETURN || tret >= t_end)
+        const int at_sample = sim->samp_fn && fl == CV_TSTOP_RETURN && tret == sim->samp_t;
+        if (at_sample) {
+            st = handle_sample(sim, tret);
+            if (st == HW_SIM_FAILED) {
+                outcome = HW_SIM_FAILED;
+                goto done;
+            }
+            tstop_set = (double)NAN; /* the next sample's stop time */
+            if (st == HW_SIM_STOP) {
+                outcome = HW_SIM_STOPPED;
+                goto done;
+            }
+        }
+        if ((fl == CV_TSTOP_RETURN && !at_sample) || tret >= t_end)
             break;
     }
 done:;
@@ -381,6 +435,7 @@ void hw_sim_get_stats(const hw_sim *sim, hw_sim_stats *st)
     st->err_test_fails = b.etf;
     st->conv_fails = b.ncf;
     st->events = sim->events;
+    st->samples = sim->samples;
     st->reinits = sim->reinits;
     st->outputs = sim->outputs;
     int q = 0;

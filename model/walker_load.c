@@ -276,6 +276,8 @@ static int read_secs(hw_walker_model *m, const hw_doc *const *docs, int nd, char
             for (int a = 0; a < M->nact[si]; a++)
                 for (int l = 0; l < (M->per_leg ? c->nlegs : 1); l++) {
                     char nm[HW_NAME_MAX];
+                    if (M->act[si][a].leg1 && M->act[si][a].leg1 != l + 1)
+                        continue;
                     if (hw_walker_action_sec(m, &M->act[si][a], l, nm, sizeof nm) < 0)
                         return hw_errorf(err, n, HW_ERR_NOTFOUND,
                                          "%s: state machine '%s', state '%s': entry action %s "
