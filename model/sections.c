@@ -14,7 +14,7 @@ static const char *const known[] = {
     "muscles", "secs",          "ligaments",   "springs",        "contact", "ground",
     "legs",    "state_machines", "controllers", "joint_limits",  "run",     "integrator",
     "muscle_initial",
-    "achilles", "anthropometry", "push",
+    "achilles", "anthropometry", "push", "prosthesis",
     NULL};
 
 const char *const *hw_sections_known(void) { return known; }

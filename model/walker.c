@@ -199,6 +199,10 @@ int hw_walker_init(hw_walker *w, const hw_walker_model *m, char *err, size_t n)
         hw_walker_deinit(w);
         return st;
     }
+    if ((st = hw_walker_prosthesis_add(w, err, n))) {
+        hw_walker_deinit(w);
+        return st;
+    }
     if ((st = hw_sim_set_output(w->sim, m->output_dt, hw_walker_record, w)) < 0) {
         hw_walker_deinit(w);
         return hw_errorf(err, n, st, "walker: cannot set the output every %g s: %s", m->output_dt,
@@ -325,6 +329,11 @@ int hw_walker_run(hw_walker *w)
     for (int i = 0; i < HW_MAX_POINTS; i++)
         py[i] = 1.0;
     walker_point_heights(w, &ws->kin, py);
+    if (hw_walker_prosthesis_start(w, y0) != 0) {
+        snprintf(w->message, sizeof w->message, "cannot start the prosthesis controller");
+        w->outcome = HW_WALKER_SOLVER;
+        return HW_ERR_INVALID;
+    }
     int st = hw_sim_start(w->sim, 0.0, y0);
     if (st != 0) {
         snprintf(w->message, sizeof w->message, "cannot start the integrator: %s",

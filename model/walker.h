@@ -31,6 +31,7 @@
 #include "core/sim.h"
 #include "muscle/muscle.h"
 #include "muscle/sec.h"
+#include "prosthesis/prosthesis.h"
 
 /* Longest run accepted (s): model file `run.duration`, parameter `run.duration`, `simulate
  * --duration` and hw_walker_init all check 0 < duration <= this (finite) before using it. */
@@ -62,6 +63,27 @@ typedef struct hw_push {
     double delay;                 /* s, >= 0 */
 } hw_push;
 
+/* A powered prosthesis on one leg (model file `prosthesis:`, model/walker_prosthesis.c): the
+ * controller of prosthesis/ called at its fixed rate as a sampler of the integrator (exact sample
+ * instants), its ankle torque command held (zero-order hold) on the ankle coordinate between
+ * samples, its clutch command engaging and releasing one clutch of `secs:`. */
+typedef struct hw_walker_prosthesis {
+    int on;                /* 0: no prosthesis */
+    int leg;               /* index in ctrl.leg: its heel and ball points are the contact switches */
+    int ankle_q, knee_q;   /* coordinates of the ankle and knee joints */
+    int clutch;            /* clutch (m->secs.sec) the clutch command drives, -1 none */
+    hw_pros_params p;      /* the controller's parameters */
+} hw_walker_prosthesis;
+
+/* One sample of the prosthesis in a run's trace (hw_walker.pros_trace). */
+typedef struct hw_walker_pros_sample {
+    double t;              /* s: the sample instant */
+    hw_pros_in in;         /* what the controller measured */
+    hw_pros_out out;       /* what it returned */
+    double Q;              /* N·m, the generalised torque held on the ankle coordinate after it */
+    int clutch_engaged;    /* the clutch's state after the sample */
+} hw_walker_pros_sample;
+
 typedef struct hw_walker_model {
     char name[HW_NAME_MAX];
     hw_skeleton skel;             /* skel.q0[1] is derived: initial_y - ground_sink */
@@ -91,6 +113,7 @@ typedef struct hw_walker_model {
      * hw_walker_model_load_as). */
     double anthro_mass, anthro_leg;
     double scale_length, scale_mass;
+    hw_walker_prosthesis pros;    /* model file `prosthesis:` (pros.on = 0 without one) */
 } hw_walker_model;
 
 /* Read a complete walker model file (sections bodies, points, initial, muscles, joint_limits,
@@ -273,6 +296,16 @@ typedef struct hw_walker {
      * hw_walker_run; freed by hw_walker_deinit */
     int trace_units;
     hw_walker_trace trace;
+    /* prosthesis (m->pros.on): the controller's state, its last output, the generalised torque held
+     * on the ankle coordinate (read by the RHS), samples taken; an optional trace of every sample
+     * into caller storage (set pros_trace and pros_trace_cap between hw_walker_init and
+     * hw_walker_run; pros_ntrace counts the samples stored) */
+    hw_pros_state pros_st;
+    hw_pros_out pros_out;
+    double pros_Q;
+    long pros_samples;
+    hw_walker_pros_sample *pros_trace;
+    int pros_trace_cap, pros_ntrace;
     /* work space (RHS) */
     void *ws;
 } hw_walker;

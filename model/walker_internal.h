@@ -16,6 +16,7 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "core/doc.h"
 #include "model/walker.h"
 
 /* Largest state vector: q, q̇, a, l_CE and the two energy quadratures. */
@@ -249,6 +250,17 @@ int hw_walker_events_add(hw_walker *w, char *err, size_t n);
  * "sec.key: expected ..., got v" in err.  The loader and hw_walker_set_param share it. */
 int hw_walker_section_value(hw_walker_model *m, const char *sec, const char *key, double v,
                             char *err, size_t n);
+
+/* walker_prosthesis.c */
+/* Read the model file's `prosthesis:` section (NULL: none) into m->pros: 0 or a negative status
+ * with "file:line: ..." in err.  After the skeleton, the legs and the clutches. */
+int hw_walker_prosthesis_read(hw_walker_model *m, const hw_node *P, char *err, size_t n);
+/* Register the prosthesis's sampler with w->sim (none without a prosthesis): 0 or a negative
+ * status with a message in err. */
+int hw_walker_prosthesis_add(hw_walker *w, char *err, size_t n);
+/* The controller's start and its sample at t = 0 from the initial state y0 (before hw_sim_start:
+ * the RHS reads the held torque from t = 0 on): 0 or HW_ERR_INVALID. */
+int hw_walker_prosthesis_start(hw_walker *w, const double *y0);
 
 /* walker_record.c */
 /* Storage for n record samples (contents undefined); freed with free(). */

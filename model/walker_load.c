@@ -30,6 +30,9 @@
  *                                      substituted per leg copy) engage a clutch at the current
  *                                      angles or release it (forced); an engaged clutch releases
  *                                      itself when its stretch returns to zero (root-found).
+ *   prosthesis: {leg: r, ankle: ankle_r, knee: knee_r, clutch: AG_r, params: {...}}
+ *                                      a powered prosthesis run by prosthesis/'s controller at its
+ *                                      fixed rate (model/walker_prosthesis.c)
  * Every top-level key of the file and its includes must be a known section (model/sections.h).
  *   run: {duration: 20, fall_height: 0.7, output_dt: 0.001, ground_sink: 0.0,
  *         stance_foot_at_rest: 1}      (0: every joint rate 0, the whole body translating)
@@ -573,6 +576,8 @@ int hw_walker_model_load_as(hw_walker_model *m, const char *path, const char *pa
     hw_push_init(&m->push);
     if (hw_node_get(root, "push") &&
         (st = hw_push_from_node(&m->push, hw_node_get(root, "push"), &m->ctrl, err, n)))
+        goto done;
+    if ((st = hw_walker_prosthesis_read(m, hw_node_get(root, "prosthesis"), err, n)))
         goto done;
     m->initial_y = m->skel.q0[1];
     if ((st = read_run(m, root, err, n)))

@@ -152,6 +152,8 @@ int hw_walker_passive_torques(const hw_walker *w, const hw_kin *k, double *Q)
     int bad = 0;
     for (int i = 0; i < m->ctrl.ntorques; i++)
         Q[m->ctrl.torque_q[i]] += ws->S[m->ctrl.nmuscles + i];
+    if (m->pros.on)
+        Q[m->pros.ankle_q] += w->pros_Q; /* the prosthesis's held command (walker_prosthesis.c) */
     for (int i = 0; i < m->secs.ns; i++) {
         const hw_spring_def *sd = &m->secs.spring[i];
         int b = sd->body;

@@ -1,0 +1,257 @@
+/* The amputee forward walker (data/models/endo2012_amputee_walker.yaml): the Chapter 3 walker with
+ * the right leg's ankle units replaced by the prosthesis controller (prosthesis/), sampled by the
+ * integrator at 1 kHz.  It loads with the right leg's units removed and the AG added, and shares
+ * every other number with endo2012_walker.yaml; in closed loop the sampler runs at exactly k·dt,
+ * the torque the right-hand side applies is the module's command held since the last sample, a
+ * replay of the measured samples through a fresh controller gives the same outputs bit for bit,
+ * the controller's heel strike and toe off follow the walker's root-found ones by less than one
+ * sample, its states move only along Fig. C-4's machine, and the AG clutch in the simulation
+ * follows its command.  How far the walker gets is printed (the walker it is built on does not
+ * walk yet). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model/walker.h"
+#include "model/walker_internal.h"
+#include "prosthesis/prosthesis.h"
+
+#define AMP "data/models/endo2012_amputee_walker.yaml"
+#define ENDO "data/models/endo2012_walker.yaml"
+
+static hw_walker_model A, E;
+
+static void load(hw_walker_model *m, const char *path)
+{
+    char err[1024] = "";
+    int st = hw_walker_model_load(m, path, NULL, err, sizeof err);
+    if (st)
+        fprintf(stderr, "%s\n", err);
+    assert_int_equal(st, 0);
+}
+
+static void test_loads(void **state)
+{
+    (void)state;
+    load(&A, AMP);
+    load(&E, ENDO);
+    assert_true(A.pros.on);
+    assert_string_equal(A.ctrl.leg[A.pros.leg].name, "r");
+    assert_int_equal(A.pros.ankle_q, hw_skeleton_q_index(&A.skel, "ankle_r"));
+    assert_int_equal(A.pros.clutch, hw_sec_index(&A.secs, "AG_r"));
+    assert_int_equal(A.mus.n, E.mus.n - 1);        /* no AP_r */
+    assert_int_equal(A.secs.n, E.secs.n - 1);      /* AD_r, AKP_r out, AG_r in */
+    assert_int_equal(A.secs.nj, E.secs.nj - 1);    /* no right Achilles junction */
+    assert_int_equal(A.ctrl.ntorques, E.ctrl.ntorques - 1); /* no right ankle PD */
+    assert_true(hw_sec_index(&A.secs, "AD_r") < 0 && hw_sec_index(&A.secs, "AKP_r") < 0);
+    const hw_sec_def *ag = &A.secs.sec[A.pros.clutch];
+    assert_true(ag->nj == 1 && ag->k == 120.0);
+    /* everything else is endo2012_walker.yaml's */
+    for (int i = 0; i < A.mus.n; i++) {
+        int j = -1;
+        for (int k = 0; k < E.mus.n; k++)
+            if (strcmp(E.mus.m[k].name, A.mus.m[i].name) == 0)
+                j = k;
+        assert_true(j >= 0);
+        assert_memory_equal(&A.mus.m[i].p, &E.mus.m[j].p, sizeof A.mus.m[i].p);
+    }
+    for (int i = 0; i < A.secs.n; i++) {
+        if (i == A.pros.clutch)
+            continue;
+        int j = hw_sec_index(&E.secs, A.secs.sec[i].name);
+        assert_true(j >= 0);
+        assert_true(A.secs.sec[i].k == E.secs.sec[j].k && A.secs.sec[i].R[0] == E.secs.sec[j].R[0]);
+    }
+    assert_int_equal(A.ctrl.nterms, E.ctrl.nterms - 5); /* s0_ap, ap_f, ap_l, ap_v, ankle_pd of the right leg */
+    for (int t = 0; t < A.ctrl.nterms; t++) {
+        int found = 0;
+        for (int u = 0; u < E.ctrl.nterms && !found; u++) {
+            const hw_ctrl_term *a = &A.ctrl.term[t], *e = &E.ctrl.term[u];
+            found = strcmp(a->name, e->name) == 0 && a->leg == e->leg && a->kp == e->kp &&
+                    a->kd == e->kd && a->x0 == e->x0 && a->delay == e->delay;
+        }
+        assert_true(found);
+    }
+    /* the virtual AP is the intact AP with the Achilles of the same participant */
+    const hw_pros_params *p = &A.pros.p;
+    const int ap = hw_muscle_index(&A.mus, "AP_l");
+    assert_true(ap >= 0);
+    assert_true(p->fmax == A.mus.m[ap].p.Fmax && p->l_opt == A.mus.m[ap].p.l_opt);
+    assert_true(p->k_se == A.mus.m[ap].p.k_se && p->l_slack == A.mus.m[ap].p.l_slack);
+    assert_true(fabs(p->v_max * p->l_opt - A.mus.m[ap].p.v_max) < 1e-15);
+    assert_true(fabs(p->k_tendon / A.secs.junction[0].k_achilles - 1) < 1e-5);
+    assert_true(fabs(p->l_tendon - A.secs.junction[0].l_achilles) < 1e-4);
+    assert_true(p->k_ad == E.secs.sec[hw_sec_index(&E.secs, "AD_r")].k);
+}
+
+/* Allowed ankle and AG transitions (Fig. C-4, prosthesis.h). */
+static int ankle_ok(int from, int to)
+{
+    return from == to || (from == HW_PROS_A3 && to == HW_PROS_A1) || (from == HW_PROS_A3 && to == HW_PROS_A2) ||
+           (from == HW_PROS_A1 && to == HW_PROS_A2) || (from == HW_PROS_A1 && to == HW_PROS_A3) ||
+           (from == HW_PROS_A2 && to == HW_PROS_A3);
+}
+static int ag_ok(int from, int to)
+{
+    return from == to || (from == HW_PROS_K1 && to == HW_PROS_K2) || (from == HW_PROS_K2 && to == HW_PROS_K3) ||
+           (from == HW_PROS_K1 && to == HW_PROS_K3) || (from == HW_PROS_K3 && to == HW_PROS_K1);
+}
+
+static void test_closed_loop(void **state)
+{
+    (void)state;
+    load(&A, AMP);
+    A.duration = 2.0;
+    static hw_walker w;
+    char err[1024] = "";
+    int st = hw_walker_init(&w, &A, err, sizeof err);
+    if (st)
+        fprintf(stderr, "%s\n", err);
+    assert_int_equal(st, 0);
+    const int cap = 2100;
+    hw_walker_pros_sample *tr = calloc((size_t)cap, sizeof *tr);
+    assert_non_null(tr);
+    w.pros_trace = tr;
+    w.pros_trace_cap = cap;
+    assert_int_equal(hw_walker_run(&w), 0);
+    const double dt = A.pros.p.dt;
+    const int n = w.pros_ntrace;
+    /* a sample at every k·dt up to the end, bit for bit */
+    assert_true(n >= 1000);
+    assert_int_equal(n, (int)w.pros_samples);
+    assert_int_equal(w.stats.samples, n - 1); /* the driver's; sample 0 is the walker's own */
+    for (int k = 0; k < n; k++)
+        assert_true(tr[k].t == (double)k * dt);
+    /* (a run that ends at a sample instant, on a fall found at that step, ends before its sample) */
+    assert_true(w.t_end - tr[n - 1].t <= dt * (1 + 1e-9));
+    /* the held torque is the command, on the ankle coordinate */
+    const double sgn = A.skel.body[A.pros.ankle_q - 2].joint_sign;
+    for (int k = 0; k < n; k++)
+        assert_true(tr[k].Q == -sgn * tr[k].out.torque);
+    /* ... and the RHS applies exactly it: the generalised forces with and without it differ by it,
+     * on that coordinate only */
+    {
+        walker_ws *ws = w.ws;
+        const double *y = hw_walker_state(&w);
+        walker_kin_at(&w, ws, y);
+        double Q1[HW_MAX_Q] = {0}, Q0[HW_MAX_Q] = {0};
+        hw_walker_passive_torques(&w, &ws->kin, Q1);
+        const double keep = w.pros_Q;
+        w.pros_Q = 0.0;
+        hw_walker_passive_torques(&w, &ws->kin, Q0);
+        w.pros_Q = keep;
+        for (int i = 0; i < w.nq; i++)
+            assert_true(Q1[i] - Q0[i] == (i == A.pros.ankle_q ? keep : 0.0));
+        assert_true(keep == tr[n - 1].Q);
+    }
+    /* the closed loop calls the module and nothing else: a replay gives the same bits */
+    hw_pros_state ps;
+    assert_int_equal(hw_pros_init(&ps, &A.pros.p, &tr[0].in), 0);
+    for (int k = 0; k < n; k++) {
+        hw_pros_out o;
+        hw_pros_step(&ps, &A.pros.p, &tr[k].in, &o);
+        assert_memory_equal(&o, &tr[k].out, sizeof o);
+    }
+    /* states along Fig. C-4; HS and TO one sample or less after the walker's own root-found
+     * touchdown and liftoff of the right leg (its `leg` machine) */
+    const int legm = hw_ctrl_machine_index(&A.ctrl, "leg");
+    const int r = A.pros.leg;
+    int nhs = 0, nto = 0, nff = 0, nmax = 0, nagoff = 0;
+    for (int k = 1; k < n; k++) {
+        assert_true(ankle_ok(tr[k - 1].out.ankle_state, tr[k].out.ankle_state));
+        assert_true(ag_ok(tr[k - 1].out.ag_state, tr[k].out.ag_state));
+        const int ev = tr[k].out.events;
+        nff += (ev & HW_PROS_EV_FF) != 0;
+        nmax += (ev & HW_PROS_EV_MAXFLEX) != 0;
+        nagoff += (ev & HW_PROS_EV_AG_OFF) != 0;
+        if (ev & (HW_PROS_EV_HS | HW_PROS_EV_TO)) {
+            const hw_gait_event want = (ev & HW_PROS_EV_HS) ? HW_EV_TOUCHDOWN : HW_EV_LIFTOFF;
+            double best = 1e9;
+            for (int i = 0; i < w.cd.nlog; i++) {
+                const hw_ctrl_record *L = &w.log[i];
+                if (L->machine == legm && L->leg == r && L->event == want && L->t <= tr[k].t)
+                    best = fmin(best, tr[k].t - L->t);
+            }
+            assert_true(best >= 0 && best <= dt);
+            nhs += (ev & HW_PROS_EV_HS) != 0;
+            nto += (ev & HW_PROS_EV_TO) != 0;
+        }
+        /* the AG clutch follows the command: on while commanded (until it releases itself at zero
+         * stretch), never on when not */
+        if (!tr[k].out.clutch)
+            assert_false(tr[k].clutch_engaged);
+        if (tr[k].out.clutch && !tr[k - 1].out.clutch)
+            assert_true(tr[k].clutch_engaged);
+    }
+    const hw_sec_state *ags = &w.sec[A.pros.clutch];
+    printf("  amputee walker: %s at %.3f s (%s); prosthesis leg: %d HS, %d FF, %d max stance knee "
+           "flexions (AG on), %d AG releases (clutch released %d times, %.2g J discarded by releases at TO), %d TO; %d samples, "
+           "%ld integrator re-initialisations\n",
+           hw_walker_outcome_name(w.outcome), w.t_end, w.message[0] ? w.message : "-", nhs, nff, nmax,
+           nagoff, ags->n_release, ags->lost, nto, n, w.stats.reinits);
+    /* the first steps: the right foot starts in swing (A3), lands, goes flat and takes the AG
+     * through its cycle */
+    assert_int_equal(tr[0].out.ankle_state, HW_PROS_A3);
+    assert_true(nhs >= 1 && nff >= 1 && nmax >= 1);
+    free(tr);
+    hw_walker_deinit(&w);
+}
+
+/* Bad prosthesis sections fail with file:line. */
+static void test_bad_section(void **state)
+{
+    (void)state;
+    static const char *const cases[][2] = {
+        {"  leg: r\n", "  leg: x\n"},
+        {"  clutch: AG_r\n", "  clutch: AG_x\n"},
+        {"g_f: 1.2,", "g_f: -1.2,"},
+        {"delay: 0.020,", "delay: 0.2,"},
+        {"  knee: knee_r\n", "  knee: kne_r\n"},
+    };
+    static const char *const want[] = {"unknown leg 'x'", "no clutch 'AG_x'", "params.g_f = -1.2",
+                                       "params.delay = 0.2", "knee 'kne_r'"};
+    size_t len = 0;
+    FILE *f = fopen(AMP, "rb");
+    assert_non_null(f);
+    static char text[1 << 16], mod[1 << 16];
+    len = fread(text, 1, sizeof text - 1, f);
+    fclose(f);
+    text[len] = '\0';
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        const char *at = strstr(text, "prosthesis:\n");
+        assert_non_null(at);
+        const char *p = strstr(at, cases[c][0]);
+        assert_non_null(p);
+        snprintf(mod, sizeof mod, "%.*s%s%s", (int)(p - text), text, cases[c][1], p + strlen(cases[c][0]));
+        const char *path = "data/models/.test_amputee_bad.yaml";
+        f = fopen(path, "wb");
+        assert_non_null(f);
+        fputs(mod, f);
+        fclose(f);
+        char err[1024] = "";
+        hw_walker_model m;
+        assert_true(hw_walker_model_load(&m, path, NULL, err, sizeof err) < 0);
+        remove(path);
+        if (!strstr(err, want[c]) || !strstr(err, ".test_amputee_bad.yaml:"))
+            fprintf(stderr, "case %zu: %s\n", c, err);
+        assert_non_null(strstr(err, want[c]));
+        assert_non_null(strstr(err, ".test_amputee_bad.yaml:"));
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_loads),
+        cmocka_unit_test(test_closed_loop),
+        cmocka_unit_test(test_bad_section),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
