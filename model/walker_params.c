@@ -37,6 +37,9 @@
  *   ligaments.<name>.stiffness, .stiffness_per_deg, .angle, .angle_deg   (springs: likewise)
  *   achilles.<name>.stiffness     N/m > 0;  achilles.<name>.rest_length  m > 0 (the stiffness is
  *                                 not derived again: with youngs_modulus, set both)
+ *   prosthesis.params.<field>     any field of hw_pros_params (prosthesis/prosthesis.h: units and
+ *                                 ranges in its table), checked by hw_pros_check, e.g.
+ *                                 prosthesis.params.ag_on (0: AG off), prosthesis.params.g_f
  *
  * Two conveniences on top of the paths: "$leg" in a path sets every leg's copy (secs.KE_$leg.
  * stiffness), and paths joined by '+' take one value (controllers.terms.a.kp+controllers.terms.b.kp).
@@ -49,6 +52,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "model/prosthesis_load.h"
 #include "model/walker.h"
 #include "model/walker_internal.h"
 
@@ -438,6 +442,28 @@ static int split(const char *path, char *head, size_t nh, const char **rest)
 
 /* Set without finalizing: 0, HW_ERR_NOTFOUND (no such path; err untouched) or another status with
  * its message in err. */
+/* prosthesis.params.<field> */
+static int set_prosthesis(hw_walker_model *m, const char *path, const char *rest, double v, char *err,
+                          size_t n)
+{
+    if (!m->pros.on || strncmp(rest, "params.", 7) != 0)
+        return HW_ERR_NOTFOUND;
+    for (int i = 0; i < hw_pros_param_count(); i++)
+        if (strcmp(hw_pros_param_info_at(i)->name, rest + 7) == 0) {
+            hw_pros_params p = m->pros.p;
+            *hw_pros_param_field(&p, i) = v;
+            const int bad = hw_pros_check(&p);
+            if (bad) {
+                char msg[384];
+                hw_pros_check_message(&p, bad, msg, sizeof msg);
+                return hw_errorf(err, n, HW_ERR_INVALID, "%s: %s", path, msg);
+            }
+            m->pros.p = p;
+            return 0;
+        }
+    return HW_ERR_NOTFOUND;
+}
+
 static int set_value(hw_walker_model *m, const char *path, double v, char *err, size_t n)
 {
     char a[2 * HW_NAME_MAX], b[2 * HW_NAME_MAX];
@@ -459,6 +485,8 @@ static int set_value(hw_walker_model *m, const char *path, double v, char *err, 
         return hw_terrain_set(&m->contact.terrain, r1 + 8, v, path, err, n);
     if (strcmp(a, "push") == 0)
         return hw_push_set(&m->push, r1, v, path, err, n);
+    if (strcmp(a, "prosthesis") == 0)
+        return set_prosthesis(m, path, r1, v, err, n);
     if (strcmp(a, "initial") == 0) {
         if (!split(r1, b, sizeof b, &r2) || (strcmp(b, "q") != 0 && strcmp(b, "qd") != 0))
             return HW_ERR_NOTFOUND;
@@ -602,6 +630,10 @@ static void consider_all(nearest *nr, const hw_walker_model *m)
     }
     for (int i = 0; hw_terrain_keys[i]; i++) {
         snprintf(p, sizeof p, "ground.terrain.%s", hw_terrain_keys[i]);
+        consider(nr, p);
+    }
+    for (int i = 0; m->pros.on && i < hw_pros_param_count(); i++) {
+        snprintf(p, sizeof p, "prosthesis.params.%s", hw_pros_param_info_at(i)->name);
         consider(nr, p);
     }
     consider(nr, "controllers.s_min");

@@ -56,6 +56,7 @@ static const struct {
     {{"kd", "N*m*s/rad", 0, 1e3, 0, 0.3, "swing PD damping"}, F(kd)},
     {{"theta_pd", "rad", -1.5, 1.5, 0, 0.0, "swing PD equilibrium ankle angle"}, F(theta_pd)},
     {{"k_ag", "N*m/rad", 0, 1e4, 0, 120, "artificial gastrocnemius spring"}, F(k_ag)},
+    {{"ag_on", "1", 0, 1, 0, 1, "1: AG clutch commanded, 0: AG off (0 or 1)"}, F(ag_on)},
     {{"flex_arm", "rad/s", 0, 100, 0, 0.0, "knee flexion velocity arming the max-flexion detector"},
      F(flex_arm)},
     {{"t_bounce", "s", 0, 1, 0, 0.01, "contact changes this soon after a contact event are ignored"},
@@ -112,6 +113,8 @@ int hw_pros_check(const hw_pros_params *p)
         return 1 + index_of(offsetof(hw_pros_params, fl_c));
     if (!(p->delay / p->dt <= (double)(HW_PROS_DELAY_MAX - 2)))
         return 1 + index_of(offsetof(hw_pros_params, delay));
+    if (!(p->ag_on == 0.0 || p->ag_on == 1.0))
+        return 1 + index_of(offsetof(hw_pros_params, ag_on));
     return 0;
 }
 
@@ -355,7 +358,7 @@ void hw_pros_step(hw_pros_state *st, const hw_pros_params *p, const hw_pros_in *
         }
     }
     /* 5. the AG machine */
-    double tau_ag = 0.0;
+    double tau_ag = 0.0; /* the spring's torque were the clutch engaged (0 with the AG off) */
     if (st->ag_state == HW_PROS_K1 && st->on_ground) {
         if (in->knee_vel > p->flex_arm)
             st->ag_armed = 1;
@@ -370,7 +373,7 @@ void hw_pros_step(hw_pros_state *st, const hw_pros_params *p, const hw_pros_in *
         const double s = st->ag_theta0 - in->knee; /* knee extension stretches it */
         if (s > 0) {
             st->ag_stretched = 1;
-            tau_ag = p->k_ag * s;
+            tau_ag = p->ag_on != 0.0 ? p->k_ag * s : 0.0;
         } else if (st->ag_stretched) {
             st->ag_state = HW_PROS_K3;
             ev |= HW_PROS_EV_AG_OFF;
@@ -401,7 +404,7 @@ void hw_pros_step(hw_pros_state *st, const hw_pros_params *p, const hw_pros_in *
     out->tau_pd = tau_pd;
     out->tau_ag = tau_ag;
     out->torque = tau_ap + tau_ad + tau_pd;
-    out->clutch = st->ag_state == HW_PROS_K2;
+    out->clutch = st->ag_state == HW_PROS_K2 && p->ag_on != 0.0;
     out->ankle_state = st->ankle_state;
     out->ag_state = st->ag_state;
     out->events = ev;

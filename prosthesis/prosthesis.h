@@ -75,6 +75,8 @@ typedef struct hw_pros_params {
     double theta_pd;    /* rad, equilibrium ankle angle (0) */
     /* AG */
     double k_ag;        /* N·m/rad, the AG coil spring (120, @145362): for the expected AG torque */
+    double ag_on;       /* 1: the clutch is commanded (AG on); 0: never engaged (AG off, the pilot
+                           study's second condition, @147800); the machine still runs */
     double flex_arm;    /* rad/s, the stance knee flexion velocity that arms the maximum-flexion
                            detector (0: any flexion) */
     /* contact */
@@ -160,7 +162,7 @@ double *hw_pros_param_field(hw_pros_params *p, int i);
 
 /* 0 if p is usable, else 1 + the table index of the first offending field: a non-finite value, one
  * outside its range, or a broken cross-condition (s_min <= s_max, s_min <= s0 <= s_max, reported on
- * s_max and s0; delay/dt <= HW_PROS_DELAY_MAX − 2, reported on delay). */
+ * s_max and s0; delay/dt <= HW_PROS_DELAY_MAX − 2, reported on delay; ag_on 0 or 1). */
 int hw_pros_check(const hw_pros_params *p);
 
 /* Start at sample 0 from the first measurements: the virtual AP at rest (static equilibrium at

@@ -204,6 +204,39 @@ static void test_closed_loop(void **state)
     hw_walker_deinit(&w);
 }
 
+/* The controller's parameters by path (prosthesis.params.<field>); AG off keeps the clutch free;
+ * the AG off / on contrast of the pilot study (spec §6.6) is printed. */
+static void test_params_and_ag_off(void **state)
+{
+    (void)state;
+    load(&A, AMP);
+    char err[1024] = "";
+    assert_int_equal(hw_walker_set_param(&A, "prosthesis.params.g_f", 1.4, err, sizeof err), 0);
+    assert_true(A.pros.p.g_f == 1.4);
+    assert_true(hw_walker_set_param(&A, "prosthesis.params.ag_on", 0.5, err, sizeof err) < 0);
+    assert_non_null(strstr(err, "prosthesis.params.ag_on: ag_on = 0.5: expected"));
+    assert_true(hw_walker_set_param(&A, "prosthesis.params.gf", 1, err, sizeof err) < 0);
+    assert_non_null(strstr(err, "prosthesis.params.g_f"));  /* the nearest valid path */
+    assert_true(hw_walker_set_param(&E, "prosthesis.params.g_f", 1, err, sizeof err) < 0); /* none */
+    double t_end[2];
+    for (int on = 0; on < 2; on++) {
+        load(&A, AMP);
+        assert_int_equal(hw_walker_set_param(&A, "prosthesis.params.ag_on", on, err, sizeof err), 0);
+        A.duration = 2.0;
+        static hw_walker w;
+        assert_int_equal(hw_walker_init(&w, &A, err, sizeof err), 0);
+        assert_int_equal(hw_walker_run(&w), 0);
+        const hw_sec_state *ag = &w.sec[A.pros.clutch];
+        if (!on)
+            assert_int_equal(ag->n_engage, 0);
+        else
+            assert_true(ag->n_engage >= 1);
+        t_end[on] = w.t_end;
+        hw_walker_deinit(&w);
+    }
+    printf("  AG off: the walk ends at %.3f s; AG on: at %.3f s\n", t_end[0], t_end[1]);
+}
+
 /* Bad prosthesis sections fail with file:line. */
 static void test_bad_section(void **state)
 {
@@ -251,6 +284,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_loads),
         cmocka_unit_test(test_closed_loop),
+        cmocka_unit_test(test_params_and_ag_off),
         cmocka_unit_test(test_bad_section),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
