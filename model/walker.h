@@ -136,7 +136,10 @@ int hw_walker_model_load(hw_walker_model *m, const char *path, const char *param
  *   ∝ μ/λ: each Achilles stiffness (Eq. 2.4, k = Y·CSA/l with CSA ∝ mass and l ∝ height);
  *   unscaled: Fmax (spec §1.5: forces from the literature), the controller's gains, thresholds
  *   (normalised signals) and delays, reference angles, the joint soft limits (GH2010's
- *   0.3 N·m/deg), ideal joint torques' gains, rotary clutch signs.
+ *   0.3 N·m/deg), ideal joint torques' gains, rotary clutch signs;
+ *   a prosthesis (`prosthesis:`): its virtual AP as the intact AP (l_opt, l_slack, the Achilles
+ *   rest length and the arm ∝ λ, k_se ∝ μ, k_tendon ∝ μ/λ) and its dorsiflexor spring ∝ μ; its
+ *   clutch (the AG: hardware), the AG spring and the swing PD unscaled.
  * The parameter file (if any) is applied after the scaling, so its values are absolute.  A model
  * without `anthropometry:` gets HW_ERR_INVALID ("...: --participant needs an anthropometry:
  * section").  mass = leg_length = 0: hw_walker_model_load. */

@@ -22,6 +22,8 @@ void hw_walker_model_scale(hw_walker_model *m, double lam, double mu)
     }
     for (int i = 0; i < m->secs.n; i++) {
         hw_sec_def *d = &m->secs.sec[i];
+        if (m->pros.on && i == m->pros.clutch)
+            continue; /* the prosthesis's clutch is hardware (the AG's 120 N·m/rad coil) */
         const int rotary = d->nj == 1 && fabs(d->R[0]) == 1.0; /* `joint:` + `sign:` */
         for (int j = 0; j < d->nj && !rotary; j++)
             d->R[j] *= lam;
@@ -37,6 +39,18 @@ void hw_walker_model_scale(hw_walker_model *m, double lam, double mu)
         j->k_achilles *= mu / lam;
         if (!j->path_ref_auto)
             j->path_ref *= lam;
+    }
+    if (m->pros.on) {
+        /* the prosthesis's virtual AP follows the intact AP and its Achilles, its dorsiflexor spring
+         * the clutches; the swing PD's gains, like the ideal torques', and the AG spring do not */
+        hw_pros_params *p = &m->pros.p;
+        p->l_opt *= lam;
+        p->l_slack *= lam;
+        p->l_tendon *= lam;
+        p->arm *= lam;
+        p->k_se *= mu;
+        p->k_tendon *= mu / lam;
+        p->k_ad *= mu;
     }
     m->fall_height *= lam;
 }

@@ -237,6 +237,24 @@ static void test_params_and_ag_off(void **state)
     printf("  AG off: the walk ends at %.3f s; AG on: at %.3f s\n", t_end[0], t_end[1]);
 }
 
+/* Loaded for another participant, the virtual AP scales as the intact AP, the AG (hardware) not. */
+static void test_participant_scaling(void **state)
+{
+    (void)state;
+    char err[1024] = "";
+    static hw_walker_model S;
+    assert_int_equal(hw_walker_model_load_as(&S, AMP, NULL, 60.0, 0.90, err, sizeof err), 0);
+    load(&A, AMP);
+    const int ap = hw_muscle_index(&S.mus, "AP_l");
+    assert_true(fabs(S.pros.p.l_opt - S.mus.m[ap].p.l_opt) < 1e-15);
+    assert_true(fabs(S.pros.p.k_se - S.mus.m[ap].p.k_se) < 1e-9 * S.pros.p.k_se);
+    assert_true(fabs(S.pros.p.k_tendon / S.secs.junction[0].k_achilles - 1) < 1e-5);
+    assert_true(fabs(S.pros.p.arm - S.secs.junction[0].r_ankle) < 1e-12);
+    assert_true(S.secs.sec[S.pros.clutch].k == 120.0 && S.pros.p.k_ag == 120.0);
+    assert_true(S.pros.p.kp == A.pros.p.kp && S.pros.p.g_f == A.pros.p.g_f);
+    assert_true(S.pros.p.k_ad < A.pros.p.k_ad);
+}
+
 /* Bad prosthesis sections fail with file:line. */
 static void test_bad_section(void **state)
 {
@@ -285,6 +303,7 @@ int main(void)
         cmocka_unit_test(test_loads),
         cmocka_unit_test(test_closed_loop),
         cmocka_unit_test(test_params_and_ag_off),
+        cmocka_unit_test(test_participant_scaling),
         cmocka_unit_test(test_bad_section),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
