@@ -8,6 +8,7 @@
 
 #include "gait/refdata.h"
 #include "report/ch3_out.h"
+#include "report/prosthesis_out.h"
 #include "report/report.h"
 #include "report/simulate.h"
 #include "report/walker_figures.h"
@@ -97,6 +98,16 @@ int hw_simulate_run(const hw_simulate_req *rq, hw_gait_summary *g_out, char *err
         goto done;
     have_w = 1;
     w.trace_units = rq->ch3_thesis_dir != NULL && out != NULL; /* the Chapter 3 unit outputs */
+    if (out && m->pros.on) {
+        /* every prosthesis sample, for prosthesis.csv */
+        const double ns = m->duration / m->pros.p.dt + 2.0;
+        w.pros_trace_cap = ns < 4e6 ? (int)ns : 4000000;
+        w.pros_trace = malloc(sizeof *w.pros_trace * (size_t)w.pros_trace_cap);
+        if (!w.pros_trace) {
+            st = hw_errorf(err, n, HW_ERR_NOMEM, "out of memory (prosthesis trace)");
+            goto done;
+        }
+    }
     if (rq->attach)
         rq->attach(rq->hook_ctx, &w);
     if (rq->log)
@@ -117,6 +128,8 @@ int hw_simulate_run(const hw_simulate_req *rq, hw_gait_summary *g_out, char *err
         st_hook = rq->finished(rq->hook_ctx, &w, g, msg_hook, sizeof msg_hook);
     if (out) {
         if ((st = hw_walker_write_outputs(out, rq->model, rq->params, &w, g, err, n)) != 0)
+            goto done;
+        if (w.pros_trace && (st = hw_prosthesis_write_csv(out, &w, err, n)) != 0)
             goto done;
         if (rq->ch3_thesis_dir) {
             const hw_ch3_input ci = {&w, g, rdp, rq->ref, rq->ch3_thesis_dir};
@@ -141,8 +154,10 @@ int hw_simulate_run(const hw_simulate_req *rq, hw_gait_summary *g_out, char *err
     if (st_hook)
         st = hw_errorf(err, n, st_hook, "%s", msg_hook);
 done:
-    if (have_w)
+    if (have_w) {
+        free(w.pros_trace);
         hw_walker_deinit(&w);
+    }
     free(m);
     free(rd);
     free(g);

@@ -4,7 +4,8 @@
  * every other number with endo2012_walker.yaml; in closed loop the sampler runs at exactly k·dt,
  * the torque the right-hand side applies is the module's command held since the last sample, a
  * replay of the measured samples through a fresh controller gives the same outputs bit for bit,
- * the controller's heel strike and toe off follow the walker's root-found ones by less than one
+ * the controller's heel strike, foot flat, maximum stance knee flexion and toe off follow the
+ * walker's root-found ones (its own gait machines still run on the prosthesis leg) by at most one
  * sample, its states move only along Fig. C-4's machine, and the AG clutch in the simulation
  * follows its command.  How far the walker gets is printed (the walker it is built on does not
  * walk yet). */
@@ -22,6 +23,7 @@
 #include "model/walker.h"
 #include "model/walker_internal.h"
 #include "prosthesis/prosthesis.h"
+#include "test/util.h"
 
 #define AMP "data/models/endo2012_amputee_walker.yaml"
 #define ENDO "data/models/endo2012_walker.yaml"
@@ -171,6 +173,20 @@ static void test_closed_loop(void **state)
         nff += (ev & HW_PROS_EV_FF) != 0;
         nmax += (ev & HW_PROS_EV_MAXFLEX) != 0;
         nagoff += (ev & HW_PROS_EV_AG_OFF) != 0;
+        /* foot flat and the maximum stance knee flexion likewise after the walker's own ankle
+         * machine's a2 and knee machine's k2 (flat_foot, the knee's q_min root) */
+        if (ev & (HW_PROS_EV_FF | HW_PROS_EV_MAXFLEX)) {
+            const int mach = hw_ctrl_machine_index(&A.ctrl, (ev & HW_PROS_EV_FF) ? "ankle" : "knee");
+            const int to = hw_ctrl_state_index(&A.ctrl, mach, (ev & HW_PROS_EV_FF) ? "a2" : "k2");
+            assert_true(mach >= 0 && to >= 0);
+            double best = 1e9;
+            for (int i = 0; i < w.cd.nlog; i++) {
+                const hw_ctrl_record *L = &w.log[i];
+                if (L->machine == mach && L->leg == r && L->to == to && L->t <= tr[k].t)
+                    best = fmin(best, tr[k].t - L->t);
+            }
+            assert_true(best >= 0 && best <= dt);
+        }
         if (ev & (HW_PROS_EV_HS | HW_PROS_EV_TO)) {
             const hw_gait_event want = (ev & HW_PROS_EV_HS) ? HW_EV_TOUCHDOWN : HW_EV_LIFTOFF;
             double best = 1e9;
@@ -255,6 +271,25 @@ static void test_participant_scaling(void **state)
     assert_true(S.pros.p.k_ad < A.pros.p.k_ad);
 }
 
+/* `hillwalk simulate` writes every sample to prosthesis.csv; a walker without a prosthesis none. */
+static void test_simulate_csv(void **state)
+{
+    (void)state;
+    char dir[256], cmd[1024], out[4096], path[512];
+    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "amp"), 0);
+    snprintf(cmd, sizeof cmd, "simulate --model %s --duration 0.3 --quiet --out %s/a", AMP, dir);
+    assert_int_equal(hwt_run(cmd, out, sizeof out), 0);
+    snprintf(path, sizeof path, "%s/a/prosthesis.csv", dir);
+    int lines = 0;
+    assert_true(hwt_count_in_file(path, "t_s,ankle_rad,", &lines) == 1);
+    assert_int_equal(lines, 1 + 301); /* header, samples at 0, 1, .., 300 ms */
+    snprintf(cmd, sizeof cmd, "simulate --model %s --duration 0.05 --quiet --out %s/b", ENDO, dir);
+    assert_int_equal(hwt_run(cmd, out, sizeof out), 0);
+    snprintf(path, sizeof path, "%s/b/prosthesis.csv", dir);
+    assert_true(hwt_count_in_file(path, "t_s", NULL) < 0);
+    assert_int_equal(hwt_rmtree(dir), 0);
+}
+
 /* Bad prosthesis sections fail with file:line. */
 static void test_bad_section(void **state)
 {
@@ -304,6 +339,7 @@ int main(void)
         cmocka_unit_test(test_closed_loop),
         cmocka_unit_test(test_params_and_ag_off),
         cmocka_unit_test(test_participant_scaling),
+        cmocka_unit_test(test_simulate_csv),
         cmocka_unit_test(test_bad_section),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
