@@ -62,6 +62,9 @@ static void test_loads(void **state)
             if (strcmp(E.mus.m[k].name, A.mus.m[i].name) == 0)
                 j = k;
         assert_true(j >= 0);
+        if (memcmp(&A.mus.m[i].p, &E.mus.m[j].p, sizeof A.mus.m[i].p) != 0)
+            fprintf(stderr, "muscle %s differs from %s's: copy the change into %s\n", A.mus.m[i].name,
+                    ENDO, AMP);
         assert_memory_equal(&A.mus.m[i].p, &E.mus.m[j].p, sizeof A.mus.m[i].p);
     }
     for (int i = 0; i < A.secs.n; i++) {
@@ -69,6 +72,9 @@ static void test_loads(void **state)
             continue;
         int j = hw_sec_index(&E.secs, A.secs.sec[i].name);
         assert_true(j >= 0);
+        if (!(A.secs.sec[i].k == E.secs.sec[j].k && A.secs.sec[i].R[0] == E.secs.sec[j].R[0]))
+            fprintf(stderr, "clutch %s differs from %s's: copy the change into %s\n",
+                    A.secs.sec[i].name, ENDO, AMP);
         assert_true(A.secs.sec[i].k == E.secs.sec[j].k && A.secs.sec[i].R[0] == E.secs.sec[j].R[0]);
     }
     assert_int_equal(A.ctrl.nterms, E.ctrl.nterms - 5); /* s0_ap, ap_f, ap_l, ap_v, ankle_pd of the right leg */
@@ -79,6 +85,9 @@ static void test_loads(void **state)
             found = strcmp(a->name, e->name) == 0 && a->leg == e->leg && a->kp == e->kp &&
                     a->kd == e->kd && a->x0 == e->x0 && a->delay == e->delay;
         }
+        if (!found)
+            fprintf(stderr, "term %s (leg %d) differs from %s's: copy the change into %s\n",
+                    A.ctrl.term[t].name, A.ctrl.term[t].leg, ENDO, AMP);
         assert_true(found);
     }
     /* the virtual AP is the intact AP with the Achilles of the same participant */
