@@ -19,6 +19,8 @@
  *   A2  foot flat (FF: heel and toe down) .. toe off: the virtual ankle plantar flexor (AP) with
  *       the reflex of Eq. 3.5 switched on;
  *   A3  toe off (TO: last contact lost) .. heel strike: PD to the equilibrium angle theta_pd.
+ *   A heel strike and foot flat in one sample pass through A1 (the spring engaged) to A2; a contact
+ *   change within t_bounce of the last contact event is ignored (a bounce).
  * The virtual AP is a Hill muscle (Eq. 3.1–3.4, the walker's laws: f_l, f_v with N and K, GH2010
  * parallel and buffer elasticity) with a linear series spring (its series element and the Achilles
  * tendon in series) on a constant moment arm; its activation and CE length are integrated in every
@@ -35,11 +37,11 @@
 #ifndef HW_PROSTHESIS_H
 #define HW_PROSTHESIS_H
 
-/* Length of the reflex delay line, samples: delay/dt must be below HW_PROS_DELAY_MAX − 1. */
+/* Length of the reflex delay line, samples: delay/dt must be at most HW_PROS_DELAY_MAX − 2. */
 #define HW_PROS_DELAY_MAX 128
 
 /* Parameters (all double).  hw_pros_default_params gives the thesis's values (Chapter 3 walker,
- * participant 1, and Appendix C's AG spring); hw_pros_param_info lists every field with its
+ * participant 1, and Appendix C's AG spring); hw_pros_param_info_at lists every field with its
  * unit, range and meaning. */
 typedef struct hw_pros_params {
     double dt;          /* s, sample period (0.001: 1 kHz) */
