@@ -2,7 +2,8 @@
  * normal-cadence knee and ankle curves, with the foot contact taken from Winter's vertical GRF (on
  * the ground while it exceeds 5 % of body weight) and the toe switch closing at foot flat (the
  * ankle's first plantarflexion minimum, the instant the forefoot lands).  The events it finds are
- * held against the same events located independently on the continuous curves; its virtual AP
+ * held against the same events located independently on the continuous curves, its command
+ * against Winter's ankle moment; its virtual AP
  * against the walker's Hill laws (muscle/hill.c); the command's continuity at the transitions; its
  * independence of how the samples are grouped into calls and of where the 1 kHz grid falls in the
  * cycle; and the parameter checks and the YAML reader's messages. */
@@ -194,6 +195,25 @@ static void test_winter_events(void **state)
             continue; /* the sample of a transition itself */
         assert_int_equal(g_out[k].ankle_state, a);
         assert_int_equal(g_out[k].clutch, c);
+    }
+    /* the command beside Winter's ankle moment (participant 1's 81.9 kg): with the Chapter 3
+     * walker's start gains, fitted to nothing here, the reflex on the virtual AP gives the human
+     * ankle moment's shape and size (the thesis's premise, @143470) */
+    {
+        double peak = 0, wpeak = 0, sxy = 0, sxx = 0, syy = 0, sx = 0, sy = 0;
+        int m = 0;
+        for (int k = (int)(W.T / p.dt); k < n; k++) {
+            const double pct = fmod(k * p.dt / W.T, 1.0) * 100.0;
+            const double x = g_out[k].torque, y = 81.9 * cr(W.R.v[HW_REF_ANKLE_MOMENT], pct, NULL);
+            peak = fmax(peak, x);
+            wpeak = fmax(wpeak, y);
+            sx += x; sy += y; sxx += x * x; syy += y * y; sxy += x * y;
+            m++;
+        }
+        const double r = (sxy - sx * sy / m) / sqrt((sxx - sx * sx / m) * (syy - sy * sy / m));
+        printf("  command on Winter's kinematics: peak %.1f N*m (Winter's ankle moment x 81.9 kg: %.1f), "
+               "correlation %.3f\n", peak, wpeak, r);
+        assert_true(r > 0.9 && fabs(peak / wpeak - 1) < 0.15);
     }
     printf("  Winter 1991 at 1 kHz: HS %.2f %%, FF %.2f %%, max stance knee flexion %.2f %% (%.1f deg: AG on), "
            "knee back to it %.2f %% (AG off), TO %.2f %%\n",
