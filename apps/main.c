@@ -21,6 +21,7 @@ static const command commands[] = {
     {"worker", hw_cmd_worker, "evaluate a farm's tasks on a DDS domain (nsga2 --farm)"},
     {"monitor", hw_cmd_monitor, "live view of simulations and optimisations on a DDS domain (not implemented yet)"},
     {"sweep", hw_cmd_sweep, "robustness map: walks over a grid of a parameter or a gain scale"},
+    {"precision", hw_cmd_precision, "work-precision diagrams: solver settings over a tolerance ladder"},
     {"report", hw_cmd_report, "gather a run folder into report.html"},
     {"verify", hw_cmd_verify, "re-run the shipped reference cases and compare their hashes (bit for bit)"},
 };

@@ -6,7 +6,7 @@
  * computed the same walk bit for bit; the test suite's pinned hash only covers 9-digit summary
  * figures.  BENCH_DRIVER_DENSE=1 adds the dense solver (same figures); BENCH_DRIVER_PROFILED=N
  * takes N profiled walks and prints the minimum of each part too; BENCH_DRIVER_JACOBIAN=analytic (or
- * fd) overrides the model file's integrator.jacobian.  Prints figures; no pass/fail. */
+ * fd) overrides the model file's integrator.jacobian; BENCH_DRIVER_PARAMS=FILE applies a parameter file.  Prints figures; no pass/fail. */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -115,7 +115,7 @@ int main(int argc, char **argv)
         rounds = 1;
     static hw_walker_model m;
     char err[1024];
-    if (hw_walker_model_load(&m, model, NULL, err, sizeof err) != 0) {
+    if (hw_walker_model_load(&m, model, getenv("BENCH_DRIVER_PARAMS"), err, sizeof err) != 0) {
         fprintf(stderr, "bench_driver: %s\n", err);
         return 1;
     }

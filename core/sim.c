@@ -270,6 +270,11 @@ hw_sim *hw_sim_create(const hw_sim_config *cfg, hw_rhs_fn rhs, void *user, char 
         hw_errorf(err, n, HW_ERR_INVALID, "hw_sim_create: max_order = %d, expected 1..5", c.max_order);
         return NULL;
     }
+    if (c.jac_every < 0 || c.setup_every < 0 || (c.jac_keep != 0 && c.jac_keep != 1)) {
+        hw_errorf(err, n, HW_ERR_INVALID, "hw_sim_create: jac_every = %ld, setup_every = %ld, jac_keep = %d, "
+                  "expected >= 0, >= 0, 0 or 1", c.jac_every, c.setup_every, c.jac_keep);
+        return NULL;
+    }
     if (c.max_steps < 0) {
         hw_errorf(err, n, HW_ERR_INVALID, "hw_sim_create: max_steps = %ld, expected >= 0", c.max_steps);
         return NULL;
@@ -571,6 +576,11 @@ static int build(hw_sim *sim, double t0, const double *y0, char *why, size_t nwh
     }
     fl = CVodeSetLinearSolver(sim->mem, sim->LSwrap ? sim->LSwrap : sim->LS, sim->A);
     BUILD_CHECK(fl == CV_SUCCESS, "CVodeSetLinearSolver failed: %s", sim->cvmsg);
+    if (sim->cfg.jac_every > 0)
+        BUILD_CHECK(CVodeSetJacEvalFrequency(sim->mem, sim->cfg.jac_every) == CV_SUCCESS, "jac_every rejected");
+    if (sim->cfg.setup_every > 0)
+        BUILD_CHECK(CVodeSetLSetupFrequency(sim->mem, sim->cfg.setup_every) == CV_SUCCESS,
+                    "setup_every rejected");
     if (sim->cfg.solver == HW_SOLVER_KLU)
         BUILD_CHECK(CVodeSetLinSysFn(sim->mem, hw_sim_jac_linsys) == CV_SUCCESS, "CVodeSetLinSysFn failed");
 
@@ -642,6 +652,7 @@ int hw_sim_start(hw_sim *sim, double t0, const double *y0)
     for (int i = 0; i < sim->nroots; i++)
         sim->mask[i] = 0;
     sim->failed = 0;
+    sim->jac_have = sim->jac_kept = 0;
     sim->started = 1;
     if (sim->hist_on) {
         double *f = NV_DATA_S(sim->tmp);

@@ -44,6 +44,16 @@ typedef struct hw_sim_config {
      * more than 1e6 to KLU; 0 = KLU on the whole matrix.  Both solve the same Newton systems; the
      * results differ by rounding only. */
     int static_elim;
+    /* Jacobian and Newton-matrix reuse (KLU solver; 0 = CVODE's defaults: a new Jacobian every 51
+     * steps at most, a new Newton matrix every 20).  jac_every: steps between Jacobian evaluations
+     * at most (CVodeSetJacEvalFrequency); setup_every: steps between Newton-matrix set-ups at most
+     * (CVodeSetLSetupFrequency).  jac_keep = 1: after an event's re-initialisation the first
+     * Newton matrix is built from the Jacobian of before the event instead of a new one (the
+     * Newton iteration converges or CVODE asks again, and then gets a new one); 0 = a new
+     * Jacobian at every re-initialisation (CVODE's rule).  Reuse changes only the Newton
+     * iteration's matrix, never the error control, so the walk changes within the tolerances. */
+    long jac_every, setup_every;
+    int jac_keep;
 } hw_sim_config;
 
 hw_sim_config hw_sim_default_config(void);

@@ -118,6 +118,8 @@ struct hw_sim {
     int njcols, cap_jcols;
     unsigned char *ucol;
     int nucols;
+    int jac_have;  /* jval holds a Jacobian of this run (cfg.jac_keep) */
+    int jac_kept;  /* re-initialised since: the next request for a new Jacobian reuses jval once */
     int *rootdir, *rootsfound, *mask;
     double mask_t, mask_win;
 

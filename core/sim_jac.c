@@ -230,8 +230,13 @@ int hw_sim_jac_linsys(realtype t, N_Vector y, N_Vector fy, SUNMatrix A, booleant
                       realtype gamma, void *ud, N_Vector t1, N_Vector t2, N_Vector t3)
 {
     hw_sim *sim = ud;
+    if (!jok && sim->jac_kept && sim->jac_have) {
+        jok = SUNTRUE; /* cfg.jac_keep: the first set-up after a re-initialisation (sim.h) */
+    }
+    sim->jac_kept = 0;
     if (!jok) {
         *jcur = SUNTRUE;
+        sim->jac_have = 1;
         int r = fd_jac(sim, t, y, fy, sim->jval, t1, t2, t3);
         if (r != 0)
             return r;

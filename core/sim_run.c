@@ -210,6 +210,7 @@ static int handle_root(hw_sim *sim, double t)
     if (fl != CV_SUCCESS)
         return fail(sim, fl, "in CVodeReInit at t = %.17g", t);
     sim->reinits++;
+    sim->jac_kept = sim->cfg.jac_keep && sim->cfg.solver == HW_SOLVER_KLU;
     for (int i = 0; i < sim->nroots; i++)
         sim->mask[i] = sim->rootsfound[i] != 0;
     sim->mask_t = t;

@@ -40,6 +40,8 @@
  *                atol_q, atol_qd, atol_a, atol_lce, atol_energy (per-part atol; 0/absent = atol),
  *                static_elim: 1|0 (klu only: static-pivot elimination with KLU as fallback, the
  *                default; 0 = KLU on the whole Newton matrix; see hw_sim_config),
+ *                jac_every, setup_every (steps between Jacobians / Newton-matrix set-ups at most,
+ *                0: CVODE's), jac_keep: 1|0 (keep the Jacobian across events; hw_sim_config),
  *                jacobian: fd|analytic (klu only: fd, the default, every Jacobian column by
  *                coloured finite differences; analytic: the muscles' a and l_CE columns from their
  *                derivatives, model/walker_jac.c)}
@@ -472,7 +474,8 @@ static int read_run(hw_walker_model *m, const hw_node *root, char *err, size_t n
                                         "stance_foot_at_rest", NULL};
     static const char *const ikeys[] = {"solver", "rtol", "atol", "max_step", "max_order",
                                         "max_steps", "init_step", "atol_q", "atol_qd", "atol_a",
-                                        "atol_lce", "atol_energy", "static_elim", "jacobian", NULL};
+                                        "atol_lce", "atol_energy", "static_elim", "jacobian",
+                                        "jac_every", "setup_every", "jac_keep", NULL};
     static const char *const mkeys[] = {"a", NULL};
     const hw_node *r = hw_node_get(root, "run"), *ig = hw_node_get(root, "integrator"),
                   *mi = hw_node_get(root, "muscle_initial");

@@ -16,6 +16,8 @@
  *   integrator.max_steps      integer >= 0 (0: unlimited)
  *   integrator.atol_q, .atol_qd, .atol_a, .atol_lce, .atol_energy    >= 0 (0: integrator.atol)
  *   integrator.static_elim    0 or 1
+ *   integrator.jac_every, .setup_every   integer 0..1e6 (steps; 0: CVODE's 51 and 20)
+ *   integrator.jac_keep       0 or 1 (hw_sim_config)
  *   muscle_initial.a          initial activation of every muscle, 0..1 (0: each muscle's s_min)
  *   ground.terrain.<feature>.<key>   uneven ground (contact/terrain.h: step.x, step.height,
  *                             step.width, slope.angle_deg, random.roughness, random.seed, ...);
@@ -61,7 +63,8 @@ static const char *const run_keys[] = {"duration",    "fall_height", "output_dt"
 static const char *const integrator_keys[] = {"rtol",      "atol",   "max_step",   "init_step",
                                               "max_order", "max_steps", "atol_q",  "atol_qd",
                                               "atol_a",    "atol_lce", "atol_energy",
-                                              "static_elim", NULL};
+                                              "static_elim", "jac_every", "setup_every",
+                                              "jac_keep", NULL};
 static const char *const muscle_keys[] = {"Fmax", "l_opt",   "v_max", "l_slack", "w",     "c",
                                           "N",    "K",       "k_se",  "eps_ref", "tau",   "s_min",
                                           "s_max", "a_pre",  "slow_twitch", "mass", "pe", "be",
@@ -156,6 +159,16 @@ static int set_section_value(hw_walker_model *m, const char *sec, const char *ke
             if (v != 0.0 && v != 1.0)
                 return HW_ERR_INVALID;
             c->static_elim = (int)v;
+        } else if (strcmp(key, "jac_every") == 0 || strcmp(key, "setup_every") == 0) {
+            snprintf(expected, ne, "an integer 0..1e6 (steps; 0: CVODE's default)");
+            if (!is_int(v, 0.0, 1e6))
+                return HW_ERR_INVALID;
+            *(key[0] == 'j' ? &c->jac_every : &c->setup_every) = (long)v;
+        } else if (strcmp(key, "jac_keep") == 0) {
+            snprintf(expected, ne, "1 (keep the Jacobian across events) or 0 (a new one after each)");
+            if (v != 0.0 && v != 1.0)
+                return HW_ERR_INVALID;
+            c->jac_keep = (int)v;
         } else {
             return HW_ERR_NOTFOUND;
         }
