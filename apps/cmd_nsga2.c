@@ -31,16 +31,17 @@ static const char *const USAGE =
     "hillwalk nsga2 --problem NAME [--pop N] [--evals E | --generations G] [--seed S]\n"
     "       [--workers W|auto] [--timeout SEC] [--out DIR] [--resume | --force] [--nobj M] [--nvar N]\n"
     "       [--eta-c X] [--eta-m X] [--pc P] [--pm P] [--hv-ref a,b,..] [--ref-front FILE]\n"
-    "       [--checkpoint-every G|Ts] [--eval-delay-ms D] [--progress | --quiet]\n"
-    "       [--live [--live-linger S]] [--farm [--farm-wait S] [--farm-deadline S]] [--domain N]\n"
-    "       [--study-id ID]\n"
+    "       [--checkpoint-every G|Ts] [--indicators-every G|end] [--eval-delay-ms D]\n"
+    "       [--progress | --quiet] [--live [--live-linger S]] [--farm [--farm-wait S]\n"
+    "       [--farm-deadline S]] [--domain N] [--study-id ID]\n"
     "  --problem NAME      ZDT1 ZDT2 ZDT3 ZDT4 ZDT6 DTLZ1..DTLZ7 BNH SRN TNK OSY CONSTR\n"
     "  --pop N             population size, even (default 100)\n"
     "  --evals E           evaluation budget (default 25000), or\n"
     "  --generations G     generations after the initial population\n"
     "  --seed S            random seed (default 1); same seed, same front, whatever --workers\n"
-    "  --workers W|auto    worker processes 0..1024 (default auto: one per core; 0 = serial\n"
-    "                      in-process)\n"
+    "  --workers W|auto    worker processes 0..1024, 0 = serial in-process (default auto: times a\n"
+    "                      few evaluations and takes one worker per core when that saves at\n"
+    "                      least a fifth of the serial time over the pool's round trip, else 0)\n"
     "  --timeout SEC       per evaluation in a worker; a slower one counts as failed (default 0: none)\n"
     "  --out DIR           output folder (default out/nsga2-NAME)\n"
     "  --resume            continue the run whose checkpoint.txt is in DIR (same problem and\n"
@@ -54,6 +55,9 @@ static const char *const USAGE =
     "  --pm P              mutation probability per variable (default 1/nvar)\n"
     "  --hv-ref a,b,..     hypervolume reference point (default: the problem's)\n"
     "  --ref-front FILE    reference front for IGD (default DATA/pareto-fronts/NAME[.MD].pf)\n"
+    "  --indicators-every G|end  hypervolume and IGD in log.csv (and on the progress line) at\n"
+    "                      generation 0, every G-th generation and the last (end: those two only;\n"
+    "                      default 10); the other rows leave them empty\n"
     "  --checkpoint-every G|Ts  write checkpoint.txt after every G generations, or (Ts) after the\n"
     "                      first generation ending T s after the last write; always after\n"
     "                      generation 0 and the last one (default 1s)\n"
@@ -89,7 +93,51 @@ typedef struct cli_log {
     int total_gens;
     int nfront;         /* the last generation's front size, hypervolume and IGD, for the summary */
     double hv, igd;
+    int every;          /* --indicators-every: HV and IGD at generation 0, every this many, the last */
+    const hw_nsga2 *run;
 } cli_log;
+
+/* --workers auto: a worker's round trip per evaluation (socket write, read, wake-up), s; bench_nsga2
+ * part 2 measures it (25-35 us on the development machine). */
+#define AUTO_ROUNDTRIP_S 50e-6
+
+static double mono_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* --workers auto: the workers of a pool, or 0 (serial, in this process) when a pool cannot pay.
+ * The cost c of one evaluation is timed in this process at points spread over the problem's box (a
+ * generator of its own: the run's random stream is untouched, and the front does not depend on the
+ * choice) for 20 ms or 64 evaluations, whichever comes first (with --eval-delay-ms, c is at least
+ * the delay and nothing is timed).  W workers, one per core, pay when (c + o)/W <= 0.8 c with o the
+ * round trip AUTO_ROUNDTRIP_S: at least a fifth of the serial time saved.  *cost gets c (s). */
+static int auto_workers(hw_nsga2_cli_eval *ce, double *cost)
+{
+    long nc = sysconf(_SC_NPROCESSORS_ONLN);
+    int W = nc > 0 ? (int)(nc < MAX_WORKERS ? nc : MAX_WORKERS) : 1;
+    const hw_nsga2_problem *p = &ce->b.prob;
+    double c = ce->delay_ms > 0 ? 1e-3 * ce->delay_ms : 0.0;
+    if (ce->delay_ms == 0) {
+        double x[HW_NSGA2_BENCH_MAXVAR], f[64], g[64];
+        hw_nsga2_rng r;
+        hw_nsga2_rng_seed(&r, 0x5eed);
+        int k = 0;
+        double t0 = mono_s(), t = t0;
+        do {
+            for (int j = 0; j < p->nvar; j++)
+                x[j] = p->lower[j] + (p->upper[j] - p->lower[j]) * hw_nsga2_rng_uniform(&r);
+            hw_nsga2_cli_eval_fn(ce, x, f, g);
+            k++;
+            t = mono_s();
+        } while (k < 64 && t - t0 < 0.02);
+        c = (t - t0) / k;
+    }
+    *cost = c;
+    return W > 1 && (c + AUTO_ROUNDTRIP_S) / W <= 0.8 * c ? W : 0;
+}
 
 /* IGD of the feasible first front of pop against ref (NAN without a reference front). */
 static double front_igd(const hw_nsga2_pop *pop, const double *ref, int nref)
@@ -119,15 +167,23 @@ static int on_gen(void *ctx, const hw_nsga2_progress *p)
     fprintf(l->fp, "%d,%ld,%ld,%d,%d", p->generation, p->evals, p->failures, p->nfeasible, p->nfront);
     for (int k = 0; k < l->m; k++)
         fprintf(l->fp, ",%.17g", p->best[k]);
-    double igd = front_igd(p->pop, l->ref_front, l->nref);
-    fprintf(l->fp, ",%.17g,%.17g\n", p->hv, igd);
+    /* the same generations as the library's hypervolume (hw_nsga2_config.hv_every) */
+    int due = p->generation % l->every == 0 || hw_nsga2_done(l->run);
+    if (due) {
+        double igd = front_igd(p->pop, l->ref_front, l->nref);
+        fprintf(l->fp, ",%.17g,%.17g\n", p->hv, igd);
+        l->hv = p->hv, l->igd = igd;
+    } else {
+        fputs(",,\n", l->fp); /* not computed at this generation: empty fields */
+    }
     fflush(l->fp);
-    l->nfront = p->nfront, l->hv = p->hv, l->igd = igd;
+    l->nfront = p->nfront;
+    double igd = l->igd;
     char budget[64];
     if (l->total_gens > 0) snprintf(budget, sizeof budget, "gen %d/%d, %ld evals", p->generation, l->total_gens, p->evals);
     else snprintf(budget, sizeof budget, "gen %d, %ld/%ld evals", p->generation, p->evals, l->total_evals);
     hw_cli_progress_update(&l->pr, 0, "hillwalk nsga2: %s, %ld failed, %d feasible, front %d, hv %.6g, IGD %.4g",
-                           budget, p->failures, p->nfeasible, p->nfront, p->hv, igd);
+                           budget, p->failures, p->nfeasible, p->nfront, l->hv, igd);
     char err[256];
     int walkers = l->farm ? hw_farm_slots(l->farm) : l->walkers;
     if (l->live && hw_progress_publish(l->live, p, walkers, 1.0, err, sizeof err) != 0) {
@@ -317,7 +373,7 @@ int hw_cmd_nsga2(int argc, char **argv)
     const char *cmd = "nsga2", *problem = NULL, *out = NULL, *ref_path_opt = NULL, *hvref_opt = NULL;
     long pop = 100, evals = -1, gens = -1, seed = 1, workers = -1, nobj = 0, nvar = 0, delay = 0;
     double eta_c = 20.0, eta_m = 20.0, pc = 0.9, pm = -1.0, timeout = 0.0, ckpt_seconds = 1.0;
-    long ckpt_every = 1;
+    long ckpt_every = 1, ind_every = 10;
     int resume = 0, force = 0, live = 0, farm = 0;
     hw_cli_progress_mode progress = HW_PROGRESS_AUTO;
     double farm_wait = 60.0, farm_deadline = 0.0;
@@ -411,6 +467,11 @@ int hw_cmd_nsga2(int argc, char **argv)
                 bad = hw_cmd_parse_long(v, 1, 100000000, &ckpt_every);
                 ckpt_seconds = 0.0;
             }
+        } else if (strcmp(a, "--indicators-every") == 0) {
+            if (strcmp(v, "end") == 0)
+                ind_every = 1000000000L;
+            else
+                bad = hw_cmd_parse_long(v, 1, 1000000000L, &ind_every);
         } else if (strcmp(a, "--timeout") == 0)
             bad = hw_cmd_parse_double(v, &timeout) || timeout < 0;
         else
@@ -507,6 +568,7 @@ int hw_cmd_nsga2(int argc, char **argv)
     cfg.pm = pm;
     cfg.hv_ref = m <= 3 ? ref : NULL; /* HSO costs O(N^(M-1)): per generation only up to 3 objectives */
     cfg.progress = NULL; /* the progress line is this command's (on_gen) */
+    cfg.hv_every = (int)ind_every;
     char ckpt[4200];
     snprintf(ckpt, sizeof ckpt, "%s/checkpoint.txt", out);
     cfg.checkpoint_path = ckpt;
@@ -517,7 +579,8 @@ int hw_cmd_nsga2(int argc, char **argv)
     cfg.identity.fields = idf;
     cfg.identity.nfields = 2;
     snprintf(path, sizeof path, "%s/log.csv", out);
-    cli_log lg = {NULL, m, ref_front, nref, NULL, 1, NULL, {0}, cfg.max_evals, cfg.generations, 0, NAN, NAN};
+    cli_log lg = {NULL, m, ref_front, nref, NULL, 1, NULL, {0}, cfg.max_evals, cfg.generations, 0, NAN, NAN,
+                  (int)ind_every, NULL};
     hw_cli_progress_init(&lg.pr, stderr, progress);
     cfg.on_generation = on_gen;
     cfg.on_generation_ctx = &lg;
@@ -530,6 +593,7 @@ int hw_cmd_nsga2(int argc, char **argv)
         fprintf(stderr, "hillwalk nsga2: %s\n", err);
         goto done;
     }
+    lg.run = run;
     if ((st = hw_nsga2_checkpoint_begin(run, ckpt, resume, force, err, sizeof err)) != 0) {
         if (!resume)
             fprintf(stderr, "hillwalk nsga2: %s (--resume, --force)\n", err);
@@ -580,7 +644,15 @@ int hw_cmd_nsga2(int argc, char **argv)
         }
         ev = hw_farm_evaluator(farm_ev);
         lg.farm = farm_ev;
-    } else if (workers != 0) {
+    }
+    if (!farm && workers < 0) {
+        double cost = 0.0;
+        workers = auto_workers(&ce, &cost);
+        if (progress != HW_PROGRESS_OFF)
+            fprintf(stderr, "hillwalk nsga2: --workers auto: %.3g ms per evaluation: %s\n", 1e3 * cost,
+                    workers ? "a pool of one worker per core" : "serial, in this process (a pool cannot pay)");
+    }
+    if (!farm && workers != 0) {
         hw_nsga2_pool_def pd = hw_nsga2_default_pool_def();
         pd.workers = workers < 0 ? 0 : (int)workers;
         pd.timeout = timeout;

@@ -6,7 +6,8 @@
  * computed the same walk bit for bit; the test suite's pinned hash only covers 9-digit summary
  * figures.  BENCH_DRIVER_DENSE=1 adds the dense solver (same figures); BENCH_DRIVER_PROFILED=N
  * takes N profiled walks and prints the minimum of each part too; BENCH_DRIVER_JACOBIAN=analytic (or
- * fd) overrides the model file's integrator.jacobian; BENCH_DRIVER_PARAMS=FILE applies a parameter file.  Prints figures; no pass/fail. */
+ * fd) overrides the model file's integrator.jacobian; BENCH_DRIVER_PARAMS=FILE applies a parameter file;
+ * BENCH_DRIVER_UNPROFILED=1 skips the profiled walk (rounds = 1: one walk, for callgrind).  Prints figures; no pass/fail. */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -68,6 +69,16 @@ static int bench(const hw_walker_model *m, hw_solver solver, int rounds)
         he = he1;
         if (wall < best)
             best = wall;
+    }
+    if (getenv("BENCH_DRIVER_UNPROFILED")) { /* the rounds only (one walk per round under callgrind) */
+        printf("%-5s wall min %.3f s of %d (%.0fx real time)\n", solver == HW_SOLVER_KLU ? "klu" : "dense",
+               best, rounds, m->duration / best);
+        printf("      steps %ld rhs %ld+%ld jac %ld (colours %d) setups %ld newton %ld etf %ld ncf %ld events %ld "
+               "reinits %ld\n", st.steps, st.rhs_evals, st.rhs_evals_jac, st.jac_evals, st.jac_colors,
+               st.lin_setups, st.lin_solves, st.err_test_fails, st.conv_fails, st.events, st.reinits);
+        printf("      record hash %016llx final-state hash %016llx\n", (unsigned long long)hr,
+               (unsigned long long)he);
+        return 0;
     }
     if (walk(m, solver, 1, &wall, &sp, &hr1, &he1))
         return 1;

@@ -144,23 +144,83 @@ int hw_nsga2_hypervolume(int n, int m, const double *f, const double *ref, doubl
     return status;
 }
 
+/* Squared distance of front point i to reference point r, summed in objective order (the
+ * brute-force and the pruned search compute the same values). */
+static double igd_d2(int m, const double *a, const double *b)
+{
+    double d2 = 0.0;
+    for (int j = 0; j < m; j++) {
+        double d = a[j] - b[j];
+        d2 += d * d;
+    }
+    return d2;
+}
+
+static int cmp_f1(const void *a, const void *b)
+{
+    double x = **(const double *const *)a, y = **(const double *const *)b;
+    return (x > y) - (x < y);
+}
+
+/* IGD = mean over the reference points of the distance to the nearest front point.  The front is
+ * sorted by f1 and each search walks outwards from the reference point's f1, stopping in a
+ * direction once the f1 difference alone, squared, is no less than the best squared distance:
+ * d² is a sum of non-negative rounded terms, so it is never below its first term, and that term
+ * grows along the walk, so the pruned points could not have been nearer.  The minimum is over the
+ * same computed values as the all-pairs search's, hence the same bits; the all-pairs search is the
+ * fallback without memory or with a non-finite f1. */
 double hw_nsga2_igd(int n, int m, const double *f, int nref, const double *ref_front)
 {
     if (n <= 0)
         return HUGE_VAL;
+    const double **pt = malloc(sizeof *pt * (size_t)n);
+    int finite = pt != NULL;
+    for (int i = 0; i < n && finite; i++) {
+        finite = isfinite(f[(size_t)i * m]);
+        pt[i] = f + (size_t)i * m;
+    }
     double sum = 0.0;
-    for (int r = 0; r < nref; r++) {
-        double best = HUGE_VAL;
-        for (int i = 0; i < n; i++) {
-            double d2 = 0.0;
-            for (int j = 0; j < m; j++) {
-                double d = f[(size_t)i * m + j] - ref_front[(size_t)r * m + j];
-                d2 += d * d;
+    if (!finite) {
+        for (int r = 0; r < nref; r++) {
+            double best = HUGE_VAL;
+            for (int i = 0; i < n; i++) {
+                double d2 = igd_d2(m, f + (size_t)i * m, ref_front + (size_t)r * m);
+                best = d2 < best ? d2 : best;
             }
+            sum += sqrt(best);
+        }
+        free(pt);
+        return nref > 0 ? sum / nref : 0.0;
+    }
+    qsort(pt, (size_t)n, sizeof *pt, cmp_f1);
+    for (int r = 0; r < nref; r++) {
+        const double *q = ref_front + (size_t)r * m;
+        int lo = 0, hi = n; /* first point with f1 >= q[0] */
+        while (lo < hi) {
+            int mid = lo + (hi - lo) / 2;
+            if (pt[mid][0] < q[0])
+                lo = mid + 1;
+            else
+                hi = mid;
+        }
+        double best = HUGE_VAL;
+        for (int i = lo; i < n; i++) {
+            double d = pt[i][0] - q[0];
+            if (d * d >= best)
+                break;
+            double d2 = igd_d2(m, pt[i], q);
+            best = d2 < best ? d2 : best;
+        }
+        for (int i = lo - 1; i >= 0; i--) {
+            double d = pt[i][0] - q[0];
+            if (d * d >= best)
+                break;
+            double d2 = igd_d2(m, pt[i], q);
             best = d2 < best ? d2 : best;
         }
         sum += sqrt(best);
     }
+    free(pt);
     return nref > 0 ? sum / nref : 0.0;
 }
 

@@ -205,7 +205,8 @@ typedef struct hw_nsga2_progress {
     int nfeasible;           /* feasible individuals in the population */
     int nfront;              /* feasible individuals of rank 1 */
     const double *best;      /* (nobj) best value of each objective over feasible ones (HUGE_VAL if none) */
-    double hv;               /* hypervolume of the feasible first front at cfg->hv_ref (NAN if no ref) */
+    double hv;               /* hypervolume of the feasible first front at cfg->hv_ref (NAN if no ref,
+                              * or a generation cfg->hv_every skips) */
     const hw_nsga2_pop *pop; /* the current (survived) population */
 } hw_nsga2_progress;
 
@@ -256,6 +257,9 @@ struct hw_nsga2_config {
     double eta_m;        /* polynomial-mutation distribution index (default 20) */
     hw_nsga2_ops ops;    /* replaceable operators (default all NULL) */
     const double *hv_ref;       /* (nobj) reference point for the progress hypervolume, NULL = none */
+    int hv_every;               /* the progress hypervolume at generation 0, every this many
+                                 * generations and the last; NAN at the others (default 1: every
+                                 * generation; <= 1 means 1) */
     FILE *progress;             /* one status line per generation, NULL = quiet */
     int (*on_generation)(void *ctx, const hw_nsga2_progress *p); /* nonzero return stops the run */
     void *on_generation_ctx;

@@ -21,6 +21,7 @@ hw_nsga2_config hw_nsga2_default_config(void)
     c.pm = -1.0;
     c.eta_m = 20.0;
     c.checkpoint_every = 1;
+    c.hv_every = 1;
     return c;
 }
 
@@ -289,7 +290,8 @@ static void report(hw_nsga2 *r)
                     best[k] = p->f[(size_t)i * m + k];
         }
     double hv = NAN;
-    if (r->cfg.hv_ref != NULL) {
+    const int every = r->cfg.hv_every > 1 ? r->cfg.hv_every : 1;
+    if (r->cfg.hv_ref != NULL && (r->generation % every == 0 || hw_nsga2_done(r))) {
         int *idx = NULL, k = hw_nsga2_front_indices(p, &idx);
         double *ff = k > 0 ? malloc(sizeof *ff * (size_t)k * (size_t)m) : NULL;
         if (k == 0)

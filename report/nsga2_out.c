@@ -143,13 +143,23 @@ int hw_nsga2_hv_figure(const char *dir, const char *problem, char *err, size_t n
         return hw_errorf(err, n, HW_ERR_NOMEM, "hypervolume figure: out of memory");
     }
     double *hv = x + nr, *igd = hv + nr;
-    int have_hv = 0, have_igd = 0;
-    for (int r = 0; r < nr; r++) {
-        x[r] = g[3 * r], hv[r] = g[3 * r + 1], igd[r] = g[3 * r + 2];
-        have_hv |= isfinite(hv[r]);
-        have_igd |= isfinite(igd[r]) && igd[r] < HUGE_VAL;
-        if (!(igd[r] < HUGE_VAL)) igd[r] = NAN;
+    /* each curve over the generations that have its value (hillwalk nsga2 --indicators-every leaves
+     * the others empty): x and hv compacted in place, xi and igd likewise */
+    double *xi = malloc(sizeof(double) * (size_t)nr);
+    if (!xi) {
+        free(g);
+        free(x);
+        return hw_errorf(err, n, HW_ERR_NOMEM, "hypervolume figure: out of memory");
     }
+    int nh = 0, ni = 0;
+    for (int r = 0; r < nr; r++) {
+        double gv = g[3 * r], h = g[3 * r + 1], d = g[3 * r + 2];
+        if (isfinite(h))
+            x[nh] = gv, hv[nh++] = h;
+        if (isfinite(d) && d < HUGE_VAL)
+            xi[ni] = gv, igd[ni++] = d;
+    }
+    int have_hv = nh > 0, have_igd = ni > 0;
     free(g);
     hw_plot_chart c[2];
     hw_plot_chart_init(&c[0], "Hypervolume of the first front", "Generation", "Hypervolume");
@@ -158,11 +168,11 @@ int hw_nsga2_hv_figure(const char *dir, const char *problem, char *err, size_t n
     int np = 0;
     const hw_plot_chart *panel[2];
     if (have_hv) {
-        hw_plot_add_series(&c[0], "hypervolume", nr, x, hv)->color = "#1f77b4";
+        hw_plot_add_series(&c[0], "hypervolume", nh, x, hv)->color = "#1f77b4";
         panel[np++] = &c[0];
     }
     if (have_igd) {
-        hw_plot_add_series(&c[1], "IGD", nr, x, igd)->color = "#d62728";
+        hw_plot_add_series(&c[1], "IGD", ni, xi, igd)->color = "#d62728";
         panel[np++] = &c[1];
     }
     char title[160];
@@ -178,5 +188,6 @@ int hw_nsga2_hv_figure(const char *dir, const char *problem, char *err, size_t n
         st = hw_plot_figure_write(path, &fig, err, n);
     }
     free(x);
+    free(xi);
     return st;
 }

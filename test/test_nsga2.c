@@ -472,6 +472,44 @@ static void test_igd(void **state)
     assert_true(hw_nsga2_igd(0, 2, f, 2, ref) == HUGE_VAL);
 }
 
+/* The pruned nearest-point search gives the all-pairs IGD bit for bit: random fronts with ties in
+ * f1 and duplicated points, two and three objectives, reference points inside and outside the
+ * front's f1 range; a non-finite f1 takes the all-pairs path (NaN points are never nearest). */
+static void test_igd_pruned(void **state)
+{
+    (void)state;
+    hw_nsga2_rng g;
+    hw_nsga2_rng_seed(&g, 7);
+    static double f[3 * 300], ref[3 * 500];
+    for (int m = 2; m <= 3; m++)
+        for (int trial = 0; trial < 20; trial++) {
+            int n = 1 + (int)(hw_nsga2_rng_uniform(&g) * 299), nref = 1 + (int)(hw_nsga2_rng_uniform(&g) * 499);
+            for (int i = 0; i < n * m; i++)
+                f[i] = trial % 3 == 0 ? floor(hw_nsga2_rng_uniform(&g) * 8.0) / 8.0 : hw_nsga2_rng_uniform(&g);
+            for (int i = 0; i < nref * m; i++)
+                ref[i] = 1.4 * hw_nsga2_rng_uniform(&g) - 0.2;
+            if (n > 2)
+                memcpy(f + m, f, sizeof(double) * (size_t)m); /* a duplicate point */
+            double sum = 0.0;
+            for (int r = 0; r < nref; r++) {
+                double best = HUGE_VAL;
+                for (int i = 0; i < n; i++) {
+                    double d2 = 0.0;
+                    for (int j = 0; j < m; j++) {
+                        double d = f[i * m + j] - ref[r * m + j];
+                        d2 += d * d;
+                    }
+                    best = d2 < best ? d2 : best;
+                }
+                sum += sqrt(best);
+            }
+            double brute = sum / nref, got = hw_nsga2_igd(n, m, f, nref, ref);
+            assert_memory_equal(&brute, &got, sizeof got);
+        }
+    double fn[4] = {NAN, 0.0, 0.5, 0.5}, r1[2] = {0.5, 0.4};
+    assert_true(fabs(hw_nsga2_igd(2, 2, fn, 1, r1) - 0.1) < 1e-15);
+}
+
 static void test_front_load_errors(void **state)
 {
     (void)state;
@@ -784,6 +822,7 @@ int main(void)
         cmocka_unit_test(test_hypervolume_exact),
         cmocka_unit_test(test_hypervolume_true_fronts),
         cmocka_unit_test(test_igd),
+        cmocka_unit_test(test_igd_pruned),
         cmocka_unit_test(test_front_load_errors),
         cmocka_unit_test(test_bad_config),
         cmocka_unit_test(test_single_objective),

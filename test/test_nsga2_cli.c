@@ -1,6 +1,8 @@
 /* `hillwalk nsga2`: usage errors exit 2; a run writes its front, log, population, indicators and
  * checkpoint; a checkpoint of another run is refused, as is overwriting one without --force; a run killed by SIGKILL in the middle of a generation and resumed with --resume ends
- * with files byte-identical to an uninterrupted run (also across 1, 2 and 3 worker processes). */
+ * with files byte-identical to an uninterrupted run (also across 1, 2 and 3 worker processes);
+ * --indicators-every leaves the log's HV and IGD empty between its generations; --workers auto
+ * chooses serial or a pool by the evaluation's cost. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -48,6 +50,8 @@ static void test_usage_errors(void **state)
         "--problem ZDT1 --checkpoint-every 0s",
         "--problem ZDT1 --checkpoint-every xs",
         "--problem ZDT1 --checkpoint-every s",
+        "--problem ZDT1 --indicators-every 0",
+        "--problem ZDT1 --indicators-every never",
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         int st = run(bad[i], out, sizeof out);
@@ -101,6 +105,46 @@ static void test_outputs(void **state)
     snprintf(args, sizeof args, "--problem ZDT1 --pop 20 --generations 10 --quiet --out %s/none --resume", dir);
     assert_int_equal(run(args, out, sizeof out), 1);
     assert_non_null(strstr(out, "cannot resume"));
+    /* --indicators-every 4: HV and IGD at generations 0, 4, 8 and the last (10), empty between */
+    snprintf(args, sizeof args, "--problem ZDT1 --pop 20 --generations 10 --workers 0 --quiet --force "
+             "--indicators-every 4 --out %s", dir);
+    assert_int_equal(run(args, out, sizeof out), 0);
+    log = slurp(dir, "log.csv");
+    int gen = -1;
+    for (char *c = log, *e; (e = strchr(c, '\n')) != NULL; c = e + 1, gen++) {
+        if (gen < 0)
+            continue; /* header */
+        int empty = e - c >= 2 && e[-1] == ',' && e[-2] == ',';
+        if (empty != !(gen % 4 == 0 || gen == 10))
+            fail_msg("log.csv generation %d: '%.*s'", gen, (int)(e - c), c);
+    }
+    assert_int_equal(gen, 11);
+    free(log);
+    assert_true(file_exists(dir, "hypervolume.svg"));
+    assert_int_equal(hwt_rmtree(dir), 0);
+}
+
+/* --workers auto stays in this process for a cheap evaluation (ZDT1: well under a microsecond) and
+ * takes a pool for a slow one (5 ms) when the machine has more than one core; the front is the same. */
+static void test_workers_auto(void **state)
+{
+    (void)state;
+    char dir[256], args[1024], out[8192];
+    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "nsga2_auto"), 0);
+    snprintf(args, sizeof args, "--problem ZDT1 --pop 20 --generations 3 --workers auto --progress --out %s", dir);
+    assert_int_equal(run(args, out, sizeof out), 0);
+    assert_non_null(strstr(out, "--workers auto: "));
+    assert_non_null(strstr(out, "serial, in this process"));
+    char *f0 = slurp(dir, "front.csv");
+    snprintf(args, sizeof args, "--problem ZDT1 --pop 20 --generations 3 --workers auto --eval-delay-ms 5 "
+             "--progress --force --out %s", dir);
+    assert_int_equal(run(args, out, sizeof out), 0);
+    if (sysconf(_SC_NPROCESSORS_ONLN) > 1)
+        assert_non_null(strstr(out, "a pool of one worker per core"));
+    char *f1 = slurp(dir, "front.csv");
+    assert_string_equal(f0, f1);
+    free(f0);
+    free(f1);
     assert_int_equal(hwt_rmtree(dir), 0);
 }
 
@@ -207,6 +251,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_usage_errors),
         cmocka_unit_test(test_outputs),
+        cmocka_unit_test(test_workers_auto),
         cmocka_unit_test(test_refusals),
         cmocka_unit_test(test_kill_and_resume),
     };
