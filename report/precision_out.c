@@ -169,9 +169,15 @@ int hw_precision_write_svg(FILE *out, const hw_precision *p, char *err, size_t n
     snprintf(title, sizeof title, "Work-precision: %d setting(s), rtol %.3g .. %.3g, reference at %.3g, "
              "%d start(s)", ns, p->rtol[0], p->rtol[nr - 1], p->ref_rtol, p->nstarts);
     hw_plot_figure_init(&f, title, 2, 2);
+    int legend = 0; /* on the first panel that has curves */
     for (int k = 0; k < 4; k++) {
-        c[k].legend = k == 0 ? HW_PLOT_LEGEND_INSIDE : HW_PLOT_LEGEND_NONE;
+        c[k].legend = !legend && c[k].nseries > 0 ? HW_PLOT_LEGEND_INSIDE : HW_PLOT_LEGEND_NONE;
+        legend |= c[k].nseries > 0;
         f.panel[k] = c[k].nseries > 0 ? &c[k] : NULL;
+    }
+    if (!legend) {
+        free(buf);
+        return hw_errorf(err, n, HW_ERR_NONFINITE, "precision.svg: no run has both a finite error and work");
     }
     int st = hw_plot_figure_fwrite(out, &f, err, n);
     free(buf);
