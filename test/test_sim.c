@@ -692,6 +692,62 @@ static void test_config_options_honoured(void **state)
     free(s);
 }
 
+/* Jacobian and Newton-matrix reuse (jac_keep, jac_every, setup_every) change only the Newton
+ * matrix: eight bounces of the ball stay within 1e-8 s of the closed form, and the counters show the
+ * settings were applied (fewer Jacobians with jac_keep and with a long jac_every, a set-up at every
+ * step with setup_every = 1); out-of-range values are refused. */
+static void run_bounces(const hw_sim_config *c, hw_sim_stats *st, double *worst)
+{
+    hwt_ball b = {.e = 0.8, .gsign = 1.0, .dir = -1, .stop_at = 0};
+    hw_sim *sim = make(c, hwt_ball_rhs, &b, 2);
+    assert_true(hw_sim_add_events(sim, 1, &b.dir, hwt_ball_roots, hwt_ball_bounce, &b) >= 0);
+    double y0[2] = {1.0, 0.0}, t1 = sqrt(2.0 / HWT_G), v1 = HWT_G * t1, tk = t1, T = t1;
+    for (int k = 1; k < 8; k++)
+        T += 2.0 * pow(b.e, k) * v1 / HWT_G;
+    assert_int_equal(hw_sim_start(sim, 0.0, y0), 0);
+    assert_int_equal(hw_sim_run(sim, T + 0.5 * pow(b.e, 8) * v1 / HWT_G), HW_SIM_REACHED_END);
+    assert_int_equal(b.n, 8);
+    *worst = 0.0;
+    for (int k = 0; k < 8; k++) {
+        *worst = fmax(*worst, fabs(b.t[k] - tk));
+        tk += 2.0 * pow(b.e, k + 1) * v1 / HWT_G;
+    }
+    hw_sim_get_stats(sim, st);
+    hw_sim_destroy(&sim);
+}
+
+static void test_jacobian_reuse(void **state)
+{
+    (void)state;
+    hw_sim_config c = hwt_sim_tight(1e-10);
+    hw_sim_stats s0, sk, sj, ss;
+    double w0, wk, wj, ws;
+    run_bounces(&c, &s0, &w0);
+    c.jac_keep = 1;
+    run_bounces(&c, &sk, &wk);
+    c.jac_keep = 0;
+    c.jac_every = 100000;
+    run_bounces(&c, &sj, &wj);
+    c.jac_every = 0;
+    c.setup_every = 1;
+    run_bounces(&c, &ss, &ws);
+    print_message("reuse: jacobians %ld (keep %ld, every 1e5 %ld); set-ups %ld of %ld steps with setup_every 1\n",
+                  s0.jac_evals, sk.jac_evals, sj.jac_evals, ss.lin_setups, ss.steps);
+    assert_true(w0 < 1e-8 && wk < 1e-8 && wj < 1e-8 && ws < 1e-8);
+    assert_true(s0.reinits == 8 && sk.reinits == 8);
+    assert_true(sk.jac_evals < s0.jac_evals);
+    assert_true(sj.jac_evals <= s0.jac_evals);
+    assert_true(ss.lin_setups >= ss.steps);
+    char err[256];
+    hw_sim_config b = hw_sim_default_config();
+    b.jac_every = -1;
+    assert_null(hw_sim_create(&b, hwt_ball_rhs, NULL, err, sizeof err));
+    assert_non_null(strstr(err, "jac_every"));
+    b = hw_sim_default_config();
+    b.jac_keep = 2;
+    assert_null(hw_sim_create(&b, hwt_ball_rhs, NULL, err, sizeof err));
+}
+
 /* hw_all_finite tests the exponent bits without an early exit (so that it vectorises): it must
  * agree with an isfinite() scan for every special value at every position and length, including
  * the lengths around the vector widths (tails). */
@@ -732,6 +788,7 @@ int main(void)
         cmocka_unit_test(test_bad_inputs),
         cmocka_unit_test(test_profile_and_restart),
         cmocka_unit_test(test_config_options_honoured),
+        cmocka_unit_test(test_jacobian_reuse),
         cmocka_unit_test(test_all_finite_bits),
     };
     return cmocka_run_group_tests_name("sim", tests, NULL, NULL);
