@@ -97,8 +97,8 @@ typedef struct cli_log {
     const hw_nsga2 *run;
 } cli_log;
 
-/* --workers auto: a worker's round trip per evaluation (socket write, read, wake-up), s; bench_nsga2
- * part 2 measures it (25-35 us on the development machine). */
+/* --workers auto: a worker's round trip per evaluation (socket write, read, wake-up), s: above what
+ * bench_nsga2 part 2 measures, so that the choice errs towards staying in the process. */
 #define AUTO_ROUNDTRIP_S 50e-6
 
 static double mono_s(void)
