@@ -139,6 +139,16 @@ static int auto_workers(hw_nsga2_cli_eval *ce, double *cost)
     return W > 1 && (c + AUTO_ROUNDTRIP_S) / W <= 0.8 * c ? W : 0;
 }
 
+/* sep (if not '\0') then v as "%.17g" (hw_fmt_g17: the same bytes, without printf's cost). */
+static void put17(FILE *fp, char sep, double v)
+{
+    char b[HW_FMT_G17_MAX];
+    int n = hw_fmt_g17(b, v);
+    if (sep)
+        fputc(sep, fp);
+    fwrite(b, 1, (size_t)n, fp);
+}
+
 /* IGD of the feasible first front of pop against ref (NAN without a reference front). */
 static double front_igd(const hw_nsga2_pop *pop, const double *ref, int nref)
 {
@@ -166,12 +176,14 @@ static int on_gen(void *ctx, const hw_nsga2_progress *p)
     cli_log *l = ctx;
     fprintf(l->fp, "%d,%ld,%ld,%d,%d", p->generation, p->evals, p->failures, p->nfeasible, p->nfront);
     for (int k = 0; k < l->m; k++)
-        fprintf(l->fp, ",%.17g", p->best[k]);
+        put17(l->fp, ',', p->best[k]);
     /* the same generations as the library's hypervolume (hw_nsga2_config.hv_every) */
     int due = p->generation % l->every == 0 || hw_nsga2_done(l->run);
     if (due) {
         double igd = front_igd(p->pop, l->ref_front, l->nref);
-        fprintf(l->fp, ",%.17g,%.17g\n", p->hv, igd);
+        put17(l->fp, ',', p->hv);
+        put17(l->fp, ',', igd);
+        fputc('\n', l->fp);
         l->hv = p->hv, l->igd = igd;
     } else {
         fputs(",,\n", l->fp); /* not computed at this generation: empty fields */
@@ -278,12 +290,12 @@ static int write_outputs(const char *dir, const hw_nsga2_bench *b, const hw_nsga
     double *ff = malloc(sizeof *ff * (size_t)(k > 0 ? k : 1) * (size_t)m);
     for (int i = 0; i < k; i++) {
         for (int j = 0; j < m; j++) {
-            fprintf(fp, "%s%.17g", j ? "," : "", p->f[(size_t)idx[i] * m + j]);
+            put17(fp, j ? ',' : '\0', p->f[(size_t)idx[i] * m + j]);
             if (ff)
                 ff[(size_t)i * m + j] = p->f[(size_t)idx[i] * m + j];
         }
         for (int j = 0; j < nv; j++)
-            fprintf(fp, ",%.17g", p->x[(size_t)idx[i] * nv + j]);
+            put17(fp, ',', p->x[(size_t)idx[i] * nv + j]);
         fputc('\n', fp);
     }
     int bad = fclose(fp) != 0;
@@ -295,13 +307,20 @@ static int write_outputs(const char *dir, const hw_nsga2_bench *b, const hw_nsga
             fprintf(fp, "f%d,", j + 1);
         fprintf(fp, "cv,rank,crowding,status\n");
         for (int i = 0; i < p->n; i++) {
-            for (int j = 0; j < nv; j++)
-                fprintf(fp, "%.17g,", p->x[(size_t)i * nv + j]);
-            for (int j = 0; j < m; j++)
-                fprintf(fp, "%.17g,", p->f[(size_t)i * m + j]);
+            for (int j = 0; j < nv; j++) {
+                put17(fp, '\0', p->x[(size_t)i * nv + j]);
+                fputc(',', fp);
+            }
+            for (int j = 0; j < m; j++) {
+                put17(fp, '\0', p->f[(size_t)i * m + j]);
+                fputc(',', fp);
+            }
             char why[128];
             hw_nsga2_eval_describe(p->status[i], why, sizeof why);
-            fprintf(fp, "%.17g,%d,%.17g,%s\n", p->cv[i], p->rank[i], p->crowd[i], why);
+            put17(fp, '\0', p->cv[i]);
+            fprintf(fp, ",%d", p->rank[i]);
+            put17(fp, ',', p->crowd[i]);
+            fprintf(fp, ",%s\n", why);
         }
         bad |= fclose(fp) != 0;
     } else

@@ -78,4 +78,10 @@ void hw_text_sanitize(char *s);
 /* 1 if every x[0..n) is finite. */
 int hw_all_finite(const double *x, int n);
 
+/* printf's "%.17g" of v (the exact round trip of a double), byte for byte, into buf[HW_FMT_G17_MAX];
+ * returns the length.  The magnitudes 1e-11 <= |v| < 1e17 take an exact integer path several times
+ * quicker than printf (core/numfmt.c), the others printf itself. */
+#define HW_FMT_G17_MAX 32
+int hw_fmt_g17(char *buf, double v);
+
 #endif

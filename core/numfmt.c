@@ -1,0 +1,133 @@
+/* hillwalk — hw_fmt_g17: printf's "%.17g" of a double, byte for byte, without printf's
+ * multiple-precision path for the common magnitudes (core/hw.h).
+ *
+ * |v| = m·2^e exactly (m < 2^53).  Seventeen significant digits are D = round(|v|·10^k) with
+ * k = 16 − X and X the decimal exponent (10^16 <= D < 10^17).  For 0 <= k <= 27, |v|·10^k =
+ * m·5^k·2^(k+e), and m·5^k < 2^53·2^63 fits 128 bits: D is its integer part after the shift by
+ * k + e and the bits shifted out decide the rounding exactly — up above a half, down below, to the
+ * even D at a half (round-to-nearest on the exact value, as printf in the default rounding mode).
+ * X starts from log10 and is corrected until the unrounded digits have 17 places (10^X <= |v| <
+ * 10^(X+1)); a rounding that carries to 10^17 moves X up by one (printf's exponent is that of the
+ * rounded value).  Then %g's layout: fixed notation for −4 <= X < 17, else d.ddd…e±XX, trailing
+ * zeros and a bare point removed.  Everything else (0, non-finite, |v| < 1e-11 or >= 1e17, and a
+ * compiler without 128-bit integers) goes to snprintf. */
+#include "core/hw.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#if defined(__SIZEOF_INT128__)
+__extension__ typedef unsigned __int128 hw_u128;
+
+static const uint64_t pow5[28] = {
+    1ull, 5ull, 25ull, 125ull, 625ull, 3125ull, 15625ull, 78125ull, 390625ull, 1953125ull, 9765625ull,
+    48828125ull, 244140625ull, 1220703125ull, 6103515625ull, 30517578125ull, 152587890625ull,
+    762939453125ull, 3814697265625ull, 19073486328125ull, 95367431640625ull, 476837158203125ull,
+    2384185791015625ull, 11920928955078125ull, 59604644775390625ull, 298023223876953125ull,
+    1490116119384765625ull, 7450580596923828125ull};
+
+/* F = floor(m·5^k·2^sh) and D = F rounded to nearest (ties to even) exactly; 0 if F does not fit
+ * the method. */
+static int digits17(uint64_t m, int k, int sh, uint64_t *F, uint64_t *D)
+{
+    hw_u128 p = (hw_u128)m * pow5[k];
+    if (sh >= 0) {
+        if (sh >= 64 || (p >> (64 - sh)) != 0)
+            return 0;
+        *F = *D = (uint64_t)(p << sh);
+        return 1;
+    }
+    int s = -sh;
+    if (s >= 127)
+        return 0;
+    hw_u128 q = p >> s, rem = p & ((((hw_u128)1) << s) - 1), half = ((hw_u128)1) << (s - 1);
+    if ((q >> 64) != 0)
+        return 0;
+    *F = (uint64_t)q;
+    if (rem > half || (rem == half && (q & 1)))
+        q++;
+    *D = (uint64_t)q;
+    return 1;
+}
+#endif
+
+int hw_fmt_g17(char *buf, double v)
+{
+#if defined(__SIZEOF_INT128__)
+    const double a = fabs(v);
+    if (isfinite(v) && a >= 1e-11 && a < 1e17) {
+        int ex;
+        const double fr = frexp(a, &ex);
+        const uint64_t m = (uint64_t)ldexp(fr, 53); /* exact: fr has 53 bits */
+        const int e = ex - 53;
+        int X = (int)floor(log10(a));
+        for (int tries = 0; tries < 3; tries++) {
+            int k = 16 - X;
+            if (k < 0 || k > 27)
+                break;
+            uint64_t F, D;
+            if (!digits17(m, k, k + e, &F, &D))
+                break;
+            /* X is right when the unrounded digits F have 17 places: 10^X <= |v| < 10^(X+1) */
+            if (F >= 100000000000000000ull) {
+                X++;
+                continue;
+            }
+            if (F < 10000000000000000ull) {
+                X--;
+                continue;
+            }
+            if (D == 100000000000000000ull) { /* rounding carried: 1.0000000000000000e(X+1) */
+                D = 10000000000000000ull;
+                X++;
+            }
+            char d[17];
+            for (int i = 16; i >= 0; i--, D /= 10)
+                d[i] = (char)('0' + D % 10);
+            int nd = 17; /* significant digits left once trailing zeros go */
+            while (nd > 1 && d[nd - 1] == '0')
+                nd--;
+            char *o = buf;
+            if (v < 0)
+                *o++ = '-';
+            if (X >= -4 && X < 17) {
+                if (X >= 0) {
+                    memcpy(o, d, (size_t)X + 1);
+                    o += X + 1;
+                    if (nd > X + 1) {
+                        *o++ = '.';
+                        memcpy(o, d + X + 1, (size_t)(nd - X - 1));
+                        o += nd - X - 1;
+                    }
+                } else {
+                    *o++ = '0';
+                    *o++ = '.';
+                    for (int i = 0; i < -X - 1; i++)
+                        *o++ = '0';
+                    memcpy(o, d, (size_t)nd);
+                    o += nd;
+                }
+            } else {
+                *o++ = d[0];
+                if (nd > 1) {
+                    *o++ = '.';
+                    memcpy(o, d + 1, (size_t)nd - 1);
+                    o += nd - 1;
+                }
+                int ax = X < 0 ? -X : X;
+                *o++ = 'e';
+                *o++ = X < 0 ? '-' : '+';
+                if (ax >= 100)
+                    *o++ = (char)('0' + ax / 100);
+                *o++ = (char)('0' + ax / 10 % 10);
+                *o++ = (char)('0' + ax % 10);
+            }
+            *o = '\0';
+            return (int)(o - buf);
+        }
+    }
+#endif
+    return snprintf(buf, HW_FMT_G17_MAX, "%.17g", v);
+}
