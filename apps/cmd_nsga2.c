@@ -198,7 +198,9 @@ static int on_gen(void *ctx, const hw_nsga2_progress *p)
                            budget, p->failures, p->nfeasible, p->nfront, l->hv, igd);
     char err[256];
     int walkers = l->farm ? hw_farm_slots(l->farm) : l->walkers;
-    if (l->live && hw_progress_publish(l->live, p, walkers, 1.0, err, sizeof err) != 0) {
+    hw_nsga2_progress pub = *p;
+    pub.hv = l->hv; /* the latest computed (--indicators-every), not NaN between */
+    if (l->live && hw_progress_publish(l->live, &pub, walkers, 1.0, err, sizeof err) != 0) {
         hw_cli_progress_clear(&l->pr);
         fprintf(stderr, "hillwalk nsga2: --live: %s\n", err);
     }
