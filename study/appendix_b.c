@@ -89,7 +89,9 @@ int hw_appendix_b_cost(const hw_appendix_b_config *c, int input, double k_ratio,
         if (v < r->v_ce_min) r->v_ce_min = v;
         if (v > r->v_ce_max) r->v_ce_max = v;
     }
+    r->energy = sum;
     r->cost = sum / (p->Fmax * p->v_max);
+    r->feasible = r->a_max <= 1.0;
     return HW_OK;
 }
 
@@ -189,4 +191,118 @@ void hw_appendix_b_sweep_deinit(hw_appendix_b_sweep *s)
         free(s->a_max[in]);
         s->cost[in] = s->a_max[in] = NULL;
     }
+}
+
+/* ---- a sampled trajectory ---------------------------------------------------------------------- */
+
+int hw_appendix_b_traj_cost(const hw_appendix_b_config *c, const hw_appendix_b_traj *tr, double k,
+                            hw_appendix_b_result *r)
+{
+    HW_ASSERT(c != NULL && tr != NULL && r != NULL);
+    if (tr->n < 3 || !(tr->T > 0) || !(k > 0) || !isfinite(k))
+        return HW_ERR_INVALID;
+    for (int i = 0; i < tr->n; i++)
+        if (!isfinite(tr->x[i]) || !isfinite(tr->F[i]) || tr->F[i] < 0)
+            return HW_ERR_INVALID;
+    hw_hill_params pf = c->p;
+    if (hw_hill_finalize(&pf, NULL, 0))
+        return HW_ERR_INVALID;
+    const hw_hill_params *p = &pf;
+    const int n = tr->n;
+    const double h = tr->T / n;
+    double sum = 0.0;
+    r->a_max = 0.0;
+    r->feasible = 1;
+    r->l_ce_min = r->v_ce_min = HUGE_VAL;
+    r->l_ce_max = r->v_ce_max = -HUGE_VAL;
+    for (int i = 0; i < n; i++) {
+        const int ip = i + 1 < n ? i + 1 : 0, im = i > 0 ? i - 1 : n - 1;
+        const double F = tr->F[i];
+        const double l = p->l_opt + tr->x[i] - F / k;
+        const double v = (tr->x[ip] - tr->x[im] - (tr->F[ip] - tr->F[im]) / k) / (2.0 * h);
+        if (l < r->l_ce_min) r->l_ce_min = l;
+        if (l > r->l_ce_max) r->l_ce_max = l;
+        if (v < r->v_ce_min) r->v_ce_min = v;
+        if (v > r->v_ce_max) r->v_ce_max = v;
+        if (!(F > 0))
+            continue; /* no force: a = 0, no cost, whatever the CE does */
+        const double fl = hw_hill_fl(p, l), fv = v > -p->v_max ? hw_hill_fv(p, v) : 0.0;
+        if (!(fv > 0) || !(fl > 0)) {
+            r->feasible = 0;
+            r->a_max = HUGE_VAL;
+            continue;
+        }
+        double a = (F / fv - hw_hill_pe_force(p, l)) / (p->Fmax * fl);
+        if (a < 0)
+            a = 0.0;
+        if (a > r->a_max)
+            r->a_max = a;
+        if (a > 1.0) {
+            r->feasible = 0;
+            a = 1.0;
+        }
+        hw_metab_in in = {a, a, l, v / p->v_max, a * p->Fmax * fl * fv, fl};
+        sum += hw_metab_rate(c->metab, p, &in) * h;
+    }
+    r->energy = sum;
+    r->cost = sum / (p->Fmax * p->v_max);
+    return HW_OK;
+}
+
+/* The cost at k, +inf where infeasible; the first failing status in *st. */
+static double traj_at(const hw_appendix_b_config *c, const hw_appendix_b_traj *tr, double k,
+                      hw_appendix_b_result *r, int *st)
+{
+    int s = hw_appendix_b_traj_cost(c, tr, k, r);
+    if (s && !*st)
+        *st = s;
+    return s || !r->feasible ? HUGE_VAL : r->energy;
+}
+
+int hw_appendix_b_traj_best(const hw_appendix_b_config *c, const hw_appendix_b_traj *tr, double lo,
+                            double hi, int n, double *k_best, hw_appendix_b_result *r)
+{
+    if (n < 3 || !(lo > 0) || !(hi > lo))
+        return HW_ERR_INVALID;
+    int st = 0, best = -1;
+    double fbest = HUGE_VAL;
+    hw_appendix_b_result tmp;
+    const double dk = (hi - lo) / (n - 1);
+    for (int i = 0; i < n && !st; i++) {
+        const double f = traj_at(c, tr, lo + i * dk, &tmp, &st);
+        if (f < fbest)
+            fbest = f, best = i;
+    }
+    if (st)
+        return st;
+    if (best < 0)
+        return HW_ERR_NOTFOUND;
+    const double gr = 0.5 * (sqrt(5.0) - 1.0);
+    double a = lo + (best > 0 ? best - 1 : 0) * dk, b = lo + (best < n - 1 ? best + 1 : n - 1) * dk;
+    double x1 = b - gr * (b - a), x2 = a + gr * (b - a);
+    double f1 = traj_at(c, tr, x1, &tmp, &st), f2 = traj_at(c, tr, x2, &tmp, &st);
+    while (b - a > (hi - lo) * 1e-7 && !st) {
+        if (f1 < f2) {
+            b = x2, x2 = x1, f2 = f1;
+            x1 = b - gr * (b - a);
+            f1 = traj_at(c, tr, x1, &tmp, &st);
+        } else {
+            a = x1, x1 = x2, f1 = f2;
+            x2 = a + gr * (b - a);
+            f2 = traj_at(c, tr, x2, &tmp, &st);
+        }
+    }
+    if (st)
+        return st;
+    /* the refined point, unless it is worse than the grid's best (an infeasible pocket) */
+    const double km = 0.5 * (a + b);
+    const double fm = traj_at(c, tr, km, r, &st);
+    if (st)
+        return st;
+    if (fm <= fbest) {
+        *k_best = km;
+        return 0;
+    }
+    *k_best = lo + best * dk;
+    return hw_appendix_b_traj_cost(c, tr, *k_best, r);
 }

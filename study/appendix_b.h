@@ -21,6 +21,8 @@ typedef struct hw_appendix_b_config {
 
 typedef struct hw_appendix_b_result {
     double cost;                 /* ∫ Ė dt / (Fmax·v_max), s */
+    double energy;               /* ∫ Ė dt, J */
+    int feasible;                /* 1: a ≤ 1 and v_CE > −v_max wherever the force is positive */
     double a_max;                /* largest required activation (> 1 means the task is infeasible) */
     double l_ce_min, l_ce_max;   /* m */
     double v_ce_min, v_ce_max;   /* m/s */
@@ -67,5 +69,33 @@ typedef struct hw_appendix_b_sweep {
 int hw_appendix_b_sweep_run(hw_appendix_b_sweep *s, const hw_appendix_b_config *c, double lo,
                             double hi, int n);
 void hw_appendix_b_sweep_deinit(hw_appendix_b_sweep *s);
+
+/* ---- a sampled trajectory (thesis §3.4, Table 3.10: each clutch re-modelled as a Hill CE) ----- */
+
+/* One period of an MTU's length change and force, sampled at the n uniform times t_i = i·T/n
+ * (periodic: sample n would be sample 0).  x: length change of the MTU, m (lengthening +), from the
+ * length at which the series element is slack with the CE at l_opt; F: MTU force, N (≥ 0).  A clutch
+ * is this with x = its stretch while engaged and F = k'·x (Eq. B.1 with k' the clutch's spring). */
+typedef struct hw_appendix_b_traj {
+    int n;              /* samples (≥ 3) */
+    double T;           /* period, s (> 0) */
+    const double *x;    /* (n) m */
+    const double *F;    /* (n) N */
+} hw_appendix_b_traj;
+
+/* The Appendix B procedure on a sampled trajectory with a linear SEE of stiffness k (N/m, > 0):
+ * l_CE = l_opt + x − F/k, v_CE = ẋ − Ḟ/k with ẋ, Ḟ by periodic central differences, a from Eq. 3.1
+ * as hw_appendix_b_cost (a = 0 where F = 0), the cost ∫ Ė dt by the periodic rectangle rule (the
+ * trapezoid rule of a periodic function).  Uses c->p and c->metab only.  An infeasible sample (a > 1,
+ * or F > 0 with the CE shortening at v_max or faster) leaves r->feasible 0 (its rate is taken at
+ * a = 1, or not at all beyond v_max).  0 or HW_ERR_INVALID (n < 3, T ≤ 0, k ≤ 0, F < 0, non-finite). */
+int hw_appendix_b_traj_cost(const hw_appendix_b_config *c, const hw_appendix_b_traj *tr, double k,
+                            hw_appendix_b_result *r);
+/* The feasible stiffness of least cost in [lo, hi] (N/m, 0 < lo < hi): n ≥ 3 evenly spaced grid
+ * points, the best feasible one refined by golden-section search between its neighbours to
+ * (hi − lo)·1e-7.  *k_best and *r (its result).  0, HW_ERR_NOTFOUND (no feasible grid point) or
+ * HW_ERR_INVALID. */
+int hw_appendix_b_traj_best(const hw_appendix_b_config *c, const hw_appendix_b_traj *tr, double lo,
+                            double hi, int n, double *k_best, hw_appendix_b_result *r);
 
 #endif

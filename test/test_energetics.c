@@ -129,6 +129,132 @@ static void test_two_minima_around_one(void **state)
     assert_true(worst > 0.03);
 }
 
+/* ---- the procedure on a sampled trajectory (Table 3.10) --------------------------------------- */
+
+#define NTR 4000
+
+/* The sampled procedure on the three Appendix B inputs (x and F = k'·x sampled, derivatives by
+ * differences) against the closed-form one (analytic ẋ): the cost at several k/k' to 1e-5 (the
+ * O(h²) of the differences and the two quadratures), and the stiffness of least cost above k' equal
+ * to the upper local minimum hw_appendix_b_minima finds, to 1e-4. */
+static void test_traj_matches_closed_form(void **state)
+{
+    (void)state;
+    hw_appendix_b_config c = hw_appendix_b_default();
+    c.nt = NTR;
+    static double x[NTR], F[NTR];
+    const double kp = c.force * c.p.Fmax / c.amp;
+    for (int in = 0; in < 3; in++) {
+        for (int i = 0; i < NTR; i++) {
+            double xd;
+            hw_appendix_b_input(&c, in, c.T * i / NTR, &x[i], &xd);
+            F[i] = kp * x[i];
+        }
+        hw_appendix_b_traj tr = {NTR, c.T, x, F};
+        const double ks[] = {0.9, 1.0, 1.02, 1.2};
+        for (int j = 0; j < 4; j++) {
+            hw_appendix_b_result a, b;
+            assert_int_equal(hw_appendix_b_cost(&c, in, ks[j], &a), 0);
+            assert_int_equal(hw_appendix_b_traj_cost(&c, &tr, ks[j] * kp, &b), 0);
+            assert_true(b.feasible);
+            assert_true(fabs(b.cost - a.cost) < 1e-5 * a.cost);
+            assert_true(fabs(b.energy - a.cost * c.p.Fmax * c.p.v_max) < 1e-5 * b.energy);
+        }
+        double km[4], cm[4], kb;
+        hw_appendix_b_config c2 = c;
+        c2.nt = 2000;
+        int nm = hw_appendix_b_minima(&c2, in, 0.7, 1.3, 61, km, cm, 4);
+        assert_int_equal(nm, 2);
+        hw_appendix_b_result rb;
+        assert_int_equal(hw_appendix_b_traj_best(&c, &tr, kp, 1.3 * kp, 31, &kb, &rb), 0);
+        assert_true(fabs(kb / kp - km[1]) < 1e-4);
+        hw_appendix_b_result r1;
+        assert_int_equal(hw_appendix_b_traj_cost(&c, &tr, kp, &r1), 0);
+        assert_true(rb.energy < r1.energy);
+    }
+}
+
+/* F = F0 sin²(πt/T), x = F/k': at k = k' the CE is isometric at l_opt, a = F/Fmax and the Minetti
+ * cost is P(0)·v_max·∫F dt = 0.054·v_max·F0·T/2 exactly (the rectangle rule is exact for sin² on a
+ * periodic grid).  With F above Fmax the trajectory is infeasible, and bad input is refused. */
+static void test_traj_isometric_closed_form(void **state)
+{
+    (void)state;
+    hw_appendix_b_config c = hw_appendix_b_default();
+    enum { N = 500 };
+    double x[N], F[N];
+    const double F0 = 300.0, kp = 2.0e4, T = 0.8;
+    for (int i = 0; i < N; i++) {
+        const double s = sin(HW_PI * i / N);
+        F[i] = F0 * s * s;
+        x[i] = F[i] / kp;
+    }
+    hw_appendix_b_traj tr = {N, T, x, F};
+    hw_appendix_b_result r;
+    assert_int_equal(hw_appendix_b_traj_cost(&c, &tr, kp, &r), 0);
+    assert_true(r.feasible);
+    assert_true(fabs(r.energy - 0.054 * c.p.v_max * F0 * T / 2) < 1e-12 * r.energy);
+    assert_true(fabs(r.l_ce_min - c.p.l_opt) < 1e-15 && fabs(r.l_ce_max - c.p.l_opt) < 1e-15);
+    assert_true(fabs(r.v_ce_min) < 1e-12 && fabs(r.v_ce_max) < 1e-12);
+    assert_true(fabs(r.a_max - F0 / c.p.Fmax) < 1e-12);
+    /* 4 Fmax: a > 1 everywhere near the peak, at every stiffness */
+    for (int i = 0; i < N; i++)
+        F[i] *= 4 * c.p.Fmax / F0, x[i] = F[i] / kp;
+    assert_int_equal(hw_appendix_b_traj_cost(&c, &tr, kp, &r), 0);
+    assert_false(r.feasible);
+    assert_true(r.a_max > 3.9);
+    double kb;
+    assert_int_equal(hw_appendix_b_traj_best(&c, &tr, kp, 2 * kp, 11, &kb, &r), HW_ERR_NOTFOUND);
+    assert_int_equal(hw_appendix_b_traj_cost(&c, &tr, 0.0, &r), HW_ERR_INVALID);
+    F[3] = -1.0;
+    assert_int_equal(hw_appendix_b_traj_cost(&c, &tr, kp, &r), HW_ERR_INVALID);
+    tr.n = 2;
+    assert_int_equal(hw_appendix_b_traj_cost(&c, &tr, kp, &r), HW_ERR_INVALID);
+}
+
+/* Round trip: a CE trajectory l_CE(t) = l_opt + A sin(2πt/T) under the force F(t) = F1 + F0 sin²(πt/T)
+ * with a series spring k0 gives the MTU length change x = l_CE − l_opt + F/k0.  The procedure at k0
+ * recovers l_CE (its extremes l_opt ± A), v_CE (extremes ±2πA/T, to the O(h²) of the differences)
+ * and the cost summed from the analytic CE state; at another k the CE it infers is shifted by
+ * F·(1/k0 − 1/k), which the extremes of l_CE show. */
+static void test_traj_round_trip(void **state)
+{
+    (void)state;
+    hw_appendix_b_config c = hw_appendix_b_default();
+    enum { N = 2000 };
+    static double x[N], F[N];
+    const double A = 0.01, F0 = 40.0, F1 = 10.0, k0 = 5.0e3, T = 1.1, w2 = 2 * HW_PI / T;
+    hw_hill_params p = c.p;
+    assert_int_equal(hw_hill_finalize(&p, NULL, 0), 0);
+    double e_true = 0;
+    for (int i = 0; i < N; i++) {
+        const double t = T * i / N, s = sin(HW_PI * t / T);
+        F[i] = F1 + F0 * s * s;
+        const double l = p.l_opt + A * sin(w2 * t), v = A * w2 * cos(w2 * t);
+        x[i] = l - p.l_opt + F[i] / k0;
+        const double fl = hw_hill_fl(&p, l), fv = hw_hill_fv(&p, v), a = F[i] / (p.Fmax * fl * fv);
+        hw_metab_in in = {a, a, l, v / p.v_max, F[i], fl};
+        e_true += hw_metab_rate(HW_METAB_MINETTI, &p, &in) * T / N;
+    }
+    hw_appendix_b_traj tr = {N, T, x, F};
+    hw_appendix_b_result r;
+    assert_int_equal(hw_appendix_b_traj_cost(&c, &tr, k0, &r), 0);
+    assert_true(r.feasible);
+    assert_true(fabs(r.l_ce_max - (p.l_opt + A)) < 1e-7 && fabs(r.l_ce_min - (p.l_opt - A)) < 1e-7);
+    const double vp = A * w2, dv = vp * (w2 * T / N) * (w2 * T / N); /* O(h²) bound */
+    assert_true(fabs(r.v_ce_max - vp) < dv && fabs(r.v_ce_min + vp) < dv);
+    assert_true(fabs(r.energy - e_true) < 1e-4 * e_true);
+    /* a stiffer spring: the CE is longer by F·(1/k0 − 1/k) */
+    const double k = 2 * k0;
+    assert_int_equal(hw_appendix_b_traj_cost(&c, &tr, k, &r), 0);
+    double lmax = -HUGE_VAL;
+    for (int i = 0; i < N; i++) {
+        const double l = p.l_opt + A * sin(w2 * T * i / N) + F[i] * (1 / k0 - 1 / k);
+        lmax = l > lmax ? l : lmax;
+    }
+    assert_true(fabs(r.l_ce_max - lmax) < 1e-12);
+}
+
 /* ---- the command ---------------------------------------------------------------------------- */
 
 static void test_cli(void **state)
@@ -177,6 +303,9 @@ int main(void)
         cmocka_unit_test(test_ce_kinematics),
         cmocka_unit_test(test_time_reversal_symmetry),
         cmocka_unit_test(test_two_minima_around_one),
+        cmocka_unit_test(test_traj_matches_closed_form),
+        cmocka_unit_test(test_traj_isometric_closed_form),
+        cmocka_unit_test(test_traj_round_trip),
         cmocka_unit_test(test_cli),
     };
     return cmocka_run_group_tests_name("energetics", tests, NULL, NULL);
