@@ -457,6 +457,7 @@ int hw_ch3_write(const char *dir, const hw_ch3_input *in, char *err, size_t n)
         goto fail;
     double t36[7] = {NAN, NAN, NAN, NAN, NAN, NAN, NAN};
     if ((st = hw_ch3_units(dir, in, cmp, t36, err, n)) != 0 ||
+        (st = hw_ch3_table10(dir, in, cmp, err, n)) != 0 ||
         (st = measures_write(dir, g, t36, err, n)) != 0)
         goto fail;
     fprintf(cmp, "Figures: fig3_7_angles.svg, fig3_8_states.svg, fig3_9_torques.svg, fig3_10_grf.svg, "

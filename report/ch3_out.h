@@ -1,6 +1,7 @@
 /* hillwalk — the thesis's Chapter 3 outputs of a walker run folder (Endo 2012, §3.2): Tables 3.2
  * (speed, step length, stride time), 3.3 (R of joint angles), 3.4 (R of joint torques), 3.5
- * (metabolic and mechanical COT), 3.7 (per-unit energetics of the left leg) as CSV and markdown,
+ * (metabolic and mechanical COT), 3.6 (energy transfer and recovery), 3.7 (per-unit energetics of
+ * the left leg), 3.10 (each clutch re-modelled as a Hill CE + series spring) as CSV and markdown,
  * comparison.md beside the thesis's participant-1 values, and Figs 3-7 (angles), 3-8 (state
  * timeline with the seven events), 3-9 (torques), 3-10 (stance GRF); for a study folder Fig. 3-5
  * (every walker of archive.csv on the R–COT plane).  Written for any walker model: a measure the
@@ -22,7 +23,8 @@ typedef struct hw_ch3_input {
     const char *thesis_dir;     /* folder of the thesis tables (data/endo2012): table3_*.csv */
 } hw_ch3_input;
 
-/* table3_2.csv/.md, table3_3, table3_4, table3_5, table3_7, comparison.md, fig3_7_angles.svg,
+/* table3_2.csv/.md, table3_3, table3_4, table3_5, table3_6, table3_7, table3_10, comparison.md,
+ * ch3_cycles.csv, ch3_measures.csv, fig3_7_angles.svg,
  * fig3_8_states.svg, fig3_9_torques.svg, fig3_10_grf.svg into the existing folder dir.  A run
  * without a complete stride gets its tables with "no complete stride" for the stride measures and
  * no gait-cycle figures.  Returns 0 or a negative status with the message in err. */

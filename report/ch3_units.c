@@ -41,8 +41,7 @@ typedef struct cyc {
     double t0[MAXS], t1[MAXS];
 } cyc;
 
-/* value at time t of a series x[nrec] on the record's times */
-static double at_time(const hw_walker *w, const double *x, double t)
+double hw_ch3_at_time(const hw_walker *w, const double *x, double t)
 {
     int lo = 0, hi = w->nrec - 1;
     if (t <= w->rec[0].t)
@@ -65,7 +64,7 @@ static void cycle_mean(const cyc *c, const double *x, double *mean, double *sd)
     for (int p = 0; p < NP; p++) {
         double s = 0, s2 = 0, v[MAXS];
         for (int k = 0; k < c->ns; k++) {
-            v[k] = at_time(c->w, x, c->t0[k] + p / 100.0 * (c->t1[k] - c->t0[k]));
+            v[k] = hw_ch3_at_time(c->w, x, c->t0[k] + p / 100.0 * (c->t1[k] - c->t0[k]));
             s += v[k];
         }
         mean[p] = c->ns ? s / c->ns : (double)NAN;
@@ -78,12 +77,12 @@ static void cycle_mean(const cyc *c, const double *x, double *mean, double *sd)
 /* Integral of x over [a, b] (trapezoid on the record's samples, the ends interpolated). */
 static double integral(const hw_walker *w, const double *x, double a, double b)
 {
-    double s = 0, tp = a, xp = at_time(w, x, a);
+    double s = 0, tp = a, xp = hw_ch3_at_time(w, x, a);
     for (int i = 0; i < w->nrec; i++) {
         const double t = w->rec[i].t;
         if (t <= a)
             continue;
-        const double tt = t < b ? t : b, xt = t < b ? x[i] : at_time(w, x, b);
+        const double tt = t < b ? t : b, xt = t < b ? x[i] : hw_ch3_at_time(w, x, b);
         s += 0.5 * (xp + xt) * (tt - tp);
         tp = tt, xp = xt;
         if (t >= b)
@@ -95,12 +94,12 @@ static double integral(const hw_walker *w, const double *x, double a, double b)
 /* The sum of the decreases of x over (a, b]. */
 static double decreases(const hw_walker *w, const double *x, double a, double b)
 {
-    double s = 0, xp = at_time(w, x, a);
+    double s = 0, xp = hw_ch3_at_time(w, x, a);
     for (int i = 0; i < w->nrec; i++) {
         const double t = w->rec[i].t;
         if (t <= a)
             continue;
-        const double xt = t < b ? x[i] : at_time(w, x, b);
+        const double xt = t < b ? x[i] : hw_ch3_at_time(w, x, b);
         if (xt < xp)
             s += xp - xt;
         xp = xt;
@@ -436,7 +435,7 @@ int hw_ch3_units(const char *dir, const hw_ch3_input *in, FILE *cmp, double t36[
         if (t->kind[u] == 1 && strcmp(base, "AKP") == 0) {
             double dE = 0;
             for (int s = 0; s < c.ns; s++)
-                dE += (at_time(w, tmp, c.t1[s]) - at_time(w, tmp, c.t0[s])) / c.ns;
+                dE += (hw_ch3_at_time(w, tmp, c.t1[s]) - hw_ch3_at_time(w, tmp, c.t0[s])) / c.ns;
             et_ak += 0.5 * ((-Wj[1] - dE) - Wj[1]);
             have_ak = 1;
         }

@@ -1,8 +1,10 @@
 /* The Chapter 3 unit outputs (model/walker_trace.c, report/ch3_units.c) against independent
  * computations: each clutch's and ligament's stored energy changes by minus the power it delivers,
  * integrated here from the trace; Table 3.6's %REC recomputed by Eq. 2.12 from the run's
- * ch3_cycles.csv; ActPos against the CE work integrated here from the trace; a run without a
- * stride says so instead of printing numbers. */
+ * ch3_cycles.csv; ActPos against the CE work integrated here from the trace; Table 3.10's isometric
+ * clutch cost against P(0)·v_max·∫F dt integrated here from the trace; a run without a stride or
+ * without a clutch says so instead of printing numbers. */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -14,7 +16,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "gait/gait.h"
 #include "model/walker.h"
+#include "report/ch3_internal.h"
 #include "test/util.h"
 
 static hw_walker_model M;
@@ -127,6 +131,12 @@ static void test_table3_6_from_csv(void **state)
     assert_true(pos > 0 && neg < 0);
     assert_true(fabs(net - (pos + neg)) < 1e-9);
     free(t6);
+    /* GH2010 has no clutch to re-model */
+    snprintf(path, sizeof path, "%s/table3_10.md", dir);
+    char *t10 = hwt_read_file(path, NULL);
+    assert_non_null(t10);
+    assert_non_null(strstr(t10, "Not computed: the model has no series-elastic clutch"));
+    free(t10);
     /* the figures of the unit trace */
     const char *figs[] = {"fig3_11_energy.svg", "fig3_12_unit_power.svg"};
     for (int i = 0; i < 2; i++) {
@@ -151,10 +161,125 @@ static void test_no_stride_says_so(void **state)
     assert_non_null(md);
     assert_non_null(strstr(md, "Not computed: no complete stride"));
     free(md);
+    snprintf(path, sizeof path, "%s/table3_10.md", dir);
+    md = hwt_read_file(path, NULL);
+    assert_non_null(md);
+    assert_non_null(strstr(md, "Not computed: no complete stride"));
+    free(md);
     snprintf(path, sizeof path, "%s/ch3_measures.csv", dir);
     char *ms = hwt_read_file(path, NULL);
     assert_non_null(strstr(ms, "\nrec_pct,nan"));
     free(ms);
+    hwt_rmtree(dir);
+}
+
+/* GH2010 with a weak knee-extensor clutch per leg (KE_l/KE_r, rotary, 2 N·m/rad, engaged on entering
+ * stance; stiffer ones make it fall) written to dir/m.yaml. */
+static void write_ke_walker(const char *dir)
+{
+    char path[700], abs1[4096], abs2[4096];
+    snprintf(path, sizeof path, "%s/ke.yaml", dir);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f, "secs:\n  - {name: KE_l, joint: knee_l, sign: 1, stiffness: 2}\n"
+               "  - {name: KE_r, joint: knee_r, sign: 1, stiffness: 2}\n");
+    fclose(f);
+    assert_non_null(realpath("data/models/skeleton7.yaml", abs1));
+    assert_non_null(realpath("data/models/gh2010_muscles.yaml", abs2));
+    char *src = hwt_read_file("data/models/gh2010.yaml", NULL);
+    assert_non_null(src);
+    const char *inc = "include: [skeleton7.yaml, gh2010_muscles.yaml]";
+    const char *tr = "      - {from: stance, to: swing, on: liftoff}\n";
+    char *a = strstr(src, inc), *b = strstr(src, tr);
+    assert_true(a && b && a < b);
+    snprintf(path, sizeof path, "%s/m.yaml", dir);
+    f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f, "%.*sinclude: [%s, %s, %s/ke.yaml]%.*s%s    entry:\n      - {state: stance, engage: KE_$leg}\n%s",
+            (int)(a - src), src, abs1, abs2, dir, (int)(b - a - strlen(inc)), a + strlen(inc), tr, b + strlen(tr));
+    fclose(f);
+    free(src);
+}
+
+/* Table 3.10 on that walker's 6 s (4 strides): at k = k' the CE is isometric at l_opt, so the clutch's
+ * cost is the Minetti P(0) = 0.054 times v_max ∫F dt over the mean cycle, with F = τ/r: here the
+ * mean over the strides of each one's mean force (trapezoid on the trace's raw samples) times the
+ * mean stride time, against the table's mean cycle resampled at 1000 phases (1e-3: it is 3e-4,
+ * shrinking ~1/N with N phases where the force jumps); the
+ * rotary stiffness k/r²; the optimum above k' and cheaper than it; the thesis's KE beside it. */
+static void test_table3_10(void **state)
+{
+    (void)state;
+    char dir[256], err[1024], path[700];
+    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "ch3t10"), 0);
+    write_ke_walker(dir);
+    snprintf(path, sizeof path, "%s/m.yaml", dir);
+    if (hw_walker_model_load(&M, path, NULL, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    M.duration = 6.0;
+    hw_walker w;
+    assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
+    w.trace_units = 1;
+    assert_int_equal(hw_walker_run(&w), 0);
+    assert_int_equal(w.outcome, HW_WALKER_COMPLETED);
+    static hw_gait_summary g;
+    assert_int_equal(hw_gait_summarise_ref(&w, NULL, &g, err, sizeof err), 0);
+    const hw_ch3_input ci = {&w, &g, NULL, NULL, "data/endo2012"};
+    if (hw_ch3_write(dir, &ci, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    /* independent: per-stride ∫F dt of KE_l on the raw samples */
+    double t0[10], t1[10];
+    const int ns = hw_ch3_strides(&w, &g, t0, t1, 10);
+    assert_true(ns >= 3);
+    const int sec = hw_sec_index(&M.secs, "KE_l");
+    int u = -1;
+    for (int k = 0; k < w.trace.nu; k++)
+        if (w.trace.kind[k] == 1 && w.trace.index[k] == sec)
+            u = k;
+    assert_true(sec >= 0 && u >= 0);
+    double intF = 0, D = 0, T = 0;
+    for (int k = 0; k < ns; k++) {
+        double s = 0;
+        for (int i = 1; i < w.nrec; i++) { /* the intervals clipped to the stride, F linear on each */
+            const double ta = w.rec[i - 1].t, tb = w.rec[i].t;
+            const double fa = hw_walker_trace_row(&w.trace, i - 1, u)[5], fb = hw_walker_trace_row(&w.trace, i, u)[5];
+            const double a = fmax(ta, t0[k]), b = fmin(tb, t1[k]);
+            if (!(b > a) || !(tb > ta))
+                continue;
+            const double F_a = fa + (fb - fa) * (a - ta) / (tb - ta), F_b = fa + (fb - fa) * (b - ta) / (tb - ta);
+            s += 0.5 * (F_a + F_b) * (b - a);
+        }
+        intF += s / (t1[k] - t0[k]) / ns; /* the mean cycle: each stride on its own phase axis */
+        T += (t1[k] - t0[k]) / ns;
+        D += (hw_ch3_sample_at(&w, t1[k])->q[0] - hw_ch3_sample_at(&w, t0[k])->q[0]) / ns;
+    }
+    intF *= T;
+    const double r = 0.06, vmax = 12 * 0.08; /* table3_10_hill.csv KE: VAS, at GH2010's 1 m leg */
+    const double expect = 0.054 * vmax * (intF / r) / (M.mass * M.skel.gravity * D);
+    assert_true(intF > 0.1); /* the clutch did pull */
+    snprintf(path, sizeof path, "%s/table3_10.csv", dir);
+    char *csv = hwt_read_file(path, NULL);
+    assert_non_null(csv);
+    const char *row = strstr(csv, "\nknee_extensor,KE_l,left,");
+    assert_non_null(row);
+    row++;
+    const double kp = col(row, 8), k = col(row, 9), kr = col(row, 10), th_k = col(row, 11), iso = col(row, 12),
+                 opt = col(row, 13), amax = col(row, 16);
+    if (!(fabs(iso - expect) < 1e-3 * expect))
+        fail_msg("isometric clutch COT %.8g, from the trace %.8g", iso, expect);
+    assert_true(fabs(kp - 2.0 / (r * r)) < 1e-9 * kp);
+    assert_true(fabs(kr - k / kp) < 1e-9 && kr > 1.0 && kr < 3.0);
+    assert_true(opt < iso && opt > 0.5 * iso);
+    assert_true(amax > 0 && amax < 1);
+    assert_true(fabs(th_k - 1.17) < 1e-12);
+    free(csv);
+    snprintf(path, sizeof path, "%s/comparison.md", dir);
+    char *md = hwt_read_file(path, NULL);
+    assert_non_null(md);
+    assert_non_null(strstr(md, "## Table 3.10"));
+    assert_non_null(strstr(md, "| ankle_knee_posterior | – | – (no such unit)"));
+    free(md);
+    hw_walker_deinit(&w);
     hwt_rmtree(dir);
 }
 
@@ -164,6 +289,7 @@ int main(void)
         cmocka_unit_test(test_clutch_energy_balance),
         cmocka_unit_test(test_table3_6_from_csv),
         cmocka_unit_test(test_no_stride_says_so),
+        cmocka_unit_test(test_table3_10),
     };
     return cmocka_run_group_tests_name("ch3_units", tests, NULL, NULL);
 }
