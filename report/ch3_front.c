@@ -1,6 +1,7 @@
 /* hillwalk — thesis Fig. 3-14's three individuals of a study: Tables 3.7 (three columns), 3.8,
  * 3.9 and Figs 3-14, 3-15, 3-16 (report/ch3_out.h hw_ch3_front_write), read back from the three
- * run folders' CSVs so that each number is the one its own run folder shows. */
+ * run folders' CSVs so that each number is the one its own run folder shows; the tables also go
+ * into the optimum's comparison.md. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -77,6 +78,30 @@ static const char *const T37[] = {"ankle_plantar_flexor", "knee_extensor", "hip_
                                   "knee_hip_posterior", "knee_flexor", "knee_hip_anterior",
                                   "ankle_knee_posterior", "ankle_dorsiflexor"};
 
+/* individuals.md appended to the optimum's comparison.md (out/optimal/, written by its run just
+ * before), one heading level down, so that every Chapter 3 table is there beside the thesis's. */
+static int append_to_comparison(const char *out, char *err, size_t n)
+{
+    char path[4400];
+    snprintf(path, sizeof path, "%s/individuals.md", out);
+    FILE *in = fopen(path, "r");
+    snprintf(path, sizeof path, "%s/optimal/comparison.md", out);
+    FILE *cmp = in ? fopen(path, "a") : NULL;
+    if (!cmp) {
+        if (in)
+            fclose(in);
+        return hw_errorf(err, n, HW_ERR_IO, "cannot append the individuals' tables to %s", path);
+    }
+    char *line = NULL;
+    size_t cap = 0;
+    fputc('\n', cmp);
+    while (getline(&line, &cap, in) > 0)
+        fprintf(cmp, "%s%s", line[0] == '#' ? "#" : "", line);
+    free(line);
+    fclose(in);
+    return fclose(cmp) != 0 ? hw_errorf(err, n, HW_ERR_IO, "cannot write %s", path) : 0;
+}
+
 int hw_ch3_front_write(const char *out, const char *model, double mass, double leg,
                        const char *thesis_dir, char *err, size_t n)
 {
@@ -129,7 +154,10 @@ int hw_ch3_front_write(const char *out, const char *model, double mass, double l
             snprintf(path, sizeof path, "%s/%s/table3_7.csv", out, DIRS[i]);
             v[i] = have[i] ? t37_cell(path, T37[u]) : (double)NAN;
             fprintf(c7, isfinite(v[i]) ? ",%.10g" : ",nan", v[i]);
-            fprintf(md, isfinite(v[i]) ? " %.4f |" : " – |", v[i]);
+            if (isfinite(v[i]))
+                fprintf(md, " %.4f |", v[i]);
+            else
+                fprintf(md, have[i] ? " – (no such unit) |" : " – |");
         }
         for (int i = 0; i < NI; i++) {
             fprintf(c7, isfinite(th[i]) ? ",%.10g" : ",", th[i]);
@@ -162,7 +190,10 @@ int hw_ch3_front_write(const char *out, const char *model, double mass, double l
         for (int i = 0; i < NI; i++) {
             const double v = j < 3 ? (have[i] ? meas[i][3 + j] : (double)NAN) : j == 3 ? k_ap[i] : k_akp[i];
             fprintf(c8, isfinite(v) ? ",%.10g" : ",nan", v);
-            fprintf(md, isfinite(v) ? (j < 3 ? " %.3f |" : " %.0f |") : " – |", v);
+            if (isfinite(v))
+                fprintf(md, j < 3 ? " %.3f |" : " %.0f |", v);
+            else
+                fprintf(md, have[i] && j >= 3 ? " – (no such unit) |" : " – |");
         }
         for (int i = 0; i < NI; i++) {
             const double v = j < 3 ? t38[j][i] : t39[j - 3][i];
@@ -176,6 +207,8 @@ int hw_ch3_front_write(const char *out, const char *model, double mass, double l
     fprintf(md, "\nThe thesis's Table 3.9 caption says \"ankle-hip\" for the ankle–knee posterior spring (a "
                 "typo); Fig. 3-16's caption names individuals 1 and 3, its text 1 and 2.\n");
     int st = fclose(md) != 0 ? hw_errorf(err, n, HW_ERR_IO, "cannot write %s/individuals.md", out) : 0;
+    if (st == 0 && have[0])
+        st = append_to_comparison(out, err, n);
     /* Figs 3-15, 3-16 */
     double pct[101], y[NI][101];
     for (int p = 0; p < 101; p++)

@@ -48,7 +48,8 @@ int hw_ch3_fig3_5(const char *dir, const char *archive_csv, double cot_lo, doubl
  * table3_7_individuals.csv/.md (each one's per-unit contribution, its table3_7.csv), table3_8
  * (angle R, ch3_measures.csv), table3_9 (k_SE of AP_l and the AKP_l clutch: model + its params
  * file loaded as the study's participant), fig3_15_ap_lce.svg and fig3_16_hat.svg (ch3_cycles.csv)
- * and individuals.md beside the thesis.  0 or a negative status. */
+ * and individuals.md beside the thesis, also appended to out/optimal/comparison.md (when the
+ * optimum's folder exists).  0 or a negative status. */
 int hw_ch3_front_write(const char *out, const char *model, double mass, double leg,
                        const char *thesis_dir, char *err, size_t n);
 

@@ -1,7 +1,8 @@
 /* `hillwalk optimize` on a tiny GH2010 study (population 8, 2 generations, 3 s walks):
  *  - it runs end to end: every result file, the optimum's run folder, an optimum that is the best-R
  *    walker of archive.csv inside the COT band, re-simulated identically from optimal.yaml; the
- *    first evaluation is the starts exactly;
+ *    first evaluation is the starts exactly; the optimum's comparison.md holds every Chapter 3 table
+ *    (those of the three individuals too);
  *  - the front and every record file are byte-identical with 1 and 2 worker processes;
  *  - a run killed by SIGKILL inside a generation (serial evaluator) and resumed with --resume ends
  *    with the same files; a --resume of another study run (seed, duration) and an overwrite without
@@ -166,6 +167,25 @@ static void test_end_to_end(void **state)
     }
     assert_non_null(strstr(yaml, "  run.duration: 3\n"));
     hw_study_rows_free(&rows);
+    /* the optimum's comparison.md has every Chapter 3 table: 3.2-3.7 and 3.10 of its run, 3.7-3.9
+     * of the three individuals (individuals.md, one level down) */
+    char *cmp = slurp(d, "optimal/comparison.md"), *ind = slurp(d, "individuals.md");
+    assert_non_null(cmp);
+    assert_non_null(ind);
+    const char *heads[] = {"## Table 3.2:", "## Table 3.5:", "## Table 3.10:", "## The three individuals of the front",
+                           "### Table 3.7: per-unit contribution to the COT, left leg", "### Table 3.8: R of the joint angles",
+                           "### Table 3.9: series stiffnesses"};
+    for (size_t i = 0; i < sizeof heads / sizeof heads[0]; i++)
+        if (!strstr(cmp, heads[i]))
+            fail_msg("optimal/comparison.md lacks '%s'", heads[i]);
+    assert_non_null(strstr(cmp, "Not computed: the model has no series-elastic clutch"));
+    const char *t38 = strstr(ind, "| r_knee_angle |");
+    assert_non_null(t38);
+    char line[256];
+    snprintf(line, sizeof line, "%.*s", (int)strcspn(t38, "\n"), t38);
+    assert_non_null(strstr(cmp, line));
+    free(cmp);
+    free(ind);
     /* optimal.yaml is a params file that simulate accepts */
     char args[2048], out[16384];
     snprintf(args, sizeof args, "simulate --quiet --params %s/optimal.yaml", d);

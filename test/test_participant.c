@@ -1,8 +1,9 @@
 /* A walker model scaled to a participant of Table A.1 (model/walker.h hw_walker_model_load_as,
  * model/walker_participant.c): the body against the anthropometric scaling computed here from
  * Winter's fractions, the muscle lengths, moment arms and stiffnesses against the model file's
- * participant-1 values times the ratios, and the messages for a model without `anthropometry:`
- * and for bad participant numbers on the command line. */
+ * participant-1 values times the ratios, the messages for a model without `anthropometry:` and
+ * for bad participant numbers on the command line, the tables over the participants, and
+ * `optimize --participant all` killed inside a participant's study and resumed. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -10,9 +11,12 @@
 #include <cmocka.h>
 
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "model/walker.h"
 #include "report/ch3_out.h"
@@ -169,12 +173,109 @@ static void test_tables_over_participants(void **state)
     hwt_rmtree(dir);
 }
 
+/* `optimize --participant all` on a tiny study of the Endo walker (population 4, 1 generation, 0.4 s
+ * walks; ~1 s per participant): SIGKILLed as soon as participant 4's study has checkpointed its
+ * first generation, then run again with --resume.  Participants 1-3 had finished: they are not run
+ * again (the message, and their summary.json untouched); participant 4 resumes from its checkpoint;
+ * every participant's study files and the tables over the participants equal those of an
+ * uninterrupted run. */
+static void test_all_kill_and_resume(void **state)
+{
+    (void)state;
+    char dir[256], study[400], ref[400], cut[400], p4[420], args[2048], path[600], cwd[1024];
+    static char out[65536];
+    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "ch3allr"), 0);
+    assert_non_null(getcwd(cwd, sizeof cwd));
+    snprintf(study, sizeof study, "%s/tiny.yaml", dir);
+    char text[2048];
+    snprintf(text, sizeof text,
+             "name: tiny_endo\nmodel: %s/" ENDO "\nduration: 0.4\nspeed_window: [0.5, 3.0]\n"
+             "parameters:\n"
+             "  - {name: \"secs.KE_$leg.stiffness\", lower: 0.01, upper: 15.0, start: 2.4615, per_kg: true}\n"
+             "  - {name: controllers.terms.ap_f.kp, lower: 0.0, upper: 3.0, start: 1.2}\n"
+             "objectives: [cot_metab, one_minus_mean_R]\npopulation: 4\ngenerations: 1\nseed: 5\n", cwd);
+    assert_int_equal(hwt_write_file(study, text), 0);
+    snprintf(ref, sizeof ref, "%s/ref", dir);
+    snprintf(cut, sizeof cut, "%s/cut", dir);
+    snprintf(p4, sizeof p4, "%s/p4", cut);
+    snprintf(args, sizeof args, "optimize --study %s --participant all --workers 0 --quiet --out %s", study, ref);
+    assert_int_equal(hwt_run(args, out, sizeof out), 0);
+    const char *argv[] = {"optimize", "--study", study, "--participant", "all", "--workers", "0", "--quiet",
+                          "--out", cut, NULL};
+    const int gen = hwt_kill_after_checkpoint(argv, p4, 0, 1, 120000);
+    assert_true(gen >= 0);
+    struct stat st1, st2;
+    for (int p = 1; p <= 3; p++) {
+        snprintf(path, sizeof path, "%s/p%d/summary.json", cut, p);
+        assert_int_equal(stat(path, &st1), 0);
+    }
+    snprintf(path, sizeof path, "%s/summary.json", p4);
+    assert_int_not_equal(stat(path, &st1), 0); /* killed inside participant 4 */
+    snprintf(path, sizeof path, "%s/p5", cut);
+    assert_int_not_equal(stat(path, &st1), 0);
+    snprintf(path, sizeof path, "%s/table3_2.csv", cut);
+    assert_int_not_equal(stat(path, &st1), 0);
+    snprintf(path, sizeof path, "%s/p1/summary.json", cut);
+    assert_int_equal(stat(path, &st1), 0);
+    char *s1 = hwt_read_file(path, NULL);
+    sleep(1); /* a rewrite would show in the modification time */
+    snprintf(args, sizeof args, "optimize --study %s --participant all --workers 0 --resume --out %s", study, cut);
+    assert_int_equal(hwt_run(args, out, sizeof out), 0);
+    for (int p = 1; p <= 3; p++) {
+        char want[600];
+        snprintf(want, sizeof want, "participant %d: finished in %s/p%d; not run again", p, cut, p);
+        if (!strstr(out, want))
+            fail_msg("'%s' not in the output:\n%s", want, out);
+    }
+    assert_null(strstr(out, "participant 4: finished"));
+    /* participant 4 continued after its checkpointed generation 0 (its progress has no generation 0
+     * line), participant 5 started afresh */
+    const char *a4 = strstr(out, "participant 4 of 9"), *a5 = strstr(out, "participant 5 of 9");
+    assert_true(a4 && a5 && a4 < a5);
+    const char *g0 = strstr(a4, "gen 0/1");
+    assert_true(g0 && g0 > a5);
+    assert_int_equal(stat(path, &st2), 0);
+    assert_true(st1.st_mtime == st2.st_mtime);
+    char *s2 = hwt_read_file(path, NULL);
+    assert_string_equal(s1, s2);
+    free(s1);
+    free(s2);
+    static const char *const study_files[] = {"front.csv", "evaluations.csv", "archive.csv", "log.csv",
+                                              "checkpoint.txt", "fig3_5_walkers.csv"};
+    for (int p = 1; p <= 9; p++)
+        for (size_t k = 0; k < sizeof study_files / sizeof study_files[0]; k++) {
+            char a[700], b[700];
+            snprintf(a, sizeof a, "%s/p%d/%s", ref, p, study_files[k]);
+            snprintf(b, sizeof b, "%s/p%d/%s", cut, p, study_files[k]);
+            char *x = hwt_read_file(a, NULL), *y = hwt_read_file(b, NULL);
+            if (!x || !y || strcmp(x, y) != 0)
+                fail_msg("%s and %s differ", a, b);
+            free(x);
+            free(y);
+        }
+    static const char *const tables[] = {"table3_2.csv", "table3_3.csv", "table3_4.csv", "table3_5.csv",
+                                         "table3_6.csv", "comparison.md"};
+    for (size_t k = 0; k < sizeof tables / sizeof tables[0]; k++) {
+        char a[700], b[700];
+        snprintf(a, sizeof a, "%s/%s", ref, tables[k]);
+        snprintf(b, sizeof b, "%s/%s", cut, tables[k]);
+        char *x = hwt_read_file(a, NULL), *y = hwt_read_file(b, NULL);
+        assert_non_null(x);
+        if (!y || strcmp(x, y) != 0)
+            fail_msg("%s and %s differ", a, b);
+        free(x);
+        free(y);
+    }
+    hwt_rmtree(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_scaled_participant),
         cmocka_unit_test(test_bad_participants),
         cmocka_unit_test(test_tables_over_participants),
+        cmocka_unit_test(test_all_kill_and_resume),
     };
     return cmocka_run_group_tests_name("participant", tests, NULL, NULL);
 }
