@@ -136,9 +136,10 @@ int hw_farm_study_content(const hw_study *s, char **out, size_t *len, char *err,
     for (int i = 0; i < nf; i++) {
         f[i].rel = f[i].path + common;
         if (strchr(f[i].rel, '\n')) {
+            int e = hw_errorf(err, n, HW_ERR_INVALID, "%s: a file name with a line break cannot travel "
+                              "to the workers", f[i].path);
             free(f);
-            return hw_errorf(err, n, HW_ERR_INVALID, "%s: a file name with a line break cannot travel "
-                             "to the workers", f[i].path);
+            return e;
         }
     }
     buf b = {0};
@@ -195,7 +196,9 @@ static int write_rel(const char *dir, const char *rel, const char *text, size_t 
                      size_t n)
 {
     char p[2 * PATH_MAX];
-    snprintf(p, sizeof p, "%s/%s", dir, rel);
+    int k = snprintf(p, sizeof p, "%s/%s", dir, rel);
+    if (k < 0 || (size_t)k >= sizeof p)
+        return hw_errorf(err, n, HW_ERR_INVALID, "%s/%s: path too long", dir, rel);
     for (char *c = p + strlen(dir) + 1; (c = strchr(c, '/')) != NULL; c++) {
         *c = '\0';
         if (mkdir(p, 0700) != 0 && errno != EEXIST) {
@@ -336,15 +339,17 @@ int hw_farm_load_study(const char *text, size_t len, hw_farm_loaded *out, char *
                        : hw_study_load(&c->s, p, err, n);
     }
     if (st == 0) {
-        snprintf(c->s.ref, sizeof c->s.ref, "%s/%s", real, rrel);
+        int k = snprintf(c->s.ref, sizeof c->s.ref, "%s/%s", real, rrel);
+        if (k < 0 || (size_t)k >= sizeof c->s.ref)
+            st = hw_errorf(err, n, HW_ERR_INVALID, "%s/%s: reference path too long", real, rrel);
         if (duration > 0)
             c->s.duration = duration;
         hw_model_docs d;
         memset(&d, 0, sizeof d);
-        if (!inside(real, c->s.model) || (c->s.params[0] && !inside(real, c->s.params)))
+        if (st == 0 && (!inside(real, c->s.model) || (c->s.params[0] && !inside(real, c->s.params))))
             st = hw_errorf(err, n, HW_ERR_INVALID, "the study names its model or params file by an "
                            "absolute path (a farm needs paths relative to the study file)");
-        else if ((st = hw_model_docs_load(&d, c->s.model, err, n)) == 0) {
+        else if (st == 0 && (st = hw_model_docs_load(&d, c->s.model, err, n)) == 0) {
             for (int i = 0; i < d.n && st == 0; i++)
                 if (!inside(real, hw_doc_name(d.doc[i])))
                     st = hw_errorf(err, n, HW_ERR_INVALID, "the model includes %s by an absolute "

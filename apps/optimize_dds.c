@@ -85,9 +85,9 @@ int hw_optimize_dds_open(hw_optimize_dds *d, const hw_study *s, hw_study_run_def
     if (s->participant > 0) /* --participant all: one study per participant */
         snprintf(part, sizeof part, "-p%d", s->participant);
     if (d->study_id)
-        snprintf(d->id, sizeof d->id, "%.50s%s", d->study_id, part);
+        snprintf(d->id, sizeof d->id, "%.50s%.4s", d->study_id, part);
     else
-        snprintf(d->id, sizeof d->id, "optimize-%.36s%s-%ld", s->name, part, (long)getpid());
+        snprintf(d->id, sizeof d->id, "optimize-%.30s%.4s-%ld", s->name, part, (long)getpid());
     for (int j = 0; j < s->nobj; j++) {
         if (s->obj[j] == HW_STUDY_ONE_MINUS_R && d->r_obj < 0)
             d->r_obj = j;
