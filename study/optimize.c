@@ -350,6 +350,8 @@ static int identity_fields(const opt *o, hw_nsga2_id_field *f, char (*text)[4096
     put_num(text[4], N, &len[4], "", s->fall_base);
     put_num(text[4], N, &len[4], " ", s->fall_scale);
     put_num(text[4], N, &len[4], " ", s->fall_min_progress);
+    if (len[4] < N)
+        len[4] += (size_t)snprintf(text[4] + len[4], N - len[4], " %d", o->ev.min_strides);
     for (int j = 0; j < s->nobj; j++) {
         if (len[5] < N)
             len[5] += (size_t)snprintf(text[5] + len[5], N - len[5], "%s%s", j ? " " : "",

@@ -17,9 +17,13 @@
  *   with violation base + scale / max(D + N, min_progress) (defaults 10, 10, 0.1), D = forward hip
  *   travel / leg length, N = touch-downs of both legs; its objectives are the thesis's literal
  *   cost₁ = 10 / (D + N) for the COT objectives and 1 for the 1 − R objectives;
- *   a run that reaches the duration without one analysable stride (no steady gait) has violation
- *   `base`, so it ranks above every fall and below every steady walker;
- *   a steady walker's violation is the distance of its mean speed to the speed window. */
+ *   a run that reaches the duration with fewer than min_strides complete strides (it stepped, then
+ *   stood) does not walk: violation (base / min_strides)·(min_strides − s − ρ), s = its strides, ρ =
+ *   (D + N) / (D + N + 10) in [0, 1), so it ranks above every fall and below every walker, and each
+ *   stride, then each step and metre, is less infeasible (standing still scores `base`); default
+ *   min_strides one per 2 s of the duration, at least 1 (10 at 20 s, the strides the gait averages);
+ *   a steady walker (at least min_strides strides) is infeasible by the distance of its mean speed
+ *   to the speed window. */
 #ifndef HW_STUDY_STUDY_H
 #define HW_STUDY_STUDY_H
 
@@ -80,6 +84,8 @@ typedef struct hw_study {
     int speed_on;                /* 0: `speed_window: none` */
     double speed_lo, speed_hi;   /* m/s (default 1.2, 1.35) */
     double fall_base, fall_scale, fall_min_progress; /* violation of a fall (10, 10, 0.1) */
+    int min_strides;             /* complete strides a completed run needs to count as walking
+                                    (0 = one per 2 s of the duration, at least 1) */
     int pop;                     /* even, >= 4 (default 100) */
     int generations;             /* >= 1 (default 200) */
     uint64_t seed;               /* default 1 */
@@ -116,12 +122,13 @@ void hw_study_denormalise(const hw_study *s, const double *u, double *x);
 
 typedef struct hw_study_result {
     int outcome;           /* hw_walker_outcome */
-    int steady;            /* reached the duration with at least one analysed stride */
+    int steady;            /* reached the duration with at least min_strides strides */
     double time;           /* s walked */
     double distance;       /* m, forward hip travel */
     double D;              /* distance / leg length */
     int N;                 /* touch-downs of both legs */
     int strides_used;      /* strides in the gait averages */
+    int strides;           /* complete right-leg strides (not packed: the violation carries it) */
     double speed;          /* m/s, mean over the analysed strides (else distance / time) */
     double cot_metab, cot_mech;     /* NaN without a forward distance */
     double R[3];           /* angle R: hip, knee, ankle (NaN without analysed strides) */
@@ -139,6 +146,7 @@ typedef struct hw_study_eval {
     hw_walker_model *model; /* owned */
     hw_refdata *ref;        /* owned */
     double leg_length;      /* m, effective */
+    int min_strides;        /* effective (the study's, or its default from the duration) */
 } hw_study_eval;
 
 int hw_study_eval_init(hw_study_eval *e, const hw_study *s, char *err, size_t n);

@@ -57,6 +57,11 @@ int hw_study_eval_init(hw_study_eval *e, const hw_study *s, char *err, size_t n)
                          "%s: the model has no hip point (hip_l) or legs to measure the leg length "
                          "from; expected 'leg_length: <m>' in the study file", s->path);
     }
+    e->min_strides = s->min_strides;
+    if (e->min_strides <= 0) {
+        double d = e->model->duration / 2.0;
+        e->min_strides = d < 1.0 ? 1 : d > 100000.0 ? 100000 : (int)d;
+    }
     return 0;
 }
 
@@ -69,15 +74,22 @@ void hw_study_eval_deinit(hw_study_eval *e)
 }
 
 /* Objectives and violations from the gait measures (study.h, "Constraints and falls"). */
-static void score(const hw_study *s, hw_study_result *r)
+static void score(const hw_study *s, int min_strides, hw_study_result *r)
 {
     double progress = r->D + (double)r->N;
     if (r->outcome != HW_WALKER_COMPLETED) {
         r->cost1 = progress > 0 ? 10.0 / progress : HUGE_VAL; /* Eq. 3.12, the literal branch */
         r->v_fall = s->fall_base + s->fall_scale / fmax(progress, s->fall_min_progress);
-    } else {
+    } else if (r->steady) {
         r->cost1 = r->cot_metab;
-        r->v_fall = r->steady ? 0.0 : s->fall_base;
+        r->v_fall = 0.0;
+    } else {
+        /* completed without walking (stood, or too few strides): less infeasible per stride, then
+           per step and leg length, never below a walker's 0 nor above a fall's base */
+        r->cost1 = r->cot_metab;
+        int sn = r->strides < min_strides ? r->strides : min_strides - 1;
+        double rho = progress > 0 ? progress / (progress + 10.0) : 0.0;
+        r->v_fall = s->fall_base / min_strides * ((double)(min_strides - sn) - rho);
     }
     r->v_speed = 0.0;
     if (r->v_fall == 0.0 && s->speed_on) {
@@ -130,6 +142,7 @@ int hw_study_evaluate(const hw_study_eval *e, const double *x, hw_study_result *
         g->distance = 0.0;
         g->steps = 0;
         g->strides_used = 0;
+        g->strides = 0;
     }
     r->outcome = w.outcome;
     r->time = w.t_end;
@@ -137,6 +150,7 @@ int hw_study_evaluate(const hw_study_eval *e, const double *x, hw_study_result *
     r->D = g->distance / e->leg_length;
     r->N = g->steps;
     r->strides_used = g->strides_used;
+    r->strides = g->strides;
     r->speed = g->speed;
     r->cot_metab = g->cot_metab;
     r->cot_mech = g->cot_mech;
@@ -144,7 +158,8 @@ int hw_study_evaluate(const hw_study_eval *e, const double *x, hw_study_result *
         r->R[k] = g->R_angle[k];
     r->R_mean = g->R_angle_mean;
     r->R_moment_mean = g->R_moment_mean;
-    r->steady = w.outcome == HW_WALKER_COMPLETED && g->strides_used >= 1 && isfinite(r->speed);
+    r->steady = w.outcome == HW_WALKER_COMPLETED && g->strides_used >= 1 &&
+                g->strides >= e->min_strides && isfinite(r->speed);
     for (int j = 0; j < s->nobj && r->steady; j++) {
         int o = s->obj[j];
         double v = o == HW_STUDY_COT_METAB ? r->cot_metab
@@ -154,7 +169,7 @@ int hw_study_evaluate(const hw_study_eval *e, const double *x, hw_study_result *
         if (!isfinite(v))
             r->steady = 0;
     }
-    score(s, r);
+    score(s, e->min_strides, r);
 done:
     if (have_w)
         hw_walker_deinit(&w);

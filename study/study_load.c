@@ -19,7 +19,11 @@
  *                                            one_minus_mean_R_moment
  *   hypervolume_ref: [1.0, 1.0]              one per objective (default 1 each)
  *   speed_window: [1.2, 1.35]                m/s, or `none`
- *   falls: {base: 10, scale: 10, min_progress: 0.1}   violation base + scale / max(D + N, min)
+ *   falls: {base: 10, scale: 10, min_progress: 0.1, min_strides: 10}   a fall's violation
+ *                                            base + scale / max(D + N, min_progress); a completed
+ *                                            run with fewer than min_strides complete strides does
+ *                                            not walk (study.h; default one stride per 2 s of the
+ *                                            duration, at least 1)
  *   population: 100                          even, >= 4
  *   generations: 200                         >= 1
  *   seed: 1                                  0 .. 2^63 - 1
@@ -243,7 +247,7 @@ static int read_sub(const hw_node *root, const char *key, const char *const *key
 
 static int read_settings(hw_study *s, const hw_node *root, char *err, size_t n)
 {
-    static const char *const fall_keys[] = {"base", "scale", "min_progress", NULL};
+    static const char *const fall_keys[] = {"base", "scale", "min_progress", "min_strides", NULL};
     static const char *const op_keys[] = {"probability", "eta", NULL};
     static const char *const seed_keys[] = {"fraction", "spread", NULL};
     int st;
@@ -260,8 +264,13 @@ static int read_settings(hw_study *s, const hw_node *root, char *err, size_t n)
     if (m && ((st = read_range(m, "base", "falls:", 1e-9, 1e12, &s->fall_base, err, n)) ||
               (st = read_range(m, "scale", "falls:", 0.0, 1e12, &s->fall_scale, err, n)) ||
               (st = read_range(m, "min_progress", "falls:", 1e-9, 1e12, &s->fall_min_progress, err,
-                               n))))
+                               n)) ||
+              (st = hw_node_int_opt(m, "min_strides", &s->min_strides, err, n))))
         return st;
+    if (m && (s->min_strides < 0 || s->min_strides > 100000))
+        return hw_node_errorf(hw_node_get(m, "min_strides"), err, n, HW_ERR_INVALID,
+                              "falls: min_strides %d (expected 1 .. 100000, or 0 for one per 2 s "
+                              "of the duration)", s->min_strides);
     if ((st = read_sub(root, "crossover", op_keys, &m, err, n)))
         return st;
     if (m && ((st = read_range(m, "probability", "crossover:", 0.0, 1.0, &s->pc, err, n)) ||

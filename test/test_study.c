@@ -209,6 +209,7 @@ static void test_evaluate_matches_walker(void **state)
     hw_study_result_unpack(aux, S.nobj, r.f, &back);
     back.v_fall = r.v_fall;
     back.v_speed = r.v_speed;
+    back.strides = r.strides;
     assert_memory_equal(&back, &r, sizeof r);
     /* evaluations are pure: the same vector again gives the same result */
     hw_study_result r2;
@@ -258,6 +259,57 @@ static void test_fall_scoring(void **state)
     assert_int_equal(hwt_rmtree(dir), 0);
 }
 
+/* A run that lasts the duration but completes fewer strides than min_strides does not walk: it is
+ * infeasible, below every fall, and less so the more strides (then steps and distance) it made. */
+static void test_standing_scoring(void **state)
+{
+    (void)state;
+    char dir[256], path[512], err[1024] = "";
+    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "study_stand"), 0);
+    static const char *const body[2] = {
+        "duration: 4\n", /* default min_strides: one per 2 s = 2 */
+        "duration: 4\nfalls: {min_strides: 6}\n"};
+    hw_study_result r[2];
+    double x[1] = {1.2};
+    for (int k = 0; k < 2; k++) {
+        char text[512];
+        snprintf(text, sizeof text,
+                 "%sparameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1.0, upper: 1.4}\n"
+                 "objectives: [cot_metab, one_minus_mean_R]\n", body[k]);
+        write_study(dir, text, path, sizeof path);
+        assert_int_equal(hw_study_load(&S, path, err, sizeof err), 0);
+        hw_study_eval e;
+        assert_int_equal(hw_study_eval_init(&e, &S, err, sizeof err), 0);
+        assert_int_equal(e.min_strides, k ? 6 : 2);
+        assert_int_equal(hw_study_evaluate(&e, x, &r[k], err, sizeof err), 0);
+        hw_study_eval_deinit(&e);
+        assert_int_equal(r[k].outcome, HW_WALKER_COMPLETED);
+    }
+    /* GH2010 walks 4 s: 2 .. 5 complete strides */
+    assert_true(r[0].strides >= 2 && r[0].strides < 6 && r[0].strides == r[1].strides);
+    assert_true(r[0].steady && r[0].v_fall == 0.0 && r[0].v_speed > 0.0);
+    /* the same walk asked for 6 strides: not walking, violation (10/6)(6 − s − ρ) */
+    double p = r[1].D + r[1].N, rho = p / (p + 10.0);
+    assert_true(!r[1].steady && r[1].v_speed == 0.0);
+    assert_true(fabs(r[1].v_fall - 10.0 / 6.0 * (6 - r[1].strides - rho)) < 1e-12);
+    assert_true(r[1].v_fall > 0.0 && r[1].v_fall < 10.0);
+    assert_true(r[1].f[0] == 10.0 / p && r[1].f[1] == 1.0); /* objectives as a fall's */
+    /* standing still (0.05 s: no stride, one touch-down at most) is the most infeasible non-fall */
+    write_study(dir, "duration: 0.05\nfalls: {min_strides: 6}\nparameters:\n"
+                     "  - {name: controllers.terms.sol_kf.kp, lower: 1.0, upper: 1.4}\n"
+                     "objectives: [cot_metab, one_minus_mean_R]\n", path, sizeof path);
+    assert_int_equal(hw_study_load(&S, path, err, sizeof err), 0);
+    hw_study_eval e;
+    assert_int_equal(hw_study_eval_init(&e, &S, err, sizeof err), 0);
+    hw_study_result st;
+    assert_int_equal(hw_study_evaluate(&e, x, &st, err, sizeof err), 0);
+    hw_study_eval_deinit(&e);
+    assert_int_equal(st.outcome, HW_WALKER_COMPLETED);
+    assert_true(st.strides == 0 && !st.steady);
+    assert_true(st.v_fall > r[1].v_fall && st.v_fall <= 10.0 && st.v_fall > 9.0);
+    assert_int_equal(hwt_rmtree(dir), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -266,6 +318,7 @@ int main(void)
         cmocka_unit_test(test_bad_studies),
         cmocka_unit_test(test_evaluate_matches_walker),
         cmocka_unit_test(test_fall_scoring),
+        cmocka_unit_test(test_standing_scoring),
     };
     return cmocka_run_group_tests_name("study", tests, NULL, NULL);
 }
