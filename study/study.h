@@ -15,10 +15,11 @@
  * Constraints and falls (CH3-SPEC §4.2, §4.5), as NSGA-II constrained domination:
  *   a run that ends before the duration (fall, non-finite state, integrator failure) is infeasible
  *   with violation base + scale / max(D + N, min_progress) (defaults 10, 10, 0.1), D = forward hip
- *   travel / leg length, N = touch-downs of both legs; its objectives are the thesis's literal
+ *   travel / leg length, N = touch-downs alternating between the legs (a leg's repeated touch-down,
+ *   contact chatter, is no step); its objectives are the thesis's literal
  *   cost₁ = 10 / (D + N) for the COT objectives and 1 for the 1 − R objectives;
  *   a run that reaches the duration with fewer than min_strides complete strides (it stepped, then
- *   stood) does not walk: violation (base / min_strides)·(min_strides − s − ρ), s = its strides, ρ =
+ *   stood; strides counted with the expected swing-stance-ds event sequence) does not walk: violation (base / min_strides)·(min_strides − s − ρ), s = its strides, ρ =
  *   (D + N) / (D + N + 10) in [0, 1), so it ranks above every fall and below every walker, and each
  *   stride, then each step and metre, is less infeasible (standing still scores `base`); default
  *   min_strides one per 2 s of the duration, at least 1 (10 at 20 s, the strides the gait averages);
@@ -126,9 +127,10 @@ typedef struct hw_study_result {
     double time;           /* s walked */
     double distance;       /* m, forward hip travel */
     double D;              /* distance / leg length */
-    int N;                 /* touch-downs of both legs */
+    int N;                 /* touch-downs alternating between the legs (steps) */
     int strides_used;      /* strides in the gait averages */
-    int strides;           /* complete right-leg strides (not packed: the violation carries it) */
+    int strides;           /* right-leg strides with the expected event sequence (not packed:
+                              the violation carries it) */
     double speed;          /* m/s, mean over the analysed strides (else distance / time) */
     double cot_metab, cot_mech;     /* NaN without a forward distance */
     double R[3];           /* angle R: hip, knee, ankle (NaN without analysed strides) */

@@ -73,6 +73,26 @@ void hw_study_eval_deinit(hw_study_eval *e)
     e->ref = NULL;
 }
 
+/* Touch-downs of the leg state machine (machine 0, swing -> stance) that alternate legs: a leg's
+ * repeated touch-down (a dragging toe's contact chatter, a bounce) is not a step, so it cannot
+ * buy progress. */
+static int alternating_touchdowns(const hw_walker *w)
+{
+    const hw_ctrl *c = &w->m->ctrl;
+    if (c->nmachines < 1)
+        return 0;
+    int stance = hw_ctrl_state_index(c, 0, "stance"), swing = hw_ctrl_state_index(c, 0, "swing");
+    int n = 0, last = -1;
+    for (int i = 0; i < w->cd.nlog; i++) {
+        const hw_ctrl_record *r = &w->cd.log[i];
+        if (r->machine != 0 || r->to != stance || r->from != swing || r->leg == last)
+            continue;
+        n++;
+        last = r->leg;
+    }
+    return n;
+}
+
 /* Objectives and violations from the gait measures (study.h, "Constraints and falls"). */
 static void score(const hw_study *s, int min_strides, hw_study_result *r)
 {
@@ -148,9 +168,9 @@ int hw_study_evaluate(const hw_study_eval *e, const double *x, hw_study_result *
     r->time = w.t_end;
     r->distance = g->distance;
     r->D = g->distance / e->leg_length;
-    r->N = g->steps;
+    r->N = alternating_touchdowns(&w);
     r->strides_used = g->strides_used;
-    r->strides = g->strides;
+    r->strides = g->sequence_ok;
     r->speed = g->speed;
     r->cot_metab = g->cot_metab;
     r->cot_mech = g->cot_mech;
