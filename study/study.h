@@ -18,10 +18,11 @@
  *   travel / leg length, N = touch-downs alternating between the legs (a leg's repeated touch-down,
  *   contact chatter, is no step); its objectives are the thesis's literal
  *   cost₁ = 10 / (D + N) for the COT objectives and 1 for the 1 − R objectives;
- *   a run that reaches the duration with fewer than min_strides complete strides (it stepped, then
- *   stood; strides counted with the expected swing-stance-ds event sequence) does not walk: violation (base / min_strides)·(min_strides − s − ρ), s = its strides, ρ =
- *   (D + N) / (D + N + 10) in [0, 1), so it ranks above every fall and below every walker, and each
- *   stride, then each step and metre, is less infeasible (standing still scores `base`); default
+ *   a run that reaches the duration with fewer than min_strides strides (counted with the expected
+ *   swing-stance-ds event sequence) or less than min_strides leg lengths of travel (it stepped, then
+ *   stood, or stepped in place) does not walk: violation base·(1 − P), P = min(strides, D) /
+ *   min_strides (at least 0.001 base), so it ranks above every fall and below every walker and each
+ *   stride and each leg length forward is less infeasible (standing still scores `base`); default
  *   min_strides one per 2 s of the duration, at least 1 (10 at 20 s, the strides the gait averages);
  *   a steady walker (at least min_strides strides) is infeasible by the distance of its mean speed
  *   to the speed window. */
@@ -123,7 +124,8 @@ void hw_study_denormalise(const hw_study *s, const double *u, double *x);
 
 typedef struct hw_study_result {
     int outcome;           /* hw_walker_outcome */
-    int steady;            /* reached the duration with at least min_strides strides */
+    int steady;            /* reached the duration with at least min_strides strides and leg
+                              lengths of travel */
     double time;           /* s walked */
     double distance;       /* m, forward hip travel */
     double D;              /* distance / leg length */

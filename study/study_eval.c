@@ -104,12 +104,14 @@ static void score(const hw_study *s, int min_strides, hw_study_result *r)
         r->cost1 = r->cot_metab;
         r->v_fall = 0.0;
     } else {
-        /* completed without walking (stood, or too few strides): less infeasible per stride, then
-           per step and leg length, never below a walker's 0 nor above a fall's base */
+        /* completed without walking (stood, stepped in place, or too few strides): progress P =
+           the lesser of strides / min_strides and D / min_strides (one leg length a stride), so
+           each stride and each metre forward is less infeasible; never below a walker's 0 nor
+           above a fall's base */
         r->cost1 = r->cot_metab;
-        int sn = r->strides < min_strides ? r->strides : min_strides - 1;
-        double rho = progress > 0 ? progress / (progress + 10.0) : 0.0;
-        r->v_fall = s->fall_base / min_strides * ((double)(min_strides - sn) - rho);
+        double ps = (double)r->strides / min_strides, pd = r->D / min_strides;
+        double P = fmin(fmin(ps, pd), 1.0);
+        r->v_fall = s->fall_base * fmax(1.0 - P, 1e-3);
     }
     r->v_speed = 0.0;
     if (r->v_fall == 0.0 && s->speed_on) {
@@ -179,7 +181,7 @@ int hw_study_evaluate(const hw_study_eval *e, const double *x, hw_study_result *
     r->R_mean = g->R_angle_mean;
     r->R_moment_mean = g->R_moment_mean;
     r->steady = w.outcome == HW_WALKER_COMPLETED && g->strides_used >= 1 &&
-                g->strides >= e->min_strides && isfinite(r->speed);
+                r->strides >= e->min_strides && r->D >= e->min_strides && isfinite(r->speed);
     for (int j = 0; j < s->nobj && r->steady; j++) {
         int o = s->obj[j];
         double v = o == HW_STUDY_COT_METAB ? r->cot_metab

@@ -288,10 +288,10 @@ static void test_standing_scoring(void **state)
     /* GH2010 walks 4 s: 2 .. 5 complete strides */
     assert_true(r[0].strides >= 2 && r[0].strides < 6 && r[0].strides == r[1].strides);
     assert_true(r[0].steady && r[0].v_fall == 0.0 && r[0].v_speed > 0.0);
-    /* the same walk asked for 6 strides: not walking, violation (10/6)(6 − s − ρ) */
-    double p = r[1].D + r[1].N, rho = p / (p + 10.0);
+    /* the same walk asked for 6 strides: not walking, violation 10 (1 − min(s, D) / 6) */
+    double p = r[1].D + r[1].N, P = fmin(r[1].strides, r[1].D) / 6.0;
     assert_true(!r[1].steady && r[1].v_speed == 0.0);
-    assert_true(fabs(r[1].v_fall - 10.0 / 6.0 * (6 - r[1].strides - rho)) < 1e-12);
+    assert_true(fabs(r[1].v_fall - 10.0 * (1.0 - P)) < 1e-12);
     assert_true(r[1].v_fall > 0.0 && r[1].v_fall < 10.0);
     assert_true(r[1].f[0] == 10.0 / p && r[1].f[1] == 1.0); /* objectives as a fall's */
     /* standing still (0.05 s: no stride, one touch-down at most) is the most infeasible non-fall */
@@ -307,6 +307,7 @@ static void test_standing_scoring(void **state)
     assert_int_equal(st.outcome, HW_WALKER_COMPLETED);
     assert_true(st.strides == 0 && !st.steady);
     assert_true(st.v_fall > r[1].v_fall && st.v_fall <= 10.0 && st.v_fall > 9.0);
+
     assert_int_equal(hwt_rmtree(dir), 0);
 }
 
