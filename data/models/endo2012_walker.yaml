@@ -210,6 +210,11 @@ controllers:
     - {name: thigh_pd2, muscle: HE_$leg, machine: hip, states: [h2b], body: thigh_$leg, kp: 1.0,
        kd: 0.2, x0_deg: 15, gate: pos, delay: 0.005}
     # ankle swing PD (ankle state 3): an ideal, metabolically free joint torque to θ̂_a = 0 (spec
-    # §1.9: no actuator of the model can dorsiflex), k_p 5 N·m/rad, k_d 0.3 N·m·s/rad
+    # §1.9: no actuator of the model can dorsiflex).  k_p 30 N·m/rad, k_d 1 N·m·s/rad (damping
+    # ratio 0.5 for the foot's 0.031 kg·m² about the ankle), not the spec's 5 / 0.3: in swing the
+    # AP's pre-stimulation force (≈ 20 N × 0.05 m) and the foot's weight (≈ 0.9 N·m) load the
+    # ankle with ≈ 2 N·m of plantarflexion, which 5 N·m/rad balances only 24° short of θ̂_a, so the
+    # swing foot hung plantarflexed and its toe caught the ground; with 30 N·m/rad the swing ankle
+    # stays within ≈ 10° of θ̂_a — still a low gain beside the muscles' hundred N·m.
     - {name: ankle_pd, torque: ankle_$leg, machine: ankle, states: [a3], coord: ankle_$leg,
-       kp: -5.0, kd: -0.3, x0: 0.0}
+       kp: -30.0, kd: -1.0, x0: 0.0}
