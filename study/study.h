@@ -15,8 +15,8 @@
  * Constraints and falls (CH3-SPEC §4.2, §4.5), as NSGA-II constrained domination:
  *   a run that ends before the duration (fall, non-finite state, integrator failure) is infeasible
  *   with violation base + scale / max(D + N, min_progress) (defaults 10, 10, 0.1), D = forward hip
- *   travel / leg length, N = touch-downs alternating between the legs (a leg's repeated touch-down,
- *   contact chatter, is no step); its objectives are the thesis's literal
+ *   travel / leg length, N = steps (touch-downs alternating between the legs, each after at least
+ *   0.2 leg lengths of hip travel: contact chatter and stepping in place are no steps); its objectives are the thesis's literal
  *   cost₁ = 10 / (D + N) for the COT objectives and 1 for the 1 − R objectives;
  *   a run that reaches the duration with fewer than min_strides strides (counted with the expected
  *   swing-stance-ds event sequence) or less than min_strides leg lengths of travel (it stepped, then
@@ -129,7 +129,8 @@ typedef struct hw_study_result {
     double time;           /* s walked */
     double distance;       /* m, forward hip travel */
     double D;              /* distance / leg length */
-    int N;                 /* touch-downs alternating between the legs (steps) */
+    int N;                 /* steps: touch-downs alternating between the legs, each after at
+                              least 0.2 leg lengths of hip travel */
     int strides_used;      /* strides in the gait averages */
     int strides;           /* right-leg strides with the expected event sequence (not packed:
                               the violation carries it) */

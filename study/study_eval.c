@@ -73,22 +73,44 @@ void hw_study_eval_deinit(hw_study_eval *e)
     e->ref = NULL;
 }
 
-/* Touch-downs of the leg state machine (machine 0, swing -> stance) that alternate legs: a leg's
- * repeated touch-down (a dragging toe's contact chatter, a bounce) is not a step, so it cannot
- * buy progress. */
-static int alternating_touchdowns(const hw_walker *w)
+/* Forward hip (base) position at time t from the record (the last sample at or before t). */
+static double hip_x_at(const hw_walker *w, double t)
+{
+    int lo = 0, hi = w->nrec - 1;
+    if (hi < 0)
+        return 0.0;
+    while (lo < hi) {
+        int mid = (lo + hi + 1) / 2;
+        if (w->rec[mid].t <= t)
+            lo = mid;
+        else
+            hi = mid - 1;
+    }
+    return w->rec[lo].q[0];
+}
+
+/* Steps: touch-downs of the leg state machine (machine 0, swing -> stance) that alternate legs and
+ * come after at least 0.2 leg lengths of forward hip travel since the last counted one.  A leg's
+ * repeated touch-down (a dragging toe's contact chatter, a bounce) and stepping in place are not
+ * steps, so they cannot buy progress. */
+static int steps_forward(const hw_walker *w, double leg_length)
 {
     const hw_ctrl *c = &w->m->ctrl;
-    if (c->nmachines < 1)
+    if (c->nmachines < 1 || w->nrec < 1)
         return 0;
     int stance = hw_ctrl_state_index(c, 0, "stance"), swing = hw_ctrl_state_index(c, 0, "swing");
     int n = 0, last = -1;
+    double x_last = w->rec[0].q[0];
     for (int i = 0; i < w->cd.nlog; i++) {
         const hw_ctrl_record *r = &w->cd.log[i];
         if (r->machine != 0 || r->to != stance || r->from != swing || r->leg == last)
             continue;
+        double x = hip_x_at(w, r->t);
+        if (x - x_last < 0.2 * leg_length)
+            continue;
         n++;
         last = r->leg;
+        x_last = x;
     }
     return n;
 }
@@ -170,7 +192,7 @@ int hw_study_evaluate(const hw_study_eval *e, const double *x, hw_study_result *
     r->time = w.t_end;
     r->distance = g->distance;
     r->D = g->distance / e->leg_length;
-    r->N = alternating_touchdowns(&w);
+    r->N = steps_forward(&w, e->leg_length);
     r->strides_used = g->strides_used;
     r->strides = g->sequence_ok;
     r->speed = g->speed;
