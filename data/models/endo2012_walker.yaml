@@ -11,16 +11,16 @@
 # Participant 1 (Table A.1): M = 81.9 kg, leg length L = 0.99 m, height H = L/0.530 = 1.868 m.
 # Lengths and moment arms from GH2010's 1.0 m leg are scaled by L/1.0 (arms 0.05 m -> 0.0495 m).
 #
-# The 27 free parameters of the optimisation (spec §3) and their start values here:
-#   10 springs: AD_$leg, KE_$leg, KF_$leg (N·m/rad), AKP_$leg, KHA_$leg, KHP_$leg (N/m) clutch
-#     stiffnesses = participant 1's Chapter 2 fit (`hillwalk fit`, Winter data, seed 1); the AP, HF,
-#     HE series springs k_se (N/m: AP 251 120 = thesis Table 3.9 individual 1; HF 5e5, HE 3e5 =
-#     GH2010's secant stiffness at Fmax); the hip ligament (72.7 N·m/rad, Chapter 2 fit);
-#   the ligament engagement angle (8.8 deg hip flexion, Chapter 2 fit);
-#   12 muscle-control: Fmax_AP 4000 N, l_opt_AP 0.04 m, the AP reflex gains G_F 1.2, G_l 0.5,
-#     G_v 0.5, thresholds F0 0.05, l0 1.0, delay 0.020 s (ap_*), the HAT PD gains G_p1 1.91,
-#     G_d1 0.2 (hat_pd), the thigh PD gains G_p2 1.0, G_d2 0.2 (thigh_pd1/2);
-#   4 reference angles: HAT lean 6 deg, thigh 25 deg then 15 deg, knee threshold theta_k 35 deg.
+# The 27 free parameters of the optimisation (spec §3) start at a walker: the values below are the
+# feasible individual (generation 13, index 12) of the exploratory study
+#   hillwalk optimize --study data/studies/endo2012_ch3.yaml --pop 40 --generations 70 --seed 2
+# run on this model with the spec's starts (rounded to 5 digits; it walks 20 s at 1.256 m/s, 15
+# strides, R 0.823, COT 0.774).  The spec's starts (participant 1's Chapter 2 clutch fit, AP
+# 4000 N / 0.04 m / 251 120 N/m from Table 3.9, GH2010's reflex gains and references) fall within
+# 1.2 s on every variant of this model tried; they were: AD 38.91, KE 201.6, KF 602.9 N·m/rad; AKP
+# 30 515, KHA 4476, KHP 18 026 N/m; k_SE AP 251 120, HF 5e5, HE 3e5 N/m; ligament 72.7 N·m/rad at
+# 8.8 deg; AP Fmax 4000 N, l_opt 0.04 m; G_F 1.2, G_l 0.5, G_v 0.5, F0 0.05, l0 1.0, delay 0.020 s;
+# G_p1 1.91, G_d1 0.2, G_p2 1.0, G_d2 0.2; HAT lean 6 deg, thigh 25 then 15 deg, theta_k 35 deg.
 # data/studies/endo2012_ch3.yaml names them with their bounds.
 #
 # Angles (controller): generalised coordinates and world angles, ccw + (a forward HAT lean is
@@ -42,28 +42,36 @@ integrator: {solver: klu, rtol: 1.0e-6, atol: 1.0e-8, atol_qd: 1.0e-3, atol_a: 1
 
 # Hill muscles (Eq. 3.1–3.4; Table 3.1: N = 1.8, K = 5, w = 0.56, c = ln 0.05), linear series
 # elasticity (@77367).  AP = ankle plantar flexor (GH2010 SOL: Fmax 4000 N, l_opt 0.04 m, v_max 6
-# l_opt/s), HF = hip flexor (GH2010 HFL), HE = hip extensor (GH2010 GLU).  Constant moment arms
+# l_opt/s), HF = hip flexor (GH2010 HFL), HE = hip extensor (GH2010 GLU with HAM's hip action).  Constant moment arms
 # (rho = 1: dl = r·dθ, energy-consistent).  AP's series element ends at the Achilles junction; its
 # slack length is GH2010's SOL l_slack 0.26 m × L minus the Achilles rest length 0.2237 m.
 # Reference angles (CE at l_opt, springs slack): AP 10 deg plantarflexion, HF hip 0 deg, HE hip 30
 # deg flexion (GH2010 phi_ref 80, 180, 150 deg).
+# HF and HE take GH2010's hip length map, rho = 0.5 (dl = 0.5·r·dθ, torque arm 0.5·r: energy
+# consistent), and the hip torque capacity of the GH2010 muscles they stand for: HE lumps GLU and
+# HAM's hip action (1500 N × 0.10 m + 3000 N × 0.08 m = 390 N·m -> Fmax 7800 N at 0.0495 m), HF is
+# HFL (2000 N × 0.10 m = 200 N·m -> 4000 N).  The spec's GLU alone at rho = 1 (150 N·m) could not
+# hold the trunk: with rho = 1 HE's CE sits at 0.53 l_opt at hip 0 deg (f_l 0.17) and 0.41 l_opt
+# at -10 deg (f_l 0.014), so in mid and late stance the HAT PD saturated HE and the trunk pitched
+# past 60 deg within 1.2 s whatever the other 27 parameters (pop-40 exploratory studies: no run
+# beyond 2 m).
 muscles:
   metabolics: minetti
   defaults: {w: 0.56, N: 1.8, K: 5, series: linear, tau: 0.01, a_pre: 0.01,
              torque_arm: consistent}
   list:
-    - {name: AP_l, Fmax: 4000, l_opt: 0.04, v_max: 6, l_slack: 0.0337, k_se: 251120,
+    - {name: AP_l, Fmax: 5663.2, l_opt: 0.021848, v_max: 6, l_slack: 0.0337, k_se: 278180,
        joints: [{joint: ankle_l, arm: const, r: 0.0495, phi_ref: -10, action: -1}]}
-    - {name: AP_r, Fmax: 4000, l_opt: 0.04, v_max: 6, l_slack: 0.0337, k_se: 251120,
+    - {name: AP_r, Fmax: 5663.2, l_opt: 0.021848, v_max: 6, l_slack: 0.0337, k_se: 278180,
        joints: [{joint: ankle_r, arm: const, r: 0.0495, phi_ref: -10, action: -1}]}
-    - {name: HF_l, Fmax: 2000, l_opt: 0.11, v_max: 12, l_slack: 0.099, k_se: 5.0e5,
-       joints: [{joint: hip_l, arm: const, r: 0.099, phi_ref: 0, action: 1}]}
-    - {name: HF_r, Fmax: 2000, l_opt: 0.11, v_max: 12, l_slack: 0.099, k_se: 5.0e5,
-       joints: [{joint: hip_r, arm: const, r: 0.099, phi_ref: 0, action: 1}]}
-    - {name: HE_l, Fmax: 1500, l_opt: 0.11, v_max: 12, l_slack: 0.1287, k_se: 3.0e5,
-       joints: [{joint: hip_l, arm: const, r: 0.099, phi_ref: 30, action: -1}]}
-    - {name: HE_r, Fmax: 1500, l_opt: 0.11, v_max: 12, l_slack: 0.1287, k_se: 3.0e5,
-       joints: [{joint: hip_r, arm: const, r: 0.099, phi_ref: 30, action: -1}]}
+    - {name: HF_l, Fmax: 4000, l_opt: 0.11, v_max: 12, l_slack: 0.099, k_se: 745670,
+       joints: [{joint: hip_l, arm: const, r: 0.099, phi_ref: 0, action: 1, rho: 0.5}]}
+    - {name: HF_r, Fmax: 4000, l_opt: 0.11, v_max: 12, l_slack: 0.099, k_se: 745670,
+       joints: [{joint: hip_r, arm: const, r: 0.099, phi_ref: 0, action: 1, rho: 0.5}]}
+    - {name: HE_l, Fmax: 7800, l_opt: 0.11, v_max: 12, l_slack: 0.1287, k_se: 942710,
+       joints: [{joint: hip_l, arm: const, r: 0.099, phi_ref: 30, action: -1, rho: 0.5}]}
+    - {name: HE_r, Fmax: 7800, l_opt: 0.11, v_max: 12, l_slack: 0.1287, k_se: 942710,
+       joints: [{joint: hip_r, arm: const, r: 0.099, phi_ref: 30, action: -1, rho: 0.5}]}
 
 # Achilles junction (§1.7): k_A = Y·CSA/l (Eq. 2.4) with Y 1.2 GPa, CSA 46 mm² × M/71.3 kg, l 0.20 m
 # × H/1.67 m (Magnusson 2003, the thesis's ref. [36]) = 283 kN/m, rest length 0.224 m for p1; it
@@ -76,25 +84,25 @@ achilles:
 
 # Six series-elastic clutches per leg (§2.1.2): pull-only springs engaged by the state machines at
 # the current angles, released when their stretch returns to zero.  Signed arms (muscle/sec.h): +
-# means increasing the clinical angle stretches the unit.  Stiffnesses: Chapter 2 fit of p1.
+# means increasing the clinical angle stretches the unit.  Stiffnesses: the walking start (header).
 secs:
-  - {name: AD_l, joint: ankle_l, sign: -1, stiffness: 38.91}      # ankle dorsiflexor (TA)
-  - {name: AD_r, joint: ankle_r, sign: -1, stiffness: 38.91}
-  - {name: KE_l, joint: knee_l, sign: 1, stiffness: 201.6}        # knee extensor (VAS)
-  - {name: KE_r, joint: knee_r, sign: 1, stiffness: 201.6}
-  - {name: KF_l, joint: knee_l, sign: -1, stiffness: 602.9}       # knee flexor (BFsh)
-  - {name: KF_r, joint: knee_r, sign: -1, stiffness: 602.9}
-  - {name: AKP_l, arms: {ankle_l: 0.0495, knee_l: -0.0495}, stiffness: 30515}   # GAS, via the junction
-  - {name: AKP_r, arms: {ankle_r: 0.0495, knee_r: -0.0495}, stiffness: 30515}
-  - {name: KHA_l, arms: {knee_l: 0.0495, hip_l: -0.0495}, stiffness: 4476}      # knee–hip anterior (RF)
-  - {name: KHA_r, arms: {knee_r: 0.0495, hip_r: -0.0495}, stiffness: 4476}
-  - {name: KHP_l, arms: {knee_l: -0.0495, hip_l: 0.0792}, stiffness: 18026}     # knee–hip posterior (HAM)
-  - {name: KHP_r, arms: {knee_r: -0.0495, hip_r: 0.0792}, stiffness: 18026}
+  - {name: AD_l, joint: ankle_l, sign: -1, stiffness: 51.107}      # ankle dorsiflexor (TA)
+  - {name: AD_r, joint: ankle_r, sign: -1, stiffness: 51.107}
+  - {name: KE_l, joint: knee_l, sign: 1, stiffness: 248.13}        # knee extensor (VAS)
+  - {name: KE_r, joint: knee_r, sign: 1, stiffness: 248.13}
+  - {name: KF_l, joint: knee_l, sign: -1, stiffness: 283.4}       # knee flexor (BFsh)
+  - {name: KF_r, joint: knee_r, sign: -1, stiffness: 283.4}
+  - {name: AKP_l, arms: {ankle_l: 0.0495, knee_l: -0.0495}, stiffness: 5031.7}   # GAS, via the junction
+  - {name: AKP_r, arms: {ankle_r: 0.0495, knee_r: -0.0495}, stiffness: 5031.7}
+  - {name: KHA_l, arms: {knee_l: 0.0495, hip_l: -0.0495}, stiffness: 8443.3}      # knee–hip anterior (RF)
+  - {name: KHA_r, arms: {knee_r: 0.0495, hip_r: -0.0495}, stiffness: 8443.3}
+  - {name: KHP_l, arms: {knee_l: -0.0495, hip_l: 0.0792}, stiffness: 280480}     # knee–hip posterior (HAM)
+  - {name: KHP_r, arms: {knee_r: -0.0495, hip_r: 0.0792}, stiffness: 280480}
 
 # Hip ligament (§1.8): a flexion torque once the hip extends past theta_lig.
 ligaments:
-  - {name: lig_l, joint: hip_l, angle_deg: 8.8, side: below, stiffness: 72.7}
-  - {name: lig_r, joint: hip_r, angle_deg: 8.8, side: below, stiffness: 72.7}
+  - {name: lig_l, joint: hip_l, angle_deg: -19.657, side: below, stiffness: 195.63}
+  - {name: lig_r, joint: hip_r, angle_deg: -19.657, side: below, stiffness: 195.63}
 
 # GH2010 soft limits (0.3 N·m/deg, 1 deg/s): ankle dorsiflexion in [-40, 20] deg, knee flexion > 5
 # deg, hip flexion > -50 deg.
@@ -155,8 +163,8 @@ state_machines:
       - {from: k2, to: k3, on: liftoff}
       - {from: k3, to: k3b, on: q_min, coord: knee_$leg}
       - {name: theta_k, from: k3b, to: k4, on: entered, state: k3b, coord: knee_$leg,
-         ref_deg: -35, guard: above}
-      - {name: theta_k, from: k3b, to: k4, on: q_up, coord: knee_$leg, ref_deg: -35}
+         ref_deg: -27.496, guard: above}
+      - {name: theta_k, from: k3b, to: k4, on: q_up, coord: knee_$leg, ref_deg: -27.496}
     entry:
       - {state: k1pre, engage: KE_$leg}
       - {state: k1, engage: KE_$leg}
@@ -187,28 +195,32 @@ controllers:
     # AP reflex, Eq. 3.5, ankle state 2 only: G·x(t − Δt)·u(x − x0) of the normalised force,
     # length and shortening velocity (v̂ > 0 while shortening, Fig. 3-13)
     - {name: ap_f, muscle: AP_$leg, machine: ankle, states: [a2], form: gated, force: AP_$leg,
-       kp: 1.2, x0: 0.05, delay: 0.020}
+       kp: 1.6775, x0: 0.17882, delay: 0.029911}
     - {name: ap_l, muscle: AP_$leg, machine: ankle, states: [a2], form: gated, length: AP_$leg,
-       kp: 0.5, x0: 1.0, delay: 0.020}
+       kp: 1.5542, x0: 0.97956, delay: 0.029911}
     - {name: ap_v, muscle: AP_$leg, machine: ankle, states: [a2], form: gated, velocity: AP_$leg,
-       negate: 1, kp: 0.5, x0: 0.0, delay: 0.020}
+       negate: 1, kp: 1.6489, x0: 0.0, delay: 0.029911}
     # HAT PD in hip state 1, Eq. 3.7–3.8: S = G_p1 (θ_HAT − θ̂) + G_d1 θ̇_HAT with the forward lean
     # positive, i.e. −[kp (θ − x0) + kd θ̇] in the ccw world angle; HE takes its positive part, HF
-    # its negative part (the same named gains on both)
-    - {name: hat_pd, muscle: HE_$leg, machine: hip, states: [h1], body: hat, kp: 1.91, kd: 0.2,
-       x0_deg: -6, gate: neg, gain: -1, delay: 0.005}
-    - {name: hat_pd, muscle: HF_$leg, machine: hip, states: [h1], body: hat, kp: 1.91, kd: 0.2,
-       x0_deg: -6, gate: pos, delay: 0.005}
+    # its negative part (the same named gains on both).  Scaled by the leg's share of body weight
+    # (GH2010's load sharing; the spec's option for its ambiguity 19, the thesis prints none):
+    # unscaled, the trailing leg of double support kept its HE on to hold the trunk, held its hip
+    # extended and its toe on the ground (10-30 N) for the rest of the run, so TO, the swing
+    # controller and the next step never came — the "step, then stand" runs of the first study.
+    - {name: hat_pd, muscle: HE_$leg, machine: hip, states: [h1], body: hat, kp: 4.1041, kd: 0.69342,
+       x0_deg: -4.4454, gate: neg, gain: -1, scale: load, delay: 0.005}
+    - {name: hat_pd, muscle: HF_$leg, machine: hip, states: [h1], body: hat, kp: 4.1041, kd: 0.69342,
+       x0_deg: -4.4454, gate: pos, scale: load, delay: 0.005}
     # thigh PD in hip state 2, Eq. 3.9–3.11: S = G_p2 (θ̂_thigh − θ_thigh) − G_d2 θ̇_thigh; HF its
     # positive part, HE its negative part; reference θ̂_thigh1 (h2a) then θ̂_thigh2 (h2b)
-    - {name: thigh_pd1, muscle: HF_$leg, machine: hip, states: [h2a], body: thigh_$leg, kp: 1.0,
-       kd: 0.2, x0_deg: 25, gate: neg, gain: -1, delay: 0.005}
-    - {name: thigh_pd1, muscle: HE_$leg, machine: hip, states: [h2a], body: thigh_$leg, kp: 1.0,
-       kd: 0.2, x0_deg: 25, gate: pos, delay: 0.005}
-    - {name: thigh_pd2, muscle: HF_$leg, machine: hip, states: [h2b], body: thigh_$leg, kp: 1.0,
-       kd: 0.2, x0_deg: 15, gate: neg, gain: -1, delay: 0.005}
-    - {name: thigh_pd2, muscle: HE_$leg, machine: hip, states: [h2b], body: thigh_$leg, kp: 1.0,
-       kd: 0.2, x0_deg: 15, gate: pos, delay: 0.005}
+    - {name: thigh_pd1, muscle: HF_$leg, machine: hip, states: [h2a], body: thigh_$leg, kp: 1.2582,
+       kd: 0.048562, x0_deg: 42.598, gate: neg, gain: -1, delay: 0.005}
+    - {name: thigh_pd1, muscle: HE_$leg, machine: hip, states: [h2a], body: thigh_$leg, kp: 1.2582,
+       kd: 0.048562, x0_deg: 42.598, gate: pos, delay: 0.005}
+    - {name: thigh_pd2, muscle: HF_$leg, machine: hip, states: [h2b], body: thigh_$leg, kp: 1.2582,
+       kd: 0.048562, x0_deg: 33.65, gate: neg, gain: -1, delay: 0.005}
+    - {name: thigh_pd2, muscle: HE_$leg, machine: hip, states: [h2b], body: thigh_$leg, kp: 1.2582,
+       kd: 0.048562, x0_deg: 33.65, gate: pos, delay: 0.005}
     # ankle swing PD (ankle state 3): an ideal, metabolically free joint torque to θ̂_a = 0 (spec
     # §1.9: no actuator of the model can dorsiflex).  k_p 30 N·m/rad, k_d 1 N·m·s/rad (damping
     # ratio 0.5 for the foot's 0.031 kg·m² about the ankle), not the spec's 5 / 0.3: in swing the
