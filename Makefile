@@ -120,11 +120,20 @@ $(BUILD)/bench/%: $(BUILD)/bench/%.o $(LIBS)
 	$(CC) $(LDFLAGS) -o $@ $< $(LINKLIBS) $(LDLIBS)
 
 # ---- jobs -----------------------------------------------------------------------------------
-# The main job: a walking simulation with the shipped parameters; report in out/run/.
+# The main job: the GH2010 walk with the shipped parameters (report in out/run/), then the thesis's
+# Chapter 3 walker with the shipped participant-1 optimum (out/run/endo2012/, its Chapter 3 tables
+# and figures), each report showing the other's headline beside its own.  RUN_CH3=0: GH2010 alone.
 RUN_ARGS ?= simulate --out out/run
+RUN_CH3 ?= 1
+CH3_ARGS ?= simulate --model data/models/endo2012_walker.yaml \
+            --params data/params/endo2012_p1_optimal.yaml --ch3 --out out/run/endo2012
 run: check-deps
 	@$(MAKE) --no-print-directory $(HILLWALK)
 	$(HILLWALK) $(RUN_ARGS)
+	@if [ "$(RUN_CH3)" != 0 ]; then \
+	    echo "$(HILLWALK) $(CH3_ARGS)" && $(HILLWALK) $(CH3_ARGS) && \
+	    $(HILLWALK) report out/run/endo2012 --beside out/run --beside-name GH2010 && \
+	    $(HILLWALK) report out/run --beside out/run/endo2012 --beside-name "Endo 2012 walker"; fi
 
 # Every test binary runs (none stops the others); scripts/runtests.sh prints the summary and fails
 # if any binary failed.

@@ -1,7 +1,9 @@
 /* hillwalk — report.html of a run folder (see report/report.h, hw_report_build).  A small JSON reader
  * (RFC 8259 subset: objects, arrays, strings with escapes, numbers, true/false/null) flattens
  * summary.json into key/value rows; numbers are shown exactly as written in the file. */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include <dirent.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -236,7 +238,29 @@ static void href(FILE *o, const char *name)
 /* headline.csv (report/walker_headline.h) as the first table: "# reference: NAME", the header
  * measure,unit,model,reference,note, rows of five cells (no quoting).  0, or HW_ERR_PARSE naming the
  * line; o NULL: validate only. */
-static int headline(const char *path, FILE *o, char *err, size_t n)
+/* The model cell of headline.csv's row `measure` into out[n] ("" if the file or row is missing). */
+static void headline_value(const char *path, const char *measure, char *out, size_t n)
+{
+    out[0] = 0;
+    FILE *f = fopen(path, "r");
+    if (!f) return;
+    char line[1024];
+    size_t lm = strlen(measure);
+    while (fgets(line, sizeof line, f)) {
+        line[strcspn(line, "\r\n")] = 0;
+        if (line[0] == '#' || strncmp(line, measure, lm) != 0 || line[lm] != ',') continue;
+        char *unit_end = strchr(line + lm + 1, ',');
+        if (!unit_end) break;
+        char *model = unit_end + 1, *end = strchr(model, ',');
+        if (end) *end = 0;
+        snprintf(out, n, "%s", model);
+        break;
+    }
+    fclose(f);
+}
+
+static int headline(const char *path, const char *beside, const char *beside_name, FILE *o, char *err,
+                    size_t n)
 {
     FILE *f = fopen(path, "r");
     if (!f) return 0; /* optional */
@@ -257,8 +281,13 @@ static int headline(const char *path, FILE *o, char *err, size_t n)
             }
             header = 1;
             if (o) {
-                fputs("<h2>Headline</h2>\n<table class=\"headline\">\n<tr><th>measure</th><th>model</th><th>human "
-                      "reference (", o);
+                fputs("<h2>Headline</h2>\n<table class=\"headline\">\n<tr><th>measure</th><th>model</th>", o);
+                if (beside) {
+                    fputs("<th>", o);
+                    hw_plot_xml_escape(o, beside_name);
+                    fputs("</th>", o);
+                }
+                fputs("<th>human reference (", o);
                 hw_plot_xml_escape(o, ref);
                 fputs(")</th><th>unit</th><th>note</th></tr>\n", o);
             }
@@ -287,6 +316,13 @@ static int headline(const char *path, FILE *o, char *err, size_t n)
                 fputs("<td>", o);
                 hw_plot_xml_escape(o, *cell[order[k]] ? cell[order[k]] : "–");
                 fputs("</td>", o);
+                if (k == 1 && beside) {
+                    char v[256];
+                    headline_value(beside, cell[0], v, sizeof v);
+                    fputs("<td>", o);
+                    hw_plot_xml_escape(o, *v ? v : "–");
+                    fputs("</td>", o);
+                }
             }
             fputs("<td>", o);
             hw_plot_xml_escape(o, cell[4]);
@@ -318,9 +354,41 @@ static int cmp_fig(const void *a, const void *b)
     return rx != ry ? (rx < ry ? -1 : 1) : strcmp(x, y);
 }
 
+/* The path of `to` relative to the folder `from` into out[n] (both resolved with realpath), or `to`
+ * itself if either cannot be resolved. */
+static void relative_path(const char *from, const char *to, char *out, size_t n)
+{
+    char a[PATH_MAX], b[PATH_MAX];
+    if (!realpath(from, a) || !realpath(to, b)) {
+        snprintf(out, n, "%s", to);
+        return;
+    }
+    size_t i = 0, common = 0;
+    while (a[i] && a[i] == b[i]) {
+        if (a[i] == '/') common = i;
+        i++;
+    }
+    if (!a[i] && (b[i] == '/' || !b[i])) common = i;  /* `to` inside `from` (or equal) */
+    else if (!b[i] && a[i] == '/') common = i;        /* `from` inside `to` */
+    size_t len = 0;
+    out[0] = 0;
+    for (const char *p = a + common; *p; p++)
+        if (*p == '/' && len + 4 < n) len += (size_t)snprintf(out + len, n - len, "../");
+    const char *rest = b + common + (b[common] == '/');
+    if (len < n) snprintf(out + len, n - len, "%s", *rest ? rest : ".");
+    if (len && !*rest && len - 1 < n) out[len - 1] = 0; /* "../" -> ".." */
+}
+
 int hw_report_build(const char *dir, int *nsvg, char *err, size_t n)
 {
+    return hw_report_build_beside(dir, NULL, NULL, nsvg, err, n);
+}
+
+int hw_report_build_beside(const char *dir, const char *beside, const char *beside_name, int *nsvg,
+                           char *err, size_t n)
+{
     if (nsvg) *nsvg = 0;
+    if (beside && !beside_name) beside_name = beside;
     if (!dir) return hw_errorf(err, n, HW_ERR_INVALID, "report: NULL folder");
     struct stat st;
     if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode))
@@ -394,7 +462,19 @@ int hw_report_build(const char *dir, int *nsvg, char *err, size_t n)
     /* headline.csv, validated before anything is written */
     char hpath[4096];
     snprintf(hpath, sizeof hpath, "%s/headline.csv", dir);
-    if ((status = headline(hpath, NULL, err, n)) != 0) goto done;
+    if ((status = headline(hpath, NULL, NULL, NULL, err, n)) != 0) goto done;
+    char bpath[4096] = "", blink[4096] = "";
+    if (beside) {
+        struct stat bs;
+        if (stat(beside, &bs) != 0 || !S_ISDIR(bs.st_mode)) {
+            status = hw_errorf(err, n, HW_ERR_IO, "%s: no such folder (expected the run folder to show "
+                               "beside %s)", beside, dir);
+            goto done;
+        }
+        snprintf(bpath, sizeof bpath, "%s/headline.csv", beside);
+        if ((status = headline(bpath, NULL, NULL, NULL, err, n)) != 0) goto done;
+        relative_path(dir, beside, blink, sizeof blink);
+    }
     int ns = 0;
     for (int i = 0; i < nn; i++) ns += ends_with(names[i], ".svg");
     /* a folder with neither a summary nor a figure is not a run folder: nothing is written */
@@ -422,7 +502,22 @@ int hw_report_build(const char *dir, int *nsvg, char *err, size_t n)
           "#ddd}\nfigcaption{font-family:monospace;font-size:85%}\n</style>\n</head>\n<body>\n<h1>hillwalk report: ", o);
     hw_plot_xml_escape(o, base);
     fputs("</h1>\n", o);
-    headline(hpath, o, err, n);
+    if (beside) {
+        fputs("<p>Beside it: <a href=\"", o);
+        for (char *seg = blink, *sl; seg; seg = sl ? sl + 1 : NULL) { /* percent-encode each segment */
+            sl = strchr(seg, '/');
+            if (sl) *sl = 0;
+            href(o, seg);
+            if (sl) {
+                *sl = '/';
+                fputc('/', o);
+            }
+        }
+        fputs("/report.html\">", o);
+        hw_plot_xml_escape(o, beside_name);
+        fputs("</a> (its report).</p>\n", o);
+    }
+    headline(hpath, beside ? bpath : NULL, beside_name, o, err, n);
     fprintf(o, "<h2>Figures (%d)</h2>\n", ns);
     char **figs = malloc(sizeof *figs * (size_t)(ns > 0 ? ns : 1));
     if (!figs) {

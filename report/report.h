@@ -15,4 +15,11 @@
  * folder; nothing is written).  *nsvg (may be NULL) gets the number of figures listed. */
 int hw_report_build(const char *dir, int *nsvg, char *err, size_t n);
 
+/* As hw_report_build, with another run folder `beside` (NULL: none) shown beside this one: its
+ * headline.csv model values as a column named beside_name (NULL: the folder's path) in the headline
+ * table, and a link to its report.html.  HW_ERR_IO if `beside` is not a folder, HW_ERR_PARSE if its
+ * headline.csv is malformed. */
+int hw_report_build_beside(const char *dir, const char *beside, const char *beside_name, int *nsvg,
+                           char *err, size_t n);
+
 #endif

@@ -14,6 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "report/report.h"
 #include "test/util.h"
@@ -120,10 +121,61 @@ static void test_simulate_report(void **state)
     assert_int_equal(hwt_rmtree(dir), 0);
 }
 
+/* report --beside: the other run's headline values in a column named as asked, matched by measure
+ * ("–" where it lacks one), and a relative link to its report; a missing folder is refused. */
+static void test_beside(void **state)
+{
+    (void)state;
+    static char out[4096];
+    char dir[64], path[256], args[512], err[512];
+    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "rbeside"), 0);
+    static const char *const sub[2] = {"a", "a/b"};
+    static const char *const csv[2] = {
+        "# reference: Winter 1991\nmeasure,unit,model,reference,note\nSpeed,m/s,1.25,1.325,\n"
+        "Cadence,steps/min,94.5,105.3,\n",
+        "# reference: Winter 1991\nmeasure,unit,model,reference,note\nSpeed,m/s,1.365,1.325,\n"};
+    for (int k = 0; k < 2; k++) {
+        snprintf(path, sizeof path, "%s/%s", dir, sub[k]);
+        assert_int_equal(mkdir(path, 0755), 0);
+        snprintf(path, sizeof path, "%s/%s/headline.csv", dir, sub[k]);
+        assert_int_equal(hwt_write_file(path, csv[k]), 0);
+        snprintf(path, sizeof path, "%s/%s/x.svg", dir, sub[k]);
+        assert_int_equal(hwt_write_file(path, "<svg xmlns=\"http://www.w3.org/2000/svg\"/>\n"), 0);
+    }
+    snprintf(args, sizeof args, "report %s/a --beside %s/a/b --beside-name GH2010", dir, dir);
+    assert_int_equal(hwt_run(args, out, sizeof out), 0);
+    snprintf(path, sizeof path, "%s/a/report.html", dir);
+    char *h = hwt_read_file(path, NULL);
+    assert_non_null(h);
+    assert_non_null(strstr(h, "<th>model</th><th>GH2010</th><th>human reference (Winter 1991)</th>"));
+    assert_non_null(strstr(h, "<th>Speed</th><td>1.25</td><td>1.365</td><td>1.325</td>"));
+    assert_non_null(strstr(h, "<th>Cadence</th><td>94.5</td><td>–</td><td>105.3</td>"));
+    assert_non_null(strstr(h, "<a href=\"b/report.html\">GH2010</a>"));
+    free(h);
+    /* the other way round: a link up */
+    snprintf(path, sizeof path, "%s/a/b", dir);
+    char bes[128];
+    snprintf(bes, sizeof bes, "%s/a", dir);
+    assert_int_equal(hw_report_build_beside(path, bes, "Endo 2012", NULL, err, sizeof err), 0);
+    snprintf(path, sizeof path, "%s/a/b/report.html", dir);
+    h = hwt_read_file(path, NULL);
+    assert_non_null(h);
+    assert_non_null(strstr(h, "<a href=\"../report.html\">Endo 2012</a>"));
+    assert_non_null(strstr(h, "<th>Speed</th><td>1.365</td><td>1.25</td><td>1.325</td>"));
+    free(h);
+    snprintf(path, sizeof path, "%s/a", dir);
+    assert_int_equal(hw_report_build_beside(path, "/nonexistent/run", "x", NULL, err, sizeof err), HW_ERR_IO);
+    assert_non_null(strstr(err, "/nonexistent/run"));
+    snprintf(args, sizeof args, "report %s/a --beside-name x", dir);
+    assert_int_equal(hwt_run(args, out, sizeof out), 2);
+    assert_int_equal(hwt_rmtree(dir), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_simulate_report),
+        cmocka_unit_test(test_beside),
     };
     return cmocka_run_group_tests_name("report_html", tests, NULL, NULL);
 }
