@@ -167,10 +167,10 @@ static void test_params_equal_model_edits_ch3(void **state)
 {
     (void)state;
     static const variant v[] = {
-        {"endo2012_walker.yaml", "sign: 1, stiffness: 201.6}", "sign: 1, stiffness: 250}",
-         "secs.KE_l.stiffness: 250"},
-        {"endo2012_walker.yaml", "angle_deg: 8.8,", "angle_deg: 12.5,",
-         "ligaments.lig_l.angle_deg: 12.5"},
+        {"endo2012_walker.yaml", "sign: 1, stiffness: 248.13}", "sign: 1, stiffness: 300}",
+         "secs.KE_l.stiffness: 300"},
+        {"endo2012_walker.yaml", "angle_deg: -19.657,", "angle_deg: -15,",
+         "ligaments.lig_l.angle_deg: -15"},
     };
     assert_int_equal(load(&BASE, ENDO, NULL), 0);
     const walk_hash h0 = walk(&BASE, ENDO_S);
