@@ -14,6 +14,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "gait/gait.h"
 #include "model/walker.h"
 #include "test/util.h"
 
@@ -199,6 +200,48 @@ static void test_junction_spring_is_the_muscles(void **state)
     hwt_rmtree(dir);
 }
 
+/* The start values walk: 6 s (about 4 strides) without a fall, every stride with the expected
+ * swing-stance-ds sequence.  And the shipped participant-1 optimum (data/params/
+ * endo2012_p1_optimal.yaml, from `hillwalk optimize`) walks the full 20 s inside the study's speed
+ * window 1.2-1.35 m/s.  Each walk is bounded: 20 s of this walker take ~1 s of wall clock (~2 s on a
+ * loaded machine). */
+static hw_gait_summary GS;
+
+static void walk_summary(const char *params, double duration)
+{
+    char err[1024] = "";
+    int st = hw_walker_model_load(&M, ENDO, params, err, sizeof err);
+    if (st)
+        fprintf(stderr, "%s\n", err);
+    assert_int_equal(st, 0);
+    M.duration = duration;
+    hw_walker w;
+    assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
+    assert_int_equal(hw_walker_run(&w), 0);
+    assert_int_equal(hw_gait_summarise(&w, "data/reference/winter1991_normal.csv", &GS, err, sizeof err), 0);
+    hw_walker_deinit(&w);
+}
+
+static void test_start_values_walk(void **state)
+{
+    (void)state;
+    walk_summary(NULL, 6.0);
+    assert_int_equal((int)GS.outcome, HW_WALKER_COMPLETED);
+    assert_true(GS.strides >= 3 && GS.sequence_ok == GS.strides);
+    assert_true(GS.distance > 6.0); /* > 1 m/s */
+}
+
+static void test_optimum_walks_in_the_window(void **state)
+{
+    (void)state;
+    walk_summary("data/params/endo2012_p1_optimal.yaml", 20.0);
+    assert_int_equal((int)GS.outcome, HW_WALKER_COMPLETED);
+    if (!(GS.speed >= 1.2 && GS.speed <= 1.35))
+        fail_msg("the optimum walks at %.4f m/s, outside 1.2-1.35", GS.speed);
+    assert_true(GS.strides >= 10 && GS.sequence_ok == GS.strides);
+    assert_true(GS.R_angle_mean > 0.5 && isfinite(GS.cot_metab));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -206,6 +249,8 @@ int main(void)
         cmocka_unit_test(test_machines_and_clutches_first_second),
         cmocka_unit_test(test_named_parameters),
         cmocka_unit_test(test_junction_spring_is_the_muscles),
+        cmocka_unit_test(test_start_values_walk),
+        cmocka_unit_test(test_optimum_walks_in_the_window),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
