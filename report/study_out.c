@@ -76,6 +76,10 @@ int hw_study_write_summary(const char *path, const hw_study *s, const hw_study_r
     hw_json_sig(&j, "base", s->fall_base, 12);
     hw_json_sig(&j, "scale", s->fall_scale, 12);
     hw_json_sig(&j, "min_progress", s->fall_min_progress, 12);
+    if (s->min_strides > 0)
+        hw_json_int(&j, "min_strides", s->min_strides);
+    else
+        hw_json_str(&j, "min_strides", "one per 2 s of the duration");
     hw_json_end(&j);
     hw_json_object(&j, "nsga2", 0);
     hw_json_int(&j, "population", s->pop);
