@@ -306,8 +306,8 @@ static void test_bad_section(void **state)
     static const char *const cases[][2] = {
         {"  leg: r\n", "  leg: x\n"},
         {"  clutch: AG_r\n", "  clutch: AG_x\n"},
-        {"g_f: 1.2,", "g_f: -1.2,"},
-        {"delay: 0.020,", "delay: 0.2,"},
+        {"g_f: 1.6775,", "g_f: -1.2,"},
+        {"delay: 0.029911,", "delay: 0.2,"},
         {"  knee: knee_r\n", "  knee: kne_r\n"},
     };
     static const char *const want[] = {"unknown leg 'x'", "no clutch 'AG_x'", "params.g_f = -1.2",

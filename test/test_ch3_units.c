@@ -24,7 +24,8 @@
 static hw_walker_model M;
 
 /* In 1 s of the Endo walker its clutches engage and release; each one's energy change while engaged
- * equals −∫P (trapezoid over the 1 ms samples). */
+ * equals −∫P (trapezoid over 0.1 ms samples: the ankle dorsiflexor's stretch at heel strike changes
+ * by half its peak within 1 ms, which the default 1 ms samples integrate to only ~10 %). */
 static void test_clutch_energy_balance(void **state)
 {
     (void)state;
@@ -32,6 +33,7 @@ static void test_clutch_energy_balance(void **state)
     if (hw_walker_model_load(&M, "data/models/endo2012_walker.yaml", NULL, err, sizeof err) != 0)
         fail_msg("%s", err);
     M.duration = 1.0;
+    M.output_dt = 1e-4;
     hw_walker w;
     assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
     w.trace_units = 1;

@@ -45,16 +45,16 @@ muscles:
   defaults: {w: 0.56, N: 1.8, K: 5, series: linear, tau: 0.01, a_pre: 0.01,
              torque_arm: consistent}
   list:
-    - {name: AP_l, Fmax: 4000, l_opt: 0.04, v_max: 6, l_slack: 0.0337, k_se: 251120,
+    - {name: AP_l, Fmax: 5663.2, l_opt: 0.021848, v_max: 6, l_slack: 0.0337, k_se: 278180,
        joints: [{joint: ankle_l, arm: const, r: 0.0495, phi_ref: -10, action: -1}]}
-    - {name: HF_l, Fmax: 2000, l_opt: 0.11, v_max: 12, l_slack: 0.099, k_se: 5.0e5,
-       joints: [{joint: hip_l, arm: const, r: 0.099, phi_ref: 0, action: 1}]}
-    - {name: HF_r, Fmax: 2000, l_opt: 0.11, v_max: 12, l_slack: 0.099, k_se: 5.0e5,
-       joints: [{joint: hip_r, arm: const, r: 0.099, phi_ref: 0, action: 1}]}
-    - {name: HE_l, Fmax: 1500, l_opt: 0.11, v_max: 12, l_slack: 0.1287, k_se: 3.0e5,
-       joints: [{joint: hip_l, arm: const, r: 0.099, phi_ref: 30, action: -1}]}
-    - {name: HE_r, Fmax: 1500, l_opt: 0.11, v_max: 12, l_slack: 0.1287, k_se: 3.0e5,
-       joints: [{joint: hip_r, arm: const, r: 0.099, phi_ref: 30, action: -1}]}
+    - {name: HF_l, Fmax: 4000, l_opt: 0.11, v_max: 12, l_slack: 0.099, k_se: 745670,
+       joints: [{joint: hip_l, arm: const, r: 0.099, phi_ref: 0, action: 1, rho: 0.5}]}
+    - {name: HF_r, Fmax: 4000, l_opt: 0.11, v_max: 12, l_slack: 0.099, k_se: 745670,
+       joints: [{joint: hip_r, arm: const, r: 0.099, phi_ref: 0, action: 1, rho: 0.5}]}
+    - {name: HE_l, Fmax: 7800, l_opt: 0.11, v_max: 12, l_slack: 0.1287, k_se: 942710,
+       joints: [{joint: hip_l, arm: const, r: 0.099, phi_ref: 30, action: -1, rho: 0.5}]}
+    - {name: HE_r, Fmax: 7800, l_opt: 0.11, v_max: 12, l_slack: 0.1287, k_se: 942710,
+       joints: [{joint: hip_r, arm: const, r: 0.099, phi_ref: 30, action: -1, rho: 0.5}]}
 
 # Achilles junction (§1.7): k_A = Y·CSA/l (Eq. 2.4) with Y 1.2 GPa, CSA 46 mm² × M/71.3 kg, l 0.20 m
 # × H/1.67 m (Magnusson 2003, the thesis's ref. [36]) = 283 kN/m, rest length 0.224 m for p1; it
@@ -67,22 +67,22 @@ achilles:
 # the current angles, released when their stretch returns to zero.  Signed arms (muscle/sec.h): +
 # means increasing the clinical angle stretches the unit.  Stiffnesses: Chapter 2 fit of p1.
 secs:
-  - {name: AD_l, joint: ankle_l, sign: -1, stiffness: 38.91}      # ankle dorsiflexor (TA)
-  - {name: KE_l, joint: knee_l, sign: 1, stiffness: 201.6}        # knee extensor (VAS)
-  - {name: KE_r, joint: knee_r, sign: 1, stiffness: 201.6}
-  - {name: KF_l, joint: knee_l, sign: -1, stiffness: 602.9}       # knee flexor (BFsh)
-  - {name: KF_r, joint: knee_r, sign: -1, stiffness: 602.9}
-  - {name: AKP_l, arms: {ankle_l: 0.0495, knee_l: -0.0495}, stiffness: 30515}   # GAS, via the junction
+  - {name: AD_l, joint: ankle_l, sign: -1, stiffness: 51.107}      # ankle dorsiflexor (TA)
+  - {name: KE_l, joint: knee_l, sign: 1, stiffness: 248.13}        # knee extensor (VAS)
+  - {name: KE_r, joint: knee_r, sign: 1, stiffness: 248.13}
+  - {name: KF_l, joint: knee_l, sign: -1, stiffness: 283.4}       # knee flexor (BFsh)
+  - {name: KF_r, joint: knee_r, sign: -1, stiffness: 283.4}
+  - {name: AKP_l, arms: {ankle_l: 0.0495, knee_l: -0.0495}, stiffness: 5031.7}   # GAS, via the junction
   - {name: AG_r, joint: knee_r, sign: -1, stiffness: 120}                  # artificial gastrocnemius
-  - {name: KHA_l, arms: {knee_l: 0.0495, hip_l: -0.0495}, stiffness: 4476}      # knee–hip anterior (RF)
-  - {name: KHA_r, arms: {knee_r: 0.0495, hip_r: -0.0495}, stiffness: 4476}
-  - {name: KHP_l, arms: {knee_l: -0.0495, hip_l: 0.0792}, stiffness: 18026}     # knee–hip posterior (HAM)
-  - {name: KHP_r, arms: {knee_r: -0.0495, hip_r: 0.0792}, stiffness: 18026}
+  - {name: KHA_l, arms: {knee_l: 0.0495, hip_l: -0.0495}, stiffness: 8443.3}      # knee–hip anterior (RF)
+  - {name: KHA_r, arms: {knee_r: 0.0495, hip_r: -0.0495}, stiffness: 8443.3}
+  - {name: KHP_l, arms: {knee_l: -0.0495, hip_l: 0.0792}, stiffness: 280480}     # knee–hip posterior (HAM)
+  - {name: KHP_r, arms: {knee_r: -0.0495, hip_r: 0.0792}, stiffness: 280480}
 
 # Hip ligament (§1.8): a flexion torque once the hip extends past theta_lig.
 ligaments:
-  - {name: lig_l, joint: hip_l, angle_deg: 8.8, side: below, stiffness: 72.7}
-  - {name: lig_r, joint: hip_r, angle_deg: 8.8, side: below, stiffness: 72.7}
+  - {name: lig_l, joint: hip_l, angle_deg: -19.657, side: below, stiffness: 195.63}
+  - {name: lig_r, joint: hip_r, angle_deg: -19.657, side: below, stiffness: 195.63}
 
 # GH2010 soft limits (0.3 N·m/deg, 1 deg/s): ankle dorsiflexion in [-40, 20] deg, knee flexion > 5
 # deg, hip flexion > -50 deg.
@@ -143,8 +143,8 @@ state_machines:
       - {from: k2, to: k3, on: liftoff}
       - {from: k3, to: k3b, on: q_min, coord: knee_$leg}
       - {name: theta_k, from: k3b, to: k4, on: entered, state: k3b, coord: knee_$leg,
-         ref_deg: -35, guard: above}
-      - {name: theta_k, from: k3b, to: k4, on: q_up, coord: knee_$leg, ref_deg: -35}
+         ref_deg: -27.496, guard: above}
+      - {name: theta_k, from: k3b, to: k4, on: q_up, coord: knee_$leg, ref_deg: -27.496}
     entry:
       - {state: k1pre, engage: KE_$leg}
       - {state: k1, engage: KE_$leg}
@@ -175,32 +175,32 @@ controllers:
     # AP reflex, Eq. 3.5, ankle state 2 only: G·x(t − Δt)·u(x − x0) of the normalised force,
     # length and shortening velocity (v̂ > 0 while shortening, Fig. 3-13)
     - {name: ap_f, muscle: AP_$leg, leg: l, machine: ankle, states: [a2], form: gated, force: AP_$leg,
-       kp: 1.2, x0: 0.05, delay: 0.020}
+       kp: 1.6775, x0: 0.17882, delay: 0.029911}
     - {name: ap_l, muscle: AP_$leg, leg: l, machine: ankle, states: [a2], form: gated, length: AP_$leg,
-       kp: 0.5, x0: 1.0, delay: 0.020}
+       kp: 1.5542, x0: 0.97956, delay: 0.029911}
     - {name: ap_v, muscle: AP_$leg, leg: l, machine: ankle, states: [a2], form: gated, velocity: AP_$leg,
-       negate: 1, kp: 0.5, x0: 0.0, delay: 0.020}
+       negate: 1, kp: 1.6489, x0: 0.0, delay: 0.029911}
     # HAT PD in hip state 1, Eq. 3.7–3.8: S = G_p1 (θ_HAT − θ̂) + G_d1 θ̇_HAT with the forward lean
     # positive, i.e. −[kp (θ − x0) + kd θ̇] in the ccw world angle; HE takes its positive part, HF
     # its negative part (the same named gains on both)
-    - {name: hat_pd, muscle: HE_$leg, machine: hip, states: [h1], body: hat, kp: 1.91, kd: 0.2,
-       x0_deg: -6, gate: neg, gain: -1, delay: 0.005}
-    - {name: hat_pd, muscle: HF_$leg, machine: hip, states: [h1], body: hat, kp: 1.91, kd: 0.2,
-       x0_deg: -6, gate: pos, delay: 0.005}
+    - {name: hat_pd, muscle: HE_$leg, machine: hip, states: [h1], body: hat, kp: 4.1041, kd: 0.69342,
+       x0_deg: -4.4454, gate: neg, gain: -1, scale: load, delay: 0.005}
+    - {name: hat_pd, muscle: HF_$leg, machine: hip, states: [h1], body: hat, kp: 4.1041, kd: 0.69342,
+       x0_deg: -4.4454, gate: pos, scale: load, delay: 0.005}
     # thigh PD in hip state 2, Eq. 3.9–3.11: S = G_p2 (θ̂_thigh − θ_thigh) − G_d2 θ̇_thigh; HF its
     # positive part, HE its negative part; reference θ̂_thigh1 (h2a) then θ̂_thigh2 (h2b)
-    - {name: thigh_pd1, muscle: HF_$leg, machine: hip, states: [h2a], body: thigh_$leg, kp: 1.0,
-       kd: 0.2, x0_deg: 25, gate: neg, gain: -1, delay: 0.005}
-    - {name: thigh_pd1, muscle: HE_$leg, machine: hip, states: [h2a], body: thigh_$leg, kp: 1.0,
-       kd: 0.2, x0_deg: 25, gate: pos, delay: 0.005}
-    - {name: thigh_pd2, muscle: HF_$leg, machine: hip, states: [h2b], body: thigh_$leg, kp: 1.0,
-       kd: 0.2, x0_deg: 15, gate: neg, gain: -1, delay: 0.005}
-    - {name: thigh_pd2, muscle: HE_$leg, machine: hip, states: [h2b], body: thigh_$leg, kp: 1.0,
-       kd: 0.2, x0_deg: 15, gate: pos, delay: 0.005}
+    - {name: thigh_pd1, muscle: HF_$leg, machine: hip, states: [h2a], body: thigh_$leg, kp: 1.2582,
+       kd: 0.048562, x0_deg: 42.598, gate: neg, gain: -1, delay: 0.005}
+    - {name: thigh_pd1, muscle: HE_$leg, machine: hip, states: [h2a], body: thigh_$leg, kp: 1.2582,
+       kd: 0.048562, x0_deg: 42.598, gate: pos, delay: 0.005}
+    - {name: thigh_pd2, muscle: HF_$leg, machine: hip, states: [h2b], body: thigh_$leg, kp: 1.2582,
+       kd: 0.048562, x0_deg: 33.65, gate: neg, gain: -1, delay: 0.005}
+    - {name: thigh_pd2, muscle: HE_$leg, machine: hip, states: [h2b], body: thigh_$leg, kp: 1.2582,
+       kd: 0.048562, x0_deg: 33.65, gate: pos, delay: 0.005}
     # ankle swing PD (ankle state 3): an ideal, metabolically free joint torque to θ̂_a = 0 (spec
     # §1.9: no actuator of the model can dorsiflex), k_p 5 N·m/rad, k_d 0.3 N·m·s/rad
     - {name: ankle_pd, torque: ankle_$leg, leg: l, machine: ankle, states: [a3], coord: ankle_$leg,
-       kp: -5.0, kd: -0.3, x0: 0.0}
+       kp: -30.0, kd: -1.0, x0: 0.0}
 
 # The prosthesis (model/walker_prosthesis.c; every parameter in prosthesis/prosthesis.h).  Its
 # virtual AP is the intact AP above with its series spring and the Achilles (k_A = Y·CSA/l = 283 428
@@ -211,8 +211,8 @@ prosthesis:
   ankle: ankle_r
   knee: knee_r
   clutch: AG_r
-  params: {dt: 0.001, fmax: 4000, l_opt: 0.04, v_max: 6, n_ecc: 1.8, k_hill: 5, w: 0.56, tau: 0.01,
-           k_se: 251120, l_slack: 0.0337, k_tendon: 283428, l_tendon: 0.2237, arm: 0.0495,
+  params: {dt: 0.001, fmax: 5663.2, l_opt: 0.021848, v_max: 6, n_ecc: 1.8, k_hill: 5, w: 0.56, tau: 0.01,
+           k_se: 278180, l_slack: 0.0337, k_tendon: 283428, l_tendon: 0.2237, arm: 0.0495,
            theta_ref: -0.17453292519943295, s0: 0.01, s_min: 0.01, s_max: 1.0,
-           g_f: 1.2, f0: 0.05, g_l: 0.5, l0: 1.0, g_v: 0.5, v0: 0.0, delay: 0.020,
-           k_ad: 38.91, kp: 5.0, kd: 0.3, theta_pd: 0.0, k_ag: 120, t_bounce: 0.01}
+           g_f: 1.6775, f0: 0.17882, g_l: 1.5542, l0: 0.97956, g_v: 1.6489, v0: 0.0, delay: 0.029911,
+           k_ad: 51.107, kp: 30.0, kd: 1.0, theta_pd: 0.0, k_ag: 120, t_bounce: 0.01}
