@@ -57,6 +57,11 @@ int hw_study_eval_init(hw_study_eval *e, const hw_study *s, char *err, size_t n)
                          "%s: the model has no hip point (hip_l) or legs to measure the leg length "
                          "from; expected 'leg_length: <m>' in the study file", s->path);
     }
+    e->min_strides = s->min_strides;
+    if (e->min_strides <= 0) {
+        double d = e->model->duration / 2.0;
+        e->min_strides = d < 1.0 ? 1 : d > 100000.0 ? 100000 : (int)d;
+    }
     return 0;
 }
 
@@ -68,16 +73,67 @@ void hw_study_eval_deinit(hw_study_eval *e)
     e->ref = NULL;
 }
 
+/* Forward hip (base) position at time t from the record (the last sample at or before t). */
+static double hip_x_at(const hw_walker *w, double t)
+{
+    int lo = 0, hi = w->nrec - 1;
+    if (hi < 0)
+        return 0.0;
+    while (lo < hi) {
+        int mid = (lo + hi + 1) / 2;
+        if (w->rec[mid].t <= t)
+            lo = mid;
+        else
+            hi = mid - 1;
+    }
+    return w->rec[lo].q[0];
+}
+
+/* Steps: touch-downs of the leg state machine (machine 0, swing -> stance) that alternate legs and
+ * come after at least 0.2 leg lengths of forward hip travel since the last counted one.  A leg's
+ * repeated touch-down (a dragging toe's contact chatter, a bounce) and stepping in place are not
+ * steps, so they cannot buy progress. */
+static int steps_forward(const hw_walker *w, double leg_length)
+{
+    const hw_ctrl *c = &w->m->ctrl;
+    if (c->nmachines < 1 || w->nrec < 1)
+        return 0;
+    int stance = hw_ctrl_state_index(c, 0, "stance"), swing = hw_ctrl_state_index(c, 0, "swing");
+    int n = 0, last = -1;
+    double x_last = w->rec[0].q[0];
+    for (int i = 0; i < w->cd.nlog; i++) {
+        const hw_ctrl_record *r = &w->cd.log[i];
+        if (r->machine != 0 || r->to != stance || r->from != swing || r->leg == last)
+            continue;
+        double x = hip_x_at(w, r->t);
+        if (x - x_last < 0.2 * leg_length)
+            continue;
+        n++;
+        last = r->leg;
+        x_last = x;
+    }
+    return n;
+}
+
 /* Objectives and violations from the gait measures (study.h, "Constraints and falls"). */
-static void score(const hw_study *s, hw_study_result *r)
+static void score(const hw_study *s, int min_strides, hw_study_result *r)
 {
     double progress = r->D + (double)r->N;
     if (r->outcome != HW_WALKER_COMPLETED) {
         r->cost1 = progress > 0 ? 10.0 / progress : HUGE_VAL; /* Eq. 3.12, the literal branch */
         r->v_fall = s->fall_base + s->fall_scale / fmax(progress, s->fall_min_progress);
-    } else {
+    } else if (r->steady) {
         r->cost1 = r->cot_metab;
-        r->v_fall = r->steady ? 0.0 : s->fall_base;
+        r->v_fall = 0.0;
+    } else {
+        /* completed without walking (stood, stepped in place, or too few strides): progress P =
+           the lesser of strides / min_strides and D / min_strides (one leg length a stride), so
+           each stride and each metre forward is less infeasible; never below a walker's 0 nor
+           above a fall's base */
+        r->cost1 = r->cot_metab;
+        double ps = (double)r->strides / min_strides, pd = r->D / min_strides;
+        double P = fmin(fmin(ps, pd), 1.0);
+        r->v_fall = s->fall_base * fmax(1.0 - P, 1e-3);
     }
     r->v_speed = 0.0;
     if (r->v_fall == 0.0 && s->speed_on) {
@@ -130,13 +186,15 @@ int hw_study_evaluate(const hw_study_eval *e, const double *x, hw_study_result *
         g->distance = 0.0;
         g->steps = 0;
         g->strides_used = 0;
+        g->strides = 0;
     }
     r->outcome = w.outcome;
     r->time = w.t_end;
     r->distance = g->distance;
     r->D = g->distance / e->leg_length;
-    r->N = g->steps;
+    r->N = steps_forward(&w, e->leg_length);
     r->strides_used = g->strides_used;
+    r->strides = g->sequence_ok;
     r->speed = g->speed;
     r->cot_metab = g->cot_metab;
     r->cot_mech = g->cot_mech;
@@ -144,7 +202,8 @@ int hw_study_evaluate(const hw_study_eval *e, const double *x, hw_study_result *
         r->R[k] = g->R_angle[k];
     r->R_mean = g->R_angle_mean;
     r->R_moment_mean = g->R_moment_mean;
-    r->steady = w.outcome == HW_WALKER_COMPLETED && g->strides_used >= 1 && isfinite(r->speed);
+    r->steady = w.outcome == HW_WALKER_COMPLETED && g->strides_used >= 1 &&
+                r->strides >= e->min_strides && r->D >= e->min_strides && isfinite(r->speed);
     for (int j = 0; j < s->nobj && r->steady; j++) {
         int o = s->obj[j];
         double v = o == HW_STUDY_COT_METAB ? r->cot_metab
@@ -154,7 +213,7 @@ int hw_study_evaluate(const hw_study_eval *e, const double *x, hw_study_result *
         if (!isfinite(v))
             r->steady = 0;
     }
-    score(s, r);
+    score(s, e->min_strides, r);
 done:
     if (have_w)
         hw_walker_deinit(&w);
