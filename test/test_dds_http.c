@@ -132,6 +132,23 @@ static const char *find_chromium(char *buf, size_t n)
     return NULL;
 }
 
+/* The text of the rendered block that holds `label`: from label to the next block of the same
+ * class (marker) or the end; malloc'd, NULL if label is absent. */
+static char *own_block(const char *dom, const char *label, const char *marker)
+{
+    const char *a = strstr(dom, label);
+    if (!a)
+        return NULL;
+    const char *b = strstr(a, marker);
+    size_t len = b ? (size_t)(b - a) : strlen(a);
+    char *out = malloc(len + 1);
+    if (out) {
+        memcpy(out, a, len);
+        out[len] = '\0';
+    }
+    return out;
+}
+
 static void test_page_and_json_show_what_was_published(void **state)
 {
     (void)state;
@@ -236,10 +253,17 @@ static void test_page_and_json_show_what_was_published(void **state)
         if (!strstr(d, want))
             fprintf(stderr, "rendered page:\n%s\n", d);
         assert_non_null(strstr(d, want));
-        assert_int_equal(count_str(d, "class=\"front-point\""), rows);
+        /* count inside this study's and this walk's own blocks: another run on the same domain
+         * (a concurrent test run) shows up on the page too, as it should */
+        char *blk = own_block(d, want, "class=\"study\"");
+        assert_non_null(blk);
+        assert_int_equal(count_str(blk, "class=\"front-point\""), rows);
+        free(blk);
         snprintf(want, sizeof want, "walk %s: t = 1.000 s", run);
-        assert_non_null(strstr(d, want));
-        assert_int_equal(count_str(d, "class=\"segment\""), 3); /* trunk and two legs */
+        blk = own_block(d, want, "class=\"walk\"");
+        assert_non_null(blk);
+        assert_int_equal(count_str(blk, "class=\"segment\""), 3); /* trunk and two legs */
+        free(blk);
         free(d);
     }
     free(json);
