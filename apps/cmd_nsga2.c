@@ -41,7 +41,9 @@ static const char *const USAGE =
     "  --seed S            random seed (default 1); same seed, same front, whatever --workers\n"
     "  --workers W|auto    worker processes 0..1024, 0 = serial in-process (default auto: times a\n"
     "                      few evaluations and takes one worker per core when that saves at\n"
-    "                      least a fifth of the serial time over the pool's round trip, else 0)\n"
+    "                      least a fifth of the serial time over the pool's round trip, else 0);\n"
+    "                      with --farm: W local processes evaluate besides the workers on the\n"
+    "                      domain (default with --farm: none)\n"
     "  --timeout SEC       per evaluation in a worker; a slower one counts as failed (default 0: none)\n"
     "  --out DIR           output folder (default out/nsga2-NAME)\n"
     "  --resume            continue the run whose checkpoint.txt is in DIR (same problem and\n"
@@ -69,9 +71,9 @@ static const char *const USAGE =
     "  --domain N          DDS domain id 0..230 (default: CYCLONEDDS_URI's, else 0)\n"
     "  --study-id ID       the run's key on the domain, 1..63 characters (default nsga2-NAME-pid)\n"
     "  --live-linger S     keep the last generation available to late monitors S s (default 0)\n"
-    "  --farm              evaluate on the `hillwalk worker` processes of the DDS domain instead of\n"
-    "                      a local pool (same front as a serial run; workers may join, leave or be\n"
-    "                      killed during the run)\n"
+    "  --farm              evaluate on the `hillwalk worker` processes of the DDS domain, with a\n"
+    "                      local pool only if --workers is given (same front as a serial run,\n"
+    "                      whatever the mix; workers may join, leave or be killed during the run)\n"
     "  --farm-wait S       with --farm: fail when no worker has been live for S s (default 60)\n"
     "  --farm-deadline S   with --farm: a task without a result after S s stalls its worker and is\n"
     "                      retried alone; past S again it fails (default with --timeout T: 2 T + 10,\n"
@@ -395,7 +397,7 @@ int hw_cmd_nsga2(int argc, char **argv)
     long pop = 100, evals = -1, gens = -1, seed = 1, workers = -1, nobj = 0, nvar = 0, delay = 0;
     double eta_c = 20.0, eta_m = 20.0, pc = 0.9, pm = -1.0, timeout = 0.0, ckpt_seconds = 1.0;
     long ckpt_every = 1, ind_every = 10;
-    int resume = 0, force = 0, live = 0, farm = 0;
+    int resume = 0, force = 0, live = 0, farm = 0, workers_set = 0;
     hw_cli_progress_mode progress = HW_PROGRESS_AUTO;
     double farm_wait = 60.0, farm_deadline = 0.0;
     long domain = -1;
@@ -447,6 +449,7 @@ int hw_cmd_nsga2(int argc, char **argv)
         else if (strcmp(a, "--seed") == 0)
             bad = hw_cmd_parse_long(v, 0, 0x7fffffffffffffffL, &seed);
         else if (strcmp(a, "--workers") == 0) {
+            workers_set = 1;
             if (strcmp(v, "auto") == 0)
                 workers = -1;
             else if (hw_cmd_parse_long(v, 0, MAX_WORKERS, &workers) != 0)
@@ -652,28 +655,17 @@ int hw_cmd_nsga2(int argc, char **argv)
         snprintf(sid, sizeof sid, "%s", study_id);
     else
         snprintf(sid, sizeof sid, "nsga2-%s-%ld", ce.b.name, (long)getpid());
-    if (farm) {
-        char content[256], prog[160];
-        int len = hw_farm_nsga2_content(&ce, content, sizeof content);
-        hw_farm_def fd = {.domain = (int)domain, .study_id = sid, .program = hw_farm_program(prog, sizeof prog),
-                          .kind = "nsga2", .content = content, .content_len = len > 0 ? (size_t)len : 0,
-                          .timeout = timeout, .wait_s = farm_wait, .log = stderr,
-                          .deadline = farm_deadline > 0 ? farm_deadline : timeout > 0 ? 2 * timeout + 10 : 0};
-        if ((st = hw_farm_open(&farm_ev, &fd, prob, err, sizeof err)) != 0) {
-            fprintf(stderr, "hillwalk nsga2: --farm: %s\n", err);
-            goto done;
-        }
-        ev = hw_farm_evaluator(farm_ev);
-        lg.farm = farm_ev;
-    }
-    if (!farm && workers < 0) {
+    const int local = !farm || workers_set; /* with --farm a local pool only when asked for */
+    if (local && workers < 0) {
         double cost = 0.0;
         workers = auto_workers(&ce, &cost);
         if (progress != HW_PROGRESS_OFF)
             fprintf(stderr, "hillwalk nsga2: --workers auto: %.3g ms per evaluation: %s\n", 1e3 * cost,
                     workers ? "a pool of one worker per core" : "serial, in this process (a pool cannot pay)");
     }
-    if (!farm && workers != 0) {
+    /* the local pool (also beside the farm with --workers) before DDS: its children do not inherit
+     * the DDS threads */
+    if (local && workers != 0) {
         hw_nsga2_pool_def pd = hw_nsga2_default_pool_def();
         pd.workers = workers < 0 ? 0 : (int)workers;
         pd.timeout = timeout;
@@ -684,6 +676,22 @@ int hw_cmd_nsga2(int argc, char **argv)
         ev = hw_nsga2_pool_evaluator(pool);
         nw = hw_nsga2_pool_workers(pool);
         lg.walkers = nw;
+    }
+    hw_nsga2_evaluator local_ev = ev;
+    if (farm) {
+        char content[256], prog[160];
+        int len = hw_farm_nsga2_content(&ce, content, sizeof content);
+        hw_farm_def fd = {.domain = (int)domain, .study_id = sid, .program = hw_farm_program(prog, sizeof prog),
+                          .kind = "nsga2", .content = content, .content_len = len > 0 ? (size_t)len : 0,
+                          .timeout = timeout, .wait_s = farm_wait, .log = stderr,
+                          .deadline = farm_deadline > 0 ? farm_deadline : timeout > 0 ? 2 * timeout + 10 : 0,
+                          .local = pool ? &local_ev : NULL, .local_slots = nw};
+        if ((st = hw_farm_open(&farm_ev, &fd, prob, err, sizeof err)) != 0) {
+            fprintf(stderr, "hillwalk nsga2: --farm: %s\n", err);
+            goto done;
+        }
+        ev = hw_farm_evaluator(farm_ev);
+        lg.farm = farm_ev;
     }
     /* after the pool has forked its workers: they do not inherit the DDS threads */
     if (live) {
@@ -723,8 +731,9 @@ done:
     if (farm_ev && (lg.pr.tty || lg.pr.lines)) {
         hw_farm_stats fs = hw_farm_get_stats(farm_ev);
         fprintf(stderr, "hillwalk nsga2: farm: %ld tasks sent, %ld results, %ld reassigned, %ld handed back, "
-                "%ld duplicates dropped, %ld joins, %ld refusals, %ld lost\n", fs.sent, fs.results,
-                fs.reassigned, fs.handed_back, fs.duplicates, fs.joins, fs.refusals, fs.losses);
+                "%ld duplicates dropped, %ld joins, %ld refusals, %ld lost; %ld evaluated locally\n", fs.sent,
+                fs.results, fs.reassigned, fs.handed_back, fs.duplicates, fs.joins, fs.refusals, fs.losses,
+                fs.local);
     }
     hw_farm_close(&farm_ev);
     hw_nsga2_pool_destroy(&pool);

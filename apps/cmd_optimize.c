@@ -32,7 +32,7 @@ static const char USAGE[] =
     "  --generations G  generations after the first population (default: the study file's)\n"
     "  --seed S         random seed, 0 .. 2^63 - 1 (default: the study file's)\n"
     "  --workers W|auto worker processes 0..1024 (default auto: one per core; 0 = serial\n"
-    "                   in-process)\n"
+    "                   in-process; with --farm: none unless given)\n"
     "  --ref FILE       reference gait cycle for R (default: the study's, else\n"
     "                   DATA/reference/winter1991_normal.csv)\n"
     "  --duration S     simulated time per walk, s (default: the study's, else the model's)\n"
@@ -61,7 +61,7 @@ typedef struct opts {
     const char *study, *ref;
     long pop, gens, seed, workers;
     double duration, timeout;
-    int resume, force, quiet, plain;
+    int resume, force, quiet, plain, workers_set;
     hw_optimize_dds dds; /* --farm, --live and their options (apps/optimize_dds.h) */
 } opts;
 
@@ -109,7 +109,7 @@ static int optimize_one(const opts *o, const hw_participant *p, const char *out)
         goto done;
     hw_study_run_def def = hw_study_default_run_def();
     def.out = out;
-    def.workers = (int)o->workers;
+    def.workers = o->dds.farm && !o->workers_set ? 0 : (int)o->workers;
     def.timeout = o->timeout;
     def.resume = o->resume;
     def.force = o->force;
@@ -215,7 +215,7 @@ static int file_exists(const char *dir, const char *name)
 int hw_cmd_optimize(int argc, char **argv)
 {
     const char *cmd = "optimize", *out = NULL, *participant = NULL;
-    opts o = {NULL, NULL, -1, -1, -1, -1, 0.0, 0.0, 0, 0, 0, 0, {0}};
+    opts o = {NULL, NULL, -1, -1, -1, -1, 0.0, 0.0, 0, 0, 0, 0, 0, {0}};
     hw_optimize_dds_init(&o.dds);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -260,6 +260,7 @@ int hw_cmd_optimize(int argc, char **argv)
         else if (strcmp(a, "--seed") == 0)
             bad = hw_cmd_parse_long(v, 0, 0x7fffffffffffffffL, &o.seed);
         else if (strcmp(a, "--workers") == 0) {
+            o.workers_set = 1;
             if (strcmp(v, "auto") == 0)
                 o.workers = -1;
             else if (hw_cmd_parse_long(v, 0, 1024, &o.workers) != 0)

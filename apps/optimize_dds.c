@@ -104,12 +104,25 @@ int hw_optimize_dds_open(hw_optimize_dds *d, const hw_study *s, hw_study_run_def
         for (int i = 0; i < s->nvar; i++)
             hi[i] = 1.0;
         hw_nsga2_problem prob = {s->nvar, s->nobj, HW_STUDY_NCON_EVAL, lo, hi};
+        if (def->workers != 0) { /* forked before DDS: the children do not inherit its threads */
+            if ((st = hw_study_eval_init(&d->lev, s, err, n)) != 0)
+                return st;
+            d->lev_init = 1;
+            hw_nsga2_pool_def pd = hw_nsga2_default_pool_def();
+            pd.workers = def->workers < 0 ? 0 : def->workers;
+            pd.timeout = timeout;
+            fflush(NULL);
+            if ((st = hw_nsga2_pool_create(&d->pool, &pd, &prob, hw_study_eval_fn, &d->lev, err, n)) != 0)
+                return st;
+            d->local = hw_nsga2_pool_evaluator(d->pool);
+        }
         char prog[160];
         hw_farm_def fd = {.domain = (int)d->domain, .study_id = d->id, .program = hw_farm_program(prog, sizeof prog),
                           .kind = "study", .content = d->content, .content_len = len,
                           .timeout = timeout, .wait_s = d->farm_wait,
                           .deadline = d->deadline > 0 ? d->deadline : timeout > 0 ? 2 * timeout + 10 : 0,
-                          .log = stderr};
+                          .log = stderr, .local = d->pool ? &d->local : NULL,
+                          .local_slots = d->pool ? hw_nsga2_pool_workers(d->pool) : 0};
         if ((st = hw_farm_open(&d->f, &fd, &prob, err, n)) != 0)
             return st;
         d->ev = hw_farm_evaluator(d->f);
@@ -128,12 +141,17 @@ void hw_optimize_dds_close(hw_optimize_dds *d, FILE *log)
         hw_farm_stats fs = hw_farm_get_stats(d->f);
         fprintf(log, "hillwalk optimize: farm: %ld tasks sent, %ld results, %ld reassigned, %ld handed "
                 "back, %ld duplicates dropped, %ld retried after the deadline, %ld failed by it; %ld "
-                "joins, %ld refusals, %ld losses\n", fs.sent, fs.results, fs.reassigned, fs.handed_back,
-                fs.duplicates, fs.deadline_retried, fs.deadline_failed, fs.joins, fs.refusals, fs.losses);
+                "joins, %ld refusals, %ld losses; %ld evaluated locally\n", fs.sent, fs.results,
+                fs.reassigned, fs.handed_back, fs.duplicates, fs.deadline_retried, fs.deadline_failed,
+                fs.joins, fs.refusals, fs.losses, fs.local);
     }
     hw_progress_close(d->pg);
     d->pg = NULL;
-    hw_farm_close(&d->f);
+    hw_farm_close(&d->f); /* its local thread stopped before the pool goes */
+    hw_nsga2_pool_destroy(&d->pool);
+    if (d->lev_init)
+        hw_study_eval_deinit(&d->lev);
+    d->lev_init = 0;
     free(d->content);
     d->content = NULL;
 }

@@ -8,6 +8,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "nsga2/nsga2.h"
 #include "study/study.h"
 
 #define HW_OPTIMIZE_DDS_USAGE_LINE \
@@ -46,6 +47,11 @@ typedef struct hw_optimize_dds {
     hw_farm *f;
     hw_progress *pg;
     hw_nsga2_evaluator ev;
+    /* --farm with --workers: the local pool beside the farm and the study it evaluates */
+    hw_nsga2_pool *pool;
+    hw_nsga2_evaluator local;
+    hw_study_eval lev;
+    int lev_init;
     int r_obj, cot_obj;
 } hw_optimize_dds;
 
@@ -55,8 +61,9 @@ void hw_optimize_dds_init(hw_optimize_dds *d);
  * value, -1 a bad value (a usage message written into msg). */
 int hw_optimize_dds_option(hw_optimize_dds *d, const char *a, const char *v, char *msg, size_t n);
 /* Before the study: join the domain as the options say and plug the farm's evaluator and the
- * progress publisher into def (timeout: --timeout, also the workers' per evaluation).  0, or
- * nonzero with the reason. */
+ * progress publisher into def (timeout: --timeout, also the workers' per evaluation).  With --farm
+ * and def->workers != 0, a local pool of that many processes (< 0: one per core) evaluates beside
+ * the workers.  0, or nonzero with the reason. */
 int hw_optimize_dds_open(hw_optimize_dds *d, const hw_study *s, hw_study_run_def *def,
                          double timeout, char *err, size_t n);
 /* After the study: the farm's counters on log (NULL: none), leave the domain. */

@@ -11,7 +11,8 @@
  * the batch's outcome does not depend on which worker evaluated what or in which order; a result for
  * a task already complete (a reassigned task whose first worker answered after all) is dropped.
  * Each worker evaluates in a local process pool (nsga2/pool.c), so an evaluation that crashes or
- * hangs fails that individual with its reason exactly as in the local pool. */
+ * hangs fails that individual with its reason exactly as in the local pool.  The master may
+ * evaluate some tasks itself as well (hw_farm_def.local: the mixed mode, `--farm --workers W`). */
 #ifndef HW_DDS_FARM_H
 #define HW_DDS_FARM_H
 
@@ -39,6 +40,13 @@ typedef struct hw_farm_def {
                            * the worker is stalled and the task retried alone; a retried task past
                            * it again fails as TIMEOUT (dds/farm_master.c) */
     FILE *log;            /* joins, refusals, losses, hand-backs (NULL: stderr) */
+    /* Evaluations in this process besides the workers (NULL: none): the master hands this
+     * evaluator (e.g. a local pool of local_slots children) up to local_slots tasks at a time,
+     * evaluated by a thread of the farm while the workers evaluate the others; borrowed, used only
+     * by that thread between hw_farm_open and hw_farm_close.  It must evaluate what the workers
+     * evaluate (the same function of x), so the batch's outcome does not depend on the mix. */
+    const hw_nsga2_evaluator *local;
+    int local_slots;      /* >= 1 with local */
 } hw_farm_def;
 
 typedef struct hw_farm_stats {
@@ -50,6 +58,7 @@ typedef struct hw_farm_stats {
     long joins, refusals, losses, leaves;
     long deadline_retried; /* tasks retried alone after their worker passed the deadline */
     long deadline_failed;  /* tasks failed as TIMEOUT: past the deadline twice */
+    long local;            /* tasks evaluated by the local evaluator */
 } hw_farm_stats;
 
 typedef struct hw_farm hw_farm;
@@ -61,7 +70,7 @@ int hw_farm_open(hw_farm **out, const hw_farm_def *def, const hw_nsga2_problem *
 /* An evaluator over the farm (borrowed; valid until close).  A batch returns HW_ERR_TIMEOUT (the
  * reason in the log) when no worker has been live for wait_s. */
 hw_nsga2_evaluator hw_farm_evaluator(hw_farm *f);
-/* Evaluation slots of the live workers (sum of their jobs). */
+/* Evaluation slots of the live workers (sum of their jobs) and the local ones. */
 int hw_farm_slots(const hw_farm *f);
 hw_farm_stats hw_farm_get_stats(const hw_farm *f);
 /* Withdraw the problem, leave the domain, free, *f = NULL (NULL-safe). */

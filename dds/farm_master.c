@@ -14,8 +14,16 @@
  * every task it holds is retried alone: on an idle worker that gets nothing else until it answers.
  * A retried task that passes the deadline again hung by itself and fails as TIMEOUT with the
  * reason in the log, as the local pool's timeout fails it; the others complete.  Results are
- * accepted from whichever worker answers first. */
+ * accepted from whichever worker answers first.
+ *
+ * Local evaluations (hw_farm_def.local): a thread of the farm waits for sub-batches of at most
+ * local_slots tasks, evaluates them with the local evaluator and raises a guard condition on the
+ * batch loop's waitset.  The batch loop hands the thread its next sub-batch as soon as it is idle,
+ * before the workers get theirs (no network between), so the local slots are never starved; the
+ * tasks it holds belong to no worker (no loss, no deadline: the local pool's timeout applies).  A
+ * fatal failure of the local evaluator ends the batch with its status, as the pool alone would. */
 #include <inttypes.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -31,6 +39,24 @@
 /* LEAVING: handed back, gets no more; STALLED: held a task past the deadline, gets no more until it
  * answers */
 enum { W_PENDING, W_LIVE, W_LEAVING, W_REFUSED, W_GONE, W_STALLED };
+
+/* tw[j] of a task no one holds, of one the local evaluator holds (else: the worker's index) */
+#define T_FREE (-1)
+#define T_LOCAL (-2)
+
+/* The local evaluator's thread and the sub-batch it holds. */
+enum { L_IDLE, L_WORK, L_DONE };
+typedef struct flocal {
+    hw_nsga2_evaluator ev;
+    int slots, started, stop, state, k, rc;
+    const hw_nsga2_problem *prob; /* the batch's (valid while state is L_WORK) */
+    pthread_t th;
+    pthread_mutex_t mu;
+    pthread_cond_t cv;
+    dds_entity_t gc; /* raised when a sub-batch is done */
+    int *idx, *st;   /* (slots) task index, status */
+    double *x, *f, *g;
+} flocal;
 
 typedef struct fworker {
     char name[64];
@@ -56,6 +82,7 @@ struct hw_farm {
     unsigned char *tdone, *tretry; /* tretry: passed the deadline once, now retried alone */
     double *tsent;
     int tcap;
+    flocal *loc; /* NULL: no local evaluations */
     hw_farm_stats stats;
 };
 
@@ -83,6 +110,140 @@ static void flog(hw_farm *f, const char *fmt, ...)
 static int guid_eq(const dds_guid_t *a, const dds_guid_t *b)
 {
     return memcmp(a->v, b->v, sizeof a->v) == 0;
+}
+
+static void *local_main(void *arg)
+{
+    flocal *l = arg;
+    pthread_mutex_lock(&l->mu);
+    for (;;) {
+        while (l->state != L_WORK && !l->stop)
+            pthread_cond_wait(&l->cv, &l->mu);
+        if (l->stop)
+            break;
+        pthread_mutex_unlock(&l->mu);
+        int rc = l->ev.eval_batch(l->ev.ctx, l->prob, l->k, l->x, l->f, l->g, l->st);
+        pthread_mutex_lock(&l->mu);
+        l->rc = rc;
+        l->state = L_DONE;
+        (void)dds_set_guardcondition(l->gc, true);
+    }
+    pthread_mutex_unlock(&l->mu);
+    return NULL;
+}
+
+/* The local evaluator's thread, buffers and guard condition (attached to the waitset as 2). */
+static int local_start(hw_farm *f, const hw_farm_def *def)
+{
+    flocal *l = calloc(1, sizeof *l);
+    if (!l)
+        return HW_ERR_NOMEM;
+    f->loc = l;
+    l->ev = *def->local;
+    l->slots = def->local_slots;
+    const size_t k = (size_t)l->slots;
+    l->idx = calloc(k, sizeof *l->idx);
+    l->st = calloc(k, sizeof *l->st);
+    l->x = calloc(k * (size_t)f->nvar, sizeof *l->x);
+    l->f = calloc(k * (size_t)f->nobj, sizeof *l->f);
+    l->g = calloc(k * (size_t)(f->ncon > 0 ? f->ncon : 1), sizeof *l->g);
+    if (!l->idx || !l->st || !l->x || !l->f || !l->g)
+        return HW_ERR_NOMEM;
+    l->gc = dds_create_guardcondition(f->nd.pp);
+    if (l->gc < 0 || dds_waitset_attach(f->ws, l->gc, 2) < 0)
+        return HW_ERR_IO;
+    if (pthread_mutex_init(&l->mu, NULL) != 0)
+        return HW_ERR_NOMEM;
+    if (pthread_cond_init(&l->cv, NULL) != 0) {
+        pthread_mutex_destroy(&l->mu);
+        return HW_ERR_NOMEM;
+    }
+    if (pthread_create(&l->th, NULL, local_main, l) != 0) {
+        pthread_cond_destroy(&l->cv);
+        pthread_mutex_destroy(&l->mu);
+        return HW_ERR_NOMEM;
+    }
+    l->started = 1;
+    return 0;
+}
+
+/* Stop the thread (after its sub-batch, if one is in progress) and free. */
+static void local_stop(hw_farm *f)
+{
+    flocal *l = f->loc;
+    if (!l)
+        return;
+    if (l->started) {
+        pthread_mutex_lock(&l->mu);
+        l->stop = 1;
+        pthread_cond_signal(&l->cv);
+        pthread_mutex_unlock(&l->mu);
+        pthread_join(l->th, NULL);
+        pthread_cond_destroy(&l->cv);
+        pthread_mutex_destroy(&l->mu);
+    }
+    free(l->idx);
+    free(l->st);
+    free(l->x);
+    free(l->f);
+    free(l->g);
+    free(l);
+    f->loc = NULL;
+}
+
+/* The local sub-batch's results, when done: placed, the thread idle again.  The number of tasks
+ * completed, or the local evaluator's fatal status (< 0). */
+static int local_collect(hw_farm *f, int n, double *fo, double *g, int *status)
+{
+    flocal *l = f->loc;
+    int done = 0, rc = 0;
+    pthread_mutex_lock(&l->mu);
+    if (l->state == L_DONE) {
+        rc = l->rc;
+        for (int q = 0; q < l->k && rc == 0; q++) {
+            const int j = l->idx[q];
+            if (j >= n || f->tdone[j])
+                continue;
+            memcpy(fo + (size_t)j * (size_t)f->nobj, l->f + (size_t)q * (size_t)f->nobj,
+                   sizeof(double) * (size_t)f->nobj);
+            if (f->ncon > 0)
+                memcpy(g + (size_t)j * (size_t)f->ncon, l->g + (size_t)q * (size_t)f->ncon,
+                       sizeof(double) * (size_t)f->ncon);
+            status[j] = l->st[q];
+            f->tdone[j] = 1;
+            f->tw[j] = T_FREE;
+            done++;
+        }
+        f->stats.local += done;
+        l->state = L_IDLE;
+        l->k = 0;
+    }
+    pthread_mutex_unlock(&l->mu);
+    return rc < 0 ? rc : done;
+}
+
+/* An idle local thread gets up to `slots` tasks no one holds. */
+static void local_give(hw_farm *f, const hw_nsga2_problem *prob, int n, const double *x)
+{
+    flocal *l = f->loc;
+    pthread_mutex_lock(&l->mu);
+    if (l->state == L_IDLE) {
+        int k = 0;
+        for (int j = 0; j < n && k < l->slots; j++)
+            if (!f->tdone[j] && f->tw[j] == T_FREE) {
+                memcpy(l->x + (size_t)k * (size_t)f->nvar, x + (size_t)j * (size_t)f->nvar,
+                       sizeof(double) * (size_t)f->nvar);
+                l->idx[k++] = j;
+                f->tw[j] = T_LOCAL;
+            }
+        if (k > 0) {
+            l->k = k;
+            l->prob = prob;
+            l->state = L_WORK;
+            pthread_cond_signal(&l->cv);
+        }
+    }
+    pthread_mutex_unlock(&l->mu);
 }
 
 static int fail_io(hw_farm *f, char *err, size_t n, const char *what, dds_return_t rc)
@@ -140,6 +301,17 @@ int hw_farm_open(hw_farm **out, const hw_farm_def *def, const hw_nsga2_problem *
     if (f->ws < 0 || f->rc_join < 0 || f->rc_res < 0 || dds_waitset_attach(f->ws, f->rc_join, 0) < 0 ||
         dds_waitset_attach(f->ws, f->rc_res, 1) < 0)
         return fail_io(f, err, n, "cannot create the farm's waitset", f->ws < 0 ? f->ws : DDS_RETCODE_ERROR);
+    if (def->local) {
+        if (def->local_slots < 1 || def->local_slots > 4096) {
+            hw_farm_close(&f);
+            return hw_errorf(err, n, HW_ERR_INVALID, "farm: local evaluator with 1..4096 slots");
+        }
+        if ((st = local_start(f, def)) != 0) {
+            hw_farm_close(&f);
+            return hw_errorf(err, n, st, "farm: cannot start the local evaluations: %s",
+                             hw_status_string(st));
+        }
+    }
 
     hwdds_FarmProblem p;
     memset(&p, 0, sizeof p);
@@ -173,6 +345,7 @@ void hw_farm_close(hw_farm **fp)
         (void)dds_dispose(f->wprob, &p); /* workers forget the study */
         (void)dds_wait_for_acks(f->wprob, DDS_MSECS(500));
     }
+    local_stop(f);
     hwdds_node_close(&f->nd);
     free(f->w);
     free(f->tw);
@@ -195,7 +368,7 @@ int hw_farm_slots(const hw_farm *f)
     for (int i = 0; i < f->nw; i++)
         if (f->w[i].state == W_LIVE || f->w[i].state == W_STALLED)
             s += f->w[i].jobs;
-    return s;
+    return s + (f->loc ? f->loc->slots : 0);
 }
 
 static int find_worker(hw_farm *f, const char *name)
@@ -224,7 +397,7 @@ static void lose_worker(hw_farm *f, int i, int n, int *status, int *done, const 
     int moved = 0, failed = 0;
     for (int j = 0; j < n; j++)
         if (f->tw[j] == i && !f->tdone[j]) {
-            f->tw[j] = -1;
+            f->tw[j] = T_FREE;
             if (++f->tlost[j] >= HW_FARM_MAX_LOSSES) {
                 status[j] = HW_NSGA2_EVAL_MAKE(HW_NSGA2_EVAL_LOST, 0);
                 f->tdone[j] = 1;
@@ -380,7 +553,7 @@ static int take_results(hw_farm *f, long long base, int n, double *fo, double *g
             }
             if (r->status < 0) { /* handed back unevaluated */
                 if (mine) {
-                    f->tw[j] = -1;
+                    f->tw[j] = T_FREE;
                     f->w[wi].state = W_LEAVING;
                     f->stats.handed_back++;
                     flog(f, "worker %s handed back task %lld\n", r->worker, (long long)r->task_id);
@@ -427,7 +600,7 @@ static void check_deadlines(hw_farm *f, long long base, int n, int *status, int 
         int held = 0;
         for (int k = 0; k < n; k++)
             if (!f->tdone[k] && f->tw[k] == i) {
-                f->tw[k] = -1;
+                f->tw[k] = T_FREE;
                 f->tretry[k] = 1;
                 held++;
             }
@@ -466,7 +639,7 @@ static int farm_batch(void *ctx, const hw_nsga2_problem *prob, int n, const doub
         f->tcap = n;
     }
     for (int j = 0; j < n; j++) {
-        f->tw[j] = -1;
+        f->tw[j] = T_FREE;
         f->tlost[j] = 0;
         f->tdone[j] = 0;
         f->tretry[j] = 0;
@@ -480,6 +653,16 @@ static int farm_batch(void *ctx, const hw_nsga2_problem *prob, int n, const doub
     f->next_task += n;
     int done = 0, warned = 0;
     while (done < n) {
+        if (f->loc) {
+            (void)dds_set_guardcondition(f->loc->gc, false);
+            int k = local_collect(f, n, fo, g, status);
+            if (k < 0) {
+                flog(f, "the local evaluations failed: %s\n", hw_status_string(k));
+                return k;
+            }
+            done += k;
+            local_give(f, prob, n, x);
+        }
         /* results first: a leaving worker's hand-backs are acknowledged before it says it leaves */
         done += take_results(f, base, n, fo, g, status);
         read_joins(f, n, status, &done);
@@ -490,7 +673,7 @@ static int farm_batch(void *ctx, const hw_nsga2_problem *prob, int n, const doub
         int live = 0, next = 0;
         for (int i = 0; i < f->nw; i++)
             live += f->w[i].state == W_LIVE;
-        if (live > 0) {
+        if (live > 0 || f->loc) {
             f->last_live = hwdds_now();
             warned = 0;
             for (int pass = 1; pass;) {
@@ -502,9 +685,9 @@ static int farm_batch(void *ctx, const hw_nsga2_problem *prob, int n, const doub
                         continue;
                     /* a retried task only to an idle worker, which then gets nothing else */
                     int j = next;
-                    while (j < n && (f->tdone[j] || f->tw[j] >= 0 || (f->tretry[j] && w->busy > 0)))
+                    while (j < n && (f->tdone[j] || f->tw[j] != T_FREE || (f->tretry[j] && w->busy > 0)))
                         j++;
-                    while (next < n && (f->tdone[next] || f->tw[next] >= 0))
+                    while (next < n && (f->tdone[next] || f->tw[next] != T_FREE))
                         next++;
                     if (j >= n)
                         continue;
@@ -530,8 +713,8 @@ static int farm_batch(void *ctx, const hw_nsga2_problem *prob, int n, const doub
         }
         if (done >= n)
             break;
-        dds_attach_t trig[2];
-        (void)dds_waitset_wait(f->ws, trig, 2, pending ? DDS_MSECS(5) : DDS_MSECS(100));
+        dds_attach_t trig[3];
+        (void)dds_waitset_wait(f->ws, trig, 3, pending ? DDS_MSECS(5) : DDS_MSECS(100));
     }
     return 0;
 }

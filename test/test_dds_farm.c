@@ -3,7 +3,8 @@
  * a master with `hillwalk worker` processes gives, byte for byte, the population and front of a
  * serial run — with three workers; with one killed (SIGKILL) mid-study, one joining mid-study and one
  * whose hash disagrees (its refusal in the master's log); and with one stopped by SIGTERM, which
- * hands its task back.  Every process is waited for with a deadline and killed past it; workers
+ * hands its task back; and in the mixed mode (--farm --workers W: a local pool beside the workers)
+ * with a worker and the local pool's process killed.  Every process is waited for with a deadline and killed past it; workers
  * also carry a --duration-limit so none outlives a crashed test. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -389,6 +390,72 @@ static void test_deadline_fails_the_hung_task(void **state)
     }
 }
 
+/* The master's first child (its local pool's worker), or 0. */
+static pid_t first_child(pid_t pid)
+{
+    char path[64];
+    snprintf(path, sizeof path, "/proc/%d/task/%d/children", (int)pid, (int)pid);
+    FILE *fp = fopen(path, "r");
+    int c = 0;
+    if (fp) {
+        if (fscanf(fp, "%d", &c) != 1)
+            c = 0;
+        fclose(fp);
+    }
+    return (pid_t)c;
+}
+
+/* The counts of the master's farm line: results placed from workers, evaluated locally. */
+static void farm_counts(const farm_fixture *f, long *results, long *local)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/master.log", f->dir);
+    char *t = hwt_read_file(path, NULL), *p = t ? strstr(t, "hillwalk nsga2: farm: ") : NULL;
+    const char *q = p ? strstr(p, "; ") : NULL;
+    *results = *local = -1;
+    if (p && q)
+        (void)(sscanf(p, "hillwalk nsga2: farm: %*d tasks sent, %ld results", results) +
+               sscanf(q, "; %ld evaluated locally", local));
+    free(t);
+}
+
+/* The mixed mode, `--farm --workers 1`: a local pool evaluates beside the workers.  Worker a is
+ * killed (SIGKILL) mid-study and so is the local pool's process once; b evaluates throughout.  Same
+ * population and front as the serial run; every evaluation placed once, some of them local. */
+static void test_mixed_local_and_workers(void **state)
+{
+    farm_fixture *f = *state;
+    run_serial(f, "--pop 20 --generations 10");
+    pid_t a = start_worker(f, "a", NULL), b = start_worker(f, "b", NULL);
+    assert_true(wait_for_text(f, "a.log", "waiting for studies", 10.0));
+    assert_true(wait_for_text(f, "b.log", "waiting for studies", 10.0));
+    char dom[16], out[300];
+    snprintf(dom, sizeof dom, "%d", f->domain);
+    snprintf(out, sizeof out, "%s/farm", f->dir);
+    const char *ma[] = {"nsga2", "--problem", "ZDT1", "--seed", "3", "--pop", "20", "--generations", "10",
+                        "--eval-delay-ms", "30", "--farm", "--workers", "1", "--domain", dom,
+                        "--farm-wait", "20", "--progress", "--out", out, NULL};
+    pid_t m = start(f, "master.log", ma);
+    assert_true(m > 0);
+    assert_true(wait_for_text(f, "master.log", "worker a joined", 10.0));
+    sleep_s(0.5);
+    kill(a, SIGKILL);
+    assert_int_equal(wait_exit(f, a, 5.0), -1);
+    pid_t c = first_child(m);
+    assert_true(c > 0);
+    kill(c, SIGKILL); /* the pool replaces it and evaluates its individual again */
+    assert_int_equal(master_exit(f, m, 90.0), 0);
+    assert_true(same_file(f, "serial", "farm", "population.csv"));
+    assert_true(same_file(f, "serial", "farm", "front.csv"));
+    assert_int_equal(count_in(f, "master.log", "worker a lost (liveliness)"), 1);
+    long results = 0, local = 0;
+    farm_counts(f, &results, &local);
+    assert_true(results > 0 && local > 0);
+    assert_int_equal(results + local, 220); /* 20 + 10 x 20 evaluations, each placed once */
+    kill(b, SIGTERM);
+    assert_int_equal(wait_exit(f, b, 10.0), 0);
+}
+
 static void test_worker_usage_errors(void **state)
 {
     (void)state;
@@ -410,6 +477,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_killed_late_and_mismatched_workers, setup, teardown),
         cmocka_unit_test_setup_teardown(test_sigterm_hands_back, setup, teardown),
         cmocka_unit_test_setup_teardown(test_deadline_fails_the_hung_task, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_mixed_local_and_workers, setup, teardown),
         cmocka_unit_test(test_worker_usage_errors),
     };
     return cmocka_run_group_tests_name("dds_farm", tests, NULL, NULL);

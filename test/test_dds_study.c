@@ -4,7 +4,7 @@
  * evaluated by `hillwalk worker` processes that receive the study's files over DDS writes, byte for
  * byte, the evaluation record, archive, log and front of a serial run — with one worker killed
  * (SIGKILL) mid-study, one joining mid-study and one whose hash disagrees (its refusal shown by the
- * master).  A monitor that joins after an `optimize --live` study ended receives its last generation.
+ * master), and in the mixed mode (--farm --workers 1) with the worker killed.  A monitor that joins after an `optimize --live` study ended receives its last generation.
  * Every process is waited for with a deadline and killed past it; workers carry --duration-limit. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -209,6 +209,50 @@ static void test_study_farm_survives_workers(void **state)
     }
 }
 
+/* The mixed mode, `optimize --farm --workers 1`: the master's local pool evaluates beside worker
+ * a, which is killed (SIGKILL) after the first generation; the local pool finishes the study alone.
+ * The serial run's record, archive, log and front; every walk placed once, some on each side. */
+static void test_study_mixed_local_and_worker(void **state)
+{
+    fixture *f = *state;
+    char args[1024], out[4096], dom[16], fo[300];
+    snprintf(args, sizeof args, "optimize --study " STUDY " --pop 8 --generations 3 --duration 3 "
+             "--workers 0 --quiet --out %s/serial", f->dir);
+    assert_int_equal(hwt_run(args, out, sizeof out), 0);
+    pid_t a = start_worker(f, "a", NULL);
+    assert_true(wait_for_text(f, "a.log", "waiting for studies", 10.0));
+    snprintf(dom, sizeof dom, "%d", f->domain);
+    snprintf(fo, sizeof fo, "%s/farm", f->dir);
+    const char *ma[] = {"optimize", "--study", STUDY, "--pop", "8", "--generations", "3",
+                        "--duration", "3", "--farm", "--workers", "1", "--domain", dom,
+                        "--farm-wait", "30", "--progress", "--out", fo, NULL};
+    pid_t m = start(f, "master.log", ma);
+    assert_true(m > 0);
+    assert_true(wait_for_text(f, "master.log", "gen 0/3", 30.0));
+    kill(a, SIGKILL);
+    assert_int_equal(wait_exit(f, a, 5.0), -1);
+    int rc = wait_exit(f, m, 120.0);
+    if (rc != 0)
+        show(f, "master.log");
+    assert_int_equal(rc, 0);
+    static const char *const files[] = {"evaluations.csv", "archive.csv", "log.csv", "front.csv"};
+    for (int i = 0; i < 4; i++)
+        assert_true(same_file(f, "serial", "farm", files[i]));
+    assert_int_equal(count_in(f, "master.log", "worker a joined"), 1);
+    assert_int_equal(count_in(f, "master.log", "worker a lost (liveliness)"), 1);
+    char path[512];
+    snprintf(path, sizeof path, "%s/master.log", f->dir);
+    char *t = hwt_read_file(path, NULL), *p = t ? strstr(t, "hillwalk optimize: farm: ") : NULL;
+    const char *q = p ? strstr(p, "losses; ") : NULL;
+    long results = -1, local = -1;
+    assert_non_null(q);
+    assert_int_equal(sscanf(p, "hillwalk optimize: farm: %*d tasks sent, %ld results", &results), 1);
+    assert_int_equal(sscanf(q, "losses; %ld evaluated locally", &local), 1);
+    free(t);
+    assert_true(results > 0 && local > 0);
+    assert_int_equal(results + local, 32); /* 8 + 3 x 8 walks */
+}
+
 /* A worker refuses a study it cannot load (a missing file in the content is not possible from the
  * CLI; a study naming an unknown kind is: the nsga2 worker test covers that) — here: a study whose
  * model is named by an absolute path is refused with the reason, and the master shows it. */
@@ -387,6 +431,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup_teardown(test_study_farm_survives_workers, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_study_mixed_local_and_worker, setup, teardown),
         cmocka_unit_test_setup_teardown(test_absolute_model_path_is_refused, setup, teardown),
         cmocka_unit_test_setup_teardown(test_late_monitor_gets_study_progress, setup, teardown),
         cmocka_unit_test_setup_teardown(test_study_content_round_trip, setup, teardown),
