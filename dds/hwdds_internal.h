@@ -48,6 +48,17 @@ void hwdds_node_close(hwdds_node *nd);
 /* A new QoS object for the purpose (the caller deletes it with dds_delete_qos). */
 dds_qos_t *hwdds_qos(hwdds_purpose p);
 
+/* ROS 2 interoperability (dds/ros2.c): sensor_msgs/msg/JointState on ROS 2's topic
+ * rt/hillwalk/joint_states (the ROS topic /hillwalk/joint_states), ROS 2's default QoS (reliable,
+ * keep-last 1, volatile). */
+#define HWDDS_TOPIC_ROS2_JOINTS "rt/hillwalk/joint_states"
+/* The joint-state writer on participant pp, or a negative DDS code with the reason in err. */
+dds_entity_t hwdds_ros2_writer(dds_entity_t pp, char *err, size_t n);
+/* Write g's joint coordinates q[3..] and velocities as one JointState: names (nnames of them) name
+ * the first min(nnames, nq - 3) joints, stamp = simulated time, frame_id = the run id.  0 or
+ * HW_ERR_IO. */
+int hwdds_ros2_write(dds_entity_t w, const hwdds_LiveState *g, char *const *names, int nnames);
+
 /* Monotonic clock, s. */
 double hwdds_now(void);
 

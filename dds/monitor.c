@@ -2,6 +2,7 @@
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
+#include <stdint.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -53,6 +54,10 @@ typedef struct mon {
     int nstudy;
     int summaries;
     int changed; /* since the last JSON snapshot */
+    dds_entity_t w_ros;                   /* ros2: the JointState writer, else 0 */
+    char qname[hwdds_MAX_Q][8];           /* q0, q1, ...: names of another model's joints */
+    char *qname_ptr[hwdds_MAX_Q];
+    long ros2_written, ros2_failed;
 } mon;
 
 static mon_walk *find_walk(mon *m, const char *id)
@@ -127,6 +132,15 @@ static void on_live(mon *m, const hwdds_LiveState *s, double now)
                 s->t, s->distance, walk_speed(s), st, s->metab);
     if (first && !m->cfg->view)
         fprintf(m->cfg->out, "walk %s: live at t = %.3f s (states %s)\n", s->run_id, s->t, st);
+    if (m->w_ros > 0) {
+        const int nj = (int)s->q._length - 3;
+        const int named = m->cfg->joint_names && m->cfg->njoint == nj;
+        char *const *names = named ? (char *const *)(uintptr_t)m->cfg->joint_names : m->qname_ptr + 3;
+        if (hwdds_ros2_write(m->w_ros, s, names, nj) == 0)
+            m->ros2_written++;
+        else
+            m->ros2_failed++;
+    }
 }
 
 static void on_summary(mon *m, const hwdds_RunSummary *s, double now)
@@ -390,12 +404,23 @@ int hw_monitor_run(const hw_monitor_config *c, char *err, size_t n)
         if (r_live < 0 || r_sum < 0 || r_prog < 0)
             st = hw_errorf(err, n, HW_ERR_IO, "DDS: cannot create the monitor's readers");
     }
+    if (st == 0 && c->ros2) {
+        for (int i = 0; i < hwdds_MAX_Q; i++) {
+            snprintf(m->qname[i], sizeof m->qname[i], "q%d", i);
+            m->qname_ptr[i] = m->qname[i];
+        }
+        if ((m->w_ros = hwdds_ros2_writer(nd.pp, err, n)) < 0)
+            st = HW_ERR_IO;
+    }
     if (st == 0) {
         m->t0 = hwdds_now();
         if (!c->view) {
             fprintf(c->out, "monitor: listening on domain %d\n", c->domain);
             if (http)
                 fprintf(c->out, "monitor: page on http://127.0.0.1:%d/\n", c->http_port);
+            if (m->w_ros > 0)
+                fprintf(c->out, "monitor: republishing live state as ROS 2 JointState on %s\n",
+                        HWDDS_TOPIC_ROS2_JOINTS);
             fflush(c->out);
         }
         double next_draw = m->t0, next_json = m->t0;
@@ -437,6 +462,9 @@ int hw_monitor_run(const hw_monitor_config *c, char *err, size_t n)
     if (!c->view)
         fprintf(c->out, "monitor: %d walk(s), %d summary(ies), %d study(ies)\n", m->nwalk,
                 m->summaries, m->nstudy);
+    if (!c->view && c->ros2)
+        fprintf(c->out, "monitor: %ld joint state(s) republished for ROS 2, %ld failed\n",
+                m->ros2_written, m->ros2_failed);
     free(m);
     return st;
 }

@@ -6,7 +6,9 @@
  * energy) and studies (generation, evaluations per second, walkers, best R and COT, hypervolume);
  * otherwise it prints one line per new run, per summary and per study generation.  --csv records
  * every sample received.  With http_port, a web page on 127.0.0.1 shows each walk's stick figure
- * and each study's front, fed from a JSON snapshot of the same tables (dds/http.h).  SIGINT and SIGTERM end it cleanly (the signals are blocked and polled, so
+ * and each study's front, fed from a JSON snapshot of the same tables (dds/http.h).  With ros2,
+ * each live sample is also written as a ROS 2 JointState (dds/ros2.c), so that a walk published
+ * without --ros2 can be plotted in ROS 2 tools.  SIGINT and SIGTERM end it cleanly (the signals are blocked and polled, so
  * no handler and no global state). */
 #ifndef HW_DDS_MONITOR_H
 #define HW_DDS_MONITOR_H
@@ -22,6 +24,11 @@ typedef struct hw_monitor_config {
     int view;           /* 1: redraw a terminal table; 0: line per event */
     FILE *out;          /* the view's stream */
     int http_port;      /* > 0: also serve the page and /state.json on 127.0.0.1:port (dds/http.h) */
+    int ros2;           /* republish every live sample received as ROS 2 sensor_msgs/msg/JointState
+                         * on rt/hillwalk/joint_states, as `simulate --live --ros2` writes it */
+    const char *const *joint_names; /* with ros2: names of the joints q[3..] (a walk with another
+                                     * number of joints gets q3, q4, ...) */
+    int njoint;
 } hw_monitor_config;
 
 /* Watch until the duration, the summary count or a signal.  0, or HW_ERR_IO (DDS, the CSV file)

@@ -3,7 +3,8 @@
  * and ROS 2's default QoS (reliable, keep-last, volatile), on the topic a ROS 2 node subscribing to
  * /hillwalk/joint_states reads (rt/hillwalk/joint_states, type sensor_msgs::msg::dds_::JointState_),
  * receives the walk's joint states: the skeleton's six joint names, positions and velocities, the
- * run id as frame and the simulated time as stamp, in order up to the walk's end.  The domain is
+ * run id as frame and the simulated time as stamp, in order up to the walk's end; and so does
+ * `monitor --ros2` for a walk started without --ros2, republishing its live state.  The domain is
  * 97..99 from the pid (shared with test_dds_http: samples are told apart by their frame id). */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -33,24 +34,27 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static void test_joint_states_reach_a_ros2_subscriber(void **state)
+/* The subscriber: ROS 2's default QoS on rt/hillwalk/joint_states with the generated type. */
+typedef struct ros2_sub {
+    dds_entity_t pp, rd;
+    char dir[256], id[64], dom[16];
+} ros2_sub;
+
+static void sub_open(ros2_sub *r, const char *tag, int salt)
 {
-    (void)state;
     static const char cfg[] = "test/data/cyclonedds-loopback.xml";
-    char cwd[PATH_MAX], uri[PATH_MAX + 64], dir[256], log[300], dom[16], id[64];
+    char cwd[PATH_MAX], uri[PATH_MAX + 64];
     assert_non_null(getcwd(cwd, sizeof cwd));
     assert_int_equal(access(cfg, R_OK), 0);
     snprintf(uri, sizeof uri, "file://%s/%s", cwd, cfg);
     setenv("CYCLONEDDS_URI", uri, 1);
-    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "ddsros2"), 0);
-    const int domain = 97 + (int)((getpid() + 1) % 3);
-    snprintf(dom, sizeof dom, "%d", domain);
-    snprintf(id, sizeof id, "ros-%ld", (long)getpid());
-    snprintf(log, sizeof log, "%s/simulate.log", dir);
-
-    dds_entity_t pp = dds_create_participant((dds_domainid_t)domain, NULL, NULL);
-    assert_true(pp > 0);
-    dds_entity_t tp = dds_create_topic(pp, &sensor_msgs_msg_dds__JointState__desc,
+    assert_int_equal(hwt_mkdtemp(r->dir, sizeof r->dir, "ddsros2"), 0);
+    const int domain = 97 + (int)((getpid() + salt) % 3);
+    snprintf(r->dom, sizeof r->dom, "%d", domain);
+    snprintf(r->id, sizeof r->id, "%s-%ld", tag, (long)getpid());
+    r->pp = dds_create_participant((dds_domainid_t)domain, NULL, NULL);
+    assert_true(r->pp > 0);
+    dds_entity_t tp = dds_create_topic(r->pp, &sensor_msgs_msg_dds__JointState__desc,
                                        "rt/hillwalk/joint_states", NULL, NULL);
     assert_true(tp > 0);
     char tn[128];
@@ -59,37 +63,43 @@ static void test_joint_states_reach_a_ros2_subscriber(void **state)
     dds_qos_t *q = dds_create_qos();
     dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
     dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1000);
-    dds_entity_t rd = dds_create_reader(pp, tp, q, NULL);
+    r->rd = dds_create_reader(r->pp, tp, q, NULL);
     dds_delete_qos(q);
-    assert_true(rd > 0);
+    assert_true(r->rd > 0);
+}
 
-    const char *sa[] = {"simulate", "--duration", "1", "--quiet", "--live", "--ros2", "--live-rate",
-                        "20", "--live-wait", "10", "--domain", dom, "--run-id", id, NULL};
-    pid_t sim = (pid_t)hwt_spawn_logged(log, sa);
-    assert_true(sim > 0);
+/* What the subscriber received of run r->id until `sim` exited (bounded: 60 s, then killed). */
+typedef struct ros2_got {
+    int got, ordered, named, exit_ok;
+    double t_last;
+} ros2_got;
+
+static ros2_got sub_collect(ros2_sub *r, pid_t sim, const char *log)
+{
     static const char *const names[6] = {"hip_l", "knee_l", "ankle_l", "hip_r", "knee_r", "ankle_r"};
-    int got = 0, ordered = 1, named = 1, exited = 0, st = 0;
-    double last = -1.0, t_last = -1.0;
+    ros2_got o = {0, 1, 1, 0, -1.0};
+    int exited = 0, st = 0;
+    double last = -1.0;
     for (double end = now_s() + 60.0; now_s() < end;) {
         void *buf[16] = {NULL};
         dds_sample_info_t info[16];
-        int k = dds_take(rd, buf, info, 16, 16);
+        int k = dds_take(r->rd, buf, info, 16, 16);
         for (int i = 0; i < k; i++) {
             const sensor_msgs_msg_dds__JointState_ *js = buf[i];
-            if (!info[i].valid_data || strcmp(js->header.frame_id, id) != 0)
+            if (!info[i].valid_data || strcmp(js->header.frame_id, r->id) != 0)
                 continue;
-            got++;
+            o.got++;
             const double t = js->header.stamp.sec + 1e-9 * js->header.stamp.nanosec;
-            ordered &= t > last;
+            o.ordered &= t > last;
             last = t;
-            named &= js->name._length == 6 && js->position._length == 6 && js->velocity._length == 6;
-            for (uint32_t j = 0; named && j < 6; j++)
-                named &= strcmp(js->name._buffer[j], names[j]) == 0 && isfinite(js->position._buffer[j]) &&
-                         isfinite(js->velocity._buffer[j]);
-            t_last = t;
+            o.named &= js->name._length == 6 && js->position._length == 6 && js->velocity._length == 6;
+            for (uint32_t j = 0; o.named && j < 6; j++)
+                o.named &= strcmp(js->name._buffer[j], names[j]) == 0 &&
+                           isfinite(js->position._buffer[j]) && isfinite(js->velocity._buffer[j]);
+            o.t_last = t;
         }
         if (k > 0)
-            dds_return_loan(rd, buf, k);
+            dds_return_loan(r->rd, buf, k);
         if (exited && k == 0)
             break;
         if (!exited && waitpid(sim, &st, WNOHANG) == sim)
@@ -100,20 +110,78 @@ static void test_joint_states_reach_a_ros2_subscriber(void **state)
         kill(sim, SIGKILL);
         waitpid(sim, &st, 0);
     }
-    dds_delete(pp);
-    if (got < 15) {
+    o.exit_ok = exited && WIFEXITED(st) && WEXITSTATUS(st) == 0;
+    if (o.got < 15 || !o.exit_ok) {
         char *t = hwt_read_file(log, NULL);
-        fprintf(stderr, "got %d joint states; simulate:\n%s\n", got, t ? t : "");
+        fprintf(stderr, "got %d joint states; %s:\n%s\n", o.got, log, t ? t : "");
         free(t);
     }
-    assert_true(exited && WIFEXITED(st) && WEXITSTATUS(st) == 0);
+    return o;
+}
+
+static void test_joint_states_reach_a_ros2_subscriber(void **state)
+{
+    (void)state;
+    ros2_sub r;
+    sub_open(&r, "ros", 1);
+    char log[300];
+    snprintf(log, sizeof log, "%s/simulate.log", r.dir);
+    const char *sa[] = {"simulate", "--duration", "1", "--quiet", "--live", "--ros2", "--live-rate",
+                        "20", "--live-wait", "10", "--domain", r.dom, "--run-id", r.id, NULL};
+    pid_t sim = (pid_t)hwt_spawn_logged(log, sa);
+    assert_true(sim > 0);
+    ros2_got o = sub_collect(&r, sim, log);
+    dds_delete(r.pp);
+    assert_true(o.exit_ok);
     /* 20 Hz over 1 s: samples at 0, 0.05, ..., 1.0 (21); reliable, so all of them but a lost
      * tail would arrive; keep-last 1 on the writer may merge a few under load */
-    assert_true(got >= 15 && got <= 21);
-    assert_true(ordered);
-    assert_true(named);
-    assert_true(fabs(t_last - 1.0) < 1e-6);
-    hwt_rmtree(dir);
+    assert_true(o.got >= 15 && o.got <= 21);
+    assert_true(o.ordered);
+    assert_true(o.named);
+    assert_true(fabs(o.t_last - 1.0) < 1e-6);
+    hwt_rmtree(r.dir);
+}
+
+/* `monitor --ros2` republishes the live state of a walk started without --ros2: the same joint
+ * names (from the default model), positions, velocities, frame and stamps, in order to the end. */
+static void test_monitor_republishes_for_ros2(void **state)
+{
+    (void)state;
+    ros2_sub r;
+    sub_open(&r, "mon", 2);
+    char mlog[300], slog[300];
+    snprintf(mlog, sizeof mlog, "%s/monitor.log", r.dir);
+    snprintf(slog, sizeof slog, "%s/simulate.log", r.dir);
+    const char *ma[] = {"monitor", "--ros2", "--lines", "--domain", r.dom, "--summaries", "1",
+                        "--duration", "60", NULL};
+    pid_t mon = (pid_t)hwt_spawn_logged(mlog, ma);
+    assert_true(mon > 0);
+    /* the monitor's joint-state writer matched before the walk starts */
+    dds_subscription_matched_status_t ms = {0};
+    for (double end = now_s() + 20.0; now_s() < end && ms.current_count == 0;) {
+        (void)dds_get_subscription_matched_status(r.rd, &ms);
+        dds_sleepfor(DDS_MSECS(20));
+    }
+    assert_true(ms.current_count > 0);
+    const char *sa[] = {"simulate", "--duration", "1", "--quiet", "--live", "--live-rate", "20",
+                        "--live-wait", "10", "--domain", r.dom, "--run-id", r.id, NULL};
+    pid_t sim = (pid_t)hwt_spawn_logged(slog, sa);
+    assert_true(sim > 0);
+    /* the monitor exits after the walk's summary: collect until then */
+    ros2_got o = sub_collect(&r, mon, mlog);
+    int st = 0;
+    if (waitpid(sim, &st, 0) != sim)
+        st = -1;
+    dds_delete(r.pp);
+    assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+    assert_true(o.exit_ok);
+    /* best-effort live state, then reliable keep-last 1: most of the 21 samples */
+    assert_true(o.got >= 15 && o.got <= 21);
+    assert_true(o.ordered);
+    assert_true(o.named);
+    assert_true(fabs(o.t_last - 1.0) < 1e-6);
+    assert_int_equal(hwt_count_in_file(mlog, "joint state(s) republished for ROS 2, 0 failed", NULL), 1);
+    hwt_rmtree(r.dir);
 }
 
 static void test_ros2_needs_live(void **state)
@@ -122,12 +190,17 @@ static void test_ros2_needs_live(void **state)
     char out[4096];
     assert_int_equal(hwt_run("simulate --duration 1 --ros2", out, sizeof out), 2);
     assert_non_null(strstr(out, "--ros2 publishes with --live"));
+    assert_int_equal(hwt_run("monitor --model data/models/gh2010.yaml", out, sizeof out), 2);
+    assert_non_null(strstr(out, "--model names the joints for --ros2"));
+    assert_int_equal(hwt_run("monitor --ros2 --model no/such/model.yaml --duration 1", out, sizeof out), 1);
+    assert_non_null(strstr(out, "no/such/model.yaml"));
 }
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_joint_states_reach_a_ros2_subscriber),
+        cmocka_unit_test(test_monitor_republishes_for_ros2),
         cmocka_unit_test(test_ros2_needs_live),
     };
     return cmocka_run_group_tests_name("dds_ros2", tests, NULL, NULL);
