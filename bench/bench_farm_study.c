@@ -14,7 +14,11 @@
  *   mixed: W / 2 local pool children beside W - W / 2 farm workers (`--farm --workers W/2`; W >= 2).
  * Joining, loading and forking are before the timed batch (a warm-up batch waits for every worker).
  * Printed per mode: wall, per task, speed-up n T / wall, efficiency = speed-up / W, and the
- * overhead per task (wall W - n T) / n: the evaluator time each task costs beyond its evaluation.
+ * overhead per task (wall W - n T) / n: the evaluator time each task costs beyond its evaluation;
+ * and the master's CPU per task during the batch (this process, every thread: the pool's poll loop,
+ * DDS's threads, the farm's local thread; not the evaluations, which run in other processes), a
+ * figure the machine's load barely changes, unlike the wall-clock ones (the serial row: the CPU of
+ * one evaluation).
  * Every result is compared with the serial one bit for bit.  The figures mean little above the
  * machine's free cores (W evaluations compete for them).  CYCLONEDDS_URI is set to
  * test/data/cyclonedds-loopback.xml (run from the repository root). */
@@ -23,6 +27,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -47,6 +52,15 @@ typedef struct bench {
     char program[160];
     int domain;
 } bench;
+
+/* CPU time of this process (every thread), s. */
+static double cpu_s(void)
+{
+    struct rusage u;
+    getrusage(RUSAGE_SELF, &u);
+    return (double)u.ru_utime.tv_sec + 1e-6 * (double)u.ru_utime.tv_usec + (double)u.ru_stime.tv_sec +
+           1e-6 * (double)u.ru_stime.tv_usec;
+}
 
 static double now_s(void)
 {
@@ -88,7 +102,7 @@ static int check(const bench *b, int n, const double *f, const double *g, const 
 /* The wall time of one batch of n tasks with `local` pool children and `remote` farm workers
  * (remote 0: the pool's own evaluator, no DDS), or -1. */
 static double measure(bench *b, int local, int remote, int n, const double *x, double *f, double *g,
-                      int *st)
+                      int *st, double *cpu)
 {
     pid_t pid[64];
     hw_nsga2_pool *pool = NULL;
@@ -134,12 +148,13 @@ static double measure(bench *b, int local, int remote, int n, const double *x, d
         }
     } else if (ev.eval_batch(ev.ctx, &b->prob, local, x, f, g, st) != 0) /* warm-up */
         goto out;
-    const double t0 = now_s();
+    const double t0 = now_s(), c0 = cpu_s();
     if (ev.eval_batch(ev.ctx, &b->prob, n, x, f, g, st) != 0) {
         fprintf(stderr, "bench_farm_study: batch failed\n");
         goto out;
     }
     wall = now_s() - t0;
+    *cpu = cpu_s() - c0;
     if (check(b, n, f, g, st) != 0)
         wall = -1;
 out:
@@ -162,24 +177,26 @@ static int cmp_double(const void *a, const void *b)
     return (u > v) - (u < v);
 }
 
-/* The serial evaluation's wall time in this process: the median of REPS. */
-static double serial_time(bench *b, const double *x, double *f, double *g)
+/* The serial evaluation's wall time in this process: the median of REPS (*cpu: its mean CPU). */
+static double serial_time(bench *b, const double *x, double *f, double *g, double *cpu)
 {
     double t[REPS];
+    const double c0 = cpu_s();
     for (int r = 0; r < REPS; r++) {
         const double t0 = now_s();
         (void)hw_study_eval_fn(&b->ev, x, f, g);
         t[r] = now_s() - t0;
     }
+    *cpu = (cpu_s() - c0) / REPS;
     qsort(t, REPS, sizeof t[0], cmp_double);
     return t[REPS / 2];
 }
 
-static void row(const char *mode, int W, int n, double wall, double T)
+static void row(const char *mode, int W, int n, double wall, double T, double cpu)
 {
     const double speedup = (double)n * T / wall;
-    printf("%-6s %4d %6d %9.3f %12.2f %9.2f %10.1f%% %15.2f\n", mode, W, n, wall, 1e3 * wall / n, speedup,
-           100.0 * speedup / W, 1e3 * (wall * W - (double)n * T) / n);
+    printf("%-6s %4d %6d %9.3f %12.2f %9.2f %10.1f%% %15.2f %12.3f\n", mode, W, n, wall, 1e3 * wall / n,
+           speedup, 100.0 * speedup / W, 1e3 * (wall * W - (double)n * T) / n, 1e3 * cpu / n);
     fflush(stdout);
 }
 
@@ -237,33 +254,35 @@ int main(int argc, char **argv)
         fprintf(stderr, "bench_farm_study: the serial evaluation failed\n");
         return 1;
     }
-    const double T = serial_time(b, x, f, g);
+    double Tcpu = 0;
+    const double T = serial_time(b, x, f, g, &Tcpu);
     printf("bench_farm_study: %s, %g s walks from the study's starts, %d variables; %d tasks per "
            "worker\n",
            b->s.name, duration, b->s.nvar, per);
     printf("serial: %.2f ms per evaluation (median of %d, this process); ratios below against it\n",
            1e3 * T, REPS);
-    printf("%-6s %4s %6s %9s %12s %9s %11s %15s\n", "mode", "W", "tasks", "wall_s", "ms/task",
-           "speed-up", "efficiency", "overhead_ms/task");
-    row("serial", 1, 1, T, T);
+    printf("%-6s %4s %6s %9s %12s %9s %11s %15s %12s\n", "mode", "W", "tasks", "wall_s", "ms/task",
+           "speed-up", "efficiency", "overhead_ms/task", "master_cpu_ms");
+    row("serial", 1, 1, T, T, Tcpu);
     int rc = 0;
     for (int W = 1; W <= maxw && rc == 0; W *= 2) {
         const int n = per * W;
-        double wp = measure(b, W, 0, n, x, f, g, st);
-        double wf = wp >= 0 ? measure(b, 0, W, n, x, f, g, st) : -1;
-        double wm = wf >= 0 && W >= 2 ? measure(b, W / 2, W - W / 2, n, x, f, g, st) : 0;
+        double cp = 0, cf = 0, cm = 0;
+        double wp = measure(b, W, 0, n, x, f, g, st, &cp);
+        double wf = wp >= 0 ? measure(b, 0, W, n, x, f, g, st, &cf) : -1;
+        double wm = wf >= 0 && W >= 2 ? measure(b, W / 2, W - W / 2, n, x, f, g, st, &cm) : 0;
         if (wp < 0 || wf < 0 || wm < 0) {
             rc = 1;
             break;
         }
-        row("pool", W, n, wp, T);
-        row("farm", W, n, wf, T);
+        row("pool", W, n, wp, T, cp);
+        row("farm", W, n, wf, T, cf);
         if (W >= 2)
-            row("mixed", W, n, wm, T);
+            row("mixed", W, n, wm, T, cm);
     }
     if (rc == 0)
         printf("serial again after the runs: %.2f ms per evaluation (the machine's drift)\n",
-               1e3 * serial_time(b, x, f, g));
+               1e3 * serial_time(b, x, f, g, &Tcpu));
     free(x);
     free(f);
     free(g);
