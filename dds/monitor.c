@@ -55,7 +55,7 @@ typedef struct mon {
     int summaries;
     int changed; /* since the last JSON snapshot */
     dds_entity_t w_ros;                   /* ros2: the JointState writer, else 0 */
-    char qname[hwdds_MAX_Q][8];           /* q0, q1, ...: names of another model's joints */
+    char qname[hwdds_MAX_Q][16];          /* q0, q1, ...: names of another model's joints */
     char *qname_ptr[hwdds_MAX_Q];
     long ros2_written, ros2_failed;
 } mon;
