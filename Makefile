@@ -40,6 +40,7 @@ WARN     := -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmissing-prot
 OPT      ?= -O3 -g
 CPPFLAGS += -I. -I/usr/include/suitesparse -D_POSIX_C_SOURCE=200809L $(PKG_CFLAGS)
 CFLAGS   += -std=c11 $(OPT) $(WARN) -ffp-contract=off -fno-fast-math $(SANITIZE) -MMD -MP
+LDLIBS_NODDS := $(PKG_LIBS) $(SUNDIALS_LIBS) -lm -lpthread
 LDLIBS   += $(PKG_LIBS) $(SUNDIALS_LIBS) $(DDS_LIBS) $(HTTP_LIBS) -lm -lpthread
 LDFLAGS  += $(SANITIZE)
 
@@ -54,13 +55,18 @@ TEST_UTIL  := $(patsubst %.c,$(BUILD)/%.o,$(wildcard test/util_*.c))
 BENCH_SRCS := $(wildcard bench/bench_*.c)
 BENCH_BINS := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRCS))
 HILLWALK   := $(BUILD)/hillwalk
+# hillwalk is linked without dds/ and its libraries (a start without the DDS stack's dynamic
+# linking) and hands the command lines that need DDS to hillwalk-dds beside it (apps/main.c).
+HILLWALK_DDS := $(BUILD)/hillwalk-dds
+NODDS_OBJS := $(patsubst %.c,$(BUILD)/%.o,$(wildcard apps/nodds/*.c))
+NODDS_LIBS := -Wl,--start-group $(filter-out $(BUILD)/libdds.a,$(LIBS)) -Wl,--end-group
 
 .SECONDARY:
 .PHONY: all deps check-deps test run bench asan clean check-quality check-layers install \
         check-install fuzz FORCE
 .DEFAULT_GOAL := all
 
-all: $(HILLWALK) $(TEST_BINS) $(BENCH_BINS)
+all: $(HILLWALK) $(HILLWALK_DDS) $(TEST_BINS) $(BENCH_BINS)
 
 # ---- dependencies ---------------------------------------------------------------------------
 deps:
@@ -110,8 +116,15 @@ $(BUILD)/core/build.o: CPPFLAGS += -DHW_VERSION='"$(VERSION)"' -DHW_GIT_REV='"$(
     -DHW_BUILD_CFLAGS='"$(strip $(filter-out -MMD -MP,$(CFLAGS)))"'
 $(BUILD)/apps/util.o: CPPFLAGS += -DHW_DATADIR='"$(PREFIX)/share/hillwalk"'
 
-$(HILLWALK): $(BUILD)/apps/main.o $(LIBS)
+$(HILLWALK_DDS): $(BUILD)/apps/main.o $(LIBS)
 	$(CC) $(LDFLAGS) -o $@ $< $(LINKLIBS) $(LDLIBS)
+
+$(BUILD)/apps/main_nodds.o: apps/main.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) -DHW_DDS_EXEC $(CFLAGS) -c $< -o $@
+
+$(HILLWALK): $(BUILD)/apps/main_nodds.o $(NODDS_OBJS) $(filter-out $(BUILD)/libdds.a,$(LIBS)) | $(HILLWALK_DDS)
+	$(CC) $(LDFLAGS) -o $@ $< $(NODDS_OBJS) $(NODDS_LIBS) $(LDLIBS_NODDS)
 
 $(BUILD)/test/%: $(BUILD)/test/%.o $(TEST_UTIL) $(LIBS)
 	$(CC) $(LDFLAGS) -o $@ $< $(TEST_UTIL) $(LINKLIBS) $(LDLIBS) $(CMOCKA_LIBS)
@@ -165,10 +178,11 @@ asan: check-deps
 # share/hillwalk (found there by the installed program: apps/util.c hw_data_path), and hillwalk.pc:
 #   cc prog.c $$(pkg-config --cflags --libs hillwalk)
 ENGINE := prosthesis core muscle contact control model gait study report nsga2
-install: $(HILLWALK) $(foreach m,$(ENGINE),$(BUILD)/lib$(m).a)
+install: $(HILLWALK) $(HILLWALK_DDS) $(foreach m,$(ENGINE),$(BUILD)/lib$(m).a)
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig \
 	    $(DESTDIR)$(PREFIX)/include/hillwalk $(DESTDIR)$(PREFIX)/share/hillwalk
 	install -m 755 $(HILLWALK) $(DESTDIR)$(PREFIX)/bin/hillwalk
+	install -m 755 $(HILLWALK_DDS) $(DESTDIR)$(PREFIX)/bin/hillwalk-dds
 	for m in $(ENGINE); do \
 	    install -m 644 $(BUILD)/lib$$m.a $(DESTDIR)$(PREFIX)/lib/libhillwalk_$$m.a || exit 1; \
 	    install -d $(DESTDIR)$(PREFIX)/include/hillwalk/$$m || exit 1; \

@@ -59,12 +59,6 @@ struct hw_live {
     live_slot ring[LIVE_RING];
 };
 
-hw_live_config hw_live_default_config(void)
-{
-    hw_live_config c = {.domain = -1, .rate_hz = 100.0};
-    return c;
-}
-
 #define SEQ(field, buf, n) ((field)._buffer = (buf), (field)._length = (uint32_t)(n), \
                             (field)._maximum = (uint32_t)(sizeof(buf) / sizeof((buf)[0])), \
                             (field)._release = false)

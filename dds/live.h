@@ -30,8 +30,13 @@ typedef struct hw_live_config {
                            * on rt/hillwalk/joint_states (dds/ros2_msgs.idl) */
 } hw_live_config;
 
-/* Defaults: domain -1, 100 Hz, no wait, no linger. */
-hw_live_config hw_live_default_config(void);
+/* Defaults: domain -1, 100 Hz, no wait, no linger (inline: the program without DDS,
+ * apps/nodds/dds_absent.c, parses the same options). */
+static inline hw_live_config hw_live_default_config(void)
+{
+    hw_live_config c = {.domain = -1, .rate_hz = 100.0};
+    return c;
+}
 
 /* Join the domain and create the writers.  0 and *out, or HW_ERR_INVALID (bad configuration) /
  * HW_ERR_IO (DDS) / HW_ERR_NOMEM with the reason. */

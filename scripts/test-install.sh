@@ -13,7 +13,7 @@ fail() { echo "check-install: FAIL: $*" >&2; exit 1; }
 
 $MAKE --no-print-directory BUILD="$BUILD" PREFIX="$prefix" install >"$tmp/install.log" 2>&1 ||
     { cat "$tmp/install.log" >&2; fail "make install"; }
-for f in bin/hillwalk lib/pkgconfig/hillwalk.pc lib/libhillwalk_core.a include/hillwalk/model/walker.h \
+for f in bin/hillwalk bin/hillwalk-dds lib/pkgconfig/hillwalk.pc lib/libhillwalk_core.a include/hillwalk/model/walker.h \
          share/hillwalk/models/gh2010.yaml share/hillwalk/verify.yaml; do
     [ -e "$prefix/$f" ] || fail "$f not installed"
 done
@@ -66,6 +66,9 @@ grep -q "share/hillwalk/models/gh2010.yaml" run/summary.json || fail "simulate d
     fail "nsga2 from another folder"
 grep -q '"igd": [0-9]' ns/indicators.json || fail "nsga2 from another folder has no IGD (reference front not found)"
 "$prefix/bin/hillwalk" verify --case walk >/dev/null || fail "hillwalk verify (installed)"
+# the commands that need DDS are handed to the installed hillwalk-dds beside it
+"$prefix/bin/hillwalk" worker --help 2>&1 | grep -q "usage: hillwalk worker" ||
+    fail "hillwalk worker (handed to hillwalk-dds)"
 # the one override: HILLWALK_DATA, used as given
 if HILLWALK_DATA="$tmp/nothing" "$prefix/bin/hillwalk" simulate --duration 0.1 >"$tmp/o.txt" 2>&1; then
     fail "HILLWALK_DATA pointing nowhere was not used"
