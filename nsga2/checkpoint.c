@@ -32,6 +32,21 @@
 #define MAGIC MAGIC_PREFIX "2"
 #define MAX_ID_ENTRIES 4096
 
+/* Trailing zero bits of m != 0. */
+static inline int trailing_zero_bits(uint64_t m)
+{
+#if defined(__GNUC__)
+    return __builtin_ctzll(m);
+#else
+    int n = 0;
+    while (!(m & 1)) {
+        m >>= 1;
+        n++;
+    }
+    return n;
+#endif
+}
+
 /* C99 %a of v, as glibc prints it ("0x1.8p+1", "0x0p+0", "0x0.0000000000001p-1022" for subnormals,
  * "inf", "-nan"), into out (at least HW_NSGA2_HEX_MAX bytes, not terminated); returns the length.
  * Hand-written because a checkpoint holds every double of the population and printf's %a is slow. */
@@ -54,27 +69,26 @@ int hw_nsga2_fmt_hex(char *out, double v)
     *o++ = e == 0 ? '0' : '1';
     int exp = e == 0 ? (m ? -1022 : 0) : e - 1023;
     if (m != 0) {
+        /* the 13 digits of the fraction, then cut after the last nonzero one (trailing zero digits
+         * are the trailing zero bits of m, four to a digit) */
         *o++ = '.';
-        int nd = 13;
-        while ((m & 0xf) == 0) { /* strip trailing zero digits */
+        const int nd = 13 - trailing_zero_bits(m) / 4;
+        for (int k = 12; k >= 0; k--) {
+            o[k] = hex[m & 0xf];
             m >>= 4;
-            nd--;
         }
-        for (int k = nd - 1; k >= 0; k--)
-            o[k] = hex[(m >> (4 * (nd - 1 - k))) & 0xf];
         o += nd;
     }
     *o++ = 'p';
     *o++ = exp < 0 ? '-' : '+';
     unsigned ax = (unsigned)(exp < 0 ? -exp : exp);
-    char d[8];
-    int nd = 0;
-    do {
-        d[nd++] = (char)('0' + ax % 10);
-        ax /= 10;
-    } while (ax > 0);
-    while (nd > 0)
-        *o++ = d[--nd];
+    if (ax >= 1000)
+        *o++ = (char)('0' + ax / 1000);
+    if (ax >= 100)
+        *o++ = (char)('0' + ax / 100 % 10);
+    if (ax >= 10)
+        *o++ = (char)('0' + ax / 10 % 10);
+    *o++ = (char)('0' + ax % 10);
     return (int)(o - out);
 }
 

@@ -22,7 +22,8 @@ struct hw_nsga2 {
     long evals, failures;
     long fail_kind[HW_NSGA2_NKIND];
     int stop;                /* on_generation asked to stop */
-    double ckpt_time;        /* CLOCK_MONOTONIC seconds of the last checkpoint write */
+    double ckpt_time;        /* CLOCK_MONOTONIC seconds of the last checkpoint write (of the start
+                              * before the first; 0 after a resume: the next generation writes) */
     int nid;                 /* identity entries (checkpoint.c) */
     char **id_key, **id_val; /* (nid) owned copies */
 };

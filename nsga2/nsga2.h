@@ -263,12 +263,14 @@ struct hw_nsga2_config {
     FILE *progress;             /* one status line per generation, NULL = quiet */
     int (*on_generation)(void *ctx, const hw_nsga2_progress *p); /* nonzero return stops the run */
     void *on_generation_ctx;
-    const char *checkpoint_path; /* written atomically (hw_nsga2_save_checkpoint), NULL = none: after
-                                  * generation 0, as checkpoint_every / checkpoint_seconds say, and
-                                  * after the last generation */
-    int checkpoint_every;        /* after every this many generations (default 1; <= 0 means 1) */
-    double checkpoint_seconds;   /* > 0: instead after the first generation that ends at least this
-                                  * many seconds (monotonic clock) after the last write (default 0) */
+    const char *checkpoint_path; /* written atomically (hw_nsga2_save_checkpoint), NULL = none: as
+                                  * checkpoint_every / checkpoint_seconds say, and after the last
+                                  * generation */
+    int checkpoint_every;        /* after generation 0 and every this many generations (default 1;
+                                  * <= 0 means 1) */
+    double checkpoint_seconds;   /* > 0: instead after the first generation (0 included) that ends
+                                  * at least this many seconds (monotonic clock) after the last write
+                                  * or, before the first write, after the run's start (default 0) */
     hw_nsga2_identity identity;  /* recorded in the checkpoint and checked on load (default empty) */
 };
 

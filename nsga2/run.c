@@ -343,14 +343,18 @@ static double now_s(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
-/* Whether the generation just finished gets a checkpoint: generation 0 and the last always (a run
- * killed early leaves a checkpoint that marks its folder; a finished one leaves its end state). */
+/* Whether the generation just finished gets a checkpoint: the last always (a finished run leaves its
+ * end state); by time, the first generation that ends checkpoint_seconds after the last write or,
+ * before any, after the run's start (generation 0 included: a run whose initial population takes
+ * less loses less than that if killed); by generations, generation 0 and every checkpoint_every-th. */
 static int checkpoint_due(const hw_nsga2 *r)
 {
-    if (r->generation == 0 || hw_nsga2_done(r))
+    if (hw_nsga2_done(r))
         return 1;
     if (r->cfg.checkpoint_seconds > 0.0)
         return now_s() - r->ckpt_time >= r->cfg.checkpoint_seconds;
+    if (r->generation == 0)
+        return 1;
     int every = r->cfg.checkpoint_every > 0 ? r->cfg.checkpoint_every : 1;
     return r->generation % every == 0;
 }
@@ -360,6 +364,7 @@ int hw_nsga2_step(hw_nsga2 *r, const hw_nsga2_evaluator *ev, char *err, size_t e
     int N = r->cfg.pop_size, nv = r->prob.nvar, st;
     const hw_nsga2_ops *ops = &r->cfg.ops;
     if (r->generation < 0) {
+        r->ckpt_time = now_s(); /* the run's start: what a checkpoint by time is counted from */
         ops->init(ops->ctx, &r->cfg, &r->prob, &r->rand, N, r->pop.x);
         r->pop.n = N;
         if ((st = evaluate(r, ev, &r->pop, err, errn)) != 0)

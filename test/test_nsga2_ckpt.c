@@ -387,7 +387,8 @@ static void test_hex_format(void **state)
 }
 
 /* checkpoint_every 3 over 10 generations writes after 0, 3, 6, 9 and 10 (the last); checkpoint_seconds
- * far in the future writes after 0 and the last only. */
+ * far in the future writes after the last only (not after generation 0: the run started less than
+ * that ago); checkpoint_seconds of 1 ns after every generation, 0 included. */
 static void test_checkpoint_schedule(void **state)
 {
     (void)state;
@@ -398,7 +399,7 @@ static void test_checkpoint_schedule(void **state)
     hw_nsga2_bench_init(&b, "ZDT1", 0, 0, NULL, 0);
     hw_nsga2_serial s = {hw_nsga2_bench_eval, &b};
     hw_nsga2_evaluator ev = hw_nsga2_serial_evaluator(&s);
-    for (int mode = 0; mode < 2; mode++) {
+    for (int mode = 0; mode < 3; mode++) {
         hw_nsga2_config c = hw_nsga2_default_config();
         c.pop_size = 12;
         c.max_evals = 0;
@@ -407,7 +408,7 @@ static void test_checkpoint_schedule(void **state)
         if (mode == 0)
             c.checkpoint_every = 3;
         else
-            c.checkpoint_seconds = 1e6;
+            c.checkpoint_seconds = mode == 1 ? 1e6 : 1e-9;
         hw_nsga2 *r;
         assert_int_equal(hw_nsga2_create(&r, &c, &b.prob, err, sizeof err), 0);
         unlink(path);
@@ -417,7 +418,9 @@ static void test_checkpoint_schedule(void **state)
             seen[gen] = hwt_checkpoint_generation(path);
         }
         assert_true(hw_nsga2_done(r));
-        const int want[2][11] = {{0, 0, 0, 3, 3, 3, 6, 6, 6, 9, 10}, {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 10}};
+        const int want[3][11] = {{0, 0, 0, 3, 3, 3, 6, 6, 6, 9, 10},
+                                 {-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 10},
+                                 {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10}};
         for (int gen = 0; gen <= 10; gen++)
             if (seen[gen] != want[mode][gen])
                 fail_msg("mode %d: after generation %d the checkpoint is of %d, expected %d", mode, gen, seen[gen],
