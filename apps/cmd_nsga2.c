@@ -16,6 +16,9 @@
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "apps/cmds.h"
 #include "apps/farm_kinds.h"
@@ -391,8 +394,22 @@ static int write_outputs(const char *dir, const hw_nsga2_bench *b, const hw_nsga
     return 0;
 }
 
+/* Keep the generation's large work arrays (the sort's, qsort's temporary, the population copies:
+ * megabytes at N = 10 000) in the heap once freed instead of unmapping them, so each generation
+ * reuses pages the first one faulted in (glibc maps blocks above its threshold afresh on every
+ * allocation and returns the heap's top when it is freed: about 6 500 of a 10 000 x 25 run's
+ * 11 250 page faults).  A process setting, so here in the command and not in nsga2/. */
+static void keep_freed_memory(void)
+{
+#if defined(__GLIBC__)
+    (void)mallopt(M_MMAP_THRESHOLD, 256 << 20);
+    (void)mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
+}
+
 int hw_cmd_nsga2(int argc, char **argv)
 {
+    keep_freed_memory();
     const char *cmd = "nsga2", *problem = NULL, *out = NULL, *ref_path_opt = NULL, *hvref_opt = NULL;
     long pop = 100, evals = -1, gens = -1, seed = 1, workers = -1, nobj = 0, nvar = 0, delay = 0;
     double eta_c = 20.0, eta_m = 20.0, pc = 0.9, pm = -1.0, timeout = 0.0, ckpt_seconds = 1.0;
