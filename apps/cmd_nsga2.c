@@ -16,6 +16,9 @@
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "apps/cmds.h"
 #include "apps/farm_kinds.h"
@@ -60,9 +63,9 @@ static const char *const USAGE =
     "  --indicators-every G|end  hypervolume and IGD in log.csv (and on the progress line) at\n"
     "                      generation 0, every G-th generation and the last (end: those two only;\n"
     "                      default 10); the other rows leave them empty\n"
-    "  --checkpoint-every G|Ts  write checkpoint.txt after every G generations, or (Ts) after the\n"
-    "                      first generation ending T s after the last write; always after\n"
-    "                      generation 0 and the last one (default 1s)\n"
+    "  --checkpoint-every G|Ts  write checkpoint.txt after generation 0 and every G-th, or (Ts)\n"
+    "                      after the first generation ending T s after the last write (or the\n"
+    "                      start); always after the last one (default 1s)\n"
     "  --eval-delay-ms D   sleep D ms in every evaluation (to test kill/resume and the pool)\n"
     "  --progress          a status line per generation on stderr (default when it is a terminal)\n"
     "  --quiet             no status lines\n"
@@ -391,8 +394,22 @@ static int write_outputs(const char *dir, const hw_nsga2_bench *b, const hw_nsga
     return 0;
 }
 
+/* Keep the generation's large work arrays (the sort's, qsort's temporary, the population copies:
+ * megabytes at N = 10 000) in the heap once freed instead of unmapping them, so each generation
+ * reuses pages the first one faulted in (glibc maps blocks above its threshold afresh on every
+ * allocation and returns the heap's top when it is freed: about 6 500 of a 10 000 x 25 run's
+ * 11 250 page faults).  A process setting, so here in the command and not in nsga2/. */
+static void keep_freed_memory(void)
+{
+#if defined(__GLIBC__)
+    (void)mallopt(M_MMAP_THRESHOLD, 256 << 20);
+    (void)mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
+}
+
 int hw_cmd_nsga2(int argc, char **argv)
 {
+    keep_freed_memory();
     const char *cmd = "nsga2", *problem = NULL, *out = NULL, *ref_path_opt = NULL, *hvref_opt = NULL;
     long pop = 100, evals = -1, gens = -1, seed = 1, workers = -1, nobj = 0, nvar = 0, delay = 0;
     double eta_c = 20.0, eta_m = 20.0, pc = 0.9, pm = -1.0, timeout = 0.0, ckpt_seconds = 1.0;
