@@ -209,15 +209,16 @@ FUZZ_SECONDS ?= 60
 FUZZ_CC      ?= clang
 FUZZ_SRCS    := $(wildcard test/fuzz/fuzz_*.c)
 FUZZ_NAMES   := $(patsubst test/fuzz/fuzz_%.c,%,$(FUZZ_SRCS))
+FUZZ_MODS    := core muscle contact control model gait prosthesis
 fuzz: check-deps
 	@$(MAKE) --no-print-directory BUILD=build-fuzz CC=$(FUZZ_CC) WERROR= OPT="-O1 -g" \
 	    SANITIZE="-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" \
-	    $(foreach m,core muscle contact control model gait,build-fuzz/lib$(m).a)
+	    $(foreach m,$(FUZZ_MODS),build-fuzz/lib$(m).a)
 	@for f in $(FUZZ_NAMES); do \
 	    echo "== fuzz_$$f ($(FUZZ_SECONDS) s)"; \
 	    $(FUZZ_CC) -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
 	        $(CPPFLAGS) -std=c11 test/fuzz/fuzz_$$f.c -o build-fuzz/fuzz_$$f \
-	        -Wl,--start-group $(foreach m,core muscle contact control model gait,build-fuzz/lib$(m).a) -Wl,--end-group \
+	        -Wl,--start-group $(foreach m,$(FUZZ_MODS),build-fuzz/lib$(m).a) -Wl,--end-group \
 	        $(PKG_LIBS) $(SUNDIALS_LIBS) -lm -lpthread || exit 1; \
 	    rm -rf build-fuzz/corpus-$$f; mkdir -p build-fuzz/corpus-$$f; \
 	    cp test/fuzz/corpus/$$f/* build-fuzz/corpus-$$f/; \
