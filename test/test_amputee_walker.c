@@ -7,8 +7,9 @@
  * the controller's heel strike, foot flat, maximum stance knee flexion and toe off follow the
  * walker's root-found ones (its own gait machines still run on the prosthesis leg) by at most one
  * sample, its states move only along Fig. C-4's machine, and the AG clutch in the simulation
- * follows its command.  How far the walker gets is printed (the walker it is built on does not
- * walk yet). */
+ * follows its command.  The shipped AG-on optimum (data/params/endo2012_amputee_optimal.yaml, from
+ * data/studies/endo2012_amputee.yaml) walks 20 s in the study's speed window with the AG engaged in
+ * every prosthesis stance; the same walker with the AG off is printed. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -20,6 +21,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "gait/gait.h"
 #include "model/walker.h"
 #include "model/walker_internal.h"
 #include "prosthesis/prosthesis.h"
@@ -27,6 +29,7 @@
 
 #define AMP "data/models/endo2012_amputee_walker.yaml"
 #define ENDO "data/models/endo2012_walker.yaml"
+#define AMP_OPT "data/params/endo2012_amputee_optimal.yaml"
 
 static hw_walker_model A, E;
 
@@ -341,6 +344,51 @@ static void test_bad_section(void **state)
     }
 }
 
+/* The AG-on optimum walks the full 20 s inside 1.2-1.35 m/s, every stride with the expected
+ * events, the AG engaged once per prosthesis stance and storing energy (the clutch's spring power
+ * integrated over the run is nonzero only while engaged).  20 s of this walker take ~2-4 s of wall
+ * clock on a loaded machine.  With the AG off the same walker is printed (it falls: its gains were
+ * tuned with the AG). */
+static void test_optimum_walks_with_the_ag(void **state)
+{
+    (void)state;
+    char err[1024] = "";
+    static hw_walker_model O;
+    int st = hw_walker_model_load(&O, AMP, AMP_OPT, err, sizeof err);
+    if (st)
+        fprintf(stderr, "%s\n", err);
+    assert_int_equal(st, 0);
+    assert_true(O.pros.p.ag_on == 1.0);
+    const double k_ag = O.secs.sec[O.pros.clutch].k;
+    assert_true(k_ag == O.pros.p.k_ag && k_ag != 120.0); /* both copies of the AG spring set */
+    O.duration = 20.0;
+    static hw_walker w;
+    assert_int_equal(hw_walker_init(&w, &O, err, sizeof err), 0);
+    assert_int_equal(hw_walker_run(&w), 0);
+    hw_gait_summary g;
+    assert_int_equal(hw_gait_summarise(&w, "data/reference/winter1991_normal.csv", &g, err, sizeof err), 0);
+    const hw_sec_state *ag = &w.sec[O.pros.clutch];
+    printf("  AG-on optimum: %s at %.3f s, %.4f m/s, %d strides, R %.3f/%.3f/%.3f, COT %.3f; AG k %.2f "
+           "N*m/rad engaged %d times, %.2f J left in it at release\n",
+           hw_walker_outcome_name(w.outcome), w.t_end, g.speed, g.strides, g.R_angle[0], g.R_angle[1],
+           g.R_angle[2], g.cot_metab, k_ag, ag->n_engage, ag->lost);
+    assert_int_equal((int)g.outcome, HW_WALKER_COMPLETED);
+    if (!(g.speed >= 1.2 && g.speed <= 1.35))
+        fail_msg("the AG-on optimum walks at %.4f m/s, outside 1.2-1.35", g.speed);
+    assert_true(g.strides >= 10 && g.sequence_ok == g.strides);
+    assert_true(ag->n_engage >= g.strides && ag->n_engage <= g.strides + 2);
+    assert_true(ag->lost > 0.0); /* released at toe off still stretched: it held the knee while engaged */
+    hw_walker_deinit(&w);
+
+    assert_int_equal(hw_walker_set_param(&O, "prosthesis.params.ag_on", 0, err, sizeof err), 0);
+    O.duration = 20.0;
+    assert_int_equal(hw_walker_init(&w, &O, err, sizeof err), 0);
+    assert_int_equal(hw_walker_run(&w), 0);
+    assert_int_equal(w.sec[O.pros.clutch].n_engage, 0);
+    printf("  the same walker, AG off: %s at %.3f s\n", hw_walker_outcome_name(w.outcome), w.t_end);
+    hw_walker_deinit(&w);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -350,6 +398,7 @@ int main(void)
         cmocka_unit_test(test_participant_scaling),
         cmocka_unit_test(test_simulate_csv),
         cmocka_unit_test(test_bad_section),
+        cmocka_unit_test(test_optimum_walks_with_the_ag),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
