@@ -19,6 +19,9 @@
 #     clutch command drives AG_r;
 #   - AG_r: a monoarticular knee flexor clutch, 120 N·m/rad (@145362), engaged by the controller at
 #     the maximum stance knee flexion, released when the knee returns to that angle (zero stretch).
+# With these values it walks 20 s with the AG off (`prosthesis.params.ag_on: 0`) and falls with it
+# on; data/params/endo2012_amputee_optimal.yaml (data/studies/endo2012_amputee.yaml) retunes the
+# prosthesis and the AG spring so that it walks with the AG on (docs/RESULTS.md, Appendix C).
 name: endo2012_amputee_walker
 
 anthropometry: {scaling: dempster, mass: 81.9, leg_length: 0.99}
