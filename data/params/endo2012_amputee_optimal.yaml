@@ -8,7 +8,7 @@
 # The study moved the AG spring from the hardware's 120 N·m/rad (@145362) to 24.7: with 120 (and
 # these gains) the walker falls at 2.21 s.  The same walker with the AG off falls at 2.28 s.
 #
-# Produced by (commit of this file's parent tree, build/hillwalk of that tree):
+# Produced by (build/hillwalk of main at 80cae74 with this study file, as committed beside this file):
 #   nice hillwalk optimize --study data/studies/endo2012_amputee.yaml --workers 2 --out DIR
 # seed 1, population 16, 30 generations (the study file's: 496 evaluations, 333 fallers), 417 s
 # wall on 2 workers of a loaded 2-core machine; generation 30, evaluation 5.  The lines below are
