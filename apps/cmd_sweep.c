@@ -194,7 +194,7 @@ int hw_cmd_sweep(int argc, char **argv)
         snprintf(err, sizeof err, "%s: cannot create the output folder", out);
         goto fail;
     }
-    hw_sweep_opts opts = {(int)workers, (int)seeds, seed, rd};
+    hw_sweep_opts opts = {(int)workers, (int)seeds, seed, rd, NULL};
     long nw = seeds;
     for (int k = 0; k < naxes && seeds == 0; k++)
         nw = k ? nw * axes[k].steps : axes[k].steps;

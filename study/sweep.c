@@ -13,7 +13,7 @@
 /* A point's results travel through the evaluator as objectives, which must be finite: a NaN (speed
  * or COT of a walk without strides) is sent as this value and read back as NaN. */
 #define NAN_CODE (-1.0e300)
-#define NRES 9
+#define NRES HW_SWEEP_NRES
 
 static int term_exists(const hw_walker_model *m, const char *name)
 {
@@ -163,23 +163,41 @@ int hw_sweep_apply(hw_walker_model *m, const hw_sweep_axis *a, double v, char *e
 
 /* ---- evaluation ----------------------------------------------------------------------------- */
 
-typedef struct sweep_ctx {
-    const hw_walker_model *base;
-    const hw_refdata *ref;
-    const hw_sweep_axis *axes;
-    int naxes;
-    hw_walker_model *scratch; /* one per process: a forked worker uses its own copy */
-} sweep_ctx;
+int hw_sweep_eval_init(hw_sweep_eval *e, const hw_walker_model *base, const hw_refdata *ref,
+                       const hw_sweep_axis *axes, int naxes, char *err, size_t n)
+{
+    *e = (hw_sweep_eval){base, ref, axes, naxes, malloc(sizeof(hw_walker_model))};
+    return e->scratch ? 0 : hw_errorf(err, n, HW_ERR_NOMEM, "sweep: out of memory");
+}
+
+void hw_sweep_eval_deinit(hw_sweep_eval *e)
+{
+    free(e->scratch);
+    e->scratch = NULL;
+}
+
+hw_nsga2_problem hw_sweep_problem(const hw_sweep_axis *axes, int naxes, double *lo, double *hi)
+{
+    for (int k = 0; k < naxes; k++) {
+        lo[k] = fmin(axes[k].from, axes[k].to);
+        hi[k] = fmax(axes[k].from, axes[k].to);
+        if (axes[k].integer) { /* the rounded values */
+            lo[k] = floor(lo[k]);
+            hi[k] = ceil(hi[k]);
+        }
+    }
+    return (hw_nsga2_problem){naxes, NRES, 0, lo, hi};
+}
 
 static double enc(double x) { return isfinite(x) ? x : NAN_CODE; }
 static double dec(double x) { return x == NAN_CODE ? (double)NAN : x; }
 
 /* One point: f = outcome, time, distance, speed, steps, strides, COT.  Returns nonzero if the point
  * could not be set up or run. */
-static int eval_point(void *vctx, const double *x, double *f, double *g)
+int hw_sweep_eval_fn(void *vctx, const double *x, double *f, double *g)
 {
     (void)g;
-    sweep_ctx *c = vctx;
+    hw_sweep_eval *c = vctx;
     hw_walker_model *m = c->scratch;
     *m = *c->base;
     char err[1024];
@@ -240,12 +258,13 @@ int hw_sweep_run(hw_sweep *s, const hw_walker_model *base, const hw_sweep_axis *
     double *x = calloc((size_t)np * HW_SWEEP_MAX_AXES, sizeof *x);
     double *f = calloc((size_t)np * NRES, sizeof *f);
     int *status = calloc((size_t)np, sizeof *status);
-    sweep_ctx ctx = {base, o->ref, s->axis, naxes, malloc(sizeof(hw_walker_model))};
-    int st = 0;
-    if (!s->pt || !x || !f || !status || !ctx.scratch) {
+    hw_sweep_eval ctx;
+    int st = hw_sweep_eval_init(&ctx, base, o->ref, s->axis, naxes, err, n);
+    if (st == 0 && (!s->pt || !x || !f || !status)) {
         st = hw_errorf(err, n, HW_ERR_NOMEM, "sweep: out of memory");
-        goto done;
     }
+    if (st)
+        goto done;
     for (int p = 0; p < np; p++) {
         int rest = p;
         for (int k = 0; k < naxes; k++) {
@@ -260,22 +279,16 @@ int hw_sweep_run(hw_sweep *s, const hw_walker_model *base, const hw_sweep_axis *
         }
     }
     double lo[HW_SWEEP_MAX_AXES], hi[HW_SWEEP_MAX_AXES];
-    for (int k = 0; k < naxes; k++) {
-        lo[k] = fmin(axes[k].from, axes[k].to);
-        hi[k] = fmax(axes[k].from, axes[k].to);
-        if (axes[k].integer) { /* the rounded values */
-            lo[k] = floor(lo[k]);
-            hi[k] = ceil(hi[k]);
-        }
-    }
-    hw_nsga2_problem prob = {naxes, NRES, 0, lo, hi};
+    hw_nsga2_problem prob = hw_sweep_problem(axes, naxes, lo, hi);
     hw_nsga2_pool *pool = NULL;
-    hw_nsga2_serial ser = {eval_point, &ctx};
+    hw_nsga2_serial ser = {hw_sweep_eval_fn, &ctx};
     hw_nsga2_evaluator ev = hw_nsga2_serial_evaluator(&ser);
-    if (workers != 1) {
+    if (o->evaluator) {
+        ev = *o->evaluator;
+    } else if (workers != 1) {
         hw_nsga2_pool_def pd = hw_nsga2_default_pool_def();
         pd.workers = workers;
-        if ((st = hw_nsga2_pool_create(&pool, &pd, &prob, eval_point, &ctx, err, n)) != 0)
+        if ((st = hw_nsga2_pool_create(&pool, &pd, &prob, hw_sweep_eval_fn, &ctx, err, n)) != 0)
             goto done;
         ev = hw_nsga2_pool_evaluator(pool);
     }
@@ -307,7 +320,7 @@ int hw_sweep_run(hw_sweep *s, const hw_walker_model *base, const hw_sweep_axis *
         q->r_moments = dec(r[8]);
     }
 done:
-    free(ctx.scratch);
+    hw_sweep_eval_deinit(&ctx);
     free(x);
     free(f);
     free(status);

@@ -26,6 +26,7 @@
 #include <stddef.h>
 
 #include "model/walker.h"
+#include "nsga2/nsga2.h"
 
 #define HW_SWEEP_MAX_AXES 4
 #define HW_SWEEP_MAX_STEPS 1000
@@ -61,10 +62,15 @@ typedef struct hw_sweep_point {
 
 /* How the points are chosen and evaluated. */
 typedef struct hw_sweep_opts {
-    int workers;                  /* 1 = in this process, > 1 forked workers, 0 = one per core */
+    int workers;                  /* 1 = in this process, > 1 forked workers, 0 = one per core
+                                     (unused with an evaluator) */
     int samples;                  /* 0: the grid; K > 0: K random samples */
     double seed;                  /* of the samples, an integer 0..2^32 − 1 */
     const struct hw_refdata *ref; /* reference gait cycle for R (NULL: R is NaN) */
+    /* NULL: the points are evaluated as workers says.  Else this evaluator (borrowed) evaluates
+     * them: it must compute hw_sweep_eval_fn over the same model, axes and reference (the DDS farm,
+     * apps/farm_sweep.c), on the problem hw_sweep_problem gives. */
+    const hw_nsga2_evaluator *evaluator;
 } hw_sweep_opts;
 
 typedef struct hw_sweep {
@@ -103,5 +109,26 @@ int hw_sweep_apply(hw_walker_model *m, const hw_sweep_axis *a, double v, char *e
 int hw_sweep_run(hw_sweep *s, const hw_walker_model *base, const hw_sweep_axis *axes, int naxes,
                  const hw_sweep_opts *o, char *err, size_t n);
 void hw_sweep_free(hw_sweep *s);
+
+/* ---- one point, for evaluators elsewhere (the farm) ---------------------------------------- */
+
+/* A point's evaluation: x = the naxes grid values, f = HW_SWEEP_NRES results (an encoding private to
+ * sweep.c), no constraints. */
+#define HW_SWEEP_NRES 9
+typedef struct hw_sweep_eval {
+    const hw_walker_model *base;  /* borrowed */
+    const struct hw_refdata *ref; /* borrowed, may be NULL */
+    const hw_sweep_axis *axes;    /* borrowed */
+    int naxes;
+    hw_walker_model *scratch;     /* owned: a forked process uses its own copy */
+} hw_sweep_eval;
+int hw_sweep_eval_init(hw_sweep_eval *e, const hw_walker_model *base, const struct hw_refdata *ref,
+                       const hw_sweep_axis *axes, int naxes, char *err, size_t n);
+void hw_sweep_eval_deinit(hw_sweep_eval *e);
+/* An hw_nsga2_eval_fn over a hw_sweep_eval: nonzero if the point could not be set up or run. */
+int hw_sweep_eval_fn(void *ctx, const double *x, double *f, double *g);
+/* The evaluator's problem over the axes: naxes variables within lo[naxes]..hi[naxes] (filled),
+ * HW_SWEEP_NRES objectives, no constraints. */
+hw_nsga2_problem hw_sweep_problem(const hw_sweep_axis *axes, int naxes, double *lo, double *hi);
 
 #endif

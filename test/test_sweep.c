@@ -112,7 +112,7 @@ static void test_workers_identical(void **state)
     assert_int_equal(hw_sweep_axis_init(&ax[0], &BASE, "gain:sol_kf", 0.9, 1.1, 2, err, sizeof err), 0);
     assert_int_equal(hw_sweep_axis_init(&ax[1], &BASE, "initial.qd.x", 1.2, 1.4, 2, err, sizeof err), 0);
     hw_sweep s1, s2;
-    hw_sweep_opts o1 = {1, 0, 1.0, NULL}, o2 = {2, 0, 1.0, NULL};
+    hw_sweep_opts o1 = {1, 0, 1.0, NULL, NULL}, o2 = {2, 0, 1.0, NULL, NULL};
     assert_int_equal(hw_sweep_run(&s1, &BASE, ax, 2, &o1, err, sizeof err), 0);
     assert_int_equal(hw_sweep_run(&s2, &BASE, ax, 2, &o2, err, sizeof err), 0);
     assert_int_equal(s1.npoints, 4);
@@ -152,7 +152,7 @@ static void test_samples(void **state)
     assert_int_equal(hw_walker_set_param(&M, "ground.terrain.step.x", 0.5, err, sizeof err), 0);
     assert_int_equal(hw_walker_set_param(&M, "push.t", 0.5, err, sizeof err), 0);
     hw_sweep s1, s2, s3;
-    hw_sweep_opts o1 = {1, 3, 5.0, NULL}, o2 = {2, 3, 5.0, NULL}, o3 = {1, 3, 6.0, NULL};
+    hw_sweep_opts o1 = {1, 3, 5.0, NULL, NULL}, o2 = {2, 3, 5.0, NULL, NULL}, o3 = {1, 3, 6.0, NULL, NULL};
     assert_int_equal(hw_sweep_run(&s1, &M, ax, 3, &o1, err, sizeof err), 0);
     assert_int_equal(hw_sweep_run(&s2, &M, ax, 3, &o2, err, sizeof err), 0);
     assert_int_equal(s1.npoints, 3);

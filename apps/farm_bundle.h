@@ -1,0 +1,53 @@
+/* hillwalk CLI — a bundle of input files that travels as farm content (apps/farm_kinds.h): a text
+ * header, then the files verbatim, so a worker without a shared filesystem reads exactly the
+ * master's files.  Used by the kinds "study" (apps/farm_study.c) and "sweep" (apps/farm_sweep.c).
+ *
+ * Format:
+ *   <magic>                first line, e.g. "hillwalk-study 1"
+ *   <key> <rel>            one line per named file (the kind's keys: study, model, ref ...)
+ *   <extra lines>          the kind's other "key value" lines, verbatim
+ *   file <rel> <bytes>     then exactly <bytes> bytes and a newline; one block per file: the named
+ *   ...                    ones, a model file and every file it includes
+ * <rel> is the file's path relative to the deepest folder holding all of them (after realpath), so
+ * relative paths between them (a study's model:, a model's include:) resolve among them on the
+ * worker.  The worker unpacks the files into a private temporary folder, loads from there, checks
+ * that what it read came from that folder (hw_farm_bundle_check_model), and removes the folder. */
+#ifndef HW_APPS_FARM_BUNDLE_H
+#define HW_APPS_FARM_BUNDLE_H
+
+#include <stddef.h>
+
+/* A file of the bundle named in the header: "key rel" (key NULL: the file travels unnamed). */
+typedef struct hw_farm_named {
+    const char *key;
+    const char *path; /* NULL or "": none */
+} hw_farm_named;
+
+/* Pack the named files, the model file `model` (NULL: none) with every file it includes, under the
+ * header magic, named lines and extra (NULL or complete lines) into *out (malloc'd, NUL-terminated)
+ * and *len.  0 or a negative status with the reason. */
+int hw_farm_bundle_pack(const char *magic, const hw_farm_named *named, int nnamed, const char *model,
+                        const char *extra, char **out, size_t *len, char *err, size_t n);
+
+/* A header line of the kind other than "file": 0 taken, 1 not a key (or a bad value) of the kind,
+ * negative: an error written into err. */
+typedef int (*hw_farm_header_fn)(void *ctx, int line, const char *key, const char *val, char *err,
+                                 size_t n);
+
+/* Unpack text[len] (first line magic) into a new private folder under $TMPDIR (or /tmp), whose
+ * realpath is written into dir[dn]; the header lines go to fn (`expected` lists the kind's keys for
+ * the message on a line fn does not take).  0, or nonzero with the reason and the folder removed. */
+int hw_farm_bundle_unpack(const char *text, size_t len, const char *magic, hw_farm_header_fn fn,
+                          void *ctx, const char *expected, char *dir, size_t dn, char *err, size_t n);
+/* A relative path without "..", "." or empty components (a header path a worker accepts). */
+int hw_farm_bundle_safe_rel(const char *rel);
+/* The model file (and params, NULL or "": none) and every file the model includes lie under dir:
+ * 0, or HW_ERR_INVALID saying which is named by an absolute path. */
+int hw_farm_bundle_check_model(const char *dir, const char *model, const char *params, char *err,
+                               size_t n);
+/* Remove an unpacked folder. */
+void hw_farm_bundle_remove(const char *dir);
+/* The shortest %g form of v that reads back to v exactly, into b[32]; returns b. */
+const char *hw_farm_exact(double v, char *b);
+
+#endif
