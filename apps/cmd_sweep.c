@@ -1,5 +1,6 @@
 /* hillwalk sweep — a robustness map: one walk per point of a grid of one to four varied quantities,
- * or of K random samples of them (study/sweep.h), on forked workers; writes sweep.csv and sweep.svg
+ * or of K random samples of them (study/sweep.h), on forked workers or on a DDS farm
+ * (apps/sweep_dds.h); writes sweep.csv and sweep.svg
  * (report/sweep_out.h).  Every input is checked before the first walk (model, parameters, both
  * ends of every axis, the reference, --out).  The axes are given as --vary NAME=LO:HI:N, or in the
  * older form --param NAME --from A --to B --steps N [--param2 ... --steps2 N] (the same axes). */
@@ -8,6 +9,7 @@
 #include <string.h>
 
 #include "apps/cmds.h"
+#include "apps/sweep_dds.h"
 #include "gait/refdata.h"
 #include "model/walker.h"
 #include "report/sweep_out.h"
@@ -18,6 +20,7 @@ static const char USAGE[] =
     "hillwalk sweep [--model FILE] [--params FILE] [--push SPEC] [--duration S] [--workers W]\n"
     "                      --vary NAME=LO:HI:N [--vary ...] [--seeds K [--seed S]]\n"
     "                      [--ref FILE] [--color speed|cot] --out DIR\n"
+    HW_SWEEP_DDS_USAGE_LINE
     "       hillwalk sweep ... --param NAME --from A --to B --steps N\n"
     "                      [--param2 NAME --from2 A --to2 B --steps2 N] --out DIR\n"
     "  --model FILE     walker model file (default data/models/gh2010.yaml)\n"
@@ -26,7 +29,8 @@ static const char USAGE[] =
     "                   angle_deg, duration, t, event, leg, count, phase, delay); vary it with\n"
     "                   --vary push.force=..., push.phase=...\n"
     "  --duration S     simulated time of every walk, 0 < S <= 3600 (default: the model's)\n"
-    "  --workers W      worker processes, 0..256 (0 = one per core; default 1)\n"
+    "  --workers W      worker processes, 0..256 (0 = one per core; default 1; with --farm: local\n"
+    "                   processes beside the farm's workers, default none)\n"
     "  --vary NAME=LO:HI:N   a varied quantity and its grid: N values from LO to HI, ends included\n"
     "                   (N = 1..1000; up to 4 axes, the grid is their product).  NAME is a\n"
     "                   parameter path (controllers.terms.sol_kf.kp, initial.qd.x,\n"
@@ -43,7 +47,8 @@ static const char USAGE[] =
     "  --out DIR        write sweep.csv (one row per walk: values, outcome, time walked, distance,\n"
     "                   speed, steps, strides, COT, R of angles and moments) and sweep.svg (the map\n"
     "                   over the first two axes: walk/fall, speed or COT as colour) there\n"
-    "The map is the same whatever the number of workers.\n"
+    HW_SWEEP_DDS_USAGE
+    "The map is the same whatever the number of workers, local or on the farm.\n"
     "exit status: 0 when every walk ran and the files were written (whatever the walks' outcomes);\n"
     "  1 runtime failure (unreadable or invalid model, parameter or reference file, an axis the\n"
     "  model refuses, --out not writable); 2 usage error (including a malformed --vary)\n";
@@ -65,8 +70,10 @@ int hw_cmd_sweep(int argc, char **argv)
     long workers = 1, seeds = 0;
     static axis_opt ax[HW_SWEEP_MAX_AXES];
     memset(ax, 0, sizeof ax);
-    int nvary = 0, old_form = 0;
+    int nvary = 0, old_form = 0, workers_set = 0;
     char msg[1024];
+    hw_sweep_dds dds;
+    hw_sweep_dds_init(&dds);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         int has = i + 1 < argc;
@@ -99,6 +106,7 @@ int hw_cmd_sweep(int argc, char **argv)
         } else if (strcmp(a, "--workers") == 0 && has) {
             if (hw_cmd_parse_long(argv[++i], 0, 256, &workers) != 0)
                 return hw_cmd_usage_error("sweep", USAGE, "--workers: expected 0..256, got '%s'", argv[i]);
+            workers_set = 1;
         } else if (strcmp(a, "--seeds") == 0 && has) {
             if (hw_cmd_parse_long(argv[++i], 1, HW_SWEEP_MAX_POINTS, &seeds) != 0)
                 return hw_cmd_usage_error("sweep", USAGE, "--seeds: expected 1..%d samples, got '%s'",
@@ -139,7 +147,12 @@ int hw_cmd_sweep(int argc, char **argv)
             ax[k].have_steps = 1;
             old_form = 1;
         } else {
-            return hw_cmd_usage_error("sweep", USAGE, "unknown or incomplete option '%s'", a);
+            int r = hw_sweep_dds_option(&dds, a, has ? argv[i + 1] : NULL, msg, sizeof msg);
+            if (r < 0)
+                return hw_cmd_usage_error("sweep", USAGE, "%s", msg);
+            if (r == 0)
+                return hw_cmd_usage_error("sweep", USAGE, "unknown or incomplete option '%s'", a);
+            i += r - 1;
         }
     }
     int naxes = nvary;
@@ -195,11 +208,21 @@ int hw_cmd_sweep(int argc, char **argv)
         goto fail;
     }
     hw_sweep_opts opts = {(int)workers, (int)seeds, seed, rd, NULL};
+    const hw_farm_sweep_def fd = {model, params, ref, m->duration, push, axes, naxes};
+    if (hw_sweep_dds_open(&dds, &fd, m, rd, workers_set ? (int)workers : -1, &opts, err,
+                          sizeof err) != 0) {
+        char e2[sizeof err];
+        memcpy(e2, err, sizeof err);
+        snprintf(err, sizeof err, "--farm: %.2000s", e2);
+        goto fail;
+    }
     long nw = seeds;
     for (int k = 0; k < naxes && seeds == 0; k++)
         nw = k ? nw * axes[k].steps : axes[k].steps;
     fprintf(stderr, "hillwalk sweep: %s, %ld walks of %.4g s ...\n", model, nw, m->duration);
-    if (hw_sweep_run(&s, m, axes, naxes, &opts, err, sizeof err) != 0)
+    int run = hw_sweep_run(&s, m, axes, naxes, &opts, err, sizeof err);
+    hw_sweep_dds_close(&dds, stderr);
+    if (run != 0)
         goto fail;
     s.map_cot = strcmp(color, "cot") == 0;
     if (hw_sweep_write_files(out, &s, err, sizeof err) != 0)
@@ -214,6 +237,7 @@ int hw_cmd_sweep(int argc, char **argv)
            failed, out, out);
     rc = 0;
 fail:
+    hw_sweep_dds_close(&dds, NULL);
     if (rc)
         fprintf(stderr, "hillwalk sweep: %s\n", err);
     hw_sweep_free(&s);

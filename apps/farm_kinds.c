@@ -101,6 +101,9 @@ int hw_farm_load(void *ctx, const char *kind, const void *content, size_t len, h
         return load_nsga2(content, len, out, err, n);
     if (strcmp(kind, "study") == 0)
         return hw_farm_load_study(content, len, out, err, n);
-    return hw_errorf(err, n, HW_ERR_NOTFOUND, "unknown kind of study '%s' (this worker knows: nsga2, study)",
+    if (strcmp(kind, "sweep") == 0)
+        return hw_farm_load_sweep(content, len, out, err, n);
+    return hw_errorf(err, n, HW_ERR_NOTFOUND, "unknown kind of study '%s' (this worker knows: nsga2, "
+                     "study, sweep)",
                      kind);
 }

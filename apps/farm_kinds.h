@@ -9,9 +9,10 @@
 #include "dds/farm.h"
 #include "nsga2/nsga2.h"
 #include "study/study.h"
+#include "study/sweep.h"
 
 /* Changes whenever an evaluation of any kind could give another result. */
-#define HW_FARM_PROGRAM "hillwalk farm 2, nsga2 " HW_NSGA2_VERSION ", study 1"
+#define HW_FARM_PROGRAM "hillwalk farm 2, nsga2 " HW_NSGA2_VERSION ", study 1, sweep 1"
 
 /* The program string master and worker compare: HW_FARM_PROGRAM and the build's version and git
  * revision (core/build.h), so that a worker built from other sources (whose physics may differ)
@@ -35,6 +36,19 @@ int hw_farm_nsga2_content(const hw_nsga2_cli_eval *e, char *buf, size_t n);
 int hw_farm_study_content(const hw_study *s, char **out, size_t *len, char *err, size_t n);
 /* Unpack and load such content: the evaluation is hw_study_eval_fn. */
 int hw_farm_load_study(const char *text, size_t len, hw_farm_loaded *out, char *err, size_t n);
+/* Kind "sweep": a robustness map's model, params, reference, push and axes (apps/farm_sweep.c),
+ * as `hillwalk sweep` loaded them (the model's duration after --duration). */
+typedef struct hw_farm_sweep_def {
+    const char *model, *params, *ref; /* params NULL: none */
+    double duration;
+    const char *push;                 /* NULL: none */
+    const hw_sweep_axis *axes;
+    int naxes;
+} hw_farm_sweep_def;
+/* The content of kind "sweep" into *out (malloc'd) and *len; 0 or a negative status. */
+int hw_farm_sweep_content(const hw_farm_sweep_def *d, char **out, size_t *len, char *err, size_t n);
+/* Unpack and load such content: the evaluation is hw_sweep_eval_fn over the points' grid values. */
+int hw_farm_load_sweep(const char *text, size_t len, hw_farm_loaded *out, char *err, size_t n);
 /* The worker's loader (hw_farm_load_fn) for every kind this build knows; ctx unused. */
 int hw_farm_load(void *ctx, const char *kind, const void *content, size_t len, hw_farm_loaded *out,
                  char *err, size_t n);
