@@ -1,0 +1,437 @@
+/* `sweep --farm` on loopback (CYCLONEDDS_URI = test/data/cyclonedds-loopback.xml, set here as well
+ * as by scripts/runtests.sh; a domain from the pid, worker names and study ids carrying the pid, so
+ * another suite's farm on the same domain cannot be mistaken for this one's).  A GH2010 robustness
+ * map (12 walks of 8 s over the gains and the initial speed) walked by `hillwalk worker` processes
+ * that receive the model, its includes and the reference over DDS writes, byte for byte, the
+ * sweep.csv and sweep.svg of a local sweep — with one worker killed (SIGKILL) mid-sweep and one whose
+ * hash disagrees (its refusal shown by the master), and in the mixed mode (--farm --workers 1) with
+ * the worker killed.  Without workers the sweep fails after --farm-wait with the reason.  Every
+ * process is waited for with a deadline and killed past it; workers carry --duration-limit. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <limits.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "apps/farm_kinds.h"
+#include "gait/refdata.h"
+#include "test/util.h"
+
+#define MAXPROC 8
+#define VARY1 "gains=0.9:1.0:6"
+#define VARY2 "initial.qd.x=1.2:1.4:2"
+#define DURATION "8"
+#define NWALKS 12
+
+typedef struct fixture {
+    char dir[256];
+    int domain;
+    pid_t pid[MAXPROC]; /* started and not yet reaped */
+    int np;
+} fixture;
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void sleep_s(double s)
+{
+    struct timespec t = {(time_t)s, (long)((s - (double)(time_t)s) * 1e9)};
+    nanosleep(&t, NULL);
+}
+
+static pid_t start(fixture *f, const char *log, const char *const *args)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", f->dir, log);
+    pid_t pid = (pid_t)hwt_spawn_logged(path, args);
+    if (pid > 0 && f->np < MAXPROC)
+        f->pid[f->np++] = pid;
+    return pid;
+}
+
+/* Wait up to `timeout` s for pid; past it SIGKILL and reap.  Exit status, or -1 (killed/signal). */
+static int wait_exit(fixture *f, pid_t pid, double timeout)
+{
+    const double end = now_s() + timeout;
+    int st = 0, rc = -1;
+    for (;;) {
+        pid_t r = waitpid(pid, &st, WNOHANG);
+        if (r == pid) {
+            rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+            break;
+        }
+        if (r < 0 || now_s() > end) {
+            kill(pid, SIGKILL);
+            waitpid(pid, &st, 0);
+            break;
+        }
+        sleep_s(0.01);
+    }
+    for (int i = 0; i < f->np; i++)
+        if (f->pid[i] == pid)
+            f->pid[i] = f->pid[--f->np];
+    return rc;
+}
+
+static int count_in(const fixture *f, const char *log, const char *needle)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", f->dir, log);
+    return hwt_count_in_file(path, needle, NULL);
+}
+
+static int wait_for_text(const fixture *f, const char *log, const char *needle, double timeout)
+{
+    const double end = now_s() + timeout;
+    do {
+        if (count_in(f, log, needle) > 0)
+            return 1;
+        sleep_s(0.02);
+    } while (now_s() < end);
+    return 0;
+}
+
+static void show(const fixture *f, const char *log)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", f->dir, log);
+    char *t = hwt_read_file(path, NULL);
+    fprintf(stderr, "%s:\n%s\n", log, t ? t : "(none)");
+    free(t);
+}
+
+static int same_file(const fixture *f, const char *a, const char *b, const char *name)
+{
+    char pa[512], pb[512];
+    snprintf(pa, sizeof pa, "%s/%s/%s", f->dir, a, name);
+    snprintf(pb, sizeof pb, "%s/%s/%s", f->dir, b, name);
+    size_t la = 0, lb = 0;
+    char *ta = hwt_read_file(pa, &la), *tb = hwt_read_file(pb, &lb);
+    int same = ta && tb && la > 0 && la == lb && memcmp(ta, tb, la) == 0;
+    if (!same)
+        fprintf(stderr, "%s and %s differ\n", pa, pb);
+    free(ta);
+    free(tb);
+    return same;
+}
+
+static int setup(void **state)
+{
+    static const char cfg[] = "test/data/cyclonedds-loopback.xml";
+    char cwd[PATH_MAX], uri[PATH_MAX + 64];
+    if (!getcwd(cwd, sizeof cwd) || access(cfg, R_OK) != 0)
+        return -1; /* run from the repository root */
+    snprintf(uri, sizeof uri, "file://%s/%s", cwd, cfg);
+    setenv("CYCLONEDDS_URI", uri, 1);
+    static int next;
+    fixture *f = calloc(1, sizeof *f);
+    if (!f || hwt_mkdtemp(f->dir, sizeof f->dir, "ddssweep") != 0)
+        return -1;
+    f->domain = 1 + (int)(((long)getpid() * 13 + next++) % 230);
+    *state = f;
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    fixture *f = *state;
+    while (f->np > 0)
+        wait_exit(f, f->pid[0], 0.0);
+    hwt_rmtree(f->dir);
+    free(f);
+    return 0;
+}
+
+/* Worker NAME-pid, logging into NAME.log; its full name into full[64]. */
+static pid_t start_worker(fixture *f, const char *name, const char *salt, char *full)
+{
+    char dom[16], log[80];
+    snprintf(dom, sizeof dom, "%d", f->domain);
+    snprintf(log, sizeof log, "%s.log", name);
+    snprintf(full, 64, "sw%s-%ld", name, (long)getpid());
+    const char *a[] = {"worker", "--domain", dom, "--name", full, "--duration-limit", "90",
+                       salt ? "--test-hash-salt" : NULL, salt, NULL};
+    pid_t p = start(f, log, a);
+    assert_true(p > 0);
+    return p;
+}
+
+static void local_sweep(fixture *f)
+{
+    char args[1024], out[4096];
+    snprintf(args, sizeof args, "sweep --vary " VARY1 " --vary " VARY2 " --duration " DURATION
+             " --push force=30,duration=0.1,t=2 --out %s/local", f->dir);
+    assert_int_equal(hwt_run(args, out, sizeof out), 0);
+}
+
+static pid_t start_master(fixture *f, const char *workers)
+{
+    char dom[16], fo[300];
+    snprintf(dom, sizeof dom, "%d", f->domain);
+    snprintf(fo, sizeof fo, "%s/farm", f->dir);
+    const char *ma[] = {"sweep", "--vary", VARY1, "--vary", VARY2, "--duration", DURATION,
+                        "--push", "force=30,duration=0.1,t=2", "--farm", "--domain", dom,
+                        "--farm-wait", "30", "--out", fo, workers ? "--workers" : NULL, workers,
+                        NULL};
+    pid_t m = start(f, "master.log", ma);
+    assert_true(m > 0);
+    return m;
+}
+
+/* The farm's counters from the master's last line: results, reassigned, local. */
+static void farm_counts(const fixture *f, long *results, long *reassigned, long *local)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/master.log", f->dir);
+    char *t = hwt_read_file(path, NULL), *p = t ? strstr(t, "hillwalk sweep: farm: ") : NULL;
+    const char *q = p ? strstr(p, "losses; ") : NULL;
+    assert_non_null(q);
+    assert_int_equal(sscanf(p, "hillwalk sweep: farm: %*d tasks sent, %ld results, %ld reassigned",
+                            results, reassigned), 2);
+    assert_int_equal(sscanf(q, "losses; %ld evaluated locally", local), 1);
+    free(t);
+}
+
+static void test_sweep_farm_survives_a_killed_worker(void **state)
+{
+    fixture *f = *state;
+    char a[64], b[64], bad[64], want[160];
+    local_sweep(f);
+    pid_t pa = start_worker(f, "a", NULL, a), pb = start_worker(f, "b", NULL, b);
+    pid_t pbad = start_worker(f, "bad", "7", bad);
+    assert_true(wait_for_text(f, "a.log", "waiting for studies", 10.0));
+    assert_true(wait_for_text(f, "b.log", "waiting for studies", 10.0));
+    assert_true(wait_for_text(f, "bad.log", "waiting for studies", 10.0));
+    pid_t m = start_master(f, NULL);
+    /* killed while it holds a walk: the sweep takes about a second on two workers */
+    assert_true(wait_for_text(f, "a.log", "joined study sweep-gh2010-", 30.0));
+    sleep_s(0.25);
+    kill(pa, SIGKILL);
+    assert_int_equal(wait_exit(f, pa, 5.0), -1);
+    int rc = wait_exit(f, m, 120.0);
+    if (rc != 0) {
+        show(f, "master.log");
+        show(f, "b.log");
+    }
+    assert_int_equal(rc, 0);
+    assert_true(same_file(f, "local", "farm", "sweep.csv"));
+    assert_true(same_file(f, "local", "farm", "sweep.svg"));
+    snprintf(want, sizeof want, "worker %s lost (liveliness)", a);
+    assert_int_equal(count_in(f, "master.log", want), 1);
+    snprintf(want, sizeof want, "worker %s refused study sweep-gh2010-", bad);
+    if (count_in(f, "master.log", want) != 1)
+        show(f, "master.log");
+    assert_int_equal(count_in(f, "master.log", want), 1);
+    assert_int_equal(count_in(f, "master.log", "content hash mismatch"), 1);
+    long results = 0, reassigned = 0, local = 0;
+    farm_counts(f, &results, &reassigned, &local);
+    assert_int_equal(results, NWALKS);
+    assert_true(reassigned >= 1); /* a held a walk when it died */
+    assert_int_equal(local, 0);
+    const pid_t rest[2] = {pb, pbad};
+    for (int i = 0; i < 2; i++) {
+        kill(rest[i], SIGTERM);
+        assert_int_equal(wait_exit(f, rest[i], 10.0), 0);
+    }
+}
+
+/* `sweep --farm --workers 1`: the master's local pool walks beside worker a, which is killed
+ * mid-sweep; the local pool finishes alone.  The local files; every walk placed once. */
+static void test_sweep_mixed_local_and_worker(void **state)
+{
+    fixture *f = *state;
+    char a[64], want[160];
+    local_sweep(f);
+    pid_t pa = start_worker(f, "a", NULL, a);
+    assert_true(wait_for_text(f, "a.log", "waiting for studies", 10.0));
+    pid_t m = start_master(f, "1");
+    assert_true(wait_for_text(f, "a.log", "joined study sweep-gh2010-", 30.0));
+    sleep_s(0.25);
+    kill(pa, SIGKILL);
+    assert_int_equal(wait_exit(f, pa, 5.0), -1);
+    int rc = wait_exit(f, m, 120.0);
+    if (rc != 0)
+        show(f, "master.log");
+    assert_int_equal(rc, 0);
+    assert_true(same_file(f, "local", "farm", "sweep.csv"));
+    assert_true(same_file(f, "local", "farm", "sweep.svg"));
+    snprintf(want, sizeof want, "worker %s lost (liveliness)", a);
+    assert_int_equal(count_in(f, "master.log", want), 1);
+    long results = -1, reassigned = -1, local = -1;
+    farm_counts(f, &results, &reassigned, &local);
+    assert_true(local > 0);
+    assert_int_equal(results + local, NWALKS);
+}
+
+/* No worker on the domain: the sweep fails after --farm-wait, saying why, and writes no map. */
+static void test_sweep_farm_without_workers_fails_in_time(void **state)
+{
+    fixture *f = *state;
+    char dom[16], fo[300], csv[340];
+    snprintf(dom, sizeof dom, "%d", f->domain);
+    snprintf(fo, sizeof fo, "%s/none", f->dir);
+    const char *ma[] = {"sweep", "--vary", "gains=0.9:1.0:2", "--duration", "1", "--farm",
+                        "--domain", dom, "--farm-wait", "2", "--out", fo, NULL};
+    const double t0 = now_s();
+    pid_t m = start(f, "master.log", ma);
+    assert_true(m > 0);
+    assert_int_equal(wait_exit(f, m, 30.0), 1);
+    assert_true(now_s() - t0 < 20.0);
+    if (count_in(f, "master.log", "hillwalk sweep: sweep: the evaluator failed") != 1)
+        show(f, "master.log");
+    assert_int_equal(count_in(f, "master.log", "hillwalk sweep: sweep: the evaluator failed"), 1);
+    snprintf(csv, sizeof csv, "%s/sweep.csv", fo);
+    assert_int_not_equal(access(csv, F_OK), 0);
+}
+
+/* Copy the repository file src to dir/dst. */
+static void copy_to(const char *dir, const char *src, const char *dst)
+{
+    char p[600];
+    snprintf(p, sizeof p, "%s/%s", dir, dst);
+    char *t = hwt_read_file(src, NULL);
+    assert_non_null(t);
+    assert_int_equal(hwt_write_file(p, t), 0);
+    free(t);
+}
+
+/* Kind "sweep" without DDS: a model with two includes, a params file and a reference in folders
+ * with blanks in their names, packed by the master's code and unpacked by the worker's, walks the
+ * same points to the same bits as the files read in place; the unpacked folder is gone afterwards;
+ * bad content is refused with the line and what was expected. */
+static void test_sweep_content_round_trip(void **state)
+{
+    fixture *f = *state;
+    char root[400], sub[460], mp[500], pp[500], rp[500], err[2048];
+    snprintf(root, sizeof root, "%s/my sweep", f->dir);
+    assert_int_equal(mkdir(root, 0700), 0);
+    snprintf(sub, sizeof sub, "%s/models", root);
+    assert_int_equal(mkdir(sub, 0700), 0);
+    snprintf(sub, sizeof sub, "%s/the params", root);
+    assert_int_equal(mkdir(sub, 0700), 0);
+    copy_to(root, "data/models/gh2010.yaml", "models/gh2010.yaml");
+    copy_to(root, "data/models/skeleton7.yaml", "models/skeleton7.yaml");
+    copy_to(root, "data/models/gh2010_muscles.yaml", "models/gh2010_muscles.yaml");
+    copy_to(root, "data/reference/winter1991_normal.csv", "ref.csv");
+    snprintf(mp, sizeof mp, "%s/models/gh2010.yaml", root);
+    snprintf(pp, sizeof pp, "%s/the params/p.yaml", root);
+    snprintf(rp, sizeof rp, "%s/ref.csv", root);
+    assert_int_equal(hwt_write_file(pp, "set: {controllers.terms.sol_kf.kp: 1.25}\n"), 0);
+    static hw_walker_model m;
+    static hw_refdata ref;
+    hw_sweep_axis ax[2];
+    assert_int_equal(hw_walker_model_load(&m, mp, pp, err, sizeof err), 0);
+    m.duration = 1.5;
+    const char *push = "force=40,duration=0.1,t=0.8";
+    assert_int_equal(hw_walker_set_push(&m, push, err, sizeof err), 0);
+    assert_int_equal(hw_sweep_axis_init(&ax[0], &m, "gain:sol_kf", 0.9, 1.1, 3, err, sizeof err), 0);
+    assert_int_equal(hw_sweep_axis_init(&ax[1], &m, "push.force", 0.0, 60.0, 2, err, sizeof err), 0);
+    assert_int_equal(hw_refdata_load(&ref, rp, err, sizeof err), 0);
+    const hw_farm_sweep_def d = {mp, pp, rp, m.duration, push, ax, 2};
+    char *content = NULL;
+    size_t len = 0;
+    assert_int_equal(hw_farm_sweep_content(&d, &content, &len, err, sizeof err), 0);
+    assert_non_null(strstr(content, "model models/gh2010.yaml\n"));
+    assert_non_null(strstr(content, "params the params/p.yaml\n"));
+    assert_non_null(strstr(content, "file models/skeleton7.yaml "));
+    assert_non_null(strstr(content, "axis 0.9 1.1 3 gain:sol_kf\n"));
+    char tmp[300];
+    snprintf(tmp, sizeof tmp, "%s/tmp", f->dir);
+    assert_int_equal(mkdir(tmp, 0700), 0);
+    setenv("TMPDIR", tmp, 1);
+    hw_farm_loaded L;
+    memset(&L, 0, sizeof L);
+    int st = hw_farm_load(NULL, "sweep", content, len, &L, err, sizeof err);
+    unsetenv("TMPDIR");
+    if (st)
+        fprintf(stderr, "load: %s\n", err);
+    assert_int_equal(st, 0);
+    assert_int_equal(L.nvar, 2);
+    assert_int_equal(L.nobj, HW_SWEEP_NRES);
+    assert_int_equal(L.ncon, 0);
+    hw_sweep_eval e;
+    assert_int_equal(hw_sweep_eval_init(&e, &m, &ref, ax, 2, err, sizeof err), 0);
+    const double x[3][2] = {{1.0, 0.0}, {0.9, 60.0}, {1.1, 30.0}};
+    for (int k = 0; k < 3; k++) {
+        double fa[HW_SWEEP_NRES], fb[HW_SWEEP_NRES];
+        assert_int_equal(hw_sweep_eval_fn(&e, x[k], fa, NULL), 0);
+        assert_int_equal(L.fn(L.ctx, x[k], fb, NULL), 0);
+        assert_memory_equal(fa, fb, sizeof fa);
+    }
+    /* the params file and the push travelled: without them the walk differs */
+    static hw_walker_model plain;
+    assert_int_equal(hw_walker_model_load(&plain, mp, NULL, err, sizeof err), 0);
+    plain.duration = 1.5;
+    hw_sweep_eval ep;
+    assert_int_equal(hw_sweep_eval_init(&ep, &plain, &ref, ax, 2, err, sizeof err), 0);
+    double fa[HW_SWEEP_NRES], fb[HW_SWEEP_NRES];
+    assert_int_equal(hw_sweep_eval_fn(&ep, x[0], fa, NULL), 0);
+    assert_int_equal(L.fn(L.ctx, x[0], fb, NULL), 0);
+    assert_true(memcmp(fa, fb, sizeof fa) != 0);
+    hw_sweep_eval_deinit(&ep);
+    hw_sweep_eval_deinit(&e);
+    L.release(L.ctx);
+    assert_int_equal(rmdir(tmp), 0); /* nothing left of the unpacked files */
+    /* bad content */
+    const char dotdot[] = "hillwalk-sweep 1\nmodel ../m.yaml\n";
+    assert_int_not_equal(hw_farm_load(NULL, "sweep", dotdot, sizeof dotdot - 1, &L, err, sizeof err), 0);
+    assert_non_null(strstr(err, "content:2: 'model ../m.yaml' (expected model, params, ref"));
+    const char noaxis[] = "hillwalk-sweep 1\nmodel m.yaml\nref r.csv\nduration 1\nfile m.yaml 1\nx\n";
+    assert_int_not_equal(hw_farm_load(NULL, "sweep", noaxis, sizeof noaxis - 1, &L, err, sizeof err), 0);
+    assert_non_null(strstr(err, "content: expected model, ref, duration, an axis and files"));
+    const char study[] = "hillwalk-study 1\n";
+    assert_int_not_equal(hw_farm_load(NULL, "sweep", study, sizeof study - 1, &L, err, sizeof err), 0);
+    assert_non_null(strstr(err, "content:1: 'hillwalk-study 1' (expected 'hillwalk-sweep 1')"));
+    /* an axis the worker's model refuses is refused at load, naming the axis */
+    static const char bad_axis[] = "axis 0 1 2 gain:no_such_term\n";
+    char *text = malloc(len + sizeof bad_axis);
+    assert_non_null(text);
+    char *at = strstr(content, "axis 0.9");
+    size_t head = (size_t)(at - content);
+    memcpy(text, content, head);
+    memcpy(text + head, bad_axis, sizeof bad_axis - 1);
+    memcpy(text + head + sizeof bad_axis - 1, at, len - head);
+    assert_int_not_equal(hw_farm_load(NULL, "sweep", text, len + sizeof bad_axis - 1, &L, err,
+                                      sizeof err), 0);
+    assert_non_null(strstr(err, "no controller term named 'no_such_term'"));
+    free(text);
+    free(content);
+}
+
+static void test_sweep_dds_usage_errors(void **state)
+{
+    (void)state;
+    char out[4096];
+    assert_int_equal(hwt_run("sweep --vary gains=1:1:1 --out y --farm-wait 0", out, sizeof out), 2);
+    assert_non_null(strstr(out, "bad value '0' for --farm-wait"));
+    assert_int_equal(hwt_run("sweep --vary gains=1:1:1 --out y --domain 231", out, sizeof out), 2);
+    assert_non_null(strstr(out, "bad value '231' for --domain"));
+    assert_int_equal(hwt_run("sweep --vary gains=1:1:1 --out y --farm-deadline", out, sizeof out), 2);
+    assert_non_null(strstr(out, "--farm-deadline: missing value"));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup_teardown(test_sweep_farm_survives_a_killed_worker, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_sweep_mixed_local_and_worker, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_sweep_farm_without_workers_fails_in_time, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_sweep_content_round_trip, setup, teardown),
+        cmocka_unit_test(test_sweep_dds_usage_errors),
+    };
+    return cmocka_run_group_tests_name("dds_sweep", tests, NULL, NULL);
+}
