@@ -1,7 +1,7 @@
 /* `sweep --farm` on loopback (CYCLONEDDS_URI = test/data/cyclonedds-loopback.xml, set here as well
  * as by scripts/runtests.sh; a domain from the pid, worker names and study ids carrying the pid, so
  * another suite's farm on the same domain cannot be mistaken for this one's).  A GH2010 robustness
- * map (12 walks of 8 s over the gains and the initial speed) walked by `hillwalk worker` processes
+ * map (12 or 24 walks of 8 s over the gains and the initial speed, a push in each) walked by `hillwalk worker` processes
  * that receive the model, its includes and the reference over DDS writes, byte for byte, the
  * sweep.csv and sweep.svg of a local sweep — with one worker killed (SIGKILL) mid-sweep and one whose
  * hash disagrees (its refusal shown by the master), and in the mixed mode (--farm --workers 1) with
@@ -29,9 +29,9 @@
 
 #define MAXPROC 8
 #define VARY1 "gains=0.9:1.0:6"
-#define VARY2 "initial.qd.x=1.2:1.4:2"
+#define VARY2 "initial.qd.x=1.2:1.4:2"   /* 12 walks */
+#define VARY2_MIXED "initial.qd.x=1.2:1.4:4" /* 24 walks */
 #define DURATION "8"
-#define NWALKS 12
 
 typedef struct fixture {
     char dir[256];
@@ -170,20 +170,20 @@ static pid_t start_worker(fixture *f, const char *name, const char *salt, char *
     return p;
 }
 
-static void local_sweep(fixture *f)
+static void local_sweep(fixture *f, const char *vary2)
 {
     char args[1024], out[4096];
-    snprintf(args, sizeof args, "sweep --vary " VARY1 " --vary " VARY2 " --duration " DURATION
-             " --push force=30,duration=0.1,t=2 --out %s/local", f->dir);
+    snprintf(args, sizeof args, "sweep --vary " VARY1 " --vary %s --duration " DURATION
+             " --push force=30,duration=0.1,t=2 --out %s/local", vary2, f->dir);
     assert_int_equal(hwt_run(args, out, sizeof out), 0);
 }
 
-static pid_t start_master(fixture *f, const char *workers)
+static pid_t start_master(fixture *f, const char *vary2, const char *workers)
 {
     char dom[16], fo[300];
     snprintf(dom, sizeof dom, "%d", f->domain);
     snprintf(fo, sizeof fo, "%s/farm", f->dir);
-    const char *ma[] = {"sweep", "--vary", VARY1, "--vary", VARY2, "--duration", DURATION,
+    const char *ma[] = {"sweep", "--vary", VARY1, "--vary", vary2, "--duration", DURATION,
                         "--push", "force=30,duration=0.1,t=2", "--farm", "--domain", dom,
                         "--farm-wait", "30", "--out", fo, workers ? "--workers" : NULL, workers,
                         NULL};
@@ -210,13 +210,13 @@ static void test_sweep_farm_survives_a_killed_worker(void **state)
 {
     fixture *f = *state;
     char a[64], b[64], bad[64], want[160];
-    local_sweep(f);
+    local_sweep(f, VARY2);
     pid_t pa = start_worker(f, "a", NULL, a), pb = start_worker(f, "b", NULL, b);
     pid_t pbad = start_worker(f, "bad", "7", bad);
     assert_true(wait_for_text(f, "a.log", "waiting for studies", 10.0));
     assert_true(wait_for_text(f, "b.log", "waiting for studies", 10.0));
     assert_true(wait_for_text(f, "bad.log", "waiting for studies", 10.0));
-    pid_t m = start_master(f, NULL);
+    pid_t m = start_master(f, VARY2, NULL);
     /* killed while it holds a walk: the sweep takes about a second on two workers */
     assert_true(wait_for_text(f, "a.log", "joined study sweep-gh2010-", 30.0));
     sleep_s(0.25);
@@ -239,7 +239,7 @@ static void test_sweep_farm_survives_a_killed_worker(void **state)
     assert_int_equal(count_in(f, "master.log", "content hash mismatch"), 1);
     long results = 0, reassigned = 0, local = 0;
     farm_counts(f, &results, &reassigned, &local);
-    assert_int_equal(results, NWALKS);
+    assert_int_equal(results, 12);
     assert_true(reassigned >= 1); /* a held a walk when it died */
     assert_int_equal(local, 0);
     const pid_t rest[2] = {pb, pbad};
@@ -250,17 +250,18 @@ static void test_sweep_farm_survives_a_killed_worker(void **state)
 }
 
 /* `sweep --farm --workers 1`: the master's local pool walks beside worker a, which is killed
- * mid-sweep; the local pool finishes alone.  The local files; every walk placed once. */
+ * mid-sweep (after it delivered some walks: the sweep takes about two seconds on the two slots);
+ * the local pool finishes alone.  The local files; every walk placed once, some on each side. */
 static void test_sweep_mixed_local_and_worker(void **state)
 {
     fixture *f = *state;
     char a[64], want[160];
-    local_sweep(f);
+    local_sweep(f, VARY2_MIXED);
     pid_t pa = start_worker(f, "a", NULL, a);
     assert_true(wait_for_text(f, "a.log", "waiting for studies", 10.0));
-    pid_t m = start_master(f, "1");
+    pid_t m = start_master(f, VARY2_MIXED, "1");
     assert_true(wait_for_text(f, "a.log", "joined study sweep-gh2010-", 30.0));
-    sleep_s(0.25);
+    sleep_s(0.6);
     kill(pa, SIGKILL);
     assert_int_equal(wait_exit(f, pa, 5.0), -1);
     int rc = wait_exit(f, m, 120.0);
@@ -273,8 +274,8 @@ static void test_sweep_mixed_local_and_worker(void **state)
     assert_int_equal(count_in(f, "master.log", want), 1);
     long results = -1, reassigned = -1, local = -1;
     farm_counts(f, &results, &reassigned, &local);
-    assert_true(local > 0);
-    assert_int_equal(results + local, NWALKS);
+    assert_true(results > 0 && local > 0);
+    assert_int_equal(results + local, 24);
 }
 
 /* No worker on the domain: the sweep fails after --farm-wait, saying why, and writes no map. */
