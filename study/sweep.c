@@ -260,9 +260,8 @@ int hw_sweep_run(hw_sweep *s, const hw_walker_model *base, const hw_sweep_axis *
     int *status = calloc((size_t)np, sizeof *status);
     hw_sweep_eval ctx;
     int st = hw_sweep_eval_init(&ctx, base, o->ref, s->axis, naxes, err, n);
-    if (st == 0 && (!s->pt || !x || !f || !status)) {
+    if (st == 0 && (!s->pt || !x || !f || !status))
         st = hw_errorf(err, n, HW_ERR_NOMEM, "sweep: out of memory");
-    }
     if (st)
         goto done;
     for (int p = 0; p < np; p++) {

@@ -19,7 +19,8 @@
  *
  * Determinism: each point is a pure function of (model, grid values): a fresh copy of the model is
  * changed and walked, and results are placed by index, so the map is bit-identical whatever the
- * number of worker processes (nsga2's pool, forked). */
+ * number of worker processes (nsga2's pool, forked) or the evaluator the caller gives (the DDS
+ * farm: apps/sweep_dds.c). */
 #ifndef HW_STUDY_SWEEP_H
 #define HW_STUDY_SWEEP_H
 
