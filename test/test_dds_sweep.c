@@ -170,12 +170,16 @@ static pid_t start_worker(fixture *f, const char *name, const char *salt, char *
     return p;
 }
 
-static void local_sweep(fixture *f, const char *vary2)
+/* The local sweep, serial; its wall time in s (the farm's tests time their kills by it, so a slow
+ * build or a loaded machine stretches them alike). */
+static double local_sweep(fixture *f, const char *vary2)
 {
     char args[1024], out[4096];
+    const double t0 = now_s();
     snprintf(args, sizeof args, "sweep --vary " VARY1 " --vary %s --duration " DURATION
              " --push force=30,duration=0.1,t=2 --out %s/local", vary2, f->dir);
     assert_int_equal(hwt_run(args, out, sizeof out), 0);
+    return now_s() - t0;
 }
 
 static pid_t start_master(fixture *f, const char *vary2, const char *workers)
@@ -210,16 +214,16 @@ static void test_sweep_farm_survives_a_killed_worker(void **state)
 {
     fixture *f = *state;
     char a[64], b[64], bad[64], want[160];
-    local_sweep(f, VARY2);
+    const double t_local = local_sweep(f, VARY2);
     pid_t pa = start_worker(f, "a", NULL, a), pb = start_worker(f, "b", NULL, b);
     pid_t pbad = start_worker(f, "bad", "7", bad);
     assert_true(wait_for_text(f, "a.log", "waiting for studies", 10.0));
     assert_true(wait_for_text(f, "b.log", "waiting for studies", 10.0));
     assert_true(wait_for_text(f, "bad.log", "waiting for studies", 10.0));
     pid_t m = start_master(f, VARY2, NULL);
-    /* killed while it holds a walk: the sweep takes about a second on two workers */
+    /* killed while it holds a walk: on two workers the sweep takes about half the serial time */
     assert_true(wait_for_text(f, "a.log", "joined study sweep-gh2010-", 30.0));
-    sleep_s(0.25);
+    sleep_s(0.2 * t_local);
     kill(pa, SIGKILL);
     assert_int_equal(wait_exit(f, pa, 5.0), -1);
     int rc = wait_exit(f, m, 120.0);
@@ -250,18 +254,19 @@ static void test_sweep_farm_survives_a_killed_worker(void **state)
 }
 
 /* `sweep --farm --workers 1`: the master's local pool walks beside worker a, which is killed
- * mid-sweep (after it delivered some walks: the sweep takes about two seconds on the two slots);
+ * mid-sweep (after it delivered some walks: on the two slots the sweep takes about half the serial
+ * time, a quarter of which a walks before it is killed);
  * the local pool finishes alone.  The local files; every walk placed once, some on each side. */
 static void test_sweep_mixed_local_and_worker(void **state)
 {
     fixture *f = *state;
     char a[64], want[160];
-    local_sweep(f, VARY2_MIXED);
+    const double t_local = local_sweep(f, VARY2_MIXED);
     pid_t pa = start_worker(f, "a", NULL, a);
     assert_true(wait_for_text(f, "a.log", "waiting for studies", 10.0));
     pid_t m = start_master(f, VARY2_MIXED, "1");
     assert_true(wait_for_text(f, "a.log", "joined study sweep-gh2010-", 30.0));
-    sleep_s(0.6);
+    sleep_s(0.25 * t_local);
     kill(pa, SIGKILL);
     assert_int_equal(wait_exit(f, pa, 5.0), -1);
     int rc = wait_exit(f, m, 120.0);
