@@ -22,70 +22,17 @@
 #include <unistd.h>
 
 #include "test/util.h"
+#include "test/util_proc.h"
 
 typedef struct dds_fixture {
     char dir[256];
     int domain;
 } dds_fixture;
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static void sleep_ms(int ms)
-{
-    struct timespec t = {ms / 1000, (long)(ms % 1000) * 1000000L};
-    nanosleep(&t, NULL);
-}
-
-/* Start `hillwalk args...` (NULL-terminated) with stdout and stderr to `log`; the pid or -1. */
-static pid_t spawn(const char *log, const char *const *args)
-{
-    return (pid_t)hwt_spawn_logged(log, args);
-}
-
-/* Wait up to `timeout` s for pid to exit; past it kill it (SIGKILL) and reap it.  The exit status,
- * or -1 (killed, or ended by a signal). */
-static int wait_exit(pid_t pid, double timeout)
-{
-    const double end = now_s() + timeout;
-    int st = 0;
-    for (;;) {
-        pid_t r = waitpid(pid, &st, WNOHANG);
-        if (r == pid)
-            return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-        if (r < 0 || now_s() > end)
-            break;
-        sleep_ms(10);
-    }
-    kill(pid, SIGKILL);
-    waitpid(pid, &st, 0);
-    return -1;
-}
-
-/* Wait up to `timeout` s until the file holds needle; 1 or 0. */
-static int wait_for_text(const char *path, const char *needle, double timeout)
-{
-    const double end = now_s() + timeout;
-    do {
-        if (hwt_count_in_file(path, needle, NULL) > 0)
-            return 1;
-        sleep_ms(20);
-    } while (now_s() < end);
-    return 0;
-}
-
 static int setup(void **state)
 {
-    static const char cfg[] = "test/data/cyclonedds-loopback.xml";
-    char cwd[PATH_MAX], uri[PATH_MAX + 64];
-    if (!getcwd(cwd, sizeof cwd) || access(cfg, R_OK) != 0)
+    if (hwt_set_loopback_uri() != 0)
         return -1; /* run from the repository root */
-    snprintf(uri, sizeof uri, "file://%s/%s", cwd, cfg);
-    setenv("CYCLONEDDS_URI", uri, 1); /* loopback only, whoever runs this binary */
     dds_fixture *f = calloc(1, sizeof *f);
     if (!f || hwt_mkdtemp(f->dir, sizeof f->dir, "dds") != 0)
         return -1;
@@ -137,15 +84,15 @@ static void test_monitor_gets_live_and_summary(void **state)
     snprintf(id, sizeof id, "live-%ld", (long)getpid());
     const char *margs[] = {"monitor", "--domain", dom, "--duration", "30", "--summaries", "1",
                            "--lines", "--csv", csv, NULL};
-    pid_t mon = spawn(mlog, margs);
+    pid_t mon = hwt_spawn_logged(mlog, margs);
     assert_true(mon > 0);
-    assert_true(wait_for_text(mlog, "listening on domain", 10.0));
+    assert_true(hwt_wait_for_text(mlog, "listening on domain", 10.0));
     /* 2 s at 50 Hz: samples at t = 0, 0.02, ..., 2.00 */
     snprintf(args, sizeof args,
              "simulate --duration 2 --live --live-rate 50 --live-wait 10 --domain %s --run-id %s",
              dom, id);
     int rc = hwt_run(args, out, sizeof out);
-    int mrc = wait_exit(mon, 20.0);
+    int mrc = hwt_wait_exit(mon, 20.0);
     if (rc != 0 || mrc != 0) {
         char *ml = hwt_read_file(mlog, NULL);
         fprintf(stderr, "simulate (%d):\n%s\nmonitor (%d):\n%s\n", rc, out, mrc, ml ? ml : "");
@@ -184,16 +131,16 @@ static void test_late_monitor_gets_summary(void **state)
     snprintf(id, sizeof id, "late-%ld", (long)getpid());
     const char *sargs[] = {"simulate", "--duration", "1", "--live", "--domain", dom, "--run-id",
                            id, "--live-linger", "20", NULL};
-    pid_t sim = spawn(slog, sargs);
+    pid_t sim = hwt_spawn_logged(slog, sargs);
     assert_true(sim > 0);
     /* the walk has ended and its summary is written before the monitor starts */
-    int ended = wait_for_text(slog, "and the summary as", 20.0);
+    int ended = hwt_wait_for_text(slog, "and the summary as", 20.0);
     const char *margs[] = {"monitor", "--domain", dom, "--duration", "15", "--summaries", "1",
                            "--lines", "--csv", csv, NULL};
-    pid_t mon = ended ? spawn(mlog, margs) : -1;
-    int mrc = mon > 0 ? wait_exit(mon, 20.0) : -2;
+    pid_t mon = ended ? hwt_spawn_logged(mlog, margs) : -1;
+    int mrc = mon > 0 ? hwt_wait_exit(mon, 20.0) : -2;
     kill(sim, SIGTERM); /* still lingering */
-    wait_exit(sim, 5.0);
+    hwt_wait_exit(sim, 5.0);
     assert_true(ended);
     assert_int_equal(mrc, 0);
     double d[2];
@@ -215,17 +162,17 @@ static void test_late_monitor_gets_progress(void **state)
     const char *nargs[] = {"nsga2", "--problem", "ZDT1", "--pop", "8", "--generations", "5",
                            "--workers", "0", "--out", out, "--quiet", "--live", "--domain", dom,
                            "--study-id", id, "--live-linger", "20", NULL};
-    pid_t ns = spawn(nlog, nargs);
+    pid_t ns = hwt_spawn_logged(nlog, nargs);
     assert_true(ns > 0);
     int ended = 0;
-    for (double end = now_s() + 20.0; !ended && now_s() < end; sleep_ms(20))
+    for (double end = hwt_now() + 20.0; !ended && hwt_now() < end; hwt_sleep(0.02))
         ended = access(done, R_OK) == 0;
-    sleep_ms(100); /* the outputs are written before the last progress is acknowledged */
+    hwt_sleep(0.1); /* the outputs are written before the last progress is acknowledged */
     const char *margs[] = {"monitor", "--domain", dom, "--duration", "1.5", "--lines", NULL};
-    pid_t mon = ended ? spawn(mlog, margs) : -1;
-    int mrc = mon > 0 ? wait_exit(mon, 20.0) : -2;
+    pid_t mon = ended ? hwt_spawn_logged(mlog, margs) : -1;
+    int mrc = mon > 0 ? hwt_wait_exit(mon, 20.0) : -2;
     kill(ns, SIGTERM);
-    wait_exit(ns, 5.0);
+    hwt_wait_exit(ns, 5.0);
     assert_true(ended);
     assert_int_equal(mrc, 0);
     snprintf(want, sizeof want, "study %s: generation 5, 48 evaluations", id);

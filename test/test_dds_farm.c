@@ -24,116 +24,21 @@
 
 #include "dds/farm.h"
 #include "test/util.h"
+#include "test/util_proc.h"
 
-#define MAXPROC 8
 
 typedef struct farm_fixture {
-    char dir[256];
+    hwt_procs p; /* dir and the processes started, not yet reaped */
     int domain;
-    pid_t pid[MAXPROC]; /* started and not yet reaped */
-    int np;
 } farm_fixture;
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static void sleep_s(double s)
-{
-    struct timespec t = {(time_t)s, (long)((s - (double)(time_t)s) * 1e9)};
-    nanosleep(&t, NULL);
-}
-
-/* Start `hillwalk args...` (NULL-terminated) with stdout and stderr to dir/<log>; remembered in f. */
-static pid_t start(farm_fixture *f, const char *log, const char *const *args)
-{
-    char path[512];
-    snprintf(path, sizeof path, "%s/%s", f->dir, log);
-    pid_t pid = (pid_t)hwt_spawn_logged(path, args);
-    if (pid > 0 && f->np < MAXPROC)
-        f->pid[f->np++] = pid;
-    return pid;
-}
-
-static void forget(farm_fixture *f, pid_t pid)
-{
-    for (int i = 0; i < f->np; i++)
-        if (f->pid[i] == pid)
-            f->pid[i] = f->pid[--f->np];
-}
-
-/* Wait up to `timeout` s for pid; past it SIGKILL and reap.  Exit status, or -1 (killed/signal). */
-static int wait_exit(farm_fixture *f, pid_t pid, double timeout)
-{
-    const double end = now_s() + timeout;
-    int st = 0;
-    for (;;) {
-        pid_t r = waitpid(pid, &st, WNOHANG);
-        if (r == pid) {
-            forget(f, pid);
-            return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-        }
-        if (r < 0 || now_s() > end)
-            break;
-        sleep_s(0.01);
-    }
-    kill(pid, SIGKILL);
-    waitpid(pid, &st, 0);
-    forget(f, pid);
-    return -1;
-}
-
-/* Wait up to `timeout` s until dir/<log> holds needle; 1 or 0. */
-static int wait_for_text(const farm_fixture *f, const char *log, const char *needle, double timeout)
-{
-    char path[512];
-    snprintf(path, sizeof path, "%s/%s", f->dir, log);
-    const double end = now_s() + timeout;
-    do {
-        if (hwt_count_in_file(path, needle, NULL) > 0)
-            return 1;
-        sleep_s(0.02);
-    } while (now_s() < end);
-    return 0;
-}
-
-static int count_in(const farm_fixture *f, const char *log, const char *needle)
-{
-    char path[512];
-    snprintf(path, sizeof path, "%s/%s", f->dir, log);
-    return hwt_count_in_file(path, needle, NULL);
-}
-
-/* The files `name` of runs a and b (folders under dir) are byte-identical and non-empty. */
-static int same_file(const farm_fixture *f, const char *a, const char *b, const char *name)
-{
-    char pa[512], pb[512];
-    snprintf(pa, sizeof pa, "%s/%s/%s", f->dir, a, name);
-    snprintf(pb, sizeof pb, "%s/%s/%s", f->dir, b, name);
-    size_t la = 0, lb = 0;
-    char *ta = hwt_read_file(pa, &la), *tb = hwt_read_file(pb, &lb);
-    int same = ta && tb && la > 0 && la == lb && memcmp(ta, tb, la) == 0;
-    if (!same)
-        fprintf(stderr, "%s and %s differ\n", pa, pb);
-    free(ta);
-    free(tb);
-    return same;
-}
 
 static int setup(void **state)
 {
-    static const char cfg[] = "test/data/cyclonedds-loopback.xml";
-    char cwd[PATH_MAX], uri[PATH_MAX + 64];
-    if (!getcwd(cwd, sizeof cwd) || access(cfg, R_OK) != 0)
+    if (hwt_set_loopback_uri() != 0)
         return -1; /* run from the repository root */
-    snprintf(uri, sizeof uri, "file://%s/%s", cwd, cfg);
-    setenv("CYCLONEDDS_URI", uri, 1);
     static int next; /* one domain per test within this run: 1..96, apart from test_dds's 100.. */
     farm_fixture *f = calloc(1, sizeof *f);
-    if (!f || hwt_mkdtemp(f->dir, sizeof f->dir, "farm") != 0)
+    if (!f || hwt_mkdtemp(f->p.dir, sizeof f->p.dir, "farm") != 0)
         return -1;
     f->domain = 1 + (int)(getpid() % 24) * 4 + (next++ % 4);
     *state = f;
@@ -143,9 +48,7 @@ static int setup(void **state)
 static int teardown(void **state)
 {
     farm_fixture *f = *state;
-    while (f->np > 0)
-        wait_exit(f, f->pid[0], 0.0);
-    hwt_rmtree(f->dir);
+    hwt_procs_cleanup(&f->p);
     free(f);
     return 0;
 }
@@ -155,7 +58,7 @@ static void run_serial(const farm_fixture *f, const char *opts)
 {
     char args[1024], out[4096];
     snprintf(args, sizeof args, "nsga2 --problem ZDT1 --seed 3 %s --workers 0 --quiet --out %s/serial", opts,
-             f->dir);
+             f->p.dir);
     assert_int_equal(hwt_run(args, out, sizeof out), 0);
 }
 
@@ -166,7 +69,7 @@ static pid_t start_worker(farm_fixture *f, const char *name, const char *extra)
     snprintf(log, sizeof log, "%s.log", name);
     const char *a[] = {"worker", "--domain", dom, "--name", name, "--duration-limit", "60",
                        extra ? "--test-hash-salt" : NULL, extra, NULL};
-    pid_t p = start(f, log, a);
+    pid_t p = hwt_procs_start(&f->p, log, a);
     assert_true(p > 0);
     return p;
 }
@@ -175,11 +78,11 @@ static pid_t start_master(farm_fixture *f, const char *pop, const char *gens, co
 {
     char dom[16], out[300];
     snprintf(dom, sizeof dom, "%d", f->domain);
-    snprintf(out, sizeof out, "%s/farm", f->dir);
+    snprintf(out, sizeof out, "%s/farm", f->p.dir);
     const char *a[] = {"nsga2", "--problem", "ZDT1", "--seed", "3", "--pop", pop, "--generations", gens,
                        "--eval-delay-ms", delay, "--farm", "--domain", dom, "--farm-wait", "20",
                        "--progress", "--out", out, NULL};
-    pid_t p = start(f, "master.log", a);
+    pid_t p = hwt_procs_start(&f->p, "master.log", a);
     assert_true(p > 0);
     return p;
 }
@@ -187,10 +90,10 @@ static pid_t start_master(farm_fixture *f, const char *pop, const char *gens, co
 /* The master's exit status; its log goes to stderr when it is not 0 (the reason of a failure). */
 static int master_exit(farm_fixture *f, pid_t m, double timeout)
 {
-    int st = wait_exit(f, m, timeout);
+    int st = hwt_procs_wait(&f->p, m, timeout);
     if (st != 0) {
         char path[512];
-        snprintf(path, sizeof path, "%s/master.log", f->dir);
+        snprintf(path, sizeof path, "%s/master.log", f->p.dir);
         char *t = hwt_read_file(path, NULL);
         fprintf(stderr, "master exit %d, log:\n%s\n", st, t ? t : "(none)");
         free(t);
@@ -206,19 +109,19 @@ static void test_three_workers_give_the_serial_front(void **state)
     for (int i = 0; i < 3; i++) {
         char log[32];
         snprintf(log, sizeof log, "w%d.log", i + 1);
-        assert_true(wait_for_text(f, log, "waiting for studies", 10.0));
+        assert_true(hwt_procs_wait_for_text(&f->p, log, "waiting for studies", 10.0));
     }
     pid_t m = start_master(f, "20", "6", "10");
     assert_int_equal(master_exit(f, m, 60.0), 0);
-    assert_true(same_file(f, "serial", "farm", "population.csv"));
-    assert_true(same_file(f, "serial", "farm", "front.csv"));
-    assert_int_equal(count_in(f, "master.log", "joined ("), 3);
-    assert_int_equal(count_in(f, "master.log", "140 results"), 1); /* 20 + 6 x 20 evaluations */
+    assert_true(hwt_procs_same_file(&f->p, "serial", "farm", "population.csv"));
+    assert_true(hwt_procs_same_file(&f->p, "serial", "farm", "front.csv"));
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "joined ("), 3);
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "140 results"), 1); /* 20 + 6 x 20 evaluations */
     for (int i = 0; i < 3; i++) {
         kill(w[i], SIGTERM);
-        assert_int_equal(wait_exit(f, w[i], 10.0), 0);
+        assert_int_equal(hwt_procs_wait(&f->p, w[i], 10.0), 0);
     }
-    assert_int_equal(count_in(f, "w1.log", "joined study nsga2-ZDT1-"), 1);
+    assert_int_equal(hwt_procs_count(&f->p, "w1.log", "joined study nsga2-ZDT1-"), 1);
 }
 
 /* Worker a is killed with SIGKILL 0.6 s into the study; 'late' starts then; 'bad' hashes the
@@ -228,28 +131,28 @@ static void test_killed_late_and_mismatched_workers(void **state)
     farm_fixture *f = *state;
     run_serial(f, "--pop 20 --generations 10");
     pid_t a = start_worker(f, "a", NULL), b = start_worker(f, "b", NULL), bad = start_worker(f, "bad", "7");
-    assert_true(wait_for_text(f, "a.log", "waiting for studies", 10.0));
-    assert_true(wait_for_text(f, "bad.log", "waiting for studies", 10.0));
+    assert_true(hwt_procs_wait_for_text(&f->p, "a.log", "waiting for studies", 10.0));
+    assert_true(hwt_procs_wait_for_text(&f->p, "bad.log", "waiting for studies", 10.0));
     pid_t m = start_master(f, "20", "10", "30");
-    assert_true(wait_for_text(f, "master.log", "worker a joined", 10.0));
-    sleep_s(0.6);
+    assert_true(hwt_procs_wait_for_text(&f->p, "master.log", "worker a joined", 10.0));
+    hwt_sleep(0.6);
     kill(a, SIGKILL);
-    assert_int_equal(wait_exit(f, a, 5.0), -1);
+    assert_int_equal(hwt_procs_wait(&f->p, a, 5.0), -1);
     pid_t late = start_worker(f, "late", NULL);
     assert_int_equal(master_exit(f, m, 90.0), 0);
-    assert_true(same_file(f, "serial", "farm", "population.csv"));
-    assert_true(same_file(f, "serial", "farm", "front.csv"));
-    assert_int_equal(count_in(f, "master.log", "worker a lost (liveliness)"), 1);
-    assert_int_equal(count_in(f, "master.log", "worker late joined"), 1);
-    assert_int_equal(count_in(f, "master.log", "worker bad refused study nsga2-ZDT1-"), 1);
-    assert_int_equal(count_in(f, "master.log", "content hash mismatch"), 1);
-    assert_int_equal(count_in(f, "master.log", "220 results"), 1);
-    assert_int_equal(count_in(f, "bad.log", "refused study"), 1);
-    assert_int_equal(count_in(f, "late.log", "joined study"), 1);
+    assert_true(hwt_procs_same_file(&f->p, "serial", "farm", "population.csv"));
+    assert_true(hwt_procs_same_file(&f->p, "serial", "farm", "front.csv"));
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "worker a lost (liveliness)"), 1);
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "worker late joined"), 1);
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "worker bad refused study nsga2-ZDT1-"), 1);
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "content hash mismatch"), 1);
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "220 results"), 1);
+    assert_int_equal(hwt_procs_count(&f->p, "bad.log", "refused study"), 1);
+    assert_int_equal(hwt_procs_count(&f->p, "late.log", "joined study"), 1);
     const pid_t rest[3] = {b, bad, late};
     for (int i = 0; i < 3; i++) {
         kill(rest[i], SIGTERM);
-        assert_int_equal(wait_exit(f, rest[i], 10.0), 0);
+        assert_int_equal(hwt_procs_wait(&f->p, rest[i], 10.0), 0);
     }
 }
 
@@ -260,25 +163,25 @@ static void test_sigterm_hands_back(void **state)
     farm_fixture *f = *state;
     run_serial(f, "--pop 4 --generations 1");
     pid_t w1 = start_worker(f, "w1", NULL), w2 = start_worker(f, "w2", NULL);
-    assert_true(wait_for_text(f, "w1.log", "waiting for studies", 10.0));
-    assert_true(wait_for_text(f, "w2.log", "waiting for studies", 10.0));
+    assert_true(hwt_procs_wait_for_text(&f->p, "w1.log", "waiting for studies", 10.0));
+    assert_true(hwt_procs_wait_for_text(&f->p, "w2.log", "waiting for studies", 10.0));
     pid_t m = start_master(f, "4", "1", "600");
-    assert_true(wait_for_text(f, "master.log", "worker w1 joined", 10.0));
-    assert_true(wait_for_text(f, "master.log", "worker w2 joined", 10.0));
-    sleep_s(0.3);
-    const double t0 = now_s();
+    assert_true(hwt_procs_wait_for_text(&f->p, "master.log", "worker w1 joined", 10.0));
+    assert_true(hwt_procs_wait_for_text(&f->p, "master.log", "worker w2 joined", 10.0));
+    hwt_sleep(0.3);
+    const double t0 = hwt_now();
     kill(w1, SIGTERM);
-    assert_int_equal(wait_exit(f, w1, 5.0), 0);
-    assert_true(now_s() - t0 < 2.0); /* did not finish the remaining evaluations first */
-    assert_int_equal(count_in(f, "w1.log", "handed back task"), 1);
+    assert_int_equal(hwt_procs_wait(&f->p, w1, 5.0), 0);
+    assert_true(hwt_now() - t0 < 2.0); /* did not finish the remaining evaluations first */
+    assert_int_equal(hwt_procs_count(&f->p, "w1.log", "handed back task"), 1);
     assert_int_equal(master_exit(f, m, 30.0), 0);
-    assert_true(same_file(f, "serial", "farm", "population.csv"));
-    assert_true(same_file(f, "serial", "farm", "front.csv"));
-    assert_int_equal(count_in(f, "master.log", "worker w1 handed back task"), 1);
-    assert_int_equal(count_in(f, "master.log", "worker w1 left (stopping)"), 1);
-    assert_int_equal(count_in(f, "master.log", "8 results"), 1);
+    assert_true(hwt_procs_same_file(&f->p, "serial", "farm", "population.csv"));
+    assert_true(hwt_procs_same_file(&f->p, "serial", "farm", "front.csv"));
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "worker w1 handed back task"), 1);
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "worker w1 left (stopping)"), 1);
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "8 results"), 1);
     kill(w2, SIGTERM);
-    assert_int_equal(wait_exit(f, w2, 10.0), 0);
+    assert_int_equal(hwt_procs_wait(&f->p, w2, 10.0), 0);
 }
 
 /* Kind "hang" of the deadline test: f = (x0, 1 - x0), but x0 > 0.9 sleeps 6 s first. */
@@ -287,7 +190,7 @@ static int hang_fn(void *ctx, const double *x, double *fo, double *g)
     (void)ctx;
     (void)g;
     if (x[0] > 0.9)
-        sleep_s(6.0);
+        hwt_sleep(6.0);
     fo[0] = x[0];
     fo[1] = 1.0 - x[0];
     return 0;
@@ -314,7 +217,7 @@ static pid_t fork_hang_worker(farm_fixture *f, const char *name)
     pid_t p = fork();
     if (p == 0) {
         char log[512], err[256];
-        snprintf(log, sizeof log, "%s/%s.log", f->dir, name);
+        snprintf(log, sizeof log, "%s/%s.log", f->p.dir, name);
         FILE *lf = fopen(log, "w");
         hw_farm_worker_def d = {.domain = f->domain, .jobs = 1, .duration_limit = 30, .name = name,
                                 .program = "test hang 1", .load = hang_load, .log = lf};
@@ -323,8 +226,8 @@ static pid_t fork_hang_worker(farm_fixture *f, const char *name)
             fclose(lf);
         _exit(st == 0 ? 0 : 1);
     }
-    if (p > 0 && f->np < MAXPROC)
-        f->pid[f->np++] = p;
+    if (p > 0 && f->p.np < HWT_MAXPROC)
+        f->p.pid[f->p.np++] = p;
     return p;
 }
 
@@ -340,10 +243,10 @@ static void test_deadline_fails_the_hung_task(void **state)
         char log[32];
         snprintf(log, sizeof log, "h%d.log", i + 1);
         assert_true(w[i] > 0);
-        assert_true(wait_for_text(f, log, "waiting for studies", 10.0));
+        assert_true(hwt_procs_wait_for_text(&f->p, log, "waiting for studies", 10.0));
     }
     char lp[512], err[256];
-    snprintf(lp, sizeof lp, "%s/master.log", f->dir);
+    snprintf(lp, sizeof lp, "%s/master.log", f->p.dir);
     FILE *log = fopen(lp, "w");
     assert_non_null(log);
     setvbuf(log, NULL, _IOLBF, 0);
@@ -361,9 +264,9 @@ static void test_deadline_fails_the_hung_task(void **state)
         x[2 * j] = j == 2 ? 0.95 : 0.1 * j;
         x[2 * j + 1] = 0.5;
     }
-    const double t0 = now_s();
+    const double t0 = hwt_now();
     assert_int_equal(ev.eval_batch(ev.ctx, &prob, 6, x, fo, NULL, status), 0);
-    const double took = now_s() - t0;
+    const double took = hwt_now() - t0;
     for (int j = 0; j < 6; j++) {
         if (j == 2) {
             assert_int_equal(HW_NSGA2_EVAL_KIND(status[j]), HW_NSGA2_EVAL_TIMEOUT);
@@ -374,19 +277,19 @@ static void test_deadline_fails_the_hung_task(void **state)
     }
     assert_true(took > 0.9 && took < 4.0); /* two deadlines, not the 6 s hang */
     int again[2];
-    const double t1 = now_s();
+    const double t1 = hwt_now();
     assert_int_equal(ev.eval_batch(ev.ctx, &prob, 2, x, fo, NULL, again), 0); /* x0 0 and 0.1 */
     assert_true(again[0] == HW_NSGA2_EVAL_OK && again[1] == HW_NSGA2_EVAL_OK);
-    assert_true(now_s() - t1 < 2.0); /* on the worker left, not after the stalled ones */
+    assert_true(hwt_now() - t1 < 2.0); /* on the worker left, not after the stalled ones */
     hw_farm_stats fs = hw_farm_get_stats(farm);
     assert_int_equal(fs.deadline_failed, 1);
     hw_farm_close(&farm);
     fclose(log);
-    assert_int_equal(count_in(f, "master.log", "stalled: no result within 0.5 s"), 2);
-    assert_int_equal(count_in(f, "master.log", "task 2 failed: no result within the deadline"), 1);
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "stalled: no result within 0.5 s"), 2);
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "task 2 failed: no result within the deadline"), 1);
     for (int i = 0; i < 3; i++) {
         kill(w[i], SIGTERM);
-        assert_int_equal(wait_exit(f, w[i], 10.0), 0);
+        assert_int_equal(hwt_procs_wait(&f->p, w[i], 10.0), 0);
     }
 }
 
@@ -409,7 +312,7 @@ static pid_t first_child(pid_t pid)
 static void farm_counts(const farm_fixture *f, long *results, long *local)
 {
     char path[512];
-    snprintf(path, sizeof path, "%s/master.log", f->dir);
+    snprintf(path, sizeof path, "%s/master.log", f->p.dir);
     char *t = hwt_read_file(path, NULL), *p = t ? strstr(t, "hillwalk nsga2: farm: ") : NULL;
     const char *q = p ? strstr(p, "; ") : NULL;
     *results = *local = -1;
@@ -427,33 +330,33 @@ static void test_mixed_local_and_workers(void **state)
     farm_fixture *f = *state;
     run_serial(f, "--pop 20 --generations 10");
     pid_t a = start_worker(f, "a", NULL), b = start_worker(f, "b", NULL);
-    assert_true(wait_for_text(f, "a.log", "waiting for studies", 10.0));
-    assert_true(wait_for_text(f, "b.log", "waiting for studies", 10.0));
+    assert_true(hwt_procs_wait_for_text(&f->p, "a.log", "waiting for studies", 10.0));
+    assert_true(hwt_procs_wait_for_text(&f->p, "b.log", "waiting for studies", 10.0));
     char dom[16], out[300];
     snprintf(dom, sizeof dom, "%d", f->domain);
-    snprintf(out, sizeof out, "%s/farm", f->dir);
+    snprintf(out, sizeof out, "%s/farm", f->p.dir);
     const char *ma[] = {"nsga2", "--problem", "ZDT1", "--seed", "3", "--pop", "20", "--generations", "10",
                         "--eval-delay-ms", "30", "--farm", "--workers", "1", "--domain", dom,
                         "--farm-wait", "20", "--progress", "--out", out, NULL};
-    pid_t m = start(f, "master.log", ma);
+    pid_t m = hwt_procs_start(&f->p, "master.log", ma);
     assert_true(m > 0);
-    assert_true(wait_for_text(f, "master.log", "worker a joined", 10.0));
-    sleep_s(0.5);
+    assert_true(hwt_procs_wait_for_text(&f->p, "master.log", "worker a joined", 10.0));
+    hwt_sleep(0.5);
     kill(a, SIGKILL);
-    assert_int_equal(wait_exit(f, a, 5.0), -1);
+    assert_int_equal(hwt_procs_wait(&f->p, a, 5.0), -1);
     pid_t c = first_child(m);
     assert_true(c > 0);
     kill(c, SIGKILL); /* the pool replaces it and evaluates its individual again */
     assert_int_equal(master_exit(f, m, 90.0), 0);
-    assert_true(same_file(f, "serial", "farm", "population.csv"));
-    assert_true(same_file(f, "serial", "farm", "front.csv"));
-    assert_int_equal(count_in(f, "master.log", "worker a lost (liveliness)"), 1);
+    assert_true(hwt_procs_same_file(&f->p, "serial", "farm", "population.csv"));
+    assert_true(hwt_procs_same_file(&f->p, "serial", "farm", "front.csv"));
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "worker a lost (liveliness)"), 1);
     long results = 0, local = 0;
     farm_counts(f, &results, &local);
     assert_true(results > 0 && local > 0);
     assert_int_equal(results + local, 220); /* 20 + 10 x 20 evaluations, each placed once */
     kill(b, SIGTERM);
-    assert_int_equal(wait_exit(f, b, 10.0), 0);
+    assert_int_equal(hwt_procs_wait(&f->p, b, 10.0), 0);
 }
 
 static void test_worker_usage_errors(void **state)

@@ -26,36 +26,7 @@
 #include <unistd.h>
 
 #include "test/util.h"
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static void sleep_s(double s)
-{
-    struct timespec t = {(time_t)s, (long)((s - (double)(time_t)s) * 1e9)};
-    nanosleep(&t, NULL);
-}
-
-static int wait_exit(pid_t pid, double timeout)
-{
-    const double end = now_s() + timeout;
-    int st = 0;
-    for (;;) {
-        pid_t r = waitpid(pid, &st, WNOHANG);
-        if (r == pid)
-            return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-        if (r < 0 || now_s() > end)
-            break;
-        sleep_s(0.01);
-    }
-    kill(pid, SIGKILL);
-    waitpid(pid, &st, 0);
-    return -1;
-}
+#include "test/util_proc.h"
 
 /* GET path from 127.0.0.1:port: the body (malloc'd) or NULL. */
 static char *http_get(int port, const char *path)
@@ -152,12 +123,8 @@ static char *own_block(const char *dom, const char *label, const char *marker)
 static void test_page_and_json_show_what_was_published(void **state)
 {
     (void)state;
-    static const char cfg[] = "test/data/cyclonedds-loopback.xml";
-    char cwd[PATH_MAX], uri[PATH_MAX + 64], dir[256];
-    assert_non_null(getcwd(cwd, sizeof cwd));
-    assert_int_equal(access(cfg, R_OK), 0);
-    snprintf(uri, sizeof uri, "file://%s/%s", cwd, cfg);
-    setenv("CYCLONEDDS_URI", uri, 1);
+    char dir[256];
+    assert_int_equal(hwt_set_loopback_uri(), 0); /* run from the repository root */
     assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "ddshttp"), 0);
     const int domain = 97 + (int)(getpid() % 3), port = 20000 + (int)(getpid() % 20000);
     char dom[16], ports[16], mlog[300], out[300], id[64], run[64], args[1024], o[8192];
@@ -170,7 +137,7 @@ static void test_page_and_json_show_what_was_published(void **state)
     pid_t mon = (pid_t)hwt_spawn_logged(mlog, ma);
     assert_true(mon > 0);
     int up = 0;
-    for (double end = now_s() + 10.0; !up && now_s() < end; sleep_s(0.05))
+    for (double end = hwt_now() + 10.0; !up && hwt_now() < end; hwt_sleep(0.05))
         up = hwt_count_in_file(mlog, "page on http://127.0.0.1:", NULL) > 0;
     snprintf(out, sizeof out, "%s/zdt1", dir);
     /* the study takes milliseconds, less than discovery under load: it lingers 3 s so that the
@@ -183,7 +150,7 @@ static void test_page_and_json_show_what_was_published(void **state)
     int rs = up ? hwt_run(args, o, sizeof o) : -1;
     char want[200], *json = NULL;
     snprintf(want, sizeof want, "\"id\":\"%s\",\"generation\":3,\"evaluations\":32", id);
-    for (double end = now_s() + 10.0; now_s() < end; sleep_s(0.1)) {
+    for (double end = hwt_now() + 10.0; hwt_now() < end; hwt_sleep(0.1)) {
         free(json);
         json = http_get(port, "/state.json");
         if (json && strstr(json, want) && strstr(json, "\"outcome\":\"completed\""))
@@ -246,7 +213,7 @@ static void test_page_and_json_show_what_was_published(void **state)
             _exit(127);
         }
         assert_true(c > 0);
-        assert_int_equal(wait_exit(c, 90.0), 0);
+        assert_int_equal(hwt_wait_exit(c, 90.0), 0);
         char *d = hwt_read_file(dom_out, NULL);
         assert_non_null(d);
         snprintf(want, sizeof want, "study %s: generation 3, 32 evaluations", id);
@@ -268,7 +235,7 @@ static void test_page_and_json_show_what_was_published(void **state)
     }
     free(json);
     kill(mon, SIGTERM);
-    assert_int_equal(wait_exit(mon, 10.0), 0);
+    assert_int_equal(hwt_wait_exit(mon, 10.0), 0);
     assert_int_equal(rn, 0);
     assert_int_equal(rs, 0);
     hwt_rmtree(dir);

@@ -24,117 +24,22 @@
 
 #include "apps/farm_kinds.h"
 #include "test/util.h"
+#include "test/util_proc.h"
 
-#define MAXPROC 8
 #define STUDY "data/studies/gh2010_reflex.yaml"
 
 typedef struct fixture {
-    char dir[256];
+    hwt_procs p; /* dir and the processes started, not yet reaped */
     int domain;
-    pid_t pid[MAXPROC]; /* started and not yet reaped */
-    int np;
 } fixture;
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static void sleep_s(double s)
-{
-    struct timespec t = {(time_t)s, (long)((s - (double)(time_t)s) * 1e9)};
-    nanosleep(&t, NULL);
-}
-
-static pid_t start(fixture *f, const char *log, const char *const *args)
-{
-    char path[512];
-    snprintf(path, sizeof path, "%s/%s", f->dir, log);
-    pid_t pid = (pid_t)hwt_spawn_logged(path, args);
-    if (pid > 0 && f->np < MAXPROC)
-        f->pid[f->np++] = pid;
-    return pid;
-}
-
-/* Wait up to `timeout` s for pid; past it SIGKILL and reap.  Exit status, or -1 (killed/signal). */
-static int wait_exit(fixture *f, pid_t pid, double timeout)
-{
-    const double end = now_s() + timeout;
-    int st = 0, rc = -1;
-    for (;;) {
-        pid_t r = waitpid(pid, &st, WNOHANG);
-        if (r == pid) {
-            rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-            break;
-        }
-        if (r < 0 || now_s() > end) {
-            kill(pid, SIGKILL);
-            waitpid(pid, &st, 0);
-            break;
-        }
-        sleep_s(0.01);
-    }
-    for (int i = 0; i < f->np; i++)
-        if (f->pid[i] == pid)
-            f->pid[i] = f->pid[--f->np];
-    return rc;
-}
-
-static int count_in(const fixture *f, const char *log, const char *needle)
-{
-    char path[512];
-    snprintf(path, sizeof path, "%s/%s", f->dir, log);
-    return hwt_count_in_file(path, needle, NULL);
-}
-
-static int wait_for_text(const fixture *f, const char *log, const char *needle, double timeout)
-{
-    const double end = now_s() + timeout;
-    do {
-        if (count_in(f, log, needle) > 0)
-            return 1;
-        sleep_s(0.02);
-    } while (now_s() < end);
-    return 0;
-}
-
-static void show(const fixture *f, const char *log)
-{
-    char path[512];
-    snprintf(path, sizeof path, "%s/%s", f->dir, log);
-    char *t = hwt_read_file(path, NULL);
-    fprintf(stderr, "%s:\n%s\n", log, t ? t : "(none)");
-    free(t);
-}
-
-static int same_file(const fixture *f, const char *a, const char *b, const char *name)
-{
-    char pa[512], pb[512];
-    snprintf(pa, sizeof pa, "%s/%s/%s", f->dir, a, name);
-    snprintf(pb, sizeof pb, "%s/%s/%s", f->dir, b, name);
-    size_t la = 0, lb = 0;
-    char *ta = hwt_read_file(pa, &la), *tb = hwt_read_file(pb, &lb);
-    int same = ta && tb && la > 0 && la == lb && memcmp(ta, tb, la) == 0;
-    if (!same)
-        fprintf(stderr, "%s and %s differ\n", pa, pb);
-    free(ta);
-    free(tb);
-    return same;
-}
 
 static int setup(void **state)
 {
-    static const char cfg[] = "test/data/cyclonedds-loopback.xml";
-    char cwd[PATH_MAX], uri[PATH_MAX + 64];
-    if (!getcwd(cwd, sizeof cwd) || access(cfg, R_OK) != 0)
+    if (hwt_set_loopback_uri() != 0)
         return -1; /* run from the repository root */
-    snprintf(uri, sizeof uri, "file://%s/%s", cwd, cfg);
-    setenv("CYCLONEDDS_URI", uri, 1);
     static int next;
     fixture *f = calloc(1, sizeof *f);
-    if (!f || hwt_mkdtemp(f->dir, sizeof f->dir, "ddsstudy") != 0)
+    if (!f || hwt_mkdtemp(f->p.dir, sizeof f->p.dir, "ddsstudy") != 0)
         return -1;
     f->domain = 219 + (int)(getpid() % 4) * 3 + (next++ % 3);
     *state = f;
@@ -144,9 +49,7 @@ static int setup(void **state)
 static int teardown(void **state)
 {
     fixture *f = *state;
-    while (f->np > 0)
-        wait_exit(f, f->pid[0], 0.0);
-    hwt_rmtree(f->dir);
+    hwt_procs_cleanup(&f->p);
     free(f);
     return 0;
 }
@@ -158,7 +61,7 @@ static pid_t start_worker(fixture *f, const char *name, const char *salt)
     snprintf(log, sizeof log, "%s.log", name);
     const char *a[] = {"worker", "--domain", dom, "--name", name, "--duration-limit", "90",
                        salt ? "--test-hash-salt" : NULL, salt, NULL};
-    pid_t p = start(f, log, a);
+    pid_t p = hwt_procs_start(&f->p, log, a);
     assert_true(p > 0);
     return p;
 }
@@ -168,44 +71,44 @@ static void test_study_farm_survives_workers(void **state)
     fixture *f = *state;
     char args[1024], out[4096], dom[16], fo[300];
     snprintf(args, sizeof args, "optimize --study " STUDY " --pop 8 --generations 3 --duration 3 "
-             "--workers 0 --quiet --out %s/serial", f->dir);
+             "--workers 0 --quiet --out %s/serial", f->p.dir);
     assert_int_equal(hwt_run(args, out, sizeof out), 0);
 
     pid_t a = start_worker(f, "a", NULL), bad = start_worker(f, "bad", "7");
-    assert_true(wait_for_text(f, "a.log", "waiting for studies", 10.0));
-    assert_true(wait_for_text(f, "bad.log", "waiting for studies", 10.0));
+    assert_true(hwt_procs_wait_for_text(&f->p, "a.log", "waiting for studies", 10.0));
+    assert_true(hwt_procs_wait_for_text(&f->p, "bad.log", "waiting for studies", 10.0));
     snprintf(dom, sizeof dom, "%d", f->domain);
-    snprintf(fo, sizeof fo, "%s/farm", f->dir);
+    snprintf(fo, sizeof fo, "%s/farm", f->p.dir);
     const char *ma[] = {"optimize", "--study", STUDY, "--pop", "8", "--generations", "3",
                         "--duration", "3", "--farm", "--domain", dom, "--farm-wait", "30",
                         "--progress", "--out", fo, NULL};
-    pid_t m = start(f, "master.log", ma);
+    pid_t m = hwt_procs_start(&f->p, "master.log", ma);
     assert_true(m > 0);
     /* killed once the first generation is in, so tasks of the second are lost with it */
-    assert_true(wait_for_text(f, "master.log", "gen 0/3", 30.0));
+    assert_true(hwt_procs_wait_for_text(&f->p, "master.log", "gen 0/3", 30.0));
     kill(a, SIGKILL);
-    assert_int_equal(wait_exit(f, a, 5.0), -1);
+    assert_int_equal(hwt_procs_wait(&f->p, a, 5.0), -1);
     pid_t late = start_worker(f, "late", NULL);
-    int rc = wait_exit(f, m, 120.0);
+    int rc = hwt_procs_wait(&f->p, m, 120.0);
     if (rc != 0) {
-        show(f, "master.log");
-        show(f, "late.log");
+        hwt_procs_show(&f->p, "master.log");
+        hwt_procs_show(&f->p, "late.log");
     }
     assert_int_equal(rc, 0);
     static const char *const files[] = {"evaluations.csv", "archive.csv", "log.csv", "front.csv"};
     for (int i = 0; i < 4; i++)
-        assert_true(same_file(f, "serial", "farm", files[i]));
-    assert_int_equal(count_in(f, "master.log", "worker a joined"), 1);
-    assert_int_equal(count_in(f, "master.log", "worker a lost (liveliness)"), 1);
-    assert_int_equal(count_in(f, "master.log", "worker late joined"), 1);
-    assert_int_equal(count_in(f, "master.log", "worker bad refused study optimize-gh2010_reflex-"), 1);
-    assert_int_equal(count_in(f, "master.log", "content hash mismatch"), 1);
-    assert_int_equal(count_in(f, "master.log", "32 results"), 1); /* 8 + 3 x 8 walks */
-    assert_int_equal(count_in(f, "late.log", "joined study optimize-gh2010_reflex-"), 1);
+        assert_true(hwt_procs_same_file(&f->p, "serial", "farm", files[i]));
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "worker a joined"), 1);
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "worker a lost (liveliness)"), 1);
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "worker late joined"), 1);
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "worker bad refused study optimize-gh2010_reflex-"), 1);
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "content hash mismatch"), 1);
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "32 results"), 1); /* 8 + 3 x 8 walks */
+    assert_int_equal(hwt_procs_count(&f->p, "late.log", "joined study optimize-gh2010_reflex-"), 1);
     const pid_t rest[2] = {bad, late};
     for (int i = 0; i < 2; i++) {
         kill(rest[i], SIGTERM);
-        assert_int_equal(wait_exit(f, rest[i], 10.0), 0);
+        assert_int_equal(hwt_procs_wait(&f->p, rest[i], 10.0), 0);
     }
 }
 
@@ -217,31 +120,31 @@ static void test_study_mixed_local_and_worker(void **state)
     fixture *f = *state;
     char args[1024], out[4096], dom[16], fo[300];
     snprintf(args, sizeof args, "optimize --study " STUDY " --pop 8 --generations 3 --duration 3 "
-             "--workers 0 --quiet --out %s/serial", f->dir);
+             "--workers 0 --quiet --out %s/serial", f->p.dir);
     assert_int_equal(hwt_run(args, out, sizeof out), 0);
     pid_t a = start_worker(f, "a", NULL);
-    assert_true(wait_for_text(f, "a.log", "waiting for studies", 10.0));
+    assert_true(hwt_procs_wait_for_text(&f->p, "a.log", "waiting for studies", 10.0));
     snprintf(dom, sizeof dom, "%d", f->domain);
-    snprintf(fo, sizeof fo, "%s/farm", f->dir);
+    snprintf(fo, sizeof fo, "%s/farm", f->p.dir);
     const char *ma[] = {"optimize", "--study", STUDY, "--pop", "8", "--generations", "3",
                         "--duration", "3", "--farm", "--workers", "1", "--domain", dom,
                         "--farm-wait", "30", "--progress", "--out", fo, NULL};
-    pid_t m = start(f, "master.log", ma);
+    pid_t m = hwt_procs_start(&f->p, "master.log", ma);
     assert_true(m > 0);
-    assert_true(wait_for_text(f, "master.log", "gen 0/3", 30.0));
+    assert_true(hwt_procs_wait_for_text(&f->p, "master.log", "gen 0/3", 30.0));
     kill(a, SIGKILL);
-    assert_int_equal(wait_exit(f, a, 5.0), -1);
-    int rc = wait_exit(f, m, 120.0);
+    assert_int_equal(hwt_procs_wait(&f->p, a, 5.0), -1);
+    int rc = hwt_procs_wait(&f->p, m, 120.0);
     if (rc != 0)
-        show(f, "master.log");
+        hwt_procs_show(&f->p, "master.log");
     assert_int_equal(rc, 0);
     static const char *const files[] = {"evaluations.csv", "archive.csv", "log.csv", "front.csv"};
     for (int i = 0; i < 4; i++)
-        assert_true(same_file(f, "serial", "farm", files[i]));
-    assert_int_equal(count_in(f, "master.log", "worker a joined"), 1);
-    assert_int_equal(count_in(f, "master.log", "worker a lost (liveliness)"), 1);
+        assert_true(hwt_procs_same_file(&f->p, "serial", "farm", files[i]));
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "worker a joined"), 1);
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "worker a lost (liveliness)"), 1);
     char path[512];
-    snprintf(path, sizeof path, "%s/master.log", f->dir);
+    snprintf(path, sizeof path, "%s/master.log", f->p.dir);
     char *t = hwt_read_file(path, NULL), *p = t ? strstr(t, "hillwalk optimize: farm: ") : NULL;
     const char *q = p ? strstr(p, "losses; ") : NULL;
     long results = -1, local = -1;
@@ -261,7 +164,7 @@ static void test_absolute_model_path_is_refused(void **state)
     fixture *f = *state;
     char cwd[1024], sp[400], text[3 * 1024 + 512], dom[16], so[300];
     assert_non_null(getcwd(cwd, sizeof cwd));
-    snprintf(sp, sizeof sp, "%s/abs.yaml", f->dir);
+    snprintf(sp, sizeof sp, "%s/abs.yaml", f->p.dir);
     snprintf(text, sizeof text,
              "model: %s/data/models/gh2010.yaml\n"
              "reference: %s/data/reference/winter1991_normal.csv\n"
@@ -270,20 +173,20 @@ static void test_absolute_model_path_is_refused(void **state)
              cwd, cwd);
     assert_int_equal(hwt_write_file(sp, text), 0);
     pid_t w = start_worker(f, "w", NULL);
-    assert_true(wait_for_text(f, "w.log", "waiting for studies", 10.0));
+    assert_true(hwt_procs_wait_for_text(&f->p, "w.log", "waiting for studies", 10.0));
     snprintf(dom, sizeof dom, "%d", f->domain);
-    snprintf(so, sizeof so, "%s/abs", f->dir);
+    snprintf(so, sizeof so, "%s/abs", f->p.dir);
     const char *ma[] = {"optimize", "--study", sp, "--duration", "1", "--farm", "--domain", dom,
                         "--farm-wait", "3", "--quiet", "--out", so, NULL};
-    pid_t m = start(f, "master.log", ma);
+    pid_t m = hwt_procs_start(&f->p, "master.log", ma);
     assert_true(m > 0);
-    assert_int_equal(wait_exit(f, m, 30.0), 1); /* no live worker for 3 s */
-    if (count_in(f, "master.log", "names its model or params file by an absolute path") != 1)
-        show(f, "master.log");
-    assert_int_equal(count_in(f, "master.log", "worker w refused study optimize-abs-"), 1);
-    assert_int_equal(count_in(f, "master.log", "names its model or params file by an absolute path"), 1);
+    assert_int_equal(hwt_procs_wait(&f->p, m, 30.0), 1); /* no live worker for 3 s */
+    if (hwt_procs_count(&f->p, "master.log", "names its model or params file by an absolute path") != 1)
+        hwt_procs_show(&f->p, "master.log");
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "worker w refused study optimize-abs-"), 1);
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "names its model or params file by an absolute path"), 1);
     kill(w, SIGTERM);
-    assert_int_equal(wait_exit(f, w, 10.0), 0);
+    assert_int_equal(hwt_procs_wait(&f->p, w, 10.0), 0);
 }
 
 static void test_late_monitor_gets_study_progress(void **state)
@@ -291,27 +194,27 @@ static void test_late_monitor_gets_study_progress(void **state)
     fixture *f = *state;
     char dom[16], out[300], done[340], id[64], want[160];
     snprintf(dom, sizeof dom, "%d", f->domain);
-    snprintf(out, sizeof out, "%s/live", f->dir);
+    snprintf(out, sizeof out, "%s/live", f->p.dir);
     snprintf(done, sizeof done, "%s/summary.json", out);
     snprintf(id, sizeof id, "ostudy-%ld", (long)getpid());
     const char *oa[] = {"optimize", "--study", STUDY, "--pop", "8", "--generations", "2",
                         "--duration", "3", "--workers", "0", "--quiet", "--live", "--domain", dom,
                         "--study-id", id, "--live-linger", "20", "--out", out, NULL};
-    pid_t o = start(f, "optimize.log", oa);
+    pid_t o = hwt_procs_start(&f->p, "optimize.log", oa);
     assert_true(o > 0);
     int ended = 0;
-    for (double end = now_s() + 60.0; !ended && now_s() < end; sleep_s(0.05))
+    for (double end = hwt_now() + 60.0; !ended && hwt_now() < end; hwt_sleep(0.05))
         ended = access(done, R_OK) == 0;
     assert_true(ended);
     const char *mo[] = {"monitor", "--domain", dom, "--duration", "1.5", "--lines", NULL};
-    pid_t mon = start(f, "monitor.log", mo);
-    assert_int_equal(wait_exit(f, mon, 20.0), 0);
+    pid_t mon = hwt_procs_start(&f->p, "monitor.log", mo);
+    assert_int_equal(hwt_procs_wait(&f->p, mon, 20.0), 0);
     kill(o, SIGTERM);
-    wait_exit(f, o, 5.0);
+    hwt_procs_wait(&f->p, o, 5.0);
     snprintf(want, sizeof want, "study %s: generation 2, 24 evaluations", id);
-    if (count_in(f, "monitor.log", want) != 1)
-        show(f, "monitor.log");
-    assert_int_equal(count_in(f, "monitor.log", want), 1);
+    if (hwt_procs_count(&f->p, "monitor.log", want) != 1)
+        hwt_procs_show(&f->p, "monitor.log");
+    assert_int_equal(hwt_procs_count(&f->p, "monitor.log", want), 1);
 }
 
 /* Copy the repository file src to dir/dst. */
@@ -332,7 +235,7 @@ static void test_study_content_round_trip(void **state)
 {
     fixture *f = *state;
     char root[400], sub[460], sp[500], err[2048];
-    snprintf(root, sizeof root, "%s/my study", f->dir);
+    snprintf(root, sizeof root, "%s/my study", f->p.dir);
     assert_int_equal(mkdir(root, 0700), 0);
     snprintf(sub, sizeof sub, "%s/models", root);
     assert_int_equal(mkdir(sub, 0700), 0);
@@ -358,7 +261,7 @@ static void test_study_content_round_trip(void **state)
     assert_non_null(strstr(content, "study the studies/s.yaml\n"));
     assert_non_null(strstr(content, "file models/skeleton7.yaml "));
     char tmp[300];
-    snprintf(tmp, sizeof tmp, "%s/tmp", f->dir);
+    snprintf(tmp, sizeof tmp, "%s/tmp", f->p.dir);
     assert_int_equal(mkdir(tmp, 0700), 0);
     setenv("TMPDIR", tmp, 1);
     hw_farm_loaded L;
@@ -384,7 +287,7 @@ static void test_study_content_round_trip(void **state)
     L.release(L.ctx);
     /* nothing left of the unpacked files */
     char cmd[400];
-    snprintf(cmd, sizeof cmd, "%s/tmp", f->dir);
+    snprintf(cmd, sizeof cmd, "%s/tmp", f->p.dir);
     assert_int_equal(rmdir(cmd), 0);
     /* a study scaled to a participant: the scaling travels with the content */
     static hw_study sp3;

@@ -26,120 +26,25 @@
 #include "apps/farm_kinds.h"
 #include "gait/refdata.h"
 #include "test/util.h"
+#include "test/util_proc.h"
 
-#define MAXPROC 8
 #define VARY1 "gains=0.9:1.0:6"
 #define VARY2 "initial.qd.x=1.2:1.4:2"   /* 12 walks */
 #define VARY2_MIXED "initial.qd.x=1.2:1.4:4" /* 24 walks */
 #define DURATION "8"
 
 typedef struct fixture {
-    char dir[256];
+    hwt_procs p; /* dir and the processes started, not yet reaped */
     int domain;
-    pid_t pid[MAXPROC]; /* started and not yet reaped */
-    int np;
 } fixture;
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static void sleep_s(double s)
-{
-    struct timespec t = {(time_t)s, (long)((s - (double)(time_t)s) * 1e9)};
-    nanosleep(&t, NULL);
-}
-
-static pid_t start(fixture *f, const char *log, const char *const *args)
-{
-    char path[512];
-    snprintf(path, sizeof path, "%s/%s", f->dir, log);
-    pid_t pid = (pid_t)hwt_spawn_logged(path, args);
-    if (pid > 0 && f->np < MAXPROC)
-        f->pid[f->np++] = pid;
-    return pid;
-}
-
-/* Wait up to `timeout` s for pid; past it SIGKILL and reap.  Exit status, or -1 (killed/signal). */
-static int wait_exit(fixture *f, pid_t pid, double timeout)
-{
-    const double end = now_s() + timeout;
-    int st = 0, rc = -1;
-    for (;;) {
-        pid_t r = waitpid(pid, &st, WNOHANG);
-        if (r == pid) {
-            rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-            break;
-        }
-        if (r < 0 || now_s() > end) {
-            kill(pid, SIGKILL);
-            waitpid(pid, &st, 0);
-            break;
-        }
-        sleep_s(0.01);
-    }
-    for (int i = 0; i < f->np; i++)
-        if (f->pid[i] == pid)
-            f->pid[i] = f->pid[--f->np];
-    return rc;
-}
-
-static int count_in(const fixture *f, const char *log, const char *needle)
-{
-    char path[512];
-    snprintf(path, sizeof path, "%s/%s", f->dir, log);
-    return hwt_count_in_file(path, needle, NULL);
-}
-
-static int wait_for_text(const fixture *f, const char *log, const char *needle, double timeout)
-{
-    const double end = now_s() + timeout;
-    do {
-        if (count_in(f, log, needle) > 0)
-            return 1;
-        sleep_s(0.02);
-    } while (now_s() < end);
-    return 0;
-}
-
-static void show(const fixture *f, const char *log)
-{
-    char path[512];
-    snprintf(path, sizeof path, "%s/%s", f->dir, log);
-    char *t = hwt_read_file(path, NULL);
-    fprintf(stderr, "%s:\n%s\n", log, t ? t : "(none)");
-    free(t);
-}
-
-static int same_file(const fixture *f, const char *a, const char *b, const char *name)
-{
-    char pa[512], pb[512];
-    snprintf(pa, sizeof pa, "%s/%s/%s", f->dir, a, name);
-    snprintf(pb, sizeof pb, "%s/%s/%s", f->dir, b, name);
-    size_t la = 0, lb = 0;
-    char *ta = hwt_read_file(pa, &la), *tb = hwt_read_file(pb, &lb);
-    int same = ta && tb && la > 0 && la == lb && memcmp(ta, tb, la) == 0;
-    if (!same)
-        fprintf(stderr, "%s and %s differ\n", pa, pb);
-    free(ta);
-    free(tb);
-    return same;
-}
 
 static int setup(void **state)
 {
-    static const char cfg[] = "test/data/cyclonedds-loopback.xml";
-    char cwd[PATH_MAX], uri[PATH_MAX + 64];
-    if (!getcwd(cwd, sizeof cwd) || access(cfg, R_OK) != 0)
+    if (hwt_set_loopback_uri() != 0)
         return -1; /* run from the repository root */
-    snprintf(uri, sizeof uri, "file://%s/%s", cwd, cfg);
-    setenv("CYCLONEDDS_URI", uri, 1);
     static int next;
     fixture *f = calloc(1, sizeof *f);
-    if (!f || hwt_mkdtemp(f->dir, sizeof f->dir, "ddssweep") != 0)
+    if (!f || hwt_mkdtemp(f->p.dir, sizeof f->p.dir, "ddssweep") != 0)
         return -1;
     f->domain = 1 + (int)(((long)getpid() * 13 + next++) % 230);
     *state = f;
@@ -149,9 +54,7 @@ static int setup(void **state)
 static int teardown(void **state)
 {
     fixture *f = *state;
-    while (f->np > 0)
-        wait_exit(f, f->pid[0], 0.0);
-    hwt_rmtree(f->dir);
+    hwt_procs_cleanup(&f->p);
     free(f);
     return 0;
 }
@@ -165,7 +68,7 @@ static pid_t start_worker(fixture *f, const char *name, const char *salt, char *
     snprintf(full, 64, "sw%s-%ld", name, (long)getpid());
     const char *a[] = {"worker", "--domain", dom, "--name", full, "--duration-limit", "90",
                        salt ? "--test-hash-salt" : NULL, salt, NULL};
-    pid_t p = start(f, log, a);
+    pid_t p = hwt_procs_start(&f->p, log, a);
     assert_true(p > 0);
     return p;
 }
@@ -175,23 +78,23 @@ static pid_t start_worker(fixture *f, const char *name, const char *salt, char *
 static double local_sweep(fixture *f, const char *vary2)
 {
     char args[1024], out[4096];
-    const double t0 = now_s();
+    const double t0 = hwt_now();
     snprintf(args, sizeof args, "sweep --vary " VARY1 " --vary %s --duration " DURATION
-             " --push force=30,duration=0.1,t=2 --out %s/local", vary2, f->dir);
+             " --push force=30,duration=0.1,t=2 --out %s/local", vary2, f->p.dir);
     assert_int_equal(hwt_run(args, out, sizeof out), 0);
-    return now_s() - t0;
+    return hwt_now() - t0;
 }
 
 static pid_t start_master(fixture *f, const char *vary2, const char *workers)
 {
     char dom[16], fo[300];
     snprintf(dom, sizeof dom, "%d", f->domain);
-    snprintf(fo, sizeof fo, "%s/farm", f->dir);
+    snprintf(fo, sizeof fo, "%s/farm", f->p.dir);
     const char *ma[] = {"sweep", "--vary", VARY1, "--vary", vary2, "--duration", DURATION,
                         "--push", "force=30,duration=0.1,t=2", "--farm", "--domain", dom,
                         "--farm-wait", "30", "--out", fo, workers ? "--workers" : NULL, workers,
                         NULL};
-    pid_t m = start(f, "master.log", ma);
+    pid_t m = hwt_procs_start(&f->p, "master.log", ma);
     assert_true(m > 0);
     return m;
 }
@@ -200,7 +103,7 @@ static pid_t start_master(fixture *f, const char *vary2, const char *workers)
 static void farm_counts(const fixture *f, long *results, long *reassigned, long *local)
 {
     char path[512];
-    snprintf(path, sizeof path, "%s/master.log", f->dir);
+    snprintf(path, sizeof path, "%s/master.log", f->p.dir);
     char *t = hwt_read_file(path, NULL), *p = t ? strstr(t, "hillwalk sweep: farm: ") : NULL;
     const char *q = p ? strstr(p, "losses; ") : NULL;
     assert_non_null(q);
@@ -217,30 +120,30 @@ static void test_sweep_farm_survives_a_killed_worker(void **state)
     const double t_local = local_sweep(f, VARY2);
     pid_t pa = start_worker(f, "a", NULL, a), pb = start_worker(f, "b", NULL, b);
     pid_t pbad = start_worker(f, "bad", "7", bad);
-    assert_true(wait_for_text(f, "a.log", "waiting for studies", 10.0));
-    assert_true(wait_for_text(f, "b.log", "waiting for studies", 10.0));
-    assert_true(wait_for_text(f, "bad.log", "waiting for studies", 10.0));
+    assert_true(hwt_procs_wait_for_text(&f->p, "a.log", "waiting for studies", 10.0));
+    assert_true(hwt_procs_wait_for_text(&f->p, "b.log", "waiting for studies", 10.0));
+    assert_true(hwt_procs_wait_for_text(&f->p, "bad.log", "waiting for studies", 10.0));
     pid_t m = start_master(f, VARY2, NULL);
     /* killed while it holds a walk: on two workers the sweep takes about half the serial time */
-    assert_true(wait_for_text(f, "a.log", "joined study sweep-gh2010-", 30.0));
-    sleep_s(0.2 * t_local);
+    assert_true(hwt_procs_wait_for_text(&f->p, "a.log", "joined study sweep-gh2010-", 30.0));
+    hwt_sleep(0.2 * t_local);
     kill(pa, SIGKILL);
-    assert_int_equal(wait_exit(f, pa, 5.0), -1);
-    int rc = wait_exit(f, m, 120.0);
+    assert_int_equal(hwt_procs_wait(&f->p, pa, 5.0), -1);
+    int rc = hwt_procs_wait(&f->p, m, 120.0);
     if (rc != 0) {
-        show(f, "master.log");
-        show(f, "b.log");
+        hwt_procs_show(&f->p, "master.log");
+        hwt_procs_show(&f->p, "b.log");
     }
     assert_int_equal(rc, 0);
-    assert_true(same_file(f, "local", "farm", "sweep.csv"));
-    assert_true(same_file(f, "local", "farm", "sweep.svg"));
+    assert_true(hwt_procs_same_file(&f->p, "local", "farm", "sweep.csv"));
+    assert_true(hwt_procs_same_file(&f->p, "local", "farm", "sweep.svg"));
     snprintf(want, sizeof want, "worker %s lost (liveliness)", a);
-    assert_int_equal(count_in(f, "master.log", want), 1);
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", want), 1);
     snprintf(want, sizeof want, "worker %s refused study sweep-gh2010-", bad);
-    if (count_in(f, "master.log", want) != 1)
-        show(f, "master.log");
-    assert_int_equal(count_in(f, "master.log", want), 1);
-    assert_int_equal(count_in(f, "master.log", "content hash mismatch"), 1);
+    if (hwt_procs_count(&f->p, "master.log", want) != 1)
+        hwt_procs_show(&f->p, "master.log");
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", want), 1);
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "content hash mismatch"), 1);
     long results = 0, reassigned = 0, local = 0;
     farm_counts(f, &results, &reassigned, &local);
     assert_int_equal(results, 12);
@@ -249,7 +152,7 @@ static void test_sweep_farm_survives_a_killed_worker(void **state)
     const pid_t rest[2] = {pb, pbad};
     for (int i = 0; i < 2; i++) {
         kill(rest[i], SIGTERM);
-        assert_int_equal(wait_exit(f, rest[i], 10.0), 0);
+        assert_int_equal(hwt_procs_wait(&f->p, rest[i], 10.0), 0);
     }
 }
 
@@ -263,20 +166,20 @@ static void test_sweep_mixed_local_and_worker(void **state)
     char a[64], want[160];
     const double t_local = local_sweep(f, VARY2_MIXED);
     pid_t pa = start_worker(f, "a", NULL, a);
-    assert_true(wait_for_text(f, "a.log", "waiting for studies", 10.0));
+    assert_true(hwt_procs_wait_for_text(&f->p, "a.log", "waiting for studies", 10.0));
     pid_t m = start_master(f, VARY2_MIXED, "1");
-    assert_true(wait_for_text(f, "a.log", "joined study sweep-gh2010-", 30.0));
-    sleep_s(0.25 * t_local);
+    assert_true(hwt_procs_wait_for_text(&f->p, "a.log", "joined study sweep-gh2010-", 30.0));
+    hwt_sleep(0.25 * t_local);
     kill(pa, SIGKILL);
-    assert_int_equal(wait_exit(f, pa, 5.0), -1);
-    int rc = wait_exit(f, m, 120.0);
+    assert_int_equal(hwt_procs_wait(&f->p, pa, 5.0), -1);
+    int rc = hwt_procs_wait(&f->p, m, 120.0);
     if (rc != 0)
-        show(f, "master.log");
+        hwt_procs_show(&f->p, "master.log");
     assert_int_equal(rc, 0);
-    assert_true(same_file(f, "local", "farm", "sweep.csv"));
-    assert_true(same_file(f, "local", "farm", "sweep.svg"));
+    assert_true(hwt_procs_same_file(&f->p, "local", "farm", "sweep.csv"));
+    assert_true(hwt_procs_same_file(&f->p, "local", "farm", "sweep.svg"));
     snprintf(want, sizeof want, "worker %s lost (liveliness)", a);
-    assert_int_equal(count_in(f, "master.log", want), 1);
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", want), 1);
     long results = -1, reassigned = -1, local = -1;
     farm_counts(f, &results, &reassigned, &local);
     assert_true(results > 0 && local > 0);
@@ -289,17 +192,17 @@ static void test_sweep_farm_without_workers_fails_in_time(void **state)
     fixture *f = *state;
     char dom[16], fo[300], csv[340];
     snprintf(dom, sizeof dom, "%d", f->domain);
-    snprintf(fo, sizeof fo, "%s/none", f->dir);
+    snprintf(fo, sizeof fo, "%s/none", f->p.dir);
     const char *ma[] = {"sweep", "--vary", "gains=0.9:1.0:2", "--duration", "1", "--farm",
                         "--domain", dom, "--farm-wait", "2", "--out", fo, NULL};
-    const double t0 = now_s();
-    pid_t m = start(f, "master.log", ma);
+    const double t0 = hwt_now();
+    pid_t m = hwt_procs_start(&f->p, "master.log", ma);
     assert_true(m > 0);
-    assert_int_equal(wait_exit(f, m, 30.0), 1);
-    assert_true(now_s() - t0 < 20.0);
-    if (count_in(f, "master.log", "hillwalk sweep: sweep: the evaluator failed") != 1)
-        show(f, "master.log");
-    assert_int_equal(count_in(f, "master.log", "hillwalk sweep: sweep: the evaluator failed"), 1);
+    assert_int_equal(hwt_procs_wait(&f->p, m, 30.0), 1);
+    assert_true(hwt_now() - t0 < 20.0);
+    if (hwt_procs_count(&f->p, "master.log", "hillwalk sweep: sweep: the evaluator failed") != 1)
+        hwt_procs_show(&f->p, "master.log");
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "hillwalk sweep: sweep: the evaluator failed"), 1);
     snprintf(csv, sizeof csv, "%s/sweep.csv", fo);
     assert_int_not_equal(access(csv, F_OK), 0);
 }
@@ -323,7 +226,7 @@ static void test_sweep_content_round_trip(void **state)
 {
     fixture *f = *state;
     char root[400], sub[460], mp[500], pp[500], rp[500], err[2048];
-    snprintf(root, sizeof root, "%s/my sweep", f->dir);
+    snprintf(root, sizeof root, "%s/my sweep", f->p.dir);
     assert_int_equal(mkdir(root, 0700), 0);
     snprintf(sub, sizeof sub, "%s/models", root);
     assert_int_equal(mkdir(sub, 0700), 0);
@@ -356,7 +259,7 @@ static void test_sweep_content_round_trip(void **state)
     assert_non_null(strstr(content, "file models/skeleton7.yaml "));
     assert_non_null(strstr(content, "axis 0.9 1.1 3 gain:sol_kf\n"));
     char tmp[300];
-    snprintf(tmp, sizeof tmp, "%s/tmp", f->dir);
+    snprintf(tmp, sizeof tmp, "%s/tmp", f->p.dir);
     assert_int_equal(mkdir(tmp, 0700), 0);
     setenv("TMPDIR", tmp, 1);
     hw_farm_loaded L;
