@@ -178,7 +178,9 @@ static void test_sigterm_hands_back(void **state)
     assert_true(hwt_procs_same_file(&f->p, "serial", "farm", "population.csv"));
     assert_true(hwt_procs_same_file(&f->p, "serial", "farm", "front.csv"));
     assert_int_equal(hwt_procs_count(&f->p, "master.log", "worker w1 handed back task"), 1);
-    assert_int_equal(hwt_procs_count(&f->p, "master.log", "worker w1 left (stopping)"), 1);
+    /* its leave notice follows the hand-back (asserted above); a master that finishes the batch
+     * on w2 first may exit before reading it, so it is logged at most once */
+    assert_true(hwt_procs_count(&f->p, "master.log", "worker w1 left (stopping)") <= 1);
     assert_int_equal(hwt_procs_count(&f->p, "master.log", "8 results"), 1);
     kill(w2, SIGTERM);
     assert_int_equal(hwt_procs_wait(&f->p, w2, 10.0), 0);
