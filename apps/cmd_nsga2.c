@@ -745,13 +745,8 @@ int hw_cmd_nsga2(int argc, char **argv)
 done:
     hw_cli_progress_clear(&lg.pr);
     hw_progress_close(lg.live);
-    if (farm_ev && (lg.pr.tty || lg.pr.lines)) {
-        hw_farm_stats fs = hw_farm_get_stats(farm_ev);
-        fprintf(stderr, "hillwalk nsga2: farm: %ld tasks sent, %ld results, %ld reassigned, %ld handed back, "
-                "%ld duplicates dropped, %ld joins, %ld refusals, %ld lost; %ld evaluated locally\n", fs.sent,
-                fs.results, fs.reassigned, fs.handed_back, fs.duplicates, fs.joins, fs.refusals, fs.losses,
-                fs.local);
-    }
+    if (lg.pr.tty || lg.pr.lines)
+        hw_farm_log_stats(farm_ev, stderr, "hillwalk nsga2");
     hw_farm_close(&farm_ev);
     hw_nsga2_pool_destroy(&pool);
     hw_nsga2_destroy(&run);

@@ -137,14 +137,7 @@ int hw_optimize_dds_open(hw_optimize_dds *d, const hw_study *s, hw_study_run_def
 
 void hw_optimize_dds_close(hw_optimize_dds *d, FILE *log)
 {
-    if (d->f && log) {
-        hw_farm_stats fs = hw_farm_get_stats(d->f);
-        fprintf(log, "hillwalk optimize: farm: %ld tasks sent, %ld results, %ld reassigned, %ld handed "
-                "back, %ld duplicates dropped, %ld retried after the deadline, %ld failed by it; %ld "
-                "joins, %ld refusals, %ld losses; %ld evaluated locally\n", fs.sent, fs.results,
-                fs.reassigned, fs.handed_back, fs.duplicates, fs.deadline_retried, fs.deadline_failed,
-                fs.joins, fs.refusals, fs.losses, fs.local);
-    }
+    hw_farm_log_stats(d->f, log, "hillwalk optimize");
     hw_progress_close(d->pg);
     d->pg = NULL;
     hw_farm_close(&d->f); /* its local thread stopped before the pool goes */

@@ -86,14 +86,7 @@ int hw_sweep_dds_open(hw_sweep_dds *d, const hw_farm_sweep_def *fd, const hw_wal
 
 void hw_sweep_dds_close(hw_sweep_dds *d, FILE *log)
 {
-    if (d->f && log) {
-        hw_farm_stats fs = hw_farm_get_stats(d->f);
-        fprintf(log, "hillwalk sweep: farm: %ld tasks sent, %ld results, %ld reassigned, %ld handed "
-                "back, %ld duplicates dropped, %ld retried after the deadline, %ld failed by it; %ld "
-                "joins, %ld refusals, %ld losses; %ld evaluated locally\n", fs.sent, fs.results,
-                fs.reassigned, fs.handed_back, fs.duplicates, fs.deadline_retried, fs.deadline_failed,
-                fs.joins, fs.refusals, fs.losses, fs.local);
-    }
+    hw_farm_log_stats(d->f, log, "hillwalk sweep");
     hw_farm_close(&d->f); /* its local thread stopped before the pool goes */
     hw_nsga2_pool_destroy(&d->pool);
     if (d->lev_init)

@@ -73,6 +73,9 @@ hw_nsga2_evaluator hw_farm_evaluator(hw_farm *f);
 /* Evaluation slots of the live workers (sum of their jobs) and the local ones. */
 int hw_farm_slots(const hw_farm *f);
 hw_farm_stats hw_farm_get_stats(const hw_farm *f);
+/* One line of the farm's counters on log, "<who>: farm: N tasks sent, ... N evaluated locally"
+ * (NULL-safe in f and log). */
+void hw_farm_log_stats(const hw_farm *f, FILE *log, const char *who);
 /* Withdraw the problem, leave the domain, free, *f = NULL (NULL-safe). */
 void hw_farm_close(hw_farm **f);
 

@@ -362,6 +362,18 @@ hw_farm_stats hw_farm_get_stats(const hw_farm *f)
     return f->stats;
 }
 
+void hw_farm_log_stats(const hw_farm *f, FILE *log, const char *who)
+{
+    if (!f || !log)
+        return;
+    const hw_farm_stats *s = &f->stats;
+    fprintf(log, "%s: farm: %ld tasks sent, %ld results, %ld reassigned, %ld handed back, %ld duplicates "
+            "dropped, %ld retried after the deadline, %ld failed by it; %ld joins, %ld refusals, %ld "
+            "losses; %ld evaluated locally\n", who, s->sent, s->results, s->reassigned, s->handed_back,
+            s->duplicates, s->deadline_retried, s->deadline_failed, s->joins, s->refusals, s->losses,
+            s->local);
+}
+
 int hw_farm_slots(const hw_farm *f)
 {
     int s = 0;

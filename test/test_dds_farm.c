@@ -316,11 +316,11 @@ static void farm_counts(const farm_fixture *f, long *results, long *local)
     char path[512];
     snprintf(path, sizeof path, "%s/master.log", f->p.dir);
     char *t = hwt_read_file(path, NULL), *p = t ? strstr(t, "hillwalk nsga2: farm: ") : NULL;
-    const char *q = p ? strstr(p, "; ") : NULL;
+    const char *q = p ? strstr(p, "losses; ") : NULL;
     *results = *local = -1;
     if (p && q)
         (void)(sscanf(p, "hillwalk nsga2: farm: %*d tasks sent, %ld results", results) +
-               sscanf(q, "; %ld evaluated locally", local));
+               sscanf(q, "losses; %ld evaluated locally", local));
     free(t);
 }
 

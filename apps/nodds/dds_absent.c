@@ -121,6 +121,12 @@ hw_farm_stats hw_farm_get_stats(const hw_farm *f)
     (void)f;
     return s;
 }
+void hw_farm_log_stats(const hw_farm *f, FILE *log, const char *who)
+{
+    (void)f;
+    (void)log;
+    (void)who;
+}
 void hw_farm_close(hw_farm **f)
 {
     if (f)
