@@ -14,7 +14,7 @@
 #include "core/hw.h"
 #include "model/sections.h"
 
-#define MAX_FILES (HW_MODEL_MAX_DOCS + 8)
+#define MAX_FILES (HW_MODEL_MAX_FILES + 8)
 #define FILE_MAX (16u << 20)
 
 typedef struct bundle_file {
@@ -99,8 +99,8 @@ int hw_farm_bundle_pack(const char *magic, const hw_farm_named *named, int nname
         hw_model_docs d;
         memset(&d, 0, sizeof d);
         if ((st = hw_model_docs_load(&d, model, err, n)) == 0) {
-            for (int i = 0; i < d.n && st == 0; i++)
-                st = add_file(f, &nf, hw_doc_name(d.doc[i]), err, n);
+            for (int i = 0; i < d.nfile && st == 0; i++)
+                st = add_file(f, &nf, d.file[i], err, n);
             hw_model_docs_free(&d);
         }
     }
@@ -243,10 +243,10 @@ int hw_farm_bundle_check_model(const char *dir, const char *model, const char *p
     hw_model_docs d;
     memset(&d, 0, sizeof d);
     int st = hw_model_docs_load(&d, model, err, n);
-    for (int i = 0; i < d.n && st == 0; i++)
-        if (!inside(dir, hw_doc_name(d.doc[i])))
-            st = hw_errorf(err, n, HW_ERR_INVALID, "the model includes %s by an absolute path (a "
-                           "farm needs relative includes)", hw_doc_name(d.doc[i]));
+    for (int i = 0; i < d.nfile && st == 0; i++)
+        if (!inside(dir, d.file[i]))
+            st = hw_errorf(err, n, HW_ERR_INVALID, "the model includes or derives from %s by an "
+                           "absolute path (a farm needs relative includes and bases)", d.file[i]);
     hw_model_docs_free(&d);
     return st;
 }

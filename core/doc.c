@@ -17,6 +17,7 @@
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -35,12 +36,17 @@ struct hw_node {
     int n, cap;             /* entries */
     char **keys;            /* map keys (n), NULL for sequences */
     int *key_lines;         /* 1-based line of each key (n), NULL for sequences */
+    const char **key_files; /* file of each key (n), NULL for sequences: a key an edit added
+                             * (hw_doc_map_add) may come from another file than its map */
     hw_node **items;        /* values (n) */
 };
 
 struct hw_doc {
     char *name;
     hw_node *root;
+    char **files;           /* the other files this document holds nodes of (copied in by the
+                             * editing functions); every node's file points to name or one of them */
+    int nfiles;
 };
 
 /* ---- small helpers ------------------------------------------------------------------------------ */
@@ -67,6 +73,7 @@ static void node_free(hw_node *node)
     free(node->items);
     free(node->keys);
     free(node->key_lines);
+    free(node->key_files);
     free(node->text);
     free(node);
 }
@@ -82,8 +89,8 @@ static hw_node *node_new(hw_node_kind kind, int line, const char *file)
     return node;
 }
 
-/* Append a value (and for maps its key, which the node takes over). */
-static int node_push(hw_node *parent, char *key, int key_line, hw_node *value)
+/* Append a value (and for maps its key, which the node takes over, written in key_file). */
+static int node_push(hw_node *parent, char *key, const char *key_file, int key_line, hw_node *value)
 {
     if (parent->n == parent->cap) {
         int cap = parent->cap ? 2 * parent->cap : 4;
@@ -100,12 +107,17 @@ static int node_push(hw_node *parent, char *key, int key_line, hw_node *value)
             if (lines == NULL)
                 return HW_ERR_NOMEM;
             parent->key_lines = lines;
+            const char **files = realloc(parent->key_files, (size_t)cap * sizeof *files);
+            if (files == NULL)
+                return HW_ERR_NOMEM;
+            parent->key_files = files;
         }
         parent->cap = cap;
     }
     if (parent->kind == HW_NODE_MAP) {
         parent->keys[parent->n] = key;
         parent->key_lines[parent->n] = key_line;
+        parent->key_files[parent->n] = key_file;
     }
     parent->items[parent->n++] = value;
     return HW_OK;
@@ -257,7 +269,7 @@ static int build_node(parse_ctx *c, yaml_event_t *ev, int depth, hw_node **out)
             hw_node *child = NULL;
             st = build_node(c, &e, depth + 1, &child);
             if (st == HW_OK) {
-                st = node_push(node, key, key_line, child);
+                st = node_push(node, key, c->name, key_line, child);
                 if (st != HW_OK) {
                     node_free(child);
                     free(key);
@@ -392,6 +404,9 @@ void hw_doc_destroy(hw_doc **doc)
     if (doc == NULL || *doc == NULL)
         return;
     node_free((*doc)->root);
+    for (int i = 0; i < (*doc)->nfiles; i++)
+        free((*doc)->files[i]);
+    free((*doc)->files);
     free((*doc)->name);
     free(*doc);
     *doc = NULL;
@@ -430,6 +445,12 @@ int hw_node_key_line(const hw_node *map, int i)
     if (map == NULL || map->kind != HW_NODE_MAP || i < 0 || i >= map->n)
         return 0;
     return map->key_lines[i];
+}
+const char *hw_node_key_file(const hw_node *map, int i)
+{
+    if (map == NULL || map->kind != HW_NODE_MAP || i < 0 || i >= map->n)
+        return "?";
+    return map->key_files[i];
 }
 const hw_node *hw_node_get(const hw_node *map, const char *key)
 {
@@ -497,8 +518,8 @@ int hw_node_check_keys(const hw_node *map, const char *const *allowed, const cha
             used += (size_t)w;
         }
         if (err != NULL && n > 0)
-            snprintf(err, n, "%s:%d: unknown key '%s' in %s (expected one of: %s)", map->file,
-                     map->key_lines[i], map->keys[i], what, list);
+            snprintf(err, n, "%s:%d: unknown key '%s' in %s (expected one of: %s)",
+                     map->key_files[i], map->key_lines[i], map->keys[i], what, list);
         return HW_ERR_PARSE;
     }
     return HW_OK;
@@ -745,4 +766,144 @@ int hw_node_angle_opt(const hw_node *map, const char *key, double *out, char *er
         *out = v * HW_DEG;
     }
     return HW_OK;
+}
+
+/* ---- editing -------------------------------------------------------------------------------- */
+
+/* The copy of `file` this document keeps (its own name or one of files[]), added if new; NULL when
+ * out of memory. */
+static const char *intern_file(hw_doc *doc, const char *file)
+{
+    if (strcmp(file, doc->name) == 0)
+        return doc->name;
+    for (int i = 0; i < doc->nfiles; i++)
+        if (strcmp(file, doc->files[i]) == 0)
+            return doc->files[i];
+    char **files = realloc(doc->files, (size_t)(doc->nfiles + 1) * sizeof *files);
+    if (files == NULL)
+        return NULL;
+    doc->files = files;
+    char *copy = dup_str(file, strlen(file));
+    if (copy == NULL)
+        return NULL;
+    doc->files[doc->nfiles++] = copy;
+    return copy;
+}
+
+/* A deep copy of src owned by doc (its file names interned there); NULL when out of memory. */
+static hw_node *node_copy(hw_doc *doc, const hw_node *src)
+{
+    const char *file = intern_file(doc, src->file);
+    hw_node *node = file ? node_new(src->kind, src->line, file) : NULL;
+    if (node == NULL)
+        return NULL;
+    if (src->kind == HW_NODE_SCALAR) {
+        node->text = dup_str(src->text, strlen(src->text));
+        if (node->text == NULL) {
+            node_free(node);
+            return NULL;
+        }
+        return node;
+    }
+    for (int i = 0; i < src->n; i++) {
+        char *key = NULL;
+        const char *kfile = NULL;
+        if (src->kind == HW_NODE_MAP &&
+            ((kfile = intern_file(doc, src->key_files[i])) == NULL ||
+             (key = dup_str(src->keys[i], strlen(src->keys[i]))) == NULL)) {
+            node_free(node);
+            return NULL;
+        }
+        hw_node *child = node_copy(doc, src->items[i]);
+        if (child == NULL || node_push(node, key, kfile, src->kind == HW_NODE_MAP ?
+                                       src->key_lines[i] : 0, child) != HW_OK) {
+            node_free(child);
+            free(key);
+            node_free(node);
+            return NULL;
+        }
+    }
+    return node;
+}
+
+hw_doc *hw_doc_copy(const hw_doc *src, const char *name, char *err, size_t n)
+{
+    hw_doc *doc = calloc(1, sizeof *doc);
+    if (doc == NULL || (doc->name = dup_str(name, strlen(name))) == NULL ||
+        (src->root != NULL && (doc->root = node_copy(doc, src->root)) == NULL)) {
+        hw_doc_destroy(&doc);
+        hw_errorf(err, n, HW_ERR_NOMEM, "%s: out of memory", name);
+        return NULL;
+    }
+    return doc;
+}
+
+/* The editing functions take nodes of doc by their const handles (the accessors'); the nodes
+ * themselves were allocated writable. */
+static hw_node *writable(const hw_node *node) { return (hw_node *)(uintptr_t)node; }
+
+int hw_doc_remove(hw_doc *doc, const hw_node *parent, int i)
+{
+    (void)doc;
+    hw_node *p = writable(parent);
+    if (p == NULL || p->kind == HW_NODE_SCALAR || i < 0 || i >= p->n)
+        return HW_ERR_INVALID;
+    node_free(p->items[i]);
+    if (p->kind == HW_NODE_MAP)
+        free(p->keys[i]);
+    for (int k = i + 1; k < p->n; k++) {
+        p->items[k - 1] = p->items[k];
+        if (p->kind == HW_NODE_MAP) {
+            p->keys[k - 1] = p->keys[k];
+            p->key_lines[k - 1] = p->key_lines[k];
+            p->key_files[k - 1] = p->key_files[k];
+        }
+    }
+    p->n--;
+    return HW_OK;
+}
+
+int hw_doc_replace(hw_doc *doc, const hw_node *parent, int i, const hw_node *value)
+{
+    hw_node *p = writable(parent);
+    if (p == NULL || p->kind == HW_NODE_SCALAR || i < 0 || i >= p->n || value == NULL)
+        return HW_ERR_INVALID;
+    hw_node *copy = node_copy(doc, value);
+    if (copy == NULL)
+        return HW_ERR_NOMEM;
+    node_free(p->items[i]);
+    p->items[i] = copy;
+    return HW_OK;
+}
+
+int hw_doc_seq_add(hw_doc *doc, const hw_node *seq, const hw_node *value)
+{
+    hw_node *p = writable(seq);
+    if (p == NULL || p->kind != HW_NODE_SEQ || value == NULL)
+        return HW_ERR_INVALID;
+    hw_node *copy = node_copy(doc, value);
+    if (copy == NULL)
+        return HW_ERR_NOMEM;
+    int st = node_push(p, NULL, NULL, 0, copy);
+    if (st != HW_OK)
+        node_free(copy);
+    return st;
+}
+
+int hw_doc_map_add(hw_doc *doc, const hw_node *map, const char *key, const char *key_file,
+                   int key_line, const hw_node *value)
+{
+    hw_node *p = writable(map);
+    if (p == NULL || p->kind != HW_NODE_MAP || key == NULL || key_file == NULL || value == NULL ||
+        hw_node_get(map, key) != NULL)
+        return HW_ERR_INVALID;
+    const char *kfile = intern_file(doc, key_file);
+    char *k = dup_str(key, strlen(key));
+    hw_node *copy = kfile && k ? node_copy(doc, value) : NULL;
+    int st = copy ? node_push(p, k, kfile, key_line, copy) : HW_ERR_NOMEM;
+    if (st != HW_OK) {
+        node_free(copy);
+        free(k);
+    }
+    return st;
 }

@@ -36,8 +36,10 @@ int hw_node_size(const hw_node *node);             /* entries of a map or sequen
 const hw_node *hw_node_at(const hw_node *node, int i);      /* i-th entry (map: value) or NULL */
 const char *hw_node_key_at(const hw_node *node, int i);     /* i-th key of a map or NULL */
 const hw_node *hw_node_get(const hw_node *map, const char *key); /* NULL if absent / not a map */
-/* 1-based line of the i-th key of a map (0 if out of range): for messages about the key itself. */
+/* 1-based line and file of the i-th key of a map (0 and "?" if out of range): for messages about
+ * the key itself (a key added by hw_doc_map_add may come from another file than its map). */
 int hw_node_key_line(const hw_node *map, int i);
+const char *hw_node_key_file(const hw_node *map, int i);
 
 /* Typed reads of map[key].  *_opt variants leave *out unchanged and return 0 if key is absent.
  * Numbers must be finite ("nan", "inf", ".nan" are errors naming the line); integers must be
@@ -69,5 +71,24 @@ int hw_node_errorf(const hw_node *node, char *err, size_t n, int status, const c
     __attribute__((format(printf, 5, 6)))
 #endif
     ;
+
+/* ---- editing ------------------------------------------------------------------------------------
+ * A model file derived from a base (model/derive.c) is the base's tree, copied and edited.  Copied
+ * nodes keep the file and line they were read from (the document keeps a copy of each file name it
+ * holds nodes of), so a message about a value names the file that wrote it.  The node arguments
+ * must be nodes of doc (as its accessors return them); values are deep-copied from any document.
+ * Each returns HW_OK, HW_ERR_NOMEM, or HW_ERR_INVALID for an index out of range, a node of the
+ * wrong kind or (hw_doc_map_add) a key the map already has. */
+/* A deep copy of src named `name` (hw_doc_name; its nodes keep their files). */
+hw_doc *hw_doc_copy(const hw_doc *src, const char *name, char *err, size_t n);
+/* Remove the i-th entry of a map or sequence (later entries move up). */
+int hw_doc_remove(hw_doc *doc, const hw_node *parent, int i);
+/* Replace the value of the i-th entry of a map or sequence (a map keeps the key). */
+int hw_doc_replace(hw_doc *doc, const hw_node *parent, int i, const hw_node *value);
+/* Append value to a sequence. */
+int hw_doc_seq_add(hw_doc *doc, const hw_node *seq, const hw_node *value);
+/* Append key: value to a map, the key written at key_file:key_line. */
+int hw_doc_map_add(hw_doc *doc, const hw_node *map, const char *key, const char *key_file,
+                   int key_line, const hw_node *value);
 
 #endif

@@ -43,7 +43,7 @@ int hw_pros_params_read(const hw_node *map, const char *what, hw_pros_params *p,
                 used += (size_t)w;
             }
             return hw_errorf(err, n, HW_ERR_PARSE, "%s:%d: unknown key '%s' in %s (expected one of: %s)",
-                             hw_node_file(map), hw_node_key_line(map, i), key, what, list);
+                             hw_node_key_file(map, i), hw_node_key_line(map, i), key, what, list);
         }
         double v;
         char e2[256];

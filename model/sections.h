@@ -30,16 +30,30 @@ int hw_sections_check(const hw_doc *doc, char *err, size_t n);
  *     defining `muscles:`): which one would win is not obvious, so neither does;
  *     `secs`, `ligaments`, `springs` and `achilles` count as one section (they are read together);
  *   - more than HW_MODEL_MAX_DOCS files, more than HW_MODEL_MAX_INCLUDES per include list;
- *   - an unknown section in any of the files (hw_sections_check). */
+ *   - an unknown section in any of the files (hw_sections_check).
+ *
+ * ---- a model file derived from a base (model/derive.h) ------------------------------------------
+ * `base: other.yaml` (relative to the file, or absolute) makes the file a variant of another model
+ * file: the documents are the base's (its own base resolved first: chains up to HW_MODEL_MAX_DEPTH,
+ * a cycle refused), with doc[0] renamed to the derived file and edited by the file's operations
+ * (`remove:`, `replace:`, `set:`, `add:`, and its own `name:`), so every loader reads the variant
+ * as it would read a model file with the edits written in.  A derived file has no other sections
+ * and no includes of its own (it has its base's); an include cannot have a base. */
 #define HW_MODEL_MAX_DOCS 16
 #define HW_MODEL_MAX_INCLUDES 8
 #define HW_MODEL_MAX_DEPTH 8
+#define HW_MODEL_MAX_FILES (HW_MODEL_MAX_DOCS + HW_MODEL_MAX_DEPTH)
 
 typedef struct hw_model_docs {
     hw_doc *doc[HW_MODEL_MAX_DOCS];
     int parent[HW_MODEL_MAX_DOCS];  /* index of the including file; -1 for the model file */
     unsigned long long dev[HW_MODEL_MAX_DOCS], ino[HW_MODEL_MAX_DOCS]; /* file identity */
     int n;
+    /* Every file the model was read from, in reading order: the model file, then its includes in
+     * pre-order; for a derived file, the file, then its base's files.  What a content hash of the
+     * model (a study's identity) and a farm bundle must cover. */
+    char *file[HW_MODEL_MAX_FILES];
+    int nfile;
 } hw_model_docs;
 
 /* 0, or a negative status with "file:line: ..." in err (d is then empty). */

@@ -92,7 +92,7 @@ static int check_included_sections(const hw_doc *const *docs, int nd, char *err,
                 return hw_errorf(err, n, HW_ERR_PARSE,
                                  "%s:%d: section '%s' is read from the model file itself (%s), not "
                                  "from an include%s; expected it there",
-                                 hw_doc_name(docs[i]), hw_node_key_line(r, k), key,
+                                 hw_node_key_file(r, k), hw_node_key_line(r, k), key,
                                  hw_doc_name(docs[0]),
                                  strcmp(key, "joint_limits") == 0 ? " without secs or ligaments" :
                                  strcmp(key, "gravity") == 0 || strcmp(key, "points") == 0 ||

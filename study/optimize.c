@@ -22,6 +22,7 @@
 #include <unistd.h>
 
 #include "core/doc.h"
+#include "model/sections.h"
 #include "nsga2/nsga2.h"
 #include "study/internal.h"
 
@@ -281,8 +282,9 @@ static int truncate_log(const char *path, int gen)
 
 /* ---- identity ---------------------------------------------------------------------------------- */
 
-/* Content hash of the study file, the model file and its includes, the base params and the
- * reference curves. */
+/* Content hash of the study file, the model file and every file it is read from (its includes, to
+ * any depth; a derived model's base and the base's files: hw_model_docs_load's file list), the base
+ * params and the reference curves. */
 static int study_hash(const hw_study *s, uint64_t *h, char *err, size_t n)
 {
     *h = HW_NSGA2_HASH_INIT;
@@ -291,23 +293,12 @@ static int study_hash(const hw_study *s, uint64_t *h, char *err, size_t n)
         (s->params[0] && (st = hw_nsga2_hash_file(s->params, h, err, n))) ||
         (st = hw_nsga2_hash_file(s->ref, h, err, n)))
         return st;
-    hw_doc *doc = hw_doc_load(s->model, err, n);
-    if (!doc)
-        return HW_ERR_IO;
-    const hw_node *inc = hw_node_get(hw_doc_root(doc), "include");
-    const char *slash = strrchr(s->model, '/');
-    for (int i = 0; st == 0 && inc && i < hw_node_size(inc); i++) {
-        const char *f = hw_node_scalar(hw_node_at(inc, i));
-        char full[2 * HW_STUDY_PATH];
-        if (!f)
-            continue;
-        if (f[0] == '/' || !slash)
-            snprintf(full, sizeof full, "%s", f);
-        else
-            snprintf(full, sizeof full, "%.*s%s", (int)(slash - s->model + 1), s->model, f);
-        st = hw_nsga2_hash_file(full, h, err, n);
-    }
-    hw_doc_destroy(&doc);
+    hw_model_docs d;
+    if ((st = hw_model_docs_load(&d, s->model, err, n)))
+        return st;
+    for (int i = 1; st == 0 && i < d.nfile; i++) /* file 0 is the model file, hashed above */
+        st = hw_nsga2_hash_file(d.file[i], h, err, n);
+    hw_model_docs_free(&d);
     return st;
 }
 
