@@ -7,9 +7,9 @@
  *   <key> <rel>            one line per named file (the kind's keys: study, model, ref ...)
  *   <extra lines>          the kind's other "key value" lines, verbatim
  *   file <rel> <bytes>     then exactly <bytes> bytes and a newline; one block per file: the named
- *   ...                    ones, a model file and every file it includes
+ *   ...                    ones, a model file and every file it is read from (includes, bases)
  * <rel> is the file's path relative to the deepest folder holding all of them (after realpath), so
- * relative paths between them (a study's model:, a model's include:) resolve among them on the
+ * relative paths between them (a study's model:, a model's include: and base:) resolve among them on the
  * worker.  The worker unpacks the files into a private temporary folder, loads from there, checks
  * that what it read came from that folder (hw_farm_bundle_check_model), and removes the folder. */
 #ifndef HW_APPS_FARM_BUNDLE_H
@@ -23,9 +23,10 @@ typedef struct hw_farm_named {
     const char *path; /* NULL or "": none */
 } hw_farm_named;
 
-/* Pack the named files, the model file `model` (NULL: none) with every file it includes, under the
- * header magic, named lines and extra (NULL or complete lines) into *out (malloc'd, NUL-terminated)
- * and *len.  0 or a negative status with the reason. */
+/* Pack the named files, the model file `model` (NULL: none) with every file it is read from (its
+ * includes and bases: hw_model_docs.file), under the header magic, named lines and extra (NULL or
+ * complete lines) into *out (malloc'd, NUL-terminated) and *len.  0 or a negative status with the
+ * reason. */
 int hw_farm_bundle_pack(const char *magic, const hw_farm_named *named, int nnamed, const char *model,
                         const char *extra, char **out, size_t *len, char *err, size_t n);
 
@@ -41,7 +42,7 @@ int hw_farm_bundle_unpack(const char *text, size_t len, const char *magic, hw_fa
                           void *ctx, const char *expected, char *dir, size_t dn, char *err, size_t n);
 /* A relative path without "..", "." or empty components (a header path a worker accepts). */
 int hw_farm_bundle_safe_rel(const char *rel);
-/* The model file (and params, NULL or "": none) and every file the model includes lie under dir:
+/* The model file (and params, NULL or "": none) and every file the model is read from lie under dir:
  * 0, or HW_ERR_INVALID saying which is named by an absolute path. */
 int hw_farm_bundle_check_model(const char *dir, const char *model, const char *params, char *err,
                                size_t n);

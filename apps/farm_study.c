@@ -8,9 +8,10 @@
  *   duration <g>           s per walk as the master runs it (0: the study's or the model's)
  *   participant <id> <kg> <m>   only for a study scaled to a participant (hw_study_load_as)
  *   file <rel> <bytes>     then exactly <bytes> bytes and a newline; one block per file: the study
- *   ...                    file, the model file and every file it includes, the base params file
+ *   ...                    file, the model file and every file it is read from (includes, bases),
+ *                          the base params file
  * The worker unpacks the files into a private temporary folder, reads the study with hw_study_load,
- * checks that its model, params and includes came from that folder (a study naming its model by an
+ * checks that its model, params, includes and bases came from that folder (a study naming its model by an
  * absolute path would read the worker's own copy: refused), loads the evaluation context
  * (hw_study_eval_init reads every file into memory) and removes the folder. */
 #include <limits.h>

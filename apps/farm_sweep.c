@@ -4,7 +4,7 @@
  *
  * Content (a bundle of files, apps/farm_bundle.h):
  *   hillwalk-sweep 1
- *   model <rel>            the model file (its includes travel with it)
+ *   model <rel>            the model file (its includes and bases travel with it)
  *   params <rel>           the --params overrides (only if given)
  *   ref <rel>              the reference curves for R
  *   duration <g>           s per walk, the model's after --duration
@@ -13,7 +13,7 @@
  *   file <rel> <bytes> ... the files
  * The worker unpacks the files into a private temporary folder, loads the model with its params as
  * the master did (hw_walker_model_load, then the duration and the push), checks that the model and
- * its includes came from that folder, sets up the axes against that model (hw_sweep_axis_init, so
+ * its includes and bases came from that folder, sets up the axes against that model (hw_sweep_axis_init, so
  * an axis the model refuses is refused there too), reads the reference and removes the folder.
  * The points' grid values come with the tasks. */
 #include <limits.h>

@@ -240,7 +240,8 @@ static int resolve(const ctx *c, const dpath *p, int np, match *out, int *nout, 
             const char *here = strrchr(upto, '.') && k ? strrchr(upto, '.') + 1 : upto;
             const hw_node *last = pos[0];
             if (sel_not_list)
-                snprintf(why, wn, "%.200s.%.100s is not a list: [...] picks list entries", pre, s->key);
+                snprintf(why, wn, "%.200s%s%.100s is not a list: [...] picks list entries",
+                         k ? pre : "", k ? "." : "", s->key);
             else if (hw_node_kind_of(last) == HW_NODE_SCALAR)
                 snprintf(why, wn, "%.200s is a value, not a mapping or list", pre);
             else

@@ -11,6 +11,9 @@
  *                                                     # muscles, contact, secs/ligaments/springs/
  *                                                     # achilles (with joint_limits); the other
  *                                                     # sections only the model file itself
+ *   base: endo2012_walker.yaml                        # or: a variant of another model file, its
+ *                                                     # documents edited by remove:, replace:,
+ *                                                     # set:, add: (model/derive.c)
  *   bodies/points/initial/gravity  (core/body.h)      muscles (muscle/muscle.h)
  *   initial: {q: {...}, qd: {...}}     here, with the skeleton from an include: overrides the
  *                                      included initial coordinates one by one

@@ -1,7 +1,8 @@
 /* The amputee forward walker (data/models/endo2012_amputee_walker.yaml): the Chapter 3 walker with
  * the right leg's ankle units replaced by the prosthesis controller (prosthesis/), sampled by the
- * integrator at 1 kHz.  It loads with the right leg's units removed and the AG added, and shares
- * every other number with endo2012_walker.yaml; in closed loop the sampler runs at exactly k·dt,
+ * integrator at 1 kHz, written as a variant of endo2012_walker.yaml (base:, model/derive.c).  It
+ * loads with the right leg's units removed and the AG added, and shares every other number with
+ * endo2012_walker.yaml whatever that file's values; in closed loop the sampler runs at exactly k·dt,
  * the torque the right-hand side applies is the module's command held since the last sample, a
  * replay of the measured samples through a fresh controller gives the same outputs bit for bit,
  * the controller's heel strike, foot flat, maximum stance knee flexion and toe off follow the
@@ -66,8 +67,8 @@ static void test_loads(void **state)
                 j = k;
         assert_true(j >= 0);
         if (memcmp(&A.mus.m[i].p, &E.mus.m[j].p, sizeof A.mus.m[i].p) != 0)
-            fprintf(stderr, "muscle %s differs from %s's: copy the change into %s\n", A.mus.m[i].name,
-                    ENDO, AMP);
+            fprintf(stderr, "muscle %s differs from %s's: the derivation in %s changed it\n",
+                    A.mus.m[i].name, ENDO, AMP);
         assert_memory_equal(&A.mus.m[i].p, &E.mus.m[j].p, sizeof A.mus.m[i].p);
     }
     for (int i = 0; i < A.secs.n; i++) {
@@ -76,7 +77,7 @@ static void test_loads(void **state)
         int j = hw_sec_index(&E.secs, A.secs.sec[i].name);
         assert_true(j >= 0);
         if (!(A.secs.sec[i].k == E.secs.sec[j].k && A.secs.sec[i].R[0] == E.secs.sec[j].R[0]))
-            fprintf(stderr, "clutch %s differs from %s's: copy the change into %s\n",
+            fprintf(stderr, "clutch %s differs from %s's: the derivation in %s changed it\n",
                     A.secs.sec[i].name, ENDO, AMP);
         assert_true(A.secs.sec[i].k == E.secs.sec[j].k && A.secs.sec[i].R[0] == E.secs.sec[j].R[0]);
     }
@@ -89,14 +90,19 @@ static void test_loads(void **state)
                     a->kd == e->kd && a->x0 == e->x0 && a->delay == e->delay;
         }
         if (!found)
-            fprintf(stderr, "term %s (leg %d) differs from %s's: copy the change into %s\n",
+            fprintf(stderr, "term %s (leg %d) differs from %s's: the derivation in %s changed it\n",
                     A.ctrl.term[t].name, A.ctrl.term[t].leg, ENDO, AMP);
         assert_true(found);
     }
-    /* the virtual AP is the intact AP with the Achilles of the same participant */
+    /* the virtual AP is the intact AP with the Achilles of the same participant (the prosthesis's
+     * parameter table is the one copy of the base's numbers in the variant) */
     const hw_pros_params *p = &A.pros.p;
     const int ap = hw_muscle_index(&A.mus, "AP_l");
     assert_true(ap >= 0);
+    if (!(p->fmax == A.mus.m[ap].p.Fmax && p->l_opt == A.mus.m[ap].p.l_opt &&
+          p->k_se == A.mus.m[ap].p.k_se && p->l_slack == A.mus.m[ap].p.l_slack))
+        fprintf(stderr, "the prosthesis's virtual AP differs from AP_l of %s: copy AP_l's values "
+                "into prosthesis.params of %s\n", ENDO, AMP);
     assert_true(p->fmax == A.mus.m[ap].p.Fmax && p->l_opt == A.mus.m[ap].p.l_opt);
     assert_true(p->k_se == A.mus.m[ap].p.k_se && p->l_slack == A.mus.m[ap].p.l_slack);
     assert_true(fabs(p->v_max * p->l_opt - A.mus.m[ap].p.v_max) < 1e-15);

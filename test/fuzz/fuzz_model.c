@@ -1,7 +1,8 @@
 /* libFuzzer harness: the walker's model loader (core/doc.c YAML, model/sections.c includes, every
  * section loader, model/walker_params.c checks).  Each input is written as model.yaml into a
- * temporary folder that also holds copies of the shipped skeleton7.yaml and gh2010_muscles.yaml, so
- * inputs may include them (or themselves: cycles).  Built and run by `make fuzz`; any crash, leak,
+ * temporary folder that also holds copies of the shipped gh2010.yaml, skeleton7.yaml and
+ * gh2010_muscles.yaml, so inputs may include them or derive from gh2010.yaml (base:, model/derive.c),
+ * and include or derive from themselves (cycles).  Built and run by `make fuzz`; any crash, leak,
  * sanitizer report or timeout is a bug.  The loader must refuse bad input with a message, never
  * crash: its status is not checked here, only that the message is terminal-safe text. */
 #include <stdint.h>
@@ -49,6 +50,9 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
         abort();
     snprintf(src, sizeof src, "%s/gh2010_muscles.yaml", models);
     if (copy(src, "gh2010_muscles.yaml"))
+        abort();
+    snprintf(src, sizeof src, "%s/gh2010.yaml", models);
+    if (copy(src, "gh2010.yaml"))
         abort();
     snprintf(path, sizeof path, "%s/model.yaml", dir);
     return 0;

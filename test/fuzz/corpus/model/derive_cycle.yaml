@@ -1,0 +1,2 @@
+base: model.yaml
+set: {run.duration: 1}
