@@ -550,9 +550,9 @@ int hw_model_derive(hw_model_docs *d, hw_doc *raw, unsigned long long dev, unsig
             char list[1024];
             size_t used = 0;
             for (int k = i; k < in.n && used < sizeof list; k++)
-                used += (size_t)snprintf(list + used, sizeof list - used, "%s -> ", in.path[k]);
+                used += (size_t)snprintf(list + used, sizeof list - used, "%.500s -> ", in.path[k]);
             if (used < sizeof list)
-                snprintf(list + used, sizeof list - used, "%s", full);
+                snprintf(list + used, sizeof list - used, "%.500s", full);
             st = hw_node_errorf(bn, err, n, HW_ERR_PARSE,
                                 "base %s: a cycle of bases (%s); expected a chain of bases that ends "
                                 "in a model file without base:", bf, list);
