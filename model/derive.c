@@ -28,7 +28,7 @@
  * existing map of it (an existing key is replace's or set's); set's value is a scalar and what it
  * overrides must be one (a structure is replace's).  Nothing here knows a value of the base: a
  * variant stays a variant of whatever its base says. */
-#include "model/derive.h"
+#include "model/derive_internal.h"
 
 #include <stdarg.h>
 #include <stdio.h>

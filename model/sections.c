@@ -7,7 +7,7 @@
 #include <sys/stat.h>
 
 #include "core/hw.h"
-#include "model/derive.h"
+#include "model/derive_internal.h"
 
 /* Every section some loader of the walker assembly reads (model/walker_load.c's header lists what
  * each one means).  Add a section here when a module starts reading it. */

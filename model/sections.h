@@ -32,7 +32,7 @@ int hw_sections_check(const hw_doc *doc, char *err, size_t n);
  *   - more than HW_MODEL_MAX_DOCS files, more than HW_MODEL_MAX_INCLUDES per include list;
  *   - an unknown section in any of the files (hw_sections_check).
  *
- * ---- a model file derived from a base (model/derive.h) ------------------------------------------
+ * ---- a model file derived from a base (model/derive.c) ------------------------------------------
  * `base: other.yaml` (relative to the file, or absolute) makes the file a variant of another model
  * file: the documents are the base's (its own base resolved first: chains up to HW_MODEL_MAX_DEPTH,
  * a cycle refused), with doc[0] renamed to the derived file and edited by the file's operations

@@ -1,7 +1,7 @@
-/* hillwalk — a model file derived from a base model file (the rules: model/sections.h; the
+/* hillwalk — private: a model file derived from a base model file (the rules: model/sections.h; the
  * operations: model/derive.c's header comment; the recipe: docs/HOWTO.md, "Derive a variant"). */
-#ifndef HW_MODEL_DERIVE_H
-#define HW_MODEL_DERIVE_H
+#ifndef HW_MODEL_DERIVE_INTERNAL_H
+#define HW_MODEL_DERIVE_INTERNAL_H
 
 #include <stddef.h>
 
