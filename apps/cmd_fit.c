@@ -27,6 +27,7 @@
 
 #include "apps/cmds.h"
 #include "apps/progress.h"
+#include "core/hw.h"
 #include "gait/refdata.h"
 #include "report/clamped_out.h"
 #include "report/clamped_table.h"
@@ -139,36 +140,6 @@ static int write_one(const char *dir, const hw_clamped_run *run, const hw_partic
     return bad;
 }
 
-static int read_all(int fd, void *buf, size_t len)
-{
-    char *p = buf;
-    while (len > 0) {
-        ssize_t k = read(fd, p, len);
-        if (k < 0 && errno == EINTR)
-            continue;
-        if (k <= 0)
-            return -1;
-        p += k;
-        len -= (size_t)k;
-    }
-    return 0;
-}
-
-static int write_all(int fd, const void *buf, size_t len)
-{
-    const char *p = buf;
-    while (len > 0) {
-        ssize_t k = write(fd, p, len);
-        if (k < 0 && errno == EINTR)
-            continue;
-        if (k <= 0)
-            return -1;
-        p += k;
-        len -= (size_t)k;
-    }
-    return 0;
-}
-
 /* Fit participants [0, np) into fam[]: `jobs` forked processes at a time, each fitting one
  * participant and sending its family back through a pipe; every fit is a function of its own inputs
  * and the seed, and the results are placed by index, so the answer does not depend on jobs. */
@@ -206,8 +177,8 @@ static int fit_all(const hw_clamped_model *m, const hw_clamped_input *in, int np
             if (pid[k] == 0) {
                 close(pf[0]);
                 int st = do_fit(m, &in[k], o->seed, o->table22, &fam[k], &secs[k]);
-                if (!st && (write_all(pf[1], &fam[k], sizeof fam[k]) ||
-                            write_all(pf[1], &secs[k], sizeof secs[k])))
+                if (!st && (hw_write_full(pf[1], &fam[k], sizeof fam[k]) ||
+                            hw_write_full(pf[1], &secs[k], sizeof secs[k])))
                     st = 1;
                 close(pf[1]);
                 _exit(st ? 1 : 0);
@@ -216,8 +187,8 @@ static int fit_all(const hw_clamped_model *m, const hw_clamped_input *in, int np
             fds[k] = pf[0];
         }
         for (int k = b; k < started; k++) {
-            if (read_all(fds[k], &fam[k], sizeof fam[k]) ||
-                read_all(fds[k], &secs[k], sizeof secs[k]))
+            if (hw_read_full(fds[k], &fam[k], sizeof fam[k]) ||
+                hw_read_full(fds[k], &secs[k], sizeof secs[k]))
                 bad = 1;
             close(fds[k]);
             int ws = 0;

@@ -14,21 +14,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "bench/util.h"
 #include "nsga2/nsga2.h"
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static double cpu_now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 static int empty_eval(void *ctx, const double *x, double *f, double *g)
 {
@@ -72,10 +59,10 @@ static void per_generation(int N, int gens)
         fprintf(stderr, "bench_nsga2: %s\n", err);
         exit(1);
     }
-    double t0 = now();
+    double t0 = wall_now();
     for (int g = 0; g < gens; g++)
         hw_nsga2_step(run, &ev, err, sizeof err);
-    double dt = (now() - t0) / gens;
+    double dt = (wall_now() - t0) / gens;
     /* sorts of the 2N merged points of the final generation's shape: random ZDT1-like objectives */
     int n = 2 * N;
     double *f = malloc(sizeof *f * 2 * (size_t)n);
@@ -86,15 +73,15 @@ static void per_generation(int N, int gens)
         f[2 * i] = hw_nsga2_rng_uniform(&g);
         f[2 * i + 1] = 1.0 - sqrt(f[2 * i]) + hw_nsga2_rng_uniform(&g);
     }
-    double t1 = now();
+    double t1 = wall_now();
     int reps = N >= 10000 ? 3 : 20;
     for (int r = 0; r < reps; r++)
         hw_nsga2_sort_fast2d(n, 2, f, NULL, rank);
-    double tfast = (now() - t1) / reps, tdeb = NAN;
+    double tfast = (wall_now() - t1) / reps, tdeb = NAN;
     if (N <= 1000) {
-        t1 = now();
+        t1 = wall_now();
         hw_nsga2_sort_deb(n, 2, f, NULL, rank);
-        tdeb = now() - t1;
+        tdeb = wall_now() - t1;
     }
     printf("  N = %5d: %9.3f ms per generation (%d generations); sort of 2N points: fast 2-D %.3f ms, Deb %s",
            N, 1e3 * dt, gens, 1e3 * tfast, isnan(tdeb) ? "(skipped, O(N^2))\n" : "");
@@ -126,13 +113,13 @@ static void gen_time(int N, int gens, const char *ckpt, int every, double *wall,
         fprintf(stderr, "bench_nsga2: %s\n", err);
         exit(1);
     }
-    double t0 = now(), c0 = cpu_now();
+    double t0 = wall_now(), c0 = cpu_now();
     while (!hw_nsga2_done(run))
         if (hw_nsga2_step(run, &ev, err, sizeof err) != 0) {
             fprintf(stderr, "bench_nsga2: %s\n", err);
             exit(1);
         }
-    *wall = (now() - t0) / gens;
+    *wall = (wall_now() - t0) / gens;
     *cpu = (cpu_now() - c0) / gens;
     hw_nsga2_destroy(&run);
 }
@@ -191,10 +178,10 @@ static double batch_time(hw_nsga2_eval_fn fn, int workers, int n, int reps)
         ev = hw_nsga2_pool_evaluator(pool);
     }
     ev.eval_batch(ev.ctx, &prob, n < 8 ? n : 8, x, f, NULL, st); /* warm-up */
-    double t0 = now();
+    double t0 = wall_now();
     for (int r = 0; r < reps; r++)
         ev.eval_batch(ev.ctx, &prob, n, x, f, NULL, st);
-    double dt = now() - t0;
+    double dt = wall_now() - t0;
     hw_nsga2_pool_destroy(&pool);
     free(x);
     free(f);

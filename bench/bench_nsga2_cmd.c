@@ -19,14 +19,8 @@
 #include <unistd.h>
 
 #include "apps/cmds.h"
+#include "bench/util.h"
 #include "nsga2/nsga2.h"
-
-static double cpu_now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 static double algorithm(int N, int gens)
 {

@@ -70,6 +70,13 @@ FILE *hw_input_open(const char *path, size_t max, const char *what, char *err, s
 int hw_input_read(const char *path, size_t max, const char *what, char **buf, size_t *len, char *err,
                   size_t n);
 
+/* ---- whole reads and writes of a descriptor --------------------------------------------------
+ * read(2) / write(2) of exactly len bytes, retried after EINTR and after short transfers: 0, or -1
+ * on an error, a write of 0 bytes, or (hw_read_full) the end of the file before len bytes (errno
+ * as the failing call left it).  For pipes between forked processes and whole-file writes. */
+int hw_read_full(int fd, void *buf, size_t len);
+int hw_write_full(int fd, const void *buf, size_t len);
+
 /* Make a message safe for a terminal, in place: control bytes (below 0x20 but newline and tab, and 0x7f) and bytes that are
  * not part of valid UTF-8 become '?', so quoting a token of a binary file never sends escape
  * sequences to the terminal.  hw_errorf and hw_node_errorf apply it to every message. */

@@ -119,20 +119,6 @@ static char *put_doubles(char *o, const double *v, int n)
     return o;
 }
 
-static int write_all(int fd, const char *buf, size_t n)
-{
-    while (n > 0) {
-        ssize_t k = write(fd, buf, n);
-        if (k < 0 && errno == EINTR)
-            continue;
-        if (k <= 0)
-            return -1;
-        buf += k;
-        n -= (size_t)k;
-    }
-    return 0;
-}
-
 /* The whole checkpoint is formatted into one buffer and written with one write(), one fsync() of the
  * file (so the renamed file is complete on disk even after a power loss) and an atomic rename().  The
  * directory is not fsync'ed: if a power loss undoes the rename, the previous checkpoint (itself
@@ -184,7 +170,7 @@ int hw_nsga2_save_checkpoint(const hw_nsga2 *r, const char *path, char *err, siz
         free(buf);
         return hw_errorf(err, errn, HW_ERR_IO, "%s: cannot write: %s", tmp, strerror(e));
     }
-    int bad = write_all(fd, buf, (size_t)(o - buf)) != 0;
+    int bad = hw_write_full(fd, buf, (size_t)(o - buf)) != 0;
     bad |= fsync(fd) != 0;
     int e = errno;
     bad |= close(fd) != 0;
