@@ -135,18 +135,19 @@ static int parse_path(const char *text, dpath *p, char *why, size_t wn)
     }
 }
 
-/* "a.b[k=v]" of the first n parts (the top level for none). */
-static void path_text(const dpath *p, int n, char *b, size_t bn)
+/* "a.b[k=v]" of parts s[0, n) (the top level for none). */
+static void path_text(const seg *segs, int n, char *b, size_t bn)
 {
     size_t used = 0;
     b[0] = '\0';
     if (n == 0)
         snprintf(b, bn, "the top level");
     for (int i = 0; i < n && used < bn; i++) {
-        used += (size_t)snprintf(b + used, bn - used, "%s%s", i ? "." : "", p->s[i].key);
-        for (int c = 0; c < p->s[i].nc && used < bn; c++)
-            used += (size_t)snprintf(b + used, bn - used, "%s%s=%s%s", c ? "," : "[", p->s[i].ck[c],
-                                     p->s[i].cv[c], c + 1 == p->s[i].nc ? "]" : "");
+        const seg *s = &segs[i];
+        used += (size_t)snprintf(b + used, bn - used, "%s%s", i ? "." : "", s->key);
+        for (int c = 0; c < s->nc && used < bn; c++)
+            used += (size_t)snprintf(b + used, bn - used, "%s%s=%s%s", c ? "," : "[", s->ck[c],
+                                     s->cv[c], c + 1 == s->nc ? "]" : "");
     }
 }
 
@@ -200,7 +201,7 @@ static int resolve(const ctx *c, const dpath *p, int np, match *out, int *nout, 
     *nout = 0;
     for (int k = 0; k < np; k++) {
         const seg *s = &p->s[k];
-        int nm = 0, sel_not_list = 0;
+        int nm = 0, sel_not_list = 0, over = 0;
         for (int a = 0; a < nat; a++) {
             const hw_node *node = pos[a];
             if (hw_node_kind_of(node) == HW_NODE_MAP) {
@@ -212,6 +213,8 @@ static int resolve(const ctx *c, const dpath *p, int np, match *out, int *nout, 
                 if (s->nc == 0) {
                     if (nm < MAX_MATCH)
                         out[nm++] = (match){node, i};
+                    else
+                        over = 1;
                     continue;
                 }
                 const hw_node *list = hw_node_at(node, i);
@@ -220,24 +223,36 @@ static int resolve(const ctx *c, const dpath *p, int np, match *out, int *nout, 
                     continue;
                 }
                 for (int j = 0; j < hw_node_size(list); j++)
-                    if (conds_hold(s, hw_node_at(list, j)) && nm < MAX_MATCH)
-                        out[nm++] = (match){list, j};
+                    if (conds_hold(s, hw_node_at(list, j))) {
+                        if (nm < MAX_MATCH)
+                            out[nm++] = (match){list, j};
+                        else
+                            over = 1;
+                    }
             } else if (hw_node_kind_of(node) == HW_NODE_SEQ) {
                 for (int j = 0; j < hw_node_size(node); j++) {
                     const hw_node *item = hw_node_at(node, j);
                     const char *name = hw_node_kind_of(item) == HW_NODE_MAP
                                            ? hw_node_scalar(hw_node_get(item, "name"))
                                            : hw_node_scalar(item);
-                    if (name && strcmp(name, s->key) == 0 && conds_hold(s, item) && nm < MAX_MATCH)
-                        out[nm++] = (match){node, j};
+                    if (name && strcmp(name, s->key) == 0 && conds_hold(s, item)) {
+                        if (nm < MAX_MATCH)
+                            out[nm++] = (match){node, j};
+                        else
+                            over = 1;
+                    }
                 }
             }
         }
+        char pre[512], here[512];
+        path_text(p->s, k, pre, sizeof pre);
+        path_text(s, 1, here, sizeof here);
+        if (over) {
+            snprintf(why, wn, "%.200s.%.200s names more than %d entries", k ? pre : "", here,
+                     MAX_MATCH);
+            return -1;
+        }
         if (nm == 0) {
-            char pre[512], upto[512];
-            path_text(p, k, pre, sizeof pre);
-            path_text(p, k + 1, upto, sizeof upto);
-            const char *here = strrchr(upto, '.') && k ? strrchr(upto, '.') + 1 : upto;
             const hw_node *last = pos[0];
             if (sel_not_list)
                 snprintf(why, wn, "%.200s%s%.100s is not a list: [...] picks list entries",
@@ -282,17 +297,15 @@ static int werr(const ctx *c, const where *w, int status, const char *fmt, ...)
 static int not_found(const ctx *c, const where *at, const char *op, const char *text, const char *why,
                      const char *expected)
 {
-    return werr(c, at, HW_ERR_NOTFOUND,
-                          "%s: '%s' not found in base %s (%s); expected %s", op, text, c->base, why,
-                          expected);
+    return werr(c, at, HW_ERR_NOTFOUND, "%s: '%s' not found in base %s (%s); expected %s", op, text,
+                c->base, why, expected);
 }
 
 static int bad_path(const ctx *c, const where *at, const char *op, const char *text, const char *why)
 {
     return werr(c, at, HW_ERR_PARSE,
-                          "%s: path '%s': %s; expected keys and names joined by '.', e.g. "
-                          "muscles.list.AP_r or state_machines.ankle.entry[engage=AD_$leg]",
-                          op, text, why);
+                "%s: path '%s': %s; expected keys and names joined by '.', e.g. muscles.list.AP_r "
+                "or state_machines.ankle.entry[engage=AD_$leg]", op, text, why);
 }
 
 static int nomem(const ctx *c) { return hw_errorf(c->err, c->n, HW_ERR_NOMEM, "out of memory"); }
@@ -306,7 +319,7 @@ static int op_remove(const ctx *c, const where *at, const char *text)
     char why[512];
     if (!text)
         return werr(c, at, HW_ERR_PARSE,
-                              "remove: an entry that is not a path; expected a list of paths");
+                    "remove: an entry that is not a path; expected a list of paths");
     if (parse_path(text, &p, why, sizeof why))
         return bad_path(c, at, "remove", text, why);
     match m[MAX_MATCH];
@@ -340,8 +353,8 @@ static int op_replace(const ctx *c, const where *at, const char *text, const hw_
         return not_found(c, at, "replace", text, why, "an entry the base has (a new one is add's)");
     if (nm > 1)
         return werr(c, at, HW_ERR_PARSE,
-                              "replace: '%s' names %d entries of base %s; expected one (pick it with "
-                              "[key=value])", text, nm, c->base);
+                    "replace: '%s' names %d entries of base %s; expected one (pick it with "
+                    "[key=value])", text, nm, c->base);
     return hw_doc_replace(owner(c, &p), m[0].parent, m[0].i, value) ? nomem(c) : 0;
 }
 
@@ -363,11 +376,11 @@ static int parent_maps(const ctx *c, const where *at, const char *op, const char
         maps[a] = hw_node_at(m[a].parent, m[a].i);
         if (hw_node_kind_of(maps[a]) != HW_NODE_MAP) {
             char pre[512];
-            path_text(p, p->n - 1, pre, sizeof pre);
+            path_text(p->s, p->n - 1, pre, sizeof pre);
             return werr(c, at, HW_ERR_PARSE,
-                                  "%s: '%s': %s in base %s is not a mapping; expected a path to a "
-                                  "key of a mapping%s", op, text, pre, c->base,
-                                  strcmp(op, "set") == 0 ? " (an entry of a list is replace's)" : "");
+                        "%s: '%s': %s in base %s is not a mapping; expected a path to a "
+                        "key of a mapping%s", op, text, pre, c->base,
+                        strcmp(op, "set") == 0 ? " (an entry of a list is replace's)" : "");
         }
     }
     return 0;
@@ -398,14 +411,16 @@ static int op_set(const ctx *c, const where *at, const char *text, const hw_node
         const hw_node *old = hw_node_get(maps[a], key);
         if (old && hw_node_kind_of(old) != HW_NODE_SCALAR)
             return werr(c, at, HW_ERR_PARSE,
-                                  "set: '%s' is %s in base %s (%s:%d); expected a scalar entry (a "
-                                  "structure is replace's)", text,
-                                  hw_node_kind_of(old) == HW_NODE_MAP ? "a mapping" : "a list",
-                                  c->base, hw_node_file(old), hw_node_line(old));
+                        "set: '%s' is %s in base %s (%s:%d); expected a scalar entry (a "
+                        "structure is replace's)", text,
+                        hw_node_kind_of(old) == HW_NODE_MAP ? "a mapping" : "a list",
+                        c->base, hw_node_file(old), hw_node_line(old));
         int i = 0;
         while (old && hw_node_at(maps[a], i) != old)
             i++;
-        if (old ? hw_doc_replace(doc, maps[a], i, value) : hw_doc_map_add(doc, maps[a], key, at->file, at->line, value))
+        st = old ? hw_doc_replace(doc, maps[a], i, value)
+                 : hw_doc_map_add(doc, maps[a], key, at->file, at->line, value);
+        if (st)
             return nomem(c);
     }
     return 0;
@@ -424,10 +439,10 @@ static int op_add(const ctx *c, const where *at, const char *text, const hw_node
         const hw_node *list = hw_node_at(m[0].parent, m[0].i);
         if (nm > 1 || hw_node_kind_of(list) != HW_NODE_SEQ)
             return werr(c, at, HW_ERR_PARSE,
-                                  "add: '%s' is already in base %s (%s:%d)%s; expected a list to "
-                                  "append to or a new key (an existing entry is replace's or set's)",
-                                  text, c->base, hw_node_file(list), hw_node_line(list),
-                                  nm > 1 ? " more than once" : "");
+                        "add: '%s' is already in base %s (%s:%d)%s; expected a list to "
+                        "append to or a new key (an existing entry is replace's or set's)",
+                        text, c->base, hw_node_file(list), hw_node_line(list),
+                        nm > 1 ? " more than once" : "");
         if (hw_node_kind_of(value) != HW_NODE_SEQ)
             return hw_node_errorf(value, c->err, c->n, HW_ERR_PARSE,
                                   "add: '%s' is a list in base %s; expected a list of the entries to "
@@ -447,8 +462,8 @@ static int op_add(const ctx *c, const where *at, const char *text, const hw_node
             known++;
         if (!*known)
             return werr(c, at, HW_ERR_PARSE,
-                                  "add: '%s' is not a section of a model file; expected one of the "
-                                  "sections of model/sections.c", text);
+                        "add: '%s' is not a section of a model file; expected one of the "
+                        "sections of model/sections.c", text);
     }
     for (int a = 0; a < nm; a++)
         if (hw_doc_map_add(doc, maps[a], p.s[p.n - 1].key, at->file, at->line, value))

@@ -172,6 +172,13 @@ static void test_operations(void **state)
     assert_string_equal(text_of(hw_doc_root(d.doc[0]), "name"), "base");
     assert_null(hw_node_get(hw_doc_root(d.doc[0]), "controllers"));
     hw_model_docs_free(&d);
+
+    /* a condition's value may hold '.': the entries are picked by what they hold */
+    put("d3.yaml", "base: b.yaml\nremove: ['controllers.terms[const=0.01]']\n");
+    assert_int_equal(hw_model_docs_load(&d, at("d3.yaml"), err, sizeof err), 0);
+    terms = hw_node_get(hw_node_get(hw_doc_root(d.doc[0]), "controllers"), "terms");
+    assert_string_equal(names(terms, b, sizeof b), "hp,hp");
+    hw_model_docs_free(&d);
 }
 
 /* A variant of gh2010.yaml (includes skeleton7.yaml and gh2010_muscles.yaml) is the model the same
