@@ -13,7 +13,9 @@
  * `states:`, by the name itself).  Entries without a name, or sharing one, are picked by what they
  * hold: `state_machines.ankle.entry[engage=AD_$leg]`, `controllers.terms.s0_hip[muscle=HF_$leg]`
  * (after a list's key or an entry's name; up to four conditions key=value joined by ',', each
- * comparing a scalar of the entry).  Names are compared as written (`AP_$leg` is not `AP_r`).  A path
+ * comparing a scalar of the entry).  Names are compared as written; a name with `$leg` that no
+ * entry is written with names every leg's copy (`secs.KE_$leg.stiffness`: KE_l and KE_r, the legs
+ * of the model's `legs:`, as in parameter paths; conditions are compared as written).  A path
  * may name several entries (the two terms called hat_pd): remove and set act on each, replace and
  * an add to a list need exactly one.
  *
@@ -191,65 +193,87 @@ static int home_doc(const hw_model_docs *d, const char *key)
     return 0;
 }
 
+/* The entries of the nodes pos[0, nat) that part s names, appended to out[*nm]: a key of a map
+ * (with [...]: the entries of the list under it that hold the conditions), an entry of a list by
+ * its name.  *sel_not_list: [...] after a key that is not a list; *over: more than MAX_MATCH. */
+static void step(const hw_node *const *pos, int nat, const seg *s, match *out, int *nm,
+                 int *sel_not_list, int *over)
+{
+    for (int a = 0; a < nat; a++) {
+        const hw_node *node = pos[a];
+        if (hw_node_kind_of(node) == HW_NODE_MAP) {
+            int i = 0;
+            while (i < hw_node_size(node) && strcmp(hw_node_key_at(node, i), s->key) != 0)
+                i++;
+            if (i == hw_node_size(node))
+                continue;
+            if (s->nc == 0) {
+                if (*nm < MAX_MATCH)
+                    out[(*nm)++] = (match){node, i};
+                else
+                    *over = 1;
+                continue;
+            }
+            const hw_node *list = hw_node_at(node, i);
+            if (hw_node_kind_of(list) != HW_NODE_SEQ) {
+                *sel_not_list = 1;
+                continue;
+            }
+            for (int j = 0; j < hw_node_size(list); j++)
+                if (conds_hold(s, hw_node_at(list, j))) {
+                    if (*nm < MAX_MATCH)
+                        out[(*nm)++] = (match){list, j};
+                    else
+                        *over = 1;
+                }
+        } else if (hw_node_kind_of(node) == HW_NODE_SEQ) {
+            for (int j = 0; j < hw_node_size(node); j++) {
+                const hw_node *item = hw_node_at(node, j);
+                const char *name = hw_node_kind_of(item) == HW_NODE_MAP
+                                       ? hw_node_scalar(hw_node_get(item, "name"))
+                                       : hw_node_scalar(item);
+                if (name && strcmp(name, s->key) == 0 && conds_hold(s, item)) {
+                    if (*nm < MAX_MATCH)
+                        out[(*nm)++] = (match){node, j};
+                    else
+                        *over = 1;
+                }
+            }
+        }
+    }
+}
+
 /* The entries the first np parts of p name, from the top level down; 0 with them in out[*nout], or
- * -1 with what is missing in why. */
+ * -1 with what is missing in why.  A part whose name holds "$leg" and that names nothing as written
+ * names each leg's copy (the legs: of the model file, as in parameter paths). */
 static int resolve(const ctx *c, const dpath *p, int np, match *out, int *nout, char *why, size_t wn)
 {
     const hw_node *pos[MAX_MATCH];
     int nat = 1;
     pos[0] = hw_doc_root(c->d->doc[home_doc(c->d, p->s[0].key)]);
     *nout = 0;
+    const hw_node *legs = hw_node_get(hw_doc_root(c->d->doc[0]), "legs");
     for (int k = 0; k < np; k++) {
         const seg *s = &p->s[k];
         int nm = 0, sel_not_list = 0, over = 0;
-        for (int a = 0; a < nat; a++) {
-            const hw_node *node = pos[a];
-            if (hw_node_kind_of(node) == HW_NODE_MAP) {
-                int i = 0;
-                while (i < hw_node_size(node) && strcmp(hw_node_key_at(node, i), s->key) != 0)
-                    i++;
-                if (i == hw_node_size(node))
-                    continue;
-                if (s->nc == 0) {
-                    if (nm < MAX_MATCH)
-                        out[nm++] = (match){node, i};
-                    else
-                        over = 1;
-                    continue;
-                }
-                const hw_node *list = hw_node_at(node, i);
-                if (hw_node_kind_of(list) != HW_NODE_SEQ) {
-                    sel_not_list = 1;
-                    continue;
-                }
-                for (int j = 0; j < hw_node_size(list); j++)
-                    if (conds_hold(s, hw_node_at(list, j))) {
-                        if (nm < MAX_MATCH)
-                            out[nm++] = (match){list, j};
-                        else
-                            over = 1;
-                    }
-            } else if (hw_node_kind_of(node) == HW_NODE_SEQ) {
-                for (int j = 0; j < hw_node_size(node); j++) {
-                    const hw_node *item = hw_node_at(node, j);
-                    const char *name = hw_node_kind_of(item) == HW_NODE_MAP
-                                           ? hw_node_scalar(hw_node_get(item, "name"))
-                                           : hw_node_scalar(item);
-                    if (name && strcmp(name, s->key) == 0 && conds_hold(s, item)) {
-                        if (nm < MAX_MATCH)
-                            out[nm++] = (match){node, j};
-                        else
-                            over = 1;
-                    }
-                }
+        step(pos, nat, s, out, &nm, &sel_not_list, &over);
+        const char *tag = strstr(s->key, "$leg");
+        if (nm == 0 && tag) /* no entry written with $leg: every leg's copy */
+            for (int l = 0; l < hw_node_size(legs); l++) {
+                const char *leg = hw_node_scalar(hw_node_get(hw_node_at(legs, l), "name"));
+                seg t = *s;
+                int w = leg ? snprintf(t.key, sizeof t.key, "%.*s%s%s", (int)(tag - s->key),
+                                       s->key, leg, tag + 4)
+                            : -1;
+                if (w > 0 && (size_t)w < sizeof t.key)
+                    step(pos, nat, &t, out, &nm, &sel_not_list, &over);
             }
-        }
         char pre[512], here[512];
         path_text(p->s, k, pre, sizeof pre);
         path_text(s, 1, here, sizeof here);
         if (over) {
-            snprintf(why, wn, "%.200s.%.200s names more than %d entries", k ? pre : "", here,
-                     MAX_MATCH);
+            snprintf(why, wn, "%.200s%s%.200s names more than %d entries", k ? pre : "",
+                     k ? "." : "", here, MAX_MATCH);
             return -1;
         }
         if (nm == 0) {

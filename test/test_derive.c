@@ -76,7 +76,8 @@ static const char *const BASE =
     "  terms:\n"                                                           /* 14 */
     "    - {name: t, muscle: M_$leg, const: 0.01}\n"                       /* 15 */
     "    - {name: hp, muscle: HE_$leg, kp: 1}\n"                           /* 16 */
-    "    - {name: hp, muscle: HF_$leg, kp: 1}\n";                          /* 17 */
+    "    - {name: hp, muscle: HF_$leg, kp: 1}\n"                           /* 17 */
+    "legs: [{name: l}, {name: r}]\n";                                     /* 18 */
 
 static const char *names(const hw_node *list, char *b, size_t n)
 {
@@ -179,6 +180,18 @@ static void test_operations(void **state)
     terms = hw_node_get(hw_node_get(hw_doc_root(d.doc[0]), "controllers"), "terms");
     assert_string_equal(names(terms, b, sizeof b), "hp,hp");
     hw_model_docs_free(&d);
+
+    /* $leg in a name no entry is written with: every leg's copy; in a condition: as written */
+    put("d4.yaml", "base: b.yaml\nremove: [secs.K_$leg, 'controllers.terms[muscle=HF_$leg]']\n"
+                   "set: {secs.A_$leg.stiffness: 9}\n");
+    assert_int_equal(hw_model_docs_load(&d, at("d4.yaml"), err, sizeof err), 0);
+    secs = hw_node_get(hw_doc_root(d.doc[0]), "secs");
+    assert_string_equal(names(secs, b, sizeof b), "A_l,A_r");
+    assert_string_equal(text_of(hw_node_at(secs, 0), "stiffness"), "9");
+    assert_string_equal(text_of(hw_node_at(secs, 1), "stiffness"), "9");
+    terms = hw_node_get(hw_node_get(hw_doc_root(d.doc[0]), "controllers"), "terms");
+    assert_int_equal(hw_node_size(terms), 2);
+    hw_model_docs_free(&d);
 }
 
 /* A variant of gh2010.yaml (includes skeleton7.yaml and gh2010_muscles.yaml) is the model the same
@@ -231,6 +244,10 @@ static void test_refused(void **state)
     static const bad_case cases[] = {
         {"base: b.yaml\nremove: [secs.A_x]\n",
          "d.yaml:2: remove: 'secs.A_x' not found in base", "(secs has no entry 'A_x')"},
+        {"base: b.yaml\nreplace: {secs.A_$leg: {name: A}}\n", "d.yaml:2: replace: 'secs.A_$leg' names 2",
+         NULL},
+        {"base: b.yaml\nremove: [secs.H_$leg]\n", "d.yaml:2: remove: 'secs.H_$leg' not found in base",
+         "(secs has no entry 'H_$leg')"},
         {"base: b.yaml\nremove:\n  - controllers.terms.hp[muscle=X]\n",
          "d.yaml:3: remove: 'controllers.terms.hp[muscle=X]' not found in base", "b.yaml"},
         {"base: b.yaml\nreplace: {secs.Z_l: {name: Z_l}}\n",
