@@ -17,41 +17,20 @@
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
-#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include <yaml.h>
 
+#include "core/doc_internal.h"
 #include "core/hw.h"
 
 #define HW_DOC_MAX_DEPTH 64
 
-struct hw_node {
-    hw_node_kind kind;
-    int line;               /* 1-based */
-    const char *file;       /* points into the owning document's name */
-    char *text;             /* scalar text (NUL-terminated), NULL for maps and sequences */
-    int n, cap;             /* entries */
-    char **keys;            /* map keys (n), NULL for sequences */
-    int *key_lines;         /* 1-based line of each key (n), NULL for sequences */
-    const char **key_files; /* file of each key (n), NULL for sequences: a key an edit added
-                             * (hw_doc_map_add) may come from another file than its map */
-    hw_node **items;        /* values (n) */
-};
-
-struct hw_doc {
-    char *name;
-    hw_node *root;
-    char **files;           /* the other files this document holds nodes of (copied in by the
-                             * editing functions); every node's file points to name or one of them */
-    int nfiles;
-};
-
 /* ---- small helpers ------------------------------------------------------------------------------ */
 
-static char *dup_str(const char *s, size_t len)
+char *hw_doc_dup_str(const char *s, size_t len)
 {
     char *d = malloc(len + 1);
     if (d != NULL) {
@@ -61,12 +40,12 @@ static char *dup_str(const char *s, size_t len)
     return d;
 }
 
-static void node_free(hw_node *node)
+void hw_doc_node_free(hw_node *node)
 {
     if (node == NULL)
         return;
     for (int i = 0; i < node->n; i++) {
-        node_free(node->items[i]);
+        hw_doc_node_free(node->items[i]);
         if (node->keys != NULL)
             free(node->keys[i]);
     }
@@ -78,7 +57,7 @@ static void node_free(hw_node *node)
     free(node);
 }
 
-static hw_node *node_new(hw_node_kind kind, int line, const char *file)
+hw_node *hw_doc_node_new(hw_node_kind kind, int line, const char *file)
 {
     hw_node *node = calloc(1, sizeof *node);
     if (node != NULL) {
@@ -90,7 +69,7 @@ static hw_node *node_new(hw_node_kind kind, int line, const char *file)
 }
 
 /* Append a value (and for maps its key, which the node takes over, written in key_file). */
-static int node_push(hw_node *parent, char *key, const char *key_file, int key_line, hw_node *value)
+int hw_doc_node_push(hw_node *parent, char *key, const char *key_file, int key_line, hw_node *value)
 {
     if (parent->n == parent->cap) {
         int cap = parent->cap ? 2 * parent->cap : 4;
@@ -197,8 +176,8 @@ static int build_node(parse_ctx *c, yaml_event_t *ev, int depth, hw_node **out)
     case YAML_SCALAR_EVENT: {
         st = refuse_anchor(c, ev->data.scalar.anchor, ev->start_mark);
         if (st == HW_OK) {
-            hw_node *node = node_new(HW_NODE_SCALAR, line, c->name);
-            char *text = node ? dup_str((const char *)ev->data.scalar.value, ev->data.scalar.length)
+            hw_node *node = hw_doc_node_new(HW_NODE_SCALAR, line, c->name);
+            char *text = node ? hw_doc_dup_str((const char *)ev->data.scalar.value, ev->data.scalar.length)
                               : NULL;
             if (text == NULL) {
                 free(node);
@@ -219,7 +198,7 @@ static int build_node(parse_ctx *c, yaml_event_t *ev, int depth, hw_node **out)
         yaml_event_delete(ev);
         if (st != HW_OK)
             return st;
-        hw_node *node = node_new(is_map ? HW_NODE_MAP : HW_NODE_SEQ, line, c->name);
+        hw_node *node = hw_doc_node_new(is_map ? HW_NODE_MAP : HW_NODE_SEQ, line, c->name);
         if (node == NULL)
             return hw_errorf(c->err, c->n, HW_ERR_NOMEM, "%s: out of memory", c->name);
         for (;;) {
@@ -244,7 +223,7 @@ static int build_node(parse_ctx *c, yaml_event_t *ev, int depth, hw_node **out)
                 }
                 st = refuse_anchor(c, e.data.scalar.anchor, e.start_mark);
                 if (st == HW_OK) {
-                    key = dup_str((const char *)e.data.scalar.value, e.data.scalar.length);
+                    key = hw_doc_dup_str((const char *)e.data.scalar.value, e.data.scalar.length);
                     if (key == NULL)
                         st = hw_errorf(c->err, c->n, HW_ERR_NOMEM, "%s: out of memory", c->name);
                 }
@@ -269,9 +248,9 @@ static int build_node(parse_ctx *c, yaml_event_t *ev, int depth, hw_node **out)
             hw_node *child = NULL;
             st = build_node(c, &e, depth + 1, &child);
             if (st == HW_OK) {
-                st = node_push(node, key, c->name, key_line, child);
+                st = hw_doc_node_push(node, key, c->name, key_line, child);
                 if (st != HW_OK) {
-                    node_free(child);
+                    hw_doc_node_free(child);
                     free(key);
                     hw_errorf(c->err, c->n, st, "%s: out of memory", c->name);
                 }
@@ -282,7 +261,7 @@ static int build_node(parse_ctx *c, yaml_event_t *ev, int depth, hw_node **out)
                 break;
         }
         if (st != HW_OK) {
-            node_free(node);
+            hw_doc_node_free(node);
             return st;
         }
         *out = node;
@@ -332,7 +311,7 @@ static int parse_stream(parse_ctx *c, hw_node **root)
     yaml_event_delete(&ev);
     return HW_OK;
 fail:
-    node_free(*root);
+    hw_doc_node_free(*root);
     *root = NULL;
     return st;
 }
@@ -348,7 +327,7 @@ hw_doc *hw_doc_parse(const char *text, size_t len, const char *name, char *err, 
         return NULL;
     }
     hw_doc *doc = calloc(1, sizeof *doc);
-    if (doc == NULL || (doc->name = dup_str(name, strlen(name))) == NULL) {
+    if (doc == NULL || (doc->name = hw_doc_dup_str(name, strlen(name))) == NULL) {
         free(doc);
         hw_errorf(err, n, HW_ERR_NOMEM, "%s: out of memory", name);
         return NULL;
@@ -403,7 +382,7 @@ void hw_doc_destroy(hw_doc **doc)
 {
     if (doc == NULL || *doc == NULL)
         return;
-    node_free((*doc)->root);
+    hw_doc_node_free((*doc)->root);
     for (int i = 0; i < (*doc)->nfiles; i++)
         free((*doc)->files[i]);
     free((*doc)->files);
@@ -766,144 +745,4 @@ int hw_node_angle_opt(const hw_node *map, const char *key, double *out, char *er
         *out = v * HW_DEG;
     }
     return HW_OK;
-}
-
-/* ---- editing -------------------------------------------------------------------------------- */
-
-/* The copy of `file` this document keeps (its own name or one of files[]), added if new; NULL when
- * out of memory. */
-static const char *intern_file(hw_doc *doc, const char *file)
-{
-    if (strcmp(file, doc->name) == 0)
-        return doc->name;
-    for (int i = 0; i < doc->nfiles; i++)
-        if (strcmp(file, doc->files[i]) == 0)
-            return doc->files[i];
-    char **files = realloc(doc->files, (size_t)(doc->nfiles + 1) * sizeof *files);
-    if (files == NULL)
-        return NULL;
-    doc->files = files;
-    char *copy = dup_str(file, strlen(file));
-    if (copy == NULL)
-        return NULL;
-    doc->files[doc->nfiles++] = copy;
-    return copy;
-}
-
-/* A deep copy of src owned by doc (its file names interned there); NULL when out of memory. */
-static hw_node *node_copy(hw_doc *doc, const hw_node *src)
-{
-    const char *file = intern_file(doc, src->file);
-    hw_node *node = file ? node_new(src->kind, src->line, file) : NULL;
-    if (node == NULL)
-        return NULL;
-    if (src->kind == HW_NODE_SCALAR) {
-        node->text = dup_str(src->text, strlen(src->text));
-        if (node->text == NULL) {
-            node_free(node);
-            return NULL;
-        }
-        return node;
-    }
-    for (int i = 0; i < src->n; i++) {
-        char *key = NULL;
-        const char *kfile = NULL;
-        if (src->kind == HW_NODE_MAP &&
-            ((kfile = intern_file(doc, src->key_files[i])) == NULL ||
-             (key = dup_str(src->keys[i], strlen(src->keys[i]))) == NULL)) {
-            node_free(node);
-            return NULL;
-        }
-        hw_node *child = node_copy(doc, src->items[i]);
-        if (child == NULL || node_push(node, key, kfile, src->kind == HW_NODE_MAP ?
-                                       src->key_lines[i] : 0, child) != HW_OK) {
-            node_free(child);
-            free(key);
-            node_free(node);
-            return NULL;
-        }
-    }
-    return node;
-}
-
-hw_doc *hw_doc_copy(const hw_doc *src, const char *name, char *err, size_t n)
-{
-    hw_doc *doc = calloc(1, sizeof *doc);
-    if (doc == NULL || (doc->name = dup_str(name, strlen(name))) == NULL ||
-        (src->root != NULL && (doc->root = node_copy(doc, src->root)) == NULL)) {
-        hw_doc_destroy(&doc);
-        hw_errorf(err, n, HW_ERR_NOMEM, "%s: out of memory", name);
-        return NULL;
-    }
-    return doc;
-}
-
-/* The editing functions take nodes of doc by their const handles (the accessors'); the nodes
- * themselves were allocated writable. */
-static hw_node *writable(const hw_node *node) { return (hw_node *)(uintptr_t)node; }
-
-int hw_doc_remove(hw_doc *doc, const hw_node *parent, int i)
-{
-    (void)doc;
-    hw_node *p = writable(parent);
-    if (p == NULL || p->kind == HW_NODE_SCALAR || i < 0 || i >= p->n)
-        return HW_ERR_INVALID;
-    node_free(p->items[i]);
-    if (p->kind == HW_NODE_MAP)
-        free(p->keys[i]);
-    for (int k = i + 1; k < p->n; k++) {
-        p->items[k - 1] = p->items[k];
-        if (p->kind == HW_NODE_MAP) {
-            p->keys[k - 1] = p->keys[k];
-            p->key_lines[k - 1] = p->key_lines[k];
-            p->key_files[k - 1] = p->key_files[k];
-        }
-    }
-    p->n--;
-    return HW_OK;
-}
-
-int hw_doc_replace(hw_doc *doc, const hw_node *parent, int i, const hw_node *value)
-{
-    hw_node *p = writable(parent);
-    if (p == NULL || p->kind == HW_NODE_SCALAR || i < 0 || i >= p->n || value == NULL)
-        return HW_ERR_INVALID;
-    hw_node *copy = node_copy(doc, value);
-    if (copy == NULL)
-        return HW_ERR_NOMEM;
-    node_free(p->items[i]);
-    p->items[i] = copy;
-    return HW_OK;
-}
-
-int hw_doc_seq_add(hw_doc *doc, const hw_node *seq, const hw_node *value)
-{
-    hw_node *p = writable(seq);
-    if (p == NULL || p->kind != HW_NODE_SEQ || value == NULL)
-        return HW_ERR_INVALID;
-    hw_node *copy = node_copy(doc, value);
-    if (copy == NULL)
-        return HW_ERR_NOMEM;
-    int st = node_push(p, NULL, NULL, 0, copy);
-    if (st != HW_OK)
-        node_free(copy);
-    return st;
-}
-
-int hw_doc_map_add(hw_doc *doc, const hw_node *map, const char *key, const char *key_file,
-                   int key_line, const hw_node *value)
-{
-    hw_node *p = writable(map);
-    if (p == NULL || p->kind != HW_NODE_MAP || key == NULL || key_file == NULL || value == NULL ||
-        hw_node_get(map, key) != NULL)
-        return HW_ERR_INVALID;
-    const char *kfile = intern_file(doc, key_file);
-    char *k = dup_str(key, strlen(key));
-    hw_node *copy = kfile && k ? node_copy(doc, value) : NULL;
-    int st = copy ? node_push(p, k, kfile, key_line, copy) : HW_ERR_NOMEM;
-    if (st != HW_OK) {
-        node_free(copy);
-        free(k);
-    }
-    return st;
 }
