@@ -26,7 +26,16 @@ SUNDIALS_LIBS := -lsundials_cvode -lsundials_nvecserial -lsundials_sunlinsolklu 
                  -lsundials_sunlinsoldense -lsundials_sunmatrixsparse -lsundials_sunmatrixdense -lklu
 PKGS          := yaml-0.1 nlopt
 PKG_CFLAGS    := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
-PKG_LIBS      := $(shell pkg-config --libs $(PKGS) 2>/dev/null)
+# NLopt is not linked: study/clamped_fit.c loads it (dlopen) when a fit runs a local search.
+PKG_LIBS      := $(shell pkg-config --libs yaml-0.1 2>/dev/null)
+# The programs link SUNDIALS, KLU (with its orderings) and libyaml from their static archives when
+# the system has them all: a program then loads 3 shared libraries at start instead of 13, about
+# 2 ms less for every command (docs/RESULTS.md).  STATIC_DEPS=0 links the shared libraries.
+DEP_ARCHIVES  := libsundials_cvode libsundials_nvecserial libsundials_sunlinsolklu libsundials_sunlinsoldense \
+                 libsundials_sunmatrixsparse libsundials_sunmatrixdense libklu libamd libcolamd libbtf \
+                 libsuitesparseconfig libyaml
+STATIC_DEPS   ?= $(if $(strip $(foreach a,$(DEP_ARCHIVES),$(if $(filter /%,$(shell $(CC) \
+                 -print-file-name=$(a).a 2>/dev/null)),,$(a)))),0,1)
 CMOCKA_LIBS   := $(shell pkg-config --libs cmocka 2>/dev/null || echo -lcmocka)
 # Cyclone DDS: only dds/ includes its headers; its types come from dds/*.idl through idlc.
 DDS_CFLAGS    := $(shell pkg-config --cflags CycloneDDS 2>/dev/null)
@@ -40,8 +49,13 @@ WARN     := -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmissing-prot
 OPT      ?= -O3 -g
 CPPFLAGS += -I. -I/usr/include/suitesparse -D_POSIX_C_SOURCE=200809L $(PKG_CFLAGS)
 CFLAGS   += -std=c11 $(OPT) $(WARN) -ffp-contract=off -fno-fast-math $(SANITIZE) -MMD -MP
-LDLIBS_NODDS := $(PKG_LIBS) $(SUNDIALS_LIBS) -lm -lpthread
-LDLIBS   += $(PKG_LIBS) $(SUNDIALS_LIBS) $(DDS_LIBS) $(HTTP_LIBS) -lm -lpthread
+ifeq ($(STATIC_DEPS),1)
+DEP_LIBS := -Wl,-Bstatic $(PKG_LIBS) $(SUNDIALS_LIBS) -lamd -lcolamd -lbtf -lsuitesparseconfig -Wl,-Bdynamic
+else
+DEP_LIBS := $(PKG_LIBS) $(SUNDIALS_LIBS)
+endif
+LDLIBS_NODDS := $(DEP_LIBS) -lm -lpthread
+LDLIBS   += $(DEP_LIBS) $(DDS_LIBS) $(HTTP_LIBS) -lm -lpthread
 LDFLAGS  += $(SANITIZE)
 
 lib_srcs  = $(filter-out apps/main.c,$(wildcard $(1)/*.c))

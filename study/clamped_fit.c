@@ -3,9 +3,12 @@
  * engagement/release) from the best distinct GA individuals and from the caller's warm starts, each
  * local search restarted from its own result while that improves.  In the SEC steps the search runs
  * over the engagement times only and the stiffnesses are solved for exactly (clamped_lsq.c).  NLopt
- * is used only in this file. */
+ * is used only in this file, and loaded (dlopen) only by a fit that runs a local search: the
+ * programs do not link it, so the commands that never fit do not pay for its loading at start. */
+#include <dlfcn.h>
 #include <math.h>
 #include <nlopt.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -40,13 +43,72 @@ static double nl_eval(unsigned nv, const double *x, double *grad, void *ctx)
     return isfinite(v) ? v : HUGE_VAL;
 }
 
+/* The NLopt functions a local search calls, from the shared library loaded for one minimisation. */
+typedef struct nlopt_api {
+    void *lib;
+    nlopt_opt (*create)(nlopt_algorithm, unsigned);
+    void (*destroy)(nlopt_opt);
+    nlopt_result (*set_lower_bounds)(nlopt_opt, const double *);
+    nlopt_result (*set_upper_bounds)(nlopt_opt, const double *);
+    nlopt_result (*set_min_objective)(nlopt_opt, nlopt_func, void *);
+    nlopt_result (*set_maxeval)(nlopt_opt, int);
+    nlopt_result (*set_xtol_rel)(nlopt_opt, double);
+    nlopt_result (*set_ftol_rel)(nlopt_opt, double);
+    nlopt_result (*set_initial_step)(nlopt_opt, const double *);
+    nlopt_result (*optimize)(nlopt_opt, double *, double *);
+} nlopt_api;
+
+/* The library by its soname (the ABI nlopt.h describes), else the development link name. */
+static const char *const NLOPT_LIBS[2] = {"libnlopt.so.0", "libnlopt.so"};
+
+static const struct {
+    const char *name;
+    size_t off;
+} NLOPT_FNS[] = {{"nlopt_create", offsetof(nlopt_api, create)},
+                 {"nlopt_destroy", offsetof(nlopt_api, destroy)},
+                 {"nlopt_set_lower_bounds", offsetof(nlopt_api, set_lower_bounds)},
+                 {"nlopt_set_upper_bounds", offsetof(nlopt_api, set_upper_bounds)},
+                 {"nlopt_set_min_objective", offsetof(nlopt_api, set_min_objective)},
+                 {"nlopt_set_maxeval", offsetof(nlopt_api, set_maxeval)},
+                 {"nlopt_set_xtol_rel", offsetof(nlopt_api, set_xtol_rel)},
+                 {"nlopt_set_ftol_rel", offsetof(nlopt_api, set_ftol_rel)},
+                 {"nlopt_set_initial_step", offsetof(nlopt_api, set_initial_step)},
+                 {"nlopt_optimize", offsetof(nlopt_api, optimize)}};
+
+static void nlopt_unload(nlopt_api *a)
+{
+    if (a->lib != NULL)
+        dlclose(a->lib);
+    a->lib = NULL;
+}
+
+static int nlopt_load(nlopt_api *a, char *err, size_t n)
+{
+    memset(a, 0, sizeof *a);
+    for (int i = 0; i < 2 && a->lib == NULL; i++)
+        a->lib = dlopen(NLOPT_LIBS[i], RTLD_NOW | RTLD_LOCAL);
+    if (a->lib == NULL)
+        return hw_errorf(err, n, HW_ERR_SOLVER, "NLopt: cannot load %s (%s): install libnlopt0", NLOPT_LIBS[0],
+                         dlerror());
+    for (size_t i = 0; i < sizeof NLOPT_FNS / sizeof *NLOPT_FNS; i++) {
+        void *p = dlsym(a->lib, NLOPT_FNS[i].name);
+        if (p == NULL) {
+            nlopt_unload(a);
+            return hw_errorf(err, n, HW_ERR_SOLVER, "NLopt: the loaded library has no %s", NLOPT_FNS[i].name);
+        }
+        /* POSIX: a dlsym result converts to the function's pointer type (same size and representation) */
+        memcpy((char *)a + NLOPT_FNS[i].off, &p, sizeof p);
+    }
+    return 0;
+}
+
 #define MAX_COLD 8
 #define MAX_STARTS (MAX_COLD + HW_CLAMPED_MAX_WARM + 1)
 
 /* One bounded Subplex search from xs (in/out, clipped to the box), repeated from its own result with
  * a fresh simplex while that still improves (Subplex can stall on the kinks at engagement and
  * release); returns the best value and adds the restarts' gain to *gain. */
-static int local_search(min_ctx *mc, int nvar, const double *lo, const double *hi, int maxeval,
+static int local_search(const nlopt_api *nl, min_ctx *mc, int nvar, const double *lo, const double *hi, int maxeval,
                         double *xs, double *fv, double *gain, char *err, size_t n)
 {
     double step[HW_CLAMPED_MAX_PARAMS], xt[HW_CLAMPED_MAX_PARAMS];
@@ -57,20 +119,20 @@ static int local_search(min_ctx *mc, int nvar, const double *lo, const double *h
     *fv = mc->f(mc->ctx, xs);
     double first = HUGE_VAL;
     for (int rep = 0; rep < 4; rep++) {
-        nlopt_opt o = nlopt_create(NLOPT_LN_SBPLX, (unsigned)nvar);
+        nlopt_opt o = nl->create(NLOPT_LN_SBPLX, (unsigned)nvar);
         if (!o)
             return hw_errorf(err, n, HW_ERR_NOMEM, "NLopt: cannot create the optimiser");
-        nlopt_set_lower_bounds(o, lo);
-        nlopt_set_upper_bounds(o, hi);
-        nlopt_set_min_objective(o, nl_eval, mc);
-        nlopt_set_maxeval(o, maxeval);
-        nlopt_set_xtol_rel(o, 1e-10);
-        nlopt_set_ftol_rel(o, 1e-13);
-        nlopt_set_initial_step(o, step);
+        nl->set_lower_bounds(o, lo);
+        nl->set_upper_bounds(o, hi);
+        nl->set_min_objective(o, nl_eval, mc);
+        nl->set_maxeval(o, maxeval);
+        nl->set_xtol_rel(o, 1e-10);
+        nl->set_ftol_rel(o, 1e-13);
+        nl->set_initial_step(o, step);
         memcpy(xt, xs, sizeof(double) * (size_t)nvar);
         double fl = HUGE_VAL;
-        nlopt_result res = nlopt_optimize(o, xt, &fl);
-        nlopt_destroy(o);
+        nlopt_result res = nl->optimize(o, xt, &fl);
+        nl->destroy(o);
         if (res < 0 && res != NLOPT_ROUNDOFF_LIMITED)
             return hw_errorf(err, n, HW_ERR_SOLVER, "NLopt Subplex failed (code %d)", (int)res);
         if (rep == 0)
@@ -162,15 +224,20 @@ static int minimise(objective_fn f, void *ctx, int nvar, const double *lo, const
     double best_cold = HUGE_VAL, gain = 0;
     int won = 0;
     memcpy(x, starts[0], sizeof(double) * (size_t)nvar);
+    nlopt_api nl = {0};
+    if (fd->local_evals > 0 && (st = nlopt_load(&nl, err, n)) != 0)
+        return st;
     for (int s = 0; s < nstart; s++) {
         double xs[HW_CLAMPED_MAX_PARAMS], fv;
         memcpy(xs, starts[s], sizeof(double) * (size_t)nvar);
         if (fd->local_evals > 0)
-            st = local_search(&mc, nvar, lo, hi, fd->local_evals, xs, &fv, &gain, err, n);
+            st = local_search(&nl, &mc, nvar, lo, hi, fd->local_evals, xs, &fv, &gain, err, n);
         else
             fv = f(ctx, xs);
-        if (st)
+        if (st) {
+            nlopt_unload(&nl);
             return st;
+        }
         if (s < ncold && fv < best_cold)
             best_cold = fv;
         if (fv < *fbest) {
@@ -179,6 +246,7 @@ static int minimise(objective_fn f, void *ctx, int nvar, const double *lo, const
             memcpy(x, xs, sizeof(double) * (size_t)nvar);
         }
     }
+    nlopt_unload(&nl);
     *evals = mc.evals;
     if (ss) {
         ss->starts = nstart;
