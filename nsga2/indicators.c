@@ -162,13 +162,65 @@ static int cmp_f1(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* Lower bound of the squared distance from q to every point of a 2-D staircase segment whose f1
+ * lie on one side of q[0] (from f1 at its near end dx away) and whose f2 span [lo2, hi2]: the sum of
+ * the squared gaps to the segment's bounding box.  Each gap is a rounded difference no larger than
+ * the same difference for any point inside (rounding is monotone and |fl(a-b)| = fl(|a-b|)), so the
+ * bound, rounded the way igd_d2 rounds, is never above a point's computed d². */
+static inline double box_d2(double dx, double lo2, double hi2, double q2)
+{
+    double above = lo2 - q2, below = q2 - hi2; /* at most one is positive */
+    double dy = above > below ? above : below;
+    dy = dy > 0.0 ? dy : 0.0;
+    return 0.0 + dx * dx + dy * dy;
+}
+
+/* Bound of the unvisited staircase segment pt[i], pt[i+s], .., pt[k] (see stair_side). */
+static inline double stair_bound(const double *const *pt, int i, int k, int s, const double *q)
+{
+    const double *ni = pt[i], *nk = pt[k];
+    return s > 0 ? box_d2(ni[0] - q[0], nk[1], ni[1], q[1]) : box_d2(q[0] - ni[0], ni[1], nk[1], q[1]);
+}
+
+/* Lowers *best to the nearest squared distance from q to the staircase points pt[i], pt[i+s], ..,
+ * pt[k] if one is nearer: s = +1 for the points right of q[0] (f1 growing and f2 falling with the
+ * index), s = -1 for those left of it walked down from the nearest.  Branch and bound: the
+ * unvisited points are always a segment between two ends; it is dropped once its bounding box is
+ * no nearer than the best point found, else the end whose removal leaves the larger bound is
+ * visited next (the near end when the front is close, the far end of a front far above or below). */
+static inline void stair_side(const double *const *pt, int i, int k, int s, const double *q, double *best, int *arg)
+{
+    if (s > 0 ? i > k : i < k)
+        return;
+    double b = stair_bound(pt, i, k, s, q);
+    while (b < *best) {
+        if (i == k) {
+            double d2 = igd_d2(2, pt[i], q);
+            if (d2 < *best)
+                *best = d2, *arg = i;
+            return;
+        }
+        double bi = stair_bound(pt, i + s, k, s, q), bk = stair_bound(pt, i, k - s, s, q);
+        int v = bk > bi ? k : i;
+        double d2 = igd_d2(2, pt[v], q);
+        if (d2 < *best)
+            *best = d2, *arg = v;
+        if (v == i)
+            i += s, b = bi;
+        else
+            k -= s, b = bk;
+    }
+}
+
 /* IGD = mean over the reference points of the distance to the nearest front point.  The front is
  * sorted by f1 and each search walks outwards from the reference point's f1, stopping in a
  * direction once the f1 difference alone, squared, is no less than the best squared distance:
  * d² is a sum of non-negative rounded terms, so it is never below its first term, and that term
- * grows along the walk, so the pruned points could not have been nearer.  The minimum is over the
- * same computed values as the all-pairs search's, hence the same bits; the all-pairs search is the
- * fallback without memory or with a non-finite f1. */
+ * grows along the walk, so the pruned points could not have been nearer.  A two-objective front
+ * whose f2 does not rise along f1 (a non-dominated set: the usual case) is searched by
+ * stair_side's tighter bounds instead, which also prune a front far from the reference points.
+ * The minimum is over the same computed values as the all-pairs search's, hence the same bits; the
+ * all-pairs search is the fallback without memory or with a non-finite f1. */
 double hw_nsga2_igd(int n, int m, const double *f, int nref, const double *ref_front)
 {
     if (n <= 0)
@@ -193,17 +245,37 @@ double hw_nsga2_igd(int n, int m, const double *f, int nref, const double *ref_f
         return nref > 0 ? sum / nref : 0.0;
     }
     qsort(pt, (size_t)n, sizeof *pt, cmp_f1);
+    int stair = m == 2 && isfinite(pt[0][1]);
+    for (int i = 1; i < n && stair; i++)
+        stair = isfinite(pt[i][1]) && pt[i][1] <= pt[i - 1][1];
+    int lo = 0, arg = 0;
     for (int r = 0; r < nref; r++) {
         const double *q = ref_front + (size_t)r * m;
-        int lo = 0, hi = n; /* first point with f1 >= q[0] */
-        while (lo < hi) {
-            int mid = lo + (hi - lo) / 2;
-            if (pt[mid][0] < q[0])
-                lo = mid + 1;
-            else
-                hi = mid;
+        /* lo = the first point with f1 >= q[0]: by a step from the previous reference point's when
+         * the reference front comes sorted by f1 (the usual file), else by bisection */
+        if (r > 0 && q[0] >= q[-m]) {
+            while (lo < n && pt[lo][0] < q[0])
+                lo++;
+        } else {
+            int hi = n;
+            lo = 0;
+            while (lo < hi) {
+                int mid = lo + (hi - lo) / 2;
+                if (pt[mid][0] < q[0])
+                    lo = mid + 1;
+                else
+                    hi = mid;
+            }
         }
         double best = HUGE_VAL;
+        if (stair) {
+            /* the previous reference point's nearest first: a near bound from the start */
+            best = igd_d2(2, pt[arg], q);
+            stair_side(pt, lo, n - 1, 1, q, &best, &arg);
+            stair_side(pt, lo - 1, 0, -1, q, &best, &arg);
+            sum += sqrt(best);
+            continue;
+        }
         for (int i = lo; i < n; i++) {
             double d = pt[i][0] - q[0];
             if (d * d >= best)

@@ -472,6 +472,25 @@ static void test_igd(void **state)
     assert_true(hw_nsga2_igd(0, 2, f, 2, ref) == HUGE_VAL);
 }
 
+/* All-pairs IGD in the order hw_nsga2_igd sums (the reference the pruned searches must equal). */
+static double igd_brute(int n, int m, const double *f, int nref, const double *ref)
+{
+    double sum = 0.0;
+    for (int r = 0; r < nref; r++) {
+        double best = HUGE_VAL;
+        for (int i = 0; i < n; i++) {
+            double d2 = 0.0;
+            for (int j = 0; j < m; j++) {
+                double d = f[i * m + j] - ref[r * m + j];
+                d2 += d * d;
+            }
+            best = d2 < best ? d2 : best;
+        }
+        sum += sqrt(best);
+    }
+    return sum / nref;
+}
+
 /* The pruned nearest-point search gives the all-pairs IGD bit for bit: random fronts with ties in
  * f1 and duplicated points, two and three objectives, reference points inside and outside the
  * front's f1 range; a non-finite f1 takes the all-pairs path (NaN points are never nearest). */
@@ -490,24 +509,49 @@ static void test_igd_pruned(void **state)
                 ref[i] = 1.4 * hw_nsga2_rng_uniform(&g) - 0.2;
             if (n > 2)
                 memcpy(f + m, f, sizeof(double) * (size_t)m); /* a duplicate point */
-            double sum = 0.0;
-            for (int r = 0; r < nref; r++) {
-                double best = HUGE_VAL;
-                for (int i = 0; i < n; i++) {
-                    double d2 = 0.0;
-                    for (int j = 0; j < m; j++) {
-                        double d = f[i * m + j] - ref[r * m + j];
-                        d2 += d * d;
-                    }
-                    best = d2 < best ? d2 : best;
-                }
-                sum += sqrt(best);
-            }
-            double brute = sum / nref, got = hw_nsga2_igd(n, m, f, nref, ref);
+            double brute = igd_brute(n, m, f, nref, ref), got = hw_nsga2_igd(n, m, f, nref, ref);
             assert_memory_equal(&brute, &got, sizeof got);
         }
     double fn[4] = {NAN, 0.0, 0.5, 0.5}, r1[2] = {0.5, 0.4};
     assert_true(fabs(hw_nsga2_igd(2, 2, fn, 1, r1) - 0.1) < 1e-15);
+}
+
+/* Two-objective non-dominated fronts (f2 falling along f1: the staircase search) give the all-pairs
+ * IGD bit for bit: ZDT1-like curves far above the reference front (an early generation), near it,
+ * crossing it and below it, convex and concave, in shuffled order, with duplicated points, points
+ * sharing f1 or f2, and reference points outside the front's range. */
+static void test_igd_staircase(void **state)
+{
+    (void)state;
+    hw_nsga2_rng g;
+    hw_nsga2_rng_seed(&g, 11);
+    static double f[2 * 400], ref[2 * 1001];
+    for (int r = 0; r < 1001; r++) {
+        ref[2 * r] = r / 1000.0;
+        ref[2 * r + 1] = 1.0 - sqrt(ref[2 * r]);
+    }
+    for (int trial = 0; trial < 60; trial++) {
+        int n = 1 + (int)(hw_nsga2_rng_uniform(&g) * 399);
+        double lift = trial % 4 == 0 ? 3.0 : trial % 4 == 1 ? 0.01 : trial % 4 == 2 ? 0.0 : -0.2;
+        double p = trial % 3 == 0 ? 2.0 : 0.5, span = 0.2 + 1.2 * hw_nsga2_rng_uniform(&g);
+        for (int i = 0; i < n; i++) {
+            double x = span * hw_nsga2_rng_uniform(&g) - 0.1;
+            if (trial % 5 == 0)
+                x = floor(x * 16.0) / 16.0; /* shared f1 (and so f2) values */
+            f[2 * i] = x;
+            f[2 * i + 1] = 1.0 + lift - pow(fabs(x), p) + (trial % 7 == 0 ? 0.1 * sin(40.0 * x) : 0.0);
+        }
+        if (trial % 7 == 0) /* the wiggle can make f2 rise: keep the running minimum (non-dominated) */
+            for (int i = 0; i < n; i++)
+                for (int j = 0; j < n; j++)
+                    if (f[2 * j] < f[2 * i] && f[2 * j + 1] < f[2 * i + 1])
+                        f[2 * i + 1] = f[2 * j + 1];
+        if (n > 3)
+            memcpy(f + 2, f + 4, 2 * sizeof(double)); /* a duplicate point */
+        int nref = trial % 2 ? 1001 : 1 + (int)(hw_nsga2_rng_uniform(&g) * 1000);
+        double brute = igd_brute(n, 2, f, nref, ref), got = hw_nsga2_igd(n, 2, f, nref, ref);
+        assert_memory_equal(&brute, &got, sizeof got);
+    }
 }
 
 static void test_front_load_errors(void **state)
@@ -823,6 +867,7 @@ int main(void)
         cmocka_unit_test(test_hypervolume_true_fronts),
         cmocka_unit_test(test_igd),
         cmocka_unit_test(test_igd_pruned),
+        cmocka_unit_test(test_igd_staircase),
         cmocka_unit_test(test_front_load_errors),
         cmocka_unit_test(test_bad_config),
         cmocka_unit_test(test_single_objective),
