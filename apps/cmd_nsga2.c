@@ -100,6 +100,10 @@ typedef struct cli_log {
     double hv, igd;
     int every;          /* --indicators-every: HV and IGD at generation 0, every this many, the last */
     const hw_nsga2 *run;
+    /* the last generation's front and indicators, for the final files (computed once) */
+    int *last_front;    /* malloc'd, NULL until the last generation is logged */
+    int last_k;
+    double last_hv, last_igd;
 } cli_log;
 
 /* --workers auto: a worker's round trip per evaluation (socket write, read, wake-up), s: above what
@@ -154,25 +158,21 @@ static void put17(FILE *fp, char sep, double v)
     fwrite(b, 1, (size_t)n, fp);
 }
 
-/* IGD of the feasible first front of pop against ref (NAN without a reference front). */
-static double front_igd(const hw_nsga2_pop *pop, const double *ref, int nref)
+/* IGD against ref (NAN without a reference front) of the feasible first front of pop, the k points
+ * idx as hw_nsga2_front_indices gives them (k < 0: that failed, NAN). */
+static double front_igd(const hw_nsga2_pop *pop, const int *idx, int k, const double *ref, int nref)
 {
-    if (ref == NULL)
+    if (ref == NULL || k < 0)
         return NAN;
-    int *idx = NULL, k = hw_nsga2_front_indices(pop, &idx), m = pop->nobj;
-    if (k <= 0) {
-        free(idx);
-        return k == 0 ? HUGE_VAL : (double)NAN;
-    }
-    double *f = malloc(sizeof *f * (size_t)k * (size_t)m);
-    double v = NAN;
+    int m = pop->nobj;
+    double v = k == 0 ? HUGE_VAL : (double)NAN;
+    double *f = k > 0 ? malloc(sizeof *f * (size_t)k * (size_t)m) : NULL;
     if (f != NULL) {
         for (int j = 0; j < k; j++)
             memcpy(f + (size_t)j * m, pop->f + (size_t)idx[j] * m, sizeof *f * (size_t)m);
         v = hw_nsga2_igd(k, m, f, nref, ref);
     }
     free(f);
-    free(idx);
     return v;
 }
 
@@ -185,11 +185,26 @@ static int on_gen(void *ctx, const hw_nsga2_progress *p)
     /* the same generations as the library's hypervolume (hw_nsga2_config.hv_every) */
     int due = p->generation % l->every == 0 || hw_nsga2_done(l->run);
     if (due) {
-        double igd = front_igd(p->pop, l->ref_front, l->nref);
+        /* the front the library's hypervolume was computed on, else this generation's own */
+        const int *front = p->front;
+        int k = front ? p->nfront_distinct : -1, *own = NULL;
+        if (front == NULL) {
+            k = hw_nsga2_front_indices(p->pop, &own);
+            front = own;
+        }
+        double igd = front_igd(p->pop, front, k, l->ref_front, l->nref);
         put17(l->fp, ',', p->hv);
         put17(l->fp, ',', igd);
         fputc('\n', l->fp);
         l->hv = p->hv, l->igd = igd;
+        if (hw_nsga2_done(l->run) && k >= 0) { /* the final files use these */
+            free(l->last_front);
+            l->last_front = malloc(sizeof *l->last_front * (size_t)(k > 0 ? k : 1));
+            if (l->last_front != NULL)
+                memcpy(l->last_front, front, sizeof *front * (size_t)k);
+            l->last_k = k, l->last_hv = p->hv, l->last_igd = igd;
+        }
+        free(own);
     } else {
         fputs(",,\n", l->fp); /* not computed at this generation: empty fields */
     }
@@ -275,11 +290,18 @@ static void default_ref(const hw_nsga2_bench *b, double *ref)
 
 static int write_outputs(const char *dir, const hw_nsga2_bench *b, const hw_nsga2 *run, const double *ref,
                          const double *ref_front, int nref, const char *ref_path, const hw_nsga2_config *cfg,
-                         int workers, double *hv_out, double *igd_out, int *front_out, char *err, size_t errn)
+                         int workers, cli_log *lg, char *err, size_t errn)
 {
     const hw_nsga2_pop *p = hw_nsga2_population(run);
-    int m = p->nobj, nv = p->nvar, *idx = NULL;
-    int k = hw_nsga2_front_indices(p, &idx);
+    int m = p->nobj, nv = p->nvar, *idx = NULL, k;
+    /* the last generation's front and indicators when it was logged in this process (the same
+     * population and functions, so the same values), else computed here (a finished run resumed) */
+    const int known = lg->last_front != NULL;
+    if (known) {
+        idx = lg->last_front, k = lg->last_k;
+        lg->last_front = NULL;
+    } else
+        k = hw_nsga2_front_indices(p, &idx);
     if (k < 0)
         return hw_errorf(err, errn, HW_ERR_NOMEM, "out of memory");
     char path[4200];
@@ -332,11 +354,16 @@ static int write_outputs(const char *dir, const hw_nsga2_bench *b, const hw_nsga
         bad |= fclose(fp) != 0;
     } else
         bad = 1;
-    double hv = NAN;
-    if (ff != NULL && m <= 5 && hw_nsga2_hypervolume(k, m, ff, ref, &hv) != 0)
+    double hv = NAN, igd = NAN;
+    if (known && k > 0 && m <= 3) /* the library's hypervolume at cfg->hv_ref == ref */
+        hv = lg->last_hv;
+    else if (ff != NULL && m <= 5 && hw_nsga2_hypervolume(k, m, ff, ref, &hv) != 0)
         hv = NAN;
-    double igd = ref_front && ff && k > 0 ? hw_nsga2_igd(k, m, ff, nref, ref_front) : (double)NAN;
-    *hv_out = hv, *igd_out = igd, *front_out = k;
+    if (known && k > 0)
+        igd = lg->last_igd;
+    else if (ref_front && ff && k > 0)
+        igd = hw_nsga2_igd(k, m, ff, nref, ref_front);
+    lg->hv = hv, lg->igd = igd, lg->nfront = k;
     /* the pictures: front against the reference, hypervolume and IGD by generation */
     char ferr[512];
     snprintf(path, sizeof path, "%s/front.svg", dir);
@@ -621,7 +648,7 @@ int hw_cmd_nsga2(int argc, char **argv)
     cfg.identity.nfields = 2;
     snprintf(path, sizeof path, "%s/log.csv", out);
     cli_log lg = {NULL, m, ref_front, nref, NULL, 1, NULL, {0}, cfg.max_evals, cfg.generations, 0, NAN, NAN,
-                  (int)ind_every, NULL};
+                  (int)ind_every, NULL, NULL, 0, NAN, NAN};
     hw_cli_progress_init(&lg.pr, stderr, progress);
     cfg.on_generation = on_gen;
     cfg.on_generation_ctx = &lg;
@@ -725,8 +752,7 @@ int hw_cmd_nsga2(int argc, char **argv)
     }
     hw_cli_progress_clear(&lg.pr);
     fflush(lg.fp); /* the hypervolume figure reads the log */
-    if ((st = write_outputs(out, &ce.b, run, ref, ref_front, nref, ref_path, &cfg, nw, &lg.hv, &lg.igd, &lg.nfront,
-                            err, sizeof err)) != 0) {
+    if ((st = write_outputs(out, &ce.b, run, ref, ref_front, nref, ref_path, &cfg, nw, &lg, err, sizeof err)) != 0) {
         fprintf(stderr, "hillwalk nsga2: %s\n", err);
         goto done;
     }
@@ -752,6 +778,7 @@ done:
     hw_nsga2_destroy(&run);
     if (lg.fp != NULL)
         fclose(lg.fp);
+    free(lg.last_front);
     free(ref_front);
     return rc;
 }

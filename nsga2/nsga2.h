@@ -208,6 +208,10 @@ typedef struct hw_nsga2_progress {
     double hv;               /* hypervolume of the feasible first front at cfg->hv_ref (NAN if no ref,
                               * or a generation cfg->hv_every skips) */
     const hw_nsga2_pop *pop; /* the current (survived) population */
+    const int *front;        /* when hv was computed: the feasible first front it was computed on,
+                              * as hw_nsga2_front_indices gives it (nfront_distinct indices into pop,
+                              * distinct points by increasing f[0]); else NULL */
+    int nfront_distinct;     /* its length (-1 when front is NULL) */
 } hw_nsga2_progress;
 
 /* ---- checkpoint identity ------------------------------------------------------------------ */

@@ -291,19 +291,19 @@ static void report(hw_nsga2 *r)
         }
     double hv = NAN;
     const int every = r->cfg.hv_every > 1 ? r->cfg.hv_every : 1;
+    int *idx = NULL, nd = -1; /* the front hv is computed on, handed to on_generation too */
     if (r->cfg.hv_ref != NULL && (r->generation % every == 0 || hw_nsga2_done(r))) {
-        int *idx = NULL, k = hw_nsga2_front_indices(p, &idx);
-        double *ff = k > 0 ? malloc(sizeof *ff * (size_t)k * (size_t)m) : NULL;
-        if (k == 0)
+        nd = hw_nsga2_front_indices(p, &idx);
+        double *ff = nd > 0 ? malloc(sizeof *ff * (size_t)nd * (size_t)m) : NULL;
+        if (nd == 0)
             hv = 0.0;
         else if (ff != NULL) {
-            for (int j = 0; j < k; j++)
+            for (int j = 0; j < nd; j++)
                 memcpy(ff + (size_t)j * m, p->f + (size_t)idx[j] * m, sizeof *ff * (size_t)m);
-            if (hw_nsga2_hypervolume(k, m, ff, r->cfg.hv_ref, &hv) != 0)
+            if (hw_nsga2_hypervolume(nd, m, ff, r->cfg.hv_ref, &hv) != 0)
                 hv = NAN;
         }
         free(ff);
-        free(idx);
     }
     if (r->cfg.progress != NULL) {
         FILE *o = r->cfg.progress;
@@ -317,10 +317,12 @@ static void report(hw_nsga2 *r)
         fflush(o);
     }
     if (r->cfg.on_generation != NULL) {
-        hw_nsga2_progress pr = {r->generation, r->evals, r->failures, nfeas, nfront, best, hv, p};
+        hw_nsga2_progress pr = {r->generation, r->evals, r->failures, nfeas, nfront, best, hv, p,
+                                nd >= 0 ? idx : NULL, nd >= 0 ? nd : -1};
         if (r->cfg.on_generation(r->cfg.on_generation_ctx, &pr) != 0)
             r->stop = 1;
     }
+    free(idx);
 }
 
 int hw_nsga2_done(const hw_nsga2 *r)
