@@ -91,4 +91,9 @@ int hw_all_finite(const double *x, int n);
 #define HW_FMT_G17_MAX 32
 int hw_fmt_g17(char *buf, double v);
 
+/* printf's "%.2f" of v, byte for byte, into buf[HW_FMT_F2_MAX]; returns the length.  |v| < 1e13
+ * takes an exact path (the figures' coordinates), the others printf itself. */
+#define HW_FMT_F2_MAX 320
+int hw_fmt_f2(char *buf, double v);
+
 #endif

@@ -131,3 +131,37 @@ int hw_fmt_g17(char *buf, double v)
 #endif
     return snprintf(buf, HW_FMT_G17_MAX, "%.17g", v);
 }
+
+/* %.2f: t = |v|·100 is hi + lo exactly (hi the rounded product, lo = fma(|v|, 100, −hi) its exact
+ * error, |lo| <= ulp(hi)/2).  For hi < 2^52 the fraction x = hi − floor(hi) is exact and a multiple
+ * of ulp(hi) (or hi itself below 1), so x > 1/2 and x < 1/2 decide the rounding whatever lo is; at
+ * x = 1/2 the sign of lo does, and lo = 0 is a tie, to the even integer (printf rounds the exact
+ * value to nearest, ties to even).  The sign is printed for every negative v, −0 included
+ * ("-0.00", as printf). */
+int hw_fmt_f2(char *buf, double v)
+{
+    const double a = fabs(v);
+    if (a < 1e13) {
+        const double hi = a * 100.0, lo = fma(a, 100.0, -hi), fl = floor(hi), x = hi - fl;
+        uint64_t n = (uint64_t)fl;
+        if (x > 0.5 || (x == 0.5 && (lo > 0.0 || (lo == 0.0 && (n & 1)))))
+            n++;
+        char tmp[24], *o = buf;
+        int len = 0;
+        uint64_t ip = n / 100;
+        do {
+            tmp[len++] = (char)('0' + ip % 10);
+            ip /= 10;
+        } while (ip > 0);
+        if (signbit(v))
+            *o++ = '-';
+        while (len > 0)
+            *o++ = tmp[--len];
+        *o++ = '.';
+        *o++ = (char)('0' + n / 10 % 10);
+        *o++ = (char)('0' + n % 10);
+        *o = '\0';
+        return (int)(o - buf);
+    }
+    return snprintf(buf, HW_FMT_F2_MAX, "%.2f", v);
+}

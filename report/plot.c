@@ -281,6 +281,61 @@ static const char *scolor(const hw_plot_series *s, int i) { return s->color ? s-
 
 static int finite_pt(const hw_plot_series *s, int j) { return isfinite(s->x[j]) && isfinite(s->y[j]); }
 
+/* The per-point text of a series (coordinate lists, one mark a point) is built in a buffer with
+ * hw_fmt_f2 (printf's %.2f byte for byte) and written a buffer at a time. */
+typedef struct pts_out {
+    FILE *o;
+    int n;
+    char b[4096];
+} pts_out;
+
+static void pts_init(pts_out *p, FILE *o)
+{
+    p->o = o;
+    p->n = 0;
+}
+
+static void pts_flush(pts_out *p)
+{
+    if (p->n > 0)
+        fwrite(p->b, 1, (size_t)p->n, p->o);
+    p->n = 0;
+}
+
+/* Room for len more characters (a string longer than the buffer is written through). */
+static int pts_room(pts_out *p, size_t len)
+{
+    if ((size_t)p->n + len > sizeof p->b)
+        pts_flush(p);
+    return len <= sizeof p->b;
+}
+
+static void pts_str(pts_out *p, const char *str)
+{
+    size_t len = strlen(str);
+    if (!pts_room(p, len)) {
+        fwrite(str, 1, len, p->o);
+        return;
+    }
+    memcpy(p->b + p->n, str, len);
+    p->n += (int)len;
+}
+
+static void pts_f2(pts_out *p, double v)
+{
+    pts_room(p, HW_FMT_F2_MAX);
+    p->n += hw_fmt_f2(p->b + p->n, v);
+}
+
+/* "x,y" then sep (may be empty) */
+static void pts_xy(pts_out *p, double x, double y, const char *sep)
+{
+    pts_f2(p, x);
+    pts_str(p, ",");
+    pts_f2(p, y);
+    pts_str(p, sep);
+}
+
 static void draw_band(FILE *o, const frame *f, const hw_plot_series *s, int i, const char *clip)
 {
     int j = 0;
@@ -291,9 +346,11 @@ static void draw_band(FILE *o, const frame *f, const hw_plot_series *s, int i, c
         if (j - a < 2) continue;
         fprintf(o, "<polygon clip-path=\"url(#%s)\" fill=\"%s\" fill-opacity=\"%.2f\" stroke=\"none\" points=\"",
                 clip, scolor(s, i), s->band_opacity > 0 ? s->band_opacity : 0.2);
-        for (int k = a; k < j; k++) fprintf(o, "%.2f,%.2f ", PX(f, s->x[k]), PY(f, s->y[k] + fabs(s->sd[k])));
-        for (int k = j - 1; k >= a; k--)
-            fprintf(o, "%.2f,%.2f%s", PX(f, s->x[k]), PY(f, s->y[k] - fabs(s->sd[k])), k > a ? " " : "");
+        pts_out p;
+        pts_init(&p, o);
+        for (int k = a; k < j; k++) pts_xy(&p, PX(f, s->x[k]), PY(f, s->y[k] + fabs(s->sd[k])), " ");
+        for (int k = j - 1; k >= a; k--) pts_xy(&p, PX(f, s->x[k]), PY(f, s->y[k] - fabs(s->sd[k])), k > a ? " " : "");
+        pts_flush(&p);
         fputs("\"/>\n", o);
     }
 }
@@ -326,16 +383,38 @@ static void draw_series(FILE *o, const frame *f, const hw_plot_series *s, int i,
             fprintf(o, "<polyline clip-path=\"url(#%s)\" ", clip);
             stroke_attrs(o, s, i);
             fputs(" points=\"", o);
-            for (int k = a; k < j; k++) fprintf(o, "%.2f,%.2f%s", PX(f, s->x[k]), PY(f, s->y[k]), k + 1 < j ? " " : "");
+            pts_out p;
+            pts_init(&p, o);
+            for (int k = a; k < j; k++) pts_xy(&p, PX(f, s->x[k]), PY(f, s->y[k]), k + 1 < j ? " " : "");
+            pts_flush(&p);
             fputs("\"/>\n", o);
         }
     }
-    if (s->style & HW_PLOT_MARKS)
+    if (s->style & HW_PLOT_MARKS) {
+        /* <circle clip-path="url(#CLIP)" cx="X" cy="Y" r="R" fill="none" stroke="COLOR"/> */
+        char head[160], tail[160], r[HW_FMT_F2_MAX];
+        hw_fmt_f2(r, s->mark_radius > 0 ? s->mark_radius : 3);
+        int nh = snprintf(head, sizeof head, "<circle clip-path=\"url(#%s)\" cx=\"", clip);
+        int nt = snprintf(tail, sizeof tail, "\" r=\"%s\" fill=\"none\" stroke=\"%s\"/>\n", r, scolor(s, i));
+        if (nh < 0 || nh >= (int)sizeof head || nt < 0 || nt >= (int)sizeof tail) { /* a long colour name */
+            for (int j = 0; j < s->n; j++)
+                if (finite_pt(s, j))
+                    fprintf(o, "<circle clip-path=\"url(#%s)\" cx=\"%.2f\" cy=\"%.2f\" r=\"%s\" fill=\"none\" "
+                               "stroke=\"%s\"/>\n", clip, PX(f, s->x[j]), PY(f, s->y[j]), r, scolor(s, i));
+            return;
+        }
+        pts_out p;
+        pts_init(&p, o);
         for (int j = 0; j < s->n; j++)
-            if (finite_pt(s, j))
-                fprintf(o, "<circle clip-path=\"url(#%s)\" cx=\"%.2f\" cy=\"%.2f\" r=\"%.2f\" fill=\"none\" "
-                           "stroke=\"%s\"/>\n", clip, PX(f, s->x[j]), PY(f, s->y[j]),
-                        s->mark_radius > 0 ? s->mark_radius : 3, scolor(s, i));
+            if (finite_pt(s, j)) {
+                pts_str(&p, head);
+                pts_f2(&p, PX(f, s->x[j]));
+                pts_str(&p, "\" cy=\"");
+                pts_f2(&p, PY(f, s->y[j]));
+                pts_str(&p, tail);
+            }
+        pts_flush(&p);
+    }
 }
 
 static int bar_rows(const hw_plot_chart *c)

@@ -1,4 +1,4 @@
-/* hw_fmt_g17 (core/numfmt.c) against snprintf("%.17g") byte for byte: random bit patterns over every
+/* hw_fmt_g17 and hw_fmt_f2 (core/numfmt.c) against snprintf byte for byte.  %.17g: random bit patterns over every
  * exponent, log-uniform magnitudes over and around the exact path's range, decimal boundaries
  * (powers of ten and their neighbours, values whose 17th digit rounds a carry through), exact
  * halves (small integers + 0.5 scaled by powers of two, where the round-to-even tie decides),
@@ -82,10 +82,62 @@ static void test_against_printf(void **state)
     assert_int_equal(mismatches, 0);
 }
 
+static void check_f2(double v)
+{
+    char a[HW_FMT_F2_MAX], b[HW_FMT_F2_MAX];
+    int n = hw_fmt_f2(a, v);
+    snprintf(b, sizeof b, "%.2f", v);
+    if (strcmp(a, b) != 0 || n != (int)strlen(b)) {
+        if (mismatches++ < 10)
+            print_message("%%.2f mismatch for %a: '%s' against printf '%s'\n", v, a, b);
+    }
+}
+
+/* hw_fmt_f2 against snprintf("%.2f"): random bit patterns, log-uniform magnitudes over and around
+ * the exact path's range, the figures' coordinate range, the halves of a cent exactly representable
+ * (ties, to even) and their neighbours, decimal cents (not exact in binary), and special values. */
+static void test_f2_against_printf(void **state)
+{
+    (void)state;
+    mismatches = 0;
+    uint64_t s = 0x2545f4914f6cdd1dull;
+    for (int i = 0; i < 300000; i++) {
+        uint64_t u = rng(&s);
+        double v;
+        memcpy(&v, &u, sizeof v);
+        check_f2(v);
+    }
+    for (int i = 0; i < 1000000; i++) { /* log-uniform over 1e-6 .. 1e15, both signs */
+        double v = pow(10.0, -6.0 + 21.0 * (double)(rng(&s) >> 11) * 0x1p-53);
+        check_f2(rng(&s) & 1 ? -v : v);
+    }
+    for (int i = 0; i < 300000; i++) /* SVG coordinates */
+        check_f2(-100.0 + 1200.0 * (double)(rng(&s) >> 11) * 0x1p-53);
+    for (int e = -12; e <= 40; e++) /* (j + 1/2) * 2^e: halves of a cent where they are exact */
+        for (int j = 0; j < 400; j++) {
+            double t = ldexp((double)j + 0.5, e);
+            check_f2(t);
+            check_f2(-t);
+            check_f2(nextafter(t, 0.0));
+            check_f2(nextafter(t, INFINITY));
+        }
+    for (int j = 0; j < 200000; j++) { /* j/1000 and j/200: the decimal halves, near ties */
+        check_f2(j / 1000.0);
+        check_f2(j / 200.0);
+        check_f2(-j / 200.0);
+    }
+    const double special[] = {0.0, -0.0, INFINITY, -INFINITY, NAN, 0.005, 0.015, 0.125, 0.375, 2.675, 1.005,
+                              -0.001, -0.004999, 1e13, nextafter(1e13, 0.0), 9.995, 99.995, 4503599627370495.5};
+    for (size_t i = 0; i < sizeof special / sizeof special[0]; i++)
+        check_f2(special[i]);
+    assert_int_equal(mismatches, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_against_printf),
+        cmocka_unit_test(test_f2_against_printf),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
