@@ -85,6 +85,59 @@ static const char *const USAGE =
 /* Forked worker processes at most: beyond this a typo (--workers 100000) would fork-bomb the host. */
 #define MAX_WORKERS 1024
 
+/* A CSV row built in memory and written at once: room for cols numbers of hw_fmt_g17 with their
+ * separators and TAIL_MAX characters more. */
+#define TAIL_MAX 160
+typedef struct csv_row {
+    char *b;
+    size_t n;
+} csv_row;
+
+static int row_alloc(csv_row *r, int cols)
+{
+    r->n = 0;
+    r->b = malloc((size_t)cols * (HW_FMT_G17_MAX + 1) + TAIL_MAX);
+    return r->b != NULL;
+}
+
+/* sep (if not '\0') then v as "%.17g" (hw_fmt_g17: the same bytes, without printf's cost) */
+static void row17(csv_row *r, char sep, double v)
+{
+    if (sep)
+        r->b[r->n++] = sep;
+    r->n += (size_t)hw_fmt_g17(r->b + r->n, v);
+}
+
+/* at most TAIL_MAX - 1 characters in all per row */
+static void row_str(csv_row *r, const char *s)
+{
+    size_t len = strlen(s);
+    memcpy(r->b + r->n, s, len);
+    r->n += len;
+}
+
+static void row_long(csv_row *r, long v)
+{
+    char t[24];
+    int len = 0;
+    unsigned long u = v < 0 ? 0ul - (unsigned long)v : (unsigned long)v;
+    do {
+        t[len++] = (char)('0' + u % 10);
+        u /= 10;
+    } while (u > 0);
+    if (v < 0)
+        r->b[r->n++] = '-';
+    while (len > 0)
+        r->b[r->n++] = t[--len];
+}
+
+static void row_end(csv_row *r, FILE *fp)
+{
+    r->b[r->n++] = '\n';
+    fwrite(r->b, 1, r->n, fp);
+    r->n = 0;
+}
+
 typedef struct cli_log {
     FILE *fp;
     int m;
@@ -104,6 +157,8 @@ typedef struct cli_log {
     int *last_front;    /* malloc'd, NULL until the last generation is logged */
     int last_k;
     double last_hv, last_igd;
+    csv_row row;        /* log.csv's row being built */
+    double flushed;     /* monotonic time log.csv was last flushed, s */
 } cli_log;
 
 /* --workers auto: a worker's round trip per evaluation (socket write, read, wake-up), s: above what
@@ -148,15 +203,7 @@ static int auto_workers(hw_nsga2_cli_eval *ce, double *cost)
     return W > 1 && (c + AUTO_ROUNDTRIP_S) / W <= 0.8 * c ? W : 0;
 }
 
-/* sep (if not '\0') then v as "%.17g" (hw_fmt_g17: the same bytes, without printf's cost). */
-static void put17(FILE *fp, char sep, double v)
-{
-    char b[HW_FMT_G17_MAX];
-    int n = hw_fmt_g17(b, v);
-    if (sep)
-        fputc(sep, fp);
-    fwrite(b, 1, (size_t)n, fp);
-}
+
 
 /* IGD against ref (NAN without a reference front) of the feasible first front of pop, the k points
  * idx as hw_nsga2_front_indices gives them (k < 0: that failed, NAN). */
@@ -179,9 +226,18 @@ static double front_igd(const hw_nsga2_pop *pop, const int *idx, int k, const do
 static int on_gen(void *ctx, const hw_nsga2_progress *p)
 {
     cli_log *l = ctx;
-    fprintf(l->fp, "%d,%ld,%ld,%d,%d", p->generation, p->evals, p->failures, p->nfeasible, p->nfront);
+    csv_row *row = &l->row;
+    row_long(row, p->generation);
+    row->b[row->n++] = ',';
+    row_long(row, p->evals);
+    row->b[row->n++] = ',';
+    row_long(row, p->failures);
+    row->b[row->n++] = ',';
+    row_long(row, p->nfeasible);
+    row->b[row->n++] = ',';
+    row_long(row, p->nfront);
     for (int k = 0; k < l->m; k++)
-        put17(l->fp, ',', p->best[k]);
+        row17(row, ',', p->best[k]);
     /* the same generations as the library's hypervolume (hw_nsga2_config.hv_every) */
     int due = p->generation % l->every == 0 || hw_nsga2_done(l->run);
     if (due) {
@@ -193,9 +249,8 @@ static int on_gen(void *ctx, const hw_nsga2_progress *p)
             front = own;
         }
         double igd = front_igd(p->pop, front, k, l->ref_front, l->nref);
-        put17(l->fp, ',', p->hv);
-        put17(l->fp, ',', igd);
-        fputc('\n', l->fp);
+        row17(row, ',', p->hv);
+        row17(row, ',', igd);
         l->hv = p->hv, l->igd = igd;
         if (hw_nsga2_done(l->run) && k >= 0) { /* the final files use these */
             free(l->last_front);
@@ -206,16 +261,27 @@ static int on_gen(void *ctx, const hw_nsga2_progress *p)
         }
         free(own);
     } else {
-        fputs(",,\n", l->fp); /* not computed at this generation: empty fields */
+        row_str(row, ",,"); /* not computed at this generation: empty fields */
     }
-    fflush(l->fp);
+    row_end(row, l->fp);
+    /* in the file before the checkpoint of this generation (a resumed run keeps the rows up to it),
+     * and at least every second for a reader following the run */
+    double now = mono_s();
+    if (p->checkpoint || now - l->flushed >= 1.0) {
+        fflush(l->fp);
+        l->flushed = now;
+    }
     l->nfront = p->nfront;
     double igd = l->igd;
-    char budget[64];
-    if (l->total_gens > 0) snprintf(budget, sizeof budget, "gen %d/%d, %ld evals", p->generation, l->total_gens, p->evals);
-    else snprintf(budget, sizeof budget, "gen %d, %ld/%ld evals", p->generation, p->evals, l->total_evals);
-    hw_cli_progress_update(&l->pr, 0, "hillwalk nsga2: %s, %ld failed, %d feasible, front %d, hv %.6g, IGD %.4g",
-                           budget, p->failures, p->nfeasible, p->nfront, l->hv, igd);
+    if (l->pr.tty || l->pr.lines) {
+        char budget[64];
+        if (l->total_gens > 0)
+            snprintf(budget, sizeof budget, "gen %d/%d, %ld evals", p->generation, l->total_gens, p->evals);
+        else
+            snprintf(budget, sizeof budget, "gen %d, %ld/%ld evals", p->generation, p->evals, l->total_evals);
+        hw_cli_progress_update(&l->pr, 0, "hillwalk nsga2: %s, %ld failed, %d feasible, front %d, hv %.6g, IGD %.4g",
+                               budget, p->failures, p->nfeasible, p->nfront, l->hv, igd);
+    }
     char err[256];
     int walkers = l->farm ? hw_farm_slots(l->farm) : l->walkers;
     hw_nsga2_progress pub = *p;
@@ -317,19 +383,21 @@ static int write_outputs(const char *dir, const hw_nsga2_bench *b, const hw_nsga
         fprintf(fp, ",x%d", j + 1);
     fputc('\n', fp);
     double *ff = malloc(sizeof *ff * (size_t)(k > 0 ? k : 1) * (size_t)m);
-    for (int i = 0; i < k; i++) {
+    csv_row row;
+    int bad = !row_alloc(&row, m + nv + 2);
+    for (int i = 0; i < k && !bad; i++) {
         for (int j = 0; j < m; j++) {
-            put17(fp, j ? ',' : '\0', p->f[(size_t)idx[i] * m + j]);
+            row17(&row, j ? ',' : '\0', p->f[(size_t)idx[i] * m + j]);
             if (ff)
                 ff[(size_t)i * m + j] = p->f[(size_t)idx[i] * m + j];
         }
         for (int j = 0; j < nv; j++)
-            put17(fp, ',', p->x[(size_t)idx[i] * nv + j]);
-        fputc('\n', fp);
+            row17(&row, ',', p->x[(size_t)idx[i] * nv + j]);
+        row_end(&row, fp);
     }
-    int bad = fclose(fp) != 0;
+    bad |= fclose(fp) != 0;
     snprintf(path, sizeof path, "%s/population.csv", dir);
-    if ((fp = fopen(path, "w")) != NULL) {
+    if (!bad && (fp = fopen(path, "w")) != NULL) {
         for (int j = 0; j < nv; j++)
             fprintf(fp, "x%d,", j + 1);
         for (int j = 0; j < m; j++)
@@ -337,23 +405,28 @@ static int write_outputs(const char *dir, const hw_nsga2_bench *b, const hw_nsga
         fprintf(fp, "cv,rank,crowding,status\n");
         for (int i = 0; i < p->n; i++) {
             for (int j = 0; j < nv; j++) {
-                put17(fp, '\0', p->x[(size_t)i * nv + j]);
-                fputc(',', fp);
+                row17(&row, '\0', p->x[(size_t)i * nv + j]);
+                row.b[row.n++] = ',';
             }
             for (int j = 0; j < m; j++) {
-                put17(fp, '\0', p->f[(size_t)i * m + j]);
-                fputc(',', fp);
+                row17(&row, '\0', p->f[(size_t)i * m + j]);
+                row.b[row.n++] = ',';
             }
-            char why[128];
-            hw_nsga2_eval_describe(p->status[i], why, sizeof why);
-            put17(fp, '\0', p->cv[i]);
-            fprintf(fp, ",%d", p->rank[i]);
-            put17(fp, ',', p->crowd[i]);
-            fprintf(fp, ",%s\n", why);
+            row17(&row, '\0', p->cv[i]);
+            row.b[row.n++] = ',';
+            row_long(&row, p->rank[i]);
+            row17(&row, ',', p->crowd[i]);
+            row.b[row.n++] = ',';
+            char why[128] = "ok";
+            if (p->status[i] != HW_NSGA2_EVAL_OK)
+                hw_nsga2_eval_describe(p->status[i], why, sizeof why);
+            row_str(&row, why);
+            row_end(&row, fp);
         }
         bad |= fclose(fp) != 0;
     } else
         bad = 1;
+    free(row.b);
     double hv = NAN, igd = NAN;
     if (known && k > 0 && m <= 3) /* the library's hypervolume at cfg->hv_ref == ref */
         hv = lg->last_hv;
@@ -648,7 +721,7 @@ int hw_cmd_nsga2(int argc, char **argv)
     cfg.identity.nfields = 2;
     snprintf(path, sizeof path, "%s/log.csv", out);
     cli_log lg = {NULL, m, ref_front, nref, NULL, 1, NULL, {0}, cfg.max_evals, cfg.generations, 0, NAN, NAN,
-                  (int)ind_every, NULL, NULL, 0, NAN, NAN};
+                  (int)ind_every, NULL, NULL, 0, NAN, NAN, {NULL, 0}, 0.0};
     hw_cli_progress_init(&lg.pr, stderr, progress);
     cfg.on_generation = on_gen;
     cfg.on_generation_ctx = &lg;
@@ -689,6 +762,10 @@ int hw_cmd_nsga2(int argc, char **argv)
     }
     if (lg.fp == NULL) {
         fprintf(stderr, "hillwalk nsga2: %s: %s\n", path, strerror(errno));
+        goto done;
+    }
+    if (!row_alloc(&lg.row, m + 7)) { /* 5 counts, the best of each objective, HV, IGD */
+        fprintf(stderr, "hillwalk nsga2: out of memory\n");
         goto done;
     }
     hw_nsga2_serial ser = {hw_nsga2_cli_eval_fn, &ce};
@@ -779,6 +856,7 @@ done:
     if (lg.fp != NULL)
         fclose(lg.fp);
     free(lg.last_front);
+    free(lg.row.b);
     free(ref_front);
     return rc;
 }

@@ -6,10 +6,11 @@
  * m·5^k·2^(k+e), and m·5^k < 2^53·2^63 fits 128 bits: D is its integer part after the shift by
  * k + e and the bits shifted out decide the rounding exactly — up above a half, down below, to the
  * even D at a half (round-to-nearest on the exact value, as printf in the default rounding mode).
- * X starts from log10 and is corrected until the unrounded digits have 17 places (10^X <= |v| <
+ * X starts from the binary exponent b (2^b <= |v| < 2^(b+1)) as floor(b·log10 2), the true
+ * exponent or one below, and is corrected until the unrounded digits have 17 places (10^X <= |v| <
  * 10^(X+1)); a rounding that carries to 10^17 moves X up by one (printf's exponent is that of the
  * rounded value).  Then %g's layout: fixed notation for −4 <= X < 17, else d.ddd…e±XX, trailing
- * zeros and a bare point removed.  Everything else (0, non-finite, |v| < 1e-11 or >= 1e17, and a
+ * zeros and a bare point removed; the digits are written two at a time.  Everything else (0, non-finite, |v| < 1e-11 or >= 1e17, and a
  * compiler without 128-bit integers) goes to snprintf. */
 #include "core/hw.h"
 
@@ -27,6 +28,10 @@ static const uint64_t pow5[28] = {
     762939453125ull, 3814697265625ull, 19073486328125ull, 95367431640625ull, 476837158203125ull,
     2384185791015625ull, 11920928955078125ull, 59604644775390625ull, 298023223876953125ull,
     1490116119384765625ull, 7450580596923828125ull};
+
+static const char DIGIT_PAIRS[201] = "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+                                     "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+                                     "8081828384858687888990919293949596979899";
 
 /* F = floor(m·5^k·2^sh) and D = F rounded to nearest (ties to even) exactly; 0 if F does not fit
  * the method. */
@@ -58,12 +63,15 @@ int hw_fmt_g17(char *buf, double v)
 #if defined(__SIZEOF_INT128__)
     const double a = fabs(v);
     if (isfinite(v) && a >= 1e-11 && a < 1e17) {
-        int ex;
-        const double fr = frexp(a, &ex);
-        const uint64_t m = (uint64_t)ldexp(fr, 53); /* exact: fr has 53 bits */
-        const int e = ex - 53;
-        int X = (int)floor(log10(a));
-        for (int tries = 0; tries < 3; tries++) {
+        /* a = m·2^e from its bits (a normal number here), 2^b <= a < 2^(b+1) */
+        uint64_t bits;
+        memcpy(&bits, &a, sizeof bits);
+        const int b = (int)(bits >> 52) - 1023, e = b - 52;
+        const uint64_t m = (bits & ((1ull << 52) - 1)) | (1ull << 52);
+        /* X from b·log10(2) (78913/2^18, floored): the true exponent or one below; corrected below */
+        const long t = (long)b * 78913L;
+        int X = (int)(t >= 0 ? t >> 18 : -((-t + (1L << 18) - 1) >> 18));
+        for (int tries = 0; tries < 4; tries++) {
             int k = 16 - X;
             if (k < 0 || k > 27)
                 break;
@@ -84,8 +92,13 @@ int hw_fmt_g17(char *buf, double v)
                 X++;
             }
             char d[17];
-            for (int i = 16; i >= 0; i--, D /= 10)
-                d[i] = (char)('0' + D % 10);
+            uint64_t lo8 = D % 100000000u;
+            uint32_t hi9 = (uint32_t)(D / 100000000u), lo = (uint32_t)lo8;
+            for (int i = 15; i >= 9; i -= 2, lo /= 100)
+                memcpy(d + i, DIGIT_PAIRS + 2 * (lo % 100), 2);
+            for (int i = 7; i >= 1; i -= 2, hi9 /= 100)
+                memcpy(d + i, DIGIT_PAIRS + 2 * (hi9 % 100), 2);
+            d[0] = (char)('0' + hi9);
             int nd = 17; /* significant digits left once trailing zeros go */
             while (nd > 1 && d[nd - 1] == '0')
                 nd--;

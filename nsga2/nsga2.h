@@ -212,6 +212,9 @@ typedef struct hw_nsga2_progress {
                               * as hw_nsga2_front_indices gives it (nfront_distinct indices into pop,
                               * distinct points by increasing f[0]); else NULL */
     int nfront_distinct;     /* its length (-1 when front is NULL) */
+    int checkpoint;          /* 1: the checkpoint is written right after this call (what the caller
+                              * logged of this generation must be in its files by then); it is
+                              * also written when the call stops the run */
 } hw_nsga2_progress;
 
 /* ---- checkpoint identity ------------------------------------------------------------------ */

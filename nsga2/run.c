@@ -274,7 +274,7 @@ static int rank_and_crowd(hw_nsga2 *r, hw_nsga2_pop *p, hw_nsga2_pop *dst, int k
     return st;
 }
 
-static void report(hw_nsga2 *r)
+static void report(hw_nsga2 *r, int checkpoint)
 {
     const hw_nsga2_pop *p = &r->pop;
     int m = p->nobj, nfeas = 0, nfront = 0, mb = m;
@@ -318,7 +318,7 @@ static void report(hw_nsga2 *r)
     }
     if (r->cfg.on_generation != NULL) {
         hw_nsga2_progress pr = {r->generation, r->evals, r->failures, nfeas, nfront, best, hv, p,
-                                nd >= 0 ? idx : NULL, nd >= 0 ? nd : -1};
+                                nd >= 0 ? idx : NULL, nd >= 0 ? nd : -1, checkpoint};
         if (r->cfg.on_generation(r->cfg.on_generation_ctx, &pr) != 0)
             r->stop = 1;
     }
@@ -396,8 +396,9 @@ int hw_nsga2_step(hw_nsga2 *r, const hw_nsga2_evaluator *ev, char *err, size_t e
     }
     r->generation++;
     /* report first: a run killed between the two re-does this generation on resume */
-    report(r);
-    if (r->cfg.checkpoint_path != NULL && checkpoint_due(r)) {
+    const int ckpt = r->cfg.checkpoint_path != NULL && checkpoint_due(r);
+    report(r, ckpt);
+    if (ckpt || (r->cfg.checkpoint_path != NULL && r->stop)) { /* a run stopped by the callback too */
         if ((st = hw_nsga2_save_checkpoint(r, r->cfg.checkpoint_path, err, errn)) != 0)
             return st;
         r->ckpt_time = now_s();
