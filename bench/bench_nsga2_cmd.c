@@ -1,15 +1,16 @@
 /* bench_nsga2_cmd — what `hillwalk nsga2` costs beyond the algorithm (figures, not a test).
  *   build/bench/bench_nsga2_cmd [--quick]
  * For ZDT1 (serial, --workers 0) at N = 100, 1 000, 10 000 over G generations, the minimum over
- * three rounds of the CPU time of:
+ * rounds (7 at N = 100, else 3) of the CPU time of:
  *   algorithm   hw_nsga2_create + the generations (selection, variation, evaluation, sorting,
  *               survival), no checkpoint, no callback;
  *   command     hw_cmd_nsga2 in this process with its defaults (log.csv, checkpoint, indicators,
  *               front.csv/svg, hypervolume.svg, indicators.json into a folder under /tmp);
  *   process     the same command as a child `build/hillwalk nsga2 ...` (fork + exec, dynamic loading,
  *               the whole run: user + system CPU of the child);
- * and the ratios (command − algorithm) / algorithm, (process − algorithm) / algorithm.  The issue's
- * target is 10 % at most.  Also: the child with --indicators-every 1 (HV and IGD every generation). */
+ * and the ratios (command − algorithm) / algorithm, (process − algorithm) / algorithm; the last
+ * lines state the process's ratio at each N against the target, 10 % at most.  Also: the child with
+ * --indicators-every 1 (HV and IGD every generation). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -126,11 +127,13 @@ int main(int argc, char **argv)
     char out[64];
     snprintf(out, sizeof out, "/tmp/bench_nsga2_cmd.%ld", (long)getpid());
     static const int Ns[3] = {100, 1000, 10000};
-    printf("bench_nsga2_cmd: ZDT1, serial; CPU s, minimum of 3 rounds (overhead = (x - algorithm) / algorithm)\n");
+    double ratio[3];
+    printf("bench_nsga2_cmd: ZDT1, serial; CPU s, minimum of the rounds (overhead = (x - algorithm) / algorithm)\n");
     for (int i = 0; i < 3; i++) {
         int N = Ns[i], gens = quick ? (N >= 10000 ? 5 : 50) : (N >= 10000 ? 25 : 250);
+        int rounds = N <= 100 ? 7 : 3; /* the short runs vary most between rounds */
         double a = 1e300, c = 1e300, p = 1e300, pi = 1e300;
-        for (int r = 0; r < 3; r++) {
+        for (int r = 0; r < rounds; r++) {
             double v = algorithm(N, gens);
             a = v < a ? v : a;
             v = command(N, gens, out);
@@ -140,11 +143,16 @@ int main(int argc, char **argv)
             v = process(exe, N, gens, out, "1");
             pi = v < pi ? v : pi;
         }
-        printf("  N = %5d, %3d generations: algorithm %.4f s (%.3f ms/gen); command in-process %.4f s "
-               "(+%.1f %%); process %.4f s (+%.1f %%); process with indicators every generation %.4f s "
-               "(+%.1f %%)\n", N, gens, a, 1e3 * a / gens, c, 100.0 * (c - a) / a, p, 100.0 * (p - a) / a, pi,
-               100.0 * (pi - a) / a);
+        printf("  N = %5d, %3d generations, %d rounds: algorithm %.4f s (%.3f ms/gen); command in-process %.4f s "
+               "(%+.1f %%); process %.4f s (%+.1f %%); process with indicators every generation %.4f s "
+               "(%+.1f %%)\n", N, gens, rounds, a, 1e3 * a / gens, c, 100.0 * (c - a) / a, p, 100.0 * (p - a) / a,
+               pi, 100.0 * (pi - a) / a);
+        ratio[i] = 100.0 * (p - a) / a;
     }
+    printf("the command as a process (start to exit, outputs written) beyond the algorithm, target at most "
+           "+10 %%:\n");
+    for (int i = 0; i < 3; i++)
+        printf("  N = %5d: %+.1f %% (%s)\n", Ns[i], ratio[i], ratio[i] <= 10.0 ? "met" : "not met");
     char cmd[128];
     snprintf(cmd, sizeof cmd, "rm -rf %s", out);
     return system(cmd) == 0 ? 0 : 1;
