@@ -33,6 +33,16 @@ static const char DIGIT_PAIRS[201] = "000102030405060708091011121314151617181920
                                      "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
                                      "8081828384858687888990919293949596979899";
 
+/* The 8 decimal digits of v < 10^8 into d[0..7]. */
+static inline void digits8(char *d, uint32_t v)
+{
+    const uint32_t a = v / 10000u, b = v % 10000u;
+    memcpy(d, DIGIT_PAIRS + 2 * (a / 100u), 2);
+    memcpy(d + 2, DIGIT_PAIRS + 2 * (a % 100u), 2);
+    memcpy(d + 4, DIGIT_PAIRS + 2 * (b / 100u), 2);
+    memcpy(d + 6, DIGIT_PAIRS + 2 * (b % 100u), 2);
+}
+
 /* F = floor(m·5^k·2^sh) and D = F rounded to nearest (ties to even) exactly; 0 if F does not fit
  * the method. */
 static int digits17(uint64_t m, int k, int sh, uint64_t *F, uint64_t *D)
@@ -92,13 +102,10 @@ int hw_fmt_g17(char *buf, double v)
                 X++;
             }
             char d[17];
-            uint64_t lo8 = D % 100000000u;
-            uint32_t hi9 = (uint32_t)(D / 100000000u), lo = (uint32_t)lo8;
-            for (int i = 15; i >= 9; i -= 2, lo /= 100)
-                memcpy(d + i, DIGIT_PAIRS + 2 * (lo % 100), 2);
-            for (int i = 7; i >= 1; i -= 2, hi9 /= 100)
-                memcpy(d + i, DIGIT_PAIRS + 2 * (hi9 % 100), 2);
-            d[0] = (char)('0' + hi9);
+            const uint32_t hi9 = (uint32_t)(D / 100000000u);
+            d[0] = (char)('0' + hi9 / 100000000u);
+            digits8(d + 1, hi9 % 100000000u);
+            digits8(d + 9, (uint32_t)(D % 100000000u));
             int nd = 17; /* significant digits left once trailing zeros go */
             while (nd > 1 && d[nd - 1] == '0')
                 nd--;
