@@ -50,15 +50,6 @@ static inline int trailing_zero_bits(uint64_t m)
 /* C99 %a of v, as glibc prints it ("0x1.8p+1", "0x0p+0", "0x0.0000000000001p-1022" for subnormals,
  * "inf", "-nan"), into out (at least HW_NSGA2_HEX_MAX bytes, not terminated); returns the length.
  * Hand-written because a checkpoint holds every double of the population and printf's %a is slow. */
-/* The two hex digits of each byte value. */
-static const char HEX_PAIRS[513] =
-    "000102030405060708090a0b0c0d0e0f101112131415161718191a1b1c1d1e1f202122232425262728292a2b2c2d2e2f"
-    "303132333435363738393a3b3c3d3e3f404142434445464748494a4b4c4d4e4f505152535455565758595a5b5c5d5e5f"
-    "606162636465666768696a6b6c6d6e6f707172737475767778797a7b7c7d7e7f808182838485868788898a8b8c8d8e8f"
-    "909192939495969798999a9b9c9d9e9fa0a1a2a3a4a5a6a7a8a9aaabacadaeafb0b1b2b3b4b5b6b7b8b9babbbcbdbebf"
-    "c0c1c2c3c4c5c6c7c8c9cacbcccdcecfd0d1d2d3d4d5d6d7d8d9dadbdcdddedfe0e1e2e3e4e5e6e7e8e9eaebecedeeef"
-    "f0f1f2f3f4f5f6f7f8f9fafbfcfdfeff";
-
 int hw_nsga2_fmt_hex(char *out, double v)
 {
     static const char hex[] = "0123456789abcdef";
@@ -82,9 +73,10 @@ int hw_nsga2_fmt_hex(char *out, double v)
          * are the trailing zero bits of m, four to a digit) */
         *o++ = '.';
         const int nd = 13 - trailing_zero_bits(m) / 4;
-        o[0] = hex[m >> 48]; /* the top digit, then the six bytes below it two digits at a time */
-        for (int k = 11; k >= 1; k -= 2, m >>= 8)
-            memcpy(o + k, HEX_PAIRS + 2 * (m & 0xff), 2);
+        for (int k = 12; k >= 0; k--) {
+            o[k] = hex[m & 0xf];
+            m >>= 4;
+        }
         o += nd;
     }
     *o++ = 'p';
