@@ -2,6 +2,7 @@
  * 2006 — for more), IGD, and reference-front files. */
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -296,6 +297,61 @@ double hw_nsga2_igd(int n, int m, const double *f, int nref, const double *ref_f
     return nref > 0 ? sum / nref : 0.0;
 }
 
+/* strtod's value and end for the plain decimals of front files ("0.968377", "-1.5e-3") whose digits
+ * fit 19 places as an integer M < 2^53 and whose decimal exponent q is within ±22: M and 10^|q| are
+ * exact doubles and M·10^q one correctly rounded product or quotient (Clinger), as strtod rounds
+ * in the default mode.  Anything else (more digits, larger exponents, hex, inf, a number not
+ * followed by a blank or the line's end) is strtod's own.  errno is left to strtod's path. */
+static double front_number(const char *s, char **end)
+{
+    static const double p10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                   1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+    const char *p = s;
+    while (*p == ' ' || *p == '\t')
+        p++;
+    int neg = *p == '-';
+    if (*p == '-' || *p == '+')
+        p++;
+    uint64_t M = 0;
+    int nd = 0, q = 0, any = 0;
+    for (; *p >= '0' && *p <= '9'; p++, any = 1)
+        if (M != 0 || *p != '0') {
+            if (++nd > 19)
+                return strtod(s, end);
+            M = M * 10 + (uint64_t)(*p - '0');
+        }
+    if (*p == '.')
+        for (p++; *p >= '0' && *p <= '9'; p++, any = 1) {
+            q--;
+            if (M != 0 || *p != '0') {
+                if (++nd > 19)
+                    return strtod(s, end);
+                M = M * 10 + (uint64_t)(*p - '0');
+            }
+        }
+    if (!any)
+        return strtod(s, end);
+    if (*p == 'e' || *p == 'E') {
+        const char *e = p + 1;
+        int eneg = *e == '-', x = 0, ed = 0;
+        if (*e == '-' || *e == '+')
+            e++;
+        for (; *e >= '0' && *e <= '9' && ed < 4; e++, ed++)
+            x = x * 10 + (*e - '0');
+        if (ed == 0 || (*e >= '0' && *e <= '9'))
+            return strtod(s, end);
+        q += eneg ? -x : x;
+        p = e;
+    }
+    if (!(*p == ' ' || *p == '\t' || *p == '\r' || *p == '\n' || *p == '\0') || M > (UINT64_C(1) << 53) ||
+        q < -22 || q > 22)
+        return strtod(s, end);
+    double v = (double)M;
+    v = q < 0 ? v / p10[-q] : v * p10[q];
+    *end = (char *)p;
+    return neg ? -v : v;
+}
+
 int hw_nsga2_front_load(const char *path, int m, double **f, int *n, char *err, size_t errn)
 {
     *f = NULL;
@@ -332,7 +388,7 @@ int hw_nsga2_front_load(const char *path, int m, double **f, int *n, char *err, 
         for (int j = 0; j < m; j++) {
             char *end;
             errno = 0;
-            double v = strtod(s, &end);
+            double v = front_number(s, &end);
             if (end == s || errno != 0 || !isfinite(v)) {
                 status = hw_errorf(err, errn, HW_ERR_PARSE, "%s:%d: expected %d finite numbers per line",
                                    path, lineno, m);

@@ -1,0 +1,94 @@
+/* hw_nsga2_front_load reads every number as strtod does, bit for bit: its quick path for plain
+ * decimals (up to 19 digits, exponents within ±22) and strtod for the rest.  Random decimals of 1
+ * to 25 digits with and without exponents, signs and leading zeros; integers about 2^53, the
+ * limits of the quick path, hex and other spellings; written with blanks, tabs and CRLF. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "nsga2/nsga2.h"
+
+static uint64_t rng(uint64_t *s)
+{
+    *s ^= *s << 13;
+    *s ^= *s >> 7;
+    *s ^= *s << 17;
+    return *s;
+}
+
+/* one random number's text into b */
+static void random_number(uint64_t *s, char *b, size_t n)
+{
+    char digits[32];
+    int nd = 1 + (int)(rng(s) % 25), point = (int)(rng(s) % (unsigned)(nd + 1));
+    for (int i = 0; i < nd; i++)
+        digits[i] = (char)('0' + rng(s) % 10);
+    if (rng(s) % 4 == 0)
+        digits[0] = '0'; /* leading zeros */
+    int len = snprintf(b, n, "%s%.*s%s%.*s", rng(s) % 3 == 0 ? "-" : (rng(s) % 5 == 0 ? "+" : ""), point, digits,
+                       point < nd || rng(s) % 2 ? "." : "", nd - point, digits + point);
+    if (rng(s) % 2)
+        snprintf(b + len, n - (size_t)len, "e%s%d", rng(s) % 2 ? "-" : (rng(s) % 2 ? "+" : ""),
+                 (int)(rng(s) % 40));
+}
+
+static void test_numbers_as_strtod(void **state)
+{
+    (void)state;
+    static const char *fixed[] = {"0", "-0", "0.5", "9007199254740993", "9007199254740992", "1e22", "1e23",
+                                  "1.5e-22", "2.2250738585072014e-308",
+                                  "1.7976931348623157e308", "0x1.8p1", "0.1", "0.968377", "1e-5", ".5", "5.",
+                                  "123456789012345678", "1234567890123456789", "12345678901234567890",
+                                  "0.30000000000000004", "2.675", "1.00000000000000011102230246251565"};
+    const int nfixed = (int)(sizeof fixed / sizeof *fixed), nrand = 40000, total = nfixed + nrand;
+    char path[] = "/tmp/test_nsga2_front.XXXXXX", (*text)[64] = malloc(sizeof *text * (size_t)total);
+    assert_non_null(text);
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *fp = fdopen(fd, "w");
+    assert_non_null(fp);
+    uint64_t s = 0x853c49e6748fea9bull;
+    for (int i = 0; i < total; i++) {
+        if (i < nfixed)
+            snprintf(text[i], sizeof text[i], "%s", fixed[i]);
+        else
+            random_number(&s, text[i], sizeof text[i]);
+        if (i % 2 == 1) /* two numbers a line, separated and ended variously */
+            fprintf(fp, "%s%s%s%s", text[i - 1], i % 6 == 1 ? "\t" : " ", text[i], i % 10 == 3 ? " \r\n" : "\n");
+    }
+    fclose(fp);
+    double *f = NULL;
+    int n = 0;
+    char err[512];
+    int st = hw_nsga2_front_load(path, 2, &f, &n, err, sizeof err);
+    if (st != 0)
+        print_message("%s\n", err);
+    assert_int_equal(st, 0);
+    assert_int_equal(n, total / 2);
+    int bad = 0;
+    for (int i = 0; i < 2 * n; i++) {
+        double want = strtod(text[i], NULL);
+        if (memcmp(&want, &f[i], sizeof want) != 0 && bad++ < 5)
+            print_message("'%s': read %a, strtod %a\n", text[i], f[i], want);
+    }
+    unlink(path);
+    free(f);
+    free(text);
+    assert_int_equal(bad, 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_numbers_as_strtod),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
