@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "nsga2/nsga2.h"
+#include "nsga2/internal.h"
 
 /* Points are sorted as (row pointer, sort column) pairs, so the comparator needs no global state. */
 typedef struct row {
@@ -435,32 +435,44 @@ static int cmp_frow(const void *a, const void *b)
     return (x->i > y->i) - (x->i < y->i);
 }
 
-int hw_nsga2_front_indices(const hw_nsga2_pop *pop, int **idx)
+/* The feasible first front (see hw_nsga2_front_indices); ranked: from pop->rank (1 = first front)
+ * instead of sorting the feasible members again. */
+static int front_of(const hw_nsga2_pop *pop, int ranked, int **idx)
 {
     int n = pop->n, m = pop->nobj, nf = 0;
     *idx = NULL;
     int *feas = malloc(sizeof *feas * (size_t)(n > 0 ? n : 1));
-    double *ff = malloc(sizeof *ff * (size_t)(n > 0 ? n : 1) * (size_t)m);
-    int *rank = malloc(sizeof *rank * (size_t)(n > 0 ? n : 1));
+    double *ff = ranked ? NULL : malloc(sizeof *ff * (size_t)(n > 0 ? n : 1) * (size_t)m);
+    int *rank = ranked ? NULL : malloc(sizeof *rank * (size_t)(n > 0 ? n : 1));
     frow *fr = malloc(sizeof *fr * (size_t)(n > 0 ? n : 1));
     int status = HW_ERR_NOMEM;
-    if (feas == NULL || ff == NULL || rank == NULL || fr == NULL)
-        goto done;
-    for (int i = 0; i < n; i++)
-        if (pop->cv[i] <= 0.0) {
-            memcpy(ff + (size_t)nf * m, pop->f + (size_t)i * m, sizeof *ff * (size_t)m);
-            feas[nf++] = i;
-        }
-    if (hw_nsga2_sort(nf, m, ff, NULL, rank) < 0)
+    if (feas == NULL || (!ranked && (ff == NULL || rank == NULL)) || fr == NULL)
         goto done;
     int k = 0;
-    for (int j = 0; j < nf; j++)
-        if (rank[j] == 1) {
-            fr[k].f = pop->f + (size_t)feas[j] * m;
-            fr[k].m = m;
-            fr[k].i = feas[j];
-            k++;
-        }
+    if (ranked) {
+        for (int i = 0; i < n; i++)
+            if (pop->cv[i] <= 0.0 && pop->rank[i] == 1) {
+                fr[k].f = pop->f + (size_t)i * m;
+                fr[k].m = m;
+                fr[k].i = i;
+                k++;
+            }
+    } else {
+        for (int i = 0; i < n; i++)
+            if (pop->cv[i] <= 0.0) {
+                memcpy(ff + (size_t)nf * m, pop->f + (size_t)i * m, sizeof *ff * (size_t)m);
+                feas[nf++] = i;
+            }
+        if (hw_nsga2_sort(nf, m, ff, NULL, rank) < 0)
+            goto done;
+        for (int j = 0; j < nf; j++)
+            if (rank[j] == 1) {
+                fr[k].f = pop->f + (size_t)feas[j] * m;
+                fr[k].m = m;
+                fr[k].i = feas[j];
+                k++;
+            }
+    }
     qsort(fr, (size_t)k, sizeof *fr, cmp_frow);
     int u = 0;
     for (int j = 0; j < k; j++)
@@ -477,6 +489,23 @@ done:
     free(rank);
     free(fr);
     return status;
+}
+
+int hw_nsga2_front_indices(const hw_nsga2_pop *pop, int **idx)
+{
+    return front_of(pop, 0, idx);
+}
+
+/* A run's population was ranked by constrained domination over the parents and offspring it was
+ * chosen from (feasible = cv <= 0, ahead of every infeasible one), and its feasible members' objectives
+ * are finite (a non-finite value fails the evaluation, which makes it infeasible).  Its feasible
+ * first front is then its feasible members of rank 1: when the feasible first front of the larger
+ * set has at least N members the survivors are all in it and none dominates another; when it has
+ * fewer it survives whole and every other feasible survivor is dominated by one of its members
+ * (domination is transitive), so it is again the survivors' own. */
+int hw_nsga2_front_indices_ranked(const hw_nsga2_pop *pop, int **idx)
+{
+    return front_of(pop, 1, idx);
 }
 
 int hw_nsga2_best(const hw_nsga2_pop *pop, int obj)

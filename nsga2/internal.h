@@ -33,6 +33,10 @@ struct hw_nsga2 {
 #define HW_NSGA2_HEX_MAX 24
 int hw_nsga2_fmt_hex(char *out, double v);
 
+/* hw_nsga2_front_indices of a run's own population, from the ranks its survival gave it (the same
+ * indices without sorting again; indicators.c). */
+int hw_nsga2_front_indices_ranked(const hw_nsga2_pop *pop, int **idx);
+
 /* Build the run's identity from cfg.identity and its own settings (checkpoint.c); free it. */
 int hw_nsga2_identity_build(hw_nsga2 *r, char *err, size_t errn);
 void hw_nsga2_identity_free(hw_nsga2 *r);

@@ -293,7 +293,7 @@ static void report(hw_nsga2 *r, int checkpoint)
     const int every = r->cfg.hv_every > 1 ? r->cfg.hv_every : 1;
     int *idx = NULL, nd = -1; /* the front hv is computed on, handed to on_generation too */
     if (r->cfg.hv_ref != NULL && (r->generation % every == 0 || hw_nsga2_done(r))) {
-        nd = hw_nsga2_front_indices(p, &idx);
+        nd = hw_nsga2_front_indices_ranked(p, &idx);
         double *ff = nd > 0 ? malloc(sizeof *ff * (size_t)nd * (size_t)m) : NULL;
         if (nd == 0)
             hv = 0.0;

@@ -1,4 +1,5 @@
-/* hw_nsga2_front_load reads every number as strtod does, bit for bit: its quick path for plain
+/* The feasible first front a run computes from its ranks equals hw_nsga2_front_indices's, and
+ * hw_nsga2_front_load reads every number as strtod does, bit for bit: its quick path for plain
  * decimals (up to 19 digits, exponents within ±22) and strtod for the rest.  Random decimals of 1
  * to 25 digits with and without exponents, signs and leading zeros; integers about 2^53, the
  * limits of the quick path, hex and other spellings; written with blanks, tabs and CRLF. */
@@ -85,10 +86,67 @@ static void test_numbers_as_strtod(void **state)
     assert_int_equal(bad, 0);
 }
 
+typedef struct front_check {
+    int gens, fronts;
+} front_check;
+
+/* The front the run hands on_generation (from its survival's ranks) against
+ * hw_nsga2_front_indices (a new sort of the feasible members). */
+static int check_front(void *ctx, const hw_nsga2_progress *p)
+{
+    front_check *c = ctx;
+    int *idx = NULL, k = hw_nsga2_front_indices(p->pop, &idx);
+    assert_non_null(p->front);
+    assert_int_equal(p->nfront_distinct, k);
+    if (k > 0)
+        assert_memory_equal(p->front, idx, sizeof *idx * (size_t)k);
+    free(idx);
+    c->gens++;
+    c->fronts += k;
+    return 0;
+}
+
+/* Every generation of unconstrained and constrained problems, two and three objectives, small
+ * populations with many ties and larger ones, the front from the ranks is the sorted one. */
+static void test_front_from_ranks(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *name;
+        int nobj, pop, gens;
+    } cases[] = {{"ZDT1", 0, 100, 40}, {"ZDT3", 0, 40, 60}, {"ZDT4", 0, 24, 40}, {"TNK", 0, 60, 40},
+                 {"OSY", 0, 100, 40},  {"CONSTR", 0, 20, 50}, {"DTLZ2", 3, 60, 30}, {"DTLZ7", 0, 400, 10}};
+    for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) {
+        hw_nsga2_bench b;
+        char err[256];
+        assert_int_equal(hw_nsga2_bench_init(&b, cases[i].name, cases[i].nobj, 0, err, sizeof err), 0);
+        double ref[3] = {1e9, 1e9, 1e9};
+        hw_nsga2_config cfg = hw_nsga2_default_config();
+        cfg.pop_size = cases[i].pop;
+        cfg.generations = cases[i].gens;
+        cfg.max_evals = 0;
+        cfg.seed = 3 + i;
+        cfg.hv_ref = ref;
+        cfg.hv_every = 1;
+        front_check c = {0, 0};
+        cfg.on_generation = check_front;
+        cfg.on_generation_ctx = &c;
+        hw_nsga2_serial ser = {hw_nsga2_bench_eval, &b};
+        hw_nsga2_evaluator ev = hw_nsga2_serial_evaluator(&ser);
+        hw_nsga2_pop pop;
+        memset(&pop, 0, sizeof pop);
+        assert_int_equal(hw_nsga2_run(&cfg, &b.prob, &ev, &pop, err, sizeof err), 0);
+        hw_nsga2_pop_deinit(&pop);
+        assert_int_equal(c.gens, cases[i].gens + 1);
+        assert_true(c.fronts > 0);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_numbers_as_strtod),
+        cmocka_unit_test(test_front_from_ranks),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
