@@ -123,31 +123,66 @@ static char *put_doubles(char *o, const double *v, int n)
  * file (so the renamed file is complete on disk even after a power loss) and an atomic rename().  The
  * directory is not fsync'ed: if a power loss undoes the rename, the previous checkpoint (itself
  * complete and fsync'ed) is found, and a resume from it reaches the same result. */
+/* The checkpoint's text goes to the file a buffer at a time (a whole one in memory would be about
+ * 9 MB at N = 10 000: that many fresh pages to fault in). */
+typedef struct ck_out {
+    int fd, bad, err; /* err: errno of the failed write */
+    char *buf;
+    size_t n, cap, room; /* room: what one step may add before the buffer is written */
+} ck_out;
+
+static void ck_flush(ck_out *w)
+{
+    if (w->n > 0 && !w->bad && hw_write_full(w->fd, w->buf, w->n) != 0)
+        w->bad = 1, w->err = errno;
+    w->n = 0;
+}
+
+/* Room for the next step (at most w->room characters). */
+static char *ck_reserve(ck_out *w)
+{
+    if (w->n + w->room > w->cap)
+        ck_flush(w);
+    return w->buf + w->n;
+}
+
 int hw_nsga2_save_checkpoint(const hw_nsga2 *r, const char *path, char *err, size_t errn)
 {
     char tmp[4096];
     if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp)
         return hw_errorf(err, errn, HW_ERR_INVALID, "%s: path too long", path);
     const hw_nsga2_pop *p = &r->pop;
-    size_t cap = 256 + (size_t)HW_NSGA2_NKIND * 24;
+    size_t head = 256 + (size_t)HW_NSGA2_NKIND * 24;
     for (int i = 0; i < r->nid; i++)
-        cap += strlen(r->id_key[i]) + strlen(r->id_val[i]) + 5;
-    cap += (size_t)p->n * (((size_t)p->nvar + (size_t)p->nobj + (size_t)p->ncon + 2) * (HW_NSGA2_HEX_MAX + 1) + 32);
-    char *buf = malloc(cap), *o = buf;
-    if (buf == NULL)
+        head += strlen(r->id_key[i]) + strlen(r->id_val[i]) + 5;
+    const size_t row = ((size_t)p->nvar + (size_t)p->nobj + (size_t)p->ncon + 2) * (HW_NSGA2_HEX_MAX + 1) + 32;
+    ck_out w = {-1, 0, 0, NULL, 0, 0, row > head ? row : head};
+    w.cap = w.room * 2 > 65536 ? w.room * 2 : 65536;
+    if ((w.buf = malloc(w.cap)) == NULL)
         return hw_errorf(err, errn, HW_ERR_NOMEM, "%s: out of memory for the checkpoint", path);
-    o += snprintf(o, cap, "%s\n", MAGIC);
+    w.fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (w.fd < 0) {
+        int e = errno;
+        free(w.buf);
+        return hw_errorf(err, errn, HW_ERR_IO, "%s: cannot write: %s", tmp, strerror(e));
+    }
+    char *o = ck_reserve(&w), *const h0 = o;
+    size_t hc = w.room;
+    o += snprintf(o, hc, "%s\n", MAGIC);
     for (int i = 0; i < r->nid; i++)
-        o += snprintf(o, cap - (size_t)(o - buf), "id %s %s\n", r->id_key[i], r->id_val[i]);
-    o += snprintf(o, cap - (size_t)(o - buf), "generation %d\nevals %ld\nfailures %ld", r->generation, r->evals,
+        o += snprintf(o, hc - (size_t)(o - h0), "id %s %s\n", r->id_key[i], r->id_val[i]);
+    o += snprintf(o, hc - (size_t)(o - h0), "generation %d\nevals %ld\nfailures %ld", r->generation, r->evals,
                   r->failures);
     for (int k = 0; k < HW_NSGA2_NKIND; k++)
-        o += snprintf(o, cap - (size_t)(o - buf), " %ld", r->fail_kind[k]);
-    o += snprintf(o, cap - (size_t)(o - buf), "\nrng");
+        o += snprintf(o, hc - (size_t)(o - h0), " %ld", r->fail_kind[k]);
+    o += snprintf(o, hc - (size_t)(o - h0), "\nrng");
     for (int k = 0; k < 4; k++)
-        o += snprintf(o, cap - (size_t)(o - buf), " %016" PRIx64, r->rng.s[k]);
+        o += snprintf(o, hc - (size_t)(o - h0), " %016" PRIx64, r->rng.s[k]);
     *o++ = '\n';
+    HW_ASSERT((size_t)(o - h0) <= hc);
+    w.n += (size_t)(o - h0);
     for (int i = 0; i < p->n; i++) {
+        char *const r0 = o = ck_reserve(&w);
         memcpy(o, "ind", 3);
         o = put_doubles(o + 3, p->x + (size_t)i * p->nvar, p->nvar);
         o = put_doubles(o, p->f + (size_t)i * p->nobj, p->nobj);
@@ -160,21 +195,19 @@ int hw_nsga2_save_checkpoint(const hw_nsga2 *r, const char *path, char *err, siz
         o += fmt_long(o, p->rank[i]);
         o = put_doubles(o, &p->crowd[i], 1);
         *o++ = '\n';
+        HW_ASSERT((size_t)(o - r0) <= row);
+        w.n += (size_t)(o - r0);
     }
+    o = ck_reserve(&w);
     memcpy(o, "end\n", 4);
-    o += 4;
-    HW_ASSERT((size_t)(o - buf) <= cap);
-    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-    if (fd < 0) {
-        int e = errno;
-        free(buf);
-        return hw_errorf(err, errn, HW_ERR_IO, "%s: cannot write: %s", tmp, strerror(e));
-    }
-    int bad = hw_write_full(fd, buf, (size_t)(o - buf)) != 0;
-    bad |= fsync(fd) != 0;
-    int e = errno;
-    bad |= close(fd) != 0;
-    free(buf);
+    w.n += 4;
+    ck_flush(&w);
+    int bad = w.bad, e = w.err;
+    if (!bad && fsync(w.fd) != 0)
+        bad = 1, e = errno;
+    if (close(w.fd) != 0 && !bad)
+        bad = 1, e = errno;
+    free(w.buf);
     if (bad || rename(tmp, path) != 0) {
         e = bad ? e : errno;
         remove(tmp);
