@@ -55,4 +55,24 @@ int hw_gait_summarise(const hw_walker *w, const char *ref_csv, hw_gait_summary *
 int hw_gait_summarise_ref(const hw_walker *w, const hw_refdata *ref, hw_gait_summary *g,
                           char *err, size_t n);
 
+/* The heel-strike times t0[i] → t1[i] of the strides the summary analysed (right leg; at most max;
+ * the last block of well-formed strides, newest first): the count, or HW_ERR_NOMEM. */
+int hw_gait_strides(const hw_walker *w, const hw_gait_summary *g, double *t0, double *t1, int max);
+
+/* The soft joint limits' work (gait/limit_work.c): the record's limit power (model/walker.h
+ * hw_walker_limit_power, the torque the dynamics applies at each output time) integrated by the
+ * trapezoid rule, split exactly into its positive and negative parts, over the strides g analysed
+ * (per stride), or over the whole run when g is NULL or has none (strides = 0: totals). */
+typedef struct hw_limit_work {
+    int strides;               /* strides integrated over (0: the whole run, totals) */
+    double t0, t1;             /* the interval, s */
+    int have[2][3];            /* leg 0/1, joint hip/knee/ankle has a soft limit */
+    double pos[2][3], neg[2][3]; /* the limits' positive and negative work at the joint, J per stride */
+    double net[2][3];          /* the joint's net work (every generalised force at it), J per stride */
+    double absorbed;           /* −Σ neg over both legs and every joint, J per stride */
+    double absorbed_max;       /* the largest −neg of one joint of one leg, J per stride */
+} hw_limit_work;
+/* 0 or HW_ERR_NOMEM. */
+int hw_gait_limit_work(const hw_walker *w, const hw_gait_summary *g, hw_limit_work *lw);
+
 #endif

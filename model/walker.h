@@ -202,19 +202,22 @@ typedef struct hw_walker_sample {
 /* The per-unit trace of a run (hw_walker.trace_units = 1 between hw_walker_init and hw_walker_run;
  * model/walker_trace.c): one row of HW_WALKER_TRACE_W doubles per unit per output time, next to
  * w->rec (row block i belongs to w->rec[i]).  Units in this order: the muscles (index i), the
- * clutches (m->secs.sec), the ligaments (m->secs.spring of kind ligament), the Achilles junctions.
+ * clutches (m->secs.sec), the ligaments (m->secs.spring of kind ligament), the Achilles junctions,
+ * the soft joint limits (m->secs.spring of kind limit).
  * Values of a unit row:
  *   [0] elastic energy stored, J (muscle: its series element F_SE²/(2 k_se) or the quadratic law's
  *       ∫F dl; clutch ½k s₊²; ligament ½k Δ²; junction: the Achilles spring ½F_A²/k_A alone);
  *   [1..3] power the unit delivers to the skeleton at the coordinates q_unit[u][0..2] (W: the
  *       unit's generalised force there times q̇; -1 coordinate: 0);
  *   muscle [4] l_CE m, [5] v_CE m/s (+ lengthening), [6] F_CE N (a·Fmax·f_l·f_v), [7] F_SE N;
- *   clutch [4] stretch (m or rad), [5] force (N or N·m); junction [4] F_A N. */
+ *   clutch [4] stretch (m or rad), [5] force (N or N·m); junction [4] F_A N; soft limit [0] its
+ *   elastic part ½kΔ² (the limit is viscoelastic: not a spring of the thesis's model), [4]
+ *   penetration Δ rad, [5] torque N·m (conjugate to the clinical angle). */
 #define HW_WALKER_TRACE_W 8
 typedef struct hw_walker_trace {
     int nu;                       /* units */
     int kind[HW_MAX_MUSCLES + HW_MAX_SECS + HW_MAX_SPRINGS + HW_MAX_JUNCTIONS]; /* 0 muscle, 1
-                                     clutch, 2 ligament, 3 junction */
+                                     clutch, 2 ligament, 3 junction, 4 soft limit */
     int index[HW_MAX_MUSCLES + HW_MAX_SECS + HW_MAX_SPRINGS + HW_MAX_JUNCTIONS]; /* in its set */
     int q[HW_MAX_MUSCLES + HW_MAX_SECS + HW_MAX_SPRINGS + HW_MAX_JUNCTIONS][3];
     int n, cap;                   /* rows recorded (== nrec while recording), allocated */
@@ -229,6 +232,14 @@ static inline const double *hw_walker_trace_row(const hw_walker_trace *t, int i,
 }
 
 struct hw_walker;
+/* The soft joint limits (m->secs.spring of kind limit) at recorded sample s of run w: plim[leg][j]
+ * gets the power the limits of leg (0, 1) deliver at its joint j (0 hip, 1 knee, 2 ankle), W, by
+ * the law and at the angles the right-hand side applies them (hw_spring_eval at the sample's q,
+ * q̇); pnet (unless NULL) the joint's net power, every generalised force at it (muscles, junctions,
+ * limits, ligaments, clutches, ideal torques: the record's moment) times its rate.  0 where the leg
+ * or joint does not exist.  Nothing is integrated: gait/ hw_gait_limit_work integrates the record. */
+void hw_walker_limit_power(const struct hw_walker *w, const hw_walker_sample *s, double plim[2][3],
+                           double pnet[2][3]);
 /* An observer of a run (e.g. a live publisher): called at every output time, after the sample s has
  * been recorded, with the state vector y at that time (layout off_q, off_qd, off_a, off_l, off_e of
  * the walker).  It sees the walker read-only, must not block, and cannot stop or change the run;

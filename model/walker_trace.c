@@ -2,7 +2,9 @@
  * each muscle's, clutch's, ligament's and Achilles spring's stored energy, the power it delivers at
  * each joint it spans, and its lengths and forces, evaluated as the record evaluates the joint
  * moments (the same geometry, junction solution and laws), so the unit powers at a joint add up to
- * the power of the recorded moments there.  Only the Chapter 3 outputs ask for it. */
+ * the power of the recorded moments there.  Only the Chapter 3 outputs ask for it.  The soft joint
+ * limits' power at a recorded sample (hw_walker_limit_power) is computed here too, from the sample
+ * alone, so that any run's record gives it. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -41,6 +43,51 @@ static void trace_layout(hw_walker *w)
         t->kind[u] = 3, t->index[u] = j;
         t->q[u][0] = t->q[u][1] = t->q[u][2] = -1;
     }
+    for (int i = 0; i < m->secs.ns; i++)
+        if (m->secs.spring[i].kind == HW_SPRING_LIMIT) {
+            const int u = t->nu++;
+            t->kind[u] = 4, t->index[u] = i;
+            t->q[u][0] = m->secs.spring[i].body + 2, t->q[u][1] = t->q[u][2] = -1;
+        }
+}
+
+/* Soft limit d at the joint state (q, q̇) of a sample: the law and the angles the right-hand side
+ * uses (hw_walker_passive_torques). */
+static int limit_eval(const hw_skeleton *sk, const hw_spring_def *d, const double *q,
+                      const double *qd, hw_spring_out *o)
+{
+    const int b = d->body;
+    const double th = sk->body[b].joint_sign * q[b + 2] + sk->body[b].joint_offset;
+    return hw_spring_eval(d, th, sk->body[b].joint_sign * qd[b + 2], o);
+}
+
+void hw_walker_limit_power(const hw_walker *w, const hw_walker_sample *s, double plim[2][3],
+                           double pnet[2][3])
+{
+    const hw_walker_model *m = w->m;
+    const walker_ws *ws = w->ws;
+    for (int l = 0; l < 2; l++)
+        for (int j = 0; j < 3; j++) {
+            plim[l][j] = 0.0;
+            if (pnet)
+                pnet[l][j] = 0.0;
+        }
+    for (int l = 0; l < m->ctrl.nlegs && l < 2; l++)
+        for (int j = 0; j < 3; j++) {
+            const int qi = ws->rec_q[l][j];
+            if (qi < 3)
+                continue;
+            const int b = qi - 2;
+            if (pnet) /* the record's moment is −joint_sign·Q, the clinical rate joint_sign·q̇ */
+                pnet[l][j] = -s->moment[l][j] * m->skel.body[b].joint_sign * s->qd[qi];
+            for (int i = 0; i < m->secs.ns; i++) {
+                const hw_spring_def *d = &m->secs.spring[i];
+                hw_spring_out o;
+                if (d->kind == HW_SPRING_LIMIT && d->body == b &&
+                    limit_eval(&m->skel, d, s->q, s->qd, &o) == 0)
+                    plim[l][j] += o.power;
+            }
+        }
 }
 
 /* Elastic energy of a muscle's series element carrying F (J). */
@@ -144,5 +191,14 @@ void hw_walker_trace_record(hw_walker *w, const double *y)
         const double k = ws->jdef[j].k_achilles;
         v[0] = k > 0 ? 0.5 * jo[j].F_achilles * jo[j].F_achilles / k : 0.0;
         v[4] = jo[j].F_achilles;
+    }
+    for (int i = 0; i < m->secs.ns; i++) {
+        const hw_spring_def *sd = &m->secs.spring[i];
+        if (sd->kind != HW_SPRING_LIMIT)
+            continue;
+        double *v = r + (size_t)u++ * HW_WALKER_TRACE_W;
+        hw_spring_out so;
+        if (limit_eval(&m->skel, sd, ws->kin.q, qd, &so) == 0)
+            v[0] = so.energy, v[1] = so.power, v[4] = so.delta, v[5] = so.tau;
     }
 }

@@ -86,50 +86,7 @@ static void thesis_load(const char *dir, thesis *t)
 
 int hw_ch3_strides(const hw_walker *w, const hw_gait_summary *g, double *t0, double *t1, int max)
 {
-    const hw_walker_model *m = w->m;
-    if (g->strides_used < 1 || m->ctrl.nmachines < 1)
-        return 0;
-    int leg = m->ctrl.nlegs > 1 ? 1 : 0;
-    int stance = hw_ctrl_state_index(&m->ctrl, 0, "stance"), ds = hw_ctrl_state_index(&m->ctrl, 0, "ds"),
-        swing = hw_ctrl_state_index(&m->ctrl, 0, "swing");
-    int cap = 64, nhs = 0;
-    double *hs = malloc(sizeof *hs * (size_t)cap);
-    if (!hs)
-        return HW_ERR_NOMEM;
-    for (int i = 0; i < w->cd.nlog; i++) {
-        const hw_ctrl_record *r = &w->cd.log[i];
-        if (r->machine != 0 || r->to != stance || r->from != swing || r->leg != leg)
-            continue;
-        if (nhs == cap) {
-            double *p = realloc(hs, sizeof *hs * (size_t)(cap *= 2));
-            if (!p) {
-                free(hs);
-                return HW_ERR_NOMEM;
-            }
-            hs = p;
-        }
-        hs[nhs++] = r->t;
-    }
-    /* the last block of well-formed strides (stance→ds→swing→stance), as gait/gait.c */
-    int e = nhs - 2;
-    if (w->outcome != HW_WALKER_COMPLETED)
-        e--;
-    int used = 0;
-    for (; e >= 0 && used < g->strides_used && used < max; e--) {
-        int seq[8], ns = 0;
-        for (int i = 0; i < w->cd.nlog; i++) {
-            const hw_ctrl_record *r = &w->cd.log[i];
-            if (r->machine == 0 && r->leg == leg && r->t > hs[e] && r->t <= hs[e + 1] && ns < 8)
-                seq[ns++] = r->to;
-        }
-        if (!(ns == 3 && seq[0] == ds && seq[1] == swing && seq[2] == stance))
-            break;
-        t0[used] = hs[e];
-        t1[used] = hs[e + 1];
-        used++;
-    }
-    free(hs);
-    return used;
+    return hw_gait_strides(w, g, t0, t1, max);
 }
 
 int hw_ch3_stride_sd(const hw_walker *w, const hw_gait_summary *g, double sd[3])

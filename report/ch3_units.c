@@ -3,7 +3,7 @@
  * strides of the right leg (heel strike to heel strike, 101 points, the record interpolated
  * linearly in time), as Figs 3-7..3-10.
  *   ch3_cycles.csv        the curves plotted: whole-body energies, each right-leg unit's power at
- *                         each joint, the AP reflex components, the AP CE length, the HAT lean
+ *                         each joint (the soft joint limits' too, by their names: knee_r_min_...), the AP reflex components, the AP CE length, the HAT lean
  *   table3_6.csv/.md      per stride of the right leg, mean over the analysed strides, ÷ M g L_leg:
  *                         ET_k-h = Σ over the knee–hip clutches ½(W_hip − W_knee) (Eq. 2.7, + knee
  *                         to hip), ET_a-k = ½(W_ankle side − W_knee) of the ankle–knee clutch (its
@@ -115,7 +115,8 @@ static const char *unit_name(const hw_walker_model *m, const hw_walker_trace *t,
     switch (t->kind[u]) {
     case 0: return m->mus.m[t->index[u]].name;
     case 1: return m->secs.sec[t->index[u]].name;
-    case 2: return m->secs.spring[t->index[u]].name;
+    case 2:
+    case 4: return m->secs.spring[t->index[u]].name;
     default: return m->secs.junction[t->index[u]].name;
     }
 }
@@ -382,7 +383,8 @@ int hw_ch3_units(const char *dir, const hw_ch3_input *in, FILE *cmp, double t36[
         y[i] = w->rec[i].energy_mech;
         el[i] = 0;
         for (int u = 0; u < t->nu; u++)
-            el[i] += hw_walker_trace_row(t, i, u)[0];
+            if (t->kind[u] != 4) /* the soft limits are viscoelastic stops, not springs */
+                el[i] += hw_walker_trace_row(t, i, u)[0];
         tmp[i] = y[i] + el[i];
     }
     const double *ser[3] = {y, el, tmp};
@@ -395,8 +397,11 @@ int hw_ch3_units(const char *dir, const hw_ch3_input *in, FILE *cmp, double t36[
     for (int u = 0; u < t->nu && st >= 0; u++) {
         char base[HW_NAME_MAX], nm[128];
         const char *name = unit_name(m, t, u);
-        if (!right_leg(m, name, base, sizeof base))
+        const int lim = t->kind[u] == 4; /* a soft limit: named by its joint, not by a leg suffix */
+        if (lim ? joint_of(m, t->q[u][0]) < 0 : !right_leg(m, name, base, sizeof base))
             continue;
+        if (lim)
+            snprintf(base, sizeof base, "%s", name);
         double Wj[3] = {0, 0, 0};
         for (int k = 0; k < 3; k++) {
             const int j = joint_of(m, t->q[u][k]);
@@ -410,7 +415,7 @@ int hw_ch3_units(const char *dir, const hw_ch3_input *in, FILE *cmp, double t36[
             st = add_series(&S, &ns, &cap, nm, &c, tmp);
         }
         column(w, u, 0, tmp);
-        for (int s = 0; s < c.ns; s++)
+        for (int s = 0; s < c.ns && !lim; s++)
             ela += decreases(w, tmp, c.t0[s], c.t1[s]) / c.ns;
         if (t->kind[u] == 0) { /* CE work */
             for (int i = 0; i < nr; i++) {

@@ -44,6 +44,12 @@ int hw_walker_write_summary_json(FILE *f, const char *model_path, const char *pa
     hw_json_sig(&j, "cot_mechanical", g->cot_mech, 10);
     hw_json_sig(&j, "energy_metabolic_J", g->e_metab, 10);
     hw_json_sig(&j, "work_positive_ce_J", g->w_pos, 10);
+    hw_limit_work lw;
+    if (hw_gait_limit_work(w, g, &lw) == 0) {
+        /* J per stride over the analysed strides (the whole run's J without one) */
+        hw_json_sig(&j, "soft_limits_absorbed_J", lw.absorbed, 10);
+        hw_json_sig(&j, "soft_limit_absorbed_max_J", lw.absorbed_max, 10);
+    }
     hw_json_object(&j, "integrator", 0);
     hw_json_str(&j, "solver", w->m->cfg.solver == HW_SOLVER_DENSE ? "dense" : "klu");
     hw_json_sig(&j, "rtol", w->m->cfg.rtol, 6);
@@ -90,6 +96,10 @@ void hw_walker_print_summary(FILE *f, const hw_walker *w, const hw_gait_summary 
     fprintf(f, "vertical GRF impact %.3f, peaks %.3f / valley %.3f / %.3f BW; COT metabolic %.3f, "
                "mechanical %.3f\n",
             g->grf_impact, g->grf_peak1, g->grf_valley, g->grf_peak2, g->cot_metab, g->cot_mech);
+    hw_limit_work lw;
+    if (hw_gait_limit_work(w, g, &lw) == 0)
+        fprintf(f, "soft joint limits absorb %.2f J %s (knee l/r %.2f / %.2f J)\n", lw.absorbed,
+                lw.strides > 0 ? "per stride" : "over the run", -lw.neg[0][1], -lw.neg[1][1]);
     fprintf(f, "integrator: %ld steps, %ld RHS (+%ld for Jacobians), %ld Jacobians, %ld events; "
                "wall %.3f s (%.1fx real time)\n",
             w->stats.steps, w->stats.rhs_evals, w->stats.rhs_evals_jac, w->stats.jac_evals,
@@ -184,5 +194,9 @@ int hw_walker_write_outputs(const char *dir, const char *model_path, const char 
                 M->state[r->from], M->state[r->to], hw_gait_event_name(r->event));
     }
     fclose(f);
-    return 0;
+    hw_limit_work lw;
+    int st = hw_gait_limit_work(w, g, &lw);
+    if (st)
+        return hw_errorf(err, n, st, "soft limit work: out of memory");
+    return hw_limit_work_write(dir, w, &lw, err, n);
 }
