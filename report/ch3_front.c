@@ -76,7 +76,8 @@ static double t37_cell(const char *path, const char *key)
 
 static const char *const T37[] = {"ankle_plantar_flexor", "knee_extensor", "hip_extensor", "hip_flexor",
                                   "knee_hip_posterior", "knee_flexor", "knee_hip_anterior",
-                                  "ankle_knee_posterior", "ankle_dorsiflexor"};
+                                  "ankle_knee_posterior", "ankle_dorsiflexor", "ankle_soft_limit",
+                                  "knee_soft_limit", "hip_soft_limit"};
 
 /* individuals.md appended to the optimum's comparison.md (out/optimal/, written by its run just
  * before), one heading level down, so that every Chapter 3 table is there beside the thesis's. */

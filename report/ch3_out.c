@@ -14,6 +14,7 @@
 
 #include "report/ch3_internal.h"
 #include "report/clamped_out.h"
+#include "report/walker_out.h"
 
 /* The thesis's numbers: participant 1, mean and SD of Tables 3.3–3.5 (table3_forward_model.csv
  * columns 1..8), Table 3.7 individual 1, Table 3.2 and the human values from table3_misc.csv. */
@@ -235,7 +236,9 @@ static int table3_7(const char *dir, const hw_ch3_input *in, FILE *cmp, char *er
     }
     const char *title = "Table 3.7: per-unit contribution to the cost of transport, left leg";
     const char *what = "Hill muscles: metabolic energy / (M g D); clutches: positive work (stored energy "
-                       "given back) / (M g D); over the whole run (D = the distance walked).";
+                       "given back) / (M g D); soft joint limits: the work they absorb / (M g D) (the "
+                       "thesis prints no limits; not part of the COT); over the whole run (D = the "
+                       "distance walked).";
     fprintf(f, "# %s\n# %s\nunit,element,kind,energy_J,cot_contribution,thesis_ind1\n", title, what);
     FILE *outs[2] = {md, cmp};
     for (int o = 0; o < 2; o++)
@@ -279,6 +282,34 @@ static int table3_7(const char *dir, const hw_ch3_input *in, FILE *cmp, char *er
                     fprintf(outs[o], " |\n");
                 }
         }
+    }
+    /* the left leg's soft limits: the work they absorb over the whole run (gait/ hw_gait_limit_work,
+       the limit torque at the output times; not a metabolic cost, but energy the units replace) */
+    hw_limit_work lw;
+    if (hw_gait_limit_work(w, NULL, &lw) != 0) {
+        fclose(f);
+        fclose(md);
+        return hw_errorf(err, n, HW_ERR_NOMEM, "Table 3.7: out of memory");
+    }
+    static const char *const jk[3] = {"hip", "knee", "ankle"};
+    for (int j = 2; j >= 0 && m->ctrl.nlegs > 0; j--) {
+        if (!lw.have[0][j])
+            continue;
+        char key[32];
+        snprintf(key, sizeof key, "%s_soft_limit", jk[j]);
+        const double e = 0.0 - lw.neg[0][j], c = mgd > 0 ? e / mgd : (double)NAN;
+        fprintf(f, "%s,%s_%s,soft_limit_absorbed_work", key, jk[j], m->ctrl.leg[0].name);
+        csv_num(f, e);
+        csv_num(f, c);
+        csv_num(f, NAN);
+        fputc('\n', f);
+        for (int o = 0; o < 2; o++)
+            if (outs[o]) {
+                fprintf(outs[o], "| %s | %s_%s | soft limit, absorbed work | %.4g | ", key, jk[j],
+                        m->ctrl.leg[0].name, e);
+                md_num(outs[o], c, "%.4f");
+                fprintf(outs[o], " | – |\n");
+            }
     }
     double all_m = 0;
     for (int i = 0; i < m->mus.n; i++)
@@ -412,6 +443,12 @@ int hw_ch3_write(const char *dir, const hw_ch3_input *in, char *err, size_t n)
         goto fail;
     if ((st = table3_7(dir, in, cmp, err, n)) != 0)
         goto fail;
+    hw_limit_work lws;
+    if ((st = hw_gait_limit_work(w, g, &lws)) != 0) {
+        st = hw_errorf(err, n, st, "soft limit work: out of memory");
+        goto fail;
+    }
+    hw_limit_work_md(cmp, w, &lws, "##");
     double t36[7] = {NAN, NAN, NAN, NAN, NAN, NAN, NAN};
     if ((st = hw_ch3_units(dir, in, cmp, t36, err, n)) != 0 ||
         (st = hw_ch3_table10(dir, in, cmp, err, n)) != 0 ||

@@ -355,7 +355,12 @@ int hw_walker_figures_write_ref(const char *dir, const hw_walker *w, const hw_ga
     /* ---- energy, headline, stick figures (static frames and animated), OpenSim files ---- */
     st = energy_figure(dir, w, tt, nw, r0, dec, err, n);
     if (st) goto done;
-    st = hw_walker_headline_write(dir, g, ref, grav, err, n);
+    hw_limit_work lw;
+    if ((st = hw_gait_limit_work(w, g, &lw)) != 0) {
+        st = hw_errorf(err, n, st, "soft limit work: out of memory");
+        goto done;
+    }
+    st = hw_walker_headline_write(dir, g, &lw, ref, grav, err, n);
     if (st) goto done;
     st = stick_frames(dir, w, err, n);
     if (st) goto done;

@@ -22,8 +22,8 @@ static void row(FILE *f, const char *measure, const char *unit, double model, do
     fprintf(f, ",%s\n", note ? note : "");
 }
 
-int hw_walker_headline_write(const char *dir, const hw_gait_summary *g, const hw_refdata *ref, double gravity,
-                             char *err, size_t n)
+int hw_walker_headline_write(const char *dir, const hw_gait_summary *g, const hw_limit_work *lw,
+                             const hw_refdata *ref, double gravity, char *err, size_t n)
 {
     char path[2048];
     snprintf(path, sizeof path, "%s/headline.csv", dir);
@@ -60,6 +60,13 @@ int hw_walker_headline_write(const char *dir, const hw_gait_summary *g, const hw
     row(f, "Metabolic COT (net)", "1", g->cot_metab, HUMAN_COT_NET,
         "reference: a typical human net value from the literature; not from the reference data");
     row(f, "Mechanical COT (positive CE work)", "1", g->cot_mech, NAN, NULL);
+    if (lw) {
+        const char *per = lw->strides > 0 ? "J/stride" : "J (run)";
+        row(f, "Soft joint limits absorb", per, lw->absorbed, NAN,
+            "both legs: the limit torque times the joint rate (limit_work.csv)");
+        row(f, "Right knee limit absorbs", per, 0.0 - lw->neg[1][1], NAN,
+            "share of the knee's net work in limit_work.csv");
+    }
     if (fclose(f)) return hw_errorf(err, n, HW_ERR_IO, "cannot write %s", path);
     return 0;
 }
