@@ -9,10 +9,10 @@
 
 /* evaluations.csv / archive.csv / front.csv rows: generation, index, status (nsga2 kind string),
  * outcome (walker outcome name, "-" for a failed evaluation), then the numeric columns:
- * the nvar physical parameters, the nobj objectives, cv, v_fall, v_speed and aux[1 ..
+ * the nvar physical parameters, the nobj objectives, cv, v_fall, v_speed, v_limit and aux[1 ..
  * HW_STUDY_NAUX) (study.h order: steady, time, distance, D, N, strides, speed, cot_metab, cot_mech,
- * R_hip, R_knee, R_ankle, R_mean, R_moment_mean, cost1).  Numbers "%.17g" (exact round trip). */
-#define HW_STUDY_NFIXED 3                 /* cv, v_fall, v_speed */
+ * R_hip, R_knee, R_ankle, R_mean, R_moment_mean, cost1, limit_work).  Numbers "%.17g" (exact round trip). */
+#define HW_STUDY_NFIXED 4                 /* cv, v_fall, v_speed, v_limit */
 #define HW_STUDY_NUMCOLS(s) ((s)->nvar + (s)->nobj + HW_STUDY_NFIXED + HW_STUDY_NAUX - 1)
 
 typedef struct hw_study_row {
@@ -29,7 +29,7 @@ typedef struct hw_study_rows {
 } hw_study_rows;
 
 void hw_study_csv_header(FILE *fp, const hw_study *s);
-/* One row: x (nvar physical), f (nobj), cvs (cv, v_fall, v_speed), aux (HW_STUDY_NAUX); status is
+/* One row: x (nvar physical), f (nobj), cvs (cv, v_fall, v_speed, v_limit), aux (HW_STUDY_NAUX); status is
  * the nsga2 evaluation status; for a failed one the numbers after x are written as nan. */
 void hw_study_csv_row(FILE *fp, const hw_study *s, int gen, int idx, int status, const double *x,
                       const double *f, const double *cvs, const double *aux);

@@ -26,7 +26,7 @@
 #include "nsga2/nsga2.h"
 #include "study/internal.h"
 
-#define NCON 2
+#define NCON 3
 
 typedef struct opt {
     const hw_study *s;
@@ -44,7 +44,7 @@ typedef struct opt {
     double t0;
     int gen0;
     int tty_line;      /* an updating progress line is open */
-    char idtext[8][4096]; /* identity field values (copied by hw_nsga2_create) */
+    char idtext[9][4096]; /* identity field values (copied by hw_nsga2_create) */
 } opt;
 
 hw_study_run_def hw_study_default_run_def(void)
@@ -79,6 +79,7 @@ int hw_study_eval_fn(void *ctx, const double *u, double *f, double *g)
     memcpy(f, r.f, sizeof *f * (size_t)e->s->nobj);
     g[0] = -r.v_fall;
     g[1] = -r.v_speed;
+    g[2] = -r.v_limit;
     hw_study_result_pack(&r, g + NCON);
     return 0;
 }
@@ -118,7 +119,7 @@ static int study_batch(void *ctx, const hw_nsga2_problem *prob, int n, const dou
         const double *gi = o->gbuf + (size_t)i * o->ncon_aux, *aux = gi + NCON;
         memcpy(f + (size_t)i * s->nobj, o->fbuf + (size_t)i * s->nobj, sizeof *f * (size_t)s->nobj);
         memcpy(g + (size_t)i * prob->ncon, gi, sizeof *g * NCON);
-        double xp[HW_STUDY_MAX_VARS], cvs[3] = {-gi[0] - gi[1], -gi[0], -gi[1]};
+        double xp[HW_STUDY_MAX_VARS], cvs[4] = {-gi[0] - gi[1] - gi[2], -gi[0], -gi[1], -gi[2]};
         hw_study_denormalise(s, x + (size_t)i * s->nvar, xp);
         int ok = status[i] == HW_NSGA2_EVAL_OK;
         if (ok)
@@ -324,7 +325,7 @@ static int identity_fields(const opt *o, hw_nsga2_id_field *f, char (*text)[4096
     static const char *const keys[] = {"generations", "duration", "leg_length", "speed_window",
                                        "falls", "objectives", "init_seeding", "parameter_bounds"};
     const size_t N = sizeof text[0];
-    size_t len[8] = {0};
+    size_t len[9] = {0};
     for (int k = 0; k < 8; k++) {
         text[k][0] = '\0';
         f[k].key = keys[k];
@@ -357,7 +358,19 @@ static int identity_fields(const opt *o, hw_nsga2_id_field *f, char (*text)[4096
         put_num(text[7], N, &len[7], i ? " " : "", s->var[i].lo);
         put_num(text[7], N, &len[7], " ", s->var[i].hi);
     }
-    return 8;
+    if (!s->lim_on) /* a study without constraints keeps the identity it always had */
+        return 8;
+    static const char *const lk[4] = {"limit_work_max", "hip", "knee", "ankle"};
+    text[8][0] = '\0';
+    f[8].key = "constraints";
+    f[8].value = text[8];
+    for (int k = 0; k < 4; k++)
+        if (s->lim_max[k] >= 0.0) {
+            if (len[8] < N)
+                len[8] += (size_t)snprintf(text[8] + len[8], N - len[8], "%s%s", len[8] ? " " : "", lk[k]);
+            put_num(text[8], N, &len[8], " ", s->lim_max[k]);
+        }
+    return 9;
 }
 
 /* Begin the checkpointed run (hw_nsga2_checkpoint_begin: a resume loads a checkpoint of the same

@@ -97,6 +97,12 @@ typedef struct hw_study {
     double seed_spread;          /* half-width of the seeds' uniform scatter, share of each range
                                     (0.05; the first seed is the starts exactly) */
     double cot_lo, cot_hi;       /* human net metabolic COT band for the optimum (0.19, 0.28) */
+    /* `constraints: {limit_work_max: J | {hip: J, knee: J, ankle: J}}`: bounds on the work the
+     * soft joint limits absorb per stride (gait/ hw_gait_limit_work over the analysed strides):
+     * lim_max[0] all limits of both legs, lim_max[1..3] the hip, knee, ankle of the leg whose
+     * limit there absorbs more; < 0 = no bound.  lim_on: any bound. */
+    int lim_on;
+    double lim_max[4];
     /* The participant the model is scaled to (hw_walker_model_load_as; hw_study_load_as), or 0 and
      * 0 kg, 0 m: the model as written. */
     int participant;
@@ -141,6 +147,12 @@ typedef struct hw_study_result {
     double cost1;          /* the thesis's literal cost₁: 10 / (D + N) for a fall, else cot_metab */
     double v_fall;         /* violation from falling / no steady gait (>= 0) */
     double v_speed;        /* violation of the speed window (>= 0; 0 unless steady) */
+    double v_limit;        /* violation of the soft-limit work bounds (>= 0; 0 unless steady):
+                              Σ over the bounds of (W − bound)₊ / bound */
+    double limit_work;     /* J per stride absorbed by every soft limit of both legs (NaN unless
+                              steady) */
+    double limit_joint[3]; /* the same at the hip, knee, ankle of the leg absorbing more (not
+                              packed: the violation carries it) */
     double f[HW_STUDY_MAX_OBJ]; /* objectives (study order) */
 } hw_study_result;
 
@@ -164,15 +176,15 @@ int hw_study_evaluate(const hw_study_eval *e, const double *x, hw_study_result *
 
 /* The evaluation outputs beyond objectives and constraints, as doubles (NaN allowed), so that they
  * travel with them through the process pool. */
-#define HW_STUDY_NAUX 16
+#define HW_STUDY_NAUX 17
 void hw_study_result_pack(const hw_study_result *r, double *aux);
 void hw_study_result_unpack(const double *aux, int nobj, const double *f, hw_study_result *r);
 
 /* The evaluation hw_study_optimize runs in its pool (an hw_nsga2_eval_fn; ctx: an initialised
- * hw_study_eval): normalised genes u (nvar) -> f (nobj), g (HW_STUDY_NCON_EVAL: the fall and speed
- * constraints, then the packed measures).  Another evaluator (hw_study_run_def.evaluator, e.g. a
+ * hw_study_eval): normalised genes u (nvar) -> f (nobj), g (HW_STUDY_NCON_EVAL: the fall, speed
+ * and soft-limit constraints, then the packed measures).  Another evaluator (hw_study_run_def.evaluator, e.g. a
  * farm of remote workers) runs this same function on the problem of HW_STUDY_NCON_EVAL constraints. */
-#define HW_STUDY_NCON_EVAL (2 + HW_STUDY_NAUX)
+#define HW_STUDY_NCON_EVAL (3 + HW_STUDY_NAUX)
 int hw_study_eval_fn(void *ctx, const double *u, double *f, double *g);
 
 /* ---- the optimisation -------------------------------------------------------------------------- */

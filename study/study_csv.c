@@ -10,7 +10,7 @@
 
 static const char *const aux_names[HW_STUDY_NAUX] = {
     "outcome", "steady", "time", "distance", "D", "N", "strides", "speed", "cot_metab",
-    "cot_mech", "R_hip", "R_knee", "R_ankle", "R_mean", "R_moment_mean", "cost1"};
+    "cot_mech", "R_hip", "R_knee", "R_ankle", "R_mean", "R_moment_mean", "cost1", "limit_work"};
 
 void hw_study_csv_header(FILE *fp, const hw_study *s)
 {
@@ -19,7 +19,7 @@ void hw_study_csv_header(FILE *fp, const hw_study *s)
         fprintf(fp, ",%s", s->var[i].key);
     for (int j = 0; j < s->nobj; j++)
         fprintf(fp, ",f_%s", hw_study_obj_name(s->obj[j]));
-    fprintf(fp, ",cv,v_fall,v_speed");
+    fprintf(fp, ",cv,v_fall,v_speed,v_limit");
     for (int k = 1; k < HW_STUDY_NAUX; k++)
         fprintf(fp, ",%s", aux_names[k]);
     fputc('\n', fp);

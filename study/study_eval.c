@@ -136,6 +136,13 @@ static void score(const hw_study *s, int min_strides, hw_study_result *r)
         r->v_fall = s->fall_base * fmax(1.0 - P, 1e-3);
     }
     r->v_speed = 0.0;
+    r->v_limit = 0.0;
+    if (r->v_fall == 0.0 && s->lim_on)
+        for (int k = 0; k < 4; k++) {
+            const double b = s->lim_max[k], W = k == 0 ? r->limit_work : r->limit_joint[k - 1];
+            if (b >= 0.0 && W > b)
+                r->v_limit += (W - b) / b;
+        }
     if (r->v_fall == 0.0 && s->speed_on) {
         if (r->speed < s->speed_lo)
             r->v_speed = s->speed_lo - r->speed;
@@ -213,6 +220,17 @@ int hw_study_evaluate(const hw_study_eval *e, const double *x, hw_study_result *
         if (!isfinite(v))
             r->steady = 0;
     }
+    r->limit_work = NAN;
+    if (r->steady) {
+        hw_limit_work lw;
+        if ((st = hw_gait_limit_work(&w, g, &lw)) != 0) {
+            hw_errorf(err, n, st, "soft limit work: out of memory");
+            goto done;
+        }
+        r->limit_work = lw.absorbed;
+        for (int j = 0; j < 3; j++)
+            r->limit_joint[j] = fmax(0.0 - lw.neg[0][j], 0.0 - lw.neg[1][j]);
+    }
     score(s, e->min_strides, r);
 done:
     if (have_w)
@@ -227,7 +245,7 @@ void hw_study_result_pack(const hw_study_result *r, double *a)
     double v[HW_STUDY_NAUX] = {(double)r->outcome, (double)r->steady, r->time, r->distance, r->D,
                                (double)r->N, (double)r->strides_used, r->speed, r->cot_metab,
                                r->cot_mech, r->R[0], r->R[1], r->R[2], r->R_mean,
-                               r->R_moment_mean, r->cost1};
+                               r->R_moment_mean, r->cost1, r->limit_work};
     memcpy(a, v, sizeof v);
 }
 
@@ -249,6 +267,7 @@ void hw_study_result_unpack(const double *a, int nobj, const double *f, hw_study
     r->R_mean = a[13];
     r->R_moment_mean = a[14];
     r->cost1 = a[15];
+    r->limit_work = a[16];
     for (int j = 0; j < nobj; j++)
         r->f[j] = f[j];
 }

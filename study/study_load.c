@@ -35,6 +35,11 @@
  *                                            drawn uniformly); the rest uniform in the bounds
  *   cot_band: [0.19, 0.28]                   human net metabolic COT band: the optimum is the best-R
  *                                            walker inside it (ARCHITECTURE.md, "The Chapter 3 study")
+ *   constraints: {limit_work_max: 10}        J per stride the soft joint limits of both legs may
+ *                                            absorb (over the analysed strides), or per joint
+ *                                            {limit_work_max: {knee: 5, hip: 2}} (the leg absorbing
+ *                                            more); each bound > 0; a walker above one is infeasible
+ *                                            by Σ (W − bound) / bound (study.h, v_limit)
  * A parameter's name is a params key (model/walker.h, hw_walker_set_param); run.* and integrator.*
  * keys are not accepted (they change how a walker is simulated, not the walker). */
 #include <errno.h>
@@ -313,6 +318,37 @@ static int read_settings(hw_study *s, const hw_node *root, char *err, size_t n)
     return 0;
 }
 
+/* `constraints:` (the header's schema): the soft-limit work bounds. */
+static int read_constraints(hw_study *s, const hw_node *root, char *err, size_t n)
+{
+    static const char *const ckeys[] = {"limit_work_max", NULL};
+    static const char *const jkeys[] = {"hip", "knee", "ankle", NULL};
+    const hw_node *c;
+    int st = read_sub(root, "constraints", ckeys, &c, err, n);
+    if (st || !c)
+        return st;
+    const hw_node *v = hw_node_get(c, "limit_work_max");
+    if (!v)
+        return hw_node_errorf(c, err, n, HW_ERR_PARSE, "constraints: empty (expected "
+                              "limit_work_max: <J per stride> or {hip:, knee:, ankle:})");
+    if (hw_node_kind_of(v) == HW_NODE_MAP) {
+        if ((st = hw_node_check_keys(v, jkeys, "constraints.limit_work_max", err, n)))
+            return st;
+        for (int j = 0; j < 3; j++)
+            if ((st = read_range(v, jkeys[j], "constraints.limit_work_max:", 1e-9, 1e9,
+                                 &s->lim_max[1 + j], err, n)))
+                return st;
+    } else if ((st = read_range(c, "limit_work_max", "constraints:", 1e-9, 1e9, &s->lim_max[0],
+                                err, n)))
+        return st;
+    for (int k = 0; k < 4; k++)
+        s->lim_on |= s->lim_max[k] >= 0.0;
+    if (!s->lim_on)
+        return hw_node_errorf(v, err, n, HW_ERR_PARSE, "constraints.limit_work_max: no bound "
+                              "(expected a number of J per stride or {hip:, knee:, ankle:})");
+    return 0;
+}
+
 static void study_defaults(hw_study *s)
 {
     memset(s, 0, sizeof *s);
@@ -334,6 +370,8 @@ static void study_defaults(hw_study *s)
     s->seed_spread = 0.05;
     s->cot_lo = 0.19;
     s->cot_hi = 0.28;
+    for (int k = 0; k < 4; k++)
+        s->lim_max[k] = -1.0;
 }
 
 /* Load the model (and base params) and try every free parameter's bounds and start, each on a
@@ -401,7 +439,7 @@ static int study_load(hw_study *s, const char *path, int id, double mass, double
     static const char *const keys[] = {
         "name", "description", "model", "params", "reference", "duration", "leg_length",
         "parameters", "objectives", "hypervolume_ref", "speed_window", "falls", "population",
-        "generations", "seed", "crossover", "mutation", "seeding", "cot_band", NULL};
+        "generations", "seed", "crossover", "mutation", "seeding", "cot_band", "constraints", NULL};
     study_defaults(s);
     s->participant = id;
     s->p_mass = mass;
@@ -455,7 +493,8 @@ static int study_load(hw_study *s, const char *path, int id, double mass, double
     for (int i = 0; i < hw_node_size(ps); i++)
         if ((st = read_var(s, hw_node_at(ps, i), err, n)))
             goto done;
-    if ((st = read_objectives(s, root, err, n)) || (st = read_settings(s, root, err, n)))
+    if ((st = read_objectives(s, root, err, n)) || (st = read_settings(s, root, err, n)) ||
+        (st = read_constraints(s, root, err, n)))
         goto done;
     st = check_against_model(s, err, n);
 done:

@@ -123,6 +123,7 @@ static void row_result(const hw_study *s, const hw_study_row *r, hw_study_result
     hw_study_result_unpack(aux, s->nobj, r->v + hw_study_col_f(s), o);
     o->v_fall = r->v[hw_study_col_cv(s) + 1];
     o->v_speed = r->v[hw_study_col_cv(s) + 2];
+    o->v_limit = r->v[hw_study_col_cv(s) + 3];
 }
 
 int hw_study_write_results(const char *dir, const hw_study *s, double duration,

@@ -7,7 +7,9 @@
  *    same gait measures bit for bit), its speed violation is the distance to the window;
  *  - a fall is infeasible with violation 10 + 10 / max(D + N, 0.1), objectives 10 / (D + N) and 1,
  *    and more progress is less infeasible;
- *  - the evaluation outputs survive packing for the pool. */
+ *  - the evaluation outputs survive packing for the pool;
+ *  - `constraints: {limit_work_max}`: bad values refused with file:line, the violation is the
+ *    excess over the bound of the limit work gait/ measures on the same run. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -134,6 +136,16 @@ static void test_bad_studies(void **state)
          "seed '-3'", 5},
         {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
          "crossover: {probability: 1.5}\n", "crossover: 1.5", 5},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
+         "constraints: {limit_work_max: -1}\n", "constraints: -1 (expected 1e-09 <= limit_work_max", 5},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
+         "constraints: {limit_work_max: lots}\n", "'lots' is not a number", 5},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
+         "constraints:\n  limit_work_max: {knee: 0}\n", "limit_work_max: 0 (expected 1e-09 <= knee", 6},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
+         "constraints:\n  limit_work_max: {shin: 3}\n", "unknown key 'shin'", 6},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
+         "constraints: {work_max: 3}\n", "unknown key 'work_max'", 5},
     };
     char dir[256], path[512], err[1024], want[600];
     assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "study_bad"), 0);
@@ -209,6 +221,8 @@ static void test_evaluate_matches_walker(void **state)
     hw_study_result_unpack(aux, S.nobj, r.f, &back);
     back.v_fall = r.v_fall;
     back.v_speed = r.v_speed;
+    back.v_limit = r.v_limit;
+    memcpy(back.limit_joint, r.limit_joint, sizeof r.limit_joint);
     back.strides = r.strides;
     assert_memory_equal(&back, &r, sizeof r);
     /* evaluations are pure: the same vector again gives the same result */
@@ -311,6 +325,66 @@ static void test_standing_scoring(void **state)
     assert_int_equal(hwt_rmtree(dir), 0);
 }
 
+/* constraints: {limit_work_max: ...}: the evaluation's limit work is gait/'s over the analysed
+ * strides of the same run, a bound below it makes the walker infeasible by (W − bound) / bound and
+ * changes nothing else, a bound above it nothing at all. */
+static void test_limit_constraint(void **state)
+{
+    (void)state;
+    char dir[256], path[512], err[1024] = "", body[2048];
+    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "study_lim"), 0);
+    static const char *const base = "duration: 3\n"
+                                    "parameters:\n"
+                                    "  - {name: controllers.terms.sol_kf.kp, lower: 1.0, upper: 1.4}\n"
+                                    "objectives: [one_minus_mean_R, cot_metab]\n";
+    double x[1] = {1.2};
+    hw_study_result r[4];
+    hw_study_eval e;
+    /* the run itself */
+    assert_int_equal(hw_walker_model_load(&M, "data/models/gh2010.yaml", NULL, err, sizeof err), 0);
+    M.duration = 3.0;
+    assert_int_equal(hw_walker_set_param(&M, "controllers.terms.sol_kf.kp", 1.2, err, sizeof err), 0);
+    hw_walker w;
+    assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
+    assert_int_equal(hw_walker_run(&w), 0);
+    assert_int_equal(hw_gait_summarise(&w, "data/reference/winter1991_normal.csv", &G, err,
+                                       sizeof err), 0);
+    hw_limit_work lw;
+    assert_int_equal(hw_gait_limit_work(&w, &G, &lw), 0);
+    hw_walker_deinit(&w);
+    const double W = lw.absorbed, K = fmax(-lw.neg[0][1], -lw.neg[1][1]);
+    assert_true(lw.strides >= 1 && W > 1.0 && K > 0.5);
+    const double bounds[4][2] = {{-1, -1}, {0.5 * W, -1}, {-1, 0.25 * K}, {2 * W, 2 * K}};
+    for (int k = 0; k < 4; k++) {
+        int len = snprintf(body, sizeof body, "%s", base);
+        if (bounds[k][0] > 0 && bounds[k][1] > 0)
+            snprintf(body + len, sizeof body - (size_t)len,
+                     "constraints: {limit_work_max: {knee: %.17g}}\n", bounds[k][1]);
+        else if (bounds[k][0] > 0)
+            snprintf(body + len, sizeof body - (size_t)len, "constraints: {limit_work_max: %.17g}\n",
+                     bounds[k][0]);
+        else if (bounds[k][1] > 0)
+            snprintf(body + len, sizeof body - (size_t)len,
+                     "constraints:\n  limit_work_max: {knee: %.17g}\n", bounds[k][1]);
+        write_study(dir, body, path, sizeof path);
+        if (hw_study_load(&S, path, err, sizeof err) != 0)
+            fail_msg("case %d: %s", k, err);
+        assert_int_equal(S.lim_on, k > 0);
+        assert_int_equal(hw_study_eval_init(&e, &S, err, sizeof err), 0);
+        assert_int_equal(hw_study_evaluate(&e, x, &r[k], err, sizeof err), 0);
+        hw_study_eval_deinit(&e);
+        assert_true(r[k].steady && r[k].limit_work == W);
+    }
+    assert_true(r[0].v_limit == 0.0 && r[3].v_limit == 0.0);
+    assert_true(r[1].v_limit == (W - 0.5 * W) / (0.5 * W));
+    assert_true(r[2].v_limit == (K - 0.25 * K) / (0.25 * K));
+    for (int k = 1; k < 4; k++) {
+        r[k].v_limit = 0.0;
+        assert_memory_equal(&r[k], &r[0], sizeof r[0]);
+    }
+    assert_int_equal(hwt_rmtree(dir), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -320,6 +394,7 @@ int main(void)
         cmocka_unit_test(test_evaluate_matches_walker),
         cmocka_unit_test(test_fall_scoring),
         cmocka_unit_test(test_standing_scoring),
+        cmocka_unit_test(test_limit_constraint),
     };
     return cmocka_run_group_tests_name("study", tests, NULL, NULL);
 }
