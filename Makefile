@@ -44,6 +44,44 @@ LDLIBS_NODDS := $(PKG_LIBS) $(SUNDIALS_LIBS) -lm -lpthread
 LDLIBS   += $(PKG_LIBS) $(SUNDIALS_LIBS) $(DDS_LIBS) $(HTTP_LIBS) -lm -lpthread
 LDFLAGS  += $(SANITIZE)
 
+# Link-time optimisation of the programs that walk: hillwalk, hillwalk-dds and the walk benchmarks
+# (LTO_BENCH) are linked with GCC's -flto, which inlines across modules (bit-identical results: no
+# option here lets GCC reassociate or contract; docs/RESULTS.md, Speed, has the gain).  The
+# objects are "fat" (IR beside the machine code), so the tests and the installed libraries link
+# them as usual; test_walker pins the plain link and `hillwalk verify` (test_cli_help) the LTO one.
+# LTO= turns it off (the asan and fuzz builds do; a compiler that is not GCC gets it off).
+CC_IS_GCC := $(shell $(CC) --version 2>/dev/null | grep -qi 'free software foundation' && echo 1)
+LTO      ?= $(if $(CC_IS_GCC),-flto=auto -ffat-lto-objects)
+LTO_BENCH := bench_driver bench_endo_walk bench_walk bench_throughput
+CFLAGS   += $(LTO)
+# the link of an LTO program compiles again: it gets the compile flags (not the dependency ones);
+# every other link says -fno-lto (GCC would otherwise optimise any link of objects with IR)
+LTO_LINK  = $(if $(LTO),$(filter-out -MMD -MP,$(CFLAGS)))
+LTO_OFF   = $(if $(LTO),-fno-lto)
+
+# ARCH=native (or another -march value) builds for that processor, without FMA: GCC 12's SLP
+# vectoriser emits fused multiply-adds (vfmaddsub) even under -ffp-contract=off, which changes the
+# walk's bits; -mno-fma keeps them (the walk's hashes are the same as the portable build's).
+ARCH     ?=
+CFLAGS   += $(if $(ARCH),-march=$(ARCH) -mno-fma)
+
+# PGO=1: profile-guided optimisation (GCC).  An instrumented build in $(BUILD)/pgo-gen walks the
+# training set (PGO_TRAIN: the GH2010 walk and the Endo walker's optimum, 20 s each, through
+# bench_driver) and writes its profile to $(BUILD)/pgo-data; every object is then compiled with
+# -fprofile-use.  The profile only moves, unrolls and inlines code, so the results stay
+# bit-identical (the same pins as without it).  Any change of a source file trains again (GCC
+# refuses a stale profile), which doubles the compile time of every rebuild: off by default.
+PGO      ?=
+PGO_DATA := $(abspath $(BUILD))/pgo-data
+PGO_GEN  := $(BUILD)/pgo-gen
+PGO_TRAIN = BENCH_DRIVER_UNPROFILED=1 $(PGO_GEN)/bench/bench_driver data/models/gh2010.yaml 1 && \
+            BENCH_DRIVER_UNPROFILED=1 BENCH_DRIVER_PARAMS=data/params/endo2012_p1_optimal.yaml \
+            $(PGO_GEN)/bench/bench_driver data/models/endo2012_walker.yaml 1
+PGO_FLAGS ?= $(if $(filter 1,$(PGO)),-fprofile-use=$(PGO_DATA) -fprofile-prefix-path=$(abspath $(BUILD)) \
+             -fprofile-partial-training -Wno-missing-profile)
+CFLAGS   += $(PGO_FLAGS)
+LDFLAGS  += $(PGO_FLAGS)
+
 lib_srcs  = $(filter-out apps/main.c,$(wildcard $(1)/*.c))
 lib_objs  = $(patsubst %.c,$(BUILD)/%.o,$(call lib_srcs,$(1)))
 LIBS      := $(foreach m,$(MODULES),$(BUILD)/lib$(m).a)
@@ -76,9 +114,27 @@ check-deps:
 	@scripts/deps.sh check || scripts/deps.sh install
 
 # ---- libraries and programs -----------------------------------------------------------------
-$(BUILD)/%.o: %.c
+# every object depends on the compile flags (a stamp rewritten only when they change), so a build
+# with other OPT, LTO, ARCH or PGO settings into the same folder recompiles
+$(BUILD)/cflags: FORCE
+	@mkdir -p $(BUILD)
+	@echo '$(CC) $(CPPFLAGS) $(CFLAGS)' | cmp -s - $@ || echo '$(CC) $(CPPFLAGS) $(CFLAGS)' > $@
+
+$(BUILD)/%.o: %.c $(BUILD)/cflags $(if $(filter 1,$(PGO)),$(PGO_DATA)/trained)
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+
+# the training (PGO=1, above): the instrumented build without LTO (the profile is read per
+# object), its profile written from scratch
+PGO_SRCS := $(wildcard $(foreach m,$(MODULES),$(m)/*.c $(m)/*.h) bench/bench_driver.c) \
+            data/models/gh2010.yaml data/models/endo2012_walker.yaml data/params/endo2012_p1_optimal.yaml
+$(PGO_DATA)/trained: $(PGO_SRCS)
+	rm -rf $(PGO_DATA)
+	+$(MAKE) --no-print-directory BUILD=$(PGO_GEN) PGO= LTO= \
+	    PGO_FLAGS="-fprofile-generate=$(PGO_DATA) -fprofile-prefix-path=$(abspath $(PGO_GEN)) -fprofile-update=single" \
+	    $(PGO_GEN)/bench/bench_driver
+	$(PGO_TRAIN) >$(PGO_GEN)/train.log
+	touch $@
 
 define module_rule
 $(BUILD)/lib$(1).a: $(call lib_objs,$(1))
@@ -117,20 +173,20 @@ $(BUILD)/core/build.o: CPPFLAGS += -DHW_VERSION='"$(VERSION)"' -DHW_GIT_REV='"$(
 $(BUILD)/apps/util.o: CPPFLAGS += -DHW_DATADIR='"$(PREFIX)/share/hillwalk"'
 
 $(HILLWALK_DDS): $(BUILD)/apps/main.o $(LIBS)
-	$(CC) $(LDFLAGS) -o $@ $< $(LINKLIBS) $(LDLIBS)
+	+$(CC) $(LTO_LINK) $(LDFLAGS) -o $@ $< $(LINKLIBS) $(LDLIBS)
 
-$(BUILD)/apps/main_nodds.o: apps/main.c
+$(BUILD)/apps/main_nodds.o: apps/main.c $(BUILD)/cflags $(if $(filter 1,$(PGO)),$(PGO_DATA)/trained)
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) -DHW_DDS_EXEC $(CFLAGS) -c $< -o $@
 
 $(HILLWALK): $(BUILD)/apps/main_nodds.o $(NODDS_OBJS) $(filter-out $(BUILD)/libdds.a,$(LIBS)) | $(HILLWALK_DDS)
-	$(CC) $(LDFLAGS) -o $@ $< $(NODDS_OBJS) $(NODDS_LIBS) $(LDLIBS_NODDS)
+	+$(CC) $(LTO_LINK) $(LDFLAGS) -o $@ $< $(NODDS_OBJS) $(NODDS_LIBS) $(LDLIBS_NODDS)
 
 $(BUILD)/test/%: $(BUILD)/test/%.o $(TEST_UTIL) $(LIBS)
-	$(CC) $(LDFLAGS) -o $@ $< $(TEST_UTIL) $(LINKLIBS) $(LDLIBS) $(CMOCKA_LIBS)
+	$(CC) $(LTO_OFF) $(LDFLAGS) -o $@ $< $(TEST_UTIL) $(LINKLIBS) $(LDLIBS) $(CMOCKA_LIBS)
 
 $(BUILD)/bench/%: $(BUILD)/bench/%.o $(LIBS)
-	$(CC) $(LDFLAGS) -o $@ $< $(LINKLIBS) $(LDLIBS)
+	+$(CC) $(if $(filter $(LTO_BENCH),$(notdir $@)),$(LTO_LINK),$(LTO_OFF)) $(LDFLAGS) -o $@ $< $(LINKLIBS) $(LDLIBS)
 
 # ---- jobs -----------------------------------------------------------------------------------
 # The main job: the GH2010 walk with the shipped parameters (report in out/run/), then the thesis's
@@ -169,7 +225,7 @@ bench: check-deps
 	@for b in $(BENCH_BINS); do echo "== $$b"; $$b || exit 1; done
 
 asan: check-deps
-	@$(MAKE) --no-print-directory BUILD=build-asan OPT="-O1 -g" \
+	@$(MAKE) --no-print-directory BUILD=build-asan OPT="-O1 -g" LTO= \
 	    SANITIZE="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" test
 
 # ---- installation ---------------------------------------------------------------------------
@@ -211,7 +267,7 @@ FUZZ_SRCS    := $(wildcard test/fuzz/fuzz_*.c)
 FUZZ_NAMES   := $(patsubst test/fuzz/fuzz_%.c,%,$(FUZZ_SRCS))
 FUZZ_MODS    := core muscle contact control model gait prosthesis
 fuzz: check-deps
-	@$(MAKE) --no-print-directory BUILD=build-fuzz CC=$(FUZZ_CC) WERROR= OPT="-O1 -g" \
+	@$(MAKE) --no-print-directory BUILD=build-fuzz CC=$(FUZZ_CC) WERROR= OPT="-O1 -g" LTO= \
 	    SANITIZE="-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" \
 	    $(foreach m,$(FUZZ_MODS),build-fuzz/lib$(m).a)
 	@for f in $(FUZZ_NAMES); do \

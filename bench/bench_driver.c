@@ -25,6 +25,11 @@ static uint64_t fnv1a(uint64_t h, const void *p, size_t n)
     return h;
 }
 
+/* hw_walker_run called through a pointer, so that it stays a function of its own in every build
+ * (link-time or profile-guided optimisation would inline it here) and
+ * `valgrind --tool=callgrind --toggle-collect=hw_walker_run` counts the walk alone. */
+static int (*volatile run_walk)(hw_walker *) = hw_walker_run;
+
 /* One walk; returns 0 and fills wall, stats and hashes, or 1 on failure (message on stderr). */
 static int walk(const hw_walker_model *m0, hw_solver solver, int profile, double *wall, hw_sim_stats *st,
                 uint64_t *h_rec, uint64_t *h_end)
@@ -39,7 +44,7 @@ static int walk(const hw_walker_model *m0, hw_solver solver, int profile, double
         fprintf(stderr, "bench_driver: %s\n", err);
         return 1;
     }
-    if (hw_walker_run(&w) != 0 || w.outcome != HW_WALKER_COMPLETED) {
+    if (run_walk(&w) != 0 || w.outcome != HW_WALKER_COMPLETED) {
         fprintf(stderr, "bench_driver: run did not complete: %s\n", w.message);
         hw_walker_deinit(&w);
         return 1;

@@ -192,7 +192,7 @@ ar rcs "$tmp/libtestutil.a" $utils
 cmocka=$(pkg-config --libs cmocka 2>/dev/null || echo -lcmocka)
 for o in $tests; do
     name=$(basename "$o" .o)
-    if ! $CC -o "$tmp/$name" "$o" "$tmp/libtestutil.a" "$BUILD/libnsga2.a" "$BUILD/core/hw.o" \
+    if ! $CC -fno-lto -o "$tmp/$name" "$o" "$tmp/libtestutil.a" "$BUILD/libnsga2.a" "$BUILD/core/hw.o" \
         $cmocka -lm -lpthread 2>"$tmp/$name.log"; then
         sed 's/^/    /' "$tmp/$name.log" >&2
         echo "test/$name.c:1: does not link against libnsga2.a + core/hw.o alone: nsga2 (or this test) needs the physics" >&2
