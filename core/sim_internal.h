@@ -245,8 +245,16 @@ void hw_sim_dense_install(SUNLinearSolver LS, SUNMatrix A);
 /* ---- sim_vec.c ------------------------------------------------------------------------------------ */
 
 /* Install the driver's vector kernels in v's ops table (before any clone is made: N_VClone copies the
- * table, so every vector CVODE creates from v uses them). */
+ * table, so every vector CVODE creates from v uses them): the AVX2 set where this build and the
+ * processor have it, the baseline set otherwise (the same bits). */
 void hw_sim_vec_install(N_Vector v);
+
+/* The sets of kernels: the baseline instruction set, and AVX2 (x86-64 with GCC). */
+enum { HW_SIM_VEC_BASE = 0, HW_SIM_VEC_AVX2 = 1 };
+
+/* Install the set `set` in v's ops table: 0, or HW_ERR_INVALID when this build or this processor has
+ * no such set (v unchanged). */
+int hw_sim_vec_install_set(N_Vector v, int set);
 
 /* ---- sim_history.c -------------------------------------------------------------------------------- */
 

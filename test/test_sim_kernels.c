@@ -30,7 +30,7 @@ static int same_bits(const double *a, const double *b, sunindextype n)
 /* Every replaced vector kernel against the library's on vectors of length n (1..4096) drawn from
  * `seed`, over all special cases of N_VLinearSum and N_VScale (a, b in {±1, 0, ±2, ...}, z aliased to
  * x or y).  Returns 0, HW_ERR_NUMERIC with the first difference in err, or another negative status. */
-static int check_vector_ops(int n, unsigned seed, char *err, size_t nerr)
+static int check_vector_ops(int n, unsigned seed, int set, char *err, size_t nerr)
 {
     if (n < 1 || n > 4096)
         return hw_errorf(err, nerr, HW_ERR_INVALID, "check_vector_ops: n = %d, expected 1..4096", n);
@@ -48,7 +48,10 @@ static int check_vector_ops(int n, unsigned seed, char *err, size_t nerr)
             st = hw_errorf(err, nerr, HW_ERR_NOMEM, "check_vector_ops: out of memory");
             goto out;
         }
-        hw_sim_vec_install(M[k]);
+        if ((st = hw_sim_vec_install_set(M[k], set)) != 0) {
+            hw_errorf(err, nerr, st, "check_vector_ops: kernel set %d not available", set);
+            goto out;
+        }
     }
     /* scalars that select every special case of N_VLinearSum and N_VScale, and plain ones */
     static const double sc[] = {1.0, -1.0, 0.0, 2.0, -2.0, 0.3, -0.3, 1e-300, 7.5e10};
@@ -165,23 +168,64 @@ out:
 
 /* The driver's own serial vector kernels (core/sim_vec.c, installed in every vector CVODE uses)
  * against SUNDIALS' library kernels, bit for bit: every case of N_VLinearSum / N_VScale, with z
- * aliased, on lengths that are and are not multiples of a SIMD width.  Any kernel that rounds
- * differently (e.g. a·x + a·y for a·(x + y), or a reassociated sum) makes it return
- * HW_ERR_NUMERIC, so the test fails; exactness of the walk rests on this. */
+ * aliased, on lengths that are and are not multiples of a SIMD width, for each set of kernels this
+ * build has (the baseline one and, on x86-64 with an AVX2 processor, the AVX2 one, which is what
+ * the walk uses there).  Any kernel that rounds differently (e.g. a·x + a·y for a·(x + y), a
+ * reassociated sum or a fused multiply-add) makes it return HW_ERR_NUMERIC, so the test fails;
+ * exactness of the walk rests on this. */
 static void test_vector_ops_match_library(void **state)
 {
     (void)state;
     char err[256] = "";
-    const int lengths[] = {1, 2, 3, 7, 50, 257};
-    for (size_t k = 0; k < sizeof lengths / sizeof lengths[0]; k++) {
-        int st = check_vector_ops(lengths[k], 12345u + (unsigned)k, err, sizeof err);
-        if (st != 0)
-            fail_msg("n = %d: %s", lengths[k], err);
+    const int lengths[] = {1, 2, 3, 5, 7, 8, 9, 50, 257};
+    int sets = 0;
+    for (int set = HW_SIM_VEC_BASE; set <= HW_SIM_VEC_AVX2; set++) {
+        for (size_t k = 0; k < sizeof lengths / sizeof lengths[0]; k++) {
+            int st = check_vector_ops(lengths[k], 12345u + (unsigned)k, set, err, sizeof err);
+            if (st == HW_ERR_INVALID && set != HW_SIM_VEC_BASE) {
+                print_message("kernel set %d: not on this build or processor, not tested\n", set);
+                break;
+            }
+            if (st != 0)
+                fail_msg("set %d, n = %d: %s", set, lengths[k], err);
+            sets |= k == 0 ? 1 << set : 0;
+        }
     }
+    assert_true(sets & 1 << HW_SIM_VEC_BASE);
     /* bad input: a clear message, a nonzero status */
     err[0] = '\0';
-    assert_int_equal(check_vector_ops(0, 1u, err, sizeof err), HW_ERR_INVALID);
+    assert_int_equal(check_vector_ops(0, 1u, HW_SIM_VEC_BASE, err, sizeof err), HW_ERR_INVALID);
     assert_non_null(strstr(err, "n = 0"));
+    err[0] = '\0';
+    assert_int_equal(check_vector_ops(3, 1u, 99, err, sizeof err), HW_ERR_INVALID);
+    assert_non_null(strstr(err, "kernel set 99"));
+}
+
+/* The two sets are different functions (the AVX2 test above compares another build of the kernels,
+ * not the baseline one again), and hw_sim_vec_install picks the AVX2 set wherever it installs. */
+static void test_vector_sets_differ(void **state)
+{
+    (void)state;
+    SUNContext ctx = NULL;
+    assert_int_equal(SUNContext_Create(NULL, &ctx), 0);
+    N_Vector a = N_VNew_Serial(4, ctx), b = N_VNew_Serial(4, ctx), c = N_VNew_Serial(4, ctx);
+    assert_non_null(a);
+    assert_non_null(b);
+    assert_non_null(c);
+    assert_int_equal(hw_sim_vec_install_set(a, HW_SIM_VEC_BASE), 0);
+    hw_sim_vec_install(c);
+    if (hw_sim_vec_install_set(b, HW_SIM_VEC_AVX2) == 0) {
+        assert_true(a->ops->nvlinearsum != b->ops->nvlinearsum);
+        assert_true(a->ops->nvscale != b->ops->nvscale);
+        assert_true(c->ops->nvlinearsum == b->ops->nvlinearsum);
+    } else {
+        print_message("kernel set AVX2: not on this build or processor\n");
+        assert_true(c->ops->nvlinearsum == a->ops->nvlinearsum);
+    }
+    N_VDestroy(a);
+    N_VDestroy(b);
+    N_VDestroy(c);
+    SUNContext_Free(&ctx);
 }
 
 /* ---- dense LU and matrix operations ---------------------------------------------------------------- */
@@ -311,6 +355,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_vector_ops_match_library),
+        cmocka_unit_test(test_vector_sets_differ),
         cmocka_unit_test(test_dense_ops_match_library),
     };
     return cmocka_run_group_tests_name("sim_kernels", tests, NULL, NULL);
