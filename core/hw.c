@@ -47,6 +47,11 @@ int hw_errorf(char *err, size_t n, int status, const char *fmt, ...)
 #pragma GCC push_options
 #pragma GCC optimize("tree-loop-vectorize", "vect-cost-model=dynamic")
 #endif
+/* (x86-64 with GCC: a copy for AVX2 too, chosen at load time by the processor; integer operations
+ * only, so both copies answer alike) */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+__attribute__((target_clones("avx2", "default")))
+#endif
 int hw_all_finite(const double *x, int n)
 {
     /* isfinite(v) <=> the exponent bits are not all ones (IEEE 754 binary64), i.e. iff

@@ -152,6 +152,11 @@ long hw_sim_history_find(const hw_sim *sim, double t)
     return hist_find(sim, t);
 }
 
+/* (x86-64 with GCC: a copy for AVX2 too, chosen at load time by the processor: the same IEEE
+ * operations on four lanes instead of two, no fused multiply-add, so the same bits) */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+__attribute__((target_clones("avx2", "default")))
+#endif
 int hw_sim_history_eval(const hw_sim *sim, double t, double *y)
 {
     if (sim == NULL || y == NULL)
