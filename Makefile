@@ -61,9 +61,10 @@ LTO_OFF   = $(if $(LTO),-fno-lto)
 
 # ARCH=native (or another -march value) builds for that processor, without FMA: GCC 12's SLP
 # vectoriser emits fused multiply-adds (vfmaddsub) even under -ffp-contract=off, which changes the
-# walk's bits; -mno-fma keeps them (the walk's hashes are the same as the portable build's).
+# walk's bits.  -mno-fma removes them, and -mno-avx512f the AVX-512 forms, which -mno-fma leaves
+# (with both the walk's hashes are the portable build's).
 ARCH     ?=
-CFLAGS   += $(if $(ARCH),-march=$(ARCH) -mno-fma)
+CFLAGS   += $(if $(ARCH),-march=$(ARCH) -mno-fma -mno-avx512f)
 
 # PGO=1: profile-guided optimisation (GCC).  An instrumented build in $(BUILD)/pgo-gen walks the
 # training set (PGO_TRAIN: the GH2010 walk and the Endo walker's optimum, 20 s each, through
