@@ -230,8 +230,9 @@ asan: check-deps
 	    SANITIZE="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" test
 
 # ---- installation ---------------------------------------------------------------------------
-# The engine (every module but apps and dds) as libhillwalk_<module>.a, its public headers under
-# include/hillwalk/<module>/ (private *_internal.h are not installed), the data under
+# The engine (every module but apps and dds) as libhillwalk_<module>.a (machine code only: the LTO
+# IR is removed, so another program's link neither runs LTO nor depends on this GCC's version), its
+# public headers under include/hillwalk/<module>/ (private *_internal.h are not installed), the data under
 # share/hillwalk (found there by the installed program: apps/util.c hw_data_path), and hillwalk.pc:
 #   cc prog.c $$(pkg-config --cflags --libs hillwalk)
 ENGINE := prosthesis core muscle contact control model gait study report nsga2
@@ -242,6 +243,7 @@ install: $(HILLWALK) $(HILLWALK_DDS) $(foreach m,$(ENGINE),$(BUILD)/lib$(m).a)
 	install -m 755 $(HILLWALK_DDS) $(DESTDIR)$(PREFIX)/bin/hillwalk-dds
 	for m in $(ENGINE); do \
 	    install -m 644 $(BUILD)/lib$$m.a $(DESTDIR)$(PREFIX)/lib/libhillwalk_$$m.a || exit 1; \
+	    $(if $(LTO),objcopy -R '.gnu.lto_*' -R '.gnu.debuglto_*' $(DESTDIR)$(PREFIX)/lib/libhillwalk_$$m.a || exit 1;) \
 	    install -d $(DESTDIR)$(PREFIX)/include/hillwalk/$$m || exit 1; \
 	    for h in $$m/*.h; do case $$h in *_internal.h) ;; \
 	        *) install -m 644 $$h $(DESTDIR)$(PREFIX)/include/hillwalk/$$m/ || exit 1 ;; esac; done; \

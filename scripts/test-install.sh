@@ -18,6 +18,11 @@ for f in bin/hillwalk bin/hillwalk-dds lib/pkgconfig/hillwalk.pc lib/libhillwalk
     [ -e "$prefix/$f" ] || fail "$f not installed"
 done
 [ ! -e "$prefix/include/hillwalk/core/sim_internal.h" ] || fail "a private header was installed"
+# the libraries carry machine code only (no LTO IR from a -flto build: another program's link would
+# run LTO, and fail with another GCC version)
+if objdump -h "$prefix/lib/libhillwalk_core.a" | grep -q '\.gnu\.lto_'; then
+    fail "lib/libhillwalk_core.a carries LTO sections"
+fi
 
 # a C program of another project, built against the installed engine only
 mkdir -p "$tmp/other"
