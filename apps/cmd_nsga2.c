@@ -118,17 +118,7 @@ static void row_str(csv_row *r, const char *s)
 
 static void row_long(csv_row *r, long v)
 {
-    char t[24];
-    int len = 0;
-    unsigned long u = v < 0 ? 0ul - (unsigned long)v : (unsigned long)v;
-    do {
-        t[len++] = (char)('0' + u % 10);
-        u /= 10;
-    } while (u > 0);
-    if (v < 0)
-        r->b[r->n++] = '-';
-    while (len > 0)
-        r->b[r->n++] = t[--len];
+    r->n += hw_fmt_long(r->b + r->n, v);
 }
 
 static void row_end(csv_row *r, FILE *fp)

@@ -92,23 +92,6 @@ int hw_nsga2_fmt_hex(char *out, double v)
     return (int)(o - out);
 }
 
-/* Decimal integer into out; returns the length. */
-static int fmt_long(char *out, long v)
-{
-    char d[24];
-    int nd = 0, n = 0;
-    unsigned long a = v < 0 ? 0UL - (unsigned long)v : (unsigned long)v;
-    do {
-        d[nd++] = (char)('0' + a % 10);
-        a /= 10;
-    } while (a > 0);
-    if (v < 0)
-        out[n++] = '-';
-    while (nd > 0)
-        out[n++] = d[--nd];
-    return n;
-}
-
 /* " %a" of each of v (n) at o; returns the end. */
 static char *put_doubles(char *o, const double *v, int n)
 {
@@ -190,9 +173,9 @@ int hw_nsga2_save_checkpoint(const hw_nsga2 *r, const char *path, char *err, siz
             o = put_doubles(o, p->g + (size_t)i * p->ncon, p->ncon);
         o = put_doubles(o, &p->cv[i], 1);
         *o++ = ' ';
-        o += fmt_long(o, p->status[i]);
+        o += hw_fmt_long(o, p->status[i]);
         *o++ = ' ';
-        o += fmt_long(o, p->rank[i]);
+        o += hw_fmt_long(o, p->rank[i]);
         o = put_doubles(o, &p->crowd[i], 1);
         *o++ = '\n';
         HW_ASSERT((size_t)(o - r0) <= row);

@@ -68,22 +68,7 @@ static double now_s(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
-/* Blocking full read/write on the worker side. */
-static int read_full(int fd, void *buf, size_t n)
-{
-    unsigned char *p = buf;
-    while (n > 0) {
-        ssize_t k = read(fd, p, n);
-        if (k < 0 && errno == EINTR)
-            continue;
-        if (k <= 0)
-            return -1;
-        p += k;
-        n -= (size_t)k;
-    }
-    return 0;
-}
-
+/* Blocking full write on the worker side (a full read is core/hw.c's hw_read_full). */
 static int write_full(int fd, const void *buf, size_t n)
 {
     const unsigned char *p = buf;
@@ -125,7 +110,7 @@ static void worker_main(const hw_nsga2_pool *p, int fd)
     unsigned char *out = malloc(p->anslen);
     if (x == NULL || res == NULL || out == NULL)
         _exit(3);
-    while (read_full(fd, x, p->reqlen) == 0) {
+    while (hw_read_full(fd, x, p->reqlen) == 0) {
         memset(res, 0, sizeof *res * nres);
         int32_t rc = (int32_t)p->fn(p->ctx, x, res, p->ncon > 0 ? res + p->nobj : NULL);
         memcpy(out, &rc, sizeof rc);

@@ -9,6 +9,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -133,11 +134,42 @@ static void test_f2_against_printf(void **state)
     assert_int_equal(mismatches, 0);
 }
 
+/* hw_fmt_long against printf's "%ld": the extremes, every power of ten and its neighbours, and a
+ * deterministic spread of values of every length and sign. */
+static void check_long(long v)
+{
+    char want[32], got[HW_FMT_LONG_MAX + 1];
+    int nw = snprintf(want, sizeof want, "%ld", v);
+    int ng = hw_fmt_long(got, v);
+    got[ng] = 0;
+    if (ng != nw || strcmp(got, want) != 0)
+        fail_msg("hw_fmt_long(%s) gave '%s'", want, got);
+}
+
+static void test_long_against_printf(void **state)
+{
+    (void)state;
+    check_long(LONG_MIN);
+    check_long(LONG_MAX);
+    check_long(0);
+    for (long p = 1; p <= LONG_MAX / 10; p *= 10)
+        for (long d = -1; d <= 1; d++) {
+            check_long(p + d);
+            check_long(-(p + d));
+        }
+    uint64_t x = 0x9e3779b97f4a7c15u;
+    for (int i = 0; i < 200000; i++) {
+        x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+        check_long((long)(x >> (1 + i % 63)) * (i % 2 ? -1 : 1)); /* |v| < 2^63 */
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_against_printf),
         cmocka_unit_test(test_f2_against_printf),
+        cmocka_unit_test(test_long_against_printf),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
