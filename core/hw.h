@@ -96,7 +96,8 @@ int hw_fmt_g17(char *buf, double v);
 #define HW_FMT_F2_MAX 320
 int hw_fmt_f2(char *buf, double v);
 
-/* printf's "%ld" of v into buf[HW_FMT_LONG_MAX] (no terminating NUL); returns the length. */
+/* printf's "%ld" of v into buf[HW_FMT_LONG_MAX] (no terminating NUL); returns the length (core/hw.c,
+ * which the nsga2 library may use). */
 #define HW_FMT_LONG_MAX 21
 int hw_fmt_long(char *buf, long v);
 

@@ -185,19 +185,3 @@ int hw_fmt_f2(char *buf, double v)
     }
     return snprintf(buf, HW_FMT_F2_MAX, "%.2f", v);
 }
-
-int hw_fmt_long(char *out, long v)
-{
-    char d[24];
-    int nd = 0, n = 0;
-    unsigned long a = v < 0 ? 0UL - (unsigned long)v : (unsigned long)v;
-    do {
-        d[nd++] = (char)('0' + a % 10);
-        a /= 10;
-    } while (a > 0);
-    if (v < 0)
-        out[n++] = '-';
-    while (nd > 0)
-        out[n++] = d[--nd];
-    return n;
-}
