@@ -26,31 +26,12 @@
 #include "test/util.h"
 #include "test/util_proc.h"
 
-
-typedef struct farm_fixture {
-    hwt_procs p; /* dir and the processes started, not yet reaped */
-    int domain;
-} farm_fixture;
+typedef hwt_farm farm_fixture;
 
 static int setup(void **state)
 {
-    if (hwt_set_loopback_uri() != 0)
-        return -1; /* run from the repository root */
     static int next; /* one domain per test within this run: 1..96, apart from test_dds's 100.. */
-    farm_fixture *f = calloc(1, sizeof *f);
-    if (!f || hwt_mkdtemp(f->p.dir, sizeof f->p.dir, "farm") != 0)
-        return -1;
-    f->domain = 1 + (int)(getpid() % 24) * 4 + (next++ % 4);
-    *state = f;
-    return 0;
-}
-
-static int teardown(void **state)
-{
-    farm_fixture *f = *state;
-    hwt_procs_cleanup(&f->p);
-    free(f);
-    return 0;
+    return hwt_farm_setup(state, "farm", 1 + (int)(getpid() % 24) * 4 + (next++ % 4));
 }
 
 /* The serial reference: `nsga2 --workers 0` into dir/serial. */
@@ -62,43 +43,27 @@ static void run_serial(const farm_fixture *f, const char *opts)
     assert_int_equal(hwt_run(args, out, sizeof out), 0);
 }
 
-static pid_t start_worker(farm_fixture *f, const char *name, const char *extra)
+/* Worker NAME, logging into NAME.log. */
+static pid_t start_worker(farm_fixture *f, const char *name, const char *salt)
 {
-    char dom[16], log[80];
-    snprintf(dom, sizeof dom, "%d", f->domain);
-    snprintf(log, sizeof log, "%s.log", name);
-    const char *a[] = {"worker", "--domain", dom, "--name", name, "--duration-limit", "60",
-                       extra ? "--test-hash-salt" : NULL, extra, NULL};
-    pid_t p = hwt_procs_start(&f->p, log, a);
+    pid_t p = hwt_farm_start_worker(f, name, NULL, salt, 60);
     assert_true(p > 0);
     return p;
 }
 
-static pid_t start_master(farm_fixture *f, const char *pop, const char *gens, const char *delay)
+/* `nsga2 --farm` on ZDT1 into dir/farm, logging into master.log; workers: --workers (NULL: none). */
+static pid_t start_master(farm_fixture *f, const char *pop, const char *gens, const char *delay,
+                          const char *workers)
 {
     char dom[16], out[300];
     snprintf(dom, sizeof dom, "%d", f->domain);
     snprintf(out, sizeof out, "%s/farm", f->p.dir);
     const char *a[] = {"nsga2", "--problem", "ZDT1", "--seed", "3", "--pop", pop, "--generations", gens,
                        "--eval-delay-ms", delay, "--farm", "--domain", dom, "--farm-wait", "20",
-                       "--progress", "--out", out, NULL};
+                       "--progress", "--out", out, workers ? "--workers" : NULL, workers, NULL};
     pid_t p = hwt_procs_start(&f->p, "master.log", a);
     assert_true(p > 0);
     return p;
-}
-
-/* The master's exit status; its log goes to stderr when it is not 0 (the reason of a failure). */
-static int master_exit(farm_fixture *f, pid_t m, double timeout)
-{
-    int st = hwt_procs_wait(&f->p, m, timeout);
-    if (st != 0) {
-        char path[512];
-        snprintf(path, sizeof path, "%s/master.log", f->p.dir);
-        char *t = hwt_read_file(path, NULL);
-        fprintf(stderr, "master exit %d, log:\n%s\n", st, t ? t : "(none)");
-        free(t);
-    }
-    return st;
 }
 
 static void test_three_workers_give_the_serial_front(void **state)
@@ -111,16 +76,13 @@ static void test_three_workers_give_the_serial_front(void **state)
         snprintf(log, sizeof log, "w%d.log", i + 1);
         assert_true(hwt_procs_wait_for_text(&f->p, log, "waiting for studies", 10.0));
     }
-    pid_t m = start_master(f, "20", "6", "10");
-    assert_int_equal(master_exit(f, m, 60.0), 0);
+    pid_t m = start_master(f, "20", "6", "10", NULL);
+    assert_int_equal(hwt_procs_wait_shown(&f->p, m, 60.0, "master.log"), 0);
     assert_true(hwt_procs_same_file(&f->p, "serial", "farm", "population.csv"));
     assert_true(hwt_procs_same_file(&f->p, "serial", "farm", "front.csv"));
     assert_int_equal(hwt_procs_count(&f->p, "master.log", "joined ("), 3);
     assert_int_equal(hwt_procs_count(&f->p, "master.log", "140 results"), 1); /* 20 + 6 x 20 evaluations */
-    for (int i = 0; i < 3; i++) {
-        kill(w[i], SIGTERM);
-        assert_int_equal(hwt_procs_wait(&f->p, w[i], 10.0), 0);
-    }
+    assert_int_equal(hwt_procs_term(&f->p, w, 3, 10.0), 0);
     assert_int_equal(hwt_procs_count(&f->p, "w1.log", "joined study nsga2-ZDT1-"), 1);
 }
 
@@ -133,13 +95,13 @@ static void test_killed_late_and_mismatched_workers(void **state)
     pid_t a = start_worker(f, "a", NULL), b = start_worker(f, "b", NULL), bad = start_worker(f, "bad", "7");
     assert_true(hwt_procs_wait_for_text(&f->p, "a.log", "waiting for studies", 10.0));
     assert_true(hwt_procs_wait_for_text(&f->p, "bad.log", "waiting for studies", 10.0));
-    pid_t m = start_master(f, "20", "10", "30");
+    pid_t m = start_master(f, "20", "10", "30", NULL);
     assert_true(hwt_procs_wait_for_text(&f->p, "master.log", "worker a joined", 10.0));
     hwt_sleep(0.6);
     kill(a, SIGKILL);
     assert_int_equal(hwt_procs_wait(&f->p, a, 5.0), -1);
     pid_t late = start_worker(f, "late", NULL);
-    assert_int_equal(master_exit(f, m, 90.0), 0);
+    assert_int_equal(hwt_procs_wait_shown(&f->p, m, 90.0, "master.log"), 0);
     assert_true(hwt_procs_same_file(&f->p, "serial", "farm", "population.csv"));
     assert_true(hwt_procs_same_file(&f->p, "serial", "farm", "front.csv"));
     assert_int_equal(hwt_procs_count(&f->p, "master.log", "worker a lost (liveliness)"), 1);
@@ -149,11 +111,8 @@ static void test_killed_late_and_mismatched_workers(void **state)
     assert_int_equal(hwt_procs_count(&f->p, "master.log", "220 results"), 1);
     assert_int_equal(hwt_procs_count(&f->p, "bad.log", "refused study"), 1);
     assert_int_equal(hwt_procs_count(&f->p, "late.log", "joined study"), 1);
-    const pid_t rest[3] = {b, bad, late};
-    for (int i = 0; i < 3; i++) {
-        kill(rest[i], SIGTERM);
-        assert_int_equal(hwt_procs_wait(&f->p, rest[i], 10.0), 0);
-    }
+    const int rest[3] = {b, bad, late};
+    assert_int_equal(hwt_procs_term(&f->p, rest, 3, 10.0), 0);
 }
 
 /* w1 is stopped by SIGTERM during a 0.6 s evaluation: it hands the task back at once and exits 0;
@@ -165,7 +124,7 @@ static void test_sigterm_hands_back(void **state)
     pid_t w1 = start_worker(f, "w1", NULL), w2 = start_worker(f, "w2", NULL);
     assert_true(hwt_procs_wait_for_text(&f->p, "w1.log", "waiting for studies", 10.0));
     assert_true(hwt_procs_wait_for_text(&f->p, "w2.log", "waiting for studies", 10.0));
-    pid_t m = start_master(f, "4", "1", "600");
+    pid_t m = start_master(f, "4", "1", "600", NULL);
     assert_true(hwt_procs_wait_for_text(&f->p, "master.log", "worker w1 joined", 10.0));
     assert_true(hwt_procs_wait_for_text(&f->p, "master.log", "worker w2 joined", 10.0));
     hwt_sleep(0.3);
@@ -174,7 +133,7 @@ static void test_sigterm_hands_back(void **state)
     assert_int_equal(hwt_procs_wait(&f->p, w1, 5.0), 0);
     assert_true(hwt_now() - t0 < 2.0); /* did not finish the remaining evaluations first */
     assert_int_equal(hwt_procs_count(&f->p, "w1.log", "handed back task"), 1);
-    assert_int_equal(master_exit(f, m, 30.0), 0);
+    assert_int_equal(hwt_procs_wait_shown(&f->p, m, 30.0, "master.log"), 0);
     assert_true(hwt_procs_same_file(&f->p, "serial", "farm", "population.csv"));
     assert_true(hwt_procs_same_file(&f->p, "serial", "farm", "front.csv"));
     assert_int_equal(hwt_procs_count(&f->p, "master.log", "worker w1 handed back task"), 1);
@@ -289,10 +248,7 @@ static void test_deadline_fails_the_hung_task(void **state)
     fclose(log);
     assert_int_equal(hwt_procs_count(&f->p, "master.log", "stalled: no result within 0.5 s"), 2);
     assert_int_equal(hwt_procs_count(&f->p, "master.log", "task 2 failed: no result within the deadline"), 1);
-    for (int i = 0; i < 3; i++) {
-        kill(w[i], SIGTERM);
-        assert_int_equal(hwt_procs_wait(&f->p, w[i], 10.0), 0);
-    }
+    assert_int_equal(hwt_procs_term(&f->p, w, 3, 10.0), 0);
 }
 
 /* The master's first child (its local pool's worker), or 0. */
@@ -310,20 +266,6 @@ static pid_t first_child(pid_t pid)
     return (pid_t)c;
 }
 
-/* The counts of the master's farm line: results placed from workers, evaluated locally. */
-static void farm_counts(const farm_fixture *f, long *results, long *local)
-{
-    char path[512];
-    snprintf(path, sizeof path, "%s/master.log", f->p.dir);
-    char *t = hwt_read_file(path, NULL), *p = t ? strstr(t, "hillwalk nsga2: farm: ") : NULL;
-    const char *q = p ? strstr(p, "losses; ") : NULL;
-    *results = *local = -1;
-    if (p && q)
-        (void)(sscanf(p, "hillwalk nsga2: farm: %*d tasks sent, %ld results", results) +
-               sscanf(q, "losses; %ld evaluated locally", local));
-    free(t);
-}
-
 /* The mixed mode, `--farm --workers 1`: a local pool evaluates beside the workers.  Worker a is
  * killed (SIGKILL) mid-study and so is the local pool's process once; b evaluates throughout.  Same
  * population and front as the serial run; every evaluation placed once, some of them local. */
@@ -334,14 +276,7 @@ static void test_mixed_local_and_workers(void **state)
     pid_t a = start_worker(f, "a", NULL), b = start_worker(f, "b", NULL);
     assert_true(hwt_procs_wait_for_text(&f->p, "a.log", "waiting for studies", 10.0));
     assert_true(hwt_procs_wait_for_text(&f->p, "b.log", "waiting for studies", 10.0));
-    char dom[16], out[300];
-    snprintf(dom, sizeof dom, "%d", f->domain);
-    snprintf(out, sizeof out, "%s/farm", f->p.dir);
-    const char *ma[] = {"nsga2", "--problem", "ZDT1", "--seed", "3", "--pop", "20", "--generations", "10",
-                        "--eval-delay-ms", "30", "--farm", "--workers", "1", "--domain", dom,
-                        "--farm-wait", "20", "--progress", "--out", out, NULL};
-    pid_t m = hwt_procs_start(&f->p, "master.log", ma);
-    assert_true(m > 0);
+    pid_t m = start_master(f, "20", "10", "30", "1");
     assert_true(hwt_procs_wait_for_text(&f->p, "master.log", "worker a joined", 10.0));
     hwt_sleep(0.5);
     kill(a, SIGKILL);
@@ -349,12 +284,13 @@ static void test_mixed_local_and_workers(void **state)
     pid_t c = first_child(m);
     assert_true(c > 0);
     kill(c, SIGKILL); /* the pool replaces it and evaluates its individual again */
-    assert_int_equal(master_exit(f, m, 90.0), 0);
+    assert_int_equal(hwt_procs_wait_shown(&f->p, m, 90.0, "master.log"), 0);
     assert_true(hwt_procs_same_file(&f->p, "serial", "farm", "population.csv"));
     assert_true(hwt_procs_same_file(&f->p, "serial", "farm", "front.csv"));
     assert_int_equal(hwt_procs_count(&f->p, "master.log", "worker a lost (liveliness)"), 1);
-    long results = 0, local = 0;
-    farm_counts(f, &results, &local);
+    long results = -1, reassigned = -1, local = -1;
+    assert_int_equal(hwt_procs_farm_counts(&f->p, "master.log", "hillwalk nsga2", &results,
+                                           &reassigned, &local), 0);
     assert_true(results > 0 && local > 0);
     assert_int_equal(results + local, 220); /* 20 + 10 x 20 evaluations, each placed once */
     kill(b, SIGTERM);
@@ -378,11 +314,11 @@ static void test_worker_usage_errors(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test_setup_teardown(test_three_workers_give_the_serial_front, setup, teardown),
-        cmocka_unit_test_setup_teardown(test_killed_late_and_mismatched_workers, setup, teardown),
-        cmocka_unit_test_setup_teardown(test_sigterm_hands_back, setup, teardown),
-        cmocka_unit_test_setup_teardown(test_deadline_fails_the_hung_task, setup, teardown),
-        cmocka_unit_test_setup_teardown(test_mixed_local_and_workers, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_three_workers_give_the_serial_front, setup, hwt_farm_teardown),
+        cmocka_unit_test_setup_teardown(test_killed_late_and_mismatched_workers, setup, hwt_farm_teardown),
+        cmocka_unit_test_setup_teardown(test_sigterm_hands_back, setup, hwt_farm_teardown),
+        cmocka_unit_test_setup_teardown(test_deadline_fails_the_hung_task, setup, hwt_farm_teardown),
+        cmocka_unit_test_setup_teardown(test_mixed_local_and_workers, setup, hwt_farm_teardown),
         cmocka_unit_test(test_worker_usage_errors),
     };
     return cmocka_run_group_tests_name("dds_farm", tests, NULL, NULL);

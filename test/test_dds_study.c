@@ -28,76 +28,72 @@
 
 #define STUDY "data/studies/gh2010_reflex.yaml"
 
-typedef struct fixture {
-    hwt_procs p; /* dir and the processes started, not yet reaped */
-    int domain;
-} fixture;
+typedef hwt_farm fixture;
 
 static int setup(void **state)
 {
-    if (hwt_set_loopback_uri() != 0)
-        return -1; /* run from the repository root */
-    static int next;
-    fixture *f = calloc(1, sizeof *f);
-    if (!f || hwt_mkdtemp(f->p.dir, sizeof f->p.dir, "ddsstudy") != 0)
-        return -1;
-    f->domain = 219 + (int)(getpid() % 4) * 3 + (next++ % 3);
-    *state = f;
-    return 0;
+    static int next; /* a domain per test: 219..230, three per run */
+    return hwt_farm_setup(state, "ddsstudy", 219 + (int)(getpid() % 4) * 3 + (next++ % 3));
 }
 
-static int teardown(void **state)
-{
-    fixture *f = *state;
-    hwt_procs_cleanup(&f->p);
-    free(f);
-    return 0;
-}
-
+/* Worker NAME, logging into NAME.log. */
 static pid_t start_worker(fixture *f, const char *name, const char *salt)
 {
-    char dom[16], log[80];
-    snprintf(dom, sizeof dom, "%d", f->domain);
-    snprintf(log, sizeof log, "%s.log", name);
-    const char *a[] = {"worker", "--domain", dom, "--name", name, "--duration-limit", "90",
-                       salt ? "--test-hash-salt" : NULL, salt, NULL};
-    pid_t p = hwt_procs_start(&f->p, log, a);
+    pid_t p = hwt_farm_start_worker(f, name, NULL, salt, 90);
     assert_true(p > 0);
     return p;
+}
+
+/* The tiny study serially into dir/serial. */
+static void run_serial(const fixture *f)
+{
+    char args[1024], out[4096];
+    snprintf(args, sizeof args, "optimize --study " STUDY " --pop 8 --generations 3 --duration 3 "
+             "--workers 0 --quiet --out %s/serial", f->p.dir);
+    assert_int_equal(hwt_run(args, out, sizeof out), 0);
+}
+
+/* The tiny study on the farm into dir/farm, logging into master.log; workers: --workers (NULL:
+ * none). */
+static pid_t start_master(fixture *f, const char *workers)
+{
+    char dom[16], fo[300];
+    snprintf(dom, sizeof dom, "%d", f->domain);
+    snprintf(fo, sizeof fo, "%s/farm", f->p.dir);
+    const char *ma[] = {"optimize", "--study", STUDY, "--pop", "8", "--generations", "3",
+                        "--duration", "3", "--farm", "--domain", dom, "--farm-wait", "30",
+                        "--progress", "--out", fo, workers ? "--workers" : NULL, workers, NULL};
+    pid_t m = hwt_procs_start(&f->p, "master.log", ma);
+    assert_true(m > 0);
+    return m;
+}
+
+/* The farm run's record, archive, log and front are the serial run's, byte for byte. */
+static void assert_serial_files(const fixture *f)
+{
+    static const char *const files[] = {"evaluations.csv", "archive.csv", "log.csv", "front.csv"};
+    for (int i = 0; i < 4; i++)
+        assert_true(hwt_procs_same_file(&f->p, "serial", "farm", files[i]));
 }
 
 static void test_study_farm_survives_workers(void **state)
 {
     fixture *f = *state;
-    char args[1024], out[4096], dom[16], fo[300];
-    snprintf(args, sizeof args, "optimize --study " STUDY " --pop 8 --generations 3 --duration 3 "
-             "--workers 0 --quiet --out %s/serial", f->p.dir);
-    assert_int_equal(hwt_run(args, out, sizeof out), 0);
-
+    run_serial(f);
     pid_t a = start_worker(f, "a", NULL), bad = start_worker(f, "bad", "7");
     assert_true(hwt_procs_wait_for_text(&f->p, "a.log", "waiting for studies", 10.0));
     assert_true(hwt_procs_wait_for_text(&f->p, "bad.log", "waiting for studies", 10.0));
-    snprintf(dom, sizeof dom, "%d", f->domain);
-    snprintf(fo, sizeof fo, "%s/farm", f->p.dir);
-    const char *ma[] = {"optimize", "--study", STUDY, "--pop", "8", "--generations", "3",
-                        "--duration", "3", "--farm", "--domain", dom, "--farm-wait", "30",
-                        "--progress", "--out", fo, NULL};
-    pid_t m = hwt_procs_start(&f->p, "master.log", ma);
-    assert_true(m > 0);
+    pid_t m = start_master(f, NULL);
     /* killed once the first generation is in, so tasks of the second are lost with it */
     assert_true(hwt_procs_wait_for_text(&f->p, "master.log", "gen 0/3", 30.0));
     kill(a, SIGKILL);
     assert_int_equal(hwt_procs_wait(&f->p, a, 5.0), -1);
     pid_t late = start_worker(f, "late", NULL);
-    int rc = hwt_procs_wait(&f->p, m, 120.0);
-    if (rc != 0) {
-        hwt_procs_show(&f->p, "master.log");
+    int rc = hwt_procs_wait_shown(&f->p, m, 120.0, "master.log");
+    if (rc != 0)
         hwt_procs_show(&f->p, "late.log");
-    }
     assert_int_equal(rc, 0);
-    static const char *const files[] = {"evaluations.csv", "archive.csv", "log.csv", "front.csv"};
-    for (int i = 0; i < 4; i++)
-        assert_true(hwt_procs_same_file(&f->p, "serial", "farm", files[i]));
+    assert_serial_files(f);
     assert_int_equal(hwt_procs_count(&f->p, "master.log", "worker a joined"), 1);
     assert_int_equal(hwt_procs_count(&f->p, "master.log", "worker a lost (liveliness)"), 1);
     assert_int_equal(hwt_procs_count(&f->p, "master.log", "worker late joined"), 1);
@@ -105,11 +101,8 @@ static void test_study_farm_survives_workers(void **state)
     assert_int_equal(hwt_procs_count(&f->p, "master.log", "content hash mismatch"), 1);
     assert_int_equal(hwt_procs_count(&f->p, "master.log", "32 results"), 1); /* 8 + 3 x 8 walks */
     assert_int_equal(hwt_procs_count(&f->p, "late.log", "joined study optimize-gh2010_reflex-"), 1);
-    const pid_t rest[2] = {bad, late};
-    for (int i = 0; i < 2; i++) {
-        kill(rest[i], SIGTERM);
-        assert_int_equal(hwt_procs_wait(&f->p, rest[i], 10.0), 0);
-    }
+    const int rest[2] = {bad, late};
+    assert_int_equal(hwt_procs_term(&f->p, rest, 2, 10.0), 0);
 }
 
 /* The mixed mode, `optimize --farm --workers 1`: the master's local pool evaluates beside worker
@@ -118,40 +111,20 @@ static void test_study_farm_survives_workers(void **state)
 static void test_study_mixed_local_and_worker(void **state)
 {
     fixture *f = *state;
-    char args[1024], out[4096], dom[16], fo[300];
-    snprintf(args, sizeof args, "optimize --study " STUDY " --pop 8 --generations 3 --duration 3 "
-             "--workers 0 --quiet --out %s/serial", f->p.dir);
-    assert_int_equal(hwt_run(args, out, sizeof out), 0);
+    run_serial(f);
     pid_t a = start_worker(f, "a", NULL);
     assert_true(hwt_procs_wait_for_text(&f->p, "a.log", "waiting for studies", 10.0));
-    snprintf(dom, sizeof dom, "%d", f->domain);
-    snprintf(fo, sizeof fo, "%s/farm", f->p.dir);
-    const char *ma[] = {"optimize", "--study", STUDY, "--pop", "8", "--generations", "3",
-                        "--duration", "3", "--farm", "--workers", "1", "--domain", dom,
-                        "--farm-wait", "30", "--progress", "--out", fo, NULL};
-    pid_t m = hwt_procs_start(&f->p, "master.log", ma);
-    assert_true(m > 0);
+    pid_t m = start_master(f, "1");
     assert_true(hwt_procs_wait_for_text(&f->p, "master.log", "gen 0/3", 30.0));
     kill(a, SIGKILL);
     assert_int_equal(hwt_procs_wait(&f->p, a, 5.0), -1);
-    int rc = hwt_procs_wait(&f->p, m, 120.0);
-    if (rc != 0)
-        hwt_procs_show(&f->p, "master.log");
-    assert_int_equal(rc, 0);
-    static const char *const files[] = {"evaluations.csv", "archive.csv", "log.csv", "front.csv"};
-    for (int i = 0; i < 4; i++)
-        assert_true(hwt_procs_same_file(&f->p, "serial", "farm", files[i]));
+    assert_int_equal(hwt_procs_wait_shown(&f->p, m, 120.0, "master.log"), 0);
+    assert_serial_files(f);
     assert_int_equal(hwt_procs_count(&f->p, "master.log", "worker a joined"), 1);
     assert_int_equal(hwt_procs_count(&f->p, "master.log", "worker a lost (liveliness)"), 1);
-    char path[512];
-    snprintf(path, sizeof path, "%s/master.log", f->p.dir);
-    char *t = hwt_read_file(path, NULL), *p = t ? strstr(t, "hillwalk optimize: farm: ") : NULL;
-    const char *q = p ? strstr(p, "losses; ") : NULL;
-    long results = -1, local = -1;
-    assert_non_null(q);
-    assert_int_equal(sscanf(p, "hillwalk optimize: farm: %*d tasks sent, %ld results", &results), 1);
-    assert_int_equal(sscanf(q, "losses; %ld evaluated locally", &local), 1);
-    free(t);
+    long results = -1, reassigned = -1, local = -1;
+    assert_int_equal(hwt_procs_farm_counts(&f->p, "master.log", "hillwalk optimize", &results,
+                                           &reassigned, &local), 0);
     assert_true(results > 0 && local > 0);
     assert_int_equal(results + local, 32); /* 8 + 3 x 8 walks */
 }
@@ -217,34 +190,15 @@ static void test_late_monitor_gets_study_progress(void **state)
     assert_int_equal(hwt_procs_count(&f->p, "monitor.log", want), 1);
 }
 
-/* Copy the repository file src to dir/dst. */
-static void copy_to(const char *dir, const char *src, const char *dst)
-{
-    char p[600];
-    snprintf(p, sizeof p, "%s/%s", dir, dst);
-    char *t = hwt_read_file(src, NULL);
-    assert_non_null(t);
-    assert_int_equal(hwt_write_file(p, t), 0);
-    free(t);
-}
-
 /* Kind "study" without DDS: a study in folders with blanks in their names, its model with two
  * includes, packed by the master's code and unpacked by the worker's, evaluates the same gene
  * vectors to the same bits as the study read in place; the unpacked folder is gone afterwards. */
 static void test_study_content_round_trip(void **state)
 {
     fixture *f = *state;
-    char root[400], sub[460], sp[500], err[2048];
+    char root[400], sp[500], err[2048];
     snprintf(root, sizeof root, "%s/my study", f->p.dir);
-    assert_int_equal(mkdir(root, 0700), 0);
-    snprintf(sub, sizeof sub, "%s/models", root);
-    assert_int_equal(mkdir(sub, 0700), 0);
-    snprintf(sub, sizeof sub, "%s/the studies", root);
-    assert_int_equal(mkdir(sub, 0700), 0);
-    copy_to(root, "data/models/gh2010.yaml", "models/gh2010.yaml");
-    copy_to(root, "data/models/skeleton7.yaml", "models/skeleton7.yaml");
-    copy_to(root, "data/models/gh2010_muscles.yaml", "models/gh2010_muscles.yaml");
-    copy_to(root, "data/reference/winter1991_normal.csv", "models/ref.csv");
+    assert_int_equal(hwt_farm_model_tree(root, "the studies", "models/ref.csv"), 0);
     snprintf(sp, sizeof sp, "%s/the studies/s.yaml", root);
     assert_int_equal(hwt_write_file(sp, "model: ../models/gh2010.yaml\nreference: ../models/ref.csv\n"
                                         "duration: 1.5\nparameters:\n"
@@ -262,15 +216,9 @@ static void test_study_content_round_trip(void **state)
     assert_non_null(strstr(content, "file models/skeleton7.yaml "));
     char tmp[300];
     snprintf(tmp, sizeof tmp, "%s/tmp", f->p.dir);
-    assert_int_equal(mkdir(tmp, 0700), 0);
-    setenv("TMPDIR", tmp, 1);
     hw_farm_loaded L;
     memset(&L, 0, sizeof L);
-    int st = hw_farm_load(NULL, "study", content, len, &L, err, sizeof err);
-    unsetenv("TMPDIR");
-    if (st)
-        fprintf(stderr, "load: %s\n", err);
-    assert_int_equal(st, 0);
+    assert_int_equal(hwt_farm_load_in(tmp, hw_farm_load, "study", content, len, &L, err, sizeof err), 0);
     assert_int_equal(L.nvar, 2);
     assert_int_equal(L.nobj, 2);
     assert_int_equal(L.ncon, HW_STUDY_NCON_EVAL);
@@ -285,10 +233,7 @@ static void test_study_content_round_trip(void **state)
     }
     hw_study_eval_deinit(&e);
     L.release(L.ctx);
-    /* nothing left of the unpacked files */
-    char cmd[400];
-    snprintf(cmd, sizeof cmd, "%s/tmp", f->p.dir);
-    assert_int_equal(rmdir(cmd), 0);
+    assert_int_equal(rmdir(tmp), 0); /* nothing left of the unpacked files */
     /* a study scaled to a participant: the scaling travels with the content */
     static hw_study sp3;
     assert_int_equal(hw_study_load_as(&sp3, "data/studies/endo2012_ch3.yaml", 3, 50.1, 0.75, err,
@@ -321,23 +266,17 @@ static void test_study_content_round_trip(void **state)
 static void test_optimize_dds_usage_errors(void **state)
 {
     (void)state;
-    char out[4096];
-    assert_int_equal(hwt_run("optimize --study x --out y --farm-wait 0", out, sizeof out), 2);
-    assert_non_null(strstr(out, "bad value '0' for --farm-wait"));
-    assert_int_equal(hwt_run("optimize --study x --out y --domain 231", out, sizeof out), 2);
-    assert_non_null(strstr(out, "bad value '231' for --domain"));
-    assert_int_equal(hwt_run("optimize --study x --out y --farm-deadline", out, sizeof out), 2);
-    assert_non_null(strstr(out, "--farm-deadline: missing value"));
+    assert_int_equal(hwt_farm_usage_errors("optimize --study x --out y"), 0);
 }
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test_setup_teardown(test_study_farm_survives_workers, setup, teardown),
-        cmocka_unit_test_setup_teardown(test_study_mixed_local_and_worker, setup, teardown),
-        cmocka_unit_test_setup_teardown(test_absolute_model_path_is_refused, setup, teardown),
-        cmocka_unit_test_setup_teardown(test_late_monitor_gets_study_progress, setup, teardown),
-        cmocka_unit_test_setup_teardown(test_study_content_round_trip, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_study_farm_survives_workers, setup, hwt_farm_teardown),
+        cmocka_unit_test_setup_teardown(test_study_mixed_local_and_worker, setup, hwt_farm_teardown),
+        cmocka_unit_test_setup_teardown(test_absolute_model_path_is_refused, setup, hwt_farm_teardown),
+        cmocka_unit_test_setup_teardown(test_late_monitor_gets_study_progress, setup, hwt_farm_teardown),
+        cmocka_unit_test_setup_teardown(test_study_content_round_trip, setup, hwt_farm_teardown),
         cmocka_unit_test(test_optimize_dds_usage_errors),
     };
     return cmocka_run_group_tests_name("dds_study", tests, NULL, NULL);

@@ -33,42 +33,19 @@
 #define VARY2_MIXED "initial.qd.x=1.2:1.4:4" /* 24 walks */
 #define DURATION "8"
 
-typedef struct fixture {
-    hwt_procs p; /* dir and the processes started, not yet reaped */
-    int domain;
-} fixture;
+typedef hwt_farm fixture;
 
 static int setup(void **state)
 {
-    if (hwt_set_loopback_uri() != 0)
-        return -1; /* run from the repository root */
-    static int next;
-    fixture *f = calloc(1, sizeof *f);
-    if (!f || hwt_mkdtemp(f->p.dir, sizeof f->p.dir, "ddssweep") != 0)
-        return -1;
-    f->domain = 1 + (int)(((long)getpid() * 13 + next++) % 230);
-    *state = f;
-    return 0;
+    static int next; /* a domain per test, any of 1..230 */
+    return hwt_farm_setup(state, "ddssweep", 1 + (int)(((long)getpid() * 13 + next++) % 230));
 }
 
-static int teardown(void **state)
-{
-    fixture *f = *state;
-    hwt_procs_cleanup(&f->p);
-    free(f);
-    return 0;
-}
-
-/* Worker NAME-pid, logging into NAME.log; its full name into full[64]. */
+/* Worker swNAME-pid, logging into NAME.log; its full name into full[64]. */
 static pid_t start_worker(fixture *f, const char *name, const char *salt, char *full)
 {
-    char dom[16], log[80];
-    snprintf(dom, sizeof dom, "%d", f->domain);
-    snprintf(log, sizeof log, "%s.log", name);
     snprintf(full, 64, "sw%s-%ld", name, (long)getpid());
-    const char *a[] = {"worker", "--domain", dom, "--name", full, "--duration-limit", "90",
-                       salt ? "--test-hash-salt" : NULL, salt, NULL};
-    pid_t p = hwt_procs_start(&f->p, log, a);
+    pid_t p = hwt_farm_start_worker(f, name, full, salt, 90);
     assert_true(p > 0);
     return p;
 }
@@ -99,20 +76,6 @@ static pid_t start_master(fixture *f, const char *vary2, const char *workers)
     return m;
 }
 
-/* The farm's counters from the master's last line: results, reassigned, local. */
-static void farm_counts(const fixture *f, long *results, long *reassigned, long *local)
-{
-    char path[512];
-    snprintf(path, sizeof path, "%s/master.log", f->p.dir);
-    char *t = hwt_read_file(path, NULL), *p = t ? strstr(t, "hillwalk sweep: farm: ") : NULL;
-    const char *q = p ? strstr(p, "losses; ") : NULL;
-    assert_non_null(q);
-    assert_int_equal(sscanf(p, "hillwalk sweep: farm: %*d tasks sent, %ld results, %ld reassigned",
-                            results, reassigned), 2);
-    assert_int_equal(sscanf(q, "losses; %ld evaluated locally", local), 1);
-    free(t);
-}
-
 static void test_sweep_farm_survives_a_killed_worker(void **state)
 {
     fixture *f = *state;
@@ -129,11 +92,9 @@ static void test_sweep_farm_survives_a_killed_worker(void **state)
     hwt_sleep(0.2 * t_local);
     kill(pa, SIGKILL);
     assert_int_equal(hwt_procs_wait(&f->p, pa, 5.0), -1);
-    int rc = hwt_procs_wait(&f->p, m, 120.0);
-    if (rc != 0) {
-        hwt_procs_show(&f->p, "master.log");
+    int rc = hwt_procs_wait_shown(&f->p, m, 120.0, "master.log");
+    if (rc != 0)
         hwt_procs_show(&f->p, "b.log");
-    }
     assert_int_equal(rc, 0);
     assert_true(hwt_procs_same_file(&f->p, "local", "farm", "sweep.csv"));
     assert_true(hwt_procs_same_file(&f->p, "local", "farm", "sweep.svg"));
@@ -145,15 +106,13 @@ static void test_sweep_farm_survives_a_killed_worker(void **state)
     assert_int_equal(hwt_procs_count(&f->p, "master.log", want), 1);
     assert_int_equal(hwt_procs_count(&f->p, "master.log", "content hash mismatch"), 1);
     long results = 0, reassigned = 0, local = 0;
-    farm_counts(f, &results, &reassigned, &local);
+    assert_int_equal(hwt_procs_farm_counts(&f->p, "master.log", "hillwalk sweep", &results, &reassigned,
+                                           &local), 0);
     assert_int_equal(results, 12);
     assert_true(reassigned >= 1); /* a held a walk when it died */
     assert_int_equal(local, 0);
-    const pid_t rest[2] = {pb, pbad};
-    for (int i = 0; i < 2; i++) {
-        kill(rest[i], SIGTERM);
-        assert_int_equal(hwt_procs_wait(&f->p, rest[i], 10.0), 0);
-    }
+    const int rest[2] = {pb, pbad};
+    assert_int_equal(hwt_procs_term(&f->p, rest, 2, 10.0), 0);
 }
 
 /* `sweep --farm --workers 1`: the master's local pool walks beside worker a, which is killed
@@ -172,16 +131,14 @@ static void test_sweep_mixed_local_and_worker(void **state)
     hwt_sleep(0.25 * t_local);
     kill(pa, SIGKILL);
     assert_int_equal(hwt_procs_wait(&f->p, pa, 5.0), -1);
-    int rc = hwt_procs_wait(&f->p, m, 120.0);
-    if (rc != 0)
-        hwt_procs_show(&f->p, "master.log");
-    assert_int_equal(rc, 0);
+    assert_int_equal(hwt_procs_wait_shown(&f->p, m, 120.0, "master.log"), 0);
     assert_true(hwt_procs_same_file(&f->p, "local", "farm", "sweep.csv"));
     assert_true(hwt_procs_same_file(&f->p, "local", "farm", "sweep.svg"));
     snprintf(want, sizeof want, "worker %s lost (liveliness)", a);
     assert_int_equal(hwt_procs_count(&f->p, "master.log", want), 1);
     long results = -1, reassigned = -1, local = -1;
-    farm_counts(f, &results, &reassigned, &local);
+    assert_int_equal(hwt_procs_farm_counts(&f->p, "master.log", "hillwalk sweep", &results, &reassigned,
+                                           &local), 0);
     assert_true(results > 0 && local > 0);
     assert_int_equal(results + local, 24);
 }
@@ -207,17 +164,6 @@ static void test_sweep_farm_without_workers_fails_in_time(void **state)
     assert_int_not_equal(access(csv, F_OK), 0);
 }
 
-/* Copy the repository file src to dir/dst. */
-static void copy_to(const char *dir, const char *src, const char *dst)
-{
-    char p[600];
-    snprintf(p, sizeof p, "%s/%s", dir, dst);
-    char *t = hwt_read_file(src, NULL);
-    assert_non_null(t);
-    assert_int_equal(hwt_write_file(p, t), 0);
-    free(t);
-}
-
 /* Kind "sweep" without DDS: a model with two includes, a params file and a reference in folders
  * with blanks in their names, packed by the master's code and unpacked by the worker's, walks the
  * same points to the same bits as the files read in place; the unpacked folder is gone afterwards;
@@ -225,17 +171,9 @@ static void copy_to(const char *dir, const char *src, const char *dst)
 static void test_sweep_content_round_trip(void **state)
 {
     fixture *f = *state;
-    char root[400], sub[460], mp[500], pp[500], rp[500], err[2048];
+    char root[400], mp[500], pp[500], rp[500], err[2048];
     snprintf(root, sizeof root, "%s/my sweep", f->p.dir);
-    assert_int_equal(mkdir(root, 0700), 0);
-    snprintf(sub, sizeof sub, "%s/models", root);
-    assert_int_equal(mkdir(sub, 0700), 0);
-    snprintf(sub, sizeof sub, "%s/the params", root);
-    assert_int_equal(mkdir(sub, 0700), 0);
-    copy_to(root, "data/models/gh2010.yaml", "models/gh2010.yaml");
-    copy_to(root, "data/models/skeleton7.yaml", "models/skeleton7.yaml");
-    copy_to(root, "data/models/gh2010_muscles.yaml", "models/gh2010_muscles.yaml");
-    copy_to(root, "data/reference/winter1991_normal.csv", "ref.csv");
+    assert_int_equal(hwt_farm_model_tree(root, "the params", "ref.csv"), 0);
     snprintf(mp, sizeof mp, "%s/models/gh2010.yaml", root);
     snprintf(pp, sizeof pp, "%s/the params/p.yaml", root);
     snprintf(rp, sizeof rp, "%s/ref.csv", root);
@@ -260,15 +198,9 @@ static void test_sweep_content_round_trip(void **state)
     assert_non_null(strstr(content, "axis 0.9 1.1 3 gain:sol_kf\n"));
     char tmp[300];
     snprintf(tmp, sizeof tmp, "%s/tmp", f->p.dir);
-    assert_int_equal(mkdir(tmp, 0700), 0);
-    setenv("TMPDIR", tmp, 1);
     hw_farm_loaded L;
     memset(&L, 0, sizeof L);
-    int st = hw_farm_load(NULL, "sweep", content, len, &L, err, sizeof err);
-    unsetenv("TMPDIR");
-    if (st)
-        fprintf(stderr, "load: %s\n", err);
-    assert_int_equal(st, 0);
+    assert_int_equal(hwt_farm_load_in(tmp, hw_farm_load, "sweep", content, len, &L, err, sizeof err), 0);
     assert_int_equal(L.nvar, 2);
     assert_int_equal(L.nobj, HW_SWEEP_NRES);
     assert_int_equal(L.ncon, 0);
@@ -324,22 +256,16 @@ static void test_sweep_content_round_trip(void **state)
 static void test_sweep_dds_usage_errors(void **state)
 {
     (void)state;
-    char out[4096];
-    assert_int_equal(hwt_run("sweep --vary gains=1:1:1 --out y --farm-wait 0", out, sizeof out), 2);
-    assert_non_null(strstr(out, "bad value '0' for --farm-wait"));
-    assert_int_equal(hwt_run("sweep --vary gains=1:1:1 --out y --domain 231", out, sizeof out), 2);
-    assert_non_null(strstr(out, "bad value '231' for --domain"));
-    assert_int_equal(hwt_run("sweep --vary gains=1:1:1 --out y --farm-deadline", out, sizeof out), 2);
-    assert_non_null(strstr(out, "--farm-deadline: missing value"));
+    assert_int_equal(hwt_farm_usage_errors("sweep --vary gains=1:1:1 --out y"), 0);
 }
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test_setup_teardown(test_sweep_farm_survives_a_killed_worker, setup, teardown),
-        cmocka_unit_test_setup_teardown(test_sweep_mixed_local_and_worker, setup, teardown),
-        cmocka_unit_test_setup_teardown(test_sweep_farm_without_workers_fails_in_time, setup, teardown),
-        cmocka_unit_test_setup_teardown(test_sweep_content_round_trip, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_sweep_farm_survives_a_killed_worker, setup, hwt_farm_teardown),
+        cmocka_unit_test_setup_teardown(test_sweep_mixed_local_and_worker, setup, hwt_farm_teardown),
+        cmocka_unit_test_setup_teardown(test_sweep_farm_without_workers_fails_in_time, setup, hwt_farm_teardown),
+        cmocka_unit_test_setup_teardown(test_sweep_content_round_trip, setup, hwt_farm_teardown),
         cmocka_unit_test(test_sweep_dds_usage_errors),
     };
     return cmocka_run_group_tests_name("dds_sweep", tests, NULL, NULL);
