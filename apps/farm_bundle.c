@@ -178,6 +178,14 @@ int hw_farm_bundle_safe_rel(const char *r)
     return 1;
 }
 
+int hw_farm_bundle_path(const char *val, char *dst)
+{
+    if (!hw_farm_bundle_safe_rel(val))
+        return 1;
+    memcpy(dst, val, strlen(val) + 1); /* safe_rel: shorter than PATH_MAX - 64 */
+    return 0;
+}
+
 /* Write text[len] to dir/rel, creating the folders. */
 static int write_rel(const char *dir, const char *rel, const char *text, size_t len, char *err,
                      size_t n)
@@ -223,8 +231,6 @@ static void remove_tree(const char *dir, int depth)
         closedir(d);
     rmdir(dir);
 }
-
-void hw_farm_bundle_remove(const char *dir) { remove_tree(dir, 0); }
 
 /* Under dir (a realpath) or not. */
 static int inside(const char *dir, const char *path)
@@ -308,8 +314,11 @@ static int unpack(const char *text, size_t len, const char *magic, hw_farm_heade
     return 0;
 }
 
-int hw_farm_bundle_unpack(const char *text, size_t len, const char *magic, hw_farm_header_fn fn,
-                          void *ctx, const char *expected, char *dir, size_t dn, char *err, size_t n)
+/* Unpack text[len] of kind k into a new private folder under $TMPDIR (or /tmp), whose realpath is
+ * written into dir[dn], the header lines into header.  0, or nonzero with the reason and the folder
+ * removed. */
+static int unpack_private(const hw_farm_bundle_kind *k, const char *text, size_t len, void *header,
+                          char *dir, size_t dn, char *err, size_t n)
 {
     const char *tmp = getenv("TMPDIR");
     char d[PATH_MAX];
@@ -321,11 +330,27 @@ int hw_farm_bundle_unpack(const char *text, size_t len, const char *magic, hw_fa
     if (!realpath(d, real) || strlen(real) >= dn)
         st = hw_errorf(err, n, HW_ERR_IO, "%s: %s", d, strerror(errno));
     else
-        st = unpack(text, len, magic, fn, ctx, expected, real, err, n);
+        st = unpack(text, len, k->magic, k->on_header, header, k->expected, real, err, n);
     if (st) {
-        hw_farm_bundle_remove(d);
+        remove_tree(d, 0);
         return st;
     }
     snprintf(dir, dn, "%s", real);
     return 0;
+}
+
+int hw_farm_bundle_load(const hw_farm_bundle_kind *k, const char *text, size_t len,
+                        hw_farm_loaded *out, char *err, size_t n)
+{
+    char dir[PATH_MAX];
+    void *header = calloc(1, k->header_size);
+    if (!header)
+        return hw_errorf(err, n, HW_ERR_NOMEM, "out of memory");
+    int st = unpack_private(k, text, len, header, dir, sizeof dir, err, n);
+    if (st == 0) {
+        st = k->load(header, dir, out, err, n);
+        remove_tree(dir, 0);
+    }
+    free(header);
+    return st;
 }

@@ -54,19 +54,15 @@ static int on_header(void *ctx, int line, const char *key, const char *val, char
     (void)line, (void)err, (void)n;
     header *h = ctx;
     char extra;
-    if (strcmp(key, "study") == 0 && hw_farm_bundle_safe_rel(val))
-        memcpy(h->study, val, strlen(val) + 1); /* safe_rel: shorter than PATH_MAX - 64 */
-    else if (strcmp(key, "ref") == 0 && hw_farm_bundle_safe_rel(val))
-        memcpy(h->ref, val, strlen(val) + 1);
-    else if (strcmp(key, "duration") == 0 && sscanf(val, "%lf %c", &h->duration, &extra) == 1 &&
-             h->duration >= 0)
-        return 0;
-    else if (strcmp(key, "participant") == 0 &&
-             sscanf(val, "%d %lf %lf %c", &h->pid, &h->mass, &h->leg, &extra) == 3 && h->pid > 0)
-        return 0;
-    else
-        return 1;
-    return 0;
+    if (strcmp(key, "study") == 0)
+        return hw_farm_bundle_path(val, h->study);
+    if (strcmp(key, "ref") == 0)
+        return hw_farm_bundle_path(val, h->ref);
+    if (strcmp(key, "duration") == 0)
+        return !(sscanf(val, "%lf %c", &h->duration, &extra) == 1 && h->duration >= 0);
+    if (strcmp(key, "participant") == 0)
+        return !(sscanf(val, "%d %lf %lf %c", &h->pid, &h->mass, &h->leg, &extra) == 3 && h->pid > 0);
+    return 1;
 }
 
 static void release_study(void *ctx)
@@ -76,55 +72,43 @@ static void release_study(void *ctx)
     free(c);
 }
 
-int hw_farm_load_study(const char *text, size_t len, hw_farm_loaded *out, char *err, size_t n)
+static int load_study(const void *hp, const char *dir, hw_farm_loaded *out, char *err, size_t n)
 {
-    char real[PATH_MAX], p[2 * PATH_MAX];
-    static const header h0;
-    header *h = malloc(sizeof *h);
-    study_ctx *c = calloc(1, sizeof *c);
-    if (!h || !c) {
-        free(h);
-        free(c);
-        return hw_errorf(err, n, HW_ERR_NOMEM, "out of memory");
-    }
-    *h = h0;
-    int st = hw_farm_bundle_unpack(text, len, MAGIC, on_header, h, "study, ref, duration, "
-                                   "participant or file with a relative path without '..'", real,
-                                   sizeof real, err, n);
-    if (st) {
-        free(h);
-        free(c);
-        return st;
-    }
+    const header *h = hp;
+    char p[2 * PATH_MAX];
     if (!h->study[0] || !h->ref[0])
-        st = hw_errorf(err, n, HW_ERR_PARSE, "content: expected study, ref and files");
-    if (st == 0) {
-        snprintf(p, sizeof p, "%s/%s", real, h->study);
-        st = h->pid > 0 ? hw_study_load_as(&c->s, p, h->pid, h->mass, h->leg, err, n)
+        return hw_errorf(err, n, HW_ERR_PARSE, "content: expected study, ref and files");
+    study_ctx *c = calloc(1, sizeof *c);
+    if (!c)
+        return hw_errorf(err, n, HW_ERR_NOMEM, "out of memory");
+    snprintf(p, sizeof p, "%s/%s", dir, h->study);
+    int st = h->pid > 0 ? hw_study_load_as(&c->s, p, h->pid, h->mass, h->leg, err, n)
                         : hw_study_load(&c->s, p, err, n);
-    }
     if (st == 0) {
-        int k = snprintf(c->s.ref, sizeof c->s.ref, "%s/%s", real, h->ref);
+        int k = snprintf(c->s.ref, sizeof c->s.ref, "%s/%s", dir, h->ref);
         if (k < 0 || (size_t)k >= sizeof c->s.ref)
-            st = hw_errorf(err, n, HW_ERR_INVALID, "%s/%s: reference path too long", real, h->ref);
+            st = hw_errorf(err, n, HW_ERR_INVALID, "%s/%s: reference path too long", dir, h->ref);
         if (h->duration > 0)
             c->s.duration = h->duration;
         if (st == 0)
-            st = hw_farm_bundle_check_model(real, c->s.model, c->s.params, err, n);
+            st = hw_farm_bundle_check_model(dir, c->s.model, c->s.params, err, n);
     }
     if (st == 0)
         st = hw_study_eval_init(&c->e, &c->s, err, n);
-    hw_farm_bundle_remove(real);
-    free(h);
     if (st != 0) {
         free(c);
         return st;
     }
-    out->fn = hw_study_eval_fn;
-    out->ctx = &c->e;
-    out->release = release_study;
-    out->nvar = c->s.nvar;
-    out->nobj = c->s.nobj;
-    out->ncon = HW_STUDY_NCON_EVAL;
+    *out = (hw_farm_loaded){hw_study_eval_fn, &c->e, release_study, c->s.nvar, c->s.nobj,
+                            HW_STUDY_NCON_EVAL};
     return 0;
+}
+
+static const hw_farm_bundle_kind kind = {
+    MAGIC, on_header, "study, ref, duration, participant or file with a relative path without '..'",
+    sizeof(header), load_study};
+
+int hw_farm_load_study(const char *text, size_t len, hw_farm_loaded *out, char *err, size_t n)
+{
+    return hw_farm_bundle_load(&kind, text, len, out, err, n);
 }

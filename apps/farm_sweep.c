@@ -67,25 +67,17 @@ typedef struct header {
     int steps[HW_SWEEP_MAX_AXES];
 } header;
 
-static int path_key(const char *val, char *dst)
-{
-    if (!hw_farm_bundle_safe_rel(val))
-        return 1;
-    memcpy(dst, val, strlen(val) + 1); /* safe_rel: shorter than PATH_MAX - 64 */
-    return 0;
-}
-
 static int on_header(void *ctx, int line, const char *key, const char *val, char *err, size_t n)
 {
     header *h = ctx;
     char c;
     int used = 0;
     if (strcmp(key, "model") == 0)
-        return path_key(val, h->model);
+        return hw_farm_bundle_path(val, h->model);
     if (strcmp(key, "params") == 0)
-        return path_key(val, h->params);
+        return hw_farm_bundle_path(val, h->params);
     if (strcmp(key, "ref") == 0)
-        return path_key(val, h->ref);
+        return hw_farm_bundle_path(val, h->ref);
     if (strcmp(key, "duration") == 0)
         return !(sscanf(val, "%lf %c", &h->duration, &c) == 1 && h->duration > 0);
     if (strcmp(key, "push") == 0) {
@@ -114,32 +106,20 @@ static void release_sweep(void *ctx)
     free(c);
 }
 
-int hw_farm_load_sweep(const char *text, size_t len, hw_farm_loaded *out, char *err, size_t n)
+static int load_sweep(const void *hp, const char *dir, hw_farm_loaded *out, char *err, size_t n)
 {
-    char dir[PATH_MAX], pm[2 * PATH_MAX], pp[2 * PATH_MAX], pr[2 * PATH_MAX];
-    header *h = calloc(1, sizeof *h);
-    sweep_ctx *c = calloc(1, sizeof *c);
-    if (!h || !c) {
-        free(h);
-        free(c);
-        return hw_errorf(err, n, HW_ERR_NOMEM, "out of memory");
-    }
-    int st = hw_farm_bundle_unpack(text, len, MAGIC, on_header, h, "model, params, ref, duration, "
-                                   "push, axis FROM TO STEPS NAME or file with a relative path "
-                                   "without '..'", dir, sizeof dir, err, n);
-    if (st) {
-        free(h);
-        free(c);
-        return st;
-    }
+    const header *h = hp;
+    char pm[2 * PATH_MAX], pp[2 * PATH_MAX], pr[2 * PATH_MAX];
     if (!h->model[0] || !h->ref[0] || !(h->duration > 0) || h->naxes == 0)
-        st = hw_errorf(err, n, HW_ERR_PARSE, "content: expected model, ref, duration, an axis and files");
+        return hw_errorf(err, n, HW_ERR_PARSE, "content: expected model, ref, duration, an axis and files");
+    sweep_ctx *c = calloc(1, sizeof *c);
+    if (!c)
+        return hw_errorf(err, n, HW_ERR_NOMEM, "out of memory");
     snprintf(pm, sizeof pm, "%s/%s", dir, h->model);
     snprintf(pp, sizeof pp, "%s/%s", dir, h->params);
     snprintf(pr, sizeof pr, "%s/%s", dir, h->ref);
     const char *params = h->params[0] ? pp : NULL;
-    if (st == 0)
-        st = hw_farm_bundle_check_model(dir, pm, params, err, n);
+    int st = hw_farm_bundle_check_model(dir, pm, params, err, n);
     if (st == 0 && (st = hw_walker_model_load(&c->m, pm, params, err, n)) == 0) {
         c->m.duration = h->duration;
         if (h->push[0])
@@ -152,18 +132,21 @@ int hw_farm_load_sweep(const char *text, size_t len, hw_farm_loaded *out, char *
         st = hw_refdata_load(&c->ref, pr, err, n);
     if (st == 0)
         st = hw_sweep_eval_init(&c->e, &c->m, &c->ref, c->axes, h->naxes, err, n);
-    hw_farm_bundle_remove(dir);
-    int naxes = h->naxes;
-    free(h);
     if (st != 0) {
         free(c);
         return st;
     }
-    out->fn = hw_sweep_eval_fn;
-    out->ctx = &c->e;
-    out->release = release_sweep;
-    out->nvar = naxes;
-    out->nobj = HW_SWEEP_NRES;
-    out->ncon = 0;
+    *out = (hw_farm_loaded){hw_sweep_eval_fn, &c->e, release_sweep, h->naxes, HW_SWEEP_NRES, 0};
     return 0;
+}
+
+static const hw_farm_bundle_kind kind = {
+    MAGIC, on_header,
+    "model, params, ref, duration, push, axis FROM TO STEPS NAME or file with a relative path "
+    "without '..'",
+    sizeof(header), load_sweep};
+
+int hw_farm_load_sweep(const char *text, size_t len, hw_farm_loaded *out, char *err, size_t n)
+{
+    return hw_farm_bundle_load(&kind, text, len, out, err, n);
 }
