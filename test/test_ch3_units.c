@@ -35,11 +35,8 @@ static void test_clutch_energy_balance(void **state)
     M.duration = 1.0;
     M.output_dt = 1e-4;
     hw_walker w;
-    assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
-    w.trace_units = 1;
-    assert_int_equal(hw_walker_run(&w), 0);
+    assert_int_equal(hwt_walker_run_traced(&w, &M), 0); /* the trace as long as the record */
     const hw_walker_trace *t = &w.trace;
-    assert_int_equal(t->n, w.nrec);
     int checked = 0;
     for (int u = 0; u < t->nu; u++) {
         if (t->kind[u] != 1 && t->kind[u] != 2)
@@ -220,9 +217,7 @@ static void test_table3_10(void **state)
         fail_msg("%s", err);
     M.duration = 6.0;
     hw_walker w;
-    assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
-    w.trace_units = 1;
-    assert_int_equal(hw_walker_run(&w), 0);
+    assert_int_equal(hwt_walker_run_traced(&w, &M), 0);
     assert_int_equal(w.outcome, HW_WALKER_COMPLETED);
     static hw_gait_summary g;
     assert_int_equal(hw_gait_summarise_ref(&w, NULL, &g, err, sizeof err), 0);

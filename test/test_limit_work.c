@@ -19,6 +19,7 @@
 
 #include "gait/gait.h"
 #include "model/walker.h"
+#include "test/util.h"
 
 static hw_walker_model M;
 
@@ -84,13 +85,9 @@ static void power_balance(const char *model, double duration)
 {
     load(model);
     M.duration = duration;
-    char err[1024];
     hw_walker w;
-    assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
-    w.trace_units = 1;
-    assert_int_equal(hw_walker_run(&w), 0);
+    assert_int_equal(hwt_walker_run_traced(&w, &M), 0); /* the trace as long as the record */
     const hw_walker_trace *t = &w.trace;
-    assert_int_equal(t->n, w.nrec);
     int ideal[HW_MAX_Q] = {0};
     for (int i = 0; i < M.ctrl.ntorques; i++)
         ideal[M.ctrl.torque_q[i]] = 1;

@@ -56,6 +56,12 @@ struct hw_muscle_set;
  * failure print the loader's message to stderr and return its (nonzero) status. */
 int hwt_load_gh2010_muscles(struct hw_skeleton *s, struct hw_muscle_set *set);
 
+struct hw_walker;
+struct hw_walker_model;
+/* hw_walker_init(w, m) with the unit trace on (w->trace_units), then hw_walker_run; on failure the
+ * reason on stderr and its (nonzero) status.  −1 if the trace's length is not the record's. */
+int hwt_walker_run_traced(struct hw_walker *w, const struct hw_walker_model *m);
+
 /* Write model file src to path with the entries of its `include: [...]` list made absolute
  * (resolved from src's folder) and the first occurrence of `from` after that list replaced by `to`.
  * 0, or −1 if src cannot be read, an include does not exist, `from` is absent or path cannot be

@@ -10,6 +10,7 @@
 
 #include "core/body.h"
 #include "core/doc.h"
+#include "model/walker.h"
 #include "muscle/muscle.h"
 #include "test/util.h"
 
@@ -34,6 +35,26 @@ int hwt_load_gh2010_muscles(struct hw_skeleton *s, struct hw_muscle_set *set)
     if (st)
         fprintf(stderr, "%s\n", err);
     return st;
+}
+
+int hwt_walker_run_traced(struct hw_walker *w, const struct hw_walker_model *m)
+{
+    char err[1024] = "";
+    int st = hw_walker_init(w, m, err, sizeof err);
+    if (st) {
+        fprintf(stderr, "hw_walker_init: %s\n", err);
+        return st;
+    }
+    w->trace_units = 1;
+    if ((st = hw_walker_run(w)) != 0) {
+        fprintf(stderr, "hw_walker_run: status %d\n", st);
+        return st;
+    }
+    if (w->trace.n != w->nrec) {
+        fprintf(stderr, "the unit trace has %d samples, the record %d\n", w->trace.n, w->nrec);
+        return -1;
+    }
+    return 0;
 }
 
 int hwt_write_model_variant(const char *src, const char *path, const char *from, const char *to)
