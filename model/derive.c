@@ -337,19 +337,35 @@ static int nomem(const ctx *c) { return hw_errorf(c->err, c->n, HW_ERR_NOMEM, "o
 /* The doc that owns a node found by resolve (the edit functions take it). */
 static hw_doc *owner(const ctx *c, const dpath *p) { return c->d->doc[home_doc(c->d, p->s[0].key)]; }
 
+/* Operation op's path text parsed into *p: 0, or bad_path's error. */
+static int op_path(const ctx *c, const where *at, const char *op, const char *text, dpath *p)
+{
+    char why[512];
+    return parse_path(text, p, why, sizeof why) ? bad_path(c, at, op, text, why) : 0;
+}
+
+/* The entries that operation op's path text names (parsed into *p) into m[*nm]: 0, or the error
+ * (bad_path's, or not_found's with `expected`). */
+static int op_entries(const ctx *c, const where *at, const char *op, const char *text,
+                      const char *expected, dpath *p, match *m, int *nm)
+{
+    char why[512];
+    int st = op_path(c, at, op, text, p);
+    if (st == 0 && resolve(c, p, p->n, m, nm, why, sizeof why))
+        st = not_found(c, at, op, text, why, expected);
+    return st;
+}
+
 static int op_remove(const ctx *c, const where *at, const char *text)
 {
-    dpath p;
-    char why[512];
     if (!text)
         return werr(c, at, HW_ERR_PARSE,
                     "remove: an entry that is not a path; expected a list of paths");
-    if (parse_path(text, &p, why, sizeof why))
-        return bad_path(c, at, "remove", text, why);
+    dpath p;
     match m[MAX_MATCH];
-    int nm;
-    if (resolve(c, &p, p.n, m, &nm, why, sizeof why))
-        return not_found(c, at, "remove", text, why, "an entry the base has");
+    int nm, st;
+    if ((st = op_entries(c, at, "remove", text, "an entry the base has", &p, m, &nm)))
+        return st;
     hw_doc *doc = owner(c, &p);
     /* later entries first, so the indices of the others stay valid */
     for (int a = 0; a < nm; a++)
@@ -368,13 +384,11 @@ static int op_remove(const ctx *c, const where *at, const char *text)
 static int op_replace(const ctx *c, const where *at, const char *text, const hw_node *value)
 {
     dpath p;
-    char why[512];
-    if (parse_path(text, &p, why, sizeof why))
-        return bad_path(c, at, "replace", text, why);
     match m[MAX_MATCH];
-    int nm;
-    if (resolve(c, &p, p.n, m, &nm, why, sizeof why))
-        return not_found(c, at, "replace", text, why, "an entry the base has (a new one is add's)");
+    int nm, st;
+    if ((st = op_entries(c, at, "replace", text, "an entry the base has (a new one is add's)", &p, m,
+                         &nm)))
+        return st;
     if (nm > 1)
         return werr(c, at, HW_ERR_PARSE,
                     "replace: '%s' names %d entries of base %s; expected one (pick it with "
@@ -413,9 +427,9 @@ static int parent_maps(const ctx *c, const where *at, const char *op, const char
 static int op_set(const ctx *c, const where *at, const char *text, const hw_node *value)
 {
     dpath p;
-    char why[512];
-    if (parse_path(text, &p, why, sizeof why))
-        return bad_path(c, at, "set", text, why);
+    int st;
+    if ((st = op_path(c, at, "set", text, &p)))
+        return st;
     if (hw_node_kind_of(value) != HW_NODE_SCALAR)
         return hw_node_errorf(value, c->err, c->n, HW_ERR_PARSE,
                               "set: the value of '%s' is %s; expected a scalar (a structure is "
@@ -423,7 +437,7 @@ static int op_set(const ctx *c, const where *at, const char *text, const hw_node
                               hw_node_kind_of(value) == HW_NODE_MAP ? "a mapping" : "a list");
     match m[MAX_MATCH];
     const hw_node *maps[MAX_MATCH];
-    int nm, st;
+    int nm;
     if ((st = parent_maps(c, at, "set", text, &p, m, &nm, maps)))
         return st;
     const char *key = p.s[p.n - 1].key;
@@ -450,12 +464,15 @@ static int op_set(const ctx *c, const where *at, const char *text, const hw_node
     return 0;
 }
 
+/* An existing list gets the entries appended; a path the base does not have (its parent there) gets
+ * the new key: so a failed look-up is not add's error, unlike replace's and remove's. */
 static int op_add(const ctx *c, const where *at, const char *text, const hw_node *value)
 {
     dpath p;
     char why[512];
-    if (parse_path(text, &p, why, sizeof why))
-        return bad_path(c, at, "add", text, why);
+    int st;
+    if ((st = op_path(c, at, "add", text, &p)))
+        return st;
     match m[MAX_MATCH];
     int nm;
     hw_doc *doc = owner(c, &p);
@@ -477,7 +494,6 @@ static int op_add(const ctx *c, const where *at, const char *text, const hw_node
         return 0;
     }
     const hw_node *maps[MAX_MATCH];
-    int st;
     if ((st = parent_maps(c, at, "add", text, &p, m, &nm, maps)))
         return st;
     if (p.n == 1) {
