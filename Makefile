@@ -54,9 +54,22 @@ DEP_LIBS := -Wl,-Bstatic $(PKG_LIBS) $(SUNDIALS_LIBS) -lamd -lcolamd -lbtf -lsui
 else
 DEP_LIBS := $(PKG_LIBS) $(SUNDIALS_LIBS)
 endif
-LDLIBS_NODDS := $(DEP_LIBS) -lm -lpthread
 LDLIBS   += $(DEP_LIBS) $(DDS_LIBS) $(HTTP_LIBS) -lm -lpthread
 LDFLAGS  += $(SANITIZE)
+# build/hillwalk (without DDS) is linked statically, as a static PIE, when its libraries all have
+# static archives (STATIC_DEPS) with the C library's, and no sanitizer is on: it then starts without
+# the dynamic loader (no libc and libm to map and relocate: docs/RESULTS.md, NSGA-II).  Its `fit`
+# runs in hillwalk-dds (apps/nodds/handover.c), which loads NLopt.  STATIC_EXE=0 links it
+# dynamically (the same hand-over).
+STATIC_EXE    ?= $(if $(SANITIZE),0,$(if $(filter 1,$(STATIC_DEPS)),$(if $(filter /%,$(shell $(CC) \
+                 -print-file-name=libc.a 2>/dev/null)),1,0),0))
+ifeq ($(STATIC_EXE),1)
+HILLWALK_LDFLAGS := -static-pie
+LDLIBS_NODDS := $(PKG_LIBS) $(SUNDIALS_LIBS) -lamd -lcolamd -lbtf -lsuitesparseconfig -lm -lpthread
+else
+HILLWALK_LDFLAGS :=
+LDLIBS_NODDS := $(DEP_LIBS) -lm -lpthread
+endif
 
 # Link-time optimisation of the programs that walk: hillwalk, hillwalk-dds and the walk benchmarks
 # (LTO_BENCH) are linked with GCC's -flto, which inlines across modules (bit-identical results: no
@@ -66,7 +79,7 @@ LDFLAGS  += $(SANITIZE)
 # LTO= turns it off (the asan and fuzz builds do; a compiler that is not GCC gets it off).
 CC_IS_GCC := $(shell $(CC) --version 2>/dev/null | grep -qi 'free software foundation' && echo 1)
 LTO      ?= $(if $(CC_IS_GCC),-flto=auto -ffat-lto-objects)
-LTO_BENCH := bench_driver bench_endo_walk bench_walk bench_throughput
+LTO_BENCH := bench_driver bench_endo_walk bench_walk bench_throughput bench_nsga2_cmd
 CFLAGS   += $(LTO)
 # the link of an LTO program compiles again: it gets the compile flags (not the dependency ones);
 # every other link says -fno-lto (GCC would otherwise optimise any link of objects with IR)
@@ -194,8 +207,14 @@ $(BUILD)/apps/main_nodds.o: apps/main.c $(BUILD)/cflags $(if $(filter 1,$(PGO)),
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) -DHW_DDS_EXEC $(CFLAGS) -c $< -o $@
 
-$(HILLWALK): $(BUILD)/apps/main_nodds.o $(NODDS_OBJS) $(filter-out $(BUILD)/libdds.a,$(LIBS)) | $(HILLWALK_DDS)
-	+$(CC) $(LTO_LINK) $(LDFLAGS) -o $@ $< $(NODDS_OBJS) $(NODDS_LIBS) $(LDLIBS_NODDS)
+# the link of hillwalk is redone when its mode changes (STATIC_EXE)
+$(BUILD)/hillwalk-link: FORCE
+	@mkdir -p $(BUILD)
+	@echo '$(HILLWALK_LDFLAGS) $(LDLIBS_NODDS)' | cmp -s - $@ || echo '$(HILLWALK_LDFLAGS) $(LDLIBS_NODDS)' > $@
+
+$(HILLWALK): $(BUILD)/apps/main_nodds.o $(NODDS_OBJS) $(filter-out $(BUILD)/libdds.a,$(LIBS)) $(BUILD)/hillwalk-link \
+    | $(HILLWALK_DDS)
+	+$(CC) $(LTO_LINK) $(LDFLAGS) $(HILLWALK_LDFLAGS) -o $@ $< $(NODDS_OBJS) $(NODDS_LIBS) $(LDLIBS_NODDS)
 
 $(BUILD)/test/%: $(BUILD)/test/%.o $(TEST_UTIL) $(LIBS)
 	$(CC) $(LTO_OFF) $(LDFLAGS) -o $@ $< $(TEST_UTIL) $(LINKLIBS) $(LDLIBS) $(CMOCKA_LIBS)

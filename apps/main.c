@@ -1,17 +1,17 @@
 /* hillwalk — command-line entry point: dispatches to the subcommands of apps/cmds.h.
  *
- * Built twice (Makefile): as hillwalk-dds, linked with dds/ (Cyclone DDS, libmicrohttpd), and with
- * HW_DDS_EXEC as hillwalk, linked without them (apps/nodds/dds_absent.c), which starts without
- * loading the DDS stack and hands every command line that needs it to hillwalk-dds in its own
- * folder (execv: same arguments, same process). */
+ * Built twice (Makefile): as hillwalk-dds, linked dynamically with dds/ (Cyclone DDS,
+ * libmicrohttpd), and with HW_DDS_EXEC as hillwalk, linked without them (apps/nodds/dds_absent.c)
+ * and statically when it can be, which starts without loading the DDS stack (or anything) and hands
+ * every command line that needs DDS to hillwalk-dds in its own folder (apps/nodds/handover.c:
+ * execv, same arguments, same process); `fit` goes there too, for NLopt (hw_cmd_fit in
+ * handover.c). */
 #include <stdio.h>
 #include <string.h>
-#ifdef HW_DDS_EXEC
-#include <errno.h>
-#include <unistd.h>
-#endif
-
 #include "apps/cmds.h"
+#ifdef HW_DDS_EXEC
+#include "apps/nodds/handover.h"
+#endif
 #include "core/build.h"
 
 typedef struct command {
@@ -61,36 +61,17 @@ static void version(void)
 }
 
 #ifdef HW_DDS_EXEC
-/* 1 if the command line needs DDS: the commands worker and monitor, and the options --live and
- * --farm of any command (a value spelt so only costs the hand-over: hillwalk-dds runs every
- * command alike). */
-static int needs_dds(int argc, char **argv)
+/* What of the command line needs DDS, or NULL: the commands worker and monitor, and the options
+ * --live and --farm of any command (a value spelt so only costs the hand-over: hillwalk-dds runs
+ * every command alike). */
+static const char *needs_dds(int argc, char **argv)
 {
     if (strcmp(argv[1], "worker") == 0 || strcmp(argv[1], "monitor") == 0)
-        return 1;
+        return argv[1];
     for (int i = 2; i < argc; i++)
         if (strcmp(argv[i], "--live") == 0 || strcmp(argv[i], "--farm") == 0)
-            return 1;
-    return 0;
-}
-
-/* Replace this process by hillwalk-dds of this executable's folder with the same arguments; returns
- * (status 1, after a message) only when it cannot. */
-static int exec_dds(char **argv)
-{
-    char path[4200];
-    ssize_t len = readlink("/proc/self/exe", path, sizeof path - 16);
-    if (len <= 0) {
-        fprintf(stderr, "hillwalk: %s needs hillwalk-dds: cannot find this program's folder (%s)\n",
-                argv[1], strerror(errno));
-        return 1;
-    }
-    path[len] = '\0';
-    char *slash = strrchr(path, '/');
-    snprintf(slash ? slash + 1 : path, 16, "hillwalk-dds");
-    execv(path, argv);
-    fprintf(stderr, "hillwalk: this command line needs DDS: %s: %s\n", path, strerror(errno));
-    return 1;
+            return argv[i];
+    return NULL;
 }
 #endif
 
@@ -102,8 +83,9 @@ int main(int argc, char **argv)
     }
     const char *cmd = argv[1];
 #ifdef HW_DDS_EXEC
-    if (needs_dds(argc, argv))
-        return exec_dds(argv);
+    const char *dds = needs_dds(argc, argv);
+    if (dds != NULL)
+        return hw_handover(dds, "DDS", argv);
 #endif
     if (strcmp(cmd, "help") == 0 || strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0) {
         usage(stdout);

@@ -1,54 +1,56 @@
 /* bench_nsga2_cmd — what `hillwalk nsga2` costs beyond the algorithm (figures, not a test).
- *   build/bench/bench_nsga2_cmd [--quick]
- * For ZDT1 (serial, --workers 0) at N = 100, 1 000, 10 000 over G generations, the minimum over
- * rounds (7 at N = 100, else 3) of the CPU time (user + system) of:
- *   algorithm   hw_nsga2_create + the generations (selection, variation, evaluation, sorting,
- *               survival), no checkpoint, no callback, in a forked child whose memory is fresh (its
- *               page faults are a new process's; this process's heap is never grown), with the
- *               command's malloc settings; "warm": the second of two runs in one child;
- *   command     hw_cmd_nsga2 with its defaults (log.csv, checkpoint, indicators, front.csv/svg,
- *               hypervolume.svg, indicators.json into a folder under /tmp) in such a child;
- *   process     the same command as a child `build/hillwalk nsga2 ...` (fork + exec, dynamic loading,
- *               the whole run);
- * and the ratios (x − algorithm) / algorithm; the last lines state the process's ratio at each N
- * against the target, 10 % at most.  Also: the child with --indicators-every 1 (HV and IGD every
- * generation). */
+ *   build/bench/bench_nsga2_cmd [--quick] [--rounds R] [--only N] [--exe PATH] [--same-out]
+ *   build/bench/bench_nsga2_cmd --algorithm N G    (one algorithm run, then exit: for callgrind)
+ * ZDT1, serial, at N = 100, 1 000, 10 000 (250, 250, 25 generations; --quick 50, 50, 5).  Each
+ * round runs, one after the other, in this order:
+ *   algorithm   in this process through the nsga2 library, the settings `hillwalk nsga2` gives it
+ *               (seed 1, SBX and polynomial mutation at 20, p_c 0.9, p_m 1/n, the command's
+ *               evaluation function and malloc settings) but no checkpoint, no indicators, no
+ *               callback, no output: hw_nsga2_create, hw_nsga2_solve, hw_nsga2_destroy, after
+ *               malloc_trim(0) has returned this process's free memory to the kernel, so that the
+ *               run faults its memory in as a new process does ("cold");
+ *   warm        the same again at once (its pages are still mapped);
+ *   command     hw_cmd_nsga2 in this process, cold likewise, with the command line below;
+ *   process     that command line as a child, `PATH nsga2 --problem ZDT1 --pop N --generations G
+ *               --workers 0 --quiet --out DIR` (PATH build/hillwalk), posix_spawn to exit:
+ *               exec, dynamic loading if any, the whole run, exit; every output file written
+ *               (log.csv, checkpoint.txt, front.csv, population.csv, front.svg, hypervolume.svg,
+ *               indicators.json, report.html) with the command's defaults (checkpoint by time
+ *               every 1 s and after the last generation, HV and IGD every 10 generations).
+ * Each command run writes into a new folder (removed after, outside the timing); --same-out into
+ * one folder with --force, as a repeated run does (its files are truncated).  CPU time is user +
+ * system: CLOCK_PROCESS_CPUTIME_ID around the in-process runs, the child's rusage for the process.
+ * Printed per N: the minimum over the rounds (the median in brackets) of each, and the ratios
+ * (x - algorithm) / algorithm, with the load average before and after.
+ *
+ * Instruction counts (load-independent) of the same two things, the algorithm alone in a process
+ * and the command as a process, from exec to exit with the dynamic loader's work:
+ *   valgrind --tool=callgrind --toggle-collect=bench_algorithm build/bench/bench_nsga2_cmd --algorithm N G
+ *   valgrind --tool=callgrind build/hillwalk nsga2 --problem ZDT1 --pop N --generations G --workers 0
+ *       --quiet --force --checkpoint-every 1000000s --out DIR
+ * ("Collected"; the first counts bench_algorithm alone, the second everything).  The checkpoint
+ * setting keeps the native run's one checkpoint, after the last generation: under valgrind's
+ * slowdown the default 1 s would write more. */
+#include <dirent.h>
+#include <fcntl.h>
+#include <spawn.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
-#include <time.h>
 #include <unistd.h>
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
 
 #include "apps/cmds.h"
+#include "apps/farm_kinds.h"
 #include "bench/util.h"
 #include "nsga2/nsga2.h"
 
-static double algorithm(int N, int gens)
-{
-    hw_nsga2_bench b;
-    hw_nsga2_bench_init(&b, "ZDT1", 0, 0, NULL, 0);
-    hw_nsga2_config c = hw_nsga2_default_config();
-    c.pop_size = N;
-    c.max_evals = 0;
-    c.generations = gens;
-    hw_nsga2_serial s = {hw_nsga2_bench_eval, &b};
-    hw_nsga2_evaluator ev = hw_nsga2_serial_evaluator(&s);
-    hw_nsga2 *run;
-    char err[256];
-    double c0 = cpu_now();
-    if (hw_nsga2_create(&run, &c, &b.prob, err, sizeof err) != 0 || hw_nsga2_solve(run, &ev, err, sizeof err) != 0) {
-        fprintf(stderr, "bench_nsga2_cmd: %s\n", err);
-        exit(1);
-    }
-    double dt = cpu_now() - c0;
-    hw_nsga2_destroy(&run);
-    return dt;
-}
+extern char **environ;
 
 /* The malloc settings hw_cmd_nsga2 makes (apps/cmd_nsga2.c), for an algorithm run alike. */
 static void command_malloc(void)
@@ -59,149 +61,255 @@ static void command_malloc(void)
 #endif
 }
 
-static double rusage_s(const struct rusage *r0, const struct rusage *r1)
+/* Return the free memory of this process to the kernel: the next run faults its pages in afresh. */
+static void release_memory(void)
 {
-    return (double)(r1->ru_utime.tv_sec - r0->ru_utime.tv_sec) + 1e-6 * (double)(r1->ru_utime.tv_usec - r0->ru_utime.tv_usec) +
-           (double)(r1->ru_stime.tv_sec - r0->ru_stime.tv_sec) + 1e-6 * (double)(r1->ru_stime.tv_usec - r0->ru_stime.tv_usec);
+#if defined(__GLIBC__)
+    (void)malloc_trim(0);
+#endif
 }
 
-/* In a forked child (this process's heap stays small, so the child's memory is fresh: its page
- * faults are those of a new process): what = 0 the algorithm once, its user + system CPU (cold:
- * faulting its memory in); what = 1 the algorithm twice, the second's CPU (warm); what = 2 the
- * command (hw_cmd_nsga2 argv, no exec), its user + system CPU. */
-static double in_child(int what, int N, int gens, char **cargv)
+/* The algorithm as hw_cmd_nsga2 runs it (its evaluation function, ZDT1 defaults), without
+ * checkpoint, indicators, callback or output: its CPU time, s.  Not inlined: callgrind's
+ * --toggle-collect names it. */
+__attribute__((noinline)) double bench_algorithm(int N, int gens);
+__attribute__((noinline)) double bench_algorithm(int N, int gens)
 {
-    int fd[2];
-    if (pipe(fd) != 0) {
-        perror("bench_nsga2_cmd: pipe");
+    double c0 = cpu_now();
+    hw_nsga2_cli_eval ce;
+    ce.delay_ms = 0;
+    char err[256];
+    if (hw_nsga2_bench_init(&ce.b, "ZDT1", 0, 0, err, sizeof err) != 0) {
+        fprintf(stderr, "bench_nsga2_cmd: %s\n", err);
         exit(1);
     }
-    struct rusage r0, r1;
-    getrusage(RUSAGE_CHILDREN, &r0);
-    fflush(stdout);
-    pid_t pid = fork();
-    if (pid == 0) {
-        close(fd[0]);
-        command_malloc();
-        double v = 0.0;
-        if (what == 0)
-            (void)algorithm(N, gens);
-        else if (what == 1) {
-            (void)algorithm(N, gens);
-            v = algorithm(N, gens);
-        } else {
-            int argc = 0;
-            while (cargv[argc])
-                argc++;
-            if (!freopen("/dev/null", "w", stdout) || hw_cmd_nsga2(argc, cargv) != 0)
-                _exit(1);
-        }
-        if (write(fd[1], &v, sizeof v) != (ssize_t)sizeof v)
-            _exit(1);
-        _exit(0);
-    }
-    close(fd[1]);
-    double v = -1.0;
-    ssize_t got = read(fd[0], &v, sizeof v);
-    close(fd[0]);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    if (got != (ssize_t)sizeof v || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-        fprintf(stderr, "bench_nsga2_cmd: the child run failed\n");
+    hw_nsga2_config c = hw_nsga2_default_config();
+    c.pop_size = N;
+    c.max_evals = 0;
+    c.generations = gens;
+    hw_nsga2_serial s = {hw_nsga2_cli_eval_fn, &ce};
+    hw_nsga2_evaluator ev = hw_nsga2_serial_evaluator(&s);
+    hw_nsga2 *run = NULL;
+    if (hw_nsga2_create(&run, &c, &ce.b.prob, err, sizeof err) != 0 || hw_nsga2_solve(run, &ev, err, sizeof err) != 0) {
+        fprintf(stderr, "bench_nsga2_cmd: %s\n", err);
         exit(1);
     }
-    getrusage(RUSAGE_CHILDREN, &r1);
-    return what == 1 ? v : rusage_s(&r0, &r1);
+    hw_nsga2_destroy(&run);
+    return cpu_now() - c0;
 }
 
-static void args(char **argv, char *pop, char *gen, int N, int gens, const char *out, const char *extra)
+static double rusage_s(const struct rusage *r)
+{
+    return (double)r->ru_utime.tv_sec + 1e-6 * (double)r->ru_utime.tv_usec + (double)r->ru_stime.tv_sec +
+           1e-6 * (double)r->ru_stime.tv_usec;
+}
+
+/* The command line (argv[0] "nsga2") into argv (room for 16), its numbers into pop and gen. */
+static void command_args(char **argv, char *pop, char *gen, int N, int gens, const char *out)
 {
     snprintf(pop, 32, "%d", N);
     snprintf(gen, 32, "%d", gens);
-    int k = 0;
-    static char *fixed[] = {"nsga2", "--problem", "ZDT1", "--workers", "0", "--quiet", "--force", "--out"};
-    for (size_t i = 0; i < sizeof fixed / sizeof *fixed; i++)
-        argv[k++] = fixed[i];
-    argv[k++] = (char *)out;
-    argv[k++] = "--pop";
-    argv[k++] = pop;
-    argv[k++] = "--generations";
-    argv[k++] = gen;
-    if (extra) {
-        argv[k++] = "--indicators-every";
-        argv[k++] = (char *)extra;
-    }
-    argv[k] = NULL;
+    char *a[] = {"nsga2", "--problem", "ZDT1", "--pop", pop, "--generations", gen, "--workers", "0", "--quiet",
+                 "--force", "--out", (char *)out, NULL};
+    memcpy(argv, a, sizeof a);
 }
 
-static double process(const char *exe, int N, int gens, const char *out, const char *extra)
+/* hw_cmd_nsga2 in this process, cold: its CPU time, s. */
+static double command_here(char **cargv)
 {
-    char pop[32], gen[32], *argv[21];
-    args(argv + 1, pop, gen, N, gens, out, extra);
+    int argc = 0;
+    while (cargv[argc])
+        argc++;
+    release_memory();
+    double c0 = cpu_now();
+    int st = hw_cmd_nsga2(argc, cargv);
+    double dt = cpu_now() - c0;
+    if (st != 0) {
+        fprintf(stderr, "bench_nsga2_cmd: hw_cmd_nsga2 failed (status %d)\n", st);
+        exit(1);
+    }
+    return dt;
+}
+
+/* exe with cargv (cargv[0] the subcommand) as a child from posix_spawn to exit, its stdout on
+ * /dev/null: the child's CPU time, s. */
+static double command_process(const char *exe, char **cargv)
+{
+    char *argv[20];
     argv[0] = (char *)exe;
-    argv[1] = "nsga2";
-    struct rusage r0, r1;
-    getrusage(RUSAGE_CHILDREN, &r0);
-    pid_t pid = fork();
-    if (pid == 0) {
-        if (!freopen("/dev/null", "w", stdout))
-            _exit(127);
-        execv(exe, argv);
-        _exit(127);
+    int k = 0;
+    while (cargv[k] && k < 18) {
+        argv[k + 1] = cargv[k];
+        k++;
+    }
+    argv[k + 1] = NULL;
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+    pid_t pid;
+    fflush(NULL);
+    int e = posix_spawn(&pid, exe, &fa, NULL, argv, environ);
+    posix_spawn_file_actions_destroy(&fa);
+    if (e != 0) {
+        fprintf(stderr, "bench_nsga2_cmd: cannot start %s: %s\n", exe, strerror(e));
+        exit(1);
     }
     int status = 0;
-    waitpid(pid, &status, 0);
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    struct rusage r0, r1;
+    getrusage(RUSAGE_CHILDREN, &r0); /* the children waited for so far: this is the only one running */
+    if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
         fprintf(stderr, "bench_nsga2_cmd: %s failed\n", exe);
         exit(1);
     }
     getrusage(RUSAGE_CHILDREN, &r1);
-    return rusage_s(&r0, &r1);
+    return rusage_s(&r1) - rusage_s(&r0);
 }
+
+/* Remove folder dir and the files in it (a command's output folder holds files only). */
+static void remove_out(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (d == NULL)
+        return;
+    struct dirent *e;
+    char path[512];
+    while ((e = readdir(d)) != NULL) {
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+            continue;
+        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+        (void)unlink(path);
+    }
+    closedir(d);
+    (void)rmdir(dir);
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* minimum and median of v (n, sorted here) */
+static void min_med(double *v, int n, double *mn, double *md)
+{
+    qsort(v, (size_t)n, sizeof *v, cmp_double);
+    *mn = v[0];
+    *md = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+static void print_load(const char *when)
+{
+    char la[128] = "";
+    FILE *fp = fopen("/proc/loadavg", "r");
+    if (fp != NULL) {
+        if (fgets(la, sizeof la, fp) == NULL)
+            la[0] = '\0';
+        fclose(fp);
+    }
+    la[strcspn(la, "\n")] = '\0';
+    printf("load average %s (/proc/loadavg): %s\n", when, la[0] ? la : "unknown");
+}
+
+#define MAX_ROUNDS 64
 
 int main(int argc, char **argv)
 {
-    int quick = argc > 1 && strcmp(argv[1], "--quick") == 0;
+    command_malloc();
+    if (argc == 4 && strcmp(argv[1], "--algorithm") == 0) {
+        int N = atoi(argv[2]), G = atoi(argv[3]);
+        if (N < 4 || N % 2 || G < 1) {
+            fprintf(stderr, "bench_nsga2_cmd: --algorithm N G: N even >= 4, G >= 1\n");
+            return 2;
+        }
+        printf("algorithm, N = %d, %d generations: %.4f s CPU\n", N, G, bench_algorithm(N, G));
+        return 0;
+    }
+    int quick = 0, rounds_opt = 0, same_out = 0, only = 0;
     const char *exe = "build/hillwalk";
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--quick") == 0)
+            quick = 1;
+        else if (strcmp(argv[i], "--same-out") == 0)
+            same_out = 1;
+        else if (strcmp(argv[i], "--rounds") == 0 && i + 1 < argc)
+            rounds_opt = atoi(argv[++i]);
+        else if (strcmp(argv[i], "--only") == 0 && i + 1 < argc)
+            only = atoi(argv[++i]);
+        else if (strcmp(argv[i], "--exe") == 0 && i + 1 < argc)
+            exe = argv[++i];
+        else {
+            fprintf(stderr, "usage: bench_nsga2_cmd [--quick] [--rounds R] [--only N] [--exe PATH] [--same-out]\n"
+                            "       bench_nsga2_cmd --algorithm N G\n");
+            return 2;
+        }
+    }
+    if (rounds_opt < 0 || rounds_opt > MAX_ROUNDS) {
+        fprintf(stderr, "bench_nsga2_cmd: --rounds 1..%d\n", MAX_ROUNDS);
+        return 2;
+    }
     if (access(exe, X_OK) != 0) {
-        fprintf(stderr, "bench_nsga2_cmd: run from the checkout (needs %s)\n", exe);
+        fprintf(stderr, "bench_nsga2_cmd: run from the checkout (needs %s, or give --exe)\n", exe);
         return 1;
     }
-    char out[64];
-    snprintf(out, sizeof out, "/tmp/bench_nsga2_cmd.%ld", (long)getpid());
-    static const int Ns[3] = {100, 1000, 10000};
-    double ratio[3];
-    printf("bench_nsga2_cmd: ZDT1, serial; CPU s, minimum of the rounds (overhead = (x - algorithm) / algorithm)\n");
-    for (int i = 0; i < 3; i++) {
-        int N = Ns[i], gens = quick ? (N >= 10000 ? 5 : 50) : (N >= 10000 ? 25 : 250);
-        int rounds = N <= 100 ? 7 : 3; /* the short runs vary most between rounds */
-        double a = 1e300, w = 1e300, c = 1e300, p = 1e300, pi = 1e300;
-        char pop[32], gen[32], *cargv[20];
-        args(cargv, pop, gen, N, gens, out, NULL);
-        for (int r = 0; r < rounds; r++) {
-            double v = in_child(0, N, gens, NULL);
-            a = v < a ? v : a;
-            v = in_child(1, N, gens, NULL);
-            w = v < w ? v : w;
-            v = in_child(2, N, gens, cargv);
-            c = v < c ? v : c;
-            v = process(exe, N, gens, out, NULL);
-            p = v < p ? v : p;
-            v = process(exe, N, gens, out, "1");
-            pi = v < pi ? v : pi;
-        }
-        printf("  N = %5d, %3d generations, %d rounds: algorithm %.4f s (%.3f ms/gen; warm %.4f s, %+.1f %%); "
-               "command in a fresh process without exec %.4f s (%+.1f %%); process %.4f s (%+.1f %%; over the warm "
-               "algorithm %+.1f %%); process with indicators every generation %.4f s (%+.1f %%)\n",
-               N, gens, rounds, a, 1e3 * a / gens, w, 100.0 * (w - a) / a, c, 100.0 * (c - a) / a, p,
-               100.0 * (p - a) / a, 100.0 * (p - w) / w, pi, 100.0 * (pi - a) / a);
-        ratio[i] = 100.0 * (p - a) / a;
+    char base[64], out[96];
+    snprintf(base, sizeof base, "/tmp/bench_nsga2_cmd.%ld", (long)getpid());
+    if (mkdir(base, 0755) != 0) {
+        perror("bench_nsga2_cmd: mkdir");
+        return 1;
     }
-    printf("the command as a process (start to exit, outputs written) beyond the algorithm in a fresh process,\n"
-           "target at most +10 %%:\n");
+    printf("bench_nsga2_cmd: ZDT1, serial; CPU user + system, s: minimum over the rounds [median];\n"
+           "  algorithm: the nsga2 library in this process (cold; warm: at once again), command: hw_cmd_nsga2\n"
+           "  in this process (cold), process: %s nsga2 as a child, posix_spawn to exit; outputs into %s;\n"
+           "  beyond = (x - algorithm) / algorithm\n",
+           exe, same_out ? "one folder (--force)" : "a new folder each run");
+    print_load("before");
+    static const int Ns[3] = {100, 1000, 10000};
+    double beyond[3][3];
+    int done[3] = {0, 0, 0};
+    for (int i = 0; i < 3; i++) {
+        if (only && Ns[i] != only)
+            continue;
+        done[i] = 1;
+        int N = Ns[i], gens = quick ? (N >= 10000 ? 5 : 50) : (N >= 10000 ? 25 : 250);
+        int rounds = rounds_opt > 0 ? rounds_opt : (N <= 100 ? 15 : 5); /* the short runs vary most */
+        double va[MAX_ROUNDS], vw[MAX_ROUNDS], vc[MAX_ROUNDS], vp[MAX_ROUNDS];
+        char pop[32], gen[32], *cargv[16];
+        for (int r = 0; r < rounds; r++) {
+            release_memory();
+            va[r] = bench_algorithm(N, gens);
+            vw[r] = bench_algorithm(N, gens);
+            snprintf(out, sizeof out, "%s/%s", base, same_out ? "out" : "c");
+            command_args(cargv, pop, gen, N, gens, out);
+            vc[r] = command_here(cargv);
+            if (!same_out)
+                remove_out(out);
+            snprintf(out, sizeof out, "%s/%s", base, same_out ? "out" : "p");
+            command_args(cargv, pop, gen, N, gens, out);
+            vp[r] = command_process(exe, cargv);
+            if (!same_out)
+                remove_out(out);
+        }
+        double a, am, w, wm, c, cm, p, pm;
+        min_med(va, rounds, &a, &am);
+        min_med(vw, rounds, &w, &wm);
+        min_med(vc, rounds, &c, &cm);
+        min_med(vp, rounds, &p, &pm);
+        beyond[i][0] = 100.0 * (c - a) / a;
+        beyond[i][1] = 100.0 * (p - a) / a;
+        beyond[i][2] = 100.0 * (p - w) / w;
+        printf("  N = %5d, %3d generations, %2d rounds: algorithm %.4f [%.4f] (%.3f ms/gen), warm %.4f [%.4f]; "
+               "command %.4f [%.4f] (beyond %+.1f %%); process %.4f [%.4f] (beyond %+.1f %%, over the warm "
+               "algorithm %+.1f %%)\n",
+               N, gens, rounds, a, am, 1e3 * a / gens, w, wm, c, cm, beyond[i][0], p, pm, beyond[i][1], beyond[i][2]);
+        fflush(stdout);
+    }
+    print_load("after");
+    printf("the command beyond the algorithm (minima), in this process / as a process / as a process over the warm "
+           "algorithm:\n");
     for (int i = 0; i < 3; i++)
-        printf("  N = %5d: %+.1f %% (%s)\n", Ns[i], ratio[i], ratio[i] <= 10.0 ? "met" : "not met");
-    char cmd[128];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", out);
-    return system(cmd) == 0 ? 0 : 1;
+        if (done[i])
+            printf("  N = %5d: %+.1f %% / %+.1f %% / %+.1f %%\n", Ns[i], beyond[i][0], beyond[i][1], beyond[i][2]);
+    remove_out(out);
+    (void)rmdir(base);
+    return 0;
 }

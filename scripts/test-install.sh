@@ -74,6 +74,8 @@ grep -q '"igd": [0-9]' ns/indicators.json || fail "nsga2 from another folder has
 # the commands that need DDS are handed to the installed hillwalk-dds beside it
 "$prefix/bin/hillwalk" worker --help 2>&1 | grep -q "usage: hillwalk worker" ||
     fail "hillwalk worker (handed to hillwalk-dds)"
+# and fit (NLopt, loaded by hillwalk-dds): verify's fit case runs a fit with a local search
+"$prefix/bin/hillwalk" verify --case fit >/dev/null || fail "hillwalk verify --case fit (handed to hillwalk-dds)"
 # the one override: HILLWALK_DATA, used as given
 if HILLWALK_DATA="$tmp/nothing" "$prefix/bin/hillwalk" simulate --duration 0.1 >"$tmp/o.txt" 2>&1; then
     fail "HILLWALK_DATA pointing nowhere was not used"
