@@ -1,5 +1,5 @@
 /* bench_nsga2_cmd — what `hillwalk nsga2` costs beyond the algorithm (figures, not a test).
- *   build/bench/bench_nsga2_cmd [--quick] [--rounds R] [--only N] [--exe PATH] [--same-out]
+ *   build/bench/bench_nsga2_cmd [--quick] [--rounds R] [--only N] [--exe PATH] [--compare PATH] [--same-out]
  *   build/bench/bench_nsga2_cmd --algorithm N G    (one algorithm run, then exit: for callgrind)
  * ZDT1, serial, at N = 100, 1 000, 10 000 (250, 250, 25 generations; --quick 50, 50, 5).  Each
  * round runs, one after the other, in this order:
@@ -17,7 +17,8 @@
  *               (log.csv, checkpoint.txt, front.csv, population.csv, front.svg, hypervolume.svg,
  *               indicators.json, report.html) with the command's defaults (checkpoint by time
  *               every 1 s and after the last generation, HV and IGD every 10 generations).
- * Each command run writes into a new folder (removed after, outside the timing); --same-out into
+ * --compare PATH: in every round also PATH's process, right after PATH's (another build of
+ * hillwalk: the two alternate under the same load).  Each command run writes into a new folder (removed after, outside the timing); --same-out into
  * one folder with --force, as a repeated run does (its files are truncated).  CPU time is user +
  * system: CLOCK_PROCESS_CPUTIME_ID around the in-process runs, the child's rusage for the process.
  * Printed per N: the minimum over the rounds (the median in brackets) of each, and the ratios
@@ -225,7 +226,7 @@ int main(int argc, char **argv)
         return 0;
     }
     int quick = 0, rounds_opt = 0, same_out = 0, only = 0;
-    const char *exe = "build/hillwalk";
+    const char *exe = "build/hillwalk", *cmp_exe = NULL;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--quick") == 0)
             quick = 1;
@@ -237,8 +238,10 @@ int main(int argc, char **argv)
             only = atoi(argv[++i]);
         else if (strcmp(argv[i], "--exe") == 0 && i + 1 < argc)
             exe = argv[++i];
+        else if (strcmp(argv[i], "--compare") == 0 && i + 1 < argc)
+            cmp_exe = argv[++i];
         else {
-            fprintf(stderr, "usage: bench_nsga2_cmd [--quick] [--rounds R] [--only N] [--exe PATH] [--same-out]\n"
+            fprintf(stderr, "usage: bench_nsga2_cmd [--quick] [--rounds R] [--only N] [--exe PATH] [--compare PATH] [--same-out]\n"
                             "       bench_nsga2_cmd --algorithm N G\n");
             return 2;
         }
@@ -247,8 +250,9 @@ int main(int argc, char **argv)
         fprintf(stderr, "bench_nsga2_cmd: --rounds 1..%d\n", MAX_ROUNDS);
         return 2;
     }
-    if (access(exe, X_OK) != 0) {
-        fprintf(stderr, "bench_nsga2_cmd: run from the checkout (needs %s, or give --exe)\n", exe);
+    if (access(exe, X_OK) != 0 || (cmp_exe && access(cmp_exe, X_OK) != 0)) {
+        fprintf(stderr, "bench_nsga2_cmd: run from the checkout (needs %s, or give --exe)\n",
+                access(exe, X_OK) != 0 ? exe : cmp_exe);
         return 1;
     }
     char base[64], out[96];
@@ -272,7 +276,7 @@ int main(int argc, char **argv)
         done[i] = 1;
         int N = Ns[i], gens = quick ? (N >= 10000 ? 5 : 50) : (N >= 10000 ? 25 : 250);
         int rounds = rounds_opt > 0 ? rounds_opt : (N <= 100 ? 15 : 5); /* the short runs vary most */
-        double va[MAX_ROUNDS], vw[MAX_ROUNDS], vc[MAX_ROUNDS], vp[MAX_ROUNDS];
+        double va[MAX_ROUNDS], vw[MAX_ROUNDS], vc[MAX_ROUNDS], vp[MAX_ROUNDS], vq[MAX_ROUNDS] = {0};
         char pop[32], gen[32], *cargv[16];
         for (int r = 0; r < rounds; r++) {
             release_memory();
@@ -288,6 +292,11 @@ int main(int argc, char **argv)
             vp[r] = command_process(exe, cargv);
             if (!same_out)
                 remove_out(out);
+            if (cmp_exe) {
+                vq[r] = command_process(cmp_exe, cargv);
+                if (!same_out)
+                    remove_out(out);
+            }
         }
         double a, am, w, wm, c, cm, p, pm;
         min_med(va, rounds, &a, &am);
@@ -301,6 +310,12 @@ int main(int argc, char **argv)
                "command %.4f [%.4f] (beyond %+.1f %%); process %.4f [%.4f] (beyond %+.1f %%, over the warm "
                "algorithm %+.1f %%)\n",
                N, gens, rounds, a, am, 1e3 * a / gens, w, wm, c, cm, beyond[i][0], p, pm, beyond[i][1], beyond[i][2]);
+        if (cmp_exe) {
+            double q, qm;
+            min_med(vq, rounds, &q, &qm);
+            printf("                 --compare %s: process %.4f [%.4f] (beyond %+.1f %%; %+.2f ms against %s)\n", cmp_exe,
+                   q, qm, 100.0 * (q - a) / a, 1e3 * (q - p), exe);
+        }
         fflush(stdout);
     }
     print_load("after");
