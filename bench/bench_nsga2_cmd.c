@@ -22,7 +22,9 @@
  * one folder with --force, as a repeated run does (its files are truncated).  CPU time is user +
  * system: CLOCK_PROCESS_CPUTIME_ID around the in-process runs, the child's rusage for the process.
  * Printed per N: the minimum over the rounds (the median in brackets) of each, and the ratios
- * (x - algorithm) / algorithm, with the load average before and after.
+ * (x - algorithm) / algorithm, with the load average before and after.  Then what a start costs
+ * on this machine: PATH nsga2 --help as a child (exec, start, exit: the floor of any command of
+ * that program), and the CPU time of a page fault (first touch of a fresh anonymous page).
  *
  * Instruction counts (load-independent) of the same two things, the algorithm alone in a process
  * and the command as a process, from exec to exit with the dynamic loader's work:
@@ -38,6 +40,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -184,6 +187,32 @@ static void remove_out(const char *dir)
     (void)rmdir(dir);
 }
 
+/* CPU time of one page fault, s: the first touch of each of 256 fresh anonymous pages (a private
+ * map of /dev/zero), the minimum over 20 rounds; -1 if they cannot be mapped. */
+static double fault_cost(void)
+{
+    const size_t page = (size_t)sysconf(_SC_PAGESIZE), np = 256;
+    int fd = open("/dev/zero", O_RDWR);
+    if (fd < 0)
+        return -1.0;
+    double best = 1e300;
+    for (int r = 0; r < 20; r++) {
+        char *m = mmap(NULL, page * np, PROT_READ | PROT_WRITE, MAP_PRIVATE, fd, 0);
+        if (m == MAP_FAILED) {
+            close(fd);
+            return -1.0;
+        }
+        double c0 = cpu_now();
+        for (size_t i = 0; i < np; i++)
+            ((volatile char *)m)[i * page] = 1;
+        double dt = (cpu_now() - c0) / (double)np;
+        best = dt < best ? dt : best;
+        munmap(m, page * np);
+    }
+    close(fd);
+    return best;
+}
+
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -318,6 +347,13 @@ int main(int argc, char **argv)
         }
         fflush(stdout);
     }
+    char *help[] = {"nsga2", "--help", NULL};
+    double hv[MAX_ROUNDS], h, hm;
+    for (int r = 0; r < 30 && r < MAX_ROUNDS; r++)
+        hv[r] = command_process(exe, help);
+    min_med(hv, 30, &h, &hm);
+    printf("start and exit: %s nsga2 --help as a child %.2f ms [%.2f] (minimum of 30 [median]); a page fault %.2f us\n",
+           exe, 1e3 * h, 1e3 * hm, 1e6 * fault_cost());
     print_load("after");
     printf("the command beyond the algorithm (minima), in this process / as a process / as a process over the warm "
            "algorithm:\n");
