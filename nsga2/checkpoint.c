@@ -107,7 +107,8 @@ static char *put_doubles(char *o, const double *v, int n)
  * directory is not fsync'ed: if a power loss undoes the rename, the previous checkpoint (itself
  * complete and fsync'ed) is found, and a resume from it reaches the same result. */
 /* The checkpoint's text goes to the file a buffer at a time (a whole one in memory would be about
- * 9 MB at N = 10 000: that many fresh pages to fault in). */
+ * 9 MB at N = 10 000: that many fresh pages to fault in), of 16 KiB or two rows: a larger buffer
+ * saves write calls but faults in more fresh pages, which cost more. */
 typedef struct ck_out {
     int fd, bad, err; /* err: errno of the failed write */
     char *buf;
@@ -140,7 +141,7 @@ int hw_nsga2_save_checkpoint(const hw_nsga2 *r, const char *path, char *err, siz
         head += strlen(r->id_key[i]) + strlen(r->id_val[i]) + 5;
     const size_t row = ((size_t)p->nvar + (size_t)p->nobj + (size_t)p->ncon + 2) * (HW_NSGA2_HEX_MAX + 1) + 32;
     ck_out w = {-1, 0, 0, NULL, 0, 0, row > head ? row : head};
-    w.cap = w.room * 2 > 65536 ? w.room * 2 : 65536;
+    w.cap = w.room * 2 > 16384 ? w.room * 2 : 16384;
     if ((w.buf = malloc(w.cap)) == NULL)
         return hw_errorf(err, errn, HW_ERR_NOMEM, "%s: out of memory for the checkpoint", path);
     w.fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);

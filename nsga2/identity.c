@@ -34,7 +34,7 @@ int hw_nsga2_hash_file(const char *path, uint64_t *h, char *err, size_t errn)
         fclose(fp);
         return hw_errorf(err, errn, HW_ERR_IO, "%s: not a regular file", path);
     }
-    unsigned char buf[65536];
+    unsigned char buf[16384]; /* not larger: each fresh stack page costs a fault */
     size_t k;
     long total = 0;
     uint64_t v = *h;
