@@ -275,6 +275,14 @@ hw_sim *hw_sim_create(const hw_sim_config *cfg, hw_rhs_fn rhs, void *user, char 
                   "expected >= 0, >= 0, 0 or 1", c.jac_every, c.setup_every, c.jac_keep);
         return NULL;
     }
+    if (!(c.event_step >= 0.0 && c.event_step <= 1e3) || !(c.nl_coef >= 0.0 && c.nl_coef <= 1.0) ||
+        !(c.eta_cf >= 0.0 && c.eta_cf < 1.0) || !(c.eta_fixed == 0.0 || (c.eta_fixed >= 1.0 && c.eta_fixed <= 10.0)) ||
+        c.nl_iters < 0 || c.nl_iters > 100) {
+        hw_errorf(err, n, HW_ERR_INVALID, "hw_sim_create: event_step = %g, nl_coef = %g, eta_cf = %g, eta_fixed = %g, "
+                  "nl_iters = %d, expected 0..1e3, 0..1, 0 <= eta_cf < 1, 0 or 1..10, 0..100", c.event_step,
+                  c.nl_coef, c.eta_cf, c.eta_fixed, c.nl_iters);
+        return NULL;
+    }
     if (c.max_steps < 0) {
         hw_errorf(err, n, HW_ERR_INVALID, "hw_sim_create: max_steps = %ld, expected >= 0", c.max_steps);
         return NULL;
@@ -544,6 +552,15 @@ static int build(hw_sim *sim, double t0, const double *y0, char *why, size_t nwh
         BUILD_CHECK(CVodeSetMaxStep(sim->mem, hmax) == CV_SUCCESS, "max_step rejected: %s", sim->cvmsg);
     if (sim->cfg.init_step > 0.0)
         BUILD_CHECK(CVodeSetInitStep(sim->mem, sim->cfg.init_step) == CV_SUCCESS, "init_step rejected");
+    if (sim->cfg.nl_coef > 0.0)
+        BUILD_CHECK(CVodeSetNonlinConvCoef(sim->mem, sim->cfg.nl_coef) == CV_SUCCESS, "nl_coef rejected");
+    if (sim->cfg.nl_iters > 0)
+        BUILD_CHECK(CVodeSetMaxNonlinIters(sim->mem, sim->cfg.nl_iters) == CV_SUCCESS, "nl_iters rejected");
+    if (sim->cfg.eta_cf > 0.0)
+        BUILD_CHECK(CVodeSetEtaConvFail(sim->mem, sim->cfg.eta_cf) == CV_SUCCESS, "eta_cf rejected");
+    if (sim->cfg.eta_fixed > 0.0)
+        BUILD_CHECK(CVodeSetEtaFixedStepBounds(sim->mem, 0.0, sim->cfg.eta_fixed) == CV_SUCCESS,
+                    "eta_fixed rejected: %s", sim->cvmsg);
     /* One step per CVode call: the step limit is ours (cfg.max_steps), not CVODE's. */
     CVodeSetMaxNumSteps(sim->mem, -1);
 
@@ -629,6 +646,8 @@ int hw_sim_start(hw_sim *sim, double t0, const double *y0)
             return st;
     } else {
         memcpy(NV_DATA_S(sim->y), y0, (size_t)sim->n * sizeof *y0);
+        if (sim->cfg.event_step > 0.0)
+            CVodeSetInitStep(sim->mem, sim->cfg.init_step); /* the run's first step again */
         if (CVodeReInit(sim->mem, t0, sim->y) != CV_SUCCESS) {
             set_msg(sim->msg, sizeof sim->msg, "hw_sim_start: CVodeReInit failed: %s", sim->cvmsg);
             return HW_ERR_SOLVER;

@@ -54,6 +54,18 @@ typedef struct hw_sim_config {
      * iteration's matrix, never the error control, so the walk changes within the tolerances. */
     long jac_every, setup_every;
     int jac_keep;
+    /* Step selection and the Newton iteration (each 0 = CVODE's default).  event_step: the first
+     * step after a re-initialisation (an event's or a sampler's) is event_step × the last accepted
+     * step before it, instead of CVODE's estimate or init_step (init_step still sets the first step
+     * of the run).  nl_coef: the Newton iteration's convergence coefficient
+     * (CVodeSetNonlinConvCoef; CVODE 0.1); nl_iters: Newton iterations per step attempt at most
+     * (CVodeSetMaxNonlinIters; CVODE 3); eta_cf: the step's reduction factor after a convergence
+     * failure (CVodeSetEtaConvFail; CVODE 0.25); eta_fixed: after a successful step the step size
+     * is kept unless CVODE's estimate lets it grow by at least this factor
+     * (CVodeSetEtaFixedStepBounds' upper bound; CVODE 1.5).  All change the trajectory within the
+     * tolerances (the error test is CVODE's in every case). */
+    double event_step, nl_coef, eta_cf, eta_fixed;
+    int nl_iters;
 } hw_sim_config;
 
 hw_sim_config hw_sim_default_config(void);

@@ -135,6 +135,23 @@ static int record_step(hw_sim *sim, double t)
     return 0;
 }
 
+/* Bank the counters and re-initialise CVODE at (t, y), with the first step from cfg.event_step. */
+static int reinit(hw_sim *sim, double t)
+{
+    if (sim->cfg.event_step > 0.0) {
+        double hlast = 0.0;
+        CVodeGetLastStep(sim->mem, &hlast);
+        if (hlast > 0.0) /* 0: no step since the last re-initialisation; keep its first step */
+            CVodeSetInitStep(sim->mem, sim->cfg.event_step * hlast);
+    }
+    add_counters(sim, &sim->bank);
+    int fl = CVodeReInit(sim->mem, t, sim->y);
+    if (fl != CV_SUCCESS)
+        return fail(sim, fl, "in CVodeReInit at t = %.17g", t);
+    sim->reinits++;
+    return HW_SIM_CONTINUE;
+}
+
 static int handle_root(hw_sim *sim, double t)
 {
     if (CVodeGetRootInfo(sim->mem, sim->rootsfound) != CV_SUCCESS)
@@ -205,11 +222,8 @@ static int handle_root(hw_sim *sim, double t)
     }
     double hlast = 0.0;
     CVodeGetLastStep(sim->mem, &hlast);
-    add_counters(sim, &sim->bank);
-    int fl = CVodeReInit(sim->mem, t, sim->y);
-    if (fl != CV_SUCCESS)
-        return fail(sim, fl, "in CVodeReInit at t = %.17g", t);
-    sim->reinits++;
+    if (reinit(sim, t) != HW_SIM_CONTINUE)
+        return HW_SIM_FAILED;
     sim->jac_kept = sim->cfg.jac_keep && sim->cfg.solver == HW_SOLVER_KLU;
     for (int i = 0; i < sim->nroots; i++)
         sim->mask[i] = sim->rootsfound[i] != 0;
@@ -249,11 +263,8 @@ static int handle_sample(hw_sim *sim, double t)
             return fail(sim, 0, "right-hand side failed after the sample at t = %.17g", t);
         hw_sim_history_push(sim, t, y, NV_DATA_S(sim->tmp));
     }
-    add_counters(sim, &sim->bank);
-    int fl = CVodeReInit(sim->mem, t, sim->y);
-    if (fl != CV_SUCCESS)
-        return fail(sim, fl, "in CVodeReInit at t = %.17g", t);
-    sim->reinits++;
+    if (reinit(sim, t) != HW_SIM_CONTINUE)
+        return HW_SIM_FAILED;
     for (int i = 0; i < sim->nroots; i++)
         sim->mask[i] = 0;
     sim->t = t;

@@ -302,6 +302,13 @@ typedef struct hw_walker {
     long err_dom[HW_WALKER_DIAG_MAX];
     long phase_steps[3], restart_steps;
     double phase_time[3], restart_time, t_restart;
+    /* diagnostic hook called after every accepted step and after every event (the driver's step
+     * callback, before the fall check), with the state there; NULL (hw_walker_init's default) =
+     * none.  It may read the integrator (hw_sim_get_stats, hw_sim_weighted_errors on w->sim) and
+     * the discrete state, and must change nothing the run reads (bench/bench_steps.c uses it).
+     * Set between hw_walker_init and hw_walker_run. */
+    void (*step_hook)(void *ctx, struct hw_walker *w, double t, const double *y);
+    void *step_hook_ctx;
     /* observer called at the output times; NULL (hw_walker_init's default) = none.  Set between
      * hw_walker_init and hw_walker_run. */
     hw_walker_observer observer;

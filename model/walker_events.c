@@ -210,6 +210,8 @@ static int step_check(double t, const double *y, void *user)
     }
     if (w->diag_steps)
         diag_step(w, t, h);
+    if (w->step_hook)
+        w->step_hook(w->step_hook_ctx, w, t, y);
     if (!hw_all_finite(y, w->ny)) {
         w->outcome = HW_WALKER_NONFINITE;
         w->t_end = t;

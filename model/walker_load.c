@@ -45,6 +45,9 @@
  *                default; 0 = KLU on the whole Newton matrix; see hw_sim_config),
  *                jac_every, setup_every (steps between Jacobians / Newton-matrix set-ups at most,
  *                0: CVODE's), jac_keep: 1|0 (keep the Jacobian across events; hw_sim_config),
+ *                event_step (first step after an event, times the step before it), nl_coef,
+ *                nl_iters, eta_cf, eta_fixed (CVODE's step and Newton settings; 0/absent =
+ *                CVODE's default; hw_sim_config),
  *                jacobian: fd|analytic (klu only: fd, the default, every Jacobian column by
  *                coloured finite differences; analytic: the muscles' a and l_CE columns from their
  *                derivatives, model/walker_jac.c)}
@@ -478,7 +481,8 @@ static int read_run(hw_walker_model *m, const hw_node *root, char *err, size_t n
     static const char *const ikeys[] = {"solver", "rtol", "atol", "max_step", "max_order",
                                         "max_steps", "init_step", "atol_q", "atol_qd", "atol_a",
                                         "atol_lce", "atol_energy", "static_elim", "jacobian",
-                                        "jac_every", "setup_every", "jac_keep", NULL};
+                                        "jac_every", "setup_every", "jac_keep", "event_step",
+                                        "nl_coef", "nl_iters", "eta_cf", "eta_fixed", NULL};
     static const char *const mkeys[] = {"a", NULL};
     const hw_node *r = hw_node_get(root, "run"), *ig = hw_node_get(root, "integrator"),
                   *mi = hw_node_get(root, "muscle_initial");

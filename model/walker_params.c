@@ -18,6 +18,8 @@
  *   integrator.static_elim    0 or 1
  *   integrator.jac_every, .setup_every   integer 0..1e6 (steps; 0: CVODE's 51 and 20)
  *   integrator.jac_keep       0 or 1 (hw_sim_config)
+ *   integrator.event_step     0..1000, nl_coef 0..1, nl_iters 0..100, eta_cf [0, 1), eta_fixed 0 or
+ *                             1..10 (0: CVODE's default; hw_sim_config)
  *   muscle_initial.a          initial activation of every muscle, 0..1 (0: each muscle's s_min)
  *   ground.terrain.<feature>.<key>   uneven ground (contact/terrain.h: step.x, step.height,
  *                             step.width, slope.angle_deg, random.roughness, random.seed, ...);
@@ -64,7 +66,8 @@ static const char *const integrator_keys[] = {"rtol",      "atol",   "max_step",
                                               "max_order", "max_steps", "atol_q",  "atol_qd",
                                               "atol_a",    "atol_lce", "atol_energy",
                                               "static_elim", "jac_every", "setup_every",
-                                              "jac_keep", NULL};
+                                              "jac_keep", "event_step", "nl_coef", "nl_iters",
+                                              "eta_cf", "eta_fixed", NULL};
 static const char *const muscle_keys[] = {"Fmax", "l_opt",   "v_max", "l_slack", "w",     "c",
                                           "N",    "K",       "k_se",  "eps_ref", "tau",   "s_min",
                                           "s_max", "a_pre",  "slow_twitch", "mass", "pe", "be",
@@ -169,6 +172,31 @@ static int set_section_value(hw_walker_model *m, const char *sec, const char *ke
             if (v != 0.0 && v != 1.0)
                 return HW_ERR_INVALID;
             c->jac_keep = (int)v;
+        } else if (strcmp(key, "event_step") == 0) {
+            snprintf(expected, ne, "0..1000 (times the step before the event; 0: CVODE's estimate)");
+            if (!(v >= 0.0 && v <= 1e3))
+                return HW_ERR_INVALID;
+            c->event_step = v;
+        } else if (strcmp(key, "nl_coef") == 0) {
+            snprintf(expected, ne, "0..1 (0: CVODE's 0.1)");
+            if (!(v >= 0.0 && v <= 1.0))
+                return HW_ERR_INVALID;
+            c->nl_coef = v;
+        } else if (strcmp(key, "nl_iters") == 0) {
+            snprintf(expected, ne, "an integer 0..100 (0: CVODE's 3)");
+            if (!is_int(v, 0.0, 100.0))
+                return HW_ERR_INVALID;
+            c->nl_iters = (int)v;
+        } else if (strcmp(key, "eta_cf") == 0) {
+            snprintf(expected, ne, "0 <= eta_cf < 1 (0: CVODE's 0.25)");
+            if (!(v >= 0.0 && v < 1.0))
+                return HW_ERR_INVALID;
+            c->eta_cf = v;
+        } else if (strcmp(key, "eta_fixed") == 0) {
+            snprintf(expected, ne, "0 (CVODE's 1.5) or 1..10");
+            if (!(v == 0.0 || (v >= 1.0 && v <= 10.0)))
+                return HW_ERR_INVALID;
+            c->eta_fixed = v;
         } else {
             return HW_ERR_NOTFOUND;
         }

@@ -10,9 +10,13 @@
 
 #include "gait/gait.h"
 
-/* Integrator keys a setting may carry (the tolerances are the ladder's). */
+/* Integrator keys a setting may carry (rtol and atol are the ladder's; a per-part atol is scaled
+ * with the rung as the model's are). */
 static const char *const setting_keys[] = {"max_order", "static_elim", "jac_every", "setup_every",
-                                           "jac_keep",  "init_step",   "max_step", NULL};
+                                           "jac_keep",  "init_step",   "max_step", "event_step",
+                                           "nl_coef",   "nl_iters",    "eta_cf",   "eta_fixed",
+                                           "atol_q",    "atol_qd",     "atol_a",   "atol_lce",
+                                           "atol_energy", NULL};
 
 int hw_prec_setting_parse(hw_prec_setting *s, const hw_walker_model *m, const char *spec, char *err,
                           size_t n)
@@ -57,8 +61,10 @@ int hw_prec_setting_parse(hw_prec_setting *s, const hw_walker_model *m, const ch
             known |= strcmp(setting_keys[i], key) == 0;
         if (!known) {
             st = hw_errorf(err, n, HW_ERR_INVALID, "setting '%s': unknown key '%s' (expected jacobian, "
-                           "max_order, static_elim, jac_every, setup_every, jac_keep, init_step or "
-                           "max_step; the tolerances are the ladder's, --rtol)", spec, key);
+                           "max_order, static_elim, jac_every, setup_every, jac_keep, init_step, "
+                           "max_step, event_step, nl_coef, nl_iters, eta_cf, eta_fixed or a per-part atol "
+                           "(atol_q, atol_qd, atol_a, atol_lce, atol_energy, scaled with the rung); the "
+                           "tolerances are the ladder's, --rtol)", spec, key);
             break;
         }
         if (s->nkeys == HW_PREC_MAX_KEYS) {
