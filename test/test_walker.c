@@ -160,9 +160,9 @@ static void test_gh2010_walks_20s(void **state)
      * switch the check off: 0 or a value that is not a whole hex number fails the test */
     const char *pin = getenv("HILLWALK_GH2010_HASH");
     /* The pin: the published GH2010 walk (init files' values and initial state) at the default
-     * tolerances — 20 s, 35 steps, 17/17 strides with the expected sequence, 1.3648 m/s.  Re-pin
+     * tolerances — 20 s, 35 steps, 17/17 strides with the expected sequence, 1.3608 m/s.  Re-pin
      * only after checking that; the commit that re-pins says what changed and by how much. */
-    unsigned long long expect = 0x0ff1576c406edaa6ull;
+    unsigned long long expect = 0xbbefd350ceb7d6f4ull;
     if (pin) {
         char *end = NULL;
         expect = strtoull(pin, &end, 16);

@@ -29,13 +29,16 @@ run:
 
 # Tolerances by the convergence study in bench/bench_walk (docs/RESULTS.md): joint velocities and
 # activations get looser absolute tolerances (1e-3 rad/s, 1e-5): the ankle velocities and activations
-# were the step-limiting components; results agree with a 100x tighter run to ~1e-4.
+# were the step-limiting components; results agree with a 100x tighter run to ~1e-4.  Coordinates
+# get 1e-6 (m, rad: rtol x 1 m or 1 rad): the ankle angle crosses zero ~100 times in 20 s, where a
+# relative tolerance vanishes, and with atol 1e-8 it limited the step there (bench/bench_steps: 12 %
+# fewer instructions, the ensemble's and the work-precision errors unchanged or smaller).
 # BDF order at most 3 (same study): with orders 4-5 allowed CVODE spends ~half its steps
 # there, yet the step count hardly responds to the tolerance (x10 looser: 5 % fewer steps, speed off
 # by 11 %) - the high orders are stability-limited on this model.  With max_order 3, vs 100x tighter:
 # speed 5.8e-4, step length 9.2e-5, COT 1.6e-5 relative (max_order 5: 1.5e-3, 2.0e-4, 6.2e-5); x3
 # looser tolerances still agree to 1.7e-3 (max_order 5: 9.4e-3); and 6 % fewer RHS calls.
-integrator: {solver: klu, rtol: 1.0e-6, atol: 1.0e-8, atol_qd: 1.0e-3, atol_a: 1.0e-5, max_order: 3}
+integrator: {solver: klu, rtol: 1.0e-6, atol: 1.0e-8, atol_q: 1.0e-6, atol_qd: 1.0e-3, atol_a: 1.0e-5, max_order: 3}
 
 muscle_initial: {a: 0.01}
 
