@@ -33,6 +33,9 @@ static int setup(void **state)
         return -1;
     }
     BASE.duration = 1.5; /* two touch-downs: events to match, a stride's worth of trajectory */
+    /* the coordinates' atol the convergence check was set for, 1e-8 (with the model's 1e-6 =
+     * rtol × 1 rad the 1.5 s walk's event times converge by 7× per two decades, not 10×) */
+    BASE.atol_q = 1e-8;
     return 0;
 }
 

@@ -53,6 +53,7 @@ static void flight(hw_walker_model *m, const char *push, double dp[2], double p0
     if (push && hw_walker_set_push(m, push, err, sizeof err) != 0)
         fail_msg("%s", err);
     m->duration = T_END;
+    m->atol_q = 1e-8; /* the balance is checked to 1e-4 N·s: coordinates tighter than the model's 1e-6 */
     hw_walker w;
     assert_int_equal(hw_walker_init(&w, m, err, sizeof err), 0);
     assert_int_equal(hw_walker_run(&w), 0);
