@@ -220,10 +220,10 @@ static int on_gen(void *ctx, const hw_nsga2_progress *p)
                      s->name, p->generation, s->generations, p->evals, o->walkers, o->feasible);
     for (int j = 0; j < s->nobj && k > 0 && (size_t)k < sizeof line; j++) {
         int ob = s->obj[j];
-        const char *lab = ob == HW_STUDY_COT_METAB ? "COT" : ob == HW_STUDY_COT_MECH ? "COTmech"
-                          : ob == HW_STUDY_ONE_MINUS_R ? "R" : "Rmoment";
-        double v = ob == HW_STUDY_ONE_MINUS_R || ob == HW_STUDY_ONE_MINUS_R_MOMENT ? 1.0 - p->best[j]
-                                                                                 : p->best[j];
+        static const char *const labs[HW_STUDY_NOBJ_KINDS] = {"COT", "R", "COTmech", "Rmoment",
+                                                              "Rhip", "Rknee", "Rankle", "Rmin"};
+        const char *lab = ob >= 0 && ob < HW_STUDY_NOBJ_KINDS ? labs[ob] : "?";
+        double v = ob == HW_STUDY_COT_METAB || ob == HW_STUDY_COT_MECH ? p->best[j] : 1.0 - p->best[j];
         k += snprintf(line + k, sizeof line - (size_t)k, isfinite(p->best[j]) ? " %s %.4f" : " %s -",
                       lab, v);
     }

@@ -49,6 +49,11 @@ typedef enum hw_study_obj {
     HW_STUDY_ONE_MINUS_R,       /* "one_minus_mean_R": 1 − mean R of hip, knee, ankle angles, Eq. 3.14 */
     HW_STUDY_COT_MECH,          /* "cot_mech": positive CE work / (m g d) over the analysed strides */
     HW_STUDY_ONE_MINUS_R_MOMENT,/* "one_minus_mean_R_moment": 1 − mean R of the joint moments */
+    HW_STUDY_ONE_MINUS_R_HIP,   /* "one_minus_R_hip": 1 − R of the hip angle alone */
+    HW_STUDY_ONE_MINUS_R_KNEE,  /* "one_minus_R_knee": 1 − R of the knee angle alone */
+    HW_STUDY_ONE_MINUS_R_ANKLE, /* "one_minus_R_ankle": 1 − R of the ankle angle alone */
+    HW_STUDY_ONE_MINUS_MIN_R,   /* "one_minus_min_R": 1 − the least of the three angle R (a joint
+                                   cannot be traded for another, as it can in the mean) */
     HW_STUDY_NOBJ_KINDS
 } hw_study_obj;
 

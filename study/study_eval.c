@@ -115,6 +115,24 @@ static int steps_forward(const hw_walker *w, double leg_length)
     return n;
 }
 
+/* An objective's value from the gait measures (a cost's COT, 1 − an R). */
+static double objective_value(int o, const hw_study_result *r)
+{
+    switch (o) {
+    case HW_STUDY_COT_METAB: return r->cot_metab;
+    case HW_STUDY_COT_MECH: return r->cot_mech;
+    case HW_STUDY_ONE_MINUS_R: return 1.0 - r->R_mean;
+    case HW_STUDY_ONE_MINUS_R_MOMENT: return 1.0 - r->R_moment_mean;
+    case HW_STUDY_ONE_MINUS_R_HIP: return 1.0 - r->R[0];
+    case HW_STUDY_ONE_MINUS_R_KNEE: return 1.0 - r->R[1];
+    case HW_STUDY_ONE_MINUS_R_ANKLE: return 1.0 - r->R[2];
+    default: /* HW_STUDY_ONE_MINUS_MIN_R; a NaN R makes it NaN, as it does the mean */
+        return isnan(r->R[0]) || isnan(r->R[1]) || isnan(r->R[2])
+                   ? (double)NAN
+                   : 1.0 - fmin(r->R[0], fmin(r->R[1], r->R[2]));
+    }
+}
+
 /* Objectives and violations from the gait measures (study.h, "Constraints and falls"). */
 static void score(const hw_study *s, int min_strides, hw_study_result *r)
 {
@@ -151,13 +169,7 @@ static void score(const hw_study *s, int min_strides, hw_study_result *r)
     }
     double lit = 10.0 / fmax(progress, s->fall_min_progress);
     for (int j = 0; j < s->nobj; j++) {
-        double v;
-        switch (s->obj[j]) {
-        case HW_STUDY_COT_METAB: v = r->cot_metab; break;
-        case HW_STUDY_COT_MECH: v = r->cot_mech; break;
-        case HW_STUDY_ONE_MINUS_R: v = 1.0 - r->R_mean; break;
-        default: v = 1.0 - r->R_moment_mean; break;
-        }
+        double v = objective_value(s->obj[j], r);
         if (r->v_fall > 0.0) /* no steady gait: the literal cost₁ and R = 0 */
             v = s->obj[j] == HW_STUDY_COT_METAB || s->obj[j] == HW_STUDY_COT_MECH ? lit : 1.0;
         r->f[j] = v;
@@ -211,15 +223,9 @@ int hw_study_evaluate(const hw_study_eval *e, const double *x, hw_study_result *
     r->R_moment_mean = g->R_moment_mean;
     r->steady = w.outcome == HW_WALKER_COMPLETED && g->strides_used >= 1 &&
                 r->strides >= e->min_strides && r->D >= e->min_strides && isfinite(r->speed);
-    for (int j = 0; j < s->nobj && r->steady; j++) {
-        int o = s->obj[j];
-        double v = o == HW_STUDY_COT_METAB ? r->cot_metab
-                   : o == HW_STUDY_COT_MECH ? r->cot_mech
-                   : o == HW_STUDY_ONE_MINUS_R ? r->R_mean
-                                                 : r->R_moment_mean;
-        if (!isfinite(v))
+    for (int j = 0; j < s->nobj && r->steady; j++)
+        if (!isfinite(objective_value(s->obj[j], r)))
             r->steady = 0;
-    }
     r->limit_work = NAN;
     if (r->steady) {
         hw_limit_work lw;

@@ -16,7 +16,9 @@
  *     - {name: controllers.terms.sol_kf.kp, lower: 0.96, upper: 1.44, start: 1.2}
  *     - {name: muscles.list.SOL_l.Fmax, lower: 20, upper: 80, per_kg: true}  bounds, start × mass
  *   objectives: [cot_metab, one_minus_mean_R]   1..4 of cot_metab, one_minus_mean_R, cot_mech,
- *                                            one_minus_mean_R_moment
+ *                                            one_minus_mean_R_moment, one_minus_R_hip,
+ *                                            one_minus_R_knee, one_minus_R_ankle, one_minus_min_R
+ *                                            (one joint's angle R; the least of the three)
  *   hypervolume_ref: [1.0, 1.0]              one per objective (default 1 each)
  *   speed_window: [1.2, 1.35]                m/s, or `none`
  *   falls: {base: 10, scale: 10, min_progress: 0.1, min_strides: 10}   a fall's violation
@@ -51,8 +53,11 @@
 #include "core/doc.h"
 #include "study/study.h"
 
-static const char *const obj_names[HW_STUDY_NOBJ_KINDS] = {"cot_metab", "one_minus_mean_R",
-                                                           "cot_mech", "one_minus_mean_R_moment"};
+static const char *const obj_names[HW_STUDY_NOBJ_KINDS] = {
+    "cot_metab",       "one_minus_mean_R",  "cot_mech",          "one_minus_mean_R_moment",
+    "one_minus_R_hip", "one_minus_R_knee",  "one_minus_R_ankle", "one_minus_min_R"};
+#define OBJ_LIST "cot_metab, one_minus_mean_R, cot_mech, one_minus_mean_R_moment, one_minus_R_hip, " \
+                 "one_minus_R_knee, one_minus_R_ankle or one_minus_min_R"
 
 const char *hw_study_obj_name(int obj)
 {
@@ -202,8 +207,7 @@ static int read_objectives(hw_study *s, const hw_node *root, char *err, size_t n
     const hw_node *o = hw_node_get(root, "objectives");
     if (!o)
         return hw_node_errorf(root, err, n, HW_ERR_PARSE,
-                              "missing 'objectives' (expected a list of 1..%d of: cot_metab, "
-                              "one_minus_mean_R, cot_mech, one_minus_mean_R_moment)",
+                              "missing 'objectives' (expected a list of 1..%d of: " OBJ_LIST ")",
                               HW_STUDY_MAX_OBJ);
     int st = hw_node_expect(o, HW_NODE_SEQ, "objectives", err, n);
     if (st)
@@ -219,8 +223,8 @@ static int read_objectives(hw_study *s, const hw_node *root, char *err, size_t n
             k++;
         if (k == HW_STUDY_NOBJ_KINDS)
             return hw_node_errorf(e, err, n, HW_ERR_NOTFOUND,
-                                  "unknown objective '%s' (expected cot_metab, one_minus_mean_R, "
-                                  "cot_mech or one_minus_mean_R_moment)", t ? t : "(not a name)");
+                                  "unknown objective '%s' (expected " OBJ_LIST ")",
+                                  t ? t : "(not a name)");
         for (int j = 0; j < s->nobj; j++)
             if (s->obj[j] == k)
                 return hw_node_errorf(e, err, n, HW_ERR_INVALID,

@@ -146,6 +146,14 @@ static void test_bad_studies(void **state)
          "constraints:\n  limit_work_max: {shin: 3}\n", "unknown key 'shin'", 6},
         {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
          "constraints: {work_max: 3}\n", "unknown key 'work_max'", 5},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\n"
+         "objectives: [cot_metab, one_minus_R_toe]\n",
+         "unknown objective 'one_minus_R_toe' (expected cot_metab, one_minus_mean_R, cot_mech, "
+         "one_minus_mean_R_moment, one_minus_R_hip, one_minus_R_knee, one_minus_R_ankle or "
+         "one_minus_min_R)", 4},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\n"
+         "objectives: [one_minus_R_knee, cot_metab, one_minus_R_knee]\n",
+         "objective 'one_minus_R_knee' given twice", 4},
     };
     char dir[256], path[512], err[1024], want[600];
     assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "study_bad"), 0);
@@ -230,6 +238,50 @@ static void test_evaluate_matches_walker(void **state)
     assert_int_equal(hw_study_evaluate(&e, x, &r2, err, sizeof err), 0);
     assert_memory_equal(&r2, &r, sizeof r);
     hw_study_eval_deinit(&e);
+    assert_int_equal(hwt_rmtree(dir), 0);
+}
+
+/* The per-joint and least-R objectives against the gait summary of the same walk run directly:
+ * 3 s of GH2010, whose three angle R differ, so each objective must pick its own joint. */
+static void test_joint_R_objectives(void **state)
+{
+    (void)state;
+    char dir[256], path[512], err[1024] = "";
+    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "study_jointR"), 0);
+    write_study(dir,
+                "duration: 3\n"
+                "parameters:\n"
+                "  - {name: controllers.terms.sol_kf.kp, lower: 1.0, upper: 1.4, start: 1.2}\n"
+                "objectives: [one_minus_R_knee, one_minus_min_R, one_minus_R_hip, one_minus_R_ankle]\n",
+                path, sizeof path);
+    assert_int_equal(hw_study_load(&S, path, err, sizeof err), 0);
+    assert_int_equal(S.nobj, 4);
+    assert_string_equal(hw_study_obj_name(S.obj[0]), "one_minus_R_knee");
+    assert_string_equal(hw_study_obj_name(S.obj[1]), "one_minus_min_R");
+    hw_study_eval e;
+    int st = hw_study_eval_init(&e, &S, err, sizeof err);
+    if (st)
+        fail_msg("%s", err);
+    double x[1] = {1.25};
+    hw_study_result r;
+    assert_int_equal(hw_study_evaluate(&e, x, &r, err, sizeof err), 0);
+    hw_study_eval_deinit(&e);
+    assert_int_equal(hw_walker_model_load(&M, "data/models/gh2010.yaml", NULL, err, sizeof err), 0);
+    M.duration = 3.0;
+    assert_int_equal(hw_walker_set_param(&M, "controllers.terms.sol_kf.kp", 1.25, err, sizeof err), 0);
+    hw_walker w;
+    assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
+    assert_int_equal(hw_walker_run(&w), 0);
+    assert_int_equal(hw_gait_summarise(&w, "data/reference/winter1991_normal.csv", &G, err,
+                                         sizeof err), 0);
+    hw_walker_deinit(&w);
+    const double Rh = G.R_angle[0], Rk = G.R_angle[1], Ra = G.R_angle[2];
+    assert_true(r.steady && isfinite(Rh) && isfinite(Rk) && isfinite(Ra));
+    assert_true(Rh != Rk && Rk != Ra && Rh != Ra);
+    double lo = Rh < Rk ? (Rh < Ra ? Rh : Ra) : (Rk < Ra ? Rk : Ra);
+    assert_true(r.f[0] == 1.0 - Rk && r.f[2] == 1.0 - Rh && r.f[3] == 1.0 - Ra);
+    assert_true(r.f[1] == 1.0 - lo);
+    assert_true(r.f[1] > 1.0 - G.R_angle_mean); /* the least R lies below the mean */
     assert_int_equal(hwt_rmtree(dir), 0);
 }
 
@@ -392,6 +444,7 @@ int main(void)
         cmocka_unit_test(test_per_kg),
         cmocka_unit_test(test_bad_studies),
         cmocka_unit_test(test_evaluate_matches_walker),
+        cmocka_unit_test(test_joint_R_objectives),
         cmocka_unit_test(test_fall_scoring),
         cmocka_unit_test(test_standing_scoring),
         cmocka_unit_test(test_limit_constraint),
