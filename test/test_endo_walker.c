@@ -242,6 +242,47 @@ static void test_optimum_walks_in_the_window(void **state)
     assert_true(GS.R_angle_mean > 0.5 && isfinite(GS.cot_metab));
 }
 
+/* The variant with GH2010's AP reference (data/models/endo2012_walker_apref.yaml): the Achilles
+ * path is at rest length at 10 deg dorsiflexion instead of 10 deg plantarflexion, nothing else
+ * changes.  At the initial posture (left ankle 5 deg dorsiflexion, activation 0.01) its path is
+ * 0.0495 m × 5 deg = 4.3 mm short of rest, so the CE is below l_opt (no parallel force) and the AP
+ * holds at most a·Fmax = 0.01 Fmax; the base's path is 0.0495 m × 15 deg = 13.0 mm long, which the
+ * springs (k_A 283 kN/m, k_SE 278 kN/m) take only 4.0 mm of at 0.1 Fmax: the CE would be 1.4 l_opt
+ * with a parallel force of 0.53 Fmax, so the base AP holds more than 0.1 Fmax. */
+static double initial_ap_force(const char *model, double *theta_ref, double *Fmax)
+{
+    char err[1024] = "";
+    int st = hw_walker_model_load(&M, model, NULL, err, sizeof err);
+    if (st)
+        fprintf(stderr, "%s\n", err);
+    assert_int_equal(st, 0);
+    M.duration = 0.002;
+    int ap = hw_muscle_index(&M.mus, "AP_l");
+    assert_true(ap >= 0);
+    *theta_ref = M.secs.junction[0].theta_ref;
+    *Fmax = M.mus.m[ap].p.Fmax;
+    hw_walker w;
+    assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
+    assert_int_equal(hw_walker_run(&w), 0);
+    assert_true(w.nrec > 0);
+    double F = w.rec[0].force[ap];
+    hw_walker_deinit(&w);
+    return F;
+}
+
+static void test_apref_variant(void **state)
+{
+    (void)state;
+    double ref_b, ref_v, Fmax_b, Fmax_v;
+    double Fb = initial_ap_force(ENDO, &ref_b, &Fmax_b);
+    double Fv = initial_ap_force("data/models/endo2012_walker_apref.yaml", &ref_v, &Fmax_v);
+    assert_true(fabs(ref_b / HW_DEG + 10.0) < 1e-9 && fabs(ref_v / HW_DEG - 10.0) < 1e-9);
+    assert_true(M.secs.junction[1].theta_ref == ref_v); /* both legs */
+    assert_true(Fmax_b == Fmax_v);
+    if (!(Fv > 0.0 && Fv <= 0.01 * Fmax_v * (1.0 + 1e-9) && Fb > 0.1 * Fmax_b))
+        fail_msg("initial AP force: base %.1f N, variant %.1f N (Fmax %.0f N)", Fb, Fv, Fmax_v);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -251,6 +292,7 @@ int main(void)
         cmocka_unit_test(test_junction_spring_is_the_muscles),
         cmocka_unit_test(test_start_values_walk),
         cmocka_unit_test(test_optimum_walks_in_the_window),
+        cmocka_unit_test(test_apref_variant),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
