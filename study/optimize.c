@@ -370,6 +370,13 @@ static int identity_fields(const opt *o, hw_nsga2_id_field *f, char (*text)[4096
                 len[8] += (size_t)snprintf(text[8] + len[8], N - len[8], "%s%s", len[8] ? " " : "", lk[k]);
             put_num(text[8], N, &len[8], " ", s->lim_max[k]);
         }
+    if (s->ang_joint >= 0) {
+        static const char *const jn[3] = {"hip", "knee", "ankle"};
+        if (len[8] < N)
+            len[8] += (size_t)snprintf(text[8] + len[8], N - len[8], "%sangle_min %s %d %d",
+                                       len[8] ? " " : "", jn[s->ang_joint], s->ang_from, s->ang_to);
+        put_num(text[8], N, &len[8], " ", s->ang_min_deg);
+    }
     return 9;
 }
 

@@ -108,6 +108,14 @@ typedef struct hw_study {
      * limit there absorbs more; < 0 = no bound.  lim_on: any bound. */
     int lim_on;
     double lim_max[4];
+    /* `constraints: {angle_min: {joint: knee, from: 15, to: 50, deg: 0}}`: a lower bound on a joint
+     * angle of the right leg's mean gait cycle (the clinical angle of gait_cycle.csv: hip and knee
+     * flexion, ankle dorsiflexion, deg) over the cycle points from..to (%, inclusive); a walker whose
+     * least angle there lies below the bound is infeasible by (bound − least angle) / 10 deg,
+     * added to v_limit (one gait-bounds constraint).  ang_joint: 0 hip, 1 knee, 2 ankle; < 0 none.
+     * Setting it sets lim_on. */
+    int ang_joint, ang_from, ang_to;
+    double ang_min_deg;
     /* The participant the model is scaled to (hw_walker_model_load_as; hw_study_load_as), or 0 and
      * 0 kg, 0 m: the model as written. */
     int participant;
@@ -152,12 +160,15 @@ typedef struct hw_study_result {
     double cost1;          /* the thesis's literal cost₁: 10 / (D + N) for a fall, else cot_metab */
     double v_fall;         /* violation from falling / no steady gait (>= 0) */
     double v_speed;        /* violation of the speed window (>= 0; 0 unless steady) */
-    double v_limit;        /* violation of the soft-limit work bounds (>= 0; 0 unless steady):
-                              Σ over the bounds of (W − bound)₊ / bound */
+    double v_limit;        /* violation of the gait bounds (>= 0; 0 unless steady): Σ over the
+                              soft-limit work bounds of (W − bound)₊ / bound, plus the angle
+                              bound's (bound − least angle)₊ / 10 deg */
     double limit_work;     /* J per stride absorbed by every soft limit of both legs (NaN unless
                               steady) */
     double limit_joint[3]; /* the same at the hip, knee, ankle of the leg absorbing more (not
                               packed: the violation carries it) */
+    double angle_least;    /* deg: the least mean-cycle angle over the angle_min window (NaN
+                              unless steady and bounded; not packed: the violation carries it) */
     double f[HW_STUDY_MAX_OBJ]; /* objectives (study order) */
 } hw_study_result;
 

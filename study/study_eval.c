@@ -161,6 +161,8 @@ static void score(const hw_study *s, int min_strides, hw_study_result *r)
             if (b >= 0.0 && W > b)
                 r->v_limit += (W - b) / b;
         }
+    if (r->v_fall == 0.0 && s->ang_joint >= 0 && r->angle_least < s->ang_min_deg)
+        r->v_limit += (s->ang_min_deg - r->angle_least) / 10.0;
     if (r->v_fall == 0.0 && s->speed_on) {
         if (r->speed < s->speed_lo)
             r->v_speed = s->speed_lo - r->speed;
@@ -227,6 +229,15 @@ int hw_study_evaluate(const hw_study_eval *e, const double *x, hw_study_result *
         if (!isfinite(objective_value(s->obj[j], r)))
             r->steady = 0;
     r->limit_work = NAN;
+    r->angle_least = NAN;
+    if (r->steady && s->ang_joint >= 0) {
+        double lo = HUGE_VAL;
+        for (int i = s->ang_from; i <= s->ang_to; i++)
+            lo = fmin(lo, g->angle_mean[s->ang_joint][i]);
+        r->angle_least = lo;
+        if (!isfinite(lo)) /* no mean cycle: not a walker the bound can judge */
+            r->steady = 0;
+    }
     if (r->steady) {
         hw_limit_work lw;
         if ((st = hw_gait_limit_work(&w, g, &lw)) != 0) {

@@ -42,6 +42,12 @@
  *                                            {limit_work_max: {knee: 5, hip: 2}} (the leg absorbing
  *                                            more); each bound > 0; a walker above one is infeasible
  *                                            by Σ (W − bound) / bound (study.h, v_limit)
+ *   constraints: {angle_min: {joint: knee, from: 15, to: 50, deg: 0}}   the right leg's mean-cycle
+ *                                            angle (hip/knee flexion, ankle dorsiflexion, deg) must
+ *                                            stay >= deg over the cycle points from..to (% of the
+ *                                            cycle, 0..100); below it a walker is infeasible by
+ *                                            (deg − least angle) / 10 (added to v_limit); with
+ *                                            limit_work_max or alone
  * A parameter's name is a params key (model/walker.h, hw_walker_set_param); run.* and integrator.*
  * keys are not accepted (they change how a walker is simulated, not the walker). */
 #include <errno.h>
@@ -322,19 +328,63 @@ static int read_settings(hw_study *s, const hw_node *root, char *err, size_t n)
     return 0;
 }
 
-/* `constraints:` (the header's schema): the soft-limit work bounds. */
+/* `constraints.angle_min: {joint, from, to, deg}` (the header's schema). */
+static int read_angle_min(hw_study *s, const hw_node *a, char *err, size_t n)
+{
+    static const char *const akeys[] = {"joint", "from", "to", "deg", NULL};
+    static const char *const joints[] = {"hip", "knee", "ankle"};
+    int st;
+    if ((st = hw_node_expect(a, HW_NODE_MAP, "constraints.angle_min", err, n)) ||
+        (st = hw_node_check_keys(a, akeys, "constraints.angle_min", err, n)))
+        return st;
+    for (int k = 0; k < 4; k++)
+        if (!hw_node_get(a, akeys[k]))
+            return hw_node_errorf(a, err, n, HW_ERR_PARSE, "constraints.angle_min: missing '%s' "
+                                  "(expected {joint: hip|knee|ankle, from: %%, to: %%, deg: angle})",
+                                  akeys[k]);
+    const hw_node *jn = hw_node_get(a, "joint");
+    const char *jt = hw_node_scalar(jn);
+    s->ang_joint = -1;
+    for (int j = 0; j < 3; j++)
+        if (jt && strcmp(jt, joints[j]) == 0)
+            s->ang_joint = j;
+    if (s->ang_joint < 0)
+        return hw_node_errorf(jn, err, n, HW_ERR_INVALID, "constraints.angle_min.joint: '%s' "
+                              "(expected hip, knee or ankle)", jt ? jt : "(not a name)");
+    double from = 0.0, to = 0.0, deg = 0.0;
+    if ((st = read_range(a, "from", "constraints.angle_min:", 0.0, 100.0, &from, err, n)) ||
+        (st = read_range(a, "to", "constraints.angle_min:", 0.0, 100.0, &to, err, n)) ||
+        (st = read_range(a, "deg", "constraints.angle_min:", -180.0, 180.0, &deg, err, n)))
+        return st;
+    if (from != floor(from) || to != floor(to) || to < from)
+        return hw_node_errorf(hw_node_get(a, "to"), err, n, HW_ERR_INVALID,
+                              "constraints.angle_min: from %g, to %g (expected whole percent "
+                              "points with from <= to)", from, to);
+    s->ang_from = (int)from;
+    s->ang_to = (int)to;
+    s->ang_min_deg = deg;
+    s->lim_on = 1;
+    return 0;
+}
+
+/* `constraints:` (the header's schema): the soft-limit work bounds and the angle bound. */
 static int read_constraints(hw_study *s, const hw_node *root, char *err, size_t n)
 {
-    static const char *const ckeys[] = {"limit_work_max", NULL};
+    static const char *const ckeys[] = {"limit_work_max", "angle_min", NULL};
     static const char *const jkeys[] = {"hip", "knee", "ankle", NULL};
     const hw_node *c;
     int st = read_sub(root, "constraints", ckeys, &c, err, n);
     if (st || !c)
         return st;
-    const hw_node *v = hw_node_get(c, "limit_work_max");
-    if (!v)
+    const hw_node *v = hw_node_get(c, "limit_work_max"), *am = hw_node_get(c, "angle_min");
+    if (!v && !am)
         return hw_node_errorf(c, err, n, HW_ERR_PARSE, "constraints: empty (expected "
-                              "limit_work_max: <J per stride> or {hip:, knee:, ankle:})");
+                              "limit_work_max: <J per stride> or {hip:, knee:, ankle:}, or "
+                              "angle_min: {joint:, from:, to:, deg:})");
+    if (am && (st = read_angle_min(s, am, err, n)))
+        return st;
+    if (!v)
+        return 0;
     if (hw_node_kind_of(v) == HW_NODE_MAP) {
         if ((st = hw_node_check_keys(v, jkeys, "constraints.limit_work_max", err, n)))
             return st;
@@ -345,9 +395,11 @@ static int read_constraints(hw_study *s, const hw_node *root, char *err, size_t 
     } else if ((st = read_range(c, "limit_work_max", "constraints:", 1e-9, 1e9, &s->lim_max[0],
                                 err, n)))
         return st;
+    int any = 0;
     for (int k = 0; k < 4; k++)
-        s->lim_on |= s->lim_max[k] >= 0.0;
-    if (!s->lim_on)
+        any |= s->lim_max[k] >= 0.0;
+    s->lim_on |= any;
+    if (!any)
         return hw_node_errorf(v, err, n, HW_ERR_PARSE, "constraints.limit_work_max: no bound "
                               "(expected a number of J per stride or {hip:, knee:, ankle:})");
     return 0;
@@ -376,6 +428,7 @@ static void study_defaults(hw_study *s)
     s->cot_hi = 0.28;
     for (int k = 0; k < 4; k++)
         s->lim_max[k] = -1.0;
+    s->ang_joint = -1;
 }
 
 /* Load the model (and base params) and try every free parameter's bounds and start, each on a

@@ -146,6 +146,24 @@ static void test_bad_studies(void **state)
          "constraints:\n  limit_work_max: {shin: 3}\n", "unknown key 'shin'", 6},
         {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
          "constraints: {work_max: 3}\n", "unknown key 'work_max'", 5},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
+         "constraints: {angle_min: {joint: toe, from: 15, to: 50, deg: 0}}\n",
+         "constraints.angle_min.joint: 'toe' (expected hip, knee or ankle)", 5},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
+         "constraints: {angle_min: {joint: knee, from: 50, to: 15, deg: 0}}\n",
+         "constraints.angle_min: from 50, to 15 (expected whole percent points with from <= to)", 5},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
+         "constraints: {angle_min: {joint: knee, from: 12.5, to: 50, deg: 0}}\n",
+         "expected whole percent points", 5},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
+         "constraints: {angle_min: {joint: knee, from: 15, to: 101, deg: 0}}\n",
+         "constraints.angle_min: 101 (expected 0 <= to <= 100)", 5},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
+         "constraints: {angle_min: {joint: knee, from: 15, to: 50}}\n",
+         "constraints.angle_min: missing 'deg'", 5},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
+         "constraints: {angle_min: {joint: knee, from: 15, to: 50, deg: 0, leg: r}}\n",
+         "unknown key 'leg'", 5},
         {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\n"
          "objectives: [cot_metab, one_minus_R_toe]\n",
          "unknown objective 'one_minus_R_toe' (expected cot_metab, one_minus_mean_R, cot_mech, "
@@ -231,6 +249,7 @@ static void test_evaluate_matches_walker(void **state)
     back.v_speed = r.v_speed;
     back.v_limit = r.v_limit;
     memcpy(back.limit_joint, r.limit_joint, sizeof r.limit_joint);
+    back.angle_least = r.angle_least;
     back.strides = r.strides;
     assert_memory_equal(&back, &r, sizeof r);
     /* evaluations are pure: the same vector again gives the same result */
@@ -282,6 +301,63 @@ static void test_joint_R_objectives(void **state)
     assert_true(r.f[0] == 1.0 - Rk && r.f[2] == 1.0 - Rh && r.f[3] == 1.0 - Ra);
     assert_true(r.f[1] == 1.0 - lo);
     assert_true(r.f[1] > 1.0 - G.R_angle_mean); /* the least R lies below the mean */
+    assert_int_equal(hwt_rmtree(dir), 0);
+}
+
+/* The angle bound against the mean cycle of the same walk run directly (3 s of GH2010): a bound
+ * above the knee's least flexion in stance (15–50 %) is violated by exactly (bound − least) / 10
+ * deg, a bound below it not at all, and the least angle is taken over the window only (the same
+ * 20 deg bound holds over the swing's 60–80 %). */
+static void test_angle_bound(void **state)
+{
+    (void)state;
+    char dir[256], path[512], err[1024] = "";
+    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "study_angle"), 0);
+    write_study(dir,
+                "duration: 3\n"
+                "speed_window: none\n"
+                "parameters:\n"
+                "  - {name: controllers.terms.sol_kf.kp, lower: 1.0, upper: 1.4, start: 1.2}\n"
+                "objectives: [cot_metab]\n"
+                "constraints: {angle_min: {joint: knee, from: 15, to: 50, deg: 30}}\n",
+                path, sizeof path);
+    assert_int_equal(hw_study_load(&S, path, err, sizeof err), 0);
+    assert_true(S.ang_joint == 1 && S.ang_from == 15 && S.ang_to == 50 && S.ang_min_deg == 30.0);
+    assert_true(S.lim_on && S.lim_max[0] < 0.0);
+    hw_study_eval e;
+    int st = hw_study_eval_init(&e, &S, err, sizeof err);
+    if (st)
+        fail_msg("%s", err);
+    double x[1] = {1.25};
+    hw_study_result r1, r2, r3;
+    assert_int_equal(hw_study_evaluate(&e, x, &r1, err, sizeof err), 0);
+    S.ang_min_deg = -30.0;
+    assert_int_equal(hw_study_evaluate(&e, x, &r2, err, sizeof err), 0);
+    S.ang_from = 60; /* the swing: the knee flexes far more there */
+    S.ang_to = 80;
+    S.ang_min_deg = 20.0;
+    assert_int_equal(hw_study_evaluate(&e, x, &r3, err, sizeof err), 0);
+    hw_study_eval_deinit(&e);
+    assert_int_equal(hw_walker_model_load(&M, "data/models/gh2010.yaml", NULL, err, sizeof err), 0);
+    M.duration = 3.0;
+    assert_int_equal(hw_walker_set_param(&M, "controllers.terms.sol_kf.kp", 1.25, err, sizeof err), 0);
+    hw_walker w;
+    assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
+    assert_int_equal(hw_walker_run(&w), 0);
+    assert_int_equal(hw_gait_summarise(&w, "data/reference/winter1991_normal.csv", &G, err,
+                                         sizeof err), 0);
+    hw_walker_deinit(&w);
+    double lo = HUGE_VAL, lo_sw = HUGE_VAL;
+    for (int i = 15; i <= 50; i++)
+        lo = fmin(lo, G.angle_mean[1][i]);
+    for (int i = 60; i <= 80; i++)
+        lo_sw = fmin(lo_sw, G.angle_mean[1][i]);
+    assert_true(r1.steady && r1.v_fall == 0.0 && r1.v_speed == 0.0);
+    if (!(lo < 20.0 && lo > -30.0 && lo_sw > 20.0)) /* the cases test what they say */
+        fail_msg("least knee flexion 15-50 %% %.2f, 60-80 %% %.2f deg", lo, lo_sw);
+    assert_true(r1.angle_least == lo && r2.angle_least == lo && r3.angle_least == lo_sw);
+    assert_true(fabs(r1.v_limit - (30.0 - lo) / 10.0) < 1e-12);
+    assert_true(r2.v_limit == 0.0 && r3.v_limit == 0.0);
     assert_int_equal(hwt_rmtree(dir), 0);
 }
 
@@ -445,6 +521,7 @@ int main(void)
         cmocka_unit_test(test_bad_studies),
         cmocka_unit_test(test_evaluate_matches_walker),
         cmocka_unit_test(test_joint_R_objectives),
+        cmocka_unit_test(test_angle_bound),
         cmocka_unit_test(test_fall_scoring),
         cmocka_unit_test(test_standing_scoring),
         cmocka_unit_test(test_limit_constraint),
