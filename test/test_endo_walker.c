@@ -207,10 +207,10 @@ static void test_junction_spring_is_the_muscles(void **state)
  * loaded machine). */
 static hw_gait_summary GS;
 
-static void walk_summary(const char *params, double duration)
+static void walk_summary_of(const char *model, const char *params, double duration)
 {
     char err[1024] = "";
-    int st = hw_walker_model_load(&M, ENDO, params, err, sizeof err);
+    int st = hw_walker_model_load(&M, model, params, err, sizeof err);
     if (st)
         fprintf(stderr, "%s\n", err);
     assert_int_equal(st, 0);
@@ -220,6 +220,11 @@ static void walk_summary(const char *params, double duration)
     assert_int_equal(hw_walker_run(&w), 0);
     assert_int_equal(hw_gait_summarise(&w, "data/reference/winter1991_normal.csv", &GS, err, sizeof err), 0);
     hw_walker_deinit(&w);
+}
+
+static void walk_summary(const char *params, double duration)
+{
+    walk_summary_of(ENDO, params, duration);
 }
 
 static void test_start_values_walk(void **state)
@@ -283,6 +288,20 @@ static void test_apref_variant(void **state)
         fail_msg("initial AP force: base %.1f N, variant %.1f N (Fmax %.0f N)", Fb, Fv, Fmax_v);
 }
 
+/* The variant's shipped walker (data/params/endo2012_apref_p1_walker.yaml) walks 20 s in the window
+ * and flexes the knee before toe-off, as its header says. */
+static void test_apref_walker_walks(void **state)
+{
+    (void)state;
+    walk_summary_of("data/models/endo2012_walker_apref.yaml", "data/params/endo2012_apref_p1_walker.yaml",
+                    20.0);
+    assert_int_equal((int)GS.outcome, HW_WALKER_COMPLETED);
+    if (!(GS.speed >= 1.2 && GS.speed <= 1.35))
+        fail_msg("the variant's walker walks at %.4f m/s, outside 1.2-1.35", GS.speed);
+    assert_true(GS.strides >= 10 && GS.sequence_ok == GS.strides);
+    assert_true(GS.angle_mean[1][62] > 20.0); /* knee flexion at 62 % of the cycle, deg */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -293,6 +312,7 @@ int main(void)
         cmocka_unit_test(test_start_values_walk),
         cmocka_unit_test(test_optimum_walks_in_the_window),
         cmocka_unit_test(test_apref_variant),
+        cmocka_unit_test(test_apref_walker_walks),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
