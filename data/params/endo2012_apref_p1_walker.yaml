@@ -7,7 +7,7 @@
 # mid-stance knee is still 6° inside its soft limit (least flexion −1.0°).  Not a replacement for
 # the base model's optimum (its mean R is lower); the start for studies of the variant.
 #
-# Produced (commit 377fd8a, build/hillwalk of that tree) by a continuation in the AP reference
+# Produced (commit 630f522, build/hillwalk of that tree) by a continuation in the AP reference
 # angle (docs/RESULTS.md, "The AP reference angle, and the stance knee"): the Chapter 3 study file
 # (data/studies/endo2012_ch3.yaml) with `model:` the base walker with
 # achilles.achilles_$leg.ref_angle_deg = 0, every start at endo2012_p1_optimal.yaml, `--pop 40
