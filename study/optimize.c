@@ -220,10 +220,10 @@ static int on_gen(void *ctx, const hw_nsga2_progress *p)
                      s->name, p->generation, s->generations, p->evals, o->walkers, o->feasible);
     for (int j = 0; j < s->nobj && k > 0 && (size_t)k < sizeof line; j++) {
         int ob = s->obj[j];
-        const char *lab = ob == HW_STUDY_COT_METAB ? "COT" : ob == HW_STUDY_COT_MECH ? "COTmech"
-                          : ob == HW_STUDY_ONE_MINUS_R ? "R" : "Rmoment";
-        double v = ob == HW_STUDY_ONE_MINUS_R || ob == HW_STUDY_ONE_MINUS_R_MOMENT ? 1.0 - p->best[j]
-                                                                                 : p->best[j];
+        static const char *const labs[HW_STUDY_NOBJ_KINDS] = {"COT", "R", "COTmech", "Rmoment",
+                                                              "Rhip", "Rknee", "Rankle", "Rmin"};
+        const char *lab = ob >= 0 && ob < HW_STUDY_NOBJ_KINDS ? labs[ob] : "?";
+        double v = ob == HW_STUDY_COT_METAB || ob == HW_STUDY_COT_MECH ? p->best[j] : 1.0 - p->best[j];
         k += snprintf(line + k, sizeof line - (size_t)k, isfinite(p->best[j]) ? " %s %.4f" : " %s -",
                       lab, v);
     }
@@ -370,6 +370,13 @@ static int identity_fields(const opt *o, hw_nsga2_id_field *f, char (*text)[4096
                 len[8] += (size_t)snprintf(text[8] + len[8], N - len[8], "%s%s", len[8] ? " " : "", lk[k]);
             put_num(text[8], N, &len[8], " ", s->lim_max[k]);
         }
+    if (s->ang_joint >= 0) {
+        static const char *const jn[3] = {"hip", "knee", "ankle"};
+        if (len[8] < N)
+            len[8] += (size_t)snprintf(text[8] + len[8], N - len[8], "%sangle_min %s %d %d",
+                                       len[8] ? " " : "", jn[s->ang_joint], s->ang_from, s->ang_to);
+        put_num(text[8], N, &len[8], " ", s->ang_min_deg);
+    }
     return 9;
 }
 

@@ -16,7 +16,9 @@
  *     - {name: controllers.terms.sol_kf.kp, lower: 0.96, upper: 1.44, start: 1.2}
  *     - {name: muscles.list.SOL_l.Fmax, lower: 20, upper: 80, per_kg: true}  bounds, start × mass
  *   objectives: [cot_metab, one_minus_mean_R]   1..4 of cot_metab, one_minus_mean_R, cot_mech,
- *                                            one_minus_mean_R_moment
+ *                                            one_minus_mean_R_moment, one_minus_R_hip,
+ *                                            one_minus_R_knee, one_minus_R_ankle, one_minus_min_R
+ *                                            (one joint's angle R; the least of the three)
  *   hypervolume_ref: [1.0, 1.0]              one per objective (default 1 each)
  *   speed_window: [1.2, 1.35]                m/s, or `none`
  *   falls: {base: 10, scale: 10, min_progress: 0.1, min_strides: 10}   a fall's violation
@@ -40,6 +42,12 @@
  *                                            {limit_work_max: {knee: 5, hip: 2}} (the leg absorbing
  *                                            more); each bound > 0; a walker above one is infeasible
  *                                            by Σ (W − bound) / bound (study.h, v_limit)
+ *   constraints: {angle_min: {joint: knee, from: 15, to: 50, deg: 0}}   the right leg's mean-cycle
+ *                                            angle (hip/knee flexion, ankle dorsiflexion, deg) must
+ *                                            stay >= deg over the cycle points from..to (% of the
+ *                                            cycle, 0..100); below it a walker is infeasible by
+ *                                            (deg − least angle) / 10 (added to v_limit); with
+ *                                            limit_work_max or alone
  * A parameter's name is a params key (model/walker.h, hw_walker_set_param); run.* and integrator.*
  * keys are not accepted (they change how a walker is simulated, not the walker). */
 #include <errno.h>
@@ -51,8 +59,11 @@
 #include "core/doc.h"
 #include "study/study.h"
 
-static const char *const obj_names[HW_STUDY_NOBJ_KINDS] = {"cot_metab", "one_minus_mean_R",
-                                                           "cot_mech", "one_minus_mean_R_moment"};
+static const char *const obj_names[HW_STUDY_NOBJ_KINDS] = {
+    "cot_metab",       "one_minus_mean_R",  "cot_mech",          "one_minus_mean_R_moment",
+    "one_minus_R_hip", "one_minus_R_knee",  "one_minus_R_ankle", "one_minus_min_R"};
+#define OBJ_LIST "cot_metab, one_minus_mean_R, cot_mech, one_minus_mean_R_moment, one_minus_R_hip, " \
+                 "one_minus_R_knee, one_minus_R_ankle or one_minus_min_R"
 
 const char *hw_study_obj_name(int obj)
 {
@@ -202,8 +213,7 @@ static int read_objectives(hw_study *s, const hw_node *root, char *err, size_t n
     const hw_node *o = hw_node_get(root, "objectives");
     if (!o)
         return hw_node_errorf(root, err, n, HW_ERR_PARSE,
-                              "missing 'objectives' (expected a list of 1..%d of: cot_metab, "
-                              "one_minus_mean_R, cot_mech, one_minus_mean_R_moment)",
+                              "missing 'objectives' (expected a list of 1..%d of: " OBJ_LIST ")",
                               HW_STUDY_MAX_OBJ);
     int st = hw_node_expect(o, HW_NODE_SEQ, "objectives", err, n);
     if (st)
@@ -219,8 +229,8 @@ static int read_objectives(hw_study *s, const hw_node *root, char *err, size_t n
             k++;
         if (k == HW_STUDY_NOBJ_KINDS)
             return hw_node_errorf(e, err, n, HW_ERR_NOTFOUND,
-                                  "unknown objective '%s' (expected cot_metab, one_minus_mean_R, "
-                                  "cot_mech or one_minus_mean_R_moment)", t ? t : "(not a name)");
+                                  "unknown objective '%s' (expected " OBJ_LIST ")",
+                                  t ? t : "(not a name)");
         for (int j = 0; j < s->nobj; j++)
             if (s->obj[j] == k)
                 return hw_node_errorf(e, err, n, HW_ERR_INVALID,
@@ -318,19 +328,63 @@ static int read_settings(hw_study *s, const hw_node *root, char *err, size_t n)
     return 0;
 }
 
-/* `constraints:` (the header's schema): the soft-limit work bounds. */
+/* `constraints.angle_min: {joint, from, to, deg}` (the header's schema). */
+static int read_angle_min(hw_study *s, const hw_node *a, char *err, size_t n)
+{
+    static const char *const akeys[] = {"joint", "from", "to", "deg", NULL};
+    static const char *const joints[] = {"hip", "knee", "ankle"};
+    int st;
+    if ((st = hw_node_expect(a, HW_NODE_MAP, "constraints.angle_min", err, n)) ||
+        (st = hw_node_check_keys(a, akeys, "constraints.angle_min", err, n)))
+        return st;
+    for (int k = 0; k < 4; k++)
+        if (!hw_node_get(a, akeys[k]))
+            return hw_node_errorf(a, err, n, HW_ERR_PARSE, "constraints.angle_min: missing '%s' "
+                                  "(expected {joint: hip|knee|ankle, from: %%, to: %%, deg: angle})",
+                                  akeys[k]);
+    const hw_node *jn = hw_node_get(a, "joint");
+    const char *jt = hw_node_scalar(jn);
+    s->ang_joint = -1;
+    for (int j = 0; j < 3; j++)
+        if (jt && strcmp(jt, joints[j]) == 0)
+            s->ang_joint = j;
+    if (s->ang_joint < 0)
+        return hw_node_errorf(jn, err, n, HW_ERR_INVALID, "constraints.angle_min.joint: '%s' "
+                              "(expected hip, knee or ankle)", jt ? jt : "(not a name)");
+    double from = 0.0, to = 0.0, deg = 0.0;
+    if ((st = read_range(a, "from", "constraints.angle_min:", 0.0, 100.0, &from, err, n)) ||
+        (st = read_range(a, "to", "constraints.angle_min:", 0.0, 100.0, &to, err, n)) ||
+        (st = read_range(a, "deg", "constraints.angle_min:", -180.0, 180.0, &deg, err, n)))
+        return st;
+    if (from != floor(from) || to != floor(to) || to < from)
+        return hw_node_errorf(hw_node_get(a, "to"), err, n, HW_ERR_INVALID,
+                              "constraints.angle_min: from %g, to %g (expected whole percent "
+                              "points with from <= to)", from, to);
+    s->ang_from = (int)from;
+    s->ang_to = (int)to;
+    s->ang_min_deg = deg;
+    s->lim_on = 1;
+    return 0;
+}
+
+/* `constraints:` (the header's schema): the soft-limit work bounds and the angle bound. */
 static int read_constraints(hw_study *s, const hw_node *root, char *err, size_t n)
 {
-    static const char *const ckeys[] = {"limit_work_max", NULL};
+    static const char *const ckeys[] = {"limit_work_max", "angle_min", NULL};
     static const char *const jkeys[] = {"hip", "knee", "ankle", NULL};
     const hw_node *c;
     int st = read_sub(root, "constraints", ckeys, &c, err, n);
     if (st || !c)
         return st;
-    const hw_node *v = hw_node_get(c, "limit_work_max");
-    if (!v)
+    const hw_node *v = hw_node_get(c, "limit_work_max"), *am = hw_node_get(c, "angle_min");
+    if (!v && !am)
         return hw_node_errorf(c, err, n, HW_ERR_PARSE, "constraints: empty (expected "
-                              "limit_work_max: <J per stride> or {hip:, knee:, ankle:})");
+                              "limit_work_max: <J per stride> or {hip:, knee:, ankle:}, or "
+                              "angle_min: {joint:, from:, to:, deg:})");
+    if (am && (st = read_angle_min(s, am, err, n)))
+        return st;
+    if (!v)
+        return 0;
     if (hw_node_kind_of(v) == HW_NODE_MAP) {
         if ((st = hw_node_check_keys(v, jkeys, "constraints.limit_work_max", err, n)))
             return st;
@@ -341,9 +395,11 @@ static int read_constraints(hw_study *s, const hw_node *root, char *err, size_t 
     } else if ((st = read_range(c, "limit_work_max", "constraints:", 1e-9, 1e9, &s->lim_max[0],
                                 err, n)))
         return st;
+    int any = 0;
     for (int k = 0; k < 4; k++)
-        s->lim_on |= s->lim_max[k] >= 0.0;
-    if (!s->lim_on)
+        any |= s->lim_max[k] >= 0.0;
+    s->lim_on |= any;
+    if (!any)
         return hw_node_errorf(v, err, n, HW_ERR_PARSE, "constraints.limit_work_max: no bound "
                               "(expected a number of J per stride or {hip:, knee:, ankle:})");
     return 0;
@@ -372,6 +428,7 @@ static void study_defaults(hw_study *s)
     s->cot_hi = 0.28;
     for (int k = 0; k < 4; k++)
         s->lim_max[k] = -1.0;
+    s->ang_joint = -1;
 }
 
 /* Load the model (and base params) and try every free parameter's bounds and start, each on a
