@@ -19,7 +19,8 @@
 static const char USAGE[] =
     "hillwalk optimize --study FILE --out DIR [--pop N] [--generations G] [--seed S]\n"
     "                         [--workers W|auto] [--ref FILE] [--duration S] [--timeout SEC]\n"
-    "                         [--participant N|all] [--resume] [--force] [--progress | --quiet]\n"
+    "                         [--participant N|all] [--starts PARAMS] [--resume] [--force]\n"
+    "                         [--progress | --quiet]\n"
     HW_OPTIMIZE_DDS_USAGE_LINE
     "  --study FILE     study file (format: study/study_load.c; example\n"
     "                   data/studies/gh2010_reflex.yaml)\n"
@@ -43,6 +44,12 @@ static const char USAGE[] =
     "                   DIR/pN, then DIR/table3_2..3_6 (.csv, .md) and comparison.md: mean +- SD\n"
     "                   over the participants beside the thesis.  With --resume a participant\n"
     "                   whose study finished is not run again\n"
+    "  --starts PARAMS  seed the initial population (the study's seeding: share and spread) from\n"
+    "                   a params file (set: {parameter: value}, as optimal.yaml) instead of the\n"
+    "                   study file's starts: names as the study's parameters, values for the\n"
+    "                   model file's own body, scaled to each participant as the model scales\n"
+    "                   (e.g. participant 1's optimum seeds every participant); each must lie in\n"
+    "                   its bounds.  Part of the checkpoint's identity\n"
     "  --resume         continue the study checkpointed in DIR (same study, model, params,\n"
     "                   reference, sizes, seed and budget, else refused)\n"
     "  --force          start afresh in a DIR that holds another run's checkpoint\n"
@@ -58,7 +65,7 @@ static const char USAGE[] =
 
 /* The options of one study run. */
 typedef struct opts {
-    const char *study, *ref;
+    const char *study, *ref, *starts;
     long pop, gens, seed, workers;
     double duration, timeout;
     int resume, force, quiet, plain, workers_set;
@@ -89,6 +96,10 @@ static int optimize_one(const opts *o, const hw_participant *p, const char *out)
     if ((p ? hw_study_load_as(s, o->study, p->id, p->mass, p->leg_length, err, sizeof err)
            : hw_study_load(s, o->study, err, sizeof err)) != 0) {
         fprintf(stderr, "hillwalk optimize: %s\n", err);
+        goto done;
+    }
+    if (o->starts && hw_study_set_starts(s, o->starts, err, sizeof err) != 0) {
+        fprintf(stderr, "hillwalk optimize: --starts: %s\n", err);
         goto done;
     }
     if (o->pop > 0)
@@ -215,7 +226,7 @@ static int file_exists(const char *dir, const char *name)
 int hw_cmd_optimize(int argc, char **argv)
 {
     const char *cmd = "optimize", *out = NULL, *participant = NULL;
-    opts o = {NULL, NULL, -1, -1, -1, -1, 0.0, 0.0, 0, 0, 0, 0, 0, {0}};
+    opts o = {NULL, NULL, NULL, -1, -1, -1, -1, 0.0, 0.0, 0, 0, 0, 0, 0, {0}};
     hw_optimize_dds_init(&o.dds);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -251,6 +262,8 @@ int hw_cmd_optimize(int argc, char **argv)
             out = v;
         else if (strcmp(a, "--ref") == 0)
             o.ref = v;
+        else if (strcmp(a, "--starts") == 0)
+            o.starts = v;
         else if (strcmp(a, "--participant") == 0)
             participant = v;
         else if (strcmp(a, "--pop") == 0)

@@ -113,6 +113,9 @@ typedef struct hw_walker_model {
      * hw_walker_model_load_as). */
     double anthro_mass, anthro_leg;
     double scale_length, scale_mass;
+    /* anthropometry.similarity: 0 "mass" (forces, gains, times as written; stiffnesses ∝ mass),
+     * 1 "froude" (dynamic similarity at equal Froude number: hw_walker_model_load_as) */
+    int similarity;
     hw_walker_prosthesis pros;    /* model file `prosthesis:` (pros.on = 0 without one) */
 } hw_walker_model;
 
@@ -140,11 +143,41 @@ int hw_walker_model_load(hw_walker_model *m, const char *path, const char *param
  *   a prosthesis (`prosthesis:`): its virtual AP as the intact AP (l_opt, l_slack, the Achilles
  *   rest length and the arm ∝ λ, k_se ∝ μ, k_tendon ∝ μ/λ) and its dorsiflexor spring ∝ μ; its
  *   clutch (the AG: hardware), the AG spring and the swing PD unscaled.
- * The parameter file (if any) is applied after the scaling, so its values are absolute.  A model
+ * With `anthropometry: {..., similarity: froude}` the participant is instead the model scaled
+ * dynamically similar at equal Froude number (g fixed, so times ∝ √λ, speeds ∝ √λ, forces ∝ μ):
+ *   ∝ λ: as above, and run.ground_sink;
+ *   ∝ μ: every muscle's Fmax;
+ *   ∝ μ/λ (N/m): every muscle's linear k_se, every linear clutch, each Achilles stiffness, the
+ *   ground's vertical and horizontal stiffnesses (the body weight's share already follows μ);
+ *   ∝ μ·λ (N·m/rad): every rotary clutch, ligament and joint soft limit, ideal joint torques' kp;
+ *   ∝ μ·λ^1.5: ideal joint torques' kd;
+ *   ∝ √λ (s, m/s): muscles' activation time constant tau, the controller's delays and every
+ *   stimulation term's kd (per rad/s or per unit of ẋ), the ground's relaxation and stiction
+ *   speeds, the initial forward and vertical speeds;
+ *   ∝ 1/√λ: muscles' v_max (l_opt/s), soft limits' relaxation rates, the initial joint and HAT
+ *   rates;
+ *   unscaled: angles, normalised thresholds, stimulation gains on normalised signals, friction,
+ *   run.duration (the walk is timed in seconds).  A prosthesis is scaled as above either way.
+ * The parameter file (if any) is applied after the scaling, so its values are absolute
+ * (hw_walker_model_load_as_base_params applies it before).  A model
  * without `anthropometry:` gets HW_ERR_INVALID ("...: --participant needs an anthropometry:
  * section").  mass = leg_length = 0: hw_walker_model_load. */
 int hw_walker_model_load_as(hw_walker_model *m, const char *path, const char *params_path,
                             double mass, double leg_length, char *err, size_t n);
+/* hw_walker_model_load_as with the parameter file's values written for the model file's own body
+ * (its `anthropometry:` mass and leg length, e.g. participant 1's optimum): they are applied before
+ * the participant's scaling and scale with the model's other values.  Without a participant
+ * (mass = leg_length = 0) the same as hw_walker_model_load. */
+int hw_walker_model_load_as_base_params(hw_walker_model *m, const char *path,
+                                        const char *params_path, double mass, double leg_length,
+                                        char *err, size_t n);
+/* The value of the number a parameter path names (the paths of hw_walker_set_param: muscles'
+ * numbers, controller terms' kp, kd, gain, const, x0, x0_deg, delay, clutch, ligament and Achilles
+ * numbers, named transitions' ref / ref_deg, run.duration, run.fall_height, run.ground_sink), in
+ * the units a parameter file sets it.  "$leg" and '+'-joined paths must all hold the same value.
+ * 0, or HW_ERR_NOTFOUND / HW_ERR_INVALID with a message. */
+int hw_walker_get_param(const hw_walker_model *m, const char *name, double *value, char *err,
+                        size_t n);
 /* Apply a parameter file `set: {path: value, ...}`: each path names a number of the model file by
  * its keys joined with '.', a list entry by its name (model/walker_params.c lists them), e.g.
  *   run.duration, integrator.rtol, integrator.atol_qd, muscle_initial.a,

@@ -352,16 +352,21 @@ static int read_limits(hw_walker_model *m, const hw_node *jl, char *err, size_t 
 static int read_anthropometry(hw_walker_model *m, const hw_node *a, int have_bodies,
                               double as_mass, double as_leg, char *err, size_t n)
 {
-    static const char *const keys[] = {"scaling", "mass", "leg_length", NULL};
-    const char *sc = NULL;
+    static const char *const keys[] = {"scaling", "mass", "leg_length", "similarity", NULL};
+    const char *sc = NULL, *sim = NULL;
     double mass = 0.0, leg = 0.0;
     int st;
     if ((st = hw_node_expect(a, HW_NODE_MAP, "anthropometry", err, n)) ||
         (st = hw_node_check_keys(a, keys, "anthropometry", err, n)) ||
         (st = hw_node_string(a, "scaling", &sc, err, n)) ||
         (st = hw_node_double(a, "mass", &mass, err, n)) ||
-        (st = hw_node_double(a, "leg_length", &leg, err, n)))
+        (st = hw_node_double(a, "leg_length", &leg, err, n)) ||
+        (st = hw_node_string_opt(a, "similarity", &sim, err, n)))
         return st;
+    if (sim && strcmp(sim, "mass") != 0 && strcmp(sim, "froude") != 0)
+        return hw_node_errorf(hw_node_get(a, "similarity"), err, n, HW_ERR_INVALID,
+                              "anthropometry.similarity: '%s' (expected mass or froude)", sim);
+    m->similarity = sim && strcmp(sim, "froude") == 0;
     if (have_bodies)
         return hw_node_errorf(a, err, n, HW_ERR_PARSE,
                               "anthropometry: a scaled body and 'bodies:' both given; expected one");
@@ -496,8 +501,24 @@ int hw_walker_model_load(hw_walker_model *m, const char *path, const char *param
     return hw_walker_model_load_as(m, path, params_path, 0.0, 0.0, err, n);
 }
 
+static int load_as(hw_walker_model *m, const char *path, const char *params_path, double as_mass,
+                   double as_leg, int params_at_base, char *err, size_t n);
+
 int hw_walker_model_load_as(hw_walker_model *m, const char *path, const char *params_path,
                             double as_mass, double as_leg, char *err, size_t n)
+{
+    return load_as(m, path, params_path, as_mass, as_leg, 0, err, n);
+}
+
+int hw_walker_model_load_as_base_params(hw_walker_model *m, const char *path,
+                                        const char *params_path, double as_mass, double as_leg,
+                                        char *err, size_t n)
+{
+    return load_as(m, path, params_path, as_mass, as_leg, 1, err, n);
+}
+
+static int load_as(hw_walker_model *m, const char *path, const char *params_path, double as_mass,
+                   double as_leg, int params_at_base, char *err, size_t n)
 {
     memset(m, 0, sizeof *m);
     m->scale_length = m->scale_mass = 1.0;
@@ -588,6 +609,12 @@ int hw_walker_model_load_as(hw_walker_model *m, const char *path, const char *pa
     m->initial_y = m->skel.q0[1];
     if ((st = read_run(m, root, err, n)))
         goto done;
+    if (as && params_at_base && params_path) { /* the values of the model's own body, then scaled */
+        if ((st = hw_walker_model_finalize(m, err, n)) ||
+            (st = hw_walker_apply_params(m, params_path, err, n)))
+            goto done;
+        params_path = NULL;
+    }
     if (as)
         hw_walker_model_scale(m, m->scale_length, m->scale_mass);
     if ((st = hw_walker_model_finalize(m, err, n)))

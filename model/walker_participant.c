@@ -5,7 +5,63 @@
  * (study/clamped.c: arms ∝ L_leg, stiffness bounds per kg, Achilles CSA ∝ M and length ∝ H). */
 #include <math.h>
 
+#include "contact/contact.h"
 #include "model/walker_internal.h"
+
+/* The Froude-similar extras (anthropometry.similarity: froude; model/walker.h): with g fixed, a
+ * body λ times as long and μ times as heavy moves the same way in time units √λ as long when every
+ * force is μ times, every length λ times and every time √λ times the original's. */
+static void scale_froude(hw_walker_model *m, double lam, double mu)
+{
+    const double rt = sqrt(lam);
+    for (int i = 0; i < m->mus.n; i++) {
+        hw_muscle_def *md = &m->mus.m[i];
+        md->p.Fmax *= mu;
+        if (md->p.se_kind == HW_SE_LINEAR)
+            md->p.k_se /= lam; /* μ/λ with the μ of hw_walker_model_scale */
+        md->p.tau *= rt;
+        md->v_max_lopt /= rt;
+    }
+    for (int i = 0; i < m->secs.n; i++) {
+        hw_sec_def *d = &m->secs.sec[i];
+        if (m->pros.on && i == m->pros.clutch)
+            continue;
+        const int rotary = d->nj == 1 && fabs(d->R[0]) == 1.0;
+        d->k *= rotary ? lam : 1.0 / lam;
+    }
+    for (int i = 0; i < m->secs.ns; i++) {
+        hw_spring_def *sp = &m->secs.spring[i];
+        if (sp->kind == HW_SPRING_LIGAMENT)
+            sp->k *= lam; /* μ·λ with the μ of hw_walker_model_scale */
+        else if (sp->kind == HW_SPRING_LIMIT) {
+            sp->k *= mu * lam;
+            sp->v_relax /= rt;
+        }
+    }
+    for (int i = 0; i < m->contact.n; i++) {
+        hw_contact_point *p = &m->contact.pt[i];
+        p->gh.k_y /= lam; /* built from the participant's weight: μ already */
+        p->gh.k_x /= lam;
+        p->gh.v_y *= rt;
+        p->gh.v_x *= rt;
+        p->gh.v_stick *= rt;
+    }
+    hw_ctrl *c = &m->ctrl;
+    for (int i = 0; i < c->ndelays; i++)
+        c->delay[i] *= rt;
+    for (int i = 0; i < c->nterms; i++) {
+        hw_ctrl_term *t = &c->term[i];
+        if (t->muscle >= c->nmuscles) { /* an ideal joint torque, N·m */
+            t->kp *= mu * lam;
+            t->kd *= mu * lam * rt;
+        } else {
+            t->kd *= rt;
+        }
+    }
+    m->ground_sink *= lam;
+    for (int q = 0; q < m->skel.nq; q++)
+        m->skel.qd0[q] *= q < 2 ? rt : 1.0 / rt;
+}
 
 void hw_walker_model_scale(hw_walker_model *m, double lam, double mu)
 {
@@ -53,4 +109,6 @@ void hw_walker_model_scale(hw_walker_model *m, double lam, double mu)
         p->k_ad *= mu;
     }
     m->fall_height *= lam;
+    if (m->similarity)
+        scale_froude(m, lam, mu);
 }

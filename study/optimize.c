@@ -44,7 +44,7 @@ typedef struct opt {
     double t0;
     int gen0;
     int tty_line;      /* an updating progress line is open */
-    char idtext[9][4096]; /* identity field values (copied by hw_nsga2_create) */
+    char idtext[10][4096]; /* identity field values (copied by hw_nsga2_create) */
 } opt;
 
 hw_study_run_def hw_study_default_run_def(void)
@@ -358,19 +358,35 @@ static int identity_fields(const opt *o, hw_nsga2_id_field *f, char (*text)[4096
         put_num(text[7], N, &len[7], i ? " " : "", s->var[i].lo);
         put_num(text[7], N, &len[7], " ", s->var[i].hi);
     }
-    if (!s->lim_on) /* a study without constraints keeps the identity it always had */
-        return 8;
-    static const char *const lk[4] = {"limit_work_max", "hip", "knee", "ankle"};
-    text[8][0] = '\0';
-    f[8].key = "constraints";
-    f[8].value = text[8];
-    for (int k = 0; k < 4; k++)
-        if (s->lim_max[k] >= 0.0) {
-            if (len[8] < N)
-                len[8] += (size_t)snprintf(text[8] + len[8], N - len[8], "%s%s", len[8] ? " " : "", lk[k]);
-            put_num(text[8], N, &len[8], " ", s->lim_max[k]);
+    int nf = 8;
+    if (s->lim_on) { /* a study without constraints keeps the identity it always had */
+        static const char *const lk[4] = {"limit_work_max", "hip", "knee", "ankle"};
+        text[nf][0] = '\0';
+        f[nf].key = "constraints";
+        f[nf].value = text[nf];
+        size_t l = 0;
+        for (int k = 0; k < 4; k++)
+            if (s->lim_max[k] >= 0.0) {
+                if (l < N)
+                    l += (size_t)snprintf(text[nf] + l, N - l, "%s%s", l ? " " : "", lk[k]);
+                put_num(text[nf], N, &l, " ", s->lim_max[k]);
+            }
+        nf++;
+    }
+    if (s->starts[0]) { /* starts from a file (hw_study_set_starts): their values, "-" for none */
+        text[nf][0] = '\0';
+        f[nf].key = "starts";
+        f[nf].value = text[nf];
+        size_t l = 0;
+        for (int i = 0; i < s->nvar; i++) {
+            if (s->var[i].has_start)
+                put_num(text[nf], N, &l, i ? " " : "", s->var[i].x0);
+            else if (l < N)
+                l += (size_t)snprintf(text[nf] + l, N - l, "%s-", i ? " " : "");
         }
-    return 9;
+        nf++;
+    }
+    return nf;
 }
 
 /* Begin the checkpointed run (hw_nsga2_checkpoint_begin: a resume loads a checkpoint of the same

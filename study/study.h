@@ -107,6 +107,9 @@ typedef struct hw_study {
      * 0 kg, 0 m: the model as written. */
     int participant;
     double p_mass, p_leg;
+    /* hw_study_set_starts: the params file the starts were read from ("" = the study file's
+     * starts); its values are part of the run's identity */
+    char starts[HW_STUDY_PATH];
 } hw_study;
 
 /* Read and check a study file: syntax, ranges, bounds and starts, objectives; then load its model
@@ -118,6 +121,15 @@ int hw_study_load(hw_study *s, const char *path, char *err, size_t n);
  * `leg` (m): per_kg bounds follow the participant's mass, every evaluation loads the scaled model. */
 int hw_study_load_as(hw_study *s, const char *path, int id, double mass, double leg, char *err,
                      size_t n);
+/* Replace the starts (the initial population's seeds, `seeding:`) by the values of a parameter file
+ * (`set: {name: value}`, as optimal.yaml): each name must be one of the study's parameters, as the
+ * study file writes it; parameters it does not name keep the study file's start.  The values are
+ * written for the model file's own body (its `anthropometry:`, e.g. participant 1's optimum): for
+ * a participant they are scaled as the model scales its own values (hw_walker_model_load_as_base_
+ * params), so a walker of one body seeds the study of another.  Every (scaled) value must lie in
+ * its parameter's bounds.  Call after hw_study_load(_as).  0, or HW_ERR_IO / HW_ERR_PARSE /
+ * HW_ERR_NOTFOUND / HW_ERR_INVALID with "file:line: ..." in err (the study unchanged). */
+int hw_study_set_starts(hw_study *s, const char *params_path, char *err, size_t n);
 /* The study's model (with its base params) as every evaluation loads it: the participant's
  * scaling applied.  0 or a negative status with the loader's message. */
 int hw_study_model_load(const hw_study *s, hw_walker_model *m, char *err, size_t n);

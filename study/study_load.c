@@ -32,7 +32,9 @@
  *   seeding: {fraction: 0.1, spread: 0.05}   share of the initial population seeded at the starts
  *                                            (the first exactly, the others scattered uniformly by
  *                                            ± spread of each range; a parameter without start is
- *                                            drawn uniformly); the rest uniform in the bounds
+ *                                            drawn uniformly); the rest uniform in the bounds;
+ *                                            `optimize --starts PARAMS` replaces the starts by a
+ *                                            params file's values (hw_study_set_starts)
  *   cot_band: [0.19, 0.28]                   human net metabolic COT band: the optimum is the best-R
  *                                            walker inside it (ARCHITECTURE.md, "The Chapter 3 study")
  *   constraints: {limit_work_max: 10}        J per stride the soft joint limits of both legs may
@@ -410,6 +412,90 @@ static int check_against_model(hw_study *s, char *err, size_t n)
     }
     free(m);
     free(c);
+    return st;
+}
+
+int hw_study_set_starts(hw_study *s, const char *params_path, char *err, size_t n)
+{
+    if (strlen(params_path) >= sizeof s->starts)
+        return hw_errorf(err, n, HW_ERR_INVALID, "%s: path too long", params_path);
+    hw_doc *doc = hw_doc_load(params_path, err, n);
+    if (!doc)
+        return HW_ERR_IO;
+    hw_walker_model *m = NULL;
+    int st = 0;
+    double x0[HW_STUDY_MAX_VARS];
+    int given[HW_STUDY_MAX_VARS] = {0};
+    const hw_node *root = hw_doc_root(doc), *set = hw_node_get(root, "set");
+    static const char *const top[] = {"set", NULL};
+    if ((st = hw_node_expect(root, HW_NODE_MAP, "the starts file's top level", err, n)) ||
+        (st = hw_node_check_keys(root, top, "the starts file", err, n)))
+        goto done;
+    if (!set) {
+        st = hw_node_errorf(root, err, n, HW_ERR_PARSE,
+                            "starts file: missing 'set:' map of parameter: value");
+        goto done;
+    }
+    if ((st = hw_node_expect(set, HW_NODE_MAP, "set", err, n)))
+        goto done;
+    for (int i = 0; i < hw_node_size(set); i++) {
+        const char *key = hw_node_key_at(set, i);
+        int j = 0;
+        while (j < s->nvar && strcmp(s->var[j].key, key) != 0)
+            j++;
+        if (j == s->nvar) {
+            st = hw_errorf(err, n, HW_ERR_NOTFOUND,
+                           "%s:%d: '%s' is not a parameter of the study %s (expected one of its "
+                           "%d parameters' names as the study file writes them, e.g. '%s')",
+                           hw_node_file(set), hw_node_key_line(set, i), key, s->path, s->nvar,
+                           s->var[0].key);
+            goto done;
+        }
+        double v;
+        if ((st = hw_node_as_double(hw_node_at(set, i), &v, err, n)))
+            goto done;
+        given[j] = hw_node_key_line(set, i);
+    }
+    /* the values as the participant's model holds them (the file read for the model's own body) */
+    if (!(m = malloc(sizeof *m))) {
+        st = hw_errorf(err, n, HW_ERR_NOMEM, "out of memory");
+        goto done;
+    }
+    char msg[1024];
+    if ((st = hw_walker_model_load_as_base_params(m, s->model, params_path, s->p_mass, s->p_leg, msg,
+                                                  sizeof msg))) {
+        hw_errorf(err, n, st, "starts %s on the model %s: %s", params_path, s->model, msg);
+        goto done;
+    }
+    for (int j = 0; j < s->nvar; j++) {
+        const hw_study_var *v = &s->var[j];
+        if (!given[j])
+            continue;
+        if ((st = hw_walker_get_param(m, v->key, &x0[j], msg, sizeof msg))) {
+            hw_errorf(err, n, st, "%s:%d: %s", params_path, given[j], msg);
+            goto done;
+        }
+        if (!(x0[j] >= v->lo && x0[j] <= v->hi)) {
+            char who[96] = "";
+            if (s->p_mass > 0)
+                snprintf(who, sizeof who, " (for participant %d: %g kg, leg %g m)", s->participant,
+                         s->p_mass, s->p_leg);
+            st = hw_errorf(err, n, HW_ERR_INVALID,
+                           "%s:%d: start '%s' = %.9g%s outside its bounds [%.9g, %.9g] (%s:%d); "
+                           "expected a value inside them", params_path, given[j], v->key, x0[j],
+                           who, v->lo, v->hi, s->path, v->line);
+            goto done;
+        }
+    }
+    for (int j = 0; j < s->nvar; j++)
+        if (given[j]) {
+            s->var[j].x0 = x0[j];
+            s->var[j].has_start = 1;
+        }
+    snprintf(s->starts, sizeof s->starts, "%s", params_path);
+done:
+    free(m);
+    hw_doc_destroy(&doc);
     return st;
 }
 

@@ -1,7 +1,7 @@
 /* A walker model scaled to a participant of Table A.1 (model/walker.h hw_walker_model_load_as,
  * model/walker_participant.c): the body against the anthropometric scaling computed here from
- * Winter's fractions, the muscle lengths, moment arms and stiffnesses against the model file's
- * participant-1 values times the ratios, the messages for a model without `anthropometry:` and
+ * Winter's fractions, the muscle lengths, moment arms, forces and stiffnesses against the model
+ * file's participant-1 values times the similarity ratios (test/test_similarity.c walks them), the messages for a model without `anthropometry:` and
  * for bad participant numbers on the command line, the tables over the participants, and
  * `optimize --participant all` killed inside a participant's study and resumed. */
 #include <setjmp.h>
@@ -61,31 +61,32 @@ static void test_scaled_participant(void **state)
     hw_kin_point(s, &k, hp->body, hp->r, ph, NULL);
     hw_kin_point(s, &k, hl->body, hl->r, pheel, NULL);
     rel(ph[1] - pheel[1], 0.75, 1e-12);
-    /* muscles: lengths and arms ∝ λ, linear series stiffness ∝ μ, Fmax unchanged, v_max in l_opt/s */
+    /* Froude similarity (the model's anthropometry.similarity): muscles' lengths and arms ∝ λ,
+     * linear series stiffness ∝ μ/λ, Fmax ∝ μ, v_max in l_opt/s ∝ 1/√λ (in m/s ∝ √λ) */
     for (int i = 0; i < A.mus.n; i++) {
         const hw_muscle_def *a = &A.mus.m[i], *b = &B.mus.m[i];
         assert_string_equal(a->name, b->name);
         rel(b->p.l_opt, lam * a->p.l_opt, 1e-14);
         rel(b->p.l_slack, lam * a->p.l_slack, 1e-14);
-        rel(b->p.k_se, mu * a->p.k_se, 1e-14);
-        rel(b->p.Fmax, a->p.Fmax, 0);
-        rel(b->p.v_max, lam * a->p.v_max, 1e-14);
+        rel(b->p.k_se, mu / lam * a->p.k_se, 1e-14);
+        rel(b->p.Fmax, mu * a->p.Fmax, 1e-14);
+        rel(b->p.v_max, sqrt(lam) * a->p.v_max, 1e-14);
         rel(b->g.j[0].r, lam * a->g.j[0].r, 1e-14);
     }
     rel(B.mus.m[hw_muscle_index(&B.mus, "AP_l")].p.l_opt, 0.021848 * lam, 1e-14);
-    /* clutches: linear arms ∝ λ, rotary signs ±1, every stiffness per kg */
+    /* clutches: linear arms ∝ λ, rotary signs ±1; N·m/rad stiffnesses ∝ μλ, N/m ones ∝ μ/λ */
     for (int i = 0; i < A.secs.n; i++) {
         const hw_sec_def *a = &A.secs.sec[i], *b = &B.secs.sec[i];
-        rel(b->k, mu * a->k, 1e-14);
+        rel(b->k, (a->nj == 1 ? mu * lam : mu / lam) * a->k, 1e-14);
         for (int j = 0; j < a->nj; j++)
             rel(b->R[j], (a->nj == 1 ? 1.0 : lam) * a->R[j], 1e-14);
     }
     int akp = hw_sec_index(&B.secs, "AKP_l"), ad = hw_sec_index(&B.secs, "AD_l");
-    rel(B.secs.sec[akp].k, 5031.7 * mu, 1e-12);
+    rel(B.secs.sec[akp].k, 5031.7 * mu / lam, 1e-12);
     rel(fabs(B.secs.sec[akp].R[0]), 0.0495 * lam, 1e-12);
     rel(fabs(B.secs.sec[ad].R[0]), 1.0, 0);
     int lig = hw_spring_index(&B.secs, "lig_l");
-    rel(B.secs.spring[lig].k, mu * A.secs.spring[lig].k, 1e-14);
+    rel(B.secs.spring[lig].k, mu * lam * A.secs.spring[lig].k, 1e-14);
     rel(B.secs.spring[lig].bound, A.secs.spring[lig].bound, 0);
     /* Achilles, Eq. 2.4 for the participant: k = Y·CSA/l, CSA = 46 mm² × M/71.3, l = 0.2 m × H/1.67 */
     const hw_junction_def *j = &B.secs.junction[hw_junction_index(&B.secs, "achilles_l")];
@@ -94,8 +95,9 @@ static void test_scaled_participant(void **state)
     rel(j->k_achilles, k_a, 1e-3);
     rel(j->r_ankle, 0.0495 * lam, 1e-12);
     rel(B.fall_height, 0.495 * lam, 1e-14);
-    /* ground: GH2010 k_y = M g / 0.01 from the participant's weight */
-    rel(B.contact.pt[0].gh.k_y / A.contact.pt[0].gh.k_y, mu, 1e-12);
+    /* ground: GH2010 k_y = M g / (0.01 m × λ): the participant's weight over a scaled sink */
+    rel(B.contact.pt[0].gh.k_y / A.contact.pt[0].gh.k_y, mu / lam, 1e-12);
+    rel(B.contact.pt[0].gh.v_y / A.contact.pt[0].gh.v_y, sqrt(lam), 1e-12);
     /* a walk of the scaled model starts (its initial state is consistent) */
     hw_walker w;
     B.duration = 0.05;

@@ -28,7 +28,14 @@
 # angle > 0 puts the knee ahead of the hip, the spec's "thigh pitch").
 name: endo2012_walker
 
-anthropometry: {scaling: dempster, mass: 81.9, leg_length: 0.99}
+# Another participant (--participant N, Table A.1) is this walker scaled dynamically similar
+# (similarity: froude; model/walker.h hw_walker_model_load_as): lengths ∝ leg length, forces ∝ body
+# mass, times ∝ √(leg length), so N·m/rad stiffnesses ∝ M·L, N/m ones ∝ M/L, and the scaled
+# walker walks participant 1's gait at the same Froude number (test/test_participant.c).  The
+# thesis keeps the literature's forces for every participant and scales stiffness bounds per kg
+# (similarity: mass would do that); its per-participant optimisation re-tunes them anyway, but
+# only the similar scaling carries a walker from one body to another.
+anthropometry: {scaling: dempster, mass: 81.9, leg_length: 0.99, similarity: froude}
 
 ground: {law: gh2010, y: 0.0}        # k_y = M g / 0.01, v_y 0.03, k_x = M g / 0.1, mu 0.9 / 0.8
 

@@ -1,0 +1,163 @@
+/* `hillwalk optimize --starts PARAMS` (study/study.h hw_study_set_starts): the initial population
+ * seeded from a params file instead of the study file's starts, on a tiny study of the Endo walker
+ * (2 parameters, population 4, 1 generation, 0.2 s walks):
+ *  - the first evaluation is the file's values exactly; for participant 5 they are the values
+ *    written for the model's own body (participant 1) scaled as the model scales (a rotary clutch
+ *    stiffness × μλ, a reflex gain unscaled); a parameter the file does not name keeps the study's
+ *    start;
+ *  - the starts are part of the checkpoint's identity: a --resume with other starts is refused;
+ *  - a missing file, a name that is not one of the study's parameters, a value outside its bounds
+ *    (as written, or once scaled to the participant) get "file:line: ..." and exit 1. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "test/util.h"
+
+static char dir[256], study[400];
+
+static int setup(void **state)
+{
+    (void)state;
+    char cwd[1024], text[2048];
+    if (hwt_mkdtemp(dir, sizeof dir, "starts") != 0 || !getcwd(cwd, sizeof cwd))
+        return -1;
+    snprintf(study, sizeof study, "%s/tiny.yaml", dir);
+    snprintf(text, sizeof text,
+             "name: tiny_starts\nmodel: %s/data/models/endo2012_walker.yaml\nduration: 0.2\n"
+             "speed_window: [0.5, 3.0]\n"
+             "parameters:\n"
+             "  - {name: \"secs.KE_$leg.stiffness\", lower: 0.01, upper: 15.0, start: 2.4615, per_kg: true}\n"
+             "  - {name: controllers.terms.ap_f.kp, lower: 0.0, upper: 3.0, start: 1.2}\n"
+             "objectives: [cot_metab, one_minus_mean_R]\npopulation: 4\ngenerations: 1\nseed: 5\n"
+             "seeding: {fraction: 0.25, spread: 0.05}\n", cwd);
+    return hwt_write_file(study, text);
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    hwt_rmtree(dir);
+    return 0;
+}
+
+/* The parameter values of evaluations.csv's first row (generation 0, index 0). */
+static void first_row(const char *out, double *x)
+{
+    char path[600];
+    snprintf(path, sizeof path, "%s/evaluations.csv", out);
+    char *csv = hwt_read_file(path, NULL);
+    assert_non_null(csv);
+    const char *row = strstr(csv, "\n0,0,");
+    assert_non_null(row);
+    const char *p = row + 1;
+    for (int k = 0; k < 4; k++) /* generation, index, status, outcome */
+        p = strchr(p, ',') + 1;
+    x[0] = strtod(p, NULL);
+    x[1] = strtod(strchr(p, ',') + 1, NULL);
+    free(csv);
+}
+
+static void write_starts(const char *name, const char *body)
+{
+    char path[600];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    assert_int_equal(hwt_write_file(path, body), 0);
+}
+
+static void test_seeded(void **state)
+{
+    (void)state;
+    char args[2048], out[8192];
+    static char big[65536];
+    double x[2];
+    write_starts("s1.yaml", "# the model's own body\nset:\n  secs.KE_$leg.stiffness: 200\n"
+                            "  controllers.terms.ap_f.kp: 1.5\n");
+    write_starts("s2.yaml", "set:\n  secs.KE_$leg.stiffness: 210\n");
+    /* the model as written: the values themselves */
+    snprintf(args, sizeof args, "optimize --study %s --starts %s/s1.yaml --workers 0 --quiet --out %s/a",
+             study, dir, dir);
+    assert_int_equal(hwt_run(args, big, sizeof big), 0);
+    snprintf(out, sizeof out, "%s/a", dir);
+    first_row(out, x);
+    assert_true(x[0] == 200.0 && x[1] == 1.5);
+    /* participant 5: the rotary stiffness × μλ, the gain as written; one name only: the other
+     * parameter keeps the study's start */
+    const double lam = 0.75 / 0.99, mu = 50.1 / 81.9;
+    snprintf(args, sizeof args,
+             "optimize --study %s --participant 5 --starts %s/s2.yaml --workers 0 --quiet --out %s/b",
+             study, dir, dir);
+    assert_int_equal(hwt_run(args, big, sizeof big), 0);
+    snprintf(out, sizeof out, "%s/b", dir);
+    first_row(out, x);
+    if (!(fabs(x[0] - 210.0 * mu * lam) < 1e-9 * 210.0))
+        fail_msg("participant 5's seed %.12g, expected 210 × μλ = %.12g", x[0], 210.0 * mu * lam);
+    assert_true(x[1] == 1.2);
+    /* the starts are in the identity: another file's values refuse the resume */
+    snprintf(args, sizeof args,
+             "optimize --study %s --participant 5 --starts %s/s1.yaml --workers 0 --quiet --resume "
+             "--out %s/b", study, dir, dir);
+    assert_int_equal(hwt_run(args, big, sizeof big), 1);
+    assert_non_null(strstr(big, "starts: checkpoint"));
+    /* and the same starts resume (nothing left to run) */
+    snprintf(args, sizeof args,
+             "optimize --study %s --participant 5 --starts %s/s2.yaml --workers 0 --quiet --resume "
+             "--out %s/b", study, dir, dir);
+    assert_int_equal(hwt_run(args, big, sizeof big), 0);
+    /* without --starts the identity has no starts field: a run with them does not resume it */
+    snprintf(args, sizeof args, "optimize --study %s --workers 0 --quiet --resume --out %s/a", study, dir);
+    assert_int_equal(hwt_run(args, big, sizeof big), 1);
+}
+
+static void test_bad_starts(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *file, *body, *participant, *want;
+        int line;
+    } bad[] = {
+        {"u.yaml", "set:\n  secs.KE_$leg.stiffness: 200\n  controllers.terms.ap_l.kp: 1\n", "",
+         "'controllers.terms.ap_l.kp' is not a parameter of the study", 3},
+        {"o.yaml", "set:\n  controllers.terms.ap_f.kp: 3.5\n", "", "outside its bounds [0, 3]", 2},
+        /* inside participant 1's bounds (≥ 0.819 N·m/rad), × μλ = 0.417 below participant 5's
+         * 0.01 × 50.1 = 0.501 */
+        {"s.yaml", "set:\n  secs.KE_$leg.stiffness: 0.9\n", "--participant 5",
+         "(for participant 5: 50.1 kg, leg 0.75 m) outside its bounds", 2},
+        {"n.yaml", "set:\n  secs.KE_$leg.stiffness: -1\n", "", "expected a value > 0", 2},
+        {"t.yaml", "sett:\n  secs.KE_$leg.stiffness: 1\n", "", "the starts file", 1},
+    };
+    char args[2048], want[700];
+    static char out[65536];
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        write_starts(bad[i].file, bad[i].body);
+        snprintf(args, sizeof args, "optimize --study %s %s --starts %s/%s --quiet --out %s/bad%zu",
+                 study, bad[i].participant, dir, bad[i].file, dir, i);
+        int st = hwt_run(args, out, sizeof out);
+        snprintf(want, sizeof want, "%s/%s:%d: ", dir, bad[i].file, bad[i].line);
+        if (st != 1 || !strstr(out, want) || !strstr(out, bad[i].want))
+            fail_msg("case %zu: exit %d, output '%s' (expected exit 1, '%s...%s')", i, st, out,
+                     want, bad[i].want);
+    }
+    snprintf(args, sizeof args, "optimize --study %s --starts %s/none.yaml --quiet --out %s/bad9",
+             study, dir, dir);
+    assert_int_equal(hwt_run(args, out, sizeof out), 1);
+    assert_non_null(strstr(out, "none.yaml"));
+    assert_int_equal(hwt_run("optimize --study x --out y --starts", out, sizeof out), 2);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_seeded),
+        cmocka_unit_test(test_bad_starts),
+    };
+    return cmocka_run_group_tests_name("starts", tests, setup, teardown);
+}
