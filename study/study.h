@@ -123,7 +123,8 @@ int hw_study_load_as(hw_study *s, const char *path, int id, double mass, double 
                      size_t n);
 /* Replace the starts (the initial population's seeds, `seeding:`) by the values of a parameter file
  * (`set: {name: value}`, as optimal.yaml): each name must be one of the study's parameters, as the
- * study file writes it; parameters it does not name keep the study file's start.  The values are
+ * study file writes it (run.* keys, such as optimal.yaml's run.duration, are skipped: the study
+ * sets how it simulates); parameters it does not name keep the study file's start.  The values are
  * written for the model file's own body (its `anthropometry:`, e.g. participant 1's optimum): for
  * a participant they are scaled as the model scales its own values (hw_walker_model_load_as_base_
  * params), so a walker of one body seeds the study of another.  Every (scaled) value must lie in

@@ -440,6 +440,8 @@ int hw_study_set_starts(hw_study *s, const char *params_path, char *err, size_t 
         goto done;
     for (int i = 0; i < hw_node_size(set); i++) {
         const char *key = hw_node_key_at(set, i);
+        if (strncmp(key, "run.", 4) == 0)
+            continue; /* how a walk is simulated (optimal.yaml's run.duration): the study's own */
         int j = 0;
         while (j < s->nvar && strcmp(s->var[j].key, key) != 0)
             j++;

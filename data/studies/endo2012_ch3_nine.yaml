@@ -61,5 +61,5 @@ generations: 200
 seed: 1
 crossover: {probability: 0.9, eta: 15}
 mutation: {eta: 20}
-seeding: {fraction: 0.1, spread: 0.05}
+seeding: {fraction: 0.3, spread: 0.05}   # 0.1 in endo2012_ch3.yaml: more of a small population starts near the seeded walker
 cot_band: [0.19, 0.28]
