@@ -157,7 +157,9 @@ int hw_walker_model_load(hw_walker_model *m, const char *path, const char *param
  *   ∝ 1/√λ: muscles' v_max (l_opt/s), soft limits' relaxation rates, the initial joint and HAT
  *   rates;
  *   unscaled: angles, normalised thresholds, stimulation gains on normalised signals, friction,
- *   run.duration (the walk is timed in seconds).  A prosthesis is scaled as above either way.
+ *   run.duration (the walk is timed in seconds).  A prosthesis's virtual AP follows the intact AP
+ *   (Fmax, k_se, tau, v_max, its reflex delay) and its dorsiflexor spring the rotary clutches; the
+ *   device's swing PD, sample period and AG spring stay as written.
  * The parameter file (if any) is applied after the scaling, so its values are absolute
  * (hw_walker_model_load_as_base_params applies it before).  A model
  * without `anthropometry:` gets HW_ERR_INVALID ("...: --participant needs an anthropometry:

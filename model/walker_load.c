@@ -346,7 +346,8 @@ static int read_limits(hw_walker_model *m, const hw_node *jl, char *err, size_t 
     return 0;
 }
 
-/* `anthropometry: {scaling: dempster, mass: kg, leg_length: m}`: the 7-segment body scaled from
+/* `anthropometry: {scaling: dempster, mass: kg, leg_length: m, similarity: mass | froude}` (how
+ * another participant scales the rest: hw_walker_model_load_as): the 7-segment body scaled from
  * Winter/Dempster fractions (hw_anthro_skeleton_scaled, the Chapter 2 clamped model's scaling)
  * instead of `bodies:`; `hillwalk --participant N` sets mass and leg length from Table A.1. */
 static int read_anthropometry(hw_walker_model *m, const hw_node *a, int have_bodies,

@@ -58,6 +58,16 @@ static void scale_froude(hw_walker_model *m, double lam, double mu)
             t->kd *= rt;
         }
     }
+    if (m->pros.on) { /* the virtual AP as the intact AP, the dorsiflexor spring as AD's clutch;
+                         the device's own gains, sample period and AG spring stay */
+        hw_pros_params *p = &m->pros.p;
+        p->fmax *= mu;
+        p->k_se /= lam;
+        p->tau *= rt;
+        p->v_max /= rt;
+        p->delay *= rt;
+        p->k_ad *= lam;
+    }
     m->ground_sink *= lam;
     for (int q = 0; q < m->skel.nq; q++)
         m->skel.qd0[q] *= q < 2 ? rt : 1.0 / rt;
