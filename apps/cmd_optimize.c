@@ -19,15 +19,15 @@
 static const char USAGE[] =
     "hillwalk optimize --study FILE --out DIR [--pop N] [--generations G] [--seed S]\n"
     "                         [--workers W|auto] [--ref FILE] [--duration S] [--timeout SEC]\n"
-    "                         [--participant N|all] [--resume] [--force] [--progress | --quiet]\n"
+    "                         [--participant N|all] [--starts PARAMS] [--resume] [--force]\n"
+    "                         [--progress | --quiet]\n"
     HW_OPTIMIZE_DDS_USAGE_LINE
     "  --study FILE     study file (format: study/study_load.c; example\n"
     "                   data/studies/gh2010_reflex.yaml)\n"
     "  --out DIR        result folder: front.csv, archive.csv (every walker), evaluations.csv,\n"
-    "                   log.csv, optimal.yaml, optimal/ (its run folder with the Chapter 3\n"
-    "                   tables), individual2/3.yaml and folders (the front's high-R and low-COT\n"
-    "                   walkers), individuals.md (Tables 3.7-3.9), Figs 3-5, 3-14..3-16,\n"
-    "                   summary.json, checkpoint.txt (for --resume)\n"
+    "                   log.csv, optimal.yaml and optimal/ (its run, Chapter 3 tables),\n"
+    "                   individual2/3 (the front's high-R, low-COT walkers), individuals.md\n"
+    "                   (Tables 3.7-3.9), Figs 3-5, 3-14..3-16, summary.json, checkpoint.txt\n"
     "  --pop N          population (even, 4 .. 100000; default: the study file's)\n"
     "  --generations G  generations after the first population (default: the study file's)\n"
     "  --seed S         random seed, 0 .. 2^63 - 1 (default: the study file's)\n"
@@ -36,19 +36,19 @@ static const char USAGE[] =
     "  --ref FILE       reference gait cycle for R (default: the study's, else\n"
     "                   DATA/reference/winter1991_normal.csv)\n"
     "  --duration S     simulated time per walk, s (default: the study's, else the model's)\n"
-    "  --timeout SEC    kill an evaluation after SEC s of wall clock (it counts as failed)\n"
-    "  --participant N|all  scale the study's model (one with an anthropometry: section) to\n"
-    "                   participant N of DATA/participants.csv (thesis Table A.1; per_kg bounds\n"
-    "                   follow the mass); all: the nine studies one after another, each in\n"
-    "                   DIR/pN, then DIR/table3_2..3_6 (.csv, .md) and comparison.md: mean +- SD\n"
-    "                   over the participants beside the thesis.  With --resume a participant\n"
-    "                   whose study finished is not run again\n"
+    "  --timeout SEC    kill an evaluation after SEC s of wall clock (counts as failed)\n"
+    "  --participant N|all  scale the study's model (with anthropometry:) to participant N of\n"
+    "                   DATA/participants.csv (Table A.1; per_kg bounds follow the mass); all:\n"
+    "                   the nine studies, each in DIR/pN, then DIR/table3_2..3_6 and\n"
+    "                   comparison.md: mean +- SD beside the thesis (--resume skips the\n"
+    "                   finished ones)\n"
+    "  --starts PARAMS  seed from a params file (as optimal.yaml) instead of the study's\n"
+    "                   starts; values for the model's own body, scaled to the participant\n"
     "  --resume         continue the study checkpointed in DIR (same study, model, params,\n"
     "                   reference, sizes, seed and budget, else refused)\n"
     "  --force          start afresh in a DIR that holds another run's checkpoint\n"
-    "  --progress       a plain progress line per generation even on a terminal (for logs); by\n"
-    "                   default one updating line on a terminal, a plain line per generation on\n"
-    "                   any other stream\n"
+    "  --progress       a plain progress line per generation even on a terminal (default there:\n"
+    "                   one updating line)\n"
     "  --quiet          no progress lines and no summary line\n"
     HW_OPTIMIZE_DDS_USAGE
     "exit status: 0 the study ran and its results were written (with or without a walker in the\n"
@@ -58,7 +58,7 @@ static const char USAGE[] =
 
 /* The options of one study run. */
 typedef struct opts {
-    const char *study, *ref;
+    const char *study, *ref, *starts;
     long pop, gens, seed, workers;
     double duration, timeout;
     int resume, force, quiet, plain, workers_set;
@@ -89,6 +89,10 @@ static int optimize_one(const opts *o, const hw_participant *p, const char *out)
     if ((p ? hw_study_load_as(s, o->study, p->id, p->mass, p->leg_length, err, sizeof err)
            : hw_study_load(s, o->study, err, sizeof err)) != 0) {
         fprintf(stderr, "hillwalk optimize: %s\n", err);
+        goto done;
+    }
+    if (o->starts && hw_study_set_starts(s, o->starts, err, sizeof err) != 0) {
+        fprintf(stderr, "hillwalk optimize: --starts: %s\n", err);
         goto done;
     }
     if (o->pop > 0)
@@ -215,7 +219,7 @@ static int file_exists(const char *dir, const char *name)
 int hw_cmd_optimize(int argc, char **argv)
 {
     const char *cmd = "optimize", *out = NULL, *participant = NULL;
-    opts o = {NULL, NULL, -1, -1, -1, -1, 0.0, 0.0, 0, 0, 0, 0, 0, {0}};
+    opts o = {NULL, NULL, NULL, -1, -1, -1, -1, 0.0, 0.0, 0, 0, 0, 0, 0, {0}};
     hw_optimize_dds_init(&o.dds);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -251,6 +255,8 @@ int hw_cmd_optimize(int argc, char **argv)
             out = v;
         else if (strcmp(a, "--ref") == 0)
             o.ref = v;
+        else if (strcmp(a, "--starts") == 0)
+            o.starts = v;
         else if (strcmp(a, "--participant") == 0)
             participant = v;
         else if (strcmp(a, "--pop") == 0)
