@@ -666,7 +666,7 @@ int hw_sim_start(hw_sim *sim, double t0, const double *y0)
     sim->time_rhs = sim->time_jac = sim->time_lin = sim->time_events = sim->time_total = 0.0;
     sim->tk_rhs = sim->tk_jac = sim->tk_lin = sim->tk_events = 0;
     sim->h_head = sim->h_count = sim->h_dropped = 0;
-    sim->mask_t = -INFINITY;
+    sim->mask_t = -HUGE_VAL;
     sim->mask_win = 0.0;
     for (int i = 0; i < sim->nroots; i++)
         sim->mask[i] = 0;
