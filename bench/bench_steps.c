@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bench/util_walker.h"
 #include "model/walker.h"
 
 #define KMAX 40   /* profile rows: steps 1..KMAX after a restart */
@@ -77,23 +78,6 @@ typedef struct diag {
 static int part_of(const hw_walker *w, int i)
 {
     return i >= w->off_e ? 4 : i >= w->off_l ? 3 : i >= w->off_a ? 2 : i >= w->off_qd ? 1 : 0;
-}
-
-static void comp_name(const hw_walker *w, int i, char *buf, size_t n)
-{
-    const hw_walker_model *m = w->m;
-    static const char *base[3] = {"x", "y", "theta"};
-    if (i >= w->off_e) {
-        snprintf(buf, n, "energy.%d", i - w->off_e);
-    } else if (i >= w->off_l) {
-        snprintf(buf, n, "lce.%s", m->mus.m[i - w->off_l].name);
-    } else if (i >= w->off_a) {
-        snprintf(buf, n, "a.%s", m->mus.m[i - w->off_a].name);
-    } else {
-        int qd = i >= w->off_qd;
-        int k = qd ? i - w->off_qd : i - w->off_q;
-        snprintf(buf, n, "%s.%s", qd ? "qd" : "q", k < 3 ? base[k] : m->skel.body[k - 2].joint_name);
-    }
 }
 
 static int legs_down(const hw_walker *w)
@@ -371,7 +355,7 @@ static void report(const diag *d, const hw_walker *w)
             break;
         used[best] = 1;
         char nm[64];
-        comp_name(w, best, nm, sizeof nm);
+        bench_comp_name(w, best, nm, sizeof nm);
         printf(" %s %.1f%%", nm, 100.0 * d->dom[best] / tot);
     }
     printf("\n\nfailures (attributed to the next accepted step):\n");

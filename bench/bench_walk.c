@@ -12,27 +12,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bench/util_walker.h"
 #include "gait/gait.h"
 #include "model/walker.h"
-
-/* Name of state component i of walker w into buf (q.<coord>, qd.<coord>, a.<muscle>, lce.<muscle>,
- * energy.<k>). */
-static void comp_name(const hw_walker *w, int i, char *buf, size_t n)
-{
-    const hw_walker_model *m = w->m;
-    static const char *base[3] = {"x", "y", "theta"};
-    if (i >= w->off_e) {
-        snprintf(buf, n, "energy.%d", i - w->off_e);
-    } else if (i >= w->off_l) {
-        snprintf(buf, n, "lce.%s", m->mus.m[i - w->off_l].name);
-    } else if (i >= w->off_a) {
-        snprintf(buf, n, "a.%s", m->mus.m[i - w->off_a].name);
-    } else {
-        int qd = i >= w->off_qd;
-        int k = qd ? i - w->off_qd : i - w->off_q;
-        snprintf(buf, n, "%s.%s", qd ? "qd" : "q", k < 3 ? base[k] : m->skel.body[k - 2].joint_name);
-    }
-}
 
 /* BENCH_WALK_STEPS=1: which component limits the step (largest weighted local error at each
  * accepted step), steps per simulated second by contact phase and after restarts. */
@@ -70,7 +52,7 @@ static void print_diag(const hw_walker *w)
             break;
         used[best] = 1;
         char nm[64];
-        comp_name(w, best, nm, sizeof nm);
+        bench_comp_name(w, best, nm, sizeof nm);
         printf(" %s %.1f%%", nm, 100.0 * w->err_dom[best] / tot);
     }
     printf("\n  steps by legs on the ground:");
