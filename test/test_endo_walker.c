@@ -302,6 +302,24 @@ static void test_apref_walker_walks(void **state)
     assert_true(GS.angle_mean[1][62] > 20.0); /* knee flexion at 62 % of the cycle, deg */
 }
 
+/* The variant's optimum (data/params/endo2012_apref_p1_optimal.yaml) walks 20 s in the window with
+ * the figures its header states, each to the rounding it is printed with (the walk is the study's own
+ * evaluation, so only a change of the model or the engine moves them): knee R 0.947, COT 0.328. */
+static void test_apref_optimum_walks(void **state)
+{
+    (void)state;
+    walk_summary_of("data/models/endo2012_walker_apref.yaml", "data/params/endo2012_apref_p1_optimal.yaml",
+                    20.0);
+    assert_int_equal((int)GS.outcome, HW_WALKER_COMPLETED);
+    if (!(GS.speed >= 1.2 && GS.speed <= 1.35))
+        fail_msg("the variant's optimum walks at %.4f m/s, outside 1.2-1.35", GS.speed);
+    assert_true(GS.strides >= 10 && GS.sequence_ok == GS.strides);
+    if (!(fabs(GS.R_angle[1] - 0.947) < 0.0005 && fabs(GS.cot_metab - 0.328) < 0.0005 &&
+          fabs(GS.R_angle[0] - 0.991) < 0.0005 && fabs(GS.R_angle[2] - 0.806) < 0.0005))
+        fail_msg("variant optimum: R hip/knee/ankle %.4f %.4f %.4f, COT %.4f (header: 0.991 0.947 0.806, 0.328)",
+                 GS.R_angle[0], GS.R_angle[1], GS.R_angle[2], GS.cot_metab);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -313,6 +331,7 @@ int main(void)
         cmocka_unit_test(test_optimum_walks_in_the_window),
         cmocka_unit_test(test_apref_variant),
         cmocka_unit_test(test_apref_walker_walks),
+        cmocka_unit_test(test_apref_optimum_walks),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
