@@ -254,20 +254,8 @@ static void hook(void *ctx, hw_walker *w, double t, const double *y)
     d->prev = st;
 }
 
-static double nearest_after(const double *v, long n, double t)
-{
-    long lo = 0, hi = n; /* first v[i] > t */
-    while (lo < hi) {
-        long mid = (lo + hi) / 2;
-        if (v[mid] > t)
-            hi = mid;
-        else
-            lo = mid + 1;
-    }
-    return lo < n ? v[lo] - t : (double)INFINITY;
-}
-
-static double nearest_before(const double *v, long n, double t)
+/* Index of the first v[i] > t in the ascending v[0..n) (n if none). */
+static long first_after(const double *v, long n, double t)
 {
     long lo = 0, hi = n;
     while (lo < hi) {
@@ -277,7 +265,19 @@ static double nearest_before(const double *v, long n, double t)
         else
             lo = mid + 1;
     }
-    return lo > 0 ? t - v[lo - 1] : (double)INFINITY;
+    return lo;
+}
+
+static double nearest_after(const double *v, long n, double t)
+{
+    long i = first_after(v, n, t);
+    return i < n ? v[i] - t : (double)INFINITY;
+}
+
+static double nearest_before(const double *v, long n, double t)
+{
+    long i = first_after(v, n, t);
+    return i > 0 ? t - v[i - 1] : (double)INFINITY;
 }
 
 static void report(const diag *d, const hw_walker *w)
