@@ -9,7 +9,7 @@
  *   participant <id> <kg> <m>   only for a study scaled to a participant (hw_study_load_as)
  *   file <rel> <bytes>     then exactly <bytes> bytes and a newline; one block per file: the study
  *   ...                    file, the model file and every file it is read from (includes, bases),
- *                          the base params file
+ *                          the base params file, the `seeding: {starts:}` file
  * The worker unpacks the files into a private temporary folder, reads the study with hw_study_load,
  * checks that its model, params, includes and bases came from that folder (a study naming its model by an
  * absolute path would read the worker's own copy: refused), loads the evaluation context
@@ -38,8 +38,9 @@ int hw_farm_study_content(const hw_study *s, char **out, size_t *len, char *err,
     if (s->participant > 0)
         k += snprintf(extra + k, sizeof extra - (size_t)k, "participant %d %s %s\n", s->participant,
                       hw_farm_exact(s->p_mass, pm), hw_farm_exact(s->p_leg, pl));
-    const hw_farm_named named[3] = {{"study", s->path}, {"ref", s->ref}, {NULL, s->params}};
-    return hw_farm_bundle_pack(MAGIC, named, 3, s->model, extra, out, len, err, n);
+    const hw_farm_named named[4] = {{"study", s->path}, {"ref", s->ref}, {NULL, s->params},
+                                    {NULL, s->seed_starts}};
+    return hw_farm_bundle_pack(MAGIC, named, 4, s->model, extra, out, len, err, n);
 }
 
 typedef struct header {

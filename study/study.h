@@ -120,9 +120,11 @@ typedef struct hw_study {
      * 0 kg, 0 m: the model as written. */
     int participant;
     double p_mass, p_leg;
-    /* hw_study_set_starts: the params file the starts were read from ("" = the study file's
-     * starts); its values are part of the run's identity */
+    /* hw_study_set_starts: the params file the starts were last read from (the study file's
+     * `seeding: {starts:}`, then `optimize --starts`; "" = the study file's `start:` values); the
+     * starts' values are then part of the run's identity */
     char starts[HW_STUDY_PATH];
+    char seed_starts[HW_STUDY_PATH]; /* the study file's `seeding: {starts:}` path, or "" */
 } hw_study;
 
 /* Read and check a study file: syntax, ranges, bounds and starts, objectives; then load its model

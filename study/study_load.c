@@ -35,8 +35,13 @@
  *                                            (the first exactly, the others scattered uniformly by
  *                                            ± spread of each range; a parameter without start is
  *                                            drawn uniformly); the rest uniform in the bounds;
- *                                            `optimize --starts PARAMS` replaces the starts by a
- *                                            params file's values (hw_study_set_starts)
+ *            {..., starts: PARAMS}           the starts of the parameters a params file names
+ *                                            (relative to the study file) are its values, as the
+ *                                            participant's model holds them (hw_study_set_starts:
+ *                                            exact, where `start:` × per_kg may differ by an ulp;
+ *                                            for a participant scaled as the model scales, a seed
+ *                                            outside its bounds put on the bound);
+ *                                            `optimize --starts PARAMS` replaces them again
  *   cot_band: [0.19, 0.28]                   human net metabolic COT band: the optimum is the best-R
  *                                            walker inside it (ARCHITECTURE.md, "The Chapter 3 study")
  *   constraints: {limit_work_max: 10}        J per stride the soft joint limits of both legs may
@@ -266,7 +271,7 @@ static int read_settings(hw_study *s, const hw_node *root, char *err, size_t n)
 {
     static const char *const fall_keys[] = {"base", "scale", "min_progress", "min_strides", NULL};
     static const char *const op_keys[] = {"probability", "eta", NULL};
-    static const char *const seed_keys[] = {"fraction", "spread", NULL};
+    static const char *const seed_keys[] = {"fraction", "spread", "starts", NULL};
     int st;
     const hw_node *sw = hw_node_get(root, "speed_window");
     if (sw && hw_node_scalar(sw) && strcmp(hw_node_scalar(sw), "none") == 0)
@@ -301,7 +306,8 @@ static int read_settings(hw_study *s, const hw_node *root, char *err, size_t n)
     if ((st = read_sub(root, "seeding", seed_keys, &m, err, n)))
         return st;
     if (m && ((st = read_range(m, "fraction", "seeding:", 0.0, 1.0, &s->seed_fraction, err, n)) ||
-              (st = read_range(m, "spread", "seeding:", 0.0, 1.0, &s->seed_spread, err, n))))
+              (st = read_range(m, "spread", "seeding:", 0.0, 1.0, &s->seed_spread, err, n)) ||
+              (st = read_path(m, "starts", s->path, s->seed_starts, sizeof s->seed_starts, err, n))))
         return st;
     if ((st = hw_node_int_opt(root, "population", &s->pop, err, n)) ||
         (st = hw_node_int_opt(root, "generations", &s->generations, err, n)))
@@ -472,7 +478,9 @@ static int check_against_model(hw_study *s, char *err, size_t n)
     return st;
 }
 
-int hw_study_set_starts(hw_study *s, const char *params_path, char *err, size_t n)
+/* hw_study_set_starts; clip: a (scaled) value outside its bounds is put on the bound instead of
+ * refused (the study file's own `seeding: {starts:}` for another participant). */
+static int set_starts(hw_study *s, const char *params_path, int clip, char *err, size_t n)
 {
     if (strlen(params_path) >= sizeof s->starts)
         return hw_errorf(err, n, HW_ERR_INVALID, "%s: path too long", params_path);
@@ -534,6 +542,8 @@ int hw_study_set_starts(hw_study *s, const char *params_path, char *err, size_t 
             hw_errorf(err, n, st, "%s:%d: %s", params_path, given[j], msg);
             goto done;
         }
+        if (clip && isfinite(x0[j]))
+            x0[j] = x0[j] < v->lo ? v->lo : x0[j] > v->hi ? v->hi : x0[j];
         if (!(x0[j] >= v->lo && x0[j] <= v->hi)) {
             char who[96] = "";
             if (s->p_mass > 0)
@@ -556,6 +566,11 @@ done:
     free(m);
     hw_doc_destroy(&doc);
     return st;
+}
+
+int hw_study_set_starts(hw_study *s, const char *params_path, char *err, size_t n)
+{
+    return set_starts(s, params_path, 0, err, n);
 }
 
 int hw_study_model_load(const hw_study *s, hw_walker_model *m, char *err, size_t n)
@@ -641,7 +656,16 @@ static int study_load(hw_study *s, const char *path, int id, double mass, double
     if ((st = read_objectives(s, root, err, n)) || (st = read_settings(s, root, err, n)) ||
         (st = read_constraints(s, root, err, n)))
         goto done;
-    st = check_against_model(s, err, n);
+    if ((st = check_against_model(s, err, n)))
+        goto done;
+    if (s->seed_starts[0]) { /* seeding: {starts: PARAMS}, read once the bounds and the model are known */
+        if ((st = set_starts(s, s->seed_starts, s->p_mass > 0.0, err, n))) {
+            char why[1024];
+            snprintf(why, sizeof why, "%s", err);
+            st = hw_node_errorf(hw_node_get(hw_node_get(root, "seeding"), "starts"), err, n, st,
+                                "seeding: starts: %s", why);
+        }
+    }
 done:
     hw_doc_destroy(&doc);
     return st;

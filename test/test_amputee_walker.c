@@ -29,7 +29,7 @@
 #include "test/util.h"
 
 #define AMP "data/models/endo2012_amputee_walker.yaml"
-#define ENDO "data/models/endo2012_walker.yaml"
+#define ENDO "data/models/endo2012_walker_spec_ap.yaml"
 #define AMP_OPT "data/params/endo2012_amputee_optimal.yaml"
 
 static hw_walker_model A, E;

@@ -19,6 +19,7 @@
 #include "test/util.h"
 
 #define ENDO "data/models/endo2012_walker.yaml"
+#define SPEC_AP "data/models/endo2012_walker_spec_ap.yaml"
 
 static hw_walker_model M;
 
@@ -244,16 +245,22 @@ static void test_optimum_walks_in_the_window(void **state)
     if (!(GS.speed >= 1.2 && GS.speed <= 1.35))
         fail_msg("the optimum walks at %.4f m/s, outside 1.2-1.35", GS.speed);
     assert_true(GS.strides >= 10 && GS.sequence_ok == GS.strides);
-    assert_true(GS.R_angle_mean > 0.5 && isfinite(GS.cot_metab));
+    /* the figures its header states, each to the rounding it is printed with (the walk is the
+     * study's own evaluation, so only a change of the model or the engine moves them) */
+    if (!(fabs(GS.R_angle[1] - 0.944) < 0.0005 && fabs(GS.cot_metab - 0.280) < 0.0005 &&
+          fabs(GS.R_angle[0] - 0.986) < 0.0005 && fabs(GS.R_angle[2] - 0.800) < 0.0005))
+        fail_msg("optimum: R hip/knee/ankle %.4f %.4f %.4f, COT %.4f (header: 0.986 0.944 0.800, 0.280)",
+                 GS.R_angle[0], GS.R_angle[1], GS.R_angle[2], GS.cot_metab);
 }
 
-/* The variant with GH2010's AP reference (data/models/endo2012_walker_apref.yaml): the Achilles
- * path is at rest length at 10 deg dorsiflexion instead of 10 deg plantarflexion, nothing else
- * changes.  At the initial posture (left ankle 5 deg dorsiflexion, activation 0.01) its path is
- * 0.0495 m × 5 deg = 4.3 mm short of rest, so the CE is below l_opt (no parallel force) and the AP
- * holds at most a·Fmax = 0.01 Fmax; the base's path is 0.0495 m × 15 deg = 13.0 mm long, which the
- * springs (k_A 283 kN/m, k_SE 278 kN/m) take only 4.0 mm of at 0.1 Fmax: the CE would be 1.4 l_opt
- * with a parallel force of 0.53 Fmax, so the base AP holds more than 0.1 Fmax. */
+/* The AP reference: the base file puts the Achilles path at rest length at 10 deg dorsiflexion
+ * (GH2010's SOL φ_ref = 80°), the spec-reading variant (data/models/endo2012_walker_spec_ap.yaml) at
+ * 10 deg plantarflexion, nothing else changes.  At the initial posture (left ankle 5 deg
+ * dorsiflexion, activation 0.01) the base's path is 0.0495 m × 5 deg = 4.3 mm short of rest, so the
+ * CE is below l_opt (no parallel force) and the AP holds at most a·Fmax = 0.01 Fmax; the variant's
+ * path is 0.0495 m × 15 deg = 13.0 mm long, which the springs (k_A 283 kN/m, its own k_SE 278 kN/m)
+ * take only 4.0 mm of at 0.1 Fmax: the CE would be 1.4 l_opt with a parallel force of 0.53 Fmax, so
+ * the variant's AP holds more than 0.1 Fmax. */
 static double initial_ap_force(const char *model, double *theta_ref, double *Fmax)
 {
     char err[1024] = "";
@@ -275,48 +282,45 @@ static double initial_ap_force(const char *model, double *theta_ref, double *Fma
     return F;
 }
 
-static void test_apref_variant(void **state)
+static void test_ap_reference(void **state)
 {
     (void)state;
-    double ref_b, ref_v, Fmax_b, Fmax_v;
+    double ref_v, ref_b, Fmax_v, Fmax_b;
+    double Fv = initial_ap_force(SPEC_AP, &ref_v, &Fmax_v);
     double Fb = initial_ap_force(ENDO, &ref_b, &Fmax_b);
-    double Fv = initial_ap_force("data/models/endo2012_walker_apref.yaml", &ref_v, &Fmax_v);
-    assert_true(fabs(ref_b / HW_DEG + 10.0) < 1e-9 && fabs(ref_v / HW_DEG - 10.0) < 1e-9);
-    assert_true(M.secs.junction[1].theta_ref == ref_v); /* both legs */
-    assert_true(Fmax_b == Fmax_v);
-    if (!(Fv > 0.0 && Fv <= 0.01 * Fmax_v * (1.0 + 1e-9) && Fb > 0.1 * Fmax_b))
-        fail_msg("initial AP force: base %.1f N, variant %.1f N (Fmax %.0f N)", Fb, Fv, Fmax_v);
+    assert_true(fabs(ref_b / HW_DEG - 10.0) < 1e-9 && fabs(ref_v / HW_DEG + 10.0) < 1e-9);
+    assert_true(M.secs.junction[1].theta_ref == ref_b); /* both legs */
+    if (!(Fb > 0.0 && Fb <= 0.01 * Fmax_b * (1.0 + 1e-9) && Fv > 0.1 * Fmax_v))
+        fail_msg("initial AP force: base %.1f N, spec-reading variant %.1f N (Fmax %.0f N)", Fb, Fv, Fmax_b);
 }
 
-/* The variant's shipped walker (data/params/endo2012_apref_p1_walker.yaml) walks 20 s in the window
- * and flexes the knee before toe-off, as its header says. */
-static void test_apref_walker_walks(void **state)
+/* The base's start values (data/params/endo2012_p1_walker.yaml holds the same walker) walk 20 s in
+ * the window and flex the knee before toe-off, as that file's header says. */
+static void test_walker_walks(void **state)
 {
     (void)state;
-    walk_summary_of("data/models/endo2012_walker_apref.yaml", "data/params/endo2012_apref_p1_walker.yaml",
-                    20.0);
+    walk_summary_of(ENDO, "data/params/endo2012_p1_walker.yaml", 20.0);
     assert_int_equal((int)GS.outcome, HW_WALKER_COMPLETED);
     if (!(GS.speed >= 1.2 && GS.speed <= 1.35))
-        fail_msg("the variant's walker walks at %.4f m/s, outside 1.2-1.35", GS.speed);
+        fail_msg("the walker walks at %.4f m/s, outside 1.2-1.35", GS.speed);
     assert_true(GS.strides >= 10 && GS.sequence_ok == GS.strides);
     assert_true(GS.angle_mean[1][62] > 20.0); /* knee flexion at 62 % of the cycle, deg */
 }
 
-/* The variant's optimum (data/params/endo2012_apref_p1_optimal.yaml) walks 20 s in the window with
- * the figures its header states, each to the rounding it is printed with (the walk is the study's own
- * evaluation, so only a change of the model or the engine moves them): knee R 0.947, COT 0.328. */
-static void test_apref_optimum_walks(void **state)
+/* The spec-reading variant's full-budget optimum (data/params/endo2012_spec_ap_p1_optimal.yaml)
+ * walks 20 s in the window with its header's figures: R hip/knee/ankle 0.966 / 0.895 / 0.877, COT
+ * 0.514. */
+static void test_spec_ap_optimum_walks(void **state)
 {
     (void)state;
-    walk_summary_of("data/models/endo2012_walker_apref.yaml", "data/params/endo2012_apref_p1_optimal.yaml",
-                    20.0);
+    walk_summary_of(SPEC_AP, "data/params/endo2012_spec_ap_p1_optimal.yaml", 20.0);
     assert_int_equal((int)GS.outcome, HW_WALKER_COMPLETED);
     if (!(GS.speed >= 1.2 && GS.speed <= 1.35))
-        fail_msg("the variant's optimum walks at %.4f m/s, outside 1.2-1.35", GS.speed);
+        fail_msg("the spec-reading optimum walks at %.4f m/s, outside 1.2-1.35", GS.speed);
     assert_true(GS.strides >= 10 && GS.sequence_ok == GS.strides);
-    if (!(fabs(GS.R_angle[1] - 0.947) < 0.0005 && fabs(GS.cot_metab - 0.328) < 0.0005 &&
-          fabs(GS.R_angle[0] - 0.991) < 0.0005 && fabs(GS.R_angle[2] - 0.806) < 0.0005))
-        fail_msg("variant optimum: R hip/knee/ankle %.4f %.4f %.4f, COT %.4f (header: 0.991 0.947 0.806, 0.328)",
+    if (!(fabs(GS.R_angle[1] - 0.895) < 0.0005 && fabs(GS.cot_metab - 0.514) < 0.0005 &&
+          fabs(GS.R_angle[0] - 0.966) < 0.0005 && fabs(GS.R_angle[2] - 0.877) < 0.0005))
+        fail_msg("spec-reading optimum: R hip/knee/ankle %.4f %.4f %.4f, COT %.4f (header: 0.966 0.895 0.877, 0.514)",
                  GS.R_angle[0], GS.R_angle[1], GS.R_angle[2], GS.cot_metab);
 }
 
@@ -329,9 +333,9 @@ int main(void)
         cmocka_unit_test(test_junction_spring_is_the_muscles),
         cmocka_unit_test(test_start_values_walk),
         cmocka_unit_test(test_optimum_walks_in_the_window),
-        cmocka_unit_test(test_apref_variant),
-        cmocka_unit_test(test_apref_walker_walks),
-        cmocka_unit_test(test_apref_optimum_walks),
+        cmocka_unit_test(test_ap_reference),
+        cmocka_unit_test(test_walker_walks),
+        cmocka_unit_test(test_spec_ap_optimum_walks),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

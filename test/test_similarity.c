@@ -20,8 +20,8 @@
 
 #include "model/walker.h"
 
-#define ENDO "data/models/endo2012_walker.yaml"
-#define P1OPT "data/params/endo2012_p1_optimal.yaml"
+#define ENDO "data/models/endo2012_walker_spec_ap.yaml"
+#define P1OPT "data/params/endo2012_spec_ap_p1_optimal.yaml"
 
 static hw_walker_model A, B;
 static hw_walker WA, WB;

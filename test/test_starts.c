@@ -117,6 +117,46 @@ static void test_seeded(void **state)
     assert_int_equal(hwt_run(args, big, sizeof big), 1);
 }
 
+/* The study file's own `seeding: {starts: PARAMS}` (relative to the study file) seeds as --starts
+ * does, and --starts replaces it; a missing file names the study's line. */
+static void test_study_starts(void **state)
+{
+    (void)state;
+    char args[2048], text[4096], path[600], out[1024];
+    static char big[65536];
+    double x[2];
+    write_starts("s3.yaml", "set:\n  secs.KE_$leg.stiffness: 220\n  controllers.terms.ap_f.kp: 1.25\n");
+    char *base = hwt_read_file(study, NULL);
+    assert_non_null(base);
+    snprintf(path, sizeof path, "%s/own.yaml", dir);
+    snprintf(text, sizeof text, "%s", base);
+    char *seeding = strstr(text, "seeding: {fraction: 0.25, spread: 0.05}");
+    assert_non_null(seeding);
+    snprintf(seeding, sizeof text - (size_t)(seeding - text),
+             "seeding: {fraction: 0.25, spread: 0.05, starts: s3.yaml}\n");
+    assert_int_equal(hwt_write_file(path, text), 0);
+    snprintf(args, sizeof args, "optimize --study %s --workers 0 --quiet --out %s/c", path, dir);
+    assert_int_equal(hwt_run(args, big, sizeof big), 0);
+    snprintf(out, sizeof out, "%s/c", dir);
+    first_row(out, x);
+    assert_true(x[0] == 220.0 && x[1] == 1.25);
+    snprintf(args, sizeof args, "optimize --study %s --starts %s/s2.yaml --workers 0 --quiet --out %s/d",
+             path, dir, dir);
+    assert_int_equal(hwt_run(args, big, sizeof big), 0);
+    snprintf(out, sizeof out, "%s/d", dir);
+    first_row(out, x);
+    assert_true(x[0] == 210.0 && x[1] == 1.25); /* s2 names KE only: ap_f keeps the study's file */
+    snprintf(seeding, sizeof text - (size_t)(seeding - text),
+             "seeding: {fraction: 0.25, spread: 0.05, starts: gone.yaml}\n");
+    assert_int_equal(hwt_write_file(path, text), 0);
+    snprintf(args, sizeof args, "optimize --study %s --workers 0 --quiet --out %s/e", path, dir);
+    assert_int_equal(hwt_run(args, big, sizeof big), 1);
+    snprintf(out, sizeof out, "%s:%d: seeding: starts: ", path, 12);
+    if (!strstr(big, out) || !strstr(big, "gone.yaml"))
+        fail_msg("output '%s' (expected '%s... gone.yaml')", big, out);
+    free(base);
+}
+
 static void test_bad_starts(void **state)
 {
     (void)state;
@@ -157,6 +197,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_seeded),
+        cmocka_unit_test(test_study_starts),
         cmocka_unit_test(test_bad_starts),
     };
     return cmocka_run_group_tests_name("starts", tests, setup, teardown);

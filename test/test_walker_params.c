@@ -167,9 +167,9 @@ static void test_params_equal_model_edits_ch3(void **state)
 {
     (void)state;
     static const variant v[] = {
-        {"endo2012_walker.yaml", "sign: 1, stiffness: 248.13}", "sign: 1, stiffness: 300}",
+        {"endo2012_walker.yaml", "sign: 1, stiffness: 241.64049382846912}", "sign: 1, stiffness: 300}",
          "secs.KE_l.stiffness: 300"},
-        {"endo2012_walker.yaml", "angle_deg: -19.657,", "angle_deg: -15,",
+        {"endo2012_walker.yaml", "angle: -0.25971829303936,", "angle_deg: -15,",
          "ligaments.lig_l.angle_deg: -15"},
     };
     assert_int_equal(load(&BASE, ENDO, NULL), 0);

@@ -1,13 +1,15 @@
 # hillwalk — the Endo (2012) transtibial amputee as a forward walker: the Chapter 3 walker
-# (data/models/endo2012_walker.yaml, participant 1) with the right leg's ankle units replaced by a
+# with the spec's reading of the AP reference angle (data/models/endo2012_walker_spec_ap.yaml,
+# participant 1; its parameters were tuned on that reading) with the right leg's ankle units replaced by a
 # powered ankle prosthesis and its knee's ankle–knee posterior clutch by the artificial
 # gastrocnemius (AG).  This forward simulation is NOT in the thesis: the thesis fits the amputee's
 # knee and hip kinematically (Appendix C.1, data/models/endo2012_amputee.yaml) and tests the
 # prosthesis on one person (C.3); the project's spec (§6.6) proposes this walker to contrast AG off
 # and on.
 #
-# A variant of endo2012_walker.yaml (base:, model/derive.c): everything not named below is that
-# file's, read from it at every load, so a retune there is a retune here: the left (intact) leg,
+# A variant of endo2012_walker_spec_ap.yaml (base:, model/derive.c): everything not named below is
+# that file's (and through it endo2012_walker.yaml's), read at every load, so a retune there is a
+# retune here: the left (intact) leg,
 # the hips, the right knee's KE, KF, KHA, KHP clutches, the segments (the intact leg's masses: the
 # thesis gives none for the prosthesis), contact, limits and the state machines.
 #
@@ -26,7 +28,7 @@
 # on; data/params/endo2012_amputee_optimal.yaml (data/studies/endo2012_amputee.yaml) retunes the
 # prosthesis and the AG spring so that it walks with the AG on (docs/RESULTS.md, Appendix C).
 name: endo2012_amputee_walker
-base: endo2012_walker.yaml
+base: endo2012_walker_spec_ap.yaml
 
 remove:
   - muscles.list.AP_r

@@ -1,42 +1,50 @@
-# hillwalk — participant 1's optimum of the Chapter 3 study (Endo 2012 §3.2) at the study file's full
-# budget: the walker data/models/endo2012_walker.yaml with these 27 parameters walks 20 s at
-# 1.215 m/s, 15 strides, each with the expected events; toe-off at 58 % of the cycle; joint-angle R
-# against Winter 1991 hip 0.966, knee 0.895, ankle 0.877 (mean 0.912); net metabolic COT 0.514,
-# OUTSIDE the human band [0.19, 0.28] (no walker of the study reached it, so this is the best-R walker
-# in the speed window, the study's fallback choice; the front's lowest COT is 0.341 at R 0.877).
+# hillwalk — participant 1's optimum of the thesis's Chapter 3 study (data/studies/endo2012_ch3.yaml,
+# the study's full budget) on the walker data/models/endo2012_walker.yaml.  With these 27 parameters
+# it walks 20 s at 1.301 m/s, 16 strides; R hip / knee / ankle 0.986 / 0.944 / 0.800 (mean 0.910)
+# against Winter 1991; net metabolic COT 0.280, inside the human band [0.19, 0.28] (the study's
+# choice: the best mean R in the band); toe-off at 59 % of the cycle with the knee at 37°, loading
+# response knee 32°, mid-stance knee least 1.0° (inside the 5° soft limit); the soft limits absorb
+# 13.6 J per stride.  It still walks 20 s with every parameter × (1 ± k·1e-13), k = 1..8
+# (1.302–1.305 m/s).
 #
-# Produced by (commit 370565f, build/hillwalk of that tree):
-#   nice -n 5 hillwalk optimize --study data/studies/endo2012_ch3.yaml --workers 2 --out DIR
-# seed 1, population 100, 200 generations (the study file's defaults; 20 100 evaluations, 10 346
-# falls), 6425 s wall on a machine shared with other jobs (3601 s of CPU); generation 195, evaluation
-# 63 of the run.  The lines below are the run's DIR/optimal.yaml.
-#   hillwalk simulate --model data/models/endo2012_walker.yaml --params data/params/endo2012_p1_optimal.yaml
+# Produced (commit 09c78c6 + the reference correction, build/hillwalk of that tree) by
+#   hillwalk optimize --study data/studies/endo2012_ch3.yaml --workers 2 --out DIR
+# seed 1, population 100, 200 generations, 20 100 evaluations (12 029 falls; 8 071 walkers, 7 463 in
+# the speed window); 42 min 42 s wall on the shared 2-core machine, 3 155 s CPU.  (Run with the
+# starts given as `--starts data/params/endo2012_p1_walker.yaml`, which is what the study file's
+# `seeding: {starts:}` now says: same identity values, same run.)  This is DIR/optimal.yaml
+# (generation 185, evaluation 46):
+# hillwalk optimize: the optimum of study 'endo2012_ch3' (data/studies/endo2012_ch3.yaml), generation 185, evaluation 46.
+# The best mean joint-angle R (0.9103) of the walkers in the speed window whose net metabolic COT (0.2798)
+# lies in the human band [0.19, 0.28].
+# Speed 1.3014 m/s.  Base params (none) and the free parameters; the run's duration.
+# Simulate it: hillwalk simulate --model data/studies/../models/endo2012_walker.yaml --params <this file>
 set:
-  secs.AD_$leg.stiffness: 1029.8730384431699
-  secs.KE_$leg.stiffness: 188.03567756732093
-  secs.KF_$leg.stiffness: 195.45941765803113
-  secs.AKP_$leg.stiffness: 2934.6893969661824
-  secs.KHA_$leg.stiffness: 9108.2405420733503
-  secs.KHP_$leg.stiffness: 289737.70108335221
-  muscles.list.AP_$leg.k_se: 257513.43157095014
-  muscles.list.HF_$leg.k_se: 732381.48239127838
-  muscles.list.HE_$leg.k_se: 1207538.6290873461
-  ligaments.lig_$leg.stiffness: 488.48192147603856
-  ligaments.lig_$leg.angle: -0.33506272744278692
-  muscles.list.AP_$leg.Fmax: 4769.5390087861888
-  muscles.list.AP_$leg.l_opt: 0.020010178289606568
-  controllers.terms.ap_f.kp: 1.2542150325998001
-  controllers.terms.ap_l.kp: 0.14072723713407465
-  controllers.terms.ap_v.kp: 1.4664857077606572
-  controllers.terms.ap_f.x0: 0.16318358700810712
-  controllers.terms.ap_l.x0: 0.97619258693630784
-  controllers.terms.ap_f.delay+controllers.terms.ap_l.delay+controllers.terms.ap_v.delay: 0.030876243499392962
-  controllers.terms.hat_pd.kp: 3.6955581606528982
-  controllers.terms.hat_pd.kd: 0.5575504405627284
-  controllers.terms.thigh_pd1.kp+controllers.terms.thigh_pd2.kp: 0.9233492067166793
-  controllers.terms.thigh_pd1.kd+controllers.terms.thigh_pd2.kd: 0.057326360758554865
-  controllers.terms.hat_pd.x0: 0.012158899190412187
-  controllers.terms.thigh_pd1.x0: 0.73886322175169639
-  controllers.terms.thigh_pd2.x0: 0.51991881114423688
-  state_machines.knee.transitions.theta_k.ref: -0.34393893045495971
+  secs.AD_$leg.stiffness: 169.9974941574439
+  secs.KE_$leg.stiffness: 232.75124142210132
+  secs.KF_$leg.stiffness: 145.89460299398596
+  secs.AKP_$leg.stiffness: 81.927305714446561
+  secs.KHA_$leg.stiffness: 26074.999017946753
+  secs.KHP_$leg.stiffness: 139889.42983265547
+  muscles.list.AP_$leg.k_se: 629917.30668073869
+  muscles.list.HF_$leg.k_se: 849034.80761868844
+  muscles.list.HE_$leg.k_se: 1174907.6221778991
+  ligaments.lig_$leg.stiffness: 657.57599581899979
+  ligaments.lig_$leg.angle: -0.21042421851074977
+  muscles.list.AP_$leg.Fmax: 3523.4557521744596
+  muscles.list.AP_$leg.l_opt: 0.020288824528070664
+  controllers.terms.ap_f.kp: 1.1368141720774079
+  controllers.terms.ap_l.kp: 0.45030649093056019
+  controllers.terms.ap_v.kp: 1.1473258463705078
+  controllers.terms.ap_f.x0: 0.1410768731276176
+  controllers.terms.ap_l.x0: 1.0069582449237338
+  controllers.terms.ap_f.delay+controllers.terms.ap_l.delay+controllers.terms.ap_v.delay: 0.031197649019549249
+  controllers.terms.hat_pd.kp: 2.7896739838326763
+  controllers.terms.hat_pd.kd: 0.54089537108226005
+  controllers.terms.thigh_pd1.kp+controllers.terms.thigh_pd2.kp: 0.89004334016116626
+  controllers.terms.thigh_pd1.kd+controllers.terms.thigh_pd2.kd: 0.10358113170476807
+  controllers.terms.hat_pd.x0: -0.031109166335249933
+  controllers.terms.thigh_pd1.x0: 0.72968537903981878
+  controllers.terms.thigh_pd2.x0: 0.54782526316750046
+  state_machines.knee.transitions.theta_k.ref: -0.33184100640111946
   run.duration: 20

@@ -4,7 +4,11 @@
 # inside them:
 #
 #   hillwalk optimize --study data/studies/endo2012_ch3_nine.yaml --participant all \
-#       --starts data/params/endo2012_p1_optimal.yaml --out out/endo2012_nine
+#       --starts data/params/endo2012_spec_ap_p1_optimal.yaml --out out/endo2012_nine
+#
+# It is of the walker with the spec's reading of the AP reference angle
+# (data/models/endo2012_walker_spec_ap.yaml, whose participant-1 optimum it starts from; the results in
+# docs/RESULTS.md, "The nine participants", are of it); its starts are that file's.
 #
 # Similar scaling turns N/m stiffnesses per kg into per kg / λ (λ = L/0.99 m, down to 0.758 for
 # participants 5 and 8) and lengths into λ times: participant 1's KHP (3538 N/m/kg) and HE series
@@ -15,7 +19,7 @@
 name: endo2012_ch3_nine
 description: "Endo 2012 Chapter 3: the 27-parameter forward walker, any participant of Table A.1"
 
-model: ../models/endo2012_walker.yaml
+model: ../models/endo2012_walker_spec_ap.yaml
 reference: ../reference/winter1991_normal.csv   # the participants' own curves are not public
 
 parameters:

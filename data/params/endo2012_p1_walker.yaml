@@ -1,24 +1,24 @@
-# hillwalk — a participant-1 walker of the Chapter 3 walker with GH2010's AP reference angle
-# (data/models/endo2012_walker_apref.yaml; the base model's shipped optimum, endo2012_p1_optimal.yaml,
-# does not walk on it).  With these 27 parameters it walks 20 s at 1.224 m/s, 16 strides; R hip /
-# knee / ankle 0.995 / 0.881 / 0.720 (mean 0.865), net metabolic COT 0.387 (outside the band [0.19,
-# 0.28]: the best-R walker in the window, the study's fallback choice); toe-off at 62 % of the
-# cycle, knee 30° at toe-off; the soft limits absorb 22.1 J per stride (knee 7.6 / 8.7 J).  The
-# mid-stance knee is still 6° inside its soft limit (least flexion −1.0°).  Not a replacement for
-# the base model's optimum (its mean R is lower); the start for studies of the variant.
+# hillwalk — the participant-1 walker that data/models/endo2012_walker.yaml starts at (its 27 values
+# are the model file's, and the Chapter 3 study seeds from this file: `seeding: {starts:}`).  With
+# these 27 parameters it walks 20 s at 1.224 m/s, 16 strides; R hip / knee / ankle 0.995 / 0.881 /
+# 0.720 (mean 0.865), net metabolic COT 0.387; toe-off at 62 % of the cycle, knee 30° at toe-off;
+# the soft limits absorb 22.1 J per stride (knee 7.6 / 8.7 J); the mid-stance knee is 6° inside its
+# soft limit (least flexion −1.0°).  It is a fragile walker: with every parameter × (1 ± k·1e-13),
+# k = 1..8, it falls within the 20 s in 3 of the 8 trials (at 12.4–15.4 s).
 #
 # Produced (commit 630f522, build/hillwalk of that tree) by a continuation in the AP reference
-# angle (docs/RESULTS.md, "The AP reference angle, and the stance knee"): the Chapter 3 study file
-# (data/studies/endo2012_ch3.yaml) with `model:` the base walker with
-# achilles.achilles_$leg.ref_angle_deg = 0, every start at endo2012_p1_optimal.yaml, `--pop 40
+# angle from the spec reading (docs/RESULTS.md, "The AP reference angle, and the stance knee"): the
+# Chapter 3 study file (data/studies/endo2012_ch3.yaml) with `model:` the spec-reading walker
+# (data/models/endo2012_walker_spec_ap.yaml) with
+# achilles.achilles_$leg.ref_angle_deg = 0, every start at endo2012_spec_ap_p1_optimal.yaml, `--pop 40
 # --generations 12`; then at +2, +3, +4, +5, +6, +7, +8, +9, +10 degrees, each with every start at
 # the previous study's best-mean-R walker in the speed window and `seeding: {fraction: 0.5, spread:
-# 0.02}`, `--pop 40 --generations 10`; last, on endo2012_walker_apref.yaml from the +10 study's
+# 0.02}`, `--pop 40 --generations 10`; last, on the walker with the +10° reference (this project's endo2012_walker.yaml) from the +10 study's
 # best-R walker, the same seeding, `--pop 40 --generations 15`:
 #   nice -n 10 hillwalk optimize --study F --pop 40 --generations G --seed 1 --workers 1 --out DIR
 # seed 1 throughout; 520 + 9 × 440 + 640 = 5120 evaluations.  This is the last study's optimum
 # (generation 12, evaluation 19); the lines below are its DIR/optimal.yaml.
-#   hillwalk simulate --model data/models/endo2012_walker_apref.yaml --params data/params/endo2012_apref_p1_walker.yaml
+#   hillwalk simulate --model data/models/endo2012_walker.yaml --params data/params/endo2012_p1_walker.yaml
 set:
   secs.AD_$leg.stiffness: 886.83066662240253
   secs.KE_$leg.stiffness: 241.64049382846912

@@ -1,7 +1,8 @@
 # hillwalk — participant 1's 50-generation optimum of the Chapter 3 study (Endo 2012 §3.2), kept
 # because docs/RESULTS.md's analyses of the optimum's cost and knee were measured on it (the shipped
-# optimum is endo2012_p1_optimal.yaml, from the study's full 200 generations): the walker
-# data/models/endo2012_walker.yaml with these 27 parameters walks 20 s at 1.244 m/s, 16 strides, each
+# optimum of this reading is endo2012_spec_ap_p1_optimal.yaml, from the study's full 200
+# generations): the walker with the spec's reading of the AP reference angle,
+# data/models/endo2012_walker_spec_ap.yaml (the model file of the commit below), with these 27 parameters walks 20 s at 1.244 m/s, 16 strides, each
 # with the expected events; joint-angle R against Winter 1991 hip 0.969, knee 0.871, ankle 0.827
 # (mean 0.889); net metabolic COT 0.641, OUTSIDE the human band [0.19, 0.28] (no walker of the study
 # reached it, so this is the best-R walker in the speed window, the study's fallback choice).
@@ -13,7 +14,7 @@
 # default is 200 generations, which at the measured 3.45 evaluations/s on this shared machine would
 # take about 100 min), 1477 s wall; generation 43, evaluation 39 of the run.  The lines below are
 # the run's DIR/optimal.yaml.
-#   hillwalk simulate --model data/models/endo2012_walker.yaml --params data/params/endo2012_p1_gen50.yaml
+#   hillwalk simulate --model data/models/endo2012_walker_spec_ap.yaml --params data/params/endo2012_spec_ap_p1_gen50.yaml
 set:
   secs.AD_$leg.stiffness: 971.35091780767823
   secs.KE_$leg.stiffness: 188.30615391247872
