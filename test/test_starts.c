@@ -7,7 +7,9 @@
  *    start;
  *  - the starts are part of the checkpoint's identity: a --resume with other starts is refused;
  *  - a missing file, a name that is not one of the study's parameters, a value outside its bounds
- *    (as written, or once scaled to the participant) get "file:line: ..." and exit 1. */
+ *    (as written, or once scaled to the participant) get "file:line: ..." and exit 1;
+ *  - the shipped nine-participant study files hold their participant-1 optimum scaled to each of
+ *    the nine bodies inside their bounds, which the participant-1 study's bounds do not. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -20,6 +22,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "gait/refdata.h"
+#include "study/study.h"
 #include "test/util.h"
 
 static char dir[256], study[400];
@@ -193,12 +197,49 @@ static void test_bad_starts(void **state)
     assert_int_equal(hwt_run("optimize --study x --out y --starts", out, sizeof out), 2);
 }
 
+/* Participant 1's optimum scaled to each participant of Table A.1 lies in the bounds of the
+ * nine-participant study of its walker (optimize --starts accepts it); in endo2012_ch3.yaml's
+ * bounds the HE series stiffness (× μ/λ, per kg × 1/λ) of participants 2–9 is above 15 000 N/m/kg. */
+static void test_nine_bounds(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *study, *optimum;
+        int fits; /* the scaled optimum lies in the bounds of participants 2-9 */
+    } c[] = {
+        {"data/studies/endo2012_ch3_nine.yaml", "data/params/endo2012_p1_optimal.yaml", 1},
+        {"data/studies/endo2012_ch3_nine_spec_ap.yaml", "data/params/endo2012_spec_ap_p1_optimal.yaml", 1},
+        {"data/studies/endo2012_ch3.yaml", "data/params/endo2012_p1_optimal.yaml", 0},
+    };
+    hw_participant pp[HW_MAX_PARTICIPANTS];
+    int np = 0;
+    char err[1024];
+    assert_int_equal(hw_refdata_participants_load("data/participants.csv", pp, HW_MAX_PARTICIPANTS,
+                                                  &np, err, sizeof err), 0);
+    assert_int_equal(np, 9);
+    static hw_study s;
+    for (size_t i = 0; i < sizeof c / sizeof c[0]; i++)
+        for (int k = 0; k < np; k++) {
+            assert_int_equal(hw_study_load_as(&s, c[i].study, pp[k].id, pp[k].mass,
+                                              pp[k].leg_length, err, sizeof err), 0);
+            int st = hw_study_set_starts(&s, c[i].optimum, err, sizeof err);
+            if (c[i].fits || pp[k].id == 1) {
+                if (st != 0)
+                    fail_msg("%s, participant %d: %s", c[i].study, pp[k].id, err);
+            } else if (st != HW_ERR_INVALID || !strstr(err, "start 'muscles.list.HE_$leg.k_se'")) {
+                fail_msg("%s, participant %d: status %d, '%s' (expected HE k_se out of bounds)",
+                         c[i].study, pp[k].id, st, err);
+            }
+        }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_seeded),
         cmocka_unit_test(test_study_starts),
         cmocka_unit_test(test_bad_starts),
+        cmocka_unit_test(test_nine_bounds),
     };
     return cmocka_run_group_tests_name("starts", tests, setup, teardown);
 }
