@@ -1,8 +1,7 @@
 # hillwalk — the thesis's Chapter 3 study (Endo 2012 §3.2) for any of the nine participants of
-# Table A.1 on the walker with the spec's reading of the AP reference angle: data/studies/endo2012_ch3.yaml
-# with three bounds widened so that participant 1's
-# optimum, scaled dynamically similar to each participant (the model's similarity: froude), lies
-# inside them:
+# Table A.1 on the walker with the spec's reading of the AP reference angle: endo2012_ch3.yaml
+# with three bounds widened so that participant 1's optimum, scaled dynamically similar to each
+# participant (the model's similarity: froude), lies inside them:
 #
 #   hillwalk optimize --study data/studies/endo2012_ch3_nine_spec_ap.yaml --participant all \
 #       --starts data/params/endo2012_spec_ap_p1_optimal.yaml --out out/endo2012_nine_spec_ap
