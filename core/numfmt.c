@@ -10,8 +10,9 @@
  * exponent or one below, and is corrected until the unrounded digits have 17 places (10^X <= |v| <
  * 10^(X+1)); a rounding that carries to 10^17 moves X up by one (printf's exponent is that of the
  * rounded value).  Then %g's layout: fixed notation for −4 <= X < 17, else d.ddd…e±XX, trailing
- * zeros and a bare point removed; the digits are written two at a time.  Everything else (0, non-finite, |v| < 1e-11 or >= 1e17, and a
- * compiler without 128-bit integers) goes to snprintf. */
+ * zeros and a bare point removed; the digits are written two at a time.  Zeros and non-finite
+ * values are spelled out as printf spells them ("-0", "-nan": the sign bit is printed); everything
+ * else (|v| < 1e-11 or >= 1e17, and a compiler without 128-bit integers) goes to snprintf. */
 #include "core/hw.h"
 
 #include <math.h>
@@ -70,6 +71,15 @@ static int digits17(uint64_t m, int k, int sh, uint64_t *F, uint64_t *D)
 
 int hw_fmt_g17(char *buf, double v)
 {
+    if (v == 0.0 || !isfinite(v)) {
+        char *o = buf;
+        if (signbit(v))
+            *o++ = '-';
+        const char *w = v == 0.0 ? "0" : isnan(v) ? "nan" : "inf";
+        const size_t len = strlen(w);
+        memcpy(o, w, len + 1);
+        return (int)(o - buf) + (int)len;
+    }
 #if defined(__SIZEOF_INT128__)
     const double a = fabs(v);
     if (isfinite(v) && a >= 1e-11 && a < 1e17) {
@@ -113,20 +123,20 @@ int hw_fmt_g17(char *buf, double v)
             if (v < 0)
                 *o++ = '-';
             if (X >= -4 && X < 17) {
+                /* fixed-size copies of all 17 digits (buf has room for them at every position
+                 * used here), then the length advanced by what is kept */
                 if (X >= 0) {
-                    memcpy(o, d, (size_t)X + 1);
+                    memcpy(o, d, sizeof d);
                     o += X + 1;
                     if (nd > X + 1) {
                         *o++ = '.';
                         memcpy(o, d + X + 1, (size_t)(nd - X - 1));
                         o += nd - X - 1;
                     }
-                } else {
-                    *o++ = '0';
-                    *o++ = '.';
-                    for (int i = 0; i < -X - 1; i++)
-                        *o++ = '0';
-                    memcpy(o, d, (size_t)nd);
+                } else { /* "0." and -X - 1 zeros */
+                    memcpy(o, "0.000", 5);
+                    o += 1 - X;
+                    memcpy(o, d, sizeof d);
                     o += nd;
                 }
             } else {
