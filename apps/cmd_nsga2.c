@@ -9,11 +9,14 @@
  * refuses one of another run, naming what differs, and a new run refuses to overwrite one (--force).
  * Progress: one updating line on a terminal's stderr (--progress: one line per generation on any
  * stream, --quiet: none); a one-line summary at the end always (but with --quiet). */
+#define _DEFAULT_SOURCE /* madvise(MADV_POPULATE_WRITE) where available (hw_cmd_nsga2_memory) */
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <time.h>
 #include <unistd.h>
 #if defined(__GLIBC__)
@@ -484,22 +487,53 @@ static int write_outputs(const char *dir, const hw_nsga2_bench *b, const hw_nsga
     return 0;
 }
 
-/* Keep the generation's large work arrays (the sort's, qsort's temporary, the population copies:
- * megabytes at N = 10 000) in the heap once freed instead of unmapping them, so each generation
- * reuses pages the first one faulted in (glibc maps blocks above its threshold afresh on every
- * allocation and returns the heap's top when it is freed: about 6 500 of a 10 000 x 25 run's
- * 11 250 page faults).  A process setting, so here in the command and not in nsga2/. */
-static void keep_freed_memory(void)
+/* The stack the command's frames reach below hw_cmd_nsga2_memory (path buffers, stdio's and the
+ * hashing buffers: about 80 KiB) and the heap its own buffers take (stdio's, the reference front,
+ * the checkpoint's, the rows and figures being built), made present in one call each. */
+#define STACK_TOUCH (96 << 10)
+#define HEAP_MARGIN (256 << 10)
+
+/* [p, p + n) rounded inwards to whole pages, made present and writable at once (best effort). */
+static void populate(void *p, size_t n)
+{
+#if defined(MADV_POPULATE_WRITE)
+    const long pg = sysconf(_SC_PAGESIZE);
+    if (pg <= 0)
+        return;
+    const uintptr_t a = ((uintptr_t)p + (uintptr_t)pg - 1) / (uintptr_t)pg * (uintptr_t)pg;
+    const uintptr_t b = ((uintptr_t)p + n) / (uintptr_t)pg * (uintptr_t)pg;
+    if (b > a)
+        (void)madvise((void *)a, b - a, MADV_POPULATE_WRITE);
+#else
+    (void)p;
+    (void)n;
+#endif
+}
+
+void hw_cmd_nsga2_memory(void)
 {
 #if defined(__GLIBC__)
     (void)mallopt(M_MMAP_THRESHOLD, 256 << 20);
     (void)mallopt(M_TRIM_THRESHOLD, 256 << 20);
+    /* the margin stays at the heap's top once freed (the trim threshold), present */
+    void *m = malloc(HEAP_MARGIN);
+    if (m != NULL) {
+        populate(m, HEAP_MARGIN);
+        free(m);
+    }
 #endif
+    /* the stack around this frame (the caller's frame above it is not all touched yet), inside the
+     * stack mapping a process starts with (128 KiB and more on Linux); a part outside it is left
+     * alone */
+    char here;
+    const uintptr_t sp = (uintptr_t)&here;
+    if (sp > STACK_TOUCH)
+        populate((void *)(sp - STACK_TOUCH), STACK_TOUCH + (32 << 10));
 }
 
 int hw_cmd_nsga2(int argc, char **argv)
 {
-    keep_freed_memory();
+    hw_cmd_nsga2_memory();
     const char *cmd = "nsga2", *problem = NULL, *out = NULL, *ref_path_opt = NULL, *hvref_opt = NULL;
     long pop = 100, evals = -1, gens = -1, seed = 1, workers = -1, nobj = 0, nvar = 0, delay = 0;
     double eta_c = 20.0, eta_m = 20.0, pc = 0.9, pm = -1.0, timeout = 0.0, ckpt_seconds = 1.0;

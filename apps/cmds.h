@@ -9,6 +9,11 @@ int hw_cmd_simulate(int argc, char **argv);
 int hw_cmd_fit(int argc, char **argv);
 int hw_cmd_optimize(int argc, char **argv);
 int hw_cmd_nsga2(int argc, char **argv);
+/* The process settings hw_cmd_nsga2 makes first: freed memory kept in the heap (glibc's mmap and
+ * trim thresholds at 256 MiB, so every generation reuses the pages the first faulted in), a heap
+ * margin and the stack its frames reach made present in one madvise each (MADV_POPULATE_WRITE,
+ * where the system has it) instead of a page fault per page. */
+void hw_cmd_nsga2_memory(void);
 int hw_cmd_worker(int argc, char **argv);
 int hw_cmd_monitor(int argc, char **argv);
 int hw_cmd_energetics(int argc, char **argv);

@@ -5,10 +5,13 @@
  * round runs, one after the other, in this order:
  *   algorithm   in this process through the nsga2 library, the settings `hillwalk nsga2` gives it
  *               (seed 1, SBX and polynomial mutation at 20, p_c 0.9, p_m 1/n, the command's
- *               evaluation function and malloc settings) but no checkpoint, no indicators, no
+ *               evaluation function and process memory settings, hw_cmd_nsga2_memory, its CPU
+ *               time counted) but no checkpoint, no indicators, no
  *               callback, no output: hw_nsga2_create, hw_nsga2_solve, hw_nsga2_destroy, after
  *               malloc_trim(0) has returned this process's free memory to the kernel, so that the
- *               run faults its memory in as a new process does ("cold");
+ *               run faults its memory in as a new process does ("cold"), plus the malloc_trim(0)
+ *               after the warm run, which returns those pages to the kernel as a process's exit
+ *               does (a process pays both);
  *   warm        the same again at once (its pages are still mapped);
  *   command     hw_cmd_nsga2 in this process, cold likewise, with the command line below;
  *   process     that command line as a child, `PATH nsga2 --problem ZDT1 --pop N --generations G
@@ -22,7 +25,9 @@
  * one folder with --force, as a repeated run does (its files are truncated).  CPU time is user +
  * system: CLOCK_PROCESS_CPUTIME_ID around the in-process runs, the child's rusage for the process.
  * Printed per N: the minimum over the rounds (the median in brackets) of each, and the ratios
- * (x - algorithm) / algorithm, with the load average before and after.  Then what a start costs
+ * (x - algorithm) / algorithm, with the load average before and after; and the page faults
+ * (getrusage ru_minflt, the median over the rounds) of each: the cold algorithm pays its own
+ * first touches, the process pays those and its start's and outputs'.  Then what a start costs
  * on this machine: PATH nsga2 --help as a child (exec, start, exit: the floor of any command of
  * that program), and the CPU time of a page fault (first touch of a fresh anonymous page).
  *
@@ -56,21 +61,23 @@
 
 extern char **environ;
 
-/* The malloc settings hw_cmd_nsga2 makes (apps/cmd_nsga2.c), for an algorithm run alike. */
-static void command_malloc(void)
+/* Return the free memory of this process to the kernel: the next run faults its pages in afresh.
+ * Its CPU time, s. */
+static double release_memory(void)
 {
-#if defined(__GLIBC__)
-    (void)mallopt(M_MMAP_THRESHOLD, 256 << 20);
-    (void)mallopt(M_TRIM_THRESHOLD, 256 << 20);
-#endif
-}
-
-/* Return the free memory of this process to the kernel: the next run faults its pages in afresh. */
-static void release_memory(void)
-{
+    double c0 = cpu_now();
 #if defined(__GLIBC__)
     (void)malloc_trim(0);
 #endif
+    return cpu_now() - c0;
+}
+
+/* Page faults of this process so far (ru_minflt + ru_majflt). */
+static long faults_self(void)
+{
+    struct rusage r;
+    getrusage(RUSAGE_SELF, &r);
+    return r.ru_minflt + r.ru_majflt;
 }
 
 /* The algorithm as hw_cmd_nsga2 runs it (its evaluation function, ZDT1 defaults), without
@@ -118,16 +125,18 @@ static void command_args(char **argv, char *pop, char *gen, int N, int gens, con
     memcpy(argv, a, sizeof a);
 }
 
-/* hw_cmd_nsga2 in this process, cold: its CPU time, s. */
-static double command_here(char **cargv)
+/* hw_cmd_nsga2 in this process, cold: its CPU time, s; its page faults into *faults. */
+static double command_here(char **cargv, long *faults)
 {
     int argc = 0;
     while (cargv[argc])
         argc++;
-    release_memory();
+    (void)release_memory();
+    const long f0 = faults_self();
     double c0 = cpu_now();
     int st = hw_cmd_nsga2(argc, cargv);
     double dt = cpu_now() - c0;
+    *faults = faults_self() - f0;
     if (st != 0) {
         fprintf(stderr, "bench_nsga2_cmd: hw_cmd_nsga2 failed (status %d)\n", st);
         exit(1);
@@ -136,8 +145,8 @@ static double command_here(char **cargv)
 }
 
 /* exe with cargv (cargv[0] the subcommand) as a child from posix_spawn to exit, its stdout on
- * /dev/null: the child's CPU time, s. */
-static double command_process(const char *exe, char **cargv)
+ * /dev/null: the child's CPU time, s; its page faults into *faults (NULL: not wanted). */
+static double command_process(const char *exe, char **cargv, long *faults)
 {
     char *argv[20];
     argv[0] = (char *)exe;
@@ -166,6 +175,8 @@ static double command_process(const char *exe, char **cargv)
         exit(1);
     }
     getrusage(RUSAGE_CHILDREN, &r1);
+    if (faults != NULL)
+        *faults = (r1.ru_minflt + r1.ru_majflt) - (r0.ru_minflt + r0.ru_majflt);
     return rusage_s(&r1) - rusage_s(&r0);
 }
 
@@ -219,6 +230,19 @@ static int cmp_double(const void *a, const void *b)
     return x < y ? -1 : x > y;
 }
 
+static int cmp_long(const void *a, const void *b)
+{
+    long x = *(const long *)a, y = *(const long *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* the median of v (n, sorted here) */
+static long median_long(long *v, int n)
+{
+    qsort(v, (size_t)n, sizeof *v, cmp_long);
+    return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
+
 /* minimum and median of v (n, sorted here) */
 static void min_med(double *v, int n, double *mn, double *md)
 {
@@ -244,7 +268,7 @@ static void print_load(const char *when)
 
 int main(int argc, char **argv)
 {
-    command_malloc();
+    hw_cmd_nsga2_memory();
     if (argc == 4 && strcmp(argv[1], "--algorithm") == 0) {
         int N = atoi(argv[2]), G = atoi(argv[3]);
         if (N < 4 || N % 2 || G < 1) {
@@ -306,23 +330,30 @@ int main(int argc, char **argv)
         int N = Ns[i], gens = quick ? (N >= 10000 ? 5 : 50) : (N >= 10000 ? 25 : 250);
         int rounds = rounds_opt > 0 ? rounds_opt : (N <= 100 ? 15 : 5); /* the short runs vary most */
         double va[MAX_ROUNDS], vw[MAX_ROUNDS], vc[MAX_ROUNDS], vp[MAX_ROUNDS], vq[MAX_ROUNDS] = {0};
+        long fa[MAX_ROUNDS], fw[MAX_ROUNDS], fc[MAX_ROUNDS], fp[MAX_ROUNDS], fq[MAX_ROUNDS] = {0};
         char pop[32], gen[32], *cargv[16];
         for (int r = 0; r < rounds; r++) {
-            release_memory();
-            va[r] = bench_algorithm(N, gens);
+            (void)release_memory();
+            long f0 = faults_self();
+            double m0 = cpu_now();
+            hw_cmd_nsga2_memory(); /* the process settings the command makes first, heap margin included */
+            va[r] = cpu_now() - m0 + bench_algorithm(N, gens);
+            long f1 = faults_self();
             vw[r] = bench_algorithm(N, gens);
+            fa[r] = f1 - f0, fw[r] = faults_self() - f1;
+            va[r] += release_memory(); /* the cold run's pages, which the warm one reused, go back */
             snprintf(out, sizeof out, "%s/%s", base, same_out ? "out" : "c");
             command_args(cargv, pop, gen, N, gens, out);
-            vc[r] = command_here(cargv);
+            vc[r] = command_here(cargv, &fc[r]);
             if (!same_out)
                 remove_out(out);
             snprintf(out, sizeof out, "%s/%s", base, same_out ? "out" : "p");
             command_args(cargv, pop, gen, N, gens, out);
-            vp[r] = command_process(exe, cargv);
+            vp[r] = command_process(exe, cargv, &fp[r]);
             if (!same_out)
                 remove_out(out);
             if (cmp_exe) {
-                vq[r] = command_process(cmp_exe, cargv);
+                vq[r] = command_process(cmp_exe, cargv, &fq[r]);
                 if (!same_out)
                     remove_out(out);
             }
@@ -339,21 +370,26 @@ int main(int argc, char **argv)
                "command %.4f [%.4f] (beyond %+.1f %%); process %.4f [%.4f] (beyond %+.1f %%, over the warm "
                "algorithm %+.1f %%)\n",
                N, gens, rounds, a, am, 1e3 * a / gens, w, wm, c, cm, beyond[i][0], p, pm, beyond[i][1], beyond[i][2]);
+        printf("                 page faults (median): algorithm %ld, warm %ld; command %ld; process %ld\n",
+               median_long(fa, rounds), median_long(fw, rounds), median_long(fc, rounds), median_long(fp, rounds));
         if (cmp_exe) {
             double q, qm;
             min_med(vq, rounds, &q, &qm);
-            printf("                 --compare %s: process %.4f [%.4f] (beyond %+.1f %%; %+.2f ms against %s)\n", cmp_exe,
-                   q, qm, 100.0 * (q - a) / a, 1e3 * (q - p), exe);
+            printf("                 --compare %s: process %.4f [%.4f] (beyond %+.1f %%; %+.2f ms against %s), "
+                   "%ld page faults\n",
+                   cmp_exe, q, qm, 100.0 * (q - a) / a, 1e3 * (q - p), exe, median_long(fq, rounds));
         }
         fflush(stdout);
     }
     char *help[] = {"nsga2", "--help", NULL};
     double hv[MAX_ROUNDS], h, hm;
+    long hf[MAX_ROUNDS];
     for (int r = 0; r < 30 && r < MAX_ROUNDS; r++)
-        hv[r] = command_process(exe, help);
+        hv[r] = command_process(exe, help, &hf[r]);
     min_med(hv, 30, &h, &hm);
-    printf("start and exit: %s nsga2 --help as a child %.2f ms [%.2f] (minimum of 30 [median]); a page fault %.2f us\n",
-           exe, 1e3 * h, 1e3 * hm, 1e6 * fault_cost());
+    printf("start and exit: %s nsga2 --help as a child %.2f ms [%.2f] (minimum of 30 [median]), %ld page faults; "
+           "a page fault %.2f us\n",
+           exe, 1e3 * h, 1e3 * hm, median_long(hf, 30), 1e6 * fault_cost());
     print_load("after");
     printf("the command beyond the algorithm (minima), in this process / as a process / as a process over the warm "
            "algorithm:\n");

@@ -1,10 +1,13 @@
 /* nsga2 main loop (Deb et al. 2002, Section III-C): initial population; then per generation binary
  * tournament selection, SBX + polynomial mutation of the whole offspring batch, one batch
  * evaluation, and elitist survival from parents + offspring by non-domination rank and crowding. */
+#define _DEFAULT_SOURCE /* madvise(MADV_POPULATE_WRITE) where available (populations, below) */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "nsga2/internal.h"
 
@@ -25,6 +28,35 @@ hw_nsga2_config hw_nsga2_default_config(void)
     return c;
 }
 
+/* Arrays of at least this many bytes have their pages made present in one call. */
+#define POPULATE_MIN (64 << 10)
+
+/* n elements of size bytes, zeroed.  A large array's whole pages are first made present and
+ * writable by one madvise (Linux 5.14), where first touching them one by one would fault each page
+ * in separately, several times dearer on some machines (virtual ones above all); without it, or if
+ * it fails, the pages fault in as they are touched: only the cost differs. */
+static void *alloc_zeroed(size_t n, size_t size)
+{
+#if defined(MADV_POPULATE_WRITE)
+    if (n > 0 && size <= ((size_t)-1) / n && n * size >= POPULATE_MIN) {
+        const size_t bytes = n * size;
+        char *p = malloc(bytes);
+        if (p == NULL)
+            return NULL;
+        const long pg = sysconf(_SC_PAGESIZE);
+        if (pg > 0) {
+            const uintptr_t a = ((uintptr_t)p + (uintptr_t)pg - 1) / (uintptr_t)pg * (uintptr_t)pg;
+            const uintptr_t b = ((uintptr_t)p + bytes) / (uintptr_t)pg * (uintptr_t)pg;
+            if (b > a)
+                (void)madvise((void *)a, b - a, MADV_POPULATE_WRITE);
+        }
+        memset(p, 0, bytes);
+        return p;
+    }
+#endif
+    return calloc(n, size);
+}
+
 int hw_nsga2_pop_init(hw_nsga2_pop *p, int cap, int nvar, int nobj, int ncon)
 {
     memset(p, 0, sizeof *p);
@@ -35,13 +67,13 @@ int hw_nsga2_pop_init(hw_nsga2_pop *p, int cap, int nvar, int nobj, int ncon)
     p->nvar = nvar;
     p->nobj = nobj;
     p->ncon = ncon;
-    p->x = calloc(c * (size_t)nvar, sizeof *p->x);
-    p->f = calloc(c * (size_t)nobj, sizeof *p->f);
-    p->g = ncon > 0 ? calloc(c * (size_t)ncon, sizeof *p->g) : NULL;
-    p->cv = calloc(c, sizeof *p->cv);
-    p->status = calloc(c, sizeof *p->status);
-    p->rank = calloc(c, sizeof *p->rank);
-    p->crowd = calloc(c, sizeof *p->crowd);
+    p->x = alloc_zeroed(c * (size_t)nvar, sizeof *p->x);
+    p->f = alloc_zeroed(c * (size_t)nobj, sizeof *p->f);
+    p->g = ncon > 0 ? alloc_zeroed(c * (size_t)ncon, sizeof *p->g) : NULL;
+    p->cv = alloc_zeroed(c, sizeof *p->cv);
+    p->status = alloc_zeroed(c, sizeof *p->status);
+    p->rank = alloc_zeroed(c, sizeof *p->rank);
+    p->crowd = alloc_zeroed(c, sizeof *p->crowd);
     if (!p->x || !p->f || (ncon > 0 && !p->g) || !p->cv || !p->status || !p->rank || !p->crowd) {
         hw_nsga2_pop_deinit(p);
         return HW_ERR_NOMEM;
