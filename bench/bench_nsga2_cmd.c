@@ -26,8 +26,8 @@
  * system: CLOCK_PROCESS_CPUTIME_ID around the in-process runs, the child's rusage for the process.
  * Printed per N: the minimum over the rounds (the median in brackets) of each, and the ratios
  * (x - algorithm) / algorithm, with the load average before and after; and the page faults
- * (getrusage ru_minflt, the median over the rounds) of each: the cold algorithm pays its own
- * first touches, the process pays those and its start's and outputs'.  Then what a start costs
+ * (the kernel's page-faults event of perf stat, the median over the rounds) of each: the cold
+ * algorithm pays its own first touches, the process pays those and its start's and outputs'.  Then what a start costs
  * on this machine: PATH nsga2 --help as a child (exec, start, exit: the floor of any command of
  * that program), and the CPU time of a page fault (first touch of a fresh anonymous page).
  *
@@ -39,6 +39,7 @@
  * ("Collected"; the first counts bench_algorithm alone, the second everything).  The checkpoint
  * setting keeps the native run's one checkpoint, after the last generation: under valgrind's
  * slowdown the default 1 s would write more. */
+#define _DEFAULT_SOURCE /* syscall(SYS_perf_event_open) */
 #include <dirent.h>
 #include <fcntl.h>
 #include <spawn.h>
@@ -50,6 +51,10 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#if defined(__linux__)
+#include <linux/perf_event.h>
+#include <sys/syscall.h>
+#endif
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
@@ -72,9 +77,29 @@ static double release_memory(void)
     return cpu_now() - c0;
 }
 
-/* Page faults of this process so far (ru_minflt + ru_majflt). */
+/* Page faults so far of this process and of its children that have exited: the traps (the kernel's
+ * page-faults event, as perf stat -e page-faults counts them, children inherited) — not the pages
+ * made present in bulk by madvise or MAP_POPULATE, which getrusage's ru_minflt counts too; -1
+ * without the event (then ru_minflt of this process). */
+static int fault_fd = -2;
+
 static long faults_self(void)
 {
+#if defined(__linux__) && defined(SYS_perf_event_open)
+    if (fault_fd == -2) {
+        struct perf_event_attr a;
+        memset(&a, 0, sizeof a);
+        a.size = sizeof a;
+        a.type = PERF_TYPE_SOFTWARE;
+        a.config = PERF_COUNT_SW_PAGE_FAULTS;
+        a.inherit = 1;
+        a.exclude_hv = 1;
+        fault_fd = (int)syscall(SYS_perf_event_open, &a, 0, -1, -1, 0);
+    }
+    long long v;
+    if (fault_fd >= 0 && read(fault_fd, &v, sizeof v) == (ssize_t)sizeof v)
+        return (long)v;
+#endif
     struct rusage r;
     getrusage(RUSAGE_SELF, &r);
     return r.ru_minflt + r.ru_majflt;
@@ -161,6 +186,7 @@ static double command_process(const char *exe, char **cargv, long *faults)
     posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
     pid_t pid;
     fflush(NULL);
+    const long f0 = faults_self();
     int e = posix_spawn(&pid, exe, &fa, NULL, argv, environ);
     posix_spawn_file_actions_destroy(&fa);
     if (e != 0) {
@@ -175,8 +201,8 @@ static double command_process(const char *exe, char **cargv, long *faults)
         exit(1);
     }
     getrusage(RUSAGE_CHILDREN, &r1);
-    if (faults != NULL)
-        *faults = (r1.ru_minflt + r1.ru_majflt) - (r0.ru_minflt + r0.ru_majflt);
+    if (faults != NULL) /* the child's, counted into this process's inherited event at its exit */
+        *faults = fault_fd >= 0 ? faults_self() - f0 : (r1.ru_minflt + r1.ru_majflt) - (r0.ru_minflt + r0.ru_majflt);
     return rusage_s(&r1) - rusage_s(&r0);
 }
 
