@@ -29,7 +29,8 @@
  * (the kernel's page-faults event of perf stat, the median over the rounds) of each: the cold
  * algorithm pays its own first touches, the process pays those and its start's and outputs'.  Then what a start costs
  * on this machine: PATH nsga2 --help as a child (exec, start, exit: the floor of any command of
- * that program), and the CPU time of a page fault (first touch of a fresh anonymous page).
+ * that program), and the CPU time of a page fault (first touch of a fresh anonymous page) and of
+ * a page made present in bulk (madvise MADV_POPULATE_WRITE over 256 fresh pages, then touched).
  *
  * Instruction counts (load-independent) of the same two things, the algorithm alone in a process
  * and the command as a process, from exec to exit with the dynamic loader's work:
@@ -225,28 +226,47 @@ static void remove_out(const char *dir)
 }
 
 /* CPU time of one page fault, s: the first touch of each of 256 fresh anonymous pages (a private
- * map of /dev/zero), the minimum over 20 rounds; -1 if they cannot be mapped. */
-static double fault_cost(void)
+ * map of /dev/zero), the minimum over 20 rounds; -1 if they cannot be mapped.  populate (not NULL)
+ * gets the CPU time a page of the same costs when the 256 are made present by one
+ * madvise(MADV_POPULATE_WRITE) instead (-1 without it). */
+static double fault_cost(double *populate)
 {
     const size_t page = (size_t)sysconf(_SC_PAGESIZE), np = 256;
     int fd = open("/dev/zero", O_RDWR);
+    *populate = -1.0;
     if (fd < 0)
         return -1.0;
-    double best = 1e300;
-    for (int r = 0; r < 20; r++) {
+    double best = 1e300, bestp = 1e300;
+    for (int r = 0; r < 40; r++) {
         char *m = mmap(NULL, page * np, PROT_READ | PROT_WRITE, MAP_PRIVATE, fd, 0);
         if (m == MAP_FAILED) {
             close(fd);
             return -1.0;
         }
         double c0 = cpu_now();
-        for (size_t i = 0; i < np; i++)
-            ((volatile char *)m)[i * page] = 1;
+        int ok = 1;
+        if (r % 2 == 0) {
+            for (size_t i = 0; i < np; i++)
+                ((volatile char *)m)[i * page] = 1;
+        } else {
+#if defined(MADV_POPULATE_WRITE)
+            ok = madvise(m, page * np, MADV_POPULATE_WRITE) == 0;
+            for (size_t i = 0; i < np; i++)
+                ((volatile char *)m)[i * page] = 1;
+#else
+            ok = 0;
+#endif
+        }
         double dt = (cpu_now() - c0) / (double)np;
-        best = dt < best ? dt : best;
+        if (r % 2 == 0)
+            best = dt < best ? dt : best;
+        else if (ok)
+            bestp = dt < bestp ? dt : bestp;
         munmap(m, page * np);
     }
     close(fd);
+    if (bestp < 1e300)
+        *populate = bestp;
     return best;
 }
 
@@ -413,9 +433,10 @@ int main(int argc, char **argv)
     for (int r = 0; r < 30 && r < MAX_ROUNDS; r++)
         hv[r] = command_process(exe, help, &hf[r]);
     min_med(hv, 30, &h, &hm);
+    double pop_cost, fc = fault_cost(&pop_cost);
     printf("start and exit: %s nsga2 --help as a child %.2f ms [%.2f] (minimum of 30 [median]), %ld page faults; "
-           "a page fault %.2f us\n",
-           exe, 1e3 * h, 1e3 * hm, median_long(hf, 30), 1e6 * fault_cost());
+           "a page fault %.2f us, a page made present by madvise(MADV_POPULATE_WRITE) %.2f us\n",
+           exe, 1e3 * h, 1e3 * hm, median_long(hf, 30), 1e6 * fc, 1e6 * pop_cost);
     print_load("after");
     printf("the command beyond the algorithm (minima), in this process / as a process / as a process over the warm "
            "algorithm:\n");
