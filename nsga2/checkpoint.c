@@ -47,43 +47,12 @@ static inline int trailing_zero_bits(uint64_t m)
 #endif
 }
 
-#if defined(__GNUC__) && defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-/* The 8 nibbles of x (< 2^32), most significant first, as 8 lower-case hex digits at o: each nibble
- * spread into a byte, then '0' added and 'a' - '0' - 10 more to those above 9, eight at once. */
-static inline void hex8(char *o, uint64_t x)
-{
-    x = (x | x << 16) & 0x0000ffff0000ffffull;
-    x = (x | x << 8) & 0x00ff00ff00ff00ffull;
-    x = (x | x << 4) & 0x0f0f0f0f0f0f0f0full;
-    const uint64_t above9 = ((x + 0x0606060606060606ull) >> 4) & 0x0101010101010101ull;
-    x = __builtin_bswap64(x + 0x3030303030303030ull + above9 * ('a' - '0' - 10));
-    memcpy(o, &x, 8);
-}
-
-/* The 13 hex digits of m (< 2^52), most significant first, at o; writes 16 bytes (the last three
- * are overwritten by what follows). */
-static inline void hex13(char *o, uint64_t m)
-{
-    const uint64_t t = m << 12;
-    hex8(o, t >> 32);
-    hex8(o + 8, t & 0xffffffffull);
-}
-#else
-static inline void hex13(char *o, uint64_t m)
-{
-    static const char hex[] = "0123456789abcdef";
-    for (int k = 12; k >= 0; k--) {
-        o[k] = hex[m & 0xf];
-        m >>= 4;
-    }
-}
-#endif
-
 /* C99 %a of v, as glibc prints it ("0x1.8p+1", "0x0p+0", "0x0.0000000000001p-1022" for subnormals,
  * "inf", "-nan"), into out (at least HW_NSGA2_HEX_MAX bytes, not terminated); returns the length.
  * Hand-written because a checkpoint holds every double of the population and printf's %a is slow. */
 int hw_nsga2_fmt_hex(char *out, double v)
 {
+    static const char hex[] = "0123456789abcdef";
     uint64_t u;
     memcpy(&u, &v, sizeof u);
     char *o = out;
@@ -104,7 +73,10 @@ int hw_nsga2_fmt_hex(char *out, double v)
          * are the trailing zero bits of m, four to a digit) */
         *o++ = '.';
         const int nd = 13 - trailing_zero_bits(m) / 4;
-        hex13(o, m);
+        for (int k = 12; k >= 0; k--) {
+            o[k] = hex[m & 0xf];
+            m >>= 4;
+        }
         o += nd;
     }
     *o++ = 'p';
