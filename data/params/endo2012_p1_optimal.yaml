@@ -2,7 +2,9 @@
 # the study's full budget) on the walker data/models/endo2012_walker.yaml.  With these 27 parameters
 # it walks 20 s at 1.301 m/s, 16 strides; R hip / knee / ankle 0.986 / 0.944 / 0.800 (mean 0.910)
 # against Winter 1991; net metabolic COT 0.280, inside the human band [0.19, 0.28] (the study's
-# choice: the best mean R in the band); toe-off at 59 % of the cycle with the knee at 37°, loading
+# choice: the best mean R in the band); toe-off at 61.4 % of the cycle (right leg, events of the
+# strides after 2 s; 59 % where the mean cycle's vertical force falls below 0.01 BW), the knee at
+# 37–41° around it, loading
 # response knee 32°, mid-stance knee least 1.0° (inside the 5° soft limit); the soft limits absorb
 # 13.6 J per stride.  It still walks 20 s with every parameter × (1 ± k·1e-13), k = 1..8
 # (1.302–1.305 m/s).
