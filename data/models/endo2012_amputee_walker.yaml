@@ -1,15 +1,14 @@
 # hillwalk — the Endo (2012) transtibial amputee as a forward walker: the Chapter 3 walker
-# with the spec's reading of the AP reference angle (data/models/endo2012_walker_spec_ap.yaml,
-# participant 1; its parameters were tuned on that reading) with the right leg's ankle units replaced by a
-# powered ankle prosthesis and its knee's ankle–knee posterior clutch by the artificial
-# gastrocnemius (AG).  This forward simulation is NOT in the thesis: the thesis fits the amputee's
-# knee and hip kinematically (Appendix C.1, data/models/endo2012_amputee.yaml) and tests the
-# prosthesis on one person (C.3); the project's spec (§6.6) proposes this walker to contrast AG off
-# and on.
+# (data/models/endo2012_walker.yaml, participant 1, with GH2010's AP reference angle) with the right
+# leg's ankle units replaced by a powered ankle prosthesis and its knee's ankle–knee posterior
+# clutch by the artificial gastrocnemius (AG).  This forward simulation is NOT in the thesis: the
+# thesis fits the amputee's knee and hip kinematically (Appendix C.1, data/models/endo2012_amputee.yaml)
+# and tests the prosthesis on one person (C.3); the project's spec (§6.6) proposes this walker to
+# contrast AG off and on.  The same walker on the spec's reading of the AP reference (−10°) is
+# data/models/endo2012_amputee_walker_spec_ap.yaml (docs/RESULTS.md, Appendix C).
 #
-# A variant of endo2012_walker_spec_ap.yaml (base:, model/derive.c): everything not named below is
-# that file's (and through it endo2012_walker.yaml's), read at every load, so a retune there is a
-# retune here: the left (intact) leg,
+# A variant of endo2012_walker.yaml (base:, model/derive.c): everything not named below is that
+# file's, read at every load, so a retune there is a retune here: the left (intact) leg,
 # the hips, the right knee's KE, KF, KHA, KHP clutches, the segments (the intact leg's masses: the
 # thesis gives none for the prosthesis), contact, limits and the state machines.
 #
@@ -24,11 +23,11 @@
 #   - AG_r: a monoarticular knee flexor clutch, 120 N·m/rad (@145362), engaged by the controller at
 #     the maximum stance knee flexion, released when the knee returns to that angle (zero stretch);
 #     it takes AKP_r's place in the list of clutches.
-# With these values it walks 20 s with the AG off (`prosthesis.params.ag_on: 0`) and falls with it
-# on; data/params/endo2012_amputee_optimal.yaml (data/studies/endo2012_amputee.yaml) retunes the
-# prosthesis and the AG spring so that it walks with the AG on (docs/RESULTS.md, Appendix C).
+# data/studies/endo2012_amputee.yaml (AG on) and endo2012_amputee_ag_off.yaml retune the
+# prosthesis (and the AG spring) from these values; docs/RESULTS.md, Appendix C, gives how this
+# walker does with the AG off and on and the studies' optima.
 name: endo2012_amputee_walker
-base: endo2012_walker_spec_ap.yaml
+base: endo2012_walker.yaml
 
 remove:
   - muscles.list.AP_r
@@ -51,16 +50,18 @@ set:
 # virtual AP is the intact AP above with its series spring and the Achilles (k_A = Y·CSA/l = 283 428
 # N/m, rest 0.2237 m for participant 1) as one spring; the AD spring is AD_l's stiffness, the swing
 # PD ankle_pd's gains.  Contact switches: the right heel and ball points at or below the ground.
-# Its numbers are copies of the base's (AP_l, achilles_l, AD_l, ankle_pd): the controller is a
-# device with its own parameter table; test_amputee_walker holds them equal to the intact leg's.
+# Its numbers are copies of the base's (AP_l with its reference angle, 10° dorsiflexion; achilles_l;
+# the ap_f, ap_l, ap_v reflex terms; AD_l; ankle_pd): the controller is a device with its own
+# parameter table; test_amputee_walker holds them equal to the intact leg's.
 add:
   prosthesis:
     leg: r
     ankle: ankle_r
     knee: knee_r
     clutch: AG_r
-    params: {dt: 0.001, fmax: 5663.2, l_opt: 0.021848, v_max: 6, n_ecc: 1.8, k_hill: 5, w: 0.56, tau: 0.01,
-             k_se: 278180, l_slack: 0.0337, k_tendon: 283428, l_tendon: 0.2237, arm: 0.0495,
-             theta_ref: -0.17453292519943295, s0: 0.01, s_min: 0.01, s_max: 1.0,
-             g_f: 1.6775, f0: 0.17882, g_l: 1.5542, l0: 0.97956, g_v: 1.6489, v0: 0.0, delay: 0.029911,
-             k_ad: 51.107, kp: 30.0, kd: 1.0, theta_pd: 0.0, k_ag: 120, t_bounce: 0.01}
+    params: {dt: 0.001, fmax: 5185.2751772299898, l_opt: 0.024832024371548585, v_max: 6, n_ecc: 1.8, k_hill: 5,
+             w: 0.56, tau: 0.01, k_se: 480250.46767204191, l_slack: 0.0337, k_tendon: 283428, l_tendon: 0.2237,
+             arm: 0.0495, theta_ref: 0.17453292519943295, s0: 0.01, s_min: 0.01, s_max: 1.0,
+             g_f: 0.98248285911539868, f0: 0.1164138355038426, g_l: 0.64383261944181536, l0: 0.94439252353571423,
+             g_v: 1.7205806830035173, v0: 0.0, delay: 0.033149669100501433,
+             k_ad: 886.83066662240253, kp: 30.0, kd: 1.0, theta_pd: 0.0, k_ag: 120, t_bounce: 0.01}

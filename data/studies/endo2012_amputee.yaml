@@ -13,8 +13,9 @@
 # reflex gains, thresholds and the swing PD have the Chapter 3 study's bounds; the dorsiflexor
 # spring emulation k_ad the AD clutch's (15 N·m/rad/kg × 81.9 kg); flex_arm (the stance knee
 # flexion velocity that arms the maximum-flexion detector, i.e. when the AG engages) 0..3 rad/s.
-# Every start is the model file's value (k_ag 120 N·m/rad, the thesis's @145362: the walker falls
-# at 2.19 s with it).
+# Every start is the model file's value (k_ag 120 N·m/rad, the thesis's @145362; the gains the
+# Chapter 3 walker's).  data/studies/endo2012_amputee_spec_ap.yaml is this study on the spec's
+# reading of the AP reference (data/models/endo2012_amputee_walker_spec_ap.yaml).
 name: endo2012_amputee
 description: "Endo 2012 Appendix C, forward extension: prosthesis reflex, swing PD and AG spring, AG on"
 
@@ -23,12 +24,12 @@ reference: ../reference/winter1991_normal.csv
 
 parameters:
   - {name: "secs.AG_r.stiffness+prosthesis.params.k_ag", lower: 5.0, upper: 250.0, start: 120.0}  # N·m/rad
-  - {name: prosthesis.params.g_f,  lower: 0.0, upper: 3.0, start: 1.6775}        # G_F
-  - {name: prosthesis.params.g_l,  lower: 0.0, upper: 3.0, start: 1.5542}        # G_l
-  - {name: prosthesis.params.g_v,  lower: 0.0, upper: 3.0, start: 1.6489}        # G_v
-  - {name: prosthesis.params.f0,   lower: 0.0, upper: 0.5, start: 0.17882}       # F̂0
-  - {name: prosthesis.params.l0,   lower: 0.8, upper: 1.3, start: 0.97956}       # l̂0
-  - {name: prosthesis.params.k_ad, lower: 0.0, upper: 1228.5, start: 51.107}     # N·m/rad
+  - {name: prosthesis.params.g_f,  lower: 0.0, upper: 3.0, start: 0.98248285911539868}        # G_F
+  - {name: prosthesis.params.g_l,  lower: 0.0, upper: 3.0, start: 0.64383261944181536}        # G_l
+  - {name: prosthesis.params.g_v,  lower: 0.0, upper: 3.0, start: 1.7205806830035173}        # G_v
+  - {name: prosthesis.params.f0,   lower: 0.0, upper: 0.5, start: 0.1164138355038426}       # F̂0
+  - {name: prosthesis.params.l0,   lower: 0.8, upper: 1.3, start: 0.94439252353571423}       # l̂0
+  - {name: prosthesis.params.k_ad, lower: 0.0, upper: 1228.5, start: 886.83066662240253}     # N·m/rad
   - {name: prosthesis.params.kp,   lower: 0.0, upper: 100.0, start: 30.0}        # swing PD, N·m/rad
   - {name: prosthesis.params.kd,   lower: 0.0, upper: 5.0, start: 1.0}           # N·m·s/rad
   - {name: prosthesis.params.flex_arm, lower: 0.0, upper: 3.0, start: 0.0}       # rad/s

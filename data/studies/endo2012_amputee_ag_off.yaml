@@ -4,6 +4,8 @@
 # tuned for its own condition, not one tuned with the AG and run without it.  The free parameters,
 # bounds, starts, objectives, budget and seed are the AG-on study's, less the AG spring and flex_arm
 # (no clutch engages, so neither acts).  NOT in the thesis (spec §6.6).
+# data/studies/endo2012_amputee_spec_ap_ag_off.yaml is this study on the spec's reading of the AP
+# reference (data/models/endo2012_amputee_walker_spec_ap.yaml).
 #
 #   nice hillwalk optimize --study data/studies/endo2012_amputee_ag_off.yaml \
 #        --out out/endo2012_amputee_ag_off --workers 2
@@ -15,12 +17,12 @@ params: ../params/endo2012_amputee_ag_off.yaml
 reference: ../reference/winter1991_normal.csv
 
 parameters:
-  - {name: prosthesis.params.g_f,  lower: 0.0, upper: 3.0, start: 1.6775}        # G_F
-  - {name: prosthesis.params.g_l,  lower: 0.0, upper: 3.0, start: 1.5542}        # G_l
-  - {name: prosthesis.params.g_v,  lower: 0.0, upper: 3.0, start: 1.6489}        # G_v
-  - {name: prosthesis.params.f0,   lower: 0.0, upper: 0.5, start: 0.17882}       # F̂0
-  - {name: prosthesis.params.l0,   lower: 0.8, upper: 1.3, start: 0.97956}       # l̂0
-  - {name: prosthesis.params.k_ad, lower: 0.0, upper: 1228.5, start: 51.107}     # N·m/rad
+  - {name: prosthesis.params.g_f,  lower: 0.0, upper: 3.0, start: 0.98248285911539868}        # G_F
+  - {name: prosthesis.params.g_l,  lower: 0.0, upper: 3.0, start: 0.64383261944181536}        # G_l
+  - {name: prosthesis.params.g_v,  lower: 0.0, upper: 3.0, start: 1.7205806830035173}        # G_v
+  - {name: prosthesis.params.f0,   lower: 0.0, upper: 0.5, start: 0.1164138355038426}       # F̂0
+  - {name: prosthesis.params.l0,   lower: 0.8, upper: 1.3, start: 0.94439252353571423}       # l̂0
+  - {name: prosthesis.params.k_ad, lower: 0.0, upper: 1228.5, start: 886.83066662240253}     # N·m/rad
   - {name: prosthesis.params.kp,   lower: 0.0, upper: 100.0, start: 30.0}        # swing PD, N·m/rad
   - {name: prosthesis.params.kd,   lower: 0.0, upper: 5.0, start: 1.0}           # N·m·s/rad
 
