@@ -1,16 +1,20 @@
 /* The amputee forward walker (data/models/endo2012_amputee_walker.yaml): the Chapter 3 walker with
  * the right leg's ankle units replaced by the prosthesis controller (prosthesis/), sampled by the
- * integrator at 1 kHz, written as a variant of endo2012_walker.yaml (base:, model/derive.c).  It
- * loads with the right leg's units removed and the AG added, and shares every other number with
- * endo2012_walker.yaml whatever that file's values; in closed loop the sampler runs at exactly k·dt,
+ * integrator at 1 kHz, written as a variant of endo2012_walker.yaml (base:, model/derive.c); and
+ * the same walker on the spec's reading of the AP reference
+ * (data/models/endo2012_amputee_walker_spec_ap.yaml, a variant of endo2012_walker_spec_ap.yaml).
+ * Each loads with the right leg's units removed and the AG added, shares every other number with
+ * its intact walker whatever that file's values, and its prosthesis copies the intact leg's AP,
+ * reflex, AD and swing PD; in closed loop the sampler runs at exactly k·dt,
  * the torque the right-hand side applies is the module's command held since the last sample, a
  * replay of the measured samples through a fresh controller gives the same outputs bit for bit,
  * the controller's heel strike, foot flat, maximum stance knee flexion and toe off follow the
  * walker's root-found ones (its own gait machines still run on the prosthesis leg) by at most one
  * sample, its states move only along Fig. C-4's machine, and the AG clutch in the simulation
- * follows its command.  The shipped AG-on optimum (data/params/endo2012_amputee_optimal.yaml, from
- * data/studies/endo2012_amputee.yaml) walks 20 s in the study's speed window with the AG engaged in
- * every prosthesis stance; the same walker with the AG off is printed. */
+ * follows its command.  The shipped AG-on optima (data/params/endo2012_amputee_optimal.yaml, from
+ * data/studies/endo2012_amputee.yaml; data/params/endo2012_amputee_spec_ap_optimal.yaml, from
+ * data/studies/endo2012_amputee_spec_ap.yaml) walk 20 s in the study's speed window with the AG
+ * engaged in every prosthesis stance; the same walkers with the AG off are printed. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -29,8 +33,16 @@
 #include "test/util.h"
 
 #define AMP "data/models/endo2012_amputee_walker.yaml"
-#define ENDO "data/models/endo2012_walker_spec_ap.yaml"
+#define ENDO "data/models/endo2012_walker.yaml"
 #define AMP_OPT "data/params/endo2012_amputee_optimal.yaml"
+#define AMP_SPEC "data/models/endo2012_amputee_walker_spec_ap.yaml"
+#define ENDO_SPEC "data/models/endo2012_walker_spec_ap.yaml"
+#define AMP_SPEC_OPT "data/params/endo2012_amputee_spec_ap_optimal.yaml"
+/* the AG-on optimum's header: R hip, knee, ankle, COT */
+#define PIN_R_HIP 0.0
+#define PIN_R_KNEE 0.0
+#define PIN_R_ANKLE 0.0
+#define PIN_COT 0.0
 
 static hw_walker_model A, E;
 
@@ -43,11 +55,19 @@ static void load(hw_walker_model *m, const char *path)
     assert_int_equal(st, 0);
 }
 
-static void test_loads(void **state)
+/* The left (intact) leg's copy of the control term `name` of model e, or NULL. */
+static const hw_ctrl_term *left_term(const hw_walker_model *e, const char *name)
 {
-    (void)state;
-    load(&A, AMP);
-    load(&E, ENDO);
+    for (int u = 0; u < e->ctrl.nterms; u++)
+        if (strcmp(e->ctrl.term[u].name, name) == 0 && e->ctrl.term[u].leg == 0)
+            return &e->ctrl.term[u];
+    return NULL;
+}
+
+static void check_variant(const char *amp, const char *endo)
+{
+    load(&A, amp);
+    load(&E, endo);
     assert_true(A.pros.on);
     assert_string_equal(A.ctrl.leg[A.pros.leg].name, "r");
     assert_int_equal(A.pros.ankle_q, hw_skeleton_q_index(&A.skel, "ankle_r"));
@@ -68,7 +88,7 @@ static void test_loads(void **state)
         assert_true(j >= 0);
         if (memcmp(&A.mus.m[i].p, &E.mus.m[j].p, sizeof A.mus.m[i].p) != 0)
             fprintf(stderr, "muscle %s differs from %s's: the derivation in %s changed it\n",
-                    A.mus.m[i].name, ENDO, AMP);
+                    A.mus.m[i].name, endo, amp);
         assert_memory_equal(&A.mus.m[i].p, &E.mus.m[j].p, sizeof A.mus.m[i].p);
     }
     for (int i = 0; i < A.secs.n; i++) {
@@ -78,7 +98,7 @@ static void test_loads(void **state)
         assert_true(j >= 0);
         if (!(A.secs.sec[i].k == E.secs.sec[j].k && A.secs.sec[i].R[0] == E.secs.sec[j].R[0]))
             fprintf(stderr, "clutch %s differs from %s's: the derivation in %s changed it\n",
-                    A.secs.sec[i].name, ENDO, AMP);
+                    A.secs.sec[i].name, endo, amp);
         assert_true(A.secs.sec[i].k == E.secs.sec[j].k && A.secs.sec[i].R[0] == E.secs.sec[j].R[0]);
     }
     assert_int_equal(A.ctrl.nterms, E.ctrl.nterms - 5); /* s0_ap, ap_f, ap_l, ap_v, ankle_pd of the right leg */
@@ -91,7 +111,7 @@ static void test_loads(void **state)
         }
         if (!found)
             fprintf(stderr, "term %s (leg %d) differs from %s's: the derivation in %s changed it\n",
-                    A.ctrl.term[t].name, A.ctrl.term[t].leg, ENDO, AMP);
+                    A.ctrl.term[t].name, A.ctrl.term[t].leg, endo, amp);
         assert_true(found);
     }
     /* the virtual AP is the intact AP with the Achilles of the same participant (the prosthesis's
@@ -102,13 +122,39 @@ static void test_loads(void **state)
     if (!(p->fmax == A.mus.m[ap].p.Fmax && p->l_opt == A.mus.m[ap].p.l_opt &&
           p->k_se == A.mus.m[ap].p.k_se && p->l_slack == A.mus.m[ap].p.l_slack))
         fprintf(stderr, "the prosthesis's virtual AP differs from AP_l of %s: copy AP_l's values "
-                "into prosthesis.params of %s\n", ENDO, AMP);
+                "into prosthesis.params of %s\n", endo, amp);
     assert_true(p->fmax == A.mus.m[ap].p.Fmax && p->l_opt == A.mus.m[ap].p.l_opt);
     assert_true(p->k_se == A.mus.m[ap].p.k_se && p->l_slack == A.mus.m[ap].p.l_slack);
     assert_true(fabs(p->v_max * p->l_opt - A.mus.m[ap].p.v_max) < 1e-15);
     assert_true(fabs(p->k_tendon / A.secs.junction[0].k_achilles - 1) < 1e-5);
     assert_true(fabs(p->l_tendon - A.secs.junction[0].l_achilles) < 1e-4);
     assert_true(p->k_ad == E.secs.sec[hw_sec_index(&E.secs, "AD_r")].k);
+    /* ... with the intact AP's reference angle (the Achilles path's), its reflex and the swing PD */
+    assert_true(fabs(p->theta_ref - A.secs.junction[0].theta_ref) < 1e-15);
+    const hw_ctrl_term *tf = left_term(&E, "ap_f"), *tl = left_term(&E, "ap_l"), *tv = left_term(&E, "ap_v");
+    const hw_ctrl_term *pd = left_term(&E, "ankle_pd");
+    assert_true(tf && tl && tv && pd);
+    if (!(p->g_f == tf->kp && p->f0 == tf->x0 && p->g_l == tl->kp && p->l0 == tl->x0 && p->g_v == tv->kp &&
+          p->v0 == tv->x0 && p->delay == E.ctrl.delay[tf->delay] && p->kp == -pd->kp && p->kd == -pd->kd &&
+          p->theta_pd == pd->x0))
+        fprintf(stderr, "the prosthesis's reflex or swing PD differs from %s's: copy its values into "
+                "prosthesis.params of %s\n", endo, amp);
+    assert_true(p->g_f == tf->kp && p->f0 == tf->x0 && p->g_l == tl->kp && p->l0 == tl->x0);
+    assert_true(p->g_v == tv->kp && p->v0 == tv->x0 && p->delay == E.ctrl.delay[tf->delay]);
+    assert_true(p->kp == -pd->kp && p->kd == -pd->kd && p->theta_pd == pd->x0);
+}
+
+/* The walker and its spec-reading variant, each against its intact walker; the two differ in the
+ * virtual AP's reference angle as their intact walkers do (10° dorsiflexion, 10° plantarflexion). */
+static void test_loads(void **state)
+{
+    (void)state;
+    const double deg10 = 0.17453292519943295; /* rad */
+    check_variant(AMP_SPEC, ENDO_SPEC);
+    const double ref_spec = A.pros.p.theta_ref;
+    check_variant(AMP, ENDO);
+    assert_true(fabs(A.pros.p.theta_ref - deg10) < 1e-15);
+    assert_true(fabs(ref_spec + deg10) < 1e-15);
 }
 
 /* Allowed ankle and AG transitions (Fig. C-4, prosthesis.h). */
@@ -315,8 +361,8 @@ static void test_bad_section(void **state)
     static const char *const cases[][2] = {
         {"  leg: r\n", "  leg: x\n"},
         {"  clutch: AG_r\n", "  clutch: AG_x\n"},
-        {"g_f: 1.6775,", "g_f: -1.2,"},
-        {"delay: 0.029911,", "delay: 0.2,"},
+        {"g_f: 0.98248285911539868,", "g_f: -1.2,"},
+        {"delay: 0.033149669100501433,", "delay: 0.2,"},
         {"  knee: knee_r\n", "  knee: kne_r\n"},
     };
     static const char *const want[] = {"unknown leg 'x'", "no clutch 'AG_x'", "params.g_f = -1.2",
@@ -350,40 +396,46 @@ static void test_bad_section(void **state)
     }
 }
 
-/* The AG-on optimum walks the full 20 s inside 1.2-1.35 m/s, every stride with the expected
- * events, the AG engaged once per prosthesis stance and storing energy (the clutch's spring power
- * integrated over the run is nonzero only while engaged).  20 s of this walker take ~2-4 s of wall
- * clock on a loaded machine.  With the AG off the same walker is printed (it falls: its gains were
- * tuned with the AG). */
-static void test_optimum_walks_with_the_ag(void **state)
+/* An AG-on optimum walks the full 20 s inside 1.2-1.35 m/s, every stride with the expected
+ * events, the AG engaged once per prosthesis stance, with the R and COT its header states (each to
+ * the rounding it is printed with: the walk is the study's own evaluation, so only a change of the
+ * model or the engine moves them; pin: R hip, knee, ankle, COT).  20 s of this walker take ~2-8 s
+ * of wall clock on a loaded machine.  With the AG off the same walker is printed.  Hands back its AG
+ * spring and the energy left in the AG at its releases. */
+static void optimum_walks(const char *amp, const char *opt, const double pin[4], double *k_ag_out,
+                          double *ag_lost)
 {
-    (void)state;
+    hw_gait_summary gs, *g = &gs;
     char err[1024] = "";
     static hw_walker_model O;
-    int st = hw_walker_model_load(&O, AMP, AMP_OPT, err, sizeof err);
+    int st = hw_walker_model_load(&O, amp, opt, err, sizeof err);
     if (st)
         fprintf(stderr, "%s\n", err);
     assert_int_equal(st, 0);
     assert_true(O.pros.p.ag_on == 1.0);
     const double k_ag = O.secs.sec[O.pros.clutch].k;
-    assert_true(k_ag == O.pros.p.k_ag && k_ag != 120.0); /* both copies of the AG spring set */
+    assert_true(k_ag == O.pros.p.k_ag); /* both copies of the AG spring set */
     O.duration = 20.0;
     static hw_walker w;
     assert_int_equal(hw_walker_init(&w, &O, err, sizeof err), 0);
     assert_int_equal(hw_walker_run(&w), 0);
-    hw_gait_summary g;
-    assert_int_equal(hw_gait_summarise(&w, "data/reference/winter1991_normal.csv", &g, err, sizeof err), 0);
+    assert_int_equal(hw_gait_summarise(&w, "data/reference/winter1991_normal.csv", g, err, sizeof err), 0);
     const hw_sec_state *ag = &w.sec[O.pros.clutch];
-    printf("  AG-on optimum: %s at %.3f s, %.4f m/s, %d strides, R %.3f/%.3f/%.3f, COT %.3f; AG k %.2f "
-           "N*m/rad engaged %d times, %.2f J left in it at release\n",
-           hw_walker_outcome_name(w.outcome), w.t_end, g.speed, g.strides, g.R_angle[0], g.R_angle[1],
-           g.R_angle[2], g.cot_metab, k_ag, ag->n_engage, ag->lost);
-    assert_int_equal((int)g.outcome, HW_WALKER_COMPLETED);
-    if (!(g.speed >= 1.2 && g.speed <= 1.35))
-        fail_msg("the AG-on optimum walks at %.4f m/s, outside 1.2-1.35", g.speed);
-    assert_true(g.strides >= 10 && g.sequence_ok == g.strides);
-    assert_true(ag->n_engage >= g.strides && ag->n_engage <= g.strides + 2);
-    assert_true(ag->lost > 0.0); /* released at toe off still stretched: it held the knee while engaged */
+    printf("  %s: %s at %.3f s, %.4f m/s, %d strides, R %.3f/%.3f/%.3f, COT %.3f; AG k %.2f "
+           "N*m/rad engaged %d times, %.2f J left in it at release\n", opt,
+           hw_walker_outcome_name(w.outcome), w.t_end, g->speed, g->strides, g->R_angle[0], g->R_angle[1],
+           g->R_angle[2], g->cot_metab, k_ag, ag->n_engage, ag->lost);
+    assert_int_equal((int)g->outcome, HW_WALKER_COMPLETED);
+    if (!(g->speed >= 1.2 && g->speed <= 1.35))
+        fail_msg("%s walks at %.4f m/s, outside 1.2-1.35", opt, g->speed);
+    assert_true(g->strides >= 10 && g->sequence_ok == g->strides);
+    assert_true(ag->n_engage >= g->strides && ag->n_engage <= g->strides + 2);
+    *k_ag_out = k_ag;
+    *ag_lost = ag->lost;
+    if (!(fabs(g->R_angle[0] - pin[0]) < 0.0005 && fabs(g->R_angle[1] - pin[1]) < 0.0005 &&
+          fabs(g->R_angle[2] - pin[2]) < 0.0005 && fabs(g->cot_metab - pin[3]) < 0.0005))
+        fail_msg("%s: R hip/knee/ankle %.4f %.4f %.4f, COT %.4f (header: %.3f %.3f %.3f, %.3f)", opt,
+                 g->R_angle[0], g->R_angle[1], g->R_angle[2], g->cot_metab, pin[0], pin[1], pin[2], pin[3]);
     hw_walker_deinit(&w);
 
     assert_int_equal(hw_walker_set_param(&O, "prosthesis.params.ag_on", 0, err, sizeof err), 0);
@@ -393,6 +445,25 @@ static void test_optimum_walks_with_the_ag(void **state)
     assert_int_equal(w.sec[O.pros.clutch].n_engage, 0);
     printf("  the same walker, AG off: %s at %.3f s\n", hw_walker_outcome_name(w.outcome), w.t_end);
     hw_walker_deinit(&w);
+}
+
+static void test_optimum_walks_with_the_ag(void **state)
+{
+    (void)state;
+    static const double pin[4] = {PIN_R_HIP, PIN_R_KNEE, PIN_R_ANKLE, PIN_COT};
+    double k_ag, lost;
+    optimum_walks(AMP, AMP_OPT, pin, &k_ag, &lost);
+}
+
+/* The spec reading's AG-on optimum: its AG spring moved off the hardware's 120 N·m/rad, released
+ * at toe off still stretched (it held the knee while engaged). */
+static void test_spec_ap_optimum_walks_with_the_ag(void **state)
+{
+    (void)state;
+    static const double pin[4] = {0.963, 0.842, 0.873, 0.677};
+    double k_ag, lost;
+    optimum_walks(AMP_SPEC, AMP_SPEC_OPT, pin, &k_ag, &lost);
+    assert_true(k_ag != 120.0 && lost > 0.0);
 }
 
 int main(void)
@@ -405,6 +476,7 @@ int main(void)
         cmocka_unit_test(test_simulate_csv),
         cmocka_unit_test(test_bad_section),
         cmocka_unit_test(test_optimum_walks_with_the_ag),
+        cmocka_unit_test(test_spec_ap_optimum_walks_with_the_ag),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -5,7 +5,8 @@
 # file's header gives the conversion); this file keeps it so that the studies run on it stay
 # reproducible: data/params/endo2012_spec_ap_p1_optimal.yaml (its full-budget optimum),
 # data/params/endo2012_spec_ap_p1_gen50.yaml, the nine-participant study
-# (data/studies/endo2012_ch3_nine_spec_ap.yaml) and the amputee walker (data/models/endo2012_amputee_walker.yaml)
+# (data/studies/endo2012_ch3_nine_spec_ap.yaml) and the amputee walker of this reading
+# (data/models/endo2012_amputee_walker_spec_ap.yaml)
 # are of this reading (docs/RESULTS.md, "The AP reference angle, and the stance knee").
 #
 # At the initial posture (5° dorsiflexion, activation 0.01) the left AP holds 1051 N with the
