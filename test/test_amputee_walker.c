@@ -39,10 +39,10 @@
 #define ENDO_SPEC "data/models/endo2012_walker_spec_ap.yaml"
 #define AMP_SPEC_OPT "data/params/endo2012_amputee_spec_ap_optimal.yaml"
 /* the AG-on optimum's header: R hip, knee, ankle, COT */
-#define PIN_R_HIP 0.0
-#define PIN_R_KNEE 0.0
-#define PIN_R_ANKLE 0.0
-#define PIN_COT 0.0
+#define PIN_R_HIP 0.993
+#define PIN_R_KNEE 0.892
+#define PIN_R_ANKLE 0.795
+#define PIN_COT 0.357
 
 static hw_walker_model A, E;
 
