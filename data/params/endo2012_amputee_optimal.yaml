@@ -14,7 +14,7 @@
 # (1.2290–1.2296 m/s, R mean 0.8923–0.8932, COT 0.3572–0.3584).
 #
 # Produced by (build/hillwalk of main at 9f01933 with the study and model files as committed at
-# 27e60e5 of branch amputee2):
+# ac0c97f of branch amputee2):
 #   nice hillwalk optimize --study data/studies/endo2012_amputee.yaml --workers 2 --out DIR
 # seed 1, population 16, 30 generations (the study file's: 496 evaluations, 290 walkers of 20 s, 283
 # in the speed window, 206 fallers), 14 min 28 s wall on 2 workers of a loaded 2-core machine;
