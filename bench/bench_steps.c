@@ -11,7 +11,9 @@
  * - which part of the state (q, q̇, activation, l_CE, energy) has the largest weighted local error
  *   at each accepted step (in the ramps and outside them), and the components most often so;
  * - where the error-test and convergence failures are: steps since the restart, time since the
- *   last and to the next re-initialisation, legs on the ground.
+ *   last and to the next re-initialisation, legs on the ground, and how often a CE velocity
+ *   reverses there (the Hill force-velocity law has a kink at v_CE = 0, so l_CE's second
+ *   derivative jumps) against how often it does at any step.
  * Failures are attributed to the accepted step that follows them.  Prints figures; no pass/fail. */
 #include <math.h>
 #include <stdio.h>
@@ -73,6 +75,12 @@ typedef struct diag {
     double *reinit_t;
     long nreinit, capreinit;
     long orders[6];
+    /* CE velocity reversals: per accepted step, 1 if some muscle's l_CE changed direction (sign of
+     * the step's Δl_CE against the previous step's; activation > 0.05 for the "loaded" flag 2) */
+    double lprev[HW_MAX_MUSCLES];
+    int vsgn[HW_MAX_MUSCLES], have_l;
+    unsigned char (*acc)[2]; /* per accepted step: reversal flags, failures (1 etf, 2 ncf) */
+    long nacc, capacc;
 } diag;
 
 static int part_of(const hw_walker *w, int i)
@@ -153,7 +161,6 @@ static void end_segment(diag *d, double t)
 
 static void hook(void *ctx, hw_walker *w, double t, const double *y)
 {
-    (void)y;
     diag *d = ctx;
     hw_sim_stats st;
     hw_sim_get_stats(w->sim, &st);
@@ -196,6 +203,24 @@ static void hook(void *ctx, hw_walker *w, double t, const double *y)
     }
     /* an accepted step */
     const double h = st.last_step;
+    {
+        d->acc = grow(d->acc, &d->capacc, d->nacc + 1, sizeof *d->acc);
+        unsigned char fl = 0;
+        for (int i = 0; i < w->nm; i++) {
+            const double dl = y[w->off_l + i] - d->lprev[i];
+            const int sg = dl > 0.0 ? 1 : dl < 0.0 ? -1 : 0;
+            if (d->have_l && sg && d->vsgn[i] && sg != d->vsgn[i])
+                fl |= (unsigned char)(y[w->off_a + i] > 0.05 ? 3 : 1);
+            if (sg)
+                d->vsgn[i] = sg;
+            d->lprev[i] = y[w->off_l + i];
+        }
+        d->have_l = 1;
+        d->acc[d->nacc][0] = fl;
+        d->acc[d->nacc][1] = (unsigned char)((st.err_test_fails > p->err_test_fails) |
+                                             (st.conv_fails > p->conv_fails) << 1);
+        d->nacc++;
+    }
     const int q = st.last_order;
     d->k += st.steps - p->steps;
     const long etf = st.err_test_fails - p->err_test_fails, ncf = st.conv_fails - p->conv_fails;
@@ -396,6 +421,29 @@ static void report(const diag *d, const hw_walker *w)
             printf(" %s%g s: %ld", a == ne - 1 ? ">" : "<=", a == ne - 1 ? edges[ne - 2] : edges[a], by_to[r][a]);
         printf("\n");
     }
+    /* a failure is attributed to the accepted step after it; the failed attempt reached at least
+     * as far, so a reversal in that step or the next one lies inside the failed attempt's interval */
+    long all[3] = {0}, fail_n[2] = {0}, fail_f[2][3] = {{0}};
+    for (long k = 0; k + 1 < d->nacc; k++) {
+        const unsigned char f = d->acc[k][0] | d->acc[k + 1][0];
+        all[0]++;
+        all[1] += (f & 1) != 0;
+        all[2] += (f & 2) != 0;
+        for (int r = 0; r < 2; r++)
+            if (d->acc[k][1] & (1 << r)) {
+                fail_n[r]++;
+                fail_f[r][1] += (f & 1) != 0;
+                fail_f[r][2] += (f & 2) != 0;
+            }
+    }
+    printf("  a CE velocity reverses in the step or the next (any muscle / one with a > 0.05): at any "
+           "step %.1f %% / %.1f %%; at steps with an error-test failure %.1f %% / %.1f %%, with a "
+           "convergence failure %.1f %% / %.1f %%\n", 100.0 * all[1] / (double)(all[0] ? all[0] : 1),
+           100.0 * all[2] / (double)(all[0] ? all[0] : 1),
+           100.0 * fail_f[0][1] / (double)(fail_n[0] ? fail_n[0] : 1),
+           100.0 * fail_f[0][2] / (double)(fail_n[0] ? fail_n[0] : 1),
+           100.0 * fail_f[1][1] / (double)(fail_n[1] ? fail_n[1] : 1),
+           100.0 * fail_f[1][2] / (double)(fail_n[1] ? fail_n[1] : 1));
 }
 
 int main(int argc, char **argv)
@@ -434,6 +482,7 @@ int main(int argc, char **argv)
     free(d.dom);
     free(d.fails);
     free(d.reinit_t);
+    free(d.acc);
     hw_walker_deinit(&w);
     return 0;
 }

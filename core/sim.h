@@ -221,6 +221,10 @@ void hw_sim_get_stats(const hw_sim *sim, hw_sim_stats *st);
  * the step callback; right after a re-initialisation there is no estimate (all 0).  Uses the
  * driver's scratch vectors, never allocates.  Returns 0 or a negative status. */
 int hw_sim_weighted_errors(hw_sim *sim, double *e);
+/* Diagnostic: CVODE's error weights 1/(rtol·|y_i| + atol_i) at the current step into
+ * w[hw_sim_size(sim)] (after the first step; meant for the step callback).  Returns 0 or a
+ * negative status. */
+int hw_sim_error_weights(hw_sim *sim, double *w);
 /* Last failure message (CVODE flag name and text, or a callback's), "" if none. */
 const char *hw_sim_message(const hw_sim *sim);
 /* Why the run failed: HW_SIM_FAIL_NONE if it has not failed since hw_sim_start, HW_SIM_FAIL_RHS if

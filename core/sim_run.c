@@ -417,6 +417,14 @@ int hw_sim_weighted_errors(hw_sim *sim, double *e)
     return HW_OK;
 }
 
+int hw_sim_error_weights(hw_sim *sim, double *w)
+{
+    if (sim == NULL || w == NULL || !sim->started || CVodeGetErrWeights(sim->mem, sim->tmp2) != CV_SUCCESS)
+        return HW_ERR_INVALID;
+    memcpy(w, NV_DATA_S(sim->tmp2), (size_t)sim->n * sizeof *w);
+    return HW_OK;
+}
+
 double hw_sim_time(const hw_sim *sim)
 {
     return sim ? sim->t : (double)NAN;

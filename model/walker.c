@@ -194,6 +194,14 @@ int hw_walker_init(hw_walker *w, const hw_walker_model *m, char *err, size_t n)
                 return hw_errorf(err, n, st, "walker: integrator.%s %g: %s", part[k], atol[k],
                                  hw_status_string(st));
             }
+        /* atol_lce_lopt: each CE length's own, registered after the part's so that it wins */
+        for (int i = 0; m->atol_lce_lopt > 0.0 && i < w->nm; i++)
+            if ((st = hw_sim_set_atol(w->sim, w->off_l + i, 1,
+                                      m->atol_lce_lopt * m->mus.m[i].p.l_opt)) < 0) {
+                hw_walker_deinit(w);
+                return hw_errorf(err, n, st, "walker: integrator.atol_lce_lopt %g: %s",
+                                 m->atol_lce_lopt, hw_status_string(st));
+            }
     }
     if ((st = hw_walker_events_add(w, err, n))) {
         hw_walker_deinit(w);

@@ -105,8 +105,10 @@ typedef struct hw_walker_model {
     hw_sim_config cfg;            /* integrator settings (model file `integrator:`) */
     hw_walker_jacobian jacobian;  /* integrator.jacobian: fd (default) or analytic */
     /* Per-part absolute tolerances (model file integrator: atol_q, ...; 0 = cfg.atol): coordinates
-     * (m or rad), their rates (m/s or rad/s), activations (1), CE lengths (m), energies (J). */
-    double atol_q, atol_qd, atol_a, atol_lce, atol_energy;
+     * (m or rad), their rates (m/s or rad/s), activations (1), CE lengths (m), energies (J).
+     * atol_lce_lopt > 0: each muscle's CE length gets atol_lce_lopt × its l_opt instead (a
+     * tolerance on l_CE/l_opt, the length the muscle's force laws read); 0 = off. */
+    double atol_q, atol_qd, atol_a, atol_lce, atol_energy, atol_lce_lopt;
     /* The scaled body of an `anthropometry:` section (0, 0: `bodies:`): its mass (kg) and leg length
      * (m) as built, and the ratios the model file's lengths and stiffnesses were scaled by to reach
      * them from the values the file was written for (1, 1 unless loaded for another participant:

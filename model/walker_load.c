@@ -41,6 +41,7 @@
  *         stance_foot_at_rest: 1}      (0: every joint rate 0, the whole body translating)
  *   integrator: {solver: klu|dense, rtol, atol, max_step, max_order, init_step (s, after each event),
  *                atol_q, atol_qd, atol_a, atol_lce, atol_energy (per-part atol; 0/absent = atol),
+ *                atol_lce_lopt (each muscle's l_CE atol as a fraction of its l_opt; 0 = off),
  *                static_elim: 1|0 (klu only: static-pivot elimination with KLU as fallback, the
  *                default; 0 = KLU on the whole Newton matrix; see hw_sim_config),
  *                jac_every, setup_every (steps between Jacobians / Newton-matrix set-ups at most,
@@ -486,8 +487,8 @@ static int read_run(hw_walker_model *m, const hw_node *root, char *err, size_t n
                                         "stance_foot_at_rest", NULL};
     static const char *const ikeys[] = {"solver", "rtol", "atol", "max_step", "max_order",
                                         "max_steps", "init_step", "atol_q", "atol_qd", "atol_a",
-                                        "atol_lce", "atol_energy", "static_elim", "jacobian",
-                                        "jac_every", "setup_every", "jac_keep", "event_step",
+                                        "atol_lce", "atol_energy", "atol_lce_lopt", "static_elim",
+                                        "jacobian", "jac_every", "setup_every", "jac_keep", "event_step",
                                         "nl_coef", "nl_iters", "eta_cf", "eta_fixed", NULL};
     static const char *const mkeys[] = {"a", NULL};
     const hw_node *r = hw_node_get(root, "run"), *ig = hw_node_get(root, "integrator"),

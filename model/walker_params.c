@@ -15,6 +15,7 @@
  *   integrator.max_order      integer 1..5
  *   integrator.max_steps      integer >= 0 (0: unlimited)
  *   integrator.atol_q, .atol_qd, .atol_a, .atol_lce, .atol_energy    >= 0 (0: integrator.atol)
+ *   integrator.atol_lce_lopt  >= 0 (fraction of each muscle's l_opt; 0: off)
  *   integrator.static_elim    0 or 1
  *   integrator.jac_every, .setup_every   integer 0..1e6 (steps; 0: CVODE's 51 and 20)
  *   integrator.jac_keep       0 or 1 (hw_sim_config)
@@ -64,7 +65,7 @@ static const char *const run_keys[] = {"duration",    "fall_height", "output_dt"
                                        "stance_foot_at_rest", NULL};
 static const char *const integrator_keys[] = {"rtol",      "atol",   "max_step",   "init_step",
                                               "max_order", "max_steps", "atol_q",  "atol_qd",
-                                              "atol_a",    "atol_lce", "atol_energy",
+                                              "atol_a",    "atol_lce", "atol_energy", "atol_lce_lopt",
                                               "static_elim", "jac_every", "setup_every",
                                               "jac_keep", "event_step", "nl_coef", "nl_iters",
                                               "eta_cf", "eta_fixed", NULL};
@@ -131,6 +132,7 @@ static int set_section_value(hw_walker_model *m, const char *sec, const char *ke
                        : strcmp(key, "atol_a") == 0    ? &m->atol_a
                        : strcmp(key, "atol_lce") == 0  ? &m->atol_lce
                        : strcmp(key, "atol_energy") == 0 ? &m->atol_energy
+                       : strcmp(key, "atol_lce_lopt") == 0 ? &m->atol_lce_lopt
                                                          : NULL;
         if (strcmp(key, "rtol") == 0 || strcmp(key, "atol") == 0) {
             snprintf(expected, ne, "a finite value > 0");
@@ -143,7 +145,8 @@ static int set_section_value(hw_walker_model *m, const char *sec, const char *ke
                 return HW_ERR_INVALID;
             *(key[0] == 'm' ? &c->max_step : &c->init_step) = v;
         } else if (atol) {
-            snprintf(expected, ne, "a finite value >= 0 (0: integrator.atol)");
+            snprintf(expected, ne, "a finite value >= 0 (0: %s)",
+                     atol == &m->atol_lce_lopt ? "off" : "integrator.atol");
             if (!(isfinite(v) && v >= 0.0))
                 return HW_ERR_INVALID;
             *atol = v;

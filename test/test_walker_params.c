@@ -9,7 +9,9 @@
  *    v_max) and a refused value leaves the model unchanged;
  *  - bad integrator and run values in a model file: "file:line: integrator.rtol: expected ...",
  *    simulate exits 1 with that message; bad parameter files: file:line naming the key, the
- *    nearest valid paths for an unknown one, keys that are not settable. */
+ *    nearest valid paths for an unknown one, keys that are not settable;
+ *  - integrator.atol_lce_lopt gives each muscle's CE length CVODE's error weight
+ *    1/(rtol·|l_CE| + atol_lce_lopt·l_opt), the muscle's own l_opt, and 0 leaves atol_lce. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -347,6 +349,7 @@ static void test_params_paths_accepted(void **state)
         "integrator.max_step: 0.01", "integrator.init_step: 1e-5", "integrator.max_order: 4",
         "integrator.max_steps: 100000", "integrator.atol_q: 1e-7", "integrator.atol_qd: 1e-4",
         "integrator.atol_a: 1e-6", "integrator.atol_lce: 1e-7", "integrator.atol_energy: 1e-3",
+        "integrator.atol_lce_lopt: 1e-6",
         "integrator.static_elim: 0", "muscle_initial.a: 0.02", "initial.q.theta_deg: -5",
         "initial.qd.x: 1.2", "initial.qd.knee_l_deg: 10", "muscles.list.GAS_r.Fmax: 1600",
         "muscles.list.GAS_r.tau: 0.02", "muscles.list.GAS_r.pe: 0", "controllers.s_max: 0.9",
@@ -374,6 +377,78 @@ static void test_params_paths_accepted(void **state)
     assert_int_equal(hits, 2);
 }
 
+/* The error weights CVODE uses at each step are computed from the previous step's state, so the
+ * hook compares them with the state it saw at its previous call (an event between two calls can
+ * leave a call without the exact state: most calls, not all, must match to rounding). */
+typedef struct weights_seen {
+    const hw_walker_model *m;
+    double prev[2 * HW_MAX_Q + 2 * HW_MAX_MUSCLES + 2]; /* the walker's largest state */
+    int calls, exact, far;
+    double worst;
+} weights_seen;
+
+static void weights_hook(void *ctx, hw_walker *w, double t, const double *y)
+{
+    (void)t;
+    weights_seen *s = ctx;
+    double wt[sizeof s->prev / sizeof s->prev[0]];
+    if (s->calls++ > 0 && hw_sim_error_weights(w->sim, wt) == 0) {
+        int exact = 1;
+        for (int i = 0; i < w->nm; i++) {
+            const hw_walker_model *m = s->m;
+            const double lopt = m->mus.m[i].p.l_opt,
+                         atol = m->atol_lce_lopt > 0.0 ? m->atol_lce_lopt * lopt
+                                : m->atol_lce > 0.0    ? m->atol_lce
+                                                       : m->cfg.atol,
+                         expect = m->cfg.rtol * fabs(s->prev[w->off_l + i]) + atol,
+                         rel = fabs(1.0 / wt[w->off_l + i] - expect) / expect;
+            exact &= rel <= 1e-12;
+            s->far += rel > 0.02;
+            if (rel > s->worst)
+                s->worst = rel;
+        }
+        s->exact += exact;
+    }
+    memcpy(s->prev, y, (size_t)w->ny * sizeof *y);
+}
+
+static void lce_weights(const char *set, weights_seen *s)
+{
+    char dir[256], path[512], text[256];
+    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "lce_lopt"), 0);
+    snprintf(path, sizeof path, "%s/p.yaml", dir);
+    snprintf(text, sizeof text, "set: {%s}\n", set);
+    assert_int_equal(hwt_write_file(path, text), 0);
+    assert_int_equal(load(&A, MODEL, path), 0);
+    hwt_rmtree(dir);
+    A.duration = 0.3;
+    static hw_walker w;
+    char err[512];
+    assert_int_equal(hw_walker_init(&w, &A, err, sizeof err), 0);
+    *s = (weights_seen){.m = &A};
+    w.step_hook = weights_hook;
+    w.step_hook_ctx = s;
+    assert_int_equal(hw_walker_run(&w), 0);
+    hw_walker_deinit(&w);
+    print_message("%s: %d steps and events, %d with every l_CE weight exact, worst %.2g\n", set,
+                  s->calls, s->exact, s->worst);
+}
+
+static void test_atol_lce_lopt(void **state)
+{
+    (void)state;
+    weights_seen on, off;
+    lce_weights("integrator.atol_lce_lopt: 1.0e-6", &on);
+    lce_weights("integrator.atol_lce_lopt: 0", &off);
+    for (const weights_seen *s = &on; s; s = s == &on ? &off : NULL) {
+        assert_true(s->calls > 100);
+        assert_true(s->exact >= 0.9 * s->calls);
+        assert_int_equal(s->far, 0);
+    }
+    /* the two differ: SOL's l_opt 0.04 m gives 4e-8 m where atol gives 1e-8 m */
+    assert_true(A.atol_lce_lopt == 0.0 && A.mus.m[0].p.l_opt == 0.04 && A.cfg.atol == 1e-8);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -383,6 +458,7 @@ int main(void)
         cmocka_unit_test(test_params_paths_accepted),
         cmocka_unit_test(test_params_equal_model_edits),
         cmocka_unit_test(test_params_equal_model_edits_ch3),
+        cmocka_unit_test(test_atol_lce_lopt),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
