@@ -9,7 +9,8 @@
  *   the event, the steps in excess of the rate outside the ramps, and the profile by steps since
  *   the restart (step / step before the event, order, failures);
  * - which part of the state (q, q̇, activation, l_CE, energy) has the largest weighted local error
- *   at each accepted step (in the ramps and outside them), and the components most often so;
+ *   at each accepted step (in the ramps and outside them, and at the steps after an error-test or
+ *   a convergence failure), and the components most often so;
  * - where the error-test and convergence failures are: steps since the restart, time since the
  *   last and to the next re-initialisation, legs on the ground, and how often a CE velocity
  *   reverses there (the Hill force-velocity law has a kink at v_CE = 0, so l_CE's second
@@ -68,6 +69,7 @@ typedef struct diag {
     double pk_logh[KMAX + 1];
     /* error argmax: [ramp?][part] */
     long dom_part[2][5];
+    long dom_fail[2][5]; /* the same at steps after an error-test / a convergence failure */
     long *dom;
     /* failures and re-initialisation times (for the distance to the next one) */
     fail_at *fails;
@@ -272,6 +274,10 @@ static void hook(void *ctx, hw_walker *w, double t, const double *y)
             }
         if (imax >= 0) {
             d->dom_part[in_ramp][part_of(w, imax)]++;
+            if (etf)
+                d->dom_fail[0][part_of(w, imax)]++;
+            if (ncf)
+                d->dom_fail[1][part_of(w, imax)]++;
             d->dom[imax]++;
         }
     }
@@ -364,6 +370,15 @@ static void report(const diag *d, const hw_walker *w)
                tot);
         for (int k = 0; k < 5; k++)
             printf(" %s %.1f %%", pn[k], 100.0 * d->dom_part[r][k] / tot);
+        printf("\n");
+    }
+    for (int r = 0; r < 2; r++) {
+        long nf = 0;
+        for (int k = 0; k < 5; k++)
+            nf += d->dom_fail[r][k];
+        printf("  at the steps after %s (%ld):", r ? "a convergence failure" : "an error-test failure", nf);
+        for (int k = 0; k < 5; k++)
+            printf(" %s %.1f %%", pn[k], 100.0 * d->dom_fail[r][k] / (double)(nf ? nf : 1));
         printf("\n");
     }
     long tot = 0;

@@ -6,7 +6,9 @@
  * tolerance convergence study (speed, step length, COT at the default tolerances vs 10x and 100x
  * tighter).  BENCH_WALK_STEPS=1 adds a run with the step diagnosis (hw_walker.diag_steps);
  * BENCH_WALK_ENSEMBLE=N the convergence study over N perturbed starts (see ensemble());
- * BENCH_WALK_ENSEMBLE_LIST=1 also lists each start's figures. */
+ * BENCH_WALK_ENSEMBLE_LIST=1 also lists each start's figures; BENCH_WALK_ENSEMBLE_REF="speed,step,COT"
+ * measures the default runs against that reference instead of the 10x tighter ensemble's mean
+ * (which it then does not run): a setting against another setting's tight reference. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -76,6 +78,7 @@ static int run(const hw_walker_model *m0, hw_solver solver, double tol_scale, in
     m.atol_a *= tol_scale;
     m.atol_lce *= tol_scale;
     m.atol_energy *= tol_scale;
+    m.atol_lce_lopt *= tol_scale;
     m.cfg.profile = 1;
     hw_walker w;
     char err[512];
@@ -126,6 +129,7 @@ static int quiet_run(const hw_walker_model *m0, double tol_scale, double dtheta,
     m.atol_a *= tol_scale;
     m.atol_lce *= tol_scale;
     m.atol_energy *= tol_scale;
+    m.atol_lce_lopt *= tol_scale;
     m.skel.q0[2] += dtheta;
     hw_walker w;
     char err[512];
@@ -158,7 +162,14 @@ static int ensemble(const hw_walker_model *m, int n)
     double v[2][3][ENS_MAX];
     long steps[2] = {0, 0};
     int done[2] = {0, 0};
-    for (int s = 0; s < 2; s++)
+    double given[3];
+    const char *refs = getenv("BENCH_WALK_ENSEMBLE_REF");
+    const int nsets = refs ? 1 : 2;
+    if (refs && sscanf(refs, "%lf,%lf,%lf", &given[0], &given[1], &given[2]) != 3) {
+        fprintf(stderr, "bench_walk: BENCH_WALK_ENSEMBLE_REF=%s: expected speed,step,COT\n", refs);
+        return 1;
+    }
+    for (int s = 0; s < nsets; s++)
         for (int i = 0; i < n; i++) {
             hw_gait_summary g;
             long ns;
@@ -171,6 +182,9 @@ static int ensemble(const hw_walker_model *m, int n)
             steps[s] += ns;
             done[s] += c;
         }
+    for (int i = 0; refs && i < n; i++)
+        for (int q = 0; q < 3; q++)
+            v[1][q][i] = given[q];
     static const char *name[3] = {"speed", "step length", "COT"};
     if (getenv("BENCH_WALK_ENSEMBLE_LIST")) /* per start: default and 10x tighter figures */
         for (int i = 0; i < n; i++)

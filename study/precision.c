@@ -16,7 +16,7 @@ static const char *const setting_keys[] = {"max_order", "static_elim", "jac_ever
                                            "jac_keep",  "init_step",   "max_step", "event_step",
                                            "nl_coef",   "nl_iters",    "eta_cf",   "eta_fixed",
                                            "atol_q",    "atol_qd",     "atol_a",   "atol_lce",
-                                           "atol_energy", NULL};
+                                           "atol_energy", "atol_lce_lopt", NULL};
 
 int hw_prec_setting_parse(hw_prec_setting *s, const hw_walker_model *m, const char *spec, char *err,
                           size_t n)
@@ -63,7 +63,8 @@ int hw_prec_setting_parse(hw_prec_setting *s, const hw_walker_model *m, const ch
             st = hw_errorf(err, n, HW_ERR_INVALID, "setting '%s': unknown key '%s' (expected jacobian, "
                            "max_order, static_elim, jac_every, setup_every, jac_keep, init_step, "
                            "max_step, event_step, nl_coef, nl_iters, eta_cf, eta_fixed or a per-part atol "
-                           "(atol_q, atol_qd, atol_a, atol_lce, atol_energy, scaled with the rung); the "
+                           "(atol_q, atol_qd, atol_a, atol_lce, atol_energy, atol_lce_lopt, scaled with the "
+                           "rung); the "
                            "tolerances are the ladder's, --rtol)", spec, key);
             break;
         }
@@ -208,6 +209,7 @@ static int setup(hw_walker_model *m, const hw_walker_model *base, const hw_prec_
     m->atol_a *= scale;
     m->atol_lce *= scale;
     m->atol_energy *= scale;
+    m->atol_lce_lopt *= scale;
     m->skel.q0[2] += dtheta;
     return 0;
 }
