@@ -81,6 +81,7 @@ typedef struct diag {
      * the step's Δl_CE against the previous step's; activation > 0.05 for the "loaded" flag 2) */
     double lprev[HW_MAX_MUSCLES];
     int vsgn[HW_MAX_MUSCLES], have_l;
+    double rmin, rmax; /* range of l_CE / l_opt over the accepted steps, all muscles */
     unsigned char (*acc)[2]; /* per accepted step: reversal flags, failures (1 etf, 2 ncf) */
     long nacc, capacc;
 } diag;
@@ -216,6 +217,11 @@ static void hook(void *ctx, hw_walker *w, double t, const double *y)
             if (sg)
                 d->vsgn[i] = sg;
             d->lprev[i] = y[w->off_l + i];
+            const double r = y[w->off_l + i] / w->m->mus.m[i].p.l_opt;
+            if ((!d->have_l && i == 0) || r < d->rmin)
+                d->rmin = r;
+            if ((!d->have_l && i == 0) || r > d->rmax)
+                d->rmax = r;
         }
         d->have_l = 1;
         d->acc[d->nacc][0] = fl;
@@ -451,6 +457,7 @@ static void report(const diag *d, const hw_walker *w)
                 fail_f[r][2] += (f & 2) != 0;
             }
     }
+    printf("  l_CE / l_opt over the accepted steps: %.3f .. %.3f\n", d->rmin, d->rmax);
     printf("  a CE velocity reverses in the step or the next (any muscle / one with a > 0.05): at any "
            "step %.1f %% / %.1f %%; at steps with an error-test failure %.1f %% / %.1f %%, with a "
            "convergence failure %.1f %% / %.1f %%\n", 100.0 * all[1] / (double)(all[0] ? all[0] : 1),
