@@ -20,7 +20,7 @@ static const char USAGE[] =
     "hillwalk optimize --study FILE --out DIR [--pop N] [--generations G] [--seed S]\n"
     "                         [--workers W|auto] [--ref FILE] [--duration S] [--timeout SEC]\n"
     "                         [--participant N|all] [--starts PARAMS] [--resume] [--force]\n"
-    "                         [--progress | --quiet]\n"
+    "                         [--robust N,S|off] [--progress | --quiet]\n"
     HW_OPTIMIZE_DDS_USAGE_LINE
     "  --study FILE     study file (format: study/study_load.c; example\n"
     "                   data/studies/gh2010_reflex.yaml)\n"
@@ -28,16 +28,16 @@ static const char USAGE[] =
     "                   log.csv, optimal.yaml and optimal/ (its run, Chapter 3 tables),\n"
     "                   individual2/3 (the front's high-R, low-COT walkers), individuals.md\n"
     "                   (Tables 3.7-3.9), Figs 3-5, 3-14..3-16, summary.json, checkpoint.txt\n"
-    "  --pop N          population (even, 4 .. 100000; default: the study file's)\n"
-    "  --generations G  generations after the first population (default: the study file's)\n"
-    "  --seed S         random seed, 0 .. 2^63 - 1 (default: the study file's)\n"
+    "  --pop N          population (even, 4 .. 100000; default: the study's)\n"
+    "  --generations G  generations after the first population (default: the study's)\n"
+    "  --seed S         random seed, 0 .. 2^63 - 1 (default: the study's)\n"
     "  --workers W|auto worker processes 0..1024 (default auto: one per core; 0 = serial\n"
     "                   in-process; with --farm: none unless given)\n"
     "  --ref FILE       reference gait cycle for R (default: the study's, else\n"
     "                   DATA/reference/winter1991_normal.csv)\n"
     "  --duration S     simulated time per walk, s (default: the study's, else the model's)\n"
     "  --timeout SEC    kill an evaluation after SEC s of wall clock (counts as failed)\n"
-    "  --participant N|all  scale the study's model (with anthropometry:) to participant N of\n"
+    "  --participant N|all  scale the study's model to participant N of\n"
     "                   DATA/participants.csv (Table A.1; per_kg bounds follow the mass); all:\n"
     "                   the nine studies, each in DIR/pN, then DIR/table3_2..3_6 and\n"
     "                   comparison.md: mean +- SD beside the thesis (--resume skips the\n"
@@ -46,6 +46,7 @@ static const char USAGE[] =
     "                   starts; values for the model's own body, scaled to the participant\n"
     "  --resume         continue the study checkpointed in DIR (same study, model, params,\n"
     "                   reference, sizes, seed and budget, else refused)\n"
+    "  --robust N,S|off N copies x (1 +- S) of the optimum must walk (study.h)\n"
     "  --force          start afresh in a DIR that holds another run's checkpoint\n"
     "  --progress       a plain progress line per generation even on a terminal (default there:\n"
     "                   one updating line)\n"
@@ -61,6 +62,8 @@ typedef struct opts {
     const char *study, *ref, *starts;
     long pop, gens, seed, workers;
     double duration, timeout;
+    int robust_set, robust_trials; /* --robust given; its N (0: off) */
+    double robust_scale;
     int resume, force, quiet, plain, workers_set;
     hw_optimize_dds dds; /* --farm, --live and their options (apps/optimize_dds.h) */
 } opts;
@@ -103,6 +106,10 @@ static int optimize_one(const opts *o, const hw_participant *p, const char *out)
         s->seed = (uint64_t)o->seed;
     if (o->duration > 0)
         s->duration = o->duration;
+    if (o->robust_set) {
+        s->robust_trials = o->robust_trials;
+        s->robust_scale = o->robust_scale;
+    }
     const char *ref = o->ref;
     char ref_buf[4200];
     if (!ref && !s->ref_given) /* the installed data, wherever the program runs from */
@@ -219,7 +226,7 @@ static int file_exists(const char *dir, const char *name)
 int hw_cmd_optimize(int argc, char **argv)
 {
     const char *cmd = "optimize", *out = NULL, *participant = NULL;
-    opts o = {NULL, NULL, NULL, -1, -1, -1, -1, 0.0, 0.0, 0, 0, 0, 0, 0, {0}};
+    opts o = {NULL, NULL, NULL, -1, -1, -1, -1, 0.0, 0.0, 0, 0, 0.0, 0, 0, 0, 0, 0, {0}};
     hw_optimize_dds_init(&o.dds);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -259,6 +266,20 @@ int hw_cmd_optimize(int argc, char **argv)
             o.starts = v;
         else if (strcmp(a, "--participant") == 0)
             participant = v;
+        else if (strcmp(a, "--robust") == 0) {
+            o.robust_set = 1;
+            if (strcmp(v, "off") != 0) {
+                char buf[64], *comma;
+                long t;
+                snprintf(buf, sizeof buf, "%s", v);
+                if (!(comma = strchr(buf, ',')) || (*comma = '\0', hw_cmd_parse_long(buf, 1, 1000, &t)) ||
+                    hw_cmd_parse_double(comma + 1, &o.robust_scale) ||
+                    !(o.robust_scale > 0.0 && o.robust_scale < 1.0))
+                    return hw_cmd_usage_error(cmd, USAGE, "--robust '%s': expected N,S (N 1..1000 "
+                                              "trials, 0 < S < 1) or off", v);
+                o.robust_trials = (int)t;
+            }
+        }
         else if (strcmp(a, "--pop") == 0)
             bad = hw_cmd_parse_long(v, 4, 100000, &o.pop) || o.pop % 2 != 0;
         else if (strcmp(a, "--generations") == 0)

@@ -21,6 +21,7 @@ int hw_cmd_report(int argc, char **argv);
 int hw_cmd_passive(int argc, char **argv);
 int hw_cmd_sweep(int argc, char **argv);
 int hw_cmd_precision(int argc, char **argv);
+int hw_cmd_robust(int argc, char **argv);
 int hw_cmd_verify(int argc, char **argv);
 
 /* Shared by the subcommands: print "hillwalk <cmd>: <msg>" and a usage hint to stderr; returns 2. */

@@ -31,6 +31,7 @@ static const command commands[] = {
     {"monitor", hw_cmd_monitor, "live view of simulations and optimisations on a DDS domain (not implemented yet)"},
     {"sweep", hw_cmd_sweep, "robustness map: walks over a grid of a parameter or a gain scale"},
     {"precision", hw_cmd_precision, "work-precision diagrams: solver settings over a tolerance ladder"},
+    {"robust", hw_cmd_robust, "robustness check: perturbed copies of a walker, and tighter tolerances"},
     {"report", hw_cmd_report, "gather a run folder into report.html"},
     {"verify", hw_cmd_verify, "re-run the shipped reference cases and compare their hashes (bit for bit)"},
 };

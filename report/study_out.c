@@ -134,6 +134,20 @@ int hw_study_write_summary(const char *path, const hw_study *s, const hw_study_r
         hw_json_end(&j);
     } else
         hw_json_null(&j, "optimal");
+    if (s->robust_trials > 0) { /* the robust choice (study.h); robust.csv lists the tried */
+        hw_json_object(&j, "robust", 1);
+        hw_json_int(&j, "trials", s->robust_trials);
+        hw_json_num(&j, "scale", s->robust_scale);
+        hw_json_int(&j, "max_candidates", s->robust_candidates);
+        hw_json_int(&j, "tried", res->robust_tried);
+        hw_json_bool(&j, "found", res->robust_found);
+        hw_json_int(&j, "rejected", res->robust_tried - res->robust_found);
+        hw_json_int(&j, "rejected_fell", res->robust_rej_fell);
+        hw_json_int(&j, "rejected_left_window", res->robust_rej_window);
+        hw_json_int(&j, "first_choice_generation", res->first_generation);
+        hw_json_int(&j, "first_choice_index", res->first_index);
+        hw_json_end(&j);
+    }
     hw_json_num(&j, "wall_s", res->wall);
     hw_json_int(&j, "evaluations_this_process", res->evals_run);
     hw_json_num(&j, "evaluations_per_s", res->wall > 0 ? (double)res->evals_run / res->wall : (double)NAN);

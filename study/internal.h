@@ -51,11 +51,26 @@ static inline int hw_study_col_aux(const hw_study *s, int k)
     return s->nvar + s->nobj + HW_STUDY_NFIXED + k - 1;
 }
 
+/* The feasible walkers of rows (completed, steady, every constraint met, finite R and COT) in the
+ * order of preference for the optimum: COT in the band first, then the better mean angle R, the
+ * lower COT, the earlier evaluation.  *order (free) gets their row indices; the count, or -1 (out
+ * of memory). */
+int hw_study_candidates(const hw_study *s, const hw_study_rows *rows, int **order);
+/* The robust choice (study.h, robust_*; study_robust.c): candidates order[0..nc) tried in turn,
+ * each one's perturbed copies a batch of ev on prob (the run's problem: nvar genes, nobj,
+ * HW_STUDY_NCON_EVAL); *pick gets the row of the first robust one (order[0] if none is); res its
+ * robust_* counts; dir/robust.csv every tried candidate.  0 or a negative status. */
+int hw_study_robust_choose(const char *dir, const hw_study *s, const hw_study_rows *rows,
+                           const int *order, int nc, const hw_nsga2_evaluator *ev,
+                           const hw_nsga2_problem *prob, hw_study_run_result *res, int *pick,
+                           char *err, size_t n);
+
 /* Outputs of a finished run (study_out.c): front.csv from the final population, the optimum
- * from every walker in rows, optimal.yaml (with run.duration = duration, s).  res gets front_size,
- * hv and the optimum. */
+ * from every walker in rows (robust if the study asks, its copies evaluated by ev on prob),
+ * optimal.yaml (with run.duration = duration, s).  res gets front_size, hv and the optimum. */
 int hw_study_write_results(const char *dir, const hw_study *s, double duration,
                            const hw_nsga2_pop *pop, const hw_study_rows *rows,
+                           const hw_nsga2_evaluator *ev, const hw_nsga2_problem *prob,
                            hw_study_run_result *res, char *err, size_t n);
 
 #endif

@@ -125,6 +125,17 @@ typedef struct hw_study {
      * starts' values are then part of the run's identity */
     char starts[HW_STUDY_PATH];
     char seed_starts[HW_STUDY_PATH]; /* the study file's `seeding: {starts:}` path, or "" */
+    /* `robust: {trials: N, scale: S, candidates: M}` (or `optimize --robust`): the optimum must be
+     * robust.  After the run the feasible walkers are taken in their order of preference (the
+     * choice of the optimum below) and the first whose N perturbed copies (study/robust.h: every
+     * free parameter × (1 ± S), sign a function of its name and the trial) all reach the duration
+     * with a steady gait inside the speed window becomes the optimum; at most M candidates are
+     * tried (if none passes, the first choice stays, marked not robust).  It changes the choice,
+     * not the search: it is not part of the run's identity (the study file's hash skips the
+     * entry), so a finished run can be re-chosen with `--resume`.  robust_trials 0: off. */
+    int robust_trials;
+    double robust_scale;
+    int robust_candidates;
 } hw_study;
 
 /* Read and check a study file: syntax, ranges, bounds and starts, objectives; then load its model
@@ -256,6 +267,11 @@ typedef struct hw_study_run_result {
     int optimal_generation, optimal_index;
     double optimal_x[HW_STUDY_MAX_VARS];
     hw_study_result optimal;
+    /* the robust choice (hw_study.robust_trials > 0): candidates tried (robust.csv), those
+     * rejected because a copy fell or stopped walking steadily, or only because a copy left the
+     * speed window; robust_found: the optimum passed; the first choice's evaluation */
+    int robust_tried, robust_rej_fell, robust_rej_window, robust_found;
+    int first_generation, first_index;
     int have_ind2, have_ind3; /* individual2.yaml / individual3.yaml written (thesis Fig. 3-14) */
     double wall;           /* s of this process's optimisation */
 } hw_study_run_result;

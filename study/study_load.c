@@ -55,6 +55,13 @@
  *                                            cycle, 0..100); below it a walker is infeasible by
  *                                            (deg − least angle) / 10 (added to v_limit); with
  *                                            limit_work_max or alone
+ *   robust: {trials: 8, scale: 1.0e-9, candidates: 100}   the optimum must be robust (study.h):
+ *                                            the first candidate in the order of preference whose
+ *                                            `trials` perturbed copies (every free parameter ×
+ *                                            (1 ± scale), study/robust.h) all walk the duration in
+ *                                            the speed window; trials 1..1000 (0: off), 0 < scale
+ *                                            < 1, candidates 1..100000 (default 100); not part of
+ *                                            the run's identity
  * A parameter's name is a params key (model/walker.h, hw_walker_set_param); run.* and integrator.*
  * keys are not accepted (they change how a walker is simulated, not the walker). */
 #include <errno.h>
@@ -272,6 +279,7 @@ static int read_settings(hw_study *s, const hw_node *root, char *err, size_t n)
     static const char *const fall_keys[] = {"base", "scale", "min_progress", "min_strides", NULL};
     static const char *const op_keys[] = {"probability", "eta", NULL};
     static const char *const seed_keys[] = {"fraction", "spread", "starts", NULL};
+    static const char *const rob_keys[] = {"trials", "scale", "candidates", NULL};
     int st;
     const hw_node *sw = hw_node_get(root, "speed_window");
     if (sw && hw_node_scalar(sw) && strcmp(hw_node_scalar(sw), "none") == 0)
@@ -309,6 +317,27 @@ static int read_settings(hw_study *s, const hw_node *root, char *err, size_t n)
               (st = read_range(m, "spread", "seeding:", 0.0, 1.0, &s->seed_spread, err, n)) ||
               (st = read_path(m, "starts", s->path, s->seed_starts, sizeof s->seed_starts, err, n))))
         return st;
+    if ((st = read_sub(root, "robust", rob_keys, &m, err, n)))
+        return st;
+    if (m) {
+        double tr = 8, cand = 100, sc = -1;
+        if ((st = read_range(m, "trials", "robust:", 0.0, 1000.0, &tr, err, n)) ||
+            (st = read_range(m, "candidates", "robust:", 1.0, 100000.0, &cand, err, n)) ||
+            (st = hw_node_double_opt(m, "scale", &sc, err, n)))
+            return st;
+        if (tr != floor(tr) || cand != floor(cand))
+            return hw_node_errorf(m, err, n, HW_ERR_INVALID, "robust: trials %g, candidates %g "
+                                  "(expected whole numbers)", tr, cand);
+        if (!hw_node_get(m, "scale") && tr > 0)
+            return hw_node_errorf(m, err, n, HW_ERR_PARSE, "robust: missing 'scale' (expected the "
+                                  "relative size of the perturbations, 0 < scale < 1)");
+        if (tr > 0 && !(sc > 0.0 && sc < 1.0))
+            return hw_node_errorf(hw_node_get(m, "scale"), err, n, HW_ERR_INVALID, "robust: scale "
+                                  "%g (expected 0 < scale < 1)", sc);
+        s->robust_trials = (int)tr;
+        s->robust_scale = tr > 0 ? sc : 0.0;
+        s->robust_candidates = (int)cand;
+    }
     if ((st = hw_node_int_opt(root, "population", &s->pop, err, n)) ||
         (st = hw_node_int_opt(root, "generations", &s->generations, err, n)))
         return st;
@@ -437,6 +466,7 @@ static void study_defaults(hw_study *s)
     for (int k = 0; k < 4; k++)
         s->lim_max[k] = -1.0;
     s->ang_joint = -1;
+    s->robust_candidates = 100;
 }
 
 /* Load the model (and base params) and try every free parameter's bounds and start, each on a
@@ -599,7 +629,8 @@ static int study_load(hw_study *s, const char *path, int id, double mass, double
     static const char *const keys[] = {
         "name", "description", "model", "params", "reference", "duration", "leg_length",
         "parameters", "objectives", "hypervolume_ref", "speed_window", "falls", "population",
-        "generations", "seed", "crossover", "mutation", "seeding", "cot_band", "constraints", NULL};
+        "generations", "seed", "crossover", "mutation", "seeding", "cot_band", "constraints",
+        "robust", NULL};
     study_defaults(s);
     s->participant = id;
     s->p_mass = mass;

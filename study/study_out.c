@@ -36,37 +36,29 @@ static int find_row(const hw_study *s, const hw_study_rows *rows, const double *
     return -1;
 }
 
-/* Among the feasible walkers (completed, steady, in the speed window): the best mean angle R with
- * the net metabolic COT in the band; failing that, the best R of all (in_band = 0).  Ties: lower COT,
- * then the earlier evaluation. */
-static int choose_optimum(const hw_study *s, const hw_study_rows *rows, int *in_band)
+/* The header lines of a robust choice (res, or NULL without one). */
+static void robust_header(FILE *fp, const hw_study *s, const hw_study_run_result *res)
 {
-    int best = -1, best_in = 0, cv = hw_study_col_cv(s), cR = hw_study_col_aux(s, 13),
-        cC = hw_study_col_aux(s, 8), cS = hw_study_col_aux(s, 1);
-    for (int i = 0; i < rows->n; i++) {
-        const hw_study_row *r = &rows->row[i];
-        if (!r->ok || r->outcome != HW_WALKER_COMPLETED || r->v[cS] == 0.0 || r->v[cv] != 0.0 ||
-            !isfinite(r->v[cR]) || !isfinite(r->v[cC]))
-            continue;
-        int in = r->v[cC] >= s->cot_lo && r->v[cC] <= s->cot_hi;
-        int better;
-        if (best < 0 || in != best_in)
-            better = best < 0 || in > best_in;
-        else {
-            const double *b = rows->row[best].v;
-            better = r->v[cR] > b[cR] || (r->v[cR] == b[cR] && r->v[cC] < b[cC]);
-        }
-        if (better) {
-            best = i;
-            best_in = in;
-        }
-    }
-    *in_band = best_in;
-    return best;
+    if (!res || s->robust_trials <= 0)
+        return;
+    int rej = res->robust_tried - res->robust_found;
+    if (res->robust_found)
+        fprintf(fp, "# Robust: the first of the candidates in that order whose %d perturbed copies "
+                "(every free\n# parameter x (1 +- %g), study/robust.h) all walk the duration in the "
+                "speed window; %d before it\n# rejected (%d: a copy fell or stopped walking, %d: a "
+                "copy left the window), robust.csv.\n", s->robust_trials, s->robust_scale, rej,
+                res->robust_rej_fell, res->robust_rej_window);
+    else
+        fprintf(fp, "# NOT ROBUST: none of the %d candidates tried had all %d perturbed copies "
+                "(x (1 +- %g)) walk\n# the duration in the speed window (%d: a copy fell or "
+                "stopped walking, %d: a copy left the\n# window; robust.csv); this is the first "
+                "choice.\n", res->robust_tried, s->robust_trials, s->robust_scale,
+                res->robust_rej_fell, res->robust_rej_window);
 }
 
 static int write_optimal_yaml(const char *path, const hw_study *s, const hw_study_row *r,
-                              double duration, int in_band, const char *what, char *err, size_t n)
+                              double duration, int in_band, const char *what,
+                              const hw_study_run_result *res, char *err, size_t n)
 {
     FILE *fp = fopen(path, "w");
     if (!fp)
@@ -81,9 +73,10 @@ static int write_optimal_yaml(const char *path, const hw_study *s, const hw_stud
                 "metabolic COT (%.4f)\n# lies in the human band [%g, %g].\n", R, cot, s->cot_lo,
                 s->cot_hi);
     else
-        fprintf(fp, "# No walker in the speed window had its net metabolic COT in the band [%g, %g]: "
+        fprintf(fp, "# No %swalker in the speed window had its net metabolic COT in the band [%g, %g]: "
                 "this is the best\n# mean joint-angle R (%.4f) of all of them, COT %.4f.\n",
-                s->cot_lo, s->cot_hi, R, cot);
+                res && res->robust_found ? "robust " : "", s->cot_lo, s->cot_hi, R, cot);
+    robust_header(fp, s, what ? NULL : res);
     fprintf(fp, "# Speed %.4f m/s.  Base params (%s) and the free parameters; the run's duration.\n"
             "# Simulate it: hillwalk simulate --model %s --params <this file>\nset:\n",
             r->v[hw_study_col_aux(s, 7)], s->params[0] ? s->params : "none", s->model);
@@ -128,6 +121,7 @@ static void row_result(const hw_study *s, const hw_study_row *r, hw_study_result
 
 int hw_study_write_results(const char *dir, const hw_study *s, double duration,
                            const hw_nsga2_pop *pop, const hw_study_rows *rows,
+                           const hw_nsga2_evaluator *ev, const hw_nsga2_problem *prob,
                            hw_study_run_result *res, char *err, size_t n)
 {
     char path[HW_STUDY_PATH + 32];
@@ -160,18 +154,34 @@ int hw_study_write_results(const char *dir, const hw_study *s, double duration,
     res->hv = NAN;
     if (s->nobj <= 5 && hw_nsga2_hypervolume(k, s->nobj, ff, s->hv_ref, &res->hv) != 0)
         res->hv = NAN;
-    int in_band = 0, best = choose_optimum(s, rows, &in_band);
+    int *order = NULL, nc = hw_study_candidates(s, rows, &order), best = nc > 0 ? order[0] : -1;
+    if (nc < 0) {
+        st = hw_errorf(err, n, HW_ERR_NOMEM, "out of memory");
+        goto done;
+    }
+    snprintf(path, sizeof path, "%s/robust.csv", dir);
+    remove(path);
+    if (best >= 0) {
+        res->first_generation = rows->row[best].gen;
+        res->first_index = rows->row[best].idx;
+    }
+    if (best >= 0 && s->robust_trials > 0 && ev && prob)
+        st = hw_study_robust_choose(dir, s, rows, order, nc, ev, prob, res, &best, err, n);
+    free(order);
     snprintf(path, sizeof path, "%s/optimal.yaml", dir);
     remove(path);
     res->have_optimal = best >= 0;
-    res->optimal_in_band = in_band;
-    if (best >= 0) {
+    res->optimal_in_band = 0;
+    if (best >= 0 && st == 0) {
         const hw_study_row *r = &rows->row[best];
+        const double cot = r->v[hw_study_col_aux(s, 8)];
+        const int in_band = cot >= s->cot_lo && cot <= s->cot_hi;
+        res->optimal_in_band = in_band;
         res->optimal_generation = r->gen;
         res->optimal_index = r->idx;
         memcpy(res->optimal_x, r->v, sizeof(double) * (size_t)s->nvar);
         row_result(s, r, &res->optimal);
-        st = write_optimal_yaml(path, s, r, duration, in_band, NULL, err, n);
+        st = write_optimal_yaml(path, s, r, duration, in_band, NULL, res, err, n);
     }
     /* thesis Fig. 3-14's individuals 2 (high R, higher COT) and 3 (low COT) among the final
      * front's feasible walkers: 2 the best R with a COT above the optimum's, 3 the lowest COT
@@ -207,7 +217,8 @@ int hw_study_write_results(const char *dir, const hw_study *s, double duration,
         *(w == 2 ? &res->have_ind2 : &res->have_ind3) = 1;
         st = write_optimal_yaml(path, s, &rows->row[pick], duration, 0,
                                 w == 2 ? "individual 2 (high R, higher COT than the optimum) of the final front"
-                                       : "individual 3 (the lowest COT) of the final front", err, n);
+                                       : "individual 3 (the lowest COT) of the final front", NULL,
+                                err, n);
     }
 done:
     if (fp && fclose(fp) != 0 && st == 0)

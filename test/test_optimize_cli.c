@@ -263,6 +263,100 @@ static void test_kill_and_resume(void **state)
     free(ev);
 }
 
+/* The robust choice on the finished reference run: --resume re-chooses without a new generation
+ * (the record files and the checkpoint unchanged); the candidates of robust.csv are the walkers in
+ * the order of preference (the first one the plain run's optimum); the pick's copies, walked again
+ * by `hillwalk robust` from optimal.yaml (another path: a params file on the model), all stay in
+ * the window and the first choice's do not; a study file with a robust: entry resumes the same run
+ * (the entry is not in the identity) and chooses the same, with 1 or 2 workers. */
+static void test_robust_choice(void **state)
+{
+    fixture *f = *state;
+    char d[512], d2[512], args[2048], out[16384], study2[512];
+    snprintf(d, sizeof d, "%s/robust", f->dir);
+    snprintf(d2, sizeof d2, "%s/robust2", f->dir);
+    char cp[2200];
+    snprintf(cp, sizeof cp, "cp -r %s %s && cp -r %s %s", f->ref_out, d, f->ref_out, d2);
+    assert_int_equal(system(cp), 0);
+    snprintf(args, sizeof args, "--study %s --workers 1 --quiet --resume --robust 4,0.1 --out %s",
+             f->study, d);
+    assert_int_equal(run(args, out, sizeof out), 0);
+    const char *same[] = {"evaluations.csv", "archive.csv", "log.csv", "front.csv", "checkpoint.txt"};
+    for (size_t i = 0; i < sizeof same / sizeof same[0]; i++) {
+        char *x = slurp(f->ref_out, same[i]), *y = slurp(d, same[i]);
+        assert_non_null(x);
+        assert_non_null(y);
+        if (strcmp(x, y) != 0)
+            fail_msg("%s changed by the re-choice", same[i]);
+        free(x);
+        free(y);
+    }
+    char *rc = slurp(d, "robust.csv"), *js = slurp(d, "summary.json"), *y = slurp(d, "optimal.yaml");
+    char *y0 = slurp(f->ref_out, "optimal.yaml");
+    assert_non_null(rc);
+    /* rank 1 is the plain run's optimum */
+    int g0, i0, g1, i1, gp, ip;
+    assert_int_equal(sscanf(strstr(y0, "generation "), "generation %d, evaluation %d", &g0, &i0), 2);
+    assert_int_equal(sscanf(strchr(rc, '\n') + 1, "1,%d,%d,", &g1, &i1), 2);
+    assert_int_equal(g1, g0);
+    assert_int_equal(i1, i0);
+    assert_int_equal(sscanf(strstr(y, "generation "), "generation %d, evaluation %d", &gp, &ip), 2);
+    assert_non_null(strstr(js, "\"robust\": {"));
+    int tried = lines_of(rc) - 1;
+    char want[128];
+    snprintf(want, sizeof want, "\"tried\": %d", tried);
+    assert_non_null(strstr(js, want));
+    if (strstr(js, "\"found\": true")) {
+        assert_non_null(strstr(y, "# Robust: the first of the candidates"));
+        assert_non_null(strstr(rc, ",robust,"));
+    } else
+        assert_non_null(strstr(y, "# NOT ROBUST"));
+    printf("# robust choice: %d candidate(s) tried, generation %d evaluation %d (first choice %d/%d)\n",
+           tried, gp, ip, g0, i0);
+    /* the pick and the first choice walked again by `hillwalk robust` */
+    const char *which[2] = {d, f->ref_out};
+    for (int k = 0; k < 2; k++) {
+        char rargs[4096];
+        snprintf(rargs, sizeof rargs, "robust --params %s/optimal.yaml --perturb %s --trials 4 "
+                 "--scale 0.1 --tight 0 --window 1.0:1.5 --out %s/chk%d", which[k], f->study, f->dir, k);
+        assert_int_equal(hwt_run(rargs, out, sizeof out), 0);
+        int in_all = strstr(out, "| scale 0.1 | 4/4 | 4/4 |") != NULL;
+        if (in_all != (k == 0 ? strstr(js, "\"found\": true") != NULL : tried == 1))
+            fail_msg("optimal.yaml of %s: the command's table\n%s", which[k], out);
+    }
+    free(rc);
+    free(js);
+    free(y);
+    free(y0);
+    /* the entry in the study file: the same run, the same choice, 2 workers */
+    snprintf(study2, sizeof study2, "%s/rob", f->dir); /* the same name, tiny */
+    assert_int_equal(mkdir(study2, 0755), 0);
+    snprintf(study2, sizeof study2, "%s/rob/tiny.yaml", f->dir);
+    char *body = hwt_read_file(f->study, NULL);
+    assert_non_null(body);
+    char text[8192];
+    snprintf(text, sizeof text, "%srobust:   # not part of the identity\n  trials: 4\n"
+             "  scale: 0.1\n", body);
+    free(body);
+    assert_int_equal(hwt_write_file(study2, text), 0);
+    snprintf(args, sizeof args, "--study %s --workers 2 --quiet --resume --out %s", study2, d2);
+    if (run(args, out, sizeof out) != 0)
+        fail_msg("the resume with the robust: entry failed:\n%s", out);
+    const char *chosen[] = {"robust.csv", "optimal.yaml", "evaluations.csv"};
+    for (size_t i = 0; i < sizeof chosen / sizeof chosen[0]; i++) {
+        char *a = slurp(d, chosen[i]), *b = slurp(d2, chosen[i]);
+        assert_non_null(b);
+        /* optimal.yaml names its study file */
+        if (i == 1) {
+            assert_non_null(strstr(b, "rob/tiny.yaml"));
+            assert_string_equal(strstr(a, "# Speed"), strstr(b, "# Speed"));
+        } else if (strcmp(a, b) != 0)
+            fail_msg("%s differs between --robust and the robust: entry", chosen[i]);
+        free(a);
+        free(b);
+    }
+}
+
 static void test_bad_input(void **state)
 {
     fixture *f = *state;
@@ -291,7 +385,9 @@ static void test_bad_input(void **state)
     }
     const char *usage[] = {"", "--study x.yaml", "--out x", "--study x --out y --pop 7",
                            "--study x --out y --workers -2", "--study x --out y --frob 1",
-                           "--study x --out y --resume --force", "--study x --out y --duration 0"};
+                           "--study x --out y --resume --force", "--study x --out y --duration 0",
+                           "--study x --out y --robust 0,1e-9", "--study x --out y --robust 8",
+                           "--study x --out y --robust 8,1"};
     for (size_t i = 0; i < sizeof usage / sizeof usage[0]; i++) {
         int st = run(usage[i], out, sizeof out);
         if (st != 2 || !strstr(out, "usage:"))
@@ -307,6 +403,7 @@ int main(void)
         cmocka_unit_test(test_end_to_end),
         cmocka_unit_test(test_workers_identical),
         cmocka_unit_test(test_kill_and_resume),
+        cmocka_unit_test(test_robust_choice),
         cmocka_unit_test(test_bad_input),
     };
     return cmocka_run_group_tests_name("optimize_cli", tests, setup, teardown);

@@ -61,7 +61,7 @@ static void test_help_and_usage_of_every_subcommand(void **state)
 {
     (void)state;
     static const char *const cmds[] = {"simulate", "passive", "fit",      "energetics", "nsga2",
-                                       "optimize", "worker",  "monitor", "report"};
+                                       "optimize", "worker",  "monitor", "report",     "robust"};
     for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++) {
         int rc = run_cli("%s --help", cmds[i]);
         if (rc != 0 || !strstr(OUT, "usage:") || strstr(OUT, "usage: usage:"))

@@ -172,6 +172,16 @@ static void test_bad_studies(void **state)
         {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\n"
          "objectives: [one_minus_R_knee, cot_metab, one_minus_R_knee]\n",
          "objective 'one_minus_R_knee' given twice", 4},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
+         "robust: {trials: 8}\n", "robust: missing 'scale'", 5},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
+         "robust: {trials: 8, scale: 1.5}\n", "robust: scale 1.5 (expected 0 < scale < 1)", 5},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
+         "robust:\n  trials: 2.5\n  scale: 1e-9\n", "robust: trials 2.5, candidates 100 (expected whole numbers)", 6},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
+         "robust: {trials: 1001, scale: 1e-9}\n", "robust: 1001 (expected 0 <= trials <= 1000)", 5},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
+         "robust: {trials: 8, scale: 1e-9, tries: 3}\n", "unknown key 'tries'", 5},
     };
     char dir[256], path[512], err[1024], want[600];
     assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "study_bad"), 0);
