@@ -46,7 +46,7 @@ static const char USAGE[] =
     "                   starts; values for the model's own body, scaled to the participant\n"
     "  --resume         continue the study checkpointed in DIR (same study, model, params,\n"
     "                   reference, sizes, seed and budget, else refused)\n"
-    "  --robust N,S|off N copies x (1 +- S) of the optimum must walk (study.h)\n"
+    "  --robust N,S..|off N copies x (1 +- each S) must walk (study.h)\n"
     "  --force          start afresh in a DIR that holds another run's checkpoint\n"
     "  --progress       a plain progress line per generation even on a terminal (default there:\n"
     "                   one updating line)\n"
@@ -62,8 +62,8 @@ typedef struct opts {
     const char *study, *ref, *starts;
     long pop, gens, seed, workers;
     double duration, timeout;
-    int robust_set, robust_trials; /* --robust given; its N (0: off) */
-    double robust_scale;
+    int robust_set, robust_trials, robust_nscales; /* --robust given; its N (0: off), scales */
+    double robust_scale[HW_STUDY_MAX_RSCALES];
     int resume, force, quiet, plain, workers_set;
     hw_optimize_dds dds; /* --farm, --live and their options (apps/optimize_dds.h) */
 } opts;
@@ -108,7 +108,8 @@ static int optimize_one(const opts *o, const hw_participant *p, const char *out)
         s->duration = o->duration;
     if (o->robust_set) {
         s->robust_trials = o->robust_trials;
-        s->robust_scale = o->robust_scale;
+        s->robust_nscales = o->robust_nscales;
+        memcpy(s->robust_scale, o->robust_scale, sizeof s->robust_scale);
     }
     const char *ref = o->ref;
     char ref_buf[4200];
@@ -148,6 +149,16 @@ static int optimize_one(const opts *o, const hw_participant *p, const char *out)
             printf("optimum (generation %d, evaluation %d; COT %s the band [%g, %g]), simulated "
                    "again into %s:\n", res->optimal_generation, res->optimal_index,
                    res->optimal_in_band ? "inside" : "OUTSIDE", s->cot_lo, s->cot_hi, opt_dir);
+        char sc[128] = "";
+        for (int q = 0, l = 0; q < s->robust_nscales && l >= 0 && (size_t)l < sizeof sc; q++)
+            l += snprintf(sc + l, sizeof sc - (size_t)l, "%s%g", q ? ", " : "", s->robust_scale[q]);
+        if (!o->quiet && s->robust_trials > 0)
+            printf("robust choice (%d copies x (1 +- S) at S = %s): %s after %d candidate(s) rejected "
+                   "(%d fell, %d left the window; robust.csv); first choice generation %d, "
+                   "evaluation %d\n", s->robust_trials, sc,
+                   res->robust_found ? "found" : "NONE ROBUST, the first choice kept",
+                   res->robust_tried - res->robust_found, res->robust_rej_fell,
+                   res->robust_rej_window, res->first_generation, res->first_index);
         if (hw_simulate_run(&rq, &st->g, err, sizeof err) != 0) {
             fprintf(stderr, "hillwalk optimize: the optimum's run: %s\n", err);
             goto done;
@@ -226,7 +237,7 @@ static int file_exists(const char *dir, const char *name)
 int hw_cmd_optimize(int argc, char **argv)
 {
     const char *cmd = "optimize", *out = NULL, *participant = NULL;
-    opts o = {NULL, NULL, NULL, -1, -1, -1, -1, 0.0, 0.0, 0, 0, 0.0, 0, 0, 0, 0, 0, {0}};
+    opts o = {NULL, NULL, NULL, -1, -1, -1, -1, 0.0, 0.0, 0, 0, 0, {0.0}, 0, 0, 0, 0, 0, {0}};
     hw_optimize_dds_init(&o.dds);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -269,15 +280,23 @@ int hw_cmd_optimize(int argc, char **argv)
         else if (strcmp(a, "--robust") == 0) {
             o.robust_set = 1;
             if (strcmp(v, "off") != 0) {
-                char buf[64], *comma;
-                long t;
+                char buf[256], *save = NULL, *t = NULL;
+                long nt = 0;
                 snprintf(buf, sizeof buf, "%s", v);
-                if (!(comma = strchr(buf, ',')) || (*comma = '\0', hw_cmd_parse_long(buf, 1, 1000, &t)) ||
-                    hw_cmd_parse_double(comma + 1, &o.robust_scale) ||
-                    !(o.robust_scale > 0.0 && o.robust_scale < 1.0))
-                    return hw_cmd_usage_error(cmd, USAGE, "--robust '%s': expected N,S (N 1..1000 "
-                                              "trials, 0 < S < 1) or off", v);
-                o.robust_trials = (int)t;
+                bad = (t = strtok_r(buf, ",", &save)) == NULL || hw_cmd_parse_long(t, 1, 1000, &nt);
+                o.robust_nscales = 0;
+                while (!bad && (t = strtok_r(NULL, ",", &save)) != NULL) {
+                    double sc = 0.0;
+                    bad = o.robust_nscales == HW_STUDY_MAX_RSCALES || hw_cmd_parse_double(t, &sc) ||
+                          !(sc > 0.0 && sc < 1.0);
+                    if (!bad)
+                        o.robust_scale[o.robust_nscales++] = sc;
+                }
+                if (bad || o.robust_nscales == 0)
+                    return hw_cmd_usage_error(cmd, USAGE, "--robust '%s': expected N,S[,S...] (N "
+                                              "1..1000 trials, 1..%d scales 0 < S < 1) or off", v,
+                                              HW_STUDY_MAX_RSCALES);
+                o.robust_trials = (int)nt;
             }
         }
         else if (strcmp(a, "--pop") == 0)

@@ -177,7 +177,8 @@ int hw_walker_model_load_as_base_params(hw_walker_model *m, const char *path,
                                         char *err, size_t n);
 /* The value of the number a parameter path names (the paths of hw_walker_set_param: muscles'
  * numbers, controller terms' kp, kd, gain, const, x0, x0_deg, delay, clutch, ligament and Achilles
- * numbers, named transitions' ref / ref_deg, run.duration, run.fall_height, run.ground_sink), in
+ * numbers, named transitions' ref / ref_deg, the prosthesis controller's prosthesis.params.*,
+ * run.duration, run.fall_height, run.ground_sink), in
  * the units a parameter file sets it.  "$leg" and '+'-joined paths must all hold the same value.
  * 0, or HW_ERR_NOTFOUND / HW_ERR_INVALID with a message. */
 int hw_walker_get_param(const hw_walker_model *m, const char *name, double *value, char *err,

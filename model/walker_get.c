@@ -1,6 +1,7 @@
 /* hillwalk — reading a model's number by its parameter path (model/walker.h, hw_walker_get_param):
  * the inverse of hw_walker_set_param for the numbers a study tunes (muscles, controller terms,
- * clutches, ligaments, Achilles junctions, named transitions, run values). */
+ * clutches, ligaments, Achilles junctions, named transitions, the prosthesis controller's
+ * parameters, run values). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -122,6 +123,15 @@ static int get_one(const hw_walker_model *m, const char *path, double *v)
             }
         return HW_ERR_NOTFOUND;
     }
+    if (strcmp(a, "prosthesis") == 0 && strcmp(b, "params") == 0 && m->pros.on) {
+        for (int i = 0; i < hw_pros_param_count(); i++)
+            if (strcmp(hw_pros_param_info_at(i)->name, key) == 0) {
+                hw_pros_params pp = m->pros.p;
+                *v = *hw_pros_param_field(&pp, i);
+                return 0;
+            }
+        return HW_ERR_NOTFOUND;
+    }
     if (strcmp(a, "run") == 0 && dot1 == last) {
         if (strcmp(key, "duration") == 0)
             *v = m->duration;
@@ -180,7 +190,7 @@ int hw_walker_get_param(const hw_walker_model *m, const char *name, double *valu
                 return hw_errorf(err, n, HW_ERR_NOTFOUND,
                                  "parameter '%s': '%s' is not a number this model can report "
                                  "(muscles, controller terms, clutches, ligaments, Achilles, named "
-                                 "transitions, run)", name, path);
+                                 "transitions, prosthesis.params, run)", name, path);
             if (have && !(v == first))
                 return hw_errorf(err, n, HW_ERR_INVALID,
                                  "parameter '%s': its paths differ (%.17g and %.17g at %s): "

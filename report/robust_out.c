@@ -65,8 +65,10 @@ static void line(FILE *o, const char *label, const hw_robust_walk *w, int n, dou
     range(o, st.speed_min, st.speed_max);
     range(o, st.R_min, st.R_max);
     range(o, st.cot_min, st.cot_max);
-    if (isfinite(st.fall_min))
+    if (isfinite(st.fall_min) && fabs(st.fall_max - st.fall_min) >= 0.05)
         fprintf(o, " %.1f–%.1f s |\n", st.fall_min, st.fall_max);
+    else if (isfinite(st.fall_min))
+        fprintf(o, " %.1f s |\n", st.fall_min);
     else
         fprintf(o, " none in %g s |\n", dur);
 }

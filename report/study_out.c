@@ -137,13 +137,17 @@ int hw_study_write_summary(const char *path, const hw_study *s, const hw_study_r
     if (s->robust_trials > 0) { /* the robust choice (study.h); robust.csv lists the tried */
         hw_json_object(&j, "robust", 1);
         hw_json_int(&j, "trials", s->robust_trials);
-        hw_json_num(&j, "scale", s->robust_scale);
+        hw_json_array(&j, "scales", 0);
+        for (int q = 0; q < s->robust_nscales; q++)
+            hw_json_num(&j, NULL, s->robust_scale[q]);
+        hw_json_end(&j);
         hw_json_int(&j, "max_candidates", s->robust_candidates);
         hw_json_int(&j, "tried", res->robust_tried);
         hw_json_bool(&j, "found", res->robust_found);
         hw_json_int(&j, "rejected", res->robust_tried - res->robust_found);
         hw_json_int(&j, "rejected_fell", res->robust_rej_fell);
         hw_json_int(&j, "rejected_left_window", res->robust_rej_window);
+        hw_json_int(&j, "rejected_repeats", res->robust_repeats);
         hw_json_int(&j, "first_choice_generation", res->first_generation);
         hw_json_int(&j, "first_choice_index", res->first_index);
         hw_json_end(&j);

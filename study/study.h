@@ -42,6 +42,7 @@
 #define HW_STUDY_MAX_OBJ 4
 #define HW_STUDY_PATH 1024
 #define HW_STUDY_KEY 96
+#define HW_STUDY_MAX_RSCALES 4
 
 /* Objectives (all minimised).  Names as written in study files. */
 typedef enum hw_study_obj {
@@ -125,16 +126,18 @@ typedef struct hw_study {
      * starts' values are then part of the run's identity */
     char starts[HW_STUDY_PATH];
     char seed_starts[HW_STUDY_PATH]; /* the study file's `seeding: {starts:}` path, or "" */
-    /* `robust: {trials: N, scale: S, candidates: M}` (or `optimize --robust`): the optimum must be
-     * robust.  After the run the feasible walkers are taken in their order of preference (the
-     * choice of the optimum below) and the first whose N perturbed copies (study/robust.h: every
-     * free parameter × (1 ± S), sign a function of its name and the trial) all reach the duration
+    /* `robust: {trials: N, scale: S or [S1, ...], candidates: M}` (or `optimize --robust`): the
+     * optimum must be robust.  After the run the feasible walkers are taken in their order of
+     * preference (the choice of the optimum below) and the first whose N perturbed copies at
+     * every scale (study/robust.h: every free parameter × (1 ± S), sign a function of its name and
+     * the trial) all reach the duration
      * with a steady gait inside the speed window becomes the optimum; at most M candidates are
      * tried (if none passes, the first choice stays, marked not robust).  It changes the choice,
      * not the search: it is not part of the run's identity (the study file's hash skips the
      * entry), so a finished run can be re-chosen with `--resume`.  robust_trials 0: off. */
     int robust_trials;
-    double robust_scale;
+    int robust_nscales;                          /* 1..HW_STUDY_MAX_RSCALES when on */
+    double robust_scale[HW_STUDY_MAX_RSCALES];
     int robust_candidates;
 } hw_study;
 
@@ -269,8 +272,10 @@ typedef struct hw_study_run_result {
     hw_study_result optimal;
     /* the robust choice (hw_study.robust_trials > 0): candidates tried (robust.csv), those
      * rejected because a copy fell or stopped walking steadily, or only because a copy left the
-     * speed window; robust_found: the optimum passed; the first choice's evaluation */
-    int robust_tried, robust_rej_fell, robust_rej_window, robust_found;
+     * speed window, and how many of the rejected repeat an earlier candidate's parameters (a
+     * clone evaluated again: its verdict without walking); robust_found: the optimum passed; the
+     * first choice's evaluation */
+    int robust_tried, robust_rej_fell, robust_rej_window, robust_repeats, robust_found;
     int first_generation, first_index;
     int have_ind2, have_ind3; /* individual2.yaml / individual3.yaml written (thesis Fig. 3-14) */
     double wall;           /* s of this process's optimisation */

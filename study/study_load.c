@@ -55,13 +55,14 @@
  *                                            cycle, 0..100); below it a walker is infeasible by
  *                                            (deg − least angle) / 10 (added to v_limit); with
  *                                            limit_work_max or alone
- *   robust: {trials: 8, scale: 1.0e-9, candidates: 100}   the optimum must be robust (study.h):
- *                                            the first candidate in the order of preference whose
- *                                            `trials` perturbed copies (every free parameter ×
- *                                            (1 ± scale), study/robust.h) all walk the duration in
- *                                            the speed window; trials 1..1000 (0: off), 0 < scale
- *                                            < 1, candidates 1..100000 (default 100); not part of
- *                                            the run's identity
+ *   robust: {trials: 8, scale: [1.0e-13, 1.0e-9, 1.0e-6], candidates: 100}   the optimum must be
+ *                                            robust (study.h): the first candidate in the order
+ *                                            of preference whose `trials` perturbed copies at each
+ *                                            scale (every free parameter × (1 ± scale),
+ *                                            study/robust.h) all walk the duration in the speed
+ *                                            window; trials 1..1000 (0: off), 1..4 scales, each
+ *                                            0 < scale < 1, candidates 1..100000 (default 100);
+ *                                            not part of the run's identity
  * A parameter's name is a params key (model/walker.h, hw_walker_set_param); run.* and integrator.*
  * keys are not accepted (they change how a walker is simulated, not the walker). */
 #include <errno.h>
@@ -320,22 +321,32 @@ static int read_settings(hw_study *s, const hw_node *root, char *err, size_t n)
     if ((st = read_sub(root, "robust", rob_keys, &m, err, n)))
         return st;
     if (m) {
-        double tr = 8, cand = 100, sc = -1;
+        double tr = 8, cand = 100, sc[HW_STUDY_MAX_RSCALES];
+        int nsc = 0;
+        const hw_node *sn = hw_node_get(m, "scale");
         if ((st = read_range(m, "trials", "robust:", 0.0, 1000.0, &tr, err, n)) ||
-            (st = read_range(m, "candidates", "robust:", 1.0, 100000.0, &cand, err, n)) ||
-            (st = hw_node_double_opt(m, "scale", &sc, err, n)))
+            (st = read_range(m, "candidates", "robust:", 1.0, 100000.0, &cand, err, n)))
+            return st;
+        if (sn && hw_node_kind_of(sn) == HW_NODE_SEQ)
+            st = hw_node_doubles(m, "scale", sc, -1, HW_STUDY_MAX_RSCALES, &nsc, err, n);
+        else if (sn && (st = hw_node_double(m, "scale", &sc[0], err, n)) == 0)
+            nsc = 1;
+        if (st)
             return st;
         if (tr != floor(tr) || cand != floor(cand))
             return hw_node_errorf(m, err, n, HW_ERR_INVALID, "robust: trials %g, candidates %g "
                                   "(expected whole numbers)", tr, cand);
-        if (!hw_node_get(m, "scale") && tr > 0)
+        if ((!sn || nsc == 0) && tr > 0)
             return hw_node_errorf(m, err, n, HW_ERR_PARSE, "robust: missing 'scale' (expected the "
                                   "relative size of the perturbations, 0 < scale < 1)");
-        if (tr > 0 && !(sc > 0.0 && sc < 1.0))
-            return hw_node_errorf(hw_node_get(m, "scale"), err, n, HW_ERR_INVALID, "robust: scale "
-                                  "%g (expected 0 < scale < 1)", sc);
+        for (int k = 0; tr > 0 && k < nsc; k++)
+            if (!(sc[k] > 0.0 && sc[k] < 1.0))
+                return hw_node_errorf(sn, err, n, HW_ERR_INVALID, "robust: scale %g (expected 0 < "
+                                      "scale < 1)", sc[k]);
         s->robust_trials = (int)tr;
-        s->robust_scale = tr > 0 ? sc : 0.0;
+        s->robust_nscales = tr > 0 ? nsc : 0;
+        for (int k = 0; k < s->robust_nscales; k++)
+            s->robust_scale[k] = sc[k];
         s->robust_candidates = (int)cand;
     }
     if ((st = hw_node_int_opt(root, "population", &s->pop, err, n)) ||

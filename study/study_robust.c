@@ -70,7 +70,8 @@ int hw_study_robust_choose(const char *dir, const hw_study *s, const hw_study_ro
                            const hw_nsga2_problem *prob, hw_study_run_result *res, int *pick,
                            char *err, size_t n)
 {
-    const int N = s->robust_trials, nv = s->nvar, ng = prob->ncon;
+    const int NT = s->robust_trials, NS = s->robust_nscales, N = NT * NS, nv = s->nvar,
+              ng = prob->ncon;
     const int cR = hw_study_col_aux(s, 13), cC = hw_study_col_aux(s, 8), cV = hw_study_col_aux(s, 7);
     const int M = nc < s->robust_candidates ? nc : s->robust_candidates;
     char path[HW_STUDY_PATH + 32];
@@ -83,6 +84,7 @@ int hw_study_robust_choose(const char *dir, const hw_study *s, const hw_study_ro
     int st = 0;
     *pick = order[0];
     res->robust_tried = res->robust_rej_fell = res->robust_rej_window = res->robust_found = 0;
+    res->robust_repeats = 0;
     if (!fp) {
         st = hw_errorf(err, n, HW_ERR_IO, "%s: %s", path, strerror(errno));
         goto done;
@@ -91,7 +93,7 @@ int hw_study_robust_choose(const char *dir, const hw_study *s, const hw_study_ro
         st = hw_errorf(err, n, HW_ERR_NOMEM, "robust choice: out of memory");
         goto done;
     }
-    fprintf(fp, "rank,generation,index,cot_in_band,R_mean,cot,speed,trials,scale,walked,in_window,"
+    fprintf(fp, "rank,generation,index,cot_in_band,R_mean,cot,speed,copies,scales,walked,in_window,"
                 "verdict,same_as_rank\n");
     for (int c = 0; c < M && !res->robust_found; c++) {
         const hw_study_row *r = &rows->row[order[c]];
@@ -108,11 +110,11 @@ int hw_study_robust_choose(const char *dir, const hw_study *s, const hw_study_ro
         if (same >= 0)
             verdict[c] = verdict[same];
         else {
-            for (int k = 1; k <= N; k++)
+            for (int q = 0; q < N; q++) /* scale q / NT, trial q % NT + 1 */
                 for (int j = 0; j < nv; j++) {
                     const hw_study_var *v = &s->var[j];
-                    double x = r->v[j] * hw_robust_factor(v->key, k, s->robust_scale);
-                    u[(size_t)(k - 1) * nv + j] = v->hi > v->lo ? (x - v->lo) / (v->hi - v->lo) : 0.0;
+                    double x = r->v[j] * hw_robust_factor(v->key, q % NT + 1, s->robust_scale[q / NT]);
+                    u[(size_t)q * nv + j] = v->hi > v->lo ? (x - v->lo) / (v->hi - v->lo) : 0.0;
                 }
             if ((st = ev->eval_batch(ev->ctx, prob, N, u, f, g, status)) != 0) {
                 hw_errorf(err, n, st, "robust choice: the evaluator failed (status %d)", st);
@@ -130,13 +132,17 @@ int hw_study_robust_choose(const char *dir, const hw_study *s, const hw_study_ro
         res->robust_tried++;
         res->robust_rej_fell += verdict[c] == V_FELL;
         res->robust_rej_window += verdict[c] == V_WINDOW;
+        res->robust_repeats += same >= 0;
         if (verdict[c] == V_ROBUST) {
             res->robust_found = 1;
             *pick = order[c];
         }
         const double cot = r->v[cC];
-        fprintf(fp, "%d,%d,%d,%d,%.17g,%.17g,%.17g,%d,%.17g,", c + 1, r->gen, r->idx,
-                cot >= s->cot_lo && cot <= s->cot_hi, r->v[cR], cot, r->v[cV], N, s->robust_scale);
+        fprintf(fp, "%d,%d,%d,%d,%.17g,%.17g,%.17g,%d,", c + 1, r->gen, r->idx,
+                cot >= s->cot_lo && cot <= s->cot_hi, r->v[cR], cot, r->v[cV], N);
+        for (int q = 0; q < NS; q++)
+            fprintf(fp, "%s%g", q ? " " : "", s->robust_scale[q]);
+        fputc(',', fp);
         if (same >= 0)
             fprintf(fp, ",,%s,%d\n", vname[verdict[c]], same + 1);
         else

@@ -387,7 +387,8 @@ static void test_bad_input(void **state)
                            "--study x --out y --workers -2", "--study x --out y --frob 1",
                            "--study x --out y --resume --force", "--study x --out y --duration 0",
                            "--study x --out y --robust 0,1e-9", "--study x --out y --robust 8",
-                           "--study x --out y --robust 8,1"};
+                           "--study x --out y --robust 8,1", "--study x --out y --robust 8,1e-9,x",
+                           "--study x --out y --robust 8,1e-13,1e-9,1e-6,1e-3,0.1"};
     for (size_t i = 0; i < sizeof usage / sizeof usage[0]; i++) {
         int st = run(usage[i], out, sizeof out);
         if (st != 2 || !strstr(out, "usage:"))

@@ -69,6 +69,13 @@ static void test_apply_exact(void **state)
             fail_msg("%s: %.17g, expected %.17g", K.key[i], v, want);
     }
     assert_true(fabs(fabs(M2.skel.q0[2] - M.skel.q0[2]) - 2e-9) < 1e-15);
+    /* the prosthesis controller's parameters are numbers a check can perturb */
+    double kag;
+    assert_int_equal(hw_walker_model_load(&M, "data/models/endo2012_amputee_walker.yaml", NULL, err,
+                                          sizeof err), 0);
+    assert_int_equal(hw_walker_set_param(&M, "prosthesis.params.k_ag", 31.5, err, sizeof err), 0);
+    assert_int_equal(hw_walker_get_param(&M, "prosthesis.params.k_ag", &kag, err, sizeof err), 0);
+    assert_true(kag == 31.5);
     /* a params file's keys: run.* and integrator.* are not perturbed */
     char dir[256], path[512];
     assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "robust_keys"), 0);

@@ -53,6 +53,15 @@ static void test_example_study(void **state)
     assert_true(S.seed_fraction == 0.1 && S.seed_spread == 0.05);
     assert_true(S.cot_lo == 0.19 && S.cot_hi == 0.28);
     assert_true(fabs(S.mass - 80.0) < 1e-12);
+    assert_int_equal(S.robust_trials, 0); /* no robust: entry, the first choice */
+    /* the Chapter 3 study's robust choice: 8 copies at 1e-13, 1e-9, 1e-6 */
+    static hw_study C;
+    if (hw_study_load(&C, "data/studies/endo2012_ch3.yaml", err, sizeof err) != 0)
+        fail_msg("%s", err);
+    assert_int_equal(C.robust_trials, 8);
+    assert_int_equal(C.robust_nscales, 3);
+    assert_true(C.robust_scale[0] == 1e-13 && C.robust_scale[1] == 1e-9 && C.robust_scale[2] == 1e-6);
+    assert_int_equal(C.robust_candidates, 100);
     /* the genes map onto the bounds */
     double u[HW_STUDY_MAX_VARS] = {0}, x[HW_STUDY_MAX_VARS];
     u[0] = 1.0;
@@ -182,6 +191,12 @@ static void test_bad_studies(void **state)
          "robust: {trials: 1001, scale: 1e-9}\n", "robust: 1001 (expected 0 <= trials <= 1000)", 5},
         {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
          "robust: {trials: 8, scale: 1e-9, tries: 3}\n", "unknown key 'tries'", 5},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
+         "robust: {trials: 8, scale: [1e-9, 2]}\n", "robust: scale 2 (expected 0 < scale < 1)", 5},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
+         "robust: {trials: 8, scale: [1e-13, 1e-9, 1e-6, 1e-3, 0.1]}\n", "scale", 5},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
+         "robust: {trials: 8, scale: []}\n", "robust: missing 'scale'", 5},
     };
     char dir[256], path[512], err[1024], want[600];
     assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "study_bad"), 0);

@@ -46,3 +46,6 @@ crossover: {probability: 0.9, eta: 15}
 mutation: {eta: 20}
 seeding: {fraction: 0.25, spread: 0.2}
 cot_band: [0.19, 0.28]
+robust:   # the optimum must walk 20 s in the window in all 8 copies x (1 +- S) at each S (study_load.c)
+  trials: 8
+  scale: [1.0e-13, 1.0e-9, 1.0e-6]

@@ -70,3 +70,6 @@ mutation: {eta: 20}
 # outside that participant's bounds is put on the bound.
 seeding: {fraction: 0.1, spread: 0.05, starts: ../params/endo2012_p1_walker.yaml}
 cot_band: [0.19, 0.28]
+robust:   # the optimum must walk 20 s in the window in all 8 copies x (1 +- S) at each S (study_load.c)
+  trials: 8
+  scale: [1.0e-13, 1.0e-9, 1.0e-6]

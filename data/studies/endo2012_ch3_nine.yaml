@@ -69,3 +69,6 @@ mutation: {eta: 20}
 # endo2012_ch3.yaml): more of a small population starts near the seeded walker.
 seeding: {fraction: 0.3, spread: 0.05, starts: ../params/endo2012_p1_optimal.yaml}
 cot_band: [0.19, 0.28]
+robust:   # the optimum must walk 20 s in the window in all 8 copies x (1 +- S) at each S (study_load.c)
+  trials: 8
+  scale: [1.0e-13, 1.0e-9, 1.0e-6]
