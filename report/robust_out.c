@@ -46,12 +46,15 @@ int hw_robust_write_csv(FILE *o, const hw_robust *r)
 /* "a–b" with 4 decimals, or "a" when they agree there, or "-". */
 static void range(FILE *o, double a, double b)
 {
+    char ta[32], tb[32];
+    snprintf(ta, sizeof ta, "%.4f", a);
+    snprintf(tb, sizeof tb, "%.4f", b);
     if (!isfinite(a))
         fprintf(o, " - |");
-    else if (fabs(a - b) < 5e-5)
-        fprintf(o, " %.4f |", a);
+    else if (strcmp(ta, tb) == 0)
+        fprintf(o, " %s |", ta);
     else
-        fprintf(o, " %.4f–%.4f |", a, b);
+        fprintf(o, " %s–%s |", ta, tb);
 }
 
 static void line(FILE *o, const char *label, const hw_robust_walk *w, int n, double dur, double lo,

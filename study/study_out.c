@@ -48,14 +48,14 @@ static void robust_header(FILE *fp, const hw_study *s, const hw_study_run_result
         l += (size_t)snprintf(sc + l, sizeof sc - l, "%s%g", q ? ", " : "", s->robust_scale[q]);
     if (res->robust_found)
         fprintf(fp, "# Robust: the first of the candidates in that order whose %d perturbed copies "
-                "at each scale\n# (every free parameter x (1 +- %s), study/robust.h) walk the "
-                "duration in the speed window; %d\n# before it rejected (%d: a copy fell or stopped walking, %d: a "
-                "copy left the window; %d of them\n# repeat an earlier candidate's parameters), "
-                "robust.csv.\n", s->robust_trials, sc, rej, res->robust_rej_fell,
-                res->robust_rej_window, res->robust_repeats);
+                "at each scale\n# (every free parameter x (1 +- S), S = %s; study/robust.h) walk "
+                "the duration in the\n# speed window; %d before it rejected (%d: a copy fell or "
+                "stopped walking, %d: a copy left\n# the window; %d of them repeat an earlier "
+                "candidate's parameters), robust.csv.\n", s->robust_trials, sc, rej,
+                res->robust_rej_fell, res->robust_rej_window, res->robust_repeats);
     else
         fprintf(fp, "# NOT ROBUST: none of the %d candidates tried had all %d perturbed copies "
-                "(x (1 +- %s)) walk\n# the duration in the speed window (%d: a copy fell or "
+                "(x (1 +- S),\n# S = %s) walk the duration in the speed window (%d: a copy fell or "
                 "stopped walking, %d: a copy left the\n# window; robust.csv); this is the first "
                 "choice.\n", res->robust_tried, s->robust_trials, sc,
                 res->robust_rej_fell, res->robust_rej_window);
