@@ -4,9 +4,11 @@
  *    the relative scale (read back with hw_walker_get_param), the HAT angle by ± the offset;
  *  - trial 0 and scale 0 are the walk as loaded, bit for bit (against a plain hw_walker_run), and
  *    the walks are the same with 1 and 2 worker processes;
- *  - independent truth about the shipped walkers: the AP-reference variant's optimum, a knife-edge
- *    walker (the lead's probe: all 27 parameters × (1 ± k·1e-13) made it fall in 4 of 6), falls in
- *    some of 6 copies at 1e-13, while the base model's shipped optimum walks 20 s in all 6;
+ *  - independent truth about the shipped walkers: the Chapter 3 walker's starting walker
+ *    (endo2012_p1_walker.yaml, found by continuation: a knife-edge walker, which also falls at 10×
+ *    tighter tolerances) falls in some of 6 copies at 1e-13, while the spec-AP variant's optimum
+ *    (the lead's probe: all 27 parameters × (1 ± k·1e-13) left it walking in 6 of 6) walks 20 s
+ *    in all 6;
  *  - bad input: a file with neither set: nor parameters:, a name the model does not know, with
  *    file:line; the command's usage errors exit 2, runtime errors 1. */
 #include <setjmp.h>
@@ -172,10 +174,10 @@ static int walked(const char *model, const char *params, int trials, double scal
 static void test_knife_edge(void **state)
 {
     (void)state;
-    assert_true(walked("data/models/endo2012_walker_apref.yaml",
-                       "data/params/endo2012_apref_p1_optimal.yaml", 6, 1e-13) < 6);
-    assert_int_equal(walked("data/models/endo2012_walker.yaml", "data/params/endo2012_p1_optimal.yaml",
-                            6, 1e-13), 6);
+    assert_true(walked("data/models/endo2012_walker.yaml", "data/params/endo2012_p1_walker.yaml", 6,
+                       1e-13) < 6);
+    assert_int_equal(walked("data/models/endo2012_walker_spec_ap.yaml",
+                            "data/params/endo2012_spec_ap_p1_optimal.yaml", 6, 1e-13), 6);
 }
 
 static void test_bad_input(void **state)
