@@ -14,8 +14,8 @@
 # The 27 free parameters of the optimisation (spec §3) start at a walker: the values below are
 # data/params/endo2012_p1_walker.yaml (its header gives the continuation that found it, from the
 # spec-reading walker in 1–2° steps of the AP reference; it walks 20 s at 1.224 m/s, R 0.865, COT
-# 0.387).  The spec reading's start values (data/models/endo2012_walker_spec_ap.yaml) were found the
-# same way from the spec's own starts:
+# 0.387).  The spec reading's start values (data/models/endo2012_walker_spec_ap.yaml) were found by
+# an exploratory study from the spec's own starts:
 #   hillwalk optimize --study data/studies/endo2012_ch3.yaml --pop 40 --generations 70 --seed 2
 # (generation 13, index 12, rounded to 5 digits).  The spec's starts (participant 1's Chapter 2
 # clutch fit, AP 4000 N / 0.04 m / 251 120 N/m from Table 3.9, GH2010's reflex gains and
