@@ -228,6 +228,28 @@ static void walk_summary(const char *params, double duration)
     walk_summary_of(ENDO, params, duration);
 }
 
+/* A 20 s walk of model with params that completes inside the study's speed window 1.2-1.35 m/s
+ * with at least 10 strides, each with the expected events; what names it in a failure. */
+static void walks_in_the_window(const char *model, const char *params, const char *what)
+{
+    walk_summary_of(model, params, 20.0);
+    assert_int_equal((int)GS.outcome, HW_WALKER_COMPLETED);
+    if (!(GS.speed >= 1.2 && GS.speed <= 1.35))
+        fail_msg("%s walks at %.4f m/s, outside 1.2-1.35", what, GS.speed);
+    assert_true(GS.strides >= 10 && GS.sequence_ok == GS.strides);
+}
+
+/* The last walk's joint-angle R (hip, knee, ankle) and net metabolic COT, each as a params file's
+ * header prints it (to its rounding: the walk is the study's own evaluation, so only a change of
+ * the model or the engine moves them). */
+static void has_the_figures(double hip, double knee, double ankle, double cot, const char *what)
+{
+    if (!(fabs(GS.R_angle[1] - knee) < 0.0005 && fabs(GS.cot_metab - cot) < 0.0005 &&
+          fabs(GS.R_angle[0] - hip) < 0.0005 && fabs(GS.R_angle[2] - ankle) < 0.0005))
+        fail_msg("%s: R hip/knee/ankle %.4f %.4f %.4f, COT %.4f (header: %.3f %.3f %.3f, %.3f)", what,
+                 GS.R_angle[0], GS.R_angle[1], GS.R_angle[2], GS.cot_metab, hip, knee, ankle, cot);
+}
+
 static void test_start_values_walk(void **state)
 {
     (void)state;
@@ -240,17 +262,8 @@ static void test_start_values_walk(void **state)
 static void test_optimum_walks_in_the_window(void **state)
 {
     (void)state;
-    walk_summary("data/params/endo2012_p1_optimal.yaml", 20.0);
-    assert_int_equal((int)GS.outcome, HW_WALKER_COMPLETED);
-    if (!(GS.speed >= 1.2 && GS.speed <= 1.35))
-        fail_msg("the optimum walks at %.4f m/s, outside 1.2-1.35", GS.speed);
-    assert_true(GS.strides >= 10 && GS.sequence_ok == GS.strides);
-    /* the figures its header states, each to the rounding it is printed with (the walk is the
-     * study's own evaluation, so only a change of the model or the engine moves them) */
-    if (!(fabs(GS.R_angle[1] - 0.944) < 0.0005 && fabs(GS.cot_metab - 0.280) < 0.0005 &&
-          fabs(GS.R_angle[0] - 0.986) < 0.0005 && fabs(GS.R_angle[2] - 0.800) < 0.0005))
-        fail_msg("optimum: R hip/knee/ankle %.4f %.4f %.4f, COT %.4f (header: 0.986 0.944 0.800, 0.280)",
-                 GS.R_angle[0], GS.R_angle[1], GS.R_angle[2], GS.cot_metab);
+    walks_in_the_window(ENDO, "data/params/endo2012_p1_optimal.yaml", "the optimum");
+    has_the_figures(0.986, 0.944, 0.800, 0.280, "optimum");
 }
 
 /* The AP reference: the base file puts the Achilles path at rest length at 10 deg dorsiflexion
@@ -299,11 +312,7 @@ static void test_ap_reference(void **state)
 static void test_walker_walks(void **state)
 {
     (void)state;
-    walk_summary_of(ENDO, "data/params/endo2012_p1_walker.yaml", 20.0);
-    assert_int_equal((int)GS.outcome, HW_WALKER_COMPLETED);
-    if (!(GS.speed >= 1.2 && GS.speed <= 1.35))
-        fail_msg("the walker walks at %.4f m/s, outside 1.2-1.35", GS.speed);
-    assert_true(GS.strides >= 10 && GS.sequence_ok == GS.strides);
+    walks_in_the_window(ENDO, "data/params/endo2012_p1_walker.yaml", "the walker");
     assert_true(GS.angle_mean[1][62] > 20.0); /* knee flexion at 62 % of the cycle, deg */
 }
 
@@ -313,15 +322,8 @@ static void test_walker_walks(void **state)
 static void test_spec_ap_optimum_walks(void **state)
 {
     (void)state;
-    walk_summary_of(SPEC_AP, "data/params/endo2012_spec_ap_p1_optimal.yaml", 20.0);
-    assert_int_equal((int)GS.outcome, HW_WALKER_COMPLETED);
-    if (!(GS.speed >= 1.2 && GS.speed <= 1.35))
-        fail_msg("the spec-reading optimum walks at %.4f m/s, outside 1.2-1.35", GS.speed);
-    assert_true(GS.strides >= 10 && GS.sequence_ok == GS.strides);
-    if (!(fabs(GS.R_angle[1] - 0.895) < 0.0005 && fabs(GS.cot_metab - 0.514) < 0.0005 &&
-          fabs(GS.R_angle[0] - 0.966) < 0.0005 && fabs(GS.R_angle[2] - 0.877) < 0.0005))
-        fail_msg("spec-reading optimum: R hip/knee/ankle %.4f %.4f %.4f, COT %.4f (header: 0.966 0.895 0.877, 0.514)",
-                 GS.R_angle[0], GS.R_angle[1], GS.R_angle[2], GS.cot_metab);
+    walks_in_the_window(SPEC_AP, "data/params/endo2012_spec_ap_p1_optimal.yaml", "the spec-reading optimum");
+    has_the_figures(0.966, 0.895, 0.877, 0.514, "spec-reading optimum");
 }
 
 int main(void)
