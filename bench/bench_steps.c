@@ -391,19 +391,7 @@ static void report(const diag *d, const hw_walker *w)
     for (int i = 0; i < w->ny; i++)
         tot += d->dom[i];
     printf("  components most often largest:");
-    unsigned char used[512] = {0};
-    for (int r = 0; r < 12 && tot; r++) {
-        int best = -1;
-        for (int i = 0; i < w->ny; i++)
-            if (!used[i] && (best < 0 || d->dom[i] > d->dom[best]))
-                best = i;
-        if (best < 0 || d->dom[best] == 0)
-            break;
-        used[best] = 1;
-        char nm[64];
-        bench_comp_name(w, best, nm, sizeof nm);
-        printf(" %s %.1f%%", nm, 100.0 * d->dom[best] / tot);
-    }
+    bench_print_top(w, d->dom, w->ny, tot, 12);
     printf("\n\nfailures (attributed to the next accepted step):\n");
     static const double edges[] = {1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 3e-2, INFINITY};
     const int ne = (int)(sizeof edges / sizeof edges[0]);

@@ -44,19 +44,7 @@ static void print_diag(const hw_walker *w)
     printf("  largest weighted local error at %ld accepted steps: q %.1f %%, qd %.1f %%, a %.1f %%, "
            "lce %.1f %%; top:", tot, 100.0 * q / tot, 100.0 * qd / tot, 100.0 * a / tot,
            100.0 * l / tot);
-    long used[HW_WALKER_DIAG_MAX] = {0};
-    for (int r = 0; r < 10; r++) {
-        int best = -1;
-        for (int i = 0; i < w->ny && i < HW_WALKER_DIAG_MAX; i++)
-            if (!used[i] && (best < 0 || w->err_dom[i] > w->err_dom[best]))
-                best = i;
-        if (best < 0 || w->err_dom[best] == 0)
-            break;
-        used[best] = 1;
-        char nm[64];
-        bench_comp_name(w, best, nm, sizeof nm);
-        printf(" %s %.1f%%", nm, 100.0 * w->err_dom[best] / tot);
-    }
+    bench_print_top(w, w->err_dom, w->ny < HW_WALKER_DIAG_MAX ? w->ny : HW_WALKER_DIAG_MAX, tot, 10);
     printf("\n  steps by legs on the ground:");
     for (int k = 0; k < 3; k++)
         if (w->phase_steps[k])

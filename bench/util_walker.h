@@ -25,4 +25,26 @@ static inline void bench_comp_name(const hw_walker *w, int i, char *buf, size_t 
     }
 }
 
+/* Print " <name> <share>%" for the (at most) rmax state components with the largest count[i],
+ * i < n (at most 512), largest first, each as a share of tot; components with no count are left
+ * out. */
+static inline void bench_print_top(const hw_walker *w, const long *count, int n, long tot, int rmax)
+{
+    unsigned char used[512] = {0};
+    if (n > 512)
+        n = 512;
+    for (int r = 0; r < rmax && tot; r++) {
+        int best = -1;
+        for (int i = 0; i < n; i++)
+            if (!used[i] && (best < 0 || count[i] > count[best]))
+                best = i;
+        if (best < 0 || count[best] == 0)
+            break;
+        used[best] = 1;
+        char nm[64];
+        bench_comp_name(w, best, nm, sizeof nm);
+        printf(" %s %.1f%%", nm, 100.0 * count[best] / tot);
+    }
+}
+
 #endif
