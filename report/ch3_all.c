@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/doc.h"
 #include "report/ch3_out.h"
 #include "report/clamped_out.h"
 
@@ -79,6 +80,28 @@ static void fmt(char *b, size_t n, double v)
         snprintf(b, n, "–");
 }
 
+/* One participant's budget from dir/summary.json ("nsga2": population, generations, seed;
+ * "evaluations"), as "population P × G generations, seed S, E evaluations"; "budget unknown" when the
+ * file or an entry is missing (a folder not written by `optimize`). */
+static void study_budget(const char *dir, char *b, size_t bn)
+{
+    char path[4200], e[256];
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    snprintf(b, bn, "budget unknown (no readable %s)", path);
+    hw_doc *doc = hw_doc_load(path, e, sizeof e);
+    if (!doc)
+        return;
+    const hw_node *root = hw_doc_root(doc), *ga = hw_node_get(root, "nsga2");
+    int pop, gens, seed, evals;
+    if (ga && hw_node_int(ga, "population", &pop, e, sizeof e) == 0 &&
+        hw_node_int(ga, "generations", &gens, e, sizeof e) == 0 &&
+        hw_node_int(ga, "seed", &seed, e, sizeof e) == 0 &&
+        hw_node_int(root, "evaluations", &evals, e, sizeof e) == 0)
+        snprintf(b, bn, "population %d × %d generations, seed %d, %d evaluations", pop, gens, seed,
+                 evals);
+    hw_doc_destroy(&doc);
+}
+
 int hw_ch3_participants_write(const char *out, const char *const *dirs, const int *ids, int np,
                               const char *thesis_dir, char *err, size_t n)
 {
@@ -119,10 +142,12 @@ int hw_ch3_participants_write(const char *out, const char *const *dirs, const in
                  "its folder (pN/); the model values are its optimum's (pN/optimal/ch3_measures.csv). "
                  "The thesis's values: data/endo2012 (Endo 2012 Tables 3.2–3.6; its participants' "
                  "own gait data are not public: R here is against the study's reference curves).\n\n");
-    for (int p = 0; p < np; p++)
-        if (!have[p])
-            fprintf(cmp, "- participant %d: no optimum (no walker in the speed window): left out of "
-                         "the means\n", ids[p]);
+    for (int p = 0; p < np; p++) {
+        char budget[4400];
+        study_budget(dirs[p], budget, sizeof budget);
+        fprintf(cmp, "- participant %d: %s%s\n", ids[p], budget,
+                have[p] ? "" : "; no optimum (no walker in the speed window): left out of the means");
+    }
     fprintf(cmp, "\n");
     for (size_t t = 0; t < sizeof TABLES / sizeof TABLES[0] && st == 0; t++) {
         const tdef *d = &TABLES[t];

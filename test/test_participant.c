@@ -2,7 +2,8 @@
  * model/walker_participant.c): the body against the anthropometric scaling computed here from
  * Winter's fractions, the muscle lengths, moment arms, forces and stiffnesses against the model
  * file's participant-1 values times the similarity ratios (test/test_similarity.c walks them), the messages for a model without `anthropometry:` and
- * for bad participant numbers on the command line, the tables over the participants, and
+ * for bad participant numbers on the command line, the tables over the participants (with each
+ * study's budget; `report --participants` writes the same), and
  * `optimize --participant all` killed inside a participant's study and resumed. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -154,7 +155,19 @@ static void test_tables_over_participants(void **state)
         snprintf(text, sizeof text, "key,value\nspeed,%.17g\nr_hip_torque,%g\n", speed[p], 0.5 + p);
         assert_int_equal(hwt_write_file(path, text), 0);
     }
+    /* participant 1's budget from its summary.json; participant 2 has none */
+    snprintf(path, sizeof path, "%s/summary.json", dd[0]);
+    assert_int_equal(hwt_write_file(path, "{\"nsga2\": {\"population\": 100, \"generations\": 40, "
+                                          "\"seed\": 1}, \"evaluations\": 4100}\n"), 0);
     assert_int_equal(hw_ch3_participants_write(dir, dirs, ids, 3, "data/endo2012", err, sizeof err), 0);
+    snprintf(path, sizeof path, "%s/comparison.md", dir);
+    char *cmp = hwt_read_file(path, NULL);
+    assert_non_null(cmp);
+    assert_non_null(strstr(cmp, "- participant 1: population 100 × 40 generations, seed 1, 4100 evaluations\n"));
+    assert_non_null(strstr(cmp, "- participant 2: budget unknown"));
+    assert_non_null(strstr(cmp, "- participant 3: budget unknown"));
+    assert_non_null(strstr(cmp, "no optimum (no walker in the speed window): left out of the means\n"));
+    free(cmp);
     snprintf(path, sizeof path, "%s/table3_2.csv", dir);
     char *csv = hwt_read_file(path, NULL);
     assert_non_null(csv);
@@ -184,7 +197,7 @@ static void test_tables_over_participants(void **state)
 static void test_all_kill_and_resume(void **state)
 {
     (void)state;
-    char dir[256], study[400], ref[400], cut[400], p4[420], args[2048], path[600], cwd[1024];
+    char dir[256], study[400], ref[400], cut[400], p4[420], args[2048], path[600], cwd[1024], b4[600];
     static char out[65536];
     assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "ch3allr"), 0);
     assert_non_null(getcwd(cwd, sizeof cwd));
@@ -268,6 +281,26 @@ static void test_all_kill_and_resume(void **state)
         free(x);
         free(y);
     }
+    /* `report --participants` over the same folders writes the same tables, and comparison.md
+     * gives each study's budget, the study file's population 4, 1 generation, seed 5 */
+    snprintf(b4, sizeof b4, "%s/comparison.md", ref);
+    char *before = hwt_read_file(b4, NULL);
+    assert_non_null(before);
+    assert_non_null(strstr(before, "- participant 9: population 4 × 1 generations, seed 5, 8 evaluations"));
+    snprintf(path, sizeof path, "%s/table3_3.csv", ref);
+    assert_int_equal(remove(path), 0);
+    snprintf(args, sizeof args, "report --participants %s", ref);
+    assert_int_equal(hwt_run(args, out, sizeof out), 0);
+    assert_non_null(strstr(out, "Tables 3.2-3.6 over 9 participants"));
+    char *after = hwt_read_file(b4, NULL);
+    assert_non_null(after);
+    assert_string_equal(before, after);
+    free(before);
+    free(after);
+    assert_int_equal(stat(path, &st1), 0);
+    snprintf(args, sizeof args, "report --participants %s/p1", ref);
+    assert_int_equal(hwt_run(args, out, sizeof out), 1);
+    assert_non_null(strstr(out, "no participant study folders"));
     hwt_rmtree(dir);
 }
 
