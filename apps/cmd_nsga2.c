@@ -1,7 +1,8 @@
 /* hillwalk nsga2 — NSGA-II on a shipped benchmark problem.  Writes to --out DIR:
  *   front.csv        feasible first front of the final population (objectives then variables, %.17g)
  *   population.csv   the whole final population (variables, objectives, cv, rank, crowding, status)
- *   log.csv          one row per generation (evaluations, failures, best per objective, HV, IGD)
+ *   log.csv          one row per generation (evaluations, failures, best per objective, HV and IGD
+ *                    where --hv-every and --igd-every compute them, else empty)
  *   indicators.json  hypervolume at the stated reference point, IGD against data/pareto-fronts/
  *   checkpoint.txt   the run's state (nsga2/checkpoint.c), written during the run as
  *                    --checkpoint-every says and after the last generation; --resume uses it
@@ -9,19 +10,14 @@
  * refuses one of another run, naming what differs, and a new run refuses to overwrite one (--force).
  * Progress: one updating line on a terminal's stderr (--progress: one line per generation on any
  * stream, --quiet: none); a one-line summary at the end always (but with --quiet). */
-#define _DEFAULT_SOURCE /* madvise(MADV_POPULATE_WRITE) where available (hw_cmd_nsga2_memory) */
 #include <errno.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/mman.h>
 #include <time.h>
 #include <unistd.h>
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
 
 #include "apps/cmds.h"
 #include "apps/farm_kinds.h"
@@ -37,7 +33,7 @@ static const char *const USAGE =
     "hillwalk nsga2 --problem NAME [--pop N] [--evals E | --generations G] [--seed S]\n"
     "       [--workers W|auto] [--timeout SEC] [--out DIR] [--resume | --force] [--nobj M] [--nvar N]\n"
     "       [--eta-c X] [--eta-m X] [--pc P] [--pm P] [--hv-ref a,b,..] [--ref-front FILE]\n"
-    "       [--checkpoint-every G|Ts] [--indicators-every G|end] [--eval-delay-ms D]\n"
+    "       [--checkpoint-every G|Ts] [--hv-every G|end] [--igd-every G|end] [--eval-delay-ms D]\n"
     "       [--progress | --quiet] [--live [--live-linger S]] [--farm [--farm-wait S]\n"
     "       [--farm-deadline S]] [--domain N] [--study-id ID]\n"
     "  --problem NAME      ZDT1 ZDT2 ZDT3 ZDT4 ZDT6 DTLZ1..DTLZ7 BNH SRN TNK OSY CONSTR\n"
@@ -63,9 +59,10 @@ static const char *const USAGE =
     "  --pm P              mutation probability per variable (default 1/nvar)\n"
     "  --hv-ref a,b,..     hypervolume reference point (default: the problem's)\n"
     "  --ref-front FILE    reference front for IGD (default DATA/pareto-fronts/NAME[.MD].pf)\n"
-    "  --indicators-every G|end  hypervolume and IGD in log.csv (and on the progress line) at\n"
-    "                      generation 0, every G-th generation and the last (end: those two only;\n"
-    "                      default 10); the other rows leave them empty\n"
+    "  --hv-every G|end    hypervolume in log.csv (empty in the other rows) at generation 0, every\n"
+    "                      G-th and the last (end: the last only; default 10)\n"
+    "  --igd-every G|end   IGD likewise (default end)\n"
+    "  --indicators-every G|end  both\n"
     "  --checkpoint-every G|Ts  write checkpoint.txt after generation 0 and every G-th, or (Ts)\n"
     "                      after the first generation ending T s after the last write (or the\n"
     "                      start); always after the last one (default 1s)\n"
@@ -143,8 +140,9 @@ typedef struct cli_log {
     long total_evals;   /* for the line: the budget in evaluations (0: by generations) */
     int total_gens;
     int nfront;         /* the last generation's front size, hypervolume and IGD, for the summary */
-    double hv, igd;
-    int every;          /* --indicators-every: HV and IGD at generation 0, every this many, the last */
+    double hv, igd;     /* the latest computed (NAN before the first) */
+    int hv_every;       /* --hv-every, --igd-every: at generation 0, every this many and the last */
+    int igd_every;      /* (INDICATORS_END: the last only) */
     const hw_nsga2 *run;
     /* the last generation's front and indicators, for the final files (computed once) */
     int *last_front;    /* malloc'd, NULL until the last generation is logged */
@@ -216,6 +214,37 @@ static double front_igd(const hw_nsga2_pop *pop, const int *idx, int k, const do
     return v;
 }
 
+/* --hv-every/--igd-every end: at the last generation only (hw_nsga2_config.hv_every < 0) */
+#define INDICATORS_END (-1)
+
+/* G|end of --hv-every, --igd-every, --indicators-every into *every; nonzero if it is neither */
+static int parse_every(const char *v, long *every)
+{
+    if (strcmp(v, "end") == 0) {
+        *every = INDICATORS_END;
+        return 0;
+    }
+    return hw_cmd_parse_long(v, 1, 1000000000L, every);
+}
+
+/* whether an indicator computed every `every` generations (or INDICATORS_END) is due at gen */
+static int indicator_due(int every, int gen, int last)
+{
+    return last || (every != INDICATORS_END && gen % every == 0);
+}
+
+/* ", hv X, IGD Y" for those of hv and igd that are finite (the latest computed) into buf */
+static const char *indicators_str(char *buf, size_t n, double hv, double igd)
+{
+    int len = isfinite(hv) ? snprintf(buf, n, ", hv %.6g", hv) : 0;
+    if (len < 0)
+        len = 0;
+    buf[len] = '\0';
+    if (isfinite(igd) && (size_t)len < n)
+        snprintf(buf + len, n - (size_t)len, ", IGD %.4g", igd);
+    return buf;
+}
+
 static int on_gen(void *ctx, const hw_nsga2_progress *p)
 {
     cli_log *l = ctx;
@@ -231,9 +260,14 @@ static int on_gen(void *ctx, const hw_nsga2_progress *p)
     row_long(row, p->nfront);
     for (int k = 0; k < l->m; k++)
         row17(row, ',', p->best[k]);
-    /* the same generations as the library's hypervolume (hw_nsga2_config.hv_every) */
-    int due = p->generation % l->every == 0 || hw_nsga2_done(l->run);
-    if (due) {
+    /* HV at the library's generations (hw_nsga2_config.hv_every), IGD at its own; both at the last */
+    const int done = hw_nsga2_done(l->run);
+    if (indicator_due(l->hv_every, p->generation, done)) {
+        row17(row, ',', p->hv);
+        l->hv = p->hv;
+    } else
+        row_str(row, ","); /* not computed at this generation: an empty field */
+    if (indicator_due(l->igd_every, p->generation, done)) {
         /* the front the library's hypervolume was computed on, else this generation's own */
         const int *front = p->front;
         int k = front ? p->nfront_distinct : -1, *own = NULL;
@@ -242,10 +276,9 @@ static int on_gen(void *ctx, const hw_nsga2_progress *p)
             front = own;
         }
         double igd = front_igd(p->pop, front, k, l->ref_front, l->nref);
-        row17(row, ',', p->hv);
         row17(row, ',', igd);
-        l->hv = p->hv, l->igd = igd;
-        if (hw_nsga2_done(l->run) && k >= 0) { /* the final files use these */
+        l->igd = igd;
+        if (done && k >= 0) { /* the final files use these */
             free(l->last_front);
             l->last_front = malloc(sizeof *l->last_front * (size_t)(k > 0 ? k : 1));
             if (l->last_front != NULL)
@@ -253,9 +286,8 @@ static int on_gen(void *ctx, const hw_nsga2_progress *p)
             l->last_k = k, l->last_hv = p->hv, l->last_igd = igd;
         }
         free(own);
-    } else {
-        row_str(row, ",,"); /* not computed at this generation: empty fields */
-    }
+    } else
+        row_str(row, ",");
     row_end(row, l->fp);
     /* in the file before the checkpoint of this generation (a resumed run keeps the rows up to it),
      * and at least every second for a reader following the run */
@@ -265,20 +297,19 @@ static int on_gen(void *ctx, const hw_nsga2_progress *p)
         l->flushed = now;
     }
     l->nfront = p->nfront;
-    double igd = l->igd;
     if (l->pr.tty || l->pr.lines) {
-        char budget[64];
+        char budget[64], ind[96];
         if (l->total_gens > 0)
             snprintf(budget, sizeof budget, "gen %d/%d, %ld evals", p->generation, l->total_gens, p->evals);
         else
             snprintf(budget, sizeof budget, "gen %d, %ld/%ld evals", p->generation, p->evals, l->total_evals);
-        hw_cli_progress_update(&l->pr, 0, "hillwalk nsga2: %s, %ld failed, %d feasible, front %d, hv %.6g, IGD %.4g",
-                               budget, p->failures, p->nfeasible, p->nfront, l->hv, igd);
+        hw_cli_progress_update(&l->pr, 0, "hillwalk nsga2: %s, %ld failed, %d feasible, front %d%s", budget,
+                               p->failures, p->nfeasible, p->nfront, indicators_str(ind, sizeof ind, l->hv, l->igd));
     }
     char err[256];
     int walkers = l->farm ? hw_farm_slots(l->farm) : l->walkers;
     hw_nsga2_progress pub = *p;
-    pub.hv = l->hv; /* the latest computed (--indicators-every), not NaN between */
+    pub.hv = l->hv; /* the latest computed (--hv-every), not NaN between */
     if (l->live && hw_progress_publish(l->live, &pub, walkers, 1.0, err, sizeof err) != 0) {
         hw_cli_progress_clear(&l->pr);
         fprintf(stderr, "hillwalk nsga2: --live: %s\n", err);
@@ -487,57 +518,13 @@ static int write_outputs(const char *dir, const hw_nsga2_bench *b, const hw_nsga
     return 0;
 }
 
-/* The stack the command's frames reach below hw_cmd_nsga2_memory (path buffers, stdio's and the
- * hashing buffers: about 80 KiB) and the heap its own buffers take (stdio's, the reference front,
- * the checkpoint's, the rows and figures being built), made present in one call each. */
-#define STACK_TOUCH (96 << 10)
-#define HEAP_MARGIN (256 << 10)
-
-/* [p, p + n) rounded inwards to whole pages, made present and writable at once (best effort). */
-static void populate(void *p, size_t n)
-{
-#if defined(MADV_POPULATE_WRITE)
-    const long pg = sysconf(_SC_PAGESIZE);
-    if (pg <= 0)
-        return;
-    const uintptr_t a = ((uintptr_t)p + (uintptr_t)pg - 1) / (uintptr_t)pg * (uintptr_t)pg;
-    const uintptr_t b = ((uintptr_t)p + n) / (uintptr_t)pg * (uintptr_t)pg;
-    if (b > a)
-        (void)madvise((void *)a, b - a, MADV_POPULATE_WRITE);
-#else
-    (void)p;
-    (void)n;
-#endif
-}
-
-void hw_cmd_nsga2_memory(void)
-{
-#if defined(__GLIBC__)
-    (void)mallopt(M_MMAP_THRESHOLD, 256 << 20);
-    (void)mallopt(M_TRIM_THRESHOLD, 256 << 20);
-    /* the margin stays at the heap's top once freed (the trim threshold), present */
-    void *m = malloc(HEAP_MARGIN);
-    if (m != NULL) {
-        populate(m, HEAP_MARGIN);
-        free(m);
-    }
-#endif
-    /* the stack around this frame (the caller's frame above it is not all touched yet), inside the
-     * stack mapping a process starts with (128 KiB and more on Linux); a part outside it is left
-     * alone */
-    char here;
-    const uintptr_t sp = (uintptr_t)&here;
-    if (sp > STACK_TOUCH)
-        populate((void *)(sp - STACK_TOUCH), STACK_TOUCH + (32 << 10));
-}
-
 int hw_cmd_nsga2(int argc, char **argv)
 {
     hw_cmd_nsga2_memory();
     const char *cmd = "nsga2", *problem = NULL, *out = NULL, *ref_path_opt = NULL, *hvref_opt = NULL;
     long pop = 100, evals = -1, gens = -1, seed = 1, workers = -1, nobj = 0, nvar = 0, delay = 0;
     double eta_c = 20.0, eta_m = 20.0, pc = 0.9, pm = -1.0, timeout = 0.0, ckpt_seconds = 1.0;
-    long ckpt_every = 1, ind_every = 10;
+    long ckpt_every = 1, hv_every = 10, igd_every = INDICATORS_END;
     int resume = 0, force = 0, live = 0, farm = 0, workers_set = 0;
     hw_cli_progress_mode progress = HW_PROGRESS_AUTO;
     double farm_wait = 60.0, farm_deadline = 0.0;
@@ -632,11 +619,13 @@ int hw_cmd_nsga2(int argc, char **argv)
                 bad = hw_cmd_parse_long(v, 1, 100000000, &ckpt_every);
                 ckpt_seconds = 0.0;
             }
-        } else if (strcmp(a, "--indicators-every") == 0) {
-            if (strcmp(v, "end") == 0)
-                ind_every = 1000000000L;
-            else
-                bad = hw_cmd_parse_long(v, 1, 1000000000L, &ind_every);
+        } else if (strcmp(a, "--hv-every") == 0)
+            bad = parse_every(v, &hv_every);
+        else if (strcmp(a, "--igd-every") == 0)
+            bad = parse_every(v, &igd_every);
+        else if (strcmp(a, "--indicators-every") == 0) {
+            bad = parse_every(v, &hv_every);
+            igd_every = hv_every;
         } else if (strcmp(a, "--timeout") == 0)
             bad = hw_cmd_parse_double(v, &timeout) || timeout < 0;
         else
@@ -733,7 +722,7 @@ int hw_cmd_nsga2(int argc, char **argv)
     cfg.pm = pm;
     cfg.hv_ref = m <= 3 ? ref : NULL; /* HSO costs O(N^(M-1)): per generation only up to 3 objectives */
     cfg.progress = NULL; /* the progress line is this command's (on_gen) */
-    cfg.hv_every = (int)ind_every;
+    cfg.hv_every = (int)hv_every;
     char ckpt[4200];
     snprintf(ckpt, sizeof ckpt, "%s/checkpoint.txt", out);
     cfg.checkpoint_path = ckpt;
@@ -745,7 +734,7 @@ int hw_cmd_nsga2(int argc, char **argv)
     cfg.identity.nfields = 2;
     snprintf(path, sizeof path, "%s/log.csv", out);
     cli_log lg = {NULL, m, ref_front, nref, NULL, 1, NULL, {0}, cfg.max_evals, cfg.generations, 0, NAN, NAN,
-                  (int)ind_every, NULL, NULL, 0, NAN, NAN, {NULL, 0}, 0.0};
+                  (int)hv_every, (int)igd_every, NULL, NULL, 0, NAN, NAN, {NULL, 0}, 0.0};
     hw_cli_progress_init(&lg.pr, stderr, progress);
     cfg.on_generation = on_gen;
     cfg.on_generation_ctx = &lg;
@@ -862,11 +851,10 @@ int hw_cmd_nsga2(int argc, char **argv)
     if (hw_report_build(out, NULL, err, sizeof err) != 0)
         fprintf(stderr, "hillwalk nsga2: warning: %s\n", err);
     if (progress != HW_PROGRESS_OFF) {
-        char ind[96] = "";
-        if (isfinite(lg.hv)) snprintf(ind, sizeof ind, ", hv %.6g", lg.hv);
-        if (isfinite(lg.igd)) snprintf(ind + strlen(ind), sizeof ind - strlen(ind), ", IGD %.4g", lg.igd);
+        char ind[96];
         fprintf(stderr, "hillwalk nsga2: %s: %d generations, %ld evaluations, %ld failed, front %d%s; results in %s\n",
-                ce.b.name, hw_nsga2_generation(run), hw_nsga2_evals(run), hw_nsga2_failures(run), lg.nfront, ind, out);
+                ce.b.name, hw_nsga2_generation(run), hw_nsga2_evals(run), hw_nsga2_failures(run), lg.nfront,
+                indicators_str(ind, sizeof ind, lg.hv, lg.igd), out);
     }
     rc = 0;
 done:

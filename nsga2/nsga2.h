@@ -266,7 +266,7 @@ struct hw_nsga2_config {
     const double *hv_ref;       /* (nobj) reference point for the progress hypervolume, NULL = none */
     int hv_every;               /* the progress hypervolume at generation 0, every this many
                                  * generations and the last; NAN at the others (default 1: every
-                                 * generation; <= 1 means 1) */
+                                 * generation; 0 means 1; < 0: at the last generation only) */
     FILE *progress;             /* one status line per generation, NULL = quiet */
     int (*on_generation)(void *ctx, const hw_nsga2_progress *p); /* nonzero return stops the run */
     void *on_generation_ctx;

@@ -323,8 +323,9 @@ static void report(hw_nsga2 *r, int checkpoint)
         }
     double hv = NAN;
     const int every = r->cfg.hv_every > 1 ? r->cfg.hv_every : 1;
+    const int hv_due = hw_nsga2_done(r) || (r->cfg.hv_every >= 0 && r->generation % every == 0);
     int *idx = NULL, nd = -1; /* the front hv is computed on, handed to on_generation too */
-    if (r->cfg.hv_ref != NULL && (r->generation % every == 0 || hw_nsga2_done(r))) {
+    if (r->cfg.hv_ref != NULL && hv_due) {
         nd = hw_nsga2_front_indices_ranked(p, &idx);
         double *ff = nd > 0 ? malloc(sizeof *ff * (size_t)nd * (size_t)m) : NULL;
         if (nd == 0)

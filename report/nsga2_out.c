@@ -1,4 +1,5 @@
 /* hillwalk — figures of an NSGA-II run folder (see report/nsga2_out.h). */
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -159,7 +160,7 @@ int hw_nsga2_hv_figure(const char *dir, const char *problem, char *err, size_t n
         if (isfinite(d) && d < HUGE_VAL)
             xi[ni] = gv, igd[ni++] = d;
     }
-    int have_hv = nh > 0, have_igd = ni > 0;
+    int have_hv = nh > 1, have_igd = ni > 1; /* a curve needs two values */
     free(g);
     hw_plot_chart c[2];
     hw_plot_chart_init(&c[0], "Hypervolume of the first front", "Generation", "Hypervolume");
@@ -178,8 +179,11 @@ int hw_nsga2_hv_figure(const char *dir, const char *problem, char *err, size_t n
     char title[160];
     snprintf(title, sizeof title, "%s: progress by generation", problem ? problem : "NSGA-II");
     snprintf(path, sizeof path, "%s/hypervolume.svg", dir);
-    if (np == 0) st = hw_errorf(err, n, HW_ERR_NONFINITE, "%s/log.csv: no finite hypervolume or IGD to draw", dir);
-    else {
+    if (np == 0) {
+        /* nothing to draw (each indicator at one generation at most): no figure, nor an earlier one */
+        if (remove(path) != 0 && errno != ENOENT)
+            st = hw_errorf(err, n, HW_ERR_IO, "%s: cannot remove: %s", path, strerror(errno));
+    } else {
         hw_plot_figure fig;
         hw_plot_figure_init(&fig, title, 1, np);
         fig.panel_w = 460;

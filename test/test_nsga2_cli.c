@@ -1,8 +1,9 @@
 /* `hillwalk nsga2`: usage errors exit 2; a run writes its front, log, population, indicators and
  * checkpoint; a checkpoint of another run is refused, as is overwriting one without --force; a run killed by SIGKILL in the middle of a generation and resumed with --resume ends
  * with files byte-identical to an uninterrupted run (also across 1, 2 and 3 worker processes);
- * --indicators-every leaves the log's HV and IGD empty between its generations; --workers auto
- * chooses serial or a pool by the evaluation's cost. */
+ * --hv-every and --igd-every leave the log's HV and IGD empty between their generations (by default
+ * HV every tenth, IGD at the last only); --workers auto chooses serial or a pool by the evaluation's
+ * cost. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -52,6 +53,12 @@ static void test_usage_errors(void **state)
         "--problem ZDT1 --checkpoint-every s",
         "--problem ZDT1 --indicators-every 0",
         "--problem ZDT1 --indicators-every never",
+        "--problem ZDT1 --hv-every 0",
+        "--problem ZDT1 --hv-every -3",
+        "--problem ZDT1 --hv-every End",
+        "--problem ZDT1 --igd-every 0",
+        "--problem ZDT1 --igd-every 2x",
+        "--problem ZDT1 --igd-every",
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         int st = run(bad[i], out, sizeof out);
@@ -105,22 +112,57 @@ static void test_outputs(void **state)
     snprintf(args, sizeof args, "--problem ZDT1 --pop 20 --generations 10 --quiet --out %s/none --resume", dir);
     assert_int_equal(run(args, out, sizeof out), 1);
     assert_non_null(strstr(out, "cannot resume"));
-    /* --indicators-every 4: HV and IGD at generations 0, 4, 8 and the last (10), empty between */
-    snprintf(args, sizeof args, "--problem ZDT1 --pop 20 --generations 10 --workers 0 --quiet --force "
-             "--indicators-every 4 --out %s", dir);
-    assert_int_equal(run(args, out, sizeof out), 0);
-    log = slurp(dir, "log.csv");
-    int gen = -1;
-    for (char *c = log, *e; (e = strchr(c, '\n')) != NULL; c = e + 1, gen++) {
-        if (gen < 0)
-            continue; /* header */
-        int empty = e - c >= 2 && e[-1] == ',' && e[-2] == ',';
-        if (empty != !(gen % 4 == 0 || gen == 10))
-            fail_msg("log.csv generation %d: '%.*s'", gen, (int)(e - c), c);
+    /* which generations of 0..10 have HV and IGD in log.csv (the rest leave them empty), and
+     * whether hypervolume.svg has an HV and an IGD panel (a curve needs two values) */
+    static const struct {
+        const char *opts;
+        int hv_every, igd_every; /* 0: the last generation only */
+        int hv_panel, igd_panel;
+    } cad[] = {
+        {"", 10, 0, 1, 0},                                  /* the defaults */
+        {"--indicators-every 4", 4, 4, 1, 1},
+        {"--hv-every 3 --igd-every 5", 3, 5, 1, 1},
+        {"--igd-every 2 --hv-every end", 0, 2, 0, 1},
+        {"--indicators-every end", 0, 0, 0, 0},             /* no figure: nothing to draw */
+        {"--indicators-every 4 --igd-every end", 4, 0, 1, 0}, /* the later option wins */
+    };
+    for (size_t q = 0; q < sizeof cad / sizeof *cad; q++) {
+        snprintf(args, sizeof args, "--problem ZDT1 --pop 20 --generations 10 --workers 0 --quiet --force "
+                 "%s --out %s", cad[q].opts, dir);
+        assert_int_equal(run(args, out, sizeof out), 0);
+        log = slurp(dir, "log.csv");
+        int gen = -1;
+        for (char *c = log, *e; (e = strchr(c, '\n')) != NULL; c = e + 1, gen++) {
+            if (gen < 0)
+                continue; /* header */
+            const char *igd = e, *hv = e;
+            while (igd > c && igd[-1] != ',')
+                igd--;
+            hv = igd - 1;
+            while (hv > c && hv[-1] != ',')
+                hv--;
+            int has_hv = igd - 1 > hv, has_igd = e > igd;
+            int want_hv = gen == 10 || (cad[q].hv_every && gen % cad[q].hv_every == 0);
+            int want_igd = gen == 10 || (cad[q].igd_every && gen % cad[q].igd_every == 0);
+            if (has_hv != want_hv || has_igd != want_igd)
+                fail_msg("%s: log.csv generation %d: '%.*s'", cad[q].opts, gen, (int)(e - c), c);
+        }
+        assert_int_equal(gen, 11);
+        free(log);
+        /* the final indicators whatever the cadence */
+        js = slurp(dir, "indicators.json");
+        assert_null(strstr(js, "\"hv\": null"));
+        assert_null(strstr(js, "\"igd\": null"));
+        free(js);
+        char p[512];
+        snprintf(p, sizeof p, "%s/hypervolume.svg", dir);
+        int panels = cad[q].hv_panel + cad[q].igd_panel;
+        assert_int_equal(file_exists(dir, "hypervolume.svg"), panels > 0);
+        if (panels > 0) {
+            assert_int_equal(hwt_count_in_file(p, "Hypervolume of the first front", NULL) > 0, cad[q].hv_panel);
+            assert_int_equal(hwt_count_in_file(p, "IGD to the reference front", NULL) > 0, cad[q].igd_panel);
+        }
     }
-    assert_int_equal(gen, 11);
-    free(log);
-    assert_true(file_exists(dir, "hypervolume.svg"));
     assert_int_equal(hwt_rmtree(dir), 0);
 }
 

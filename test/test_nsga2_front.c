@@ -2,7 +2,8 @@
  * hw_nsga2_front_load reads every number as strtod does, bit for bit: its quick path for plain
  * decimals (up to 19 digits, exponents within ±22) and strtod for the rest.  Random decimals of 1
  * to 25 digits with and without exponents, signs and leading zeros; integers about 2^53, the
- * limits of the quick path, hex and other spellings; written with blanks, tabs and CRLF. */
+ * limits of the quick path, hex and other spellings; written with blanks, tabs and CRLF.  The
+ * progress hypervolume comes at the generations hv_every names (the last only when negative). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -142,11 +143,60 @@ static void test_front_from_ranks(void **state)
     }
 }
 
+/* hv_every: which generations the callback sees a hypervolume (and its front) at */
+typedef struct hv_seen {
+    int n;
+    int gen[64];
+} hv_seen;
+
+static int record_hv(void *ctx, const hw_nsga2_progress *p)
+{
+    hv_seen *s = ctx;
+    assert_int_equal(isnan(p->hv), p->front == NULL);
+    if (!isnan(p->hv) && s->n < 64)
+        s->gen[s->n++] = p->generation;
+    return 0;
+}
+
+/* 3: generations 0, 3, 6, 9 and the last (10); 0 and 1: every generation; < 0: the last only */
+static void test_hv_every(void **state)
+{
+    (void)state;
+    static const struct {
+        int every, n, gens[11];
+    } cases[] = {{3, 5, {0, 3, 6, 9, 10}}, {0, 11, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10}},
+                 {1, 11, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10}}, {-1, 1, {10}}, {20, 2, {0, 10}}};
+    for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) {
+        hw_nsga2_bench b;
+        char err[256];
+        assert_int_equal(hw_nsga2_bench_init(&b, "ZDT1", 0, 0, err, sizeof err), 0);
+        double ref[2] = {1.0, 1.0};
+        hw_nsga2_config cfg = hw_nsga2_default_config();
+        cfg.pop_size = 20;
+        cfg.generations = 10;
+        cfg.max_evals = 0;
+        cfg.hv_ref = ref;
+        cfg.hv_every = cases[i].every;
+        hv_seen s = {0, {0}};
+        cfg.on_generation = record_hv;
+        cfg.on_generation_ctx = &s;
+        hw_nsga2_serial ser = {hw_nsga2_bench_eval, &b};
+        hw_nsga2_evaluator ev = hw_nsga2_serial_evaluator(&ser);
+        hw_nsga2_pop pop;
+        memset(&pop, 0, sizeof pop);
+        assert_int_equal(hw_nsga2_run(&cfg, &b.prob, &ev, &pop, err, sizeof err), 0);
+        hw_nsga2_pop_deinit(&pop);
+        assert_int_equal(s.n, cases[i].n);
+        assert_memory_equal(s.gen, cases[i].gens, sizeof(int) * (size_t)s.n);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_numbers_as_strtod),
         cmocka_unit_test(test_front_from_ranks),
+        cmocka_unit_test(test_hv_every),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -42,6 +42,11 @@ static void test_nsga2_feedback_and_figures(void **state)
     assert_int_equal(hwt_run(args, out, sizeof out), 0);
     assert_int_equal(count(out, "hillwalk nsga2: gen "), 31); /* generation 0 (the initial population) .. 30 */
     assert_non_null(strstr(out, "gen 30/30, 620 evals"));
+    /* the latest hypervolume on every line (generation 0 has one); IGD, computed at the last
+     * generation only by default, on its line and the summary */
+    assert_int_equal(count(out, ", hv "), 32);
+    assert_int_equal(count(out, ", IGD "), 2);
+    assert_null(strstr(out, "nan"));
     /* --quiet: nothing */
     snprintf(args, sizeof args, "nsga2 --problem ZDT1 --pop 20 --generations 3 --workers 0 --quiet --out %s/c", dir);
     assert_int_equal(hwt_run(args, out, sizeof out), 0);
@@ -59,8 +64,10 @@ static void test_nsga2_feedback_and_figures(void **state)
     snprintf(path, sizeof path, "%s/a/front.svg", dir);
     assert_int_equal(hwt_count_in_file(path, "reference front", NULL) > 0, 1);
     assert_int_equal(hwt_count_in_file(path, "first front", NULL) > 0, 1);
+    /* by default the hypervolume every tenth generation, IGD at the last only: one curve */
     snprintf(path, sizeof path, "%s/a/hypervolume.svg", dir);
-    assert_int_equal(hwt_count_in_file(path, "IGD", NULL) > 0, 1);
+    assert_int_equal(hwt_count_in_file(path, "Hypervolume of the first front", NULL) > 0, 1);
+    assert_int_equal(hwt_count_in_file(path, "IGD", NULL), 0);
     snprintf(args, sizeof args, "report %s/a", dir);
     assert_int_equal(hwt_run(args, out, sizeof out), 0);
     assert_non_null(strstr(out, "(2 figures)"));
