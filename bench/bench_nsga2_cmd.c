@@ -19,7 +19,7 @@
  *               exec, dynamic loading if any, the whole run, exit; every output file written
  *               (log.csv, checkpoint.txt, front.csv, population.csv, front.svg, hypervolume.svg,
  *               indicators.json, report.html) with the command's defaults (checkpoint by time
- *               every 1 s and after the last generation, HV and IGD every 10 generations).
+ *               every 1 s and after the last generation, HV every 10 generations, IGD at the last).
  * --compare PATH: in every round also PATH's process, right after PATH's (another build of
  * hillwalk: the two alternate under the same load).  Each command run writes into a new folder (removed after, outside the timing); --same-out into
  * one folder with --force, as a repeated run does (its files are truncated).  CPU time is user +
