@@ -416,10 +416,10 @@ int hw_nsga2_load_checkpoint(hw_nsga2 *r, const char *path, char *err, size_t er
     }
     if ((st = rd_line(&q, "end")) != 0 || (st = rd_end(&q)) != 0)
         goto done;
-    np.n = N;
-    hw_nsga2_pop_deinit(p);
-    *p = np;
-    memset(&np, 0, sizeof np);
+    /* into the run's population (a view of its arena: its rows are copied, not its arrays swapped) */
+    for (int i = 0; i < N; i++)
+        hw_nsga2_pop_copy_row(p, i, &np, i);
+    p->n = N;
     r->generation = (int)gen;
     r->evals = evals;
     r->failures = fails;

@@ -12,9 +12,13 @@ struct hw_nsga2 {
     double *lower, *upper;   /* (nvar) owned copies of the bounds */
     hw_nsga2_rng rng;
     hw_nsga2_rand rand;      /* uniform draws from rng */
-    hw_nsga2_pop pop;        /* current population (N) */
-    hw_nsga2_pop off;        /* offspring (N) */
-    hw_nsga2_pop mix;        /* parents + offspring (2N) */
+    hw_nsga2_pop arena[2];   /* (2N each) owners of the rows: arena[cur] holds the population in
+                              * rows 0..N-1 and its offspring in N..2N-1, so the two together are the
+                              * 2N rows survival ranks without a copy; the survivors go to the other
+                              * arena's first half, which becomes arena[cur] */
+    int cur;
+    hw_nsga2_pop pop;        /* current population (N): a view of arena[cur]'s first half */
+    hw_nsga2_pop off;        /* offspring (N): a view of its second half */
     int *parents;            /* (N) */
     int *idx;                /* (2N) front members / order workspace */
     double *best;            /* (nobj) progress: best feasible value per objective */

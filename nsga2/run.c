@@ -106,14 +106,39 @@ void hw_nsga2_pop_copy_row(hw_nsga2_pop *dst, int j, const hw_nsga2_pop *src, in
     dst->crowd[j] = src->crowd[i];
 }
 
+/* rows [row, row + cap) of the arena a as a population of cap rows (n = 0) whose arrays are a's */
+static void pop_view(hw_nsga2_pop *v, const hw_nsga2_pop *a, int row, int cap)
+{
+    memset(v, 0, sizeof *v);
+    v->cap = cap;
+    v->nvar = a->nvar;
+    v->nobj = a->nobj;
+    v->ncon = a->ncon;
+    v->x = a->x + (size_t)row * (size_t)a->nvar;
+    v->f = a->f + (size_t)row * (size_t)a->nobj;
+    v->g = a->ncon > 0 ? a->g + (size_t)row * (size_t)a->ncon : NULL;
+    v->cv = a->cv + row;
+    v->status = a->status + row;
+    v->rank = a->rank + row;
+    v->crowd = a->crowd + row;
+}
+
+/* r->pop and r->off: the halves of arena[r->cur] (the population keeps its size n) */
+static void set_views(hw_nsga2 *r, int n)
+{
+    const int N = r->cfg.pop_size;
+    pop_view(&r->pop, &r->arena[r->cur], 0, N);
+    pop_view(&r->off, &r->arena[r->cur], N, N);
+    r->pop.n = n;
+}
+
 void hw_nsga2_destroy(hw_nsga2 **run)
 {
     if (run == NULL || *run == NULL)
         return;
     hw_nsga2 *r = *run;
-    hw_nsga2_pop_deinit(&r->pop);
-    hw_nsga2_pop_deinit(&r->off);
-    hw_nsga2_pop_deinit(&r->mix);
+    hw_nsga2_pop_deinit(&r->arena[0]);
+    hw_nsga2_pop_deinit(&r->arena[1]);
     free(r->lower);
     free(r->upper);
     free(r->parents);
@@ -163,16 +188,13 @@ int hw_nsga2_create(hw_nsga2 **out, const hw_nsga2_config *cfg, const hw_nsga2_p
     int st = 0;
     if (!r->lower || !r->upper || !r->parents || !r->idx || !r->best)
         st = HW_ERR_NOMEM;
-    if (st == 0)
-        st = hw_nsga2_pop_init(&r->pop, N, nv, prob->nobj, prob->ncon);
-    if (st == 0)
-        st = hw_nsga2_pop_init(&r->off, N, nv, prob->nobj, prob->ncon);
-    if (st == 0)
-        st = hw_nsga2_pop_init(&r->mix, 2 * N, nv, prob->nobj, prob->ncon);
+    for (int a = 0; a < 2 && st == 0; a++)
+        st = hw_nsga2_pop_init(&r->arena[a], 2 * N, nv, prob->nobj, prob->ncon);
     if (st != 0) {
         hw_nsga2_destroy(&r);
         return hw_errorf(err, errn, st, "out of memory for a population of %d", N);
     }
+    set_views(r, 0);
     memcpy(r->lower, prob->lower, sizeof *r->lower * (size_t)nv);
     memcpy(r->upper, prob->upper, sizeof *r->upper * (size_t)nv);
     r->prob.lower = r->lower;
@@ -419,13 +441,14 @@ int hw_nsga2_step(hw_nsga2 *r, const hw_nsga2_evaluator *ev, char *err, size_t e
         r->off.n = N;
         if ((st = evaluate(r, ev, &r->off, err, errn)) != 0)
             return st;
-        for (int i = 0; i < N; i++) {
-            hw_nsga2_pop_copy_row(&r->mix, i, &r->pop, i);
-            hw_nsga2_pop_copy_row(&r->mix, N + i, &r->off, i);
-        }
-        r->mix.n = 2 * N;
-        if ((st = rank_and_crowd(r, &r->mix, &r->pop, N)) != 0)
+        /* parents then offspring, rows 0..2N-1 of one arena; the survivors into the other's first half */
+        hw_nsga2_pop *mix = &r->arena[r->cur], next;
+        mix->n = 2 * N;
+        pop_view(&next, &r->arena[1 - r->cur], 0, N);
+        if ((st = rank_and_crowd(r, mix, &next, N)) != 0)
             return hw_errorf(err, errn, st, "survival failed: %s", hw_status_string(st));
+        r->cur = 1 - r->cur;
+        set_views(r, next.n);
     }
     r->generation++;
     /* report first: a run killed between the two re-does this generation on resume */
