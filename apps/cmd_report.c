@@ -14,16 +14,16 @@
 
 /* Without the "usage: " prefix: hw_cmd_usage_error and --help add it. */
 static const char *const USAGE =
-    "hillwalk report DIR [--beside DIR2 [--beside-name NAME]]\n"
+    "hillwalk report DIR [--beside DIR2 [--beside-name NAME]] | --participants DIR\n"
     "  writes DIR/report.html: summary.json as tables, every *.svg of DIR, links to its data files\n"
     "  --beside DIR2       also show run folder DIR2's headline values in a column beside DIR's,\n"
     "                      with a link to DIR2/report.html (make run: the thesis model beside GH2010)\n"
     "  --beside-name NAME  that column's title (default DIR2)\n"
-    "hillwalk report --participants DIR\n"
-    "  writes DIR/table3_2..3_6 (.csv, .md) and DIR/comparison.md over the participants' studies\n"
-    "  DIR/p1, DIR/p2, ... (each an `optimize --participant N --out DIR/pN` folder; those present\n"
-    "  are used, each with its own budget, which comparison.md lists), as `optimize --participant\n"
-    "  all` writes them\n";
+    "  --participants      DIR holds participants' studies DIR/p1, DIR/p2, ... (each an `optimize\n"
+    "                      --participant N --out DIR/pN` folder, each with its own budget): instead\n"
+    "                      of report.html, write DIR/table3_2..3_6 (.csv, .md) and DIR/comparison.md\n"
+    "                      over those present, as `optimize --participant all` does; comparison.md\n"
+    "                      lists each study's budget\n";
 
 /* The folders DIR/p1..DIR/pMAX that exist, in order. */
 static int participants_report(const char *dir)
