@@ -405,6 +405,13 @@ static int identity_fields(const opt *o, hw_nsga2_id_field *f, char (*text)[4096
                                       jn[s->ang_joint], s->ang_from, s->ang_to);
             put_num(text[nf], N, &l, " ", s->ang_min_deg);
         }
+        if (s->angx_joint >= 0) {
+            static const char *const jn[3] = {"hip", "knee", "ankle"};
+            if (l < N)
+                l += (size_t)snprintf(text[nf] + l, N - l, "%sangle_max %s %d %d", l ? " " : "",
+                                      jn[s->angx_joint], s->angx_from, s->angx_to);
+            put_num(text[nf], N, &l, " ", s->ang_max_deg);
+        }
         nf++;
     }
     if (s->starts[0]) { /* starts from a file (hw_study_set_starts): their values, "-" for none */

@@ -117,6 +117,11 @@ typedef struct hw_study {
      * Setting it sets lim_on. */
     int ang_joint, ang_from, ang_to;
     double ang_min_deg;
+    /* `constraints: {angle_max: {joint: ankle, from: 30, to: 55, deg: 12}}`: the upper bound of the
+     * same kind: a walker whose largest angle over from..to lies above it is infeasible by
+     * (largest angle − bound) / 10 deg, added to v_limit.  angx_joint < 0: none.  Sets lim_on. */
+    int angx_joint, angx_from, angx_to;
+    double ang_max_deg;
     /* The participant the model is scaled to (hw_walker_model_load_as; hw_study_load_as), or 0 and
      * 0 kg, 0 m: the model as written. */
     int participant;
@@ -191,13 +196,16 @@ typedef struct hw_study_result {
     double v_speed;        /* violation of the speed window (>= 0; 0 unless steady) */
     double v_limit;        /* violation of the gait bounds (>= 0; 0 unless steady): Σ over the
                               soft-limit work bounds of (W − bound)₊ / bound, plus the angle
-                              bound's (bound − least angle)₊ / 10 deg */
+                              bounds' (bound − least angle)₊ / 10 deg and (largest angle −
+                              bound)₊ / 10 deg */
     double limit_work;     /* J per stride absorbed by every soft limit of both legs (NaN unless
                               steady) */
     double limit_joint[3]; /* the same at the hip, knee, ankle of the leg absorbing more (not
                               packed: the violation carries it) */
     double angle_least;    /* deg: the least mean-cycle angle over the angle_min window (NaN
                               unless steady and bounded; not packed: the violation carries it) */
+    double angle_most;     /* deg: the largest mean-cycle angle over the angle_max window (the
+                              same terms) */
     double f[HW_STUDY_MAX_OBJ]; /* objectives (study order) */
 } hw_study_result;
 

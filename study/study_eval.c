@@ -163,6 +163,8 @@ static void score(const hw_study *s, int min_strides, hw_study_result *r)
         }
     if (r->v_fall == 0.0 && s->ang_joint >= 0 && r->angle_least < s->ang_min_deg)
         r->v_limit += (s->ang_min_deg - r->angle_least) / 10.0;
+    if (r->v_fall == 0.0 && s->angx_joint >= 0 && r->angle_most > s->ang_max_deg)
+        r->v_limit += (r->angle_most - s->ang_max_deg) / 10.0;
     if (r->v_fall == 0.0 && s->speed_on) {
         if (r->speed < s->speed_lo)
             r->v_speed = s->speed_lo - r->speed;
@@ -230,12 +232,21 @@ int hw_study_evaluate(const hw_study_eval *e, const double *x, hw_study_result *
             r->steady = 0;
     r->limit_work = NAN;
     r->angle_least = NAN;
+    r->angle_most = NAN;
     if (r->steady && s->ang_joint >= 0) {
         double lo = HUGE_VAL;
         for (int i = s->ang_from; i <= s->ang_to; i++)
             lo = fmin(lo, g->angle_mean[s->ang_joint][i]);
         r->angle_least = lo;
         if (!isfinite(lo)) /* no mean cycle: not a walker the bound can judge */
+            r->steady = 0;
+    }
+    if (r->steady && s->angx_joint >= 0) {
+        double hi = -HUGE_VAL;
+        for (int i = s->angx_from; i <= s->angx_to; i++)
+            hi = fmax(hi, g->angle_mean[s->angx_joint][i]);
+        r->angle_most = hi;
+        if (!isfinite(hi))
             r->steady = 0;
     }
     if (r->steady) {

@@ -55,6 +55,10 @@
  *                                            cycle, 0..100); below it a walker is infeasible by
  *                                            (deg − least angle) / 10 (added to v_limit); with
  *                                            limit_work_max or alone
+ *   constraints: {angle_max: {joint: ankle, from: 30, to: 55, deg: 12}}   the upper bound of the
+ *                                            same kind: above it a walker is infeasible by
+ *                                            (largest angle − deg) / 10 (added to v_limit); with
+ *                                            the others or alone
  *   robust: {trials: 8, scale: [1.0e-13, 1.0e-9, 1.0e-6], candidates: 100}   the optimum must be
  *                                            robust (study.h): the first candidate in the order
  *                                            of preference whose `trials` perturbed copies at each
@@ -376,61 +380,72 @@ static int read_settings(hw_study *s, const hw_node *root, char *err, size_t n)
     return 0;
 }
 
-/* `constraints.angle_min: {joint, from, to, deg}` (the header's schema). */
-static int read_angle_min(hw_study *s, const hw_node *a, char *err, size_t n)
+/* `constraints.angle_min` / `constraints.angle_max: {joint, from, to, deg}` (the header's schema)
+ * into *joint, *from, *to, *deg; key names the constraint in messages. */
+static int read_angle_bound(const hw_node *a, const char *key, int *joint, int *from_pc, int *to_pc,
+                            double *deg_out, char *err, size_t n)
 {
     static const char *const akeys[] = {"joint", "from", "to", "deg", NULL};
     static const char *const joints[] = {"hip", "knee", "ankle"};
+    char what[64];
+    snprintf(what, sizeof what, "constraints.%s", key);
     int st;
-    if ((st = hw_node_expect(a, HW_NODE_MAP, "constraints.angle_min", err, n)) ||
-        (st = hw_node_check_keys(a, akeys, "constraints.angle_min", err, n)))
+    if ((st = hw_node_expect(a, HW_NODE_MAP, what, err, n)) ||
+        (st = hw_node_check_keys(a, akeys, what, err, n)))
         return st;
     for (int k = 0; k < 4; k++)
         if (!hw_node_get(a, akeys[k]))
-            return hw_node_errorf(a, err, n, HW_ERR_PARSE, "constraints.angle_min: missing '%s' "
+            return hw_node_errorf(a, err, n, HW_ERR_PARSE, "%s: missing '%s' "
                                   "(expected {joint: hip|knee|ankle, from: %%, to: %%, deg: angle})",
-                                  akeys[k]);
+                                  what, akeys[k]);
     const hw_node *jn = hw_node_get(a, "joint");
     const char *jt = hw_node_scalar(jn);
-    s->ang_joint = -1;
+    *joint = -1;
     for (int j = 0; j < 3; j++)
         if (jt && strcmp(jt, joints[j]) == 0)
-            s->ang_joint = j;
-    if (s->ang_joint < 0)
-        return hw_node_errorf(jn, err, n, HW_ERR_INVALID, "constraints.angle_min.joint: '%s' "
-                              "(expected hip, knee or ankle)", jt ? jt : "(not a name)");
+            *joint = j;
+    if (*joint < 0)
+        return hw_node_errorf(jn, err, n, HW_ERR_INVALID, "%s.joint: '%s' "
+                              "(expected hip, knee or ankle)", what, jt ? jt : "(not a name)");
     double from = 0.0, to = 0.0, deg = 0.0;
-    if ((st = read_range(a, "from", "constraints.angle_min:", 0.0, 100.0, &from, err, n)) ||
-        (st = read_range(a, "to", "constraints.angle_min:", 0.0, 100.0, &to, err, n)) ||
-        (st = read_range(a, "deg", "constraints.angle_min:", -180.0, 180.0, &deg, err, n)))
+    char pre[72];
+    snprintf(pre, sizeof pre, "%s:", what);
+    if ((st = read_range(a, "from", pre, 0.0, 100.0, &from, err, n)) ||
+        (st = read_range(a, "to", pre, 0.0, 100.0, &to, err, n)) ||
+        (st = read_range(a, "deg", pre, -180.0, 180.0, &deg, err, n)))
         return st;
     if (from != floor(from) || to != floor(to) || to < from)
         return hw_node_errorf(hw_node_get(a, "to"), err, n, HW_ERR_INVALID,
-                              "constraints.angle_min: from %g, to %g (expected whole percent "
-                              "points with from <= to)", from, to);
-    s->ang_from = (int)from;
-    s->ang_to = (int)to;
-    s->ang_min_deg = deg;
-    s->lim_on = 1;
+                              "%s: from %g, to %g (expected whole percent "
+                              "points with from <= to)", what, from, to);
+    *from_pc = (int)from;
+    *to_pc = (int)to;
+    *deg_out = deg;
     return 0;
 }
 
 /* `constraints:` (the header's schema): the soft-limit work bounds and the angle bound. */
 static int read_constraints(hw_study *s, const hw_node *root, char *err, size_t n)
 {
-    static const char *const ckeys[] = {"limit_work_max", "angle_min", NULL};
+    static const char *const ckeys[] = {"limit_work_max", "angle_min", "angle_max", NULL};
     static const char *const jkeys[] = {"hip", "knee", "ankle", NULL};
     const hw_node *c;
     int st = read_sub(root, "constraints", ckeys, &c, err, n);
     if (st || !c)
         return st;
-    const hw_node *v = hw_node_get(c, "limit_work_max"), *am = hw_node_get(c, "angle_min");
-    if (!v && !am)
+    const hw_node *v = hw_node_get(c, "limit_work_max"), *am = hw_node_get(c, "angle_min"),
+                  *ax = hw_node_get(c, "angle_max");
+    if (!v && !am && !ax)
         return hw_node_errorf(c, err, n, HW_ERR_PARSE, "constraints: empty (expected "
-                              "limit_work_max: <J per stride> or {hip:, knee:, ankle:}, or "
-                              "angle_min: {joint:, from:, to:, deg:})");
-    if (am && (st = read_angle_min(s, am, err, n)))
+                              "limit_work_max: <J per stride> or {hip:, knee:, ankle:}, "
+                              "angle_min or angle_max: {joint:, from:, to:, deg:})");
+    if (am && (st = read_angle_bound(am, "angle_min", &s->ang_joint, &s->ang_from, &s->ang_to,
+                                     &s->ang_min_deg, err, n)))
         return st;
+    if (ax && (st = read_angle_bound(ax, "angle_max", &s->angx_joint, &s->angx_from, &s->angx_to,
+                                     &s->ang_max_deg, err, n)))
+        return st;
+    s->lim_on |= am || ax;
     if (!v)
         return 0;
     if (hw_node_kind_of(v) == HW_NODE_MAP) {
@@ -477,6 +492,7 @@ static void study_defaults(hw_study *s)
     for (int k = 0; k < 4; k++)
         s->lim_max[k] = -1.0;
     s->ang_joint = -1;
+    s->angx_joint = -1;
     s->robust_candidates = 100;
 }
 

@@ -173,6 +173,21 @@ static void test_bad_studies(void **state)
         {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
          "constraints: {angle_min: {joint: knee, from: 15, to: 50, deg: 0, leg: r}}\n",
          "unknown key 'leg'", 5},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
+         "constraints: {angle_max: {joint: foot, from: 30, to: 55, deg: 12}}\n",
+         "constraints.angle_max.joint: 'foot' (expected hip, knee or ankle)", 5},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
+         "constraints: {angle_max: {joint: ankle, from: 55, to: 30, deg: 12}}\n",
+         "constraints.angle_max: from 55, to 30 (expected whole percent points with from <= to)", 5},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
+         "constraints: {angle_max: {joint: ankle, from: -1, to: 55, deg: 12}}\n",
+         "constraints.angle_max: -1 (expected 0 <= from <= 100)", 5},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
+         "constraints: {angle_max: {joint: ankle, to: 55, deg: 12}}\n",
+         "constraints.angle_max: missing 'from'", 5},
+        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
+         "constraints: {angle_max: {joint: ankle, from: 30, to: 55, deg: 200}}\n",
+         "constraints.angle_max: 200 (expected -180 <= deg <= 180)", 5},
         {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\n"
          "objectives: [cot_metab, one_minus_R_toe]\n",
          "unknown objective 'one_minus_R_toe' (expected cot_metab, one_minus_mean_R, cot_mech, "
@@ -275,6 +290,7 @@ static void test_evaluate_matches_walker(void **state)
     back.v_limit = r.v_limit;
     memcpy(back.limit_joint, r.limit_joint, sizeof r.limit_joint);
     back.angle_least = r.angle_least;
+    back.angle_most = r.angle_most;
     back.strides = r.strides;
     assert_memory_equal(&back, &r, sizeof r);
     /* evaluations are pure: the same vector again gives the same result */
@@ -329,10 +345,12 @@ static void test_joint_R_objectives(void **state)
     assert_int_equal(hwt_rmtree(dir), 0);
 }
 
-/* The angle bound against the mean cycle of the same walk run directly (3 s of GH2010): a bound
- * above the knee's least flexion in stance (15–50 %) is violated by exactly (bound − least) / 10
- * deg, a bound below it not at all, and the least angle is taken over the window only (the same
- * 20 deg bound holds over the swing's 60–80 %). */
+/* The angle bounds against the mean cycle of the same walk run directly (3 s of GH2010): a lower
+ * bound above the knee's least flexion in stance (15–50 %) is violated by exactly (bound − least)
+ * / 10 deg, a bound below it not at all, and the least angle is taken over the window only (the
+ * same 20 deg bound holds over the swing's 60–80 %); an upper bound below the stance's largest
+ * flexion is violated by (largest − bound) / 10 deg, one above it (90 deg) not at all, and the
+ * two bounds' violations add. */
 static void test_angle_bound(void **state)
 {
     (void)state;
@@ -344,20 +362,27 @@ static void test_angle_bound(void **state)
                 "parameters:\n"
                 "  - {name: controllers.terms.sol_kf.kp, lower: 1.0, upper: 1.4, start: 1.2}\n"
                 "objectives: [cot_metab]\n"
-                "constraints: {angle_min: {joint: knee, from: 15, to: 50, deg: 30}}\n",
+                "constraints: {angle_min: {joint: knee, from: 15, to: 50, deg: 30},\n"
+                "              angle_max: {joint: knee, from: 15, to: 50, deg: 90}}\n",
                 path, sizeof path);
     assert_int_equal(hw_study_load(&S, path, err, sizeof err), 0);
     assert_true(S.ang_joint == 1 && S.ang_from == 15 && S.ang_to == 50 && S.ang_min_deg == 30.0);
+    assert_true(S.angx_joint == 1 && S.angx_from == 15 && S.angx_to == 50 && S.ang_max_deg == 90.0);
     assert_true(S.lim_on && S.lim_max[0] < 0.0);
     hw_study_eval e;
     int st = hw_study_eval_init(&e, &S, err, sizeof err);
     if (st)
         fail_msg("%s", err);
     double x[1] = {1.25};
-    hw_study_result r1, r2, r3;
+    hw_study_result r1, r2, r3, r4, r5;
     assert_int_equal(hw_study_evaluate(&e, x, &r1, err, sizeof err), 0);
     S.ang_min_deg = -30.0;
     assert_int_equal(hw_study_evaluate(&e, x, &r2, err, sizeof err), 0);
+    S.ang_max_deg = 0.0; /* below the stance's largest flexion */
+    assert_int_equal(hw_study_evaluate(&e, x, &r4, err, sizeof err), 0);
+    S.ang_min_deg = 30.0; /* both violated */
+    assert_int_equal(hw_study_evaluate(&e, x, &r5, err, sizeof err), 0);
+    S.ang_max_deg = 90.0;
     S.ang_from = 60; /* the swing: the knee flexes far more there */
     S.ang_to = 80;
     S.ang_min_deg = 20.0;
@@ -372,17 +397,23 @@ static void test_angle_bound(void **state)
     assert_int_equal(hw_gait_summarise(&w, "data/reference/winter1991_normal.csv", &G, err,
                                          sizeof err), 0);
     hw_walker_deinit(&w);
-    double lo = HUGE_VAL, lo_sw = HUGE_VAL;
-    for (int i = 15; i <= 50; i++)
+    double lo = HUGE_VAL, lo_sw = HUGE_VAL, hi = -HUGE_VAL;
+    for (int i = 15; i <= 50; i++) {
         lo = fmin(lo, G.angle_mean[1][i]);
+        hi = fmax(hi, G.angle_mean[1][i]);
+    }
     for (int i = 60; i <= 80; i++)
         lo_sw = fmin(lo_sw, G.angle_mean[1][i]);
     assert_true(r1.steady && r1.v_fall == 0.0 && r1.v_speed == 0.0);
-    if (!(lo < 20.0 && lo > -30.0 && lo_sw > 20.0)) /* the cases test what they say */
-        fail_msg("least knee flexion 15-50 %% %.2f, 60-80 %% %.2f deg", lo, lo_sw);
+    if (!(lo < 20.0 && lo > -30.0 && lo_sw > 20.0 && hi > 0.0 && hi < 90.0 && lo < 30.0))
+        fail_msg("knee flexion 15-50 %% %.2f to %.2f, least 60-80 %% %.2f deg", lo, hi, lo_sw);
     assert_true(r1.angle_least == lo && r2.angle_least == lo && r3.angle_least == lo_sw);
+    assert_true(r1.angle_most == hi && r2.angle_most == hi && r3.angle_most == hi &&
+                r4.angle_most == hi && r4.angle_least == lo);
     assert_true(fabs(r1.v_limit - (30.0 - lo) / 10.0) < 1e-12);
     assert_true(r2.v_limit == 0.0 && r3.v_limit == 0.0);
+    assert_true(fabs(r4.v_limit - hi / 10.0) < 1e-12);
+    assert_true(fabs(r5.v_limit - ((30.0 - lo) + hi) / 10.0) < 1e-12);
     assert_int_equal(hwt_rmtree(dir), 0);
 }
 
