@@ -59,6 +59,11 @@ static const struct {
     {{"ag_on", "1", 0, 1, 0, 1, "1: AG clutch commanded, 0: AG off (0 or 1)"}, F(ag_on)},
     {{"flex_arm", "rad/s", 0, 100, 0, 0.0, "knee flexion velocity arming the max-flexion detector"},
      F(flex_arm)},
+    {{"flex_hyst", "rad", 0, 1.5, 0, 0.0,
+      "knee extension past the stance peak before the max-flexion detector fires (0: at the pause)"},
+     F(flex_hyst)},
+    {{"flex_t_min", "s", 0, 2, 0, 0.0, "time from heel strike before the max-flexion detector fires"},
+     F(flex_t_min)},
     {{"t_bounce", "s", 0, 1, 0, 0.01, "contact changes this soon after a contact event are ignored"},
      F(t_bounce)},
 };
@@ -289,6 +294,7 @@ int hw_pros_init(hw_pros_state *st, const hw_pros_params *p, const hw_pros_in *i
         push_signals(st, p, f);
     st->on_ground = in0->heel || in0->toe;
     st->k_contact = -(long)(p->t_bounce / p->dt) - 1;
+    st->k_hs = -(long)(p->flex_t_min / p->dt) - 1; /* a start in stance: heel strike long past */
     if (st->on_ground) {
         st->ankle_state = in0->heel && in0->toe ? HW_PROS_A2 : HW_PROS_A1;
         st->ag_state = HW_PROS_K1;
@@ -332,6 +338,7 @@ void hw_pros_step(hw_pros_state *st, const hw_pros_params *p, const hw_pros_in *
         st->ad_theta0 = in->ankle;
         st->ag_state = HW_PROS_K1;
         st->ag_armed = 0;
+        st->k_hs = k;
     }
     if (st->ankle_state == HW_PROS_A1 && st->on_ground && in->heel && in->toe) {
         st->ankle_state = HW_PROS_A2;
@@ -360,9 +367,15 @@ void hw_pros_step(hw_pros_state *st, const hw_pros_params *p, const hw_pros_in *
     /* 5. the AG machine */
     double tau_ag = 0.0; /* the spring's torque were the clutch engaged (0 with the AG off) */
     if (st->ag_state == HW_PROS_K1 && st->on_ground) {
-        if (in->knee_vel > p->flex_arm)
+        if (in->knee_vel > p->flex_arm) {
+            if (!st->ag_armed)
+                st->ag_peak = in->knee;
             st->ag_armed = 1;
-        else if (st->ag_armed && in->knee_vel <= 0) {
+        }
+        if (st->ag_armed && in->knee > st->ag_peak)
+            st->ag_peak = in->knee;
+        if (st->ag_armed && in->knee_vel <= 0 && in->knee <= st->ag_peak - p->flex_hyst &&
+            (double)(k - st->k_hs) * p->dt >= p->flex_t_min) {
             st->ag_state = HW_PROS_K2;
             st->ag_theta0 = in->knee;
             st->ag_stretched = 0;

@@ -27,9 +27,21 @@
  * state (stimulation s0 outside A2), so its force — the AP's share of the command — is continuous
  * across every transition.  Ankle torque command = r·F_AP + spring + (A3: PD).
  * AG state machine (Fig. C-4 right, @147115): K1 from HS, clutch off; K2 at the maximum stance knee
- * flexion (the knee flexion velocity turning from > 0 to <= 0 in stance): clutch on, the spring's
- * equilibrium at the knee angle then; K3 when the knee returns to that angle (the stretch falling
- * back to zero) or at TO: clutch off until the next HS.
+ * flexion: clutch on, the spring's equilibrium at the knee angle then; K3 when the knee returns to
+ * that angle (the stretch falling back to zero) or at TO: clutch off until the next HS.
+ * The maximum-flexion detector arms at the first stance sample whose knee flexion velocity exceeds
+ * flex_arm, records the knee's running maximum from then on, and fires at the first sample with
+ *   knee velocity <= 0,  knee <= running maximum − flex_hyst,  time since HS >= flex_t_min.
+ * With flex_hyst = flex_t_min = 0 that is the first pause of flexion (the velocity turning from > 0
+ * to <= 0).  A loading response with a wobble — the knee pausing for a few milliseconds at foot
+ * flat, flexing on a few degrees to its true maximum, then extending by 20–30° into mid stance, as
+ * the Chapter 3 amputee walker's does (a 0.4° dip at 24° before its 26° peak) — fires that rule at
+ * the wobble, and the knee flexing on through the engagement angle releases the clutch at once.
+ * flex_hyst separates the two by amplitude (a dip smaller than flex_hyst never fires; the true
+ * peak does, flex_hyst later), which does not depend on the cadence; flex_t_min separates them by
+ * time, which does.  The clutch is engaged at the knee angle of the firing sample, flex_hyst (and
+ * the extension since) below the peak, as a clutch locks its spring where it is: a larger flex_hyst
+ * costs that much of the spring's stretch.
  *
  * Sign conventions: angles clinical — ankle dorsiflexion +, knee flexion + (rad, rad/s); the torque
  * command is the internal ankle moment, plantarflexor + (N·m, Winter's convention).  A device with
@@ -81,6 +93,9 @@ typedef struct hw_pros_params {
                            study's second condition, @147800); the machine still runs */
     double flex_arm;    /* rad/s, the stance knee flexion velocity that arms the maximum-flexion
                            detector (0: any flexion) */
+    double flex_hyst;   /* rad, how far the knee must extend below its running stance maximum
+                           before the detector fires (0: at the first pause of flexion) */
+    double flex_t_min;  /* s, time from heel strike before the detector may fire (0: at once) */
     /* contact */
     double t_bounce;    /* s, a contact change this soon after the last contact event is ignored
                            (0.01: the spec's bounce rule) */
@@ -137,6 +152,8 @@ typedef struct hw_pros_state {
     /* AG */
     int ag_armed, ag_stretched;
     double ag_theta0;
+    double ag_peak;              /* rad, the knee's maximum since the detector armed */
+    long k_hs;                   /* sample of the last heel strike */
     /* derived from the parameters at hw_pros_init */
     double e_act;                /* exp(−dt/tau) */
     double vmax;                 /* m/s, v_max·l_opt */
