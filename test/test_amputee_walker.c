@@ -5,7 +5,7 @@
  * (data/models/endo2012_amputee_walker_spec_ap.yaml, a variant of endo2012_walker_spec_ap.yaml).
  * Each loads with the right leg's units removed and the AG added, shares every other number with
  * its intact walker whatever that file's values, and its prosthesis copies the intact leg's AP,
- * reflex, AD and swing PD; in closed loop the sampler runs at exactly k·dt,
+ * reflex, AD and swing PD; in closed loop (2 s of the shipped AG-on optimum) the sampler runs at exactly k·dt,
  * the torque the right-hand side applies is the module's command held since the last sample, a
  * replay of the measured samples through a fresh controller gives the same outputs bit for bit,
  * the controller's heel strike, foot flat, maximum stance knee flexion and toe off follow the
@@ -39,10 +39,10 @@
 #define ENDO_SPEC "data/models/endo2012_walker_spec_ap.yaml"
 #define AMP_SPEC_OPT "data/params/endo2012_amputee_spec_ap_optimal.yaml"
 /* the AG-on optimum's header: R hip, knee, ankle, COT */
-#define PIN_R_HIP 0.993
-#define PIN_R_KNEE 0.892
-#define PIN_R_ANKLE 0.795
-#define PIN_COT 0.357
+#define PIN_R_HIP 0.992
+#define PIN_R_KNEE 0.899
+#define PIN_R_ANKLE 0.683
+#define PIN_COT 0.354
 
 static hw_walker_model A, E;
 
@@ -173,11 +173,14 @@ static int ag_ok(int from, int to)
 static void test_closed_loop(void **state)
 {
     (void)state;
-    load(&A, AMP);
+    char err[1024] = "";
+    int st = hw_walker_model_load(&A, AMP, AMP_OPT, err, sizeof err);
+    if (st)
+        fprintf(stderr, "%s\n", err);
+    assert_int_equal(st, 0);
     A.duration = 2.0;
     static hw_walker w;
-    char err[1024] = "";
-    int st = hw_walker_init(&w, &A, err, sizeof err);
+    st = hw_walker_init(&w, &A, err, sizeof err);
     if (st)
         fprintf(stderr, "%s\n", err);
     assert_int_equal(st, 0);
@@ -229,7 +232,10 @@ static void test_closed_loop(void **state)
      * touchdown and liftoff of the right leg (its `leg` machine) */
     const int legm = hw_ctrl_machine_index(&A.ctrl, "leg");
     const int r = A.pros.leg;
-    int nhs = 0, nto = 0, nff = 0, nmax = 0, nagoff = 0;
+    int nhs = 0, nto = 0, nff = 0, nmax = 0, nagoff = 0, nhyst = 0;
+    const int hyst = A.pros.p.flex_hyst > 0;
+    assert_true(A.pros.p.flex_t_min == 0);
+    double kmax = tr[0].in.knee;
     for (int k = 1; k < n; k++) {
         assert_true(ankle_ok(tr[k - 1].out.ankle_state, tr[k].out.ankle_state));
         assert_true(ag_ok(tr[k - 1].out.ag_state, tr[k].out.ag_state));
@@ -237,9 +243,18 @@ static void test_closed_loop(void **state)
         nff += (ev & HW_PROS_EV_FF) != 0;
         nmax += (ev & HW_PROS_EV_MAXFLEX) != 0;
         nagoff += (ev & HW_PROS_EV_AG_OFF) != 0;
-        /* foot flat and the maximum stance knee flexion likewise after the walker's own ankle
-         * machine's a2 and knee machine's k2 (flat_foot, the knee's q_min root) */
-        if (ev & (HW_PROS_EV_FF | HW_PROS_EV_MAXFLEX)) {
+        /* the maximum stance knee flexion with flex_hyst: at least flex_hyst below the knee's
+         * maximum since heel strike (the detector's is since it armed, at or after heel strike) */
+        if (ev & HW_PROS_EV_HS)
+            kmax = tr[k].in.knee;
+        kmax = fmax(kmax, tr[k].in.knee);
+        if ((ev & HW_PROS_EV_MAXFLEX) && hyst) {
+            assert_true(tr[k].in.knee <= kmax - A.pros.p.flex_hyst && tr[k].in.knee_vel <= 0);
+            nhyst++;
+        }
+        /* foot flat and (the pause rule) the maximum stance knee flexion likewise after the
+         * walker's own ankle machine's a2 and knee machine's k2 (flat_foot, the knee's q_min root) */
+        if (ev & (HW_PROS_EV_FF | (hyst ? 0 : HW_PROS_EV_MAXFLEX))) {
             const int mach = hw_ctrl_machine_index(&A.ctrl, (ev & HW_PROS_EV_FF) ? "ankle" : "knee");
             const int to = hw_ctrl_state_index(&A.ctrl, mach, (ev & HW_PROS_EV_FF) ? "a2" : "k2");
             assert_true(mach >= 0 && to >= 0);
@@ -280,6 +295,7 @@ static void test_closed_loop(void **state)
      * through its cycle */
     assert_int_equal(tr[0].out.ankle_state, HW_PROS_A3);
     assert_true(nhs >= 1 && nff >= 1 && nmax >= 1);
+    assert_int_equal(nhyst, hyst ? nmax : 0);
     free(tr);
     hw_walker_deinit(&w);
 }

@@ -22,7 +22,13 @@
 #     clutch command drives AG_r;
 #   - AG_r: a monoarticular knee flexor clutch, 120 N·m/rad (@145362), engaged by the controller at
 #     the maximum stance knee flexion, released when the knee returns to that angle (zero stretch);
-#     it takes AKP_r's place in the list of clutches.
+#     it takes AKP_r's place in the list of clutches.  The maximum-flexion detector waits for the
+#     knee to extend flex_hyst = 3° below its running stance maximum: this walker's stance knee
+#     pauses at foot flat (24°) and dips by 0.5° (1.9° in the first stance, from the initial
+#     conditions) before flexing on to its maximum of 26° and extending by 25–29° into mid stance,
+#     and the pause rule (flex_hyst 0) would engage the AG at the dip, where the knee flexing on
+#     releases it within 15 ms (prosthesis/prosthesis.h).  3° is 1.6× the largest dip and costs
+#     3° of the spring's stretch.
 # data/studies/endo2012_amputee.yaml (AG on) and endo2012_amputee_ag_off.yaml retune the
 # prosthesis (and the AG spring) from these values; docs/RESULTS.md, Appendix C, gives how this
 # walker does with the AG off and on and the studies' optima.
@@ -64,4 +70,5 @@ add:
              arm: 0.0495, theta_ref: 0.17453292519943295, s0: 0.01, s_min: 0.01, s_max: 1.0,
              g_f: 0.98248285911539868, f0: 0.1164138355038426, g_l: 0.64383261944181536, l0: 0.94439252353571423,
              g_v: 1.7205806830035173, v0: 0.0, delay: 0.033149669100501433,
-             k_ad: 886.83066662240253, kp: 30.0, kd: 1.0, theta_pd: 0.0, k_ag: 120, t_bounce: 0.01}
+             k_ad: 886.83066662240253, kp: 30.0, kd: 1.0, theta_pd: 0.0, k_ag: 120, t_bounce: 0.01,
+             flex_hyst: 0.052359877559829883}   # 3°

@@ -2,8 +2,8 @@
 # walker's prosthesis with its artificial gastrocnemius OFF (base params
 # data/params/endo2012_amputee_ag_off.yaml), so the AG on / off contrast compares two walkers each
 # tuned for its own condition, not one tuned with the AG and run without it.  The free parameters,
-# bounds, starts, objectives, budget and seed are the AG-on study's, less the AG spring and flex_arm
-# (no clutch engages, so neither acts).  NOT in the thesis (spec §6.6).
+# bounds, starts, objectives, budget and seed are the AG-on study's, less the AG spring and the
+# detector's flex_arm and flex_hyst (no clutch engages, so none acts).  NOT in the thesis (spec §6.6).
 # data/studies/endo2012_amputee_spec_ap_ag_off.yaml is this study on the spec's reading of the AP
 # reference (data/models/endo2012_amputee_walker_spec_ap.yaml).
 #
