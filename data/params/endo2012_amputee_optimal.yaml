@@ -13,8 +13,8 @@
 # 1.242 m/s, R 0.992 / 0.899 / 0.684, COT 0.354.  No evaluation of the study with the AG engaged
 # at the stance maximum walked 20 s (docs/RESULTS.md, Appendix C).
 #
-# Produced by (build/hillwalk of branch amp at c19b397 with the model and study files of this
-# file's commit):
+# Produced by (build/hillwalk of c19b397, the flex_hyst detector's commit before its rebase onto
+# main, with the model and study files of this file's commit):
 #   nice -n 10 hillwalk optimize --study data/studies/endo2012_amputee.yaml --workers 1 --out DIR
 # seed 1, population 16, 30 generations (the study file's: 496 evaluations, 199 walkers of 20 s, 198
 # in the speed window, 297 fallers), 926 s wall on 1 worker of a loaded 2-core machine;
