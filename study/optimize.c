@@ -283,41 +283,14 @@ static int truncate_log(const char *path, int gen)
 
 /* ---- identity ---------------------------------------------------------------------------------- */
 
-/* The study file's bytes into *h but its top-level `robust:` entry (the line that starts with
- * "robust:" and the indented lines after it): the robust choice changes which walker is chosen, not
- * the search, so a finished run can be chosen again under another robust entry; a study file
- * without one hashes as hw_nsga2_hash_file. */
-static int hash_study_file(const char *path, uint64_t *h, char *err, size_t n)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return hw_errorf(err, n, HW_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-    char *line = NULL;
-    size_t cap = 0;
-    ssize_t len;
-    int skip = 0;
-    while ((len = getline(&line, &cap, fp)) > 0) {
-        if (strncmp(line, "robust:", 7) == 0)
-            skip = 1;
-        else if (!(skip && (line[0] == ' ' || line[0] == '\t')))
-            skip = 0;
-        if (!skip)
-            *h = hw_nsga2_hash_bytes(*h, line, (size_t)len);
-    }
-    int bad = ferror(fp);
-    free(line);
-    fclose(fp);
-    return bad ? hw_errorf(err, n, HW_ERR_IO, "%s: read error", path) : 0;
-}
-
-/* Content hash of the study file (hash_study_file), the model file and every file it is read from
- * (its includes, to any depth; a derived model's base and the base's files: hw_model_docs_load's
- * file list), the base params and the reference curves. */
+/* Content hash of the study file (but its robust: entry: hw_study_file_hash), the model file and
+ * every file it is read from (its includes, to any depth; a derived model's base and the base's
+ * files: hw_model_docs_load's file list), the base params and the reference curves. */
 static int study_hash(const hw_study *s, uint64_t *h, char *err, size_t n)
 {
     *h = HW_NSGA2_HASH_INIT;
     int st;
-    if ((st = hash_study_file(s->path, h, err, n)) || (st = hw_nsga2_hash_file(s->model, h, err, n)) ||
+    if ((st = hw_study_file_hash(s->path, h, err, n)) || (st = hw_nsga2_hash_file(s->model, h, err, n)) ||
         (s->params[0] && (st = hw_nsga2_hash_file(s->params, h, err, n))) ||
         (st = hw_nsga2_hash_file(s->ref, h, err, n)))
         return st;

@@ -23,6 +23,7 @@
 #include <unistd.h>
 
 #include "gait/gait.h"
+#include "study/internal.h"
 #include "study/study.h"
 #include "test/util.h"
 
@@ -538,6 +539,93 @@ static void test_limit_constraint(void **state)
     assert_int_equal(hwt_rmtree(dir), 0);
 }
 
+/* A study file's part of the identity leaves out its top-level robust: entry, whole lines of it,
+ * in every way YAML can write it, and nothing else: each text hashes as its `without` (the text
+ * with the entry's lines cut; NULL: the text itself, nothing left out).  The shipped studies with
+ * an entry hash as their text without its last three lines (the entry), the others as
+ * hw_nsga2_hash_file; a YAML error is an error. */
+static void test_identity_skips_robust(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *with, *without;
+    } idc[] = {
+        /* block maps: at the end, in the middle; blank and comment lines among its lines; its
+         * comments; blank and comment lines at column 0 after it belong to what follows */
+        {"a: 1\nrobust:\n  trials: 8\n  scale: [1e-9, 1e-6]\n", "a: 1\n"},
+        {"a: 1\nrobust:\n  trials: 8\n  scale: [1e-9, 1e-6]\nb: 2\n", "a: 1\nb: 2\n"},
+        {"a: 1\nrobust:\n  trials: 8\n\n# the scales\n  scale:\n    - 1e-9\n    - 1e-6\nb: 2\n",
+         "a: 1\nb: 2\n"},
+        {"a: 1\nrobust:   # why\n  trials: 8\n  # more\n   \nb: 2\n", "a: 1\nb: 2\n"},
+        {"a: 1\nrobust:\n  trials: 8\n\n# b's\nb: 2\n", "a: 1\n\n# b's\nb: 2\n"},
+        {"a: 1\nrobust:\n    trials: 8\n    scale: 1e-9\nb: 2\n", "a: 1\nb: 2\n"},
+        {"a: 1\nrobust:\nb: 2\n", "a: 1\nb: 2\n"},
+        /* flow maps: one line with a comment, continued indented and at column 0 */
+        {"a: 1\nrobust: {trials: 8, scale: [1e-9]}  # c\nb: 2\n", "a: 1\nb: 2\n"},
+        {"a: 1\nrobust: {trials: 8,\n         scale: [1e-9, 1e-6]}\nb: 2\n", "a: 1\nb: 2\n"},
+        {"a: 1\nrobust: {trials: 8,\nscale: [1e-9,\n1e-6]}\nb: 2\n", "a: 1\nb: 2\n"},
+        /* an indented root; quoted keys, a space before the colon, `? robust` */
+        {"  a: 1\n  robust:\n    trials: 8\n  b: 2\n", "  a: 1\n  b: 2\n"},
+        {"a: 1\n\"robust\": {trials: 8}\nb: 2\n", "a: 1\nb: 2\n"},
+        {"a: 1\n'robust' : {trials: 8}\nb: 2\n", "a: 1\nb: 2\n"},
+        {"a: 1\n? robust\n: {trials: 8}\nb: 2\n", "a: 1\nb: 2\n"},
+        /* CRLF and CR line ends, a byte order mark, a document end marker */
+        {"a: 1\r\nrobust:\r\n  trials: 8\r\n  scale: 1e-9\r\nb: 2\r\n", "a: 1\r\nb: 2\r\n"},
+        {"a: 1\r\nrobust:\r\n  trials: 8\r\n\r\n  scale: 1e-9\r\nb: 2\r\n", "a: 1\r\nb: 2\r\n"},
+        {"a: 1\rrobust:\r  trials: 8\rb: 2\r", "a: 1\rb: 2\r"},
+        {"robust: {trials: 8}\ra: 1\r", "a: 1\r"},
+        {"\xEF\xBB\xBFrobust: {trials: 8}\na: 1\n", "\xEF\xBB\xBF" "a: 1\n"},
+        {"a: 1\nrobust: {trials: 8}\n...\n", "a: 1\n...\n"},
+        /* not the entry: other keys with the word, strings, a block scalar, a comment, a nested
+         * key; a flow-style root, where the entry shares a line with others */
+        {"a: 1\nrobustness: 2\nnot_robust: 3\n", NULL},
+        {"a: \"x\nrobust: y\"\nb: 2\n", NULL},
+        {"a: 'x\nrobust: y'\nb: 2\n", NULL},
+        {"notes: |\n  robust: 1\nb: 2\n", NULL},
+        {"# robust: {trials: 8}\na: 1\n", NULL},
+        {"a:\n  robust: {trials: 8}\nb: 2\n", NULL},
+        {"{a: 1, robust: {trials: 8},\n b: 2}\n", NULL},
+        {"{a: 1,\n robustness: 2, robust: {trials: 8}}\n", NULL},
+    };
+    char err[1024] = "";
+    for (size_t i = 0; i < sizeof idc / sizeof idc[0]; i++) {
+        const char *w = idc[i].without ? idc[i].without : idc[i].with;
+        uint64_t want = hw_nsga2_hash_bytes(HW_NSGA2_HASH_INIT, w, strlen(w));
+        uint64_t h = HW_NSGA2_HASH_INIT;
+        if (hw_study_text_hash(idc[i].with, strlen(idc[i].with), "t.yaml", &h, err, sizeof err))
+            fail_msg("case %zu: %s", i, err);
+        if (h != want)
+            fail_msg("case %zu: the hash is not that of %s", i, idc[i].without ? "the text without the "
+                     "entry" : "the whole text");
+    }
+    /* the shipped studies */
+    static const char *const shipped[] = {"data/studies/endo2012_ch3.yaml",
+                                          "data/studies/endo2012_amputee.yaml",
+                                          "data/studies/gh2010_reflex.yaml"};
+    for (size_t i = 0; i < sizeof shipped / sizeof shipped[0]; i++) {
+        size_t len;
+        char *text = hwt_read_file(shipped[i], &len);
+        assert_non_null(text);
+        char *entry = strstr(text, "\nrobust:");
+        size_t keep = entry ? (size_t)(entry + 1 - text) : len;
+        if (entry) /* the entry is the file's last three lines */
+            assert_non_null(strstr(entry, "\n  trials: 8\n  scale: [1.0e-13, 1.0e-9, 1.0e-6]\n"));
+        assert_true(i == 2 ? entry == NULL : entry != NULL && text[len - 1] == '\n');
+        uint64_t h = HW_NSGA2_HASH_INIT, whole = HW_NSGA2_HASH_INIT;
+        assert_int_equal(hw_study_file_hash(shipped[i], &h, err, sizeof err), 0);
+        assert_true(h == hw_nsga2_hash_bytes(HW_NSGA2_HASH_INIT, text, keep));
+        assert_int_equal(hw_nsga2_hash_file(shipped[i], &whole, err, sizeof err), 0);
+        assert_int_equal(h == whole, entry == NULL);
+        free(text);
+    }
+    /* errors */
+    uint64_t h = HW_NSGA2_HASH_INIT;
+    assert_int_not_equal(hw_study_text_hash("a: [1\n", 6, "t.yaml", &h, err, sizeof err), 0);
+    assert_non_null(strstr(err, "t.yaml:"));
+    assert_int_not_equal(hw_study_file_hash("nowhere/study.yaml", &h, err, sizeof err), 0);
+    assert_non_null(strstr(err, "nowhere/study.yaml"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -550,6 +638,7 @@ int main(void)
         cmocka_unit_test(test_fall_scoring),
         cmocka_unit_test(test_standing_scoring),
         cmocka_unit_test(test_limit_constraint),
+        cmocka_unit_test(test_identity_skips_robust),
     };
     return cmocka_run_group_tests_name("study", tests, NULL, NULL);
 }
