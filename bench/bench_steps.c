@@ -269,23 +269,14 @@ static void hook(void *ctx, hw_walker *w, double t, const double *y)
         d->fails = grow(d->fails, &d->capfails, d->nfails + 1, sizeof *d->fails);
         d->fails[d->nfails++] = (fail_at){t, d->segs > 0 ? d->k : -1, legs_down(w), (int)etf, (int)ncf};
     }
-    double e[512];
-    if (w->ny <= 512 && hw_sim_weighted_errors(w->sim, e) == 0) {
-        int imax = -1;
-        double emax = 0.0;
-        for (int i = 0; i < w->ny; i++)
-            if (e[i] > emax) {
-                emax = e[i];
-                imax = i;
-            }
-        if (imax >= 0) {
-            d->dom_part[in_ramp][part_of(w, imax)]++;
-            if (etf)
-                d->dom_fail[0][part_of(w, imax)]++;
-            if (ncf)
-                d->dom_fail[1][part_of(w, imax)]++;
-            d->dom[imax]++;
-        }
+    int imax;
+    if (hw_sim_largest_error(w->sim, &imax) == 0 && imax >= 0) {
+        d->dom_part[in_ramp][part_of(w, imax)]++;
+        if (etf)
+            d->dom_fail[0][part_of(w, imax)]++;
+        if (ncf)
+            d->dom_fail[1][part_of(w, imax)]++;
+        d->dom[imax]++;
     }
     d->h_last = h;
     d->prev = st;

@@ -221,6 +221,11 @@ void hw_sim_get_stats(const hw_sim *sim, hw_sim_stats *st);
  * the step callback; right after a re-initialisation there is no estimate (all 0).  Uses the
  * driver's scratch vectors, never allocates.  Returns 0 or a negative status. */
 int hw_sim_weighted_errors(hw_sim *sim, double *e);
+/* Diagnostic: the component whose weighted local error (hw_sim_weighted_errors) is the largest at
+ * the last accepted step, the first of equal ones, into *imax; -1 where none is above 0 (right
+ * after a re-initialisation: no estimate).  Never allocates.  Returns 0 or a negative status
+ * (*imax unchanged). */
+int hw_sim_largest_error(hw_sim *sim, int *imax);
 /* Diagnostic: CVODE's error weights 1/(rtol·|y_i| + atol_i) at the current step into
  * w[hw_sim_size(sim)] (after the first step; meant for the step callback).  Returns 0 or a
  * negative status. */

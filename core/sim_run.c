@@ -398,22 +398,49 @@ done:;
     return outcome;
 }
 
-int hw_sim_weighted_errors(hw_sim *sim, double *e)
+/* The last accepted step's estimated local errors and error weights (*le, *w: the driver's scratch
+ * vectors): 1, or 0 right after a re-initialisation (CVODE holds no estimate), or a negative
+ * status. */
+static int local_errors(hw_sim *sim, const double **le, const double **w)
 {
-    if (sim == NULL || e == NULL || !sim->started)
+    if (sim == NULL || !sim->started)
         return HW_ERR_INVALID;
-    if (sim->reinits > 0 && sim->t == sim->mask_t) {
-        /* just re-initialised: CVODE holds no error estimate */
-        for (int i = 0; i < sim->n; i++)
-            e[i] = 0.0;
-        return HW_OK;
-    }
+    if (sim->reinits > 0 && sim->t == sim->mask_t)
+        return 0;
     if (CVodeGetEstLocalErrors(sim->mem, sim->tmp) != CV_SUCCESS ||
         CVodeGetErrWeights(sim->mem, sim->tmp2) != CV_SUCCESS)
         return HW_ERR_INVALID;
-    const double *le = NV_DATA_S(sim->tmp), *w = NV_DATA_S(sim->tmp2);
+    *le = NV_DATA_S(sim->tmp);
+    *w = NV_DATA_S(sim->tmp2);
+    return 1;
+}
+
+int hw_sim_weighted_errors(hw_sim *sim, double *e)
+{
+    const double *le = NULL, *w = NULL;
+    int st = e == NULL ? HW_ERR_INVALID : local_errors(sim, &le, &w);
+    if (st < 0)
+        return st;
     for (int i = 0; i < sim->n; i++)
-        e[i] = fabs(le[i] * w[i]);
+        e[i] = st ? fabs(le[i] * w[i]) : 0.0;
+    return HW_OK;
+}
+
+int hw_sim_largest_error(hw_sim *sim, int *imax)
+{
+    const double *le = NULL, *w = NULL;
+    int st = imax == NULL ? HW_ERR_INVALID : local_errors(sim, &le, &w);
+    if (st < 0)
+        return st;
+    *imax = -1;
+    double emax = 0.0;
+    for (int i = 0; st && i < sim->n; i++) {
+        const double e = fabs(le[i] * w[i]);
+        if (e > emax) {
+            emax = e;
+            *imax = i;
+        }
+    }
     return HW_OK;
 }
 

@@ -167,16 +167,9 @@ static int sec_handler(double t, double *y, const int *fired, void *user)
 static void diag_step(hw_walker *w, double t, double h)
 {
     walker_ws *ws = w->ws;
-    double e[HW_WALKER_DIAG_MAX];
-    if (w->ny > HW_WALKER_DIAG_MAX || hw_sim_weighted_errors(w->sim, e) != 0)
+    int imax;
+    if (w->ny > HW_WALKER_DIAG_MAX || hw_sim_largest_error(w->sim, &imax) != 0)
         return;
-    int imax = -1;
-    double emax = 0.0;
-    for (int i = 0; i < w->ny; i++)
-        if (e[i] > emax) {
-            emax = e[i];
-            imax = i;
-        }
     if (imax < 0) { /* no estimate: a re-initialisation (event) just happened */
         w->t_restart = t;
         return;

@@ -50,11 +50,12 @@ static int osc_out(double t, const double *y, void *u)
 /* hw_sim_weighted_errors from the step callback: CVODE accepts a step only if the WRMS norm of the
  * weighted local error (CVODE scales its estimate by the error constant) is ≤ 1, so every accepted
  * step must give ≤ 1; and the step-size controller aims at ~1/6 (CVODE's bias 6), so the steps are
- * not all far below 1 (> 0.05 somewhere: an unweighted estimate, ~1e-9 here, would fail). */
+ * not all far below 1 (> 0.05 somewhere: an unweighted estimate, ~1e-9 here, would fail).
+ * hw_sim_largest_error names the larger of the two at every step (each of them at some steps). */
 typedef struct werr {
     hw_sim *sim;
     double max, min;
-    int steps, bad;
+    int steps, bad, largest[2];
 } werr;
 
 static int werr_step(double t, const double *y, void *u)
@@ -63,10 +64,15 @@ static int werr_step(double t, const double *y, void *u)
     (void)y;
     werr *w = u;
     double e[2];
-    if (hw_sim_weighted_errors(w->sim, e) != 0 || !(e[0] >= 0.0 && e[1] >= 0.0)) {
+    int imax = -2;
+    if (hw_sim_weighted_errors(w->sim, e) != 0 || !(e[0] >= 0.0 && e[1] >= 0.0) ||
+        hw_sim_largest_error(w->sim, &imax) != 0 ||
+        imax != (e[0] == 0.0 && e[1] == 0.0 ? -1 : e[1] > e[0] ? 1 : 0)) {
         w->bad++;
         return 0;
     }
+    if (imax >= 0)
+        w->largest[imax]++;
     double r = sqrt(0.5 * (e[0] * e[0] + e[1] * e[1]));
     if (r > w->max)
         w->max = r;
@@ -81,19 +87,24 @@ static void test_weighted_errors(void **state)
     (void)state;
     hw_sim_config c = hwt_sim_tight(1e-6);
     hw_sim *sim = make(&c, hwt_osc_rhs, NULL, 2);
-    werr w = {sim, 0.0, INFINITY, 0, 0};
+    werr w = {sim, 0.0, INFINITY, 0, 0, {0, 0}};
     double e[2];
+    int imax = 7;
     assert_int_equal(hw_sim_weighted_errors(sim, e), HW_ERR_INVALID); /* not started */
+    assert_int_equal(hw_sim_largest_error(sim, &imax), HW_ERR_INVALID);
+    assert_int_equal(imax, 7);
     assert_int_equal(hw_sim_set_step_callback(sim, werr_step, &w), 0);
     double y0[2] = {1.0, 0.0};
     assert_int_equal(hw_sim_start(sim, 0.0, y0), 0);
     assert_int_equal(hw_sim_weighted_errors(sim, NULL), HW_ERR_INVALID);
+    assert_int_equal(hw_sim_largest_error(sim, NULL), HW_ERR_INVALID);
     assert_int_equal(hw_sim_run(sim, 10.0), HW_SIM_REACHED_END);
     print_message("weighted local error WRMS over %d steps: %.3g ... %.3g\n", w.steps, w.min, w.max);
     assert_int_equal(w.bad, 0);
     assert_true(w.steps > 50);
     assert_true(w.max <= 1.0);
     assert_true(w.max > 0.05);
+    assert_true(w.largest[0] > 0 && w.largest[1] > 0 && w.largest[0] + w.largest[1] == w.steps);
     hw_sim_destroy(&sim);
 }
 
