@@ -9,7 +9,9 @@
  *    and more progress is less infeasible;
  *  - the evaluation outputs survive packing for the pool;
  *  - `constraints: {limit_work_max}`: bad values refused with file:line, the violation is the
- *    excess over the bound of the limit work gait/ measures on the same run. */
+ *    excess over the bound of the limit work gait/ measures on the same run;
+ *  - a run's identity leaves out the study file's robust: entry, in every YAML form, and nothing
+ *    else. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -71,8 +73,30 @@ static void test_example_study(void **state)
     assert_true(x[0] == 1.44 && fabs(x[1] - 1.1) < 1e-15 && x[2] == 0.88);
 }
 
-/* A study file in dir with the model given absolutely, `body` appended; returns its path. */
-static const char *write_study(const char *dir, const char *body, char *path, size_t n)
+/* A test's temporary folder (set up and removed around each test that writes study files) and the
+ * study file in it. */
+typedef struct fixture {
+    char dir[256], path[512];
+} fixture;
+
+static int fixture_up(void **state)
+{
+    static fixture f;
+    if (hwt_mkdtemp(f.dir, sizeof f.dir, "study") != 0)
+        return -1;
+    *state = &f;
+    return 0;
+}
+
+static int fixture_down(void **state)
+{
+    const fixture *f = *state;
+    return hwt_rmtree(f->dir);
+}
+
+/* The study file f->dir/study.yaml with the model given absolutely, `body` appended; returns its
+ * path. */
+static const char *write_study(fixture *f, const char *body)
 {
     char cwd[2048], model[4096];
     assert_non_null(getcwd(cwd, sizeof cwd));
@@ -80,23 +104,60 @@ static const char *write_study(const char *dir, const char *body, char *path, si
     char *text = malloc(strlen(body) + 8192);
     assert_non_null(text);
     sprintf(text, "model: %s\n%s", model, body);
-    snprintf(path, n, "%s/study.yaml", dir);
-    assert_int_equal(hwt_write_file(path, text), 0);
+    snprintf(f->path, sizeof f->path, "%s/study.yaml", f->dir);
+    assert_int_equal(hwt_write_file(f->path, text), 0);
     free(text);
-    return path;
+    return f->path;
 }
+
+/* The study at path loaded into S and its evaluation set up in *e. */
+static void load_eval(const char *path, hw_study_eval *e)
+{
+    char err[1024] = "";
+    if (hw_study_load(&S, path, err, sizeof err) != 0 ||
+        hw_study_eval_init(e, &S, err, sizeof err) != 0)
+        fail_msg("%s", err);
+}
+
+/* One evaluation of e at x into *r. */
+static void evaluate(hw_study_eval *e, const double *x, hw_study_result *r)
+{
+    char err[1024] = "";
+    if (hw_study_evaluate(e, x, r, err, sizeof err) != 0)
+        fail_msg("%s", err);
+}
+
+static hw_walker_model M;
+static hw_gait_summary G;
+
+/* 3 s of GH2010 with key[i] = x[i] (i < n) run directly, not through a study: its gait summary
+ * into G and (lw not NULL) its limit work into *lw. */
+static void walk_directly(const char *const *key, const double *x, int n, hw_limit_work *lw)
+{
+    char err[1024] = "";
+    assert_int_equal(hw_walker_model_load(&M, "data/models/gh2010.yaml", NULL, err, sizeof err), 0);
+    M.duration = 3.0;
+    for (int i = 0; i < n; i++)
+        assert_int_equal(hw_walker_set_param(&M, key[i], x[i], err, sizeof err), 0);
+    hw_walker w;
+    assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
+    assert_int_equal(hw_walker_run(&w), 0);
+    assert_int_equal(hw_gait_summarise(&w, "data/reference/winter1991_normal.csv", &G, err,
+                                       sizeof err), 0);
+    if (lw)
+        assert_int_equal(hw_gait_limit_work(&w, &G, lw), 0);
+    hw_walker_deinit(&w);
+}
+
+static const char *const KP = "controllers.terms.sol_kf.kp";
 
 static void test_per_kg(void **state)
 {
-    (void)state;
-    char dir[256], path[512], err[1024] = "";
-    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "study_kg"), 0);
-    write_study(dir,
-                "parameters:\n"
+    char err[1024] = "";
+    const char *path = write_study(*state, "parameters:\n"
                 "  - {name: muscles.list.SOL_l.Fmax, lower: 40, upper: 60, start: 50, per_kg: true}\n"
                 "  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2, per_kg: false}\n"
-                "objectives: [one_minus_mean_R]\n",
-                path, sizeof path);
+                "objectives: [one_minus_mean_R]\n");
     int st = hw_study_load(&S, path, err, sizeof err);
     if (st)
         fail_msg("%s", err);
@@ -104,34 +165,33 @@ static void test_per_kg(void **state)
                 S.var[0].x0 == 50 * 80.0);
     assert_true(!S.var[1].per_kg && S.var[1].lo == 1 && S.var[1].hi == 2 && !S.var[1].has_start);
     assert_string_equal(S.name, "study");
-    assert_int_equal(hwt_rmtree(dir), 0);
 }
+
+/* The head of most bad studies below: one free parameter (file lines 2-3), one objective (line 4). */
+#define ONE_KP "parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\n"
+#define ONE_KP_COT ONE_KP "objectives: [cot_metab]\n"
 
 static void test_bad_studies(void **state)
 {
-    (void)state;
     static const struct {
         const char *body, *want;
         int line; /* 0: no line check */
     } bad[] = {
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\n  - {name: controllers.terms.nope.kp, lower: 1, upper: 2}\n"
-         "objectives: [cot_metab]\n", "unknown parameter 'controllers.terms.nope.kp'", 4},
+        {ONE_KP "  - {name: controllers.terms.nope.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n",
+         "unknown parameter 'controllers.terms.nope.kp'", 4},
         {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 2, upper: 1}\nobjectives: [cot_metab]\n",
          "lower 2 > upper 1", 3},
         {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2, start: 3}\nobjectives: [cot_metab]\n",
          "start 3 outside its bounds [1, 2]", 3},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\n", "missing 'objectives'", 1},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: []\n", "objectives: 0 given", 4},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [speed]\n",
-         "unknown objective 'speed'", 4},
+        {ONE_KP, "missing 'objectives'", 1},
+        {ONE_KP "objectives: []\n", "objectives: 0 given", 4},
+        {ONE_KP "objectives: [speed]\n", "unknown objective 'speed'", 4},
         {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: abc, upper: 2}\nobjectives: [cot_metab]\n",
          "'abc' is not a number", 3},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\npopulation: 7\n",
-         "population 7", 5},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\nspeed_window: [1.4, 1.2]\n",
-         "speed_window: [1.4, 1.2]", 5},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\n"
-         "objectives: [cot_metab]\n", "already free (line 3)", 4},
+        {ONE_KP_COT "population: 7\n", "population 7", 5},
+        {ONE_KP_COT "speed_window: [1.4, 1.2]\n", "speed_window: [1.4, 1.2]", 5},
+        {ONE_KP "  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n",
+         "already free (line 3)", 4},
         {"parameters:\n  - {name: run.duration, lower: 1, upper: 2}\nobjectives: [cot_metab]\n",
          "cannot be free", 3},
         {"parameters:\n  - {name: \"controllers.terms.sol_kf.kp,x\", lower: 1, upper: 2}\nobjectives: [cot_metab]\n",
@@ -140,69 +200,49 @@ static void test_bad_studies(void **state)
          "expected a value > 0", 3},
         {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2, per_kg: maybe}\nobjectives: [cot_metab]\n",
          "expected true or false", 3},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\ngenerashuns: 3\n",
-         "unknown key 'generashuns'", 5},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\nseed: -3\n",
-         "seed '-3'", 5},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
-         "crossover: {probability: 1.5}\n", "crossover: 1.5", 5},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
-         "constraints: {limit_work_max: -1}\n", "constraints: -1 (expected 1e-09 <= limit_work_max", 5},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
-         "constraints: {limit_work_max: lots}\n", "'lots' is not a number", 5},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
-         "constraints:\n  limit_work_max: {knee: 0}\n", "limit_work_max: 0 (expected 1e-09 <= knee", 6},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
-         "constraints:\n  limit_work_max: {shin: 3}\n", "unknown key 'shin'", 6},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
-         "constraints: {work_max: 3}\n", "unknown key 'work_max'", 5},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
-         "constraints: {angle_min: {joint: toe, from: 15, to: 50, deg: 0}}\n",
+        {ONE_KP_COT "generashuns: 3\n", "unknown key 'generashuns'", 5},
+        {ONE_KP_COT "seed: -3\n", "seed '-3'", 5},
+        {ONE_KP_COT "crossover: {probability: 1.5}\n", "crossover: 1.5", 5},
+        {ONE_KP_COT "constraints: {limit_work_max: -1}\n",
+         "constraints: -1 (expected 1e-09 <= limit_work_max", 5},
+        {ONE_KP_COT "constraints: {limit_work_max: lots}\n", "'lots' is not a number", 5},
+        {ONE_KP_COT "constraints:\n  limit_work_max: {knee: 0}\n",
+         "limit_work_max: 0 (expected 1e-09 <= knee", 6},
+        {ONE_KP_COT "constraints:\n  limit_work_max: {shin: 3}\n", "unknown key 'shin'", 6},
+        {ONE_KP_COT "constraints: {work_max: 3}\n", "unknown key 'work_max'", 5},
+        {ONE_KP_COT "constraints: {angle_min: {joint: toe, from: 15, to: 50, deg: 0}}\n",
          "constraints.angle_min.joint: 'toe' (expected hip, knee or ankle)", 5},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
-         "constraints: {angle_min: {joint: knee, from: 50, to: 15, deg: 0}}\n",
+        {ONE_KP_COT "constraints: {angle_min: {joint: knee, from: 50, to: 15, deg: 0}}\n",
          "constraints.angle_min: from 50, to 15 (expected whole percent points with from <= to)", 5},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
-         "constraints: {angle_min: {joint: knee, from: 12.5, to: 50, deg: 0}}\n",
+        {ONE_KP_COT "constraints: {angle_min: {joint: knee, from: 12.5, to: 50, deg: 0}}\n",
          "expected whole percent points", 5},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
-         "constraints: {angle_min: {joint: knee, from: 15, to: 101, deg: 0}}\n",
+        {ONE_KP_COT "constraints: {angle_min: {joint: knee, from: 15, to: 101, deg: 0}}\n",
          "constraints.angle_min: 101 (expected 0 <= to <= 100)", 5},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
-         "constraints: {angle_min: {joint: knee, from: 15, to: 50}}\n",
+        {ONE_KP_COT "constraints: {angle_min: {joint: knee, from: 15, to: 50}}\n",
          "constraints.angle_min: missing 'deg'", 5},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
-         "constraints: {angle_min: {joint: knee, from: 15, to: 50, deg: 0, leg: r}}\n",
+        {ONE_KP_COT "constraints: {angle_min: {joint: knee, from: 15, to: 50, deg: 0, leg: r}}\n",
          "unknown key 'leg'", 5},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\n"
-         "objectives: [cot_metab, one_minus_R_toe]\n",
+        {ONE_KP "objectives: [cot_metab, one_minus_R_toe]\n",
          "unknown objective 'one_minus_R_toe' (expected cot_metab, one_minus_mean_R, cot_mech, "
          "one_minus_mean_R_moment, one_minus_R_hip, one_minus_R_knee, one_minus_R_ankle or "
          "one_minus_min_R)", 4},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\n"
-         "objectives: [one_minus_R_knee, cot_metab, one_minus_R_knee]\n",
+        {ONE_KP "objectives: [one_minus_R_knee, cot_metab, one_minus_R_knee]\n",
          "objective 'one_minus_R_knee' given twice", 4},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
-         "robust: {trials: 8}\n", "robust: missing 'scale'", 5},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
-         "robust: {trials: 8, scale: 1.5}\n", "robust: scale 1.5 (expected 0 < scale < 1)", 5},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
-         "robust:\n  trials: 2.5\n  scale: 1e-9\n", "robust: trials 2.5, candidates 100 (expected whole numbers)", 6},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
-         "robust: {trials: 1001, scale: 1e-9}\n", "robust: 1001 (expected 0 <= trials <= 1000)", 5},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
-         "robust: {trials: 8, scale: 1e-9, tries: 3}\n", "unknown key 'tries'", 5},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
-         "robust: {trials: 8, scale: [1e-9, 2]}\n", "robust: scale 2 (expected 0 < scale < 1)", 5},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
-         "robust: {trials: 8, scale: [1e-13, 1e-9, 1e-6, 1e-3, 0.1]}\n", "scale", 5},
-        {"parameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1, upper: 2}\nobjectives: [cot_metab]\n"
-         "robust: {trials: 8, scale: []}\n", "robust: missing 'scale'", 5},
+        {ONE_KP_COT "robust: {trials: 8}\n", "robust: missing 'scale'", 5},
+        {ONE_KP_COT "robust: {trials: 8, scale: 1.5}\n", "robust: scale 1.5 (expected 0 < scale < 1)", 5},
+        {ONE_KP_COT "robust:\n  trials: 2.5\n  scale: 1e-9\n",
+         "robust: trials 2.5, candidates 100 (expected whole numbers)", 6},
+        {ONE_KP_COT "robust: {trials: 1001, scale: 1e-9}\n", "robust: 1001 (expected 0 <= trials <= 1000)", 5},
+        {ONE_KP_COT "robust: {trials: 8, scale: 1e-9, tries: 3}\n", "unknown key 'tries'", 5},
+        {ONE_KP_COT "robust: {trials: 8, scale: [1e-9, 2]}\n", "robust: scale 2 (expected 0 < scale < 1)", 5},
+        {ONE_KP_COT "robust: {trials: 8, scale: [1e-13, 1e-9, 1e-6, 1e-3, 0.1]}\n", "scale", 5},
+        {ONE_KP_COT "robust: {trials: 8, scale: []}\n", "robust: missing 'scale'", 5},
     };
-    char dir[256], path[512], err[1024], want[600];
-    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "study_bad"), 0);
+    fixture *f = *state;
+    char path[512], err[1024], want[600];
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-        write_study(dir, bad[i].body, path, sizeof path);
+        write_study(f, bad[i].body);
+        snprintf(path, sizeof path, "%s", f->path);
         err[0] = '\0';
         int st = hw_study_load(&S, path, err, sizeof err);
         if (st == 0 || strstr(err, bad[i].want) == NULL)
@@ -212,49 +252,29 @@ static void test_bad_studies(void **state)
             fail_msg("case %zu: '%s' does not start with '%s'", i, err, want);
     }
     /* a study whose model does not exist */
-    snprintf(path, sizeof path, "%s/nomodel.yaml", dir);
+    snprintf(path, sizeof path, "%s/nomodel.yaml", f->dir);
     assert_int_equal(hwt_write_file(path, "model: nowhere.yaml\nparameters:\n  - {name: a.kp, "
                                           "lower: 1, upper: 2}\nobjectives: [cot_metab]\n"), 0);
     assert_int_not_equal(hw_study_load(&S, path, err, sizeof err), 0);
     assert_non_null(strstr(err, "nowhere.yaml"));
-    assert_int_equal(hwt_rmtree(dir), 0);
 }
-
-static hw_walker_model M;
-static hw_gait_summary G;
 
 static void test_evaluate_matches_walker(void **state)
 {
-    (void)state;
-    char dir[256], path[512], err[1024] = "";
-    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "study_eval"), 0);
-    write_study(dir,
-                "duration: 3\n"
-                "parameters:\n"
-                "  - {name: controllers.terms.sol_kf.kp, lower: 1.0, upper: 1.4, start: 1.2}\n"
-                "  - {name: controllers.terms.hfl_kl.kp, lower: 0.4, upper: 0.6, start: 0.5}\n"
-                "objectives: [one_minus_mean_R, cot_metab]\n",
-                path, sizeof path);
-    assert_int_equal(hw_study_load(&S, path, err, sizeof err), 0);
     hw_study_eval e;
-    int st = hw_study_eval_init(&e, &S, err, sizeof err);
-    if (st)
-        fail_msg("%s", err);
+    load_eval(write_study(*state, "duration: 3\n"
+                          "parameters:\n"
+                          "  - {name: controllers.terms.sol_kf.kp, lower: 1.0, upper: 1.4, start: 1.2}\n"
+                          "  - {name: controllers.terms.hfl_kl.kp, lower: 0.4, upper: 0.6, start: 0.5}\n"
+                          "objectives: [one_minus_mean_R, cot_metab]\n"),
+              &e);
     assert_true(e.leg_length == 1.0); /* GH2010: thigh 0.5 + shank 0.5, contact points at the ankle */
     double x[2] = {1.25, 0.55};
     hw_study_result r;
-    assert_int_equal(hw_study_evaluate(&e, x, &r, err, sizeof err), 0);
+    evaluate(&e, x, &r);
     /* the same walker run directly */
-    assert_int_equal(hw_walker_model_load(&M, "data/models/gh2010.yaml", NULL, err, sizeof err), 0);
-    M.duration = 3.0;
-    assert_int_equal(hw_walker_set_param(&M, "controllers.terms.sol_kf.kp", 1.25, err, sizeof err), 0);
-    assert_int_equal(hw_walker_set_param(&M, "controllers.terms.hfl_kl.kp", 0.55, err, sizeof err), 0);
-    hw_walker w;
-    assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
-    assert_int_equal(hw_walker_run(&w), 0);
-    assert_int_equal(hw_gait_summarise(&w, "data/reference/winter1991_normal.csv", &G, err,
-                                         sizeof err), 0);
-    hw_walker_deinit(&w);
+    const char *const key[2] = {KP, "controllers.terms.hfl_kl.kp"};
+    walk_directly(key, x, 2, NULL);
     assert_int_equal(r.outcome, HW_WALKER_COMPLETED);
     assert_int_equal((int)G.outcome, HW_WALKER_COMPLETED);
     assert_true(r.steady && r.strides_used >= 1);
@@ -280,46 +300,29 @@ static void test_evaluate_matches_walker(void **state)
     assert_memory_equal(&back, &r, sizeof r);
     /* evaluations are pure: the same vector again gives the same result */
     hw_study_result r2;
-    assert_int_equal(hw_study_evaluate(&e, x, &r2, err, sizeof err), 0);
+    evaluate(&e, x, &r2);
     assert_memory_equal(&r2, &r, sizeof r);
     hw_study_eval_deinit(&e);
-    assert_int_equal(hwt_rmtree(dir), 0);
 }
 
 /* The per-joint and least-R objectives against the gait summary of the same walk run directly:
  * 3 s of GH2010, whose three angle R differ, so each objective must pick its own joint. */
 static void test_joint_R_objectives(void **state)
 {
-    (void)state;
-    char dir[256], path[512], err[1024] = "";
-    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "study_jointR"), 0);
-    write_study(dir,
-                "duration: 3\n"
-                "parameters:\n"
-                "  - {name: controllers.terms.sol_kf.kp, lower: 1.0, upper: 1.4, start: 1.2}\n"
-                "objectives: [one_minus_R_knee, one_minus_min_R, one_minus_R_hip, one_minus_R_ankle]\n",
-                path, sizeof path);
-    assert_int_equal(hw_study_load(&S, path, err, sizeof err), 0);
+    hw_study_eval e;
+    load_eval(write_study(*state, "duration: 3\n"
+                          "parameters:\n"
+                          "  - {name: controllers.terms.sol_kf.kp, lower: 1.0, upper: 1.4, start: 1.2}\n"
+                          "objectives: [one_minus_R_knee, one_minus_min_R, one_minus_R_hip, one_minus_R_ankle]\n"),
+              &e);
     assert_int_equal(S.nobj, 4);
     assert_string_equal(hw_study_obj_name(S.obj[0]), "one_minus_R_knee");
     assert_string_equal(hw_study_obj_name(S.obj[1]), "one_minus_min_R");
-    hw_study_eval e;
-    int st = hw_study_eval_init(&e, &S, err, sizeof err);
-    if (st)
-        fail_msg("%s", err);
     double x[1] = {1.25};
     hw_study_result r;
-    assert_int_equal(hw_study_evaluate(&e, x, &r, err, sizeof err), 0);
+    evaluate(&e, x, &r);
     hw_study_eval_deinit(&e);
-    assert_int_equal(hw_walker_model_load(&M, "data/models/gh2010.yaml", NULL, err, sizeof err), 0);
-    M.duration = 3.0;
-    assert_int_equal(hw_walker_set_param(&M, "controllers.terms.sol_kf.kp", 1.25, err, sizeof err), 0);
-    hw_walker w;
-    assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
-    assert_int_equal(hw_walker_run(&w), 0);
-    assert_int_equal(hw_gait_summarise(&w, "data/reference/winter1991_normal.csv", &G, err,
-                                         sizeof err), 0);
-    hw_walker_deinit(&w);
+    walk_directly(&KP, x, 1, NULL);
     const double Rh = G.R_angle[0], Rk = G.R_angle[1], Ra = G.R_angle[2];
     assert_true(r.steady && isfinite(Rh) && isfinite(Rk) && isfinite(Ra));
     assert_true(Rh != Rk && Rk != Ra && Rh != Ra);
@@ -327,7 +330,6 @@ static void test_joint_R_objectives(void **state)
     assert_true(r.f[0] == 1.0 - Rk && r.f[2] == 1.0 - Rh && r.f[3] == 1.0 - Ra);
     assert_true(r.f[1] == 1.0 - lo);
     assert_true(r.f[1] > 1.0 - G.R_angle_mean); /* the least R lies below the mean */
-    assert_int_equal(hwt_rmtree(dir), 0);
 }
 
 /* The angle bound against the mean cycle of the same walk run directly (3 s of GH2010): a bound
@@ -336,43 +338,27 @@ static void test_joint_R_objectives(void **state)
  * 20 deg bound holds over the swing's 60–80 %). */
 static void test_angle_bound(void **state)
 {
-    (void)state;
-    char dir[256], path[512], err[1024] = "";
-    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "study_angle"), 0);
-    write_study(dir,
-                "duration: 3\n"
-                "speed_window: none\n"
-                "parameters:\n"
-                "  - {name: controllers.terms.sol_kf.kp, lower: 1.0, upper: 1.4, start: 1.2}\n"
-                "objectives: [cot_metab]\n"
-                "constraints: {angle_min: {joint: knee, from: 15, to: 50, deg: 30}}\n",
-                path, sizeof path);
-    assert_int_equal(hw_study_load(&S, path, err, sizeof err), 0);
+    hw_study_eval e;
+    load_eval(write_study(*state, "duration: 3\n"
+                          "speed_window: none\n"
+                          "parameters:\n"
+                          "  - {name: controllers.terms.sol_kf.kp, lower: 1.0, upper: 1.4, start: 1.2}\n"
+                          "objectives: [cot_metab]\n"
+                          "constraints: {angle_min: {joint: knee, from: 15, to: 50, deg: 30}}\n"),
+              &e);
     assert_true(S.ang_joint == 1 && S.ang_from == 15 && S.ang_to == 50 && S.ang_min_deg == 30.0);
     assert_true(S.lim_on && S.lim_max[0] < 0.0);
-    hw_study_eval e;
-    int st = hw_study_eval_init(&e, &S, err, sizeof err);
-    if (st)
-        fail_msg("%s", err);
     double x[1] = {1.25};
     hw_study_result r1, r2, r3;
-    assert_int_equal(hw_study_evaluate(&e, x, &r1, err, sizeof err), 0);
+    evaluate(&e, x, &r1);
     S.ang_min_deg = -30.0;
-    assert_int_equal(hw_study_evaluate(&e, x, &r2, err, sizeof err), 0);
+    evaluate(&e, x, &r2);
     S.ang_from = 60; /* the swing: the knee flexes far more there */
     S.ang_to = 80;
     S.ang_min_deg = 20.0;
-    assert_int_equal(hw_study_evaluate(&e, x, &r3, err, sizeof err), 0);
+    evaluate(&e, x, &r3);
     hw_study_eval_deinit(&e);
-    assert_int_equal(hw_walker_model_load(&M, "data/models/gh2010.yaml", NULL, err, sizeof err), 0);
-    M.duration = 3.0;
-    assert_int_equal(hw_walker_set_param(&M, "controllers.terms.sol_kf.kp", 1.25, err, sizeof err), 0);
-    hw_walker w;
-    assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
-    assert_int_equal(hw_walker_run(&w), 0);
-    assert_int_equal(hw_gait_summarise(&w, "data/reference/winter1991_normal.csv", &G, err,
-                                         sizeof err), 0);
-    hw_walker_deinit(&w);
+    walk_directly(&KP, x, 1, NULL);
     double lo = HUGE_VAL, lo_sw = HUGE_VAL;
     for (int i = 15; i <= 50; i++)
         lo = fmin(lo, G.angle_mean[1][i]);
@@ -384,28 +370,21 @@ static void test_angle_bound(void **state)
     assert_true(r1.angle_least == lo && r2.angle_least == lo && r3.angle_least == lo_sw);
     assert_true(fabs(r1.v_limit - (30.0 - lo) / 10.0) < 1e-12);
     assert_true(r2.v_limit == 0.0 && r3.v_limit == 0.0);
-    assert_int_equal(hwt_rmtree(dir), 0);
 }
 
 static void test_fall_scoring(void **state)
 {
-    (void)state;
-    char dir[256], path[512], err[1024] = "";
-    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "study_fall"), 0);
     /* with too little vastus force feedback the knee gives way: falls after 0.7 s and 0.9 s */
-    write_study(dir,
-                "duration: 4\n"
-                "parameters:\n"
-                "  - {name: controllers.terms.vas_kf.kp, lower: 0, upper: 1.2}\n"
-                "objectives: [cot_metab, one_minus_mean_R]\n",
-                path, sizeof path);
-    assert_int_equal(hw_study_load(&S, path, err, sizeof err), 0);
     hw_study_eval e;
-    assert_int_equal(hw_study_eval_init(&e, &S, err, sizeof err), 0);
+    load_eval(write_study(*state, "duration: 4\n"
+                          "parameters:\n"
+                          "  - {name: controllers.terms.vas_kf.kp, lower: 0, upper: 1.2}\n"
+                          "objectives: [cot_metab, one_minus_mean_R]\n"),
+              &e);
     double x0[1] = {0.0}, x1[1] = {0.3};
     hw_study_result a, b;
-    assert_int_equal(hw_study_evaluate(&e, x0, &a, err, sizeof err), 0);
-    assert_int_equal(hw_study_evaluate(&e, x1, &b, err, sizeof err), 0);
+    evaluate(&e, x0, &a);
+    evaluate(&e, x1, &b);
     hw_study_eval_deinit(&e);
     for (int k = 0; k < 2; k++) {
         const hw_study_result *r = k ? &b : &a;
@@ -424,32 +403,28 @@ static void test_fall_scoring(void **state)
     const hw_study_result *far = a.D + a.N > b.D + b.N ? &a : &b, *near = far == &a ? &b : &a;
     assert_true(far->D + far->N > near->D + near->N);
     assert_true(far->v_fall < near->v_fall);
-    assert_int_equal(hwt_rmtree(dir), 0);
 }
 
 /* A run that lasts the duration but completes fewer strides than min_strides does not walk: it is
  * infeasible, below every fall, and less so the more strides (then steps and distance) it made. */
 static void test_standing_scoring(void **state)
 {
-    (void)state;
-    char dir[256], path[512], err[1024] = "";
-    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "study_stand"), 0);
-    static const char *const body[2] = {
+    static const char *const body[3] = {
         "duration: 4\n", /* default min_strides: one per 2 s = 2 */
-        "duration: 4\nfalls: {min_strides: 6}\n"};
-    hw_study_result r[2];
+        "duration: 4\nfalls: {min_strides: 6}\n",
+        "duration: 0.05\nfalls: {min_strides: 6}\n"}; /* standing still (below) */
+    hw_study_result r[3];
     double x[1] = {1.2};
-    for (int k = 0; k < 2; k++) {
+    for (int k = 0; k < 3; k++) {
         char text[512];
         snprintf(text, sizeof text,
                  "%sparameters:\n  - {name: controllers.terms.sol_kf.kp, lower: 1.0, upper: 1.4}\n"
                  "objectives: [cot_metab, one_minus_mean_R]\n", body[k]);
-        write_study(dir, text, path, sizeof path);
-        assert_int_equal(hw_study_load(&S, path, err, sizeof err), 0);
         hw_study_eval e;
-        assert_int_equal(hw_study_eval_init(&e, &S, err, sizeof err), 0);
-        assert_int_equal(e.min_strides, k ? 6 : 2);
-        assert_int_equal(hw_study_evaluate(&e, x, &r[k], err, sizeof err), 0);
+        load_eval(write_study(*state, text), &e);
+        if (k < 2)
+            assert_int_equal(e.min_strides, k ? 6 : 2);
+        evaluate(&e, x, &r[k]);
         hw_study_eval_deinit(&e);
         assert_int_equal(r[k].outcome, HW_WALKER_COMPLETED);
     }
@@ -463,20 +438,9 @@ static void test_standing_scoring(void **state)
     assert_true(r[1].v_fall > 0.0 && r[1].v_fall < 10.0);
     assert_true(r[1].f[0] == 10.0 / p && r[1].f[1] == 1.0); /* objectives as a fall's */
     /* standing still (0.05 s: no stride, one touch-down at most) is the most infeasible non-fall */
-    write_study(dir, "duration: 0.05\nfalls: {min_strides: 6}\nparameters:\n"
-                     "  - {name: controllers.terms.sol_kf.kp, lower: 1.0, upper: 1.4}\n"
-                     "objectives: [cot_metab, one_minus_mean_R]\n", path, sizeof path);
-    assert_int_equal(hw_study_load(&S, path, err, sizeof err), 0);
-    hw_study_eval e;
-    assert_int_equal(hw_study_eval_init(&e, &S, err, sizeof err), 0);
-    hw_study_result st;
-    assert_int_equal(hw_study_evaluate(&e, x, &st, err, sizeof err), 0);
-    hw_study_eval_deinit(&e);
-    assert_int_equal(st.outcome, HW_WALKER_COMPLETED);
-    assert_true(st.strides == 0 && !st.steady);
-    assert_true(st.v_fall > r[1].v_fall && st.v_fall <= 10.0 && st.v_fall > 9.0);
-
-    assert_int_equal(hwt_rmtree(dir), 0);
+    const hw_study_result *st = &r[2];
+    assert_true(st->strides == 0 && !st->steady);
+    assert_true(st->v_fall > r[1].v_fall && st->v_fall <= 10.0 && st->v_fall > 9.0);
 }
 
 /* constraints: {limit_work_max: ...}: the evaluation's limit work is gait/'s over the analysed
@@ -484,9 +448,7 @@ static void test_standing_scoring(void **state)
  * changes nothing else, a bound above it nothing at all. */
 static void test_limit_constraint(void **state)
 {
-    (void)state;
-    char dir[256], path[512], err[1024] = "", body[2048];
-    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "study_lim"), 0);
+    char body[2048];
     static const char *const base = "duration: 3\n"
                                     "parameters:\n"
                                     "  - {name: controllers.terms.sol_kf.kp, lower: 1.0, upper: 1.4}\n"
@@ -495,17 +457,8 @@ static void test_limit_constraint(void **state)
     hw_study_result r[4];
     hw_study_eval e;
     /* the run itself */
-    assert_int_equal(hw_walker_model_load(&M, "data/models/gh2010.yaml", NULL, err, sizeof err), 0);
-    M.duration = 3.0;
-    assert_int_equal(hw_walker_set_param(&M, "controllers.terms.sol_kf.kp", 1.2, err, sizeof err), 0);
-    hw_walker w;
-    assert_int_equal(hw_walker_init(&w, &M, err, sizeof err), 0);
-    assert_int_equal(hw_walker_run(&w), 0);
-    assert_int_equal(hw_gait_summarise(&w, "data/reference/winter1991_normal.csv", &G, err,
-                                       sizeof err), 0);
     hw_limit_work lw;
-    assert_int_equal(hw_gait_limit_work(&w, &G, &lw), 0);
-    hw_walker_deinit(&w);
+    walk_directly(&KP, x, 1, &lw);
     const double W = lw.absorbed, K = fmax(-lw.neg[0][1], -lw.neg[1][1]);
     assert_true(lw.strides >= 1 && W > 1.0 && K > 0.5);
     const double bounds[4][2] = {{-1, -1}, {0.5 * W, -1}, {-1, 0.25 * K}, {2 * W, 2 * K}};
@@ -520,12 +473,9 @@ static void test_limit_constraint(void **state)
         else if (bounds[k][1] > 0)
             snprintf(body + len, sizeof body - (size_t)len,
                      "constraints:\n  limit_work_max: {knee: %.17g}\n", bounds[k][1]);
-        write_study(dir, body, path, sizeof path);
-        if (hw_study_load(&S, path, err, sizeof err) != 0)
-            fail_msg("case %d: %s", k, err);
+        load_eval(write_study(*state, body), &e);
         assert_int_equal(S.lim_on, k > 0);
-        assert_int_equal(hw_study_eval_init(&e, &S, err, sizeof err), 0);
-        assert_int_equal(hw_study_evaluate(&e, x, &r[k], err, sizeof err), 0);
+        evaluate(&e, x, &r[k]);
         hw_study_eval_deinit(&e);
         assert_true(r[k].steady && r[k].limit_work == W);
     }
@@ -536,7 +486,6 @@ static void test_limit_constraint(void **state)
         r[k].v_limit = 0.0;
         assert_memory_equal(&r[k], &r[0], sizeof r[0]);
     }
-    assert_int_equal(hwt_rmtree(dir), 0);
 }
 
 /* A study file's part of the identity leaves out its top-level robust: entry, whole lines of it,
@@ -630,14 +579,14 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_example_study),
-        cmocka_unit_test(test_per_kg),
-        cmocka_unit_test(test_bad_studies),
-        cmocka_unit_test(test_evaluate_matches_walker),
-        cmocka_unit_test(test_joint_R_objectives),
-        cmocka_unit_test(test_angle_bound),
-        cmocka_unit_test(test_fall_scoring),
-        cmocka_unit_test(test_standing_scoring),
-        cmocka_unit_test(test_limit_constraint),
+        cmocka_unit_test_setup_teardown(test_per_kg, fixture_up, fixture_down),
+        cmocka_unit_test_setup_teardown(test_bad_studies, fixture_up, fixture_down),
+        cmocka_unit_test_setup_teardown(test_evaluate_matches_walker, fixture_up, fixture_down),
+        cmocka_unit_test_setup_teardown(test_joint_R_objectives, fixture_up, fixture_down),
+        cmocka_unit_test_setup_teardown(test_angle_bound, fixture_up, fixture_down),
+        cmocka_unit_test_setup_teardown(test_fall_scoring, fixture_up, fixture_down),
+        cmocka_unit_test_setup_teardown(test_standing_scoring, fixture_up, fixture_down),
+        cmocka_unit_test_setup_teardown(test_limit_constraint, fixture_up, fixture_down),
         cmocka_unit_test(test_identity_skips_robust),
     };
     return cmocka_run_group_tests_name("study", tests, NULL, NULL);
