@@ -24,6 +24,7 @@
 
 #include "apps/cmds.h"
 #include "core/doc.h"
+#include "core/hw.h"
 #include "model/walker.h"
 
 static const char USAGE[] =
@@ -38,16 +39,6 @@ static const char USAGE[] =
 #define NCASES 3
 static const char *const case_names[NCASES] = {"walk", "fit", "nsga2"};
 
-static uint64_t fnv1a(uint64_t h, const void *p, size_t n)
-{
-    const unsigned char *b = p;
-    for (size_t i = 0; i < n; i++) {
-        h ^= b[i];
-        h *= 1099511628211ull;
-    }
-    return h;
-}
-#define FNV_BASIS 14695981039346656037ull
 
 static int hash_file(const char *path, uint64_t *h, char *err, size_t n)
 {
@@ -56,7 +47,7 @@ static int hash_file(const char *path, uint64_t *h, char *err, size_t n)
     int st = hw_input_read(path, 0, "result file", &buf, &len, err, n);
     if (st)
         return st;
-    *h = fnv1a(FNV_BASIS, buf, len);
+    *h = hw_fnv1a(HW_FNV1A_INIT, buf, len);
     free(buf);
     return 0;
 }
@@ -77,8 +68,8 @@ static int case_walk(char *got, size_t gn, char *err, size_t n)
         hw_walker_deinit(&w);
         return st;
     }
-    uint64_t hr = fnv1a(FNV_BASIS, w.rec, (size_t)w.nrec * sizeof *w.rec);
-    uint64_t he = fnv1a(FNV_BASIS, hw_sim_state(w.sim), (size_t)w.ny * sizeof(double));
+    uint64_t hr = hw_fnv1a(HW_FNV1A_INIT, w.rec, (size_t)w.nrec * sizeof *w.rec);
+    uint64_t he = hw_fnv1a(HW_FNV1A_INIT, hw_sim_state(w.sim), (size_t)w.ny * sizeof(double));
     snprintf(got, gn, "%016llx %016llx", (unsigned long long)hr, (unsigned long long)he);
     hw_walker_deinit(&w);
     return 0;

@@ -13,17 +13,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/hw.h"
 #include "model/walker.h"
 
-static uint64_t fnv1a(uint64_t h, const void *p, size_t n)
-{
-    const unsigned char *b = p;
-    for (size_t i = 0; i < n; i++) {
-        h ^= b[i];
-        h *= 1099511628211ull;
-    }
-    return h;
-}
 
 /* hw_walker_run called through a pointer, so that it stays a function of its own in every build
  * (link-time or profile-guided optimisation would inline it here) and
@@ -51,9 +43,8 @@ static int walk(const hw_walker_model *m0, hw_solver solver, int profile, double
     }
     *wall = w.wall;
     *st = w.stats;
-    const uint64_t basis = 14695981039346656037ull;
-    *h_rec = fnv1a(basis, w.rec, (size_t)w.nrec * sizeof *w.rec);
-    *h_end = fnv1a(basis, hw_sim_state(w.sim), (size_t)w.ny * sizeof(double));
+    *h_rec = hw_fnv1a(HW_FNV1A_INIT, w.rec, (size_t)w.nrec * sizeof *w.rec);
+    *h_end = hw_fnv1a(HW_FNV1A_INIT, hw_sim_state(w.sim), (size_t)w.ny * sizeof(double));
     hw_walker_deinit(&w);
     return 0;
 }

@@ -241,6 +241,16 @@ int hw_write_full(int fd, const void *buf, size_t len)
     return 0;
 }
 
+uint64_t hw_fnv1a(uint64_t h, const void *data, size_t n)
+{
+    const unsigned char *p = data;
+    for (size_t i = 0; i < n; i++) {
+        h ^= p[i];
+        h *= UINT64_C(0x100000001b3);
+    }
+    return h;
+}
+
 int hw_fmt_long(char *out, long v)
 {
     char d[24];

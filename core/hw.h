@@ -5,6 +5,7 @@
 #define HW_HW_H
 
 #include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 
 /* One list, both the enum and the strings (SUNDIALS style). */
@@ -84,6 +85,12 @@ void hw_text_sanitize(char *s);
 
 /* 1 if every x[0..n) is finite. */
 int hw_all_finite(const double *x, int n);
+
+/* 64-bit FNV-1a: n bytes of data folded into h (start from HW_FNV1A_INIT; folding a text in pieces
+ * gives the hash of the whole).  The content hashes of run identities (nsga2), the walk's record
+ * and final-state hashes (hillwalk verify, bench_driver), the signs of robustness copies. */
+#define HW_FNV1A_INIT UINT64_C(0xcbf29ce484222325)
+uint64_t hw_fnv1a(uint64_t h, const void *data, size_t n);
 
 /* printf's "%.17g" of v (the exact round trip of a double), byte for byte, into buf[HW_FMT_G17_MAX];
  * returns the length.  The magnitudes 1e-11 <= |v| < 1e17 take an exact integer path several times

@@ -14,15 +14,7 @@
 
 #define HASH_FILE_MAX (1L << 30)
 
-uint64_t hw_nsga2_hash_bytes(uint64_t h, const void *data, size_t n)
-{
-    const unsigned char *p = data;
-    for (size_t i = 0; i < n; i++) {
-        h ^= p[i];
-        h *= UINT64_C(0x100000001b3);
-    }
-    return h;
-}
+uint64_t hw_nsga2_hash_bytes(uint64_t h, const void *data, size_t n) { return hw_fnv1a(h, data, n); }
 
 int hw_nsga2_hash_file(const char *path, uint64_t *h, char *err, size_t errn)
 {
@@ -44,7 +36,7 @@ int hw_nsga2_hash_file(const char *path, uint64_t *h, char *err, size_t errn)
             fclose(fp);
             return hw_errorf(err, errn, HW_ERR_LIMIT, "%s: larger than %ld bytes", path, HASH_FILE_MAX);
         }
-        v = hw_nsga2_hash_bytes(v, buf, k);
+        v = hw_fnv1a(v, buf, k);
     }
     int bad = ferror(fp);
     fclose(fp);

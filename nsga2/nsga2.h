@@ -245,8 +245,8 @@ typedef struct hw_nsga2_identity {
     int nfields;
 } hw_nsga2_identity;
 
-/* 64-bit FNV-1a: fold n bytes into h (start from HW_NSGA2_HASH_INIT). */
-#define HW_NSGA2_HASH_INIT UINT64_C(0xcbf29ce484222325)
+/* 64-bit FNV-1a: fold n bytes into h (start from HW_NSGA2_HASH_INIT): core/hw.h's hw_fnv1a. */
+#define HW_NSGA2_HASH_INIT HW_FNV1A_INIT
 uint64_t hw_nsga2_hash_bytes(uint64_t h, const void *data, size_t n);
 /* Fold the contents of file path into *h (files up to 1 GiB).  0 or HW_ERR_IO / HW_ERR_LIMIT with a
  * message naming the file. */

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "core/doc.h"
+#include "core/hw.h"
 #include "gait/gait.h"
 #include "gait/refdata.h"
 #include "nsga2/nsga2.h"
@@ -23,9 +24,7 @@ static uint64_t splitmix64(uint64_t z)
 
 int hw_robust_sign(const char *name, int trial)
 {
-    uint64_t h = 0xcbf29ce484222325ULL; /* FNV-1a */
-    for (const unsigned char *p = (const unsigned char *)name; *p; p++)
-        h = (h ^ *p) * 0x100000001b3ULL;
+    uint64_t h = hw_fnv1a(HW_FNV1A_INIT, name, strlen(name));
     return splitmix64(h ^ splitmix64((uint64_t)trial)) >> 63 ? -1 : 1;
 }
 

@@ -16,6 +16,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "core/hw.h"
 #include "nsga2/nsga2.h"
 
 /* ---- scripted random source ---------------------------------------------------------------- */
@@ -793,20 +794,15 @@ static void test_constrained_problems(void **state)
     free(tf);
 }
 
-/* FNV-1a over the raw bytes of x, f, cv, crowd, rank of the final population. */
+/* FNV-1a over the raw bytes of x, f, cv, crowd of the final population, from 1469598103934665603
+ * (not FNV's offset basis: the golden hash was taken with it). */
 static uint64_t pop_hash(const hw_nsga2_pop *p)
 {
     uint64_t h = UINT64_C(1469598103934665603);
-    const unsigned char *parts[4] = {(const unsigned char *)p->x, (const unsigned char *)p->f,
-                                     (const unsigned char *)p->cv, (const unsigned char *)p->crowd};
-    size_t len[4] = {sizeof(double) * (size_t)(p->n * p->nvar), sizeof(double) * (size_t)(p->n * p->nobj),
-                     sizeof(double) * (size_t)p->n, sizeof(double) * (size_t)p->n};
-    for (int k = 0; k < 4; k++)
-        for (size_t i = 0; i < len[k]; i++) {
-            h ^= parts[k][i];
-            h *= UINT64_C(1099511628211);
-        }
-    return h;
+    h = hw_fnv1a(h, p->x, sizeof(double) * (size_t)(p->n * p->nvar));
+    h = hw_fnv1a(h, p->f, sizeof(double) * (size_t)(p->n * p->nobj));
+    h = hw_fnv1a(h, p->cv, sizeof(double) * (size_t)p->n);
+    return hw_fnv1a(h, p->crowd, sizeof(double) * (size_t)p->n);
 }
 
 /* Golden hash of a short ZDT1 run: any change to the algorithm's arithmetic or draw order shows. */

@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/hw.h"
 #include "gait/gait.h"
 #include "model/walker.h"
 #include "report/walker_out.h"
@@ -115,16 +116,6 @@ static void test_delay_step_cap_vs_finer(void **state)
     assert_true(fabs(x[0] - x[1]) < 1e-3);
 }
 
-static uint64_t fnv1a(const char *s)
-{
-    uint64_t h = 1469598103934665603ull;
-    for (; *s; s++) {
-        h ^= (unsigned char)*s;
-        h *= 1099511628211ull;
-    }
-    return h;
-}
-
 static void test_gh2010_walks_20s(void **state)
 {
     (void)state;
@@ -154,7 +145,8 @@ static void test_gh2010_walks_20s(void **state)
     snprintf(buf, sizeof buf, "%.9g %.9g %.9g %.9g %d %d %.9g %.9g %.9g %.9g %.9g %ld %ld",
              g.time, g.distance, g.speed, g.step_length, g.steps, g.strides, g.R_angle_mean,
              g.R_moment_mean, g.grf_peak1, g.grf_peak2, g.cot_metab, w.stats.steps, w.stats.events);
-    uint64_t h = fnv1a(buf);
+    /* FNV-1a from 1469598103934665603 (not FNV's offset basis: the pin was taken with it) */
+    uint64_t h = hw_fnv1a(UINT64_C(1469598103934665603), buf, strlen(buf));
     fprintf(stderr, "summary: %s\nhash: %016llx\n", buf, (unsigned long long)h);
     /* HILLWALK_GH2010_HASH (hex) may replace the pin (e.g. checking a re-pin elsewhere) but cannot
      * switch the check off: 0 or a value that is not a whole hex number fails the test */

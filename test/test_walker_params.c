@@ -23,6 +23,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/hw.h"
 #include "model/walker.h"
 #include "test/util.h"
 
@@ -49,15 +50,6 @@ typedef struct walk_hash {
     int nrec;
 } walk_hash;
 
-static uint64_t fnv1a(uint64_t h, const void *p, size_t n)
-{
-    const unsigned char *b = p;
-    for (size_t i = 0; i < n; i++) {
-        h ^= b[i];
-        h *= 1099511628211ull;
-    }
-    return h;
-}
 
 static walk_hash walk(hw_walker_model *m, double duration)
 {
@@ -71,8 +63,8 @@ static walk_hash walk(hw_walker_model *m, double duration)
     assert_int_equal(st, 0);
     assert_int_equal(hw_walker_run(&w), 0);
     assert_int_equal(w.outcome, HW_WALKER_COMPLETED);
-    h.rec = fnv1a(14695981039346656037ull, w.rec, (size_t)w.nrec * sizeof *w.rec);
-    h.end = fnv1a(14695981039346656037ull, hw_walker_state(&w), (size_t)w.ny * sizeof(double));
+    h.rec = hw_fnv1a(HW_FNV1A_INIT, w.rec, (size_t)w.nrec * sizeof *w.rec);
+    h.end = hw_fnv1a(HW_FNV1A_INIT, hw_walker_state(&w), (size_t)w.ny * sizeof(double));
     h.nrec = w.nrec;
     hw_walker_deinit(&w);
     return h;
