@@ -589,6 +589,16 @@ static int missing(const hw_node *map, const char *key, const char *what, char *
     return hw_node_errorf(map, err, n, HW_ERR_PARSE, "missing key '%s'; expected %s", key, what);
 }
 
+/* HW_OK if map is a mapping holding key; else need_map's message or "missing key ..., expected
+ * what": the check of every required typed read before its _opt form reads the value. */
+static int need_key(const hw_node *map, const char *key, const char *what, char *err, size_t n)
+{
+    int st = need_map(map, err, n);
+    if (st == HW_OK && hw_node_get(map, key) == NULL)
+        st = missing(map, key, what, err, n);
+    return st;
+}
+
 int hw_node_double_opt(const hw_node *map, const char *key, double *out, char *err, size_t n)
 {
     int st = need_map(map, err, n);
@@ -606,12 +616,8 @@ int hw_node_double_opt(const hw_node *map, const char *key, double *out, char *e
 
 int hw_node_double(const hw_node *map, const char *key, double *out, char *err, size_t n)
 {
-    int st = need_map(map, err, n);
-    if (st != HW_OK)
-        return st;
-    if (hw_node_get(map, key) == NULL)
-        return missing(map, key, "a number", err, n);
-    return hw_node_double_opt(map, key, out, err, n);
+    int st = need_key(map, key, "a number", err, n);
+    return st != HW_OK ? st : hw_node_double_opt(map, key, out, err, n);
 }
 
 int hw_node_int_opt(const hw_node *map, const char *key, int *out, char *err, size_t n)
@@ -651,12 +657,8 @@ int hw_node_int_opt(const hw_node *map, const char *key, int *out, char *err, si
 
 int hw_node_int(const hw_node *map, const char *key, int *out, char *err, size_t n)
 {
-    int st = need_map(map, err, n);
-    if (st != HW_OK)
-        return st;
-    if (hw_node_get(map, key) == NULL)
-        return missing(map, key, "an integer", err, n);
-    return hw_node_int_opt(map, key, out, err, n);
+    int st = need_key(map, key, "an integer", err, n);
+    return st != HW_OK ? st : hw_node_int_opt(map, key, out, err, n);
 }
 
 int hw_node_string_opt(const hw_node *map, const char *key, const char **out, char *err, size_t n)
@@ -676,12 +678,8 @@ int hw_node_string_opt(const hw_node *map, const char *key, const char **out, ch
 
 int hw_node_string(const hw_node *map, const char *key, const char **out, char *err, size_t n)
 {
-    int st = need_map(map, err, n);
-    if (st != HW_OK)
-        return st;
-    if (hw_node_get(map, key) == NULL)
-        return missing(map, key, "a text value", err, n);
-    return hw_node_string_opt(map, key, out, err, n);
+    int st = need_key(map, key, "a text value", err, n);
+    return st != HW_OK ? st : hw_node_string_opt(map, key, out, err, n);
 }
 
 int hw_node_doubles(const hw_node *map, const char *key, double *out, int count, int max, int *got,

@@ -217,6 +217,27 @@ static void test_typed_accessors(void **state)
     assert_string_equal(s, "hello");
     assert_true(hw_node_string(r, "m", &s, err, sizeof err) < 0);
     assert_prefix(err, "acc.yaml", 6);
+    /* the required reads: a missing key names the map's line and what was expected; a value that is
+     * not a map is refused with its line */
+    double d = 0.0;
+    for (int k = 0; k < 3; k++) {
+        static const char *const want[3] = {"missing key 'nope'; expected a number",
+                                            "missing key 'nope'; expected an integer",
+                                            "missing key 'nope'; expected a text value"};
+        int st = k == 0   ? hw_node_double(r, "nope", &d, err, sizeof err)
+                 : k == 1 ? hw_node_int(r, "nope", &i, err, sizeof err)
+                          : hw_node_string(r, "nope", &s, err, sizeof err);
+        assert_int_equal(st, HW_ERR_PARSE);
+        assert_prefix(err, "acc.yaml", 1);
+        assert_non_null(strstr(err, want[k]));
+        st = k == 0   ? hw_node_double(hw_node_get(r, "list"), "a", &d, err, sizeof err)
+             : k == 1 ? hw_node_int(hw_node_get(r, "list"), "a", &i, err, sizeof err)
+                      : hw_node_string(hw_node_get(r, "list"), "a", &s, err, sizeof err);
+        assert_int_equal(st, HW_ERR_PARSE);
+        assert_prefix(err, "acc.yaml", 5);
+        assert_non_null(strstr(err, "found a sequence; expected a mapping"));
+    }
+    assert_true(d == 0.0 && i == 42 && strcmp(s, "hello") == 0);
     double v[5];
     int got = 0;
     assert_int_equal(hw_node_doubles(r, "list", v, -1, 5, &got, err, sizeof err), 0);
