@@ -247,6 +247,21 @@ void hw_walker_deinit(hw_walker *w)
 
 const double *hw_walker_state(const hw_walker *w) { return w->sim ? hw_sim_state(w->sim) : NULL; }
 
+int hw_walker_rec_index(const hw_walker *w, double t)
+{
+    int lo = 0, hi = w->nrec - 1;
+    if (hi < 0)
+        return -1;
+    while (lo < hi) {
+        int mid = (lo + hi + 1) / 2;
+        if (w->rec[mid].t <= t)
+            lo = mid;
+        else
+            hi = mid - 1;
+    }
+    return lo;
+}
+
 /* Initial CE length of an Achilles junction's AP muscle at activation a: the Hill static
  * equilibrium at the MTU length the junction gives, which itself depends on l_CE (the branch
  * springs are in series).  Bisection on l_CE of the residual l_CE − l_eq(l_MTU(l_CE)), which is

@@ -379,5 +379,8 @@ void hw_walker_deinit(hw_walker *w);
 int hw_walker_run(hw_walker *w);
 /* The state vector at the end and its size. */
 const double *hw_walker_state(const hw_walker *w);
+/* The index of the last record sample at or before t (w->rec's times never decrease): 0 where t
+ * precedes them all, -1 where the record is empty.  A bisection, O(log nrec). */
+int hw_walker_rec_index(const hw_walker *w, double t);
 
 #endif

@@ -118,14 +118,10 @@ int hw_ch3_stride_sd(const hw_walker *w, const hw_gait_summary *g, double sd[3])
 
 const hw_walker_sample *hw_ch3_sample_at(const hw_walker *w, double t)
 {
-    int lo = 0, hi = w->nrec - 1;
-    while (hi - lo > 1) {
-        int mid = (lo + hi) / 2;
-        if (w->rec[mid].t <= t)
-            lo = mid;
-        else
-            hi = mid;
-    }
+    int lo = hw_walker_rec_index(w, t);
+    if (lo > w->nrec - 2) /* at or past the last sample: it and the one before */
+        lo = w->nrec > 1 ? w->nrec - 2 : 0;
+    const int hi = lo + 1 < w->nrec ? lo + 1 : lo;
     return fabs(w->rec[hi].t - t) < fabs(w->rec[lo].t - t) ? &w->rec[hi] : &w->rec[lo];
 }
 

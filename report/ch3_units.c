@@ -48,13 +48,8 @@ double hw_ch3_at_time(const hw_walker *w, const double *x, double t)
         return x[0];
     if (t >= w->rec[hi].t)
         return x[hi];
-    while (hi - lo > 1) {
-        int mid = (lo + hi) / 2;
-        if (w->rec[mid].t <= t)
-            lo = mid;
-        else
-            hi = mid;
-    }
+    lo = hw_walker_rec_index(w, t); /* rec[lo].t <= t < rec[lo + 1].t */
+    hi = lo + 1;
     const double a = (t - w->rec[lo].t) / (w->rec[hi].t - w->rec[lo].t);
     return x[lo] + a * (x[hi] - x[lo]);
 }

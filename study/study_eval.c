@@ -76,17 +76,8 @@ void hw_study_eval_deinit(hw_study_eval *e)
 /* Forward hip (base) position at time t from the record (the last sample at or before t). */
 static double hip_x_at(const hw_walker *w, double t)
 {
-    int lo = 0, hi = w->nrec - 1;
-    if (hi < 0)
-        return 0.0;
-    while (lo < hi) {
-        int mid = (lo + hi + 1) / 2;
-        if (w->rec[mid].t <= t)
-            lo = mid;
-        else
-            hi = mid - 1;
-    }
-    return w->rec[lo].q[0];
+    int i = hw_walker_rec_index(w, t);
+    return i < 0 ? 0.0 : w->rec[i].q[0];
 }
 
 /* Steps: touch-downs of the leg state machine (machine 0, swing -> stance) that alternate legs and

@@ -396,6 +396,34 @@ static void test_cli_simulate(void **state)
     hwt_rmtree(dir);
 }
 
+/* hw_walker_rec_index against a linear search for the last sample at or before t, on a record
+ * with a repeated time: before the first sample (0), on and between samples, past the last, and
+ * an empty record (-1). */
+static void test_rec_index(void **state)
+{
+    (void)state;
+    static hw_walker_sample rec[6];
+    const double times[6] = {0.0, 0.001, 0.002, 0.002, 0.003, 0.004};
+    for (int i = 0; i < 6; i++)
+        rec[i].t = times[i];
+    hw_walker w;
+    memset(&w, 0, sizeof w);
+    w.rec = rec;
+    assert_int_equal(hw_walker_rec_index(&w, 0.0), -1);
+    for (w.nrec = 1; w.nrec <= 6; w.nrec++)
+        for (double t = -0.001; t <= 0.0051; t += 0.00025) {
+            int want = 0;
+            for (int i = 0; i < w.nrec; i++)
+                if (rec[i].t <= t)
+                    want = i;
+            if (hw_walker_rec_index(&w, t) != want)
+                fail_msg("%d samples, t %g: %d (expected %d)", w.nrec, t, hw_walker_rec_index(&w, t),
+                         want);
+        }
+    w.nrec = 6;
+    assert_int_equal(hw_walker_rec_index(&w, 0.002), 3); /* the last of the repeated time */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -409,6 +437,7 @@ int main(void)
         cmocka_unit_test(test_delay_step_cap_vs_finer),
         cmocka_unit_test(test_rerun_resets_per_run_state),
         cmocka_unit_test(test_gh2010_walks_20s),
+        cmocka_unit_test(test_rec_index),
     };
     return cmocka_run_group_tests_name("walker", tests, NULL, NULL);
 }
