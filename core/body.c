@@ -19,6 +19,7 @@
 #include "core/body.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 /* ---- building ----------------------------------------------------------------------------------- */
@@ -113,6 +114,19 @@ int hw_skeleton_q_index(const hw_skeleton *s, const char *joint_name)
         if (strcmp(s->body[i].joint_name, joint_name) == 0)
             return i + 2;
     return -1;
+}
+
+int hw_skeleton_coord_index(const hw_skeleton *s, const char *key, char *name, int *deg)
+{
+    char buf[HW_NAME_MAX + 8];
+    if (name == NULL)
+        name = buf;
+    snprintf(name, HW_NAME_MAX + 8, "%s", key);
+    size_t L = strlen(name);
+    *deg = L > 4 && strcmp(name + L - 4, "_deg") == 0;
+    if (*deg)
+        name[L - 4] = '\0';
+    return hw_skeleton_q_index(s, name);
 }
 
 int hw_skeleton_validate(const hw_skeleton *s, char *err, size_t n)

@@ -77,6 +77,11 @@ int hw_skeleton_body_index(const hw_skeleton *s, const char *name);   /* -1 if a
 int hw_skeleton_point_index(const hw_skeleton *s, const char *name);  /* -1 if absent */
 /* Coordinate index of the joint called `joint_name` (e.g. "knee_l"), or of "x", "y", "theta"; -1. */
 int hw_skeleton_q_index(const hw_skeleton *s, const char *joint_name);
+/* A coordinate as the keys of `initial:` name it: hw_skeleton_q_index of key, or with the suffix
+ * _deg (*deg = 1) of key without it (into name[HW_NAME_MAX + 8] if not NULL; a longer key is cut
+ * there and names no coordinate).  Whether x_deg / y_deg (a position in degrees) is an error is the
+ * caller's: their index is returned with *deg = 1. */
+int hw_skeleton_coord_index(const hw_skeleton *s, const char *key, char *name, int *deg);
 /* Checks masses, inertias > 0, parents precede children, finite geometry. */
 int hw_skeleton_validate(const hw_skeleton *s, char *err, size_t n);
 

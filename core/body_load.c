@@ -308,15 +308,7 @@ static int read_state(const hw_skeleton *s, const hw_node *map, const char *what
         const char *key = hw_node_key_at(map, i);
         const hw_node *val = hw_node_at(map, i);
         char name[HW_NAME_MAX + 8];
-        size_t L = strlen(key);
-        int deg = L > 4 && strcmp(key + L - 4, "_deg") == 0;
-        if (L >= sizeof name)
-            L = sizeof name - 1;
-        memcpy(name, key, L);
-        name[L] = '\0';
-        if (deg)
-            name[L - 4] = '\0';
-        int qi = hw_skeleton_q_index(s, name);
+        int deg, qi = hw_skeleton_coord_index(s, key, name, &deg);
         if (qi < 0) {
             char list[512];
             list_coords(s, list, sizeof list);

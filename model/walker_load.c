@@ -414,13 +414,7 @@ static int read_initial_override(hw_walker_model *m, const hw_node *in, char *er
         if ((st = hw_node_expect(map, HW_NODE_MAP, part ? "initial.qd" : "initial.q", err, n)))
             return st;
         for (int i = 0; i < hw_node_size(map); i++) {
-            char name[HW_NAME_MAX + 8];
-            snprintf(name, sizeof name, "%s", hw_node_key_at(map, i));
-            size_t L = strlen(name);
-            int deg = L > 4 && strcmp(name + L - 4, "_deg") == 0;
-            if (deg)
-                name[L - 4] = '\0';
-            int qi = hw_skeleton_q_index(&m->skel, name);
+            int deg, qi = hw_skeleton_coord_index(&m->skel, hw_node_key_at(map, i), NULL, &deg);
             if (qi < 0 || (deg && qi < 2))
                 return hw_node_errorf(hw_node_at(map, i), err, n, HW_ERR_NOTFOUND,
                                       "initial: unknown coordinate '%s' (expected x, y, theta or a "

@@ -401,13 +401,7 @@ static int set_term(hw_walker_model *m, const char *name, const char *path, cons
 
 static int set_initial(hw_walker_model *m, const char *part, const char *coord, double v)
 {
-    char name[HW_NAME_MAX + 8];
-    snprintf(name, sizeof name, "%s", coord);
-    size_t L = strlen(name);
-    int deg = L > 4 && strcmp(name + L - 4, "_deg") == 0;
-    if (deg)
-        name[L - 4] = '\0';
-    int qi = hw_skeleton_q_index(&m->skel, name);
+    int deg, qi = hw_skeleton_coord_index(&m->skel, coord, NULL, &deg);
     if (qi < 0 || (deg && qi < 2))
         return HW_ERR_NOTFOUND;
     double x = deg ? v * HW_DEG : v;

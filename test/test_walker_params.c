@@ -275,6 +275,42 @@ static void test_model_file_value_errors(void **state)
     }
 }
 
+/* `initial:` in a model file whose skeleton comes from an include overrides the included
+ * coordinates (an angle in degrees with _deg); an unknown coordinate and a position in degrees are
+ * refused with the key's line. */
+static void test_model_file_initial(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *to, *expect;
+    } bad[] = {
+        {"muscle_initial: {a: 0.01}\ninitial: {q: {elbow: 1}}", "initial: unknown coordinate 'elbow'"},
+        {"muscle_initial: {a: 0.01}\ninitial: {q: {x_deg: 1}}", "initial: unknown coordinate 'x_deg'"},
+    };
+    char dir[256], path[512], err[1024] = "";
+    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "params_initial"), 0);
+    snprintf(path, sizeof path, "%s/init.yaml", dir);
+    assert_int_equal(hwt_write_model_variant(MODEL, path, "muscle_initial: {a: 0.01}",
+                                             "muscle_initial: {a: 0.01}\n"
+                                             "initial: {q: {x: 0.5, knee_l_deg: 10}, qd: {theta: 0.2}}"),
+                     0);
+    if (hw_walker_model_load(&A, path, NULL, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    assert_int_equal(load(&B, MODEL, NULL), 0);
+    const int k = hw_skeleton_q_index(&A.skel, "knee_l");
+    assert_true(k > 2 && A.skel.q0[0] == 0.5 && A.skel.q0[k] == 10 * HW_DEG && A.skel.qd0[2] == 0.2);
+    assert_true(B.skel.q0[0] != 0.5 && B.skel.q0[k] != 10 * HW_DEG && B.skel.qd0[2] != 0.2);
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        assert_int_equal(hwt_write_model_variant(MODEL, path, "muscle_initial: {a: 0.01}", bad[i].to), 0);
+        char expect[512];
+        snprintf(expect, sizeof expect, "init.yaml:%d: %s", line_of(path, "initial: {q:"), bad[i].expect);
+        assert_int_equal(hw_walker_model_load(&A, path, NULL, err, sizeof err), HW_ERR_NOTFOUND);
+        if (!strstr(err, expect))
+            fail_msg("expected '%s', got '%s'", expect, err);
+    }
+    hwt_rmtree(dir);
+}
+
 /* A parameter file's errors name its file and the key's line; an unknown path lists the nearest
  * valid ones (an old or shortened spelling finds the model-file path). */
 static void test_params_file_errors(void **state)
@@ -446,6 +482,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_derived_constants),
         cmocka_unit_test(test_model_file_value_errors),
+        cmocka_unit_test(test_model_file_initial),
         cmocka_unit_test(test_params_file_errors),
         cmocka_unit_test(test_params_paths_accepted),
         cmocka_unit_test(test_params_equal_model_edits),
