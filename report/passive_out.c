@@ -52,19 +52,32 @@ const char *hw_passive_outcome_name(int outcome)
                                                                                       : "failed";
 }
 
+/* The end of the run as both summaries give it: the integrator's counts, the state, its energies
+ * (hw_passive_energy), kinematics and centre of mass. */
+typedef struct end_state {
+    hw_sim_stats st;
+    const double *y;
+    double ke, pe, eg, ej, e_end;
+    hw_kin k;
+    double com[2], vcom[2];
+} end_state;
+
+static void end_of_run(hw_passive *pm, const hw_sim *sim, end_state *e)
+{
+    hw_sim_get_stats(sim, &e->st);
+    e->y = hw_sim_state(sim);
+    e->e_end = hw_passive_energy(pm, e->y, &e->ke, &e->pe, &e->eg, &e->ej);
+    hw_kin_update(&pm->s, e->y, e->y + pm->s.nq, &e->k);
+    hw_kin_com(&pm->s, &e->k, e->com, e->vcom);
+}
+
 int hw_passive_write_summary(const char *path, const hw_passive_run *run, hw_passive *pm,
                              const hw_sim *sim, const hw_sim_config *cfg, const hw_passive_log *log,
                              char *err, size_t n)
 {
     const int nq = pm->s.nq;
-    hw_sim_stats st;
-    hw_sim_get_stats(sim, &st);
-    const double *y = hw_sim_state(sim);
-    double ke, pe, eg, ej, e_end = hw_passive_energy(pm, y, &ke, &pe, &eg, &ej);
-    hw_kin k;
-    hw_kin_update(&pm->s, y, y + nq, &k);
-    double com[2], vcom[2];
-    hw_kin_com(&pm->s, &k, com, vcom);
+    end_state e;
+    end_of_run(pm, sim, &e);
 
     FILE *js = fopen(path, "w");
     if (js == NULL)
@@ -95,44 +108,44 @@ int hw_passive_write_summary(const char *path, const hw_passive_run *run, hw_pas
     hw_json_end(&j);
     hw_json_object(&j, "energy_J", 0);
     hw_json_sig(&j, "initial", log->e0, 9);
-    hw_json_sig(&j, "final", e_end, 9);
-    hw_json_sig(&j, "dissipated", log->e0 - e_end, 9);
+    hw_json_sig(&j, "final", e.e_end, 9);
+    hw_json_sig(&j, "dissipated", log->e0 - e.e_end, 9);
     hw_json_sig(&j, "max_rise_between_samples", log->max_rise, 3);
-    hw_json_sig(&j, "final_kinetic", ke, 6);
-    hw_json_sig(&j, "final_gravity", pe, 9);
-    hw_json_sig(&j, "final_ground_spring", eg, 6);
-    hw_json_sig(&j, "final_joint_spring", ej, 6);
+    hw_json_sig(&j, "final_kinetic", e.ke, 6);
+    hw_json_sig(&j, "final_gravity", e.pe, 9);
+    hw_json_sig(&j, "final_ground_spring", e.eg, 6);
+    hw_json_sig(&j, "final_joint_spring", e.ej, 6);
     hw_json_end(&j);
     hw_json_array(&j, "final_com_m", 0);
-    hw_json_fixed(&j, NULL, com[0], 6);
-    hw_json_fixed(&j, NULL, com[1], 6);
+    hw_json_fixed(&j, NULL, e.com[0], 6);
+    hw_json_fixed(&j, NULL, e.com[1], 6);
     hw_json_end(&j);
     hw_json_object(&j, "final_posture", 0);
     for (int i = 0; i < nq; i++) {
         char key[HW_NAME_MAX + 8];
         snprintf(key, sizeof key, "%s%s", coord_name(&pm->s, i), i < 2 ? "_m" : "_deg");
-        hw_json_fixed(&j, key, i < 2 ? y[i] : y[i] / HW_DEG, 6);
+        hw_json_fixed(&j, key, i < 2 ? e.y[i] : e.y[i] / HW_DEG, 6);
     }
     hw_json_end(&j);
     hw_json_object(&j, "final_clinical_deg", 0);
     for (int b = 1; b < pm->s.nb; b++)
-        hw_json_fixed(&j, pm->s.body[b].joint_name, hw_kin_clinical_angle(&pm->s, &k, b) / HW_DEG, 4);
+        hw_json_fixed(&j, pm->s.body[b].joint_name, hw_kin_clinical_angle(&pm->s, &e.k, b) / HW_DEG, 4);
     hw_json_end(&j);
-    hw_json_bool(&j, "settled", ke < 0.01);
+    hw_json_bool(&j, "settled", e.ke < 0.01);
     hw_json_object(&j, "stats", 0);
-    hw_json_int(&j, "steps", st.steps);
-    hw_json_int(&j, "rhs_evals", st.rhs_evals);
-    hw_json_int(&j, "rhs_evals_jac", st.rhs_evals_jac);
-    hw_json_int(&j, "jac_evals", st.jac_evals);
-    hw_json_int(&j, "jac_colors", st.jac_colors);
-    hw_json_int(&j, "lin_setups", st.lin_setups);
-    hw_json_int(&j, "newton_iters", st.lin_solves);
-    hw_json_int(&j, "err_test_fails", st.err_test_fails);
-    hw_json_int(&j, "conv_fails", st.conv_fails);
-    hw_json_int(&j, "outputs", st.outputs);
-    hw_json_int(&j, "last_order", st.last_order);
-    hw_json_sig(&j, "last_step_s", st.last_step, 3);
-    hw_json_fixed(&j, "wall_s", st.time_total, 4);
+    hw_json_int(&j, "steps", e.st.steps);
+    hw_json_int(&j, "rhs_evals", e.st.rhs_evals);
+    hw_json_int(&j, "rhs_evals_jac", e.st.rhs_evals_jac);
+    hw_json_int(&j, "jac_evals", e.st.jac_evals);
+    hw_json_int(&j, "jac_colors", e.st.jac_colors);
+    hw_json_int(&j, "lin_setups", e.st.lin_setups);
+    hw_json_int(&j, "newton_iters", e.st.lin_solves);
+    hw_json_int(&j, "err_test_fails", e.st.err_test_fails);
+    hw_json_int(&j, "conv_fails", e.st.conv_fails);
+    hw_json_int(&j, "outputs", e.st.outputs);
+    hw_json_int(&j, "last_order", e.st.last_order);
+    hw_json_sig(&j, "last_step_s", e.st.last_step, 3);
+    hw_json_fixed(&j, "wall_s", e.st.time_total, 4);
     hw_json_end(&j);
     hw_json_end(&j);
     int bad = hw_json_finish(&j) != 0;
@@ -144,20 +157,13 @@ int hw_passive_write_summary(const char *path, const hw_passive_run *run, hw_pas
 void hw_passive_print_summary(FILE *f, const hw_passive_run *run, hw_passive *pm, const hw_sim *sim,
                               const hw_passive_log *log, const char *dir)
 {
-    const int nq = pm->s.nq;
-    hw_sim_stats st;
-    hw_sim_get_stats(sim, &st);
-    const double *y = hw_sim_state(sim);
-    double ke, pe, eg, ej, e_end = hw_passive_energy(pm, y, &ke, &pe, &eg, &ej);
-    hw_kin k;
-    hw_kin_update(&pm->s, y, y + nq, &k);
-    double com[2], vcom[2];
-    hw_kin_com(&pm->s, &k, com, vcom);
+    end_state e;
+    end_of_run(pm, sim, &e);
     fprintf(f, "passive: %s, %s solver, %.3g s simulated in %.3f s wall (%ld steps, %ld RHS + %ld for Jacobians)\n",
-            hw_passive_outcome_name(run->outcome), run->solver, hw_sim_time(sim), st.time_total, st.steps,
-            st.rhs_evals, st.rhs_evals_jac);
+            hw_passive_outcome_name(run->outcome), run->solver, hw_sim_time(sim), e.st.time_total,
+            e.st.steps, e.st.rhs_evals, e.st.rhs_evals_jac);
     fprintf(f, "passive: energy %.3f J -> %.3f J (dissipated %.3f J, largest rise between samples %.2g J); "
                "final KE %.3g J, COM height %.3f m\n",
-            log->e0, e_end, log->e0 - e_end, log->max_rise, ke, com[1]);
+            log->e0, e.e_end, log->e0 - e.e_end, log->max_rise, e.ke, e.com[1]);
     fprintf(f, "passive: wrote %s/q.csv (%ld rows) and %s/summary.json\n", dir, log->rows, dir);
 }
