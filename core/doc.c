@@ -589,6 +589,17 @@ static int missing(const hw_node *map, const char *key, const char *what, char *
     return hw_node_errorf(map, err, n, HW_ERR_PARSE, "missing key '%s'; expected %s", key, what);
 }
 
+/* *v = map[key], NULL if absent (the start of every _opt typed read); HW_OK or need_map's message
+ * (*v NULL). */
+static int lookup(const hw_node *map, const char *key, const hw_node **v, char *err, size_t n)
+{
+    *v = NULL;
+    int st = need_map(map, err, n);
+    if (st == HW_OK)
+        *v = hw_node_get(map, key);
+    return st;
+}
+
 /* HW_OK if map is a mapping holding key; else need_map's message or "missing key ..., expected
  * what": the check of every required typed read before its _opt form reads the value. */
 static int need_key(const hw_node *map, const char *key, const char *what, char *err, size_t n)
@@ -601,12 +612,10 @@ static int need_key(const hw_node *map, const char *key, const char *what, char 
 
 int hw_node_double_opt(const hw_node *map, const char *key, double *out, char *err, size_t n)
 {
-    int st = need_map(map, err, n);
-    if (st != HW_OK)
+    const hw_node *v;
+    int st = lookup(map, key, &v, err, n);
+    if (st != HW_OK || v == NULL)
         return st;
-    const hw_node *v = hw_node_get(map, key);
-    if (v == NULL)
-        return HW_OK;
     double x;
     st = hw_node_as_double(v, &x, err, n);
     if (st == HW_OK)
@@ -622,12 +631,10 @@ int hw_node_double(const hw_node *map, const char *key, double *out, char *err, 
 
 int hw_node_int_opt(const hw_node *map, const char *key, int *out, char *err, size_t n)
 {
-    int st = need_map(map, err, n);
-    if (st != HW_OK)
+    const hw_node *v;
+    int st = lookup(map, key, &v, err, n);
+    if (st != HW_OK || v == NULL)
         return st;
-    const hw_node *v = hw_node_get(map, key);
-    if (v == NULL)
-        return HW_OK;
     if (v->kind != HW_NODE_SCALAR)
         return hw_node_errorf(v, err, n, HW_ERR_PARSE, "'%s' is %s; expected an integer", key,
                               kind_name(v->kind));
@@ -663,12 +670,10 @@ int hw_node_int(const hw_node *map, const char *key, int *out, char *err, size_t
 
 int hw_node_string_opt(const hw_node *map, const char *key, const char **out, char *err, size_t n)
 {
-    int st = need_map(map, err, n);
-    if (st != HW_OK)
+    const hw_node *v;
+    int st = lookup(map, key, &v, err, n);
+    if (st != HW_OK || v == NULL)
         return st;
-    const hw_node *v = hw_node_get(map, key);
-    if (v == NULL)
-        return HW_OK;
     if (v->kind != HW_NODE_SCALAR)
         return hw_node_errorf(v, err, n, HW_ERR_PARSE, "'%s' is %s; expected a text value", key,
                               kind_name(v->kind));
