@@ -589,14 +589,33 @@ static int missing(const hw_node *map, const char *key, const char *what, char *
     return hw_node_errorf(map, err, n, HW_ERR_PARSE, "missing key '%s'; expected %s", key, what);
 }
 
-int hw_node_double_opt(const hw_node *map, const char *key, double *out, char *err, size_t n)
+/* *v = map[key], NULL if absent (the start of every _opt typed read); HW_OK or need_map's message
+ * (*v NULL). */
+static int lookup(const hw_node *map, const char *key, const hw_node **v, char *err, size_t n)
+{
+    *v = NULL;
+    int st = need_map(map, err, n);
+    if (st == HW_OK)
+        *v = hw_node_get(map, key);
+    return st;
+}
+
+/* HW_OK if map is a mapping holding key; else need_map's message or "missing key ..., expected
+ * what": the check of every required typed read before its _opt form reads the value. */
+static int need_key(const hw_node *map, const char *key, const char *what, char *err, size_t n)
 {
     int st = need_map(map, err, n);
-    if (st != HW_OK)
+    if (st == HW_OK && hw_node_get(map, key) == NULL)
+        st = missing(map, key, what, err, n);
+    return st;
+}
+
+int hw_node_double_opt(const hw_node *map, const char *key, double *out, char *err, size_t n)
+{
+    const hw_node *v;
+    int st = lookup(map, key, &v, err, n);
+    if (st != HW_OK || v == NULL)
         return st;
-    const hw_node *v = hw_node_get(map, key);
-    if (v == NULL)
-        return HW_OK;
     double x;
     st = hw_node_as_double(v, &x, err, n);
     if (st == HW_OK)
@@ -606,22 +625,16 @@ int hw_node_double_opt(const hw_node *map, const char *key, double *out, char *e
 
 int hw_node_double(const hw_node *map, const char *key, double *out, char *err, size_t n)
 {
-    int st = need_map(map, err, n);
-    if (st != HW_OK)
-        return st;
-    if (hw_node_get(map, key) == NULL)
-        return missing(map, key, "a number", err, n);
-    return hw_node_double_opt(map, key, out, err, n);
+    int st = need_key(map, key, "a number", err, n);
+    return st != HW_OK ? st : hw_node_double_opt(map, key, out, err, n);
 }
 
 int hw_node_int_opt(const hw_node *map, const char *key, int *out, char *err, size_t n)
 {
-    int st = need_map(map, err, n);
-    if (st != HW_OK)
+    const hw_node *v;
+    int st = lookup(map, key, &v, err, n);
+    if (st != HW_OK || v == NULL)
         return st;
-    const hw_node *v = hw_node_get(map, key);
-    if (v == NULL)
-        return HW_OK;
     if (v->kind != HW_NODE_SCALAR)
         return hw_node_errorf(v, err, n, HW_ERR_PARSE, "'%s' is %s; expected an integer", key,
                               kind_name(v->kind));
@@ -651,22 +664,16 @@ int hw_node_int_opt(const hw_node *map, const char *key, int *out, char *err, si
 
 int hw_node_int(const hw_node *map, const char *key, int *out, char *err, size_t n)
 {
-    int st = need_map(map, err, n);
-    if (st != HW_OK)
-        return st;
-    if (hw_node_get(map, key) == NULL)
-        return missing(map, key, "an integer", err, n);
-    return hw_node_int_opt(map, key, out, err, n);
+    int st = need_key(map, key, "an integer", err, n);
+    return st != HW_OK ? st : hw_node_int_opt(map, key, out, err, n);
 }
 
 int hw_node_string_opt(const hw_node *map, const char *key, const char **out, char *err, size_t n)
 {
-    int st = need_map(map, err, n);
-    if (st != HW_OK)
+    const hw_node *v;
+    int st = lookup(map, key, &v, err, n);
+    if (st != HW_OK || v == NULL)
         return st;
-    const hw_node *v = hw_node_get(map, key);
-    if (v == NULL)
-        return HW_OK;
     if (v->kind != HW_NODE_SCALAR)
         return hw_node_errorf(v, err, n, HW_ERR_PARSE, "'%s' is %s; expected a text value", key,
                               kind_name(v->kind));
@@ -676,12 +683,8 @@ int hw_node_string_opt(const hw_node *map, const char *key, const char **out, ch
 
 int hw_node_string(const hw_node *map, const char *key, const char **out, char *err, size_t n)
 {
-    int st = need_map(map, err, n);
-    if (st != HW_OK)
-        return st;
-    if (hw_node_get(map, key) == NULL)
-        return missing(map, key, "a text value", err, n);
-    return hw_node_string_opt(map, key, out, err, n);
+    int st = need_key(map, key, "a text value", err, n);
+    return st != HW_OK ? st : hw_node_string_opt(map, key, out, err, n);
 }
 
 int hw_node_doubles(const hw_node *map, const char *key, double *out, int count, int max, int *got,

@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/hw.h"
 #include "gait/gait.h"
 #include "model/walker.h"
 #include "report/walker_out.h"
@@ -115,16 +116,6 @@ static void test_delay_step_cap_vs_finer(void **state)
     assert_true(fabs(x[0] - x[1]) < 1e-3);
 }
 
-static uint64_t fnv1a(const char *s)
-{
-    uint64_t h = 1469598103934665603ull;
-    for (; *s; s++) {
-        h ^= (unsigned char)*s;
-        h *= 1099511628211ull;
-    }
-    return h;
-}
-
 static void test_gh2010_walks_20s(void **state)
 {
     (void)state;
@@ -154,7 +145,8 @@ static void test_gh2010_walks_20s(void **state)
     snprintf(buf, sizeof buf, "%.9g %.9g %.9g %.9g %d %d %.9g %.9g %.9g %.9g %.9g %ld %ld",
              g.time, g.distance, g.speed, g.step_length, g.steps, g.strides, g.R_angle_mean,
              g.R_moment_mean, g.grf_peak1, g.grf_peak2, g.cot_metab, w.stats.steps, w.stats.events);
-    uint64_t h = fnv1a(buf);
+    /* FNV-1a from 1469598103934665603 (not FNV's offset basis: the pin was taken with it) */
+    uint64_t h = hw_fnv1a(UINT64_C(1469598103934665603), buf, strlen(buf));
     fprintf(stderr, "summary: %s\nhash: %016llx\n", buf, (unsigned long long)h);
     /* HILLWALK_GH2010_HASH (hex) may replace the pin (e.g. checking a re-pin elsewhere) but cannot
      * switch the check off: 0 or a value that is not a whole hex number fails the test */
@@ -404,6 +396,34 @@ static void test_cli_simulate(void **state)
     hwt_rmtree(dir);
 }
 
+/* hw_walker_rec_index against a linear search for the last sample at or before t, on a record
+ * with a repeated time: before the first sample (0), on and between samples, past the last, and
+ * an empty record (-1). */
+static void test_rec_index(void **state)
+{
+    (void)state;
+    static hw_walker_sample rec[6];
+    const double times[6] = {0.0, 0.001, 0.002, 0.002, 0.003, 0.004};
+    for (int i = 0; i < 6; i++)
+        rec[i].t = times[i];
+    hw_walker w;
+    memset(&w, 0, sizeof w);
+    w.rec = rec;
+    assert_int_equal(hw_walker_rec_index(&w, 0.0), -1);
+    for (w.nrec = 1; w.nrec <= 6; w.nrec++)
+        for (double t = -0.001; t <= 0.0051; t += 0.00025) {
+            int want = 0;
+            for (int i = 0; i < w.nrec; i++)
+                if (rec[i].t <= t)
+                    want = i;
+            if (hw_walker_rec_index(&w, t) != want)
+                fail_msg("%d samples, t %g: %d (expected %d)", w.nrec, t, hw_walker_rec_index(&w, t),
+                         want);
+        }
+    w.nrec = 6;
+    assert_int_equal(hw_walker_rec_index(&w, 0.002), 3); /* the last of the repeated time */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -417,6 +437,7 @@ int main(void)
         cmocka_unit_test(test_delay_step_cap_vs_finer),
         cmocka_unit_test(test_rerun_resets_per_run_state),
         cmocka_unit_test(test_gh2010_walks_20s),
+        cmocka_unit_test(test_rec_index),
     };
     return cmocka_run_group_tests_name("walker", tests, NULL, NULL);
 }
