@@ -18,6 +18,19 @@
 
 #include "nsga2/nsga2.h"
 
+/* One run of cfg on the benchmark b, evaluated in this process. */
+static void run_serial(const hw_nsga2_config *cfg, hw_nsga2_bench *b)
+{
+    char err[256];
+    hw_nsga2_serial ser = {hw_nsga2_bench_eval, b};
+    hw_nsga2_evaluator ev = hw_nsga2_serial_evaluator(&ser);
+    hw_nsga2_pop pop;
+    memset(&pop, 0, sizeof pop);
+    if (hw_nsga2_run(cfg, &b->prob, &ev, &pop, err, sizeof err) != 0)
+        fail_msg("hw_nsga2_run: %s", err);
+    hw_nsga2_pop_deinit(&pop);
+}
+
 static uint64_t rng(uint64_t *s)
 {
     *s ^= *s << 13;
@@ -132,12 +145,7 @@ static void test_front_from_ranks(void **state)
         front_check c = {0, 0};
         cfg.on_generation = check_front;
         cfg.on_generation_ctx = &c;
-        hw_nsga2_serial ser = {hw_nsga2_bench_eval, &b};
-        hw_nsga2_evaluator ev = hw_nsga2_serial_evaluator(&ser);
-        hw_nsga2_pop pop;
-        memset(&pop, 0, sizeof pop);
-        assert_int_equal(hw_nsga2_run(&cfg, &b.prob, &ev, &pop, err, sizeof err), 0);
-        hw_nsga2_pop_deinit(&pop);
+        run_serial(&cfg, &b);
         assert_int_equal(c.gens, cases[i].gens + 1);
         assert_true(c.fronts > 0);
     }
@@ -180,12 +188,7 @@ static void test_hv_every(void **state)
         hv_seen s = {0, {0}};
         cfg.on_generation = record_hv;
         cfg.on_generation_ctx = &s;
-        hw_nsga2_serial ser = {hw_nsga2_bench_eval, &b};
-        hw_nsga2_evaluator ev = hw_nsga2_serial_evaluator(&ser);
-        hw_nsga2_pop pop;
-        memset(&pop, 0, sizeof pop);
-        assert_int_equal(hw_nsga2_run(&cfg, &b.prob, &ev, &pop, err, sizeof err), 0);
-        hw_nsga2_pop_deinit(&pop);
+        run_serial(&cfg, &b);
         assert_int_equal(s.n, cases[i].n);
         assert_memory_equal(s.gen, cases[i].gens, sizeof(int) * (size_t)s.n);
     }
