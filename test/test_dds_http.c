@@ -145,8 +145,11 @@ static void test_page_and_json_show_what_was_published(void **state)
     snprintf(args, sizeof args, "nsga2 --problem ZDT1 --pop 8 --generations 3 --workers 0 --quiet "
              "--out %s --live --live-linger 3 --domain %s --study-id %s", out, dom, id);
     int rn = up ? hwt_run(args, o, sizeof o) : -1;
-    snprintf(args, sizeof args, "simulate --duration 1 --quiet --live --live-rate 20 --domain %s "
-             "--run-id %s", dom, run);
+    /* the walk too takes less than discovery under load: it waits (at most 10 s) for the monitor's
+     * reader before it starts, else its samples (best-effort, volatile) may all precede the match
+     * and only its summary (which lingers) reach the monitor, without coordinates */
+    snprintf(args, sizeof args, "simulate --duration 1 --quiet --live --live-rate 20 --live-wait 10 "
+             "--domain %s --run-id %s", dom, run);
     int rs = up ? hwt_run(args, o, sizeof o) : -1;
     char want[200], *json = NULL;
     snprintf(want, sizeof want, "\"id\":\"%s\",\"generation\":3,\"evaluations\":32", id);
@@ -186,7 +189,15 @@ static void test_page_and_json_show_what_was_published(void **state)
     assert_non_null(strstr(json, "\"outcome\":\"completed\""));
     char *q = strstr(strstr(json, want), "\"q\":[");
     assert_non_null(q);
-    assert_true(count_str(q, ",") > 8); /* the coordinates of the walk's last sample */
+    /* the coordinates of the walk's last sample: 9 numbers in its own q array */
+    char *qend = strchr(q, ']');
+    assert_non_null(qend);
+    int commas = 0;
+    for (const char *c = q; c < qend; c++)
+        commas += *c == ',';
+    if (commas < 8)
+        fprintf(stderr, "walk %s's q in /state.json: %.*s]\n", run, (int)(qend - q), q);
+    assert_true(commas >= 8);
     char *page = http_get(port, "/");
     assert_non_null(page);
     assert_non_null(strstr(page, "fetch('/state.json'"));
