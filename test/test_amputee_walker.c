@@ -14,7 +14,8 @@
  * follows its command.  The shipped AG-on optima (data/params/endo2012_amputee_optimal.yaml, from
  * data/studies/endo2012_amputee.yaml; data/params/endo2012_amputee_spec_ap_optimal.yaml, from
  * data/studies/endo2012_amputee_spec_ap.yaml) walk 20 s in the study's speed window with the AG
- * engaged in every prosthesis stance; the same walkers with the AG off are printed. */
+ * engaged in every prosthesis stance; the same walkers with the AG off are printed, and the
+ * corrected walker's optimum, which uses its AG, falls without it. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -39,10 +40,10 @@
 #define ENDO_SPEC "data/models/endo2012_walker_spec_ap.yaml"
 #define AMP_SPEC_OPT "data/params/endo2012_amputee_spec_ap_optimal.yaml"
 /* the AG-on optimum's header: R hip, knee, ankle, COT */
-#define PIN_R_HIP 0.992
-#define PIN_R_KNEE 0.899
-#define PIN_R_ANKLE 0.683
-#define PIN_COT 0.354
+#define PIN_R_HIP 0.991
+#define PIN_R_KNEE 0.907
+#define PIN_R_ANKLE 0.776
+#define PIN_COT 0.347
 
 static hw_walker_model A, E;
 
@@ -417,9 +418,9 @@ static void test_bad_section(void **state)
  * the rounding it is printed with: the walk is the study's own evaluation, so only a change of the
  * model or the engine moves them; pin: R hip, knee, ankle, COT).  20 s of this walker take ~2-8 s
  * of wall clock on a loaded machine.  With the AG off the same walker is printed.  Hands back its AG
- * spring and the energy left in the AG at its releases. */
+ * spring, the energy left in the AG at its releases and the outcome of the walk with the AG off. */
 static void optimum_walks(const char *amp, const char *opt, const double pin[4], double *k_ag_out,
-                          double *ag_lost)
+                          double *ag_lost, hw_walker_outcome *off)
 {
     hw_gait_summary gs, *g = &gs;
     char err[1024] = "";
@@ -460,6 +461,7 @@ static void optimum_walks(const char *amp, const char *opt, const double pin[4],
     assert_int_equal(hw_walker_run(&w), 0);
     assert_int_equal(w.sec[O.pros.clutch].n_engage, 0);
     printf("  the same walker, AG off: %s at %.3f s\n", hw_walker_outcome_name(w.outcome), w.t_end);
+    *off = w.outcome;
     hw_walker_deinit(&w);
 }
 
@@ -468,7 +470,11 @@ static void test_optimum_walks_with_the_ag(void **state)
     (void)state;
     static const double pin[4] = {PIN_R_HIP, PIN_R_KNEE, PIN_R_ANKLE, PIN_COT};
     double k_ag, lost;
-    optimum_walks(AMP, AMP_OPT, pin, &k_ag, &lost);
+    hw_walker_outcome off;
+    optimum_walks(AMP, AMP_OPT, pin, &k_ag, &lost, &off);
+    /* its AG, engaged after the stance maximum (the study bounds flex_hyst above the foot-flat
+     * dip), does work the walker needs: without it the same values fall */
+    assert_int_not_equal((int)off, HW_WALKER_COMPLETED);
 }
 
 /* The spec reading's AG-on optimum: its AG spring moved off the hardware's 120 N·m/rad, released
@@ -478,7 +484,8 @@ static void test_spec_ap_optimum_walks_with_the_ag(void **state)
     (void)state;
     static const double pin[4] = {0.963, 0.842, 0.873, 0.677};
     double k_ag, lost;
-    optimum_walks(AMP_SPEC, AMP_SPEC_OPT, pin, &k_ag, &lost);
+    hw_walker_outcome off;
+    optimum_walks(AMP_SPEC, AMP_SPEC_OPT, pin, &k_ag, &lost, &off);
     assert_true(k_ag != 120.0 && lost > 0.0);
 }
 

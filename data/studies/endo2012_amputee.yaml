@@ -13,8 +13,13 @@
 # reflex gains, thresholds and the swing PD have the Chapter 3 study's bounds; the dorsiflexor
 # spring emulation k_ad the AD clutch's (15 N·m/rad/kg × 81.9 kg); flex_arm (the stance knee
 # flexion velocity that arms the maximum-flexion detector) 0..3 rad/s; flex_hyst (how far the knee
-# must extend below its stance maximum before the detector engages the AG) 0..10°, so the study
-# weighs a later engagement (surer to pass a loading-response wobble) against the stretch it costs.
+# must extend below its stance maximum before the detector engages the AG) 2..10°: the lower bound
+# is above this walker's foot-flat dip of the knee (at most 1.85°, in the first stance), which the
+# detector must pass to engage the AG after the maximum stance knee flexion as Appendix C's
+# controller does; below it the AG engages in the loading response and is released within 15 ms,
+# and with 0..10° every walker the study finds takes that way (flex_hyst ≤ 1.04°) and stores
+# nothing in its AG.  Within the bounds the study weighs a later engagement against the stretch
+# it costs.
 # flex_t_min stays 0: a time gate past the wobble depends on the cadence the study changes.
 # Every start is the model file's value (k_ag 120 N·m/rad, the thesis's @145362; the gains the
 # Chapter 3 walker's).  data/studies/endo2012_amputee_spec_ap.yaml is this study on the spec's
@@ -36,7 +41,7 @@ parameters:
   - {name: prosthesis.params.kp,   lower: 0.0, upper: 100.0, start: 30.0}        # swing PD, N·m/rad
   - {name: prosthesis.params.kd,   lower: 0.0, upper: 5.0, start: 1.0}           # N·m·s/rad
   - {name: prosthesis.params.flex_arm, lower: 0.0, upper: 3.0, start: 0.0}       # rad/s
-  - {name: prosthesis.params.flex_hyst, lower: 0.0, upper: 0.17453292519943295, start: 0.052359877559829883}  # rad (0..10°)
+  - {name: prosthesis.params.flex_hyst, lower: 0.03490658503988659, upper: 0.17453292519943295, start: 0.052359877559829883}  # rad (2..10°)
 
 objectives: [cot_metab, one_minus_mean_R]
 hypervolume_ref: [1.0, 1.0]
