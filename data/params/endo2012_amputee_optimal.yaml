@@ -10,11 +10,13 @@
 #
 # The AG works in it as Appendix C designs it: the detector's hysteresis is 8.8° (the study's
 # bounds 2-10°, above this walker's foot-flat dip of the knee), so the AG engages in every stance
-# after the maximum stance knee flexion (at 17.9-18.4° after the 26.8-27.2° maximum, 0.14 s after
+# after the maximum stance knee flexion (at 17.8-18.4° after the 26.8-27.2° maximum, 0.14 s after
 # heel strike, in the strides after 5 s), holds at most 3.7 N·m with its spring at 10.2 N·m/rad
 # (the hardware's is 120), stores and returns 0.73 J per stride, and is released at zero stretch
 # 0.61 s after heel strike, before toe off.  The same values with the AG off
-# (prosthesis.params.ag_on: 0) fall at 4.761 s.
+# (prosthesis.params.ag_on: 0) fall at 4.761 s.  `hillwalk robust ... --trials 8 --scale
+# 1e-13,1e-9,1e-6,1e-3 --tight 0.1` (docs/RESULTS.md): it walks at 10x tighter tolerances and in
+# 8 of 8 copies at 1e-13, 1e-9 and 1e-6 (COT 0.343-0.351), 6 of 8 at 1e-3.
 #
 # Produced by (build/hillwalk of 6bdadb7, with the model file of this file's commit and its study
 # file but for the name, then endo2012_amputee_hyst2, and comments, which do not enter the search:
@@ -22,9 +24,8 @@
 #   nice -n 10 hillwalk optimize --study data/studies/endo2012_amputee.yaml --workers 1 --out DIR
 # seed 1, population 16, 30 generations (the study file's: 496 evaluations, 172 walkers of 20 s, 169
 # in the speed window, 324 fallers), 1 025 s of CPU, 23 min wall on 1 worker of a loaded 2-core
-# machine;
-# generation 25, evaluation 9.  The lines below are the run's DIR/optimal.yaml (its run.duration,
-# the model's, left out).
+# machine; generation 25, evaluation 9.  The lines below are the run's DIR/optimal.yaml (its
+# run.duration, the model's, left out).
 #   hillwalk simulate --model data/models/endo2012_amputee_walker.yaml \
 #        --params data/params/endo2012_amputee_optimal.yaml
 set:
