@@ -158,8 +158,12 @@ static int bury(hw_nsga2_pool *p, int i, int kill_first)
 {
     worker *w = &p->w[i];
     int st = HW_NSGA2_EVAL_MAKE(HW_NSGA2_EVAL_LOST, 0), ws = 0;
-    if (w->fd >= 0)
+    /* shut the socket down, not only close this descriptor: the children of a pool created later
+     * (a farm worker holds several) inherited a copy of it, and the child would never see EOF */
+    if (w->fd >= 0) {
+        shutdown(w->fd, SHUT_RDWR);
         close(w->fd);
+    }
     w->fd = -1;
     if (w->pid > 0) {
         if (kill_first)

@@ -476,6 +476,49 @@ static void test_pool_cancel(void **state)
     hw_nsga2_pool_destroy(&pool);
 }
 
+/* Several pools alive at once (a farm worker keeps one per study it serves): a later pool's children
+ * inherit the master's ends of the earlier pools' sockets, so destroying an earlier pool first must
+ * still end its idle children (the socket shut down, not only this process's descriptor closed).
+ * The pools live in a child process, so a destroy that waits for ever fails here after 10 s. */
+static void test_pools_destroyed_oldest_first(void **state)
+{
+    (void)state;
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        double lo[2] = {0, 0}, hi[2] = {1, 1};
+        hw_nsga2_problem prob = {2, 2, 0, lo, hi};
+        hw_nsga2_pool_def d = hw_nsga2_default_pool_def();
+        d.workers = 2;
+        hw_nsga2_pool *a = NULL, *b = NULL;
+        char err[256];
+        if (hw_nsga2_pool_create(&a, &d, &prob, slow_unless_small, NULL, err, sizeof err) != 0 ||
+            hw_nsga2_pool_create(&b, &d, &prob, slow_unless_small, NULL, err, sizeof err) != 0)
+            _exit(2);
+        hw_nsga2_evaluator ev = hw_nsga2_pool_evaluator(a);
+        double x[4] = {0.1, 0.2, 0.3, 0.4}, f[4];
+        int st[2];
+        if (ev.eval_batch(ev.ctx, &prob, 2, x, f, NULL, st) != 0 || st[0] != HW_NSGA2_EVAL_OK)
+            _exit(3);
+        hw_nsga2_pool_destroy(&a);
+        hw_nsga2_pool_destroy(&b);
+        _exit(0);
+    }
+    int ws = 0;
+    pid_t got = 0;
+    for (double t0 = mono_s(); (got = waitpid(pid, &ws, WNOHANG)) == 0 && mono_s() - t0 < 10.0;) {
+        struct timespec t = {0, 10000000};
+        nanosleep(&t, NULL);
+    }
+    if (got == 0) {
+        kill(pid, SIGKILL);
+        waitpid(pid, &ws, 0);
+        fail_msg("destroying the older of two pools did not return within 10 s");
+    }
+    assert_true(WIFEXITED(ws));
+    assert_int_equal(WEXITSTATUS(ws), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -486,6 +529,7 @@ int main(void)
         cmocka_unit_test(test_serial_failures),
         cmocka_unit_test(test_fatal_backend_and_bad_pool),
         cmocka_unit_test(test_pool_cancel),
+        cmocka_unit_test(test_pools_destroyed_oldest_first),
     };
     return cmocka_run_group_tests_name("nsga2_pool", tests, NULL, NULL);
 }
