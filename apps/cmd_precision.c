@@ -16,7 +16,7 @@
 static const char USAGE[] =
     "hillwalk precision [--model FILE] [--params FILE] [--duration S] [--rtol LIST]\n"
     "                          [--solver LIST] [--starts N] [--quiet | --progress] --out DIR\n"
-    "  --model FILE     walker model file (default data/models/gh2010.yaml)\n"
+    "  --model FILE     walker model file (default DATA/models/gh2010.yaml)\n"
     "  --params FILE    parameter overrides (set: {name: value})\n"
     "  --duration S     simulated time of every walk, 0 < S <= 3600 (default: the model's)\n"
     "  --rtol LIST      the tolerance ladder, comma-separated, each 1e-11 <= rtol < 1 (default\n"
@@ -32,7 +32,8 @@ static const char USAGE[] =
     "  --starts N       starts per run, 1..101 (the HAT angle perturbed by k*3e-9 rad; errors are\n"
     "                   rms and max over them; default 1)\n"
     "  --out DIR        write precision_runs.csv, precision.csv and precision.svg there\n"
-    "  --quiet          no progress line;  --progress  one progress line per run (for logs)\n"
+    "  --quiet          no progress line\n"
+    "  --progress       one progress line per run, on any stream (for logs)\n"
     "The reference of each start is the model's own setting at every tolerance 100x tighter than\n"
     "the tightest rung.  Errors: speed, step length and COT (relative), event times (s), trajectory\n"
     "(largest coordinate difference, m or rad); work: RHS calls, steps, wall time.\n"
@@ -59,7 +60,9 @@ static int split(char *s, char **items, int max)
 
 int hw_cmd_precision(int argc, char **argv)
 {
-    const char *model = "data/models/gh2010.yaml", *params = NULL, *out = NULL;
+    char model_buf[4200];
+    const char *model = hw_data_path("models/gh2010.yaml", model_buf, sizeof model_buf);
+    const char *params = NULL, *out = NULL;
     const char *rtol_s = "1e-4,1e-5,1e-6,1e-7", *solver_s = "klu";
     double duration = 0.0;
     long starts = 1;

@@ -23,7 +23,7 @@ static const char USAGE[] =
     HW_SWEEP_DDS_USAGE_LINE
     "       hillwalk sweep ... --param NAME --from A --to B --steps N\n"
     "                      [--param2 NAME --from2 A --to2 B --steps2 N] --out DIR\n"
-    "  --model FILE     walker model file (default data/models/gh2010.yaml)\n"
+    "  --model FILE     walker model file (default DATA/models/gh2010.yaml)\n"
     "  --params FILE    parameter overrides applied before the sweep (set: {name: value})\n"
     "  --push SPEC      a push on the HAT in every walk, as simulate --push (KEY=VALUE,...: force,\n"
     "                   angle_deg, duration, t, event, leg, count, phase, delay); vary it with\n"
@@ -39,11 +39,14 @@ static const char USAGE[] =
     "                   kp and kd of every term that reads a sensor); paths ending in .seed or\n"
     "                   .count take rounded values\n"
     "  --seeds K        K random samples instead of the grid: every axis uniform in [LO, HI]\n"
-    "                   (then NAME=LO:HI suffices), the same for a --seed S (default 1)\n"
+    "                   (then NAME=LO:HI suffices)\n"
+    "  --seed S         the samples' seed (default 1): the same seed, the same samples\n"
     "  --ref FILE       reference gait cycle for R (default DATA/reference/winter1991_normal.csv)\n"
     "  --color speed|cot   colour of the completed walks in the map (default speed)\n"
-    "  --param NAME --from A --to B --steps N   the older form of --vary NAME=A:B:N (and\n"
-    "                   --param2 ... --steps2 N a second axis)\n"
+    "  --param NAME     the older form of an axis: --param NAME --from A --to B --steps N is\n"
+    "  --from A         --vary NAME=A:B:N (and --param2 NAME --from2 A --to2 B --steps2 N a\n"
+    "  --to B           second axis)\n"
+    "  --steps N\n"
     "  --out DIR        write sweep.csv (one row per walk: values, outcome, time walked, distance,\n"
     "                   speed, steps, strides, COT, R of angles and moments) and sweep.svg (the map\n"
     "                   over the first two axes: walk/fall, speed or COT as colour) there\n"
@@ -62,8 +65,9 @@ typedef struct axis_opt {
 
 int hw_cmd_sweep(int argc, char **argv)
 {
-    char ref_buf[4200];
-    const char *model = "data/models/gh2010.yaml", *params = NULL, *out = NULL;
+    char ref_buf[4200], model_buf[4200];
+    const char *model = hw_data_path("models/gh2010.yaml", model_buf, sizeof model_buf);
+    const char *params = NULL, *out = NULL;
     const char *ref = hw_data_path("reference/winter1991_normal.csv", ref_buf, sizeof ref_buf);
     const char *color = "speed", *push = NULL;
     double duration = 0.0, seed = 1.0;

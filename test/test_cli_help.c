@@ -54,8 +54,9 @@ static int described(const char *help, const char *opt)
 static void test_help_describes_every_option(void **state)
 {
     (void)state;
-    static const char *const cmds[] = {"simulate", "passive", "fit", "energetics", "nsga2",
-                                       "report", "monitor", "verify", "optimize", "worker"};
+    static const char *const cmds[] = {"simulate", "passive", "fit",    "energetics", "nsga2",
+                                       "report",   "monitor", "verify", "optimize",   "worker",
+                                       "sweep",    "precision", "robust"};
     regex_t re;
     assert_int_equal(regcomp(&re, "strcmp\\([^,()]+, \"(--[a-z0-9-]+)\"\\)", REG_EXTENDED), 0);
     int total = 0, missing = 0;
@@ -177,6 +178,16 @@ static void test_runs_from_anywhere(void **state)
     snprintf(args, sizeof args, "--version >/dev/null; cd %s && HILLWALK_DATA=%s/none %s simulate --duration 0.1", dir, dir, exe);
     assert_int_equal(run_cli("%s", args), 1);
     assert_non_null(strstr(OUT, "/none/models/gh2010.yaml: cannot read"));
+    /* every command's default model is DATA's, not a path relative to the current folder */
+    static const char *const model_cmds[] = {"sweep --vary gains=1:1:1", "precision", "robust --perturb x.yaml"};
+    for (size_t c = 0; c < sizeof model_cmds / sizeof model_cmds[0]; c++) {
+        snprintf(args, sizeof args, "--version >/dev/null; cd %s && HILLWALK_DATA=%s/none %s %s --duration 0.1 --out o",
+                 dir, dir, exe, model_cmds[c]);
+        assert_int_equal(run_cli("%s", args), 1);
+        if (!strstr(OUT, "/none/models/gh2010.yaml"))
+            print_error("%s: %s\n", model_cmds[c], OUT);
+        assert_non_null(strstr(OUT, "/none/models/gh2010.yaml"));
+    }
     /* --out naming a file */
     snprintf(path, sizeof path, "%s/file.txt", dir);
     assert_int_equal(hwt_write_file(path, "x\n"), 0);

@@ -60,8 +60,9 @@ static int exists(const char *path)
 static void test_help_and_usage_of_every_subcommand(void **state)
 {
     (void)state;
-    static const char *const cmds[] = {"simulate", "passive", "fit",      "energetics", "nsga2",
-                                       "optimize", "worker",  "monitor", "report",     "robust"};
+    static const char *const cmds[] = {"simulate", "passive",   "fit",    "energetics", "nsga2",
+                                       "optimize", "worker",    "monitor", "sweep",     "precision",
+                                       "robust",   "report",    "verify"};
     for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++) {
         int rc = run_cli("%s --help", cmds[i]);
         if (rc != 0 || !strstr(OUT, "usage:") || strstr(OUT, "usage: usage:"))
@@ -73,9 +74,14 @@ static void test_help_and_usage_of_every_subcommand(void **state)
         assert_int_equal(rc, 2);
         assert_null(strstr(OUT, "usage: usage:"));
     }
-    /* help marks the stubs */
+    /* help lists every command, and none as a stub (each one above runs) */
     assert_int_equal(run_cli("help"), 0);
-    assert_non_null(strstr(OUT, "not implemented yet"));
+    for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++) {
+        char line[64];
+        snprintf(line, sizeof line, "\n  %s ", cmds[i]);
+        assert_non_null(strstr(OUT, line));
+    }
+    assert_null(strstr(OUT, "not implemented"));
 }
 
 /* ---- duration -------------------------------------------------------------------------------- */
