@@ -6,8 +6,12 @@
  *   indicators.json  hypervolume at the stated reference point, IGD against data/pareto-fronts/
  *   checkpoint.txt   the run's state (nsga2/checkpoint.c), written during the run as
  *                    --checkpoint-every says and after the last generation; --resume uses it
- * The checkpoint records the problem, sizes, settings, HV reference and IGD reference front: --resume
- * refuses one of another run, naming what differs, and a new run refuses to overwrite one (--force).
+ *   budget.csv       after --extend raised the budget: the budgets from the generation each
+ *                    took force (hw_nsga2_budget_note)
+ * The checkpoint records the problem, sizes, settings, budget, HV reference and IGD reference front:
+ * --resume refuses one of another run, naming what differs, or of another budget (--extend raises
+ * it: the files are then those of a run of that budget from the start), and a new run refuses to
+ * overwrite one (--force).
  * Progress: one updating line on a terminal's stderr (--progress: one line per generation on any
  * stream, --quiet: none); a one-line summary at the end always (but with --quiet). */
 #include <errno.h>
@@ -31,8 +35,8 @@
 
 static const char *const USAGE =
     "hillwalk nsga2 --problem NAME [--pop N] [--evals E | --generations G] [--seed S]\n"
-    "       [--workers W|auto] [--timeout SEC] [--out DIR] [--resume | --force] [--nobj M] [--nvar N]\n"
-    "       [--eta-c X] [--eta-m X] [--pc P] [--pm P] [--hv-ref a,b,..] [--ref-front FILE]\n"
+    "       [--workers W|auto] [--timeout SEC] [--out DIR] [--resume | --extend | --force] [--nobj M]\n"
+    "       [--nvar N] [--eta-c X] [--eta-m X] [--pc P] [--pm P] [--hv-ref a,b,..] [--ref-front FILE]\n"
     "       [--checkpoint-every G|Ts] [--hv-every G|end] [--igd-every G|end] [--eval-delay-ms D]\n"
     "       [--progress | --quiet] [--live [--live-linger S]] [--farm [--farm-wait S]\n"
     "       [--farm-deadline S]] [--domain N] [--study-id ID]\n"
@@ -48,8 +52,9 @@ static const char *const USAGE =
     "                      domain (default with --farm: none)\n"
     "  --timeout SEC       per evaluation in a worker; a slower one counts as failed (default 0: none)\n"
     "  --out DIR           output folder (default out/nsga2-NAME)\n"
-    "  --resume            continue the run whose checkpoint.txt is in DIR (same problem and\n"
-    "                      settings, else refused naming what differs; the budget may grow)\n"
+    "  --resume            continue the run whose checkpoint.txt is in DIR (same problem, settings\n"
+    "                      and budget, else refused naming what differs)\n"
+    "  --extend            --resume to the larger budget --evals or --generations gives\n"
     "  --force             start a new run into a DIR that holds a checkpoint (else refused)\n"
     "  --nobj M            objectives of a DTLZ problem (default 2)\n"
     "  --nvar N            variables (default: the problem's)\n"
@@ -317,41 +322,6 @@ static int on_gen(void *ctx, const hw_nsga2_progress *p)
     return 0;
 }
 
-/* Keep the header and the rows of generations <= gen (a resumed run re-logs the later ones). */
-static int truncate_log(const char *path, int gen)
-{
-    FILE *fp = fopen(path, "r");
-    if (fp == NULL)
-        return -1;
-    char *keep = NULL, *line = NULL;
-    size_t nkeep = 0, cap = 0;
-    ssize_t len;
-    int first = 1, ok = 1;
-    while ((len = getline(&line, &cap, fp)) > 0) {
-        if (!first && atoi(line) > gen)
-            continue;
-        first = 0;
-        char *nk = realloc(keep, nkeep + (size_t)len + 1);
-        if (nk == NULL) {
-            ok = 0;
-            break;
-        }
-        keep = nk;
-        memcpy(keep + nkeep, line, (size_t)len);
-        nkeep += (size_t)len;
-    }
-    fclose(fp);
-    free(line);
-    if (ok && (fp = fopen(path, "w")) != NULL) {
-        if (nkeep > 0)
-            fwrite(keep, 1, nkeep, fp);
-        ok = fclose(fp) == 0;
-    } else
-        ok = 0;
-    free(keep);
-    return ok ? 0 : -1;
-}
-
 static void default_ref(const hw_nsga2_bench *b, double *ref)
 {
     int m = b->prob.nobj;
@@ -525,7 +495,7 @@ int hw_cmd_nsga2(int argc, char **argv)
     long pop = 100, evals = -1, gens = -1, seed = 1, workers = -1, nobj = 0, nvar = 0, delay = 0;
     double eta_c = 20.0, eta_m = 20.0, pc = 0.9, pm = -1.0, timeout = 0.0, ckpt_seconds = 1.0;
     long ckpt_every = 1, hv_every = 10, igd_every = INDICATORS_END;
-    int resume = 0, force = 0, live = 0, farm = 0, workers_set = 0;
+    int resume = 0, extend = 0, force = 0, live = 0, farm = 0, workers_set = 0;
     hw_cli_progress_mode progress = HW_PROGRESS_AUTO;
     double farm_wait = 60.0, farm_deadline = 0.0;
     long domain = -1;
@@ -538,8 +508,9 @@ int hw_cmd_nsga2(int argc, char **argv)
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             printf("usage: %s\n", USAGE);
             return 0;
-        } else if (strcmp(a, "--resume") == 0) {
+        } else if (strcmp(a, "--resume") == 0 || strcmp(a, "--extend") == 0) {
             resume = 1;
+            extend |= a[2] == 'e';
             takes = 0;
         } else if (strcmp(a, "--force") == 0) {
             force = 1;
@@ -637,7 +608,9 @@ int hw_cmd_nsga2(int argc, char **argv)
     if (problem == NULL)
         return hw_cmd_usage_error(cmd, USAGE, "--problem is required");
     if (resume && force)
-        return hw_cmd_usage_error(cmd, USAGE, "--force starts a new run: give --resume or --force, not both");
+        return hw_cmd_usage_error(cmd, USAGE, "--force starts a new run: give --resume (--extend) or --force, not both");
+    if (extend && evals < 0 && gens < 0)
+        return hw_cmd_usage_error(cmd, USAGE, "--extend needs the budget to extend to: --evals E or --generations G");
     if (evals > 0 && gens > 0)
         return hw_cmd_usage_error(cmd, USAGE, "give --evals or --generations, not both");
     if (evals > 0 && evals < pop)
@@ -748,18 +721,33 @@ int hw_cmd_nsga2(int argc, char **argv)
         goto done;
     }
     lg.run = run;
-    if ((st = hw_nsga2_checkpoint_begin(run, ckpt, resume, force, err, sizeof err)) != 0) {
+    const int mode = extend ? HW_NSGA2_BEGIN_EXTEND : resume ? HW_NSGA2_BEGIN_RESUME : HW_NSGA2_BEGIN_NEW;
+    char budget_csv[4200];
+    snprintf(budget_csv, sizeof budget_csv, "%s/budget.csv", out);
+    if ((st = hw_nsga2_checkpoint_begin(run, ckpt, mode, force, err, sizeof err)) != 0) {
+        const char *what = extend ? "extend" : "resume";
         if (!resume)
             fprintf(stderr, "hillwalk nsga2: %s (--resume, --force)\n", err);
         else if (st == HW_ERR_INVALID)
-            fprintf(stderr, "hillwalk nsga2: cannot resume: %s\n  to start this folder over: the same command "
-                    "without --resume, with --force\n", err);
+            fprintf(stderr, "hillwalk nsga2: cannot %s: %s\n  to start this folder over: the same command "
+                    "without --%s, with --force\n", what, err, what);
         else
-            fprintf(stderr, "hillwalk nsga2: cannot resume: %s\n", err);
+            fprintf(stderr, "hillwalk nsga2: cannot %s: %s%s\n", what, err, st == HW_ERR_LIMIT ? " (--extend)" : "");
         goto done;
     }
+    if (resume && hw_nsga2_budget_note(run, budget_csv, err, sizeof err) != 0) {
+        fprintf(stderr, "hillwalk nsga2: %s\n", err);
+        goto done;
+    } else if (!resume)
+        remove(budget_csv);
     if (resume) {
-        if (truncate_log(path, hw_nsga2_generation(run)) != 0) {
+        /* the last kept row was logged as the last generation (indicators computed) if the run
+         * ended there; continued, it keeps only those due at its generation */
+        const int g = hw_nsga2_generation(run), more = !hw_nsga2_done(run);
+        const unsigned blank = more ? (indicator_due((int)hv_every, g, 0) ? 0u : 2u) |
+                                          (indicator_due((int)igd_every, g, 0) ? 0u : 1u)
+                                    : 0u;
+        if (hw_log_truncate(path, g, blank) != 0) {
             fprintf(stderr, "hillwalk nsga2: cannot resume: %s: %s\n", path, strerror(errno));
             goto done;
         }

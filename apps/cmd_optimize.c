@@ -19,8 +19,8 @@
 static const char USAGE[] =
     "hillwalk optimize --study FILE --out DIR [--pop N] [--generations G] [--seed S]\n"
     "                         [--workers W|auto] [--ref FILE] [--duration S] [--timeout SEC]\n"
-    "                         [--participant N|all] [--starts PARAMS] [--resume] [--force]\n"
-    "                         [--robust N,S|off] [--progress | --quiet]\n"
+    "                         [--participant N|all] [--starts PARAMS] [--resume | --extend]\n"
+    "                         [--force] [--robust N,S|off] [--progress | --quiet]\n"
     HW_OPTIMIZE_DDS_USAGE_LINE
     "  --study FILE     study file (format: study/study_load.c; example\n"
     "                   data/studies/gh2010_reflex.yaml)\n"
@@ -35,8 +35,8 @@ static const char USAGE[] =
     "                   in-process; with --farm: none unless given)\n"
     "  --ref FILE       reference gait cycle for R (default: the study's, else\n"
     "                   DATA/reference/winter1991_normal.csv)\n"
-    "  --duration S     simulated time per walk, s (default: the study's, else the model's)\n"
-    "  --timeout SEC    kill an evaluation after SEC s of wall clock (counts as failed)\n"
+    "  --duration S     s simulated per walk (default: the study's, else the model's)\n"
+    "  --timeout SEC    kill an evaluation after SEC s (wall clock; counts as failed)\n"
     "  --participant N|all  scale the study's model to participant N of\n"
     "                   DATA/participants.csv (Table A.1; per_kg bounds follow the mass); all:\n"
     "                   the nine studies, each in DIR/pN, then DIR/table3_2..3_6 and\n"
@@ -46,10 +46,10 @@ static const char USAGE[] =
     "                   starts; values for the model's own body, scaled to the participant\n"
     "  --resume         continue the study checkpointed in DIR (same study, model, params,\n"
     "                   reference, sizes, seed and budget, else refused)\n"
+    "  --extend         --resume to a larger budget (--generations G)\n"
     "  --robust N,S..|off N copies x (1 +- each S) must walk (study.h)\n"
-    "  --force          start afresh in a DIR that holds another run's checkpoint\n"
-    "  --progress       a plain progress line per generation even on a terminal (default there:\n"
-    "                   one updating line)\n"
+    "  --force          start afresh in a DIR with another run's checkpoint\n"
+    "  --progress       a plain progress line per generation (on a terminal: one updating line)\n"
     "  --quiet          no progress lines and no summary line\n"
     HW_OPTIMIZE_DDS_USAGE
     "exit status: 0 the study ran and its results were written (with or without a walker in the\n"
@@ -64,7 +64,7 @@ typedef struct opts {
     double duration, timeout;
     int robust_set, robust_trials, robust_nscales; /* --robust given; its N (0: off), scales */
     double robust_scale[HW_STUDY_MAX_RSCALES];
-    int resume, force, quiet, plain, workers_set;
+    int resume, extend, force, quiet, plain, workers_set;
     hw_optimize_dds dds; /* --farm, --live and their options (apps/optimize_dds.h) */
 } opts;
 
@@ -124,6 +124,7 @@ static int optimize_one(const opts *o, const hw_participant *p, const char *out)
     def.workers = o->dds.farm && !o->workers_set ? 0 : (int)o->workers;
     def.timeout = o->timeout;
     def.resume = o->resume;
+    def.extend = o->extend;
     def.force = o->force;
     def.progress = o->quiet ? NULL : stderr;
     def.progress_tty = !o->plain && isatty(STDERR_FILENO);
@@ -237,7 +238,7 @@ static int file_exists(const char *dir, const char *name)
 int hw_cmd_optimize(int argc, char **argv)
 {
     const char *cmd = "optimize", *out = NULL, *participant = NULL;
-    opts o = {NULL, NULL, NULL, -1, -1, -1, -1, 0.0, 0.0, 0, 0, 0, {0.0}, 0, 0, 0, 0, 0, {0}};
+    opts o = {NULL, NULL, NULL, -1, -1, -1, -1, 0.0, 0.0, 0, 0, 0, {0.0}, 0, 0, 0, 0, 0, 0, {0}};
     hw_optimize_dds_init(&o.dds);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -255,6 +256,9 @@ int hw_cmd_optimize(int argc, char **argv)
             return 0;
         } else if (strcmp(a, "--resume") == 0) {
             o.resume = 1;
+            continue;
+        } else if (strcmp(a, "--extend") == 0) {
+            o.resume = o.extend = 1;
             continue;
         } else if (strcmp(a, "--force") == 0) {
             o.force = 1;
@@ -328,7 +332,7 @@ int hw_cmd_optimize(int argc, char **argv)
     if (!out)
         return hw_cmd_usage_error(cmd, USAGE, "--out is required");
     if (o.resume && o.force)
-        return hw_cmd_usage_error(cmd, USAGE, "give --resume or --force, not both");
+        return hw_cmd_usage_error(cmd, USAGE, "give --resume (or --extend) or --force, not both");
     if (o.ref && strlen(o.ref) >= HW_STUDY_PATH)
         return hw_cmd_usage_error(cmd, USAGE, "--ref: path too long");
     if (!participant)
@@ -353,7 +357,7 @@ int hw_cmd_optimize(int argc, char **argv)
         snprintf(dirs[k], sizeof dirs[k], "%s/p%d", out, pp[k].id);
         dp[k] = dirs[k];
         ids[k] = pp[k].id;
-        if (o.resume && file_exists(dirs[k], "summary.json")) {
+        if (o.resume && !o.extend && file_exists(dirs[k], "summary.json")) {
             if (!o.quiet)
                 fprintf(stderr, "hillwalk optimize: participant %d: finished in %s; not run again\n",
                         pp[k].id, dirs[k]);
@@ -361,6 +365,7 @@ int hw_cmd_optimize(int argc, char **argv)
         }
         opts ok = o;
         ok.resume = o.resume && file_exists(dirs[k], "checkpoint.txt");
+        ok.extend = ok.resume && o.extend;
         if (!o.quiet)
             fprintf(stderr, "hillwalk optimize: participant %d of %d (%g kg, leg %g m) into %s\n",
                     pp[k].id, np, pp[k].mass, pp[k].leg_length, dirs[k]);

@@ -266,3 +266,75 @@ int hw_fmt_long(char *out, long v)
         out[n++] = d[--nd];
     return n;
 }
+
+/* One line of a log: [a, a + len), its '\n' included. */
+static int log_keep(char **keep, size_t *nkeep, const char *a, size_t len)
+{
+    char *nk = realloc(*keep, *nkeep + len + 1);
+    if (!nk)
+        return -1;
+    memcpy(nk + *nkeep, a, len);
+    *keep = nk;
+    *nkeep += len;
+    return 0;
+}
+
+int hw_log_truncate(const char *path, long gen, unsigned blank)
+{
+    FILE *fp = fopen(path, "r");
+    if (!fp)
+        return -1;
+    char *keep = NULL, *line = NULL;
+    size_t nkeep = 0, cap = 0;
+    ssize_t len;
+    int first = 1, ok = 1;
+    while (ok && (len = getline(&line, &cap, fp)) > 0) {
+        if (line[len - 1] != '\n') /* the partial last line of a run killed while writing it */
+            break;
+        long g = first ? 0 : strtol(line, NULL, 10);
+        if (!first && g > gen)
+            continue;
+        if (!first && g == gen && blank != 0) {
+            int nf = 1;
+            for (ssize_t i = 0; i < len - 1; i++)
+                nf += line[i] == ',';
+            char *row = malloc((size_t)len + 1);
+            size_t out = 0;
+            for (ssize_t i = 0, f = 0; row && i < len - 1; f++) {
+                ssize_t e = i;
+                while (e < len - 1 && line[e] != ',')
+                    e++;
+                int k = nf - 1 - (int)f; /* this field's place from the end */
+                if (f > 0)
+                    row[out++] = ',';
+                if (f == 0 || k >= 32 || !(blank >> k & 1u)) {
+                    memcpy(row + out, line + i, (size_t)(e - i));
+                    out += (size_t)(e - i);
+                }
+                i = e + 1;
+                if (e < len - 1 && i == len - 1) /* a trailing comma: an empty last field */
+                    row[out++] = ',';
+            }
+            if (row)
+                row[out++] = '\n';
+            ok = row && log_keep(&keep, &nkeep, row, out) == 0;
+            free(row);
+        } else
+            ok = log_keep(&keep, &nkeep, line, (size_t)len) == 0;
+        first = 0;
+    }
+    int rerr = ferror(fp);
+    fclose(fp);
+    free(line);
+    if (!ok || rerr) {
+        errno = ok ? EIO : ENOMEM;
+        ok = 0;
+    } else if ((fp = fopen(path, "w")) == NULL)
+        ok = 0;
+    else {
+        ok = nkeep == 0 || fwrite(keep, 1, nkeep, fp) == nkeep;
+        ok &= fclose(fp) == 0;
+    }
+    free(keep);
+    return ok ? 0 : -1;
+}

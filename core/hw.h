@@ -71,6 +71,14 @@ FILE *hw_input_open(const char *path, size_t max, const char *what, char *err, s
 int hw_input_read(const char *path, size_t max, const char *what, char **buf, size_t *len, char *err,
                   size_t n);
 
+/* Cut the log at path (a header line, then one row per generation, the generation its first
+ * comma-separated field) back to the header and the rows of generations <= gen, for a resumed run
+ * that logs the later ones again; a partial last line (of a run killed while writing it) is
+ * dropped.  In the row of generation gen the fields whose bit is set in blank are emptied (bit k:
+ * the k-th field from the end, 0 the last; the first field is never emptied).  0, or -1 with errno
+ * set (the file is then as it was, but for a failed rewrite). */
+int hw_log_truncate(const char *path, long gen, unsigned blank);
+
 /* ---- whole reads and writes of a descriptor --------------------------------------------------
  * read(2) / write(2) of exactly len bytes, retried after EINTR and after short transfers: 0, or -1
  * on an error, a write of 0 bytes, or (hw_read_full) the end of the file before len bytes (errno

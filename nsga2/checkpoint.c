@@ -6,7 +6,8 @@
  *   ...                                             hw_nsga2_identity: library, name, hash, program,
  *                                                   population, nvar, nobj, ncon, seed, pc, eta_c, pm,
  *                                                   eta_m, init, select, crossover, mutate, lower,
- *                                                   upper, then the caller's fields)
+ *                                                   upper, generations, max_evals, then the
+ *                                                   caller's fields)
  *   generation <g>
  *   evals <e>
  *   failures <total> <by kind 0..5>
@@ -15,12 +16,14 @@
  *   end
  *
  * A load compares the identity entry by entry before it reads the state and refuses a checkpoint of
- * another run (or of format 1, which had no identity).  Written to <path>.tmp, fsync'ed and renamed
+ * another run (or of format 1, which had no identity); the budget entries (generations, max_evals)
+ * are the budget in force, compared by the last generation they allow (an extension raises them).  Written to <path>.tmp, fsync'ed and renamed
  * over <path>, so a reader (or a run killed at any instant, or a power loss) sees either the previous
  * or the new checkpoint, complete.  There is no archive: the population is the whole state. */
 #include <errno.h>
 #include <fcntl.h>
 #include <inttypes.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -296,6 +299,8 @@ static void idlist_free(idlist *l)
     memset(l, 0, sizeof *l);
 }
 
+static int load(hw_nsga2 *r, const char *path, int mode, char *err, size_t errn);
+
 /* Check the magic line: format 2, or a message for format 1 (no identity) and for other files. */
 static int rd_magic(rd *q)
 {
@@ -362,7 +367,77 @@ static int rd_this_line(rd *q, const char *key)
     return 0;
 }
 
+/* The last generation a budget lets a run of population n reach (LONG_MAX: none): its evaluations
+ * come n to a generation, the first n at generation 0 (hw_nsga2_done). */
+static long last_generation(long gens, long evals, int n)
+{
+    long a = gens > 0 ? gens : LONG_MAX, b = evals > 0 ? evals / n - 1 : LONG_MAX;
+    return a < b ? a : b;
+}
+
+static const char *budget_str(char *b, size_t n, long gens, long evals, int pop)
+{
+    if (gens > 0 && evals > 0)
+        snprintf(b, n, "%ld generations or %ld evaluations", gens, evals);
+    else if (gens > 0)
+        snprintf(b, n, "%ld generations", gens);
+    else
+        snprintf(b, n, "%ld evaluations (to generation %ld)", evals, last_generation(0, evals, pop));
+    return b;
+}
+
+/* The checkpoint's budget (its "generations" and "max_evals" entries; a checkpoint of a study
+ * written before max_evals was recorded has generations only, one of the nsga2 command neither)
+ * against the run's, the checkpoint having reached generation gen.  0 (*ext: 1 when the run's
+ * budget is the larger, as mode HW_NSGA2_BEGIN_EXTEND allows, with the checkpoint's in *cg, *ce),
+ * HW_ERR_INVALID (the run's budget ends before gen or before the checkpoint's), HW_ERR_LIMIT (a
+ * larger budget without EXTEND) or HW_ERR_PARSE. */
+static int check_budget(const hw_nsga2 *r, const idlist *ids, long gen, int mode, const char *path, int *ext,
+                        long *cg, long *ce, char *err, size_t errn)
+{
+    *cg = *ce = -1;
+    for (int i = 0; i < ids->n; i++)
+        if (hw_nsga2_is_budget_key(ids->key[i])) {
+            char *end;
+            errno = 0;
+            long v = strtol(ids->val[i], &end, 10);
+            if (end == ids->val[i] || *end != '\0' || errno != 0 || v < 0)
+                return hw_errorf(err, errn, HW_ERR_PARSE, "%s: id %s '%s': expected a whole number", path,
+                                 ids->key[i], ids->val[i]);
+            *(strcmp(ids->key[i], "generations") == 0 ? cg : ce) = v;
+        }
+    if (*cg >= 0 && *ce < 0)
+        *ce = 0;
+    const int N = r->cfg.pop_size;
+    const long mine = last_generation(r->cfg.generations, r->cfg.max_evals, N);
+    char b1[96], b2[96];
+    budget_str(b2, sizeof b2, r->cfg.generations, r->cfg.max_evals, N);
+    if (mine < gen)
+        return hw_errorf(err, errn, HW_ERR_INVALID,
+                         "%s: the run has reached generation %ld, beyond this run's budget of %s; a budget cannot be "
+                         "cut below the generations already run", path, gen, b2);
+    if (*cg < 0 || (*cg == 0 && *ce == 0)) /* no budget recorded: any that covers what was run */
+        return 0;
+    const long theirs = last_generation(*cg, *ce, N);
+    budget_str(b1, sizeof b1, *cg, *ce, N);
+    if (mine < theirs)
+        return hw_errorf(err, errn, HW_ERR_INVALID,
+                         "%s: the checkpoint's budget is %s, this run's %s: a budget can be extended, not cut", path,
+                         b1, b2);
+    if (mine > theirs && mode != HW_NSGA2_BEGIN_EXTEND)
+        return hw_errorf(err, errn, HW_ERR_LIMIT,
+                         "%s: the checkpoint's budget is %s, this run's %s: a resume keeps the budget; extend the "
+                         "run to continue it to the larger one", path, b1, b2);
+    *ext = mine > theirs;
+    return 0;
+}
+
 int hw_nsga2_load_checkpoint(hw_nsga2 *r, const char *path, char *err, size_t errn)
+{
+    return load(r, path, HW_NSGA2_BEGIN_RESUME, err, errn);
+}
+
+static int load(hw_nsga2 *r, const char *path, int mode, char *err, size_t errn)
 {
     rd q = {0};
     q.path = path;
@@ -387,7 +462,10 @@ int hw_nsga2_load_checkpoint(hw_nsga2 *r, const char *path, char *err, size_t er
         st = hw_errorf(err, errn, HW_ERR_INVALID, "%s: the checkpoint belongs to another run: %s", path, diff);
         goto done;
     }
+    int ext = 0;
+    long ckg, cke;
     if ((st = rd_this_line(&q, "generation")) != 0 || (st = rd_long(&q, &gen)) != 0 || (st = rd_end(&q)) != 0 ||
+        (st = check_budget(r, &ids, gen, mode, path, &ext, &ckg, &cke, err, errn)) != 0 ||
         (st = rd_line(&q, "evals")) != 0 || (st = rd_long(&q, &evals)) != 0 || (st = rd_end(&q)) != 0 ||
         (st = rd_line(&q, "failures")) != 0 || (st = rd_long(&q, &fails)) != 0)
         goto done;
@@ -426,6 +504,9 @@ int hw_nsga2_load_checkpoint(hw_nsga2 *r, const char *path, char *err, size_t er
     memcpy(r->fail_kind, kinds, sizeof kinds);
     memcpy(r->rng.s, s, sizeof s);
     r->stop = 0;
+    r->ck_generations = ext ? (int)ckg : -1;
+    r->ck_max_evals = ext ? cke : -1;
+    r->ck_generation = ext ? (int)gen : -1;
 done:
     if (st == HW_ERR_NOMEM)
         hw_errorf(err, errn, st, "%s: out of memory reading the checkpoint", path);
@@ -467,10 +548,10 @@ static void describe_existing(const char *path, char *buf, size_t n)
         snprintf(buf, n, "generation %s", gen[0] ? gen : "?");
 }
 
-int hw_nsga2_checkpoint_begin(hw_nsga2 *r, const char *path, int resume, int force, char *err, size_t errn)
+int hw_nsga2_checkpoint_begin(hw_nsga2 *r, const char *path, int mode, int force, char *err, size_t errn)
 {
-    if (resume)
-        return hw_nsga2_load_checkpoint(r, path, err, errn);
+    if (mode != HW_NSGA2_BEGIN_NEW)
+        return load(r, path, mode, err, errn);
     if (access(path, F_OK) != 0)
         return 0;
     if (!force) {
@@ -483,5 +564,45 @@ int hw_nsga2_checkpoint_begin(hw_nsga2 *r, const char *path, int resume, int for
     }
     if (unlink(path) != 0)
         return hw_errorf(err, errn, HW_ERR_IO, "%s: cannot remove: %s", path, strerror(errno));
+    return 0;
+}
+
+int hw_nsga2_extended_from(const hw_nsga2 *r, int *generations, long *max_evals, int *generation)
+{
+    if (r->ck_generations < 0)
+        return 0;
+    *generations = r->ck_generations;
+    *max_evals = r->ck_max_evals;
+    *generation = r->ck_generation;
+    return 1;
+}
+
+int hw_nsga2_budget_note(const hw_nsga2 *r, const char *path, char *err, size_t errn)
+{
+    int g0, g;
+    long e0;
+    if (!hw_nsga2_extended_from(r, &g0, &e0, &g))
+        return 0;
+    char row[96], last[96] = "";
+    snprintf(row, sizeof row, "%d,%d,%ld\n", g, r->cfg.generations, r->cfg.max_evals);
+    FILE *fp = fopen(path, "r");
+    int fresh = fp == NULL;
+    if (fp != NULL) { /* an extension begun again (killed before its first checkpoint): one row */
+        char *line = NULL;
+        size_t cap = 0;
+        while (getline(&line, &cap, fp) > 0)
+            snprintf(last, sizeof last, "%s", line);
+        free(line);
+        fclose(fp);
+        if (strcmp(last, row) == 0)
+            return 0;
+    }
+    if ((fp = fopen(path, "a")) == NULL)
+        return hw_errorf(err, errn, HW_ERR_IO, "%s: cannot write: %s", path, strerror(errno));
+    if (fresh)
+        fprintf(fp, "from_generation,generations,max_evals\n0,%d,%ld\n", g0, e0);
+    fputs(row, fp);
+    if (fclose(fp) != 0)
+        return hw_errorf(err, errn, HW_ERR_IO, "%s: cannot write: %s", path, strerror(errno));
     return 0;
 }

@@ -205,6 +205,12 @@ int hw_nsga2_identity_build(hw_nsga2 *r, char *err, size_t errn)
     st = st ? st : add_entry(r, "mutate", mu);
     st = st ? st : add_vector(r, "lower", r->lower, r->prob.nvar);
     st = st ? st : add_vector(r, "upper", r->upper, r->prob.nvar);
+    /* the budget: recorded with the identity, compared by the checkpoint's load (an extension may
+     * raise it), not by hw_nsga2_identity_compare */
+    snprintf(num, sizeof num, "%d", r->cfg.generations);
+    st = st ? st : add_entry(r, "generations", num);
+    snprintf(num, sizeof num, "%ld", r->cfg.max_evals);
+    st = st ? st : add_entry(r, "max_evals", num);
     int nown = r->nid;
     for (int i = 0; i < id->nfields && st == 0; i++) {
         const char *k = id->fields[i].key, *v = id->fields[i].value ? id->fields[i].value : "";
@@ -283,6 +289,11 @@ static void describe_diff(char *msg, size_t n, const char *key, const char *ck, 
     cat(msg, n, "%s: checkpoint '%s', this run '%s'", key, shown(ck, b1, sizeof b1), shown(run, b2, sizeof b2));
 }
 
+int hw_nsga2_is_budget_key(const char *key)
+{
+    return strcmp(key, "generations") == 0 || strcmp(key, "max_evals") == 0;
+}
+
 int hw_nsga2_identity_compare(const hw_nsga2 *r, int n, char *const *key, char *const *val, char *msg,
                               size_t msgn)
 {
@@ -290,6 +301,8 @@ int hw_nsga2_identity_compare(const hw_nsga2 *r, int n, char *const *key, char *
     char b[64];
     msg[0] = '\0';
     for (int i = 0; i < r->nid; i++) {
+        if (hw_nsga2_is_budget_key(r->id_key[i]))
+            continue;
         int j = 0;
         while (j < n && strcmp(key[j], r->id_key[i]) != 0)
             j++;
@@ -302,6 +315,8 @@ int hw_nsga2_identity_compare(const hw_nsga2 *r, int n, char *const *key, char *
             cat(msg, msgn, "%s: not in the checkpoint, this run '%s'", r->id_key[i], shown(r->id_val[i], b, sizeof b));
     }
     for (int j = 0; j < n; j++) {
+        if (hw_nsga2_is_budget_key(key[j]))
+            continue;
         int i = 0;
         while (i < r->nid && strcmp(key[j], r->id_key[i]) != 0)
             i++;

@@ -28,6 +28,9 @@ struct hw_nsga2 {
     int stop;                /* on_generation asked to stop */
     double ckpt_time;        /* CLOCK_MONOTONIC seconds of the last checkpoint write (of the start
                               * before the first; 0 after a resume: the next generation writes) */
+    int ck_generations;      /* the budget of the checkpoint loaded when it was smaller than the */
+    long ck_max_evals;       /* run's (an extension), else -1 */
+    int ck_generation;       /* the generation that checkpoint had reached */
     int nid;                 /* identity entries (checkpoint.c) */
     char **id_key, **id_val; /* (nid) owned copies */
 };
@@ -44,7 +47,10 @@ int hw_nsga2_front_indices_ranked(const hw_nsga2_pop *pop, int **idx);
 /* Build the run's identity from cfg.identity and its own settings (checkpoint.c); free it. */
 int hw_nsga2_identity_build(hw_nsga2 *r, char *err, size_t errn);
 void hw_nsga2_identity_free(hw_nsga2 *r);
-/* Compare the run's identity with the n entries key/val read from a checkpoint: the number of
+/* 1 for the identity entries of the budget ("generations", "max_evals"), which the load compares
+ * by its own rule. */
+int hw_nsga2_is_budget_key(const char *key);
+/* Compare the run's identity (but the budget) with the n entries key/val read from a checkpoint: the number of
  * entries that differ (or are missing on one side), each described in msg ("; "-separated). */
 int hw_nsga2_identity_compare(const hw_nsga2 *r, int n, char *const *key, char *const *val, char *msg,
                               size_t msgn);

@@ -231,8 +231,9 @@ typedef struct hw_nsga2_id_field {
 } hw_nsga2_id_field;
 
 /* What a checkpoint belongs to, as the caller knows it.  The run adds what it knows itself (library
- * version, population size, nvar, nobj, ncon, seed, pc, eta_c, pm, eta_m, bounds, and whether each
- * operator is the default); the caller names the problem or study, hashes its definition (the
+ * version, population size, nvar, nobj, ncon, seed, pc, eta_c, pm, eta_m, bounds, whether each
+ * operator is the default, and the budget: generations and max_evals, compared by their own rule,
+ * see hw_nsga2_checkpoint_begin); the caller names the problem or study, hashes its definition (the
  * problem/study/model files, hw_nsga2_hash_file), names the program and its version, and adds as
  * fields every other setting its evaluations or outputs depend on (custom operators, model options,
  * reference data).  A checkpoint whose identity differs in any entry is refused with the entry, the
@@ -297,15 +298,34 @@ void hw_nsga2_destroy(hw_nsga2 **run);
 /* Replace the run's state with a checkpoint written by a run of the same identity (cfg.identity and
  * the settings the run adds, see hw_nsga2_identity).  HW_ERR_IO, HW_ERR_PARSE ("file:line: ..."), or
  * HW_ERR_INVALID: the checkpoint belongs to another run (the message lists every entry that differs:
- * "name: checkpoint 'ZDT1', this run 'ZDT2'"), or it is of an older format that records no identity.
+ * "name: checkpoint 'ZDT1', this run 'ZDT2'"), or it is of an older format that records no identity;
+ * the budget must be the run's (hw_nsga2_checkpoint_begin with HW_NSGA2_BEGIN_RESUME).
  * On any error the run is left untouched. */
 int hw_nsga2_load_checkpoint(hw_nsga2 *run, const char *path, char *err, size_t errn);
-/* Begin a run whose checkpoint lives at path (normally cfg.checkpoint_path).  resume: load it
- * (hw_nsga2_load_checkpoint; a missing file is HW_ERR_IO).  Otherwise a file already at path is
- * refused with HW_ERR_INVALID and a message naming its run and generation, so a new run never
- * overwrites another's state, unless force, which removes it first.  0 or a negative status. */
-int hw_nsga2_checkpoint_begin(hw_nsga2 *run, const char *path, int resume, int force, char *err,
+/* The modes of hw_nsga2_checkpoint_begin. */
+#define HW_NSGA2_BEGIN_NEW 0    /* a new run */
+#define HW_NSGA2_BEGIN_RESUME 1 /* continue the checkpoint's run to its budget */
+#define HW_NSGA2_BEGIN_EXTEND 2 /* ... or to the run's larger budget */
+/* Begin a run whose checkpoint lives at path (normally cfg.checkpoint_path).  RESUME, EXTEND: load
+ * it (as hw_nsga2_load_checkpoint; a missing file is HW_ERR_IO).  The budget (cfg.generations and
+ * max_evals, recorded in the identity) is compared by the last generation it allows: the run's
+ * must equal the checkpoint's, or with EXTEND be larger (a run's generations do not depend on its
+ * budget, so an extended run reaches the state of a fresh run of the larger budget); a larger one
+ * without EXTEND is HW_ERR_LIMIT, a smaller one, or one ending before the generation the checkpoint
+ * has reached, HW_ERR_INVALID (each message names both budgets or the generation).  A checkpoint
+ * recording no budget (of a program that did not) takes any budget that covers its generation.
+ * NEW: a file already at path is refused with HW_ERR_INVALID and a message naming its run and
+ * generation, so a new run never overwrites another's state, unless force, which removes it first.
+ * 0 or a negative status. */
+int hw_nsga2_checkpoint_begin(hw_nsga2 *run, const char *path, int mode, int force, char *err,
                               size_t errn);
+/* After an EXTEND that raised the budget: 1 with the checkpoint's budget and the generation it had
+ * reached; else 0. */
+int hw_nsga2_extended_from(const hw_nsga2 *run, int *generations, long *max_evals, int *generation);
+/* After such an extension, append the change to the budget history at path, a CSV file
+ * "from_generation,generations,max_evals" (created with the first budget's row, from generation 0;
+ * an extension begun again adds no second row); nothing otherwise.  0 or HW_ERR_IO. */
+int hw_nsga2_budget_note(const hw_nsga2 *run, const char *path, char *err, size_t errn);
 /* Write the state atomically (path.tmp, fsync, rename) in the text format of checkpoint.c. */
 int hw_nsga2_save_checkpoint(const hw_nsga2 *run, const char *path, char *err, size_t errn);
 /* One step: the first call creates and evaluates the initial population (generation 0); each later

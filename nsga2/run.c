@@ -218,6 +218,8 @@ int hw_nsga2_create(hw_nsga2 **out, const hw_nsga2_config *cfg, const hw_nsga2_p
     hw_nsga2_rng_seed(&r->rng, cfg->seed);
     r->rand = hw_nsga2_rand_from_rng(&r->rng);
     r->generation = -1;
+    r->ck_generations = r->ck_generation = -1;
+    r->ck_max_evals = -1;
     *out = r;
     return 0;
 }

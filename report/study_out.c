@@ -30,6 +30,37 @@ static void result_json(hw_json *j, const char *key, const hw_study *s, const hw
     hw_json_end(j);
 }
 
+/* "budget_history": the budgets of the run from the generation each took force, as budget.csv
+ * (written by an extension: hw_nsga2_budget_note) lists them, else the study's alone; "extended". */
+static void budget_json(hw_json *j, const hw_study *s, const char *out)
+{
+    char path[HW_STUDY_PATH + 32], line[128];
+    snprintf(path, sizeof path, "%s/budget.csv", out ? out : ".");
+    FILE *fp = out ? fopen(path, "r") : NULL;
+    int rows = 0;
+    hw_json_array(j, "budget_history", 1);
+    while (fp && fgets(line, sizeof line, fp)) {
+        int from, gens;
+        if (sscanf(line, "%d,%d,", &from, &gens) != 2)
+            continue; /* the header */
+        hw_json_object(j, NULL, 0);
+        hw_json_int(j, "from_generation", from);
+        hw_json_int(j, "generations", gens);
+        hw_json_end(j);
+        rows++;
+    }
+    if (fp)
+        fclose(fp);
+    if (rows == 0) {
+        hw_json_object(j, NULL, 0);
+        hw_json_int(j, "from_generation", 0);
+        hw_json_int(j, "generations", s->generations);
+        hw_json_end(j);
+    }
+    hw_json_end(j);
+    hw_json_bool(j, "extended", rows > 1);
+}
+
 int hw_study_write_summary(const char *path, const hw_study *s, const hw_study_run_def *def,
                            const hw_study_run_result *res, const hw_gait_summary *resim, char *err,
                            size_t n)
@@ -84,6 +115,7 @@ int hw_study_write_summary(const char *path, const hw_study *s, const hw_study_r
     hw_json_object(&j, "nsga2", 0);
     hw_json_int(&j, "population", s->pop);
     hw_json_int(&j, "generations", s->generations);
+    budget_json(&j, s, def->out);
     hw_json_uint(&j, "seed", (unsigned long long)s->seed);
     hw_json_sig(&j, "pc", s->pc, 12);
     hw_json_sig(&j, "eta_c", s->eta_c, 12);

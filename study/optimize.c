@@ -247,40 +247,6 @@ static void log_header(FILE *fp, const hw_study *s)
     fprintf(fp, ",hv\n");
 }
 
-/* Cut log.csv back to generations <= gen (header kept); 0 or -1. */
-static int truncate_log(const char *path, int gen)
-{
-    FILE *fp = fopen(path, "r");
-    if (!fp)
-        return -1;
-    char *keep = NULL, *line = NULL;
-    size_t nkeep = 0, cap = 0;
-    ssize_t len;
-    int first = 1, ok = 1;
-    while (ok && (len = getline(&line, &cap, fp)) > 0) {
-        if (line[len - 1] != '\n' || (!first && atoi(line) > gen))
-            continue;
-        first = 0;
-        char *nk = realloc(keep, nkeep + (size_t)len);
-        if (!nk)
-            ok = 0;
-        else {
-            keep = nk;
-            memcpy(keep + nkeep, line, (size_t)len);
-            nkeep += (size_t)len;
-        }
-    }
-    fclose(fp);
-    free(line);
-    if (ok && (fp = fopen(path, "w")) != NULL) {
-        ok = nkeep == 0 || fwrite(keep, 1, nkeep, fp) == nkeep;
-        ok &= fclose(fp) == 0;
-    } else
-        ok = 0;
-    free(keep);
-    return ok ? 0 : -1;
-}
-
 /* ---- identity ---------------------------------------------------------------------------------- */
 
 /* Content hash of the study file (but its robust: entry: hw_study_file_hash), the model file and
@@ -317,48 +283,47 @@ static void put_num(char *b, size_t n, size_t *len, const char *sep, double v)
 }
 
 /* The identity fields beyond what the nsga2 run records itself (sizes, seed, operators, gene
- * bounds) and the content hash: every setting that can differ between two runs of the same files
+ * bounds, the budget: its generations, which an extension may raise) and the content hash: every setting that can differ between two runs of the same files
  * (command-line overrides, values taken from the model).  Values are written into text[n]. */
 static int identity_fields(const opt *o, hw_nsga2_id_field *f, char (*text)[4096])
 {
     const hw_study *s = o->s;
-    static const char *const keys[] = {"generations", "duration", "leg_length", "speed_window",
-                                       "falls", "objectives", "init_seeding", "parameter_bounds"};
+    static const char *const keys[] = {"duration", "leg_length", "speed_window", "falls",
+                                       "objectives", "init_seeding", "parameter_bounds"};
     const size_t N = sizeof text[0];
-    size_t len[9] = {0};
-    for (int k = 0; k < 8; k++) {
+    size_t len[7] = {0};
+    for (int k = 0; k < 7; k++) {
         text[k][0] = '\0';
         f[k].key = keys[k];
         f[k].value = text[k];
     }
-    len[0] = (size_t)snprintf(text[0], N, "%d", s->generations);
-    put_num(text[1], N, &len[1], "", o->ev.model->duration);
-    put_num(text[2], N, &len[2], "", o->ev.leg_length);
+    put_num(text[0], N, &len[0], "", o->ev.model->duration);
+    put_num(text[1], N, &len[1], "", o->ev.leg_length);
     if (s->speed_on) {
-        put_num(text[3], N, &len[3], "", s->speed_lo);
-        put_num(text[3], N, &len[3], " ", s->speed_hi);
+        put_num(text[2], N, &len[2], "", s->speed_lo);
+        put_num(text[2], N, &len[2], " ", s->speed_hi);
     } else
-        len[3] = (size_t)snprintf(text[3], N, "none");
-    put_num(text[4], N, &len[4], "", s->fall_base);
-    put_num(text[4], N, &len[4], " ", s->fall_scale);
-    put_num(text[4], N, &len[4], " ", s->fall_min_progress);
-    if (len[4] < N)
-        len[4] += (size_t)snprintf(text[4] + len[4], N - len[4], " %d", o->ev.min_strides);
+        len[2] = (size_t)snprintf(text[2], N, "none");
+    put_num(text[3], N, &len[3], "", s->fall_base);
+    put_num(text[3], N, &len[3], " ", s->fall_scale);
+    put_num(text[3], N, &len[3], " ", s->fall_min_progress);
+    if (len[3] < N)
+        len[3] += (size_t)snprintf(text[3] + len[3], N - len[3], " %d", o->ev.min_strides);
     for (int j = 0; j < s->nobj; j++) {
-        if (len[5] < N)
-            len[5] += (size_t)snprintf(text[5] + len[5], N - len[5], "%s%s", j ? " " : "",
+        if (len[4] < N)
+            len[4] += (size_t)snprintf(text[4] + len[4], N - len[4], "%s%s", j ? " " : "",
                                        hw_study_obj_name(s->obj[j]));
-        put_num(text[5], N, &len[5], " ", s->hv_ref[j]);
+        put_num(text[4], N, &len[4], " ", s->hv_ref[j]);
     }
-    len[6] = (size_t)snprintf(text[6], N, "seeded");
-    put_num(text[6], N, &len[6], " ", s->seed_fraction);
-    put_num(text[6], N, &len[6], " ", s->seed_spread);
+    len[5] = (size_t)snprintf(text[5], N, "seeded");
+    put_num(text[5], N, &len[5], " ", s->seed_fraction);
+    put_num(text[5], N, &len[5], " ", s->seed_spread);
     /* physical bounds: per_kg ones depend on the model's mass */
     for (int i = 0; i < s->nvar; i++) {
-        put_num(text[7], N, &len[7], i ? " " : "", s->var[i].lo);
-        put_num(text[7], N, &len[7], " ", s->var[i].hi);
+        put_num(text[6], N, &len[6], i ? " " : "", s->var[i].lo);
+        put_num(text[6], N, &len[6], " ", s->var[i].hi);
     }
-    int nf = 8;
+    int nf = 7;
     if (s->lim_on) { /* a study without constraints keeps the identity it always had */
         static const char *const lk[4] = {"limit_work_max", "hip", "knee", "ankle"};
         text[nf][0] = '\0';
@@ -404,28 +369,38 @@ static int identity_fields(const opt *o, hw_nsga2_id_field *f, char (*text)[4096
 }
 
 /* Begin the checkpointed run (hw_nsga2_checkpoint_begin: a resume loads a checkpoint of the same
- * identity; a new run refuses a folder holding a checkpoint unless forced); a new run then removes
- * the result files of an earlier one. */
+ * identity and budget, an extension one of a budget up to the run's; a new run refuses a folder
+ * holding a checkpoint unless forced); an extension notes the new budget in budget.csv, a new run
+ * removes the result files of an earlier one. */
 static int begin(opt *o, char *err, size_t n)
 {
     const char *out = o->def->out;
-    char ck[HW_STUDY_PATH + 32];
+    const int mode = o->def->extend   ? HW_NSGA2_BEGIN_EXTEND
+                     : o->def->resume ? HW_NSGA2_BEGIN_RESUME
+                                      : HW_NSGA2_BEGIN_NEW;
+    char ck[HW_STUDY_PATH + 32], bp[HW_STUDY_PATH + 32];
     snprintf(ck, sizeof ck, "%s/checkpoint.txt", out);
-    int st = hw_nsga2_checkpoint_begin(o->run, ck, o->def->resume, o->def->force, err, n);
+    snprintf(bp, sizeof bp, "%s/budget.csv", out);
+    int st = hw_nsga2_checkpoint_begin(o->run, ck, mode, o->def->force, err, n);
     if (st) {
         char msg[1024];
         snprintf(msg, sizeof msg, "%s", err);
-        if (o->def->resume)
-            hw_errorf(err, n, st, "cannot resume: %s%s", msg,
-                      st == HW_ERR_INVALID ? " (to start this folder over: --force without --resume)"
-                                           : "");
+        if (mode != HW_NSGA2_BEGIN_NEW)
+            hw_errorf(err, n, st, "cannot %s: %s%s", o->def->extend ? "extend" : "resume", msg,
+                      st == HW_ERR_LIMIT     ? " (--extend)"
+                      : st == HW_ERR_INVALID ? " (to start this folder over: --force, without "
+                                               "--resume or --extend)"
+                                             : "");
         else
             hw_errorf(err, n, st, "%s (--resume continues it, --force starts over)", msg);
         return st;
     }
-    if (!o->def->resume) {
+    if (mode != HW_NSGA2_BEGIN_NEW)
+        return hw_nsga2_budget_note(o->run, bp, err, n);
+    {
         static const char *const files[] = {"evaluations.csv", "archive.csv", "log.csv",
-                                            "front.csv", "optimal.yaml", "summary.json"};
+                                            "front.csv", "optimal.yaml", "summary.json",
+                                            "budget.csv"};
         for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
             char p[HW_STUDY_PATH + 32];
             snprintf(p, sizeof p, "%s/%s", out, files[i]);
@@ -544,7 +519,7 @@ int hw_study_optimize(const hw_study *s, const hw_study_run_def *def, hw_study_r
     if (def->resume) {
         if ((st = count_rows(&o, err, n)))
             goto done;
-        if (truncate_log(lp, gen) != 0 || !(o.log_fp = fopen(lp, "a"))) {
+        if (hw_log_truncate(lp, gen, 0) != 0 || !(o.log_fp = fopen(lp, "a"))) {
             st = hw_errorf(err, n, HW_ERR_IO, "%s: cannot resume the log: %s", lp, strerror(errno));
             goto done;
         }

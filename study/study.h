@@ -247,6 +247,8 @@ typedef struct hw_study_run_def {
     int workers;         /* worker processes; 0 = serial in-process; < 0 = one per core */
     double timeout;      /* s per evaluation in the pool; <= 0 = none */
     int resume;          /* continue from out/checkpoint.txt */
+    int extend;          /* with resume: to the study's generations when they exceed the
+                          * checkpoint's budget (hw_nsga2_checkpoint_begin, EXTEND) */
     int force;           /* start afresh even if out/ holds another run's checkpoint */
     FILE *progress;      /* progress line per generation (NULL = quiet) */
     int progress_tty;    /* 1: one updating line (\r), 0: a plain line per generation */

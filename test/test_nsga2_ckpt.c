@@ -2,7 +2,8 @@
  * records (problem name, content hash, program, sizes, settings, operators, bounds, the caller's
  * fields) refuses a checkpoint of another run naming each entry that differs with both values, and an
  * old format-1 checkpoint with a message saying what to do; hw_nsga2_checkpoint_begin refuses to
- * overwrite an existing checkpoint unless forced; checkpoint_every / checkpoint_seconds; the hex-float
+ * overwrite an existing checkpoint unless forced; the budget: a resume keeps it, an extension raises
+ * it to the state of a fresh run of the larger budget, neither may cut it; checkpoint_every / checkpoint_seconds; the hex-float
  * writer against printf's %a; the FNV-1a hash against its published test vectors. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -301,6 +302,8 @@ static void test_checkpoint_begin(void **state)
     hw_nsga2_bench_init(&b, "ZDT1", 0, 0, NULL, 0);
     hw_nsga2_config c = hw_nsga2_default_config();
     c.pop_size = 12;
+    c.max_evals = 0;
+    c.generations = 4; /* zdt_checkpoint's budget */
     c.identity = id;
     hw_nsga2 *r;
     assert_int_equal(hw_nsga2_create(&r, &c, &b.prob, err, sizeof err), 0);
@@ -325,6 +328,114 @@ static void test_checkpoint_begin(void **state)
     assert_int_equal(hw_nsga2_generation(r), -1);
     hw_nsga2_destroy(&r);
     free(before);
+    assert_int_equal(hwt_rmtree(dir), 0);
+}
+
+/* A ZDT1 run (population 12) of budget gens/evals: created, begun on path in mode; the status, the
+ * message in err; the run in *out (NULL if it failed). */
+static int begin_zdt(int gens, long evals, const char *path, int mode, hw_nsga2 **out, char *err, size_t errn)
+{
+    hw_nsga2_bench b;
+    assert_int_equal(hw_nsga2_bench_init(&b, "ZDT1", 0, 0, err, errn), 0);
+    hw_nsga2_config c = hw_nsga2_default_config();
+    c.pop_size = 12;
+    c.generations = gens;
+    c.max_evals = evals;
+    c.identity = (hw_nsga2_identity){"ZDT1", 0, "t", NULL, 0};
+    assert_int_equal(hw_nsga2_create(out, &c, &b.prob, err, errn), 0);
+    int st = hw_nsga2_checkpoint_begin(*out, path, mode, 0, err, errn);
+    if (st != 0)
+        hw_nsga2_destroy(out);
+    return st;
+}
+
+static void expect_budget(int gens, long evals, const char *path, int mode, int want_st, const char *want)
+{
+    char err[1024];
+    hw_nsga2 *r;
+    int st = begin_zdt(gens, evals, path, mode, &r, err, sizeof err);
+    if (st != want_st || (want && strstr(err, want) == NULL))
+        fail_msg("budget %d/%ld mode %d: status %d '%s', expected %d '%s'", gens, evals, mode, st, st ? err : "",
+                 want_st, want ? want : "");
+    hw_nsga2_destroy(&r);
+}
+
+/* The budget in the checkpoint: a resume needs the same (by the last generation it allows: 4
+ * generations or 60 evaluations of 12), an extension a larger one, which continues to the state of a
+ * fresh run of that budget bit for bit; a budget below the checkpoint's, or below the generation it
+ * has reached, is refused naming both; a checkpoint recording no budget takes any that covers it;
+ * budget.csv notes an extension once. */
+static void test_budget(void **state)
+{
+    (void)state;
+    char dir[256], path[512], note[512], err[1024];
+    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "nsga2_budget"), 0);
+    snprintf(path, sizeof path, "%s/ck.txt", dir);
+    snprintf(note, sizeof note, "%s/budget.csv", dir);
+    hw_nsga2_identity id = {"ZDT1", 0, "t", NULL, 0};
+    zdt_checkpoint("ZDT1", &id, path); /* 4 generations, population 12 */
+    char *text = hwt_read_file(path, NULL);
+    assert_non_null(strstr(text, "\nid generations 4\nid max_evals 0\n"));
+    free(text);
+    expect_budget(4, 0, path, HW_NSGA2_BEGIN_RESUME, 0, NULL);
+    expect_budget(0, 60, path, HW_NSGA2_BEGIN_RESUME, 0, NULL); /* the same last generation */
+    expect_budget(6, 0, path, HW_NSGA2_BEGIN_RESUME, HW_ERR_LIMIT,
+                  "the checkpoint's budget is 4 generations, this run's 6 generations: a resume keeps the budget");
+    expect_budget(3, 0, path, HW_NSGA2_BEGIN_EXTEND, HW_ERR_INVALID,
+                  "the run has reached generation 4, beyond this run's budget of 3 generations");
+    expect_budget(0, 59, path, HW_NSGA2_BEGIN_RESUME, HW_ERR_INVALID,
+                  "beyond this run's budget of 59 evaluations (to generation 3)");
+    /* the extension continues to the fresh run's state */
+    hw_nsga2 *r;
+    assert_int_equal(begin_zdt(7, 0, path, HW_NSGA2_BEGIN_EXTEND, &r, err, sizeof err), 0);
+    int g0, g;
+    long e0;
+    assert_int_equal(hw_nsga2_extended_from(r, &g0, &e0, &g), 1);
+    assert_true(g0 == 4 && e0 == 0 && g == 4);
+    assert_int_equal(hw_nsga2_budget_note(r, note, err, sizeof err), 0);
+    assert_int_equal(hw_nsga2_budget_note(r, note, err, sizeof err), 0); /* begun again: no second row */
+    text = hwt_read_file(note, NULL);
+    assert_string_equal(text, "from_generation,generations,max_evals\n0,4,0\n4,7,0\n");
+    free(text);
+    hw_nsga2_bench b;
+    hw_nsga2_bench_init(&b, "ZDT1", 0, 0, NULL, 0);
+    hw_nsga2_serial ser = {hw_nsga2_bench_eval, &b};
+    hw_nsga2_evaluator ev = hw_nsga2_serial_evaluator(&ser);
+    assert_int_equal(hw_nsga2_solve(r, &ev, err, sizeof err), 0);
+    hw_nsga2_config c = hw_nsga2_default_config();
+    c.pop_size = 12;
+    c.generations = 7;
+    c.max_evals = 0;
+    hw_nsga2_pop full;
+    assert_int_equal(hw_nsga2_run(&c, &b.prob, &ev, &full, err, sizeof err), 0);
+    const hw_nsga2_pop *p = hw_nsga2_population(r);
+    assert_int_equal(hw_nsga2_generation(r), 7);
+    assert_memory_equal(p->x, full.x, sizeof(double) * (size_t)(p->n * p->nvar));
+    assert_memory_equal(p->f, full.f, sizeof(double) * (size_t)(p->n * p->nobj));
+    assert_memory_equal(p->crowd, full.crowd, sizeof(double) * (size_t)p->n);
+    hw_nsga2_pop_deinit(&full);
+    /* an unfinished run (budget 7 at generation 5): not cut to 6, a resume to 7 is no extension */
+    hw_nsga2_destroy(&r);
+    assert_int_equal(begin_zdt(7, 0, path, HW_NSGA2_BEGIN_EXTEND, &r, err, sizeof err), 0);
+    for (int k = 0; k < 1; k++)
+        assert_int_equal(hw_nsga2_step(r, &ev, err, sizeof err), 0);
+    assert_int_equal(hw_nsga2_save_checkpoint(r, path, err, sizeof err), 0);
+    hw_nsga2_destroy(&r);
+    expect_budget(6, 0, path, HW_NSGA2_BEGIN_EXTEND, HW_ERR_INVALID,
+                  "the checkpoint's budget is 7 generations, this run's 6 generations: a budget can be extended");
+    assert_int_equal(begin_zdt(7, 0, path, HW_NSGA2_BEGIN_EXTEND, &r, err, sizeof err), 0);
+    assert_int_equal(hw_nsga2_extended_from(r, &g0, &e0, &g), 0);
+    hw_nsga2_destroy(&r);
+    /* a checkpoint without the budget entries (the nsga2 command's before they were recorded) */
+    text = hwt_read_file(path, NULL);
+    char *a = strstr(text, "id generations "), *z = strstr(text, "id name ");
+    assert_true(a != NULL && z != NULL);
+    char *after = strchr(strstr(a, "id max_evals "), '\n') + 1;
+    memmove(a, after, strlen(after) + 1);
+    assert_int_equal(hwt_write_file(path, text), 0);
+    free(text);
+    expect_budget(50, 0, path, HW_NSGA2_BEGIN_RESUME, 0, NULL);
+    expect_budget(4, 0, path, HW_NSGA2_BEGIN_EXTEND, HW_ERR_INVALID, "reached generation 5");
     assert_int_equal(hwt_rmtree(dir), 0);
 }
 
@@ -443,6 +554,7 @@ int main(void)
         cmocka_unit_test(test_identity_run_entries),
         cmocka_unit_test(test_old_format_and_foreign_files),
         cmocka_unit_test(test_checkpoint_begin),
+        cmocka_unit_test(test_budget),
         cmocka_unit_test(test_hex_format),
         cmocka_unit_test(test_checkpoint_schedule),
         cmocka_unit_test(test_hash),
