@@ -3,7 +3,8 @@
  * with files byte-identical to an uninterrupted run (also across 1, 2 and 3 worker processes);
  * --hv-every and --igd-every leave the log's HV and IGD empty between their generations (by default
  * HV every tenth, IGD at the last only); --workers auto chooses serial or a pool by the evaluation's
- * cost. */
+ * cost; --extend continues a run to a larger budget with the files of a fresh run of that budget
+ * (also after a SIGKILL during the extension), and refuses a smaller budget or another run. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -288,6 +289,88 @@ static void test_kill_and_resume(void **state)
     assert_int_equal(hwt_rmtree(b), 0);
 }
 
+/* --extend: a finished 6-generation run extended to 12 (on 2 workers) ends with the files of a fresh
+ * 12-generation run, byte for byte (log.csv's generation-6 row loses the IGD the last generation
+ * had); budget.csv records the change.  A budget below the generation reached, a larger budget
+ * without --extend, and another seed with --extend are refused (exit 1, the folder unchanged);
+ * --extend without a budget is a usage error.  An extension killed by SIGKILL and extended again
+ * ends with the same files. */
+static void test_extend(void **state)
+{
+    (void)state;
+    char a[256], b[256], args[1024], out[8192];
+    assert_int_equal(hwt_mkdtemp(a, sizeof a, "nsga2_fresh"), 0);
+    assert_int_equal(hwt_mkdtemp(b, sizeof b, "nsga2_ext"), 0);
+    const char *common = "--problem ZDT1 --pop 20 --seed 3 --quiet";
+    /* indicators.json too where both runs had the same --workers (it records them) */
+    const char *files[] = {"front.csv", "population.csv", "log.csv", "checkpoint.txt", "indicators.json"};
+    snprintf(args, sizeof args, "%s --generations 12 --workers 0 --out %s", common, a);
+    assert_int_equal(run(args, out, sizeof out), 0);
+    snprintf(args, sizeof args, "%s --generations 6 --workers 0 --out %s", common, b);
+    assert_int_equal(run(args, out, sizeof out), 0);
+    char *log6 = slurp(b, "log.csv");
+    assert_non_null(strstr(log6, "\n6,140,")); /* the last row: its IGD computed */
+    assert_int_equal(log6[strlen(log6) - 2] == ',', 0);
+    free(log6);
+    char *ck = slurp(b, "checkpoint.txt");
+    assert_non_null(strstr(ck, "\nid generations 6\n"));
+    struct {
+        const char *args;
+        int st;
+        const char *want;
+    } bad[] = {
+        {"--generations 4 --extend", 1, "the run has reached generation 6, beyond this run's budget of 4 generations"},
+        {"--generations 12 --resume", 1, "the checkpoint's budget is 6 generations, this run's 12 generations"},
+        {"--generations 12 --seed 5 --extend", 1, "belongs to another run: seed: checkpoint '3', this run '5'"},
+        {"--extend", 2, "--extend needs the budget"},
+        {"--generations 12 --extend --force", 2, "not both"},
+    };
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        snprintf(args, sizeof args, "%s --workers 0 %s --out %s", common, bad[k].args, b);
+        int st = run(args, out, sizeof out);
+        if (st != bad[k].st || strstr(out, bad[k].want) == NULL)
+            fail_msg("'%s': exit %d, output '%s'", args, st, out);
+        char *ck2 = slurp(b, "checkpoint.txt");
+        assert_string_equal(ck, ck2);
+        free(ck2);
+    }
+    assert_non_null(strstr(out, "usage:"));
+    free(ck);
+    assert_false(file_exists(b, "budget.csv"));
+    snprintf(args, sizeof args, "%s --generations 12 --workers 2 --extend --out %s", common, b);
+    assert_int_equal(run(args, out, sizeof out), 0);
+    for (size_t i = 0; i < 4; i++)
+        same_file(a, b, files[i]);
+    char *note = slurp(b, "budget.csv");
+    assert_string_equal(note, "from_generation,generations,max_evals\n0,6,0\n6,12,0\n");
+    free(note);
+    /* the finished extension resumed as it is; a new run in the folder has no budget history */
+    snprintf(args, sizeof args, "%s --generations 12 --workers 0 --resume --out %s", common, b);
+    assert_int_equal(run(args, out, sizeof out), 0);
+    same_file(a, b, "log.csv");
+    /* killed during an extension to 40 (2 ms evaluations), extended again to 40 */
+    snprintf(args, sizeof args, "%s --generations 40 --workers 0 --force --out %s", common, a);
+    assert_int_equal(run(args, out, sizeof out), 0);
+    const char *argv[] = {"nsga2", "--problem", "ZDT1", "--pop", "20", "--seed", "3", "--quiet", "--generations",
+                          "40", "--eval-delay-ms", "2", "--workers", "2", "--checkpoint-every", "1", "--extend",
+                          "--out", b, NULL};
+    int killed_at = hwt_kill_after_checkpoint(argv, b, 14, 2, 10000);
+    assert_true(killed_at >= 14 && killed_at < 40);
+    printf("# extension killed after checkpoint of generation %d; extending again\n", killed_at);
+    snprintf(args, sizeof args, "%s --generations 40 --workers 0 --extend --out %s", common, b);
+    assert_int_equal(run(args, out, sizeof out), 0);
+    for (size_t i = 0; i < sizeof files / sizeof files[0]; i++)
+        same_file(a, b, files[i]);
+    note = slurp(b, "budget.csv");
+    assert_string_equal(note, "from_generation,generations,max_evals\n0,6,0\n6,12,0\n12,40,0\n");
+    free(note);
+    snprintf(args, sizeof args, "%s --generations 3 --workers 0 --force --out %s", common, b);
+    assert_int_equal(run(args, out, sizeof out), 0);
+    assert_false(file_exists(b, "budget.csv"));
+    assert_int_equal(hwt_rmtree(a), 0);
+    assert_int_equal(hwt_rmtree(b), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -296,6 +379,7 @@ int main(void)
         cmocka_unit_test(test_workers_auto),
         cmocka_unit_test(test_refusals),
         cmocka_unit_test(test_kill_and_resume),
+        cmocka_unit_test(test_extend),
     };
     return cmocka_run_group_tests_name("nsga2_cli", tests, NULL, NULL);
 }
