@@ -377,10 +377,11 @@ static long last_generation(long gens, long evals, int n)
 
 static const char *budget_str(char *b, size_t n, long gens, long evals, int pop)
 {
+    const char *g = gens == 1 ? "generation" : "generations";
     if (gens > 0 && evals > 0)
-        snprintf(b, n, "%ld generations or %ld evaluations", gens, evals);
+        snprintf(b, n, "%ld %s or %ld evaluations", gens, g, evals);
     else if (gens > 0)
-        snprintf(b, n, "%ld generations", gens);
+        snprintf(b, n, "%ld %s", gens, g);
     else
         snprintf(b, n, "%ld evaluations (to generation %ld)", evals, last_generation(0, evals, pop));
     return b;

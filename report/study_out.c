@@ -38,7 +38,7 @@ static void budget_json(hw_json *j, const hw_study *s, const char *out)
     snprintf(path, sizeof path, "%s/budget.csv", out ? out : ".");
     FILE *fp = out ? fopen(path, "r") : NULL;
     int rows = 0;
-    hw_json_array(j, "budget_history", 1);
+    hw_json_array(j, "budget_history", 0);
     while (fp && fgets(line, sizeof line, fp)) {
         int from, gens;
         if (sscanf(line, "%d,%d,", &from, &gens) != 2)

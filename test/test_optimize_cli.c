@@ -7,6 +7,9 @@
  *  - a run killed by SIGKILL inside a generation (serial evaluator) and resumed with --resume ends
  *    with the same files; a --resume of another study run (seed, duration) and an overwrite without
  *    --force are refused (exit 1), --force starts afresh;
+ *  - --extend continues the run to a larger budget with the files of a fresh run of that budget
+ *    (also with another worker count, and after a SIGKILL during the extension); a smaller budget
+ *    and another run are refused;
  *  - bad study files get file:line messages and exit 1, usage errors exit 2. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -263,6 +266,89 @@ static void test_kill_and_resume(void **state)
     free(ev);
 }
 
+/* --extend: the reference run (2 generations) extended to 4 on 2 workers, and a copy of it killed
+ * by SIGKILL during its extension (serial) and extended again, end with the files of a fresh
+ * 4-generation run (1 worker) byte for byte: record files, front, log, checkpoint, optimum, tables;
+ * summary.json shows the budget history.  Refused, the folder unchanged: a budget below the
+ * generation reached (naming both), a larger one without --extend, another seed or duration. */
+static void test_extend(void **state)
+{
+    fixture *f = *state;
+    char d4[512], dx[512], dk[512], args[2048], out[16384], cp[2200];
+    snprintf(d4, sizeof d4, "%s/g4", f->dir);
+    snprintf(dx, sizeof dx, "%s/ext", f->dir);
+    snprintf(dk, sizeof dk, "%s/extkilled", f->dir);
+    snprintf(args, sizeof args, "--study %s --generations 4 --workers 1 --quiet --out %s", f->study, d4);
+    assert_int_equal(run(args, out, sizeof out), 0);
+    snprintf(cp, sizeof cp, "cp -r %s %s && cp -r %s %s", f->ref_out, dx, f->ref_out, dk);
+    assert_int_equal(system(cp), 0);
+    char *ck = slurp(dx, "checkpoint.txt");
+    assert_non_null(strstr(ck, "\nid generations 2\n"));
+    static const struct {
+        const char *opts, *want;
+        int st;
+    } bad[] = {
+        {"--generations 1 --extend", "the run has reached generation 2, beyond this run's budget of 1 generation", 1},
+        {"--generations 4 --resume", "budget is 2 generations, this run's 4 generations: a resume keeps the budget", 1},
+        {"--generations 4 --seed 4 --extend", "cannot extend: ", 1},
+        {"--generations 4 --duration 2.5 --extend", "duration: checkpoint '3', this run '2.5'", 1},
+        {"--generations 4 --extend --force", "usage:", 2},
+    };
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        snprintf(args, sizeof args, "--study %s --quiet %s --out %s", f->study, bad[k].opts, dx);
+        int st = run(args, out, sizeof out);
+        if (st != bad[k].st || !strstr(out, bad[k].want))
+            fail_msg("'%s': exit %d, output '%s'", bad[k].opts, st, out);
+        char *ck2 = slurp(dx, "checkpoint.txt");
+        assert_string_equal(ck, ck2);
+        free(ck2);
+    }
+    free(ck);
+    snprintf(args, sizeof args, "--study %s --generations 4 --workers 2 --quiet --resume --out %s", f->study, dx);
+    assert_int_equal(run(args, out, sizeof out), 1);
+    assert_non_null(strstr(out, "extend the run to continue it to the larger one (--extend)"));
+    snprintf(args, sizeof args, "--study %s --generations 4 --seed 4 --quiet --extend --out %s", f->study, dx);
+    assert_int_equal(run(args, out, sizeof out), 1);
+    assert_non_null(strstr(out, "belongs to another run: seed: checkpoint '3', this run '4'"));
+    snprintf(args, sizeof args, "--study %s --generations 4 --workers 2 --quiet --extend --out %s", f->study, dx);
+    assert_int_equal(run(args, out, sizeof out), 0);
+    /* killed after the checkpoint of generation 3, then extended again */
+    const char *argv[] = {"optimize", "--study", f->study, "--generations", "4", "--workers", "0", "--extend",
+                          "--out", dk, NULL};
+    int killed_at = hwt_kill_after_checkpoint(argv, dk, 3, 1, 60000);
+    assert_int_equal(killed_at, 3);
+    snprintf(args, sizeof args, "--study %s --generations 4 --workers 1 --quiet --extend --out %s", f->study, dk);
+    assert_int_equal(run(args, out, sizeof out), 0);
+    const char *tables[] = {"individuals.md", "table3_7_individuals.csv", "table3_8_9.csv"};
+    const char *dirs[2] = {dx, dk};
+    for (int k = 0; k < 2; k++) {
+        same_files(d4, dirs[k]);
+        for (size_t i = 0; i < 3; i++) {
+            char *x = slurp(d4, tables[i]), *y = slurp(dirs[k], tables[i]);
+            if (!x || !y || strcmp(x, y) != 0)
+                fail_msg("%s differs between %s and %s", tables[i], d4, dirs[k]);
+            free(x);
+            free(y);
+        }
+        char *note = slurp(dirs[k], "budget.csv"), *js = slurp(dirs[k], "summary.json");
+        assert_string_equal(note, "from_generation,generations,max_evals\n0,2,0\n2,4,0\n");
+        assert_non_null(strstr(js, "\"generations\": 4, \"budget_history\": [{\"from_generation\": 0, "
+                                   "\"generations\": 2}, {\"from_generation\": 2, \"generations\": 4}], "
+                                   "\"extended\": true"));
+        free(note);
+        free(js);
+    }
+    char *js = slurp(d4, "summary.json");
+    assert_non_null(strstr(js, "\"budget_history\": [{\"from_generation\": 0, \"generations\": 4}], "
+                               "\"extended\": false"));
+    free(js);
+    assert_false(file_exists(d4, "budget.csv"));
+    /* the finished extension: not cut back below what it reached */
+    snprintf(args, sizeof args, "--study %s --quiet --extend --out %s", f->study, dx);
+    assert_int_equal(run(args, out, sizeof out), 1);
+    assert_non_null(strstr(out, "reached generation 4, beyond this run's budget of 2 generations"));
+}
+
 /* The robust choice on the finished reference run: --resume re-chooses without a new generation
  * (the record files and the checkpoint unchanged); the candidates of robust.csv are the walkers in
  * the order of preference (the first one the plain run's optimum); the pick's copies, walked again
@@ -404,6 +490,7 @@ int main(void)
         cmocka_unit_test(test_end_to_end),
         cmocka_unit_test(test_workers_identical),
         cmocka_unit_test(test_kill_and_resume),
+        cmocka_unit_test(test_extend),
         cmocka_unit_test(test_robust_choice),
         cmocka_unit_test(test_bad_input),
     };
