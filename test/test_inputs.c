@@ -8,6 +8,8 @@
  *    (it used to be ignored), and passive reads its skeleton through includes;
  *  - values outside physics: a body mass below the floor, a zero-length segment, a negative
  *    fall_height (model file and parameter file) are refused with file:line.
+ *  - a resumed run's log (hw_log_truncate): cut back to its generation, a partial last line
+ *    dropped, fields of the last kept row emptied on request.
  * Temporary files live in hwt_mkdtemp folders. */
 #define _XOPEN_SOURCE 700 /* realpath */
 #include <setjmp.h>
@@ -16,6 +18,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
 #include <stdio.h>
@@ -320,6 +323,48 @@ static void test_values_outside_physics(void **state)
     assert_int_equal(hwt_rmtree(dir), 0);
 }
 
+/* hw_log_truncate: the header and the complete rows up to a generation are kept (a partial last
+ * line dropped), and in the row of that generation the fields named by the mask are emptied, from
+ * the end, the first never; a missing file is -1 with ENOENT. */
+static void test_log_truncate(void **state)
+{
+    (void)state;
+    char dir[256], path[512];
+    assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "log_truncate"), 0);
+    snprintf(path, sizeof path, "%s/log.csv", dir);
+    static const struct {
+        const char *in;
+        long gen;
+        unsigned blank;
+        const char *out;
+    } cases[] = {
+        {"g,a,b\n0,1,2\n1,3,4\n2,5,6\n3,7", 1, 0, "g,a,b\n0,1,2\n1,3,4\n"},
+        {"g,a,b\n0,1,2\n1,3,4\n2,5,6\n3,7", 9, 0, "g,a,b\n0,1,2\n1,3,4\n2,5,6\n"},
+        {"g,a,b\n0,1,2\n1,3,4\n2,5,6\n", 1, 1, "g,a,b\n0,1,2\n1,3,\n"},
+        {"g,a,b\n0,1,2\n1,3,4\n2,5,6\n", 1, 2, "g,a,b\n0,1,2\n1,,4\n"},
+        {"g,a,b\n0,1,2\n1,3,4\n2,5,6\n", 1, 3, "g,a,b\n0,1,2\n1,,\n"},
+        {"g,a,b\n0,1,2\n1,3,4\n", 1, 4 | 1, "g,a,b\n0,1,2\n1,3,\n"}, /* the generation stays */
+        {"g,a,b\n0,1,2\n1,,\n", 1, 1, "g,a,b\n0,1,2\n1,,\n"},
+        {"g,a,b,c\n0,1.5,x,\n", 0, 2, "g,a,b,c\n0,1.5,,\n"},
+        {"g,a\n", 0, 1, "g,a\n"},
+        {"g,a", 0, 0, ""},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        assert_int_equal(hwt_write_file(path, cases[k].in), 0);
+        assert_int_equal(hw_log_truncate(path, cases[k].gen, cases[k].blank), 0);
+        char *got = hwt_read_file(path, NULL);
+        assert_non_null(got);
+        if (strcmp(got, cases[k].out) != 0)
+            fail_msg("case %zu: '%s', expected '%s'", k, got, cases[k].out);
+        free(got);
+    }
+    snprintf(path, sizeof path, "%s/none.csv", dir);
+    errno = 0;
+    assert_int_equal(hw_log_truncate(path, 3, 0), -1);
+    assert_int_equal(errno, ENOENT);
+    assert_int_equal(hwt_rmtree(dir), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -328,6 +373,7 @@ int main(void)
         cmocka_unit_test(test_binary_never_echoed),
         cmocka_unit_test(test_includes),
         cmocka_unit_test(test_values_outside_physics),
+        cmocka_unit_test(test_log_truncate),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
