@@ -174,6 +174,9 @@ int hw_nsga2_identity_build(hw_nsga2 *r, char *err, size_t errn)
         snprintf(hash, sizeof hash, "%016llx", (unsigned long long)id->hash);
     else
         snprintf(hash, sizeof hash, "none");
+    r->hash_alt[0] = '\0';
+    if (id->hash_alt != 0)
+        snprintf(r->hash_alt, sizeof r->hash_alt, "%016llx", (unsigned long long)id->hash_alt);
     const char *init = o->init == hw_nsga2_init_uniform ? "uniform" : "custom";
     const char *sel = o->select == hw_nsga2_select_tournament        ? "tournament"
                       : o->select == hw_nsga2_select_rank_tournament ? "rank-tournament"
@@ -306,7 +309,8 @@ int hw_nsga2_identity_compare(const hw_nsga2 *r, int n, char *const *key, char *
         int j = 0;
         while (j < n && strcmp(key[j], r->id_key[i]) != 0)
             j++;
-        if (j < n && strcmp(val[j], r->id_val[i]) == 0)
+        if (j < n && (strcmp(val[j], r->id_val[i]) == 0 ||
+                      (r->hash_alt[0] && strcmp(r->id_key[i], "hash") == 0 && strcmp(val[j], r->hash_alt) == 0)))
             continue;
         cat(msg, msgn, "%s", ndiff++ > 0 ? "; " : "");
         if (j < n)

@@ -31,6 +31,7 @@ struct hw_nsga2 {
     int ck_generations;      /* the budget of the checkpoint loaded when it was smaller than the */
     long ck_max_evals;       /* run's (an extension), else -1 */
     int ck_generation;       /* the generation that checkpoint had reached */
+    char hash_alt[24];       /* cfg.identity.hash_alt as the hash entry writes it ("" = none) */
     int nid;                 /* identity entries (checkpoint.c) */
     char **id_key, **id_val; /* (nid) owned copies */
 };

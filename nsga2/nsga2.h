@@ -244,6 +244,8 @@ typedef struct hw_nsga2_identity {
     const char *program;             /* program and version, e.g. "hillwalk nsga2 1" */
     const hw_nsga2_id_field *fields; /* (nfields) further settings, in a fixed order */
     int nfields;
+    uint64_t hash_alt;               /* a checkpoint with this hash matches too (the definition
+                                      * hashed as an earlier version of the caller did); 0 = none */
 } hw_nsga2_identity;
 
 /* 64-bit FNV-1a: fold n bytes into h (start from HW_NSGA2_HASH_INIT): core/hw.h's hw_fnv1a. */

@@ -69,12 +69,13 @@ int hw_study_robust_choose(const char *dir, const hw_study *s, const hw_study_ro
                            char *err, size_t n);
 
 /* The study file's part of a run's identity (study_identity.c): its bytes but the lines of its
- * top-level robust: entry folded into *h (hw_nsga2_hash_bytes); a file without one folds as
- * hw_nsga2_hash_file.  0 or a negative status (unreadable file, YAML error) with the message in
- * err.  hw_study_text_hash does the same for a text in memory (name for messages). */
-int hw_study_file_hash(const char *path, uint64_t *h, char *err, size_t n);
-int hw_study_text_hash(const char *text, size_t len, const char *name, uint64_t *h, char *err,
-                       size_t n);
+ * top-level robust: entry, and with skip_budget those of its generations: entry too, folded into
+ * *h (hw_nsga2_hash_bytes); a file without them folds as hw_nsga2_hash_file.  0 or a negative
+ * status (unreadable file, YAML error) with the message in err.  hw_study_text_hash does the same
+ * for a text in memory (name for messages). */
+int hw_study_file_hash(const char *path, int skip_budget, uint64_t *h, char *err, size_t n);
+int hw_study_text_hash(const char *text, size_t len, const char *name, int skip_budget,
+                       uint64_t *h, char *err, size_t n);
 
 /* Outputs of a finished run (study_out.c): front.csv from the final population, the optimum
  * from every walker in rows (robust if the study asks, its copies evaluated by ev on prob),

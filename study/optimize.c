@@ -249,22 +249,30 @@ static void log_header(FILE *fp, const hw_study *s)
 
 /* ---- identity ---------------------------------------------------------------------------------- */
 
-/* Content hash of the study file (but its robust: entry: hw_study_file_hash), the model file and
- * every file it is read from (its includes, to any depth; a derived model's base and the base's
- * files: hw_model_docs_load's file list), the base params and the reference curves. */
-static int study_hash(const hw_study *s, uint64_t *h, char *err, size_t n)
+/* Content hash of the study file (but its robust: and generations: entries: hw_study_file_hash),
+ * the model file and every file it is read from (its includes, to any depth; a derived model's
+ * base and the base's files: hw_model_docs_load's file list), the base params and the reference
+ * curves, into *h; into *legacy the same with the study file's generations: entry in, the hash of
+ * checkpoints written before the budget was left out of it. */
+static int study_hash(const hw_study *s, uint64_t *h, uint64_t *legacy, char *err, size_t n)
 {
-    *h = HW_NSGA2_HASH_INIT;
+    *h = *legacy = HW_NSGA2_HASH_INIT;
     int st;
-    if ((st = hw_study_file_hash(s->path, h, err, n)) || (st = hw_nsga2_hash_file(s->model, h, err, n)) ||
-        (s->params[0] && (st = hw_nsga2_hash_file(s->params, h, err, n))) ||
-        (st = hw_nsga2_hash_file(s->ref, h, err, n)))
+    if ((st = hw_study_file_hash(s->path, 1, h, err, n)) ||
+        (st = hw_study_file_hash(s->path, 0, legacy, err, n)))
+        return st;
+    const char *files[3] = {s->model, s->params[0] ? s->params : NULL, s->ref};
+    for (int i = 0; i < 3 && st == 0; i++)
+        if (files[i] && !(st = hw_nsga2_hash_file(files[i], h, err, n)))
+            st = hw_nsga2_hash_file(files[i], legacy, err, n);
+    if (st)
         return st;
     hw_model_docs d;
     if ((st = hw_model_docs_load(&d, s->model, err, n)))
         return st;
     for (int i = 1; st == 0 && i < d.nfile; i++) /* file 0 is the model file, hashed above */
-        st = hw_nsga2_hash_file(d.file[i], h, err, n);
+        if (!(st = hw_nsga2_hash_file(d.file[i], h, err, n)))
+            st = hw_nsga2_hash_file(d.file[i], legacy, err, n);
     hw_model_docs_free(&d);
     return st;
 }
@@ -497,12 +505,13 @@ int hw_study_optimize(const hw_study *s, const hw_study_run_def *def, hw_study_r
     cfg.on_generation_ctx = &o;
     cfg.checkpoint_path = ck;
     cfg.checkpoint_every = 1;
-    uint64_t hash = 0;
+    uint64_t hash = 0, legacy = 0;
     hw_nsga2_id_field fields[sizeof o.idtext / sizeof o.idtext[0]];
-    if ((st = study_hash(s, &hash, err, n)))
+    if ((st = study_hash(s, &hash, &legacy, err, n)))
         goto done;
     cfg.identity.name = s->name;
     cfg.identity.hash = hash;
+    cfg.identity.hash_alt = legacy;
     cfg.identity.program = def->program;
     cfg.identity.fields = fields;
     cfg.identity.nfields = identity_fields(&o, fields, o.idtext);

@@ -1,8 +1,12 @@
 /* hillwalk — the study file's part of a run's identity (study/internal.h): its bytes but its
- * top-level `robust:` entry.
+ * top-level `robust:` entry and, in the identity's hash (not in its legacy one), its
+ * `generations:` entry.
  *
  * The robust choice changes which walker is chosen, not the search, so a finished run can be
  * chosen again (--resume) under another robust entry, or under one added to a file that had none.
+ * The generations are the budget, which the checkpoint records by itself and an extension raises
+ * (--extend with the study file's new generations).  Runs begun before the budget was left out have
+ * the legacy hash, which a resume also accepts (hw_nsga2_identity.hash_alt).
  * The text is hashed, not the parsed study: the identities of existing runs are hashes of their
  * files' bytes, and a hash of the parsed values would change every one of them.
  *
@@ -93,12 +97,15 @@ static int is_doc_end(const char *t, size_t a, size_t b)
            (a + 3 == b || t[a + 3] == ' ' || t[a + 3] == '\t' || break_len(t, a + 3, b) != 0);
 }
 
-/* The end of the key robust written at t[a..b) as robust, "robust" or 'robust': past its colon
- * (then a blank or the line's end), or where nothing but a comment follows it; 0 if it is not
- * written so there. */
-static size_t key_end(const char *t, size_t a, size_t b)
+/* The end of the key (robust, generations) written at t[a..b) as key, "key" or 'key': past its
+ * colon (then a blank or the line's end), or where nothing but a comment follows it; 0 if it is
+ * not written so there. */
+static size_t key_end(const char *t, size_t a, size_t b, const char *key)
 {
-    static const char *const form[] = {"robust", "\"robust\"", "'robust'"};
+    char form[3][40];
+    snprintf(form[0], sizeof form[0], "%s", key);
+    snprintf(form[1], sizeof form[1], "\"%s\"", key);
+    snprintf(form[2], sizeof form[2], "'%s'", key);
     for (size_t k = 0; k < sizeof form / sizeof form[0]; k++) {
         size_t m = strlen(form[k]);
         if (b - a >= m && memcmp(t + a, form[k], m) == 0) {
@@ -113,35 +120,35 @@ static size_t key_end(const char *t, size_t a, size_t b)
     return 0;
 }
 
-/* 1 if the line t[a..b) holds nothing before the key robust but its indentation: `robust:`, a
- * quoted form, or `? robust` with nothing after it. */
-static int starts_with_key(const char *t, size_t a, size_t b)
+/* 1 if the line t[a..b) holds nothing before the key but its indentation: `key:`, a quoted
+ * form, or `? key` with nothing after it. */
+static int starts_with_key(const char *t, size_t a, size_t b, const char *key)
 {
     a = first_char(t, a, b);
     if (a < b && t[a] == '?') {
-        size_t e = key_end(t, first_char(t, a + 1, b), b);
+        size_t e = key_end(t, first_char(t, a + 1, b), b, key);
         return e && is_void(t, e, b);
     }
-    size_t e = key_end(t, a, b);
+    size_t e = key_end(t, a, b, key);
     return e && t[e - 1] == ':';
 }
 
-/* Lines [*from, *to] of the text (1-based) are the top-level robust: entry; 0 if there is none
+/* Lines [*from, *to] of the text (1-based) are the top-level entry of key; 0 if there is none
  * that stands on lines of its own. */
-static int robust_lines(const char *t, const hw_node *root, const size_t *start, int nline,
-                        int *from, int *to)
+static int entry_lines(const char *t, const hw_node *root, const size_t *start, int nline,
+                       const char *key, int *from, int *to)
 {
     int i = 0, size = hw_node_size(root);
     if (hw_node_kind_of(root) != HW_NODE_MAP)
         return 0;
-    while (i < size && strcmp(hw_node_key_at(root, i), "robust") != 0)
+    while (i < size && strcmp(hw_node_key_at(root, i), key) != 0)
         i++;
     if (i == size)
         return 0;
     int first = hw_node_key_line(root, i);
     int next = i + 1 < size ? hw_node_key_line(root, i + 1) : nline + 1;
     if (first < 1 || first > nline || next <= first ||
-        !starts_with_key(t, start[first], start[first + 1]))
+        !starts_with_key(t, start[first], start[first + 1], key))
         return 0;
     for (int l = first + 1; l < next; l++)
         if (is_doc_end(t, start[l], start[l + 1]))
@@ -157,8 +164,8 @@ static int robust_lines(const char *t, const hw_node *root, const size_t *start,
     return 1;
 }
 
-int hw_study_text_hash(const char *text, size_t len, const char *name, uint64_t *h, char *err,
-                       size_t n)
+int hw_study_text_hash(const char *text, size_t len, const char *name, int skip_budget,
+                       uint64_t *h, char *err, size_t n)
 {
     /* a byte order mark is hashed but not parsed (hw_input_read drops it) */
     size_t bom = len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0 ? 3 : 0;
@@ -167,24 +174,35 @@ int hw_study_text_hash(const char *text, size_t len, const char *name, uint64_t 
     hw_doc *doc = hw_doc_parse(t, tlen, name, err, n);
     if (!doc)
         return HW_ERR_PARSE;
-    int nline = 0, from = 0, to = -1;
+    int nline = 0;
     size_t *start = line_starts(t, tlen, &nline);
     if (!start) {
         hw_doc_destroy(&doc);
         return hw_errorf(err, n, HW_ERR_NOMEM, "%s: out of memory", name);
     }
-    if (!robust_lines(t, hw_doc_root(doc), start, nline, &from, &to)) {
-        from = nline + 1;
-        to = nline;
+    /* the entries left out (top-level keys: their lines do not overlap), in the text's order */
+    static const char *const keys[2] = {"robust", "generations"};
+    int from[2], to[2], k = 0;
+    for (int q = 0; q < (skip_budget ? 2 : 1); q++)
+        if (entry_lines(t, hw_doc_root(doc), start, nline, keys[q], &from[k], &to[k]))
+            k++;
+    if (k == 2 && from[1] < from[0]) {
+        int f = from[0], l = to[0];
+        from[0] = from[1], to[0] = to[1], from[1] = f, to[1] = l;
     }
-    *h = hw_nsga2_hash_bytes(*h, text, bom + start[from]);
-    *h = hw_nsga2_hash_bytes(*h, t + start[to + 1], tlen - start[to + 1]);
+    size_t at = 0; /* in t: what is hashed next */
+    *h = hw_nsga2_hash_bytes(*h, text, bom);
+    for (int q = 0; q < k; q++) {
+        *h = hw_nsga2_hash_bytes(*h, t + at, start[from[q]] - at);
+        at = start[to[q] + 1];
+    }
+    *h = hw_nsga2_hash_bytes(*h, t + at, tlen - at);
     free(start);
     hw_doc_destroy(&doc);
     return 0;
 }
 
-int hw_study_file_hash(const char *path, uint64_t *h, char *err, size_t n)
+int hw_study_file_hash(const char *path, int skip_budget, uint64_t *h, char *err, size_t n)
 {
     FILE *fp = hw_input_open(path, 0, "study file", err, n);
     if (!fp)
@@ -207,7 +225,7 @@ int hw_study_file_hash(const char *path, uint64_t *h, char *err, size_t n)
         st = hw_errorf(err, n, HW_ERR_IO, "%s: read error", path);
     fclose(fp);
     if (!st)
-        st = hw_study_text_hash(buf ? buf : "", len, path, h, err, n);
+        st = hw_study_text_hash(buf ? buf : "", len, path, skip_budget, h, err, n);
     free(buf);
     return st;
 }

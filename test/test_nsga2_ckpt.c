@@ -157,7 +157,7 @@ static void test_identity_mismatch(void **state)
     assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "nsga2_ident"), 0);
     snprintf(path, sizeof path, "%s/ck.txt", dir);
     const hw_nsga2_id_field f[2] = {{"model.file", "walker.yaml"}, {"duration", "20"}};
-    hw_nsga2_identity id = {"ZDT1", UINT64_C(0x0123456789abcdef), "prog 1.0", f, 2};
+    hw_nsga2_identity id = {"ZDT1", UINT64_C(0x0123456789abcdef), "prog 1.0", f, 2, 0};
     zdt_checkpoint("ZDT1", &id, path);
     assert_int_equal(try_load("ZDT1", &id, path, err, sizeof err), 0);
     hw_nsga2_identity o = id;
@@ -166,6 +166,12 @@ static void test_identity_mismatch(void **state)
     o = id;
     o.hash = 0;
     expect_refusal("ZDT1", &o, path, "hash: checkpoint '0123456789abcdef', this run 'none'");
+    o = id; /* an alternative hash accepts a checkpoint of the definition hashed the earlier way */
+    o.hash = UINT64_C(0xfedcba9876543210);
+    o.hash_alt = id.hash;
+    assert_int_equal(try_load("ZDT1", &o, path, err, sizeof err), 0);
+    o.hash_alt = UINT64_C(0x1111);
+    expect_refusal("ZDT1", &o, path, "hash: checkpoint '0123456789abcdef', this run 'fedcba9876543210'");
     o = id;
     o.program = "prog 1.1";
     expect_refusal("ZDT1", &o, path, "program: checkpoint 'prog 1.0', this run 'prog 1.1'");
@@ -208,7 +214,7 @@ static void test_identity_run_entries(void **state)
     char dir[256], path[512], err[1024];
     assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "nsga2_ident"), 0);
     snprintf(path, sizeof path, "%s/ck.txt", dir);
-    hw_nsga2_identity id = {"p", 0, "t", NULL, 0};
+    hw_nsga2_identity id = {"p", 0, "t", NULL, 0, 0};
     double lo[3] = {0, -1, 0}, hi[3] = {1, 1, 2};
     hw_nsga2_problem prob = {3, 2, 0, lo, hi};
     hw_nsga2_config c = hw_nsga2_default_config();
@@ -272,7 +278,7 @@ static void test_old_format_and_foreign_files(void **state)
     char dir[256], path[512], err[1024];
     assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "nsga2_ident"), 0);
     snprintf(path, sizeof path, "%s/ck.txt", dir);
-    hw_nsga2_identity id = {"ZDT1", 0, "", NULL, 0};
+    hw_nsga2_identity id = {"ZDT1", 0, "", NULL, 0, 0};
     assert_int_equal(hwt_write_file(path, "hillwalk-nsga2-checkpoint 1\nsizes 12 30 2 0\nsettings 1 0x1.ccccccccccccdp-1 "
                                           "0x1.4p+4 -0x1p+0 0x1.4p+4\n"), 0);
     assert_int_equal(try_load("ZDT1", &id, path, err, sizeof err), HW_ERR_INVALID);
@@ -297,7 +303,7 @@ static void test_checkpoint_begin(void **state)
     char dir[256], path[512], err[1024];
     assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "nsga2_ident"), 0);
     snprintf(path, sizeof path, "%s/ck.txt", dir);
-    hw_nsga2_identity id = {"ZDT1", 0, "", NULL, 0};
+    hw_nsga2_identity id = {"ZDT1", 0, "", NULL, 0, 0};
     hw_nsga2_bench b;
     hw_nsga2_bench_init(&b, "ZDT1", 0, 0, NULL, 0);
     hw_nsga2_config c = hw_nsga2_default_config();
@@ -341,7 +347,7 @@ static int begin_zdt(int gens, long evals, const char *path, int mode, hw_nsga2 
     c.pop_size = 12;
     c.generations = gens;
     c.max_evals = evals;
-    c.identity = (hw_nsga2_identity){"ZDT1", 0, "t", NULL, 0};
+    c.identity = (hw_nsga2_identity){"ZDT1", 0, "t", NULL, 0, 0};
     assert_int_equal(hw_nsga2_create(out, &c, &b.prob, err, errn), 0);
     int st = hw_nsga2_checkpoint_begin(*out, path, mode, 0, err, errn);
     if (st != 0)
@@ -372,7 +378,7 @@ static void test_budget(void **state)
     assert_int_equal(hwt_mkdtemp(dir, sizeof dir, "nsga2_budget"), 0);
     snprintf(path, sizeof path, "%s/ck.txt", dir);
     snprintf(note, sizeof note, "%s/budget.csv", dir);
-    hw_nsga2_identity id = {"ZDT1", 0, "t", NULL, 0};
+    hw_nsga2_identity id = {"ZDT1", 0, "t", NULL, 0, 0};
     zdt_checkpoint("ZDT1", &id, path); /* 4 generations, population 12 */
     char *text = hwt_read_file(path, NULL);
     assert_non_null(strstr(text, "\nid generations 4\nid max_evals 0\n"));

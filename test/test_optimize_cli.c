@@ -269,7 +269,8 @@ static void test_kill_and_resume(void **state)
 /* --extend: the reference run (2 generations) extended to 4 on 2 workers, and a copy of it killed
  * by SIGKILL during its extension (serial) and extended again, end with the files of a fresh
  * 4-generation run (1 worker) byte for byte: record files, front, log, checkpoint, optimum, tables;
- * summary.json shows the budget history.  Refused, the folder unchanged: a budget below the
+ * summary.json shows the budget history; so does an extension by the study file's own generations
+ * (the file's generations: entry is not part of the identity's hash).  Refused, the folder unchanged: a budget below the
  * generation reached (naming both), a larger one without --extend, another seed or duration. */
 static void test_extend(void **state)
 {
@@ -343,6 +344,33 @@ static void test_extend(void **state)
                                "\"extended\": false"));
     free(js);
     assert_false(file_exists(d4, "budget.csv"));
+    /* the study file's own generations raised (not part of the hash: the budget), as --extend's
+     * budget; a plain --resume is refused */
+    char s4[512], d5[512];
+    snprintf(s4, sizeof s4, "%s/s4", f->dir);
+    assert_int_equal(mkdir(s4, 0755), 0);
+    snprintf(s4, sizeof s4, "%s/s4/tiny.yaml", f->dir); /* the same name, tiny */
+    char *body = hwt_read_file(f->study, NULL), *g = strstr(body, "generations: 2\n");
+    assert_non_null(g);
+    g[13] = '4';
+    assert_int_equal(hwt_write_file(s4, body), 0);
+    free(body);
+    snprintf(d5, sizeof d5, "%s/ext_study", f->dir);
+    snprintf(cp, sizeof cp, "cp -r %s %s", f->ref_out, d5);
+    assert_int_equal(system(cp), 0);
+    snprintf(args, sizeof args, "--study %s --workers 1 --quiet --resume --out %s", s4, d5);
+    assert_int_equal(run(args, out, sizeof out), 1);
+    assert_non_null(strstr(out, "(--extend)"));
+    snprintf(args, sizeof args, "--study %s --workers 1 --quiet --extend --out %s", s4, d5);
+    assert_int_equal(run(args, out, sizeof out), 0);
+    const char *rec[] = {"front.csv", "evaluations.csv", "archive.csv", "log.csv", "checkpoint.txt"};
+    for (size_t i = 0; i < sizeof rec / sizeof rec[0]; i++) {
+        char *x = slurp(d4, rec[i]), *y = slurp(d5, rec[i]);
+        if (!x || !y || strcmp(x, y) != 0)
+            fail_msg("%s differs between %s and %s", rec[i], d4, d5);
+        free(x);
+        free(y);
+    }
     /* the finished extension: not cut back below what it reached */
     snprintf(args, sizeof args, "--study %s --quiet --extend --out %s", f->study, dx);
     assert_int_equal(run(args, out, sizeof out), 1);

@@ -10,6 +10,8 @@
  *  - the evaluation outputs survive packing for the pool;
  *  - `constraints: {limit_work_max}`: bad values refused with file:line, the violation is the
  *    excess over the bound of the limit work gait/ measures on the same run;
+ *  - a run's identity leaves out the study file's generations: entry (the budget; not the legacy
+ *    hash of older checkpoints);
  *  - a run's identity leaves out the study file's robust: entry, in every YAML form, and nothing
  *    else. */
 #include <setjmp.h>
@@ -567,7 +569,7 @@ static void test_identity_skips_robust(void **state)
         const char *w = idc[i].without ? idc[i].without : idc[i].with;
         uint64_t want = hw_nsga2_hash_bytes(HW_NSGA2_HASH_INIT, w, strlen(w));
         uint64_t h = HW_NSGA2_HASH_INIT;
-        if (hw_study_text_hash(idc[i].with, strlen(idc[i].with), "t.yaml", &h, err, sizeof err))
+        if (hw_study_text_hash(idc[i].with, strlen(idc[i].with), "t.yaml", 0, &h, err, sizeof err))
             fail_msg("case %zu: %s", i, err);
         if (h != want)
             fail_msg("case %zu: the hash is not that of %s", i, idc[i].without ? "the text without the "
@@ -587,7 +589,7 @@ static void test_identity_skips_robust(void **state)
             assert_non_null(strstr(entry, "\n  trials: 8\n  scale: [1.0e-13, 1.0e-9, 1.0e-6]\n"));
         assert_true(i == 2 ? entry == NULL : entry != NULL && text[len - 1] == '\n');
         uint64_t h = HW_NSGA2_HASH_INIT, whole = HW_NSGA2_HASH_INIT;
-        assert_int_equal(hw_study_file_hash(shipped[i], &h, err, sizeof err), 0);
+        assert_int_equal(hw_study_file_hash(shipped[i], 0, &h, err, sizeof err), 0);
         assert_true(h == hw_nsga2_hash_bytes(HW_NSGA2_HASH_INIT, text, keep));
         assert_int_equal(hw_nsga2_hash_file(shipped[i], &whole, err, sizeof err), 0);
         assert_int_equal(h == whole, entry == NULL);
@@ -595,10 +597,45 @@ static void test_identity_skips_robust(void **state)
     }
     /* errors */
     uint64_t h = HW_NSGA2_HASH_INIT;
-    assert_int_not_equal(hw_study_text_hash("a: [1\n", 6, "t.yaml", &h, err, sizeof err), 0);
+    assert_int_not_equal(hw_study_text_hash("a: [1\n", 6, "t.yaml", 0, &h, err, sizeof err), 0);
     assert_non_null(strstr(err, "t.yaml:"));
-    assert_int_not_equal(hw_study_file_hash("nowhere/study.yaml", &h, err, sizeof err), 0);
+    assert_int_not_equal(hw_study_file_hash("nowhere/study.yaml", 0, &h, err, sizeof err), 0);
     assert_non_null(strstr(err, "nowhere/study.yaml"));
+}
+
+/* The identity's hash leaves out the top-level generations: entry too (the budget, recorded in the
+ * checkpoint by itself), the legacy hash does not: each text hashes as its `without` (NULL: the
+ * whole text) with skip_budget, and as the whole text without it (the texts without a robust:
+ * entry, which both leave out). */
+static void test_identity_skips_budget(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *with, *without;
+    } idc[] = {
+        {"a: 1\ngenerations: 200\nb: 2\n", "a: 1\nb: 2\n"},
+        {"generations: 4   # more\nrobust: {trials: 8}\na: 1\n", "a: 1\n"},
+        {"a: 1\nrobust:\n  trials: 8\ngenerations:\n  4\nb: 2\n", "a: 1\nb: 2\n"},
+        {"a: 1\n'generations' : 4\r\nb: 2\n", "a: 1\nb: 2\n"},
+        {"a: {generations: 4}\n", NULL},
+        {"{a: 1, generations: 4}\n", NULL},
+        {"a: 1\ngenerations_max: 4\n", NULL},
+    };
+    char err[1024] = "";
+    for (size_t i = 0; i < sizeof idc / sizeof idc[0]; i++) {
+        const char *w = idc[i].without ? idc[i].without : idc[i].with;
+        uint64_t want = hw_nsga2_hash_bytes(HW_NSGA2_HASH_INIT, w, strlen(w)), h = HW_NSGA2_HASH_INIT;
+        if (hw_study_text_hash(idc[i].with, strlen(idc[i].with), "t.yaml", 1, &h, err, sizeof err))
+            fail_msg("case %zu: %s", i, err);
+        if (h != want)
+            fail_msg("case %zu: the hash is not that of %s", i, idc[i].without ? idc[i].without : "the text");
+        if (strstr(idc[i].with, "robust"))
+            continue;
+        h = HW_NSGA2_HASH_INIT;
+        assert_int_equal(hw_study_text_hash(idc[i].with, strlen(idc[i].with), "t.yaml", 0, &h, err, sizeof err), 0);
+        if (h != hw_nsga2_hash_bytes(HW_NSGA2_HASH_INIT, idc[i].with, strlen(idc[i].with)))
+            fail_msg("case %zu: the legacy hash is not that of the whole text", i);
+    }
 }
 
 int main(void)
@@ -614,6 +651,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_standing_scoring, fixture_up, fixture_down),
         cmocka_unit_test_setup_teardown(test_limit_constraint, fixture_up, fixture_down),
         cmocka_unit_test(test_identity_skips_robust),
+        cmocka_unit_test(test_identity_skips_budget),
     };
     return cmocka_run_group_tests_name("study", tests, NULL, NULL);
 }
