@@ -22,8 +22,7 @@ static const char USAGE[] =
     "                         [--participant N|all] [--starts PARAMS] [--resume | --extend]\n"
     "                         [--force] [--robust N,S|off] [--progress | --quiet]\n"
     HW_OPTIMIZE_DDS_USAGE_LINE
-    "  --study FILE     study file (format: study/study_load.c; example\n"
-    "                   data/studies/gh2010_reflex.yaml)\n"
+    "  --study FILE     study file (format: study/study_load.c; e.g. data/studies/gh2010_reflex.yaml)\n"
     "  --out DIR        result folder: front.csv, archive.csv (every walker), evaluations.csv,\n"
     "                   log.csv, optimal.yaml and optimal/ (its run, Chapter 3 tables),\n"
     "                   individual2/3 (the front's high-R, low-COT walkers), individuals.md\n"
@@ -46,7 +45,7 @@ static const char USAGE[] =
     "                   starts; values for the model's own body, scaled to the participant\n"
     "  --resume         continue the study checkpointed in DIR (same study, model, params,\n"
     "                   reference, sizes, seed and budget, else refused)\n"
-    "  --extend         --resume to a larger budget (--generations G)\n"
+    "  --extend         --resume to a larger budget (--generations G, or the study file's)\n"
     "  --robust N,S..|off N copies x (1 +- each S) must walk (study.h)\n"
     "  --force          start afresh in a DIR with another run's checkpoint\n"
     "  --progress       a plain progress line per generation (on a terminal: one updating line)\n"

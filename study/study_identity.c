@@ -49,7 +49,7 @@ static size_t break_len(const char *t, size_t i, size_t len)
  * not begin another line. */
 static size_t *line_starts(const char *t, size_t len, int *nline)
 {
-    size_t *start = malloc(2 * sizeof *start), cap = 2;
+    size_t *start = malloc(3 * sizeof *start), cap = 3; /* a one-line text: start[1], start[2] */
     int n = 1;
     if (!start)
         return NULL;
