@@ -1,6 +1,5 @@
 /* hillwalk CLI — farm content bundles of input files (apps/farm_bundle.h). */
 #define _XOPEN_SOURCE 700 /* realpath */
-#include <dirent.h>
 #include <errno.h>
 #include <limits.h>
 #include <stdio.h>
@@ -211,27 +210,6 @@ static int write_rel(const char *dir, const char *rel, const char *text, size_t 
     return ok ? 0 : hw_errorf(err, n, HW_ERR_IO, "%s: cannot write", p);
 }
 
-/* Remove dir with the files and folders unpacked into it (no symbolic links are made there). */
-static void remove_tree(const char *dir, int depth)
-{
-    DIR *d = depth < 64 ? opendir(dir) : NULL;
-    struct dirent *e;
-    while (d && (e = readdir(d)) != NULL) {
-        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
-            continue;
-        char p[2 * PATH_MAX];
-        struct stat sb;
-        snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
-        if (lstat(p, &sb) == 0 && S_ISDIR(sb.st_mode))
-            remove_tree(p, depth + 1);
-        else
-            unlink(p);
-    }
-    if (d)
-        closedir(d);
-    rmdir(dir);
-}
-
 /* Under dir (a realpath) or not. */
 static int inside(const char *dir, const char *path)
 {
@@ -332,7 +310,7 @@ static int unpack_private(const hw_farm_bundle_kind *k, const char *text, size_t
     else
         st = unpack(text, len, k->magic, k->on_header, header, k->expected, real, err, n);
     if (st) {
-        remove_tree(d, 0);
+        hw_remove_tree(d);
         return st;
     }
     snprintf(dir, dn, "%s", real);
@@ -349,7 +327,7 @@ int hw_farm_bundle_load(const hw_farm_bundle_kind *k, const char *text, size_t l
     int st = unpack_private(k, text, len, header, dir, sizeof dir, err, n);
     if (st == 0) {
         st = k->load(header, dir, out, err, n);
-        remove_tree(dir, 0);
+        hw_remove_tree(dir);
     }
     free(header);
     return st;

@@ -1,7 +1,9 @@
 /* hillwalk — status strings, assertion handler, error formatting. */
 #include "core/hw.h"
 
+#include <dirent.h>
 #include <errno.h>
+#include <limits.h>
 #include <fcntl.h>
 #include <math.h>
 #include <stdint.h>
@@ -337,4 +339,29 @@ int hw_log_truncate(const char *path, long gen, unsigned blank)
     }
     free(keep);
     return ok ? 0 : -1;
+}
+
+static void remove_tree(const char *dir, int depth)
+{
+    DIR *d = depth < 64 ? opendir(dir) : NULL;
+    struct dirent *e;
+    while (d && (e = readdir(d)) != NULL) {
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+            continue;
+        char p[2 * PATH_MAX];
+        struct stat sb;
+        snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
+        if (lstat(p, &sb) == 0 && S_ISDIR(sb.st_mode))
+            remove_tree(p, depth + 1);
+        else
+            unlink(p);
+    }
+    if (d)
+        closedir(d);
+    rmdir(dir);
+}
+
+void hw_remove_tree(const char *dir)
+{
+    remove_tree(dir, 0);
 }

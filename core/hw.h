@@ -79,6 +79,10 @@ int hw_input_read(const char *path, size_t max, const char *what, char **buf, si
  * set (the file is then as it was, but for a failed rewrite). */
 int hw_log_truncate(const char *path, long gen, unsigned blank);
 
+/* Remove dir with every file and folder below it (symbolic links are removed, not followed;
+ * at most 64 levels deep).  Best effort: what cannot be removed stays. */
+void hw_remove_tree(const char *dir);
+
 /* ---- whole reads and writes of a descriptor --------------------------------------------------
  * read(2) / write(2) of exactly len bytes, retried after EINTR and after short transfers: 0, or -1
  * on an error, a write of 0 bytes, or (hw_read_full) the end of the file before len bytes (errno

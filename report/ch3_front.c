@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "model/walker.h"
 #include "report/ch3_out.h"
@@ -113,11 +114,12 @@ int hw_ch3_front_write(const char *out, const char *model, double mass, double l
     if (!m)
         return hw_errorf(err, n, HW_ERR_NOMEM, "out of memory");
     for (int i = 0; i < NI; i++) {
-        snprintf(path, sizeof path, "%s/%s", out, DIRS[i]);
-        have[i] = hw_ch3_measures_read(path, meas[i]) == 0;
-        k_ap[i] = k_akp[i] = NAN;
+        /* present: its params file (the present choice) and its run folder */
         char pp[4400], msg[512];
         snprintf(pp, sizeof pp, "%s/%s", out, PARAMS[i]);
+        snprintf(path, sizeof path, "%s/%s", out, DIRS[i]);
+        have[i] = access(pp, R_OK) == 0 && hw_ch3_measures_read(path, meas[i]) == 0;
+        k_ap[i] = k_akp[i] = NAN;
         if (have[i] && hw_walker_model_load_as(m, model, pp, mass, leg, msg, sizeof msg) == 0) {
             int a = hw_muscle_index(&m->mus, "AP_l"), s = hw_sec_index(&m->secs, "AKP_l");
             k_ap[i] = a >= 0 ? m->mus.m[a].p.k_se : (double)NAN;

@@ -193,6 +193,10 @@ int hw_study_write_results(const char *dir, const hw_study *s, double duration,
      * (ties: the better R); neither the optimum's evaluation */
     res->have_ind2 = res->have_ind3 = 0;
     for (int w = 2; w <= 3 && st == 0; w++) {
+        /* an earlier choice's params file and run folder (a resumed or extended run chooses
+         * again; the folder is simulated anew only if the individual is chosen now) */
+        snprintf(path, sizeof path, "%s/individual%d", dir, w);
+        hw_remove_tree(path);
         snprintf(path, sizeof path, "%s/individual%d.yaml", dir, w);
         remove(path);
         if (best < 0)

@@ -10,6 +10,7 @@
  *  - --extend continues the run to a larger budget with the files of a fresh run of that budget
  *    (also with another worker count, and after a SIGKILL during the extension); a smaller budget
  *    and another run are refused;
+ *  - a re-choice replaces the individuals' run folders, and the tables read only the present choice;
  *  - bad study files get file:line messages and exit 1, usage errors exit 2. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -28,6 +29,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "report/ch3_out.h"
 #include "study/internal.h"
 #include "test/util.h"
 
@@ -471,6 +473,51 @@ static void test_robust_choice(void **state)
     }
 }
 
+/* A re-choice (a resume of the finished run) removes the individuals' run folders of an earlier
+ * choice before it simulates the present ones.  The tiny run's front has no individual 2: a
+ * folder individual2/ (here a copy of optimal/, as an earlier choice would leave it) is removed, a
+ * file left in individual3/ is gone, and the tables are the run's own.  Tables 3.7-3.9 count an
+ * individual only with its params file (the present choice): a folder alone reads as "none". */
+static void test_stale_individuals(void **state)
+{
+    fixture *f = *state;
+    char d[512], args[2048], out[16384], cp[3000], p[700];
+    char *ref = slurp(f->ref_out, "individuals.md");
+    assert_non_null(ref);
+    assert_non_null(strstr(ref, "- individual 2: none (the final front has no such feasible walker)"));
+    free(ref);
+    snprintf(d, sizeof d, "%s/stale", f->dir);
+    snprintf(cp, sizeof cp, "cp -r %s %s && cp -r %s/optimal %s/individual2 && touch %s/individual3/stale",
+             f->ref_out, d, d, d, d);
+    assert_int_equal(system(cp), 0);
+    snprintf(args, sizeof args, "--study %s --workers 1 --quiet --resume --out %s", f->study, d);
+    assert_int_equal(run(args, out, sizeof out), 0);
+    snprintf(p, sizeof p, "%s/individual2", d);
+    assert_int_equal(access(p, F_OK), -1);
+    snprintf(p, sizeof p, "%s/individual3/stale", d);
+    assert_int_equal(access(p, F_OK), -1);
+    snprintf(p, sizeof p, "%s/individual3/summary.json", d);
+    assert_int_equal(access(p, F_OK), 0);
+    const char *tables[] = {"individuals.md", "table3_7_individuals.csv", "table3_8_9.csv"};
+    for (size_t i = 0; i < 3; i++) {
+        char *x = slurp(f->ref_out, tables[i]), *y = slurp(d, tables[i]);
+        assert_non_null(x);
+        assert_non_null(y);
+        assert_string_equal(x, y);
+        free(x);
+        free(y);
+    }
+    snprintf(cp, sizeof cp, "cp -r %s/optimal %s/individual2", d, d);
+    assert_int_equal(system(cp), 0);
+    char err[512] = "";
+    assert_int_equal(hw_ch3_front_write(d, "data/models/gh2010.yaml", 0.0, 0.0, "data/endo2012", err, sizeof err), 0);
+    char *md = slurp(d, "individuals.md");
+    assert_non_null(md);
+    assert_non_null(strstr(md, "- individual 2: none (the final front has no such feasible walker)"));
+    assert_null(strstr(md, "- individual 3: none"));
+    free(md);
+}
+
 static void test_bad_input(void **state)
 {
     fixture *f = *state;
@@ -520,6 +567,7 @@ int main(void)
         cmocka_unit_test(test_kill_and_resume),
         cmocka_unit_test(test_extend),
         cmocka_unit_test(test_robust_choice),
+        cmocka_unit_test(test_stale_individuals),
         cmocka_unit_test(test_bad_input),
     };
     return cmocka_run_group_tests_name("optimize_cli", tests, setup, teardown);
