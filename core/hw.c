@@ -1,10 +1,10 @@
 /* hillwalk — status strings, assertion handler, error formatting. */
+#define _XOPEN_SOURCE 700 /* nftw */
 #include "core/hw.h"
 
-#include <dirent.h>
 #include <errno.h>
-#include <limits.h>
 #include <fcntl.h>
+#include <ftw.h>
 #include <math.h>
 #include <stdint.h>
 #include <string.h>
@@ -341,27 +341,15 @@ int hw_log_truncate(const char *path, long gen, unsigned blank)
     return ok ? 0 : -1;
 }
 
-static void remove_tree(const char *dir, int depth)
+static int remove_entry(const char *path, const struct stat *sb, int flag, struct FTW *ftw)
 {
-    DIR *d = depth < 64 ? opendir(dir) : NULL;
-    struct dirent *e;
-    while (d && (e = readdir(d)) != NULL) {
-        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
-            continue;
-        char p[2 * PATH_MAX];
-        struct stat sb;
-        snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
-        if (lstat(p, &sb) == 0 && S_ISDIR(sb.st_mode))
-            remove_tree(p, depth + 1);
-        else
-            unlink(p);
-    }
-    if (d)
-        closedir(d);
-    rmdir(dir);
+    (void)sb;
+    (void)flag;
+    (void)ftw;
+    return remove(path);
 }
 
-void hw_remove_tree(const char *dir)
+int hw_remove_tree(const char *dir)
 {
-    remove_tree(dir, 0);
+    return nftw(dir, remove_entry, 16, FTW_DEPTH | FTW_PHYS) == 0 ? 0 : -1;
 }

@@ -79,9 +79,10 @@ int hw_input_read(const char *path, size_t max, const char *what, char **buf, si
  * set (the file is then as it was, but for a failed rewrite). */
 int hw_log_truncate(const char *path, long gen, unsigned blank);
 
-/* Remove dir with every file and folder below it (symbolic links are removed, not followed;
- * at most 64 levels deep).  Best effort: what cannot be removed stays. */
-void hw_remove_tree(const char *dir);
+/* Remove dir with every file and folder below it, deepest first (symbolic links are removed, not
+ * followed).  0, or -1 with errno set at the first entry that could not be removed (the walk stops
+ * there); -1 too if dir does not exist. */
+int hw_remove_tree(const char *dir);
 
 /* ---- whole reads and writes of a descriptor --------------------------------------------------
  * read(2) / write(2) of exactly len bytes, retried after EINTR and after short transfers: 0, or -1

@@ -1,10 +1,10 @@
 /* hillwalk — test helpers: the CLI, temporary folders, files.  See test/util.h. */
-#define _XOPEN_SOURCE 700 /* nftw */
 #include "test/util.h"
+
+#include "core/hw.h"
 
 #include <fcntl.h>
 #include <signal.h>
-#include <ftw.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -54,17 +54,9 @@ int hwt_mkdtemp(char *dir, size_t n, const char *tag)
     return mkdtemp(dir) ? 0 : -1;
 }
 
-static int rm_entry(const char *path, const struct stat *sb, int flag, struct FTW *ftw)
-{
-    (void)sb;
-    (void)flag;
-    (void)ftw;
-    return remove(path);
-}
-
 int hwt_rmtree(const char *dir)
 {
-    return nftw(dir, rm_entry, 16, FTW_DEPTH | FTW_PHYS) == 0 ? 0 : -1;
+    return hw_remove_tree(dir);
 }
 
 char *hwt_read_file(const char *path, size_t *len)
