@@ -239,6 +239,46 @@ static void test_guard_and_named_ref(void **state)
     assert_int_equal(hw_ctrl_set_trans_ref(&F.c, "no_such", 0.0), 0);
 }
 
+/* A guard on an extremum transition (q_min with guard: below): an extremum on the wrong side of
+ * the reference is ignored and the machine waits for the next one.  The Endo walker's heel-strike
+ * transient makes a real knee-flexion maximum of a few hundredths of a degree 1-3 ms after
+ * touchdown; such a guard keeps it from standing for the loading-response peak. */
+static const char YAML_QMIN_GUARD[] =
+    "legs:\n"
+    "  - {name: l, contra: r, heel: heel_l, ball: ball_l}\n"
+    "  - {name: r, contra: l, heel: heel_r, ball: ball_r}\n"
+    "state_machines:\n"
+    "  - name: knee\n"
+    "    states: [k1, k2]\n"
+    "    initial: {l: k1, r: k1}\n"
+    "    transitions:\n"
+    "      - {from: k1, to: k2, on: q_min, coord: knee_$leg, ref_deg: -20, guard: below}\n"
+    "      - {from: k2, to: k1, on: touchdown}\n";
+
+static void test_guard_on_extremum(void **state)
+{
+    (void)state;
+    char err[512] = "";
+    int st = load_yaml(YAML_QMIN_GUARD, err, sizeof err);
+    if (st)
+        fprintf(stderr, "%s\n", err);
+    assert_int_equal(st, 0);
+    hw_ctrl_data_init(&F.c, &F.d, &F.io[0], F.io, F.log, 64);
+    const int kl = q_of("knee_l"), k1 = state_index("knee", "k1"), k2 = state_index("knee", "k2");
+    /* the impact's flexion maximum at 16° (q = −16°): above the reference, not taken */
+    F.q[kl] = -16.0 * HW_DEG;
+    assert_int_equal(hw_ctrl_fire(&F.c, &F.d, 0.002, 0, HW_EV_Q_MIN, kl, F.io), 0);
+    assert_int_equal(state_of("knee", 0), k1);
+    /* the loading-response peak at 38°: taken, at its time */
+    F.q[kl] = -38.0 * HW_DEG;
+    assert_int_equal(hw_ctrl_fire(&F.c, &F.d, 0.180, 0, HW_EV_Q_MIN, kl, F.io), 1);
+    assert_int_equal(state_of("knee", 0), k2);
+    assert_int_equal(F.d.nlog, 1);
+    assert_true(F.log[0].t == 0.180);
+    /* the other leg's machine is untouched */
+    assert_int_equal(state_of("knee", 1), k1);
+}
+
 static void expect_error(const char *yaml, const char *needle)
 {
     char err[512] = "";
@@ -292,6 +332,7 @@ int main(void)
         cmocka_unit_test(test_initial_entry_actions),
         cmocka_unit_test(test_entered_chains_machines),
         cmocka_unit_test(test_guard_and_named_ref),
+        cmocka_unit_test(test_guard_on_extremum),
         cmocka_unit_test(test_loader_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
