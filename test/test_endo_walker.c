@@ -266,6 +266,15 @@ static void test_optimum_walks_in_the_window(void **state)
     has_the_figures(0.986, 0.944, 0.800, 0.280, "optimum");
 }
 
+/* The soft-AD start (data/params/endo2012_p1_soft_ad_start.yaml: the study's start with only the AD
+ * clutch softened) walks the 20 s in the window with its header's figures. */
+static void test_soft_ad_start_walks(void **state)
+{
+    (void)state;
+    walks_in_the_window(ENDO, "data/params/endo2012_p1_soft_ad_start.yaml", "the soft-AD start");
+    has_the_figures(0.995, 0.914, 0.647, 0.346, "soft-AD start");
+}
+
 /* The AP reference: the base file puts the Achilles path at rest length at 10 deg dorsiflexion
  * (GH2010's SOL φ_ref = 80°), the spec-reading variant (data/models/endo2012_walker_spec_ap.yaml) at
  * 10 deg plantarflexion, nothing else changes.  At the initial posture (left ankle 5 deg
@@ -335,6 +344,7 @@ int main(void)
         cmocka_unit_test(test_junction_spring_is_the_muscles),
         cmocka_unit_test(test_start_values_walk),
         cmocka_unit_test(test_optimum_walks_in_the_window),
+        cmocka_unit_test(test_soft_ad_start_walks),
         cmocka_unit_test(test_ap_reference),
         cmocka_unit_test(test_walker_walks),
         cmocka_unit_test(test_spec_ap_optimum_walks),
