@@ -275,6 +275,15 @@ static void test_soft_ad_start_walks(void **state)
     has_the_figures(0.995, 0.914, 0.647, 0.346, "soft-AD start");
 }
 
+/* The optimum of the study with the ankle swing PD free (data/params/endo2012_p1_swing_pd_optimal.yaml,
+ * 30 values) walks the 20 s in the window with its header's figures. */
+static void test_swing_pd_optimum_walks(void **state)
+{
+    (void)state;
+    walks_in_the_window(ENDO, "data/params/endo2012_p1_swing_pd_optimal.yaml", "the swing-PD optimum");
+    has_the_figures(0.989, 0.949, 0.844, 0.280, "swing-PD optimum");
+}
+
 /* The AP reference: the base file puts the Achilles path at rest length at 10 deg dorsiflexion
  * (GH2010's SOL φ_ref = 80°), the spec-reading variant (data/models/endo2012_walker_spec_ap.yaml) at
  * 10 deg plantarflexion, nothing else changes.  At the initial posture (left ankle 5 deg
@@ -345,6 +354,7 @@ int main(void)
         cmocka_unit_test(test_start_values_walk),
         cmocka_unit_test(test_optimum_walks_in_the_window),
         cmocka_unit_test(test_soft_ad_start_walks),
+        cmocka_unit_test(test_swing_pd_optimum_walks),
         cmocka_unit_test(test_ap_reference),
         cmocka_unit_test(test_walker_walks),
         cmocka_unit_test(test_spec_ap_optimum_walks),
