@@ -443,8 +443,12 @@ int hw_monitor_run(const hw_monitor_config *c, char *err, size_t n)
                 m->changed = 0;
                 next_json = now + 0.1;
             }
-            if (c->summaries > 0 && m->summaries >= c->summaries)
+            if (c->summaries > 0 && m->summaries >= c->summaries) {
+                /* a run writes its last live samples before its summary, but on another topic:
+                 * those that reached their reader after this pass's live drain are taken now */
+                DRAIN(r_live, hwdds_LiveState, on_live);
                 break;
+            }
             if (c->duration > 0 && now - m->t0 >= c->duration)
                 break;
             struct timespec poll = {0, 20 * 1000000L};
