@@ -99,6 +99,8 @@ static void test_sweep_farm_survives_a_killed_worker(void **state)
     assert_true(hwt_procs_same_file(&f->p, "local", "farm", "sweep.csv"));
     assert_true(hwt_procs_same_file(&f->p, "local", "farm", "sweep.svg"));
     snprintf(want, sizeof want, "worker %s lost (liveliness)", a);
+    if (hwt_procs_count(&f->p, "master.log", want) != 1) /* what the master saw instead */
+        hwt_procs_show(&f->p, "master.log");
     assert_int_equal(hwt_procs_count(&f->p, "master.log", want), 1);
     snprintf(want, sizeof want, "worker %s refused study sweep-gh2010-", bad);
     if (hwt_procs_count(&f->p, "master.log", want) != 1)
