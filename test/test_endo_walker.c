@@ -266,22 +266,26 @@ static void test_optimum_walks_in_the_window(void **state)
     has_the_figures(0.986, 0.944, 0.800, 0.280, "optimum");
 }
 
-/* The soft-AD start (data/params/endo2012_p1_soft_ad_start.yaml: the study's start with only the AD
- * clutch softened) walks the 20 s in the window with its header's figures. */
-static void test_soft_ad_start_walks(void **state)
+/* The committed walkers that are not the shipped optimum walk the 20 s in the window with their
+ * headers' figures: the soft-AD start (the study's start with only the AD clutch softened), the
+ * optimum of the study with the ankle swing PD free (30 values), the stiff-AKP walker and the
+ * ankle candidate (each with its swing PD or AKP as its header gives it). */
+static void test_committed_walkers_walk(void **state)
 {
     (void)state;
-    walks_in_the_window(ENDO, "data/params/endo2012_p1_soft_ad_start.yaml", "the soft-AD start");
-    has_the_figures(0.995, 0.914, 0.647, 0.346, "soft-AD start");
-}
-
-/* The optimum of the study with the ankle swing PD free (data/params/endo2012_p1_swing_pd_optimal.yaml,
- * 30 values) walks the 20 s in the window with its header's figures. */
-static void test_swing_pd_optimum_walks(void **state)
-{
-    (void)state;
-    walks_in_the_window(ENDO, "data/params/endo2012_p1_swing_pd_optimal.yaml", "the swing-PD optimum");
-    has_the_figures(0.989, 0.949, 0.844, 0.280, "swing-PD optimum");
+    static const struct {
+        const char *params, *what;
+        double hip, knee, ankle, cot;
+    } c[] = {
+        {"data/params/endo2012_p1_soft_ad_start.yaml", "the soft-AD start", 0.995, 0.914, 0.647, 0.346},
+        {"data/params/endo2012_p1_swing_pd_optimal.yaml", "the swing-PD optimum", 0.989, 0.949, 0.844, 0.280},
+        {"data/params/endo2012_p1_stiff_akp.yaml", "the stiff-AKP walker", 0.977, 0.922, 0.815, 0.274},
+        {"data/params/endo2012_p1_ankle_candidate.yaml", "the ankle candidate", 0.988, 0.949, 0.841, 0.280},
+    };
+    for (size_t i = 0; i < sizeof c / sizeof c[0]; i++) {
+        walks_in_the_window(ENDO, c[i].params, c[i].what);
+        has_the_figures(c[i].hip, c[i].knee, c[i].ankle, c[i].cot, c[i].what);
+    }
 }
 
 /* The AP reference: the base file puts the Achilles path at rest length at 10 deg dorsiflexion
@@ -353,8 +357,7 @@ int main(void)
         cmocka_unit_test(test_junction_spring_is_the_muscles),
         cmocka_unit_test(test_start_values_walk),
         cmocka_unit_test(test_optimum_walks_in_the_window),
-        cmocka_unit_test(test_soft_ad_start_walks),
-        cmocka_unit_test(test_swing_pd_optimum_walks),
+        cmocka_unit_test(test_committed_walkers_walk),
         cmocka_unit_test(test_ap_reference),
         cmocka_unit_test(test_walker_walks),
         cmocka_unit_test(test_spec_ap_optimum_walks),
