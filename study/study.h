@@ -156,9 +156,12 @@ int hw_study_load(hw_study *s, const char *path, char *err, size_t n);
 int hw_study_load_as(hw_study *s, const char *path, int id, double mass, double leg, char *err,
                      size_t n);
 /* Replace the starts (the initial population's seeds, `seeding:`) by the values of a parameter file
- * (`set: {name: value}`, as optimal.yaml): each name must be one of the study's parameters, as the
- * study file writes it (run.* keys, such as optimal.yaml's run.duration, are skipped: the study
- * sets how it simulates); parameters it does not name keep the study file's start.  The values are
+ * (`set: {name: value}`, as optimal.yaml): a name that is one of the study's parameters, as the
+ * study file writes it, seeds it; any other name must be a model parameter holding, to the bit, the
+ * value the study's model (with its base params) gives it, so that a whole walker's file (another
+ * study's optimal.yaml) seeds the study and a file of another walker is refused (run.* keys, such
+ * as optimal.yaml's run.duration, are skipped: the study sets how it simulates); parameters it
+ * does not name keep the study file's start.  The values are
  * written for the model file's own body (its `anthropometry:`, e.g. participant 1's optimum): for
  * a participant they are scaled as the model scales its own values (hw_walker_model_load_as_base_
  * params), so a walker of one body seeds the study of another.  Every (scaled) value must lie in
@@ -166,7 +169,8 @@ int hw_study_load_as(hw_study *s, const char *path, int id, double mass, double 
  * HW_ERR_NOTFOUND / HW_ERR_INVALID with "file:line: ..." in err (the study unchanged). */
 int hw_study_set_starts(hw_study *s, const char *params_path, char *err, size_t n);
 /* The study's model (with its base params) as every evaluation loads it: the participant's
- * scaling applied.  0 or a negative status with the loader's message. */
+ * scaling applied, to the base params too (their values are written for the model file's own
+ * body, hw_walker_model_load_as_base_params; optimal.yaml writes them as this model holds them).  0 or a negative status with the loader's message. */
 int hw_study_model_load(const hw_study *s, hw_walker_model *m, char *err, size_t n);
 
 /* Physical parameter values x (nvar) of the normalised genes u (nvar, each in [0, 1]):

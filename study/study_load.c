@@ -5,7 +5,9 @@
  *   name: gh2010_reflex                      default: the file name without folder and extension
  *   description: "..."                       free text
  *   model: ../models/gh2010.yaml             walker model file
- *   params: ../params/x.yaml                 base params file applied before the free parameters
+ *   params: ../params/x.yaml                 base params file applied before the free parameters,
+ *                                            its values written for the model file's own body
+ *                                            (scaled for a participant, as the starts are)
  *   reference: ../reference/winter1991_normal.csv   reference curves for R (default
  *                                            data/reference/winter1991_normal.csv, relative to the
  *                                            working directory; `optimize --ref` overrides)
@@ -535,6 +537,52 @@ static int check_against_model(hw_study *s, char *err, size_t n)
     return st;
 }
 
+/* The names of a starts file's set: that are not free parameters of the study (a whole walker's
+ * file, such as another study's optimal.yaml): each must hold the value the study's own model
+ * (with its base params) gives it, read on both models as loaded for the study's participant (m:
+ * the model with the starts file), so that the seeds are the walker the file describes.  0 or
+ * HW_ERR_NOTFOUND / HW_ERR_INVALID with "file:line: ..." in err. */
+static int check_fixed_starts(const hw_study *s, const hw_node *set, const hw_walker_model *m,
+                              char *err, size_t n)
+{
+    const char *file = hw_node_file(set);
+    hw_walker_model *m0 = malloc(sizeof *m0);
+    if (!m0)
+        return hw_errorf(err, n, HW_ERR_NOMEM, "out of memory");
+    char msg[768];
+    int st = hw_study_model_load(s, m0, msg, sizeof msg);
+    if (st)
+        hw_errorf(err, n, st, "%s: model: %s", s->path, msg);
+    for (int i = 0; st == 0 && i < hw_node_size(set); i++) {
+        const char *key = hw_node_key_at(set, i);
+        int j = 0;
+        while (j < s->nvar && strcmp(s->var[j].key, key) != 0)
+            j++;
+        if (j < s->nvar || strncmp(key, "run.", 4) == 0)
+            continue;
+        double v, v0;
+        int line = hw_node_key_line(set, i);
+        if ((st = hw_walker_get_param(m, key, &v, msg, sizeof msg)) ||
+            (st = hw_walker_get_param(m0, key, &v0, msg, sizeof msg))) {
+            hw_errorf(err, n, HW_ERR_NOTFOUND,
+                      "%s:%d: '%s' is not a parameter of the study %s, nor a value of its model "
+                      "(%s); expected one of its %d parameters' names as the study file writes "
+                      "them, e.g. '%s', or a model parameter", file, line, key, s->path, msg,
+                      s->nvar, s->var[0].key);
+            st = HW_ERR_NOTFOUND;
+        } else if (memcmp(&v, &v0, sizeof v) != 0) {
+            st = hw_errorf(err, n, HW_ERR_INVALID,
+                           "%s:%d: '%s' = %.17g is not a parameter of the study %s, whose model%s%s "
+                           "gives it %.17g; expected the study's value (the starts must be a walker "
+                           "of this study) or one of its free parameters", file, line, key,
+                           v, s->path, s->params[0] ? " with its base params " : "",
+                           s->params[0] ? s->params : "", v0);
+        }
+    }
+    free(m0);
+    return st;
+}
+
 /* hw_study_set_starts; clip: a (scaled) value outside its bounds is put on the bound instead of
  * refused (the study file's own `seeding: {starts:}` for another participant). */
 static int set_starts(hw_study *s, const char *params_path, int clip, char *err, size_t n)
@@ -547,7 +595,7 @@ static int set_starts(hw_study *s, const char *params_path, int clip, char *err,
     hw_walker_model *m = NULL;
     int st = 0;
     double x0[HW_STUDY_MAX_VARS];
-    int given[HW_STUDY_MAX_VARS] = {0};
+    int given[HW_STUDY_MAX_VARS] = {0}, has_fixed = 0;
     const hw_node *root = hw_doc_root(doc), *set = hw_node_get(root, "set");
     static const char *const top[] = {"set", NULL};
     if ((st = hw_node_expect(root, HW_NODE_MAP, "the starts file's top level", err, n)) ||
@@ -567,18 +615,13 @@ static int set_starts(hw_study *s, const char *params_path, int clip, char *err,
         int j = 0;
         while (j < s->nvar && strcmp(s->var[j].key, key) != 0)
             j++;
-        if (j == s->nvar) {
-            st = hw_errorf(err, n, HW_ERR_NOTFOUND,
-                           "%s:%d: '%s' is not a parameter of the study %s (expected one of its "
-                           "%d parameters' names as the study file writes them, e.g. '%s')",
-                           hw_node_file(set), hw_node_key_line(set, i), key, s->path, s->nvar,
-                           s->var[0].key);
-            goto done;
-        }
         double v;
         if ((st = hw_node_as_double(hw_node_at(set, i), &v, err, n)))
             goto done;
-        given[j] = hw_node_key_line(set, i);
+        if (j < s->nvar)
+            given[j] = hw_node_key_line(set, i);
+        else
+            has_fixed = 1;
     }
     /* the values as the participant's model holds them (the file read for the model's own body) */
     if (!(m = malloc(sizeof *m))) {
@@ -591,6 +634,8 @@ static int set_starts(hw_study *s, const char *params_path, int clip, char *err,
         hw_errorf(err, n, st, "starts %s on the model %s: %s", params_path, s->model, msg);
         goto done;
     }
+    if (has_fixed && (st = check_fixed_starts(s, set, m, err, n)))
+        goto done;
     for (int j = 0; j < s->nvar; j++) {
         const hw_study_var *v = &s->var[j];
         if (!given[j])
@@ -632,8 +677,8 @@ int hw_study_set_starts(hw_study *s, const char *params_path, char *err, size_t 
 
 int hw_study_model_load(const hw_study *s, hw_walker_model *m, char *err, size_t n)
 {
-    return hw_walker_model_load_as(m, s->model, s->params[0] ? s->params : NULL, s->p_mass,
-                                   s->p_leg, err, n);
+    return hw_walker_model_load_as_base_params(m, s->model, s->params[0] ? s->params : NULL,
+                                               s->p_mass, s->p_leg, err, n);
 }
 
 static int study_load(hw_study *s, const char *path, int id, double mass, double leg, char *err,

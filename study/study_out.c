@@ -87,22 +87,40 @@ static int write_optimal_yaml(const char *path, const hw_study *s, const hw_stud
             r->v[hw_study_col_aux(s, 7)], s->params[0] ? s->params : "none", s->model);
     int st = 0;
     if (s->params[0]) {
+        /* the base params as the evaluations used them: written for the model's own body, so for
+         * a participant the values of the participant's model (absolute, as the free ones) */
         hw_doc *doc = hw_doc_load(s->params, err, n);
-        if (!doc) {
-            fclose(fp);
-            return HW_ERR_IO;
-        }
-        const hw_node *set = hw_node_get(hw_doc_root(doc), "set");
+        hw_walker_model *m = doc && s->p_mass > 0 ? malloc(sizeof *m) : NULL;
+        char msg[768];
+        if (!doc)
+            st = HW_ERR_IO;
+        else if (s->p_mass > 0 && !m)
+            st = hw_errorf(err, n, HW_ERR_NOMEM, "out of memory");
+        else if (m && (st = hw_study_model_load(s, m, msg, sizeof msg)))
+            hw_errorf(err, n, st, "%s: model: %s", s->path, msg);
+        const hw_node *set = st ? NULL : hw_node_get(hw_doc_root(doc), "set");
         for (int i = 0; st == 0 && set && i < hw_node_size(set); i++) {
             const char *key = hw_node_key_at(set, i);
             int free_ = strcmp(key, "run.duration") == 0;
             for (int j = 0; j < s->nvar && !free_; j++)
                 free_ = strcmp(s->var[j].key, key) == 0;
             double v;
-            if (!free_ && (st = hw_node_as_double(hw_node_at(set, i), &v, err, n)) == 0)
+            if (free_)
+                continue;
+            if (m ? (st = hw_walker_get_param(m, key, &v, msg, sizeof msg)) != 0
+                  : (st = hw_node_as_double(hw_node_at(set, i), &v, err, n)) != 0) {
+                if (m)
+                    hw_errorf(err, n, st, "%s: %s", s->params, msg);
+            } else {
                 fprintf(fp, "  %s: %.17g\n", key, v);
+            }
         }
+        free(m);
         hw_doc_destroy(&doc);
+        if (st) {
+            fclose(fp);
+            return st;
+        }
     }
     for (int j = 0; j < s->nvar; j++)
         fprintf(fp, "  %s: %.17g\n", s->var[j].key, r->v[j]);

@@ -6,8 +6,11 @@
  *    stiffness × μλ, a reflex gain unscaled); a parameter the file does not name keeps the study's
  *    start;
  *  - the starts are part of the checkpoint's identity: a --resume with other starts is refused;
- *  - a missing file, a name that is not one of the study's parameters, a value outside its bounds
- *    (as written, or once scaled to the participant) get "file:line: ..." and exit 1;
+ *  - a whole walker's file seeds the free names when its other names hold the study's values;
+ *    a study's base params are scaled for a participant as the starts are;
+ *  - a missing file, a name that is neither a free parameter nor at the study's value, a value
+ *    outside its bounds (as written, or once scaled to the participant) get "file:line: ..." and
+ *    exit 1;
  *  - the shipped nine-participant study files hold their participant-1 optimum scaled to each of
  *    the nine bodies inside their bounds, which the participant-1 study's bounds do not. */
 #include <setjmp.h>
@@ -26,7 +29,7 @@
 #include "study/study.h"
 #include "test/util.h"
 
-static char dir[256], study[400];
+static char dir[256], study[400], study_pd[400];
 
 static int setup(void **state)
 {
@@ -43,7 +46,19 @@ static int setup(void **state)
              "  - {name: controllers.terms.ap_f.kp, lower: 0.0, upper: 3.0, start: 1.2}\n"
              "objectives: [cot_metab, one_minus_mean_R]\npopulation: 4\ngenerations: 1\nseed: 5\n"
              "seeding: {fraction: 0.25, spread: 0.05}\n", cwd);
-    return hwt_write_file(study, text);
+    if (hwt_write_file(study, text) != 0)
+        return -1;
+    /* the same study on base params that set a value of the model's (the ankle swing PD's
+     * stiffness, a joint torque gain: × μλ for another body) */
+    char pd[400];
+    snprintf(pd, sizeof pd, "%s/pd.yaml", dir);
+    snprintf(study_pd, sizeof study_pd, "%s/tiny_pd.yaml", dir);
+    if (hwt_write_file(pd, "set:\n  controllers.terms.ankle_pd.kp: -20\n") != 0)
+        return -1;
+    char *p = strstr(text, "duration:");
+    char text_pd[2400];
+    snprintf(text_pd, sizeof text_pd, "%.*sparams: pd.yaml\n%s", (int)(p - text), text, p);
+    return hwt_write_file(study_pd, text_pd);
 }
 
 static int teardown(void **state)
@@ -168,8 +183,11 @@ static void test_bad_starts(void **state)
         const char *file, *body, *participant, *want;
         int line;
     } bad[] = {
+        /* a name the study does not free, with another value than the study's model's */
         {"u.yaml", "set:\n  secs.KE_$leg.stiffness: 200\n  controllers.terms.ap_l.kp: 1\n", "",
-         "'controllers.terms.ap_l.kp' is not a parameter of the study", 3},
+         "'controllers.terms.ap_l.kp' = 1 is not a parameter of the study", 3},
+        {"k.yaml", "set:\n  secs.KE_$leg.stiffness: 200\n  controllers.terms.no_such.kp: 1\n", "",
+         "no_such", 3},
         {"o.yaml", "set:\n  controllers.terms.ap_f.kp: 3.5\n", "", "outside its bounds [0, 3]", 2},
         /* inside participant 1's bounds (≥ 0.819 N·m/rad), × μλ = 0.417 below participant 5's
          * 0.01 × 50.1 = 0.501 */
@@ -195,6 +213,93 @@ static void test_bad_starts(void **state)
     assert_int_equal(hwt_run(args, out, sizeof out), 1);
     assert_non_null(strstr(out, "none.yaml"));
     assert_int_equal(hwt_run("optimize --study x --out y --starts", out, sizeof out), 2);
+}
+
+/* A starts file may describe a whole walker (another study's optimal.yaml): a name the study does
+ * not free is accepted when it holds the study model's own value (to the bit), and the free ones
+ * seed as usual; test_bad_starts refuses another value. */
+static void test_whole_walker_starts(void **state)
+{
+    (void)state;
+    static hw_walker_model m;
+    char err[1024], body[512], args[2048], out[600];
+    static char big[65536];
+    double ap_l, x[2];
+    assert_int_equal(hw_walker_model_load(&m, "data/models/endo2012_walker.yaml", NULL, err,
+                                          sizeof err), 0);
+    assert_int_equal(hw_walker_get_param(&m, "controllers.terms.ap_l.kp", &ap_l, err, sizeof err), 0);
+    snprintf(body, sizeof body, "set:\n  secs.KE_$leg.stiffness: 200\n  controllers.terms.ap_l.kp: "
+             "%.17g\n  controllers.terms.ap_f.kp: 1.25\n  run.duration: 20\n", ap_l);
+    write_starts("w.yaml", body);
+    snprintf(args, sizeof args, "optimize --study %s --starts %s/w.yaml --workers 0 --quiet --out %s/w",
+             study, dir, dir);
+    if (hwt_run(args, big, sizeof big) != 0)
+        fail_msg("%s", big);
+    snprintf(out, sizeof out, "%s/w", dir);
+    first_row(out, x);
+    assert_true(x[0] == 200.0 && x[1] == 1.25);
+}
+
+/* A study's base params are written for the model file's own body, as the starts are: for a
+ * participant every evaluation's model has them scaled as the model scales its own values, and
+ * optimal.yaml writes them as that model holds them (absolute, as its free parameters). */
+static void test_base_params_scale(void **state)
+{
+    (void)state;
+    static hw_study s;
+    static hw_walker_model m, ref;
+    char err[1024], args[4096], path[1200];
+    static char big[65536];
+    const double lam = 0.75 / 0.99, mu = 50.1 / 81.9;
+    double kp, kp_ref;
+    assert_int_equal(hw_study_load(&s, study_pd, err, sizeof err), 0);
+    assert_int_equal(hw_study_model_load(&s, &m, err, sizeof err), 0);
+    assert_int_equal(hw_walker_get_param(&m, "controllers.terms.ankle_pd.kp", &kp, err, sizeof err), 0);
+    assert_true(kp == -20.0);
+    assert_int_equal(hw_study_load_as(&s, study_pd, 5, 50.1, 0.75, err, sizeof err), 0);
+    assert_int_equal(hw_study_model_load(&s, &m, err, sizeof err), 0);
+    assert_int_equal(hw_walker_get_param(&m, "controllers.terms.ankle_pd.kp", &kp, err, sizeof err), 0);
+    snprintf(path, sizeof path, "%s/pd.yaml", dir);
+    assert_int_equal(hw_walker_model_load_as_base_params(&ref, "data/models/endo2012_walker.yaml",
+                                                         path, 50.1, 0.75, err, sizeof err), 0);
+    assert_int_equal(hw_walker_get_param(&ref, "controllers.terms.ankle_pd.kp", &kp_ref, err,
+                                         sizeof err), 0);
+    assert_memory_equal(&kp, &kp_ref, sizeof kp);
+    /* 1e-12: the loader's factors are products of a few doubles, a few ulps from μλ */
+    if (!(fabs(kp - -20.0 * mu * lam) < 1e-12 * 20.0))
+        fail_msg("participant 5's swing PD k_p %.17g, expected -20 × μλ = %.17g", kp,
+                 -20.0 * mu * lam);
+    /* end to end: a study on the shipped optimum as its base params and its starts, two of its
+     * values free, for participant 2 (whose scaled optimum walks in the window): its optimal.yaml
+     * gives a value it does not free as participant 2's model holds it */
+    char text[4096], cwd[900], opt[1000], line[160];
+    assert_non_null(getcwd(cwd, sizeof cwd));
+    snprintf(opt, sizeof opt, "%s/data/params/endo2012_p1_optimal.yaml", cwd);
+    snprintf(text, sizeof text,
+             "name: tiny_base\nmodel: %s/data/models/endo2012_walker.yaml\nparams: %s\n"
+             "parameters:\n"
+             "  - {name: \"secs.KE_$leg.stiffness\", lower: 0.01, upper: 15.0, per_kg: true}\n"
+             "  - {name: controllers.terms.ap_f.kp, lower: 0.0, upper: 3.0}\n"
+             "objectives: [cot_metab, one_minus_mean_R]\npopulation: 4\ngenerations: 1\nseed: 5\n"
+             "seeding: {fraction: 0.25, spread: 0.05, starts: %s}\n", cwd, opt, opt);
+    snprintf(path, sizeof path, "%s/tiny_base.yaml", dir);
+    assert_int_equal(hwt_write_file(path, text), 0);
+    snprintf(args, sizeof args, "optimize --study %s --participant 2 --workers 0 --quiet --out %s/p2",
+             path, dir);
+    if (hwt_run(args, big, sizeof big) != 0)
+        fail_msg("%s", big);
+    assert_int_equal(hw_walker_model_load_as_base_params(&ref, "data/models/endo2012_walker.yaml",
+                                                         opt, 57.2, 0.90, err, sizeof err), 0);
+    double ad;
+    assert_int_equal(hw_walker_get_param(&ref, "secs.AD_$leg.stiffness", &ad, err, sizeof err), 0);
+    snprintf(path, sizeof path, "%s/p2/optimal.yaml", dir);
+    char *y = hwt_read_file(path, NULL);
+    if (!y)
+        fail_msg("no %s: participant 2's scaled optimum did not walk in the window", path);
+    snprintf(line, sizeof line, "  secs.AD_$leg.stiffness: %.17g\n", ad);
+    if (!strstr(y, line))
+        fail_msg("%s has no line '%s':\n%s", path, line, y);
+    free(y);
 }
 
 /* Participant 1's optimum scaled to each participant of Table A.1 lies in the bounds of the
@@ -239,6 +344,8 @@ int main(void)
         cmocka_unit_test(test_seeded),
         cmocka_unit_test(test_study_starts),
         cmocka_unit_test(test_bad_starts),
+        cmocka_unit_test(test_whole_walker_starts),
+        cmocka_unit_test(test_base_params_scale),
         cmocka_unit_test(test_nine_bounds),
     };
     return cmocka_run_group_tests_name("starts", tests, setup, teardown);
