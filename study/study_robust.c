@@ -1,9 +1,11 @@
 /* hillwalk — the order of preference of a study's walkers and the robust choice of its optimum
  * (study/study.h, "robust"; study/robust.h for the perturbation).
  *
- * Candidates are taken one at a time in the order of preference; a candidate's N perturbed copies
- * are one batch of the run's own evaluator (the pool or the farm, on the run's enlarged problem),
- * so the choice is the same whatever evaluates them.  A candidate whose parameters equal an
+ * Candidates are taken one at a time in the order of preference; a candidate's perturbed copies at
+ * each scale are one batch of the run's own evaluator (the pool or the farm, on the run's enlarged
+ * problem), so the choice is the same whatever evaluates them.  The scales are walked in turn and
+ * a candidate stops at the first scale where a copy falls: its verdict is then settled, and the
+ * fragile walkers a search's best R tends to be cost one scale's copies, not every scale's.  A candidate whose parameters equal an
  * earlier candidate's (a clone NSGA-II evaluated again) takes that one's verdict without walking.
  * Every tried candidate is a row of robust.csv. */
 #include <errno.h>
@@ -106,28 +108,34 @@ int hw_study_robust_choose(const char *dir, const hw_study *s, const hw_study_ro
             if (j == nv)
                 same = p;
         }
-        int walked = 0, inwin = 0;
+        int walked = 0, inwin = 0, copies = 0;
         if (same >= 0)
             verdict[c] = verdict[same];
         else {
-            for (int q = 0; q < N; q++) /* scale q / NT, trial q % NT + 1 */
-                for (int j = 0; j < nv; j++) {
-                    const hw_study_var *v = &s->var[j];
-                    double x = r->v[j] * hw_robust_factor(v->key, q % NT + 1, s->robust_scale[q / NT]);
-                    u[(size_t)q * nv + j] = v->hi > v->lo ? (x - v->lo) / (v->hi - v->lo) : 0.0;
+            /* one batch per scale, in the entry's order; a copy that falls settles the verdict,
+             * so the later scales are not walked (a copy that only leaves the window does not:
+             * a fall at a later scale still makes the verdict "fell") */
+            for (int sc = 0; sc < NS && walked == copies; sc++) {
+                for (int t = 0; t < NT; t++)
+                    for (int j = 0; j < nv; j++) {
+                        const hw_study_var *v = &s->var[j];
+                        double x = r->v[j] * hw_robust_factor(v->key, t + 1, s->robust_scale[sc]);
+                        u[(size_t)t * nv + j] = v->hi > v->lo ? (x - v->lo) / (v->hi - v->lo) : 0.0;
+                    }
+                if ((st = ev->eval_batch(ev->ctx, prob, NT, u, f, g, status)) != 0) {
+                    hw_errorf(err, n, st, "robust choice: the evaluator failed (status %d)", st);
+                    goto done;
                 }
-            if ((st = ev->eval_batch(ev->ctx, prob, N, u, f, g, status)) != 0) {
-                hw_errorf(err, n, st, "robust choice: the evaluator failed (status %d)", st);
-                goto done;
+                copies += NT;
+                for (int k = 0; k < NT; k++) {
+                    const double *gk = g + (size_t)k * ng;
+                    if (status[k] != HW_NSGA2_EVAL_OK || gk[0] != 0.0)
+                        continue;
+                    walked++;
+                    inwin += gk[1] == 0.0;
+                }
             }
-            for (int k = 0; k < N; k++) {
-                const double *gk = g + (size_t)k * ng;
-                if (status[k] != HW_NSGA2_EVAL_OK || gk[0] != 0.0)
-                    continue;
-                walked++;
-                inwin += gk[1] == 0.0;
-            }
-            verdict[c] = walked < N ? V_FELL : inwin < N ? V_WINDOW : V_ROBUST;
+            verdict[c] = walked < copies ? V_FELL : inwin < N ? V_WINDOW : V_ROBUST;
         }
         res->robust_tried++;
         res->robust_rej_fell += verdict[c] == V_FELL;
@@ -139,7 +147,8 @@ int hw_study_robust_choose(const char *dir, const hw_study *s, const hw_study_ro
         }
         const double cot = r->v[cC];
         fprintf(fp, "%d,%d,%d,%d,%.17g,%.17g,%.17g,%d,", c + 1, r->gen, r->idx,
-                cot >= s->cot_lo && cot <= s->cot_hi, r->v[cR], cot, r->v[cV], N);
+                cot >= s->cot_lo && cot <= s->cot_hi, r->v[cR], cot, r->v[cV],
+                same >= 0 ? N : copies);
         for (int q = 0; q < NS; q++)
             fprintf(fp, "%s%g", q ? " " : "", s->robust_scale[q]);
         fputc(',', fp);

@@ -473,6 +473,71 @@ static void test_robust_choice(void **state)
     }
 }
 
+/* The robust choice walks a candidate's scales in turn and stops at the first scale where a copy
+ * falls: on a re-choice at two scales every robust.csv row walked either the first scale's copies
+ * with a fall among them, or both scales' with the first all walking; the verdict follows from the
+ * counts of the copies walked; the pick is the first robust row.  The scales are chosen so that
+ * the run has candidates of both kinds (checked: the test fails if it has not). */
+static void test_robust_stops_at_a_fall(void **state)
+{
+    fixture *f = *state;
+    char d[512], args[2048], out[16384], cp[1200];
+    snprintf(d, sizeof d, "%s/staged", f->dir);
+    snprintf(cp, sizeof cp, "cp -r %s %s", f->ref_out, d);
+    assert_int_equal(system(cp), 0);
+    snprintf(args, sizeof args, "--study %s --workers 2 --quiet --resume --robust 4,0.02,0.3 --out %s",
+             f->study, d);
+    assert_int_equal(run(args, out, sizeof out), 0);
+    char *rc = slurp(d, "robust.csv");
+    assert_non_null(rc);
+    int stopped = 0, both = 0, robust_rank = 0;
+    const char *line = strchr(rc, '\n') + 1;
+    for (; *line; line = strchr(line, '\n') + 1) {
+        int rank, copies, walked, inwin, same;
+        char verdict[16];
+        /* rank,generation,index,cot_in_band,R_mean,cot,speed,copies,scales,walked,in_window,verdict,same_as_rank */
+        const char *p = line;
+        rank = atoi(p);
+        for (int k = 0; k < 7; k++)
+            p = strchr(p, ',') + 1;
+        copies = atoi(p);
+        p = strchr(strchr(p, ',') + 1, ',') + 1; /* past copies and scales */
+        if (*p == ',') { /* a repeat: no walks of its own */
+            assert_int_equal(sscanf(p, ",,%15[a-z],%d", verdict, &same), 2);
+            assert_true(same >= 1 && same < rank);
+        } else {
+            assert_int_equal(sscanf(p, "%d,%d,%15[a-z],", &walked, &inwin, verdict), 3);
+            if (copies == 4) {
+                stopped++;
+                if (walked >= 4 || strcmp(verdict, "fell") != 0)
+                    fail_msg("rank %d: stopped after the first scale with %d of 4 walked, %s", rank,
+                             walked, verdict);
+            } else {
+                both++;
+                assert_int_equal(copies, 8);
+                if (walked < 4)
+                    fail_msg("rank %d: walked the second scale after a fall at the first", rank);
+                const char *want = walked < 8 ? "fell" : inwin < 8 ? "window" : "robust";
+                assert_string_equal(verdict, want);
+            }
+        }
+        if (strcmp(verdict, "robust") == 0 && !robust_rank)
+            robust_rank = rank;
+        if (!strchr(line, '\n'))
+            break;
+    }
+    printf("# staged robust choice: %d candidate(s) stopped at the first scale, %d walked both; "
+           "robust rank %d\n", stopped, both, robust_rank);
+    if (!stopped || !both)
+        fail_msg("the scales do not exercise both kinds of candidate:\n%s", rc);
+    char *y = slurp(d, "optimal.yaml");
+    assert_non_null(y);
+    assert_true(robust_rank == 0 ? strstr(y, "# NOT ROBUST") != NULL
+                                 : strstr(y, "# Robust: the first of the candidates") != NULL);
+    free(y);
+    free(rc);
+}
+
 /* A re-choice (a resume of the finished run) removes the individuals' run folders of an earlier
  * choice before it simulates the present ones.  The tiny run's front has no individual 2: a
  * folder individual2/ (here a copy of optimal/, as an earlier choice would leave it) is removed, a
@@ -567,6 +632,7 @@ int main(void)
         cmocka_unit_test(test_kill_and_resume),
         cmocka_unit_test(test_extend),
         cmocka_unit_test(test_robust_choice),
+        cmocka_unit_test(test_robust_stops_at_a_fall),
         cmocka_unit_test(test_stale_individuals),
         cmocka_unit_test(test_bad_input),
     };
