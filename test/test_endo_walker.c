@@ -203,7 +203,8 @@ static void test_junction_spring_is_the_muscles(void **state)
 
 /* The start values walk: 6 s (about 4 strides) without a fall, every stride with the expected
  * swing-stance-ds sequence.  And the shipped participant-1 optimum (data/params/
- * endo2012_p1_optimal.yaml, from `hillwalk optimize`) walks the full 20 s inside the study's speed
+ * endo2012_p1_optimal.yaml, from `hillwalk optimize`, with the study's swing PD in its file) walks
+ * the full 20 s inside the study's speed
  * window 1.2-1.35 m/s.  Each walk is bounded: 20 s of this walker take ~1 s of wall clock (~2 s on a
  * loaded machine). */
 static hw_gait_summary GS;
@@ -263,11 +264,11 @@ static void test_optimum_walks_in_the_window(void **state)
 {
     (void)state;
     walks_in_the_window(ENDO, "data/params/endo2012_p1_optimal.yaml", "the optimum");
-    has_the_figures(0.986, 0.944, 0.800, 0.280, "optimum");
+    has_the_figures(0.988, 0.949, 0.851, 0.280, "optimum");
 }
 
 /* The committed walkers that are not the shipped optimum walk the 20 s in the window with their
- * headers' figures: the soft-AD start (the study's start with only the AD clutch softened), the
+ * headers' figures: the optimum of the study with the model file's own swing PD, the soft-AD start (the study's start with only the AD clutch softened), the
  * optimum of the study with the ankle swing PD free (30 values), the stiff-AKP walker and the
  * ankle candidate (each with its swing PD or AKP as its header gives it). */
 static void test_committed_walkers_walk(void **state)
@@ -277,8 +278,9 @@ static void test_committed_walkers_walk(void **state)
         const char *params, *what;
         double hip, knee, ankle, cot;
     } c[] = {
+        {"data/params/endo2012_p1_model_pd_optimal.yaml", "the model-PD optimum", 0.986, 0.944, 0.800, 0.280},
         {"data/params/endo2012_p1_soft_ad_start.yaml", "the soft-AD start", 0.995, 0.914, 0.647, 0.346},
-        {"data/params/endo2012_p1_swing_pd_optimal.yaml", "the swing-PD optimum", 0.989, 0.949, 0.844, 0.280},
+        {"data/params/endo2012_p1_swing_pd_optimal.yaml", "the swing-PD optimum", 0.989, 0.949, 0.847, 0.279},
         {"data/params/endo2012_p1_stiff_akp.yaml", "the stiff-AKP walker", 0.977, 0.922, 0.815, 0.274},
         {"data/params/endo2012_p1_ankle_candidate.yaml", "the ankle candidate", 0.988, 0.949, 0.841, 0.280},
     };

@@ -269,12 +269,12 @@ static void test_base_params_scale(void **state)
     if (!(fabs(kp - -20.0 * mu * lam) < 1e-12 * 20.0))
         fail_msg("participant 5's swing PD k_p %.17g, expected -20 × μλ = %.17g", kp,
                  -20.0 * mu * lam);
-    /* end to end: a study on the shipped optimum as its base params and its starts, two of its
+    /* end to end: a study on the model-PD optimum as its base params and its starts, two of its
      * values free, for participant 2 (whose scaled optimum walks in the window): its optimal.yaml
      * gives a value it does not free as participant 2's model holds it */
     char text[4096], cwd[900], opt[1000], line[160];
     assert_non_null(getcwd(cwd, sizeof cwd));
-    snprintf(opt, sizeof opt, "%s/data/params/endo2012_p1_optimal.yaml", cwd);
+    snprintf(opt, sizeof opt, "%s/data/params/endo2012_p1_model_pd_optimal.yaml", cwd);
     snprintf(text, sizeof text,
              "name: tiny_base\nmodel: %s/data/models/endo2012_walker.yaml\nparams: %s\n"
              "parameters:\n"
@@ -312,7 +312,7 @@ static void test_nine_bounds(void **state)
         const char *study, *optimum;
         int fits; /* the scaled optimum lies in the bounds of participants 2-9 */
     } c[] = {
-        {"data/studies/endo2012_ch3_nine.yaml", "data/params/endo2012_p1_optimal.yaml", 1},
+        {"data/studies/endo2012_ch3_nine.yaml", "data/params/endo2012_p1_model_pd_optimal.yaml", 1},
         {"data/studies/endo2012_ch3_nine_spec_ap.yaml", "data/params/endo2012_spec_ap_p1_optimal.yaml", 1},
         {"data/studies/endo2012_ch3.yaml", "data/params/endo2012_p1_optimal.yaml", 0},
     };

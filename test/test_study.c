@@ -59,14 +59,16 @@ static void test_example_study(void **state)
     assert_true(S.cot_lo == 0.19 && S.cot_hi == 0.28);
     assert_true(fabs(S.mass - 80.0) < 1e-12);
     assert_int_equal(S.robust_trials, 0); /* no robust: entry, the first choice */
-    /* the Chapter 3 study's robust choice: 8 copies at 1e-13, 1e-9, 1e-6 */
+    /* the Chapter 3 study's robust choice: 8 copies at 1e-13, 1e-9, 1e-6, up to 2000 candidates
+     * (its pick is the 204th); its base params are the swing PD's */
     static hw_study C;
     if (hw_study_load(&C, "data/studies/endo2012_ch3.yaml", err, sizeof err) != 0)
         fail_msg("%s", err);
     assert_int_equal(C.robust_trials, 8);
     assert_int_equal(C.robust_nscales, 3);
     assert_true(C.robust_scale[0] == 1e-13 && C.robust_scale[1] == 1e-9 && C.robust_scale[2] == 1e-6);
-    assert_int_equal(C.robust_candidates, 100);
+    assert_int_equal(C.robust_candidates, 2000);
+    assert_string_equal(C.params, "data/studies/../params/endo2012_swing_pd.yaml");
     /* the genes map onto the bounds */
     double u[HW_STUDY_MAX_VARS] = {0}, x[HW_STUDY_MAX_VARS];
     u[0] = 1.0;

@@ -16,6 +16,9 @@ name: endo2012_ch3
 description: "Endo 2012 Chapter 3: the 27-parameter forward walker, participant 1"
 
 model: ../models/endo2012_walker.yaml
+# The ankle swing PD, a model value the thesis does not give and not one of the 27: the values of
+# the study that frees it too (endo2012_ch3_pd.yaml), held fixed here (that file's header).
+params: ../params/endo2012_swing_pd.yaml
 reference: ../reference/winter1991_normal.csv   # the participants' own curves are not public
 
 parameters:
@@ -61,15 +64,16 @@ generations: 200
 seed: 1
 crossover: {probability: 0.9, eta: 15}
 mutation: {eta: 20}
-# The seeds' centre is the model file's walker (data/params/endo2012_p1_walker.yaml holds its 27
-# values), read from that file: its values to the bit.  The `start:` values above are the same
-# walker per kg; × the model's mass (81.90000000000002 kg, the segments' sum) they give it to the
-# bit but for the AP series stiffness, 1 ulp off (no per-kg double gives it), and that walker is
-# fragile (its file's header): from those values the study's first evaluation falls.  For another
-# participant the file's values are scaled as the model scales (dynamically similar) and a seed
-# outside that participant's bounds is put on the bound.
-seeding: {fraction: 0.1, spread: 0.05, starts: ../params/endo2012_p1_walker.yaml}
+# The seeds' centre is the optimum of the study with the swing PD free as well
+# (data/params/endo2012_p1_swing_pd_optimal.yaml: its 27 values seed, its PD values are the base
+# params'), read from that file: its values to the bit.  The `start:` values above are the model
+# file's own walker (data/params/endo2012_p1_walker.yaml), per kg, what the study would seed from
+# without `starts:` (they give that walker to the bit but for the AP series stiffness, 1 ulp off:
+# no per-kg double gives it, and that walker is fragile, so from them the first evaluation falls).  For another participant the file's values are scaled as the model scales
+# (dynamically similar) and a seed outside that participant's bounds is put on the bound.
+seeding: {fraction: 0.1, spread: 0.05, starts: ../params/endo2012_p1_swing_pd_optimal.yaml}
 cot_band: [0.19, 0.28]
 robust:   # the optimum must walk 20 s in the window in all 8 copies x (1 +- S) at each S (study_load.c)
   trials: 8
   scale: [1.0e-13, 1.0e-9, 1.0e-6]
+  candidates: 2000   # the band's best-R walkers are fragile: the pick is the 204th candidate

@@ -1,6 +1,7 @@
 # hillwalk — the thesis's Chapter 3 study (Endo 2012 §3.2) for any of the nine participants of
-# Table A.1: data/studies/endo2012_ch3.yaml with two bounds widened so that participant 1's
-# optimum (data/params/endo2012_p1_optimal.yaml), scaled dynamically similar to each participant
+# Table A.1: data/studies/endo2012_ch3.yaml as it was with the model file's own ankle swing PD
+# (no base params), with two bounds widened so that participant 1's optimum of that study
+# (data/params/endo2012_p1_model_pd_optimal.yaml), scaled dynamically similar to each participant
 # (the model's similarity: froude), lies inside them, and seeded from that optimum:
 #
 #   hillwalk optimize --study data/studies/endo2012_ch3_nine.yaml --participant all --out DIR
@@ -67,7 +68,7 @@ mutation: {eta: 20}
 # participant as the model scales; a seed outside that participant's bounds would be put on the
 # bound (none is, with the bounds above).  0.3 of the population is seeded (0.1 in
 # endo2012_ch3.yaml): more of a small population starts near the seeded walker.
-seeding: {fraction: 0.3, spread: 0.05, starts: ../params/endo2012_p1_optimal.yaml}
+seeding: {fraction: 0.3, spread: 0.05, starts: ../params/endo2012_p1_model_pd_optimal.yaml}
 cot_band: [0.19, 0.28]
 robust:   # the optimum must walk 20 s in the window in all 8 copies x (1 +- S) at each S (study_load.c)
   trials: 8
