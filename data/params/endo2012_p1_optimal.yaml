@@ -13,7 +13,8 @@
 # data/params/endo2012_p1_model_pd_optimal.yaml, the optimum with the model file's own PD, is the
 # robust one (32 of 32, 40 of 41) at R 0.986 / 0.944 / 0.800.
 #
-# Produced (commit b3fac06's study/ and the data of this file's commit, build/hillwalk) by
+# Produced (the generations by build/hillwalk of commit a5e5684, the choice by that of b3fac06, on
+# the data of this file's commit) by
 #   hillwalk optimize --study data/studies/endo2012_ch3.yaml --workers 2 --out DIR
 # seed 1, population 100, 200 generations, 20 100 evaluations (14 862 falls; 5 238 walkers, 4 770
 # in the speed window); 37 min 43 s wall on the 2-core machine shared with other jobs.  The run
