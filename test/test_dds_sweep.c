@@ -76,22 +76,38 @@ static pid_t start_master(fixture *f, const char *vary2, const char *workers)
     return m;
 }
 
+/* Worker `name` in use by the master: the master logs that it joined once it has the worker's
+ * FarmJoin and reaches its task reader, and hands it a walk in the same pass.  The worker's own
+ * "joined study" says less: that its result writer reaches the master, not that the master has
+ * heard of it yet (on a loaded machine its FarmJoin can reach the master much later, and a worker
+ * killed before that was never known to the master, which is then right to log no loss). */
+static void wait_master_uses(fixture *f, const char *name)
+{
+    char want[160];
+    snprintf(want, sizeof want, "worker %s joined", name);
+    if (!hwt_procs_wait_for_text(&f->p, "master.log", want, 30.0))
+        hwt_procs_show(&f->p, "master.log");
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", want), 1);
+}
+
 static void test_sweep_farm_survives_a_killed_worker(void **state)
 {
     fixture *f = *state;
     char a[64], b[64], bad[64], want[160];
     const double t_local = local_sweep(f, VARY2);
-    pid_t pa = start_worker(f, "a", NULL, a), pb = start_worker(f, "b", NULL, b);
-    pid_t pbad = start_worker(f, "bad", "7", bad);
+    pid_t pa = start_worker(f, "a", NULL, a), pbad = start_worker(f, "bad", "7", bad);
     assert_true(hwt_procs_wait_for_text(&f->p, "a.log", "waiting for studies", 10.0));
-    assert_true(hwt_procs_wait_for_text(&f->p, "b.log", "waiting for studies", 10.0));
     assert_true(hwt_procs_wait_for_text(&f->p, "bad.log", "waiting for studies", 10.0));
     pid_t m = start_master(f, VARY2, NULL);
-    /* killed while it holds a walk: on two workers the sweep takes about half the serial time */
-    assert_true(hwt_procs_wait_for_text(&f->p, "a.log", "joined study sweep-gh2010-", 30.0));
+    /* killed while it holds a walk: b starts once the master uses a, so by the kill the two have
+     * walked at most 0.4 of the serial time and a holds one of the walks left; the master can
+     * finish only by losing a and giving its walk to b */
+    wait_master_uses(f, a);
+    pid_t pb = start_worker(f, "b", NULL, b);
     hwt_sleep(0.2 * t_local);
     kill(pa, SIGKILL);
     assert_int_equal(hwt_procs_wait(&f->p, pa, 5.0), -1);
+    assert_true(hwt_procs_wait_for_text(&f->p, "b.log", "waiting for studies", 10.0));
     int rc = hwt_procs_wait_shown(&f->p, m, 120.0, "master.log");
     if (rc != 0)
         hwt_procs_show(&f->p, "b.log");
@@ -119,7 +135,7 @@ static void test_sweep_farm_survives_a_killed_worker(void **state)
 
 /* `sweep --farm --workers 1`: the master's local pool walks beside worker a, which is killed
  * mid-sweep (after it delivered some walks: on the two slots the sweep takes about half the serial
- * time, a quarter of which a walks before it is killed);
+ * time, a quarter of which a walks, from the master's first use of it, before it is killed);
  * the local pool finishes alone.  The local files; every walk placed once, some on each side. */
 static void test_sweep_mixed_local_and_worker(void **state)
 {
@@ -129,7 +145,7 @@ static void test_sweep_mixed_local_and_worker(void **state)
     pid_t pa = start_worker(f, "a", NULL, a);
     assert_true(hwt_procs_wait_for_text(&f->p, "a.log", "waiting for studies", 10.0));
     pid_t m = start_master(f, VARY2_MIXED, "1");
-    assert_true(hwt_procs_wait_for_text(&f->p, "a.log", "joined study sweep-gh2010-", 30.0));
+    wait_master_uses(f, a);
     hwt_sleep(0.25 * t_local);
     kill(pa, SIGKILL);
     assert_int_equal(hwt_procs_wait(&f->p, pa, 5.0), -1);
