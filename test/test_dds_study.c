@@ -106,7 +106,8 @@ static void test_study_farm_survives_workers(void **state)
 }
 
 /* The mixed mode, `optimize --farm --workers 1`: the master's local pool evaluates beside worker
- * a, which is killed (SIGKILL) after the first generation; the local pool finishes the study alone.
+ * a, which is killed (SIGKILL) after a generation it walked in; the local pool finishes the study
+ * alone.
  * The serial run's record, archive, log and front; every walk placed once, some on each side. */
 static void test_study_mixed_local_and_worker(void **state)
 {
@@ -115,7 +116,14 @@ static void test_study_mixed_local_and_worker(void **state)
     pid_t a = start_worker(f, "a", NULL);
     assert_true(hwt_procs_wait_for_text(&f->p, "a.log", "waiting for studies", 10.0));
     pid_t m = start_master(f, "1");
-    assert_true(hwt_procs_wait_for_text(&f->p, "master.log", "gen 0/3", 30.0));
+    /* The local pool walks from the start, a only from when the master has heard of it, which on
+     * a loaded machine can be late in the first generation, with no walk left for a.  The
+     * generation after the one in progress then starts with a live and ends only with a result of
+     * a's; a is killed once it has ended, with generations left. */
+    assert_true(hwt_procs_wait_for_text(&f->p, "master.log", "worker a joined", 30.0));
+    char gen[32];
+    snprintf(gen, sizeof gen, ": gen %d/3", hwt_procs_count(&f->p, "master.log", ": gen ") + 1);
+    assert_true(hwt_procs_wait_for_text(&f->p, "master.log", gen, 30.0));
     kill(a, SIGKILL);
     assert_int_equal(hwt_procs_wait(&f->p, a, 5.0), -1);
     assert_int_equal(hwt_procs_wait_shown(&f->p, m, 120.0, "master.log"), 0);
