@@ -210,8 +210,7 @@ static int write_rel(const char *dir, const char *rel, const char *text, size_t 
     return ok ? 0 : hw_errorf(err, n, HW_ERR_IO, "%s: cannot write", p);
 }
 
-/* Under dir (a realpath) or not. */
-static int inside(const char *dir, const char *path)
+int hw_farm_bundle_inside(const char *dir, const char *path)
 {
     char real[PATH_MAX];
     size_t l = strlen(dir);
@@ -221,14 +220,15 @@ static int inside(const char *dir, const char *path)
 int hw_farm_bundle_check_model(const char *dir, const char *model, const char *params, char *err,
                                size_t n)
 {
-    if (!inside(dir, model) || (params && params[0] && !inside(dir, params)))
+    if (!hw_farm_bundle_inside(dir, model) ||
+        (params && params[0] && !hw_farm_bundle_inside(dir, params)))
         return hw_errorf(err, n, HW_ERR_INVALID, "the study names its model or params file by an "
                          "absolute path (a farm needs paths relative to the study file)");
     hw_model_docs d;
     memset(&d, 0, sizeof d);
     int st = hw_model_docs_load(&d, model, err, n);
     for (int i = 0; i < d.nfile && st == 0; i++)
-        if (!inside(dir, d.file[i]))
+        if (!hw_farm_bundle_inside(dir, d.file[i]))
             st = hw_errorf(err, n, HW_ERR_INVALID, "the model includes or derives from %s by an "
                            "absolute path (a farm needs relative includes and bases)", d.file[i]);
     hw_model_docs_free(&d);

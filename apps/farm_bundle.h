@@ -62,6 +62,8 @@ int hw_farm_bundle_safe_rel(const char *rel);
 /* A header line's path: val copied into dst[PATH_MAX] if it is such a path (0), else 1 (the
  * return of a hw_farm_header_fn). */
 int hw_farm_bundle_path(const char *val, char *dst);
+/* path lies under dir (a realpath): 1, else 0. */
+int hw_farm_bundle_inside(const char *dir, const char *path);
 /* The model file (and params, NULL or "": none) and every file the model is read from lie under dir:
  * 0, or HW_ERR_INVALID saying which is named by an absolute path. */
 int hw_farm_bundle_check_model(const char *dir, const char *model, const char *params, char *err,

@@ -8,11 +8,13 @@
  *   duration <g>           s per walk as the master runs it (0: the study's or the model's)
  *   participant <id> <kg> <m>   only for a study scaled to a participant (hw_study_load_as)
  *   file <rel> <bytes>     then exactly <bytes> bytes and a newline; one block per file: the study
- *   ...                    file, the model file and every file it is read from (includes, bases),
- *                          the base params file, the `seeding: {starts:}` file
+ *   ...                    file and its bases (a derived study's `base:` chain), the model file
+ *                          and every file it is read from (includes, bases), the base params file,
+ *                          the `seeding: {starts:}` file
  * The worker unpacks the files into a private temporary folder, reads the study with hw_study_load,
- * checks that its model, params, includes and bases came from that folder (a study naming its model by an
- * absolute path would read the worker's own copy: refused), loads the evaluation context
+ * checks that its study bases, model, params, includes and model bases came from that folder (a
+ * study naming its model or base by an absolute path would read the worker's own copy: refused),
+ * loads the evaluation context
  * (hw_study_eval_init reads every file into memory) and removes the folder. */
 #include <limits.h>
 #include <stdio.h>
@@ -38,9 +40,12 @@ int hw_farm_study_content(const hw_study *s, char **out, size_t *len, char *err,
     if (s->participant > 0)
         k += snprintf(extra + k, sizeof extra - (size_t)k, "participant %d %s %s\n", s->participant,
                       hw_farm_exact(s->p_mass, pm), hw_farm_exact(s->p_leg, pl));
-    const hw_farm_named named[4] = {{"study", s->path}, {"ref", s->ref}, {NULL, s->params},
-                                    {NULL, s->seed_starts}};
-    return hw_farm_bundle_pack(MAGIC, named, 4, s->model, extra, out, len, err, n);
+    hw_farm_named named[4 + HW_STUDY_MAX_FILES] = {{"study", s->path}, {"ref", s->ref},
+                                                   {NULL, s->params}, {NULL, s->seed_starts}};
+    int nn = 4;
+    for (int i = 1; i < s->nfile; i++) /* a derived study's bases */
+        named[nn++] = (hw_farm_named){NULL, s->file[i]};
+    return hw_farm_bundle_pack(MAGIC, named, nn, s->model, extra, out, len, err, n);
 }
 
 typedef struct header {
@@ -91,6 +96,10 @@ static int load_study(const void *hp, const char *dir, hw_farm_loaded *out, char
             st = hw_errorf(err, n, HW_ERR_INVALID, "%s/%s: reference path too long", dir, h->ref);
         if (h->duration > 0)
             c->s.duration = h->duration;
+        for (int i = 1; st == 0 && i < c->s.nfile; i++)
+            if (!hw_farm_bundle_inside(dir, c->s.file[i]))
+                st = hw_errorf(err, n, HW_ERR_INVALID, "the study derives from %s by an absolute "
+                               "path (a farm needs bases relative to the study file)", c->s.file[i]);
         if (st == 0)
             st = hw_farm_bundle_check_model(dir, c->s.model, c->s.params, err, n);
     }

@@ -7,6 +7,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "core/doc.h"
 #include "nsga2/nsga2.h"
 #include "study/study.h"
 
@@ -76,6 +77,18 @@ int hw_study_robust_choose(const char *dir, const hw_study *s, const hw_study_ro
 int hw_study_file_hash(const char *path, int skip_budget, uint64_t *h, char *err, size_t n);
 int hw_study_text_hash(const char *text, size_t len, const char *name, int skip_budget,
                        uint64_t *h, char *err, size_t n);
+
+/* The document of the study file at path as the loader reads it (study_derive.c): the file
+ * itself, or for a file with `base:` its base's document (derived first, to any depth) with this
+ * file's remove_parameters:, parameters: and other top-level entries applied, every node keeping
+ * the file and line it was written at.  file[0 .. *nfile) gets the files read, the study file
+ * first, then its bases.  0 and *doc (free with hw_doc_destroy), or a negative status with
+ * "file:line: ..." in err. */
+int hw_study_doc_load(const char *path, hw_doc **doc, char (*file)[HW_STUDY_PATH],
+                      int *nfile, char *err, size_t n);
+/* path relative to the folder of the file `from` (an absolute path unchanged) into out[n]; 0, or
+ * -1 if it does not fit. */
+int hw_study_resolve(char *out, size_t n, const char *from, const char *path);
 
 /* Outputs of a finished run (study_out.c): front.csv from the final population, the optimum
  * from every walker in rows (robust if the study asks, its copies evaluated by ev on prob),

@@ -249,7 +249,8 @@ static void log_header(FILE *fp, const hw_study *s)
 
 /* ---- identity ---------------------------------------------------------------------------------- */
 
-/* Content hash of the study file (but its robust: and generations: entries: hw_study_file_hash),
+/* Content hash of the study file and its bases, each in turn (but its robust: and generations:
+ * entries: hw_study_file_hash),
  * the model file and every file it is read from (its includes, to any depth; a derived model's
  * base and the base's files: hw_model_docs_load's file list), the base params and the reference
  * curves, into *h; into *legacy the same with the study file's generations: entry in, the hash of
@@ -258,9 +259,10 @@ static int study_hash(const hw_study *s, uint64_t *h, uint64_t *legacy, char *er
 {
     *h = *legacy = HW_NSGA2_HASH_INIT;
     int st;
-    if ((st = hw_study_file_hash(s->path, 1, h, err, n)) ||
-        (st = hw_study_file_hash(s->path, 0, legacy, err, n)))
-        return st;
+    for (int i = 0; i < s->nfile; i++) /* the study file, then its bases */
+        if ((st = hw_study_file_hash(s->file[i], 1, h, err, n)) ||
+            (st = hw_study_file_hash(s->file[i], 0, legacy, err, n)))
+            return st;
     const char *files[3] = {s->model, s->params[0] ? s->params : NULL, s->ref};
     for (int i = 0; i < 3 && st == 0; i++)
         if (files[i] && !(st = hw_nsga2_hash_file(files[i], h, err, n)))

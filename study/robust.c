@@ -13,6 +13,10 @@
 #include "gait/gait.h"
 #include "gait/refdata.h"
 #include "nsga2/nsga2.h"
+#include "study/internal.h"
+
+_Static_assert(HW_ROBUST_MAX_FILES == HW_STUDY_MAX_FILES && HW_STUDY_PATH == 1024,
+               "hw_robust_keys.files holds a study's files");
 
 static uint64_t splitmix64(uint64_t z)
 {
@@ -44,6 +48,9 @@ static int add_key(hw_robust_keys *k, const hw_node *at, const char *name, char 
         return hw_node_errorf(at, err, n, HW_ERR_LIMIT, "parameter name longer than %d characters",
                               HW_ROBUST_KEY - 1);
     snprintf(k->key[k->n], HW_ROBUST_KEY, "%s", name);
+    k->file[k->n] = 0;
+    while (k->file[k->n] + 1 < k->nfile && strcmp(k->files[k->file[k->n]], hw_node_file(at)) != 0)
+        k->file[k->n]++;
     k->line[k->n++] = hw_node_line(at);
     return 0;
 }
@@ -52,12 +59,12 @@ int hw_robust_keys_load(hw_robust_keys *k, const char *path, char *err, size_t n
 {
     memset(k, 0, sizeof *k);
     snprintf(k->path, sizeof k->path, "%s", path);
-    hw_doc *doc = hw_doc_load(path, err, n);
-    if (!doc)
-        return HW_ERR_IO;
+    hw_doc *doc = NULL;
+    int st = hw_study_doc_load(path, &doc, k->files, &k->nfile, err, n);
+    if (st)
+        return st;
     const hw_node *root = hw_doc_root(doc);
     const hw_node *set = hw_node_get(root, "set"), *ps = hw_node_get(root, "parameters");
-    int st = 0;
     if (set) {
         if ((st = hw_node_expect(set, HW_NODE_MAP, "set", err, n)) == 0)
             for (int i = 0; st == 0 && i < hw_node_size(set); i++) {
@@ -90,10 +97,11 @@ int hw_robust_keys_values(hw_robust_keys *k, const hw_walker_model *m, char *err
         char msg[768];
         int st = hw_walker_get_param(m, k->key[i], &k->value[i], msg, sizeof msg);
         if (st)
-            return hw_errorf(err, n, st, "%s:%d: %s", k->path, k->line[i], msg);
+            return hw_errorf(err, n, st, "%s:%d: %s", k->files[k->file[i]], k->line[i], msg);
         if (!isfinite(k->value[i]))
             return hw_errorf(err, n, HW_ERR_INVALID, "%s:%d: parameter '%s' is %g (expected a "
-                             "finite value to perturb)", k->path, k->line[i], k->key[i], k->value[i]);
+                             "finite value to perturb)", k->files[k->file[i]], k->line[i], k->key[i],
+                             k->value[i]);
     }
     return 0;
 }

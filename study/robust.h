@@ -26,6 +26,7 @@
 struct hw_refdata;
 
 #define HW_ROBUST_MAX_KEYS 128
+#define HW_ROBUST_MAX_FILES 8 /* HW_STUDY_MAX_FILES */
 #define HW_ROBUST_KEY 256
 #define HW_ROBUST_MAX_TRIALS 1000
 #define HW_ROBUST_MAX_SCALES 8
@@ -41,12 +42,15 @@ typedef struct hw_robust_keys {
     int n;
     char key[HW_ROBUST_MAX_KEYS][HW_ROBUST_KEY];
     double value[HW_ROBUST_MAX_KEYS]; /* the model's values (hw_robust_keys_values) */
-    int line[HW_ROBUST_MAX_KEYS];     /* line in the file they were read from */
-    char path[1024];                  /* that file */
+    int line[HW_ROBUST_MAX_KEYS];     /* line of each in the file it was read from, */
+    int file[HW_ROBUST_MAX_KEYS];     /* files[file[i]] (a derived study's names may be its base's) */
+    char path[1024];                  /* the file named */
+    int nfile;
+    char files[HW_ROBUST_MAX_FILES][1024]; /* the files read: path, then a study file's bases */
 } hw_robust_keys;
 
 /* Read the names from a params file (`set:` keys but run.*, integrator.*) or a study file
- * (`parameters:` names).  0, or HW_ERR_IO / HW_ERR_PARSE / HW_ERR_LIMIT with "file:line: ..." in
+ * (`parameters:` names; a derived study's as derived, study/study_derive.c).  0, or HW_ERR_IO / HW_ERR_PARSE / HW_ERR_LIMIT with "file:line: ..." in
  * err (a file with neither, a non-string name, more than HW_ROBUST_MAX_KEYS). */
 int hw_robust_keys_load(hw_robust_keys *k, const char *path, char *err, size_t n);
 /* The values of the names in model m; 0 or HW_ERR_NOTFOUND / HW_ERR_INVALID with

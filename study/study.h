@@ -43,6 +43,7 @@
 #define HW_STUDY_PATH 1024
 #define HW_STUDY_KEY 96
 #define HW_STUDY_MAX_RSCALES 4
+#define HW_STUDY_MAX_FILES 8     /* a study file and its chain of bases (study/study_derive.c) */
 
 /* Objectives (all minimised).  Names as written in study files. */
 typedef enum hw_study_obj {
@@ -70,10 +71,16 @@ typedef struct hw_study_var {
     int per_kg;              /* bounds and start are per kg of body mass */
     double lo, hi, x0;       /* effective bounds and start (× body mass if per_kg) */
     int line;                /* line of the entry in the study file */
+    int file;                /* that file: hw_study.file[file] (a derived study's entry may be
+                                its base's) */
 } hw_study_var;
 
 typedef struct hw_study {
     char path[HW_STUDY_PATH];    /* the study file */
+    /* every file the study is read from: file[0] the study file, then its base (`base:`), the
+     * base's base, ... (study/study_derive.c); the run's identity hashes each */
+    int nfile;
+    char file[HW_STUDY_MAX_FILES][HW_STUDY_PATH];
     char name[HW_NAME_MAX];      /* `name:` (default: the file name without folder and .yaml) */
     char model[HW_STUDY_PATH];   /* model file, resolved relative to the study file */
     char params[HW_STUDY_PATH];  /* base params file, resolved; "" = none */

@@ -2,7 +2,14 @@
  *
  * Study file (YAML; paths relative to the study file's folder; every key but model, parameters and
  * objectives optional; unknown keys are errors):
+ *   base: endo2012_ch3.yaml                  a variant of another study file (study_derive.c):
+ *                                            the base's entries with this file's over them whole,
+ *                                            but parameters: amended by name (an entry naming a
+ *                                            base parameter sets the fields it writes, in place;
+ *                                            others appended) after remove_parameters: [NAME, ...];
+ *                                            each path relative to the file that writes it
  *   name: gh2010_reflex                      default: the file name without folder and extension
+ *                                            (never the base's)
  *   description: "..."                       free text
  *   model: ../models/gh2010.yaml             walker model file
  *   params: ../params/x.yaml                 base params file applied before the free parameters,
@@ -78,6 +85,7 @@
 #include <string.h>
 
 #include "core/doc.h"
+#include "study/internal.h"
 #include "study/study.h"
 
 static const char *const obj_names[HW_STUDY_NOBJ_KINDS] = {
@@ -97,26 +105,16 @@ void hw_study_denormalise(const hw_study *s, const double *u, double *x)
         x[i] = s->var[i].lo + u[i] * (s->var[i].hi - s->var[i].lo);
 }
 
-/* path relative to the folder of `base` (absolute paths unchanged) into out[n]. */
-static int resolve(char *out, size_t n, const char *base, const char *path)
-{
-    const char *slash = strrchr(base, '/');
-    int len;
-    if (path[0] == '/' || slash == NULL)
-        len = snprintf(out, n, "%s", path);
-    else
-        len = snprintf(out, n, "%.*s%s", (int)(slash - base + 1), base, path);
-    return len >= 0 && (size_t)len < n ? 0 : -1;
-}
-
-static int read_path(const hw_node *root, const char *key, const char *study, char *out, size_t on,
-                     char *err, size_t n)
+/* The path at root[key], relative to the file that writes it (a derived study's base writes
+ * its own entries), into out[on]; unchanged if absent. */
+static int read_path(const hw_node *root, const char *key, char *out, size_t on, char *err,
+                     size_t n)
 {
     const char *p = NULL;
     int st = hw_node_string_opt(root, key, &p, err, n);
     if (st || !p)
         return st;
-    if (p[0] == '\0' || resolve(out, on, study, p) != 0)
+    if (p[0] == '\0' || hw_study_resolve(out, on, hw_node_file(hw_node_get(root, key)), p) != 0)
         return hw_node_errorf(hw_node_get(root, key), err, n, HW_ERR_INVALID,
                               "%s: '%s' (expected a file path shorter than %zu characters)", key, p,
                               on);
@@ -186,6 +184,8 @@ static int read_var(hw_study *s, const hw_node *e, char *err, size_t n)
     hw_study_var *v = &s->var[s->nvar];
     memset(v, 0, sizeof *v);
     v->line = hw_node_line(e);
+    while (v->file + 1 < s->nfile && strcmp(s->file[v->file], hw_node_file(e)) != 0)
+        v->file++;
     const char *name = NULL;
     if ((st = hw_node_string(e, "name", &name, err, n)))
         return st;
@@ -204,10 +204,14 @@ static int read_var(hw_study *s, const hw_node *e, char *err, size_t n)
                               "muscles.list.<muscle>.<key>, secs.<clutch>.stiffness, ...)", name);
     snprintf(v->key, sizeof v->key, "%s", name);
     for (int i = 0; i < s->nvar; i++)
-        if (strcmp(s->var[i].key, v->key) == 0)
+        if (strcmp(s->var[i].key, v->key) == 0) {
+            char at[HW_STUDY_PATH + 16] = "";
+            if (s->var[i].file != v->file)
+                snprintf(at, sizeof at, "%s:", s->file[s->var[i].file]);
             return hw_node_errorf(e, err, n, HW_ERR_INVALID,
-                                  "parameter '%s' is already free (line %d); expected each name once",
-                                  name, s->var[i].line);
+                                  "parameter '%s' is already free (%s%s%d); expected each name once",
+                                  name, at, at[0] ? "" : "line ", s->var[i].line);
+        }
     if ((st = hw_node_double(e, "lower", &v->lower, err, n)) ||
         (st = hw_node_double(e, "upper", &v->upper, err, n)) ||
         (st = read_bool(e, "per_kg", &v->per_kg, err, n)))
@@ -322,7 +326,7 @@ static int read_settings(hw_study *s, const hw_node *root, char *err, size_t n)
         return st;
     if (m && ((st = read_range(m, "fraction", "seeding:", 0.0, 1.0, &s->seed_fraction, err, n)) ||
               (st = read_range(m, "spread", "seeding:", 0.0, 1.0, &s->seed_spread, err, n)) ||
-              (st = read_path(m, "starts", s->path, s->seed_starts, sizeof s->seed_starts, err, n))))
+              (st = read_path(m, "starts", s->seed_starts, sizeof s->seed_starts, err, n))))
         return st;
     if ((st = read_sub(root, "robust", rob_keys, &m, err, n)))
         return st;
@@ -527,9 +531,9 @@ static int check_against_model(hw_study *s, char *err, size_t n)
         for (int t = 0; t < (v->has_start ? 3 : 2) && st == 0; t++) {
             memcpy(c, m, sizeof *c);
             if ((st = hw_walker_set_param(c, v->key, tries[t], msg, sizeof msg)) != 0)
-                hw_errorf(err, n, st, "%s:%d: parameter '%s' = %g (%s of %s): %s", s->path, v->line,
-                          v->key, tries[t], t == 0 ? "lower" : t == 1 ? "upper" : "start",
-                          s->model, msg);
+                hw_errorf(err, n, st, "%s:%d: parameter '%s' = %g (%s of %s): %s",
+                          s->file[v->file], v->line, v->key, tries[t],
+                          t == 0 ? "lower" : t == 1 ? "upper" : "start", s->model, msg);
         }
     }
     free(m);
@@ -654,7 +658,7 @@ static int set_starts(hw_study *s, const char *params_path, int clip, char *err,
             st = hw_errorf(err, n, HW_ERR_INVALID,
                            "%s:%d: start '%s' = %.9g%s outside its bounds [%.9g, %.9g] (%s:%d); "
                            "expected a value inside them", params_path, given[j], v->key, x0[j],
-                           who, v->lo, v->hi, s->path, v->line);
+                           who, v->lo, v->hi, s->file[v->file], v->line);
             goto done;
         }
     }
@@ -710,11 +714,11 @@ static int study_load(hw_study *s, const char *path, int id, double mass, double
     if (strlen(path) >= sizeof s->path)
         return hw_errorf(err, n, HW_ERR_INVALID, "%s: path too long", path);
     snprintf(s->path, sizeof s->path, "%s", path);
-    hw_doc *doc = hw_doc_load(path, err, n);
-    if (!doc)
-        return HW_ERR_IO;
+    hw_doc *doc = NULL;
+    int st = hw_study_doc_load(path, &doc, s->file, &s->nfile, err, n);
+    if (st)
+        return st;
     const hw_node *root = hw_doc_root(doc);
-    int st;
     if ((st = hw_node_expect(root, HW_NODE_MAP, "the study file's top level", err, n)) ||
         (st = hw_node_check_keys(root, keys, "a study file", err, n)))
         goto done;
@@ -735,9 +739,9 @@ static int study_load(hw_study *s, const char *path, int id, double mass, double
                             "model file, relative to the study file)");
         goto done;
     }
-    if ((st = read_path(root, "model", path, s->model, sizeof s->model, err, n)) ||
-        (st = read_path(root, "params", path, s->params, sizeof s->params, err, n)) ||
-        (st = read_path(root, "reference", path, s->ref, sizeof s->ref, err, n)))
+    if ((st = read_path(root, "model", s->model, sizeof s->model, err, n)) ||
+        (st = read_path(root, "params", s->params, sizeof s->params, err, n)) ||
+        (st = read_path(root, "reference", s->ref, sizeof s->ref, err, n)))
         goto done;
     s->ref_given = hw_node_get(root, "reference") != NULL;
     const hw_node *ps = hw_node_get(root, "parameters");

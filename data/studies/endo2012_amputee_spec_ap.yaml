@@ -1,49 +1,30 @@
-# hillwalk — the amputee forward walker's prosthesis and artificial gastrocnemius (AG) study: NSGA-II
-# over the right leg's prosthesis controller (prosthesis/prosthesis.h) and the AG spring of
-# data/models/endo2012_amputee_walker_spec_ap.yaml (the spec's reading of the AP reference;
-# data/studies/endo2012_amputee.yaml is this study on the corrected walker), with the AG on, for net
-# metabolic economy (Eq. 3.13)
-# and human-like joint angles (Eq. 3.14) at 1.2–1.35 m/s.  This study is NOT in the thesis (spec
-# §6.6: the forward amputee walker is the project's extension); the intact leg, the hips and the
-# right knee's other clutches keep the Chapter 3 walker's values.
+# hillwalk — data/studies/endo2012_amputee.yaml (its base: every entry below is a difference from
+# it) on data/models/endo2012_amputee_walker_spec_ap.yaml, the spec's reading of the AP reference:
+# NSGA-II over the right leg's prosthesis controller (prosthesis/prosthesis.h) and the AG spring,
+# with the AG on, for net metabolic economy (Eq. 3.13) and human-like joint angles (Eq. 3.14) at
+# 1.2–1.35 m/s.  This study is NOT in the thesis (spec §6.6: the forward amputee walker is the
+# project's extension); the intact leg, the hips and the right knee's other clutches keep the
+# Chapter 3 walker's values.
 #
 #   nice hillwalk optimize --study data/studies/endo2012_amputee_spec_ap.yaml --out out/endo2012_amputee_spec_ap \
 #        --workers 2
 #
-# The AG spring is one parameter on both of its copies: the clutch the walker simulates
-# (secs.AG_r.stiffness) and the controller's expected AG torque (prosthesis.params.k_ag).  The
-# reflex gains, thresholds and the swing PD have the Chapter 3 study's bounds; the dorsiflexor
-# spring emulation k_ad the AD clutch's (15 N·m/rad/kg × 81.9 kg); flex_arm (the stance knee
-# flexion velocity that arms the maximum-flexion detector, i.e. when the AG engages) 0..3 rad/s.
-# Every start is the model file's value (k_ag 120 N·m/rad, the thesis's @145362: the walker falls
-# at 2.19 s with it).
+# The bounds are the base's (its notes apply); the reflex starts are this model file's values;
+# the detector's hysteresis flex_hyst is not free (the model file's); the AG spring starts at the
+# thesis's k_ag 120 N·m/rad (@145362: the walker falls at 2.19 s with it).
+base: endo2012_amputee.yaml
 name: endo2012_amputee_spec_ap
 description: "Endo 2012 Appendix C, forward extension: prosthesis reflex, swing PD and AG spring, AG on"
 
 model: ../models/endo2012_amputee_walker_spec_ap.yaml
-reference: ../reference/winter1991_normal.csv
 
-parameters:
-  - {name: "secs.AG_r.stiffness+prosthesis.params.k_ag", lower: 5.0, upper: 250.0, start: 120.0}  # N·m/rad
-  - {name: prosthesis.params.g_f,  lower: 0.0, upper: 3.0, start: 1.6775}        # G_F
-  - {name: prosthesis.params.g_l,  lower: 0.0, upper: 3.0, start: 1.5542}        # G_l
-  - {name: prosthesis.params.g_v,  lower: 0.0, upper: 3.0, start: 1.6489}        # G_v
-  - {name: prosthesis.params.f0,   lower: 0.0, upper: 0.5, start: 0.17882}       # F̂0
-  - {name: prosthesis.params.l0,   lower: 0.8, upper: 1.3, start: 0.97956}       # l̂0
-  - {name: prosthesis.params.k_ad, lower: 0.0, upper: 1228.5, start: 51.107}     # N·m/rad
-  - {name: prosthesis.params.kp,   lower: 0.0, upper: 100.0, start: 30.0}        # swing PD, N·m/rad
-  - {name: prosthesis.params.kd,   lower: 0.0, upper: 5.0, start: 1.0}           # N·m·s/rad
-  - {name: prosthesis.params.flex_arm, lower: 0.0, upper: 3.0, start: 0.0}       # rad/s
+remove_parameters: [prosthesis.params.flex_hyst]
+parameters:   # the base's, with this model file's starts
+  - {name: prosthesis.params.g_f,  start: 1.6775}        # G_F
+  - {name: prosthesis.params.g_l,  start: 1.5542}        # G_l
+  - {name: prosthesis.params.g_v,  start: 1.6489}        # G_v
+  - {name: prosthesis.params.f0,   start: 0.17882}       # F̂0
+  - {name: prosthesis.params.l0,   start: 0.97956}       # l̂0
+  - {name: prosthesis.params.k_ad, start: 51.107}        # N·m/rad
 
-objectives: [cot_metab, one_minus_mean_R]
-hypervolume_ref: [1.0, 1.0]
-speed_window: [1.2, 1.35]
-falls: {base: 10, scale: 10, min_progress: 0.1}
-
-population: 16
-generations: 30
-seed: 1
-crossover: {probability: 0.9, eta: 15}
-mutation: {eta: 20}
-seeding: {fraction: 0.25, spread: 0.2}
-cot_band: [0.19, 0.28]
+robust: {trials: 0}   # off: the first choice (the robust choice is not yet run on this walker)

@@ -1,38 +1,17 @@
-# hillwalk — the control of data/studies/endo2012_amputee_spec_ap.yaml: the same study of the amputee forward
-# walker's prosthesis with its artificial gastrocnemius OFF (base params
-# data/params/endo2012_amputee_ag_off.yaml), so the AG on / off contrast compares two walkers each
-# tuned for its own condition, not one tuned with the AG and run without it.  The free parameters,
-# bounds, starts, objectives, budget and seed are the AG-on study's, less the AG spring and flex_arm
-# (no clutch engages, so neither acts).  NOT in the thesis (spec §6.6).
+# hillwalk — the control of data/studies/endo2012_amputee_spec_ap.yaml (its base: every entry below
+# is a difference from it): the same study of the amputee forward walker's prosthesis with its
+# artificial gastrocnemius OFF (base params data/params/endo2012_amputee_ag_off.yaml), so the AG on
+# / off contrast compares two walkers each tuned for its own condition, not one tuned with the AG
+# and run without it.  The free parameters, bounds, starts, objectives, budget and seed are the
+# AG-on study's, less the AG spring and flex_arm (no clutch engages, so neither acts).  NOT in the
+# thesis (spec §6.6).
 #
 #   nice hillwalk optimize --study data/studies/endo2012_amputee_spec_ap_ag_off.yaml \
 #        --out out/endo2012_amputee_spec_ap_ag_off --workers 2
+base: endo2012_amputee_spec_ap.yaml
 name: endo2012_amputee_spec_ap_ag_off
 description: "Endo 2012 Appendix C, forward extension: prosthesis reflex and swing PD, AG off"
 
-model: ../models/endo2012_amputee_walker_spec_ap.yaml
 params: ../params/endo2012_amputee_ag_off.yaml
-reference: ../reference/winter1991_normal.csv
 
-parameters:
-  - {name: prosthesis.params.g_f,  lower: 0.0, upper: 3.0, start: 1.6775}        # G_F
-  - {name: prosthesis.params.g_l,  lower: 0.0, upper: 3.0, start: 1.5542}        # G_l
-  - {name: prosthesis.params.g_v,  lower: 0.0, upper: 3.0, start: 1.6489}        # G_v
-  - {name: prosthesis.params.f0,   lower: 0.0, upper: 0.5, start: 0.17882}       # F̂0
-  - {name: prosthesis.params.l0,   lower: 0.8, upper: 1.3, start: 0.97956}       # l̂0
-  - {name: prosthesis.params.k_ad, lower: 0.0, upper: 1228.5, start: 51.107}     # N·m/rad
-  - {name: prosthesis.params.kp,   lower: 0.0, upper: 100.0, start: 30.0}        # swing PD, N·m/rad
-  - {name: prosthesis.params.kd,   lower: 0.0, upper: 5.0, start: 1.0}           # N·m·s/rad
-
-objectives: [cot_metab, one_minus_mean_R]
-hypervolume_ref: [1.0, 1.0]
-speed_window: [1.2, 1.35]
-falls: {base: 10, scale: 10, min_progress: 0.1}
-
-population: 16
-generations: 30
-seed: 1
-crossover: {probability: 0.9, eta: 15}
-mutation: {eta: 20}
-seeding: {fraction: 0.25, spread: 0.2}
-cot_band: [0.19, 0.28]
+remove_parameters: ["secs.AG_r.stiffness+prosthesis.params.k_ag", prosthesis.params.flex_arm]
