@@ -225,10 +225,17 @@ static int read_var(hw_study *s, const hw_node *e, char *err, size_t n)
         return hw_node_errorf(e, err, n, HW_ERR_INVALID,
                               "parameter '%s': lower %g > upper %g (expected lower <= upper)", name,
                               v->lower, v->upper);
-    if (v->has_start && !(v->start >= v->lower && v->start <= v->upper))
-        return hw_node_errorf(hw_node_get(e, "start"), err, n, HW_ERR_INVALID,
-                              "parameter '%s': start %g outside its bounds [%g, %g]", name,
-                              v->start, v->lower, v->upper);
+    if (v->has_start && !(v->start >= v->lower && v->start <= v->upper)) {
+        /* a derived entry that moves the bounds past its base's start: at the derived entry */
+        const hw_node *sn = hw_node_get(e, "start");
+        char from[HW_STUDY_PATH + 48] = "";
+        if (strcmp(hw_node_file(sn), hw_node_file(e)) != 0)
+            snprintf(from, sizeof from, " (the start of %s:%d)", hw_node_file(sn),
+                     hw_node_line(sn));
+        return hw_node_errorf(from[0] ? e : sn, err, n, HW_ERR_INVALID,
+                              "parameter '%s': start %g%s outside its bounds [%g, %g]", name,
+                              v->start, from, v->lower, v->upper);
+    }
     s->nvar++;
     return 0;
 }
