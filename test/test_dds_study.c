@@ -4,7 +4,8 @@
  * evaluated by `hillwalk worker` processes that receive the study's files over DDS writes, byte for
  * byte, the evaluation record, archive, log and front of a serial run — with one worker killed
  * (SIGKILL) mid-study, one joining mid-study and one whose hash disagrees (its refusal shown by the
- * master), and in the mixed mode (--farm --workers 1) with the worker killed.  A monitor that joins after an `optimize --live` study ended receives its last generation.
+ * master), and in the mixed mode (--farm --workers 1) with the worker killed; a derived study
+ * (`base:`) likewise, its base travelling with it.  A monitor that joins after an `optimize --live` study ended receives its last generation.
  * Every process is waited for with a deadline and killed past it; workers carry --duration-limit. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -44,23 +45,23 @@ static pid_t start_worker(fixture *f, const char *name, const char *salt)
     return p;
 }
 
-/* The tiny study serially into dir/serial. */
-static void run_serial(const fixture *f)
+/* The tiny study (study: NULL for STUDY) serially into dir/serial. */
+static void run_serial(const fixture *f, const char *study)
 {
     char args[1024], out[4096];
-    snprintf(args, sizeof args, "optimize --study " STUDY " --pop 8 --generations 3 --duration 3 "
-             "--workers 0 --quiet --out %s/serial", f->p.dir);
+    snprintf(args, sizeof args, "optimize --study '%s' --pop 8 --generations 3 --duration 3 "
+             "--workers 0 --quiet --out %s/serial", study ? study : STUDY, f->p.dir);
     assert_int_equal(hwt_run(args, out, sizeof out), 0);
 }
 
-/* The tiny study on the farm into dir/farm, logging into master.log; workers: --workers (NULL:
- * none). */
-static pid_t start_master(fixture *f, const char *workers)
+/* The tiny study (study: NULL for STUDY) on the farm into dir/farm, logging into master.log;
+ * workers: --workers (NULL: none). */
+static pid_t start_master(fixture *f, const char *study, const char *workers)
 {
     char dom[16], fo[300];
     snprintf(dom, sizeof dom, "%d", f->domain);
     snprintf(fo, sizeof fo, "%s/farm", f->p.dir);
-    const char *ma[] = {"optimize", "--study", STUDY, "--pop", "8", "--generations", "3",
+    const char *ma[] = {"optimize", "--study", study ? study : STUDY, "--pop", "8", "--generations", "3",
                         "--duration", "3", "--farm", "--domain", dom, "--farm-wait", "30",
                         "--progress", "--out", fo, workers ? "--workers" : NULL, workers, NULL};
     pid_t m = hwt_procs_start(&f->p, "master.log", ma);
@@ -79,11 +80,11 @@ static void assert_serial_files(const fixture *f)
 static void test_study_farm_survives_workers(void **state)
 {
     fixture *f = *state;
-    run_serial(f);
+    run_serial(f, NULL);
     pid_t a = start_worker(f, "a", NULL), bad = start_worker(f, "bad", "7");
     assert_true(hwt_procs_wait_for_text(&f->p, "a.log", "waiting for studies", 10.0));
     assert_true(hwt_procs_wait_for_text(&f->p, "bad.log", "waiting for studies", 10.0));
-    pid_t m = start_master(f, NULL);
+    pid_t m = start_master(f, NULL, NULL);
     /* killed once the first generation is in, so tasks of the second are lost with it */
     assert_true(hwt_procs_wait_for_text(&f->p, "master.log", "gen 0/3", 30.0));
     kill(a, SIGKILL);
@@ -112,10 +113,10 @@ static void test_study_farm_survives_workers(void **state)
 static void test_study_mixed_local_and_worker(void **state)
 {
     fixture *f = *state;
-    run_serial(f);
+    run_serial(f, NULL);
     pid_t a = start_worker(f, "a", NULL);
     assert_true(hwt_procs_wait_for_text(&f->p, "a.log", "waiting for studies", 10.0));
-    pid_t m = start_master(f, "1");
+    pid_t m = start_master(f, NULL, "1");
     /* The local pool walks from the start, a only from when the master has heard of it, which on
      * a loaded machine can be late in the first generation, with no walk left for a.  The
      * generation after the one in progress then starts with a live and ends only with a result of
@@ -135,6 +136,46 @@ static void test_study_mixed_local_and_worker(void **state)
                                            &reassigned, &local), 0);
     assert_true(results > 0 && local > 0);
     assert_int_equal(results + local, 32); /* 8 + 3 x 8 walks */
+}
+
+/* A derived study (`base:` in another folder, study/study_derive.c) on the farm: its base travels
+ * with it (a worker without it would refuse the study), and worker a's record, archive, log and
+ * front are the serial run's. */
+static void test_derived_study_farm(void **state)
+{
+    fixture *f = *state;
+    char root[400], b[500], d[520];
+    snprintf(root, sizeof root, "%s/tree", f->p.dir);
+    assert_int_equal(hwt_farm_model_tree(root, "studies", "models/ref.csv"), 0);
+    snprintf(b, sizeof b, "%s/studies/b.yaml", root);
+    static const char *const base =
+        "model: ../models/gh2010.yaml\nreference: ../models/ref.csv\nparameters:\n"
+        "  - {name: controllers.terms.sol_kf.kp, lower: 0.96, upper: 1.44}\n"
+        "  - {name: controllers.terms.gas_kf.kp, lower: 0.88, upper: 1.32}\n"
+        "  - {name: controllers.terms.vas_kf.kp, lower: 0.96, upper: 1.44}\n"
+        "objectives: [cot_metab, one_minus_mean_R]\n";
+    static const char *const derived =
+        "base: ../b.yaml\nremove_parameters: [controllers.terms.gas_kf.kp]\nparameters:\n"
+        "  - {name: controllers.terms.sol_kf.kp, upper: 1.3}\n"
+        "  - {name: controllers.terms.hfl_kl.kp, lower: 0.4, upper: 0.6}\n";
+    assert_int_equal(hwt_write_file(b, base), 0);
+    snprintf(d, sizeof d, "%s/studies/v", root);
+    assert_int_equal(mkdir(d, 0700), 0);
+    snprintf(d, sizeof d, "%s/studies/v/d.yaml", root);
+    assert_int_equal(hwt_write_file(d, derived), 0);
+    run_serial(f, d);
+    pid_t a = start_worker(f, "a", NULL);
+    assert_true(hwt_procs_wait_for_text(&f->p, "a.log", "waiting for studies", 10.0));
+    pid_t m = start_master(f, d, NULL);
+    int rc = hwt_procs_wait_shown(&f->p, m, 120.0, "master.log");
+    if (rc != 0)
+        hwt_procs_show(&f->p, "a.log");
+    assert_int_equal(rc, 0);
+    assert_serial_files(f);
+    assert_int_equal(hwt_procs_count(&f->p, "master.log", "32 results"), 1); /* 8 + 3 x 8 walks */
+    assert_int_equal(hwt_procs_count(&f->p, "a.log", "joined study optimize-d-"), 1);
+    const int rest[1] = {a};
+    assert_int_equal(hwt_procs_term(&f->p, rest, 1, 10.0), 0);
 }
 
 /* A worker refuses a study it cannot load (a missing file in the content is not possible from the
@@ -264,6 +305,41 @@ static void test_study_content_round_trip(void **state)
     assert_memory_equal(ga, gb, sizeof ga);
     hw_study_eval_deinit(&e);
     L.release(L.ctx);
+    /* a derived study: its base (in the folder above, by a relative path) travels with it and
+     * the worker evaluates what the master does; a base named by an absolute path is refused */
+    static hw_study sd;
+    char dp[520], ab[1200];
+    snprintf(dp, sizeof dp, "%s/the studies/v", root);
+    assert_int_equal(mkdir(dp, 0700), 0);
+    snprintf(dp, sizeof dp, "%s/the studies/v/d.yaml", root);
+    assert_int_equal(hwt_write_file(dp, "base: ../s.yaml\nparameters:\n"
+                                        "  - {name: controllers.terms.gas_kf.kp, upper: 1.2}\n"), 0);
+    assert_int_equal(hw_study_load(&sd, dp, err, sizeof err), 0);
+    free(content);
+    assert_int_equal(hw_farm_study_content(&sd, &content, &len, err, sizeof err), 0);
+    assert_non_null(strstr(content, "study the studies/v/d.yaml\n"));
+    assert_non_null(strstr(content, "file the studies/s.yaml "));
+    assert_int_equal(hwt_farm_load_in(tmp, hw_farm_load, "study", content, len, &L, err, sizeof err), 0);
+    assert_int_equal(hw_study_eval_init(&e, &sd, err, sizeof err), 0);
+    for (int k = 0; k < 3; k++) { /* the study's objectives and constraints (fa.. above) */
+        assert_int_equal(hw_study_eval_fn(&e, u[k], fa, ga), 0);
+        assert_int_equal(L.fn(L.ctx, u[k], fb, gb), 0);
+        assert_memory_equal(fa, fb, sizeof fa[0] * 2);
+        assert_memory_equal(ga, gb, sizeof ga);
+    }
+    hw_study_eval_deinit(&e);
+    L.release(L.ctx);
+    assert_int_equal(rmdir(tmp), 0);
+    snprintf(ab, sizeof ab, "base: %s/the studies/s.yaml\n", root);
+    assert_int_equal(hwt_write_file(dp, ab), 0);
+    assert_int_equal(hw_study_load(&sd, dp, err, sizeof err), 0);
+    free(content);
+    assert_int_equal(hw_farm_study_content(&sd, &content, &len, err, sizeof err), 0);
+    assert_int_not_equal(hwt_farm_load_in(tmp, hw_farm_load, "study", content, len, &L, err,
+                                          sizeof err), 0);
+    assert_non_null(strstr(err, "the study derives from"));
+    assert_non_null(strstr(err, "by an absolute path"));
+    assert_int_equal(rmdir(tmp), 0);
     /* a path with '..' is refused */
     const char bad[] = "hillwalk-study 1\nstudy ../s.yaml\n";
     assert_int_not_equal(hw_farm_load(NULL, "study", bad, sizeof bad - 1, &L, err, sizeof err), 0);
@@ -282,6 +358,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup_teardown(test_study_farm_survives_workers, setup, hwt_farm_teardown),
         cmocka_unit_test_setup_teardown(test_study_mixed_local_and_worker, setup, hwt_farm_teardown),
+        cmocka_unit_test_setup_teardown(test_derived_study_farm, setup, hwt_farm_teardown),
         cmocka_unit_test_setup_teardown(test_absolute_model_path_is_refused, setup, hwt_farm_teardown),
         cmocka_unit_test_setup_teardown(test_late_monitor_gets_study_progress, setup, hwt_farm_teardown),
         cmocka_unit_test_setup_teardown(test_study_content_round_trip, setup, hwt_farm_teardown),
