@@ -199,8 +199,8 @@ static int derive_params(hw_doc *m, const hw_doc *raw, const hw_doc *based, cons
     return 0;
 }
 
-/* The derived document of raw (read from path, which has base: bn) into *out: raw's entries over
- * the base's (based, derived itself). */
+/* The derived document of raw (the file at path, with base: base) into *out: raw's entries over
+ * those of based (the base's document, derived itself). */
 static int merge(hw_doc **out, const char *path, hw_doc *raw, const hw_doc *based, const char *base,
                  char *err, size_t n)
 {
