@@ -270,6 +270,8 @@ static int derive(hw_doc **out, const char *path, const chain *in, files *f, cha
     char full[HW_STUDY_PATH];
     chain c = *in;
     struct stat sb, me;
+    memset(&sb, 0, sizeof sb);
+    memset(&me, 0, sizeof me);
     if (!bf || !bf[0] || hw_study_resolve(full, sizeof full, path, bf) != 0)
         st = hw_node_errorf(bn, err, n, HW_ERR_PARSE, "base: '%s' (expected a study file, "
                             "relative to this file, shorter than %d characters)",
