@@ -7,7 +7,8 @@
  *                                            but parameters: amended by name (an entry naming a
  *                                            base parameter sets the fields it writes, in place;
  *                                            others appended) after remove_parameters: [NAME, ...];
- *                                            each path relative to the file that writes it
+ *                                            an entry written as null (params: ~) removes the
+ *                                            base's; each path relative to the file that writes it
  *   name: gh2010_reflex                      default: the file name without folder and extension
  *                                            (never the base's)
  *   description: "..."                       free text

@@ -4,7 +4,8 @@
  *    entries, the derived file's over them whole, parameters amended by name in place (the
  *    fields the entry writes), appended, removed (remove_parameters:), a removed name re-added at
  *    the end; the base's paths (model, reference, seeding.starts) resolved relative to the base,
- *    in another folder; the name is the derived file's; a chain of two bases likewise;
+ *    in another folder; the name is the derived file's; a chain of two bases likewise, where a
+ *    null entry (`reference: ~`, `duration:`) removes the base's;
  *  - each error — a missing base, a cycle (direct or through a base), an unknown or repeated name
  *    in remove_parameters:, a name written twice in parameters:, remove_parameters: without
  *    base:, a derivation left without parameters, a chain too long, a YAML error in the base, and
@@ -163,16 +164,15 @@ static void test_derived_is_the_flat_study(void **state)
     memcpy(A.starts, B.starts, sizeof A.starts);
     assert_same_study(&A, &B);
 
-    /* a chain: d2 of d of b; a whole top-level entry replaces the base's (seeding without starts) */
+    /* a chain: d2 of d of b; a whole top-level entry replaces the base's (seeding without starts),
+     * a null one removes it */
     put(root, "studies/variants/d2.yaml",
-        "base: d.yaml\nname: second\n"
+        "base: d.yaml\nname: second\nreference: ~\nduration:\n"
         "parameters:\n  - {name: controllers.terms.hfl_kl.kp, start: 0.45}\n"
         "seeding: {fraction: 0.5, spread: 0.1}\n", d2, sizeof d2);
     put(root, "studies/flat2.yaml",
         "name: second\n"
         "model: ../models/gh2010.yaml\n"
-        "reference: ../models/ref.csv\n"
-        "duration: 3\n"
         "parameters:\n"
         "  - {name: controllers.terms.sol_kf.kp, lower: 0.96, upper: 1.44, start: 1.2}\n"
         "  - {name: controllers.terms.vas_kf.kp, lower: 0.96, upper: 1.5, start: 1.2}\n"
@@ -190,8 +190,10 @@ static void test_derived_is_the_flat_study(void **state)
     assert_int_equal(A.nfile, 3);
     assert_string_equal(A.seed_starts, "");
     assert_true(A.var[0].x0 == 1.2 && A.var[2].x0 == 0.45);
+    /* a null entry (reference: ~, duration:) removed the base's: the defaults */
+    assert_string_equal(A.ref, "data/reference/winter1991_normal.csv");
+    assert_true(A.duration == 0.0 && !A.ref_given);
     memcpy(A.model, B.model, sizeof A.model);
-    memcpy(A.ref, B.ref, sizeof A.ref);
     assert_same_study(&A, &B);
 
     /* `hillwalk robust --perturb` reads the derived parameters, each at its own file and line */
@@ -200,7 +202,7 @@ static void test_derived_is_the_flat_study(void **state)
     assert_int_equal(hw_robust_keys_load(&k, d2, err, sizeof err), 0);
     assert_int_equal(k.n, 5);
     assert_string_equal(k.key[2], "controllers.terms.hfl_kl.kp");
-    assert_true(k.file[2] == 0 && k.line[2] == 4);
+    assert_true(k.file[2] == 0 && k.line[2] == 6);
     assert_true(k.file[0] == 2 && k.line[0] == 6 && k.file[4] == 1);
     assert_non_null(strstr(k.files[k.file[0]], "/studies/variants/../b.yaml"));
 }
