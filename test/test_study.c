@@ -69,6 +69,17 @@ static void test_example_study(void **state)
     assert_true(C.robust_scale[0] == 1e-13 && C.robust_scale[1] == 1e-9 && C.robust_scale[2] == 1e-6);
     assert_int_equal(C.robust_candidates, 2000);
     assert_string_equal(C.params, "data/studies/../params/endo2012_swing_pd.yaml");
+    /* its variant with the model file's PD: no base params, the model file's walker as the seeds,
+     * the default 100 candidates, the same 27 parameters */
+    static hw_study V;
+    if (hw_study_load(&V, "data/studies/endo2012_ch3_model_pd.yaml", err, sizeof err) != 0)
+        fail_msg("%s", err);
+    assert_string_equal(V.params, "");
+    assert_string_equal(V.seed_starts, "data/studies/../params/endo2012_p1_walker.yaml");
+    assert_int_equal(V.robust_candidates, 100);
+    assert_int_equal(V.nvar, C.nvar);
+    for (int j = 0; j < V.nvar; j++)
+        assert_string_equal(V.var[j].key, C.var[j].key);
     /* the genes map onto the bounds */
     double u[HW_STUDY_MAX_VARS] = {0}, x[HW_STUDY_MAX_VARS];
     u[0] = 1.0;

@@ -2,7 +2,8 @@
 # the study's full budget) on the walker data/models/endo2012_walker.yaml with the model file's own
 # ankle swing PD (k_p 30 N·m/rad, k_d 1 N·m·s/rad, reference 0) and seeded at the model file's
 # walker (data/params/endo2012_p1_walker.yaml), as the study was before it held the PD of
-# data/params/endo2012_swing_pd.yaml and seeded at data/params/endo2012_p1_swing_pd_optimal.yaml.
+# data/params/endo2012_swing_pd.yaml and seeded at data/params/endo2012_p1_swing_pd_optimal.yaml:
+# data/studies/endo2012_ch3_model_pd.yaml is that study now (it repeats the run below).
 # Shipped as the optimum until then; the shipped one is data/params/endo2012_p1_optimal.yaml.
 # This file's figures and docs/RESULTS.md's sections that name it are of this walker.
 # With these 27 parameters

@@ -5,8 +5,9 @@
 # push-off as Winter's does (docs/RESULTS.md, "The ankle angle against Winter's").  Seeded at
 # data/params/endo2012_p1_ankle_candidate.yaml, the walker the seeded chain of that section ended
 # on.  Everything else is the Chapter 3 study file's.
-#   hillwalk optimize --study data/studies/endo2012_ch3_pd.yaml --generations 100 --workers 2 --out DIR
-# gives data/params/endo2012_p1_swing_pd_optimal.yaml.
+#   hillwalk optimize --study data/studies/endo2012_ch3_pd.yaml --workers 2 --out DIR
+# (this file's full budget, 200 generations) gives data/params/endo2012_p1_swing_pd_optimal.yaml,
+# whose PD values are the base's base params and whose 27 others the base's seeds.
 base: endo2012_ch3.yaml
 name: endo2012_ch3_pd
 description: "Endo 2012 Chapter 3: the 27-parameter forward walker and its ankle swing PD, participant 1"
