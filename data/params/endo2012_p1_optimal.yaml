@@ -9,7 +9,8 @@
 # (inside the 5° soft limit), late-stance ankle 23.3° at 50 % (into its 20° limit); the soft
 # limits absorb 13.3 J per stride.  It is a fragile walker (docs/RESULTS.md, "The participant-1
 # study and its optimum"): 29 of 32 copies with its 27 values × (1 ± 1e-13) walk the 20 s, and 35
-# of 41 starts of the HAT-angle ensemble at the default tolerances (all 41 at 10× tighter);
+# of 41 starts of the HAT-angle ensemble at the default tolerances (at 10× tighter tolerances
+# all 32 and all 41);
 # data/params/endo2012_p1_model_pd_optimal.yaml, the optimum with the model file's own PD, is the
 # robust one (32 of 32, 40 of 41) at R 0.986 / 0.944 / 0.800.
 #
