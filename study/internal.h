@@ -86,6 +86,9 @@ int hw_study_text_hash(const char *text, size_t len, const char *name, int skip_
  * "file:line: ..." in err. */
 int hw_study_doc_load(const char *path, hw_doc **doc, char (*file)[HW_STUDY_PATH],
                       int *nfile, char *err, size_t n);
+/* The index in file[0 .. nfile) of the file a node was read from (hw_node_file), the last one if
+ * none matches: which file of a derived study's chain wrote an entry. */
+int hw_study_file_index(char (*file)[HW_STUDY_PATH], int nfile, const char *path);
 /* path relative to the folder of the file `from` (an absolute path unchanged) into out[n]; 0, or
  * -1 if it does not fit. */
 int hw_study_resolve(char *out, size_t n, const char *from, const char *path);

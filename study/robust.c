@@ -48,9 +48,7 @@ static int add_key(hw_robust_keys *k, const hw_node *at, const char *name, char 
         return hw_node_errorf(at, err, n, HW_ERR_LIMIT, "parameter name longer than %d characters",
                               HW_ROBUST_KEY - 1);
     snprintf(k->key[k->n], HW_ROBUST_KEY, "%s", name);
-    k->file[k->n] = 0;
-    while (k->file[k->n] + 1 < k->nfile && strcmp(k->files[k->file[k->n]], hw_node_file(at)) != 0)
-        k->file[k->n]++;
+    k->file[k->n] = hw_study_file_index(k->files, k->nfile, hw_node_file(at));
     k->line[k->n++] = hw_node_line(at);
     return 0;
 }

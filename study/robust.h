@@ -50,8 +50,9 @@ typedef struct hw_robust_keys {
 } hw_robust_keys;
 
 /* Read the names from a params file (`set:` keys but run.*, integrator.*) or a study file
- * (`parameters:` names; a derived study's as derived, study/study_derive.c).  0, or HW_ERR_IO / HW_ERR_PARSE / HW_ERR_LIMIT with "file:line: ..." in
- * err (a file with neither, a non-string name, more than HW_ROBUST_MAX_KEYS). */
+ * (`parameters:` names; a derived study's as derived, study/study_derive.c).  0, or HW_ERR_IO /
+ * HW_ERR_PARSE / HW_ERR_LIMIT with "file:line: ..." in err (a file with neither, a non-string
+ * name, more than HW_ROBUST_MAX_KEYS). */
 int hw_robust_keys_load(hw_robust_keys *k, const char *path, char *err, size_t n);
 /* The values of the names in model m; 0 or HW_ERR_NOTFOUND / HW_ERR_INVALID with
  * "file:line: parameter ...: what is wrong" in err. */

@@ -35,6 +35,14 @@
 #include "core/hw.h"
 #include "study/internal.h"
 
+int hw_study_file_index(char (*file)[HW_STUDY_PATH], int nfile, const char *path)
+{
+    int i = 0;
+    while (i + 1 < nfile && strcmp(file[i], path) != 0)
+        i++;
+    return i;
+}
+
 int hw_study_resolve(char *out, size_t n, const char *from, const char *path)
 {
     const char *slash = strrchr(from, '/');

@@ -185,8 +185,7 @@ static int read_var(hw_study *s, const hw_node *e, char *err, size_t n)
     hw_study_var *v = &s->var[s->nvar];
     memset(v, 0, sizeof *v);
     v->line = hw_node_line(e);
-    while (v->file + 1 < s->nfile && strcmp(s->file[v->file], hw_node_file(e)) != 0)
-        v->file++;
+    v->file = hw_study_file_index(s->file, s->nfile, hw_node_file(e));
     const char *name = NULL;
     if ((st = hw_node_string(e, "name", &name, err, n)))
         return st;

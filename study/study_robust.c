@@ -5,8 +5,9 @@
  * each scale are one batch of the run's own evaluator (the pool or the farm, on the run's enlarged
  * problem), so the choice is the same whatever evaluates them.  The scales are walked in turn and
  * a candidate stops at the first scale where a copy falls: its verdict is then settled, and the
- * fragile walkers a search's best R tends to be cost one scale's copies, not every scale's.  A candidate whose parameters equal an
- * earlier candidate's (a clone NSGA-II evaluated again) takes that one's verdict without walking.
+ * fragile walkers a search's best R tends to be cost one scale's copies, not every scale's.  A
+ * candidate whose parameters equal an earlier candidate's (a clone NSGA-II evaluated again) takes
+ * that one's verdict without walking.
  * Every tried candidate is a row of robust.csv. */
 #include <errno.h>
 #include <math.h>
@@ -78,10 +79,12 @@ int hw_study_robust_choose(const char *dir, const hw_study *s, const hw_study_ro
     const int M = nc < s->robust_candidates ? nc : s->robust_candidates;
     char path[HW_STUDY_PATH + 32];
     snprintf(path, sizeof path, "%s/robust.csv", dir);
-    double *u = malloc(sizeof *u * (size_t)N * (size_t)nv);
-    double *f = malloc(sizeof *f * (size_t)N * (size_t)s->nobj);
-    double *g = malloc(sizeof *g * (size_t)N * (size_t)ng);
-    int *status = malloc(sizeof *status * (size_t)N), *verdict = malloc(sizeof *verdict * (size_t)(M + 1));
+    /* one scale's copies at a time */
+    double *u = malloc(sizeof *u * (size_t)NT * (size_t)nv);
+    double *f = malloc(sizeof *f * (size_t)NT * (size_t)s->nobj);
+    double *g = malloc(sizeof *g * (size_t)NT * (size_t)ng);
+    int *status = malloc(sizeof *status * (size_t)NT);
+    int *verdict = malloc(sizeof *verdict * (size_t)(M + 1));
     FILE *fp = fopen(path, "w");
     int st = 0;
     *pick = order[0];
